@@ -1,0 +1,515 @@
+//! Contact models: the [`ContactModel`] trait, the table of built-in models and
+//! the per-contact slot layout.
+//!
+//! # Storage decision (DESIGN §6)
+//! Every contact owns a row of f64 *slots* in a host-owned array
+//! ([`crate::model::contact::Contacts`]): first the model's properties, then its
+//! state. A model instance (the object implementing [`ContactModel`]) holds no
+//! per-contact data at all — it is the "species" of MercuryDPM: the property
+//! table, the law and the defaults. So a property can differ per contact
+//! (`contact property kn 1e7 range ...`, inheritance from the two ends) with no
+//! per-contact allocation, save/restore is a copy of the row, and the force
+//! phase can run in parallel over rows.
+//!
+//! # Adding a model
+//! 1. Write a type implementing [`ContactModel`] in its own file: a `PROPS`
+//!    table ([`PropDef`]) whose offsets index the slot row, the law in
+//!    [`ContactModel::force_displacement`] with the formula and its source in
+//!    the doc comment.
+//! 2. Add a variant to [`Model`] and one row to [`BUILTINS`] (name, aliases,
+//!    constructor). Nothing else in the host needs to change.
+//! Plugin models (a later issue) enter through [`Model::Dyn`].
+
+pub mod linear;
+pub mod null;
+
+use crate::math::Vec2;
+use std::sync::Arc;
+
+/// What kind of value a property holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PropKind {
+    /// A real number (one slot).
+    Real,
+    /// An integer stored in one slot.
+    Integer,
+    /// A boolean stored as 0/1 in one slot.
+    Boolean,
+    /// A 2D vector (two slots).
+    Vector,
+}
+
+/// How an inheritable property combines the surface properties of the two ends
+/// (reference §5.5).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum InheritRule {
+    /// Series stiffness k₁k₂/(k₁+k₂); the non-zero one when the other is zero.
+    Series,
+    /// The smaller value, negatives clipped to zero (friction).
+    Min,
+}
+
+/// Where a property lives in the slot row.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PropDef {
+    /// Property name as typed by the user (matched exactly, case-insensitive).
+    pub name: &'static str,
+    /// Value kind.
+    pub kind: PropKind,
+    /// Default value (both components for vectors).
+    pub default: f64,
+    /// Read-only properties report state and cannot be set.
+    pub read_only: bool,
+    /// Inheritance rule if the property is inheritable.
+    pub inherit: Option<InheritRule>,
+    /// First slot of the value.
+    pub offset: usize,
+    /// Smallest value accepted when set (None: any finite value).
+    pub min: Option<f64>,
+    /// Largest value accepted when set.
+    pub max: Option<f64>,
+    /// Short description for `help`.
+    pub help: &'static str,
+}
+
+impl PropDef {
+    /// Number of slots the value occupies.
+    pub fn width(&self) -> usize {
+        match self.kind {
+            PropKind::Vector => 2,
+            _ => 1,
+        }
+    }
+}
+
+/// A property value as commands and scripts see it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PropValue {
+    /// Real number.
+    Real(f64),
+    /// Integer.
+    Int(i64),
+    /// Boolean.
+    Bool(bool),
+    /// Vector.
+    Vec(Vec2),
+}
+
+impl PropValue {
+    /// The value as a real number, when it is scalar.
+    pub fn as_f64(&self) -> Option<f64> {
+        match *self {
+            PropValue::Real(v) => Some(v),
+            PropValue::Int(i) => Some(i as f64),
+            PropValue::Bool(b) => Some(if b { 1.0 } else { 0.0 }),
+            PropValue::Vec(_) => None,
+        }
+    }
+}
+
+impl std::fmt::Display for PropValue {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            PropValue::Real(v) => write!(f, "{v}"),
+            PropValue::Int(v) => write!(f, "{v}"),
+            PropValue::Bool(v) => write!(f, "{v}"),
+            PropValue::Vec(v) => write!(f, "({}, {})", v.x, v.y),
+        }
+    }
+}
+
+/// A method a model offers (`contact method deformability emod 1e9 kratio 1`).
+#[derive(Clone, Copy, Debug)]
+pub struct MethodDef {
+    /// Method name.
+    pub name: &'static str,
+    /// Argument keywords, in order.
+    pub args: &'static [&'static str],
+    /// Short description for `help`.
+    pub help: &'static str,
+}
+
+/// The geometry a method or the law may need about the two ends.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct EndGeometry {
+    /// Radius of curvature of end 1 (0 = flat, e.g. a facet).
+    pub r1: f64,
+    /// Radius of curvature of end 2 (0 = flat).
+    pub r2: f64,
+}
+
+/// What the host hands to the force–displacement law each step
+/// (reference §6.0, §10.4).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct FdInput {
+    /// Current gap (positive when the surfaces are apart).
+    pub gap: f64,
+    /// Relative normal displacement increment of the step (positive = opening).
+    pub dn: f64,
+    /// Relative shear displacement increment (end 2 relative to end 1, along s).
+    pub ds: f64,
+    /// Relative rotation increment (end 2 minus end 1).
+    pub dtheta: f64,
+    /// Timestep.
+    pub dt: f64,
+    /// Curvature radii of the ends.
+    pub geom: EndGeometry,
+    /// Effective inertial mass m₁m₂/(m₁+m₂) (m₁ for a ball–facet contact).
+    pub m_eff: f64,
+    /// The contact became active this step.
+    pub activated: bool,
+    /// Strength may fail (false during the elastic stage of `solve elastic`).
+    pub can_fail: bool,
+    /// Energies are tracked (`model energy on`).
+    pub track_energy: bool,
+}
+
+/// Event bits a law may raise in [`FdOutput::events`].
+pub mod event {
+    /// Sliding started (PFC `slip_change` with flag 0).
+    pub const SLIP_START: u8 = 1;
+    /// Sliding stopped (PFC `slip_change` with flag 1).
+    pub const SLIP_END: u8 = 2;
+}
+
+/// What the law returns: the force on end 2 in the local frame (normal
+/// component positive in compression), an extra moment, events.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct FdOutput {
+    /// Normal force, positive in compression.
+    pub fn_: f64,
+    /// Shear force on end 2 along the shear direction.
+    pub fs: f64,
+    /// Extra moment on end 2 (end 1 receives the opposite).
+    pub moment: f64,
+    /// Event bits ([`event`]).
+    pub events: u8,
+}
+
+/// Effective stiffnesses a model reports for the automatic timestep (§8.1).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Stiffness {
+    /// Translational normal stiffness.
+    pub kn: f64,
+    /// Translational shear stiffness.
+    pub ks: f64,
+    /// Rotational stiffness (rolling resistance), if any.
+    pub kr: f64,
+}
+
+/// A contact model: property table, law, stiffness, energies.
+///
+/// All per-contact data lives in the slot row `s` the host passes in; the
+/// model object itself is shared by all contacts (and threads).
+pub trait ContactModel: Send + Sync {
+    /// Command keyword (`linear`).
+    fn name(&self) -> &'static str;
+    /// Property table; offsets index the slot row.
+    fn props(&self) -> &'static [PropDef];
+    /// Total slot count of a row (properties then state).
+    fn slots(&self) -> usize;
+    /// Methods offered.
+    fn methods(&self) -> &'static [MethodDef] {
+        &[]
+    }
+    /// Energy names (`estrain`, `eslip`, `edashpot`).
+    fn energies(&self) -> &'static [&'static str] {
+        &[]
+    }
+    /// Event names this model raises.
+    fn events(&self) -> &'static [&'static str] {
+        &[]
+    }
+    /// Help text: the law and the source.
+    fn help(&self) -> &'static str;
+    /// Fills a fresh row with defaults.
+    fn init(&self, s: &mut [f64]) {
+        s.iter_mut().for_each(|v| *v = 0.0);
+        for p in self.props() {
+            for k in 0..p.width() {
+                s[p.offset + k] = p.default;
+            }
+        }
+    }
+    /// Checks and stores a property value (the property is not read-only).
+    fn set_prop(&self, s: &mut [f64], idx: usize, v: &PropValue) -> Result<(), String> {
+        set_prop_generic(self.props(), s, idx, v)
+    }
+    /// Reads a property value.
+    fn get_prop(&self, s: &[f64], idx: usize) -> PropValue {
+        get_prop_generic(self.props(), s, idx)
+    }
+    /// Runs a method; returns the property indices it set (their inheritance
+    /// is switched off).
+    fn method(
+        &self,
+        _s: &mut [f64],
+        idx: usize,
+        _args: &[Option<f64>],
+        _geom: &EndGeometry,
+    ) -> Result<Vec<usize>, String> {
+        Err(format!("model {} has no method #{idx}", self.name()))
+    }
+    /// Activity distance: the contact can be active when gap ≤ this.
+    fn activity_distance(&self, s: &[f64]) -> f64;
+    /// Whether the contact is active at this gap.
+    fn is_active(&self, s: &[f64], gap: f64) -> bool {
+        gap <= self.activity_distance(s)
+    }
+    /// The force–displacement law for one active contact.
+    fn force_displacement(&self, s: &mut [f64], inp: &FdInput, out: &mut FdOutput);
+    /// Called when the contact becomes inactive: forces and internal state reset.
+    fn deactivate(&self, s: &mut [f64]);
+    /// Effective stiffness for the timestep.
+    fn stiffness(&self, s: &[f64]) -> Stiffness;
+    /// Current value of energy `idx` ([`ContactModel::energies`]).
+    fn energy(&self, _s: &[f64], _idx: usize) -> f64 {
+        0.0
+    }
+    /// Checks a row before cycling starts.
+    fn check(&self, _s: &[f64]) -> Result<(), String> {
+        Ok(())
+    }
+}
+
+/// Property index by name (case-insensitive, exact).
+pub fn find_prop(props: &[PropDef], name: &str) -> Option<usize> {
+    props.iter().position(|p| p.name.eq_ignore_ascii_case(name))
+}
+
+/// Default property setter: kind check, range check, store.
+pub fn set_prop_generic(
+    props: &[PropDef],
+    s: &mut [f64],
+    idx: usize,
+    v: &PropValue,
+) -> Result<(), String> {
+    let p = &props[idx];
+    if p.read_only {
+        return Err(format!("property {} is read-only", p.name));
+    }
+    match (p.kind, v) {
+        (PropKind::Vector, PropValue::Vec(w)) => {
+            if !w.is_finite() {
+                return Err(format!("property {} must be finite", p.name));
+            }
+            s[p.offset] = w.x;
+            s[p.offset + 1] = w.y;
+            Ok(())
+        }
+        (PropKind::Vector, _) => Err(format!("property {} expects a vector (x,y)", p.name)),
+        (_, PropValue::Vec(_)) => Err(format!("property {} expects a number", p.name)),
+        (kind, v) => {
+            let x = v.as_f64().unwrap_or(f64::NAN);
+            if !x.is_finite() {
+                return Err(format!("property {} must be a finite number", p.name));
+            }
+            if kind == PropKind::Integer && x.fract() != 0.0 {
+                return Err(format!("property {} expects an integer, got {x}", p.name));
+            }
+            if kind == PropKind::Boolean && x != 0.0 && x != 1.0 {
+                return Err(format!("property {} expects true/false (0/1), got {x}", p.name));
+            }
+            if let Some(m) = p.min {
+                if x < m {
+                    return Err(format!("property {} must be >= {m}, got {x}", p.name));
+                }
+            }
+            if let Some(m) = p.max {
+                if x > m {
+                    return Err(format!("property {} must be <= {m}, got {x}", p.name));
+                }
+            }
+            s[p.offset] = x;
+            Ok(())
+        }
+    }
+}
+
+/// Default property getter.
+pub fn get_prop_generic(props: &[PropDef], s: &[f64], idx: usize) -> PropValue {
+    let p = &props[idx];
+    match p.kind {
+        PropKind::Real => PropValue::Real(s[p.offset]),
+        PropKind::Integer => PropValue::Int(s[p.offset] as i64),
+        PropKind::Boolean => PropValue::Bool(s[p.offset] != 0.0),
+        PropKind::Vector => PropValue::Vec(Vec2::new(s[p.offset], s[p.offset + 1])),
+    }
+}
+
+/// A contact model known to the program: built-ins are enum variants so the
+/// force loop dispatches statically; plugins are trait objects.
+#[derive(Clone)]
+pub enum Model {
+    /// `null`: no interaction.
+    Null(null::Null),
+    /// `linear`: PFC's linear model.
+    Linear(linear::Linear),
+    /// A model from elsewhere (plugins).
+    Dyn(Arc<dyn ContactModel>),
+}
+
+impl Model {
+    /// The model as a trait object (for the cold paths).
+    #[inline]
+    pub fn get(&self) -> &dyn ContactModel {
+        match self {
+            Model::Null(m) => m,
+            Model::Linear(m) => m,
+            Model::Dyn(m) => m.as_ref(),
+        }
+    }
+    /// The law, dispatched statically for built-ins.
+    #[inline]
+    pub fn force_displacement(&self, s: &mut [f64], inp: &FdInput, out: &mut FdOutput) {
+        match self {
+            Model::Null(m) => m.force_displacement(s, inp, out),
+            Model::Linear(m) => m.force_displacement(s, inp, out),
+            Model::Dyn(m) => m.force_displacement(s, inp, out),
+        }
+    }
+    /// Activity test, dispatched statically for built-ins.
+    #[inline]
+    pub fn is_active(&self, s: &[f64], gap: f64) -> bool {
+        match self {
+            Model::Null(m) => m.is_active(s, gap),
+            Model::Linear(m) => m.is_active(s, gap),
+            Model::Dyn(m) => m.is_active(s, gap),
+        }
+    }
+    /// Effective stiffness, dispatched statically for built-ins.
+    #[inline]
+    pub fn stiffness(&self, s: &[f64]) -> Stiffness {
+        match self {
+            Model::Null(m) => m.stiffness(s),
+            Model::Linear(m) => m.stiffness(s),
+            Model::Dyn(m) => m.stiffness(s),
+        }
+    }
+}
+
+/// One row of the built-in table: canonical name, aliases, constructor.
+pub struct Builtin {
+    /// Canonical name.
+    pub name: &'static str,
+    /// Other accepted spellings.
+    pub aliases: &'static [&'static str],
+    /// Constructor.
+    pub make: fn() -> Model,
+}
+
+/// The built-in contact models, in registry order (index = model id).
+pub const BUILTINS: &[Builtin] = &[
+    Builtin {
+        name: "null",
+        aliases: &[],
+        make: || Model::Null(null::Null),
+    },
+    Builtin {
+        name: "linear",
+        aliases: &[],
+        make: || Model::Linear(linear::Linear),
+    },
+];
+
+/// The models known to a world: built-ins first, then any loaded plugins.
+#[derive(Clone)]
+pub struct Registry {
+    models: Vec<Model>,
+    aliases: Vec<(&'static str, usize)>,
+}
+
+impl std::fmt::Debug for Registry {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_list().entries(self.names()).finish()
+    }
+}
+
+impl Default for Registry {
+    fn default() -> Self {
+        let mut r = Registry {
+            models: Vec::new(),
+            aliases: Vec::new(),
+        };
+        for b in BUILTINS {
+            let i = r.models.len();
+            r.models.push((b.make)());
+            for a in b.aliases {
+                r.aliases.push((a, i));
+            }
+        }
+        r
+    }
+}
+
+impl Registry {
+    /// Model id by name or alias (case-insensitive; names are never prefix-matched).
+    pub fn find(&self, name: &str) -> Option<usize> {
+        self.models
+            .iter()
+            .position(|m| m.get().name().eq_ignore_ascii_case(name))
+            .or_else(|| {
+                self.aliases
+                    .iter()
+                    .find(|(a, _)| a.eq_ignore_ascii_case(name))
+                    .map(|&(_, i)| i)
+            })
+    }
+    /// The model with this id.
+    #[inline]
+    pub fn get(&self, id: usize) -> &Model {
+        &self.models[id]
+    }
+    /// All model names.
+    pub fn names(&self) -> Vec<&'static str> {
+        self.models.iter().map(|m| m.get().name()).collect()
+    }
+    /// Number of models.
+    pub fn len(&self) -> usize {
+        self.models.len()
+    }
+    /// True when no model is registered (never, in practice).
+    pub fn is_empty(&self) -> bool {
+        self.models.is_empty()
+    }
+    /// Largest slot row among all models.
+    pub fn max_slots(&self) -> usize {
+        self.models.iter().map(|m| m.get().slots()).max().unwrap_or(0)
+    }
+    /// The id of the `null` model.
+    pub const NULL: usize = 0;
+}
+
+/// Combines two surface values by an inheritance rule (reference §5.5).
+pub fn inherit_combine(rule: InheritRule, a: f64, b: f64) -> f64 {
+    match rule {
+        InheritRule::Series => {
+            if a != 0.0 && b != 0.0 {
+                a * b / (a + b)
+            } else if a != 0.0 {
+                a
+            } else {
+                b
+            }
+        }
+        InheritRule::Min => a.max(0.0).min(b.max(0.0)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn series_and_min() {
+        assert_eq!(inherit_combine(InheritRule::Series, 2.0, 2.0), 1.0);
+        assert_eq!(inherit_combine(InheritRule::Series, 0.0, 3.0), 3.0);
+        assert_eq!(inherit_combine(InheritRule::Min, 0.3, -1.0), 0.0);
+        assert_eq!(inherit_combine(InheritRule::Min, 0.3, 0.5), 0.3);
+    }
+    #[test]
+    fn registry_finds_builtins() {
+        let r = Registry::default();
+        assert_eq!(r.find("LINEAR"), Some(1));
+        assert_eq!(r.find("lin"), None);
+    }
+}

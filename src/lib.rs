@@ -1,0 +1,13 @@
+//! rpfc: a 2D discrete element program for geomechanics that speaks the
+//! command language of Itasca PFC2D.
+//!
+//! The crate reads like the pipeline: [`model`] holds the DEM world and its
+//! cycle, [`contact_models`] the contact laws, [`measure`] measurement circles
+//! and histories, [`command`] the PFC command language, [`script`] the rhai
+//! engine that runs `.rhai` scripts and command lines, [`repl`] the
+//! interactive shell and [`output`] files (save/restore, CSV).
+
+pub mod contact_models;
+pub mod math;
+pub mod measure;
+pub mod model;

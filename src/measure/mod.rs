@@ -1,0 +1,204 @@
+//! Measurement circles (reference §7.2) and histories ([`history`]).
+//!
+//! A circle reports, on demand (nothing is computed while cycling unless a
+//! history asks for it):
+//! - porosity n = 1 − V_mat/V_reg, V_mat = Σ ball areas inside (partial areas
+//!   for balls crossing the circle) − Σ lens areas of active ball–ball
+//!   contacts whose point is inside;
+//! - coordination number: Σ active contacts of the balls whose centre is
+//!   inside / their number;
+//! - average stress σ = −(1/A) Σ F ⊗ L over active contacts whose point is
+//!   inside (thesis eq. 74; F the force on end 2, L the branch vector from end
+//!   1's centre to end 2's). Decision: ball–facet contacts count, with L from
+//!   the ball centre to the contact point (a wall has no centre), which is
+//!   the per-particle form of the same sum. Negative in compression;
+//! - strain rate: symmetric part of the velocity gradient fitted by least
+//!   squares to the velocities of the balls whose centre is inside.
+//! Add a quantity by adding a case to [`Measure::quantity`] and its name to
+//! [`QUANTITIES`].
+
+pub mod history;
+
+use crate::math::{lens_area, Vec2};
+use crate::model::contact::ContactKind;
+use crate::model::World;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// Quantity names a circle reports.
+pub const QUANTITIES: &[&str] = &[
+    "porosity",
+    "coordination",
+    "stress-xx",
+    "stress-yy",
+    "stress-xy",
+    "strainrate-xx",
+    "strainrate-yy",
+    "strainrate-xy",
+    "radius",
+    "position-x",
+    "position-y",
+];
+
+/// A measurement circle.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Measure {
+    /// Id.
+    pub id: u64,
+    /// Centre.
+    pub pos: Vec2,
+    /// Radius.
+    pub radius: f64,
+}
+
+/// Symmetric 2D tensor (xx, yy, xy).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Tensor2 {
+    /// xx component.
+    pub xx: f64,
+    /// yy component.
+    pub yy: f64,
+    /// xy component.
+    pub xy: f64,
+}
+
+impl Measure {
+    fn rel(&self, w: &World, p: Vec2) -> Vec2 {
+        match &w.domain {
+            Some(d) => d.delta(self.pos, p),
+            None => p - self.pos,
+        }
+    }
+    /// Porosity of the circle.
+    pub fn porosity(&self, w: &World) -> f64 {
+        let b = &w.balls;
+        let area = PI * self.radius * self.radius;
+        let mut mat = 0.0;
+        for i in 0..b.len() {
+            let d = self.rel(w, b.pos[i]).length();
+            mat += lens_area(self.radius, b.radius[i], d);
+        }
+        for c in &w.contacts.list {
+            if c.kind != ContactKind::BallBall || !c.active || c.gap >= 0.0 {
+                continue;
+            }
+            if self.rel(w, c.point).length() <= self.radius {
+                let (r1, r2) = (b.radius[c.e1 as usize], b.radius[c.e2 as usize]);
+                mat -= lens_area(r1, r2, r1 + r2 + c.gap);
+            }
+        }
+        1.0 - mat / area
+    }
+    /// Coordination number of the balls with centre inside.
+    pub fn coordination(&self, w: &World) -> f64 {
+        let b = &w.balls;
+        let inside: Vec<bool> = (0..b.len())
+            .map(|i| self.rel(w, b.pos[i]).length() <= self.radius)
+            .collect();
+        let n = inside.iter().filter(|&&x| x).count();
+        if n == 0 {
+            return 0.0;
+        }
+        let mut count = 0usize;
+        for c in &w.contacts.list {
+            if !c.active {
+                continue;
+            }
+            if inside[c.e1 as usize] {
+                count += 1;
+            }
+            if c.kind == ContactKind::BallBall && inside[c.e2 as usize] {
+                count += 1;
+            }
+        }
+        count as f64 / n as f64
+    }
+    /// Average stress tensor (negative in compression).
+    pub fn stress(&self, w: &World) -> Tensor2 {
+        let b = &w.balls;
+        let area = PI * self.radius * self.radius;
+        let (mut xx, mut yy, mut xy, mut yx) = (0.0, 0.0, 0.0, 0.0);
+        for c in &w.contacts.list {
+            if !c.active || self.rel(w, c.point).length() > self.radius {
+                continue;
+            }
+            let l = match c.kind {
+                ContactKind::BallBall => c.normal * (b.radius[c.e1 as usize] + b.radius[c.e2 as usize] + c.gap),
+                ContactKind::BallFacet => c.point - b.pos[c.e1 as usize],
+            };
+            let f = c.force;
+            xx += f.x * l.x;
+            yy += f.y * l.y;
+            xy += f.x * l.y;
+            yx += f.y * l.x;
+        }
+        Tensor2 {
+            xx: -xx / area,
+            yy: -yy / area,
+            xy: -0.5 * (xy + yx) / area,
+        }
+    }
+    /// Strain rate: symmetric part of the least-squares velocity gradient.
+    pub fn strain_rate(&self, w: &World) -> Tensor2 {
+        let b = &w.balls;
+        let idx: Vec<usize> = (0..b.len())
+            .filter(|&i| self.rel(w, b.pos[i]).length() <= self.radius)
+            .collect();
+        if idx.len() < 3 {
+            return Tensor2::default();
+        }
+        let n = idx.len() as f64;
+        let (mut xm, mut vm) = (Vec2::ZERO, Vec2::ZERO);
+        for &i in &idx {
+            xm += self.rel(w, b.pos[i]);
+            vm += b.vel[i];
+        }
+        xm = xm / n;
+        vm = vm / n;
+        // A = Σ dx⊗dx, B = Σ dv⊗dx, G = B A⁻¹.
+        let (mut axx, mut axy, mut ayy) = (0.0, 0.0, 0.0);
+        let (mut bxx, mut bxy, mut byx, mut byy) = (0.0, 0.0, 0.0, 0.0);
+        for &i in &idx {
+            let dx = self.rel(w, b.pos[i]) - xm;
+            let dv = b.vel[i] - vm;
+            axx += dx.x * dx.x;
+            axy += dx.x * dx.y;
+            ayy += dx.y * dx.y;
+            bxx += dv.x * dx.x;
+            bxy += dv.x * dx.y;
+            byx += dv.y * dx.x;
+            byy += dv.y * dx.y;
+        }
+        let det = axx * ayy - axy * axy;
+        if det.abs() <= f64::MIN_POSITIVE {
+            return Tensor2::default();
+        }
+        let (ixx, ixy, iyy) = (ayy / det, -axy / det, axx / det);
+        let gxx = bxx * ixx + bxy * ixy;
+        let gxy = bxx * ixy + bxy * iyy;
+        let gyx = byx * ixx + byy * ixy;
+        let gyy = byx * ixy + byy * iyy;
+        Tensor2 {
+            xx: gxx,
+            yy: gyy,
+            xy: 0.5 * (gxy + gyx),
+        }
+    }
+    /// A quantity by name ([`QUANTITIES`]).
+    pub fn quantity(&self, w: &World, name: &str) -> Option<f64> {
+        Some(match name {
+            "porosity" => self.porosity(w),
+            "coordination" => self.coordination(w),
+            "stress-xx" => self.stress(w).xx,
+            "stress-yy" => self.stress(w).yy,
+            "stress-xy" => self.stress(w).xy,
+            "strainrate-xx" => self.strain_rate(w).xx,
+            "strainrate-yy" => self.strain_rate(w).yy,
+            "strainrate-xy" => self.strain_rate(w).xy,
+            "radius" => self.radius,
+            "position-x" => self.pos.x,
+            "position-y" => self.pos.y,
+            _ => return None,
+        })
+    }
+}

@@ -1,0 +1,143 @@
+//! Contacts: one record per pair of pieces within the proximity distance,
+//! plus a host-owned row of f64 slots per contact for its model's properties
+//! and state (see [`crate::contact_models`] for the layout decision).
+//!
+//! Contacts are kept sorted by key (kind, end 1, end 2) so that detection
+//! merges old and new lists in one pass, per-body sums run in a fixed order
+//! (determinism for any thread count) and rows stream in memory.
+
+use crate::math::Vec2;
+use serde::{Deserialize, Serialize};
+
+/// What the two ends of a contact are.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+pub enum ContactKind {
+    /// Two balls (end 1 has the lower storage index).
+    BallBall,
+    /// A ball (end 1) and a wall facet (end 2).
+    BallFacet,
+}
+
+impl ContactKind {
+    /// PFC's type name.
+    pub fn name(self) -> &'static str {
+        match self {
+            ContactKind::BallBall => "ball-ball",
+            ContactKind::BallFacet => "ball-facet",
+        }
+    }
+    /// Parses a PFC type name.
+    pub fn parse(s: &str) -> Option<ContactKind> {
+        match s.to_ascii_lowercase().as_str() {
+            "ball-ball" => Some(ContactKind::BallBall),
+            "ball-facet" | "ball-wall" => Some(ContactKind::BallFacet),
+            _ => None,
+        }
+    }
+    /// All kinds (index = CMAT default slot).
+    pub const ALL: [ContactKind; 2] = [ContactKind::BallBall, ContactKind::BallFacet];
+    /// CMAT default slot index.
+    pub fn index(self) -> usize {
+        self as usize
+    }
+}
+
+/// One contact.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Contact {
+    /// Stable id.
+    pub id: u64,
+    /// Kind.
+    pub kind: ContactKind,
+    /// End 1: ball storage index.
+    pub e1: u32,
+    /// End 2: ball storage index or wall index.
+    pub e2: u32,
+    /// Model id in the registry.
+    pub model: u16,
+    /// Whether the model considered the contact active last step.
+    pub active: bool,
+    /// Inheritance on/off per property index of the model.
+    pub inherit: u64,
+    /// Facet of the wall holding the closest point (ball–facet).
+    pub facet: u32,
+    /// Gap (positive when apart).
+    pub gap: f64,
+    /// Unit normal from end 1 to end 2.
+    pub normal: Vec2,
+    /// Contact point.
+    pub point: Vec2,
+    /// Force on end 2 in global axes.
+    pub force: Vec2,
+    /// Normal force, positive in compression.
+    pub fn_: f64,
+    /// Shear force along the shear direction (normal turned +90°).
+    pub fs: f64,
+    /// Extra moment on end 2.
+    pub moment: f64,
+    /// Events raised by the law this step.
+    #[serde(skip)]
+    pub events: u8,
+}
+
+impl Contact {
+    /// Sort key.
+    #[inline]
+    pub fn key(&self) -> (ContactKind, u32, u32) {
+        (self.kind, self.e1, self.e2)
+    }
+}
+
+/// All contacts and their slot rows.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct Contacts {
+    /// Contacts, sorted by key.
+    pub list: Vec<Contact>,
+    /// Slot rows, `stride` values per contact, in the order of `list`.
+    pub data: Vec<f64>,
+    /// Row length (the largest model row in use, at least 1).
+    pub stride: usize,
+    /// Next contact id.
+    pub next_id: u64,
+}
+
+impl Contacts {
+    /// Number of contacts.
+    pub fn len(&self) -> usize {
+        self.list.len()
+    }
+    /// True when there are none.
+    pub fn is_empty(&self) -> bool {
+        self.list.is_empty()
+    }
+    /// Slot row of contact `i`.
+    #[inline]
+    pub fn row(&self, i: usize) -> &[f64] {
+        &self.data[i * self.stride..(i + 1) * self.stride]
+    }
+    /// Mutable slot row of contact `i`.
+    #[inline]
+    pub fn row_mut(&mut self, i: usize) -> &mut [f64] {
+        &mut self.data[i * self.stride..(i + 1) * self.stride]
+    }
+    /// Widens rows to at least `stride` slots (rare: a bigger model was assigned).
+    pub fn ensure_stride(&mut self, stride: usize) {
+        let stride = stride.max(1);
+        if stride <= self.stride {
+            return;
+        }
+        let old = self.stride.max(1);
+        let mut data = vec![0.0; self.list.len() * stride];
+        if self.stride > 0 {
+            for i in 0..self.list.len() {
+                data[i * stride..i * stride + old].copy_from_slice(&self.data[i * old..(i + 1) * old]);
+            }
+        }
+        self.data = data;
+        self.stride = stride;
+    }
+    /// Index of the contact with this id.
+    pub fn index_of_id(&self, id: u64) -> Option<usize> {
+        self.list.iter().position(|c| c.id == id)
+    }
+}

@@ -1,0 +1,523 @@
+//! The PFC cycle, as named stages (reference §8.4):
+//! (0) [`World::stage_timestep`], (10) [`World::stage_motion`] (law of motion,
+//! walls, domain conditions, time), (30) [`World::stage_search`], (40+42)
+//! [`World::stage_forces`] (force–displacement of every contact, in parallel,
+//! then per-body sums in contact order so results do not depend on the
+//! thread count). The session runs callbacks between stages.
+//!
+//! Law of motion: centred differences with velocities at half steps,
+//! v(t+Δt/2) = v(t−Δt/2) + (F + F_d)/m·Δt, x(t+Δt) = x(t) + v(t+Δt/2)Δt, with
+//! local damping F_d = −α|F|sign(v) per degree of freedom (reference §8.2).
+//! Automatic timestep: Δt = safety·min over bodies of √(m/Σk_tran),
+//! √(I/Σk_rot) (stiffnesses reported by the contact models of all existing
+//! contacts, so a contact about to activate already limits the step), also
+//! limited so that no ball moves more than [`KINEMATIC_FRACTION`] of its
+//! radius in one step, growing at most by `increment` per cycle.
+
+use super::ball::fix;
+use super::contact::ContactKind;
+use super::domain::Condition;
+use super::{TimestepMode, World};
+use crate::contact_models::{FdInput, FdOutput, Registry};
+use crate::math::Vec2;
+use rayon::prelude::*;
+
+/// Largest fraction of its radius a ball may move in one automatic step.
+pub const KINEMATIC_FRACTION: f64 = 0.1;
+
+/// Contacts below this count are processed serially (same results, less overhead).
+const PAR_THRESHOLD: usize = 4096;
+
+/// Event bit added by the host when a contact became active.
+pub const EVENT_ACTIVATED: u8 = 0x80;
+
+#[inline]
+fn sgn(v: f64) -> f64 {
+    if v > 0.0 {
+        1.0
+    } else if v < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+impl World {
+    /// Checks the model and brings contacts and sums up to date before
+    /// cycling (PFC's cycle initialisation).
+    pub fn prepare_cycling(&mut self) -> Result<(), String> {
+        if self.domain.is_none() && (!self.balls.is_empty() || !self.walls.is_empty()) {
+            return Err("the model domain is not set (model domain extent ...)".into());
+        }
+        for i in 0..self.balls.len() {
+            if !(self.balls.density[i] > 0.0) {
+                return Err(format!(
+                    "ball id {} has density {}; set a positive density (ball attribute density ...) before cycling",
+                    self.balls.id[i], self.balls.density[i]
+                ));
+            }
+        }
+        for (i, c) in self.contacts.list.iter().enumerate() {
+            let m = self.registry.get(c.model as usize).get();
+            m.check(self.contacts.row(i)).map_err(|e| format!("contact {} ({}): {e}", c.id, m.name()))?;
+        }
+        self.update_inheritance();
+        if self.needs_search() {
+            self.search()?;
+        }
+        self.sum_stiffness();
+        Ok(())
+    }
+
+    /// Zeroes all velocities and spins that are not fixed (`model calm`).
+    pub fn calm(&mut self) {
+        let b = &mut self.balls;
+        for i in 0..b.len() {
+            if b.fixed[i] & fix::VX == 0 {
+                b.vel[i].x = 0.0;
+            }
+            if b.fixed[i] & fix::VY == 0 {
+                b.vel[i].y = 0.0;
+            }
+            if b.fixed[i] & fix::SPIN == 0 {
+                b.spin[i] = 0.0;
+            }
+        }
+    }
+
+    /// One full cycle without callbacks.
+    pub fn cycle_once(&mut self) -> Result<(), String> {
+        self.stage_timestep();
+        self.stage_motion();
+        self.stage_search()?;
+        self.stage_forces()
+    }
+
+    /// Stage 0: the timestep.
+    pub fn stage_timestep(&mut self) {
+        let n = self.balls.len();
+        if self.scratch.k_tran.len() != n {
+            self.sum_stiffness();
+        }
+        match self.ts.mode {
+            TimestepMode::Fix(dt) => self.dt = dt,
+            TimestepMode::Scale(f) => {
+                let b = &mut self.balls;
+                let k = (f / self.ts.safety).powi(2);
+                for i in 0..n {
+                    let m = b.density[i] * std::f64::consts::PI * b.radius[i] * b.radius[i];
+                    let moi = 0.5 * m * b.radius[i] * b.radius[i];
+                    let kt = self.scratch.k_tran[i];
+                    let kr = self.scratch.k_rot[i];
+                    let ms = if kt > 0.0 && m > 0.0 { kt * k / m } else { 1.0 };
+                    let is = if kr > 0.0 && moi > 0.0 { kr * k / moi } else { 1.0 };
+                    if ms != b.mass_scale[i] {
+                        b.vel[i] = b.vel[i] * (b.mass_scale[i] / ms);
+                        b.mass_scale[i] = ms;
+                    }
+                    if is != b.moi_scale[i] {
+                        b.spin[i] *= b.moi_scale[i] / is;
+                        b.moi_scale[i] = is;
+                    }
+                }
+                self.dt = f;
+            }
+            TimestepMode::Automatic => {
+                let b = &self.balls;
+                let mut crit = f64::INFINITY;
+                let mut kin = f64::INFINITY;
+                for i in 0..n {
+                    if b.fixed[i] == fix::VX | fix::VY | fix::SPIN {
+                        continue;
+                    }
+                    let m = b.mass(i) * b.mass_scale[i];
+                    let kt = self.scratch.k_tran[i];
+                    if kt > 0.0 {
+                        crit = crit.min((m / kt).sqrt());
+                    }
+                    let kr = self.scratch.k_rot[i];
+                    if kr > 0.0 {
+                        crit = crit.min((b.moi(i) * b.moi_scale[i] / kr).sqrt());
+                    }
+                    let s = KINEMATIC_FRACTION * b.radius[i];
+                    let v = b.vel[i].length();
+                    let f = b.force_contact[i] + b.force_app[i] + self.gravity * b.mass(i);
+                    let a = f.length() / m;
+                    let t = if a > 0.0 {
+                        (-v + (v * v + 2.0 * a * s).sqrt()) / a
+                    } else if v > 0.0 {
+                        s / v
+                    } else {
+                        f64::INFINITY
+                    };
+                    kin = kin.min(t);
+                }
+                let mut dt = (crit * self.ts.safety).min(kin);
+                if !dt.is_finite() {
+                    dt = self.ts.maximum.unwrap_or(1.0);
+                }
+                if self.dt > 0.0 {
+                    dt = dt.min(self.dt * self.ts.increment);
+                }
+                if let Some(mx) = self.ts.maximum {
+                    dt = dt.min(mx);
+                }
+                self.dt = dt;
+            }
+        }
+    }
+
+    /// Stage 10 and 20: law of motion for balls, wall motion, domain
+    /// conditions, time advance, mechanical ratios.
+    pub fn stage_motion(&mut self) {
+        let dt = self.dt;
+        let g = self.gravity;
+        let track = self.energy_on;
+        let n = self.balls.len();
+        let (mut sum_u, mut sum_a, mut max_u, mut local) = (0.0, 0.0, 0.0f64, 0.0f64);
+        let mut counted = 0usize;
+        let mut body_work = 0.0;
+        let mut damp_work = 0.0;
+        if self.scratch.f_abs.len() != n {
+            self.scratch.f_abs.resize(n, 0.0);
+        }
+        let b = &mut self.balls;
+        for i in 0..n {
+            let m = b.density[i] * std::f64::consts::PI * b.radius[i] * b.radius[i];
+            let mi = m * b.mass_scale[i];
+            let ii = 0.5 * m * b.radius[i] * b.radius[i] * b.moi_scale[i];
+            let fbody = g * m + b.force_app[i];
+            let f = b.force_contact[i] + fbody;
+            let mom = b.moment_contact[i] + b.moment_app[i];
+            b.force_unbal[i] = f;
+            let fx = b.fixed[i];
+            if fx != fix::VX | fix::VY | fix::SPIN {
+                let fu = f.length();
+                let fa = self.scratch.f_abs[i] + (g * m).length() + b.force_app[i].length();
+                sum_u += fu;
+                sum_a += fa;
+                max_u = max_u.max(fu);
+                if fa > 0.0 {
+                    local = local.max(fu / fa);
+                }
+                counted += 1;
+            }
+            let alpha = b.damp[i];
+            let v = b.vel[i];
+            let fd = Vec2::new(-alpha * f.x.abs() * sgn(v.x), -alpha * f.y.abs() * sgn(v.y));
+            let md = -alpha * mom.abs() * sgn(b.spin[i]);
+            if fx & fix::VX == 0 {
+                b.vel[i].x += (f.x + fd.x) / mi * dt;
+            }
+            if fx & fix::VY == 0 {
+                b.vel[i].y += (f.y + fd.y) / mi * dt;
+            }
+            if fx & fix::SPIN == 0 {
+                b.spin[i] += (mom + md) / ii * dt;
+            }
+            let dx = b.vel[i] * dt;
+            let dth = b.spin[i] * dt;
+            b.pos[i] += dx;
+            b.disp[i] += dx;
+            b.rotation[i] += dth;
+            if track {
+                body_work += fbody.dot(dx) + b.moment_app[i] * dth;
+                damp_work -= fd.dot(dx) + md * dth;
+            }
+        }
+        if track {
+            self.energy.body_work += body_work;
+            self.energy.local_damping += damp_work;
+        }
+        self.ratios = if counted > 0 && sum_a > 0.0 {
+            let ma = sum_a / counted as f64;
+            super::Ratios {
+                average: sum_u / counted as f64 / ma,
+                maximum: max_u / ma,
+                local,
+                unbal_average: sum_u / counted as f64,
+                unbal_maximum: max_u,
+            }
+        } else {
+            super::Ratios::default()
+        };
+        let mut bw = 0.0;
+        for w in &mut self.walls {
+            if track {
+                bw -= w.force_contact.dot(w.vel * dt) + w.moment_contact * w.spin * dt;
+            }
+            w.advance(dt);
+        }
+        if track {
+            self.energy.boundary_work += bw;
+        }
+        self.apply_domain_conditions();
+        self.time += dt;
+        self.step += 1;
+    }
+
+    fn apply_domain_conditions(&mut self) {
+        let Some(dom) = self.domain else { return };
+        let b = &mut self.balls;
+        self.scratch.doomed.clear();
+        for i in 0..b.len() {
+            let p = b.pos[i];
+            let r = b.radius[i];
+            for k in 0..2 {
+                let (x, lo, hi) = if k == 0 { (p.x, dom.lo.x, dom.hi.x) } else { (p.y, dom.lo.y, dom.hi.y) };
+                match dom.cond[k] {
+                    Condition::Periodic => {}
+                    Condition::Stop => {
+                        if x < lo || x > hi {
+                            b.vel[i] = Vec2::ZERO;
+                            b.spin[i] = 0.0;
+                        }
+                    }
+                    Condition::Reflect => {
+                        let v = if k == 0 { &mut b.vel[i].x } else { &mut b.vel[i].y };
+                        let c = if k == 0 { &mut b.pos[i].x } else { &mut b.pos[i].y };
+                        if x < lo {
+                            *v = v.abs();
+                            *c = 2.0 * lo - x;
+                        } else if x > hi {
+                            *v = -v.abs();
+                            *c = 2.0 * hi - x;
+                        }
+                    }
+                    Condition::Destroy => {
+                        if x - r < lo || x + r > hi {
+                            self.scratch.doomed.push(i);
+                        }
+                    }
+                }
+            }
+            if dom.any_periodic() {
+                dom.wrap(&mut b.pos[i]);
+            }
+        }
+        if !self.scratch.doomed.is_empty() {
+            let mut kill = vec![false; self.balls.len()];
+            for &i in &self.scratch.doomed {
+                kill[i] = true;
+            }
+            self.delete_balls(&kill);
+        }
+    }
+
+    /// Stage 30: spatial search when a body moved far enough.
+    pub fn stage_search(&mut self) -> Result<(), String> {
+        if (self.large_strain || self.dirty) && self.needs_search() {
+            self.search()?;
+        }
+        Ok(())
+    }
+
+    /// Stages 40 and 42: the force–displacement law of every contact, then
+    /// force, moment and stiffness sums per body in contact order.
+    pub fn stage_forces(&mut self) -> Result<(), String> {
+        let stride = self.contacts.stride.max(1);
+        // Borrow split: contacts are mutated, everything else is read.
+        let mut list = std::mem::take(&mut self.contacts.list);
+        let mut data = std::mem::take(&mut self.contacts.data);
+        let ctx = ForceCtx {
+            w: &*self,
+            dt: self.dt,
+            can_fail: self.can_fail,
+            track: self.energy_on,
+        };
+        if data.len() < list.len() * stride {
+            data.resize(list.len() * stride, 0.0);
+        }
+        if list.len() >= PAR_THRESHOLD && rayon::current_num_threads() > 1 {
+            list.par_iter_mut()
+                .zip(data.par_chunks_mut(stride))
+                .for_each(|(c, row)| ctx.contact(c, row));
+        } else {
+            for (c, row) in list.iter_mut().zip(data.chunks_mut(stride)) {
+                ctx.contact(c, row);
+            }
+        }
+        self.contacts.list = list;
+        self.contacts.data = data;
+        self.sum_forces();
+        // Blow-up guard: a non-finite force stops the cycle.
+        for c in &self.contacts.list {
+            if !c.force.is_finite() {
+                return Err(format!(
+                    "contact {} ({}) produced a non-finite force; the model is numerically unstable (check the timestep and stiffnesses)",
+                    c.id,
+                    self.registry.get(c.model as usize).get().name()
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Stiffness sums only (before the first cycle).
+    pub fn sum_stiffness(&mut self) {
+        let n = self.balls.len();
+        self.scratch.k_tran.clear();
+        self.scratch.k_tran.resize(n, 0.0);
+        self.scratch.k_rot.clear();
+        self.scratch.k_rot.resize(n, 0.0);
+        for i in 0..self.contacts.list.len() {
+            let c = &self.contacts.list[i];
+            let k = self.registry.get(c.model as usize).stiffness(self.contacts.row(i));
+            self.add_stiffness(i, k);
+        }
+    }
+
+    #[inline]
+    fn add_stiffness(&mut self, i: usize, k: crate::contact_models::Stiffness) {
+        let c = &self.contacts.list[i];
+        if k.kn == 0.0 && k.ks == 0.0 && k.kr == 0.0 {
+            return;
+        }
+        let e1 = c.e1 as usize;
+        let r1 = self.balls.radius[e1];
+        self.scratch.k_tran[e1] += k.kn + k.ks;
+        self.scratch.k_rot[e1] += k.ks * r1 * r1 + k.kr;
+        if c.kind == ContactKind::BallBall {
+            let e2 = c.e2 as usize;
+            let r2 = self.balls.radius[e2];
+            self.scratch.k_tran[e2] += k.kn + k.ks;
+            self.scratch.k_rot[e2] += k.ks * r2 * r2 + k.kr;
+        }
+    }
+
+    fn sum_forces(&mut self) {
+        let n = self.balls.len();
+        let b = &mut self.balls;
+        b.force_contact.iter_mut().for_each(|f| *f = Vec2::ZERO);
+        b.moment_contact.iter_mut().for_each(|m| *m = 0.0);
+        self.scratch.f_abs.clear();
+        self.scratch.f_abs.resize(n, 0.0);
+        for w in &mut self.walls {
+            w.force_contact = Vec2::ZERO;
+            w.moment_contact = 0.0;
+        }
+        let auto = !matches!(self.ts.mode, TimestepMode::Fix(_));
+        if auto {
+            self.scratch.k_tran.clear();
+            self.scratch.k_tran.resize(n, 0.0);
+            self.scratch.k_rot.clear();
+            self.scratch.k_rot.resize(n, 0.0);
+        }
+        self.scratch.events.clear();
+        for i in 0..self.contacts.list.len() {
+            let c = &self.contacts.list[i];
+            if c.events != 0 && self.want_events {
+                self.scratch.events.push((i, c.events));
+            }
+            if auto && c.model as usize != Registry::NULL {
+                let k = self.registry.get(c.model as usize).stiffness(self.contacts.row(i));
+                self.add_stiffness(i, k);
+            }
+            let c = &self.contacts.list[i];
+            if !c.active {
+                continue;
+            }
+            let f = c.force;
+            let e1 = c.e1 as usize;
+            let b = &mut self.balls;
+            let x1 = b.pos[e1];
+            b.force_contact[e1] -= f;
+            b.moment_contact[e1] += (c.point - x1).cross(-f) - c.moment;
+            let fl = f.length();
+            self.scratch.f_abs[e1] += fl;
+            match c.kind {
+                ContactKind::BallBall => {
+                    let e2 = c.e2 as usize;
+                    // Image-corrected centre of end 2.
+                    let x2 = c.point + c.normal * (b.radius[e2] + 0.5 * c.gap);
+                    b.force_contact[e2] += f;
+                    b.moment_contact[e2] += (c.point - x2).cross(f) + c.moment;
+                    self.scratch.f_abs[e2] += fl;
+                }
+                ContactKind::BallFacet => {
+                    let w = &mut self.walls[c.e2 as usize];
+                    let ctr = w.center();
+                    w.force_contact += f;
+                    w.moment_contact += (c.point - ctr).cross(f) + c.moment;
+                }
+            }
+        }
+    }
+}
+
+/// Read-only context of the force stage.
+#[derive(Clone, Copy)]
+struct ForceCtx<'a> {
+    w: &'a World,
+    dt: f64,
+    can_fail: bool,
+    track: bool,
+}
+
+impl ForceCtx<'_> {
+    #[inline]
+    fn contact(&self, c: &mut super::contact::Contact, row: &mut [f64]) {
+        let w = self.w;
+        let (e1, e2) = (c.e1 as usize, c.e2 as usize);
+        let g = w.pair_geometry(c.kind, e1, e2);
+        let b = &w.balls;
+        let x1 = b.pos[e1];
+        let v1 = b.vel[e1] + Vec2::spin_cross(b.spin[e1], g.point - x1);
+        let m1 = b.mass(e1) * b.mass_scale[e1];
+        let (v2, w2, m_eff, r2) = match c.kind {
+            ContactKind::BallBall => {
+                let x2 = x1 + g.branch;
+                let m2 = b.mass(e2) * b.mass_scale[e2];
+                (
+                    b.vel[e2] + Vec2::spin_cross(b.spin[e2], g.point - x2),
+                    b.spin[e2],
+                    m1 * m2 / (m1 + m2),
+                    b.radius[e2],
+                )
+            }
+            ContactKind::BallFacet => {
+                let wall = &w.walls[e2];
+                (wall.velocity_at(g.point), wall.spin, m1, 0.0)
+            }
+        };
+        let d = (v2 - v1) * self.dt;
+        let s = g.normal.perp();
+        let model = w.registry.get(c.model as usize);
+        c.gap = g.gap;
+        c.normal = g.normal;
+        c.point = g.point;
+        c.facet = g.facet;
+        c.events = 0;
+        let active = model.is_active(row, g.gap);
+        if active {
+            let inp = FdInput {
+                gap: g.gap,
+                dn: d.dot(g.normal),
+                ds: d.dot(s),
+                dtheta: (w2 - b.spin[e1]) * self.dt,
+                dt: self.dt,
+                geom: crate::contact_models::EndGeometry { r1: b.radius[e1], r2 },
+                m_eff,
+                activated: !c.active,
+                can_fail: self.can_fail,
+                track_energy: self.track,
+            };
+            let mut out = FdOutput::default();
+            model.force_displacement(row, &inp, &mut out);
+            c.fn_ = out.fn_;
+            c.fs = out.fs;
+            c.moment = out.moment;
+            c.force = g.normal * out.fn_ + s * out.fs;
+            c.events = out.events | if c.active { 0 } else { EVENT_ACTIVATED };
+        } else {
+            if c.active {
+                model.get().deactivate(row);
+            }
+            c.fn_ = 0.0;
+            c.fs = 0.0;
+            c.moment = 0.0;
+            c.force = Vec2::ZERO;
+        }
+        c.active = active;
+    }
+}

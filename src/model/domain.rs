@@ -1,0 +1,123 @@
+//! The model domain: its extent and what happens at its boundary.
+//!
+//! PFC requires the domain before any body is created (reference §1). Each
+//! direction has a condition: `stop` (velocity and spin zeroed when a centre
+//! leaves), `destroy` (a ball whose bounding box leaves is deleted),
+//! `reflect` (velocity component reversed) or `periodic` (wrap-around; pairs
+//! interact through the nearest image).
+
+use crate::math::Vec2;
+use serde::{Deserialize, Serialize};
+
+/// Boundary condition in one direction.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Condition {
+    /// Zero velocity and spin when the centre leaves.
+    Stop,
+    /// Delete bodies whose bounding box leaves.
+    Destroy,
+    /// Reverse the velocity component.
+    Reflect,
+    /// Wrap around.
+    Periodic,
+}
+
+impl Condition {
+    /// Keyword spelling.
+    pub fn name(self) -> &'static str {
+        match self {
+            Condition::Stop => "stop",
+            Condition::Destroy => "destroy",
+            Condition::Reflect => "reflect",
+            Condition::Periodic => "periodic",
+        }
+    }
+}
+
+/// Domain extent and conditions.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Domain {
+    /// Lower corner.
+    pub lo: Vec2,
+    /// Upper corner.
+    pub hi: Vec2,
+    /// Condition in x and in y.
+    pub cond: [Condition; 2],
+}
+
+impl Domain {
+    /// Size of the domain.
+    pub fn size(&self) -> Vec2 {
+        self.hi - self.lo
+    }
+    /// Whether direction `k` (0 = x, 1 = y) is periodic.
+    #[inline]
+    pub fn periodic(&self, k: usize) -> bool {
+        self.cond[k] == Condition::Periodic
+    }
+    /// True when any direction is periodic.
+    pub fn any_periodic(&self) -> bool {
+        self.periodic(0) || self.periodic(1)
+    }
+    /// Shortest vector from `a` to `b` (nearest periodic image).
+    #[inline]
+    pub fn delta(&self, a: Vec2, b: Vec2) -> Vec2 {
+        let mut d = b - a;
+        if self.cond[0] == Condition::Periodic {
+            let l = self.hi.x - self.lo.x;
+            d.x -= l * (d.x / l).round();
+        }
+        if self.cond[1] == Condition::Periodic {
+            let l = self.hi.y - self.lo.y;
+            d.y -= l * (d.y / l).round();
+        }
+        d
+    }
+    /// Wraps a position into the domain in periodic directions.
+    #[inline]
+    pub fn wrap(&self, p: &mut Vec2) {
+        if self.cond[0] == Condition::Periodic {
+            let l = self.hi.x - self.lo.x;
+            if p.x < self.lo.x || p.x >= self.hi.x {
+                p.x -= l * ((p.x - self.lo.x) / l).floor();
+                if p.x >= self.hi.x {
+                    p.x = self.lo.x;
+                }
+            }
+        }
+        if self.cond[1] == Condition::Periodic {
+            let l = self.hi.y - self.lo.y;
+            if p.y < self.lo.y || p.y >= self.hi.y {
+                p.y -= l * ((p.y - self.lo.y) / l).floor();
+                if p.y >= self.hi.y {
+                    p.y = self.lo.y;
+                }
+            }
+        }
+    }
+    /// Whether point `p` lies inside (bounds included).
+    pub fn contains(&self, p: Vec2) -> bool {
+        p.x >= self.lo.x && p.x <= self.hi.x && p.y >= self.lo.y && p.y <= self.hi.y
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn periodic_delta_and_wrap() {
+        let d = Domain {
+            lo: Vec2::new(0.0, 0.0),
+            hi: Vec2::new(10.0, 10.0),
+            cond: [Condition::Periodic, Condition::Stop],
+        };
+        let v = d.delta(Vec2::new(9.5, 1.0), Vec2::new(0.5, 1.0));
+        assert!((v.x - 1.0).abs() < 1e-12 && v.y == 0.0);
+        let mut p = Vec2::new(10.25, 3.0);
+        d.wrap(&mut p);
+        assert!((p.x - 0.25).abs() < 1e-12);
+        let mut p = Vec2::new(-0.25, 3.0);
+        d.wrap(&mut p);
+        assert!((p.x - 9.75).abs() < 1e-12);
+    }
+}

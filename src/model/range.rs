@@ -1,0 +1,162 @@
+//! Range phrases: which balls, walls or contacts a command applies to.
+//!
+//! A [`Range`] is a list of elements, all of which must match (or any, with
+//! `union`); each element may be negated with `not`, as in PFC. Parsing lives
+//! in `command::range`; evaluation against the model lives here. Add an
+//! element by adding a variant to [`RangeElem`] and a case to each `matches_*`.
+
+use super::contact::ContactKind;
+use super::World;
+use crate::math::Vec2;
+use serde::{Deserialize, Serialize};
+
+/// One range element.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum RangeElem {
+    /// Ids from lo to hi (inclusive).
+    Id(u64, u64),
+    /// Group name, optional slot; `both` for contacts means both ends (`matches 2`).
+    Group {
+        /// Group name.
+        name: String,
+        /// Slot restriction.
+        slot: Option<String>,
+        /// Both contact ends must be in the group.
+        both: bool,
+    },
+    /// x of the position in [lo, hi].
+    PositionX(f64, f64),
+    /// y of the position in [lo, hi].
+    PositionY(f64, f64),
+    /// Position inside the box with these corners.
+    Position(Vec2, Vec2),
+    /// Position within the annulus r1 ≤ |p − c| ≤ r2.
+    Annulus(Vec2, f64, f64),
+    /// Radius of a ball in [lo, hi].
+    Radius(f64, f64),
+    /// Contact of one of these kinds.
+    ContactType(Vec<ContactKind>),
+    /// Contact whose model has this name.
+    ContactModel(String),
+    /// Active (true) or inactive (false) contact.
+    Active(bool),
+}
+
+/// A parsed range phrase.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Range {
+    /// Elements with their `not` flag.
+    pub elems: Vec<(RangeElem, bool)>,
+    /// Any element suffices (`union`) instead of all.
+    pub union: bool,
+}
+
+impl Range {
+    /// True when the range has no elements (everything matches).
+    pub fn is_all(&self) -> bool {
+        self.elems.is_empty()
+    }
+    fn combine(&self, f: impl Fn(&RangeElem) -> bool) -> bool {
+        if self.elems.is_empty() {
+            return true;
+        }
+        let mut it = self.elems.iter().map(|(e, not)| f(e) != *not);
+        if self.union {
+            it.any(|b| b)
+        } else {
+            it.all(|b| b)
+        }
+    }
+    /// Whether ball `i` matches.
+    pub fn matches_ball(&self, w: &World, i: usize) -> bool {
+        let b = &w.balls;
+        self.combine(|e| match e {
+            RangeElem::Id(lo, hi) => (*lo..=*hi).contains(&b.id[i]),
+            RangeElem::Group { name, slot, .. } => b.in_group(i, name, slot.as_deref()),
+            RangeElem::Radius(lo, hi) => b.radius[i] >= *lo && b.radius[i] <= *hi,
+            RangeElem::ContactType(_) | RangeElem::ContactModel(_) | RangeElem::Active(_) => true,
+            other => pos_matches(other, b.pos[i]),
+        })
+    }
+    /// Whether wall `k` matches.
+    pub fn matches_wall(&self, w: &World, k: usize) -> bool {
+        let wall = &w.walls[k];
+        self.combine(|e| match e {
+            RangeElem::Id(lo, hi) => (*lo..=*hi).contains(&wall.id),
+            RangeElem::Group { name, .. } => &wall.group == name || &wall.name == name,
+            RangeElem::Radius(..) => false,
+            RangeElem::ContactType(_) | RangeElem::ContactModel(_) | RangeElem::Active(_) => true,
+            other => pos_matches(other, wall.centroid()),
+        })
+    }
+    /// Whether contact `c` matches.
+    pub fn matches_contact(&self, w: &World, c: usize) -> bool {
+        let ct = &w.contacts.list[c];
+        self.combine(|e| match e {
+            RangeElem::Id(lo, hi) => (*lo..=*hi).contains(&ct.id),
+            RangeElem::Group { name, slot, both } => {
+                let g1 = w.balls.in_group(ct.e1 as usize, name, slot.as_deref());
+                let g2 = match ct.kind {
+                    ContactKind::BallBall => w.balls.in_group(ct.e2 as usize, name, slot.as_deref()),
+                    ContactKind::BallFacet => {
+                        let wall = &w.walls[ct.e2 as usize];
+                        &wall.group == name || &wall.name == name
+                    }
+                };
+                if *both {
+                    g1 && g2
+                } else {
+                    g1 || g2
+                }
+            }
+            RangeElem::Radius(..) => false,
+            RangeElem::ContactType(kinds) => kinds.contains(&ct.kind),
+            RangeElem::ContactModel(name) => w
+                .registry
+                .get(ct.model as usize)
+                .get()
+                .name()
+                .eq_ignore_ascii_case(name),
+            RangeElem::Active(a) => ct.active == *a,
+            other => pos_matches(other, ct.point),
+        })
+    }
+    /// Whether a contact about to be created (kind, ends, point) matches (CMAT).
+    pub fn matches_new_contact(&self, w: &World, kind: ContactKind, e1: usize, e2: usize, point: Vec2) -> bool {
+        self.combine(|e| match e {
+            RangeElem::Group { name, slot, both } => {
+                let g1 = w.balls.in_group(e1, name, slot.as_deref());
+                let g2 = match kind {
+                    ContactKind::BallBall => w.balls.in_group(e2, name, slot.as_deref()),
+                    ContactKind::BallFacet => {
+                        let wall = &w.walls[e2];
+                        &wall.group == name || &wall.name == name
+                    }
+                };
+                if *both {
+                    g1 && g2
+                } else {
+                    g1 || g2
+                }
+            }
+            RangeElem::ContactType(kinds) => kinds.contains(&kind),
+            RangeElem::Id(..) | RangeElem::Radius(..) | RangeElem::ContactModel(_) | RangeElem::Active(_) => true,
+            other => pos_matches(other, point),
+        })
+    }
+}
+
+fn pos_matches(e: &RangeElem, p: Vec2) -> bool {
+    match e {
+        RangeElem::PositionX(lo, hi) => p.x >= *lo && p.x <= *hi,
+        RangeElem::PositionY(lo, hi) => p.y >= *lo && p.y <= *hi,
+        RangeElem::Position(a, b) => {
+            p.x >= a.x.min(b.x) && p.x <= a.x.max(b.x) && p.y >= a.y.min(b.y) && p.y <= a.y.max(b.y)
+        }
+        RangeElem::Annulus(c, r1, r2) => {
+            let d = (p - *c).length();
+            d >= *r1 && d <= *r2
+        }
+        _ => true,
+    }
+}

@@ -1,0 +1,123 @@
+//! Walls: rigid polylines of line-segment facets, moved kinematically.
+//!
+//! A wall has no mass; it moves by its velocity and spin (about its centroid
+//! unless a rotation centre is set) and reports the force the bodies exert on
+//! it. A ball meets a wall through one contact at the closest point over all
+//! facets (facet ends included).
+
+use crate::math::{closest_on_segment, Vec2};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// One wall.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Wall {
+    /// Stable id.
+    pub id: u64,
+    /// Name (`boxWallBottom1`, ...).
+    pub name: String,
+    /// Group name ("" for none).
+    pub group: String,
+    /// Vertices; facet k joins vertex k and k+1.
+    pub vertices: Vec<Vec2>,
+    /// Translational velocity.
+    pub vel: Vec2,
+    /// Spin (rad/s) about the rotation centre.
+    pub spin: f64,
+    /// Rotation centre; the centroid of the vertices when `None`.
+    pub rot_center: Option<Vec2>,
+    /// Force exerted on the wall by the bodies (stage 42).
+    pub force_contact: Vec2,
+    /// Moment about the rotation centre exerted by the bodies.
+    pub moment_contact: f64,
+    /// Accumulated displacement.
+    pub disp: Vec2,
+    /// Accumulated rotation (rad).
+    pub rotation: f64,
+    /// Surface properties for inheritance.
+    pub props: BTreeMap<String, f64>,
+}
+
+impl Wall {
+    /// A wall at rest from its vertices.
+    pub fn new(id: u64, name: String, vertices: Vec<Vec2>) -> Wall {
+        Wall {
+            id,
+            name,
+            group: String::new(),
+            vertices,
+            vel: Vec2::ZERO,
+            spin: 0.0,
+            rot_center: None,
+            force_contact: Vec2::ZERO,
+            moment_contact: 0.0,
+            disp: Vec2::ZERO,
+            rotation: 0.0,
+            props: BTreeMap::new(),
+        }
+    }
+    /// Centroid of the vertices (the wall's position).
+    pub fn centroid(&self) -> Vec2 {
+        let n = self.vertices.len().max(1) as f64;
+        self.vertices.iter().fold(Vec2::ZERO, |a, &v| a + v) / n
+    }
+    /// Centre of rotation.
+    pub fn center(&self) -> Vec2 {
+        self.rot_center.unwrap_or_else(|| self.centroid())
+    }
+    /// Number of facets.
+    pub fn facets(&self) -> usize {
+        self.vertices.len().saturating_sub(1)
+    }
+    /// Closest point of the wall to `p`: (facet index, point).
+    pub fn closest(&self, p: Vec2) -> (usize, Vec2) {
+        let mut best = (0, self.vertices.first().copied().unwrap_or(Vec2::ZERO));
+        let mut bd = f64::INFINITY;
+        for k in 0..self.facets() {
+            let c = closest_on_segment(p, self.vertices[k], self.vertices[k + 1]);
+            let d = (c - p).length_sq();
+            if d < bd {
+                bd = d;
+                best = (k, c);
+            }
+        }
+        best
+    }
+    /// Velocity of the wall's material point at `p`.
+    pub fn velocity_at(&self, p: Vec2) -> Vec2 {
+        self.vel + Vec2::spin_cross(self.spin, p - self.center())
+    }
+    /// Moves the wall by one step.
+    pub fn advance(&mut self, dt: f64) {
+        if self.spin != 0.0 {
+            let c = self.center();
+            let a = self.spin * dt;
+            for v in &mut self.vertices {
+                *v = c + (*v - c).rotated(a);
+            }
+            self.rotation += a;
+        }
+        if self.vel != Vec2::ZERO {
+            let d = self.vel * dt;
+            for v in &mut self.vertices {
+                *v += d;
+            }
+            if let Some(c) = &mut self.rot_center {
+                *c += d;
+            }
+            self.disp += d;
+        }
+    }
+    /// Axis-aligned bounding box (min, max).
+    pub fn bbox(&self) -> (Vec2, Vec2) {
+        let mut lo = Vec2::new(f64::INFINITY, f64::INFINITY);
+        let mut hi = Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
+        for v in &self.vertices {
+            lo.x = lo.x.min(v.x);
+            lo.y = lo.y.min(v.y);
+            hi.x = hi.x.max(v.x);
+            hi.y = hi.y.max(v.y);
+        }
+        (lo, hi)
+    }
+}
