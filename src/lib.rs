@@ -11,3 +11,6 @@ pub mod contact_models;
 pub mod math;
 pub mod measure;
 pub mod model;
+pub mod command;
+pub mod output;
+pub mod script;

@@ -1,1 +1,132 @@
-fn main(){}
+//! Command-line entry of rpfc: the shell, scripts, `-e` command lists.
+
+use clap::Parser;
+use rpfc::script::{Options, Session, INTERRUPT};
+use std::collections::BTreeMap;
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::atomic::Ordering;
+
+/// rpfc: a 2D discrete element program that speaks PFC2D's command language.
+#[derive(Parser, Debug)]
+#[command(name = "rpfc", version, about, long_about = None)]
+struct Cli {
+    /// Commands to run, separated by ';' (e.g. "model new; ball list").
+    #[arg(short = 'e', long = "execute", value_name = "COMMANDS")]
+    execute: Option<String>,
+    /// Worker threads for the force loop (default: all cores).
+    #[arg(long, value_name = "N")]
+    threads: Option<usize>,
+    /// A value for param(name, default) in the script (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    set: Vec<String>,
+    /// Output folder for out.dir() and table.write (default out/<script name>).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Do not print command output or reports.
+    #[arg(short, long)]
+    quiet: bool,
+    /// A script to run (`rpfc FILE.rhai` or `rpfc run FILE.rhai`); none opens the shell.
+    #[arg(value_name = "FILE")]
+    args: Vec<String>,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    if let Some(n) = cli.threads {
+        if n == 0 {
+            eprintln!("rpfc: --threads must be at least 1");
+            return ExitCode::from(2);
+        }
+        if let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(n).build_global() {
+            eprintln!("rpfc: cannot set up {n} threads: {e}");
+            return ExitCode::from(2);
+        }
+    }
+    let mut params = BTreeMap::new();
+    for s in &cli.set {
+        match s.split_once('=') {
+            Some((k, v)) if !k.trim().is_empty() => {
+                params.insert(k.trim().to_string(), v.to_string());
+            }
+            _ => {
+                eprintln!("rpfc: --set expects name=value, got '{s}'");
+                return ExitCode::from(2);
+            }
+        }
+    }
+    let mut args = cli.args.clone();
+    if args.first().map(|s| s.as_str()) == Some("run") {
+        args.remove(0);
+        if args.is_empty() {
+            eprintln!("rpfc: 'run' needs a script file: rpfc run FILE.rhai");
+            return ExitCode::from(2);
+        }
+    }
+    if args.len() > 1 {
+        eprintln!("rpfc: one script at a time (got {})", args.join(" "));
+        return ExitCode::from(2);
+    }
+    let file = args.first().cloned();
+    let out_dir = cli.out.clone().or_else(|| {
+        file.as_ref().map(|f| {
+            let stem = std::path::Path::new(f).file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "run".into());
+            PathBuf::from("out").join(stem)
+        })
+    });
+    let _ = ctrlc::set_handler(|| INTERRUPT.store(true, Ordering::Relaxed));
+    let opts = Options {
+        params,
+        out_dir,
+        progress: std::io::stderr().is_terminal(),
+        quiet: cli.quiet,
+    };
+    let session = Session::new(opts);
+    if let Some(cmds) = &cli.execute {
+        let src: Vec<String> = split_commands(cmds);
+        if let Err(e) = session.run_source(&src.join("\n"), "-e", true) {
+            eprintln!("{e}");
+            return ExitCode::from(1);
+        }
+        if file.is_none() {
+            return ExitCode::SUCCESS;
+        }
+    }
+    match file {
+        Some(f) => match session.run_file(&f) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("{e}");
+                ExitCode::from(1)
+            }
+        },
+        None => rpfc::repl::run(&session),
+    }
+}
+
+/// Splits `-e` input at `;` outside quotes (in `-e`, `;` separates commands).
+fn split_commands(s: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut cur = String::new();
+    let mut q: Option<char> = None;
+    for c in s.chars() {
+        match q {
+            Some(qc) if c == qc => {
+                q = None;
+                cur.push(c);
+            }
+            Some(_) => cur.push(c),
+            None if c == '\'' || c == '"' => {
+                q = Some(c);
+                cur.push(c);
+            }
+            None if c == ';' => out.push(std::mem::take(&mut cur).trim().to_string()),
+            None => cur.push(c),
+        }
+    }
+    if !cur.trim().is_empty() {
+        out.push(cur.trim().to_string());
+    }
+    out
+}

@@ -80,7 +80,7 @@ static PROPS: &[PropDef] = &[
     p("user_area", Real, slot::USER_AREA, false, None, Some(0.0), None, "area used by deformability (0: from radii)"),
     p("emod", Real, slot::EMOD, true, None, None, None, "effective modulus (read-only, from deformability)"),
     p("kratio", Real, slot::KRATIO, true, None, None, None, "kn/ks (read-only, from deformability)"),
-    p("lin_force", Vector, slot::FN, true, None, None, None, "linear force (Fn compression positive, Fs)"),
+    p("lin_force", Vector, slot::FN, false, None, None, None, "linear force (Fn compression positive, Fs)"),
     p("lin_slip", Boolean, slot::SLIP, true, None, None, None, "sliding state"),
     p("dp_force", Vector, slot::DFN, true, None, None, None, "dashpot force (Fn, Fs)"),
 ];

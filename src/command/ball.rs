@@ -1,0 +1,699 @@
+//! `ball ...` commands.
+
+use super::range::parse_optional;
+use super::{sub, CmdError, Cursor, Host};
+use crate::math::Vec2;
+use crate::measure::history::{HistSource, BALL_QUANTITIES};
+use crate::model::ball::{fix, NewBall};
+use crate::model::domain::Domain;
+use crate::model::range::Range;
+use crate::model::World;
+use rand::Rng;
+
+const SUBS: &[&str] = &[
+    "create", "generate", "distribute", "attribute", "initialize", "fix", "free", "delete", "group", "property", "import", "export",
+    "list", "history",
+];
+
+/// Runs a `ball` command.
+pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let s = sub(cur, SUBS)?;
+    match s {
+        "create" => create(host, cur),
+        "generate" => generate(host, cur),
+        "distribute" => distribute(host, cur),
+        "attribute" | "initialize" => attribute(host, cur),
+        "fix" | "free" => fix_free(host, cur, s == "fix"),
+        "delete" => {
+            let r = parse_optional(cur)?;
+            cur.finish()?;
+            let mut w = host.world();
+            let kill: Vec<bool> = (0..w.balls.len()).map(|i| r.matches_ball(&w, i)).collect();
+            let n = kill.iter().filter(|&&k| k).count();
+            w.delete_balls(&kill);
+            Ok(format!("{n} balls deleted"))
+        }
+        "group" => {
+            let g = cur.name("group name")?;
+            let slot = if cur.try_keyword(&["slot"]).is_some() { cur.name("slot")? } else { "Default".to_string() };
+            let r = parse_optional(cur)?;
+            cur.finish()?;
+            let mut w = host.world();
+            let sel = selected(&w, &r);
+            for &i in &sel {
+                w.balls.set_group(i, &g, &slot);
+            }
+            Ok(format!("{} balls in group '{g}'", sel.len()))
+        }
+        "property" => {
+            let pairs = surface_props(cur)?;
+            let r = parse_optional(cur)?;
+            cur.finish()?;
+            let mut w = host.world();
+            let sel = selected(&w, &r);
+            for &i in &sel {
+                for (n, v) in &pairs {
+                    w.balls.set_prop(n, i, *v);
+                }
+            }
+            Ok(String::new())
+        }
+        "import" => {
+            cur.expect_keyword(&["file"])?;
+            let f = cur.name("file name")?;
+            let group = if cur.try_keyword(&["group"]).is_some() { Some(cur.name("group")?) } else { None };
+            cur.finish()?;
+            import(host, cur, &f, group)
+        }
+        "export" => {
+            cur.expect_keyword(&["file"])?;
+            let f = cur.name("file name")?;
+            cur.finish()?;
+            let w = host.world();
+            let mut s = String::from("# x y r (rpfc ball export)\n");
+            for i in 0..w.balls.len() {
+                s.push_str(&format!("{:e} {:e} {:e}\n", w.balls.pos[i].x, w.balls.pos[i].y, w.balls.radius[i]));
+            }
+            std::fs::write(&f, s).map_err(|e| cur.err_word(f.clone(), format!("cannot write the file: {e}")))?;
+            Ok(format!("{} balls written to {f}", w.balls.len()))
+        }
+        "list" => {
+            let r = parse_optional(cur)?;
+            cur.finish()?;
+            let w = host.world();
+            let mut s = format!("{:>8} {:>13} {:>13} {:>11} {:>13} {:>13} {:>10}\n", "id", "x", "y", "radius", "vx", "vy", "group");
+            for i in selected(&w, &r) {
+                let b = &w.balls;
+                s.push_str(&format!(
+                    "{:>8} {:>13.6e} {:>13.6e} {:>11.4e} {:>13.5e} {:>13.5e} {:>10}\n",
+                    b.id[i],
+                    b.pos[i].x,
+                    b.pos[i].y,
+                    b.radius[i],
+                    b.vel[i].x,
+                    b.vel[i].y,
+                    b.group_name(i)
+                ));
+            }
+            Ok(s.trim_end().to_string())
+        }
+        "history" => {
+            let name = super::history::opt_name(cur)?;
+            let q = cur.expect_keyword(BALL_QUANTITIES)?;
+            cur.expect_keyword(&["id"])?;
+            let id = cur.uint("ball id")?;
+            cur.finish()?;
+            let mut w = host.world();
+            if w.balls.index_of(id).is_none() {
+                return Err(cur.err_word(id.to_string(), "no ball with this id"));
+            }
+            let n = w.histories.add(name, HistSource::Ball(id, q.to_string())).map_err(|e| cur.err_word("name", e))?;
+            Ok(format!("history '{n}'"))
+        }
+        _ => Err(cur.err_word(s, "unknown ball command")),
+    }
+}
+
+/// Storage indices of the balls a range selects.
+pub fn selected(w: &World, r: &Range) -> Vec<usize> {
+    (0..w.balls.len()).filter(|&i| r.matches_ball(w, i)).collect()
+}
+
+/// Reads `'name' value ...` pairs of surface properties.
+pub fn surface_props(cur: &mut Cursor) -> Result<Vec<(String, f64)>, CmdError> {
+    let mut pairs = Vec::new();
+    while let Some(t) = cur.peek() {
+        if let super::token::Tok::Word(w) = t {
+            if w.eq_ignore_ascii_case("range") {
+                break;
+            }
+        }
+        let n = cur.name("property name")?;
+        let tv = cur.peek().map(|t| t.text()).unwrap_or_default();
+        let v = cur.number(&format!("property {n}"))?;
+        let nl = n.to_ascii_lowercase();
+        if ["kn", "ks", "fric", "rr_fric", "hz_shear", "kr", "density"].contains(&nl.as_str()) && v < 0.0 {
+            return Err(cur.err_word(tv, format!("property {n} must be zero or positive")));
+        }
+        pairs.push((n, v));
+    }
+    if pairs.is_empty() {
+        return Err(cur.err("property name and value pairs"));
+    }
+    Ok(pairs)
+}
+
+fn need_domain(w: &World, cur: &Cursor) -> Result<Domain, CmdError> {
+    w.domain.ok_or_else(|| cur.err_word("", "the model domain is not set: use 'model domain extent xmin xmax [ymin ymax]' before creating bodies"))
+}
+
+fn create(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let (mut id, mut radius, mut pos, mut group) = (None, None, Vec2::ZERO, None);
+    let (mut px, mut py) = (None, None);
+    while let Some(k) = cur.keyword(&["id", "radius", "position", "position-x", "position-y", "group", "x", "y"])? {
+        match k {
+            "id" => id = Some(cur.uint("id")?),
+            "radius" => radius = Some(cur.nonneg("radius", true)?),
+            "position" => pos = cur.vector("position")?,
+            "position-x" | "x" => px = Some(cur.number("position-x")?),
+            "position-y" | "y" => py = Some(cur.number("position-y")?),
+            _ => {
+                let g = cur.name("group")?;
+                let slot = if cur.try_keyword(&["slot"]).is_some() { cur.name("slot")? } else { "Default".into() };
+                group = Some((slot, g));
+            }
+        }
+    }
+    cur.finish()?;
+    if let Some(x) = px {
+        pos.x = x;
+    }
+    if let Some(y) = py {
+        pos.y = y;
+    }
+    let mut w = host.world();
+    let dom = need_domain(&w, cur)?;
+    let size = dom.size();
+    let r = radius.unwrap_or(size.x.min(size.y) / 40.0);
+    if !dom.contains(pos) {
+        return Err(cur.err_word(format!("({}, {})", pos.x, pos.y), "the position is outside the model domain"));
+    }
+    let id = match id {
+        Some(i) if i == 0 => return Err(cur.err_word("0", "ids start at 1")),
+        Some(i) if w.balls.index_of(i).is_some() => return Err(cur.err_word(i.to_string(), "a ball with this id already exists")),
+        Some(i) => i,
+        None => w.balls.next_id(),
+    };
+    w.balls.push(NewBall { id, pos, radius: r, group });
+    w.dirty = true;
+    Ok(String::new())
+}
+
+/// Radius sampler: uniform in [lo, hi], or Gaussian (mean (lo+hi)/2, std (hi−lo)/2, at least f·lo).
+#[derive(Clone, Copy)]
+struct Radii {
+    lo: f64,
+    hi: f64,
+    gauss: Option<f64>,
+}
+
+impl Radii {
+    fn sample(&self, rng: &mut impl Rng) -> f64 {
+        match self.gauss {
+            None if self.hi > self.lo => rng.random_range(self.lo..=self.hi),
+            None => self.lo,
+            Some(f) => {
+                let (m, s) = (0.5 * (self.lo + self.hi), 0.5 * (self.hi - self.lo));
+                loop {
+                    let u1: f64 = rng.random_range(f64::MIN_POSITIVE..1.0);
+                    let u2: f64 = rng.random();
+                    let z = (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos();
+                    let r = m + s * z;
+                    if r >= f * self.lo && r > 0.0 {
+                        return r;
+                    }
+                }
+            }
+        }
+    }
+}
+
+fn read_radius(cur: &mut Cursor) -> Result<(f64, f64), CmdError> {
+    let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+    let lo = cur.nonneg("radius", true)?;
+    let hi = if cur.next_is_number() { cur.nonneg("upper radius", true)? } else { lo };
+    if lo > hi {
+        return Err(cur.err_word(t, format!("the lower radius {lo} exceeds the upper radius {hi} (rmin > rmax)")));
+    }
+    Ok((lo, hi))
+}
+
+fn read_box(cur: &mut Cursor) -> Result<(Vec2, Vec2), CmdError> {
+    let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+    let x1 = cur.number("box xmin")?;
+    let x2 = cur.number("box xmax")?;
+    let (y1, y2) = if cur.next_is_number() { (cur.number("box ymin")?, cur.number("box ymax")?) } else { (x1, x2) };
+    if !(x2 > x1 && y2 > y1) {
+        return Err(cur.err_word(t, "box bounds must be xmin xmax [ymin ymax] with max > min"));
+    }
+    Ok((Vec2::new(x1, y1), Vec2::new(x2, y2)))
+}
+
+/// A grid of placed discs for overlap tests while generating.
+struct PlaceGrid {
+    lo: Vec2,
+    cell: f64,
+    nx: usize,
+    ny: usize,
+    cells: Vec<Vec<(Vec2, f64)>>,
+}
+
+impl PlaceGrid {
+    fn new(dom: &Domain, rmax: f64) -> PlaceGrid {
+        let cell = (2.0 * rmax).max(dom.size().x.min(dom.size().y) / 4096.0);
+        let nx = ((dom.size().x / cell).ceil() as usize).clamp(1, 4096);
+        let ny = ((dom.size().y / cell).ceil() as usize).clamp(1, 4096);
+        let cell = (dom.size().x / nx as f64).max(dom.size().y / ny as f64).max(cell);
+        PlaceGrid {
+            lo: dom.lo,
+            cell,
+            nx,
+            ny,
+            cells: vec![Vec::new(); nx * ny],
+        }
+    }
+    fn idx(&self, p: Vec2) -> (i64, i64) {
+        (((p.x - self.lo.x) / self.cell).floor() as i64, ((p.y - self.lo.y) / self.cell).floor() as i64)
+    }
+    fn insert(&mut self, p: Vec2, r: f64) {
+        let (i, j) = self.idx(p);
+        let (i, j) = (i.clamp(0, self.nx as i64 - 1) as usize, j.clamp(0, self.ny as i64 - 1) as usize);
+        self.cells[j * self.nx + i].push((p, r));
+    }
+    fn overlaps(&self, dom: &Domain, p: Vec2, r: f64, rmax: f64) -> bool {
+        let reach = ((r + rmax) / self.cell).ceil() as i64;
+        let (ci, cj) = self.idx(p);
+        let mut seen: Vec<usize> = Vec::new();
+        for dj in -reach..=reach {
+            for di in -reach..=reach {
+                let (mut i, mut j) = (ci + di, cj + dj);
+                if dom.periodic(0) {
+                    i = i.rem_euclid(self.nx as i64);
+                }
+                if dom.periodic(1) {
+                    j = j.rem_euclid(self.ny as i64);
+                }
+                if i < 0 || j < 0 || i >= self.nx as i64 || j >= self.ny as i64 {
+                    continue;
+                }
+                let c = j as usize * self.nx + i as usize;
+                if seen.contains(&c) {
+                    continue;
+                }
+                seen.push(c);
+                for &(q, rq) in &self.cells[c] {
+                    if dom.delta(p, q).length() < r + rq {
+                        return true;
+                    }
+                }
+            }
+        }
+        false
+    }
+}
+
+fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let mut number = None;
+    let mut radii = Radii { lo: 1.0, hi: 1.0, gauss: None };
+    let mut bx = None;
+    let mut group = None;
+    let mut tries: u64 = 20000;
+    let mut id0 = None;
+    let mut range = Range::default();
+    while let Some(k) = cur.keyword(&["number", "radius", "box", "group", "tries", "id", "gauss", "range"])? {
+        match k {
+            "number" => number = Some(cur.uint("number")?),
+            "radius" => (radii.lo, radii.hi) = read_radius(cur)?,
+            "box" => bx = Some(read_box(cur)?),
+            "group" => {
+                let g = cur.name("group")?;
+                let slot = if cur.try_keyword(&["slot"]).is_some() { cur.name("slot")? } else { "Default".into() };
+                group = Some((slot, g));
+            }
+            "tries" => tries = cur.uint("tries")?,
+            "id" => id0 = Some(cur.uint("id")?),
+            "gauss" => radii.gauss = Some(if cur.next_is_number() { cur.nonneg("gauss cutoff", false)? } else { 0.1 }),
+            _ => range = super::range::parse(cur)?,
+        }
+    }
+    cur.finish()?;
+    let Some(n) = number else {
+        return Err(cur.err_word("", "missing value: expected 'number n' (how many balls to generate)"));
+    };
+    let mut w = host.world();
+    let dom = need_domain(&w, cur)?;
+    let (lo, hi) = bx.unwrap_or((dom.lo, dom.hi));
+    let rmax_new = if radii.gauss.is_some() { radii.hi + 4.0 * (radii.hi - radii.lo) } else { radii.hi };
+    let rmax = w.balls.radius.iter().cloned().fold(rmax_new, f64::max);
+    let mut grid = PlaceGrid::new(&dom, rmax);
+    for i in 0..w.balls.len() {
+        grid.insert(w.balls.pos[i], w.balls.radius[i]);
+    }
+    let first = id0.unwrap_or_else(|| w.balls.next_id()).max(1);
+    for k in 0..n {
+        if w.balls.index_of(first + k).is_some() {
+            return Err(cur.err_word((first + k).to_string(), "a ball with this id already exists"));
+        }
+    }
+    // Work on a copy of the generator: nothing changes unless all balls fit.
+    let mut rng = w.rng.clone();
+    let mut placed: Vec<(Vec2, f64)> = Vec::new();
+    let mut attempts = 0u64;
+    while (placed.len() as u64) < n {
+        if attempts >= tries {
+            return Err(cur.err_word(
+                n.to_string(),
+                format!(
+                    "the box cannot hold {n} balls: only {} placed after {tries} tries; nothing was created (increase 'tries', enlarge the box or reduce the radius)",
+                    placed.len()
+                ),
+            ));
+        }
+        attempts += 1;
+        let r = radii.sample(&mut rng);
+        if hi.x - lo.x < 2.0 * r || hi.y - lo.y < 2.0 * r {
+            continue;
+        }
+        let p = Vec2::new(rng.random_range(lo.x + r..=hi.x - r), rng.random_range(lo.y + r..=hi.y - r));
+        if grid.overlaps(&dom, p, r, rmax) {
+            continue;
+        }
+        if !range.is_all() && !point_in_range(&range, p, r) {
+            continue;
+        }
+        grid.insert(p, r);
+        placed.push((p, r));
+    }
+    for (k, (p, r)) in placed.iter().enumerate() {
+        w.balls.push(NewBall { id: first + k as u64, pos: *p, radius: *r, group: group.clone() });
+    }
+    w.rng = rng;
+    w.dirty = true;
+    Ok(format!("{n} balls generated"))
+}
+
+fn distribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let mut porosity = 0.16;
+    let mut radii = Radii { lo: 1.0, hi: 1.0, gauss: None };
+    let mut bx = None;
+    let mut group = None;
+    let mut bins: Vec<(Radii, f64, Option<String>)> = Vec::new();
+    let mut nbins: Option<u64> = None;
+    let mut resolution = 1.0;
+    while let Some(k) = cur.keyword(&["porosity", "radius", "box", "group", "number-bins", "bin", "resolution", "gauss"])? {
+        match k {
+            "porosity" => {
+                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+                porosity = cur.number("porosity")?;
+                if !(0.0..1.0).contains(&porosity) {
+                    return Err(cur.err_word(t, "porosity must be in [0, 1)"));
+                }
+            }
+            "radius" => (radii.lo, radii.hi) = read_radius(cur)?,
+            "gauss" => radii.gauss = Some(if cur.next_is_number() { cur.nonneg("gauss cutoff", false)? } else { 0.1 }),
+            "box" => bx = Some(read_box(cur)?),
+            "group" => group = Some(cur.name("group")?),
+            "resolution" => resolution = cur.nonneg("resolution", true)?,
+            "number-bins" => nbins = Some(cur.uint("number-bins")?),
+            _ => {
+                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+                let i = cur.uint("bin index")?;
+                if nbins.is_none_or(|nb| i == 0 || i > nb) {
+                    return Err(cur.err_word(t, "bin index must be between 1 and number-bins (give number-bins first)"));
+                }
+                let mut r = Radii { lo: 1.0, hi: 1.0, gauss: None };
+                let mut frac = None;
+                let mut g = None;
+                while let Some(kk) = cur.try_keyword(&["radius", "volume-fraction", "group", "gauss"]) {
+                    match kk {
+                        "radius" => (r.lo, r.hi) = read_radius(cur)?,
+                        "volume-fraction" => frac = Some(cur.nonneg("volume-fraction", false)?),
+                        "gauss" => r.gauss = Some(if cur.next_is_number() { cur.nonneg("gauss cutoff", false)? } else { 0.1 }),
+                        _ => g = Some(cur.name("group")?),
+                    }
+                }
+                let Some(f) = frac else {
+                    return Err(cur.err_word(format!("bin {i}"), "each bin needs a volume-fraction"));
+                };
+                bins.push((r, f, g));
+            }
+        }
+    }
+    cur.finish()?;
+    if let Some(nb) = nbins {
+        if bins.len() as u64 != nb {
+            return Err(cur.err_word(nb.to_string(), format!("number-bins is {nb} but {} bins were given", bins.len())));
+        }
+        let sum: f64 = bins.iter().map(|b| b.1).sum();
+        if (sum - 1.0).abs() > 1e-6 {
+            return Err(cur.err_word(format!("{sum}"), "the volume fractions of the bins must sum to 1"));
+        }
+    } else {
+        bins.push((radii, 1.0, group.clone()));
+    }
+    let mut w = host.world();
+    let dom = need_domain(&w, cur)?;
+    let (lo, hi) = bx.unwrap_or((dom.lo, dom.hi));
+    let target = (1.0 - porosity) * (hi.x - lo.x) * (hi.y - lo.y);
+    let mut rng = w.rng.clone();
+    let mut placed = Vec::new();
+    for (r, f, g) in &bins {
+        let goal = target * f;
+        let mut area = 0.0;
+        let mut guard = 0u64;
+        while area < goal {
+            guard += 1;
+            if guard > 50_000_000 {
+                return Err(cur.err_word("", "too many balls for this box and radius range"));
+            }
+            let rad = r.sample(&mut rng) * resolution;
+            let a = std::f64::consts::PI * rad * rad;
+            let (xl, xh) = if hi.x - lo.x > 2.0 * rad { (lo.x + rad, hi.x - rad) } else { (lo.x, hi.x) };
+            let (yl, yh) = if hi.y - lo.y > 2.0 * rad { (lo.y + rad, hi.y - rad) } else { (lo.y, hi.y) };
+            let p = Vec2::new(rng.random_range(xl..=xh), rng.random_range(yl..=yh));
+            placed.push((p, rad, g.clone().or(group.clone())));
+            area += a;
+        }
+    }
+    let first = w.balls.next_id();
+    let n = placed.len();
+    for (k, (p, r, g)) in placed.into_iter().enumerate() {
+        w.balls.push(NewBall { id: first + k as u64, pos: p, radius: r, group: g.map(|g| ("Default".to_string(), g)) });
+    }
+    w.rng = rng;
+    w.dirty = true;
+    Ok(format!("{n} balls distributed"))
+}
+
+enum AttrVal {
+    S(f64),
+    V(Vec2),
+}
+
+enum Modifier {
+    Set,
+    Add,
+    Multiply,
+}
+
+fn attribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    const ATTRS: &[&str] = &[
+        "density", "damp", "radius", "spin", "velocity", "velocity-x", "velocity-y", "position", "position-x", "position-y",
+        "displacement", "displacement-x", "displacement-y", "force-applied", "force-applied-x", "force-applied-y", "moment-applied",
+        "force-contact", "moment-contact", "xvelocity", "yvelocity", "contactforce", "range",
+    ];
+    let mut ops: Vec<(&'static str, Modifier, AttrVal)> = Vec::new();
+    let mut range = Range::default();
+    while let Some(k) = cur.keyword(ATTRS)? {
+        if k == "range" {
+            range = super::range::parse(cur)?;
+            break;
+        }
+        let k = match k {
+            "xvelocity" => "velocity-x",
+            "yvelocity" => "velocity-y",
+            "contactforce" => "force-contact",
+            k => k,
+        };
+        let modifier = match cur.try_keyword(&["add", "multiply", "replace"]) {
+            Some("add") => Modifier::Add,
+            Some("multiply") => Modifier::Multiply,
+            _ => Modifier::Set,
+        };
+        let vector = matches!(k, "velocity" | "position" | "displacement" | "force-applied" | "force-contact");
+        let val = if vector && !matches!(modifier, Modifier::Multiply) {
+            AttrVal::V(cur.vector(k)?)
+        } else {
+            let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+            let v = cur.number(k)?;
+            if matches!(modifier, Modifier::Set) {
+                if k == "density" && v <= 0.0 {
+                    return Err(cur.err_word(t, "density must be positive"));
+                }
+                if k == "radius" && v <= 0.0 {
+                    return Err(cur.err_word(t, "radius must be positive"));
+                }
+                if k == "damp" && v < 0.0 {
+                    return Err(cur.err_word(t, "damp must be zero or positive"));
+                }
+            }
+            AttrVal::S(v)
+        };
+        ops.push((k, modifier, val));
+    }
+    cur.finish()?;
+    if ops.is_empty() {
+        return Err(cur.err("an attribute name and value"));
+    }
+    let mut w = host.world();
+    let sel = selected(&w, &range);
+    // Validate results first (e.g. multiply radius by -1).
+    for (k, m, v) in &ops {
+        if let (Modifier::Multiply | Modifier::Add, AttrVal::S(x)) = (m, v) {
+            for &i in &sel {
+                let cur_v = match *k {
+                    "density" => w.balls.density[i],
+                    "radius" => w.balls.radius[i],
+                    "damp" => w.balls.damp[i],
+                    _ => continue,
+                };
+                let nv = if matches!(m, Modifier::Add) { cur_v + x } else { cur_v * x };
+                if !(nv > 0.0 || (*k == "damp" && nv >= 0.0)) {
+                    return Err(cur.err_word(x.to_string(), format!("{k} would become {nv} for ball {}", w.balls.id[i])));
+                }
+            }
+        }
+    }
+    let apply_s = |old: f64, m: &Modifier, x: f64| match m {
+        Modifier::Set => x,
+        Modifier::Add => old + x,
+        Modifier::Multiply => old * x,
+    };
+    let apply_v = |old: Vec2, m: &Modifier, v: &AttrVal| match (m, v) {
+        (Modifier::Set, AttrVal::V(x)) => *x,
+        (Modifier::Add, AttrVal::V(x)) => old + *x,
+        (Modifier::Multiply, AttrVal::S(x)) => old * *x,
+        (_, AttrVal::S(x)) => Vec2::new(*x, *x),
+        (Modifier::Multiply, AttrVal::V(x)) => Vec2::new(old.x * x.x, old.y * x.y),
+    };
+    let mut moved = false;
+    for (k, m, v) in &ops {
+        for &i in &sel {
+            let b = &mut w.balls;
+            let s = if let AttrVal::S(x) = v { *x } else { 0.0 };
+            match *k {
+                "density" => b.density[i] = apply_s(b.density[i], m, s),
+                "damp" => b.damp[i] = apply_s(b.damp[i], m, s),
+                "radius" => {
+                    b.radius[i] = apply_s(b.radius[i], m, s);
+                    moved = true;
+                }
+                "spin" => b.spin[i] = apply_s(b.spin[i], m, s),
+                "moment-applied" => b.moment_app[i] = apply_s(b.moment_app[i], m, s),
+                "moment-contact" => b.moment_contact[i] = apply_s(b.moment_contact[i], m, s),
+                "velocity" => b.vel[i] = apply_v(b.vel[i], m, v),
+                "velocity-x" => b.vel[i].x = apply_s(b.vel[i].x, m, s),
+                "velocity-y" => b.vel[i].y = apply_s(b.vel[i].y, m, s),
+                "position" => {
+                    b.pos[i] = apply_v(b.pos[i], m, v);
+                    moved = true;
+                }
+                "position-x" => {
+                    b.pos[i].x = apply_s(b.pos[i].x, m, s);
+                    moved = true;
+                }
+                "position-y" => {
+                    b.pos[i].y = apply_s(b.pos[i].y, m, s);
+                    moved = true;
+                }
+                "displacement" => b.disp[i] = apply_v(b.disp[i], m, v),
+                "displacement-x" => b.disp[i].x = apply_s(b.disp[i].x, m, s),
+                "displacement-y" => b.disp[i].y = apply_s(b.disp[i].y, m, s),
+                "force-applied" => b.force_app[i] = apply_v(b.force_app[i], m, v),
+                "force-applied-x" => b.force_app[i].x = apply_s(b.force_app[i].x, m, s),
+                "force-applied-y" => b.force_app[i].y = apply_s(b.force_app[i].y, m, s),
+                "force-contact" => b.force_contact[i] = apply_v(b.force_contact[i], m, v),
+                _ => {}
+            }
+        }
+    }
+    if moved {
+        w.dirty = true;
+    }
+    Ok(String::new())
+}
+
+fn fix_free(host: &mut dyn Host, cur: &mut Cursor, on: bool) -> Result<String, CmdError> {
+    let mut bits = 0u8;
+    let mut range = Range::default();
+    while let Some(k) = cur.keyword(&["velocity", "velocity-x", "velocity-y", "spin", "xvelocity", "yvelocity", "range"])? {
+        bits |= match k {
+            "velocity" => fix::VX | fix::VY,
+            "velocity-x" | "xvelocity" => fix::VX,
+            "velocity-y" | "yvelocity" => fix::VY,
+            "spin" => fix::SPIN,
+            _ => {
+                range = super::range::parse(cur)?;
+                break;
+            }
+        };
+    }
+    cur.finish()?;
+    if bits == 0 {
+        return Err(cur.err("velocity, velocity-x, velocity-y or spin"));
+    }
+    let mut w = host.world();
+    for i in selected(&w, &range) {
+        if on {
+            w.balls.fixed[i] |= bits;
+        } else {
+            w.balls.fixed[i] &= !bits;
+        }
+    }
+    Ok(String::new())
+}
+
+fn import(host: &mut dyn Host, cur: &Cursor, f: &str, group: Option<String>) -> Result<String, CmdError> {
+    let text = std::fs::read_to_string(f).map_err(|e| cur.err_word(f, format!("cannot read the file: {e}")))?;
+    let mut new = Vec::new();
+    for (ln, line) in text.lines().enumerate() {
+        let line = line.split('#').next().unwrap_or("").trim();
+        if line.is_empty() {
+            continue;
+        }
+        let v: Vec<&str> = line.split_whitespace().collect();
+        let nums: Result<Vec<f64>, _> = v.iter().take(3).map(|s| s.parse::<f64>()).collect();
+        match nums {
+            Ok(n) if n.len() == 3 && v.len() == 3 && n.iter().all(|x| x.is_finite()) && n[2] > 0.0 => new.push((Vec2::new(n[0], n[1]), n[2])),
+            _ => {
+                return Err(cur.err_word(
+                    format!("{f}:{}", ln + 1),
+                    format!("expected 'x y r' with a positive radius, got '{line}'"),
+                ))
+            }
+        }
+    }
+    let mut w = host.world();
+    let dom = need_domain(&w, cur)?;
+    if let Some((k, _)) = new.iter().enumerate().find(|(_, (p, _))| !dom.contains(*p)) {
+        return Err(cur.err_word(format!("{f}: ball {}", k + 1), "position outside the model domain"));
+    }
+    let first = w.balls.next_id();
+    for (k, (p, r)) in new.iter().enumerate() {
+        w.balls.push(NewBall { id: first + k as u64, pos: *p, radius: *r, group: group.clone().map(|g| ("Default".to_string(), g)) });
+    }
+    w.dirty = true;
+    Ok(format!("{} balls imported", new.len()))
+}
+
+/// Range test of a candidate position during generation (position-type elements only).
+fn point_in_range(r: &Range, p: Vec2, rad: f64) -> bool {
+    use crate::model::range::RangeElem as E;
+    let test = |e: &E| match e {
+        E::PositionX(a, b) => p.x >= *a && p.x <= *b,
+        E::PositionY(a, b) => p.y >= *a && p.y <= *b,
+        E::Position(a, b) => p.x >= a.x.min(b.x) && p.x <= a.x.max(b.x) && p.y >= a.y.min(b.y) && p.y <= a.y.max(b.y),
+        E::Annulus(c, r1, r2) => {
+            let d = (p - *c).length();
+            d >= *r1 && d <= *r2
+        }
+        E::Radius(a, b) => rad >= *a && rad <= *b,
+        _ => true,
+    };
+    let mut it = r.elems.iter().map(|(e, not)| test(e) != *not);
+    if r.union {
+        it.any(|b| b)
+    } else {
+        it.all(|b| b)
+    }
+}

@@ -1,0 +1,463 @@
+//! `contact ...` commands: the CMAT, models, properties and methods of
+//! existing contacts, listing.
+
+use super::range::parse_optional;
+use super::token::Tok;
+use super::{sub, CmdError, Cursor, Host};
+use crate::contact_models::{find_prop, PropKind, PropValue, Registry};
+use crate::model::cmat::CmatSlot;
+use crate::model::contact::ContactKind;
+use crate::model::range::Range;
+use crate::model::World;
+
+const SUBS: &[&str] = &["cmat", "model", "property", "method", "list"];
+const STRUCTURAL: &[&str] = &["method", "inheritance", "proximity", "range", "type", "model", "property"];
+
+/// Runs a `contact` command.
+pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let s = sub(cur, SUBS)?;
+    match s {
+        "cmat" => cmat(host, cur),
+        "model" => {
+            let w = host.world();
+            let id = model_name(&w.registry, cur)?;
+            let r = parse_optional(cur)?;
+            cur.finish()?;
+            let slot = CmatSlot::new(&w.registry, id);
+            drop(w);
+            install_on(host, cur, &slot, &r)
+        }
+        "property" => {
+            let mut w = host.world();
+            let vals = prop_values_any(&w, cur)?;
+            let r = parse_optional(cur)?;
+            cur.finish()?;
+            let sel = selected(&w, &r);
+            // Validate on copies first.
+            for &c in &sel {
+                let m = w.registry.get(w.contacts.list[c].model as usize).get();
+                let mut row = w.contacts.row(c).to_vec();
+                for (name, v) in &vals {
+                    let Some(pi) = find_prop(m.props(), name) else {
+                        return Err(cur.err_word(name.clone(), format!("contact {} has model {}, which has no property {name}", w.contacts.list[c].id, m.name())));
+                    };
+                    m.set_prop(&mut row, pi, v).map_err(|e| cur.err_word(name.clone(), e))?;
+                }
+            }
+            for &c in &sel {
+                let m = w.registry.get(w.contacts.list[c].model as usize).get();
+                let mut row = w.contacts.row(c).to_vec();
+                let mut inh = w.contacts.list[c].inherit;
+                for (name, v) in &vals {
+                    if let Some(pi) = find_prop(m.props(), name) {
+                        let _ = m.set_prop(&mut row, pi, v);
+                        if pi < 64 {
+                            inh &= !(1 << pi);
+                        }
+                    }
+                }
+                w.contacts.row_mut(c)[..row.len()].copy_from_slice(&row);
+                w.contacts.list[c].inherit = inh;
+            }
+            Ok(format!("{} contacts changed", sel.len()))
+        }
+        "method" => {
+            let mut w = host.world();
+            let mname = match cur.peek() {
+                Some(Tok::Word(m)) => m.clone(),
+                _ => return Err(cur.err("a method name (e.g. deformability)")),
+            };
+            cur.pos += 1;
+            let args = method_args(cur)?;
+            let r = parse_optional(cur)?;
+            cur.finish()?;
+            let sel = selected(&w, &r);
+            let mut rows = Vec::with_capacity(sel.len());
+            for &c in &sel {
+                let ct = &w.contacts.list[c];
+                let m = w.registry.get(ct.model as usize).get();
+                let names: Vec<&'static str> = m.methods().iter().map(|x| x.name).collect();
+                let mi = super::cursor::match_keyword(&cur.cmd, &mname, &names)
+                    .map_err(|_| cur.err_word(mname.clone(), format!("model {} has no method {mname} (methods: {})", m.name(), names.join(", "))))?;
+                let mi = names.iter().position(|n| *n == mi).unwrap_or(0);
+                let vals = resolve_args(cur, m.methods()[mi].args, &args)?;
+                let mut row = w.contacts.row(c).to_vec();
+                let geom = w.end_geometry(ct.kind, ct.e1 as usize, ct.e2 as usize);
+                let set = m.method(&mut row, mi, &vals, &geom).map_err(|e| cur.err_word(mname.clone(), e))?;
+                rows.push((c, row, set));
+            }
+            for (c, row, set) in rows {
+                let n = row.len();
+                w.contacts.row_mut(c)[..n].copy_from_slice(&row);
+                for p in set {
+                    if p < 64 {
+                        w.contacts.list[c].inherit &= !(1 << p);
+                    }
+                }
+            }
+            Ok(format!("{} contacts changed", sel.len()))
+        }
+        "list" => {
+            let r = parse_optional(cur)?;
+            cur.finish()?;
+            let w = host.world();
+            let mut s = format!(
+                "{:>7} {:<10} {:>6} {:>6} {:<8} {:>6} {:>12} {:>12} {:>12}\n",
+                "id", "type", "end1", "end2", "model", "active", "gap", "Fn", "Fs"
+            );
+            for c in selected(&w, &r) {
+                let ct = &w.contacts.list[c];
+                let e2 = match ct.kind {
+                    ContactKind::BallBall => w.balls.id[ct.e2 as usize],
+                    ContactKind::BallFacet => w.walls[ct.e2 as usize].id,
+                };
+                s.push_str(&format!(
+                    "{:>7} {:<10} {:>6} {:>6} {:<8} {:>6} {:>12.4e} {:>12.4e} {:>12.4e}\n",
+                    ct.id,
+                    ct.kind.name(),
+                    w.balls.id[ct.e1 as usize],
+                    e2,
+                    w.registry.get(ct.model as usize).get().name(),
+                    ct.active,
+                    ct.gap,
+                    ct.fn_,
+                    ct.fs
+                ));
+            }
+            Ok(s.trim_end().to_string())
+        }
+        _ => Err(cur.err_word(s, "unknown contact command")),
+    }
+}
+
+fn selected(w: &World, r: &Range) -> Vec<usize> {
+    (0..w.contacts.len()).filter(|&c| r.matches_contact(w, c)).collect()
+}
+
+/// Reads a model name (exact, or an alias; never a prefix).
+fn model_name(reg: &Registry, cur: &mut Cursor) -> Result<usize, CmdError> {
+    let n = cur.name("model name")?;
+    reg.find(&n).ok_or_else(|| {
+        let names = reg.names();
+        cur.err_word(n.clone(), format!("no contact model of this name; known models: {}", names.join(", ")))
+            .suggest(super::error::closest(&n, names.iter().copied()))
+    })
+}
+
+/// Reads one property value of the given kind.
+fn read_value(cur: &mut Cursor, name: &str, kind: PropKind) -> Result<PropValue, CmdError> {
+    Ok(match kind {
+        PropKind::Vector => PropValue::Vec(cur.vector(name)?),
+        PropKind::Boolean => {
+            if cur.next_is_number() {
+                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+                let v = cur.number(name)?;
+                if v != 0.0 && v != 1.0 {
+                    return Err(cur.err_word(t, format!("{name} expects on/off (0/1)")));
+                }
+                PropValue::Bool(v == 1.0)
+            } else {
+                PropValue::Bool(cur.boolean(name)?)
+            }
+        }
+        PropKind::Integer => {
+            let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+            let v = cur.number(name)?;
+            if v.fract() != 0.0 {
+                return Err(cur.err_word(t, format!("{name} expects an integer")));
+            }
+            PropValue::Int(v as i64)
+        }
+        PropKind::Real => PropValue::Real(cur.number(name)?),
+    })
+}
+
+fn is_structural(cur: &Cursor) -> bool {
+    match cur.peek_word() {
+        Some(w) => STRUCTURAL.iter().any(|s| s.starts_with(&w.to_ascii_lowercase()) && w.len() >= 3),
+        None => true,
+    }
+}
+
+/// `p v p v ...` for a known model.
+fn prop_values(reg: &Registry, model: usize, cur: &mut Cursor) -> Result<Vec<(usize, PropValue)>, CmdError> {
+    let m = reg.get(model).get();
+    let mut out = Vec::new();
+    while !cur.at_end() && !is_structural(cur) {
+        let n = cur.name("property name")?;
+        let Some(pi) = find_prop(m.props(), &n) else {
+            let names: Vec<&str> = m.props().iter().map(|p| p.name).collect();
+            return Err(cur
+                .err_word(n.clone(), format!("model {} has no property of this name; properties: {}", m.name(), names.join(", ")))
+                .suggest(super::error::closest(&n, names)));
+        };
+        let v = read_value(cur, &n, m.props()[pi].kind)?;
+        out.push((pi, v));
+    }
+    if out.is_empty() {
+        return Err(cur.err("property name and value pairs"));
+    }
+    Ok(out)
+}
+
+/// `p v ...` for contacts of possibly several models: kinds from the first model that has the name.
+fn prop_values_any(w: &World, cur: &mut Cursor) -> Result<Vec<(String, PropValue)>, CmdError> {
+    let mut out = Vec::new();
+    while !cur.at_end() && !is_structural(cur) {
+        let n = cur.name("property name")?;
+        let kind = w
+            .registry
+            .names()
+            .iter()
+            .filter_map(|mn| w.registry.find(mn))
+            .find_map(|id| {
+                let m = w.registry.get(id).get();
+                find_prop(m.props(), &n).map(|pi| m.props()[pi].kind)
+            });
+        let Some(kind) = kind else {
+            let all: Vec<&str> = w
+                .registry
+                .names()
+                .iter()
+                .filter_map(|mn| w.registry.find(mn))
+                .flat_map(|id| w.registry.get(id).get().props().iter().map(|p| p.name))
+                .collect();
+            return Err(cur
+                .err_word(n.clone(), "no contact model has a property of this name")
+                .suggest(super::error::closest(&n, all)));
+        };
+        out.push((n.clone(), read_value(cur, &n, kind)?));
+    }
+    if out.is_empty() {
+        return Err(cur.err("property name and value pairs"));
+    }
+    Ok(out)
+}
+
+/// `kw v kw v ...` method arguments (keywords resolved later against the method).
+fn method_args(cur: &mut Cursor) -> Result<Vec<(String, f64)>, CmdError> {
+    let mut out = Vec::new();
+    while let Some(w) = cur.peek_word() {
+        if ["range", "method", "property", "inheritance", "proximity"].iter().any(|s| s.eq_ignore_ascii_case(w)) {
+            break;
+        }
+        let k = w.to_string();
+        cur.pos += 1;
+        cur.canon_push(k.clone());
+        let v = cur.number(&k)?;
+        out.push((k, v));
+    }
+    Ok(out)
+}
+
+fn resolve_args(cur: &Cursor, names: &[&'static str], args: &[(String, f64)]) -> Result<Vec<Option<f64>>, CmdError> {
+    let mut vals = vec![None; names.len()];
+    for (k, v) in args {
+        let full = super::cursor::match_keyword(&cur.cmd, k, names)?;
+        let i = names.iter().position(|n| *n == full).unwrap_or(0);
+        vals[i] = Some(*v);
+    }
+    Ok(vals)
+}
+
+/// Parses `model NAME [property ...] [method ...] [inheritance ...] [proximity d]` into a slot.
+fn parse_slot(reg: &Registry, cur: &mut Cursor) -> Result<CmatSlot, CmdError> {
+    cur.expect_keyword(&["model"])?;
+    let id = model_name(reg, cur)?;
+    let mut slot = CmatSlot::new(reg, id);
+    let m = reg.get(id).get();
+    while let Some(k) = cur.try_keyword(&["property", "method", "inheritance", "proximity"]) {
+        match k {
+            "property" => {
+                for (pi, v) in prop_values(reg, id, cur)? {
+                    m.set_prop(&mut slot.row, pi, &v).map_err(|e| cur.err_word(m.props()[pi].name, e))?;
+                    if pi < 64 {
+                        slot.inherit &= !(1 << pi);
+                    }
+                }
+            }
+            "method" => {
+                let mname = match cur.peek() {
+                    Some(Tok::Word(w)) => w.clone(),
+                    _ => return Err(cur.err("a method name")),
+                };
+                let names: Vec<&'static str> = m.methods().iter().map(|x| x.name).collect();
+                let full = super::cursor::match_keyword(&cur.cmd, &mname, &names)
+                    .map_err(|_| cur.err_word(mname.clone(), format!("model {} has no method of this name (methods: {})", m.name(), names.join(", "))))?;
+                cur.pos += 1;
+                let mi = names.iter().position(|n| *n == full).unwrap_or(0);
+                let args = method_args(cur)?;
+                let vals = resolve_args(cur, m.methods()[mi].args, &args)?;
+                // Check the arguments on a trial geometry so errors appear now.
+                let mut trial = slot.row.clone();
+                m.method(&mut trial, mi, &vals, &crate::contact_models::EndGeometry { r1: 1.0, r2: 1.0 })
+                    .map_err(|e| cur.err_word(mname.clone(), e))?;
+                slot.methods.push((mi, vals));
+            }
+            "inheritance" => {
+                let n = cur.name("property name")?;
+                let Some(pi) = find_prop(m.props(), &n).filter(|&pi| m.props()[pi].inherit.is_some()) else {
+                    return Err(cur.err_word(n, format!("not an inheritable property of model {}", m.name())));
+                };
+                if cur.boolean("inheritance")? {
+                    slot.inherit |= 1 << pi;
+                } else {
+                    slot.inherit &= !(1 << pi);
+                }
+            }
+            _ => slot.proximity = cur.nonneg("proximity", false)?,
+        }
+    }
+    Ok(slot)
+}
+
+fn cmat(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let s = cur.expect_keyword(&["default", "add", "apply", "list", "remove", "proximity"])?;
+    cur.sub(s);
+    match s {
+        "default" => {
+            let mut kinds = ContactKind::ALL.to_vec();
+            if cur.try_keyword(&["type"]).is_some() {
+                let t = cur.name("contact type")?;
+                kinds = vec![ContactKind::parse(&t).ok_or_else(|| cur.err_word(t, "a contact type: 'ball-ball' or 'ball-facet'"))?];
+            }
+            let reg = host.world().registry.clone();
+            let slot = parse_slot(&reg, cur)?;
+            cur.finish()?;
+            let mut w = host.world();
+            for k in kinds {
+                w.cmat.defaults[k.index()] = Some(slot.clone());
+            }
+            w.contacts.ensure_stride(reg.get(slot.model).get().slots());
+            w.dirty = true;
+            Ok(String::new())
+        }
+        "add" => {
+            let pos = if cur.next_is_number() { Some(cur.uint("entry index")?) } else { None };
+            let reg = host.world().registry.clone();
+            let slot = parse_slot(&reg, cur)?;
+            if cur.try_keyword(&["range"]).is_none() {
+                return Err(cur.err("'range ...' (a CMAT entry needs a range)"));
+            }
+            let r = super::range::parse(cur)?;
+            cur.finish()?;
+            let mut w = host.world();
+            let n = w.cmat.entries.len();
+            let at = pos.map(|p| (p.max(1) as usize - 1).min(n)).unwrap_or(n);
+            w.cmat.entries.insert(at, (slot, r));
+            w.dirty = true;
+            Ok(String::new())
+        }
+        "apply" => {
+            let r = parse_optional(cur)?;
+            cur.finish()?;
+            let mut w = host.world();
+            let sel = selected(&w, &r);
+            let stride = w.contacts.stride;
+            let mut rows = Vec::with_capacity(sel.len());
+            for &c in &sel {
+                let ct = &w.contacts.list[c];
+                let (kind, e1, e2) = (ct.kind, ct.e1 as usize, ct.e2 as usize);
+                let mut row = vec![0.0; stride.max(1)];
+                let (model, inh) = match w.cmat_slot_for(kind, e1, e2, ct.point).cloned() {
+                    Some(slot) => {
+                        let inh = w.install(&slot, kind, e1, e2, &mut row).map_err(|e| cur.err_word("", e))?;
+                        (slot.model, inh)
+                    }
+                    None => (Registry::NULL, 0),
+                };
+                rows.push((c, row, model, inh));
+            }
+            for (c, row, model, inh) in rows {
+                w.contacts.row_mut(c).copy_from_slice(&row[..stride]);
+                let ct = &mut w.contacts.list[c];
+                ct.model = model as u16;
+                ct.inherit = inh;
+                ct.active = false;
+            }
+            Ok(format!("{} contacts re-assigned", sel.len()))
+        }
+        "list" => {
+            cur.finish()?;
+            let w = host.world();
+            let mut s = String::new();
+            let show = |s: &mut String, label: &str, slot: &CmatSlot| {
+                let m = w.registry.get(slot.model).get();
+                let props: Vec<String> = m
+                    .props()
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, p)| !p.read_only)
+                    .map(|(i, p)| {
+                        let inh = if i < 64 && slot.inherit & (1 << i) != 0 { "*" } else { "" };
+                        format!("{}{inh}={}", p.name, m.get_prop(&slot.row, i))
+                    })
+                    .collect();
+                s.push_str(&format!("{label}: model {} {} proximity {}\n", m.name(), props.join(" "), slot.proximity));
+            };
+            for k in ContactKind::ALL {
+                match &w.cmat.defaults[k.index()] {
+                    Some(slot) => show(&mut s, &format!("default {}", k.name()), slot),
+                    None => s.push_str(&format!("default {}: null\n", k.name())),
+                }
+            }
+            for (i, (slot, r)) in w.cmat.entries.iter().enumerate() {
+                show(&mut s, &format!("entry {} ({:?})", i + 1, r.elems), slot);
+            }
+            s.push_str("(* = inherited from ball/wall properties when both ends have them)");
+            Ok(s)
+        }
+        "remove" => {
+            let mut w = host.world();
+            if cur.try_keyword(&["all"]).is_some() {
+                cur.finish()?;
+                w.cmat.entries.clear();
+                return Ok(String::new());
+            }
+            let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+            let i = cur.uint("entry index")? as usize;
+            cur.finish()?;
+            if i == 0 || i > w.cmat.entries.len() {
+                return Err(cur.err_word(t, format!("no CMAT entry {i} (there are {})", w.cmat.entries.len())));
+            }
+            w.cmat.entries.remove(i - 1);
+            Ok(String::new())
+        }
+        _ => {
+            let d = cur.nonneg("proximity", false)?;
+            cur.finish()?;
+            let mut w = host.world();
+            for s in w.cmat.defaults.iter_mut().flatten() {
+                s.proximity = d;
+            }
+            for (s, _) in &mut w.cmat.entries {
+                s.proximity = d;
+            }
+            w.dirty = true;
+            Ok(String::new())
+        }
+    }
+}
+
+fn install_on(host: &mut dyn Host, cur: &Cursor, slot: &CmatSlot, r: &Range) -> Result<String, CmdError> {
+    let mut w = host.world();
+    let slots = w.registry.get(slot.model).get().slots();
+    w.contacts.ensure_stride(slots);
+    let stride = w.contacts.stride;
+    let sel = selected(&w, r);
+    let mut rows = Vec::with_capacity(sel.len());
+    for &c in &sel {
+        let ct = &w.contacts.list[c];
+        let mut row = vec![0.0; stride];
+        let inh = w.install(slot, ct.kind, ct.e1 as usize, ct.e2 as usize, &mut row).map_err(|e| cur.err_word("", e))?;
+        rows.push((c, row, inh));
+    }
+    for (c, row, inh) in rows {
+        w.contacts.row_mut(c).copy_from_slice(&row);
+        let ct = &mut w.contacts.list[c];
+        ct.model = slot.model as u16;
+        ct.inherit = inh;
+        ct.active = false;
+    }
+    Ok(format!("{} contacts assigned", sel.len()))
+}

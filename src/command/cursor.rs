@@ -1,0 +1,223 @@
+//! A cursor over the tokens of one command, with PFC's keyword rules:
+//! case-insensitive, a unique prefix is enough, an exact match wins over a
+//! prefix (DESIGN §3). Every value read is also written, in full spelling,
+//! to the canonical form of the command ([`Cursor::canonical`]).
+
+use super::error::{closest, CmdError};
+use super::token::Tok;
+use crate::math::Vec2;
+
+/// Resolves `word` against `kws`: exact match, else unique prefix.
+pub fn match_keyword(cmd: &str, word: &str, kws: &[&'static str]) -> Result<&'static str, CmdError> {
+    let w = word.to_ascii_lowercase();
+    if let Some(k) = kws.iter().find(|k| **k == w) {
+        return Ok(k);
+    }
+    let hits: Vec<&'static str> = kws.iter().copied().filter(|k| k.starts_with(&w)).collect();
+    match hits.len() {
+        1 => Ok(hits[0]),
+        0 => Err(CmdError::new(cmd, word, format!("unknown keyword; expected one of: {}", kws.join(", ")))
+            .suggest(closest(&w, kws.iter().copied()))),
+        _ => Err(CmdError::new(cmd, word, format!("ambiguous abbreviation; could be: {}", hits.join(", ")))),
+    }
+}
+
+/// Cursor over a command's tokens.
+pub struct Cursor<'a> {
+    /// The command name used in errors (`ball generate`).
+    pub cmd: String,
+    toks: &'a [Tok],
+    /// Position of the next token.
+    pub pos: usize,
+    canon: Vec<String>,
+}
+
+impl<'a> Cursor<'a> {
+    /// A cursor at the start of `toks`.
+    pub fn new(cmd: impl Into<String>, toks: &'a [Tok]) -> Cursor<'a> {
+        Cursor {
+            cmd: cmd.into(),
+            toks,
+            pos: 0,
+            canon: Vec::new(),
+        }
+    }
+    /// The canonical spelling of what was read so far.
+    pub fn canonical(&self) -> String {
+        self.canon.join(" ")
+    }
+    /// Adds a word to the command name used in errors (after a sub-command).
+    pub fn sub(&mut self, s: &str) {
+        self.cmd = format!("{} {s}", self.cmd);
+    }
+    /// Records a canonical word.
+    pub fn canon_push(&mut self, s: impl Into<String>) {
+        self.canon.push(s.into());
+    }
+    /// True when every token was read.
+    pub fn at_end(&self) -> bool {
+        self.pos >= self.toks.len()
+    }
+    /// The next token.
+    pub fn peek(&self) -> Option<&'a Tok> {
+        self.toks.get(self.pos)
+    }
+    /// The next token if it is a word.
+    pub fn peek_word(&self) -> Option<&'a str> {
+        match self.peek() {
+            Some(Tok::Word(w)) => Some(w.as_str()),
+            _ => None,
+        }
+    }
+    /// An error about the next token (or the end of the line).
+    pub fn err(&self, expected: impl Into<String>) -> CmdError {
+        let word = self.peek().map(|t| t.text()).unwrap_or_default();
+        let mut e = expected.into();
+        if word.is_empty() {
+            e = format!("missing value: expected {e}");
+        }
+        CmdError::new(self.cmd.clone(), word, e)
+    }
+    /// An error about an arbitrary word.
+    pub fn err_word(&self, word: impl Into<String>, expected: impl Into<String>) -> CmdError {
+        CmdError::new(self.cmd.clone(), word, expected)
+    }
+    /// Reads an optional keyword: `Ok(None)` at the end of the line, an error
+    /// for a word that matches none.
+    pub fn keyword(&mut self, kws: &[&'static str]) -> Result<Option<&'static str>, CmdError> {
+        match self.peek() {
+            None => Ok(None),
+            Some(Tok::Word(w)) => {
+                let k = match_keyword(&self.cmd, w, kws)?;
+                self.pos += 1;
+                self.canon.push(k.to_string());
+                Ok(Some(k))
+            }
+            Some(t) => Err(self.err_word(t.text(), format!("expected a keyword: one of {}", kws.join(", ")))),
+        }
+    }
+    /// Reads a required keyword.
+    pub fn expect_keyword(&mut self, kws: &[&'static str]) -> Result<&'static str, CmdError> {
+        match self.keyword(kws)? {
+            Some(k) => Ok(k),
+            None => Err(self.err(format!("one of {}", kws.join(", ")))),
+        }
+    }
+    /// Consumes the next word if it matches one of `kws` (no error otherwise).
+    pub fn try_keyword(&mut self, kws: &[&'static str]) -> Option<&'static str> {
+        let w = self.peek_word()?;
+        let k = match_keyword(&self.cmd, w, kws).ok()?;
+        self.pos += 1;
+        self.canon.push(k.to_string());
+        Some(k)
+    }
+    /// Reads a number.
+    pub fn number(&mut self, what: &str) -> Result<f64, CmdError> {
+        match self.peek() {
+            Some(Tok::Num(v, t)) => {
+                if !v.is_finite() {
+                    return Err(self.err(format!("a finite number for {what}")));
+                }
+                self.pos += 1;
+                self.canon.push(t.clone());
+                Ok(*v)
+            }
+            _ => Err(self.err(format!("a number for {what}"))),
+        }
+    }
+    /// Reads a number that must be ≥ 0 (or > 0 when `strict`).
+    pub fn nonneg(&mut self, what: &str, strict: bool) -> Result<f64, CmdError> {
+        let t = self.peek().map(|t| t.text()).unwrap_or_default();
+        let v = self.number(what)?;
+        if v < 0.0 || (strict && v == 0.0) {
+            let need = if strict { "positive" } else { "zero or positive" };
+            return Err(self.err_word(t, format!("{what} must be {need}")));
+        }
+        Ok(v)
+    }
+    /// True if the next token is a number.
+    pub fn next_is_number(&self) -> bool {
+        matches!(self.peek(), Some(Tok::Num(..)))
+    }
+    /// Reads a non-negative integer.
+    pub fn uint(&mut self, what: &str) -> Result<u64, CmdError> {
+        let t = self.peek().map(|t| t.text()).unwrap_or_default();
+        let v = self.number(what)?;
+        if v < 0.0 || v.fract() != 0.0 || v > 9.007e15 {
+            return Err(self.err_word(t, format!("{what} must be a non-negative integer")));
+        }
+        Ok(v as u64)
+    }
+    /// Reads a vector: `(x,y)` or two numbers.
+    pub fn vector(&mut self, what: &str) -> Result<Vec2, CmdError> {
+        match self.peek() {
+            Some(Tok::Vec(x, y)) => {
+                self.pos += 1;
+                self.canon.push(format!("({x},{y})"));
+                Ok(Vec2::new(*x, *y))
+            }
+            Some(Tok::Num(..)) => {
+                let x = self.number(what)?;
+                let y = self.number(what)?;
+                Ok(Vec2::new(x, y))
+            }
+            _ => Err(self.err(format!("a vector (x,y) or two numbers for {what}"))),
+        }
+    }
+    /// Reads a name: a quoted string or a bare word.
+    pub fn name(&mut self, what: &str) -> Result<String, CmdError> {
+        match self.peek() {
+            Some(Tok::Str(s)) | Some(Tok::Word(s)) => {
+                self.pos += 1;
+                self.canon.push(format!("'{s}'"));
+                Ok(s.clone())
+            }
+            Some(Tok::Num(_, t)) => {
+                self.pos += 1;
+                self.canon.push(format!("'{t}'"));
+                Ok(t.clone())
+            }
+            _ => Err(self.err(format!("a name for {what}"))),
+        }
+    }
+    /// Reads a function name written `@f` (or a bare name).
+    pub fn func(&mut self, what: &str) -> Result<String, CmdError> {
+        match self.peek() {
+            Some(Tok::At(s)) | Some(Tok::Word(s)) | Some(Tok::Str(s)) => {
+                self.pos += 1;
+                self.canon.push(format!("@{s}"));
+                Ok(s.clone())
+            }
+            _ => Err(self.err(format!("a function name @f for {what}"))),
+        }
+    }
+    /// Reads a boolean: on/off, true/false, yes/no, 1/0.
+    pub fn boolean(&mut self, what: &str) -> Result<bool, CmdError> {
+        let t = self.peek().map(|t| t.text()).unwrap_or_default();
+        let v = match self.peek() {
+            Some(Tok::Word(w)) => match w.to_ascii_lowercase().as_str() {
+                "on" | "true" | "yes" => Some(true),
+                "off" | "false" | "no" => Some(false),
+                _ => None,
+            },
+            Some(Tok::Num(v, _)) if *v == 0.0 || *v == 1.0 => Some(*v == 1.0),
+            _ => None,
+        };
+        match v {
+            Some(b) => {
+                self.pos += 1;
+                self.canon.push(if b { "on" } else { "off" }.to_string());
+                Ok(b)
+            }
+            None if t.is_empty() => Err(self.err(format!("on or off for {what}"))),
+            None => Err(self.err_word(t, format!("expected on or off for {what}"))),
+        }
+    }
+    /// Errors if anything is left.
+    pub fn finish(&self) -> Result<(), CmdError> {
+        match self.peek() {
+            None => Ok(()),
+            Some(t) => Err(self.err_word(t.text(), "unexpected extra input")),
+        }
+    }
+}

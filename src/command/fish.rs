@@ -1,0 +1,95 @@
+//! `fish ...` commands: callbacks at cycle points and on events, and
+//! histories of rhai functions (rhai plays FISH's part).
+
+use super::{sub, CmdError, Cursor, Host};
+use crate::measure::history::HistSource;
+use crate::model::Callback;
+
+/// Events a callback can listen to.
+pub const EVENTS: &[&str] = &["contact_activated", "slip_change", "bond_break"];
+
+/// Runs a `fish` command.
+pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let s = sub(cur, &["callback", "history", "list"])?;
+    match s {
+        "callback" => {
+            let a = cur.expect_keyword(&["add", "remove", "list"])?;
+            cur.sub(a);
+            if a == "list" {
+                cur.finish()?;
+                let w = host.world();
+                let v: Vec<String> = w
+                    .callbacks
+                    .iter()
+                    .map(|c| match (&c.point, &c.event) {
+                        (Some(p), _) => format!("@{} at {p} every {}", c.func, c.interval),
+                        (_, Some(e)) => format!("@{} on event {e}", c.func),
+                        _ => format!("@{}", c.func),
+                    })
+                    .collect();
+                return Ok(v.join("\n"));
+            }
+            let f = cur.func("callback function")?;
+            let mut point = None;
+            let mut event = None;
+            let mut interval = 1;
+            loop {
+                if cur.next_is_number() {
+                    point = Some(cur.number("cycle point")?);
+                    continue;
+                }
+                match cur.keyword(&["event", "interval"])? {
+                    Some("event") => {
+                        let e = cur.name("event name")?;
+                        let el = e.to_ascii_lowercase();
+                        if !EVENTS.contains(&el.as_str()) {
+                            return Err(cur
+                                .err_word(e.clone(), format!("unknown event; events: {}", EVENTS.join(", ")))
+                                .suggest(super::error::closest(&el, EVENTS.iter().copied())));
+                        }
+                        event = Some(el);
+                    }
+                    Some(_) => interval = cur.uint("interval")?.max(1),
+                    None => break,
+                }
+            }
+            if a == "add" {
+                if point.is_none() && event.is_none() {
+                    return Err(cur.err_word("", "missing value: expected a cycle point (e.g. 9.0) or 'event name'"));
+                }
+                if !host.fish_exists(&f) {
+                    return Err(cur.err_word(format!("@{f}"), "no rhai function of that name is defined"));
+                }
+                let mut w = host.world();
+                w.callbacks.push(Callback { func: f, point, event, interval });
+                Ok(String::new())
+            } else {
+                let mut w = host.world();
+                let pos = w.callbacks.iter().position(|c| {
+                    c.func == f && (point.is_none() || c.point == point) && (event.is_none() || c.event == event)
+                });
+                match pos {
+                    Some(i) => {
+                        w.callbacks.remove(i);
+                        Ok(String::new())
+                    }
+                    None => Err(cur.err_word(format!("@{f}"), "no such callback is registered")),
+                }
+            }
+        }
+        "history" => {
+            let name = super::history::opt_name(cur)?;
+            let f = cur.func("history function")?;
+            cur.finish()?;
+            if !host.fish_exists(&f) {
+                return Err(cur.err_word(format!("@{f}"), "no rhai function of that name is defined"));
+            }
+            let n = host.world().histories.add(name, HistSource::Fish(f)).map_err(|e| cur.err_word("name", e))?;
+            Ok(format!("history '{n}'"))
+        }
+        _ => {
+            cur.finish()?;
+            Ok(String::new())
+        }
+    }
+}

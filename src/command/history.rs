@@ -1,0 +1,99 @@
+//! `history ...` commands (interval, export, list, delete, purge).
+
+use super::{sub, CmdError, Cursor, Host};
+use crate::measure::history::History;
+
+const SUBS: &[&str] = &["interval", "nstep", "export", "write", "list", "delete", "purge"];
+
+/// Reads an optional `name 's'` before a history quantity.
+pub fn opt_name(cur: &mut Cursor) -> Result<Option<String>, CmdError> {
+    if cur.try_keyword(&["name", "id"]).is_some() {
+        Ok(Some(cur.name("history name")?))
+    } else {
+        Ok(None)
+    }
+}
+
+/// Runs a `history` command.
+pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let s = sub(cur, SUBS)?;
+    match s {
+        "interval" | "nstep" => {
+            let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+            let i = cur.uint("interval")?;
+            cur.finish()?;
+            if i == 0 {
+                return Err(cur.err_word(t, "the interval must be at least 1"));
+            }
+            host.world().histories.interval = i;
+            Ok(String::new())
+        }
+        "export" | "write" => {
+            let mut names = Vec::new();
+            let mut vs = None;
+            let mut file = None;
+            while !cur.at_end() {
+                match cur.try_keyword(&["vs", "file", "truncate", "append"]) {
+                    Some("vs") => vs = Some(cur.name("history name")?),
+                    Some("file") => file = Some(cur.name("file name")?),
+                    Some(_) => {}
+                    None => names.push(cur.name("history name")?),
+                }
+            }
+            let Some(file) = file else {
+                return Err(cur.err_word("", "missing value: expected file 'name.csv'"));
+            };
+            let w = host.world();
+            if names.is_empty() {
+                names = w.histories.list.iter().map(|h| h.name.clone()).collect();
+            }
+            let find = |n: &String| -> Result<&History, CmdError> {
+                w.histories.find(n).map(|i| &w.histories.list[i]).ok_or_else(|| {
+                    let all: Vec<&str> = w.histories.list.iter().map(|h| h.name.as_str()).collect();
+                    cur.err_word(n.clone(), format!("no history of this name (histories: {})", all.join(", ")))
+                })
+            };
+            let hs: Vec<&History> = names.iter().map(find).collect::<Result<_, _>>()?;
+            let vsh = vs.as_ref().map(find).transpose()?;
+            let path = if std::path::Path::new(&file).extension().is_none() { format!("{file}.csv") } else { file.clone() };
+            crate::output::csv::write_histories(&path, &hs, vsh).map_err(|e| cur.err_word(path.clone(), e))?;
+            Ok(format!("wrote {path}"))
+        }
+        "list" => {
+            cur.finish()?;
+            let w = host.world();
+            let mut s = format!("interval {}\n", w.histories.interval);
+            for h in &w.histories.list {
+                s.push_str(&format!("'{}': {:?}, {} samples\n", h.name, h.source, h.values.len()));
+            }
+            Ok(s.trim_end().to_string())
+        }
+        "delete" => {
+            let mut names = Vec::new();
+            while !cur.at_end() {
+                names.push(cur.name("history name")?);
+            }
+            let mut w = host.world();
+            if names.is_empty() {
+                w.histories.list.clear();
+                return Ok(String::new());
+            }
+            for n in &names {
+                if w.histories.find(n).is_none() {
+                    return Err(cur.err_word(n.clone(), "no history of this name"));
+                }
+            }
+            w.histories.list.retain(|h| !names.contains(&h.name));
+            Ok(String::new())
+        }
+        _ => {
+            cur.finish()?;
+            for h in &mut host.world().histories.list {
+                h.steps.clear();
+                h.times.clear();
+                h.values.clear();
+            }
+            Ok(String::new())
+        }
+    }
+}

@@ -1,0 +1,33 @@
+//! `program ...` commands: run files, echo, list plugins.
+
+use super::{sub, CmdError, Cursor, Host};
+
+/// Runs a `program` command.
+pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let s = sub(cur, &["call", "echo", "list", "load"])?;
+    match s {
+        "call" => {
+            let f = cur.name("file name")?;
+            cur.try_keyword(&["suppress"]);
+            cur.finish()?;
+            if !std::path::Path::new(&f).is_file() {
+                return Err(cur.err_word(f, "no such file"));
+            }
+            host.run_file(&f).map_err(|e| CmdError::new(cur.cmd.clone(), f.clone(), e))?;
+            Ok(String::new())
+        }
+        "echo" => {
+            let on = cur.boolean("echo")?;
+            cur.finish()?;
+            host.set_echo(on);
+            Ok(String::new())
+        }
+        "list" => {
+            cur.expect_keyword(&["plugins"])?;
+            cur.finish()?;
+            let p = host.plugins();
+            Ok(if p.is_empty() { "no plugins loaded".to_string() } else { p.join("\n") })
+        }
+        _ => Err(cur.err_word("load", "loading contact-model plugins is not available yet in this version")),
+    }
+}

@@ -1,0 +1,783 @@
+//! The rhai scripting API of DESIGN §4: `mech`, `ball`, `wall`, `contact`,
+//! `measure`, `history`, `command`, `report`, `param`, `vec`, `out`, `table`.
+//!
+//! Objects are small handles (an id) resolved against the shared world on
+//! every access, so they stay valid as storage is re-sorted and report a
+//! clear error once the body is gone. To add an object: define a handle type,
+//! register it in [`build_engine`], and add its global name to
+//! [`BUILTIN_OBJECTS`].
+
+use super::{call_fn, lock_world, Shared};
+use crate::command;
+use crate::contact_models::{find_prop, PropValue};
+use crate::math::Vec2;
+use crate::model::contact::ContactKind;
+use crate::model::World;
+use rhai::{Array, Dynamic, Engine, EvalAltResult, Map, NativeCallContext, FLOAT, INT};
+use std::sync::Arc;
+
+type R<T> = Result<T, Box<EvalAltResult>>;
+
+/// Global object names the resolver provides.
+pub const BUILTIN_OBJECTS: &[&str] = &["mech", "ball", "wall", "contact", "measure", "history", "out", "table"];
+
+/// `mech`: model-level values.
+#[derive(Clone, Copy)]
+pub struct Mech;
+/// `ball`: the ball collection.
+#[derive(Clone, Copy)]
+pub struct BallApi;
+/// `wall`: the wall collection.
+#[derive(Clone, Copy)]
+pub struct WallApi;
+/// `contact`: the contact collection.
+#[derive(Clone, Copy)]
+pub struct ContactApi;
+/// `measure`: measurement circles.
+#[derive(Clone, Copy)]
+pub struct MeasureApi;
+/// `history`: recorded histories.
+#[derive(Clone, Copy)]
+pub struct HistoryApi;
+/// `out`: the run's output folder.
+#[derive(Clone, Copy)]
+pub struct OutApi;
+/// `table`: CSV tables.
+#[derive(Clone, Copy)]
+pub struct TableApi;
+
+/// A ball handle.
+#[derive(Clone, Copy, Debug)]
+pub struct BallRef {
+    /// Ball id.
+    pub id: u64,
+}
+/// A wall handle.
+#[derive(Clone, Copy, Debug)]
+pub struct WallRef {
+    /// Wall id.
+    pub id: u64,
+}
+/// A measurement-circle handle.
+#[derive(Clone, Copy, Debug)]
+pub struct MeasureRef {
+    /// Circle id.
+    pub id: u64,
+}
+/// A contact handle (id plus a storage hint).
+#[derive(Clone, Copy, Debug)]
+pub struct ContactRef {
+    /// Contact id.
+    pub id: u64,
+    hint: usize,
+}
+
+impl ContactRef {
+    /// A handle for a contact id.
+    pub fn new(id: u64) -> ContactRef {
+        ContactRef { id, hint: 0 }
+    }
+    fn index(&mut self, w: &World) -> R<usize> {
+        if w.contacts.list.get(self.hint).is_some_and(|c| c.id == self.id) {
+            return Ok(self.hint);
+        }
+        match w.contacts.index_of_id(self.id) {
+            Some(i) => {
+                self.hint = i;
+                Ok(i)
+            }
+            None => Err(format!("contact {} no longer exists", self.id).into()),
+        }
+    }
+}
+
+/// A number from an INT or FLOAT.
+pub fn to_f64(d: &Dynamic) -> Option<f64> {
+    if let Ok(f) = d.as_float() {
+        return Some(f);
+    }
+    d.as_int().ok().map(|i| i as f64)
+}
+
+fn num(d: &Dynamic, what: &str) -> R<f64> {
+    to_f64(d).ok_or_else(|| format!("{what}: expected a number, got {}", d.type_name()).into())
+}
+
+fn vecv(d: &Dynamic, what: &str) -> R<Vec2> {
+    if let Some(v) = d.clone().try_cast::<Vec2>() {
+        return Ok(v);
+    }
+    if let Some(a) = d.clone().try_cast::<Array>() {
+        if a.len() == 2 {
+            return Ok(Vec2::new(num(&a[0], what)?, num(&a[1], what)?));
+        }
+    }
+    Err(format!("{what}: expected vec(x, y), got {}", d.type_name()).into())
+}
+
+/// Plain rhai values to JSON (for saving globals); None for other types.
+pub fn dynamic_to_json(d: &Dynamic) -> Option<serde_json::Value> {
+    use serde_json::Value as J;
+    if d.is_unit() {
+        return Some(J::Null);
+    }
+    if let Ok(b) = d.as_bool() {
+        return Some(J::Bool(b));
+    }
+    if let Ok(i) = d.as_int() {
+        return Some(J::from(i));
+    }
+    if let Ok(f) = d.as_float() {
+        return serde_json::Number::from_f64(f).map(J::Number);
+    }
+    if let Some(s) = d.clone().try_cast::<rhai::ImmutableString>() {
+        return Some(J::String(s.to_string()));
+    }
+    if let Some(a) = d.clone().try_cast::<Array>() {
+        return a.iter().map(dynamic_to_json).collect::<Option<Vec<_>>>().map(J::Array);
+    }
+    if let Some(m) = d.clone().try_cast::<Map>() {
+        let mut o = serde_json::Map::new();
+        for (k, v) in m {
+            o.insert(k.to_string(), dynamic_to_json(&v)?);
+        }
+        return Some(J::Object(o));
+    }
+    None
+}
+
+/// JSON back to rhai values.
+pub fn json_to_dynamic(j: &serde_json::Value) -> Dynamic {
+    use serde_json::Value as J;
+    match j {
+        J::Null => Dynamic::UNIT,
+        J::Bool(b) => Dynamic::from(*b),
+        J::Number(n) => match n.as_i64() {
+            Some(i) if !n.is_f64() => Dynamic::from(i as INT),
+            _ => Dynamic::from(n.as_f64().unwrap_or(f64::NAN) as FLOAT),
+        },
+        J::String(s) => Dynamic::from(s.clone()),
+        J::Array(a) => Dynamic::from(a.iter().map(json_to_dynamic).collect::<Array>()),
+        J::Object(o) => {
+            let mut m = Map::new();
+            for (k, v) in o {
+                m.insert(k.as_str().into(), json_to_dynamic(v));
+            }
+            Dynamic::from(m)
+        }
+    }
+}
+
+fn ball_index(w: &World, id: u64) -> R<usize> {
+    w.balls.index_of(id).ok_or_else(|| format!("ball {id} does not exist").into())
+}
+
+fn wall_index(w: &World, id: u64) -> R<usize> {
+    w.walls.iter().position(|x| x.id == id).ok_or_else(|| format!("wall {id} does not exist").into())
+}
+
+fn prop_to_dynamic(v: PropValue) -> Dynamic {
+    match v {
+        PropValue::Real(x) => Dynamic::from(x),
+        PropValue::Int(i) => Dynamic::from(i as INT),
+        PropValue::Bool(b) => Dynamic::from(b),
+        PropValue::Vec(v) => Dynamic::from(v),
+    }
+}
+
+/// Builds the engine with the API registered.
+pub fn build_engine(sh: Arc<Shared>) -> Engine {
+    let mut e = Engine::new();
+    e.set_module_resolver(rhai::module_resolvers::DummyModuleResolver::new());
+    e.set_max_operations(super::MAX_OPERATIONS);
+    e.set_max_call_levels(64);
+    e.set_max_expr_depths(128, 128);
+    e.on_progress(|_| {
+        if super::INTERRUPT.load(std::sync::atomic::Ordering::Relaxed) {
+            Some(Dynamic::from("interrupted (Ctrl-C)"))
+        } else {
+            None
+        }
+    });
+    {
+        let sh = sh.clone();
+        #[allow(deprecated)]
+        e.on_var(move |name, _, ctx| {
+            if ctx.scope().contains(name) {
+                return Ok(None);
+            }
+            if let Some(v) = sh.globals.read().ok().and_then(|g| g.get(name).cloned()) {
+                return Ok(Some(v));
+            }
+            Ok(match name {
+                "mech" => Some(Dynamic::from(Mech)),
+                "ball" => Some(Dynamic::from(BallApi)),
+                "wall" => Some(Dynamic::from(WallApi)),
+                "contact" => Some(Dynamic::from(ContactApi)),
+                "measure" => Some(Dynamic::from(MeasureApi)),
+                "history" => Some(Dynamic::from(HistoryApi)),
+                "out" => Some(Dynamic::from(OutApi)),
+                "table" => Some(Dynamic::from(TableApi)),
+                _ => None,
+            })
+        });
+    }
+    // Globals, command lines, @name.
+    {
+        let sh = sh.clone();
+        e.register_fn("__gdef", move |name: &str| {
+            if let Ok(mut g) = sh.globals.write() {
+                g.insert(name.to_string(), Dynamic::UNIT.into_shared());
+            }
+        });
+    }
+    {
+        let sh = sh.clone();
+        e.register_fn("__at", move |ctx: NativeCallContext, name: &str| -> R<Dynamic> {
+            if let Some(v) = sh.globals.read().ok().and_then(|g| g.get(name).cloned()) {
+                return Ok(v.flatten_clone());
+            }
+            if super::fn_exists(&sh, name) {
+                return call_fn(ctx.engine(), &sh, name, vec![]).map_err(|e| e.into());
+            }
+            Err(format!("@{name}: no variable or zero-argument function of this name").into())
+        });
+    }
+    for fname in ["__cmd", "command"] {
+        let sh = sh.clone();
+        e.register_fn(fname, move |ctx: NativeCallContext, line: &str| -> R<()> {
+            use std::sync::atomic::Ordering;
+            if sh.echo.load(Ordering::Relaxed) {
+                println!("rpfc> {line}");
+            }
+            let mut host = super::CmdHost { engine: ctx.engine(), shared: &sh };
+            match command::execute(&mut host, line) {
+                Ok(out) => {
+                    if !out.is_empty() && !sh.quiet.load(Ordering::Relaxed) && is_listing(line) {
+                        println!("{out}");
+                    }
+                    Ok(())
+                }
+                Err(err) => Err(err.to_string().into()),
+            }
+        });
+    }
+    // vec
+    e.register_type_with_name::<Vec2>("vec")
+        .register_fn("vec", |x: FLOAT, y: FLOAT| Vec2::new(x, y))
+        .register_fn("vec", |x: INT, y: INT| Vec2::new(x as f64, y as f64))
+        .register_fn("vec", |x: INT, y: FLOAT| Vec2::new(x as f64, y))
+        .register_fn("vec", |x: FLOAT, y: INT| Vec2::new(x, y as f64))
+        .register_get_set("x", |v: &mut Vec2| v.x, |v: &mut Vec2, x: FLOAT| v.x = x)
+        .register_get_set("y", |v: &mut Vec2| v.y, |v: &mut Vec2, y: FLOAT| v.y = y)
+        .register_fn("+", |a: Vec2, b: Vec2| a + b)
+        .register_fn("-", |a: Vec2, b: Vec2| a - b)
+        .register_fn("-", |a: Vec2| -a)
+        .register_fn("*", |a: Vec2, s: FLOAT| a * s)
+        .register_fn("*", |s: FLOAT, a: Vec2| a * s)
+        .register_fn("*", |a: Vec2, s: INT| a * s as f64)
+        .register_fn("*", |s: INT, a: Vec2| a * s as f64)
+        .register_fn("/", |a: Vec2, s: FLOAT| a / s)
+        .register_fn("==", |a: Vec2, b: Vec2| a == b)
+        .register_fn("dot", |a: Vec2, b: Vec2| a.dot(b))
+        .register_fn("length", |a: &mut Vec2| a.length())
+        .register_fn("to_string", |a: &mut Vec2| format!("({:?},{:?})", a.x, a.y))
+        .register_fn("to_debug", |a: &mut Vec2| format!("vec({:?}, {:?})", a.x, a.y));
+    register_mech(&mut e, &sh);
+    register_balls(&mut e, &sh);
+    register_walls(&mut e, &sh);
+    register_contacts(&mut e, &sh);
+    register_misc(&mut e, &sh);
+    e
+}
+
+/// Commands whose output is printed inside scripts (listings and help);
+/// others stay quiet in scripts.
+fn is_listing(line: &str) -> bool {
+    let l = line.to_ascii_lowercase();
+    l.split_whitespace().any(|w| w == "list" || w == "help") || l.trim_start().starts_with("help")
+}
+
+fn register_mech(e: &mut Engine, sh: &Arc<Shared>) {
+    e.register_type_with_name::<Mech>("Mech");
+    let get = |e: &mut Engine, name: &str, f: fn(&World) -> f64, sh: &Arc<Shared>| {
+        let sh = sh.clone();
+        e.register_get(name, move |_: &mut Mech| f(&lock_world(&sh)));
+    };
+    get(e, "age", |w| w.time, sh);
+    get(e, "time", |w| w.time, sh);
+    get(e, "timestep", |w| w.dt, sh);
+    get(e, "ratio_average", |w| w.ratios.average, sh);
+    get(e, "ratio_maximum", |w| w.ratios.maximum, sh);
+    get(e, "ratio_local", |w| w.ratios.local, sh);
+    get(e, "ratio", |w| w.ratios.average, sh);
+    get(e, "energy_kinetic", |w| w.kinetic_energy(), sh);
+    {
+        let sh = sh.clone();
+        e.register_get("step", move |_: &mut Mech| lock_world(&sh).step as INT);
+    }
+    {
+        let sh = sh.clone();
+        e.register_fn("energy", move |_: &mut Mech, name: &str| -> R<f64> {
+            lock_world(&sh).energy_by_name(name).ok_or_else(|| format!("mech.energy: unknown energy '{name}'").into())
+        });
+    }
+    {
+        let sh = sh.clone();
+        e.register_get("state_hash", move |_: &mut Mech| format!("{:016x}", lock_world(&sh).state_hash()));
+    }
+}
+
+macro_rules! ball_get {
+    ($e:expr, $sh:expr, $name:expr, |$w:ident, $i:ident| $body:expr) => {{
+        let sh = $sh.clone();
+        $e.register_get($name, move |b: &mut BallRef| -> R<Dynamic> {
+            let $w = lock_world(&sh);
+            let $i = ball_index(&$w, b.id)?;
+            Ok(Dynamic::from($body))
+        });
+    }};
+}
+
+macro_rules! ball_set {
+    ($e:expr, $sh:expr, $name:expr, |$w:ident, $i:ident, $v:ident| $body:expr) => {{
+        let sh = $sh.clone();
+        $e.register_set($name, move |b: &mut BallRef, $v: Dynamic| -> R<()> {
+            let mut $w = lock_world(&sh);
+            let $i = ball_index(&$w, b.id)?;
+            $body;
+            Ok(())
+        });
+    }};
+}
+
+fn register_balls(e: &mut Engine, sh: &Arc<Shared>) {
+    e.register_type_with_name::<BallApi>("BallApi");
+    e.register_type_with_name::<BallRef>("Ball");
+    {
+        let sh = sh.clone();
+        e.register_fn("num", move |_: &mut BallApi| lock_world(&sh).balls.len() as INT);
+    }
+    {
+        let sh = sh.clone();
+        e.register_fn("list", move |_: &mut BallApi| -> Array {
+            lock_world(&sh).balls.id.iter().map(|&id| Dynamic::from(BallRef { id })).collect()
+        });
+    }
+    {
+        let sh = sh.clone();
+        e.register_fn("find", move |_: &mut BallApi, id: INT| -> Dynamic {
+            let w = lock_world(&sh);
+            if id > 0 && w.balls.index_of(id as u64).is_some() {
+                Dynamic::from(BallRef { id: id as u64 })
+            } else {
+                Dynamic::UNIT
+            }
+        });
+    }
+    {
+        let sh = sh.clone();
+        let near = move |x: f64, y: f64| -> Dynamic {
+            let w = lock_world(&sh);
+            let p = Vec2::new(x, y);
+            let mut best: Option<(f64, u64)> = None;
+            for i in 0..w.balls.len() {
+                let d = match &w.domain {
+                    Some(dm) => dm.delta(p, w.balls.pos[i]).length(),
+                    None => (w.balls.pos[i] - p).length(),
+                } - w.balls.radius[i];
+                if best.is_none_or(|(bd, _)| d < bd) {
+                    best = Some((d, w.balls.id[i]));
+                }
+            }
+            best.map(|(_, id)| Dynamic::from(BallRef { id })).unwrap_or(Dynamic::UNIT)
+        };
+        let n2 = near.clone();
+        e.register_fn("near", move |_: &mut BallApi, x: Dynamic, y: Dynamic| -> R<Dynamic> {
+            Ok(n2(num(&x, "ball.near")?, num(&y, "ball.near")?))
+        });
+        e.register_fn("near", move |_: &mut BallApi, v: Vec2| -> Dynamic { near(v.x, v.y) });
+    }
+    e.register_get("id", |b: &mut BallRef| b.id as INT);
+    ball_get!(e, sh, "pos", |w, i| w.balls.pos[i]);
+    ball_get!(e, sh, "pos_x", |w, i| w.balls.pos[i].x);
+    ball_get!(e, sh, "pos_y", |w, i| w.balls.pos[i].y);
+    ball_get!(e, sh, "vel", |w, i| w.balls.vel[i]);
+    ball_get!(e, sh, "vel_x", |w, i| w.balls.vel[i].x);
+    ball_get!(e, sh, "vel_y", |w, i| w.balls.vel[i].y);
+    ball_get!(e, sh, "spin", |w, i| w.balls.spin[i]);
+    ball_get!(e, sh, "radius", |w, i| w.balls.radius[i]);
+    ball_get!(e, sh, "mass", |w, i| w.balls.mass(i));
+    ball_get!(e, sh, "density", |w, i| w.balls.density[i]);
+    ball_get!(e, sh, "damp", |w, i| w.balls.damp[i]);
+    ball_get!(e, sh, "force_unbal", |w, i| w.balls.force_unbal[i]);
+    ball_get!(e, sh, "force_contact", |w, i| w.balls.force_contact[i]);
+    ball_get!(e, sh, "force_app", |w, i| w.balls.force_app[i]);
+    ball_get!(e, sh, "disp", |w, i| w.balls.disp[i]);
+    ball_get!(e, sh, "rotation", |w, i| w.balls.rotation[i]);
+    ball_get!(e, sh, "group", |w, i| w.balls.group_name(i).to_string());
+    ball_get!(e, sh, "fixed", |w, i| w.balls.fixed[i] as INT);
+    ball_set!(e, sh, "pos", |w, i, v| {
+        w.balls.pos[i] = vecv(&v, "b.pos")?;
+        w.dirty = true
+    });
+    ball_set!(e, sh, "vel", |w, i, v| w.balls.vel[i] = vecv(&v, "b.vel")?);
+    ball_set!(e, sh, "spin", |w, i, v| w.balls.spin[i] = num(&v, "b.spin")?);
+    ball_set!(e, sh, "force_app", |w, i, v| w.balls.force_app[i] = vecv(&v, "b.force_app")?);
+    ball_set!(e, sh, "radius", |w, i, v| {
+        let r = num(&v, "b.radius")?;
+        if !(r > 0.0 && r.is_finite()) {
+            return Err(format!("b.radius: must be positive, got {r}").into());
+        }
+        w.balls.radius[i] = r;
+        w.dirty = true
+    });
+    ball_set!(e, sh, "density", |w, i, v| {
+        let d = num(&v, "b.density")?;
+        if !(d > 0.0 && d.is_finite()) {
+            return Err(format!("b.density: must be positive, got {d}").into());
+        }
+        w.balls.density[i] = d
+    });
+    ball_set!(e, sh, "damp", |w, i, v| {
+        let d = num(&v, "b.damp")?;
+        if !(d >= 0.0 && d.is_finite()) {
+            return Err(format!("b.damp: must be zero or positive, got {d}").into());
+        }
+        w.balls.damp[i] = d
+    });
+    ball_set!(e, sh, "group", |w, i, v| {
+        let g = v.into_string().map_err(|t| format!("b.group: expected a string, got {t}"))?;
+        w.balls.set_group(i, &g, "Default")
+    });
+    {
+        let sh = sh.clone();
+        e.register_fn("contacts", move |b: &mut BallRef| -> R<Array> {
+            let w = lock_world(&sh);
+            let i = ball_index(&w, b.id)? as u32;
+            Ok(w.contacts
+                .list
+                .iter()
+                .enumerate()
+                .filter(|(_, c)| c.e1 == i || (c.kind == ContactKind::BallBall && c.e2 == i))
+                .map(|(k, c)| Dynamic::from(ContactRef { id: c.id, hint: k }))
+                .collect())
+        });
+    }
+    e.register_fn("to_string", |b: &mut BallRef| format!("ball {}", b.id));
+    e.register_fn("==", |a: BallRef, b: BallRef| a.id == b.id);
+}
+
+fn register_walls(e: &mut Engine, sh: &Arc<Shared>) {
+    e.register_type_with_name::<WallApi>("WallApi");
+    e.register_type_with_name::<WallRef>("Wall");
+    {
+        let sh = sh.clone();
+        e.register_fn("num", move |_: &mut WallApi| lock_world(&sh).walls.len() as INT);
+    }
+    {
+        let sh = sh.clone();
+        e.register_fn("list", move |_: &mut WallApi| -> Array {
+            lock_world(&sh).walls.iter().map(|w| Dynamic::from(WallRef { id: w.id })).collect()
+        });
+    }
+    {
+        let sh = sh.clone();
+        e.register_fn("find", move |_: &mut WallApi, id: INT| -> Dynamic {
+            let w = lock_world(&sh);
+            if w.walls.iter().any(|x| id > 0 && x.id == id as u64) {
+                Dynamic::from(WallRef { id: id as u64 })
+            } else {
+                Dynamic::UNIT
+            }
+        });
+    }
+    {
+        let sh = sh.clone();
+        e.register_fn("find", move |_: &mut WallApi, name: &str| -> Dynamic {
+            let w = lock_world(&sh);
+            w.walls.iter().find(|x| x.name == name).map(|x| Dynamic::from(WallRef { id: x.id })).unwrap_or(Dynamic::UNIT)
+        });
+    }
+    e.register_get("id", |w: &mut WallRef| w.id as INT);
+    let getters: [(&str, fn(&crate::model::wall::Wall) -> Dynamic); 6] = [
+        ("name", |w| Dynamic::from(w.name.clone())),
+        ("pos", |w| Dynamic::from(w.centroid())),
+        ("vel", |w| Dynamic::from(w.vel)),
+        ("force_contact", |w| Dynamic::from(w.force_contact)),
+        ("disp", |w| Dynamic::from(w.disp)),
+        ("spin", |w| Dynamic::from(w.spin)),
+    ];
+    for (name, f) in getters {
+        let sh = sh.clone();
+        e.register_get(name, move |r: &mut WallRef| -> R<Dynamic> {
+            let w = lock_world(&sh);
+            let k = wall_index(&w, r.id)?;
+            Ok(f(&w.walls[k]))
+        });
+    }
+    {
+        let sh = sh.clone();
+        e.register_set("vel", move |r: &mut WallRef, v: Dynamic| -> R<()> {
+            let mut w = lock_world(&sh);
+            let k = wall_index(&w, r.id)?;
+            w.walls[k].vel = vecv(&v, "w.vel")?;
+            Ok(())
+        });
+    }
+    {
+        let sh = sh.clone();
+        e.register_set("pos", move |r: &mut WallRef, v: Dynamic| -> R<()> {
+            let mut w = lock_world(&sh);
+            let k = wall_index(&w, r.id)?;
+            let p = vecv(&v, "w.pos")?;
+            let wl = &mut w.walls[k];
+            let d = p - wl.centroid();
+            for x in &mut wl.vertices {
+                *x += d;
+            }
+            if let Some(c) = &mut wl.rot_center {
+                *c += d;
+            }
+            w.dirty = true;
+            Ok(())
+        });
+    }
+    {
+        let sh = sh.clone();
+        e.register_fn("contacts", move |r: &mut WallRef| -> R<Array> {
+            let w = lock_world(&sh);
+            let k = wall_index(&w, r.id)? as u32;
+            Ok(w.contacts
+                .list
+                .iter()
+                .enumerate()
+                .filter(|(_, c)| c.kind == ContactKind::BallFacet && c.e2 == k)
+                .map(|(i, c)| Dynamic::from(ContactRef { id: c.id, hint: i }))
+                .collect())
+        });
+    }
+    e.register_fn("to_string", |w: &mut WallRef| format!("wall {}", w.id));
+}
+
+fn register_contacts(e: &mut Engine, sh: &Arc<Shared>) {
+    e.register_type_with_name::<ContactApi>("ContactApi");
+    e.register_type_with_name::<ContactRef>("Contact");
+    {
+        let sh = sh.clone();
+        e.register_fn("num", move |_: &mut ContactApi| lock_world(&sh).contacts.len() as INT);
+    }
+    {
+        let sh = sh.clone();
+        e.register_fn("num_active", move |_: &mut ContactApi| lock_world(&sh).contacts.list.iter().filter(|c| c.active).count() as INT);
+    }
+    {
+        let sh = sh.clone();
+        e.register_fn("list", move |_: &mut ContactApi| -> Array {
+            lock_world(&sh).contacts.list.iter().enumerate().map(|(i, c)| Dynamic::from(ContactRef { id: c.id, hint: i })).collect()
+        });
+    }
+    {
+        let sh = sh.clone();
+        e.register_fn("list", move |_: &mut ContactApi, kind: &str| -> R<Array> {
+            let k = ContactKind::parse(kind);
+            let known = ["ball-ball", "ball-facet", "ball-pebble", "pebble-pebble", "pebble-facet"];
+            if k.is_none() && !known.contains(&kind) {
+                return Err(format!("contact.list: unknown contact type '{kind}' (ball-ball, ball-facet, ...)").into());
+            }
+            Ok(lock_world(&sh)
+                .contacts
+                .list
+                .iter()
+                .enumerate()
+                .filter(|(_, c)| Some(c.kind) == k)
+                .map(|(i, c)| Dynamic::from(ContactRef { id: c.id, hint: i }))
+                .collect())
+        });
+    }
+    type G = fn(&World, usize) -> Dynamic;
+    let getters: [(&str, G); 12] = [
+        ("id1", |w, i| Dynamic::from(w.balls.id[w.contacts.list[i].e1 as usize] as INT)),
+        ("id2", |w, i| {
+            let c = &w.contacts.list[i];
+            Dynamic::from(match c.kind {
+                ContactKind::BallBall => w.balls.id[c.e2 as usize],
+                ContactKind::BallFacet => w.walls[c.e2 as usize].id,
+            } as INT)
+        }),
+        ("kind", |w, i| Dynamic::from(w.contacts.list[i].kind.name().to_string())),
+        ("model", |w, i| Dynamic::from(w.registry.get(w.contacts.list[i].model as usize).get().name().to_string())),
+        ("gap", |w, i| Dynamic::from(w.contacts.list[i].gap)),
+        ("normal", |w, i| Dynamic::from(w.contacts.list[i].normal)),
+        ("pos", |w, i| Dynamic::from(w.contacts.list[i].point)),
+        ("force", |w, i| Dynamic::from(w.contacts.list[i].force)),
+        ("force_normal", |w, i| Dynamic::from(w.contacts.list[i].fn_)),
+        ("force_shear", |w, i| Dynamic::from(w.contacts.list[i].fs)),
+        ("active", |w, i| Dynamic::from(w.contacts.list[i].active)),
+        ("moment", |w, i| Dynamic::from(w.contacts.list[i].moment)),
+    ];
+    e.register_get("id", |c: &mut ContactRef| c.id as INT);
+    for (name, f) in getters {
+        let sh = sh.clone();
+        e.register_get(name, move |c: &mut ContactRef| -> R<Dynamic> {
+            let w = lock_world(&sh);
+            let i = c.index(&w)?;
+            Ok(f(&w, i))
+        });
+    }
+    {
+        let sh = sh.clone();
+        e.register_fn("prop", move |c: &mut ContactRef, name: &str| -> R<Dynamic> {
+            let w = lock_world(&sh);
+            let i = c.index(&w)?;
+            let m = w.registry.get(w.contacts.list[i].model as usize).get();
+            let pi = find_prop(m.props(), name).ok_or_else(|| format!("c.prop: model {} has no property '{name}'", m.name()))?;
+            Ok(prop_to_dynamic(m.get_prop(w.contacts.row(i), pi)))
+        });
+    }
+    {
+        let sh = sh.clone();
+        e.register_fn("set_prop", move |c: &mut ContactRef, name: &str, v: Dynamic| -> R<()> {
+            let mut w = lock_world(&sh);
+            let i = c.index(&w)?;
+            let m = w.registry.get(w.contacts.list[i].model as usize).clone();
+            let m = m.get();
+            let pi = find_prop(m.props(), name).ok_or_else(|| format!("c.set_prop: model {} has no property '{name}'", m.name()))?;
+            let pv = if let Some(vv) = v.clone().try_cast::<Vec2>() {
+                PropValue::Vec(vv)
+            } else if let Ok(b) = v.as_bool() {
+                PropValue::Bool(b)
+            } else {
+                PropValue::Real(num(&v, "c.set_prop")?)
+            };
+            let mut row = w.contacts.row(i).to_vec();
+            m.set_prop(&mut row, pi, &pv).map_err(|e| format!("c.set_prop: {e}"))?;
+            w.contacts.row_mut(i).copy_from_slice(&row);
+            if pi < 64 {
+                w.contacts.list[i].inherit &= !(1 << pi);
+            }
+            Ok(())
+        });
+    }
+    e.register_fn("to_string", |c: &mut ContactRef| format!("contact {}", c.id));
+}
+
+fn register_misc(e: &mut Engine, sh: &Arc<Shared>) {
+    // measure
+    e.register_type_with_name::<MeasureApi>("MeasureApi");
+    e.register_type_with_name::<MeasureRef>("Measure");
+    {
+        let sh = sh.clone();
+        e.register_fn("find", move |_: &mut MeasureApi, id: INT| -> Dynamic {
+            let w = lock_world(&sh);
+            if w.measures.iter().any(|m| id > 0 && m.id == id as u64) {
+                Dynamic::from(MeasureRef { id: id as u64 })
+            } else {
+                Dynamic::UNIT
+            }
+        });
+    }
+    for q in crate::measure::QUANTITIES {
+        let sh = sh.clone();
+        let prop = q.replace('-', "_");
+        let q = q.to_string();
+        e.register_get(&prop, move |m: &mut MeasureRef| -> R<f64> {
+            let w = lock_world(&sh);
+            let ms = w.measures.iter().find(|x| x.id == m.id).ok_or_else(|| format!("measure {} does not exist", m.id))?;
+            ms.quantity(&w, &q).ok_or_else(|| format!("unknown quantity {q}").into())
+        });
+    }
+    e.register_get("id", |m: &mut MeasureRef| m.id as INT);
+    // history
+    e.register_type_with_name::<HistoryApi>("HistoryApi");
+    {
+        let sh = sh.clone();
+        e.register_fn("get", move |_: &mut HistoryApi, name: &str| -> R<Array> {
+            let w = lock_world(&sh);
+            let h = w.histories.find(name).map(|i| &w.histories.list[i]).ok_or_else(|| format!("history.get: no history '{name}'"))?;
+            Ok(h.steps
+                .iter()
+                .zip(&h.values)
+                .map(|(s, v)| Dynamic::from(vec![Dynamic::from(*s as INT), Dynamic::from(*v)]))
+                .collect())
+        });
+    }
+    {
+        let sh = sh.clone();
+        e.register_fn("values", move |_: &mut HistoryApi, name: &str| -> R<Array> {
+            let w = lock_world(&sh);
+            let h = w.histories.find(name).map(|i| &w.histories.list[i]).ok_or_else(|| format!("history.values: no history '{name}'"))?;
+            Ok(h.values.iter().map(|v| Dynamic::from(*v)).collect())
+        });
+    }
+    {
+        let sh = sh.clone();
+        e.register_fn("times", move |_: &mut HistoryApi, name: &str| -> R<Array> {
+            let w = lock_world(&sh);
+            let h = w.histories.find(name).map(|i| &w.histories.list[i]).ok_or_else(|| format!("history.times: no history '{name}'"))?;
+            Ok(h.times.iter().map(|v| Dynamic::from(*v)).collect())
+        });
+    }
+    // report, param
+    {
+        let sh = sh.clone();
+        e.register_fn("report", move |name: &str, v: Dynamic| {
+            let s = v.to_string();
+            if !sh.quiet.load(std::sync::atomic::Ordering::Relaxed) {
+                println!("report: {name} = {s}");
+            }
+            if let Ok(mut r) = sh.reports.lock() {
+                r.push((name.to_string(), s));
+            }
+        });
+    }
+    {
+        let sh = sh.clone();
+        e.register_fn("param", move |name: &str, default: Dynamic| -> R<Dynamic> {
+            let Some(v) = sh.params.get(name) else { return Ok(default) };
+            if default.is_int() {
+                return v.parse::<INT>().map(Dynamic::from).map_err(|_| format!("param {name}: '{v}' is not an integer").into());
+            }
+            if default.is_float() {
+                return v.parse::<FLOAT>().map(Dynamic::from).map_err(|_| format!("param {name}: '{v}' is not a number").into());
+            }
+            if default.is_bool() {
+                return match v.as_str() {
+                    "true" | "on" | "1" => Ok(Dynamic::from(true)),
+                    "false" | "off" | "0" => Ok(Dynamic::from(false)),
+                    _ => Err(format!("param {name}: '{v}' is not true/false").into()),
+                };
+            }
+            Ok(Dynamic::from(v.clone()))
+        });
+    }
+    // out, table
+    e.register_type_with_name::<OutApi>("OutApi");
+    {
+        let sh = sh.clone();
+        e.register_fn("dir", move |_: &mut OutApi| -> R<String> {
+            std::fs::create_dir_all(&sh.out_dir).map_err(|e| format!("out.dir: cannot create {}: {e}", sh.out_dir.display()))?;
+            Ok(sh.out_dir.display().to_string())
+        });
+    }
+    e.register_type_with_name::<TableApi>("TableApi");
+    {
+        let sh = sh.clone();
+        e.register_fn("write", move |_: &mut TableApi, file: &str, header: Array, rows: Array| -> R<String> {
+            let rel = std::path::Path::new(file);
+            if rel.is_absolute() || rel.components().any(|c| matches!(c, std::path::Component::ParentDir)) {
+                return Err(format!("table.write: '{file}' must be a relative path inside out.dir()").into());
+            }
+            std::fs::create_dir_all(&sh.out_dir).map_err(|e| format!("table.write: cannot create {}: {e}", sh.out_dir.display()))?;
+            let path = sh.out_dir.join(rel);
+            let header: Vec<String> = header.iter().map(|h| h.to_string()).collect();
+            let mut out = Vec::with_capacity(rows.len());
+            for r in rows {
+                let r = r.try_cast::<Array>().ok_or("table.write: each row must be an array")?;
+                out.push(r.iter().map(|c| c.to_string()).collect());
+            }
+            crate::output::csv::write_table(&path, &header, &out).map_err(|e| format!("table.write: {e}"))?;
+            Ok(path.display().to_string())
+        });
+    }
+}

@@ -1,0 +1,400 @@
+//! The rhai engine: runs `.rhai` scripts, command files and shell input, and
+//! gives commands what they need from the script side ([`crate::command::Host`]).
+//!
+//! Every piece of input goes through [`preprocess`] and is then evaluated by
+//! one [`rhai::Engine`]. Command lines become calls of the native `__cmd`,
+//! which parses and executes them against the shared [`World`]. rhai
+//! functions defined anywhere (a script, a called file, the shell) are kept
+//! in one library AST so callbacks, `@f` and `fish history` find them.
+//! Top-level variables are host-held globals (see [`preprocess`]), which is
+//! how functions see them, as FISH functions see FISH globals.
+//!
+//! The scripting API (DESIGN §4) is registered in [`api`]; add an object by
+//! registering its type there and naming it in [`api::BUILTIN_OBJECTS`].
+
+pub mod api;
+pub mod preprocess;
+
+use crate::command::{self, CmdError, Host};
+use crate::model::World;
+use rhai::{CallFnOptions, Dynamic, Engine, EvalAltResult, Position, Scope, AST};
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex, MutexGuard, RwLock};
+
+/// Set by Ctrl-C; polled by the cycle loop and by rhai's progress hook.
+pub static INTERRUPT: AtomicBool = AtomicBool::new(false);
+
+/// Default rhai operation limit for one evaluation (runaway scripts).
+pub const MAX_OPERATIONS: u64 = 20_000_000_000;
+
+/// State shared by the engine's native functions.
+pub struct Shared {
+    /// The model.
+    pub world: Mutex<World>,
+    /// All rhai functions defined so far.
+    pub lib: RwLock<AST>,
+    /// Host-held globals (top-level variables).
+    pub globals: RwLock<BTreeMap<String, Dynamic>>,
+    /// Values given with `--set name=value`.
+    pub params: BTreeMap<String, String>,
+    /// Output folder (created on first use).
+    pub out_dir: PathBuf,
+    /// Echo command lines.
+    pub echo: AtomicBool,
+    /// Print command output.
+    pub quiet: AtomicBool,
+    /// Show a progress bar.
+    pub progress: AtomicBool,
+    /// Results recorded with `report(name, value)`.
+    pub reports: Mutex<Vec<(String, String)>>,
+    bar: Mutex<Option<indicatif::ProgressBar>>,
+}
+
+/// A script error with its place.
+#[derive(Debug, Clone)]
+pub struct ScriptError {
+    /// Source name (file or `-e`).
+    pub source: String,
+    /// Line (1-based, 0 = unknown).
+    pub line: usize,
+    /// Column (1-based, 0 = unknown).
+    pub col: usize,
+    /// Message.
+    pub msg: String,
+    /// The offending source line.
+    pub text: String,
+}
+
+impl std::fmt::Display for ScriptError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.line == 0 {
+            return write!(f, "{}: error: {}", self.source, self.msg);
+        }
+        write!(f, "{}:{}:{}: error: {}", self.source, self.line, self.col, self.msg)?;
+        if !self.text.is_empty() {
+            write!(f, "\n  {}\n  {}^", self.text, " ".repeat(self.col.saturating_sub(1)))?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for ScriptError {}
+
+/// A scripting session: the engine and the shared model.
+pub struct Session {
+    /// The engine.
+    pub engine: Engine,
+    /// Shared state.
+    pub shared: Arc<Shared>,
+}
+
+/// Options of a session.
+#[derive(Clone, Debug, Default)]
+pub struct Options {
+    /// `--set name=value` pairs.
+    pub params: BTreeMap<String, String>,
+    /// Output folder.
+    pub out_dir: Option<PathBuf>,
+    /// Show progress bars.
+    pub progress: bool,
+    /// Suppress command output.
+    pub quiet: bool,
+}
+
+impl Session {
+    /// A new session with an empty model.
+    pub fn new(opts: Options) -> Session {
+        let shared = Arc::new(Shared {
+            world: Mutex::new(World::new()),
+            lib: RwLock::new(AST::empty()),
+            globals: RwLock::new(BTreeMap::new()),
+            params: opts.params,
+            out_dir: opts.out_dir.unwrap_or_else(|| PathBuf::from("out")),
+            echo: AtomicBool::new(false),
+            quiet: AtomicBool::new(opts.quiet),
+            progress: AtomicBool::new(opts.progress),
+            reports: Mutex::new(Vec::new()),
+            bar: Mutex::new(None),
+        });
+        let engine = api::build_engine(shared.clone());
+        Session { engine, shared }
+    }
+
+    /// The model, locked.
+    pub fn world(&self) -> MutexGuard<'_, World> {
+        lock_world(&self.shared)
+    }
+
+    /// Runs rhai/command source. `name` is used in error messages.
+    pub fn run_source(&self, src: &str, name: &str, all_commands: bool) -> Result<(), ScriptError> {
+        run_source(&self.engine, &self.shared, src, name, all_commands)
+    }
+
+    /// Runs a file: `.rhai` as a script, anything else as a command file.
+    pub fn run_file(&self, path: &str) -> Result<(), ScriptError> {
+        run_file(&self.engine, &self.shared, path)
+    }
+
+    /// Runs one command line directly (no rhai substitution).
+    pub fn command(&self, line: &str) -> Result<String, CmdError> {
+        let mut h = CmdHost { engine: &self.engine, shared: &self.shared };
+        command::execute(&mut h, line)
+    }
+
+    /// Whether `src` is an unfinished rhai input (for the shell's multi-line mode).
+    pub fn is_incomplete(&self, src: &str) -> bool {
+        let t = src.trim_end();
+        if t.ends_with("...") || t.ends_with('&') {
+            return true;
+        }
+        let Ok(pre) = preprocess::preprocess(src, false) else { return false };
+        match self.engine.compile(&pre) {
+            Ok(_) => false,
+            Err(e) => {
+                let lines = pre.lines().count();
+                matches!(e.err_type(), rhai::ParseErrorType::UnexpectedEOF)
+                    || e.position().line().is_none_or(|l| l > lines)
+                    || matches!(e.err_type(), rhai::ParseErrorType::MissingToken(..)) && e.position().line() == Some(lines) && {
+                        let open = pre.matches('{').count() + pre.matches('(').count() + pre.matches('[').count();
+                        let close = pre.matches('}').count() + pre.matches(')').count() + pre.matches(']').count();
+                        open > close
+                    }
+            }
+        }
+    }
+
+    /// Value of a global, for tests and tools.
+    pub fn global(&self, name: &str) -> Option<Dynamic> {
+        self.shared.globals.read().ok()?.get(name).map(|d| d.flatten_clone())
+    }
+
+    /// Evaluates an expression (e.g. `ball.num()`).
+    pub fn eval(&self, expr: &str) -> Result<Dynamic, ScriptError> {
+        let ast = lib_clone(&self.shared);
+        let compiled = self.engine.compile_expression(expr).map_err(|e| ScriptError {
+            source: "expression".into(),
+            line: 0,
+            col: 0,
+            msg: e.to_string(),
+            text: String::new(),
+        })?;
+        let full = ast.merge(&compiled);
+        self.engine.eval_ast::<Dynamic>(&full).map_err(|e| ScriptError {
+            source: "expression".into(),
+            line: 0,
+            col: 0,
+            msg: clean_msg(&e),
+            text: String::new(),
+        })
+    }
+
+    /// Results recorded with `report(name, value)`.
+    pub fn reports(&self) -> Vec<(String, String)> {
+        self.shared.reports.lock().map(|r| r.clone()).unwrap_or_default()
+    }
+}
+
+/// Locks the world, recovering from a poisoned lock (a panic elsewhere must
+/// not take the shell down).
+pub fn lock_world(sh: &Shared) -> MutexGuard<'_, World> {
+    sh.world.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+fn lib_clone(sh: &Shared) -> AST {
+    sh.lib.read().map(|a| a.clone()).unwrap_or_else(|p| p.into_inner().clone())
+}
+
+/// The message of a rhai error without its position suffix.
+pub fn clean_msg(e: &EvalAltResult) -> String {
+    match e {
+        EvalAltResult::ErrorRuntime(d, _) => d.to_string(),
+        EvalAltResult::ErrorInFunctionCall(f, _, inner, _) if f == "__cmd" => clean_msg(inner),
+        EvalAltResult::ErrorInFunctionCall(f, src, inner, _) if !f.starts_with("__") => {
+            let p = inner.position();
+            let at = if p.is_none() { String::new() } else { format!(" at line {}", p.line().unwrap_or(0)) };
+            let src = if src.is_empty() { String::new() } else { format!(" ({src})") };
+            format!("in function '{f}'{src}{at}: {}", clean_msg(inner))
+        }
+        EvalAltResult::ErrorTerminated(..) => "interrupted (Ctrl-C)".into(),
+        other => {
+            let s = other.to_string();
+            match s.rfind(" (line ") {
+                Some(i) if s.ends_with(')') => s[..i].to_string(),
+                _ => s,
+            }
+        }
+    }
+}
+
+fn position_of(e: &EvalAltResult) -> Position {
+    match e {
+        EvalAltResult::ErrorInFunctionCall(f, _, _, pos) if f == "__cmd" => *pos,
+        other => other.position(),
+    }
+}
+
+/// Preprocesses, compiles and runs source in the session.
+pub fn run_source(engine: &Engine, sh: &Shared, src: &str, name: &str, all_commands: bool) -> Result<(), ScriptError> {
+    let lines: Vec<&str> = src.lines().collect();
+    let mk = |line: usize, col: usize, msg: String| ScriptError {
+        source: name.to_string(),
+        line,
+        col,
+        msg,
+        text: lines.get(line.wrapping_sub(1)).map(|s| s.to_string()).unwrap_or_default(),
+    };
+    let pre = preprocess::preprocess(src, all_commands).map_err(|e| mk(e.line, e.col, e.msg))?;
+    let ast = engine.compile(&pre).map_err(|e| {
+        let p = e.position();
+        mk(p.line().unwrap_or(0), p.position().unwrap_or(0), e.err_type().to_string())
+    })?;
+    {
+        let mut lib = sh.lib.write().unwrap_or_else(|p| p.into_inner());
+        let funcs = ast.clone_functions_only();
+        let merged = lib.merge(&funcs);
+        *lib = merged;
+    }
+    let full = lib_clone(sh).merge(&ast);
+    let mut scope = Scope::new();
+    let res = engine.run_ast_with_scope(&mut scope, &full);
+    if let Ok(mut bar) = sh.bar.lock() {
+        if let Some(b) = bar.take() {
+            b.finish_and_clear();
+        }
+    }
+    res.map_err(|e| {
+        let p = position_of(&e);
+        let col = p.position().unwrap_or(0);
+        let line = p.line().unwrap_or(0);
+        // Point at the command, not at the generated call.
+        let col = lines.get(line.wrapping_sub(1)).map(|l| if preprocess::command_start(l).is_some() { l.len() - l.trim_start().len() + 1 } else { col }).unwrap_or(col);
+        mk(line, col, clean_msg(&e))
+    })
+}
+
+/// Runs a file by extension.
+pub fn run_file(engine: &Engine, sh: &Shared, path: &str) -> Result<(), ScriptError> {
+    let src = std::fs::read_to_string(path).map_err(|e| ScriptError {
+        source: path.to_string(),
+        line: 0,
+        col: 0,
+        msg: format!("cannot read the file: {e}"),
+        text: String::new(),
+    })?;
+    let is_rhai = std::path::Path::new(path).extension().is_some_and(|e| e.eq_ignore_ascii_case("rhai"));
+    run_source(engine, sh, &src, path, !is_rhai)
+}
+
+/// Calls a rhai function by name with arguments.
+pub fn call_fn(engine: &Engine, sh: &Shared, name: &str, args: Vec<Dynamic>) -> Result<Dynamic, String> {
+    let ast = lib_clone(sh);
+    let mut scope = Scope::new();
+    let opts = CallFnOptions::new().eval_ast(false).rewind_scope(true);
+    engine.call_fn_with_options::<Dynamic>(opts, &mut scope, &ast, name, args).map_err(|e| clean_msg(&e))
+}
+
+/// Whether a function of this name exists.
+pub fn fn_exists(sh: &Shared, name: &str) -> bool {
+    sh.lib.read().map(|a| a.iter_functions().any(|f| f.name == name)).unwrap_or(false)
+}
+
+/// The [`Host`] commands see while running inside the engine.
+pub struct CmdHost<'a> {
+    /// The engine.
+    pub engine: &'a Engine,
+    /// Shared state.
+    pub shared: &'a Shared,
+}
+
+impl Host for CmdHost<'_> {
+    fn world(&self) -> MutexGuard<'_, World> {
+        lock_world(self.shared)
+    }
+    fn call_point(&mut self, func: &str) -> Result<(), String> {
+        call_fn(self.engine, self.shared, func, vec![]).map(|_| ())
+    }
+    fn call_event(&mut self, func: &str, contact_id: u64, value: Option<f64>) -> Result<(), String> {
+        let c = Dynamic::from(api::ContactRef::new(contact_id));
+        let args = match value {
+            Some(v) => vec![c, Dynamic::from(v as i64)],
+            None => vec![c],
+        };
+        call_fn(self.engine, self.shared, func, args).map(|_| ())
+    }
+    fn fish_number(&mut self, func: &str) -> Result<f64, String> {
+        let v = call_fn(self.engine, self.shared, func, vec![])?;
+        api::to_f64(&v).ok_or_else(|| format!("@{func} returned {} ({}), not a number", v, v.type_name()))
+    }
+    fn fish_truthy(&mut self, func: &str) -> Result<bool, String> {
+        let v = call_fn(self.engine, self.shared, func, vec![])?;
+        if let Ok(b) = v.as_bool() {
+            return Ok(b);
+        }
+        api::to_f64(&v).map(|x| x != 0.0).ok_or_else(|| format!("@{func} returned {}, expected true/false or a number", v.type_name()))
+    }
+    fn fish_exists(&self, func: &str) -> bool {
+        fn_exists(self.shared, func)
+    }
+    fn run_file(&mut self, path: &str) -> Result<(), String> {
+        run_file(self.engine, self.shared, path).map_err(|e| e.to_string())
+    }
+    fn set_echo(&mut self, on: bool) {
+        self.shared.echo.store(on, Ordering::Relaxed);
+    }
+    fn interrupted(&mut self, clear: bool) -> bool {
+        if clear {
+            INTERRUPT.swap(false, Ordering::Relaxed)
+        } else {
+            INTERRUPT.load(Ordering::Relaxed)
+        }
+    }
+    fn progress(&mut self, done: u64, total: Option<u64>, ratio: f64, finished: bool) {
+        if !self.shared.progress.load(Ordering::Relaxed) {
+            return;
+        }
+        let Ok(mut bar) = self.shared.bar.lock() else { return };
+        if finished {
+            if let Some(b) = bar.take() {
+                b.finish_and_clear();
+            }
+            return;
+        }
+        let b = bar.get_or_insert_with(|| {
+            let b = match total {
+                Some(t) => indicatif::ProgressBar::new(t),
+                None => indicatif::ProgressBar::new_spinner(),
+            };
+            let tmpl = if total.is_some() {
+                "{bar:30} {pos}/{len} cycles  {per_sec}  eta {eta}  {msg}"
+            } else {
+                "{spinner} {pos} cycles  {per_sec}  {msg}"
+            };
+            if let Ok(st) = indicatif::ProgressStyle::with_template(tmpl) {
+                b.set_style(st);
+            }
+            b
+        });
+        b.set_position(done);
+        b.set_message(format!("ratio {ratio:.3e}"));
+    }
+    fn globals_to_json(&self) -> serde_json::Value {
+        let g = self.shared.globals.read().unwrap_or_else(|p| p.into_inner());
+        let mut m = serde_json::Map::new();
+        for (k, v) in g.iter() {
+            if let Some(j) = api::dynamic_to_json(&v.flatten_clone()) {
+                m.insert(k.clone(), j);
+            }
+        }
+        serde_json::Value::Object(m)
+    }
+    fn globals_from_json(&mut self, v: &serde_json::Value) -> Result<(), String> {
+        let Some(m) = v.as_object() else { return Err("globals are not an object".into()) };
+        let mut g = self.shared.globals.write().unwrap_or_else(|p| p.into_inner());
+        for (k, j) in m {
+            g.insert(k.clone(), api::json_to_dynamic(j).into_shared());
+        }
+        Ok(())
+    }
+}

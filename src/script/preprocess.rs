@@ -1,0 +1,314 @@
+//! Turns a `.rhai` file (or a shell input) into plain rhai, line for line, so
+//! rhai's line numbers stay the user's.
+//!
+//! - A line whose first word is a command word ([`crate::command::COMMAND_WORDS`])
+//!   followed by whitespace or the end of the line, and not by `=`, `+=`,
+//!   `-=`, `.`, `(` or `[`, is a command line (DESIGN §3). It becomes
+//!   ``__cmd(`...`);`` with the PFC comment removed, `[expr]` turned into
+//!   rhai interpolation `${expr}` and `@name` into the value of the variable
+//!   or zero-argument function `name` — except where the command takes a
+//!   function (`fish callback`, `fish history`, `fish-halt`), where `@f`
+//!   stays as the function's name.
+//! - A line ending in `...` continues on the next (the joined line is emitted
+//!   in place of the first, blank lines for the rest).
+//! - A top-level `let x = ...` (outside any braces) becomes
+//!   `__gdef("x"); x = ...`: the variable is then a host-held global, visible
+//!   and writable inside rhai functions, like a FISH global.
+
+use crate::command::COMMAND_WORDS;
+
+/// A preprocessing error: line (1-based), column, message.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PreError {
+    /// Line (1-based).
+    pub line: usize,
+    /// Column (1-based).
+    pub col: usize,
+    /// Message.
+    pub msg: String,
+}
+
+/// Whether `line` is a command line; returns the byte offset of its first word.
+pub fn command_start(line: &str) -> Option<usize> {
+    let start = line.len() - line.trim_start().len();
+    let rest = &line[start..];
+    let end = rest.find(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '-')).unwrap_or(rest.len());
+    let word = &rest[..end];
+    if word.is_empty() || !COMMAND_WORDS.iter().any(|w| w.eq_ignore_ascii_case(word)) {
+        return None;
+    }
+    let after = &rest[end..];
+    if !(after.is_empty() || after.starts_with(char::is_whitespace)) {
+        return None;
+    }
+    let next = after.trim_start();
+    for bad in ["=", "+=", "-=", ".", "(", "["] {
+        if next.starts_with(bad) && !next.starts_with("==") {
+            return None;
+        }
+    }
+    Some(start)
+}
+
+/// Where a command takes a function, `@f` stays a name.
+fn keeps_function_names(words: &[String], i: usize) -> bool {
+    let w = |k: usize| words.get(k).map(|s| s.as_str()).unwrap_or("");
+    (w(0) == "fish" && (w(1).starts_with("cal") || w(1).starts_with("his")))
+        || (i > 0 && matches!(w(i - 1), "fish-halt" | "fishhalt" | "fish"))
+}
+
+/// Converts one command line (without the PFC comment) to a `__cmd` call.
+pub fn command_call(text: &str, line_no: usize, col0: usize) -> Result<String, PreError> {
+    let err = |col: usize, msg: &str| PreError { line: line_no, col: col0 + col + 1, msg: msg.to_string() };
+    if let Some(p) = text.find('`') {
+        return Err(err(p, "a back-tick (`) cannot appear in a command line"));
+    }
+    let words: Vec<String> = text.split_whitespace().map(|w| w.to_ascii_lowercase()).collect();
+    let chars: Vec<char> = text.chars().collect();
+    let mut out = String::with_capacity(text.len() + 16);
+    let mut i = 0;
+    let mut quote: Option<char> = None;
+    let mut word_idx = 0usize;
+    let mut prev_ws = true;
+    while i < chars.len() {
+        let c = chars[i];
+        if c.is_whitespace() {
+            if !prev_ws {
+                word_idx += 1;
+            }
+            prev_ws = true;
+        } else {
+            prev_ws = false;
+        }
+        if let Some(q) = quote {
+            if c == q {
+                quote = None;
+            }
+            if c == '$' {
+                out.push_str("${\"$\"}");
+            } else {
+                out.push(c);
+            }
+            i += 1;
+            continue;
+        }
+        match c {
+            '\'' | '"' => {
+                quote = Some(c);
+                out.push(c);
+                i += 1;
+            }
+            '[' => {
+                let mut depth = 1;
+                let mut j = i + 1;
+                while j < chars.len() && depth > 0 {
+                    match chars[j] {
+                        '[' => depth += 1,
+                        ']' => depth -= 1,
+                        _ => {}
+                    }
+                    j += 1;
+                }
+                if depth != 0 {
+                    return Err(err(i, "unclosed '[' in an inline expression"));
+                }
+                let inner: String = chars[i + 1..j - 1].iter().collect();
+                if inner.trim().is_empty() {
+                    return Err(err(i, "empty inline expression []"));
+                }
+                out.push_str("${");
+                out.push_str(&inner);
+                out.push('}');
+                i = j;
+            }
+            '@' => {
+                let mut j = i + 1;
+                while j < chars.len() && (chars[j].is_ascii_alphanumeric() || chars[j] == '_') {
+                    j += 1;
+                }
+                let name: String = chars[i + 1..j].iter().collect();
+                if name.is_empty() || name.chars().next().is_some_and(|c| c.is_ascii_digit()) {
+                    return Err(err(i, "'@' must be followed by a variable or function name"));
+                }
+                if keeps_function_names(&words, word_idx) {
+                    out.push('@');
+                    out.push_str(&name);
+                } else {
+                    out.push_str(&format!("${{if is_def_var(\"{name}\") {{ {name} }} else {{ __at(\"{name}\") }}}}"));
+                }
+                i = j;
+            }
+            '$' => {
+                out.push_str("${\"$\"}");
+                i += 1;
+            }
+            _ => {
+                out.push(c);
+                i += 1;
+            }
+        }
+    }
+    Ok(format!("__cmd(`{out}`);"))
+}
+
+/// Preprocesses a whole source. With `all_commands`, every non-blank line is
+/// a command (plain PFC command files such as `.p2dat`).
+pub fn preprocess(src: &str, all_commands: bool) -> Result<String, PreError> {
+    let lines: Vec<&str> = src.lines().collect();
+    let mut out: Vec<String> = Vec::with_capacity(lines.len());
+    let mut depth: i64 = 0;
+    let mut in_block_comment = false;
+    let mut in_backtick = false;
+    let mut i = 0;
+    while i < lines.len() {
+        let line_no = i + 1;
+        let raw = lines[i];
+        let is_cmd = !in_block_comment && !in_backtick && (all_commands || command_start(raw).is_some());
+        if is_cmd {
+            // Join continuation lines.
+            let mut text = crate::command::token::strip_comment(raw).trim_end().to_string();
+            let mut extra = 0;
+            while text.ends_with("...") || text.ends_with('&') {
+                let cut = if text.ends_with("...") { 3 } else { 1 };
+                text.truncate(text.len() - cut);
+                if i + 1 + extra >= lines.len() {
+                    break;
+                }
+                extra += 1;
+                text.push(' ');
+                text.push_str(crate::command::token::strip_comment(lines[i + extra]).trim());
+            }
+            let start = text.len() - text.trim_start().len();
+            if text.trim().is_empty() {
+                out.push(String::new());
+            } else {
+                let call = command_call(text.trim(), line_no, start)?;
+                out.push(format!("{}{}", &raw[..raw.len() - raw.trim_start().len()], call));
+            }
+            for _ in 0..extra {
+                out.push(String::new());
+            }
+            i += 1 + extra;
+            continue;
+        }
+        // rhai line: top-level let, brace depth.
+        let mut line = raw.to_string();
+        if depth == 0 && !in_block_comment && !in_backtick {
+            let t = raw.trim_start();
+            if let Some(rest) = t.strip_prefix("let ") {
+                let rest_t = rest.trim_start();
+                let end = rest_t.find(|c: char| !(c.is_ascii_alphanumeric() || c == '_')).unwrap_or(rest_t.len());
+                let name = &rest_t[..end];
+                let after = rest_t[end..].trim_start();
+                if !name.is_empty() && !name.starts_with(|c: char| c.is_ascii_digit()) {
+                    let indent = &raw[..raw.len() - t.len()];
+                    if let Some(expr) = after.strip_prefix('=') {
+                        if !expr.starts_with('=') {
+                            line = format!("{indent}__gdef(\"{name}\"); {name} ={expr}");
+                        }
+                    } else if after.starts_with(';') || after.is_empty() {
+                        line = format!("{indent}__gdef(\"{name}\");{}", after.strip_prefix(';').unwrap_or(""));
+                    }
+                }
+            }
+        }
+        scan_braces(raw, &mut depth, &mut in_block_comment, &mut in_backtick);
+        out.push(line);
+        i += 1;
+    }
+    Ok(out.join("\n"))
+}
+
+/// Updates brace depth and multi-line comment/string state over one line of rhai.
+fn scan_braces(line: &str, depth: &mut i64, in_block: &mut bool, in_bt: &mut bool) {
+    let c: Vec<char> = line.chars().collect();
+    let mut i = 0;
+    let mut q: Option<char> = None;
+    while i < c.len() {
+        if *in_block {
+            if c[i] == '*' && c.get(i + 1) == Some(&'/') {
+                *in_block = false;
+                i += 2;
+            } else {
+                i += 1;
+            }
+            continue;
+        }
+        if *in_bt {
+            if c[i] == '`' {
+                *in_bt = false;
+            }
+            i += 1;
+            continue;
+        }
+        if let Some(qc) = q {
+            if c[i] == '\\' {
+                i += 2;
+                continue;
+            }
+            if c[i] == qc {
+                q = None;
+            }
+            i += 1;
+            continue;
+        }
+        match c[i] {
+            '/' if c.get(i + 1) == Some(&'/') => return,
+            '/' if c.get(i + 1) == Some(&'*') => {
+                *in_block = true;
+                i += 2;
+                continue;
+            }
+            '"' | '\'' => q = Some(c[i]),
+            '`' => *in_bt = true,
+            '{' => *depth += 1,
+            '}' => *depth -= 1,
+            _ => {}
+        }
+        i += 1;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn command_lines_are_detected() {
+        assert!(command_start("ball generate number 10").is_some());
+        assert!(command_start("  model cycle 100").is_some());
+        assert!(command_start("ball.find(3)").is_none());
+        assert!(command_start("model = 3").is_none());
+        assert!(command_start("history += 1").is_none());
+        assert!(command_start("balls generate").is_none());
+        assert!(command_start("let x = 1").is_none());
+        assert!(command_start("ball").is_some());
+    }
+    #[test]
+    fn substitution() {
+        let s = preprocess("ball create radius [r*2] position @x 0 ; comment", false).unwrap();
+        assert!(s.starts_with("__cmd(`ball create radius ${r*2} position ${if is_def_var(\"x\")"), "{s}");
+        let s = preprocess("fish callback add @servo 9.0", false).unwrap();
+        assert_eq!(s, "__cmd(`fish callback add @servo 9.0`);");
+        let s = preprocess("model solve fish-halt @stop ratio 1e-3", false).unwrap();
+        assert!(s.contains("fish-halt @stop"), "{s}");
+    }
+    #[test]
+    fn lines_are_preserved() {
+        let src = "let a = 1;\nball generate ...\n  number 3\nfn f() {\n  let b = 2;\n  model cycle 1\n}\nlet c;";
+        let s = preprocess(src, false).unwrap();
+        let lines: Vec<&str> = s.lines().collect();
+        assert_eq!(lines.len(), 8);
+        assert_eq!(lines[0], "__gdef(\"a\"); a = 1;");
+        assert!(lines[1].starts_with("__cmd(`ball generate") && lines[1].ends_with(" number 3`);"), "{}", lines[1]);
+        assert_eq!(lines[2], "");
+        assert_eq!(lines[4], "  let b = 2;");
+        assert_eq!(lines[5], "  __cmd(`model cycle 1`);");
+        assert_eq!(lines[7], "__gdef(\"c\");");
+    }
+    #[test]
+    fn errors_have_positions() {
+        let e = preprocess("x = 1;\nball create radius [1", false).unwrap_err();
+        assert_eq!(e.line, 2);
+        assert_eq!(e.col, 20);
+    }
+}
