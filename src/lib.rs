@@ -14,3 +14,4 @@ pub mod model;
 pub mod command;
 pub mod output;
 pub mod script;
+pub mod repl;
