@@ -7,11 +7,11 @@
 //! engine that runs `.rhai` scripts and command lines, [`repl`] the
 //! interactive shell and [`output`] files (save/restore, CSV).
 
+pub mod command;
 pub mod contact_models;
 pub mod math;
 pub mod measure;
 pub mod model;
-pub mod command;
 pub mod output;
-pub mod script;
 pub mod repl;
+pub mod script;

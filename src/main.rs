@@ -39,7 +39,10 @@ fn main() -> ExitCode {
             eprintln!("rpfc: --threads must be at least 1");
             return ExitCode::from(2);
         }
-        if let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(n).build_global() {
+        if let Err(e) = rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+        {
             eprintln!("rpfc: cannot set up {n} threads: {e}");
             return ExitCode::from(2);
         }
@@ -71,7 +74,10 @@ fn main() -> ExitCode {
     let file = args.first().cloned();
     let out_dir = cli.out.clone().or_else(|| {
         file.as_ref().map(|f| {
-            let stem = std::path::Path::new(f).file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "run".into());
+            let stem = std::path::Path::new(f)
+                .file_stem()
+                .map(|s| s.to_string_lossy().to_string())
+                .unwrap_or_else(|| "run".into());
             PathBuf::from("out").join(stem)
         })
     });

@@ -170,6 +170,9 @@ mod tests {
         let a = Vec2::new(0.0, 0.0);
         let b = Vec2::new(1.0, 0.0);
         assert_eq!(closest_on_segment(Vec2::new(2.0, 1.0), a, b), b);
-        assert_eq!(closest_on_segment(Vec2::new(0.5, 1.0), a, b), Vec2::new(0.5, 0.0));
+        assert_eq!(
+            closest_on_segment(Vec2::new(0.5, 1.0), a, b),
+            Vec2::new(0.5, 0.0)
+        );
     }
 }

@@ -11,8 +11,20 @@ use crate::model::World;
 use rand::Rng;
 
 const SUBS: &[&str] = &[
-    "create", "generate", "distribute", "attribute", "initialize", "fix", "free", "delete", "group", "property", "import", "export",
-    "list", "history",
+    "create",
+    "generate",
+    "distribute",
+    "attribute",
+    "initialize",
+    "fix",
+    "free",
+    "delete",
+    "group",
+    "property",
+    "import",
+    "export",
+    "list",
+    "history",
 ];
 
 /// Runs a `ball` command.
@@ -35,7 +47,11 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         }
         "group" => {
             let g = cur.name("group name")?;
-            let slot = if cur.try_keyword(&["slot"]).is_some() { cur.name("slot")? } else { "Default".to_string() };
+            let slot = if cur.try_keyword(&["slot"]).is_some() {
+                cur.name("slot")?
+            } else {
+                "Default".to_string()
+            };
             let r = parse_optional(cur)?;
             cur.finish()?;
             let mut w = host.world();
@@ -61,7 +77,11 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         "import" => {
             cur.expect_keyword(&["file"])?;
             let f = cur.name("file name")?;
-            let group = if cur.try_keyword(&["group"]).is_some() { Some(cur.name("group")?) } else { None };
+            let group = if cur.try_keyword(&["group"]).is_some() {
+                Some(cur.name("group")?)
+            } else {
+                None
+            };
             cur.finish()?;
             import(host, cur, &f, group)
         }
@@ -72,16 +92,23 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             let w = host.world();
             let mut s = String::from("# x y r (rpfc ball export)\n");
             for i in 0..w.balls.len() {
-                s.push_str(&format!("{:e} {:e} {:e}\n", w.balls.pos[i].x, w.balls.pos[i].y, w.balls.radius[i]));
+                s.push_str(&format!(
+                    "{:e} {:e} {:e}\n",
+                    w.balls.pos[i].x, w.balls.pos[i].y, w.balls.radius[i]
+                ));
             }
-            std::fs::write(&f, s).map_err(|e| cur.err_word(f.clone(), format!("cannot write the file: {e}")))?;
+            std::fs::write(&f, s)
+                .map_err(|e| cur.err_word(f.clone(), format!("cannot write the file: {e}")))?;
             Ok(format!("{} balls written to {f}", w.balls.len()))
         }
         "list" => {
             let r = parse_optional(cur)?;
             cur.finish()?;
             let w = host.world();
-            let mut s = format!("{:>8} {:>13} {:>13} {:>11} {:>13} {:>13} {:>10}\n", "id", "x", "y", "radius", "vx", "vy", "group");
+            let mut s = format!(
+                "{:>8} {:>13} {:>13} {:>11} {:>13} {:>13} {:>10}\n",
+                "id", "x", "y", "radius", "vx", "vy", "group"
+            );
             for i in selected(&w, &r) {
                 let b = &w.balls;
                 s.push_str(&format!(
@@ -107,7 +134,10 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             if w.balls.index_of(id).is_none() {
                 return Err(cur.err_word(id.to_string(), "no ball with this id"));
             }
-            let n = w.histories.add(name, HistSource::Ball(id, q.to_string())).map_err(|e| cur.err_word("name", e))?;
+            let n = w
+                .histories
+                .add(name, HistSource::Ball(id, q.to_string()))
+                .map_err(|e| cur.err_word("name", e))?;
             Ok(format!("history '{n}'"))
         }
         _ => Err(cur.err_word(s, "unknown ball command")),
@@ -116,7 +146,9 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
 
 /// Storage indices of the balls a range selects.
 pub fn selected(w: &World, r: &Range) -> Vec<usize> {
-    (0..w.balls.len()).filter(|&i| r.matches_ball(w, i)).collect()
+    (0..w.balls.len())
+        .filter(|&i| r.matches_ball(w, i))
+        .collect()
 }
 
 /// Reads `'name' value ...` pairs of surface properties.
@@ -132,7 +164,9 @@ pub fn surface_props(cur: &mut Cursor) -> Result<Vec<(String, f64)>, CmdError> {
         let tv = cur.peek().map(|t| t.text()).unwrap_or_default();
         let v = cur.number(&format!("property {n}"))?;
         let nl = n.to_ascii_lowercase();
-        if ["kn", "ks", "fric", "rr_fric", "hz_shear", "kr", "density"].contains(&nl.as_str()) && v < 0.0 {
+        if ["kn", "ks", "fric", "rr_fric", "hz_shear", "kr", "density"].contains(&nl.as_str())
+            && v < 0.0
+        {
             return Err(cur.err_word(tv, format!("property {n} must be zero or positive")));
         }
         pairs.push((n, v));
@@ -150,7 +184,16 @@ fn need_domain(w: &World, cur: &Cursor) -> Result<Domain, CmdError> {
 fn create(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let (mut id, mut radius, mut pos, mut group) = (None, None, Vec2::ZERO, None);
     let (mut px, mut py) = (None, None);
-    while let Some(k) = cur.keyword(&["id", "radius", "position", "position-x", "position-y", "group", "x", "y"])? {
+    while let Some(k) = cur.keyword(&[
+        "id",
+        "radius",
+        "position",
+        "position-x",
+        "position-y",
+        "group",
+        "x",
+        "y",
+    ])? {
         match k {
             "id" => id = Some(cur.uint("id")?),
             "radius" => radius = Some(cur.nonneg("radius", true)?),
@@ -159,7 +202,11 @@ fn create(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             "position-y" | "y" => py = Some(cur.number("position-y")?),
             _ => {
                 let g = cur.name("group")?;
-                let slot = if cur.try_keyword(&["slot"]).is_some() { cur.name("slot")? } else { "Default".into() };
+                let slot = if cur.try_keyword(&["slot"]).is_some() {
+                    cur.name("slot")?
+                } else {
+                    "Default".into()
+                };
                 group = Some((slot, g));
             }
         }
@@ -176,15 +223,25 @@ fn create(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let size = dom.size();
     let r = radius.unwrap_or(size.x.min(size.y) / 40.0);
     if !dom.contains(pos) {
-        return Err(cur.err_word(format!("({}, {})", pos.x, pos.y), "the position is outside the model domain"));
+        return Err(cur.err_word(
+            format!("({}, {})", pos.x, pos.y),
+            "the position is outside the model domain",
+        ));
     }
     let id = match id {
-        Some(i) if i == 0 => return Err(cur.err_word("0", "ids start at 1")),
-        Some(i) if w.balls.index_of(i).is_some() => return Err(cur.err_word(i.to_string(), "a ball with this id already exists")),
+        Some(0) => return Err(cur.err_word("0", "ids start at 1")),
+        Some(i) if w.balls.index_of(i).is_some() => {
+            return Err(cur.err_word(i.to_string(), "a ball with this id already exists"))
+        }
         Some(i) => i,
         None => w.balls.next_id(),
     };
-    w.balls.push(NewBall { id, pos, radius: r, group });
+    w.balls.push(NewBall {
+        id,
+        pos,
+        radius: r,
+        group,
+    });
     w.dirty = true;
     Ok(String::new())
 }
@@ -221,9 +278,16 @@ impl Radii {
 fn read_radius(cur: &mut Cursor) -> Result<(f64, f64), CmdError> {
     let t = cur.peek().map(|t| t.text()).unwrap_or_default();
     let lo = cur.nonneg("radius", true)?;
-    let hi = if cur.next_is_number() { cur.nonneg("upper radius", true)? } else { lo };
+    let hi = if cur.next_is_number() {
+        cur.nonneg("upper radius", true)?
+    } else {
+        lo
+    };
     if lo > hi {
-        return Err(cur.err_word(t, format!("the lower radius {lo} exceeds the upper radius {hi} (rmin > rmax)")));
+        return Err(cur.err_word(
+            t,
+            format!("the lower radius {lo} exceeds the upper radius {hi} (rmin > rmax)"),
+        ));
     }
     Ok((lo, hi))
 }
@@ -232,7 +296,11 @@ fn read_box(cur: &mut Cursor) -> Result<(Vec2, Vec2), CmdError> {
     let t = cur.peek().map(|t| t.text()).unwrap_or_default();
     let x1 = cur.number("box xmin")?;
     let x2 = cur.number("box xmax")?;
-    let (y1, y2) = if cur.next_is_number() { (cur.number("box ymin")?, cur.number("box ymax")?) } else { (x1, x2) };
+    let (y1, y2) = if cur.next_is_number() {
+        (cur.number("box ymin")?, cur.number("box ymax")?)
+    } else {
+        (x1, x2)
+    };
     if !(x2 > x1 && y2 > y1) {
         return Err(cur.err_word(t, "box bounds must be xmin xmax [ymin ymax] with max > min"));
     }
@@ -253,7 +321,9 @@ impl PlaceGrid {
         let cell = (2.0 * rmax).max(dom.size().x.min(dom.size().y) / 4096.0);
         let nx = ((dom.size().x / cell).ceil() as usize).clamp(1, 4096);
         let ny = ((dom.size().y / cell).ceil() as usize).clamp(1, 4096);
-        let cell = (dom.size().x / nx as f64).max(dom.size().y / ny as f64).max(cell);
+        let cell = (dom.size().x / nx as f64)
+            .max(dom.size().y / ny as f64)
+            .max(cell);
         PlaceGrid {
             lo: dom.lo,
             cell,
@@ -263,11 +333,17 @@ impl PlaceGrid {
         }
     }
     fn idx(&self, p: Vec2) -> (i64, i64) {
-        (((p.x - self.lo.x) / self.cell).floor() as i64, ((p.y - self.lo.y) / self.cell).floor() as i64)
+        (
+            ((p.x - self.lo.x) / self.cell).floor() as i64,
+            ((p.y - self.lo.y) / self.cell).floor() as i64,
+        )
     }
     fn insert(&mut self, p: Vec2, r: f64) {
         let (i, j) = self.idx(p);
-        let (i, j) = (i.clamp(0, self.nx as i64 - 1) as usize, j.clamp(0, self.ny as i64 - 1) as usize);
+        let (i, j) = (
+            i.clamp(0, self.nx as i64 - 1) as usize,
+            j.clamp(0, self.ny as i64 - 1) as usize,
+        );
         self.cells[j * self.nx + i].push((p, r));
     }
     fn overlaps(&self, dom: &Domain, p: Vec2, r: f64, rmax: f64) -> bool {
@@ -304,36 +380,59 @@ impl PlaceGrid {
 
 fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let mut number = None;
-    let mut radii = Radii { lo: 1.0, hi: 1.0, gauss: None };
+    let mut radii = Radii {
+        lo: 1.0,
+        hi: 1.0,
+        gauss: None,
+    };
     let mut bx = None;
     let mut group = None;
     let mut tries: u64 = 20000;
     let mut id0 = None;
     let mut range = Range::default();
-    while let Some(k) = cur.keyword(&["number", "radius", "box", "group", "tries", "id", "gauss", "range"])? {
+    while let Some(k) = cur.keyword(&[
+        "number", "radius", "box", "group", "tries", "id", "gauss", "range",
+    ])? {
         match k {
             "number" => number = Some(cur.uint("number")?),
             "radius" => (radii.lo, radii.hi) = read_radius(cur)?,
             "box" => bx = Some(read_box(cur)?),
             "group" => {
                 let g = cur.name("group")?;
-                let slot = if cur.try_keyword(&["slot"]).is_some() { cur.name("slot")? } else { "Default".into() };
+                let slot = if cur.try_keyword(&["slot"]).is_some() {
+                    cur.name("slot")?
+                } else {
+                    "Default".into()
+                };
                 group = Some((slot, g));
             }
             "tries" => tries = cur.uint("tries")?,
             "id" => id0 = Some(cur.uint("id")?),
-            "gauss" => radii.gauss = Some(if cur.next_is_number() { cur.nonneg("gauss cutoff", false)? } else { 0.1 }),
+            "gauss" => {
+                radii.gauss = Some(if cur.next_is_number() {
+                    cur.nonneg("gauss cutoff", false)?
+                } else {
+                    0.1
+                })
+            }
             _ => range = super::range::parse(cur)?,
         }
     }
     cur.finish()?;
     let Some(n) = number else {
-        return Err(cur.err_word("", "missing value: expected 'number n' (how many balls to generate)"));
+        return Err(cur.err_word(
+            "",
+            "missing value: expected 'number n' (how many balls to generate)",
+        ));
     };
     let mut w = host.world();
     let dom = need_domain(&w, cur)?;
     let (lo, hi) = bx.unwrap_or((dom.lo, dom.hi));
-    let rmax_new = if radii.gauss.is_some() { radii.hi + 4.0 * (radii.hi - radii.lo) } else { radii.hi };
+    let rmax_new = if radii.gauss.is_some() {
+        radii.hi + 4.0 * (radii.hi - radii.lo)
+    } else {
+        radii.hi
+    };
     let rmax = w.balls.radius.iter().cloned().fold(rmax_new, f64::max);
     let mut grid = PlaceGrid::new(&dom, rmax);
     for i in 0..w.balls.len() {
@@ -342,7 +441,10 @@ fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let first = id0.unwrap_or_else(|| w.balls.next_id()).max(1);
     for k in 0..n {
         if w.balls.index_of(first + k).is_some() {
-            return Err(cur.err_word((first + k).to_string(), "a ball with this id already exists"));
+            return Err(cur.err_word(
+                (first + k).to_string(),
+                "a ball with this id already exists",
+            ));
         }
     }
     // Work on a copy of the generator: nothing changes unless all balls fit.
@@ -364,7 +466,10 @@ fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         if hi.x - lo.x < 2.0 * r || hi.y - lo.y < 2.0 * r {
             continue;
         }
-        let p = Vec2::new(rng.random_range(lo.x + r..=hi.x - r), rng.random_range(lo.y + r..=hi.y - r));
+        let p = Vec2::new(
+            rng.random_range(lo.x + r..=hi.x - r),
+            rng.random_range(lo.y + r..=hi.y - r),
+        );
         if grid.overlaps(&dom, p, r, rmax) {
             continue;
         }
@@ -375,7 +480,12 @@ fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         placed.push((p, r));
     }
     for (k, (p, r)) in placed.iter().enumerate() {
-        w.balls.push(NewBall { id: first + k as u64, pos: *p, radius: *r, group: group.clone() });
+        w.balls.push(NewBall {
+            id: first + k as u64,
+            pos: *p,
+            radius: *r,
+            group: group.clone(),
+        });
     }
     w.rng = rng;
     w.dirty = true;
@@ -384,13 +494,26 @@ fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
 
 fn distribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let mut porosity = 0.16;
-    let mut radii = Radii { lo: 1.0, hi: 1.0, gauss: None };
+    let mut radii = Radii {
+        lo: 1.0,
+        hi: 1.0,
+        gauss: None,
+    };
     let mut bx = None;
     let mut group = None;
     let mut bins: Vec<(Radii, f64, Option<String>)> = Vec::new();
     let mut nbins: Option<u64> = None;
     let mut resolution = 1.0;
-    while let Some(k) = cur.keyword(&["porosity", "radius", "box", "group", "number-bins", "bin", "resolution", "gauss"])? {
+    while let Some(k) = cur.keyword(&[
+        "porosity",
+        "radius",
+        "box",
+        "group",
+        "number-bins",
+        "bin",
+        "resolution",
+        "gauss",
+    ])? {
         match k {
             "porosity" => {
                 let t = cur.peek().map(|t| t.text()).unwrap_or_default();
@@ -400,7 +523,13 @@ fn distribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
                 }
             }
             "radius" => (radii.lo, radii.hi) = read_radius(cur)?,
-            "gauss" => radii.gauss = Some(if cur.next_is_number() { cur.nonneg("gauss cutoff", false)? } else { 0.1 }),
+            "gauss" => {
+                radii.gauss = Some(if cur.next_is_number() {
+                    cur.nonneg("gauss cutoff", false)?
+                } else {
+                    0.1
+                })
+            }
             "box" => bx = Some(read_box(cur)?),
             "group" => group = Some(cur.name("group")?),
             "resolution" => resolution = cur.nonneg("resolution", true)?,
@@ -409,21 +538,38 @@ fn distribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
                 let t = cur.peek().map(|t| t.text()).unwrap_or_default();
                 let i = cur.uint("bin index")?;
                 if nbins.is_none_or(|nb| i == 0 || i > nb) {
-                    return Err(cur.err_word(t, "bin index must be between 1 and number-bins (give number-bins first)"));
+                    return Err(cur.err_word(
+                        t,
+                        "bin index must be between 1 and number-bins (give number-bins first)",
+                    ));
                 }
-                let mut r = Radii { lo: 1.0, hi: 1.0, gauss: None };
+                let mut r = Radii {
+                    lo: 1.0,
+                    hi: 1.0,
+                    gauss: None,
+                };
                 let mut frac = None;
                 let mut g = None;
-                while let Some(kk) = cur.try_keyword(&["radius", "volume-fraction", "group", "gauss"]) {
+                while let Some(kk) =
+                    cur.try_keyword(&["radius", "volume-fraction", "group", "gauss"])
+                {
                     match kk {
                         "radius" => (r.lo, r.hi) = read_radius(cur)?,
                         "volume-fraction" => frac = Some(cur.nonneg("volume-fraction", false)?),
-                        "gauss" => r.gauss = Some(if cur.next_is_number() { cur.nonneg("gauss cutoff", false)? } else { 0.1 }),
+                        "gauss" => {
+                            r.gauss = Some(if cur.next_is_number() {
+                                cur.nonneg("gauss cutoff", false)?
+                            } else {
+                                0.1
+                            })
+                        }
                         _ => g = Some(cur.name("group")?),
                     }
                 }
                 let Some(f) = frac else {
-                    return Err(cur.err_word(format!("bin {i}"), "each bin needs a volume-fraction"));
+                    return Err(
+                        cur.err_word(format!("bin {i}"), "each bin needs a volume-fraction")
+                    );
                 };
                 bins.push((r, f, g));
             }
@@ -432,11 +578,17 @@ fn distribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
     cur.finish()?;
     if let Some(nb) = nbins {
         if bins.len() as u64 != nb {
-            return Err(cur.err_word(nb.to_string(), format!("number-bins is {nb} but {} bins were given", bins.len())));
+            return Err(cur.err_word(
+                nb.to_string(),
+                format!("number-bins is {nb} but {} bins were given", bins.len()),
+            ));
         }
         let sum: f64 = bins.iter().map(|b| b.1).sum();
         if (sum - 1.0).abs() > 1e-6 {
-            return Err(cur.err_word(format!("{sum}"), "the volume fractions of the bins must sum to 1"));
+            return Err(cur.err_word(
+                format!("{sum}"),
+                "the volume fractions of the bins must sum to 1",
+            ));
         }
     } else {
         bins.push((radii, 1.0, group.clone()));
@@ -458,8 +610,16 @@ fn distribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
             }
             let rad = r.sample(&mut rng) * resolution;
             let a = std::f64::consts::PI * rad * rad;
-            let (xl, xh) = if hi.x - lo.x > 2.0 * rad { (lo.x + rad, hi.x - rad) } else { (lo.x, hi.x) };
-            let (yl, yh) = if hi.y - lo.y > 2.0 * rad { (lo.y + rad, hi.y - rad) } else { (lo.y, hi.y) };
+            let (xl, xh) = if hi.x - lo.x > 2.0 * rad {
+                (lo.x + rad, hi.x - rad)
+            } else {
+                (lo.x, hi.x)
+            };
+            let (yl, yh) = if hi.y - lo.y > 2.0 * rad {
+                (lo.y + rad, hi.y - rad)
+            } else {
+                (lo.y, hi.y)
+            };
             let p = Vec2::new(rng.random_range(xl..=xh), rng.random_range(yl..=yh));
             placed.push((p, rad, g.clone().or(group.clone())));
             area += a;
@@ -468,7 +628,12 @@ fn distribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
     let first = w.balls.next_id();
     let n = placed.len();
     for (k, (p, r, g)) in placed.into_iter().enumerate() {
-        w.balls.push(NewBall { id: first + k as u64, pos: p, radius: r, group: g.map(|g| ("Default".to_string(), g)) });
+        w.balls.push(NewBall {
+            id: first + k as u64,
+            pos: p,
+            radius: r,
+            group: g.map(|g| ("Default".to_string(), g)),
+        });
     }
     w.rng = rng;
     w.dirty = true;
@@ -488,9 +653,29 @@ enum Modifier {
 
 fn attribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     const ATTRS: &[&str] = &[
-        "density", "damp", "radius", "spin", "velocity", "velocity-x", "velocity-y", "position", "position-x", "position-y",
-        "displacement", "displacement-x", "displacement-y", "force-applied", "force-applied-x", "force-applied-y", "moment-applied",
-        "force-contact", "moment-contact", "xvelocity", "yvelocity", "contactforce", "range",
+        "density",
+        "damp",
+        "radius",
+        "spin",
+        "velocity",
+        "velocity-x",
+        "velocity-y",
+        "position",
+        "position-x",
+        "position-y",
+        "displacement",
+        "displacement-x",
+        "displacement-y",
+        "force-applied",
+        "force-applied-x",
+        "force-applied-y",
+        "moment-applied",
+        "force-contact",
+        "moment-contact",
+        "xvelocity",
+        "yvelocity",
+        "contactforce",
+        "range",
     ];
     let mut ops: Vec<(&'static str, Modifier, AttrVal)> = Vec::new();
     let mut range = Range::default();
@@ -510,7 +695,10 @@ fn attribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> 
             Some("multiply") => Modifier::Multiply,
             _ => Modifier::Set,
         };
-        let vector = matches!(k, "velocity" | "position" | "displacement" | "force-applied" | "force-contact");
+        let vector = matches!(
+            k,
+            "velocity" | "position" | "displacement" | "force-applied" | "force-contact"
+        );
         let val = if vector && !matches!(modifier, Modifier::Multiply) {
             AttrVal::V(cur.vector(k)?)
         } else {
@@ -547,9 +735,16 @@ fn attribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> 
                     "damp" => w.balls.damp[i],
                     _ => continue,
                 };
-                let nv = if matches!(m, Modifier::Add) { cur_v + x } else { cur_v * x };
+                let nv = if matches!(m, Modifier::Add) {
+                    cur_v + x
+                } else {
+                    cur_v * x
+                };
                 if !(nv > 0.0 || (*k == "damp" && nv >= 0.0)) {
-                    return Err(cur.err_word(x.to_string(), format!("{k} would become {nv} for ball {}", w.balls.id[i])));
+                    return Err(cur.err_word(
+                        x.to_string(),
+                        format!("{k} would become {nv} for ball {}", w.balls.id[i]),
+                    ));
                 }
             }
         }
@@ -616,7 +811,15 @@ fn attribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> 
 fn fix_free(host: &mut dyn Host, cur: &mut Cursor, on: bool) -> Result<String, CmdError> {
     let mut bits = 0u8;
     let mut range = Range::default();
-    while let Some(k) = cur.keyword(&["velocity", "velocity-x", "velocity-y", "spin", "xvelocity", "yvelocity", "range"])? {
+    while let Some(k) = cur.keyword(&[
+        "velocity",
+        "velocity-x",
+        "velocity-y",
+        "spin",
+        "xvelocity",
+        "yvelocity",
+        "range",
+    ])? {
         bits |= match k {
             "velocity" => fix::VX | fix::VY,
             "velocity-x" | "xvelocity" => fix::VX,
@@ -643,8 +846,14 @@ fn fix_free(host: &mut dyn Host, cur: &mut Cursor, on: bool) -> Result<String, C
     Ok(String::new())
 }
 
-fn import(host: &mut dyn Host, cur: &Cursor, f: &str, group: Option<String>) -> Result<String, CmdError> {
-    let text = std::fs::read_to_string(f).map_err(|e| cur.err_word(f, format!("cannot read the file: {e}")))?;
+fn import(
+    host: &mut dyn Host,
+    cur: &Cursor,
+    f: &str,
+    group: Option<String>,
+) -> Result<String, CmdError> {
+    let text = std::fs::read_to_string(f)
+        .map_err(|e| cur.err_word(f, format!("cannot read the file: {e}")))?;
     let mut new = Vec::new();
     for (ln, line) in text.lines().enumerate() {
         let line = line.split('#').next().unwrap_or("").trim();
@@ -654,7 +863,14 @@ fn import(host: &mut dyn Host, cur: &Cursor, f: &str, group: Option<String>) -> 
         let v: Vec<&str> = line.split_whitespace().collect();
         let nums: Result<Vec<f64>, _> = v.iter().take(3).map(|s| s.parse::<f64>()).collect();
         match nums {
-            Ok(n) if n.len() == 3 && v.len() == 3 && n.iter().all(|x| x.is_finite()) && n[2] > 0.0 => new.push((Vec2::new(n[0], n[1]), n[2])),
+            Ok(n)
+                if n.len() == 3
+                    && v.len() == 3
+                    && n.iter().all(|x| x.is_finite())
+                    && n[2] > 0.0 =>
+            {
+                new.push((Vec2::new(n[0], n[1]), n[2]))
+            }
             _ => {
                 return Err(cur.err_word(
                     format!("{f}:{}", ln + 1),
@@ -666,11 +882,19 @@ fn import(host: &mut dyn Host, cur: &Cursor, f: &str, group: Option<String>) -> 
     let mut w = host.world();
     let dom = need_domain(&w, cur)?;
     if let Some((k, _)) = new.iter().enumerate().find(|(_, (p, _))| !dom.contains(*p)) {
-        return Err(cur.err_word(format!("{f}: ball {}", k + 1), "position outside the model domain"));
+        return Err(cur.err_word(
+            format!("{f}: ball {}", k + 1),
+            "position outside the model domain",
+        ));
     }
     let first = w.balls.next_id();
     for (k, (p, r)) in new.iter().enumerate() {
-        w.balls.push(NewBall { id: first + k as u64, pos: *p, radius: *r, group: group.clone().map(|g| ("Default".to_string(), g)) });
+        w.balls.push(NewBall {
+            id: first + k as u64,
+            pos: *p,
+            radius: *r,
+            group: group.clone().map(|g| ("Default".to_string(), g)),
+        });
     }
     w.dirty = true;
     Ok(format!("{} balls imported", new.len()))
@@ -682,7 +906,9 @@ fn point_in_range(r: &Range, p: Vec2, rad: f64) -> bool {
     let test = |e: &E| match e {
         E::PositionX(a, b) => p.x >= *a && p.x <= *b,
         E::PositionY(a, b) => p.y >= *a && p.y <= *b,
-        E::Position(a, b) => p.x >= a.x.min(b.x) && p.x <= a.x.max(b.x) && p.y >= a.y.min(b.y) && p.y <= a.y.max(b.y),
+        E::Position(a, b) => {
+            p.x >= a.x.min(b.x) && p.x <= a.x.max(b.x) && p.y >= a.y.min(b.y) && p.y <= a.y.max(b.y)
+        }
         E::Annulus(c, r1, r2) => {
             let d = (p - *c).length();
             d >= *r1 && d <= *r2

@@ -11,7 +11,15 @@ use crate::model::range::Range;
 use crate::model::World;
 
 const SUBS: &[&str] = &["cmat", "model", "property", "method", "list"];
-const STRUCTURAL: &[&str] = &["method", "inheritance", "proximity", "range", "type", "model", "property"];
+const STRUCTURAL: &[&str] = &[
+    "method",
+    "inheritance",
+    "proximity",
+    "range",
+    "type",
+    "model",
+    "property",
+];
 
 /// Runs a `contact` command.
 pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
@@ -39,9 +47,17 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                 let mut row = w.contacts.row(c).to_vec();
                 for (name, v) in &vals {
                     let Some(pi) = find_prop(m.props(), name) else {
-                        return Err(cur.err_word(name.clone(), format!("contact {} has model {}, which has no property {name}", w.contacts.list[c].id, m.name())));
+                        return Err(cur.err_word(
+                            name.clone(),
+                            format!(
+                                "contact {} has model {}, which has no property {name}",
+                                w.contacts.list[c].id,
+                                m.name()
+                            ),
+                        ));
                     };
-                    m.set_prop(&mut row, pi, v).map_err(|e| cur.err_word(name.clone(), e))?;
+                    m.set_prop(&mut row, pi, v)
+                        .map_err(|e| cur.err_word(name.clone(), e))?;
                 }
             }
             for &c in &sel {
@@ -77,13 +93,23 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                 let ct = &w.contacts.list[c];
                 let m = w.registry.get(ct.model as usize).get();
                 let names: Vec<&'static str> = m.methods().iter().map(|x| x.name).collect();
-                let mi = super::cursor::match_keyword(&cur.cmd, &mname, &names)
-                    .map_err(|_| cur.err_word(mname.clone(), format!("model {} has no method {mname} (methods: {})", m.name(), names.join(", "))))?;
+                let mi = super::cursor::match_keyword(&cur.cmd, &mname, &names).map_err(|_| {
+                    cur.err_word(
+                        mname.clone(),
+                        format!(
+                            "model {} has no method {mname} (methods: {})",
+                            m.name(),
+                            names.join(", ")
+                        ),
+                    )
+                })?;
                 let mi = names.iter().position(|n| *n == mi).unwrap_or(0);
                 let vals = resolve_args(cur, m.methods()[mi].args, &args)?;
                 let mut row = w.contacts.row(c).to_vec();
                 let geom = w.end_geometry(ct.kind, ct.e1 as usize, ct.e2 as usize);
-                let set = m.method(&mut row, mi, &vals, &geom).map_err(|e| cur.err_word(mname.clone(), e))?;
+                let set = m
+                    .method(&mut row, mi, &vals, &geom)
+                    .map_err(|e| cur.err_word(mname.clone(), e))?;
                 rows.push((c, row, set));
             }
             for (c, row, set) in rows {
@@ -131,7 +157,9 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
 }
 
 fn selected(w: &World, r: &Range) -> Vec<usize> {
-    (0..w.contacts.len()).filter(|&c| r.matches_contact(w, c)).collect()
+    (0..w.contacts.len())
+        .filter(|&c| r.matches_contact(w, c))
+        .collect()
 }
 
 /// Reads a model name (exact, or an alias; never a prefix).
@@ -139,8 +167,14 @@ fn model_name(reg: &Registry, cur: &mut Cursor) -> Result<usize, CmdError> {
     let n = cur.name("model name")?;
     reg.find(&n).ok_or_else(|| {
         let names = reg.names();
-        cur.err_word(n.clone(), format!("no contact model of this name; known models: {}", names.join(", ")))
-            .suggest(super::error::closest(&n, names.iter().copied()))
+        cur.err_word(
+            n.clone(),
+            format!(
+                "no contact model of this name; known models: {}",
+                names.join(", ")
+            ),
+        )
+        .suggest(super::error::closest(&n, names.iter().copied()))
     })
 }
 
@@ -174,13 +208,19 @@ fn read_value(cur: &mut Cursor, name: &str, kind: PropKind) -> Result<PropValue,
 
 fn is_structural(cur: &Cursor) -> bool {
     match cur.peek_word() {
-        Some(w) => STRUCTURAL.iter().any(|s| s.starts_with(&w.to_ascii_lowercase()) && w.len() >= 3),
+        Some(w) => STRUCTURAL
+            .iter()
+            .any(|s| s.starts_with(&w.to_ascii_lowercase()) && w.len() >= 3),
         None => true,
     }
 }
 
 /// `p v p v ...` for a known model.
-fn prop_values(reg: &Registry, model: usize, cur: &mut Cursor) -> Result<Vec<(usize, PropValue)>, CmdError> {
+fn prop_values(
+    reg: &Registry,
+    model: usize,
+    cur: &mut Cursor,
+) -> Result<Vec<(usize, PropValue)>, CmdError> {
     let m = reg.get(model).get();
     let mut out = Vec::new();
     while !cur.at_end() && !is_structural(cur) {
@@ -188,7 +228,14 @@ fn prop_values(reg: &Registry, model: usize, cur: &mut Cursor) -> Result<Vec<(us
         let Some(pi) = find_prop(m.props(), &n) else {
             let names: Vec<&str> = m.props().iter().map(|p| p.name).collect();
             return Err(cur
-                .err_word(n.clone(), format!("model {} has no property of this name; properties: {}", m.name(), names.join(", ")))
+                .err_word(
+                    n.clone(),
+                    format!(
+                        "model {} has no property of this name; properties: {}",
+                        m.name(),
+                        names.join(", ")
+                    ),
+                )
                 .suggest(super::error::closest(&n, names)));
         };
         let v = read_value(cur, &n, m.props()[pi].kind)?;
@@ -238,7 +285,10 @@ fn prop_values_any(w: &World, cur: &mut Cursor) -> Result<Vec<(String, PropValue
 fn method_args(cur: &mut Cursor) -> Result<Vec<(String, f64)>, CmdError> {
     let mut out = Vec::new();
     while let Some(w) = cur.peek_word() {
-        if ["range", "method", "property", "inheritance", "proximity"].iter().any(|s| s.eq_ignore_ascii_case(w)) {
+        if ["range", "method", "property", "inheritance", "proximity"]
+            .iter()
+            .any(|s| s.eq_ignore_ascii_case(w))
+        {
             break;
         }
         let k = w.to_string();
@@ -250,7 +300,11 @@ fn method_args(cur: &mut Cursor) -> Result<Vec<(String, f64)>, CmdError> {
     Ok(out)
 }
 
-fn resolve_args(cur: &Cursor, names: &[&'static str], args: &[(String, f64)]) -> Result<Vec<Option<f64>>, CmdError> {
+fn resolve_args(
+    cur: &Cursor,
+    names: &[&'static str],
+    args: &[(String, f64)],
+) -> Result<Vec<Option<f64>>, CmdError> {
     let mut vals = vec![None; names.len()];
     for (k, v) in args {
         let full = super::cursor::match_keyword(&cur.cmd, k, names)?;
@@ -270,7 +324,8 @@ fn parse_slot(reg: &Registry, cur: &mut Cursor) -> Result<CmatSlot, CmdError> {
         match k {
             "property" => {
                 for (pi, v) in prop_values(reg, id, cur)? {
-                    m.set_prop(&mut slot.row, pi, &v).map_err(|e| cur.err_word(m.props()[pi].name, e))?;
+                    m.set_prop(&mut slot.row, pi, &v)
+                        .map_err(|e| cur.err_word(m.props()[pi].name, e))?;
                     if pi < 64 {
                         slot.inherit &= !(1 << pi);
                     }
@@ -282,22 +337,41 @@ fn parse_slot(reg: &Registry, cur: &mut Cursor) -> Result<CmatSlot, CmdError> {
                     _ => return Err(cur.err("a method name")),
                 };
                 let names: Vec<&'static str> = m.methods().iter().map(|x| x.name).collect();
-                let full = super::cursor::match_keyword(&cur.cmd, &mname, &names)
-                    .map_err(|_| cur.err_word(mname.clone(), format!("model {} has no method of this name (methods: {})", m.name(), names.join(", "))))?;
+                let full =
+                    super::cursor::match_keyword(&cur.cmd, &mname, &names).map_err(|_| {
+                        cur.err_word(
+                            mname.clone(),
+                            format!(
+                                "model {} has no method of this name (methods: {})",
+                                m.name(),
+                                names.join(", ")
+                            ),
+                        )
+                    })?;
                 cur.pos += 1;
                 let mi = names.iter().position(|n| *n == full).unwrap_or(0);
                 let args = method_args(cur)?;
                 let vals = resolve_args(cur, m.methods()[mi].args, &args)?;
                 // Check the arguments on a trial geometry so errors appear now.
                 let mut trial = slot.row.clone();
-                m.method(&mut trial, mi, &vals, &crate::contact_models::EndGeometry { r1: 1.0, r2: 1.0 })
-                    .map_err(|e| cur.err_word(mname.clone(), e))?;
+                m.method(
+                    &mut trial,
+                    mi,
+                    &vals,
+                    &crate::contact_models::EndGeometry { r1: 1.0, r2: 1.0 },
+                )
+                .map_err(|e| cur.err_word(mname.clone(), e))?;
                 slot.methods.push((mi, vals));
             }
             "inheritance" => {
                 let n = cur.name("property name")?;
-                let Some(pi) = find_prop(m.props(), &n).filter(|&pi| m.props()[pi].inherit.is_some()) else {
-                    return Err(cur.err_word(n, format!("not an inheritable property of model {}", m.name())));
+                let Some(pi) =
+                    find_prop(m.props(), &n).filter(|&pi| m.props()[pi].inherit.is_some())
+                else {
+                    return Err(cur.err_word(
+                        n,
+                        format!("not an inheritable property of model {}", m.name()),
+                    ));
                 };
                 if cur.boolean("inheritance")? {
                     slot.inherit |= 1 << pi;
@@ -319,7 +393,9 @@ fn cmat(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             let mut kinds = ContactKind::ALL.to_vec();
             if cur.try_keyword(&["type"]).is_some() {
                 let t = cur.name("contact type")?;
-                kinds = vec![ContactKind::parse(&t).ok_or_else(|| cur.err_word(t, "a contact type: 'ball-ball' or 'ball-facet'"))?];
+                kinds = vec![ContactKind::parse(&t).ok_or_else(|| {
+                    cur.err_word(t, "a contact type: 'ball-ball' or 'ball-facet'")
+                })?];
             }
             let reg = host.world().registry.clone();
             let slot = parse_slot(&reg, cur)?;
@@ -333,7 +409,11 @@ fn cmat(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             Ok(String::new())
         }
         "add" => {
-            let pos = if cur.next_is_number() { Some(cur.uint("entry index")?) } else { None };
+            let pos = if cur.next_is_number() {
+                Some(cur.uint("entry index")?)
+            } else {
+                None
+            };
             let reg = host.world().registry.clone();
             let slot = parse_slot(&reg, cur)?;
             if cur.try_keyword(&["range"]).is_none() {
@@ -361,7 +441,9 @@ fn cmat(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                 let mut row = vec![0.0; stride.max(1)];
                 let (model, inh) = match w.cmat_slot_for(kind, e1, e2, ct.point).cloned() {
                     Some(slot) => {
-                        let inh = w.install(&slot, kind, e1, e2, &mut row).map_err(|e| cur.err_word("", e))?;
+                        let inh = w
+                            .install(&slot, kind, e1, e2, &mut row)
+                            .map_err(|e| cur.err_word("", e))?;
                         (slot.model, inh)
                     }
                     None => (Registry::NULL, 0),
@@ -389,11 +471,20 @@ fn cmat(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                     .enumerate()
                     .filter(|(_, p)| !p.read_only)
                     .map(|(i, p)| {
-                        let inh = if i < 64 && slot.inherit & (1 << i) != 0 { "*" } else { "" };
+                        let inh = if i < 64 && slot.inherit & (1 << i) != 0 {
+                            "*"
+                        } else {
+                            ""
+                        };
                         format!("{}{inh}={}", p.name, m.get_prop(&slot.row, i))
                     })
                     .collect();
-                s.push_str(&format!("{label}: model {} {} proximity {}\n", m.name(), props.join(" "), slot.proximity));
+                s.push_str(&format!(
+                    "{label}: model {} {} proximity {}\n",
+                    m.name(),
+                    props.join(" "),
+                    slot.proximity
+                ));
             };
             for k in ContactKind::ALL {
                 match &w.cmat.defaults[k.index()] {
@@ -418,7 +509,10 @@ fn cmat(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             let i = cur.uint("entry index")? as usize;
             cur.finish()?;
             if i == 0 || i > w.cmat.entries.len() {
-                return Err(cur.err_word(t, format!("no CMAT entry {i} (there are {})", w.cmat.entries.len())));
+                return Err(cur.err_word(
+                    t,
+                    format!("no CMAT entry {i} (there are {})", w.cmat.entries.len()),
+                ));
             }
             w.cmat.entries.remove(i - 1);
             Ok(String::new())
@@ -439,7 +533,12 @@ fn cmat(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     }
 }
 
-fn install_on(host: &mut dyn Host, cur: &Cursor, slot: &CmatSlot, r: &Range) -> Result<String, CmdError> {
+fn install_on(
+    host: &mut dyn Host,
+    cur: &Cursor,
+    slot: &CmatSlot,
+    r: &Range,
+) -> Result<String, CmdError> {
     let mut w = host.world();
     let slots = w.registry.get(slot.model).get().slots();
     w.contacts.ensure_stride(slots);
@@ -449,7 +548,9 @@ fn install_on(host: &mut dyn Host, cur: &Cursor, slot: &CmatSlot, r: &Range) -> 
     for &c in &sel {
         let ct = &w.contacts.list[c];
         let mut row = vec![0.0; stride];
-        let inh = w.install(slot, ct.kind, ct.e1 as usize, ct.e2 as usize, &mut row).map_err(|e| cur.err_word("", e))?;
+        let inh = w
+            .install(slot, ct.kind, ct.e1 as usize, ct.e2 as usize, &mut row)
+            .map_err(|e| cur.err_word("", e))?;
         rows.push((c, row, inh));
     }
     for (c, row, inh) in rows {

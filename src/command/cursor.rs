@@ -8,7 +8,11 @@ use super::token::Tok;
 use crate::math::Vec2;
 
 /// Resolves `word` against `kws`: exact match, else unique prefix.
-pub fn match_keyword(cmd: &str, word: &str, kws: &[&'static str]) -> Result<&'static str, CmdError> {
+pub fn match_keyword(
+    cmd: &str,
+    word: &str,
+    kws: &[&'static str],
+) -> Result<&'static str, CmdError> {
     let w = word.to_ascii_lowercase();
     if let Some(k) = kws.iter().find(|k| **k == w) {
         return Ok(k);
@@ -16,9 +20,17 @@ pub fn match_keyword(cmd: &str, word: &str, kws: &[&'static str]) -> Result<&'st
     let hits: Vec<&'static str> = kws.iter().copied().filter(|k| k.starts_with(&w)).collect();
     match hits.len() {
         1 => Ok(hits[0]),
-        0 => Err(CmdError::new(cmd, word, format!("unknown keyword; expected one of: {}", kws.join(", ")))
-            .suggest(closest(&w, kws.iter().copied()))),
-        _ => Err(CmdError::new(cmd, word, format!("ambiguous abbreviation; could be: {}", hits.join(", ")))),
+        0 => Err(CmdError::new(
+            cmd,
+            word,
+            format!("unknown keyword; expected one of: {}", kws.join(", ")),
+        )
+        .suggest(closest(&w, kws.iter().copied()))),
+        _ => Err(CmdError::new(
+            cmd,
+            word,
+            format!("ambiguous abbreviation; could be: {}", hits.join(", ")),
+        )),
     }
 }
 
@@ -93,7 +105,10 @@ impl<'a> Cursor<'a> {
                 self.canon.push(k.to_string());
                 Ok(Some(k))
             }
-            Some(t) => Err(self.err_word(t.text(), format!("expected a keyword: one of {}", kws.join(", ")))),
+            Some(t) => Err(self.err_word(
+                t.text(),
+                format!("expected a keyword: one of {}", kws.join(", ")),
+            )),
         }
     }
     /// Reads a required keyword.
@@ -130,7 +145,11 @@ impl<'a> Cursor<'a> {
         let t = self.peek().map(|t| t.text()).unwrap_or_default();
         let v = self.number(what)?;
         if v < 0.0 || (strict && v == 0.0) {
-            let need = if strict { "positive" } else { "zero or positive" };
+            let need = if strict {
+                "positive"
+            } else {
+                "zero or positive"
+            };
             return Err(self.err_word(t, format!("{what} must be {need}")));
         }
         Ok(v)

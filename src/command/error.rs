@@ -21,7 +21,11 @@ pub struct CmdError {
 
 impl CmdError {
     /// Builds an error.
-    pub fn new(command: impl Into<String>, word: impl Into<String>, expected: impl Into<String>) -> CmdError {
+    pub fn new(
+        command: impl Into<String>,
+        word: impl Into<String>,
+        expected: impl Into<String>,
+    ) -> CmdError {
         CmdError {
             command: command.into(),
             word: word.into(),
@@ -89,9 +93,16 @@ mod tests {
     use super::*;
     #[test]
     fn suggestions() {
-        assert_eq!(closest("nuber", ["number", "radius", "box"]), Some("number".into()));
+        assert_eq!(
+            closest("nuber", ["number", "radius", "box"]),
+            Some("number".into())
+        );
         assert_eq!(closest("zzzzzz", ["number", "radius", "box"]), None);
-        let e = CmdError::new("ball generate", "nuber", "unknown keyword").suggest(Some("number".into()));
-        assert_eq!(e.to_string(), "ball generate: 'nuber': unknown keyword (did you mean 'number'?)");
+        let e = CmdError::new("ball generate", "nuber", "unknown keyword")
+            .suggest(Some("number".into()));
+        assert_eq!(
+            e.to_string(),
+            "ball generate: 'nuber': unknown keyword (did you mean 'number'?)"
+        );
     }
 }

@@ -44,7 +44,10 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                         let el = e.to_ascii_lowercase();
                         if !EVENTS.contains(&el.as_str()) {
                             return Err(cur
-                                .err_word(e.clone(), format!("unknown event; events: {}", EVENTS.join(", ")))
+                                .err_word(
+                                    e.clone(),
+                                    format!("unknown event; events: {}", EVENTS.join(", ")),
+                                )
                                 .suggest(super::error::closest(&el, EVENTS.iter().copied())));
                         }
                         event = Some(el);
@@ -55,18 +58,30 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             }
             if a == "add" {
                 if point.is_none() && event.is_none() {
-                    return Err(cur.err_word("", "missing value: expected a cycle point (e.g. 9.0) or 'event name'"));
+                    return Err(cur.err_word(
+                        "",
+                        "missing value: expected a cycle point (e.g. 9.0) or 'event name'",
+                    ));
                 }
                 if !host.fish_exists(&f) {
-                    return Err(cur.err_word(format!("@{f}"), "no rhai function of that name is defined"));
+                    return Err(
+                        cur.err_word(format!("@{f}"), "no rhai function of that name is defined")
+                    );
                 }
                 let mut w = host.world();
-                w.callbacks.push(Callback { func: f, point, event, interval });
+                w.callbacks.push(Callback {
+                    func: f,
+                    point,
+                    event,
+                    interval,
+                });
                 Ok(String::new())
             } else {
                 let mut w = host.world();
                 let pos = w.callbacks.iter().position(|c| {
-                    c.func == f && (point.is_none() || c.point == point) && (event.is_none() || c.event == event)
+                    c.func == f
+                        && (point.is_none() || c.point == point)
+                        && (event.is_none() || c.event == event)
                 });
                 match pos {
                     Some(i) => {
@@ -82,9 +97,15 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             let f = cur.func("history function")?;
             cur.finish()?;
             if !host.fish_exists(&f) {
-                return Err(cur.err_word(format!("@{f}"), "no rhai function of that name is defined"));
+                return Err(
+                    cur.err_word(format!("@{f}"), "no rhai function of that name is defined")
+                );
             }
-            let n = host.world().histories.add(name, HistSource::Fish(f)).map_err(|e| cur.err_word("name", e))?;
+            let n = host
+                .world()
+                .histories
+                .add(name, HistSource::Fish(f))
+                .map_err(|e| cur.err_word("name", e))?;
             Ok(format!("history '{n}'"))
         }
         _ => {

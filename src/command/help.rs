@@ -95,9 +95,16 @@ pub fn families() -> Vec<(&'static str, Vec<&'static str>)> {
 pub fn keywords(path: &str) -> Vec<String> {
     let mut v: Vec<String> = Vec::new();
     for h in HELP.iter().filter(|h| h.path == path) {
-        for w in h.usage.split(|c: char| c.is_whitespace() || c == '|' || c == '[' || c == ']' || c == ';') {
+        for w in h
+            .usage
+            .split(|c: char| c.is_whitespace() || c == '|' || c == '[' || c == ']' || c == ';')
+        {
             let w = w.trim_matches(|c: char| c == '(' || c == ')' || c == ',');
-            if w.len() > 1 && w.chars().all(|c| c.is_ascii_lowercase() || c == '-' || c == '_') && !v.iter().any(|x| x == w) {
+            if w.len() > 1
+                && w.chars()
+                    .all(|c| c.is_ascii_lowercase() || c == '-' || c == '_')
+                && !v.iter().any(|x| x == w)
+            {
                 v.push(w.to_string());
             }
         }
@@ -107,7 +114,11 @@ pub fn keywords(path: &str) -> Vec<String> {
 
 /// The help text for `words` (a prefix of a command path).
 pub fn help_for(words: &[String]) -> Result<String, String> {
-    let key = words.iter().map(|w| w.to_ascii_lowercase()).collect::<Vec<_>>().join(" ");
+    let key = words
+        .iter()
+        .map(|w| w.to_ascii_lowercase())
+        .collect::<Vec<_>>()
+        .join(" ");
     if key.is_empty() {
         let mut s = String::from("Command families (type 'help FAMILY' or 'help FAMILY SUB'):\n");
         for (f, subs) in families() {
@@ -118,11 +129,22 @@ pub fn help_for(words: &[String]) -> Result<String, String> {
     }
     let exact: Vec<&HelpEntry> = HELP.iter().filter(|h| h.path == key).collect();
     if !exact.is_empty() {
-        return Ok(exact.iter().map(|h| format!("{}\n  {}", h.usage, h.text)).collect::<Vec<_>>().join("\n"));
+        return Ok(exact
+            .iter()
+            .map(|h| format!("{}\n  {}", h.usage, h.text))
+            .collect::<Vec<_>>()
+            .join("\n"));
     }
-    let under: Vec<&HelpEntry> = HELP.iter().filter(|h| h.path.starts_with(&format!("{key} "))).collect();
+    let under: Vec<&HelpEntry> = HELP
+        .iter()
+        .filter(|h| h.path.starts_with(&format!("{key} ")))
+        .collect();
     if !under.is_empty() {
-        return Ok(under.iter().map(|h| format!("{}\n  {}", h.usage, h.text)).collect::<Vec<_>>().join("\n"));
+        return Ok(under
+            .iter()
+            .map(|h| format!("{}\n  {}", h.usage, h.text))
+            .collect::<Vec<_>>()
+            .join("\n"));
     }
     let paths: Vec<&str> = HELP.iter().map(|h| h.path).collect();
     let sugg = super::error::closest(&key, paths.iter().copied());

@@ -3,7 +3,9 @@
 use super::{sub, CmdError, Cursor, Host};
 use crate::measure::history::History;
 
-const SUBS: &[&str] = &["interval", "nstep", "export", "write", "list", "delete", "purge"];
+const SUBS: &[&str] = &[
+    "interval", "nstep", "export", "write", "list", "delete", "purge",
+];
 
 /// Reads an optional `name 's'` before a history quantity.
 pub fn opt_name(cur: &mut Cursor) -> Result<Option<String>, CmdError> {
@@ -48,15 +50,27 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                 names = w.histories.list.iter().map(|h| h.name.clone()).collect();
             }
             let find = |n: &String| -> Result<&History, CmdError> {
-                w.histories.find(n).map(|i| &w.histories.list[i]).ok_or_else(|| {
-                    let all: Vec<&str> = w.histories.list.iter().map(|h| h.name.as_str()).collect();
-                    cur.err_word(n.clone(), format!("no history of this name (histories: {})", all.join(", ")))
-                })
+                w.histories
+                    .find(n)
+                    .map(|i| &w.histories.list[i])
+                    .ok_or_else(|| {
+                        let all: Vec<&str> =
+                            w.histories.list.iter().map(|h| h.name.as_str()).collect();
+                        cur.err_word(
+                            n.clone(),
+                            format!("no history of this name (histories: {})", all.join(", ")),
+                        )
+                    })
             };
             let hs: Vec<&History> = names.iter().map(find).collect::<Result<_, _>>()?;
             let vsh = vs.as_ref().map(find).transpose()?;
-            let path = if std::path::Path::new(&file).extension().is_none() { format!("{file}.csv") } else { file.clone() };
-            crate::output::csv::write_histories(&path, &hs, vsh).map_err(|e| cur.err_word(path.clone(), e))?;
+            let path = if std::path::Path::new(&file).extension().is_none() {
+                format!("{file}.csv")
+            } else {
+                file.clone()
+            };
+            crate::output::csv::write_histories(&path, &hs, vsh)
+                .map_err(|e| cur.err_word(path.clone(), e))?;
             Ok(format!("wrote {path}"))
         }
         "list" => {
@@ -64,7 +78,12 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             let w = host.world();
             let mut s = format!("interval {}\n", w.histories.interval);
             for h in &w.histories.list {
-                s.push_str(&format!("'{}': {:?}, {} samples\n", h.name, h.source, h.values.len()));
+                s.push_str(&format!(
+                    "'{}': {:?}, {} samples\n",
+                    h.name,
+                    h.source,
+                    h.values.len()
+                ));
             }
             Ok(s.trim_end().to_string())
         }

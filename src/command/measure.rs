@@ -14,7 +14,15 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         "create" | "modify" => {
             let (mut id, mut pos, mut radius) = (None, None, None);
             let (mut px, mut py) = (None, None);
-            while let Some(k) = cur.keyword(&["id", "position", "position-x", "position-y", "radius", "x", "y"])? {
+            while let Some(k) = cur.keyword(&[
+                "id",
+                "position",
+                "position-x",
+                "position-y",
+                "radius",
+                "x",
+                "y",
+            ])? {
                 match k {
                     "id" => id = Some(cur.uint("id")?),
                     "position" => pos = Some(cur.vector("position")?),
@@ -26,9 +34,12 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             cur.finish()?;
             let mut w = host.world();
             if s == "create" {
-                let id = id.unwrap_or_else(|| w.measures.iter().map(|m| m.id).max().unwrap_or(0) + 1);
+                let id =
+                    id.unwrap_or_else(|| w.measures.iter().map(|m| m.id).max().unwrap_or(0) + 1);
                 if w.measures.iter().any(|m| m.id == id) {
-                    return Err(cur.err_word(id.to_string(), "a measurement circle with this id exists"));
+                    return Err(
+                        cur.err_word(id.to_string(), "a measurement circle with this id exists")
+                    );
                 }
                 let mut p = pos.unwrap_or(Vec2::ZERO);
                 if let Some(x) = px {
@@ -37,11 +48,17 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                 if let Some(y) = py {
                     p.y = y;
                 }
-                w.measures.push(Measure { id, pos: p, radius: radius.unwrap_or(1.0) });
+                w.measures.push(Measure {
+                    id,
+                    pos: p,
+                    radius: radius.unwrap_or(1.0),
+                });
                 Ok(format!("measure {id}"))
             } else {
                 let Some(id) = id else {
-                    return Err(cur.err_word("", "missing value: expected 'id i' of the circle to modify"));
+                    return Err(
+                        cur.err_word("", "missing value: expected 'id i' of the circle to modify")
+                    );
                 };
                 let Some(m) = w.measures.iter_mut().find(|m| m.id == id) else {
                     return Err(cur.err_word(id.to_string(), "no measurement circle with this id"));
@@ -62,7 +79,11 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             }
         }
         "delete" => {
-            let id = if cur.try_keyword(&["id"]).is_some() { Some(cur.uint("id")?) } else { None };
+            let id = if cur.try_keyword(&["id"]).is_some() {
+                Some(cur.uint("id")?)
+            } else {
+                None
+            };
             cur.finish()?;
             let mut w = host.world();
             match id {
@@ -70,7 +91,9 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                     let n = w.measures.len();
                     w.measures.retain(|m| m.id != id);
                     if w.measures.len() == n {
-                        return Err(cur.err_word(id.to_string(), "no measurement circle with this id"));
+                        return Err(
+                            cur.err_word(id.to_string(), "no measurement circle with this id")
+                        );
                     }
                 }
                 None => w.measures.clear(),
@@ -111,7 +134,10 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             if !w.measures.iter().any(|m| m.id == id) {
                 return Err(cur.err_word(id.to_string(), "no measurement circle with this id"));
             }
-            let n = w.histories.add(name, HistSource::Measure(id, q.to_string())).map_err(|e| cur.err_word("name", e))?;
+            let n = w
+                .histories
+                .add(name, HistSource::Measure(id, q.to_string()))
+                .map_err(|e| cur.err_word("name", e))?;
             Ok(format!("history '{n}'"))
         }
     }

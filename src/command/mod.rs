@@ -38,7 +38,8 @@ pub trait Host {
     /// Runs a point callback.
     fn call_point(&mut self, func: &str) -> Result<(), String>;
     /// Runs an event callback with the contact id and the event value.
-    fn call_event(&mut self, func: &str, contact_id: u64, value: Option<f64>) -> Result<(), String>;
+    fn call_event(&mut self, func: &str, contact_id: u64, value: Option<f64>)
+        -> Result<(), String>;
     /// Calls a function and returns its value as a number (fish history).
     fn fish_number(&mut self, func: &str) -> Result<f64, String>;
     /// Calls a function and returns whether it asks to stop (fish-halt).
@@ -65,16 +66,21 @@ pub trait Host {
 
 /// Top-level command words (DESIGN §3), including PFC 5 spellings.
 pub const COMMAND_WORDS: &[&str] = &[
-    "model", "ball", "wall", "clump", "contact", "measure", "history", "program", "plot", "fish", "help", "new", "cycle",
-    "step", "solve", "set", "cmat", "domain", "save", "restore", "calm", "title",
+    "model", "ball", "wall", "clump", "contact", "measure", "history", "program", "plot", "fish",
+    "help", "new", "cycle", "step", "solve", "set", "cmat", "domain", "save", "restore", "calm",
+    "title",
 ];
 
 /// Rewrites PFC 5 spellings to PFC 7 ones.
 fn pfc5(toks: &mut Vec<Tok>) {
-    let Some(Tok::Word(w)) = toks.first() else { return };
+    let Some(Tok::Word(w)) = toks.first() else {
+        return;
+    };
     let w = w.to_ascii_lowercase();
     let prefix: Option<&[&str]> = match w.as_str() {
-        "new" | "cycle" | "step" | "solve" | "domain" | "save" | "restore" | "calm" | "title" => Some(&["model"]),
+        "new" | "cycle" | "step" | "solve" | "domain" | "save" | "restore" | "calm" | "title" => {
+            Some(&["model"])
+        }
         "cmat" => Some(&["contact"]),
         _ => None,
     };
@@ -111,7 +117,13 @@ pub fn execute(host: &mut dyn Host, line: &str) -> Result<String, CmdError> {
     let mut cur = Cursor::new("", &toks);
     let fam = match cur.peek() {
         Some(Tok::Word(w)) => cursor::match_keyword("command", w, &FAMILIES)?,
-        Some(t) => return Err(CmdError::new("command", t.text(), "a command word (model, ball, wall, contact, ...)")),
+        Some(t) => {
+            return Err(CmdError::new(
+                "command",
+                t.text(),
+                "a command word (model, ball, wall, contact, ...)",
+            ))
+        }
         None => return Ok(String::new()),
     };
     cur.pos += 1;
@@ -153,7 +165,11 @@ pub fn canonical(line: &str) -> Result<String, CmdError> {
     if let Some(Tok::Word(w)) = it.next() {
         let fam = cursor::match_keyword("command", w, &FAMILIES)?;
         out.push(fam.to_string());
-        if let Some(subs) = help::families().into_iter().find(|(f, _)| *f == fam).map(|(_, s)| s) {
+        if let Some(subs) = help::families()
+            .into_iter()
+            .find(|(f, _)| *f == fam)
+            .map(|(_, s)| s)
+        {
             if let Some(Tok::Word(s)) = it.next() {
                 let subs: Vec<&'static str> = subs;
                 out.push(cursor::match_keyword(fam, s, &subs)?.to_string());
@@ -165,7 +181,8 @@ pub fn canonical(line: &str) -> Result<String, CmdError> {
 }
 
 const FAMILIES: [&str; 11] = [
-    "model", "ball", "wall", "clump", "contact", "measure", "history", "program", "plot", "fish", "help",
+    "model", "ball", "wall", "clump", "contact", "measure", "history", "program", "plot", "fish",
+    "help",
 ];
 
 /// Reads the sub-command of a family.

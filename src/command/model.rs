@@ -11,8 +11,25 @@ use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 const SUBS: &[&str] = &[
-    "new", "domain", "gravity", "random", "mechanical", "cycle", "step", "solve", "calm", "clean", "large-strain", "largestrain",
-    "save", "restore", "list", "title", "energy", "history", "configure",
+    "new",
+    "domain",
+    "gravity",
+    "random",
+    "mechanical",
+    "cycle",
+    "step",
+    "solve",
+    "calm",
+    "clean",
+    "large-strain",
+    "largestrain",
+    "save",
+    "restore",
+    "list",
+    "title",
+    "energy",
+    "history",
+    "configure",
 ];
 
 /// Runs a `model` command.
@@ -42,7 +59,11 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             Ok(String::new())
         }
         "random" => {
-            let seed = if cur.at_end() { 10001 } else { cur.uint("seed")? };
+            let seed = if cur.at_end() {
+                10001
+            } else {
+                cur.uint("seed")?
+            };
             cur.finish()?;
             host.world().rng = Xoshiro256PlusPlus::seed_from_u64(seed);
             Ok(String::new())
@@ -69,7 +90,8 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             cur.finish()?;
             let mut w = host.world();
             w.dirty = true;
-            w.search().map_err(|e| CmdError::new(cur.cmd.clone(), "", e))?;
+            w.search()
+                .map_err(|e| CmdError::new(cur.cmd.clone(), "", e))?;
             Ok(String::new())
         }
         "large-strain" | "largestrain" => {
@@ -84,15 +106,18 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             let path = crate::output::save::save_path(&name);
             let globals = host.globals_to_json();
             let w = host.world();
-            crate::output::save::save(&w, globals, &path).map_err(|e| CmdError::new(cur.cmd.clone(), path.clone(), e))?;
+            crate::output::save::save(&w, globals, &path)
+                .map_err(|e| CmdError::new(cur.cmd.clone(), path.clone(), e))?;
             Ok(format!("saved {path}"))
         }
         "restore" => {
             let name = cur.name("file name")?;
             cur.finish()?;
             let path = crate::output::save::restore_path(&name);
-            let (w, globals) = crate::output::save::restore(&path).map_err(|e| CmdError::new(cur.cmd.clone(), path.clone(), e))?;
-            host.globals_from_json(&globals).map_err(|e| CmdError::new(cur.cmd.clone(), path.clone(), e))?;
+            let (w, globals) = crate::output::save::restore(&path)
+                .map_err(|e| CmdError::new(cur.cmd.clone(), path.clone(), e))?;
+            host.globals_from_json(&globals)
+                .map_err(|e| CmdError::new(cur.cmd.clone(), path.clone(), e))?;
             *host.world() = w;
             Ok(format!("restored {path}"))
         }
@@ -134,7 +159,10 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             if let Err(e) = w.history_value(&src) {
                 return Err(CmdError::new(cur.cmd.clone(), "", e));
             }
-            let n = w.histories.add(name, src).map_err(|e| CmdError::new(cur.cmd.clone(), "", e))?;
+            let n = w
+                .histories
+                .add(name, src)
+                .map_err(|e| CmdError::new(cur.cmd.clone(), "", e))?;
             Ok(format!("history '{n}'"))
         }
         "configure" => {
@@ -147,12 +175,14 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
 }
 
 fn condition(cur: &mut Cursor) -> Result<Condition, CmdError> {
-    Ok(match cur.expect_keyword(&["stop", "destroy", "reflect", "periodic"])? {
-        "stop" => Condition::Stop,
-        "destroy" => Condition::Destroy,
-        "reflect" => Condition::Reflect,
-        _ => Condition::Periodic,
-    })
+    Ok(
+        match cur.expect_keyword(&["stop", "destroy", "reflect", "periodic"])? {
+            "stop" => Condition::Stop,
+            "destroy" => Condition::Destroy,
+            "reflect" => Condition::Reflect,
+            _ => Condition::Periodic,
+        },
+    )
 }
 
 fn domain(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
@@ -166,14 +196,24 @@ fn domain(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             let t = cur.peek().map(|t| t.text()).unwrap_or_default();
             let x1 = cur.number("xmin")?;
             let x2 = cur.number("xmax")?;
-            let (y1, y2) = if cur.next_is_number() { (cur.number("ymin")?, cur.number("ymax")?) } else { (x1, x2) };
+            let (y1, y2) = if cur.next_is_number() {
+                (cur.number("ymin")?, cur.number("ymax")?)
+            } else {
+                (x1, x2)
+            };
             if !(x2 > x1 && y2 > y1) {
-                return Err(cur.err_word(t, "the upper bounds must exceed the lower bounds (xmin xmax [ymin ymax])"));
+                return Err(cur.err_word(
+                    t,
+                    "the upper bounds must exceed the lower bounds (xmin xmax [ymin ymax])",
+                ));
             }
             lo_hi = Some((Vec2::new(x1, y1), Vec2::new(x2, y2)));
         } else {
             let c = condition(cur)?;
-            let c2 = if cur.peek_word().is_some_and(|w| super::cursor::match_keyword("", w, &["stop", "destroy", "reflect", "periodic"]).is_ok()) {
+            let c2 = if cur.peek_word().is_some_and(|w| {
+                super::cursor::match_keyword("", w, &["stop", "destroy", "reflect", "periodic"])
+                    .is_ok()
+            }) {
                 condition(cur)?
             } else {
                 c
@@ -185,7 +225,10 @@ fn domain(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         return Err(cur.err("extent or condition"));
     }
     let Some((lo, hi)) = lo_hi else {
-        return Err(cur.err_word("condition", "set the extent first (model domain extent xmin xmax ...)"));
+        return Err(cur.err_word(
+            "condition",
+            "set the extent first (model domain extent xmin xmax ...)",
+        ));
     };
     let mut w = host.world();
     w.domain = Some(Domain { lo, hi, cond });
@@ -203,7 +246,16 @@ fn mechanical(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
             time_total = Some(cur.nonneg("time-total", false)?);
             continue;
         }
-        let t = cur.expect_keyword(&["automatic", "auto", "fix", "safety-factor", "increment", "maximum", "scale", "update"])?;
+        let t = cur.expect_keyword(&[
+            "automatic",
+            "auto",
+            "fix",
+            "safety-factor",
+            "increment",
+            "maximum",
+            "scale",
+            "update",
+        ])?;
         match t {
             "automatic" | "auto" => ts.mode = TimestepMode::Automatic,
             "fix" => ts.mode = TimestepMode::Fix(cur.nonneg("timestep", true)?),
@@ -216,7 +268,13 @@ fn mechanical(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
                 ts.increment = v;
             }
             "maximum" => ts.maximum = Some(cur.nonneg("maximum timestep", true)?),
-            "scale" => ts.mode = TimestepMode::Scale(if cur.next_is_number() { cur.nonneg("scale", true)? } else { 1.0 }),
+            "scale" => {
+                ts.mode = TimestepMode::Scale(if cur.next_is_number() {
+                    cur.nonneg("scale", true)?
+                } else {
+                    1.0
+                })
+            }
             _ => {
                 cur.uint("update interval")?;
             }
@@ -273,7 +331,14 @@ pub struct Limits {
 }
 
 impl Limits {
-    fn met(&self, w: &World, start_time: f64, done: u64, started: std::time::Instant, halt: Option<bool>) -> bool {
+    fn met(
+        &self,
+        w: &World,
+        start_time: f64,
+        done: u64,
+        started: std::time::Instant,
+        halt: Option<bool>,
+    ) -> bool {
         let mut tests: Vec<bool> = Vec::new();
         let r = &w.ratios;
         if let Some(l) = self.ratio_avg {
@@ -325,8 +390,26 @@ fn solve(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let mut calm = None;
     let mut elastic = None;
     let kws = [
-        "ratio", "ratio-average", "ratio-maximum", "ratio-local", "unbalanced-average", "unbalanced-maximum", "time", "time-total",
-        "cycles", "cycles-total", "clock", "calm", "fish-halt", "fishhalt", "elastic", "and", "or", "aratio", "mratio", "age",
+        "ratio",
+        "ratio-average",
+        "ratio-maximum",
+        "ratio-local",
+        "unbalanced-average",
+        "unbalanced-maximum",
+        "time",
+        "time-total",
+        "cycles",
+        "cycles-total",
+        "clock",
+        "calm",
+        "fish-halt",
+        "fishhalt",
+        "elastic",
+        "and",
+        "or",
+        "aratio",
+        "mratio",
+        "age",
         "mechanical",
     ];
     while let Some(k) = cur.keyword(&kws)? {
@@ -345,7 +428,9 @@ fn solve(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             "fish-halt" | "fishhalt" => {
                 let f = cur.func("fish-halt")?;
                 if !host.fish_exists(&f) {
-                    return Err(cur.err_word(format!("@{f}"), "no rhai function of that name is defined"));
+                    return Err(
+                        cur.err_word(format!("@{f}"), "no rhai function of that name is defined")
+                    );
                 }
                 l.fish_halt = Some(f);
             }
@@ -388,7 +473,11 @@ fn solve(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
 fn buckets(w: &World) -> [Vec<(String, u64)>; 5] {
     let mut b: [Vec<(String, u64)>; 5] = Default::default();
     let mut cbs: Vec<_> = w.callbacks.iter().filter(|c| c.point.is_some()).collect();
-    cbs.sort_by(|a, b| a.point.partial_cmp(&b.point).unwrap_or(std::cmp::Ordering::Equal));
+    cbs.sort_by(|a, b| {
+        a.point
+            .partial_cmp(&b.point)
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
     for c in cbs {
         let p = c.point.unwrap_or(0.0);
         let k = if p < 0.0 {
@@ -407,10 +496,17 @@ fn buckets(w: &World) -> [Vec<(String, u64)>; 5] {
     b
 }
 
-fn run_bucket(host: &mut dyn Host, cmd: &str, b: &[(String, u64)], step: u64) -> Result<(), CmdError> {
+fn run_bucket(
+    host: &mut dyn Host,
+    cmd: &str,
+    b: &[(String, u64)],
+    step: u64,
+) -> Result<(), CmdError> {
     for (f, every) in b {
-        if step % every == 0 {
-            host.call_point(f).map_err(|e| CmdError::new(cmd, format!("@{f}"), format!("callback failed: {e}")))?;
+        if step.is_multiple_of(*every) {
+            host.call_point(f).map_err(|e| {
+                CmdError::new(cmd, format!("@{f}"), format!("callback failed: {e}"))
+            })?;
         }
     }
     Ok(())
@@ -435,7 +531,11 @@ pub fn run_cycles(
             .filter_map(|c| c.event.clone().map(|e| (c.func.clone(), e)))
             .collect();
         w.want_events = !events.is_empty();
-        let fish_hist = w.histories.list.iter().any(|h| matches!(h.source, HistSource::Fish(_)));
+        let fish_hist = w
+            .histories
+            .list
+            .iter()
+            .any(|h| matches!(h.source, HistSource::Fish(_)));
         (buckets(&w), events, fish_hist, w.time)
     };
     let any_cb = cbs.iter().any(|b| !b.is_empty());
@@ -472,12 +572,18 @@ pub fn run_cycles(
         if !events.is_empty() {
             let evs: Vec<(u64, u8)> = {
                 let w = host.world();
-                w.scratch.events.iter().map(|&(i, e)| (w.contacts.list[i].id, e)).collect()
+                w.scratch
+                    .events
+                    .iter()
+                    .map(|&(i, e)| (w.contacts.list[i].id, e))
+                    .collect()
             };
             for (cid, bits) in evs {
                 for (f, ev) in &events {
                     let fire: Vec<Option<f64>> = match ev.as_str() {
-                        "contact_activated" if bits & crate::model::cycle::EVENT_ACTIVATED != 0 => vec![None],
+                        "contact_activated" if bits & crate::model::cycle::EVENT_ACTIVATED != 0 => {
+                            vec![None]
+                        }
                         "slip_change" => {
                             let mut v = Vec::new();
                             if bits & crate::contact_models::event::SLIP_START != 0 {
@@ -491,19 +597,29 @@ pub fn run_cycles(
                         _ => vec![],
                     };
                     for val in fire {
-                        host.call_event(f, cid, val).map_err(|e| CmdError::new(cmd, format!("@{f}"), format!("event callback failed: {e}")))?;
+                        host.call_event(f, cid, val).map_err(|e| {
+                            CmdError::new(
+                                cmd,
+                                format!("@{f}"),
+                                format!("event callback failed: {e}"),
+                            )
+                        })?;
                     }
                 }
             }
         }
         if let Some(c) = calm {
-            if done % c == 0 {
+            if done.is_multiple_of(c) {
                 host.world().calm();
             }
         }
         let (interval, step_now, has_hist) = {
             let w = host.world();
-            (w.histories.interval.max(1), w.step, !w.histories.list.is_empty())
+            (
+                w.histories.interval.max(1),
+                w.step,
+                !w.histories.list.is_empty(),
+            )
         };
         if has_hist && step_now % interval == 0 {
             let mut fish_vals: Vec<(String, f64)> = Vec::new();
@@ -519,19 +635,27 @@ pub fn run_cycles(
                     })
                     .collect();
                 for f in names {
-                    let v = host.fish_number(&f).map_err(|e| CmdError::new(cmd, format!("@{f}"), format!("fish history failed: {e}")))?;
+                    let v = host.fish_number(&f).map_err(|e| {
+                        CmdError::new(cmd, format!("@{f}"), format!("fish history failed: {e}"))
+                    })?;
                     fish_vals.push((f, v));
                 }
             }
             let mut w = host.world();
             w.sample_histories(&mut |f| {
-                fish_vals.iter().find(|(n, _)| n == f).map(|(_, v)| *v).ok_or_else(|| format!("no value for @{f}"))
+                fish_vals
+                    .iter()
+                    .find(|(n, _)| n == f)
+                    .map(|(_, v)| *v)
+                    .ok_or_else(|| format!("no value for @{f}"))
             })
             .map_err(err)?;
         }
         if let Some(l) = limits {
             let halt = match &l.fish_halt {
-                Some(f) => Some(host.fish_truthy(f).map_err(|e| CmdError::new(cmd, format!("@{f}"), format!("fish-halt failed: {e}")))?),
+                Some(f) => Some(host.fish_truthy(f).map_err(|e| {
+                    CmdError::new(cmd, format!("@{f}"), format!("fish-halt failed: {e}"))
+                })?),
                 None => None,
             };
             let met = {

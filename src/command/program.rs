@@ -13,7 +13,8 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             if !std::path::Path::new(&f).is_file() {
                 return Err(cur.err_word(f, "no such file"));
             }
-            host.run_file(&f).map_err(|e| CmdError::new(cur.cmd.clone(), f.clone(), e))?;
+            host.run_file(&f)
+                .map_err(|e| CmdError::new(cur.cmd.clone(), f.clone(), e))?;
             Ok(String::new())
         }
         "echo" => {
@@ -26,8 +27,15 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             cur.expect_keyword(&["plugins"])?;
             cur.finish()?;
             let p = host.plugins();
-            Ok(if p.is_empty() { "no plugins loaded".to_string() } else { p.join("\n") })
+            Ok(if p.is_empty() {
+                "no plugins loaded".to_string()
+            } else {
+                p.join("\n")
+            })
         }
-        _ => Err(cur.err_word("load", "loading contact-model plugins is not available yet in this version")),
+        _ => Err(cur.err_word(
+            "load",
+            "loading contact-model plugins is not available yet in this version",
+        )),
     }
 }

@@ -8,7 +8,18 @@ use crate::model::range::{Range, RangeElem};
 
 /// Range element keywords.
 pub const ELEMENTS: &[&str] = &[
-    "id", "group", "position-x", "position-y", "position", "annulus", "radius", "contact", "union", "not", "x", "y",
+    "id",
+    "group",
+    "position-x",
+    "position-y",
+    "position",
+    "annulus",
+    "radius",
+    "contact",
+    "union",
+    "not",
+    "x",
+    "y",
 ];
 
 /// Parses an optional trailing `range ...` phrase.
@@ -42,7 +53,11 @@ pub fn parse(cur: &mut Cursor) -> Result<Range, CmdError> {
             }
             "id" => {
                 let lo = cur.uint("id")?;
-                let hi = if cur.next_is_number() { cur.uint("id")? } else { lo };
+                let hi = if cur.next_is_number() {
+                    cur.uint("id")?
+                } else {
+                    lo
+                };
                 RangeElem::Id(lo.min(hi), lo.max(hi))
             }
             "group" => {
@@ -88,12 +103,17 @@ pub fn parse(cur: &mut Cursor) -> Result<Range, CmdError> {
             }
             "radius" => {
                 let a = cur.nonneg("lower radius", false)?;
-                let b = if cur.next_is_number() { cur.nonneg("upper radius", false)? } else { a };
+                let b = if cur.next_is_number() {
+                    cur.nonneg("upper radius", false)?
+                } else {
+                    a
+                };
                 RangeElem::Radius(a.min(b), a.max(b))
             }
             _ => {
                 // contact type 't' [model m] [active|inactive]
-                let sub = cur.expect_keyword(&["type", "model", "activity", "active", "inactive"])?;
+                let sub =
+                    cur.expect_keyword(&["type", "model", "activity", "active", "inactive"])?;
                 match sub {
                     "type" => {
                         let mut kinds = Vec::new();
@@ -110,7 +130,10 @@ pub fn parse(cur: &mut Cursor) -> Result<Range, CmdError> {
                             match ContactKind::parse(&n) {
                                 Some(k) => kinds.push(k),
                                 None if kinds.is_empty() => {
-                                    return Err(cur.err_word(n, "a contact type: 'ball-ball' or 'ball-facet'"))
+                                    return Err(cur.err_word(
+                                        n,
+                                        "a contact type: 'ball-ball' or 'ball-facet'",
+                                    ))
                                 }
                                 None => {
                                     cur.pos = before;

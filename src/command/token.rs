@@ -81,7 +81,11 @@ pub fn tokenize(cmd: &str, line: &str) -> Result<Vec<Tok>, CmdError> {
             }
             if j >= chars.len() {
                 let text: String = chars[i..].iter().collect();
-                return Err(CmdError::new(cmd, text, "unterminated string (missing closing quote)"));
+                return Err(CmdError::new(
+                    cmd,
+                    text,
+                    "unterminated string (missing closing quote)",
+                ));
             }
             out.push(Tok::Str(chars[start..j].iter().collect()));
             i = j + 1;
@@ -94,10 +98,17 @@ pub fn tokenize(cmd: &str, line: &str) -> Result<Vec<Tok>, CmdError> {
             }
             let text: String = chars[i..(j + 1).min(chars.len())].iter().collect();
             if j >= chars.len() {
-                return Err(CmdError::new(cmd, text, "unterminated vector (missing ')')"));
+                return Err(CmdError::new(
+                    cmd,
+                    text,
+                    "unterminated vector (missing ')')",
+                ));
             }
             let inner: String = chars[i + 1..j].iter().collect();
-            let parts: Vec<&str> = inner.split(|ch: char| ch == ',' || ch.is_whitespace()).filter(|p| !p.is_empty()).collect();
+            let parts: Vec<&str> = inner
+                .split(|ch: char| ch == ',' || ch.is_whitespace())
+                .filter(|p| !p.is_empty())
+                .collect();
             if parts.len() != 2 {
                 return Err(CmdError::new(cmd, text, "a vector of two numbers (x,y)"));
             }
@@ -109,7 +120,9 @@ pub fn tokenize(cmd: &str, line: &str) -> Result<Vec<Tok>, CmdError> {
             continue;
         }
         let start = i;
-        while i < chars.len() && !(chars[i].is_whitespace() || chars[i] == ',' || chars[i] == '(' || chars[i] == '=') {
+        while i < chars.len()
+            && !(chars[i].is_whitespace() || chars[i] == ',' || chars[i] == '(' || chars[i] == '=')
+        {
             i += 1;
         }
         let w: String = chars[start..i].iter().collect();
@@ -129,7 +142,11 @@ mod tests {
     use super::*;
     #[test]
     fn tokens() {
-        let t = tokenize("x", "ball create radius 1e-3 position (0.5, -2) group 'sand' ; comment").unwrap();
+        let t = tokenize(
+            "x",
+            "ball create radius 1e-3 position (0.5, -2) group 'sand' ; comment",
+        )
+        .unwrap();
         assert_eq!(t.len(), 8);
         assert_eq!(t[3], Tok::Num(1e-3, "1e-3".into()));
         assert_eq!(t[5], Tok::Vec(0.5, -2.0));

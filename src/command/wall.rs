@@ -8,7 +8,16 @@ use crate::model::range::Range;
 use crate::model::wall::Wall;
 use crate::model::World;
 
-const SUBS: &[&str] = &["generate", "create", "attribute", "initialize", "property", "delete", "list", "history"];
+const SUBS: &[&str] = &[
+    "generate",
+    "create",
+    "attribute",
+    "initialize",
+    "property",
+    "delete",
+    "list",
+    "history",
+];
 
 /// Runs a `wall` command.
 pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
@@ -44,7 +53,10 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             let r = parse_optional(cur)?;
             cur.finish()?;
             let w = host.world();
-            let mut s = format!("{:>5} {:<18} {:>7} {:>13} {:>13} {:>13} {:>13}\n", "id", "name", "facets", "x", "y", "fx", "fy");
+            let mut s = format!(
+                "{:>5} {:<18} {:>7} {:>13} {:>13} {:>13} {:>13}\n",
+                "id", "name", "facets", "x", "y", "fx", "fy"
+            );
             for k in selected(&w, &r) {
                 let wl = &w.walls[k];
                 let c = wl.centroid();
@@ -80,7 +92,10 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             if !w.walls.iter().any(|wl| wl.id == id) {
                 return Err(cur.err_word(id.to_string(), "no wall with this id"));
             }
-            let n = w.histories.add(name, HistSource::Wall(id, q.to_string())).map_err(|e| cur.err_word("name", e))?;
+            let n = w
+                .histories
+                .add(name, HistSource::Wall(id, q.to_string()))
+                .map_err(|e| cur.err_word("name", e))?;
             Ok(format!("history '{n}'"))
         }
         _ => Err(cur.err_word(s, "unknown wall command")),
@@ -88,7 +103,9 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
 }
 
 fn selected(w: &World, r: &Range) -> Vec<usize> {
-    (0..w.walls.len()).filter(|&k| r.matches_wall(w, k)).collect()
+    (0..w.walls.len())
+        .filter(|&k| r.matches_wall(w, k))
+        .collect()
 }
 
 fn next_id(w: &World) -> u64 {
@@ -106,9 +123,15 @@ fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                 let t = cur.peek().map(|t| t.text()).unwrap_or_default();
                 let x1 = cur.number("box xmin")?;
                 let x2 = cur.number("box xmax")?;
-                let (y1, y2) = if cur.next_is_number() { (cur.number("box ymin")?, cur.number("box ymax")?) } else { (x1, x2) };
+                let (y1, y2) = if cur.next_is_number() {
+                    (cur.number("box ymin")?, cur.number("box ymax")?)
+                } else {
+                    (x1, x2)
+                };
                 if !(x2 > x1 && y2 > y1) {
-                    return Err(cur.err_word(t, "box bounds must be xmin xmax [ymin ymax] with max > min"));
+                    return Err(
+                        cur.err_word(t, "box bounds must be xmin xmax [ymin ymax] with max > min")
+                    );
                 }
                 bx = Some((x1, x2, y1, y2));
             }
@@ -126,12 +149,18 @@ fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     };
     let mut w = host.world();
     if w.domain.is_none() {
-        return Err(cur.err_word("", "the model domain is not set: use 'model domain extent ...' before creating walls"));
+        return Err(cur.err_word(
+            "",
+            "the model domain is not set: use 'model domain extent ...' before creating walls",
+        ));
     }
     let first = id.unwrap_or_else(|| next_id(&w)).max(1);
     for k in 0..4 {
         if w.walls.iter().any(|wl| wl.id == first + k) {
-            return Err(cur.err_word((first + k).to_string(), "a wall with this id already exists"));
+            return Err(cur.err_word(
+                (first + k).to_string(),
+                "a wall with this id already exists",
+            ));
         }
     }
     let sides = [
@@ -158,7 +187,8 @@ fn create(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     while let Some(k) = cur.keyword(&["vertices", "id", "name", "group"])? {
         match k {
             "vertices" => {
-                while cur.next_is_number() || matches!(cur.peek(), Some(super::token::Tok::Vec(..))) {
+                while cur.next_is_number() || matches!(cur.peek(), Some(super::token::Tok::Vec(..)))
+                {
                     verts.push(cur.vector("vertex")?);
                 }
             }
@@ -169,14 +199,23 @@ fn create(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     }
     cur.finish()?;
     if verts.len() < 2 {
-        return Err(cur.err_word("vertices", "a wall needs at least two vertices: x1 y1 x2 y2 ..."));
+        return Err(cur.err_word(
+            "vertices",
+            "a wall needs at least two vertices: x1 y1 x2 y2 ...",
+        ));
     }
     if verts.windows(2).any(|p| p[0] == p[1]) {
-        return Err(cur.err_word("vertices", "two consecutive vertices coincide (zero-length facet)"));
+        return Err(cur.err_word(
+            "vertices",
+            "two consecutive vertices coincide (zero-length facet)",
+        ));
     }
     let mut w = host.world();
     if w.domain.is_none() {
-        return Err(cur.err_word("", "the model domain is not set: use 'model domain extent ...' before creating walls"));
+        return Err(cur.err_word(
+            "",
+            "the model domain is not set: use 'model domain extent ...' before creating walls",
+        ));
     }
     let wid = id.unwrap_or_else(|| next_id(&w)).max(1);
     if w.walls.iter().any(|wl| wl.id == wid) {
@@ -202,8 +241,17 @@ fn attribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> 
     let mut ops = Vec::new();
     let mut range = Range::default();
     while let Some(k) = cur.keyword(&[
-        "velocity", "velocity-x", "velocity-y", "spin", "rotation-center", "center-rotation", "position", "displacement", "xvelocity",
-        "yvelocity", "range",
+        "velocity",
+        "velocity-x",
+        "velocity-y",
+        "spin",
+        "rotation-center",
+        "center-rotation",
+        "position",
+        "displacement",
+        "xvelocity",
+        "yvelocity",
+        "range",
     ])? {
         ops.push(match k {
             "velocity" => Op::Vel(cur.vector("velocity")?),

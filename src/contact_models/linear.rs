@@ -11,14 +11,15 @@
 //!    F^d = (−cₙΔδₙ/Δt, −cₛΔδₛ/Δt); `dp_mode` 1/3: no net tension
 //!    (Fₙ + F^dₙ ≥ 0); 2/3: no shear dashpot while sliding.
 //! 5. Force = linear part + dashpot part; no moment.
+//!
 //! Effective stiffness for the timestep: kₙ/(√(1+βₙ²)−βₙ)² (and kₛ likewise)
 //! when the dashpot ratio is non-zero (reference §6.1 step 8).
 //! Energies: estrain = Fₙ²/2kₙ + Fₛ²/2kₛ; eslip and edashpot accumulate the
 //! dissipated work.
 
 use super::{
-    event, ContactModel, EndGeometry, FdInput, FdOutput, InheritRule, MethodDef, PropDef,
-    PropKind, Stiffness,
+    event, ContactModel, EndGeometry, FdInput, FdOutput, InheritRule, MethodDef, PropDef, PropKind,
+    Stiffness,
 };
 
 /// Slot indices of the linear row.
@@ -44,6 +45,7 @@ pub mod slot {
     pub const COUNT: usize = 18;
 }
 
+#[allow(clippy::too_many_arguments)]
 const fn p(
     name: &'static str,
     kind: PropKind,
@@ -69,20 +71,146 @@ const fn p(
 
 use PropKind::*;
 static PROPS: &[PropDef] = &[
-    p("kn", Real, slot::KN, false, Some(InheritRule::Series), Some(0.0), None, "normal stiffness [force/length]"),
-    p("ks", Real, slot::KS, false, Some(InheritRule::Series), Some(0.0), None, "shear stiffness [force/length]"),
-    p("fric", Real, slot::FRIC, false, Some(InheritRule::Min), Some(0.0), None, "friction coefficient"),
-    p("lin_mode", Integer, slot::MODE, false, None, Some(0.0), Some(1.0), "0 absolute normal force, 1 incremental"),
-    p("rgap", Real, slot::RGAP, false, None, None, None, "reference gap"),
-    p("dp_nratio", Real, slot::DP_N, false, None, Some(0.0), None, "normal critical damping ratio"),
-    p("dp_sratio", Real, slot::DP_S, false, None, Some(0.0), None, "shear critical damping ratio"),
-    p("dp_mode", Integer, slot::DP_MODE, false, None, Some(0.0), Some(3.0), "dashpot mode 0-3"),
-    p("user_area", Real, slot::USER_AREA, false, None, Some(0.0), None, "area used by deformability (0: from radii)"),
-    p("emod", Real, slot::EMOD, true, None, None, None, "effective modulus (read-only, from deformability)"),
-    p("kratio", Real, slot::KRATIO, true, None, None, None, "kn/ks (read-only, from deformability)"),
-    p("lin_force", Vector, slot::FN, false, None, None, None, "linear force (Fn compression positive, Fs)"),
-    p("lin_slip", Boolean, slot::SLIP, true, None, None, None, "sliding state"),
-    p("dp_force", Vector, slot::DFN, true, None, None, None, "dashpot force (Fn, Fs)"),
+    p(
+        "kn",
+        Real,
+        slot::KN,
+        false,
+        Some(InheritRule::Series),
+        Some(0.0),
+        None,
+        "normal stiffness [force/length]",
+    ),
+    p(
+        "ks",
+        Real,
+        slot::KS,
+        false,
+        Some(InheritRule::Series),
+        Some(0.0),
+        None,
+        "shear stiffness [force/length]",
+    ),
+    p(
+        "fric",
+        Real,
+        slot::FRIC,
+        false,
+        Some(InheritRule::Min),
+        Some(0.0),
+        None,
+        "friction coefficient",
+    ),
+    p(
+        "lin_mode",
+        Integer,
+        slot::MODE,
+        false,
+        None,
+        Some(0.0),
+        Some(1.0),
+        "0 absolute normal force, 1 incremental",
+    ),
+    p(
+        "rgap",
+        Real,
+        slot::RGAP,
+        false,
+        None,
+        None,
+        None,
+        "reference gap",
+    ),
+    p(
+        "dp_nratio",
+        Real,
+        slot::DP_N,
+        false,
+        None,
+        Some(0.0),
+        None,
+        "normal critical damping ratio",
+    ),
+    p(
+        "dp_sratio",
+        Real,
+        slot::DP_S,
+        false,
+        None,
+        Some(0.0),
+        None,
+        "shear critical damping ratio",
+    ),
+    p(
+        "dp_mode",
+        Integer,
+        slot::DP_MODE,
+        false,
+        None,
+        Some(0.0),
+        Some(3.0),
+        "dashpot mode 0-3",
+    ),
+    p(
+        "user_area",
+        Real,
+        slot::USER_AREA,
+        false,
+        None,
+        Some(0.0),
+        None,
+        "area used by deformability (0: from radii)",
+    ),
+    p(
+        "emod",
+        Real,
+        slot::EMOD,
+        true,
+        None,
+        None,
+        None,
+        "effective modulus (read-only, from deformability)",
+    ),
+    p(
+        "kratio",
+        Real,
+        slot::KRATIO,
+        true,
+        None,
+        None,
+        None,
+        "kn/ks (read-only, from deformability)",
+    ),
+    p(
+        "lin_force",
+        Vector,
+        slot::FN,
+        false,
+        None,
+        None,
+        None,
+        "linear force (Fn compression positive, Fs)",
+    ),
+    p(
+        "lin_slip",
+        Boolean,
+        slot::SLIP,
+        true,
+        None,
+        None,
+        None,
+        "sliding state",
+    ),
+    p(
+        "dp_force",
+        Vector,
+        slot::DFN,
+        true,
+        None,
+        None,
+        None,
+        "dashpot force (Fn, Fs)",
+    ),
 ];
 
 static METHODS: &[MethodDef] = &[MethodDef {
@@ -113,7 +241,10 @@ pub fn deformability_geometry(geom: &EndGeometry, user_area: f64) -> (f64, f64) 
         let r = user_area / 2.0;
         return (user_area, 2.0 * r);
     }
-    let radii: Vec<f64> = [geom.r1, geom.r2].into_iter().filter(|&r| r > 0.0).collect();
+    let radii: Vec<f64> = [geom.r1, geom.r2]
+        .into_iter()
+        .filter(|&r| r > 0.0)
+        .collect();
     let rmin = radii.iter().cloned().fold(f64::INFINITY, f64::min);
     let l: f64 = radii.iter().sum();
     (2.0 * rmin, l)
@@ -204,12 +335,20 @@ impl ContactModel for Linear {
         if inp.can_fail {
             let fmax = s[slot::FRIC] * fnl;
             if trial.abs() > fmax {
-                fs = if trial == 0.0 { 0.0 } else { fmax * trial.signum() };
+                fs = if trial == 0.0 {
+                    0.0
+                } else {
+                    fmax * trial.signum()
+                };
                 slip = true;
             }
         }
         if slip != was_slip {
-            out.events |= if slip { event::SLIP_START } else { event::SLIP_END };
+            out.events |= if slip {
+                event::SLIP_START
+            } else {
+                event::SLIP_END
+            };
         }
         // Dashpots.
         let (mut dfn, mut dfs) = (0.0, 0.0);
@@ -283,7 +422,14 @@ mod tests {
         let mut s = vec![0.0; slot::COUNT];
         m.init(&mut s);
         s[slot::KN] = 1e6;
-        let inp = FdInput { gap: -1e-4, dn: -1e-5, dt: 1e-6, m_eff: 1.0, can_fail: true, ..Default::default() };
+        let inp = FdInput {
+            gap: -1e-4,
+            dn: -1e-5,
+            dt: 1e-6,
+            m_eff: 1.0,
+            can_fail: true,
+            ..Default::default()
+        };
         let mut out = FdOutput::default();
         m.force_displacement(&mut s, &inp, &mut out);
         assert!((out.fn_ - 100.0).abs() < 1e-9);
@@ -298,7 +444,14 @@ mod tests {
         s[slot::KN] = 1e6;
         s[slot::KS] = 1e6;
         s[slot::FRIC] = 0.5;
-        let inp = FdInput { gap: -1e-4, ds: 1e-3, dt: 1e-6, m_eff: 1.0, can_fail: true, ..Default::default() };
+        let inp = FdInput {
+            gap: -1e-4,
+            ds: 1e-3,
+            dt: 1e-6,
+            m_eff: 1.0,
+            can_fail: true,
+            ..Default::default()
+        };
         let mut out = FdOutput::default();
         m.force_displacement(&mut s, &inp, &mut out);
         assert!((out.fs + 50.0).abs() < 1e-9, "fs = {}", out.fs);

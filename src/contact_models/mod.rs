@@ -14,10 +14,11 @@
 //! # Adding a model
 //! 1. Write a type implementing [`ContactModel`] in its own file: a `PROPS`
 //!    table ([`PropDef`]) whose offsets index the slot row, the law in
-//!    [`ContactModel::force_displacement`] with the formula and its source in
-//!    the doc comment.
+//!    [`ContactModel::force_displacement`] with the formula and its source
+//!    in the doc comment.
 //! 2. Add a variant to [`Model`] and one row to [`BUILTINS`] (name, aliases,
 //!    constructor). Nothing else in the host needs to change.
+//!
 //! Plugin models (a later issue) enter through [`Model::Dyn`].
 
 pub mod linear;
@@ -308,7 +309,10 @@ pub fn set_prop_generic(
                 return Err(format!("property {} expects an integer, got {x}", p.name));
             }
             if kind == PropKind::Boolean && x != 0.0 && x != 1.0 {
-                return Err(format!("property {} expects true/false (0/1), got {x}", p.name));
+                return Err(format!(
+                    "property {} expects true/false (0/1), got {x}",
+                    p.name
+                ));
             }
             if let Some(m) = p.min {
                 if x < m {
@@ -474,7 +478,11 @@ impl Registry {
     }
     /// Largest slot row among all models.
     pub fn max_slots(&self) -> usize {
-        self.models.iter().map(|m| m.get().slots()).max().unwrap_or(0)
+        self.models
+            .iter()
+            .map(|m| m.get().slots())
+            .max()
+            .unwrap_or(0)
     }
     /// The id of the `null` model.
     pub const NULL: usize = 0;

@@ -142,7 +142,10 @@ impl World {
                 other => return Err(format!("unknown model quantity '{other}'")),
             }),
             HistSource::Ball(id, q) => {
-                let i = self.balls.index_of(*id).ok_or_else(|| format!("ball id {id} does not exist"))?;
+                let i = self
+                    .balls
+                    .index_of(*id)
+                    .ok_or_else(|| format!("ball id {id} does not exist"))?;
                 let b = &self.balls;
                 Ok(match q.as_str() {
                     "position-x" => b.pos[i].x,
@@ -184,14 +187,18 @@ impl World {
                     .iter()
                     .find(|m| m.id == *id)
                     .ok_or_else(|| format!("measure id {id} does not exist"))?;
-                m.quantity(self, q).ok_or_else(|| format!("unknown measure quantity '{q}'"))
+                m.quantity(self, q)
+                    .ok_or_else(|| format!("unknown measure quantity '{q}'"))
             }
             HistSource::Fish(f) => Err(format!("fish history @{f} needs the script engine")),
         }
     }
 
     /// Samples every history now; `fish` evaluates rhai sources.
-    pub fn sample_histories(&mut self, fish: &mut dyn FnMut(&str) -> Result<f64, String>) -> Result<(), String> {
+    pub fn sample_histories(
+        &mut self,
+        fish: &mut dyn FnMut(&str) -> Result<f64, String>,
+    ) -> Result<(), String> {
         let mut vals = Vec::with_capacity(self.histories.list.len());
         for h in &self.histories.list {
             vals.push(match &h.source {

@@ -14,6 +14,7 @@
 //!   the per-particle form of the same sum. Negative in compression;
 //! - strain rate: symmetric part of the velocity gradient fitted by least
 //!   squares to the velocities of the balls whose centre is inside.
+//!
 //! Add a quantity by adding a case to [`Measure::quantity`] and its name to
 //! [`QUANTITIES`].
 
@@ -123,7 +124,9 @@ impl Measure {
                 continue;
             }
             let l = match c.kind {
-                ContactKind::BallBall => c.normal * (b.radius[c.e1 as usize] + b.radius[c.e2 as usize] + c.gap),
+                ContactKind::BallBall => {
+                    c.normal * (b.radius[c.e1 as usize] + b.radius[c.e2 as usize] + c.gap)
+                }
                 ContactKind::BallFacet => c.point - b.pos[c.e1 as usize],
             };
             let f = c.force;

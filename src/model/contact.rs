@@ -130,7 +130,8 @@ impl Contacts {
         let mut data = vec![0.0; self.list.len() * stride];
         if self.stride > 0 {
             for i in 0..self.list.len() {
-                data[i * stride..i * stride + old].copy_from_slice(&self.data[i * old..(i + 1) * old]);
+                data[i * stride..i * stride + old]
+                    .copy_from_slice(&self.data[i * old..(i + 1) * old]);
             }
         }
         self.data = data;

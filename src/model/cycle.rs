@@ -50,7 +50,7 @@ impl World {
             return Err("the model domain is not set (model domain extent ...)".into());
         }
         for i in 0..self.balls.len() {
-            if !(self.balls.density[i] > 0.0) {
+            if self.balls.density[i].is_nan() || self.balls.density[i] <= 0.0 {
                 return Err(format!(
                     "ball id {} has density {}; set a positive density (ball attribute density ...) before cycling",
                     self.balls.id[i], self.balls.density[i]
@@ -59,7 +59,8 @@ impl World {
         }
         for (i, c) in self.contacts.list.iter().enumerate() {
             let m = self.registry.get(c.model as usize).get();
-            m.check(self.contacts.row(i)).map_err(|e| format!("contact {} ({}): {e}", c.id, m.name()))?;
+            m.check(self.contacts.row(i))
+                .map_err(|e| format!("contact {} ({}): {e}", c.id, m.name()))?;
         }
         self.update_inheritance();
         if self.needs_search() {
@@ -110,7 +111,11 @@ impl World {
                     let kt = self.scratch.k_tran[i];
                     let kr = self.scratch.k_rot[i];
                     let ms = if kt > 0.0 && m > 0.0 { kt * k / m } else { 1.0 };
-                    let is = if kr > 0.0 && moi > 0.0 { kr * k / moi } else { 1.0 };
+                    let is = if kr > 0.0 && moi > 0.0 {
+                        kr * k / moi
+                    } else {
+                        1.0
+                    };
                     if ms != b.mass_scale[i] {
                         b.vel[i] = b.vel[i] * (b.mass_scale[i] / ms);
                         b.mass_scale[i] = ms;
@@ -264,7 +269,11 @@ impl World {
             let p = b.pos[i];
             let r = b.radius[i];
             for k in 0..2 {
-                let (x, lo, hi) = if k == 0 { (p.x, dom.lo.x, dom.hi.x) } else { (p.y, dom.lo.y, dom.hi.y) };
+                let (x, lo, hi) = if k == 0 {
+                    (p.x, dom.lo.x, dom.hi.x)
+                } else {
+                    (p.y, dom.lo.y, dom.hi.y)
+                };
                 match dom.cond[k] {
                     Condition::Periodic => {}
                     Condition::Stop => {
@@ -274,8 +283,16 @@ impl World {
                         }
                     }
                     Condition::Reflect => {
-                        let v = if k == 0 { &mut b.vel[i].x } else { &mut b.vel[i].y };
-                        let c = if k == 0 { &mut b.pos[i].x } else { &mut b.pos[i].y };
+                        let v = if k == 0 {
+                            &mut b.vel[i].x
+                        } else {
+                            &mut b.vel[i].y
+                        };
+                        let c = if k == 0 {
+                            &mut b.pos[i].x
+                        } else {
+                            &mut b.pos[i].y
+                        };
                         if x < lo {
                             *v = v.abs();
                             *c = 2.0 * lo - x;
@@ -362,7 +379,10 @@ impl World {
         self.scratch.k_rot.resize(n, 0.0);
         for i in 0..self.contacts.list.len() {
             let c = &self.contacts.list[i];
-            let k = self.registry.get(c.model as usize).stiffness(self.contacts.row(i));
+            let k = self
+                .registry
+                .get(c.model as usize)
+                .stiffness(self.contacts.row(i));
             self.add_stiffness(i, k);
         }
     }
@@ -410,7 +430,10 @@ impl World {
                 self.scratch.events.push((i, c.events));
             }
             if auto && c.model as usize != Registry::NULL {
-                let k = self.registry.get(c.model as usize).stiffness(self.contacts.row(i));
+                let k = self
+                    .registry
+                    .get(c.model as usize)
+                    .stiffness(self.contacts.row(i));
                 self.add_stiffness(i, k);
             }
             let c = &self.contacts.list[i];
@@ -496,7 +519,10 @@ impl ForceCtx<'_> {
                 ds: d.dot(s),
                 dtheta: (w2 - b.spin[e1]) * self.dt,
                 dt: self.dt,
-                geom: crate::contact_models::EndGeometry { r1: b.radius[e1], r2 },
+                geom: crate::contact_models::EndGeometry {
+                    r1: b.radius[e1],
+                    r2,
+                },
                 m_eff,
                 activated: !c.active,
                 can_fail: self.can_fail,

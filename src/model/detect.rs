@@ -54,7 +54,11 @@ impl World {
                     None => b.pos[e2] - p1,
                 };
                 let dist = d.length();
-                let normal = if dist > 0.0 { d / dist } else { Vec2::new(1.0, 0.0) };
+                let normal = if dist > 0.0 {
+                    d / dist
+                } else {
+                    Vec2::new(1.0, 0.0)
+                };
                 let gap = dist - r1 - b.radius[e2];
                 Geometry {
                     gap,
@@ -93,7 +97,13 @@ impl World {
     /// Largest activity distance of any CMAT slot or existing contact.
     fn activity_reach(&self) -> f64 {
         let mut a: f64 = 0.0;
-        for s in self.cmat.defaults.iter().flatten().chain(self.cmat.entries.iter().map(|(s, _)| s)) {
+        for s in self
+            .cmat
+            .defaults
+            .iter()
+            .flatten()
+            .chain(self.cmat.entries.iter().map(|(s, _)| s))
+        {
             let d = self.registry.get(s.model).get().activity_distance(&s.row);
             if d.is_finite() {
                 a = a.max(d + s.proximity);
@@ -101,7 +111,11 @@ impl World {
             a = a.max(s.proximity);
         }
         for (i, c) in self.contacts.list.iter().enumerate() {
-            let d = self.registry.get(c.model as usize).get().activity_distance(self.contacts.row(i));
+            let d = self
+                .registry
+                .get(c.model as usize)
+                .get()
+                .activity_distance(self.contacts.row(i));
             if d.is_finite() {
                 a = a.max(d);
             }
@@ -112,7 +126,10 @@ impl World {
     /// Whether a body moved far enough since the last search to need a new one.
     pub fn needs_search(&self) -> bool {
         let nv: usize = self.walls.iter().map(|w| w.vertices.len()).sum();
-        if self.dirty || self.search_ref.len() != self.balls.len() || self.search_ref_walls.len() != nv {
+        if self.dirty
+            || self.search_ref.len() != self.balls.len()
+            || self.search_ref_walls.len() != nv
+        {
             return true;
         }
         let half = 0.5 * self.search_margin;
@@ -168,8 +185,16 @@ impl World {
         let cell_of = |p: Vec2| -> (usize, usize) {
             let i = ((p.x - dom.lo.x) / cx).floor();
             let j = ((p.y - dom.lo.y) / cy).floor();
-            let i = if i.is_finite() { (i.max(0.0) as usize).min(nx - 1) } else { 0 };
-            let j = if j.is_finite() { (j.max(0.0) as usize).min(ny - 1) } else { 0 };
+            let i = if i.is_finite() {
+                (i.max(0.0) as usize).min(nx - 1)
+            } else {
+                0
+            };
+            let j = if j.is_finite() {
+                (j.max(0.0) as usize).min(ny - 1)
+            } else {
+                0
+            };
             (i, j)
         };
         let ncell = nx * ny;
@@ -220,7 +245,9 @@ impl World {
                     }
                     seen[k] = cc;
                     k += 1;
-                    for &bb in &det.cell_items[det.cell_start[cc] as usize..det.cell_start[cc + 1] as usize] {
+                    for &bb in &det.cell_items
+                        [det.cell_start[cc] as usize..det.cell_start[cc + 1] as usize]
+                    {
                         let bb = bb as usize;
                         if bb <= a {
                             continue;
@@ -245,11 +272,14 @@ impl World {
             for j in j0..=j1 {
                 for i in i0..=i1 {
                     let cc = j * nx + i;
-                    for &bb in &det.cell_items[det.cell_start[cc] as usize..det.cell_start[cc + 1] as usize] {
+                    for &bb in &det.cell_items
+                        [det.cell_start[cc] as usize..det.cell_start[cc + 1] as usize]
+                    {
                         let bb = bb as usize;
                         let (_, cp) = w.closest(pos[bb]);
                         if (cp - pos[bb]).length() - rad[bb] <= prox {
-                            det.pairs.push((ContactKind::BallFacet, bb as u32, k as u32));
+                            det.pairs
+                                .push((ContactKind::BallFacet, bb as u32, k as u32));
                         }
                     }
                 }
@@ -286,7 +316,8 @@ impl World {
             }
             if oi < old.len() && old[oi].key() == (kind, e1, e2) {
                 det.new_list.push(old[oi].clone());
-                det.new_data.extend_from_slice(&old_data[oi * stride..(oi + 1) * stride]);
+                det.new_data
+                    .extend_from_slice(&old_data[oi * stride..(oi + 1) * stride]);
                 oi += 1;
                 continue;
             }
@@ -297,7 +328,10 @@ impl World {
             c.point = g.point;
             c.facet = g.facet;
             row.iter_mut().for_each(|v| *v = 0.0);
-            if let Some(slot) = self.cmat_slot_for(kind, e1 as usize, e2 as usize, g.point).cloned() {
+            if let Some(slot) = self
+                .cmat_slot_for(kind, e1 as usize, e2 as usize, g.point)
+                .cloned()
+            {
                 match self.install(&slot, kind, e1 as usize, e2 as usize, &mut row) {
                     Ok(inh) => {
                         c.model = slot.model as u16;

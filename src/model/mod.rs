@@ -252,7 +252,15 @@ impl World {
     /// Runs property inheritance for one slot row (reference §5.5): each
     /// inheritable property whose flag is on takes the combined surface
     /// properties of both ends, if both ends have it.
-    pub fn inherit_row(&self, model: usize, inherit: u64, kind: ContactKind, e1: usize, e2: usize, row: &mut [f64]) {
+    pub fn inherit_row(
+        &self,
+        model: usize,
+        inherit: u64,
+        kind: ContactKind,
+        e1: usize,
+        e2: usize,
+        row: &mut [f64],
+    ) {
         if inherit == 0 {
             return;
         }
@@ -262,14 +270,23 @@ impl World {
             if i >= 64 || inherit & (1 << i) == 0 {
                 continue;
             }
-            if let (Some(a), Some(b)) = (self.balls.prop(p.name, e1), self.end2_prop(kind, e2, p.name)) {
+            if let (Some(a), Some(b)) = (
+                self.balls.prop(p.name, e1),
+                self.end2_prop(kind, e2, p.name),
+            ) {
                 row[p.offset] = inherit_combine(rule, a, b);
             }
         }
     }
 
     /// The CMAT slot a new contact receives.
-    pub fn cmat_slot_for(&self, kind: ContactKind, e1: usize, e2: usize, point: Vec2) -> Option<&CmatSlot> {
+    pub fn cmat_slot_for(
+        &self,
+        kind: ContactKind,
+        e1: usize,
+        e2: usize,
+        point: Vec2,
+    ) -> Option<&CmatSlot> {
         for (slot, range) in &self.cmat.entries {
             if range.matches_new_contact(self, kind, e1, e2, point) {
                 return Some(slot);
@@ -280,7 +297,14 @@ impl World {
 
     /// Installs a configured model on an (existing or new) contact row:
     /// prototype values, inheritance, methods. Errors come from methods.
-    pub fn install(&self, slot: &CmatSlot, kind: ContactKind, e1: usize, e2: usize, row: &mut [f64]) -> Result<u64, String> {
+    pub fn install(
+        &self,
+        slot: &CmatSlot,
+        kind: ContactKind,
+        e1: usize,
+        e2: usize,
+        row: &mut [f64],
+    ) -> Result<u64, String> {
         let n = slot.row.len();
         row.iter_mut().for_each(|v| *v = 0.0);
         row[..n].copy_from_slice(&slot.row);
@@ -304,7 +328,14 @@ impl World {
         let mut data = std::mem::take(&mut self.contacts.data);
         for (i, c) in self.contacts.list.iter().enumerate() {
             if c.inherit != 0 {
-                self.inherit_row(c.model as usize, c.inherit, c.kind, c.e1 as usize, c.e2 as usize, &mut data[i * stride..(i + 1) * stride]);
+                self.inherit_row(
+                    c.model as usize,
+                    c.inherit,
+                    c.kind,
+                    c.e1 as usize,
+                    c.e2 as usize,
+                    &mut data[i * stride..(i + 1) * stride],
+                );
             }
         }
         self.contacts.data = data;
@@ -355,7 +386,9 @@ impl World {
         let mut list = Vec::with_capacity(old_list.len());
         let mut data = Vec::with_capacity(old_data.len());
         for (i, mut c) in old_list.into_iter().enumerate() {
-            let Some(e1) = balls.get(c.e1 as usize).copied().flatten() else { continue };
+            let Some(e1) = balls.get(c.e1 as usize).copied().flatten() else {
+                continue;
+            };
             let e2 = match c.kind {
                 ContactKind::BallBall => balls.get(c.e2 as usize).copied().flatten(),
                 ContactKind::BallFacet => match walls {
@@ -414,7 +447,11 @@ impl World {
         let mut e = 0.0;
         for (i, c) in self.contacts.list.iter().enumerate() {
             let m = self.registry.get(c.model as usize).get();
-            if let Some(k) = m.energies().iter().position(|n| n.eq_ignore_ascii_case(name)) {
+            if let Some(k) = m
+                .energies()
+                .iter()
+                .position(|n| n.eq_ignore_ascii_case(name))
+            {
                 e += m.energy(self.contacts.row(i), k);
             }
         }
@@ -428,14 +465,23 @@ impl World {
             "kinetic" | "ekinetic" => self.kinetic_energy(),
             "body" | "ebody" => self.energy.body_work,
             "boundary" | "eboundary" => self.energy.boundary_work,
-            "local-damping" | "localdamping" | "elocaldamping" | "edamp" => self.energy.local_damping,
+            "local-damping" | "localdamping" | "elocaldamping" | "edamp" => {
+                self.energy.local_damping
+            }
             other => {
                 let known = self
                     .registry
                     .names()
                     .iter()
                     .filter_map(|n| self.registry.find(n))
-                    .any(|id| self.registry.get(id).get().energies().iter().any(|e| e.eq_ignore_ascii_case(other)));
+                    .any(|id| {
+                        self.registry
+                            .get(id)
+                            .get()
+                            .energies()
+                            .iter()
+                            .any(|e| e.eq_ignore_ascii_case(other))
+                    });
                 if !known {
                     return None;
                 }

@@ -97,7 +97,9 @@ impl Range {
             RangeElem::Group { name, slot, both } => {
                 let g1 = w.balls.in_group(ct.e1 as usize, name, slot.as_deref());
                 let g2 = match ct.kind {
-                    ContactKind::BallBall => w.balls.in_group(ct.e2 as usize, name, slot.as_deref()),
+                    ContactKind::BallBall => {
+                        w.balls.in_group(ct.e2 as usize, name, slot.as_deref())
+                    }
                     ContactKind::BallFacet => {
                         let wall = &w.walls[ct.e2 as usize];
                         &wall.group == name || &wall.name == name
@@ -122,7 +124,14 @@ impl Range {
         })
     }
     /// Whether a contact about to be created (kind, ends, point) matches (CMAT).
-    pub fn matches_new_contact(&self, w: &World, kind: ContactKind, e1: usize, e2: usize, point: Vec2) -> bool {
+    pub fn matches_new_contact(
+        &self,
+        w: &World,
+        kind: ContactKind,
+        e1: usize,
+        e2: usize,
+        point: Vec2,
+    ) -> bool {
         self.combine(|e| match e {
             RangeElem::Group { name, slot, both } => {
                 let g1 = w.balls.in_group(e1, name, slot.as_deref());
@@ -140,7 +149,10 @@ impl Range {
                 }
             }
             RangeElem::ContactType(kinds) => kinds.contains(&kind),
-            RangeElem::Id(..) | RangeElem::Radius(..) | RangeElem::ContactModel(_) | RangeElem::Active(_) => true,
+            RangeElem::Id(..)
+            | RangeElem::Radius(..)
+            | RangeElem::ContactModel(_)
+            | RangeElem::Active(_) => true,
             other => pos_matches(other, point),
         })
     }

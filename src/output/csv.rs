@@ -43,8 +43,16 @@ pub fn write_histories(path: &str, hs: &[&History], vs: Option<&History>) -> Res
 }
 
 /// Writes a table with a header row.
-pub fn write_table(path: &std::path::Path, header: &[String], rows: &[Vec<String>]) -> Result<(), String> {
-    let mut s = header.iter().map(|h| quote(h)).collect::<Vec<_>>().join(",");
+pub fn write_table(
+    path: &std::path::Path,
+    header: &[String],
+    rows: &[Vec<String>],
+) -> Result<(), String> {
+    let mut s = header
+        .iter()
+        .map(|h| quote(h))
+        .collect::<Vec<_>>()
+        .join(",");
     s.push('\n');
     for r in rows {
         s.push_str(&r.iter().map(|c| quote(c)).collect::<Vec<_>>().join(","));

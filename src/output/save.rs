@@ -64,19 +64,25 @@ pub fn save(w: &World, globals: serde_json::Value, path: &str) -> Result<(), Str
 /// Reads a save file; the returned world is ready to cycle.
 pub fn restore(path: &str) -> Result<(World, serde_json::Value), String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read the file: {e}"))?;
-    let f: SaveFile = serde_json::from_str(&text).map_err(|e| format!("not a valid rpfc save file ({e})"))?;
+    let f: SaveFile =
+        serde_json::from_str(&text).map_err(|e| format!("not a valid rpfc save file ({e})"))?;
     if f.format != FORMAT {
         return Err(format!("not an rpfc save file (format '{}')", f.format));
     }
     if f.version != VERSION {
-        return Err(format!("save format version {} is not supported (expected {VERSION})", f.version));
+        return Err(format!(
+            "save format version {} is not supported (expected {VERSION})",
+            f.version
+        ));
     }
     let mut w = f.world;
     w.balls.rebuild_index();
     let names = w.registry.names();
     for (i, n) in w.model_names.iter().enumerate() {
         if names.get(i).copied() != Some(n.as_str()) {
-            return Err(format!("the save uses contact model '{n}', which is not available (load its plugin first)"));
+            return Err(format!(
+                "the save uses contact model '{n}', which is not available (load its plugin first)"
+            ));
         }
     }
     // Consistency checks so a damaged file cannot cause out-of-bounds access later.
@@ -112,8 +118,15 @@ pub fn restore(path: &str) -> Result<(World, serde_json::Value), String> {
             crate::model::contact::ContactKind::BallBall => (c.e2 as usize) < nb,
             crate::model::contact::ContactKind::BallFacet => (c.e2 as usize) < w.walls.len(),
         };
-        if (c.e1 as usize) >= nb || !e2_ok || (c.model as usize) >= w.registry.len() || w.registry.get(c.model as usize).get().slots() > stride {
-            return Err(format!("corrupt save file: contact {} refers to missing bodies or models", c.id));
+        if (c.e1 as usize) >= nb
+            || !e2_ok
+            || (c.model as usize) >= w.registry.len()
+            || w.registry.get(c.model as usize).get().slots() > stride
+        {
+            return Err(format!(
+                "corrupt save file: contact {} refers to missing bodies or models",
+                c.id
+            ));
         }
     }
     Ok((w, f.globals))

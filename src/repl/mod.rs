@@ -25,18 +25,32 @@ pub fn candidates(session: &Session, words: &[&str]) -> Vec<String> {
     let fams = help::families();
     match words.len() {
         0 => {
-            let mut v: Vec<String> = crate::command::COMMAND_WORDS.iter().map(|s| s.to_string()).collect();
+            let mut v: Vec<String> = crate::command::COMMAND_WORDS
+                .iter()
+                .map(|s| s.to_string())
+                .collect();
             v.push("exit".into());
             v
         }
         1 => {
             let w = words[0].to_ascii_lowercase();
-            fams.iter().find(|(f, _)| *f == w).map(|(_, s)| s.iter().map(|x| x.to_string()).collect()).unwrap_or_default()
+            fams.iter()
+                .find(|(f, _)| *f == w)
+                .map(|(_, s)| s.iter().map(|x| x.to_string()).collect())
+                .unwrap_or_default()
         }
         _ => {
-            let path = format!("{} {}", words[0].to_ascii_lowercase(), words[1].to_ascii_lowercase());
+            let path = format!(
+                "{} {}",
+                words[0].to_ascii_lowercase(),
+                words[1].to_ascii_lowercase()
+            );
             let mut v = help::keywords(&path);
-            v.extend(crate::command::range::ELEMENTS.iter().map(|s| s.to_string()));
+            v.extend(
+                crate::command::range::ELEMENTS
+                    .iter()
+                    .map(|s| s.to_string()),
+            );
             v.push("range".into());
             if words[0].eq_ignore_ascii_case("contact") {
                 let w = session.world();
@@ -66,7 +80,12 @@ struct ShellHelper<'a> {
 
 impl Completer for ShellHelper<'_> {
     type Candidate = Pair;
-    fn complete(&self, line: &str, pos: usize, _ctx: &Context<'_>) -> rustyline::Result<(usize, Vec<Pair>)> {
+    fn complete(
+        &self,
+        line: &str,
+        pos: usize,
+        _ctx: &Context<'_>,
+    ) -> rustyline::Result<(usize, Vec<Pair>)> {
         let head = &line[..pos];
         let start = head.rfind(char::is_whitespace).map(|i| i + 1).unwrap_or(0);
         let partial = head[start..].to_ascii_lowercase();
@@ -74,7 +93,10 @@ impl Completer for ShellHelper<'_> {
         let out = candidates(self.session, &words)
             .into_iter()
             .filter(|c| c.to_ascii_lowercase().starts_with(&partial))
-            .map(|c| Pair { display: c.clone(), replacement: format!("{c} ") })
+            .map(|c| Pair {
+                display: c.clone(),
+                replacement: format!("{c} "),
+            })
             .collect();
         Ok((start, out))
     }
@@ -111,7 +133,10 @@ fn history_path() -> Option<std::path::PathBuf> {
 
 /// Runs the shell until Ctrl-D or `exit`.
 pub fn run(session: &Session) -> ExitCode {
-    let config = rustyline::Config::builder().auto_add_history(true).max_history_size(10_000).map(|b| b.build());
+    let config = rustyline::Config::builder()
+        .auto_add_history(true)
+        .max_history_size(10_000)
+        .map(|b| b.build());
     let config = match config {
         Ok(c) => c,
         Err(e) => {
@@ -126,12 +151,18 @@ pub fn run(session: &Session) -> ExitCode {
             return ExitCode::from(1);
         }
     };
-    ed.set_helper(Some(ShellHelper { session, hinter: HistoryHinter::new() }));
+    ed.set_helper(Some(ShellHelper {
+        session,
+        hinter: HistoryHinter::new(),
+    }));
     let hist = history_path();
     if let Some(h) = &hist {
         let _ = ed.load_history(h);
     }
-    println!("rpfc {} — PFC2D-style DEM shell. 'help' lists commands; Ctrl-D exits.", env!("CARGO_PKG_VERSION"));
+    println!(
+        "rpfc {} — PFC2D-style DEM shell. 'help' lists commands; Ctrl-D exits.",
+        env!("CARGO_PKG_VERSION")
+    );
     loop {
         match ed.readline("rpfc> ") {
             Ok(line) => {

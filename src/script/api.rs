@@ -19,7 +19,9 @@ use std::sync::Arc;
 type R<T> = Result<T, Box<EvalAltResult>>;
 
 /// Global object names the resolver provides.
-pub const BUILTIN_OBJECTS: &[&str] = &["mech", "ball", "wall", "contact", "measure", "history", "out", "table"];
+pub const BUILTIN_OBJECTS: &[&str] = &[
+    "mech", "ball", "wall", "contact", "measure", "history", "out", "table",
+];
 
 /// `mech`: model-level values.
 #[derive(Clone, Copy)]
@@ -78,7 +80,11 @@ impl ContactRef {
         ContactRef { id, hint: 0 }
     }
     fn index(&mut self, w: &World) -> R<usize> {
-        if w.contacts.list.get(self.hint).is_some_and(|c| c.id == self.id) {
+        if w.contacts
+            .list
+            .get(self.hint)
+            .is_some_and(|c| c.id == self.id)
+        {
             return Ok(self.hint);
         }
         match w.contacts.index_of_id(self.id) {
@@ -134,7 +140,11 @@ pub fn dynamic_to_json(d: &Dynamic) -> Option<serde_json::Value> {
         return Some(J::String(s.to_string()));
     }
     if let Some(a) = d.clone().try_cast::<Array>() {
-        return a.iter().map(dynamic_to_json).collect::<Option<Vec<_>>>().map(J::Array);
+        return a
+            .iter()
+            .map(dynamic_to_json)
+            .collect::<Option<Vec<_>>>()
+            .map(J::Array);
     }
     if let Some(m) = d.clone().try_cast::<Map>() {
         let mut o = serde_json::Map::new();
@@ -169,11 +179,16 @@ pub fn json_to_dynamic(j: &serde_json::Value) -> Dynamic {
 }
 
 fn ball_index(w: &World, id: u64) -> R<usize> {
-    w.balls.index_of(id).ok_or_else(|| format!("ball {id} does not exist").into())
+    w.balls
+        .index_of(id)
+        .ok_or_else(|| format!("ball {id} does not exist").into())
 }
 
 fn wall_index(w: &World, id: u64) -> R<usize> {
-    w.walls.iter().position(|x| x.id == id).ok_or_else(|| format!("wall {id} does not exist").into())
+    w.walls
+        .iter()
+        .position(|x| x.id == id)
+        .ok_or_else(|| format!("wall {id} does not exist").into())
 }
 
 fn prop_to_dynamic(v: PropValue) -> Dynamic {
@@ -233,15 +248,18 @@ pub fn build_engine(sh: Arc<Shared>) -> Engine {
     }
     {
         let sh = sh.clone();
-        e.register_fn("__at", move |ctx: NativeCallContext, name: &str| -> R<Dynamic> {
-            if let Some(v) = sh.globals.read().ok().and_then(|g| g.get(name).cloned()) {
-                return Ok(v.flatten_clone());
-            }
-            if super::fn_exists(&sh, name) {
-                return call_fn(ctx.engine(), &sh, name, vec![]).map_err(|e| e.into());
-            }
-            Err(format!("@{name}: no variable or zero-argument function of this name").into())
-        });
+        e.register_fn(
+            "__at",
+            move |ctx: NativeCallContext, name: &str| -> R<Dynamic> {
+                if let Some(v) = sh.globals.read().ok().and_then(|g| g.get(name).cloned()) {
+                    return Ok(v.flatten_clone());
+                }
+                if super::fn_exists(&sh, name) {
+                    return call_fn(ctx.engine(), &sh, name, vec![]).map_err(|e| e.into());
+                }
+                Err(format!("@{name}: no variable or zero-argument function of this name").into())
+            },
+        );
     }
     for fname in ["__cmd", "command"] {
         let sh = sh.clone();
@@ -250,7 +268,10 @@ pub fn build_engine(sh: Arc<Shared>) -> Engine {
             if sh.echo.load(Ordering::Relaxed) {
                 println!("rpfc> {line}");
             }
-            let mut host = super::CmdHost { engine: ctx.engine(), shared: &sh };
+            let mut host = super::CmdHost {
+                engine: ctx.engine(),
+                shared: &sh,
+            };
             match command::execute(&mut host, line) {
                 Ok(out) => {
                     if !out.is_empty() && !sh.quiet.load(Ordering::Relaxed) && is_listing(line) {
@@ -282,7 +303,9 @@ pub fn build_engine(sh: Arc<Shared>) -> Engine {
         .register_fn("dot", |a: Vec2, b: Vec2| a.dot(b))
         .register_fn("length", |a: &mut Vec2| a.length())
         .register_fn("to_string", |a: &mut Vec2| format!("({:?},{:?})", a.x, a.y))
-        .register_fn("to_debug", |a: &mut Vec2| format!("vec({:?}, {:?})", a.x, a.y));
+        .register_fn("to_debug", |a: &mut Vec2| {
+            format!("vec({:?}, {:?})", a.x, a.y)
+        });
     register_mech(&mut e, &sh);
     register_balls(&mut e, &sh);
     register_walls(&mut e, &sh);
@@ -319,12 +342,16 @@ fn register_mech(e: &mut Engine, sh: &Arc<Shared>) {
     {
         let sh = sh.clone();
         e.register_fn("energy", move |_: &mut Mech, name: &str| -> R<f64> {
-            lock_world(&sh).energy_by_name(name).ok_or_else(|| format!("mech.energy: unknown energy '{name}'").into())
+            lock_world(&sh)
+                .energy_by_name(name)
+                .ok_or_else(|| format!("mech.energy: unknown energy '{name}'").into())
         });
     }
     {
         let sh = sh.clone();
-        e.register_get("state_hash", move |_: &mut Mech| format!("{:016x}", lock_world(&sh).state_hash()));
+        e.register_get("state_hash", move |_: &mut Mech| {
+            format!("{:016x}", lock_world(&sh).state_hash())
+        });
     }
 }
 
@@ -356,12 +383,19 @@ fn register_balls(e: &mut Engine, sh: &Arc<Shared>) {
     e.register_type_with_name::<BallRef>("Ball");
     {
         let sh = sh.clone();
-        e.register_fn("num", move |_: &mut BallApi| lock_world(&sh).balls.len() as INT);
+        e.register_fn("num", move |_: &mut BallApi| {
+            lock_world(&sh).balls.len() as INT
+        });
     }
     {
         let sh = sh.clone();
         e.register_fn("list", move |_: &mut BallApi| -> Array {
-            lock_world(&sh).balls.id.iter().map(|&id| Dynamic::from(BallRef { id })).collect()
+            lock_world(&sh)
+                .balls
+                .id
+                .iter()
+                .map(|&id| Dynamic::from(BallRef { id }))
+                .collect()
         });
     }
     {
@@ -390,13 +424,19 @@ fn register_balls(e: &mut Engine, sh: &Arc<Shared>) {
                     best = Some((d, w.balls.id[i]));
                 }
             }
-            best.map(|(_, id)| Dynamic::from(BallRef { id })).unwrap_or(Dynamic::UNIT)
+            best.map(|(_, id)| Dynamic::from(BallRef { id }))
+                .unwrap_or(Dynamic::UNIT)
         };
         let n2 = near.clone();
-        e.register_fn("near", move |_: &mut BallApi, x: Dynamic, y: Dynamic| -> R<Dynamic> {
-            Ok(n2(num(&x, "ball.near")?, num(&y, "ball.near")?))
+        e.register_fn(
+            "near",
+            move |_: &mut BallApi, x: Dynamic, y: Dynamic| -> R<Dynamic> {
+                Ok(n2(num(&x, "ball.near")?, num(&y, "ball.near")?))
+            },
+        );
+        e.register_fn("near", move |_: &mut BallApi, v: Vec2| -> Dynamic {
+            near(v.x, v.y)
         });
-        e.register_fn("near", move |_: &mut BallApi, v: Vec2| -> Dynamic { near(v.x, v.y) });
     }
     e.register_get("id", |b: &mut BallRef| b.id as INT);
     ball_get!(e, sh, "pos", |w, i| w.balls.pos[i]);
@@ -422,8 +462,10 @@ fn register_balls(e: &mut Engine, sh: &Arc<Shared>) {
         w.dirty = true
     });
     ball_set!(e, sh, "vel", |w, i, v| w.balls.vel[i] = vecv(&v, "b.vel")?);
-    ball_set!(e, sh, "spin", |w, i, v| w.balls.spin[i] = num(&v, "b.spin")?);
-    ball_set!(e, sh, "force_app", |w, i, v| w.balls.force_app[i] = vecv(&v, "b.force_app")?);
+    ball_set!(e, sh, "spin", |w, i, v| w.balls.spin[i] =
+        num(&v, "b.spin")?);
+    ball_set!(e, sh, "force_app", |w, i, v| w.balls.force_app[i] =
+        vecv(&v, "b.force_app")?);
     ball_set!(e, sh, "radius", |w, i, v| {
         let r = num(&v, "b.radius")?;
         if !(r > 0.0 && r.is_finite()) {
@@ -447,7 +489,9 @@ fn register_balls(e: &mut Engine, sh: &Arc<Shared>) {
         w.balls.damp[i] = d
     });
     ball_set!(e, sh, "group", |w, i, v| {
-        let g = v.into_string().map_err(|t| format!("b.group: expected a string, got {t}"))?;
+        let g = v
+            .into_string()
+            .map_err(|t| format!("b.group: expected a string, got {t}"))?;
         w.balls.set_group(i, &g, "Default")
     });
     {
@@ -473,12 +517,18 @@ fn register_walls(e: &mut Engine, sh: &Arc<Shared>) {
     e.register_type_with_name::<WallRef>("Wall");
     {
         let sh = sh.clone();
-        e.register_fn("num", move |_: &mut WallApi| lock_world(&sh).walls.len() as INT);
+        e.register_fn("num", move |_: &mut WallApi| {
+            lock_world(&sh).walls.len() as INT
+        });
     }
     {
         let sh = sh.clone();
         e.register_fn("list", move |_: &mut WallApi| -> Array {
-            lock_world(&sh).walls.iter().map(|w| Dynamic::from(WallRef { id: w.id })).collect()
+            lock_world(&sh)
+                .walls
+                .iter()
+                .map(|w| Dynamic::from(WallRef { id: w.id }))
+                .collect()
         });
     }
     {
@@ -496,11 +546,16 @@ fn register_walls(e: &mut Engine, sh: &Arc<Shared>) {
         let sh = sh.clone();
         e.register_fn("find", move |_: &mut WallApi, name: &str| -> Dynamic {
             let w = lock_world(&sh);
-            w.walls.iter().find(|x| x.name == name).map(|x| Dynamic::from(WallRef { id: x.id })).unwrap_or(Dynamic::UNIT)
+            w.walls
+                .iter()
+                .find(|x| x.name == name)
+                .map(|x| Dynamic::from(WallRef { id: x.id }))
+                .unwrap_or(Dynamic::UNIT)
         });
     }
     e.register_get("id", |w: &mut WallRef| w.id as INT);
-    let getters: [(&str, fn(&crate::model::wall::Wall) -> Dynamic); 6] = [
+    type WG = fn(&crate::model::wall::Wall) -> Dynamic;
+    let getters: [(&str, WG); 6] = [
         ("name", |w| Dynamic::from(w.name.clone())),
         ("pos", |w| Dynamic::from(w.centroid())),
         ("vel", |w| Dynamic::from(w.vel)),
@@ -565,25 +620,49 @@ fn register_contacts(e: &mut Engine, sh: &Arc<Shared>) {
     e.register_type_with_name::<ContactRef>("Contact");
     {
         let sh = sh.clone();
-        e.register_fn("num", move |_: &mut ContactApi| lock_world(&sh).contacts.len() as INT);
+        e.register_fn("num", move |_: &mut ContactApi| {
+            lock_world(&sh).contacts.len() as INT
+        });
     }
     {
         let sh = sh.clone();
-        e.register_fn("num_active", move |_: &mut ContactApi| lock_world(&sh).contacts.list.iter().filter(|c| c.active).count() as INT);
+        e.register_fn("num_active", move |_: &mut ContactApi| {
+            lock_world(&sh)
+                .contacts
+                .list
+                .iter()
+                .filter(|c| c.active)
+                .count() as INT
+        });
     }
     {
         let sh = sh.clone();
         e.register_fn("list", move |_: &mut ContactApi| -> Array {
-            lock_world(&sh).contacts.list.iter().enumerate().map(|(i, c)| Dynamic::from(ContactRef { id: c.id, hint: i })).collect()
+            lock_world(&sh)
+                .contacts
+                .list
+                .iter()
+                .enumerate()
+                .map(|(i, c)| Dynamic::from(ContactRef { id: c.id, hint: i }))
+                .collect()
         });
     }
     {
         let sh = sh.clone();
         e.register_fn("list", move |_: &mut ContactApi, kind: &str| -> R<Array> {
             let k = ContactKind::parse(kind);
-            let known = ["ball-ball", "ball-facet", "ball-pebble", "pebble-pebble", "pebble-facet"];
+            let known = [
+                "ball-ball",
+                "ball-facet",
+                "ball-pebble",
+                "pebble-pebble",
+                "pebble-facet",
+            ];
             if k.is_none() && !known.contains(&kind) {
-                return Err(format!("contact.list: unknown contact type '{kind}' (ball-ball, ball-facet, ...)").into());
+                return Err(format!(
+                    "contact.list: unknown contact type '{kind}' (ball-ball, ball-facet, ...)"
+                )
+                .into());
             }
             Ok(lock_world(&sh)
                 .contacts
@@ -597,7 +676,9 @@ fn register_contacts(e: &mut Engine, sh: &Arc<Shared>) {
     }
     type G = fn(&World, usize) -> Dynamic;
     let getters: [(&str, G); 12] = [
-        ("id1", |w, i| Dynamic::from(w.balls.id[w.contacts.list[i].e1 as usize] as INT)),
+        ("id1", |w, i| {
+            Dynamic::from(w.balls.id[w.contacts.list[i].e1 as usize] as INT)
+        }),
         ("id2", |w, i| {
             let c = &w.contacts.list[i];
             Dynamic::from(match c.kind {
@@ -605,8 +686,18 @@ fn register_contacts(e: &mut Engine, sh: &Arc<Shared>) {
                 ContactKind::BallFacet => w.walls[c.e2 as usize].id,
             } as INT)
         }),
-        ("kind", |w, i| Dynamic::from(w.contacts.list[i].kind.name().to_string())),
-        ("model", |w, i| Dynamic::from(w.registry.get(w.contacts.list[i].model as usize).get().name().to_string())),
+        ("kind", |w, i| {
+            Dynamic::from(w.contacts.list[i].kind.name().to_string())
+        }),
+        ("model", |w, i| {
+            Dynamic::from(
+                w.registry
+                    .get(w.contacts.list[i].model as usize)
+                    .get()
+                    .name()
+                    .to_string(),
+            )
+        }),
         ("gap", |w, i| Dynamic::from(w.contacts.list[i].gap)),
         ("normal", |w, i| Dynamic::from(w.contacts.list[i].normal)),
         ("pos", |w, i| Dynamic::from(w.contacts.list[i].point)),
@@ -627,39 +718,52 @@ fn register_contacts(e: &mut Engine, sh: &Arc<Shared>) {
     }
     {
         let sh = sh.clone();
-        e.register_fn("prop", move |c: &mut ContactRef, name: &str| -> R<Dynamic> {
-            let w = lock_world(&sh);
-            let i = c.index(&w)?;
-            let m = w.registry.get(w.contacts.list[i].model as usize).get();
-            let pi = find_prop(m.props(), name).ok_or_else(|| format!("c.prop: model {} has no property '{name}'", m.name()))?;
-            Ok(prop_to_dynamic(m.get_prop(w.contacts.row(i), pi)))
-        });
+        e.register_fn(
+            "prop",
+            move |c: &mut ContactRef, name: &str| -> R<Dynamic> {
+                let w = lock_world(&sh);
+                let i = c.index(&w)?;
+                let m = w.registry.get(w.contacts.list[i].model as usize).get();
+                let pi = find_prop(m.props(), name).ok_or_else(|| {
+                    format!("c.prop: model {} has no property '{name}'", m.name())
+                })?;
+                Ok(prop_to_dynamic(m.get_prop(w.contacts.row(i), pi)))
+            },
+        );
     }
     {
         let sh = sh.clone();
-        e.register_fn("set_prop", move |c: &mut ContactRef, name: &str, v: Dynamic| -> R<()> {
-            let mut w = lock_world(&sh);
-            let i = c.index(&w)?;
-            let m = w.registry.get(w.contacts.list[i].model as usize).clone();
-            let m = m.get();
-            let pi = find_prop(m.props(), name).ok_or_else(|| format!("c.set_prop: model {} has no property '{name}'", m.name()))?;
-            let pv = if let Some(vv) = v.clone().try_cast::<Vec2>() {
-                PropValue::Vec(vv)
-            } else if let Ok(b) = v.as_bool() {
-                PropValue::Bool(b)
-            } else {
-                PropValue::Real(num(&v, "c.set_prop")?)
-            };
-            let mut row = w.contacts.row(i).to_vec();
-            m.set_prop(&mut row, pi, &pv).map_err(|e| format!("c.set_prop: {e}"))?;
-            w.contacts.row_mut(i).copy_from_slice(&row);
-            if pi < 64 {
-                w.contacts.list[i].inherit &= !(1 << pi);
-            }
-            Ok(())
-        });
+        e.register_fn(
+            "set_prop",
+            move |c: &mut ContactRef, name: &str, v: Dynamic| -> R<()> {
+                let mut w = lock_world(&sh);
+                let i = c.index(&w)?;
+                let m = w.registry.get(w.contacts.list[i].model as usize).clone();
+                let m = m.get();
+                let pi = find_prop(m.props(), name).ok_or_else(|| {
+                    format!("c.set_prop: model {} has no property '{name}'", m.name())
+                })?;
+                let pv = if let Some(vv) = v.clone().try_cast::<Vec2>() {
+                    PropValue::Vec(vv)
+                } else if let Ok(b) = v.as_bool() {
+                    PropValue::Bool(b)
+                } else {
+                    PropValue::Real(num(&v, "c.set_prop")?)
+                };
+                let mut row = w.contacts.row(i).to_vec();
+                m.set_prop(&mut row, pi, &pv)
+                    .map_err(|e| format!("c.set_prop: {e}"))?;
+                w.contacts.row_mut(i).copy_from_slice(&row);
+                if pi < 64 {
+                    w.contacts.list[i].inherit &= !(1 << pi);
+                }
+                Ok(())
+            },
+        );
     }
-    e.register_fn("to_string", |c: &mut ContactRef| format!("contact {}", c.id));
+    e.register_fn("to_string", |c: &mut ContactRef| {
+        format!("contact {}", c.id)
+    });
 }
 
 fn register_misc(e: &mut Engine, sh: &Arc<Shared>) {
@@ -683,8 +787,13 @@ fn register_misc(e: &mut Engine, sh: &Arc<Shared>) {
         let q = q.to_string();
         e.register_get(&prop, move |m: &mut MeasureRef| -> R<f64> {
             let w = lock_world(&sh);
-            let ms = w.measures.iter().find(|x| x.id == m.id).ok_or_else(|| format!("measure {} does not exist", m.id))?;
-            ms.quantity(&w, &q).ok_or_else(|| format!("unknown quantity {q}").into())
+            let ms = w
+                .measures
+                .iter()
+                .find(|x| x.id == m.id)
+                .ok_or_else(|| format!("measure {} does not exist", m.id))?;
+            ms.quantity(&w, &q)
+                .ok_or_else(|| format!("unknown quantity {q}").into())
         });
     }
     e.register_get("id", |m: &mut MeasureRef| m.id as INT);
@@ -694,7 +803,11 @@ fn register_misc(e: &mut Engine, sh: &Arc<Shared>) {
         let sh = sh.clone();
         e.register_fn("get", move |_: &mut HistoryApi, name: &str| -> R<Array> {
             let w = lock_world(&sh);
-            let h = w.histories.find(name).map(|i| &w.histories.list[i]).ok_or_else(|| format!("history.get: no history '{name}'"))?;
+            let h = w
+                .histories
+                .find(name)
+                .map(|i| &w.histories.list[i])
+                .ok_or_else(|| format!("history.get: no history '{name}'"))?;
             Ok(h.steps
                 .iter()
                 .zip(&h.values)
@@ -704,17 +817,28 @@ fn register_misc(e: &mut Engine, sh: &Arc<Shared>) {
     }
     {
         let sh = sh.clone();
-        e.register_fn("values", move |_: &mut HistoryApi, name: &str| -> R<Array> {
-            let w = lock_world(&sh);
-            let h = w.histories.find(name).map(|i| &w.histories.list[i]).ok_or_else(|| format!("history.values: no history '{name}'"))?;
-            Ok(h.values.iter().map(|v| Dynamic::from(*v)).collect())
-        });
+        e.register_fn(
+            "values",
+            move |_: &mut HistoryApi, name: &str| -> R<Array> {
+                let w = lock_world(&sh);
+                let h = w
+                    .histories
+                    .find(name)
+                    .map(|i| &w.histories.list[i])
+                    .ok_or_else(|| format!("history.values: no history '{name}'"))?;
+                Ok(h.values.iter().map(|v| Dynamic::from(*v)).collect())
+            },
+        );
     }
     {
         let sh = sh.clone();
         e.register_fn("times", move |_: &mut HistoryApi, name: &str| -> R<Array> {
             let w = lock_world(&sh);
-            let h = w.histories.find(name).map(|i| &w.histories.list[i]).ok_or_else(|| format!("history.times: no history '{name}'"))?;
+            let h = w
+                .histories
+                .find(name)
+                .map(|i| &w.histories.list[i])
+                .ok_or_else(|| format!("history.times: no history '{name}'"))?;
             Ok(h.times.iter().map(|v| Dynamic::from(*v)).collect())
         });
     }
@@ -734,12 +858,20 @@ fn register_misc(e: &mut Engine, sh: &Arc<Shared>) {
     {
         let sh = sh.clone();
         e.register_fn("param", move |name: &str, default: Dynamic| -> R<Dynamic> {
-            let Some(v) = sh.params.get(name) else { return Ok(default) };
+            let Some(v) = sh.params.get(name) else {
+                return Ok(default);
+            };
             if default.is_int() {
-                return v.parse::<INT>().map(Dynamic::from).map_err(|_| format!("param {name}: '{v}' is not an integer").into());
+                return v
+                    .parse::<INT>()
+                    .map(Dynamic::from)
+                    .map_err(|_| format!("param {name}: '{v}' is not an integer").into());
             }
             if default.is_float() {
-                return v.parse::<FLOAT>().map(Dynamic::from).map_err(|_| format!("param {name}: '{v}' is not a number").into());
+                return v
+                    .parse::<FLOAT>()
+                    .map(Dynamic::from)
+                    .map_err(|_| format!("param {name}: '{v}' is not a number").into());
             }
             if default.is_bool() {
                 return match v.as_str() {
@@ -756,28 +888,44 @@ fn register_misc(e: &mut Engine, sh: &Arc<Shared>) {
     {
         let sh = sh.clone();
         e.register_fn("dir", move |_: &mut OutApi| -> R<String> {
-            std::fs::create_dir_all(&sh.out_dir).map_err(|e| format!("out.dir: cannot create {}: {e}", sh.out_dir.display()))?;
+            std::fs::create_dir_all(&sh.out_dir)
+                .map_err(|e| format!("out.dir: cannot create {}: {e}", sh.out_dir.display()))?;
             Ok(sh.out_dir.display().to_string())
         });
     }
     e.register_type_with_name::<TableApi>("TableApi");
     {
         let sh = sh.clone();
-        e.register_fn("write", move |_: &mut TableApi, file: &str, header: Array, rows: Array| -> R<String> {
-            let rel = std::path::Path::new(file);
-            if rel.is_absolute() || rel.components().any(|c| matches!(c, std::path::Component::ParentDir)) {
-                return Err(format!("table.write: '{file}' must be a relative path inside out.dir()").into());
-            }
-            std::fs::create_dir_all(&sh.out_dir).map_err(|e| format!("table.write: cannot create {}: {e}", sh.out_dir.display()))?;
-            let path = sh.out_dir.join(rel);
-            let header: Vec<String> = header.iter().map(|h| h.to_string()).collect();
-            let mut out = Vec::with_capacity(rows.len());
-            for r in rows {
-                let r = r.try_cast::<Array>().ok_or("table.write: each row must be an array")?;
-                out.push(r.iter().map(|c| c.to_string()).collect());
-            }
-            crate::output::csv::write_table(&path, &header, &out).map_err(|e| format!("table.write: {e}"))?;
-            Ok(path.display().to_string())
-        });
+        e.register_fn(
+            "write",
+            move |_: &mut TableApi, file: &str, header: Array, rows: Array| -> R<String> {
+                let rel = std::path::Path::new(file);
+                if rel.is_absolute()
+                    || rel
+                        .components()
+                        .any(|c| matches!(c, std::path::Component::ParentDir))
+                {
+                    return Err(format!(
+                        "table.write: '{file}' must be a relative path inside out.dir()"
+                    )
+                    .into());
+                }
+                std::fs::create_dir_all(&sh.out_dir).map_err(|e| {
+                    format!("table.write: cannot create {}: {e}", sh.out_dir.display())
+                })?;
+                let path = sh.out_dir.join(rel);
+                let header: Vec<String> = header.iter().map(|h| h.to_string()).collect();
+                let mut out = Vec::with_capacity(rows.len());
+                for r in rows {
+                    let r = r
+                        .try_cast::<Array>()
+                        .ok_or("table.write: each row must be an array")?;
+                    out.push(r.iter().map(|c| c.to_string()).collect());
+                }
+                crate::output::csv::write_table(&path, &header, &out)
+                    .map_err(|e| format!("table.write: {e}"))?;
+                Ok(path.display().to_string())
+            },
+        );
     }
 }

@@ -72,9 +72,18 @@ impl std::fmt::Display for ScriptError {
         if self.line == 0 {
             return write!(f, "{}: error: {}", self.source, self.msg);
         }
-        write!(f, "{}:{}:{}: error: {}", self.source, self.line, self.col, self.msg)?;
+        write!(
+            f,
+            "{}:{}:{}: error: {}",
+            self.source, self.line, self.col, self.msg
+        )?;
         if !self.text.is_empty() {
-            write!(f, "\n  {}\n  {}^", self.text, " ".repeat(self.col.saturating_sub(1)))?;
+            write!(
+                f,
+                "\n  {}\n  {}^",
+                self.text,
+                " ".repeat(self.col.saturating_sub(1))
+            )?;
         }
         Ok(())
     }
@@ -139,7 +148,10 @@ impl Session {
 
     /// Runs one command line directly (no rhai substitution).
     pub fn command(&self, line: &str) -> Result<String, CmdError> {
-        let mut h = CmdHost { engine: &self.engine, shared: &self.shared };
+        let mut h = CmdHost {
+            engine: &self.engine,
+            shared: &self.shared,
+        };
         command::execute(&mut h, line)
     }
 
@@ -149,50 +161,72 @@ impl Session {
         if t.ends_with("...") || t.ends_with('&') {
             return true;
         }
-        let Ok(pre) = preprocess::preprocess(src, false) else { return false };
+        let Ok(pre) = preprocess::preprocess(src, false) else {
+            return false;
+        };
         match self.engine.compile(&pre) {
             Ok(_) => false,
             Err(e) => {
                 let lines = pre.lines().count();
                 matches!(e.err_type(), rhai::ParseErrorType::UnexpectedEOF)
                     || e.position().line().is_none_or(|l| l > lines)
-                    || matches!(e.err_type(), rhai::ParseErrorType::MissingToken(..)) && e.position().line() == Some(lines) && {
-                        let open = pre.matches('{').count() + pre.matches('(').count() + pre.matches('[').count();
-                        let close = pre.matches('}').count() + pre.matches(')').count() + pre.matches(']').count();
-                        open > close
-                    }
+                    || matches!(e.err_type(), rhai::ParseErrorType::MissingToken(..))
+                        && e.position().line() == Some(lines)
+                        && {
+                            let open = pre.matches('{').count()
+                                + pre.matches('(').count()
+                                + pre.matches('[').count();
+                            let close = pre.matches('}').count()
+                                + pre.matches(')').count()
+                                + pre.matches(']').count();
+                            open > close
+                        }
             }
         }
     }
 
     /// Value of a global, for tests and tools.
     pub fn global(&self, name: &str) -> Option<Dynamic> {
-        self.shared.globals.read().ok()?.get(name).map(|d| d.flatten_clone())
+        self.shared
+            .globals
+            .read()
+            .ok()?
+            .get(name)
+            .map(|d| d.flatten_clone())
     }
 
     /// Evaluates an expression (e.g. `ball.num()`).
     pub fn eval(&self, expr: &str) -> Result<Dynamic, ScriptError> {
         let ast = lib_clone(&self.shared);
-        let compiled = self.engine.compile_expression(expr).map_err(|e| ScriptError {
-            source: "expression".into(),
-            line: 0,
-            col: 0,
-            msg: e.to_string(),
-            text: String::new(),
-        })?;
+        let compiled = self
+            .engine
+            .compile_expression(expr)
+            .map_err(|e| ScriptError {
+                source: "expression".into(),
+                line: 0,
+                col: 0,
+                msg: e.to_string(),
+                text: String::new(),
+            })?;
         let full = ast.merge(&compiled);
-        self.engine.eval_ast::<Dynamic>(&full).map_err(|e| ScriptError {
-            source: "expression".into(),
-            line: 0,
-            col: 0,
-            msg: clean_msg(&e),
-            text: String::new(),
-        })
+        self.engine
+            .eval_ast::<Dynamic>(&full)
+            .map_err(|e| ScriptError {
+                source: "expression".into(),
+                line: 0,
+                col: 0,
+                msg: clean_msg(&e),
+                text: String::new(),
+            })
     }
 
     /// Results recorded with `report(name, value)`.
     pub fn reports(&self) -> Vec<(String, String)> {
-        self.shared.reports.lock().map(|r| r.clone()).unwrap_or_default()
+        self.shared
+            .reports
+            .lock()
+            .map(|r| r.clone())
+            .unwrap_or_default()
     }
 }
 
@@ -203,7 +237,10 @@ pub fn lock_world(sh: &Shared) -> MutexGuard<'_, World> {
 }
 
 fn lib_clone(sh: &Shared) -> AST {
-    sh.lib.read().map(|a| a.clone()).unwrap_or_else(|p| p.into_inner().clone())
+    sh.lib
+        .read()
+        .map(|a| a.clone())
+        .unwrap_or_else(|p| p.into_inner().clone())
 }
 
 /// The message of a rhai error without its position suffix.
@@ -213,8 +250,16 @@ pub fn clean_msg(e: &EvalAltResult) -> String {
         EvalAltResult::ErrorInFunctionCall(f, _, inner, _) if f == "__cmd" => clean_msg(inner),
         EvalAltResult::ErrorInFunctionCall(f, src, inner, _) if !f.starts_with("__") => {
             let p = inner.position();
-            let at = if p.is_none() { String::new() } else { format!(" at line {}", p.line().unwrap_or(0)) };
-            let src = if src.is_empty() { String::new() } else { format!(" ({src})") };
+            let at = if p.is_none() {
+                String::new()
+            } else {
+                format!(" at line {}", p.line().unwrap_or(0))
+            };
+            let src = if src.is_empty() {
+                String::new()
+            } else {
+                format!(" ({src})")
+            };
             format!("in function '{f}'{src}{at}: {}", clean_msg(inner))
         }
         EvalAltResult::ErrorTerminated(..) => "interrupted (Ctrl-C)".into(),
@@ -236,19 +281,32 @@ fn position_of(e: &EvalAltResult) -> Position {
 }
 
 /// Preprocesses, compiles and runs source in the session.
-pub fn run_source(engine: &Engine, sh: &Shared, src: &str, name: &str, all_commands: bool) -> Result<(), ScriptError> {
+pub fn run_source(
+    engine: &Engine,
+    sh: &Shared,
+    src: &str,
+    name: &str,
+    all_commands: bool,
+) -> Result<(), ScriptError> {
     let lines: Vec<&str> = src.lines().collect();
     let mk = |line: usize, col: usize, msg: String| ScriptError {
         source: name.to_string(),
         line,
         col,
         msg,
-        text: lines.get(line.wrapping_sub(1)).map(|s| s.to_string()).unwrap_or_default(),
+        text: lines
+            .get(line.wrapping_sub(1))
+            .map(|s| s.to_string())
+            .unwrap_or_default(),
     };
     let pre = preprocess::preprocess(src, all_commands).map_err(|e| mk(e.line, e.col, e.msg))?;
     let ast = engine.compile(&pre).map_err(|e| {
         let p = e.position();
-        mk(p.line().unwrap_or(0), p.position().unwrap_or(0), e.err_type().to_string())
+        mk(
+            p.line().unwrap_or(0),
+            p.position().unwrap_or(0),
+            e.err_type().to_string(),
+        )
     })?;
     {
         let mut lib = sh.lib.write().unwrap_or_else(|p| p.into_inner());
@@ -269,7 +327,16 @@ pub fn run_source(engine: &Engine, sh: &Shared, src: &str, name: &str, all_comma
         let col = p.position().unwrap_or(0);
         let line = p.line().unwrap_or(0);
         // Point at the command, not at the generated call.
-        let col = lines.get(line.wrapping_sub(1)).map(|l| if preprocess::command_start(l).is_some() { l.len() - l.trim_start().len() + 1 } else { col }).unwrap_or(col);
+        let col = lines
+            .get(line.wrapping_sub(1))
+            .map(|l| {
+                if preprocess::command_start(l).is_some() {
+                    l.len() - l.trim_start().len() + 1
+                } else {
+                    col
+                }
+            })
+            .unwrap_or(col);
         mk(line, col, clean_msg(&e))
     })
 }
@@ -283,21 +350,33 @@ pub fn run_file(engine: &Engine, sh: &Shared, path: &str) -> Result<(), ScriptEr
         msg: format!("cannot read the file: {e}"),
         text: String::new(),
     })?;
-    let is_rhai = std::path::Path::new(path).extension().is_some_and(|e| e.eq_ignore_ascii_case("rhai"));
+    let is_rhai = std::path::Path::new(path)
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("rhai"));
     run_source(engine, sh, &src, path, !is_rhai)
 }
 
 /// Calls a rhai function by name with arguments.
-pub fn call_fn(engine: &Engine, sh: &Shared, name: &str, args: Vec<Dynamic>) -> Result<Dynamic, String> {
+pub fn call_fn(
+    engine: &Engine,
+    sh: &Shared,
+    name: &str,
+    args: Vec<Dynamic>,
+) -> Result<Dynamic, String> {
     let ast = lib_clone(sh);
     let mut scope = Scope::new();
     let opts = CallFnOptions::new().eval_ast(false).rewind_scope(true);
-    engine.call_fn_with_options::<Dynamic>(opts, &mut scope, &ast, name, args).map_err(|e| clean_msg(&e))
+    engine
+        .call_fn_with_options::<Dynamic>(opts, &mut scope, &ast, name, args)
+        .map_err(|e| clean_msg(&e))
 }
 
 /// Whether a function of this name exists.
 pub fn fn_exists(sh: &Shared, name: &str) -> bool {
-    sh.lib.read().map(|a| a.iter_functions().any(|f| f.name == name)).unwrap_or(false)
+    sh.lib
+        .read()
+        .map(|a| a.iter_functions().any(|f| f.name == name))
+        .unwrap_or(false)
 }
 
 /// The [`Host`] commands see while running inside the engine.
@@ -315,7 +394,12 @@ impl Host for CmdHost<'_> {
     fn call_point(&mut self, func: &str) -> Result<(), String> {
         call_fn(self.engine, self.shared, func, vec![]).map(|_| ())
     }
-    fn call_event(&mut self, func: &str, contact_id: u64, value: Option<f64>) -> Result<(), String> {
+    fn call_event(
+        &mut self,
+        func: &str,
+        contact_id: u64,
+        value: Option<f64>,
+    ) -> Result<(), String> {
         let c = Dynamic::from(api::ContactRef::new(contact_id));
         let args = match value {
             Some(v) => vec![c, Dynamic::from(v as i64)],
@@ -325,14 +409,20 @@ impl Host for CmdHost<'_> {
     }
     fn fish_number(&mut self, func: &str) -> Result<f64, String> {
         let v = call_fn(self.engine, self.shared, func, vec![])?;
-        api::to_f64(&v).ok_or_else(|| format!("@{func} returned {} ({}), not a number", v, v.type_name()))
+        api::to_f64(&v)
+            .ok_or_else(|| format!("@{func} returned {} ({}), not a number", v, v.type_name()))
     }
     fn fish_truthy(&mut self, func: &str) -> Result<bool, String> {
         let v = call_fn(self.engine, self.shared, func, vec![])?;
         if let Ok(b) = v.as_bool() {
             return Ok(b);
         }
-        api::to_f64(&v).map(|x| x != 0.0).ok_or_else(|| format!("@{func} returned {}, expected true/false or a number", v.type_name()))
+        api::to_f64(&v).map(|x| x != 0.0).ok_or_else(|| {
+            format!(
+                "@{func} returned {}, expected true/false or a number",
+                v.type_name()
+            )
+        })
     }
     fn fish_exists(&self, func: &str) -> bool {
         fn_exists(self.shared, func)
@@ -354,7 +444,9 @@ impl Host for CmdHost<'_> {
         if !self.shared.progress.load(Ordering::Relaxed) {
             return;
         }
-        let Ok(mut bar) = self.shared.bar.lock() else { return };
+        let Ok(mut bar) = self.shared.bar.lock() else {
+            return;
+        };
         if finished {
             if let Some(b) = bar.take() {
                 b.finish_and_clear();
@@ -380,7 +472,11 @@ impl Host for CmdHost<'_> {
         b.set_message(format!("ratio {ratio:.3e}"));
     }
     fn globals_to_json(&self) -> serde_json::Value {
-        let g = self.shared.globals.read().unwrap_or_else(|p| p.into_inner());
+        let g = self
+            .shared
+            .globals
+            .read()
+            .unwrap_or_else(|p| p.into_inner());
         let mut m = serde_json::Map::new();
         for (k, v) in g.iter() {
             if let Some(j) = api::dynamic_to_json(&v.flatten_clone()) {
@@ -390,8 +486,14 @@ impl Host for CmdHost<'_> {
         serde_json::Value::Object(m)
     }
     fn globals_from_json(&mut self, v: &serde_json::Value) -> Result<(), String> {
-        let Some(m) = v.as_object() else { return Err("globals are not an object".into()) };
-        let mut g = self.shared.globals.write().unwrap_or_else(|p| p.into_inner());
+        let Some(m) = v.as_object() else {
+            return Err("globals are not an object".into());
+        };
+        let mut g = self
+            .shared
+            .globals
+            .write()
+            .unwrap_or_else(|p| p.into_inner());
         for (k, j) in m {
             g.insert(k.clone(), api::json_to_dynamic(j).into_shared());
         }

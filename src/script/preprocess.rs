@@ -32,7 +32,9 @@ pub struct PreError {
 pub fn command_start(line: &str) -> Option<usize> {
     let start = line.len() - line.trim_start().len();
     let rest = &line[start..];
-    let end = rest.find(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '-')).unwrap_or(rest.len());
+    let end = rest
+        .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '-'))
+        .unwrap_or(rest.len());
     let word = &rest[..end];
     if word.is_empty() || !COMMAND_WORDS.iter().any(|w| w.eq_ignore_ascii_case(word)) {
         return None;
@@ -59,11 +61,18 @@ fn keeps_function_names(words: &[String], i: usize) -> bool {
 
 /// Converts one command line (without the PFC comment) to a `__cmd` call.
 pub fn command_call(text: &str, line_no: usize, col0: usize) -> Result<String, PreError> {
-    let err = |col: usize, msg: &str| PreError { line: line_no, col: col0 + col + 1, msg: msg.to_string() };
+    let err = |col: usize, msg: &str| PreError {
+        line: line_no,
+        col: col0 + col + 1,
+        msg: msg.to_string(),
+    };
     if let Some(p) = text.find('`') {
         return Err(err(p, "a back-tick (`) cannot appear in a command line"));
     }
-    let words: Vec<String> = text.split_whitespace().map(|w| w.to_ascii_lowercase()).collect();
+    let words: Vec<String> = text
+        .split_whitespace()
+        .map(|w| w.to_ascii_lowercase())
+        .collect();
     let chars: Vec<char> = text.chars().collect();
     let mut out = String::with_capacity(text.len() + 16);
     let mut i = 0;
@@ -128,13 +137,18 @@ pub fn command_call(text: &str, line_no: usize, col0: usize) -> Result<String, P
                 }
                 let name: String = chars[i + 1..j].iter().collect();
                 if name.is_empty() || name.chars().next().is_some_and(|c| c.is_ascii_digit()) {
-                    return Err(err(i, "'@' must be followed by a variable or function name"));
+                    return Err(err(
+                        i,
+                        "'@' must be followed by a variable or function name",
+                    ));
                 }
                 if keeps_function_names(&words, word_idx) {
                     out.push('@');
                     out.push_str(&name);
                 } else {
-                    out.push_str(&format!("${{if is_def_var(\"{name}\") {{ {name} }} else {{ __at(\"{name}\") }}}}"));
+                    out.push_str(&format!(
+                        "${{if is_def_var(\"{name}\") {{ {name} }} else {{ __at(\"{name}\") }}}}"
+                    ));
                 }
                 i = j;
             }
@@ -163,10 +177,13 @@ pub fn preprocess(src: &str, all_commands: bool) -> Result<String, PreError> {
     while i < lines.len() {
         let line_no = i + 1;
         let raw = lines[i];
-        let is_cmd = !in_block_comment && !in_backtick && (all_commands || command_start(raw).is_some());
+        let is_cmd =
+            !in_block_comment && !in_backtick && (all_commands || command_start(raw).is_some());
         if is_cmd {
             // Join continuation lines.
-            let mut text = crate::command::token::strip_comment(raw).trim_end().to_string();
+            let mut text = crate::command::token::strip_comment(raw)
+                .trim_end()
+                .to_string();
             let mut extra = 0;
             while text.ends_with("...") || text.ends_with('&') {
                 let cut = if text.ends_with("...") { 3 } else { 1 };
@@ -183,7 +200,11 @@ pub fn preprocess(src: &str, all_commands: bool) -> Result<String, PreError> {
                 out.push(String::new());
             } else {
                 let call = command_call(text.trim(), line_no, start)?;
-                out.push(format!("{}{}", &raw[..raw.len() - raw.trim_start().len()], call));
+                out.push(format!(
+                    "{}{}",
+                    &raw[..raw.len() - raw.trim_start().len()],
+                    call
+                ));
             }
             for _ in 0..extra {
                 out.push(String::new());
@@ -197,7 +218,9 @@ pub fn preprocess(src: &str, all_commands: bool) -> Result<String, PreError> {
             let t = raw.trim_start();
             if let Some(rest) = t.strip_prefix("let ") {
                 let rest_t = rest.trim_start();
-                let end = rest_t.find(|c: char| !(c.is_ascii_alphanumeric() || c == '_')).unwrap_or(rest_t.len());
+                let end = rest_t
+                    .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+                    .unwrap_or(rest_t.len());
                 let name = &rest_t[..end];
                 let after = rest_t[end..].trim_start();
                 if !name.is_empty() && !name.starts_with(|c: char| c.is_ascii_digit()) {
@@ -207,7 +230,10 @@ pub fn preprocess(src: &str, all_commands: bool) -> Result<String, PreError> {
                             line = format!("{indent}__gdef(\"{name}\"); {name} ={expr}");
                         }
                     } else if after.starts_with(';') || after.is_empty() {
-                        line = format!("{indent}__gdef(\"{name}\");{}", after.strip_prefix(';').unwrap_or(""));
+                        line = format!(
+                            "{indent}__gdef(\"{name}\");{}",
+                            after.strip_prefix(';').unwrap_or("")
+                        );
                     }
                 }
             }
@@ -286,7 +312,10 @@ mod tests {
     #[test]
     fn substitution() {
         let s = preprocess("ball create radius [r*2] position @x 0 ; comment", false).unwrap();
-        assert!(s.starts_with("__cmd(`ball create radius ${r*2} position ${if is_def_var(\"x\")"), "{s}");
+        assert!(
+            s.starts_with("__cmd(`ball create radius ${r*2} position ${if is_def_var(\"x\")"),
+            "{s}"
+        );
         let s = preprocess("fish callback add @servo 9.0", false).unwrap();
         assert_eq!(s, "__cmd(`fish callback add @servo 9.0`);");
         let s = preprocess("model solve fish-halt @stop ratio 1e-3", false).unwrap();
@@ -299,7 +328,11 @@ mod tests {
         let lines: Vec<&str> = s.lines().collect();
         assert_eq!(lines.len(), 8);
         assert_eq!(lines[0], "__gdef(\"a\"); a = 1;");
-        assert!(lines[1].starts_with("__cmd(`ball generate") && lines[1].ends_with(" number 3`);"), "{}", lines[1]);
+        assert!(
+            lines[1].starts_with("__cmd(`ball generate") && lines[1].ends_with(" number 3`);"),
+            "{}",
+            lines[1]
+        );
         assert_eq!(lines[2], "");
         assert_eq!(lines[4], "  let b = 2;");
         assert_eq!(lines[5], "  __cmd(`model cycle 1`);");
