@@ -10,7 +10,8 @@ use crate::model::range::Range;
 use crate::model::World;
 use rand::Rng;
 
-const SUBS: &[&str] = &[
+/// Sub-commands (the executor and [`super::canonical`] match against these).
+pub const SUBS: &[&str] = &[
     "create",
     "generate",
     "distribute",
@@ -76,7 +77,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         }
         "import" => {
             cur.expect_keyword(&["file"])?;
-            let f = cur.name("file name")?;
+            let f = cur.file_name("file name")?;
             let group = if cur.try_keyword(&["group"]).is_some() {
                 Some(cur.name("group")?)
             } else {
@@ -87,7 +88,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         }
         "export" => {
             cur.expect_keyword(&["file"])?;
-            let f = cur.name("file name")?;
+            let f = cur.file_name("file name")?;
             cur.finish()?;
             let w = host.world();
             let mut s = String::from("# x y r (rpfc ball export)\n");
@@ -304,6 +305,9 @@ fn read_box(cur: &mut Cursor) -> Result<(Vec2, Vec2), CmdError> {
     if !(x2 > x1 && y2 > y1) {
         return Err(cur.err_word(t, "box bounds must be xmin xmax [ymin ymax] with max > min"));
     }
+    if !((x2 - x1).is_finite() && (y2 - y1).is_finite()) {
+        return Err(cur.err_word(t, "the box size must be finite"));
+    }
     Ok((Vec2::new(x1, y1), Vec2::new(x2, y2)))
 }
 
@@ -439,13 +443,11 @@ fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         grid.insert(w.balls.pos[i], w.balls.radius[i]);
     }
     let first = id0.unwrap_or_else(|| w.balls.next_id()).max(1);
-    for k in 0..n {
-        if w.balls.index_of(first + k).is_some() {
-            return Err(cur.err_word(
-                (first + k).to_string(),
-                "a ball with this id already exists",
-            ));
-        }
+    // Existing ids in [first, first + n): look at the balls, not at every
+    // requested id (n may be huge).
+    let last = first.saturating_add(n);
+    if let Some(&taken) = w.balls.id.iter().filter(|&&i| i >= first && i < last).min() {
+        return Err(cur.err_word(taken.to_string(), "a ball with this id already exists"));
     }
     // Work on a copy of the generator: nothing changes unless all balls fit.
     let mut rng = w.rng.clone();
@@ -491,6 +493,9 @@ fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     w.dirty = true;
     Ok(format!("{n} balls generated"))
 }
+
+/// The most balls one `ball distribute` places (per bin).
+const DISTRIBUTE_LIMIT: f64 = 5.0e7;
 
 fn distribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let mut porosity = 0.16;
@@ -601,11 +606,17 @@ fn distribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
     let mut placed = Vec::new();
     for (r, f, g) in &bins {
         let goal = target * f;
+        // Uniform radii: at least goal / (π rmax²) balls are needed; refuse
+        // before placing (and allocating) them when that exceeds the limit.
+        let rmax = r.hi * resolution;
+        if r.gauss.is_none() && goal / (std::f64::consts::PI * rmax * rmax) > DISTRIBUTE_LIMIT {
+            return Err(cur.err_word("", "too many balls for this box and radius range"));
+        }
         let mut area = 0.0;
         let mut guard = 0u64;
         while area < goal {
             guard += 1;
-            if guard > 50_000_000 {
+            if guard as f64 > DISTRIBUTE_LIMIT {
                 return Err(cur.err_word("", "too many balls for this box and radius range"));
             }
             let rad = r.sample(&mut rng) * resolution;

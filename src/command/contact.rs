@@ -10,7 +10,8 @@ use crate::model::contact::ContactKind;
 use crate::model::range::Range;
 use crate::model::World;
 
-const SUBS: &[&str] = &["cmat", "model", "property", "method", "list"];
+/// Sub-commands (the executor and [`super::canonical`] match against these).
+pub const SUBS: &[&str] = &["cmat", "model", "property", "method", "list"];
 const STRUCTURAL: &[&str] = &[
     "method",
     "inheritance",

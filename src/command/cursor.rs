@@ -171,6 +171,9 @@ impl<'a> Cursor<'a> {
     pub fn vector(&mut self, what: &str) -> Result<Vec2, CmdError> {
         match self.peek() {
             Some(Tok::Vec(x, y)) => {
+                if !(x.is_finite() && y.is_finite()) {
+                    return Err(self.err(format!("a vector of finite numbers for {what}")));
+                }
                 self.pos += 1;
                 self.canon.push(format!("({x},{y})"));
                 Ok(Vec2::new(*x, *y))
@@ -198,6 +201,15 @@ impl<'a> Cursor<'a> {
             }
             _ => Err(self.err(format!("a name for {what}"))),
         }
+    }
+    /// Reads a file name (quoted or bare); an empty name is refused.
+    pub fn file_name(&mut self, what: &str) -> Result<String, CmdError> {
+        let t = self.peek().map(|t| t.text()).unwrap_or_default();
+        let f = self.name(what)?;
+        if f.trim().is_empty() {
+            return Err(self.err_word(t, format!("{what} must not be empty")));
+        }
+        Ok(f)
     }
     /// Reads a function name written `@f` (or a bare name).
     pub fn func(&mut self, what: &str) -> Result<String, CmdError> {

@@ -5,12 +5,15 @@ use super::{sub, CmdError, Cursor, Host};
 use crate::measure::history::HistSource;
 use crate::model::Callback;
 
+/// Sub-commands (the executor and [`super::canonical`] match against these).
+pub const SUBS: &[&str] = &["callback", "history", "list"];
+
 /// Events a callback can listen to.
 pub const EVENTS: &[&str] = &["contact_activated", "slip_change", "bond_break"];
 
 /// Runs a `fish` command.
 pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
-    let s = sub(cur, &["callback", "history", "list"])?;
+    let s = sub(cur, SUBS)?;
     match s {
         "callback" => {
             let a = cur.expect_keyword(&["add", "remove", "list"])?;

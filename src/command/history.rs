@@ -3,7 +3,8 @@
 use super::{sub, CmdError, Cursor, Host};
 use crate::measure::history::History;
 
-const SUBS: &[&str] = &[
+/// Sub-commands (the executor and [`super::canonical`] match against these).
+pub const SUBS: &[&str] = &[
     "interval", "nstep", "export", "write", "list", "delete", "purge",
 ];
 
@@ -37,7 +38,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             while !cur.at_end() {
                 match cur.try_keyword(&["vs", "file", "truncate", "append"]) {
                     Some("vs") => vs = Some(cur.name("history name")?),
-                    Some("file") => file = Some(cur.name("file name")?),
+                    Some("file") => file = Some(cur.file_name("file name")?),
                     Some(_) => {}
                     None => names.push(cur.name("history name")?),
                 }

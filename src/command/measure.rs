@@ -5,7 +5,8 @@ use crate::math::Vec2;
 use crate::measure::history::HistSource;
 use crate::measure::{Measure, QUANTITIES};
 
-const SUBS: &[&str] = &["create", "modify", "delete", "list", "history"];
+/// Sub-commands (the executor and [`super::canonical`] match against these).
+pub const SUBS: &[&str] = &["create", "modify", "delete", "list", "history"];
 
 /// Runs a `measure` command.
 pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {

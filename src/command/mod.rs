@@ -154,9 +154,11 @@ pub fn execute(host: &mut dyn Host, line: &str) -> Result<String, CmdError> {
     }
 }
 
-/// Canonical form of a command line (keywords in full, PFC 7 spelling), for
-/// tests and logs. Parses the line without running it: only the leading
-/// command path and keywords known to the cursor are expanded.
+/// Canonical form of a command line (PFC 7 spelling, command path in full),
+/// for tests and logs. Parses the line without running it: the PFC 5
+/// spelling is rewritten and the family and sub-command are expanded (from
+/// the same tables the executor uses); the other tokens are kept as written
+/// (comments removed).
 pub fn canonical(line: &str) -> Result<String, CmdError> {
     let mut toks = token::tokenize("command", line)?;
     pfc5(&mut toks);
@@ -165,19 +167,31 @@ pub fn canonical(line: &str) -> Result<String, CmdError> {
     if let Some(Tok::Word(w)) = it.next() {
         let fam = cursor::match_keyword("command", w, &FAMILIES)?;
         out.push(fam.to_string());
-        if let Some(subs) = help::families()
-            .into_iter()
-            .find(|(f, _)| *f == fam)
-            .map(|(_, s)| s)
-        {
+        let subs = subcommands(fam);
+        if !subs.is_empty() {
             if let Some(Tok::Word(s)) = it.next() {
-                let subs: Vec<&'static str> = subs;
-                out.push(cursor::match_keyword(fam, s, &subs)?.to_string());
+                out.push(cursor::match_keyword(fam, s, subs)?.to_string());
             }
         }
     }
     out.extend(it.map(|t| t.text()));
     Ok(out.join(" "))
+}
+
+/// The sub-commands a family's executor accepts (empty for `help` and the
+/// families not available yet).
+pub fn subcommands(fam: &str) -> &'static [&'static str] {
+    match fam {
+        "model" => model::SUBS,
+        "ball" => ball::SUBS,
+        "wall" => wall::SUBS,
+        "contact" => contact::SUBS,
+        "measure" => measure::SUBS,
+        "history" => history::SUBS,
+        "fish" => fish::SUBS,
+        "program" => program::SUBS,
+        _ => &[],
+    }
 }
 
 const FAMILIES: [&str; 11] = [

@@ -10,7 +10,8 @@ use crate::model::{TimestepMode, World};
 use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 
-const SUBS: &[&str] = &[
+/// Sub-commands (the executor and [`super::canonical`] match against these).
+pub const SUBS: &[&str] = &[
     "new",
     "domain",
     "gravity",
@@ -101,7 +102,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             Ok(String::new())
         }
         "save" => {
-            let name = cur.name("file name")?;
+            let name = cur.file_name("file name")?;
             cur.finish()?;
             let path = crate::output::save::save_path(&name);
             let globals = host.globals_to_json();
@@ -111,7 +112,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             Ok(format!("saved {path}"))
         }
         "restore" => {
-            let name = cur.name("file name")?;
+            let name = cur.file_name("file name")?;
             cur.finish()?;
             let path = crate::output::save::restore_path(&name);
             let (w, globals) = crate::output::save::restore(&path)
@@ -206,6 +207,9 @@ fn domain(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                     t,
                     "the upper bounds must exceed the lower bounds (xmin xmax [ymin ymax])",
                 ));
+            }
+            if !((x2 - x1).is_finite() && (y2 - y1).is_finite()) {
+                return Err(cur.err_word(t, "the domain size must be finite"));
             }
             lo_hi = Some((Vec2::new(x1, y1), Vec2::new(x2, y2)));
         } else {

@@ -2,12 +2,15 @@
 
 use super::{sub, CmdError, Cursor, Host};
 
+/// Sub-commands (the executor and [`super::canonical`] match against these).
+pub const SUBS: &[&str] = &["call", "echo", "list", "load"];
+
 /// Runs a `program` command.
 pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
-    let s = sub(cur, &["call", "echo", "list", "load"])?;
+    let s = sub(cur, SUBS)?;
     match s {
         "call" => {
-            let f = cur.name("file name")?;
+            let f = cur.file_name("file name")?;
             cur.try_keyword(&["suppress"]);
             cur.finish()?;
             if !std::path::Path::new(&f).is_file() {

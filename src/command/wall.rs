@@ -8,7 +8,8 @@ use crate::model::range::Range;
 use crate::model::wall::Wall;
 use crate::model::World;
 
-const SUBS: &[&str] = &[
+/// Sub-commands (the executor and [`super::canonical`] match against these).
+pub const SUBS: &[&str] = &[
     "generate",
     "create",
     "attribute",

@@ -20,9 +20,11 @@ pub struct Detector {
     cell_start: Vec<u32>,
     cell_items: Vec<u32>,
     ball_cell: Vec<u32>,
+    fill: Vec<u32>,
     pairs: Vec<(ContactKind, u32, u32)>,
     new_list: Vec<Contact>,
     new_data: Vec<f64>,
+    row: Vec<f64>,
 }
 
 /// Geometry of a contact at the current positions.
@@ -212,12 +214,11 @@ impl World {
         }
         det.cell_items.clear();
         det.cell_items.resize(n, 0);
-        {
-            let mut fill: Vec<u32> = det.cell_start[..ncell].to_vec();
-            for (b, &c) in det.ball_cell.iter().enumerate() {
-                det.cell_items[fill[c as usize] as usize] = b as u32;
-                fill[c as usize] += 1;
-            }
+        det.fill.clear();
+        det.fill.extend_from_slice(&det.cell_start[..ncell]);
+        for (b, &c) in det.ball_cell.iter().enumerate() {
+            det.cell_items[det.fill[c as usize] as usize] = b as u32;
+            det.fill[c as usize] += 1;
         }
         let per = [dom.periodic(0), dom.periodic(1)];
         let pos = &self.balls.pos;
@@ -309,7 +310,9 @@ impl World {
         let old_data = std::mem::take(&mut self.contacts.data);
         let mut oi = 0;
         let mut result = Ok(());
-        let mut row = vec![0.0; stride];
+        let mut row = std::mem::take(&mut det.row);
+        row.clear();
+        row.resize(stride, 0.0);
         for &(kind, e1, e2) in &det.pairs {
             while oi < old.len() && old[oi].key() < (kind, e1, e2) {
                 oi += 1; // no longer near: deleted
@@ -328,11 +331,8 @@ impl World {
             c.point = g.point;
             c.facet = g.facet;
             row.iter_mut().for_each(|v| *v = 0.0);
-            if let Some(slot) = self
-                .cmat_slot_for(kind, e1 as usize, e2 as usize, g.point)
-                .cloned()
-            {
-                match self.install(&slot, kind, e1 as usize, e2 as usize, &mut row) {
+            if let Some(slot) = self.cmat_slot_for(kind, e1 as usize, e2 as usize, g.point) {
+                match self.install(slot, kind, e1 as usize, e2 as usize, &mut row) {
                     Ok(inh) => {
                         c.model = slot.model as u16;
                         c.inherit = inh;
@@ -354,6 +354,7 @@ impl World {
         det.new_list.clear();
         det.new_data = old_data;
         det.new_data.clear();
+        det.row = row;
         result
     }
 }

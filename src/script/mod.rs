@@ -299,12 +299,14 @@ pub fn run_source(
             .map(|s| s.to_string())
             .unwrap_or_default(),
     };
-    let pre = preprocess::preprocess(src, all_commands).map_err(|e| mk(e.line, e.col, e.msg))?;
+    let (pre, shifts) =
+        preprocess::preprocess_mapped(src, all_commands).map_err(|e| mk(e.line, e.col, e.msg))?;
     let ast = engine.compile(&pre).map_err(|e| {
         let p = e.position();
+        let line = p.line().unwrap_or(0);
         mk(
-            p.line().unwrap_or(0),
-            p.position().unwrap_or(0),
+            line,
+            preprocess::map_col(&shifts, line, p.position().unwrap_or(0)),
             e.err_type().to_string(),
         )
     })?;
@@ -323,9 +325,9 @@ pub fn run_source(
         }
     }
     res.map_err(|e| {
-        let p = position_of(&e);
-        let col = p.position().unwrap_or(0);
+        let (p, called_from) = innermost_position(&e, &ast);
         let line = p.line().unwrap_or(0);
+        let col = preprocess::map_col(&shifts, line, p.position().unwrap_or(0));
         // Point at the command, not at the generated call.
         let col = lines
             .get(line.wrapping_sub(1))
@@ -337,8 +339,38 @@ pub fn run_source(
                 }
             })
             .unwrap_or(col);
-        mk(line, col, clean_msg(&e))
+        let mut msg = clean_msg(&e);
+        if let Some(c) = called_from {
+            msg.push_str(&format!(" (called from line {c})"));
+        }
+        mk(line, col, msg)
     })
+}
+
+/// Where an error happened, for `FILE:LINE:COL`: inside the functions that
+/// this source defines (their lines are this source's lines), the innermost
+/// place; otherwise the place in the top-level code. Also returns the line
+/// of the outermost call when the place is inside a function.
+fn innermost_position(e: &EvalAltResult, ast: &AST) -> (Position, Option<usize>) {
+    let defined_here = |f: &str| ast.iter_functions().any(|d| d.name == f);
+    let mut pos = position_of(e);
+    let mut called_from = None;
+    let mut cur = e;
+    while let EvalAltResult::ErrorInFunctionCall(f, _, inner, call) = cur {
+        if f.starts_with("__") || !defined_here(f) {
+            break;
+        }
+        let p = position_of(inner);
+        if p.is_none() {
+            break;
+        }
+        if called_from.is_none() {
+            called_from = call.line();
+        }
+        pos = p;
+        cur = inner;
+    }
+    (pos, called_from)
 }
 
 /// Runs a file by extension.

@@ -28,6 +28,33 @@ pub struct PreError {
     pub msg: String,
 }
 
+/// Where a rewritten top-level `let` line is laid out differently from the
+/// user's line, so error columns can be mapped back: on `line` (1-based),
+/// rewritten column `new_col` and later correspond to user column
+/// `old_col` and later; earlier rewritten columns (the generated
+/// `__gdef(...)` part) map to `let_col`, where the user's `let` starts.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ColShift {
+    /// Line (1-based).
+    pub line: usize,
+    /// First column (1-based, in characters) of the unchanged tail, rewritten.
+    pub new_col: usize,
+    /// The same place in the user's line.
+    pub old_col: usize,
+    /// Column of the user's `let`.
+    pub let_col: usize,
+}
+
+/// Maps a column of the preprocessed source back to the user's column.
+pub fn map_col(shifts: &[ColShift], line: usize, col: usize) -> usize {
+    match shifts.iter().find(|s| s.line == line) {
+        _ if col == 0 => 0,
+        Some(s) if col >= s.new_col => col - s.new_col + s.old_col,
+        Some(s) => s.let_col,
+        None => col,
+    }
+}
+
 /// Whether `line` is a command line; returns the byte offset of its first word.
 pub fn command_start(line: &str) -> Option<usize> {
     let start = line.len() - line.trim_start().len();
@@ -168,8 +195,17 @@ pub fn command_call(text: &str, line_no: usize, col0: usize) -> Result<String, P
 /// Preprocesses a whole source. With `all_commands`, every non-blank line is
 /// a command (plain PFC command files such as `.p2dat`).
 pub fn preprocess(src: &str, all_commands: bool) -> Result<String, PreError> {
+    preprocess_mapped(src, all_commands).map(|(s, _)| s)
+}
+
+/// [`preprocess`], also returning where columns moved ([`map_col`]).
+pub fn preprocess_mapped(
+    src: &str,
+    all_commands: bool,
+) -> Result<(String, Vec<ColShift>), PreError> {
     let lines: Vec<&str> = src.lines().collect();
     let mut out: Vec<String> = Vec::with_capacity(lines.len());
+    let mut shifts: Vec<ColShift> = Vec::new();
     let mut depth: i64 = 0;
     let mut in_block_comment = false;
     let mut in_backtick = false;
@@ -225,15 +261,27 @@ pub fn preprocess(src: &str, all_commands: bool) -> Result<String, PreError> {
                 let after = rest_t[end..].trim_start();
                 if !name.is_empty() && !name.starts_with(|c: char| c.is_ascii_digit()) {
                     let indent = &raw[..raw.len() - t.len()];
+                    // The unchanged tail of the line (after '=' or ';').
+                    let mut tail = None;
                     if let Some(expr) = after.strip_prefix('=') {
                         if !expr.starts_with('=') {
                             line = format!("{indent}__gdef(\"{name}\"); {name} ={expr}");
+                            tail = Some(expr);
                         }
                     } else if after.starts_with(';') || after.is_empty() {
-                        line = format!(
-                            "{indent}__gdef(\"{name}\");{}",
-                            after.strip_prefix(';').unwrap_or("")
-                        );
+                        let rest = after.strip_prefix(';').unwrap_or("");
+                        line = format!("{indent}__gdef(\"{name}\");{rest}");
+                        tail = Some(rest);
+                    }
+                    if let Some(tail) = tail {
+                        let cols =
+                            |s: &str, tail: &str| s[..s.len() - tail.len()].chars().count() + 1;
+                        shifts.push(ColShift {
+                            line: line_no,
+                            new_col: cols(&line, tail),
+                            old_col: cols(raw, tail),
+                            let_col: indent.chars().count() + 1,
+                        });
                     }
                 }
             }
@@ -242,7 +290,7 @@ pub fn preprocess(src: &str, all_commands: bool) -> Result<String, PreError> {
         out.push(line);
         i += 1;
     }
-    Ok(out.join("\n"))
+    Ok((out.join("\n"), shifts))
 }
 
 /// Updates brace depth and multi-line comment/string state over one line of rhai.
