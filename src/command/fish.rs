@@ -113,7 +113,26 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         }
         _ => {
             cur.finish()?;
-            Ok(String::new())
+            let w = host.world();
+            let mut lines: Vec<String> = w
+                .callbacks
+                .iter()
+                .map(|c| match (&c.point, &c.event) {
+                    (Some(p), _) => format!("callback @{} at {p} every {}", c.func, c.interval),
+                    (_, Some(e)) => format!("callback @{} on event {e}", c.func),
+                    _ => format!("callback @{}", c.func),
+                })
+                .collect();
+            for h in &w.histories.list {
+                if let HistSource::Fish(f) = &h.source {
+                    lines.push(format!("history '{}' @{f}", h.name));
+                }
+            }
+            Ok(if lines.is_empty() {
+                "no callbacks or fish histories".to_string()
+            } else {
+                lines.join("\n")
+            })
         }
     }
 }

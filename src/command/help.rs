@@ -73,6 +73,9 @@ pub static HELP: &[HelpEntry] = &[
     HelpEntry { path: "program call", usage: "program call 'file'", text: "Runs a .rhai script or a plain command file (.p2dat, .dat)." },
     HelpEntry { path: "program echo", usage: "program echo on|off", text: "Echo command lines of scripts as they run." },
     HelpEntry { path: "program list", usage: "program list plugins", text: "Lists loaded plugins." },
+    HelpEntry { path: "fish list", usage: "fish list", text: "Lists callbacks and fish histories." },
+    HelpEntry { path: "program load", usage: "program load contactmodelmechanical 'path'", text: "Loads a contact-model plugin (dynamic library). Not available in this version: plugins are a coming issue; the command reports an error." },
+    HelpEntry { path: "model configure", usage: "model configure plugins", text: "Accepted for PFC 7 compatibility (PFC needs it before cycling with plugin models); has no effect." },
     HelpEntry { path: "help", usage: "help [command [sub-command]]", text: "Shows help." },
 ];
 

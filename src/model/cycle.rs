@@ -132,22 +132,16 @@ impl World {
                 let mut crit = f64::INFINITY;
                 let mut kin = f64::INFINITY;
                 for i in 0..n {
-                    if b.fixed[i] == fix::VX | fix::VY | fix::SPIN {
-                        continue;
-                    }
                     let m = b.mass(i) * b.mass_scale[i];
-                    let kt = self.scratch.k_tran[i];
-                    if kt > 0.0 {
-                        crit = crit.min((m / kt).sqrt());
-                    }
-                    let kr = self.scratch.k_rot[i];
-                    if kr > 0.0 {
-                        crit = crit.min((b.moi(i) * b.moi_scale[i] / kr).sqrt());
-                    }
+                    // Kinematic limit for every ball, fixed or free.
                     let s = KINEMATIC_FRACTION * b.radius[i];
                     let v = b.vel[i].length();
                     let f = b.force_contact[i] + b.force_app[i] + self.gravity * b.mass(i);
-                    let a = f.length() / m;
+                    let a = if b.fixed[i] == fix::VX | fix::VY | fix::SPIN {
+                        0.0
+                    } else {
+                        f.length() / m
+                    };
                     let t = if a > 0.0 {
                         (-v + (v * v + 2.0 * a * s).sqrt()) / a
                     } else if v > 0.0 {
@@ -156,6 +150,34 @@ impl World {
                         f64::INFINITY
                     };
                     kin = kin.min(t);
+                    // Fixed bodies do not constrain the stiffness limit (reference §8.1).
+                    if b.fixed[i] == fix::VX | fix::VY | fix::SPIN {
+                        continue;
+                    }
+                    let kt = self.scratch.k_tran[i];
+                    if kt > 0.0 {
+                        crit = crit.min((m / kt).sqrt());
+                    }
+                    let kr = self.scratch.k_rot[i];
+                    if kr > 0.0 {
+                        crit = crit.min((b.moi(i) * b.moi_scale[i] / kr).sqrt());
+                    }
+                }
+                // Moving walls: no wall point moves more than the fraction of the smallest radius.
+                if n > 0 {
+                    let rmin = b.radius.iter().cloned().fold(f64::INFINITY, f64::min);
+                    for w in &self.walls {
+                        let c = w.center();
+                        let reach = w
+                            .vertices
+                            .iter()
+                            .map(|v| (*v - c).length())
+                            .fold(0.0, f64::max);
+                        let speed = w.vel.length() + w.spin.abs() * reach;
+                        if speed > 0.0 {
+                            kin = kin.min(KINEMATIC_FRACTION * rmin / speed);
+                        }
+                    }
                 }
                 let mut dt = (crit * self.ts.safety).min(kin);
                 if !dt.is_finite() {

@@ -180,7 +180,13 @@ impl World {
         det.pairs.clear();
         // Grid.
         let size = dom.size();
-        let cell = (2.0 * rmax + prox).max(f64::MIN_POSITIVE);
+        let mut cell = (2.0 * rmax + prox).max(f64::MIN_POSITIVE);
+        // Never more cells than a few per ball: a few small balls in a large
+        // domain get larger cells instead of a huge, empty grid.
+        let max_cells = (4 * n).max(1024) as f64;
+        if (size.x / cell) * (size.y / cell) > max_cells {
+            cell = (size.x * size.y / max_cells).sqrt();
+        }
         let nx = ((size.x / cell).floor() as usize).clamp(1, 1 << 15);
         let ny = ((size.y / cell).floor() as usize).clamp(1, 1 << 15);
         let (cx, cy) = (size.x / nx as f64, size.y / ny as f64);
