@@ -1334,3 +1334,37 @@ fn strain_rate_of_a_linear_velocity_field() {
         assert!(v.abs() < 1e-12, "{q} {v}");
     }
 }
+
+/// `contact history`: the normal force of a pressed pair equals kn·δ
+/// (linear model, reference §6.1) at every sample, and a missing id is refused.
+#[test]
+fn contact_history_records_normal_force() {
+    let s = rpfc::script::Session::new(rpfc::script::Options {
+        quiet: true,
+        ..Default::default()
+    });
+    s.run_source(
+        "model domain extent -1 1\n\
+         contact cmat default model linear property kn 1e5\n\
+         ball create id 1 radius 0.1 position (0,0)\n\
+         ball create id 2 radius 0.1 position (0.199,0)\n\
+         ball attribute density 1000\n\
+         ball fix velocity spin\n\
+         model clean\n\
+         history interval 1\n\
+         contact history name 'fn' force-normal id 1\n\
+         model cycle 5",
+        "t",
+        false,
+    )
+    .unwrap();
+    let w = s.world();
+    let h = &w.histories.list[w.histories.find("fn").unwrap()];
+    assert_eq!(h.values.len(), 5);
+    for v in &h.values {
+        assert!((v - 1e5 * 0.001).abs() < 1e-9, "Fn = {v}");
+    }
+    drop(w);
+    let e = s.command("contact history force-normal id 99").unwrap_err();
+    assert_eq!(e.word, "99");
+}

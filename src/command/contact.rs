@@ -11,7 +11,7 @@ use crate::model::range::Range;
 use crate::model::World;
 
 /// Sub-commands (the executor and [`super::canonical`] match against these).
-pub const SUBS: &[&str] = &["cmat", "model", "property", "method", "list"];
+pub const SUBS: &[&str] = &["cmat", "model", "property", "method", "list", "history"];
 const STRUCTURAL: &[&str] = &[
     "method",
     "inheritance",
@@ -116,13 +116,30 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             for (c, row, set) in rows {
                 let n = row.len();
                 w.contacts.row_mut(c)[..n].copy_from_slice(&row);
-                for p in set {
-                    if p < 64 {
-                        w.contacts.list[c].inherit &= !(1 << p);
-                    }
-                }
+                w.contacts.list[c].inherit &= !set;
             }
             Ok(format!("{} contacts changed", sel.len()))
+        }
+        "history" => {
+            let name = super::history::opt_name(cur)?;
+            let q = cur.expect_keyword(crate::measure::history::CONTACT_QUANTITIES)?;
+            cur.expect_keyword(&["id"])?;
+            let id = cur.uint("contact id")?;
+            cur.finish()?;
+            let mut w = host.world();
+            if w.contacts.index_of_id(id).is_none() {
+                return Err(
+                    cur.err_word(id.to_string(), "no contact with this id (see contact list)")
+                );
+            }
+            let n = w
+                .histories
+                .add(
+                    name,
+                    crate::measure::history::HistSource::Contact(id, q.to_string()),
+                )
+                .map_err(|e| cur.err_word("name", e))?;
+            Ok(format!("history '{n}'"))
         }
         "list" => {
             let r = parse_optional(cur)?;

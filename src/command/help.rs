@@ -58,6 +58,7 @@ pub static HELP: &[HelpEntry] = &[
     HelpEntry { path: "contact property", usage: "contact property p v ... [range ...]", text: "Sets properties of existing contacts (switches inheritance off for them)." },
     HelpEntry { path: "contact method", usage: "contact method NAME arg v ... [range ...]", text: "Runs a model method on existing contacts, e.g. deformability emod E kratio k." },
     HelpEntry { path: "contact list", usage: "contact list [range ...]", text: "Lists contacts." },
+    HelpEntry { path: "contact history", usage: "contact history [name 's'] force-normal|force-shear|force-x|force-y|gap|position-x|position-y|active id i", text: "Records a contact quantity by contact id (0 after the contact is deleted)." },
     HelpEntry { path: "measure create", usage: "measure create [id i] [position (x,y)] [radius r (1)]", text: "A measurement circle: porosity, coordination, stress (eq. 74), strain rate." },
     HelpEntry { path: "measure modify", usage: "measure modify id i [position (x,y)] [radius r]", text: "Moves or resizes a circle." },
     HelpEntry { path: "measure delete", usage: "measure delete [id i]", text: "Deletes one circle or all." },

@@ -281,7 +281,7 @@ impl ContactModel for Linear {
         idx: usize,
         args: &[Option<f64>],
         geom: &EndGeometry,
-    ) -> Result<Vec<usize>, String> {
+    ) -> Result<u64, String> {
         if idx != 0 {
             return Err(format!("linear has no method #{idx}"));
         }
@@ -302,7 +302,8 @@ impl ContactModel for Linear {
         s[slot::KS] = if kratio == 0.0 { 0.0 } else { kn / kratio };
         s[slot::EMOD] = emod;
         s[slot::KRATIO] = kratio;
-        Ok(vec![0, 1])
+        // kn and ks are properties 0 and 1 of PROPS.
+        Ok(0b11)
     }
     fn activity_distance(&self, s: &[f64]) -> f64 {
         s[slot::RGAP]

@@ -240,15 +240,15 @@ pub trait ContactModel: Send + Sync {
     fn get_prop(&self, s: &[f64], idx: usize) -> PropValue {
         get_prop_generic(self.props(), s, idx)
     }
-    /// Runs a method; returns the property indices it set (their inheritance
-    /// is switched off).
+    /// Runs a method; returns a bit mask of the property indices it set
+    /// (their inheritance is switched off).
     fn method(
         &self,
         _s: &mut [f64],
         idx: usize,
         _args: &[Option<f64>],
         _geom: &EndGeometry,
-    ) -> Result<Vec<usize>, String> {
+    ) -> Result<u64, String> {
         Err(format!("model {} has no method #{idx}", self.name()))
     }
     /// Activity distance: the contact can be active when gap ≤ this.

@@ -20,6 +20,8 @@ pub enum HistSource {
     Wall(u64, String),
     /// A measurement-circle quantity by circle id.
     Measure(u64, String),
+    /// A contact quantity by contact id (0 once the contact no longer exists).
+    Contact(u64, String),
     /// A rhai function.
     Fish(String),
 }
@@ -86,6 +88,18 @@ pub const BALL_QUANTITIES: &[&str] = &[
     "force-unbalanced-y",
     "force-contact-x",
     "force-contact-y",
+];
+
+/// Contact history quantities.
+pub const CONTACT_QUANTITIES: &[&str] = &[
+    "force-normal",
+    "force-shear",
+    "force-x",
+    "force-y",
+    "gap",
+    "position-x",
+    "position-y",
+    "active",
 ];
 
 /// Wall history quantities.
@@ -189,6 +203,23 @@ impl World {
                     .ok_or_else(|| format!("measure id {id} does not exist"))?;
                 m.quantity(self, q)
                     .ok_or_else(|| format!("unknown measure quantity '{q}'"))
+            }
+            HistSource::Contact(id, q) => {
+                let Some(i) = self.contacts.index_of_id(*id) else {
+                    return Ok(0.0);
+                };
+                let c = &self.contacts.list[i];
+                Ok(match q.as_str() {
+                    "force-normal" => c.fn_,
+                    "force-shear" => c.fs,
+                    "force-x" => c.force.x,
+                    "force-y" => c.force.y,
+                    "gap" => c.gap,
+                    "position-x" => c.point.x,
+                    "position-y" => c.point.y,
+                    "active" => c.active as u8 as f64,
+                    other => return Err(format!("unknown contact quantity '{other}'")),
+                })
             }
             HistSource::Fish(f) => Err(format!("fish history @{f} needs the script engine")),
         }

@@ -313,11 +313,7 @@ impl World {
         let geom = self.end_geometry(kind, e1, e2);
         let m = self.registry.get(slot.model).get();
         for (mi, args) in &slot.methods {
-            for p in m.method(row, *mi, args, &geom)? {
-                if p < 64 {
-                    inherit &= !(1 << p);
-                }
-            }
+            inherit &= !m.method(row, *mi, args, &geom)?;
         }
         Ok(inherit)
     }
