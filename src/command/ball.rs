@@ -47,12 +47,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             Ok(format!("{n} balls deleted"))
         }
         "group" => {
-            let g = cur.name("group name")?;
-            let slot = if cur.try_keyword(&["slot"]).is_some() {
-                cur.name("slot")?
-            } else {
-                "Default".to_string()
-            };
+            let (slot, g) = group_slot(cur)?;
             let r = parse_optional(cur)?;
             cur.finish()?;
             let mut w = host.world();
@@ -145,6 +140,17 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     }
 }
 
+/// Reads `'group' [slot 's']` (slot `Default` unless given): (slot, group).
+pub fn group_slot(cur: &mut Cursor) -> Result<(String, String), CmdError> {
+    let g = cur.name("group")?;
+    let slot = if cur.try_keyword(&["slot"]).is_some() {
+        cur.name("slot")?
+    } else {
+        "Default".to_string()
+    };
+    Ok((slot, g))
+}
+
 /// Storage indices of the balls a range selects.
 pub fn selected(w: &World, r: &Range) -> Vec<usize> {
     (0..w.balls.len())
@@ -201,15 +207,7 @@ fn create(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             "position" => pos = cur.vector("position")?,
             "position-x" | "x" => px = Some(cur.number("position-x")?),
             "position-y" | "y" => py = Some(cur.number("position-y")?),
-            _ => {
-                let g = cur.name("group")?;
-                let slot = if cur.try_keyword(&["slot"]).is_some() {
-                    cur.name("slot")?
-                } else {
-                    "Default".into()
-                };
-                group = Some((slot, g));
-            }
+            _ => group = Some(group_slot(cur)?),
         }
     }
     cur.finish()?;
@@ -293,7 +291,8 @@ fn read_radius(cur: &mut Cursor) -> Result<(f64, f64), CmdError> {
     Ok((lo, hi))
 }
 
-fn read_box(cur: &mut Cursor) -> Result<(Vec2, Vec2), CmdError> {
+/// Reads `xmin xmax [ymin ymax]` (y bounds repeat x when omitted).
+pub fn read_box(cur: &mut Cursor) -> Result<(Vec2, Vec2), CmdError> {
     let t = cur.peek().map(|t| t.text()).unwrap_or_default();
     let x1 = cur.number("box xmin")?;
     let x2 = cur.number("box xmax")?;
@@ -401,15 +400,7 @@ fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             "number" => number = Some(cur.uint("number")?),
             "radius" => (radii.lo, radii.hi) = read_radius(cur)?,
             "box" => bx = Some(read_box(cur)?),
-            "group" => {
-                let g = cur.name("group")?;
-                let slot = if cur.try_keyword(&["slot"]).is_some() {
-                    cur.name("slot")?
-                } else {
-                    "Default".into()
-                };
-                group = Some((slot, g));
-            }
+            "group" => group = Some(group_slot(cur)?),
             "tries" => tries = cur.uint("tries")?,
             "id" => id0 = Some(cur.uint("id")?),
             "gauss" => {
@@ -475,7 +466,7 @@ fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         if grid.overlaps(&dom, p, r, rmax) {
             continue;
         }
-        if !range.is_all() && !point_in_range(&range, p, r) {
+        if !range.is_all() && !range.matches_point(p, r) {
             continue;
         }
         grid.insert(p, r);
@@ -909,28 +900,4 @@ fn import(
     }
     w.dirty = true;
     Ok(format!("{} balls imported", new.len()))
-}
-
-/// Range test of a candidate position during generation (position-type elements only).
-fn point_in_range(r: &Range, p: Vec2, rad: f64) -> bool {
-    use crate::model::range::RangeElem as E;
-    let test = |e: &E| match e {
-        E::PositionX(a, b) => p.x >= *a && p.x <= *b,
-        E::PositionY(a, b) => p.y >= *a && p.y <= *b,
-        E::Position(a, b) => {
-            p.x >= a.x.min(b.x) && p.x <= a.x.max(b.x) && p.y >= a.y.min(b.y) && p.y <= a.y.max(b.y)
-        }
-        E::Annulus(c, r1, r2) => {
-            let d = (p - *c).length();
-            d >= *r1 && d <= *r2
-        }
-        E::Radius(a, b) => rad >= *a && rad <= *b,
-        _ => true,
-    };
-    let mut it = r.elems.iter().map(|(e, not)| test(e) != *not);
-    if r.union {
-        it.any(|b| b)
-    } else {
-        it.all(|b| b)
-    }
 }

@@ -121,20 +121,8 @@ fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     while let Some(k) = cur.keyword(&["box", "name", "id", "group", "expand"])? {
         match k {
             "box" => {
-                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
-                let x1 = cur.number("box xmin")?;
-                let x2 = cur.number("box xmax")?;
-                let (y1, y2) = if cur.next_is_number() {
-                    (cur.number("box ymin")?, cur.number("box ymax")?)
-                } else {
-                    (x1, x2)
-                };
-                if !(x2 > x1 && y2 > y1) {
-                    return Err(
-                        cur.err_word(t, "box bounds must be xmin xmax [ymin ymax] with max > min")
-                    );
-                }
-                bx = Some((x1, x2, y1, y2));
+                let (lo, hi) = super::ball::read_box(cur)?;
+                bx = Some((lo.x, hi.x, lo.y, hi.y));
             }
             "name" => name = cur.name("name")?,
             "id" => id = Some(cur.uint("id")?),

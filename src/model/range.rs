@@ -123,6 +123,14 @@ impl Range {
             other => pos_matches(other, ct.point),
         })
     }
+    /// Whether a candidate disc at `p` with radius `rad` matches (position and
+    /// radius elements only; others match), e.g. while generating balls.
+    pub fn matches_point(&self, p: Vec2, rad: f64) -> bool {
+        self.combine(|e| match e {
+            RangeElem::Radius(lo, hi) => rad >= *lo && rad <= *hi,
+            other => pos_matches(other, p),
+        })
+    }
     /// Whether a contact about to be created (kind, ends, point) matches (CMAT).
     pub fn matches_new_contact(
         &self,
