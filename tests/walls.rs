@@ -1,0 +1,121 @@
+//! Walls: kinematic motion (velocity, spin about the centroid or a given
+//! rotation centre) and the contact force they report (DESIGN §5).
+
+use rpfc::script::{Options, Session};
+
+fn session() -> Session {
+    Session::new(Options {
+        quiet: true,
+        ..Default::default()
+    })
+}
+
+/// A wall translates by v·t and spins about its centroid (or `rotation-center`)
+/// by ω·t: the exact rigid motion, since each step applies a rotation by ω·Δt
+/// about the centre and then the translation v·Δt (tolerance: rounding).
+#[test]
+fn wall_moves_rigidly() {
+    let s = session();
+    s.run_source(
+        "model domain extent -10 10\n\
+         wall create vertices -1 0 1 0 id 1\n\
+         wall create vertices 2 0 4 0 id 2\n\
+         wall attribute spin 0.5 range id 1\n\
+         wall attribute spin 0.5 rotation-center (2,0) range id 2\n\
+         wall create vertices -1 -3 1 -3 id 3\n\
+         wall attribute velocity (0.2,-0.1) range id 3\n\
+         model mechanical timestep fix 1e-3\n\
+         model cycle 1000",
+        "t",
+        false,
+    )
+    .unwrap();
+    let w = s.world();
+    let t = 1.0;
+    let a: f64 = 0.5 * t;
+    // Wall 1 about its centroid (0,0): end (1,0) goes to (cos a, sin a).
+    let v = w.walls[0].vertices[1];
+    assert!(
+        (v.x - a.cos()).abs() < 1e-9 && (v.y - a.sin()).abs() < 1e-9,
+        "{v:?}"
+    );
+    // Wall 2 about (2,0): end (4,0) goes to (2 + 2cos a, 2 sin a).
+    let v = w.walls[1].vertices[1];
+    assert!(
+        (v.x - (2.0 + 2.0 * a.cos())).abs() < 1e-9 && (v.y - 2.0 * a.sin()).abs() < 1e-9,
+        "{v:?}"
+    );
+    // Wall 3 translated by (0.2, -0.1)·t.
+    let v = w.walls[2].vertices[0];
+    assert!(
+        (v.x + 0.8).abs() < 1e-9 && (v.y + 3.1).abs() < 1e-9,
+        "{v:?}"
+    );
+    assert!((w.walls[2].disp.x - 0.2).abs() < 1e-9);
+    assert!((w.walls[0].rotation - a).abs() < 1e-12);
+}
+
+/// The force a wall reports is the force the balls exert on it: for a disc
+/// held pressed into a wall by δ, kn·δ along the wall normal, equal and
+/// opposite to the contact force on the disc (Newton's third law).
+#[test]
+fn wall_reports_contact_force() {
+    let s = session();
+    s.run_source(
+        "model domain extent -1 1\n\
+         contact cmat default model linear property kn 2e5\n\
+         wall create vertices -0.5 0 0.5 0 id 1\n\
+         ball create id 1 radius 0.1 position (0.2, 0.099)\n\
+         ball attribute density 1000\n\
+         ball fix velocity spin\n\
+         model cycle 3",
+        "t",
+        false,
+    )
+    .unwrap();
+    let w = s.world();
+    let f = w.walls[0].force_contact;
+    let expect = 2e5 * 0.001;
+    assert!(f.x.abs() < 1e-9 && (f.y + expect).abs() < 1e-6, "{f:?}");
+    let fb = w.balls.force_contact[0];
+    assert!((fb.x + f.x).abs() < 1e-12 && (fb.y + f.y).abs() < 1e-12);
+    // The moment about the wall centroid (0,0): r × F with r = (0.2, ~0).
+    assert!((w.walls[0].moment_contact - 0.2 * f.y).abs() < 1e-6);
+}
+
+/// One contact per ball per wall, at the closest point over all facets (ends
+/// included): a disc in the corner of an L-shaped wall touches the nearer
+/// facet; a disc beyond a facet end touches the end point.
+#[test]
+fn one_contact_per_wall_at_closest_point() {
+    let s = session();
+    s.run_source(
+        "model domain extent -2 2\n\
+         contact cmat default model linear property kn 1e5\n\
+         wall create vertices -1 1 -1 0 1 0 id 1\n\
+         ball create id 1 radius 0.1 position (-0.5, 0.095)\n\
+         ball create id 2 radius 0.1 position (1.06, 0.06)\n\
+         ball attribute density 1000\n\
+         ball fix velocity spin\n\
+         model cycle 1",
+        "t",
+        false,
+    )
+    .unwrap();
+    let w = s.world();
+    let facet: Vec<_> = w
+        .contacts
+        .list
+        .iter()
+        .filter(|c| c.kind == rpfc::model::contact::ContactKind::BallFacet)
+        .collect();
+    assert_eq!(facet.len(), 2, "one contact per ball with the one wall");
+    let c1 = facet.iter().find(|c| c.e1 == 0).unwrap();
+    assert!((c1.gap + 0.005).abs() < 1e-12 && c1.facet == 1);
+    assert!((c1.normal.y + 1.0).abs() < 1e-12);
+    let c2 = facet.iter().find(|c| c.e1 == 1).unwrap();
+    // Distance to the end point (1,0): sqrt(0.06² + 0.06²).
+    let d = (0.06f64 * 0.06 * 2.0).sqrt();
+    assert!((c2.gap - (d - 0.1)).abs() < 1e-12, "gap {}", c2.gap);
+    assert!(c2.active);
+}
