@@ -36,10 +36,11 @@ impl Vec2 {
     pub fn cross(self, o: Vec2) -> f64 {
         self.x * o.y - self.y * o.x
     }
-    /// Euclidean length.
+    /// Euclidean length. (`hypot`'s overflow guard costs a third of the
+    /// force loop and DEM lengths never come near overflow.)
     #[inline]
     pub fn length(self) -> f64 {
-        self.x.hypot(self.y)
+        (self.x * self.x + self.y * self.y).sqrt()
     }
     /// Squared length.
     #[inline]
