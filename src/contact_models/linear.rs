@@ -2,7 +2,12 @@
 //!
 //! Law, per step, with overlap δ = g_r − g_c (g_r = `rgap`):
 //! 1. Activation correction: on the step the contact becomes active,
-//!    c = −δ/Δδₙ (clamped to [0, 1]; 1 when Δδₙ = 0), else c = 1.
+//!    c = −δ/Δδₙ, the fraction of the step spent in contact; 1 when Δδₙ = 0
+//!    or when c < 0 (the contact opens while overlapping, so it was in
+//!    contact the whole step: Itasca's `if (correction < 0) correction = 1`,
+//!    reference §6.1); at most 1 (a contact made active while already
+//!    overlapping, e.g. created so, was also in contact the whole step).
+//!    Else c = 1.
 //! 2. Normal: `lin_mode 0` Fₙ = kₙδ; `lin_mode 1` Fₙ ← Fₙ − c kₙΔδₙ; then
 //!    Fₙ ← max(Fₙ, 0) (no tension).
 //! 3. Shear: Fₛ* = Fₛ − c kₛΔδₛ; if strength may fail and |Fₛ*| > μFₙ then
@@ -318,7 +323,12 @@ impl ContactModel for Linear {
         let ks = s[slot::KS];
         let overlap = s[slot::RGAP] - inp.gap;
         let c = if inp.activated && inp.dn != 0.0 {
-            (-overlap / inp.dn).clamp(0.0, 1.0)
+            let c = -overlap / inp.dn;
+            if c < 0.0 {
+                1.0
+            } else {
+                c.min(1.0)
+            }
         } else {
             1.0
         };
