@@ -1067,3 +1067,44 @@ model solve elastic cycles 200",
     assert_eq!(s2.world().step, 400, "200 elastic + 200 normal cycles");
     assert!(eval_f64(&s2, "contact.list()[0].prop(\"lin_slip\")") != 0.0);
 }
+
+/// PFC's per-property form `property kn 2e6 inheritance on` (reference §5.2)
+/// keeps kn inheriting (series rule, §5.5), in the CMAT and on existing
+/// contacts (`contact property kn 1e6 inheritance on`); a `ball property`
+/// change reaches existing contacts at once (PFC's endPropertyUpdated).
+#[test]
+fn per_property_inheritance_flag_and_immediate_update() {
+    let s = session();
+    run(
+        &s,
+        "model domain extent -1 1\n\
+         contact cmat default model linear property kn 2e6 inheritance on ks 1e5\n\
+         ball create id 1 radius 0.1 position (0,0)\n\
+         ball create id 2 radius 0.1 position (0.195,0)\n\
+         ball property 'kn' 1e6 range id 1\n\
+         ball property 'kn' 3e6 range id 2\n\
+         model clean",
+    );
+    assert!(rel(eval_f64(&s, "contact.list()[0].prop(\"kn\")"), 7.5e5) < 1e-14);
+    assert!(rel(eval_f64(&s, "contact.list()[0].prop(\"ks\")"), 1e5) < 1e-14);
+    // Explicit value switches inheritance off; `inheritance on` brings it back.
+    run(&s, "contact property kn 1e6");
+    assert!(rel(eval_f64(&s, "contact.list()[0].prop(\"kn\")"), 1e6) < 1e-14);
+    run(&s, "contact property kn 1e6 inheritance on");
+    assert!(rel(eval_f64(&s, "contact.list()[0].prop(\"kn\")"), 7.5e5) < 1e-14);
+    // A new surface value is seen immediately: 1e6·1e6/(2e6) = 5e5.
+    run(&s, "ball property 'kn' 1e6 range id 2");
+    assert!(rel(eval_f64(&s, "contact.list()[0].prop(\"kn\")"), 5e5) < 1e-14);
+    // `inheritance on` after a non-inheritable property is refused.
+    let e = s
+        .command("contact cmat default model linear property rgap 0.1 inheritance on")
+        .unwrap_err();
+    assert_eq!(e.word, "inheritance");
+    // Several timestep settings after one `timestep` word.
+    run(
+        &s,
+        "model mechanical timestep automatic increment 1.2 safety-factor 0.5",
+    );
+    let w = s.world();
+    assert_eq!((w.ts.increment, w.ts.safety), (1.2, 0.5));
+}

@@ -68,6 +68,8 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                     w.balls.set_prop(n, i, *v);
                 }
             }
+            // Contacts see the new surface values at once (PFC's endPropertyUpdated).
+            w.update_inheritance();
             Ok(String::new())
         }
         "import" => {

@@ -46,7 +46,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             for &c in &sel {
                 let m = w.registry.get(w.contacts.list[c].model as usize).get();
                 let mut row = w.contacts.row(c).to_vec();
-                for (name, v) in &vals {
+                for (name, v, _) in &vals {
                     let Some(pi) = find_prop(m.props(), name) else {
                         return Err(cur.err_word(
                             name.clone(),
@@ -65,16 +65,25 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                 let m = w.registry.get(w.contacts.list[c].model as usize).get();
                 let mut row = w.contacts.row(c).to_vec();
                 let mut inh = w.contacts.list[c].inherit;
-                for (name, v) in &vals {
+                for (name, v, flag) in &vals {
                     if let Some(pi) = find_prop(m.props(), name) {
                         let _ = m.set_prop(&mut row, pi, v);
+                        // An explicit value switches inheritance off unless
+                        // `inheritance on` follows it.
                         if pi < 64 {
-                            inh &= !(1 << pi);
+                            if *flag == Some(true) && m.props()[pi].inherit.is_some() {
+                                inh |= 1 << pi;
+                            } else {
+                                inh &= !(1 << pi);
+                            }
                         }
                     }
                 }
                 w.contacts.row_mut(c)[..row.len()].copy_from_slice(&row);
                 w.contacts.list[c].inherit = inh;
+            }
+            if vals.iter().any(|v| v.2 == Some(true)) {
+                w.update_inheritance();
             }
             Ok(format!("{} contacts changed", sel.len()))
         }
@@ -180,6 +189,30 @@ fn selected(w: &World, r: &Range) -> Vec<usize> {
         .collect()
 }
 
+/// Reads an optional `inheritance on|off` right after a property value.
+fn inheritance_flag(cur: &mut Cursor) -> Result<Option<bool>, CmdError> {
+    let at_flag = cur
+        .peek_word()
+        .is_some_and(|w| w.eq_ignore_ascii_case("inheritance"));
+    if !at_flag {
+        return Ok(None);
+    }
+    let save = cur.pos;
+    cur.pos += 1;
+    if next_is_bool(cur) {
+        cur.canon_push("inheritance");
+        return Ok(Some(cur.boolean("inheritance")?));
+    }
+    cur.pos = save;
+    Ok(None)
+}
+
+/// True when the next word is on/off/true/false.
+fn next_is_bool(cur: &Cursor) -> bool {
+    cur.peek_word()
+        .is_some_and(|w| ["on", "off", "true", "false"].contains(&w.to_ascii_lowercase().as_str()))
+}
+
 /// Reads a model name (exact, or an alias; never a prefix).
 fn model_name(reg: &Registry, cur: &mut Cursor) -> Result<usize, CmdError> {
     let n = cur.name("model name")?;
@@ -238,7 +271,7 @@ fn prop_values(
     reg: &Registry,
     model: usize,
     cur: &mut Cursor,
-) -> Result<Vec<(usize, PropValue)>, CmdError> {
+) -> Result<Vec<(usize, PropValue, Option<bool>)>, CmdError> {
     let m = reg.get(model).get();
     let mut out = Vec::new();
     while !cur.at_end() && !is_structural(cur) {
@@ -257,7 +290,14 @@ fn prop_values(
                 .suggest(super::error::closest(&n, names)));
         };
         let v = read_value(cur, &n, m.props()[pi].kind)?;
-        out.push((pi, v));
+        let flag = inheritance_flag(cur)?;
+        if flag.is_some() && m.props()[pi].inherit.is_none() {
+            return Err(cur.err_word(
+                "inheritance",
+                format!("{n} is not an inheritable property of model {}", m.name()),
+            ));
+        }
+        out.push((pi, v, flag));
     }
     if out.is_empty() {
         return Err(cur.err("property name and value pairs"));
@@ -266,7 +306,10 @@ fn prop_values(
 }
 
 /// `p v ...` for contacts of possibly several models: kinds from the first model that has the name.
-fn prop_values_any(w: &World, cur: &mut Cursor) -> Result<Vec<(String, PropValue)>, CmdError> {
+fn prop_values_any(
+    w: &World,
+    cur: &mut Cursor,
+) -> Result<Vec<(String, PropValue, Option<bool>)>, CmdError> {
     let mut out = Vec::new();
     while !cur.at_end() && !is_structural(cur) {
         let n = cur.name("property name")?;
@@ -291,7 +334,8 @@ fn prop_values_any(w: &World, cur: &mut Cursor) -> Result<Vec<(String, PropValue
                 .err_word(n.clone(), "no contact model has a property of this name")
                 .suggest(super::error::closest(&n, all)));
         };
-        out.push((n.clone(), read_value(cur, &n, kind)?));
+        let v = read_value(cur, &n, kind)?;
+        out.push((n, v, inheritance_flag(cur)?));
     }
     if out.is_empty() {
         return Err(cur.err("property name and value pairs"));
@@ -341,11 +385,15 @@ fn parse_slot(reg: &Registry, cur: &mut Cursor) -> Result<CmatSlot, CmdError> {
     while let Some(k) = cur.try_keyword(&["property", "method", "inheritance", "proximity"]) {
         match k {
             "property" => {
-                for (pi, v) in prop_values(reg, id, cur)? {
+                for (pi, v, flag) in prop_values(reg, id, cur)? {
                     m.set_prop(&mut slot.row, pi, &v)
                         .map_err(|e| cur.err_word(m.props()[pi].name, e))?;
                     if pi < 64 {
-                        slot.inherit &= !(1 << pi);
+                        if flag == Some(true) {
+                            slot.inherit |= 1 << pi;
+                        } else {
+                            slot.inherit &= !(1 << pi);
+                        }
                     }
                 }
             }

@@ -244,22 +244,37 @@ fn mechanical(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
     let mut ts = host.world().ts;
     let mut time_total = None;
     let mut any = false;
-    while let Some(k) = cur.keyword(&["timestep", "time-total", "age"])? {
-        any = true;
-        if k != "timestep" {
-            time_total = Some(cur.nonneg("time-total", false)?);
-            continue;
-        }
-        let t = cur.expect_keyword(&[
-            "automatic",
-            "auto",
-            "fix",
-            "safety-factor",
-            "increment",
-            "maximum",
-            "scale",
-            "update",
-        ])?;
+    const TS: [&str; 8] = [
+        "automatic",
+        "auto",
+        "fix",
+        "safety-factor",
+        "increment",
+        "maximum",
+        "scale",
+        "update",
+    ];
+    let mut in_timestep = false;
+    loop {
+        // After `timestep`, further timestep settings may follow without
+        // repeating it (`timestep automatic increment 1.05`).
+        let t = match in_timestep.then(|| cur.try_keyword(&TS)).flatten() {
+            Some(t) => t,
+            None => match cur.keyword(&["timestep", "time-total", "age"])? {
+                None => break,
+                Some("timestep") => {
+                    any = true;
+                    in_timestep = true;
+                    cur.expect_keyword(&TS)?
+                }
+                Some(_) => {
+                    any = true;
+                    in_timestep = false;
+                    time_total = Some(cur.nonneg("time-total", false)?);
+                    continue;
+                }
+            },
+        };
         match t {
             "automatic" | "auto" => ts.mode = TimestepMode::Automatic,
             "fix" => ts.mode = TimestepMode::Fix(cur.nonneg("timestep", true)?),

@@ -38,6 +38,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                     w.walls[k].props.insert(n.clone(), *v);
                 }
             }
+            w.update_inheritance();
             Ok(String::new())
         }
         "delete" => {
