@@ -575,7 +575,7 @@ pub fn run_cycles(
         let step = host.world().step + 1;
         if any_cb {
             run_bucket(host, cmd, &cbs[0], step)?;
-            host.world().stage_timestep();
+            host.world().stage_timestep().map_err(err)?;
             run_bucket(host, cmd, &cbs[1], step)?;
             host.world().stage_motion();
             run_bucket(host, cmd, &cbs[2], step)?;

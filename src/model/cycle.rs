@@ -88,14 +88,14 @@ impl World {
 
     /// One full cycle without callbacks.
     pub fn cycle_once(&mut self) -> Result<(), String> {
-        self.stage_timestep();
+        self.stage_timestep()?;
         self.stage_motion();
         self.stage_search()?;
         self.stage_forces()
     }
 
     /// Stage 0: the timestep.
-    pub fn stage_timestep(&mut self) {
+    pub fn stage_timestep(&mut self) -> Result<(), String> {
         let n = self.balls.len();
         if self.scratch.k_tran.len() != n {
             self.sum_stiffness();
@@ -189,9 +189,15 @@ impl World {
                 if let Some(mx) = self.ts.maximum {
                     dt = dt.min(mx);
                 }
+                if !(dt > 0.0 && dt.is_finite()) {
+                    return Err(format!(
+                        "the automatic timestep collapsed to {dt:e} (a ball moves with a non-finite or enormous velocity); the model is numerically unstable"
+                    ));
+                }
                 self.dt = dt;
             }
         }
+        Ok(())
     }
 
     /// Stage 10 and 20: law of motion for balls, wall motion, domain
