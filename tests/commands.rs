@@ -4,36 +4,10 @@
 //! measurement circles (DESIGN §7).
 
 use rpfc::command::{canonical, CmdError};
-use rpfc::script::{Options, Session};
+use rpfc::script::Session;
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::path::PathBuf;
-
-fn session() -> Session {
-    Session::new(Options {
-        quiet: true,
-        ..Default::default()
-    })
-}
-
-/// A fresh, empty folder under the system temp dir.
-fn temp_dir(tag: &str) -> PathBuf {
-    use std::sync::atomic::{AtomicUsize, Ordering};
-    static N: AtomicUsize = AtomicUsize::new(0);
-    let d = std::env::temp_dir().join(format!(
-        "rpfc-commands-{tag}-{}-{}",
-        std::process::id(),
-        N.fetch_add(1, Ordering::Relaxed)
-    ));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn run(s: &Session, src: &str) {
-    if let Err(e) = s.run_source(src, "test", false) {
-        panic!("script failed: {e}\n--- source ---\n{src}");
-    }
-}
+mod common;
+use common::{run, session, temp_dir};
 
 fn cmd_err(s: &Session, line: &str) -> CmdError {
     match s.command(line) {

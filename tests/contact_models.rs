@@ -12,46 +12,10 @@
 
 use rpfc::model::contact::ContactKind;
 use rpfc::model::World;
-use rpfc::script::{Options, Session};
+use rpfc::script::Session;
 use std::f64::consts::PI;
-
-fn session() -> Session {
-    Session::new(Options {
-        quiet: true,
-        ..Default::default()
-    })
-}
-
-fn run(s: &Session, src: &str) {
-    if let Err(e) = s.run_source(src, "contact_models", false) {
-        panic!("script failed: {e}\n--- source ---\n{src}");
-    }
-}
-
-fn eval_f64(s: &Session, expr: &str) -> f64 {
-    let v = s.eval(expr).unwrap_or_else(|e| panic!("{expr}: {e}"));
-    if let Ok(b) = v.as_bool() {
-        return if b { 1.0 } else { 0.0 };
-    }
-    v.as_float()
-        .unwrap_or_else(|t| panic!("{expr} gave {t}, not a float"))
-}
-
-fn rel(a: f64, b: f64) -> f64 {
-    if b == 0.0 {
-        a.abs()
-    } else {
-        (a - b).abs() / b.abs()
-    }
-}
-
-fn assert_close(what: &str, got: f64, want: f64, tol: f64) {
-    assert!(
-        rel(got, want) <= tol,
-        "{what}: got {got:e}, expected {want:e} (rel {:.2e} > {tol:e})",
-        rel(got, want)
-    );
-}
+mod common;
+use common::{assert_close, eval_f64, rel, run, session};
 
 /// Storage index of the contact between ball `id1` and ball or wall `id2`.
 fn contact_index(w: &World, kind: ContactKind, id1: u64, id2: u64) -> usize {

@@ -8,46 +8,10 @@
 //! where the expected value has no discretisation error.
 
 use rpfc::model::contact::ContactKind;
-use rpfc::script::{Options, Session};
+use rpfc::script::Session;
 use std::f64::consts::PI;
-
-fn session() -> Session {
-    Session::new(Options {
-        quiet: true,
-        ..Default::default()
-    })
-}
-
-fn run(s: &Session, src: &str) {
-    if let Err(e) = s.run_source(src, "domain", false) {
-        panic!("script failed: {e}\n--- source ---\n{src}");
-    }
-}
-
-fn eval_f64(s: &Session, expr: &str) -> f64 {
-    let v = s.eval(expr).unwrap_or_else(|e| panic!("{expr}: {e}"));
-    if let Ok(i) = v.as_int() {
-        return i as f64;
-    }
-    v.as_float()
-        .unwrap_or_else(|t| panic!("{expr} gave {t}, not a number"))
-}
-
-fn rel(a: f64, b: f64) -> f64 {
-    if b == 0.0 {
-        a.abs()
-    } else {
-        (a - b).abs() / b.abs()
-    }
-}
-
-fn assert_close(what: &str, got: f64, want: f64, tol: f64) {
-    assert!(
-        rel(got, want) <= tol,
-        "{what}: got {got:e}, expected {want:e} (rel {:.2e} > {tol:e})",
-        rel(got, want)
-    );
-}
+mod common;
+use common::{assert_close, eval_f64, run, session};
 
 /// (x, y, vx, vy, spin) of the ball with this id.
 fn ball(s: &Session, id: u64) -> (f64, f64, f64, f64, f64) {

@@ -10,9 +10,11 @@
 //! so m = ρπR² = 2.0813e-3 kg (verification §2.1, "Example for tests").
 
 use rpfc::model::contact::ContactKind;
-use rpfc::script::{Options, Session};
+use rpfc::script::Session;
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
+mod common;
+use common::{eval_f64, rel, run, session};
 
 const RHO: f64 = 2650.0;
 const R: f64 = 0.5e-3;
@@ -24,25 +26,6 @@ fn disc_mass(r: f64) -> f64 {
     RHO * PI * r * r
 }
 
-fn session() -> Session {
-    Session::new(Options {
-        quiet: true,
-        ..Default::default()
-    })
-}
-
-fn run(s: &Session, src: &str) {
-    if let Err(e) = s.run_source(src, "physics", false) {
-        panic!("script failed: {e}\n--- source ---\n{src}");
-    }
-}
-
-fn eval_f64(s: &Session, expr: &str) -> f64 {
-    let v = s.eval(expr).unwrap_or_else(|e| panic!("{expr}: {e}"));
-    v.as_float()
-        .unwrap_or_else(|t| panic!("{expr} gave {t}, not a float"))
-}
-
 /// (times, values) of a history.
 fn history(s: &Session, name: &str) -> (Vec<f64>, Vec<f64>) {
     let w = s.world();
@@ -52,10 +35,6 @@ fn history(s: &Session, name: &str) -> (Vec<f64>, Vec<f64>) {
         .unwrap_or_else(|| panic!("no history '{name}'"));
     let h = &w.histories.list[i];
     (h.times.clone(), h.values.clone())
-}
-
-fn rel(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs()
 }
 
 // ---------------------------------------------------------------------------

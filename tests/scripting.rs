@@ -5,35 +5,10 @@
 
 use rpfc::script::{Options, Session};
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
-
-fn session() -> Session {
-    Session::new(Options {
-        quiet: true,
-        ..Default::default()
-    })
-}
-
-/// A fresh, empty folder under the system temp dir.
-fn temp_dir(tag: &str) -> PathBuf {
-    use std::sync::atomic::{AtomicUsize, Ordering};
-    static N: AtomicUsize = AtomicUsize::new(0);
-    let d = std::env::temp_dir().join(format!(
-        "rpfc-scripting-{tag}-{}-{}",
-        std::process::id(),
-        N.fetch_add(1, Ordering::Relaxed)
-    ));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn run(s: &Session, src: &str) {
-    if let Err(e) = s.run_source(src, "test.rhai", false) {
-        panic!("script failed: {e}\n--- source ---\n{src}");
-    }
-}
+mod common;
+use common::{run, session, temp_dir};
 
 fn int(s: &Session, name: &str) -> i64 {
     s.global(name)

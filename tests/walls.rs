@@ -1,14 +1,8 @@
 //! Walls: kinematic motion (velocity, spin about the centroid or a given
 //! rotation centre) and the contact force they report (DESIGN §5).
 
-use rpfc::script::{Options, Session};
-
-fn session() -> Session {
-    Session::new(Options {
-        quiet: true,
-        ..Default::default()
-    })
-}
+mod common;
+use common::session;
 
 /// A wall translates by v·t and spins about its centroid (or `rotation-center`)
 /// by ω·t: the exact rigid motion, since each step applies a rotation by ω·Δt

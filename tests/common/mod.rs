@@ -1,0 +1,65 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use rpfc::script::{Options, Session};
+use std::path::PathBuf;
+
+/// A quiet session with an empty model.
+pub fn session() -> Session {
+    Session::new(Options {
+        quiet: true,
+        ..Default::default()
+    })
+}
+
+/// Runs script source; panics with the error and the source.
+pub fn run(s: &Session, src: &str) {
+    if let Err(e) = s.run_source(src, "test", false) {
+        panic!("script failed: {e}\n--- source ---\n{src}");
+    }
+}
+
+/// Evaluates a rhai expression to a number (floats, integers, booleans as 0/1).
+pub fn eval_f64(s: &Session, expr: &str) -> f64 {
+    let v = s.eval(expr).unwrap_or_else(|e| panic!("{expr}: {e}"));
+    if let Ok(b) = v.as_bool() {
+        return if b { 1.0 } else { 0.0 };
+    }
+    if let Ok(i) = v.as_int() {
+        return i as f64;
+    }
+    v.as_float()
+        .unwrap_or_else(|t| panic!("{expr} gave {t}, not a number"))
+}
+
+/// Relative difference (absolute when `b` is 0).
+pub fn rel(a: f64, b: f64) -> f64 {
+    if b == 0.0 {
+        a.abs()
+    } else {
+        (a - b).abs() / b.abs()
+    }
+}
+
+/// Asserts a relative tolerance, with a message naming the quantity.
+pub fn assert_close(what: &str, got: f64, want: f64, tol: f64) {
+    assert!(
+        rel(got, want) <= tol,
+        "{what}: got {got:e}, expected {want:e} (rel {:.2e} > {tol:e})",
+        rel(got, want)
+    );
+}
+
+/// A fresh, empty folder under the system temp dir.
+pub fn temp_dir(tag: &str) -> PathBuf {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    static N: AtomicUsize = AtomicUsize::new(0);
+    let d = std::env::temp_dir().join(format!(
+        "rpfc-test-{tag}-{}-{}",
+        std::process::id(),
+        N.fetch_add(1, Ordering::Relaxed)
+    ));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
