@@ -293,6 +293,20 @@ fn read_radius(cur: &mut Cursor) -> Result<(f64, f64), CmdError> {
     Ok((lo, hi))
 }
 
+/// Errors unless the box lies inside the domain.
+fn box_in_domain(cur: &Cursor, dom: &Domain, lo: Vec2, hi: Vec2) -> Result<(), CmdError> {
+    if dom.contains(lo) && dom.contains(hi) {
+        return Ok(());
+    }
+    Err(cur.err_word(
+        format!("box {} {} {} {}", lo.x, hi.x, lo.y, hi.y),
+        format!(
+            "the box must lie inside the model domain (x {} {}, y {} {})",
+            dom.lo.x, dom.hi.x, dom.lo.y, dom.hi.y
+        ),
+    ))
+}
+
 /// Reads `xmin xmax [ymin ymax]` (y bounds repeat x when omitted).
 pub fn read_box(cur: &mut Cursor) -> Result<(Vec2, Vec2), CmdError> {
     let t = cur.peek().map(|t| t.text()).unwrap_or_default();
@@ -425,6 +439,7 @@ fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let mut w = host.world();
     let dom = need_domain(&w, cur)?;
     let (lo, hi) = bx.unwrap_or((dom.lo, dom.hi));
+    box_in_domain(cur, &dom, lo, hi)?;
     let rmax_new = if radii.gauss.is_some() {
         radii.hi + 4.0 * (radii.hi - radii.lo)
     } else {
@@ -594,6 +609,7 @@ fn distribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
     let mut w = host.world();
     let dom = need_domain(&w, cur)?;
     let (lo, hi) = bx.unwrap_or((dom.lo, dom.hi));
+    box_in_domain(cur, &dom, lo, hi)?;
     let target = (1.0 - porosity) * (hi.x - lo.x) * (hi.y - lo.y);
     let mut rng = w.rng.clone();
     let mut placed = Vec::new();

@@ -65,7 +65,7 @@ pub static HELP: &[HelpEntry] = &[
     HelpEntry { path: "measure list", usage: "measure list", text: "Lists circles and their current values." },
     HelpEntry { path: "measure history", usage: "measure history [name 's'] porosity|coordination|stress-xx|stress-yy|stress-xy|strainrate-xx|strainrate-yy|strainrate-xy|radius|position-x|position-y id i", text: "Records a circle quantity." },
     HelpEntry { path: "history interval", usage: "history interval i (10)", text: "Sampling interval of all histories, in cycles." },
-    HelpEntry { path: "history export", usage: "history export name ... [vs name] file 'f.csv'", text: "Writes histories to CSV with a header (columns: step, time, then each history; with vs, the vs history first)." },
+    HelpEntry { path: "history export", usage: "history export name ... [vs name] file 'f.csv' [truncate|append]", text: "Writes histories to CSV with a header (columns: step, time, then each history; with vs, the vs history first and its samples as rows; a history without a sample at a row's step leaves a blank). truncate (default) replaces the file, append adds rows." },
     HelpEntry { path: "history list", usage: "history list", text: "Lists histories." },
     HelpEntry { path: "history delete", usage: "history delete [name ...]", text: "Deletes histories (all when no name is given)." },
     HelpEntry { path: "history purge", usage: "history purge", text: "Clears the samples of all histories." },

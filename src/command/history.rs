@@ -35,11 +35,13 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             let mut names = Vec::new();
             let mut vs = None;
             let mut file = None;
+            let mut append = false;
             while !cur.at_end() {
                 match cur.try_keyword(&["vs", "file", "truncate", "append"]) {
                     Some("vs") => vs = Some(cur.name("history name")?),
                     Some("file") => file = Some(cur.file_name("file name")?),
-                    Some(_) => {}
+                    Some("append") => append = true,
+                    Some(_) => append = false,
                     None => names.push(cur.name("history name")?),
                 }
             }
@@ -70,7 +72,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             } else {
                 file.clone()
             };
-            crate::output::csv::write_histories(&path, &hs, vsh)
+            crate::output::csv::write_histories(&path, &hs, vsh, append)
                 .map_err(|e| cur.err_word(path.clone(), e))?;
             Ok(format!("wrote {path}"))
         }

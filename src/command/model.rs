@@ -562,6 +562,7 @@ pub fn run_cycles(
     let mut done = 0u64;
     let mut last_report = std::time::Instant::now();
     host.interrupted(true);
+    let mut evs: Vec<(u64, u8)> = Vec::new();
     loop {
         if let Some(n) = n {
             if done >= n {
@@ -582,22 +583,24 @@ pub fn run_cycles(
             host.world().stage_search().map_err(err)?;
             run_bucket(host, cmd, &cbs[3], step)?;
             host.world().stage_forces().map_err(err)?;
+            // Events are taken before later callbacks can change the contacts.
+            if !events.is_empty() {
+                evs.clear();
+                evs.extend_from_slice(&host.world().scratch.events);
+            }
             run_bucket(host, cmd, &cbs[4], step)?;
         } else {
-            host.world().cycle_once().map_err(err)?;
+            let mut w = host.world();
+            w.cycle_once().map_err(err)?;
+            if !events.is_empty() {
+                evs.clear();
+                evs.extend_from_slice(&w.scratch.events);
+            }
         }
         done += 1;
         // Events (contact_activated, slip_change) to rhai callbacks.
         if !events.is_empty() {
-            let evs: Vec<(u64, u8)> = {
-                let w = host.world();
-                w.scratch
-                    .events
-                    .iter()
-                    .map(|&(i, e)| (w.contacts.list[i].id, e))
-                    .collect()
-            };
-            for (cid, bits) in evs {
+            for &(cid, bits) in &evs {
                 for (f, ev) in &events {
                     let fire: Vec<Option<f64>> = match ev.as_str() {
                         "contact_activated" if bits & crate::model::cycle::EVENT_ACTIVATED != 0 => {

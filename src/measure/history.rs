@@ -37,7 +37,8 @@ pub struct History {
     pub steps: Vec<u64>,
     /// Mechanical time of each sample.
     pub times: Vec<f64>,
-    /// Values.
+    /// Values (NaN allowed: saved as null).
+    #[serde(with = "crate::output::save::nan_vec")]
     pub values: Vec<f64>,
 }
 

@@ -58,6 +58,7 @@ pub struct Balls {
     /// Groups: (slot, name) pairs.
     pub groups: Vec<Vec<(String, String)>>,
     /// Surface properties by name (NaN = not set on that ball).
+    #[serde(with = "crate::output::save::nan_map")]
     pub props: BTreeMap<String, Vec<f64>>,
     #[serde(skip)]
     index: HashMap<u64, usize>,

@@ -200,41 +200,62 @@ impl World {
         Ok(())
     }
 
+    /// Mechanical ratios (reference §8.5) from the forces of the force stage
+    /// just completed: per ball not fully fixed, |F_unbalanced| against
+    /// Σ|contact forces| + |m g| + |applied force|.
+    fn compute_ratios(&mut self) {
+        let g = self.gravity;
+        let b = &self.balls;
+        let (mut sum_u, mut sum_a, mut max_u, mut local) = (0.0, 0.0, 0.0f64, 0.0f64);
+        let mut counted = 0usize;
+        for i in 0..b.len() {
+            if b.fixed[i] == fix::VX | fix::VY | fix::SPIN {
+                continue;
+            }
+            let m = b.mass(i);
+            let fu = (b.force_contact[i] + g * m + b.force_app[i]).length();
+            let fa = self.scratch.f_abs[i] + (g * m).length() + b.force_app[i].length();
+            sum_u += fu;
+            sum_a += fa;
+            max_u = max_u.max(fu);
+            if fa > 0.0 {
+                local = local.max(fu / fa);
+            }
+            counted += 1;
+        }
+        self.ratios = if counted > 0 && sum_a > 0.0 {
+            let ma = sum_a / counted as f64;
+            super::Ratios {
+                average: sum_u / counted as f64 / ma,
+                maximum: max_u / ma,
+                local,
+                unbal_average: sum_u / counted as f64,
+                unbal_maximum: max_u,
+            }
+        } else {
+            super::Ratios::default()
+        };
+    }
+
     /// Stage 10 and 20: law of motion for balls, wall motion, domain
-    /// conditions, time advance, mechanical ratios.
+    /// conditions, time advance.
     pub fn stage_motion(&mut self) {
         let dt = self.dt;
         let g = self.gravity;
         let track = self.energy_on;
         let n = self.balls.len();
-        let (mut sum_u, mut sum_a, mut max_u, mut local) = (0.0, 0.0, 0.0f64, 0.0f64);
-        let mut counted = 0usize;
         let mut body_work = 0.0;
         let mut damp_work = 0.0;
-        if self.scratch.f_abs.len() != n {
-            self.scratch.f_abs.resize(n, 0.0);
-        }
         let b = &mut self.balls;
         for i in 0..n {
-            let m = b.density[i] * std::f64::consts::PI * b.radius[i] * b.radius[i];
+            let m = b.mass(i);
             let mi = m * b.mass_scale[i];
-            let ii = 0.5 * m * b.radius[i] * b.radius[i] * b.moi_scale[i];
+            let ii = b.moi(i) * b.moi_scale[i];
             let fbody = g * m + b.force_app[i];
             let f = b.force_contact[i] + fbody;
             let mom = b.moment_contact[i] + b.moment_app[i];
             b.force_unbal[i] = f;
             let fx = b.fixed[i];
-            if fx != fix::VX | fix::VY | fix::SPIN {
-                let fu = f.length();
-                let fa = self.scratch.f_abs[i] + (g * m).length() + b.force_app[i].length();
-                sum_u += fu;
-                sum_a += fa;
-                max_u = max_u.max(fu);
-                if fa > 0.0 {
-                    local = local.max(fu / fa);
-                }
-                counted += 1;
-            }
             let alpha = b.damp[i];
             let v = b.vel[i];
             let fd = Vec2::new(-alpha * f.x.abs() * sgn(v.x), -alpha * f.y.abs() * sgn(v.y));
@@ -262,18 +283,6 @@ impl World {
             self.energy.body_work += body_work;
             self.energy.local_damping += damp_work;
         }
-        self.ratios = if counted > 0 && sum_a > 0.0 {
-            let ma = sum_a / counted as f64;
-            super::Ratios {
-                average: sum_u / counted as f64 / ma,
-                maximum: max_u / ma,
-                local,
-                unbal_average: sum_u / counted as f64,
-                unbal_maximum: max_u,
-            }
-        } else {
-            super::Ratios::default()
-        };
         let mut bw = 0.0;
         for w in &mut self.walls {
             if track {
@@ -385,6 +394,7 @@ impl World {
         self.contacts.list = list;
         self.contacts.data = data;
         self.sum_forces();
+        self.compute_ratios();
         // Blow-up guard: a non-finite force stops the cycle.
         for c in &self.contacts.list {
             if !c.force.is_finite() {
@@ -455,7 +465,7 @@ impl World {
         for i in 0..self.contacts.list.len() {
             let c = &self.contacts.list[i];
             if c.events != 0 && self.want_events {
-                self.scratch.events.push((i, c.events));
+                self.scratch.events.push((c.id, c.events));
             }
             if auto && c.model as usize != Registry::NULL {
                 let k = self

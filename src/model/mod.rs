@@ -114,8 +114,8 @@ pub struct Scratch {
     pub f_abs: Vec<f64>,
     /// Balls to destroy (domain condition).
     pub doomed: Vec<usize>,
-    /// Events of the last step: (contact index, event bits).
-    pub events: Vec<(usize, u8)>,
+    /// Events of the last step: (contact id, event bits).
+    pub events: Vec<(u64, u8)>,
 }
 
 /// The whole mechanical model.
