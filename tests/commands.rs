@@ -723,10 +723,13 @@ fn help_for_every_command() {
     // A family lists its sub-commands.
     let out = s.command("help ball").unwrap();
     assert!(out.contains("ball generate") && out.contains("ball create"));
-    let e = cmd_err(&s, "help bal generat");
-    assert!(e.expected.contains("no such command"), "{e}");
-    let e = cmd_err(&s, "help ball generat");
+    // Abbreviations resolve as in commands; typos get a suggestion.
+    let out = s.command("help bal generat").unwrap();
+    assert!(out.starts_with("ball generate"), "{out}");
+    let e = cmd_err(&s, "help ball genrate");
     assert!(e.expected.contains("did you mean 'ball generate'"), "{e}");
+    let e = cmd_err(&s, "help zzz");
+    assert!(e.expected.contains("no such command"), "{e}");
 }
 
 #[test]

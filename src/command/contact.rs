@@ -431,8 +431,8 @@ fn parse_slot(reg: &Registry, cur: &mut Cursor) -> Result<CmatSlot, CmdError> {
             }
             "inheritance" => {
                 let n = cur.name("property name")?;
-                let Some(pi) =
-                    find_prop(m.props(), &n).filter(|&pi| m.props()[pi].inherit.is_some())
+                let Some(pi) = find_prop(m.props(), &n)
+                    .filter(|&pi| pi < 64 && m.props()[pi].inherit.is_some())
                 else {
                     return Err(cur.err_word(
                         n,
@@ -498,6 +498,8 @@ fn cmat(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             let r = parse_optional(cur)?;
             cur.finish()?;
             let mut w = host.world();
+            let widest = w.registry.max_slots();
+            w.contacts.ensure_stride(widest);
             let sel = selected(&w, &r);
             let stride = w.contacts.stride;
             let mut rows = Vec::with_capacity(sel.len());

@@ -36,7 +36,7 @@ pub static HELP: &[HelpEntry] = &[
     HelpEntry { path: "ball create", usage: "ball create [id i] [radius r] [position (x,y) | position-x x position-y y] [group 's' [slot 's']]", text: "Creates one ball. Default radius: 1/40 of the smallest domain extent; default position: the origin; an existing id is an error." },
     HelpEntry { path: "ball generate", usage: "ball generate [number n] [radius rlo [rhi] (1.0)] [box xlo xhi [ylo yhi] (domain)] [group 's' [slot 's']] [tries t (20000)] [id i] [gauss [f]]", text: "Places n non-overlapping balls wholly inside the box, radii uniform in [rlo, rhi]. Unlike PFC, if the box cannot hold n balls after 'tries' attempts the command fails and creates nothing." },
     HelpEntry { path: "ball distribute", usage: "ball distribute [porosity p (0.16)] [radius rlo rhi] [box xlo xhi [ylo yhi]] [group 's'] [number-bins n bin i radius rlo rhi volume-fraction f [group 's'] ...] [resolution f (1)]", text: "Places overlapping balls at random until the area fraction 1-p (ignoring overlaps) is reached, with one radius range or a size distribution of bins whose volume fractions sum to 1. Relax afterwards, e.g. model cycle 1000 calm 10." },
-    HelpEntry { path: "ball attribute", usage: "ball attribute density|damp|radius|spin|velocity (x,y)|velocity-x|velocity-y|position (x,y)|position-x|position-y|displacement (x,y)|force-applied (x,y)|moment-applied|force-contact (x,y) value [add|multiply] ... [range ...]", text: "Sets ball attributes; 'add v' adds, 'multiply v' multiplies (then the value word is the factor). PFC alias: ball initialize." },
+    HelpEntry { path: "ball attribute", usage: "ball attribute NAME [add|multiply] value ... [range ...]; NAME: density|damp|radius|spin|velocity (x,y)|velocity-x|velocity-y|position (x,y)|position-x|position-y|displacement (x,y)|force-applied (x,y)|moment-applied|force-contact (x,y)", text: "Sets ball attributes: 'NAME v' sets, 'NAME add v' adds, 'NAME multiply f' multiplies by f (e.g. ball attribute force-contact multiply 0). PFC alias: ball initialize." },
     HelpEntry { path: "ball fix", usage: "ball fix velocity|velocity-x|velocity-y|spin ... [range ...]", text: "Fixes velocity components at their current values." },
     HelpEntry { path: "ball free", usage: "ball free velocity|velocity-x|velocity-y|spin ... [range ...]", text: "Frees fixed components." },
     HelpEntry { path: "ball delete", usage: "ball delete [range ...]", text: "Deletes balls and their contacts." },
@@ -118,11 +118,21 @@ pub fn keywords(path: &str) -> Vec<String> {
 
 /// The help text for `words` (a prefix of a command path).
 pub fn help_for(words: &[String]) -> Result<String, String> {
-    let key = words
-        .iter()
-        .map(|w| w.to_ascii_lowercase())
-        .collect::<Vec<_>>()
-        .join(" ");
+    // Abbreviations resolve as in commands (`help ball gen`).
+    let mut words: Vec<String> = words.iter().map(|w| w.to_ascii_lowercase()).collect();
+    if let Some(f) = words.first().cloned() {
+        let fams: Vec<&'static str> = families().into_iter().map(|(f, _)| f).collect();
+        if let Ok(full) = super::cursor::match_keyword("help", &f, &fams) {
+            words[0] = full.to_string();
+            let subs = super::subcommands(full);
+            if let Some(s) = words.get(1).cloned() {
+                if let Ok(sfull) = super::cursor::match_keyword("help", &s, subs) {
+                    words[1] = sfull.to_string();
+                }
+            }
+        }
+    }
+    let key = words.join(" ");
     if key.is_empty() {
         let mut s = String::from("Command families (type 'help FAMILY' or 'help FAMILY SUB'):\n");
         for (f, subs) in families() {

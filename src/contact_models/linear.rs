@@ -28,7 +28,9 @@ use super::{
 };
 
 /// Slot indices of the linear row.
+#[allow(missing_docs)]
 pub mod slot {
+    //! One constant per slot, named after the property or state it holds.
     pub const KN: usize = 0;
     pub const KS: usize = 1;
     pub const FRIC: usize = 2;
@@ -346,11 +348,7 @@ impl ContactModel for Linear {
         if inp.can_fail {
             let fmax = s[slot::FRIC] * fnl;
             if trial.abs() > fmax {
-                fs = if trial == 0.0 {
-                    0.0
-                } else {
-                    fmax * trial.signum()
-                };
+                fs = fmax * trial.signum();
                 slip = true;
             }
         }

@@ -53,15 +53,3 @@ pub struct Cmat {
     /// Ordered entries with their ranges.
     pub entries: Vec<(CmatSlot, Range)>,
 }
-
-impl Cmat {
-    /// Largest proximity of any slot.
-    pub fn max_proximity(&self) -> f64 {
-        self.defaults
-            .iter()
-            .flatten()
-            .chain(self.entries.iter().map(|(s, _)| s))
-            .map(|s| s.proximity)
-            .fold(0.0, f64::max)
-    }
-}

@@ -103,7 +103,8 @@ pub struct Callback {
     pub interval: u64,
 }
 
-/// Buffers reused by the cycle; not part of the model state.
+/// Buffers reused by the cycle, rebuilt by each force stage before use
+/// (so they need not be saved).
 #[derive(Clone, Debug, Default)]
 pub struct Scratch {
     /// Σ translational stiffness per ball.
@@ -170,7 +171,7 @@ pub struct World {
     pub want_events: bool,
     /// Positions at the last spatial search.
     pub search_ref: Vec<Vec2>,
-    /// Wall vertex snapshots at the last search (first vertex and centroid).
+    /// Wall vertices at the last search (all walls, concatenated).
     pub search_ref_walls: Vec<Vec2>,
     /// Proximity margin used by the last search.
     pub search_margin: f64,

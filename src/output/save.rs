@@ -113,6 +113,22 @@ pub fn restore(path: &str) -> Result<(World, serde_json::Value), String> {
     if w.contacts.data.len() != w.contacts.list.len() * w.contacts.stride {
         return Err("corrupt save file: contact rows do not match the contacts".into());
     }
+    for h in &w.histories.list {
+        if h.steps.len() != h.values.len() || h.times.len() != h.values.len() {
+            return Err(format!(
+                "corrupt save file: history '{}' has columns of different lengths",
+                h.name
+            ));
+        }
+    }
+    if w.contacts.list.windows(2).any(|p| p[0].key() >= p[1].key()) {
+        return Err("corrupt save file: contacts are not in key order".into());
+    }
+    let mut ids = w.balls.id.clone();
+    ids.sort_unstable();
+    if ids.windows(2).any(|p| p[0] == p[1]) {
+        return Err("corrupt save file: duplicate ball ids".into());
+    }
     for c in &w.contacts.list {
         let e2_ok = match c.kind {
             crate::model::contact::ContactKind::BallBall => (c.e2 as usize) < nb,

@@ -139,6 +139,11 @@ pub fn dynamic_to_json(d: &Dynamic) -> Option<serde_json::Value> {
     if let Some(s) = d.clone().try_cast::<rhai::ImmutableString>() {
         return Some(J::String(s.to_string()));
     }
+    if let Some(v) = d.clone().try_cast::<Vec2>() {
+        let mut o = serde_json::Map::new();
+        o.insert("$vec".into(), J::Array(vec![J::from(v.x), J::from(v.y)]));
+        return Some(J::Object(o));
+    }
     if let Some(a) = d.clone().try_cast::<Array>() {
         return a
             .iter()
@@ -168,6 +173,17 @@ pub fn json_to_dynamic(j: &serde_json::Value) -> Dynamic {
         },
         J::String(s) => Dynamic::from(s.clone()),
         J::Array(a) => Dynamic::from(a.iter().map(json_to_dynamic).collect::<Array>()),
+        J::Object(o) if o.len() == 1 && o.contains_key("$vec") => {
+            match o["$vec"]
+                .as_array()
+                .map(|a| a.iter().map(|x| x.as_f64()).collect::<Vec<_>>())
+            {
+                Some(a) if a.len() == 2 && a.iter().all(|x| x.is_some()) => {
+                    Dynamic::from(Vec2::new(a[0].unwrap_or(0.0), a[1].unwrap_or(0.0)))
+                }
+                _ => Dynamic::UNIT,
+            }
+        }
         J::Object(o) => {
             let mut m = Map::new();
             for (k, v) in o {
