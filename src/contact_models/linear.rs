@@ -27,10 +27,10 @@ use super::{
     Stiffness,
 };
 
-/// Slot indices of the linear row.
+/// Slot indices of the linear row: one constant per slot, named after the
+/// property or state it holds.
 #[allow(missing_docs)]
 pub mod slot {
-    //! One constant per slot, named after the property or state it holds.
     pub const KN: usize = 0;
     pub const KS: usize = 1;
     pub const FRIC: usize = 2;
