@@ -135,3 +135,26 @@ fn generation_box_must_be_inside_the_domain() {
     }
     assert_eq!(s.world().balls.len(), 0);
 }
+
+/// Range elements that cannot apply are refused, not silently matched.
+#[test]
+fn inapplicable_range_elements_are_refused() {
+    let s = session();
+    run(
+        &s,
+        "model domain extent -1 1\nball create id 1 radius 0.1 position (0,0)\nwall create vertices -1 -1 1 -1",
+    );
+    let h = s.world().state_hash();
+    for (cmd, word) in [
+        ("ball delete range contact type 'ball-ball'", "contact type"),
+        ("wall delete range radius 0 1", "radius"),
+        ("contact cmat add model linear range id 1 5", "id"),
+        ("contact list range radius 0 1", "radius"),
+    ] {
+        let e = s.command(cmd).unwrap_err();
+        assert_eq!(e.word, word, "{cmd}: {e}");
+    }
+    assert_eq!(s.world().state_hash(), h);
+    assert_eq!(s.world().balls.len(), 1);
+    assert!(s.world().cmat.entries.is_empty());
+}

@@ -1,6 +1,6 @@
 //! `ball ...` commands.
 
-use super::range::parse_optional;
+use super::range::{parse_optional_for, Target};
 use super::{sub, CmdError, Cursor, Host};
 use crate::math::Vec2;
 use crate::measure::history::{HistSource, BALL_QUANTITIES};
@@ -38,7 +38,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         "attribute" | "initialize" => attribute(host, cur),
         "fix" | "free" => fix_free(host, cur, s == "fix"),
         "delete" => {
-            let r = parse_optional(cur)?;
+            let r = parse_optional_for(cur, Target::Ball)?;
             cur.finish()?;
             let mut w = host.world();
             let kill: Vec<bool> = (0..w.balls.len()).map(|i| r.matches_ball(&w, i)).collect();
@@ -48,7 +48,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         }
         "group" => {
             let (slot, g) = group_slot(cur)?;
-            let r = parse_optional(cur)?;
+            let r = parse_optional_for(cur, Target::Ball)?;
             cur.finish()?;
             let mut w = host.world();
             let sel = selected(&w, &r);
@@ -59,7 +59,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         }
         "property" => {
             let pairs = surface_props(cur)?;
-            let r = parse_optional(cur)?;
+            let r = parse_optional_for(cur, Target::Ball)?;
             cur.finish()?;
             let mut w = host.world();
             let sel = selected(&w, &r);
@@ -100,7 +100,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             Ok(format!("{} balls written to {f}", w.balls.len()))
         }
         "list" => {
-            let r = parse_optional(cur)?;
+            let r = parse_optional_for(cur, Target::Ball)?;
             cur.finish()?;
             let w = host.world();
             let mut s = format!(
@@ -426,7 +426,7 @@ fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                     0.1
                 })
             }
-            _ => range = super::range::parse(cur)?,
+            _ => range = super::range::parse_for(cur, Target::Ball)?,
         }
     }
     cur.finish()?;
@@ -701,7 +701,7 @@ fn attribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> 
     let mut range = Range::default();
     while let Some(k) = cur.keyword(ATTRS)? {
         if k == "range" {
-            range = super::range::parse(cur)?;
+            range = super::range::parse_for(cur, Target::Ball)?;
             break;
         }
         let k = match k {
@@ -846,7 +846,7 @@ fn fix_free(host: &mut dyn Host, cur: &mut Cursor, on: bool) -> Result<String, C
             "velocity-y" | "yvelocity" => fix::VY,
             "spin" => fix::SPIN,
             _ => {
-                range = super::range::parse(cur)?;
+                range = super::range::parse_for(cur, Target::Ball)?;
                 break;
             }
         };

@@ -1,7 +1,7 @@
 //! `contact ...` commands: the CMAT, models, properties and methods of
 //! existing contacts, listing.
 
-use super::range::parse_optional;
+use super::range::{parse_optional_for, Target};
 use super::token::Tok;
 use super::{sub, CmdError, Cursor, Host};
 use crate::contact_models::{find_prop, PropKind, PropValue, Registry};
@@ -30,7 +30,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         "model" => {
             let w = host.world();
             let id = model_name(&w.registry, cur)?;
-            let r = parse_optional(cur)?;
+            let r = parse_optional_for(cur, Target::Contact)?;
             cur.finish()?;
             let slot = CmatSlot::new(&w.registry, id);
             drop(w);
@@ -39,7 +39,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         "property" => {
             let mut w = host.world();
             let vals = prop_values_any(&w, cur)?;
-            let r = parse_optional(cur)?;
+            let r = parse_optional_for(cur, Target::Contact)?;
             cur.finish()?;
             let sel = selected(&w, &r);
             // Validate on copies first.
@@ -95,7 +95,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             };
             cur.pos += 1;
             let args = method_args(cur)?;
-            let r = parse_optional(cur)?;
+            let r = parse_optional_for(cur, Target::Contact)?;
             cur.finish()?;
             let sel = selected(&w, &r);
             let mut rows = Vec::with_capacity(sel.len());
@@ -151,7 +151,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             Ok(format!("history '{n}'"))
         }
         "list" => {
-            let r = parse_optional(cur)?;
+            let r = parse_optional_for(cur, Target::Contact)?;
             cur.finish()?;
             let w = host.world();
             let mut s = format!(
@@ -485,7 +485,7 @@ fn cmat(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             if cur.try_keyword(&["range"]).is_none() {
                 return Err(cur.err("'range ...' (a CMAT entry needs a range)"));
             }
-            let r = super::range::parse(cur)?;
+            let r = super::range::parse_for(cur, Target::NewContact)?;
             cur.finish()?;
             let mut w = host.world();
             let n = w.cmat.entries.len();
@@ -495,7 +495,7 @@ fn cmat(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             Ok(String::new())
         }
         "apply" => {
-            let r = parse_optional(cur)?;
+            let r = parse_optional_for(cur, Target::Contact)?;
             cur.finish()?;
             let mut w = host.world();
             let widest = w.registry.max_slots();

@@ -153,3 +153,63 @@ pub fn parse(cur: &mut Cursor) -> Result<Range, CmdError> {
     }
     Ok(r)
 }
+
+/// What a range is applied to (so elements that cannot apply are refused
+/// instead of silently matching).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Target {
+    /// Balls.
+    Ball,
+    /// Walls.
+    Wall,
+    /// Existing contacts.
+    Contact,
+    /// Contacts about to be created (CMAT entries).
+    NewContact,
+}
+
+/// Refuses range elements that do not apply to `target`.
+pub fn check(cur: &Cursor, r: &Range, target: Target) -> Result<(), CmdError> {
+    for (e, _) in &r.elems {
+        let bad = match (target, e) {
+            (
+                Target::Ball | Target::Wall,
+                RangeElem::ContactType(_) | RangeElem::ContactModel(_) | RangeElem::Active(_),
+            ) => Some("contact elements apply to contacts only"),
+            (Target::Wall | Target::Contact | Target::NewContact, RangeElem::Radius(..)) => {
+                Some("radius applies to balls only")
+            }
+            (
+                Target::NewContact,
+                RangeElem::Id(..) | RangeElem::ContactModel(_) | RangeElem::Active(_),
+            ) => Some("a CMAT range selects new contacts by group, position or contact type only"),
+            _ => None,
+        };
+        if let Some(why) = bad {
+            let word = match e {
+                RangeElem::Id(..) => "id",
+                RangeElem::Radius(..) => "radius",
+                RangeElem::ContactType(_) => "contact type",
+                RangeElem::ContactModel(_) => "contact model",
+                RangeElem::Active(_) => "contact active",
+                _ => "range",
+            };
+            return Err(cur.err_word(word, why));
+        }
+    }
+    Ok(())
+}
+
+/// Parses an optional trailing range and checks it for `target`.
+pub fn parse_optional_for(cur: &mut Cursor, target: Target) -> Result<Range, CmdError> {
+    let r = parse_optional(cur)?;
+    check(cur, &r, target)?;
+    Ok(r)
+}
+
+/// Parses range elements and checks them for `target`.
+pub fn parse_for(cur: &mut Cursor, target: Target) -> Result<Range, CmdError> {
+    let r = parse(cur)?;
+    check(cur, &r, target)?;
+    Ok(r)
+}

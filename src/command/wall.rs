@@ -1,6 +1,6 @@
 //! `wall ...` commands.
 
-use super::range::parse_optional;
+use super::range::{parse_optional_for, Target};
 use super::{sub, CmdError, Cursor, Host};
 use crate::math::Vec2;
 use crate::measure::history::{HistSource, WALL_QUANTITIES};
@@ -29,7 +29,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         "attribute" | "initialize" => attribute(host, cur),
         "property" => {
             let pairs = super::ball::surface_props(cur)?;
-            let r = parse_optional(cur)?;
+            let r = parse_optional_for(cur, Target::Wall)?;
             cur.finish()?;
             let mut w = host.world();
             let sel = selected(&w, &r);
@@ -43,7 +43,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         }
         "delete" => {
             cur.try_keyword(&["walls"]);
-            let r = parse_optional(cur)?;
+            let r = parse_optional_for(cur, Target::Wall)?;
             cur.finish()?;
             let mut w = host.world();
             let kill: Vec<bool> = (0..w.walls.len()).map(|k| r.matches_wall(&w, k)).collect();
@@ -52,7 +52,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             Ok(format!("{n} walls deleted"))
         }
         "list" => {
-            let r = parse_optional(cur)?;
+            let r = parse_optional_for(cur, Target::Wall)?;
             cur.finish()?;
             let w = host.world();
             let mut s = format!(
@@ -252,7 +252,7 @@ fn attribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> 
             "position" => Op::Pos(cur.vector("position")?),
             "displacement" => Op::Disp(cur.vector("displacement")?),
             _ => {
-                range = super::range::parse(cur)?;
+                range = super::range::parse_for(cur, Target::Wall)?;
                 break;
             }
         });
