@@ -248,12 +248,10 @@ pub fn deformability_geometry(geom: &EndGeometry, user_area: f64) -> (f64, f64) 
         let r = user_area / 2.0;
         return (user_area, 2.0 * r);
     }
-    let radii: Vec<f64> = [geom.r1, geom.r2]
-        .into_iter()
-        .filter(|&r| r > 0.0)
-        .collect();
-    let rmin = radii.iter().cloned().fold(f64::INFINITY, f64::min);
-    let l: f64 = radii.iter().sum();
+    let radii = [geom.r1, geom.r2];
+    let curved = radii.iter().filter(|&&r| r > 0.0);
+    let rmin = curved.clone().fold(f64::INFINITY, |a, &r| a.min(r));
+    let l: f64 = curved.sum();
     (2.0 * rmin, l)
 }
 

@@ -164,7 +164,12 @@ impl World {
                     }
                 }
                 // Moving walls: no wall point moves more than the fraction of the smallest radius.
-                if n > 0 {
+                if n > 0
+                    && self
+                        .walls
+                        .iter()
+                        .any(|w| w.vel != Vec2::ZERO || w.spin != 0.0)
+                {
                     let rmin = b.radius.iter().cloned().fold(f64::INFINITY, f64::min);
                     for w in &self.walls {
                         let c = w.center();
