@@ -158,3 +158,21 @@ fn inapplicable_range_elements_are_refused() {
     assert_eq!(s.world().balls.len(), 1);
     assert!(s.world().cmat.entries.is_empty());
 }
+
+/// The kinematic timestep limit solves v·t + a·t²/2 = 0.1·r without
+/// cancellation: a fast ball with a tiny acceleration gets t ≈ 0.1·r/v, not 0
+/// (the naive root (−v + √(v² + 2as))/a gave 0 and stalled the model).
+#[test]
+fn kinematic_limit_without_cancellation() {
+    let s = session();
+    run(
+        &s,
+        "model domain extent -10 10\n\
+         model gravity 0 -1e-20\n\
+         ball create id 1 radius 0.1 position (0,0)\n\
+         ball attribute density 1000 velocity-x 1\n\
+         model cycle 1",
+    );
+    let dt = s.world().dt;
+    assert!(((dt - 0.01) / 0.01).abs() < 1e-12, "dt = {dt}");
+}

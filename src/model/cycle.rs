@@ -142,10 +142,10 @@ impl World {
                     } else {
                         f.length() / m
                     };
-                    let t = if a > 0.0 {
-                        (-v + (v * v + 2.0 * a * s).sqrt()) / a
-                    } else if v > 0.0 {
-                        s / v
+                    // Root of v·t + a·t²/2 = s, in the form without cancellation
+                    // (−v + √(v² + 2as))/a loses everything when 2as ≪ v²).
+                    let t = if v > 0.0 || a > 0.0 {
+                        2.0 * s / (v + (v * v + 2.0 * a * s).sqrt())
                     } else {
                         f64::INFINITY
                     };
