@@ -1,5 +1,9 @@
 //! `contact ...` commands: the CMAT, models, properties and methods of
 //! existing contacts, listing.
+//!
+//! A new `contact` sub-command: add its word to `SUBS`, a match arm that
+//! parses the whole line before touching the model, and a row in
+//! `help::HELP`.
 
 use super::range::{parse_optional_for, Target};
 use super::token::Tok;

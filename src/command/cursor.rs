@@ -2,6 +2,9 @@
 //! case-insensitive, a unique prefix is enough, an exact match wins over a
 //! prefix (DESIGN §3). Every value read is also written, in full spelling,
 //! to the canonical form of the command ([`Cursor::canonical`]).
+//!
+//! A new kind of value gets a reader here that consumes its tokens, pushes
+//! its canonical text and returns a [`CmdError`] naming the word otherwise.
 
 use super::error::{closest, CmdError};
 use super::token::Tok;

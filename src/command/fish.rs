@@ -1,5 +1,9 @@
 //! `fish ...` commands: callbacks at cycle points and on events, and
 //! histories of rhai functions (rhai plays FISH's part).
+//!
+//! A new `fish` sub-command: add its word to `SUBS`, a match arm that
+//! parses the whole line before touching the model, and a row in
+//! `help::HELP`.
 
 use super::{sub, CmdError, Cursor, Host};
 use crate::measure::history::HistSource;

@@ -1,4 +1,8 @@
 //! `history ...` commands (interval, export, list, delete, purge).
+//!
+//! A new `history` sub-command: add its word to `SUBS`, a match arm that
+//! parses the whole line before touching the model, and a row in
+//! `help::HELP`.
 
 use super::{sub, CmdError, Cursor, Host};
 use crate::measure::history::History;

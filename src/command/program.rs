@@ -1,4 +1,8 @@
 //! `program ...` commands: run files, echo, list plugins.
+//!
+//! A new `program` sub-command: add its word to `SUBS`, a match arm that
+//! parses the whole line before touching the model, and a row in
+//! `help::HELP`.
 
 use super::{sub, CmdError, Cursor, Host};
 

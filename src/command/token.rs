@@ -2,6 +2,9 @@
 //! vectors `(x,y)`. `;` outside quotes starts a comment. By the time a line
 //! reaches here, `[expr]` and `@name` have been substituted by the script
 //! layer, except `@f` where a command takes a function name.
+//!
+//! A new token kind is a [`Tok`] variant recognised in [`tokenize`] and
+//! read by a [`crate::command::Cursor`] method.
 
 use super::error::CmdError;
 

@@ -1,4 +1,8 @@
 //! `wall ...` commands.
+//!
+//! A new `wall` sub-command: add its word to `SUBS`, a match arm that
+//! parses the whole line before touching the model, and a row in
+//! `help::HELP`.
 
 use super::range::{parse_optional_for, Target};
 use super::{sub, CmdError, Cursor, Host};

@@ -3,6 +3,10 @@
 //!
 //! Ordered entries with a range come first (the first match wins); otherwise
 //! the default slot of the contact's kind; with neither, `null`.
+//!
+//! A slot stores a prototype slot row, so any model (built-in or plugin)
+//! is configured the same way; new per-slot settings go in [`CmatSlot`]
+//! and are applied in `World::install`.
 
 use super::range::Range;
 use crate::contact_models::Registry;

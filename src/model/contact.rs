@@ -5,6 +5,10 @@
 //! Contacts are kept sorted by key (kind, end 1, end 2) so that detection
 //! merges old and new lists in one pass, per-body sums run in a fixed order
 //! (determinism for any thread count) and rows stream in memory.
+//!
+//! A new contact type (ball-pebble, pebble-facet) is a [`ContactKind`]
+//! variant, a CMAT default slot (its index) and a geometry case in
+//! `detect.rs`.
 
 use crate::math::Vec2;
 use serde::{Deserialize, Serialize};

@@ -13,6 +13,10 @@
 //! contacts, so a contact about to activate already limits the step), also
 //! limited so that no ball moves more than [`KINEMATIC_FRACTION`] of its
 //! radius in one step, growing at most by `increment` per cycle.
+//!
+//! A new stage is a `stage_*` method called from [`World::cycle_once`] and
+//! from the callback loop in `command/model.rs` (which runs the callbacks
+//! registered between stage numbers); keep each stage free of allocation.
 
 use super::ball::fix;
 use super::contact::ContactKind;

@@ -9,6 +9,10 @@
 //! moved more than half the margin since the last one (Verlet-skin rule), so
 //! no pair can come within its activity distance unseen. New and old contact
 //! lists are merged in key order: kept contacts keep their state.
+//!
+//! A new kind of piece (clump pebbles) adds its pairs to `Detector::pairs`
+//! in [`World::search`] with its own [`ContactKind`] and its geometry to
+//! [`World::pair_geometry`]; the merge and the CMAT lookup stay as they are.
 
 use super::contact::{Contact, ContactKind};
 use super::World;

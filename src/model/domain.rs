@@ -5,6 +5,10 @@
 //! leaves), `destroy` (a ball whose bounding box leaves is deleted),
 //! `reflect` (velocity component reversed) or `periodic` (wrap-around; pairs
 //! interact through the nearest image).
+//!
+//! A new condition is a [`Condition`] variant plus its case in
+//! `World::apply_domain_conditions` (src/model/cycle.rs); anything that
+//! compares positions should go through [`Domain::delta`].
 
 use crate::math::Vec2;
 use serde::{Deserialize, Serialize};

@@ -4,6 +4,10 @@
 //! unless a rotation centre is set) and reports the force the bodies exert on
 //! it. A ball meets a wall through one contact at the closest point over all
 //! facets (facet ends included).
+//!
+//! To add a wall shape (circle, line of several facets), build its vertex
+//! list in `command/wall.rs` and push a [`Wall`]; detection and the cycle
+//! only see facets.
 
 use crate::math::{closest_on_segment, Vec2};
 use serde::{Deserialize, Serialize};

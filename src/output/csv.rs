@@ -1,4 +1,5 @@
-//! CSV output of histories (with a header) and tables.
+//! CSV output of histories (with a header) and tables. New tables should
+//! use [`write_table`] so quoting stays in one place.
 
 use crate::measure::history::History;
 
@@ -10,7 +11,7 @@ fn quote(s: &str) -> String {
     }
 }
 
-/// Writes histories as columns: step, time, [vs], then each history.
+/// Writes histories as columns: step, time, the `vs` history if given, then each history.
 /// Rows are the steps sampled (by the `vs` history when given, else by any
 /// history); a history with no sample at a step leaves a blank. With
 /// `append`, rows are added to an existing file without a new header.

@@ -4,6 +4,11 @@
 //! CMAT, properties, the random generator, histories, measurement circles,
 //! callback registrations, detection state and the rhai globals that hold
 //! plain values (DESIGN §7).
+//!
+//! A new field of [`World`] is saved automatically (serde); give it
+//! `#[serde(default)]` so older files still restore, or bump [`VERSION`]
+//! when the meaning of existing fields changes. Buffers rebuilt by the cycle
+//! are `#[serde(skip)]`.
 
 use crate::model::World;
 use serde::{Deserialize, Serialize};
