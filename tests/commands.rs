@@ -1345,3 +1345,35 @@ fn contact_history_records_normal_force() {
     let e = s.command("contact history force-normal id 99").unwrap_err();
     assert_eq!(e.word, "99");
 }
+
+/// `ball generate ... gauss [f]` (reference §2): radii from a Gaussian with
+/// mean μ = (rlo+rhi)/2 and standard deviation σ = (rhi−rlo)/2, redrawn
+/// below f·rlo, i.e. a normal truncated at α = (f·rlo − μ)/σ = −1.5 here:
+/// mean μ + σλ and σ√(1 + αλ − λ²), λ = φ(α)/(1 − Φ(α)) = 0.138812
+/// (φ(−1.5) = 0.129518, Φ(−1.5) = 0.066807). Sample of 2000: mean within 4
+/// standard errors, standard deviation within 10 %.
+#[test]
+fn generate_gauss_radii() {
+    let s = session();
+    run(
+        &s,
+        "model domain extent -10 10\nball generate number 2000 radius 0.01 0.03 gauss 0.5 box -10 10",
+    );
+    let w = s.world();
+    let r = &w.balls.radius;
+    let n = r.len() as f64;
+    let mean = r.iter().sum::<f64>() / n;
+    let sd = (r.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+    let (alpha, lambda) = (-1.5f64, 0.138812f64);
+    let mean_t = 0.02 + 0.01 * lambda;
+    let sd_t = 0.01 * (1.0 + alpha * lambda - lambda * lambda).sqrt();
+    assert!(
+        (mean - mean_t).abs() < 4.0 * sd_t / n.sqrt(),
+        "mean {mean} vs {mean_t}"
+    );
+    assert!((sd - sd_t).abs() < 0.1 * sd_t, "sd {sd} vs {sd_t}");
+    assert!(
+        r.iter().all(|&x| x >= 0.5 * 0.01),
+        "a radius below the cutoff"
+    );
+}

@@ -311,6 +311,15 @@ fn box_in_domain(cur: &Cursor, dom: &Domain, lo: Vec2, hi: Vec2) -> Result<(), C
     ))
 }
 
+/// Reads the optional cutoff after `gauss` (radii below f·rlo are redrawn; default 0.1).
+fn gauss_cutoff(cur: &mut Cursor) -> Result<f64, CmdError> {
+    if cur.next_is_number() {
+        cur.nonneg("gauss cutoff", false)
+    } else {
+        Ok(0.1)
+    }
+}
+
 /// Reads `xmin xmax [ymin ymax]` (y bounds repeat x when omitted).
 pub fn read_box(cur: &mut Cursor) -> Result<(Vec2, Vec2), CmdError> {
     let t = cur.peek().map(|t| t.text()).unwrap_or_default();
@@ -424,11 +433,7 @@ fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             "tries" => tries = cur.uint("tries")?,
             "id" => id0 = Some(cur.uint("id")?),
             "gauss" => {
-                radii.gauss = Some(if cur.next_is_number() {
-                    cur.nonneg("gauss cutoff", false)?
-                } else {
-                    0.1
-                })
+                radii.gauss = Some(gauss_cutoff(cur)?);
             }
             _ => range = super::range::parse_for(cur, Target::Ball)?,
         }
@@ -541,11 +546,7 @@ fn distribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
             }
             "radius" => (radii.lo, radii.hi) = read_radius(cur)?,
             "gauss" => {
-                radii.gauss = Some(if cur.next_is_number() {
-                    cur.nonneg("gauss cutoff", false)?
-                } else {
-                    0.1
-                })
+                radii.gauss = Some(gauss_cutoff(cur)?);
             }
             "box" => bx = Some(read_box(cur)?),
             "group" => group = Some(cur.name("group")?),
@@ -574,11 +575,7 @@ fn distribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
                         "radius" => (r.lo, r.hi) = read_radius(cur)?,
                         "volume-fraction" => frac = Some(cur.nonneg("volume-fraction", false)?),
                         "gauss" => {
-                            r.gauss = Some(if cur.next_is_number() {
-                                cur.nonneg("gauss cutoff", false)?
-                            } else {
-                                0.1
-                            })
+                            r.gauss = Some(gauss_cutoff(cur)?);
                         }
                         _ => g = Some(cur.name("group")?),
                     }
