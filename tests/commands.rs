@@ -1377,3 +1377,98 @@ fn generate_gauss_radii() {
         "a radius below the cutoff"
     );
 }
+
+/// `ball distribute` (reference §2): balls are added until their area
+/// (ignoring overlaps) reaches (1 − porosity)·box area, so the total exceeds
+/// the target by less than one ball; with bins, each bin's share follows its
+/// volume fraction within one ball of that bin, and the radii stay in range.
+#[test]
+fn distribute_reaches_the_target_area() {
+    use std::f64::consts::PI;
+    let s = session();
+    run(
+        &s,
+        "model domain extent -1 1\n\
+         ball distribute porosity 0.3 radius 0.02 0.03 box -0.5 0.5",
+    );
+    let w = s.world();
+    let area: f64 = w.balls.radius.iter().map(|r| PI * r * r).sum();
+    let target = 0.7 * 1.0;
+    assert!(
+        area >= target && area - target < PI * 0.03 * 0.03,
+        "area {area}"
+    );
+    assert!(w.balls.radius.iter().all(|&r| (0.02..=0.03).contains(&r)));
+    assert!(w
+        .balls
+        .pos
+        .iter()
+        .all(|p| p.x.abs() <= 0.5 && p.y.abs() <= 0.5));
+    drop(w);
+    let t = session();
+    run(
+        &t,
+        "model domain extent -1 1\n\
+         ball distribute porosity 0.5 box -1 1 number-bins 2 ...\n\
+           bin 1 radius 0.01 0.02 volume-fraction 0.25 group 'fine' ...\n\
+           bin 2 radius 0.04 0.05 volume-fraction 0.75 group 'coarse'",
+    );
+    let w = t.world();
+    let (mut fine, mut coarse) = (0.0, 0.0);
+    for i in 0..w.balls.len() {
+        let a = PI * w.balls.radius[i] * w.balls.radius[i];
+        match w.balls.group_name(i) {
+            "fine" => {
+                assert!((0.01..=0.02).contains(&w.balls.radius[i]));
+                fine += a
+            }
+            "coarse" => {
+                assert!((0.04..=0.05).contains(&w.balls.radius[i]));
+                coarse += a
+            }
+            g => panic!("unexpected group '{g}'"),
+        }
+    }
+    let total = 0.5 * 4.0;
+    assert!(
+        fine >= 0.25 * total && fine - 0.25 * total < PI * 0.02 * 0.02,
+        "fine {fine}"
+    );
+    assert!(
+        coarse >= 0.75 * total && coarse - 0.75 * total < PI * 0.05 * 0.05,
+        "coarse {coarse}"
+    );
+}
+
+/// `ball export` then `ball import` reproduces positions and radii exactly
+/// (shortest round-trip formatting), `#` comments are skipped.
+#[test]
+fn export_import_round_trip() {
+    let dir = temp_dir("io");
+    let f = dir.join("b.xyr");
+    let s = session();
+    run(
+        &s,
+        &format!(
+            "model domain extent -1 1\n\
+             ball generate number 50 radius 0.01 0.03 box -0.9 0.9\n\
+             ball export file '{}'",
+            f.display()
+        ),
+    );
+    let t = session();
+    run(
+        &t,
+        &format!(
+            "model domain extent -1 1\nball import file '{}' group 'imp'",
+            f.display()
+        ),
+    );
+    let (a, b) = (s.world(), t.world());
+    assert_eq!(a.balls.len(), b.balls.len());
+    for i in 0..a.balls.len() {
+        assert_eq!(a.balls.pos[i], b.balls.pos[i]);
+        assert_eq!(a.balls.radius[i], b.balls.radius[i]);
+        assert_eq!(b.balls.group_name(i), "imp");
+    }
+}
