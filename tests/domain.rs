@@ -676,3 +676,73 @@ model cycle 500"
         1e-12,
     );
 }
+
+/// Boundary work (energy partition): a wall moving at speed v pushing a disc
+/// through a linear contact does work ∫F·v dt on it; with no other forces
+/// that equals the disc's kinetic plus strain energy (to the integrator's
+/// O(Δt) error; tolerance 1e-3 at ω·Δt ≈ 0.03).
+#[test]
+fn boundary_work_balances_energy() {
+    let s = session();
+    run(
+        &s,
+        "model domain extent -2 2\n\
+         contact cmat default model linear property kn 1e4\n\
+         wall create vertices -1 -1 -1 1 id 1\n\
+         ball create id 1 radius 0.1 position (-0.8995, 0)\n\
+         ball attribute density 1000\n\
+         wall attribute velocity-x 0.05 range id 1\n\
+         model energy on\n\
+         model mechanical timestep fix 1e-3\n\
+         model cycle 400",
+    );
+    let work = eval_f64(&s, "mech.energy(\"boundary\")");
+    let e = eval_f64(&s, "mech.energy(\"kinetic\") + mech.energy(\"estrain\")");
+    assert!(work > 0.0);
+    assert_close("boundary work vs kinetic + strain", e, work, 1e-3);
+}
+
+/// `model cycle N calm i` zeroes velocities every i cycles, `model calm`
+/// once; `model large-strain off` creates no contacts while cycling.
+#[test]
+fn calm_and_small_strain() {
+    let s = session();
+    run(
+        &s,
+        "model domain extent -1 1\n\
+         model gravity 0 -10\n\
+         ball create id 1 radius 0.1 position (0,0.5)\n\
+         ball attribute density 1000\n\
+         model mechanical timestep fix 1e-3\n\
+         model cycle 10 calm 5",
+    );
+    assert_eq!(
+        eval_f64(&s, "ball.find(1).vel_y"),
+        0.0,
+        "calmed at cycle 10"
+    );
+    run(&s, "model cycle 3");
+    assert!(eval_f64(&s, "ball.find(1).vel_y") < 0.0);
+    run(&s, "model calm");
+    assert_eq!(eval_f64(&s, "ball.find(1).vel_y"), 0.0);
+    // Small strain: a disc moving onto a wall gets no contact while
+    // cycling (gap 0.05 at the start, beyond the search margin 0.02).
+    run(
+        &s,
+        "model gravity 0 0\n\
+         contact cmat default model linear property kn 1e5\n\
+         wall create vertices -1 0.2 1 0.2\n\
+         ball attribute position (0, 0.35) velocity (0, -1)\n\
+         model large-strain off\n\
+         model cycle 70",
+    );
+    assert!(
+        eval_f64(&s, "ball.find(1).pos_y") < 0.3,
+        "the disc reached the wall"
+    );
+    let n_small = s.world().contacts.len();
+    run(&s, "model large-strain on\nmodel cycle 1");
+    let n_large = s.world().contacts.len();
+    assert_eq!(n_small, 0);
+    assert_eq!(n_large, 1);
+}
