@@ -746,3 +746,21 @@ fn calm_and_small_strain() {
     assert_eq!(n_small, 0);
     assert_eq!(n_large, 1);
 }
+
+/// In a periodic domain an annulus range measures through the nearest image
+/// (DESIGN §5: ranges handle periodic domains): a disc just across the
+/// boundary from the centre is inside `annulus center (0.95,0) radius 0 0.2`.
+#[test]
+fn periodic_annulus_range() {
+    let s = session();
+    run(
+        &s,
+        "model domain extent -1 1 -1 1 condition periodic\n\
+         ball create id 1 radius 0.05 position (-0.95, 0)\n\
+         ball create id 2 radius 0.05 position (0.5, 0)\n\
+         ball group 'near' range annulus center (0.95,0) radius 0 0.2",
+    );
+    let w = s.world();
+    assert_eq!(w.balls.group_name(0), "near");
+    assert_eq!(w.balls.group_name(1), "");
+}

@@ -492,7 +492,7 @@ fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         if grid.overlaps(&dom, p, r, rmax) {
             continue;
         }
-        if !range.is_all() && !range.matches_point(p, r) {
+        if !range.is_all() && !range.matches_point(p, r, Some(&dom)) {
             continue;
         }
         grid.insert(p, r);

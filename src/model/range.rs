@@ -75,7 +75,7 @@ impl Range {
             RangeElem::Group { name, slot, .. } => b.in_group(i, name, slot.as_deref()),
             RangeElem::Radius(lo, hi) => b.radius[i] >= *lo && b.radius[i] <= *hi,
             RangeElem::ContactType(_) | RangeElem::ContactModel(_) | RangeElem::Active(_) => true,
-            other => pos_matches(other, b.pos[i]),
+            other => pos_matches(other, b.pos[i], w.domain.as_ref()),
         })
     }
     /// Whether wall `k` matches.
@@ -86,7 +86,7 @@ impl Range {
             RangeElem::Group { name, .. } => &wall.group == name || &wall.name == name,
             RangeElem::Radius(..) => false,
             RangeElem::ContactType(_) | RangeElem::ContactModel(_) | RangeElem::Active(_) => true,
-            other => pos_matches(other, wall.centroid()),
+            other => pos_matches(other, wall.centroid(), w.domain.as_ref()),
         })
     }
     /// Whether contact `c` matches.
@@ -120,15 +120,15 @@ impl Range {
                 .name()
                 .eq_ignore_ascii_case(name),
             RangeElem::Active(a) => ct.active == *a,
-            other => pos_matches(other, ct.point),
+            other => pos_matches(other, ct.point, w.domain.as_ref()),
         })
     }
     /// Whether a candidate disc at `p` with radius `rad` matches (position and
     /// radius elements only; others match), e.g. while generating balls.
-    pub fn matches_point(&self, p: Vec2, rad: f64) -> bool {
+    pub fn matches_point(&self, p: Vec2, rad: f64, dom: Option<&super::domain::Domain>) -> bool {
         self.combine(|e| match e {
             RangeElem::Radius(lo, hi) => rad >= *lo && rad <= *hi,
-            other => pos_matches(other, p),
+            other => pos_matches(other, p, dom),
         })
     }
     /// Whether a contact about to be created (kind, ends, point) matches (CMAT).
@@ -161,12 +161,14 @@ impl Range {
             | RangeElem::Radius(..)
             | RangeElem::ContactModel(_)
             | RangeElem::Active(_) => true,
-            other => pos_matches(other, point),
+            other => pos_matches(other, point, w.domain.as_ref()),
         })
     }
 }
 
-fn pos_matches(e: &RangeElem, p: Vec2) -> bool {
+/// Position elements; an annulus measures distance through the nearest
+/// periodic image when a domain is given.
+fn pos_matches(e: &RangeElem, p: Vec2, dom: Option<&super::domain::Domain>) -> bool {
     match e {
         RangeElem::PositionX(lo, hi) => p.x >= *lo && p.x <= *hi,
         RangeElem::PositionY(lo, hi) => p.y >= *lo && p.y <= *hi,
@@ -174,7 +176,10 @@ fn pos_matches(e: &RangeElem, p: Vec2) -> bool {
             p.x >= a.x.min(b.x) && p.x <= a.x.max(b.x) && p.y >= a.y.min(b.y) && p.y <= a.y.max(b.y)
         }
         RangeElem::Annulus(c, r1, r2) => {
-            let d = (p - *c).length();
+            let d = match dom {
+                Some(dm) => dm.delta(*c, p).length(),
+                None => (p - *c).length(),
+            };
             d >= *r1 && d <= *r2
         }
         _ => true,
