@@ -77,6 +77,8 @@ pub static HELP: &[HelpEntry] = &[
     HelpEntry { path: "fish list", usage: "fish list", text: "Lists callbacks and fish histories." },
     HelpEntry { path: "program load", usage: "program load contactmodelmechanical 'path'", text: "Loads a contact-model plugin (dynamic library). Not available in this version: plugins are a coming issue; the command reports an error." },
     HelpEntry { path: "model configure", usage: "model configure plugins", text: "Accepted for PFC 7 compatibility (PFC needs it before cycling with plugin models); has no effect." },
+    HelpEntry { path: "plot model", usage: "plot model file 'f.png'|'f.svg' [size w h (800 800)] [color group|velocity|displacement|rotation|spin|id|uniform (group)] [contacts force|off] [walls on|off (on)] [window xmin xmax ymin ymax] [range ...]", text: "Draws balls as filled discs coloured by a quantity (with a colour bar naming it and its unit), walls as lines and, with 'contacts force', the force network: segments between centres, width proportional to |F|, dark red in compression, blue in tension. Periodic images are drawn across periodic boundaries. PNG or SVG by the file extension." },
+    HelpEntry { path: "plot contacts", usage: "plot contacts file 'f.png'|'f.svg' [size w h] [color ...] [walls on|off] [window ...] [range ...]", text: "The force network over grey discs (same as plot model ... contacts force color uniform)." },
     HelpEntry { path: "help", usage: "help [command [sub-command]]", text: "Shows help." },
 ];
 

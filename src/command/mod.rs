@@ -20,6 +20,7 @@ pub mod help;
 pub mod history;
 pub mod measure;
 pub mod model;
+pub mod plot;
 pub mod program;
 pub mod range;
 pub mod token;
@@ -138,6 +139,7 @@ pub fn execute(host: &mut dyn Host, line: &str) -> Result<String, CmdError> {
         "history" => history::run(host, &mut cur),
         "fish" => fish::run(host, &mut cur),
         "program" => program::run(host, &mut cur),
+        "plot" => plot::run(host, &mut cur),
         "help" => {
             let mut words = Vec::new();
             while let Some(t) = cur.peek() {
@@ -149,7 +151,11 @@ pub fn execute(host: &mut dyn Host, line: &str) -> Result<String, CmdError> {
             }
             help::help_for(&words).map_err(|e| CmdError::new("help", words.join(" "), e))
         }
-        "clump" | "plot" => Err(CmdError::new(fam, fam, "not available in this version of rpfc (planned: clumps and pictures are separate issues)")),
+        "clump" => Err(CmdError::new(
+            fam,
+            fam,
+            "not available in this version of rpfc (clumps are a coming issue)",
+        )),
         _ => Err(CmdError::new("command", fam, "unknown command")),
     }
 }
@@ -190,6 +196,7 @@ pub fn subcommands(fam: &str) -> &'static [&'static str] {
         "history" => history::SUBS,
         "fish" => fish::SUBS,
         "program" => program::SUBS,
+        "plot" => plot::SUBS,
         _ => &[],
     }
 }

@@ -1,5 +1,6 @@
 //! Files the program writes and reads: model save/restore ([`save`]) and
-//! CSV tables ([`csv`]). Pictures and VTK are later additions here.
+//! CSV tables ([`csv`]), pictures ([`plot`]). VTK is a later addition here.
 
 pub mod csv;
+pub mod plot;
 pub mod save;

@@ -1,0 +1,88 @@
+//! `plot ...` commands: pictures of the model (PNG or SVG by extension).
+//!
+//! A new `plot` sub-command: add its word to `SUBS`, a match arm that
+//! parses the whole line first, the drawing in `output::plot`, and a row in
+//! `help::HELP`.
+
+use super::range::{parse_for, Target};
+use super::{sub, CmdError, Cursor, Host};
+use crate::math::Vec2;
+use crate::model::range::Range;
+use crate::output::plot::{format_of, plot_model, ColorBy, ModelPlot};
+
+/// Sub-commands.
+pub const SUBS: &[&str] = &["model", "contacts"];
+
+/// Runs a `plot` command.
+pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let s = sub(cur, SUBS)?;
+    let mut o = ModelPlot {
+        file: String::new(),
+        size: (800, 800),
+        color: if s == "contacts" {
+            ColorBy::Uniform
+        } else {
+            ColorBy::Group
+        },
+        contacts: s == "contacts",
+        walls: true,
+        range: Range::default(),
+        window: None,
+    };
+    let mut file = None;
+    while let Some(k) = cur.keyword(&[
+        "file", "size", "color", "colour", "contacts", "walls", "window", "range",
+    ])? {
+        match k {
+            "file" => {
+                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+                let f = cur.file_name("file name")?;
+                format_of(&f).map_err(|e| cur.err_word(t, e))?;
+                file = Some(f);
+            }
+            "size" => {
+                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+                let (a, b) = (cur.uint("width")?, cur.uint("height")?);
+                if !(16..=20000).contains(&a) || !(16..=20000).contains(&b) {
+                    return Err(cur.err_word(
+                        t,
+                        "image width and height must be between 16 and 20000 pixels",
+                    ));
+                }
+                o.size = (a as u32, b as u32);
+            }
+            "color" | "colour" => {
+                let q = cur.expect_keyword(ColorBy::NAMES)?;
+                o.color = ColorBy::parse(q).unwrap_or(ColorBy::Uniform);
+            }
+            "contacts" => {
+                o.contacts = !matches!(cur.keyword(&["force", "off", "on"])?, Some("off"));
+            }
+            "walls" => o.walls = cur.boolean("walls")?,
+            "window" => {
+                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+                let (x1, x2) = (cur.number("window xmin")?, cur.number("window xmax")?);
+                let (y1, y2) = (cur.number("window ymin")?, cur.number("window ymax")?);
+                if !(x2 > x1 && y2 > y1 && (x2 - x1).is_finite() && (y2 - y1).is_finite()) {
+                    return Err(cur.err_word(
+                        t,
+                        "window bounds must be xmin xmax ymin ymax with max > min",
+                    ));
+                }
+                o.window = Some((Vec2::new(x1, y1), Vec2::new(x2, y2)));
+            }
+            _ => {
+                o.range = parse_for(cur, Target::Ball)?;
+                break;
+            }
+        }
+    }
+    cur.finish()?;
+    let Some(f) = file else {
+        return Err(cur.err_word("", "missing value: expected file 'name.png' or 'name.svg'"));
+    };
+    o.file = f.clone();
+    let w = host.world();
+    plot_model(&w, &o).map_err(|e| cur.err_word(f.clone(), e))?;
+    Ok(format!("wrote {f}"))
+}

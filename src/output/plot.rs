@@ -1,0 +1,404 @@
+//! Pictures of the model (PNG or SVG by file extension) drawn with plotters,
+//! using an embedded DejaVu Sans font (no system libraries).
+//!
+//! `plot model` draws balls as filled discs (coloured by a quantity, with a
+//! colour bar naming it and its unit), walls as lines and, on request, the
+//! force network (segments between the centres, width ∝ |F|, dark red for
+//! compression, blue for tension). Periodic images of discs that cross a
+//! periodic boundary are drawn on the other side. To add a colouring, add a
+//! [`ColorBy`] variant with its value and unit in [`ColorBy::value`].
+
+use crate::math::Vec2;
+use crate::model::contact::ContactKind;
+use crate::model::range::Range;
+use crate::model::World;
+use plotters::prelude::*;
+use std::sync::Once;
+
+static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+static REGISTER: Once = Once::new();
+
+fn register_font() {
+    REGISTER.call_once(|| {
+        // The embedded font is valid; a failure would only lose the labels.
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    });
+}
+
+/// What colours the balls.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ColorBy {
+    /// One colour.
+    Uniform,
+    /// By group (categorical).
+    Group,
+    /// Speed |v| (m/s).
+    Velocity,
+    /// |displacement| (m).
+    Displacement,
+    /// Rotation (rad).
+    Rotation,
+    /// Spin (rad/s).
+    Spin,
+    /// Id.
+    Id,
+}
+
+impl ColorBy {
+    /// Keyword names, in the order of [`ColorBy::parse`].
+    pub const NAMES: &'static [&'static str] = &[
+        "group",
+        "velocity",
+        "displacement",
+        "rotation",
+        "spin",
+        "id",
+        "uniform",
+    ];
+    /// From a keyword.
+    pub fn parse(s: &str) -> Option<ColorBy> {
+        Some(match s {
+            "group" => ColorBy::Group,
+            "velocity" => ColorBy::Velocity,
+            "displacement" => ColorBy::Displacement,
+            "rotation" => ColorBy::Rotation,
+            "spin" => ColorBy::Spin,
+            "id" => ColorBy::Id,
+            "uniform" => ColorBy::Uniform,
+            _ => return None,
+        })
+    }
+    /// Value of ball `i` and the label of the quantity with its unit.
+    pub fn value(self, w: &World, i: usize) -> (f64, &'static str) {
+        let b = &w.balls;
+        match self {
+            ColorBy::Uniform | ColorBy::Group => (0.0, ""),
+            ColorBy::Velocity => (b.vel[i].length(), "velocity [m/s]"),
+            ColorBy::Displacement => (b.disp[i].length(), "displacement [m]"),
+            ColorBy::Rotation => (b.rotation[i], "rotation [rad]"),
+            ColorBy::Spin => (b.spin[i], "spin [rad/s]"),
+            ColorBy::Id => (b.id[i] as f64, "id"),
+        }
+    }
+}
+
+/// Options of `plot model`.
+#[derive(Clone, Debug)]
+pub struct ModelPlot {
+    /// Output file (.png or .svg).
+    pub file: String,
+    /// Image size in pixels.
+    pub size: (u32, u32),
+    /// Ball colouring.
+    pub color: ColorBy,
+    /// Draw the force network.
+    pub contacts: bool,
+    /// Draw walls.
+    pub walls: bool,
+    /// Balls to draw.
+    pub range: Range,
+    /// Part of the model to show (lower, upper corner); default: everything.
+    pub window: Option<(Vec2, Vec2)>,
+}
+
+/// Image format by file extension.
+pub fn format_of(file: &str) -> Result<&'static str, String> {
+    match std::path::Path::new(file)
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(|e| e.to_ascii_lowercase())
+    {
+        Some(e) if e == "png" => Ok("png"),
+        Some(e) if e == "svg" => Ok("svg"),
+        _ => Err(format!(
+            "'{file}': unknown picture format; use a .png or .svg file name"
+        )),
+    }
+}
+
+/// A colour from a value in [0, 1] (a viridis-like ramp).
+pub fn ramp(t: f64) -> RGBColor {
+    const STOPS: [(f64, f64, f64); 5] = [
+        (68.0, 1.0, 84.0),
+        (59.0, 82.0, 139.0),
+        (33.0, 145.0, 140.0),
+        (94.0, 201.0, 98.0),
+        (253.0, 231.0, 37.0),
+    ];
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    } * 4.0;
+    let k = (t.floor() as usize).min(3);
+    let f = t - k as f64;
+    let (a, b) = (STOPS[k], STOPS[k + 1]);
+    let mix = |x: f64, y: f64| (x + (y - x) * f).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+const PALETTE: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+];
+
+/// Draws the model to the file in the options.
+pub fn plot_model(w: &World, o: &ModelPlot) -> Result<(), String> {
+    let fmt = format_of(&o.file)?;
+    let (wpx, hpx) = o.size;
+    if wpx < 16 || hpx < 16 || wpx > 20000 || hpx > 20000 {
+        return Err(format!(
+            "image size {wpx}x{hpx} must be between 16 and 20000 pixels"
+        ));
+    }
+    if w.balls.is_empty() && w.walls.is_empty() {
+        return Err("nothing to plot: the model has no balls and no walls".into());
+    }
+    if let Some(parent) = std::path::Path::new(&o.file).parent() {
+        if !parent.as_os_str().is_empty() && !parent.is_dir() {
+            return Err(format!(
+                "'{}': the folder {} does not exist",
+                o.file,
+                parent.display()
+            ));
+        }
+    }
+    register_font();
+    let res = if fmt == "png" {
+        let root = BitMapBackend::new(&o.file, (wpx, hpx)).into_drawing_area();
+        draw(w, o, &root)
+    } else {
+        let root = SVGBackend::new(&o.file, (wpx, hpx)).into_drawing_area();
+        draw(w, o, &root)
+    };
+    if res.is_err() {
+        let _ = std::fs::remove_file(&o.file);
+    }
+    res
+}
+
+fn err<E: std::fmt::Debug>(e: E) -> String {
+    format!("drawing failed: {e:?}")
+}
+
+fn draw<DB: DrawingBackend>(
+    w: &World,
+    o: &ModelPlot,
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+) -> Result<(), String> {
+    root.fill(&WHITE).map_err(err)?;
+    let (wpx, hpx) = root.dim_in_pixel();
+    let bar = !matches!(o.color, ColorBy::Uniform | ColorBy::Group);
+    let bar_w = if bar { (wpx / 6).max(60) } else { 0 };
+    let plot_w = wpx.saturating_sub(bar_w) as f64;
+    let plot_h = hpx as f64;
+    // World window: everything (balls, walls) unless given.
+    let sel: Vec<usize> = (0..w.balls.len())
+        .filter(|&i| o.range.matches_ball(w, i))
+        .collect();
+    let (lo, hi) = match o.window {
+        Some(win) => win,
+        None => {
+            let mut lo = Vec2::new(f64::INFINITY, f64::INFINITY);
+            let mut hi = Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
+            for &i in &sel {
+                let (p, r) = (w.balls.pos[i], w.balls.radius[i]);
+                lo = Vec2::new(lo.x.min(p.x - r), lo.y.min(p.y - r));
+                hi = Vec2::new(hi.x.max(p.x + r), hi.y.max(p.y + r));
+            }
+            if o.walls {
+                for wl in &w.walls {
+                    let (a, b) = wl.bbox();
+                    lo = Vec2::new(lo.x.min(a.x), lo.y.min(a.y));
+                    hi = Vec2::new(hi.x.max(b.x), hi.y.max(b.y));
+                }
+            }
+            if !lo.is_finite() || !hi.is_finite() {
+                return Err("nothing to plot in the selected range".into());
+            }
+            let pad = 0.03 * (hi.x - lo.x).max(hi.y - lo.y).max(f64::MIN_POSITIVE);
+            (lo - Vec2::new(pad, pad), hi + Vec2::new(pad, pad))
+        }
+    };
+    let span = hi - lo;
+    if !(span.x > 0.0 && span.y > 0.0) {
+        return Err("the plot window has zero size".into());
+    }
+    // Equal scales in x and y, centred.
+    let scale = (plot_w / span.x).min(plot_h / span.y);
+    let ox = (plot_w - span.x * scale) / 2.0;
+    let oy = (plot_h - span.y * scale) / 2.0;
+    let px = |p: Vec2| -> (i32, i32) {
+        (
+            (ox + (p.x - lo.x) * scale).round() as i32,
+            (plot_h - oy - (p.y - lo.y) * scale).round() as i32,
+        )
+    };
+    // Colour values.
+    let vals: Vec<f64> = sel.iter().map(|&i| o.color.value(w, i).0).collect();
+    let (vmin, vmax) = vals
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    let groups: Vec<String> = {
+        let mut g: Vec<String> = sel
+            .iter()
+            .map(|&i| w.balls.group_name(i).to_string())
+            .collect();
+        g.sort();
+        g.dedup();
+        g
+    };
+    let colour_of = |k: usize| -> RGBColor {
+        let i = sel[k];
+        match o.color {
+            ColorBy::Uniform => RGBColor(170, 170, 170),
+            ColorBy::Group => {
+                let g = w.balls.group_name(i);
+                PALETTE[groups.iter().position(|x| x == g).unwrap_or(0) % PALETTE.len()]
+            }
+            _ => {
+                let t = if vmax > vmin {
+                    (vals[k] - vmin) / (vmax - vmin)
+                } else {
+                    0.5
+                };
+                ramp(t)
+            }
+        }
+    };
+    // Discs, with periodic images across periodic boundaries.
+    let dom = w.domain;
+    for (k, &i) in sel.iter().enumerate() {
+        let (p, r) = (w.balls.pos[i], w.balls.radius[i]);
+        let c = colour_of(k);
+        let mut shifts = vec![Vec2::ZERO];
+        if let Some(d) = &dom {
+            let l = d.size();
+            let sx: &[f64] = if d.periodic(0) && p.x - r < d.lo.x {
+                &[0.0, 1.0]
+            } else if d.periodic(0) && p.x + r > d.hi.x {
+                &[0.0, -1.0]
+            } else {
+                &[0.0]
+            };
+            let sy: &[f64] = if d.periodic(1) && p.y - r < d.lo.y {
+                &[0.0, 1.0]
+            } else if d.periodic(1) && p.y + r > d.hi.y {
+                &[0.0, -1.0]
+            } else {
+                &[0.0]
+            };
+            shifts = sx
+                .iter()
+                .flat_map(|&a| sy.iter().map(move |&b| Vec2::new(a * l.x, b * l.y)))
+                .collect();
+        }
+        let rp = ((r * scale).round() as i32).max(1) as u32;
+        for s in shifts {
+            let q = px(p + s);
+            root.draw(&plotters::element::Circle::new(q, rp, c.filled()))
+                .map_err(err)?;
+            if rp >= 4 {
+                root.draw(&plotters::element::Circle::new(
+                    q,
+                    rp,
+                    RGBColor(60, 60, 60).stroke_width(1),
+                ))
+                .map_err(err)?;
+            }
+        }
+    }
+    if o.walls {
+        for wl in &w.walls {
+            let pts: Vec<(i32, i32)> = wl.vertices.iter().map(|v| px(*v)).collect();
+            root.draw(&PathElement::new(pts, BLACK.stroke_width(2)))
+                .map_err(err)?;
+        }
+    }
+    if o.contacts {
+        let fmax = w
+            .contacts
+            .list
+            .iter()
+            .filter(|c| c.active)
+            .map(|c| c.force.length())
+            .fold(0.0, f64::max);
+        if fmax > 0.0 {
+            let wmax =
+                (0.5 * scale * w.balls.radius.iter().cloned().fold(0.0, f64::max)).clamp(1.0, 12.0);
+            for c in w.contacts.list.iter().filter(|c| c.active) {
+                let f = c.force.length();
+                if f <= 0.0 {
+                    continue;
+                }
+                let p1 = w.balls.pos[c.e1 as usize];
+                let p2 = match c.kind {
+                    ContactKind::BallBall => {
+                        p1 + c.normal
+                            * (w.balls.radius[c.e1 as usize]
+                                + w.balls.radius[c.e2 as usize]
+                                + c.gap)
+                    }
+                    ContactKind::BallFacet => c.point,
+                };
+                let width = ((f / fmax) * wmax).round().max(1.0) as u32;
+                let col = if c.fn_ >= 0.0 {
+                    RGBColor(150, 0, 0)
+                } else {
+                    RGBColor(0, 60, 200)
+                };
+                root.draw(&PathElement::new(
+                    vec![px(p1), px(p2)],
+                    col.stroke_width(width),
+                ))
+                .map_err(err)?;
+            }
+        }
+    }
+    if bar && !sel.is_empty() {
+        let label = o.color.value(w, sel[0]).1;
+        let x0 = plot_w as i32 + (bar_w as i32) / 5;
+        let x1 = x0 + (bar_w as i32) / 4;
+        let (y0, y1) = ((hpx as f64 * 0.15) as i32, (hpx as f64 * 0.85) as i32);
+        let n = (y1 - y0).max(1);
+        for k in 0..n {
+            let t = 1.0 - k as f64 / n as f64;
+            root.draw(&Rectangle::new(
+                [(x0, y0 + k), (x1, y0 + k + 1)],
+                ramp(t).filled(),
+            ))
+            .map_err(err)?;
+        }
+        let fs = ((hpx as f64) / 40.0).clamp(9.0, 28.0) as u32;
+        let style = ("sans-serif", fs).into_font().color(&BLACK);
+        root.draw(&Text::new(
+            format!("{vmax:.3e}"),
+            (x0, y0 - fs as i32 - 2),
+            style.clone(),
+        ))
+        .map_err(err)?;
+        root.draw(&Text::new(
+            format!("{vmin:.3e}"),
+            (x0, y1 + 4),
+            style.clone(),
+        ))
+        .map_err(err)?;
+        root.draw(&Text::new(
+            label.to_string(),
+            (x0 - (bar_w as i32) / 8, y0 - 2 * fs as i32 - 8),
+            style,
+        ))
+        .map_err(err)?;
+    }
+    root.present()
+        .map_err(|e| format!("cannot write the picture: {e:?}"))?;
+    Ok(())
+}
