@@ -116,3 +116,57 @@ fn bad_plot_input_writes_nothing() {
         "a file was written"
     );
 }
+
+/// A periodic hexagonal packing (every disc touches six neighbours along 0°,
+/// 60°, 120°, ...) gives a rose of six equal peaks when the bins are centred
+/// on the lattice directions: with N discs there are 3N contacts, each counted
+/// in both directions, so each of the six bins holds exactly N; with 12 bins
+/// the in-between bins are empty. The picture is written too.
+#[test]
+fn rose_of_a_hexagonal_packing_has_six_equal_peaks() {
+    let dir = temp_dir("pic");
+    let s = session();
+    run(
+        &s,
+        "let r = 0.01;\n\
+         let nx = 8;\n\
+         let ny = 8;\n\
+         model domain extent 0 [nx * 2.0 * r] 0 [ny * sqrt(3.0) * r] condition periodic\n\
+         contact cmat default model linear property kn 1e6\n\
+         for j in 0..ny {\n\
+           for i in 0..nx {\n\
+             let x = (i + 0.5 * (j % 2) + 0.25) * 2.0 * r;\n\
+             let y = (j + 0.5) * sqrt(3.0) * r;\n\
+             ball create radius [r * 1.000001] position [x] [y]\n\
+           }\n\
+         }\n\
+         ball attribute density 1000\n\
+         ball fix velocity spin\n\
+         model cycle 1",
+    );
+    let n = 64.0;
+    let w = s.world();
+    assert_eq!(w.contacts.list.iter().filter(|c| c.active).count(), 3 * 64);
+    let range = rpfc::model::range::Range::default();
+    use rpfc::output::plot::{rose_bins, RoseQuantity};
+    let six = rose_bins(&w, 6, RoseQuantity::Normal, &range);
+    assert_eq!(six, vec![n; 6]);
+    let twelve = rose_bins(&w, 12, RoseQuantity::Normal, &range);
+    for (k, c) in twelve.iter().enumerate() {
+        assert_eq!(*c, if k % 2 == 0 { n } else { 0.0 }, "bin {k}");
+    }
+    let f = rose_bins(&w, 6, RoseQuantity::Force, &range);
+    let fn0 = 1e6 * 0.02 * 1e-6; // kn × overlap (2r·1e-6)
+    assert!(f.iter().all(|v| (v - fn0).abs() < 1e-6 * fn0), "{f:?}");
+    drop(w);
+    let file = dir.join("rose.png");
+    let out = s
+        .command(&format!("plot rose file '{}' bins 6", file.display()))
+        .unwrap();
+    assert!(out.ends_with("bins: 64 64 64 64 64 64"), "{out}");
+    assert_eq!(png_size(&std::fs::read(&file).unwrap()), (600, 600));
+    let e = s
+        .command(&format!("plot rose file '{}' bins 0", file.display()))
+        .unwrap_err();
+    assert_eq!(e.word, "0");
+}

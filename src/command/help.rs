@@ -79,6 +79,7 @@ pub static HELP: &[HelpEntry] = &[
     HelpEntry { path: "model configure", usage: "model configure plugins", text: "Accepted for PFC 7 compatibility (PFC needs it before cycling with plugin models); has no effect." },
     HelpEntry { path: "plot model", usage: "plot model file 'f.png'|'f.svg' [size w h (800 800)] [color group|velocity|displacement|rotation|spin|id|uniform (group)] [contacts force|off] [walls on|off (on)] [window xmin xmax ymin ymax] [range ...]", text: "Draws balls as filled discs coloured by a quantity (with a colour bar naming it and its unit), walls as lines and, with 'contacts force', the force network: segments between centres, width proportional to |F|, dark red in compression, blue in tension. Periodic images are drawn across periodic boundaries. PNG or SVG by the file extension." },
     HelpEntry { path: "plot contacts", usage: "plot contacts file 'f.png'|'f.svg' [size w h] [color ...] [walls on|off] [window ...] [range ...]", text: "The force network over grey discs (same as plot model ... contacts force color uniform)." },
+    HelpEntry { path: "plot rose", usage: "plot rose file 'f.png'|'f.svg' [quantity normal|force (normal)] [bins n (36)] [size w h (600 600)] [range ...]", text: "Polar histogram of the directions of active contact normals, each contact counted in both directions; bin k is centred on k*360/n degrees. quantity force shows the mean normal force per direction. The command prints the bin values." },
     HelpEntry { path: "help", usage: "help [command [sub-command]]", text: "Shows help." },
 ];
 

@@ -8,14 +8,17 @@ use super::range::{parse_for, Target};
 use super::{sub, CmdError, Cursor, Host};
 use crate::math::Vec2;
 use crate::model::range::Range;
-use crate::output::plot::{format_of, plot_model, ColorBy, ModelPlot};
+use crate::output::plot::{format_of, plot_model, plot_rose, ColorBy, ModelPlot, RoseQuantity};
 
 /// Sub-commands.
-pub const SUBS: &[&str] = &["model", "contacts"];
+pub const SUBS: &[&str] = &["model", "contacts", "rose"];
 
 /// Runs a `plot` command.
 pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let s = sub(cur, SUBS)?;
+    if s == "rose" {
+        return rose(host, cur);
+    }
     let mut o = ModelPlot {
         file: String::new(),
         size: (800, 800),
@@ -85,4 +88,60 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let w = host.world();
     plot_model(&w, &o).map_err(|e| cur.err_word(f.clone(), e))?;
     Ok(format!("wrote {f}"))
+}
+
+fn rose(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let mut file = None;
+    let mut size = (600u32, 600u32);
+    let mut bins = 36usize;
+    let mut q = RoseQuantity::Normal;
+    let mut range = Range::default();
+    while let Some(k) = cur.keyword(&["file", "size", "quantity", "bins", "range"])? {
+        match k {
+            "file" => {
+                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+                let f = cur.file_name("file name")?;
+                format_of(&f).map_err(|e| cur.err_word(t, e))?;
+                file = Some(f);
+            }
+            "size" => {
+                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+                let (a, b) = (cur.uint("width")?, cur.uint("height")?);
+                if !(16..=20000).contains(&a) || !(16..=20000).contains(&b) {
+                    return Err(cur.err_word(
+                        t,
+                        "image width and height must be between 16 and 20000 pixels",
+                    ));
+                }
+                size = (a as u32, b as u32);
+            }
+            "quantity" => {
+                q = match cur.expect_keyword(&["normal", "force"])? {
+                    "force" => RoseQuantity::Force,
+                    _ => RoseQuantity::Normal,
+                }
+            }
+            "bins" => {
+                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+                let n = cur.uint("bins")?;
+                if !(1..=3600).contains(&n) {
+                    return Err(cur.err_word(t, "bins must be between 1 and 3600"));
+                }
+                bins = n as usize;
+            }
+            _ => {
+                range = parse_for(cur, Target::Contact)?;
+                break;
+            }
+        }
+    }
+    cur.finish()?;
+    let Some(f) = file else {
+        return Err(cur.err_word("", "missing value: expected file 'name.png' or 'name.svg'"));
+    };
+    let w = host.world();
+    let counts =
+        plot_rose(&w, &f, size, bins, q, &range).map_err(|e| cur.err_word(f.clone(), e))?;
+    let list: Vec<String> = counts.iter().map(|c| format!("{c}")).collect();
+    Ok(format!("wrote {f}; bins: {}", list.join(" ")))
 }

@@ -402,3 +402,142 @@ fn draw<DB: DrawingBackend>(
         .map_err(|e| format!("cannot write the picture: {e:?}"))?;
     Ok(())
 }
+
+/// What a rose diagram counts per direction.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RoseQuantity {
+    /// Number of contact normals.
+    Normal,
+    /// Mean normal force of the contacts in the bin.
+    Force,
+}
+
+/// Rose-diagram bins of the active contacts in `range` (contacts matching it):
+/// bin k is centred on the direction k·360°/n (so [(k − ½)Δ, (k + ½)Δ)), and
+/// each contact counts in both directions of its normal (θ and θ + 180°).
+/// Returns per bin the count, or the mean normal force.
+pub fn rose_bins(w: &World, n: usize, q: RoseQuantity, range: &Range) -> Vec<f64> {
+    let mut count = vec![0.0; n];
+    let mut force = vec![0.0; n];
+    let d = std::f64::consts::TAU / n as f64;
+    for (ci, c) in w.contacts.list.iter().enumerate() {
+        if !c.active || !range.matches_contact(w, ci) {
+            continue;
+        }
+        let th = c.normal.y.atan2(c.normal.x);
+        for t in [th, th + std::f64::consts::PI] {
+            let k = ((t / d + 0.5).floor() as i64).rem_euclid(n as i64) as usize;
+            count[k] += 1.0;
+            force[k] += c.fn_;
+        }
+    }
+    match q {
+        RoseQuantity::Normal => count,
+        RoseQuantity::Force => count
+            .iter()
+            .zip(&force)
+            .map(|(c, f)| if *c > 0.0 { f / c } else { 0.0 })
+            .collect(),
+    }
+}
+
+/// Draws a rose diagram (polar histogram) of [`rose_bins`] to `file`.
+pub fn plot_rose(
+    w: &World,
+    file: &str,
+    size: (u32, u32),
+    n: usize,
+    q: RoseQuantity,
+    range: &Range,
+) -> Result<Vec<f64>, String> {
+    let fmt = format_of(file)?;
+    if w.contacts.list.iter().all(|c| !c.active) {
+        return Err("nothing to plot: the model has no active contacts".into());
+    }
+    if let Some(parent) = std::path::Path::new(file).parent() {
+        if !parent.as_os_str().is_empty() && !parent.is_dir() {
+            return Err(format!(
+                "'{file}': the folder {} does not exist",
+                parent.display()
+            ));
+        }
+    }
+    let bins = rose_bins(w, n, q, range);
+    register_font();
+    let res = if fmt == "png" {
+        let root = BitMapBackend::new(file, size).into_drawing_area();
+        draw_rose(&root, &bins, q)
+    } else {
+        let root = SVGBackend::new(file, size).into_drawing_area();
+        draw_rose(&root, &bins, q)
+    };
+    if res.is_err() {
+        let _ = std::fs::remove_file(file);
+    }
+    res.map(|_| bins)
+}
+
+fn draw_rose<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    bins: &[f64],
+    q: RoseQuantity,
+) -> Result<(), String> {
+    root.fill(&WHITE).map_err(err)?;
+    let (wpx, hpx) = root.dim_in_pixel();
+    let (cx, cy) = (wpx as f64 / 2.0, hpx as f64 / 2.0 + 10.0);
+    let rmax = 0.4 * (wpx.min(hpx) as f64);
+    let vmax = bins.iter().cloned().fold(0.0, f64::max);
+    let n = bins.len();
+    let d = std::f64::consts::TAU / n as f64;
+    let at = |r: f64, t: f64| {
+        (
+            (cx + r * t.cos()).round() as i32,
+            (cy - r * t.sin()).round() as i32,
+        )
+    };
+    for ring in 1..=4 {
+        let r = rmax * ring as f64 / 4.0;
+        let pts: Vec<(i32, i32)> = (0..=72)
+            .map(|k| at(r, k as f64 * std::f64::consts::TAU / 72.0))
+            .collect();
+        root.draw(&PathElement::new(
+            pts,
+            RGBColor(200, 200, 200).stroke_width(1),
+        ))
+        .map_err(err)?;
+    }
+    for (k, &v) in bins.iter().enumerate() {
+        if vmax <= 0.0 || v <= 0.0 {
+            continue;
+        }
+        let r = rmax * v / vmax;
+        let (t0, t1) = ((k as f64 - 0.5) * d, (k as f64 + 0.5) * d);
+        let mut pts = vec![at(0.0, 0.0)];
+        let steps = 8;
+        for s in 0..=steps {
+            pts.push(at(r, t0 + (t1 - t0) * s as f64 / steps as f64));
+        }
+        root.draw(&Polygon::new(pts.clone(), RGBColor(31, 119, 180).filled()))
+            .map_err(err)?;
+        pts.push(at(0.0, 0.0));
+        root.draw(&PathElement::new(
+            pts,
+            RGBColor(20, 60, 110).stroke_width(1),
+        ))
+        .map_err(err)?;
+    }
+    let fs = ((hpx as f64) / 30.0).clamp(9.0, 28.0) as u32;
+    let title = match q {
+        RoseQuantity::Normal => format!("contact normals per direction (max {vmax})"),
+        RoseQuantity::Force => format!("mean normal force per direction [N] (max {vmax:.3e})"),
+    };
+    root.draw(&Text::new(
+        title,
+        (10, 8),
+        ("sans-serif", fs).into_font().color(&BLACK),
+    ))
+    .map_err(err)?;
+    root.present()
+        .map_err(|e| format!("cannot write the picture: {e:?}"))?;
+    Ok(())
+}
