@@ -46,3 +46,5 @@ report("porosity", m.porosity);
 report("coordination", m.coordination);
 report("wall_stress", sigma_wall);
 history export 'ratio' 'bottom_fy' file [out.dir() + "/quickstart_history.csv"]
+plot model file [out.dir() + "/quickstart_forces.png"] size 500 500 contacts force
+plot rose file [out.dir() + "/quickstart_rose.png"] size 400 400 bins 24
