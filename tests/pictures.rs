@@ -170,3 +170,69 @@ fn rose_of_a_hexagonal_packing_has_six_equal_peaks() {
         .unwrap_err();
     assert_eq!(e.word, "0");
 }
+
+/// A contour of a prescribed linear displacement field u_x = a·x + b·y is
+/// linear: with four discs placed symmetrically about each cell centre, the
+/// cell mean equals the field at the centre (to rounding); empty cells are
+/// NaN (blank).
+#[test]
+fn contour_of_a_linear_field_is_linear() {
+    let dir = temp_dir("pic");
+    let s = session();
+    run(
+        &s,
+        "model domain extent -1 6 -1 5\n\
+         let id = 0;\n\
+         for j in 0..3 { for i in 0..4 { for d in [[-0.25, -0.25], [0.25, -0.25], [-0.25, 0.25], [0.25, 0.25]] {\n\
+           let x = i + 0.5 + d[0];\n\
+           let y = j + 0.5 + d[1];\n\
+           id += 1;\n\
+           ball create id [id] radius 0.1 position [x] [y]\n\
+           ball attribute displacement-x [0.3 * x - 0.2 * y] range id [id]\n\
+         } } }\n\
+         ball create id 100 radius 0.1 position (5.5, 4.5)",
+    );
+    let w = s.world();
+    let win = Some((
+        rpfc::math::Vec2::new(0.0, 0.0),
+        rpfc::math::Vec2::new(6.0, 5.0),
+    ));
+    let g = rpfc::output::plot::contour_grid(&w, "displacement-x", 6, 5, win).unwrap();
+    for j in 0..5 {
+        for i in 0..6 {
+            let v = g.values[j * 6 + i];
+            if i < 4 && j < 3 {
+                let exact = 0.3 * (i as f64 + 0.5) - 0.2 * (j as f64 + 0.5);
+                assert!((v - exact).abs() < 1e-12, "cell ({i},{j}): {v} vs {exact}");
+            } else if (i, j) == (5, 4) {
+                assert_eq!(v, 0.0);
+            } else {
+                assert!(v.is_nan(), "cell ({i},{j}) should be empty");
+            }
+        }
+    }
+    drop(w);
+    let f = dir.join("c.png");
+    run(
+        &s,
+        &format!(
+            "plot contour file '{}' quantity displacement-x grid 6 5 window 0 6 0 5",
+            f.display()
+        ),
+    );
+    assert_eq!(png_size(&std::fs::read(&f).unwrap()), (800, 700));
+    let e = s
+        .command(&format!(
+            "plot contour file '{}' quantity mass",
+            f.display()
+        ))
+        .unwrap_err();
+    assert!(e.to_string().contains("unknown keyword"), "{e}");
+    let e = s
+        .command(&format!(
+            "plot contour file '{}' quantity spin grid 0 3",
+            f.display()
+        ))
+        .unwrap_err();
+    assert_eq!(e.word, "0");
+}

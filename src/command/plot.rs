@@ -8,16 +8,22 @@ use super::range::{parse_for, Target};
 use super::{sub, CmdError, Cursor, Host};
 use crate::math::Vec2;
 use crate::model::range::Range;
-use crate::output::plot::{format_of, plot_model, plot_rose, ColorBy, ModelPlot, RoseQuantity};
+use crate::output::plot::{
+    format_of, plot_contour, plot_model, plot_rose, ColorBy, ModelPlot, RoseQuantity,
+    CONTOUR_QUANTITIES,
+};
 
 /// Sub-commands.
-pub const SUBS: &[&str] = &["model", "contacts", "rose"];
+pub const SUBS: &[&str] = &["model", "contacts", "rose", "contour"];
 
 /// Runs a `plot` command.
 pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let s = sub(cur, SUBS)?;
     if s == "rose" {
         return rose(host, cur);
+    }
+    if s == "contour" {
+        return contour(host, cur);
     }
     let mut o = ModelPlot {
         file: String::new(),
@@ -144,4 +150,70 @@ fn rose(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         plot_rose(&w, &f, size, bins, q, &range).map_err(|e| cur.err_word(f.clone(), e))?;
     let list: Vec<String> = counts.iter().map(|c| format!("{c}")).collect();
     Ok(format!("wrote {f}; bins: {}", list.join(" ")))
+}
+
+fn contour(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let mut file = None;
+    let mut size = (800u32, 700u32);
+    let mut q = None;
+    let (mut nx, mut ny) = (20usize, 20usize);
+    let mut window = None;
+    while let Some(k) = cur.keyword(&["file", "size", "quantity", "grid", "window"])? {
+        match k {
+            "file" => {
+                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+                let f = cur.file_name("file name")?;
+                format_of(&f).map_err(|e| cur.err_word(t, e))?;
+                file = Some(f);
+            }
+            "size" => {
+                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+                let (a, b) = (cur.uint("width")?, cur.uint("height")?);
+                if !(16..=20000).contains(&a) || !(16..=20000).contains(&b) {
+                    return Err(cur.err_word(
+                        t,
+                        "image width and height must be between 16 and 20000 pixels",
+                    ));
+                }
+                size = (a as u32, b as u32);
+            }
+            "quantity" => q = Some(cur.expect_keyword(CONTOUR_QUANTITIES)?),
+            "grid" => {
+                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+                let (a, b) = (cur.uint("grid nx")?, cur.uint("grid ny")?);
+                if !(1..=2000).contains(&a) || !(1..=2000).contains(&b) {
+                    return Err(cur.err_word(t, "grid sizes must be between 1 and 2000"));
+                }
+                (nx, ny) = (a as usize, b as usize);
+            }
+            _ => {
+                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+                let (x1, x2) = (cur.number("window xmin")?, cur.number("window xmax")?);
+                let (y1, y2) = (cur.number("window ymin")?, cur.number("window ymax")?);
+                if !(x2 > x1 && y2 > y1 && (x2 - x1).is_finite() && (y2 - y1).is_finite()) {
+                    return Err(cur.err_word(
+                        t,
+                        "window bounds must be xmin xmax ymin ymax with max > min",
+                    ));
+                }
+                window = Some((Vec2::new(x1, y1), Vec2::new(x2, y2)));
+            }
+        }
+    }
+    cur.finish()?;
+    let Some(f) = file else {
+        return Err(cur.err_word("", "missing value: expected file 'name.png' or 'name.svg'"));
+    };
+    let Some(q) = q else {
+        return Err(cur.err_word(
+            "",
+            format!(
+                "missing value: expected quantity {}",
+                CONTOUR_QUANTITIES.join("|")
+            ),
+        ));
+    };
+    let w = host.world();
+    plot_contour(&w, &f, size, q, nx, ny, window).map_err(|e| cur.err_word(f.clone(), e))?;
+    Ok(format!("wrote {f}"))
 }

@@ -541,3 +541,214 @@ fn draw_rose<DB: DrawingBackend>(
         .map_err(|e| format!("cannot write the picture: {e:?}"))?;
     Ok(())
 }
+
+/// Quantities a contour shows (averaged over the balls whose centre is in a cell).
+pub const CONTOUR_QUANTITIES: &[&str] = &[
+    "displacement-x",
+    "displacement-y",
+    "displacement",
+    "rotation",
+    "velocity",
+    "velocity-x",
+    "velocity-y",
+    "spin",
+];
+
+fn contour_value(w: &World, q: &str, i: usize) -> (f64, &'static str) {
+    let b = &w.balls;
+    match q {
+        "displacement-x" => (b.disp[i].x, "displacement-x [m]"),
+        "displacement-y" => (b.disp[i].y, "displacement-y [m]"),
+        "displacement" => (b.disp[i].length(), "displacement [m]"),
+        "rotation" => (b.rotation[i], "rotation [rad]"),
+        "velocity" => (b.vel[i].length(), "velocity [m/s]"),
+        "velocity-x" => (b.vel[i].x, "velocity-x [m/s]"),
+        "velocity-y" => (b.vel[i].y, "velocity-y [m/s]"),
+        _ => (b.spin[i], "spin [rad/s]"),
+    }
+}
+
+/// A binned field: cell (i, j) of an nx × ny grid over [lo, hi] holds the
+/// mean of the quantity over the balls whose centre lies in it (NaN when
+/// empty). Values are stored row by row from the bottom (`j·nx + i`).
+#[derive(Clone, Debug)]
+pub struct Grid {
+    /// Lower corner.
+    pub lo: Vec2,
+    /// Upper corner.
+    pub hi: Vec2,
+    /// Cells in x.
+    pub nx: usize,
+    /// Cells in y.
+    pub ny: usize,
+    /// Cell means.
+    pub values: Vec<f64>,
+    /// Quantity and unit.
+    pub label: &'static str,
+}
+
+/// Bins quantity `q` ([`CONTOUR_QUANTITIES`]) on a grid; the window defaults
+/// to the balls' extent.
+pub fn contour_grid(
+    w: &World,
+    q: &str,
+    nx: usize,
+    ny: usize,
+    window: Option<(Vec2, Vec2)>,
+) -> Result<Grid, String> {
+    if w.balls.is_empty() {
+        return Err("nothing to plot: the model has no balls".into());
+    }
+    let (lo, hi) = window.unwrap_or_else(|| {
+        let b = &w.balls;
+        let mut lo = Vec2::new(f64::INFINITY, f64::INFINITY);
+        let mut hi = Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
+        for i in 0..b.len() {
+            let (p, r) = (b.pos[i], b.radius[i]);
+            lo = Vec2::new(lo.x.min(p.x - r), lo.y.min(p.y - r));
+            hi = Vec2::new(hi.x.max(p.x + r), hi.y.max(p.y + r));
+        }
+        (lo, hi)
+    });
+    let mut sum = vec![0.0; nx * ny];
+    let mut cnt = vec![0usize; nx * ny];
+    let mut label = "";
+    for i in 0..w.balls.len() {
+        let p = w.balls.pos[i];
+        let fx = (p.x - lo.x) / (hi.x - lo.x) * nx as f64;
+        let fy = (p.y - lo.y) / (hi.y - lo.y) * ny as f64;
+        if !(fx >= 0.0 && fy >= 0.0 && fx < nx as f64 && fy < ny as f64) {
+            continue;
+        }
+        let k = fy as usize * nx + fx as usize;
+        let (v, l) = contour_value(w, q, i);
+        label = l;
+        sum[k] += v;
+        cnt[k] += 1;
+    }
+    let values = sum
+        .iter()
+        .zip(&cnt)
+        .map(|(s, &c)| if c > 0 { s / c as f64 } else { f64::NAN })
+        .collect();
+    Ok(Grid {
+        lo,
+        hi,
+        nx,
+        ny,
+        values,
+        label,
+    })
+}
+
+/// Draws a binned field with a colour bar.
+pub fn plot_contour(
+    w: &World,
+    file: &str,
+    size: (u32, u32),
+    q: &str,
+    nx: usize,
+    ny: usize,
+    window: Option<(Vec2, Vec2)>,
+) -> Result<Grid, String> {
+    let fmt = format_of(file)?;
+    if let Some(parent) = std::path::Path::new(file).parent() {
+        if !parent.as_os_str().is_empty() && !parent.is_dir() {
+            return Err(format!(
+                "'{file}': the folder {} does not exist",
+                parent.display()
+            ));
+        }
+    }
+    let g = contour_grid(w, q, nx, ny, window)?;
+    register_font();
+    let res = if fmt == "png" {
+        let root = BitMapBackend::new(file, size).into_drawing_area();
+        draw_grid(&root, &g)
+    } else {
+        let root = SVGBackend::new(file, size).into_drawing_area();
+        draw_grid(&root, &g)
+    };
+    if res.is_err() {
+        let _ = std::fs::remove_file(file);
+    }
+    res.map(|_| g)
+}
+
+fn draw_grid<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    g: &Grid,
+) -> Result<(), String> {
+    root.fill(&WHITE).map_err(err)?;
+    let (wpx, hpx) = root.dim_in_pixel();
+    let bar_w = (wpx / 6).max(60);
+    let plot_w = wpx.saturating_sub(bar_w) as f64;
+    let plot_h = hpx as f64;
+    let span = g.hi - g.lo;
+    let scale = (plot_w / span.x).min(plot_h / span.y);
+    let (ox, oy) = (
+        (plot_w - span.x * scale) / 2.0,
+        (plot_h - span.y * scale) / 2.0,
+    );
+    let (vmin, vmax) = g
+        .values
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    let (cw, ch) = (span.x / g.nx as f64, span.y / g.ny as f64);
+    for j in 0..g.ny {
+        for i in 0..g.nx {
+            let v = g.values[j * g.nx + i];
+            if !v.is_finite() {
+                continue;
+            }
+            let t = if vmax > vmin {
+                (v - vmin) / (vmax - vmin)
+            } else {
+                0.5
+            };
+            let x0 = (ox + i as f64 * cw * scale).round() as i32;
+            let x1 = (ox + (i + 1) as f64 * cw * scale).round() as i32;
+            let y0 = (plot_h - oy - (j + 1) as f64 * ch * scale).round() as i32;
+            let y1 = (plot_h - oy - j as f64 * ch * scale).round() as i32;
+            root.draw(&Rectangle::new([(x0, y0), (x1, y1)], ramp(t).filled()))
+                .map_err(err)?;
+        }
+    }
+    let x0 = plot_w as i32 + (bar_w as i32) / 5;
+    let x1 = x0 + (bar_w as i32) / 4;
+    let (y0, y1) = ((hpx as f64 * 0.15) as i32, (hpx as f64 * 0.85) as i32);
+    let n = (y1 - y0).max(1);
+    for k in 0..n {
+        root.draw(&Rectangle::new(
+            [(x0, y0 + k), (x1, y0 + k + 1)],
+            ramp(1.0 - k as f64 / n as f64).filled(),
+        ))
+        .map_err(err)?;
+    }
+    let fs = ((hpx as f64) / 40.0).clamp(9.0, 28.0) as u32;
+    let style = ("sans-serif", fs).into_font().color(&BLACK);
+    root.draw(&Text::new(
+        format!("{vmax:.3e}"),
+        (x0, y0 - fs as i32 - 2),
+        style.clone(),
+    ))
+    .map_err(err)?;
+    root.draw(&Text::new(
+        format!("{vmin:.3e}"),
+        (x0, y1 + 4),
+        style.clone(),
+    ))
+    .map_err(err)?;
+    root.draw(&Text::new(
+        g.label.to_string(),
+        (x0 - (bar_w as i32) / 8, y0 - 2 * fs as i32 - 8),
+        style,
+    ))
+    .map_err(err)?;
+    root.present()
+        .map_err(|e| format!("cannot write the picture: {e:?}"))?;
+    Ok(())
+}
