@@ -236,3 +236,47 @@ fn contour_of_a_linear_field_is_linear() {
         .unwrap_err();
     assert_eq!(e.word, "0");
 }
+
+/// `plot history` draws histories against the step, the time or another
+/// history; unknown names are refused and nothing is written.
+#[test]
+fn history_plots() {
+    let dir = temp_dir("pic");
+    let s = session();
+    run(
+        &s,
+        "model domain extent -1 1\n\
+         ball create id 1 radius 0.1 position (0,0.5)\n\
+         ball attribute density 1000\n\
+         model gravity 0 -9.81\n\
+         model mechanical timestep fix 1e-3\n\
+         history interval 5\n\
+         ball history name 'y' position-y id 1\n\
+         ball history name 'vy' velocity-y id 1\n\
+         model cycle 200",
+    );
+    let a = dir.join("y.png");
+    let b = dir.join("loop.svg");
+    run(
+        &s,
+        &format!(
+            "plot history 'y' 'vy' file '{}' size 500 300 title 'fall'\n\
+             plot history 'vy' vs 'y' file '{}' xlabel 'y [m]' ylabel 'vy [m/s]'",
+            a.display(),
+            b.display()
+        ),
+    );
+    assert_eq!(png_size(&std::fs::read(&a).unwrap()), (500, 300));
+    let text = std::fs::read_to_string(&b).unwrap();
+    assert!(
+        text.contains("y [m]") && text.contains("vy [m/s]"),
+        "axis labels missing"
+    );
+    assert!(text.contains("<polyline"), "no curve drawn");
+    let bad = dir.join("bad.png");
+    let e = s
+        .command(&format!("plot history 'nope' file '{}'", bad.display()))
+        .unwrap_err();
+    assert_eq!(e.word, "nope");
+    assert!(!bad.exists());
+}

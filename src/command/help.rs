@@ -81,6 +81,7 @@ pub static HELP: &[HelpEntry] = &[
     HelpEntry { path: "plot contacts", usage: "plot contacts file 'f.png'|'f.svg' [size w h] [color ...] [walls on|off] [window ...] [range ...]", text: "The force network over grey discs (same as plot model ... contacts force color uniform)." },
     HelpEntry { path: "plot rose", usage: "plot rose file 'f.png'|'f.svg' [quantity normal|force (normal)] [bins n (36)] [size w h (600 600)] [range ...]", text: "Polar histogram of the directions of active contact normals, each contact counted in both directions; bin k is centred on k*360/n degrees. quantity force shows the mean normal force per direction. The command prints the bin values." },
     HelpEntry { path: "plot contour", usage: "plot contour file 'f.png'|'f.svg' quantity displacement-x|displacement-y|displacement|rotation|velocity|velocity-x|velocity-y|spin [grid nx ny (20 20)] [window xmin xmax ymin ymax] [size w h (800 700)]", text: "A binned field: each grid cell shows the mean of the quantity over the balls whose centre lies in it (empty cells blank), with a colour bar." },
+    HelpEntry { path: "plot history", usage: "plot history name ... [vs step|time|name (step)] file 'f.png'|'f.svg' [title 't'] [xlabel 'x'] [ylabel 'y'] [size w h (800 600)]", text: "Line plot of histories against the step, the time or another history (paired by step), e.g. a stress-strain loop." },
     HelpEntry { path: "help", usage: "help [command [sub-command]]", text: "Shows help." },
 ];
 

@@ -9,12 +9,12 @@ use super::{sub, CmdError, Cursor, Host};
 use crate::math::Vec2;
 use crate::model::range::Range;
 use crate::output::plot::{
-    format_of, plot_contour, plot_model, plot_rose, ColorBy, ModelPlot, RoseQuantity,
-    CONTOUR_QUANTITIES,
+    format_of, plot_contour, plot_model, plot_rose, plot_xy, ColorBy, Curve, ModelPlot,
+    RoseQuantity, CONTOUR_QUANTITIES,
 };
 
 /// Sub-commands.
-pub const SUBS: &[&str] = &["model", "contacts", "rose", "contour"];
+pub const SUBS: &[&str] = &["model", "contacts", "rose", "contour", "history"];
 
 /// Runs a `plot` command.
 pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
@@ -24,6 +24,9 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     }
     if s == "contour" {
         return contour(host, cur);
+    }
+    if s == "history" {
+        return history(host, cur);
     }
     let mut o = ModelPlot {
         file: String::new(),
@@ -215,5 +218,109 @@ fn contour(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     };
     let w = host.world();
     plot_contour(&w, &f, size, q, nx, ny, window).map_err(|e| cur.err_word(f.clone(), e))?;
+    Ok(format!("wrote {f}"))
+}
+
+fn history(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let mut names: Vec<String> = Vec::new();
+    let mut vs = "step".to_string();
+    let mut file = None;
+    let mut size = (800u32, 600u32);
+    let (mut title, mut xlabel, mut ylabel) = (String::new(), None, String::new());
+    while !cur.at_end() {
+        match cur.try_keyword(&["vs", "file", "title", "xlabel", "ylabel", "size"]) {
+            Some("vs") => vs = cur.name("history name, step or time")?,
+            Some("file") => {
+                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+                let f = cur.file_name("file name")?;
+                format_of(&f).map_err(|e| cur.err_word(t, e))?;
+                file = Some(f);
+            }
+            Some("title") => title = cur.name("title")?,
+            Some("xlabel") => xlabel = Some(cur.name("x label")?),
+            Some("ylabel") => ylabel = cur.name("y label")?,
+            Some(_) => {
+                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+                let (a, b) = (cur.uint("width")?, cur.uint("height")?);
+                if !(16..=20000).contains(&a) || !(16..=20000).contains(&b) {
+                    return Err(cur.err_word(
+                        t,
+                        "image width and height must be between 16 and 20000 pixels",
+                    ));
+                }
+                size = (a as u32, b as u32);
+            }
+            None => names.push(cur.name("history name")?),
+        }
+    }
+    let Some(f) = file else {
+        return Err(cur.err_word("", "missing value: expected file 'name.png' or 'name.svg'"));
+    };
+    if names.is_empty() {
+        return Err(cur.err_word(
+            "",
+            "missing value: expected the names of the histories to plot",
+        ));
+    }
+    let w = host.world();
+    let find = |n: &str| {
+        w.histories
+            .find(n)
+            .map(|i| &w.histories.list[i])
+            .ok_or_else(|| {
+                let all: Vec<&str> = w.histories.list.iter().map(|h| h.name.as_str()).collect();
+                cur.err_word(
+                    n.to_string(),
+                    format!("no history of this name (histories: {})", all.join(", ")),
+                )
+            })
+    };
+    let hs = names
+        .iter()
+        .map(|n| find(n))
+        .collect::<Result<Vec<_>, _>>()?;
+    let xh = match vs.as_str() {
+        "step" | "time" => None,
+        n => Some(find(n)?),
+    };
+    let curves: Vec<Curve> = hs
+        .iter()
+        .map(|h| {
+            let points = match (vs.as_str(), xh) {
+                ("time", _) => h
+                    .times
+                    .iter()
+                    .copied()
+                    .zip(h.values.iter().copied())
+                    .collect(),
+                (_, Some(x)) => {
+                    // Pair by step.
+                    let mut k = 0;
+                    let mut pts = Vec::new();
+                    for (s, v) in h.steps.iter().zip(&h.values) {
+                        while k < x.steps.len() && x.steps[k] < *s {
+                            k += 1;
+                        }
+                        if k < x.steps.len() && x.steps[k] == *s {
+                            pts.push((x.values[k], *v));
+                        }
+                    }
+                    pts
+                }
+                _ => h
+                    .steps
+                    .iter()
+                    .map(|s| *s as f64)
+                    .zip(h.values.iter().copied())
+                    .collect(),
+            };
+            Curve {
+                label: h.name.clone(),
+                points,
+            }
+        })
+        .collect();
+    let xl = xlabel.unwrap_or_else(|| vs.clone());
+    plot_xy(&f, size, &curves, &title, &xl, &ylabel).map_err(|e| cur.err_word(f.clone(), e))?;
     Ok(format!("wrote {f}"))
 }

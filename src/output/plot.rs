@@ -752,3 +752,126 @@ fn draw_grid<DB: DrawingBackend>(
         .map_err(|e| format!("cannot write the picture: {e:?}"))?;
     Ok(())
 }
+
+/// One curve of an x–y plot.
+#[derive(Clone, Debug)]
+pub struct Curve {
+    /// Legend label.
+    pub label: String,
+    /// Points.
+    pub points: Vec<(f64, f64)>,
+}
+
+/// An x–y line plot (histories, `plot.xy` data) with axes, labels, legend.
+pub fn plot_xy(
+    file: &str,
+    size: (u32, u32),
+    curves: &[Curve],
+    title: &str,
+    xlabel: &str,
+    ylabel: &str,
+) -> Result<(), String> {
+    let fmt = format_of(file)?;
+    if curves.iter().all(|c| {
+        c.points
+            .iter()
+            .all(|p| !(p.0.is_finite() && p.1.is_finite()))
+    }) {
+        return Err("nothing to plot: the curves have no finite points".into());
+    }
+    if let Some(parent) = std::path::Path::new(file).parent() {
+        if !parent.as_os_str().is_empty() && !parent.is_dir() {
+            return Err(format!(
+                "'{file}': the folder {} does not exist",
+                parent.display()
+            ));
+        }
+    }
+    register_font();
+    let res = if fmt == "png" {
+        let root = BitMapBackend::new(file, size).into_drawing_area();
+        draw_xy(&root, curves, title, xlabel, ylabel)
+    } else {
+        let root = SVGBackend::new(file, size).into_drawing_area();
+        draw_xy(&root, curves, title, xlabel, ylabel)
+    };
+    if res.is_err() {
+        let _ = std::fs::remove_file(file);
+    }
+    res
+}
+
+fn draw_xy<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    curves: &[Curve],
+    title: &str,
+    xlabel: &str,
+    ylabel: &str,
+) -> Result<(), String> {
+    root.fill(&WHITE).map_err(err)?;
+    let finite = curves
+        .iter()
+        .flat_map(|c| c.points.iter())
+        .filter(|p| p.0.is_finite() && p.1.is_finite());
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for p in finite {
+        x0 = x0.min(p.0);
+        x1 = x1.max(p.0);
+        y0 = y0.min(p.1);
+        y1 = y1.max(p.1);
+    }
+    let pad = |a: f64, b: f64| {
+        let d = if b > a {
+            0.05 * (b - a)
+        } else {
+            0.5 * a.abs().max(1.0)
+        };
+        (a - d, b + d)
+    };
+    let ((x0, x1), (y0, y1)) = (pad(x0, x1), pad(y0, y1));
+    let (_, hpx) = root.dim_in_pixel();
+    let fs = ((hpx as f64) / 30.0).clamp(10.0, 28.0) as u32;
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, ("sans-serif", fs))
+        .margin(12)
+        .x_label_area_size(fs * 3)
+        .y_label_area_size(fs * 5)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc(xlabel)
+        .y_desc(ylabel)
+        .label_style(("sans-serif", (fs * 3) / 4))
+        .draw()
+        .map_err(err)?;
+    for (k, c) in curves.iter().enumerate() {
+        let col = PALETTE[k % PALETTE.len()];
+        let pts: Vec<(f64, f64)> = c
+            .points
+            .iter()
+            .copied()
+            .filter(|p| p.0.is_finite() && p.1.is_finite())
+            .collect();
+        chart
+            .draw_series(LineSeries::new(pts, col.stroke_width(2)))
+            .map_err(err)?
+            .label(c.label.clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .label_font(("sans-serif", (fs * 3) / 4))
+        .draw()
+        .map_err(err)?;
+    root.present()
+        .map_err(|e| format!("cannot write the picture: {e:?}"))?;
+    Ok(())
+}
