@@ -280,3 +280,31 @@ fn history_plots() {
     assert_eq!(e.word, "nope");
     assert!(!bad.exists());
 }
+
+/// rhai `plot.xy(xs, ys, options)` draws script-made data (e.g. a closed
+/// form against a simulation), one or several curves; bad options are errors.
+#[test]
+fn rhai_plot_xy() {
+    let dir = temp_dir("pic");
+    let s = session();
+    let f = dir.join("xy.svg");
+    run(
+        &s,
+        &format!(
+            "let xs = []; let a = []; let b = [];\n\
+             for i in 0..50 {{ let t = i * 0.1; xs.push(t); a.push(sin(t)); b.push(cos(t)); }}\n\
+             plot.xy([xs, xs], [a, b], #{{file: \"{}\", title: \"closed form\", xlabel: \"t [s]\", label: [\"sin\", \"cos\"], size: [400, 300]}});",
+            f.display()
+        ),
+    );
+    let text = std::fs::read_to_string(&f).unwrap();
+    assert!(text.contains("width=\"400\"") && text.contains("closed form") && text.contains("cos"));
+    assert!(text.matches("<polyline").count() >= 2, "two curves");
+    for bad in [
+        "plot.xy([1, 2], [1], #{file: \"x.png\"});",
+        "plot.xy([1, 2], [1, 2], #{});",
+        "plot.xy([1, 2], [1, 2], #{file: \"x.bmp\"});",
+    ] {
+        assert!(s.run_source(bad, "t", false).is_err(), "{bad}");
+    }
+}

@@ -20,7 +20,7 @@ type R<T> = Result<T, Box<EvalAltResult>>;
 
 /// Global object names the resolver provides.
 pub const BUILTIN_OBJECTS: &[&str] = &[
-    "mech", "ball", "wall", "contact", "measure", "history", "out", "table",
+    "mech", "ball", "wall", "contact", "measure", "history", "out", "table", "plot",
 ];
 
 /// `mech`: model-level values.
@@ -47,6 +47,9 @@ pub struct OutApi;
 /// `table`: CSV tables.
 #[derive(Clone, Copy)]
 pub struct TableApi;
+/// `plot`: pictures of script-made data (`plot.xy`).
+#[derive(Clone, Copy)]
+pub struct PlotApi;
 
 /// A ball handle.
 #[derive(Clone, Copy, Debug)]
@@ -249,6 +252,7 @@ pub fn build_engine(sh: Arc<Shared>) -> Engine {
                 "history" => Some(Dynamic::from(HistoryApi)),
                 "out" => Some(Dynamic::from(OutApi)),
                 "table" => Some(Dynamic::from(TableApi)),
+                "plot" => Some(Dynamic::from(PlotApi)),
                 _ => None,
             })
         });
@@ -909,6 +913,13 @@ fn register_misc(e: &mut Engine, sh: &Arc<Shared>) {
             Ok(sh.out_dir.display().to_string())
         });
     }
+    e.register_type_with_name::<PlotApi>("PlotApi");
+    e.register_fn(
+        "xy",
+        |_: &mut PlotApi, xs: Array, ys: Array, opts: Map| -> R<String> {
+            plot_xy_script(xs, ys, opts)
+        },
+    );
     e.register_type_with_name::<TableApi>("TableApi");
     {
         let sh = sh.clone();
@@ -944,4 +955,89 @@ fn register_misc(e: &mut Engine, sh: &Arc<Shared>) {
             },
         );
     }
+}
+
+fn num_array(a: &Array, what: &str) -> R<Vec<f64>> {
+    a.iter().map(|v| num(v, what)).collect()
+}
+
+/// `plot.xy(xs, ys, #{file, title, xlabel, ylabel, label, size})`: one curve
+/// from two arrays, or several from arrays of arrays (`label` an array too).
+fn plot_xy_script(xs: Array, ys: Array, opts: Map) -> R<String> {
+    let get_s = |k: &str| opts.get(k).map(|v| v.to_string()).unwrap_or_default();
+    let file = match opts.get("file") {
+        Some(f) => f.to_string(),
+        None => return Err("plot.xy: options need file: \"name.png\" (or .svg)".into()),
+    };
+    let nested = xs.first().is_some_and(|v| v.is_array());
+    let (xss, yss): (Vec<Array>, Vec<Array>) = if nested {
+        let f = |a: Array| -> R<Vec<Array>> {
+            a.into_iter()
+                .map(|v| {
+                    v.try_cast::<Array>()
+                        .ok_or_else(|| "plot.xy: expected arrays of numbers".into())
+                })
+                .collect()
+        };
+        (f(xs)?, f(ys)?)
+    } else {
+        (vec![xs], vec![ys])
+    };
+    if xss.len() != yss.len() {
+        return Err(format!("plot.xy: {} x arrays but {} y arrays", xss.len(), yss.len()).into());
+    }
+    let labels: Vec<String> = match opts.get("label") {
+        Some(l) if l.is_array() => l
+            .clone()
+            .cast::<Array>()
+            .iter()
+            .map(|v| v.to_string())
+            .collect(),
+        Some(l) => vec![l.to_string()],
+        None => Vec::new(),
+    };
+    let mut curves = Vec::new();
+    for (k, (x, y)) in xss.iter().zip(&yss).enumerate() {
+        let (x, y) = (num_array(x, "plot.xy x")?, num_array(y, "plot.xy y")?);
+        if x.len() != y.len() {
+            return Err(format!(
+                "plot.xy: curve {}: {} x values but {} y values",
+                k + 1,
+                x.len(),
+                y.len()
+            )
+            .into());
+        }
+        curves.push(crate::output::plot::Curve {
+            label: labels
+                .get(k)
+                .cloned()
+                .unwrap_or_else(|| format!("{}", k + 1)),
+            points: x.into_iter().zip(y).collect(),
+        });
+    }
+    let size = match opts.get("size") {
+        Some(s) => {
+            let a = s
+                .clone()
+                .try_cast::<Array>()
+                .ok_or("plot.xy: size must be [width, height]")?;
+            let v = num_array(&a, "plot.xy size")?;
+            if v.len() != 2 || !v.iter().all(|x| (16.0..=20000.0).contains(x)) {
+                return Err("plot.xy: size must be [width, height] between 16 and 20000".into());
+            }
+            (v[0] as u32, v[1] as u32)
+        }
+        None => (800, 600),
+    };
+    crate::output::plot::plot_xy(
+        &file,
+        size,
+        &curves,
+        &get_s("title"),
+        &get_s("xlabel"),
+        &get_s("ylabel"),
+    )
+    .map_err(|e| format!("plot.xy: {e}"))?;
+    Ok(file)
 }
