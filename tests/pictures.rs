@@ -308,3 +308,58 @@ fn rhai_plot_xy() {
         assert!(s.run_source(bad, "t", false).is_err(), "{bad}");
     }
 }
+
+/// The values of the DataArray `name` in a .vtp written by rpfc.
+fn vtp_array(text: &str, name: &str) -> Vec<f64> {
+    let key = format!("Name=\"{name}\"");
+    let start = text.find(&key).unwrap_or_else(|| panic!("no array {name}"));
+    let body = &text[start..];
+    let open = body.find('>').unwrap() + 1;
+    let close = body.find("</DataArray>").unwrap();
+    body[open..close]
+        .split_whitespace()
+        .map(|v| v.parse().unwrap())
+        .collect()
+}
+
+/// `model export vtk`: the files parse, hold the right counts and values, and
+/// repeated exports are collected in rpfc.pvd by model time.
+#[test]
+fn vtk_export_counts_and_values() {
+    let dir = temp_dir("vtk");
+    let out = dir.join("run");
+    let s = session();
+    run(&s, SCENE);
+    run(&s, "model gravity 0 -9.81\nmodel cycle 2000");
+    run(&s, &format!("model export vtk '{}'", out.display()));
+    run(
+        &s,
+        &format!("model cycle 10\nmodel export vtk '{}'", out.display()),
+    );
+    let w = s.world();
+    let step = w.step;
+    let balls = std::fs::read_to_string(out.join(format!("balls_{step:08}.vtp"))).unwrap();
+    assert!(balls.contains(&format!("NumberOfPoints=\"{}\"", w.balls.len())));
+    assert_eq!(vtp_array(&balls, "radius"), w.balls.radius);
+    let vel = vtp_array(&balls, "velocity");
+    assert_eq!(vel.len(), 3 * w.balls.len());
+    assert_eq!((vel[0], vel[1]), (w.balls.vel[0].x, w.balls.vel[0].y));
+    let contacts = std::fs::read_to_string(out.join(format!("contacts_{step:08}.vtp"))).unwrap();
+    let active: Vec<_> = w.contacts.list.iter().filter(|c| c.active).collect();
+    assert!(contacts.contains(&format!("NumberOfLines=\"{}\"", active.len())));
+    let fnorm = vtp_array(&contacts, "force_normal");
+    assert_eq!(fnorm, active.iter().map(|c| c.fn_).collect::<Vec<_>>());
+    let walls = std::fs::read_to_string(out.join(format!("walls_{step:08}.vtp"))).unwrap();
+    assert!(walls.contains("NumberOfLines=\"4\""));
+    let pvd = std::fs::read_to_string(out.join("rpfc.pvd")).unwrap();
+    assert_eq!(pvd.matches("<DataSet").count(), 6);
+    assert!(pvd.contains(&format!("timestep=\"{:e}\"", w.time)));
+    drop(w);
+    let e = session()
+        .command(&format!(
+            "model export vtk '{}'",
+            dir.join("empty").display()
+        ))
+        .unwrap_err();
+    assert!(e.expected.contains("nothing to export"), "{e}");
+}

@@ -31,6 +31,7 @@ pub const SUBS: &[&str] = &[
     "energy",
     "history",
     "configure",
+    "export",
 ];
 
 /// Runs a `model` command.
@@ -165,6 +166,15 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                 .add(name, src)
                 .map_err(|e| CmdError::new(cur.cmd.clone(), "", e))?;
             Ok(format!("history '{n}'"))
+        }
+        "export" => {
+            cur.expect_keyword(&["vtk"])?;
+            let dir = cur.file_name("folder name")?;
+            cur.finish()?;
+            let w = host.world();
+            let files = crate::output::vtk::export(&w, &dir)
+                .map_err(|e| CmdError::new(cur.cmd.clone(), dir.clone(), e))?;
+            Ok(format!("wrote {} in {dir}", files.join(", ")))
         }
         "configure" => {
             cur.try_keyword(&["plugins", "plugin"]);

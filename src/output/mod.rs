@@ -4,3 +4,4 @@
 pub mod csv;
 pub mod plot;
 pub mod save;
+pub mod vtk;
