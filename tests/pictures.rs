@@ -211,6 +211,20 @@ fn contour_of_a_linear_field_is_linear() {
             }
         }
     }
+    // Strain of the same field: exx = 0.3, exy = ½(−0.2) = −0.1, eyy = 0.
+    for (q, exact) in [("strain-xx", 0.3), ("strain-xy", -0.1), ("strain-yy", 0.0)] {
+        let g = rpfc::output::plot::contour_grid(&w, q, 6, 5, win).unwrap();
+        for j in 0..3 {
+            for i in 0..4 {
+                let v = g.values[j * 6 + i];
+                assert!((v - exact).abs() < 1e-9, "{q} cell ({i},{j}): {v}");
+            }
+        }
+        assert!(
+            g.values[4 * 6 + 5].is_nan(),
+            "one disc cannot give a gradient"
+        );
+    }
     drop(w);
     let f = dir.join("c.png");
     run(

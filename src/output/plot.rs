@@ -552,6 +552,9 @@ pub const CONTOUR_QUANTITIES: &[&str] = &[
     "velocity-x",
     "velocity-y",
     "spin",
+    "strain-xx",
+    "strain-yy",
+    "strain-xy",
 ];
 
 fn contour_value(w: &World, q: &str, i: usize) -> (f64, &'static str) {
@@ -610,6 +613,9 @@ pub fn contour_grid(
         }
         (lo, hi)
     });
+    if let Some(comp) = q.strip_prefix("strain-") {
+        return strain_grid(w, comp, nx, ny, lo, hi);
+    }
     let mut sum = vec![0.0; nx * ny];
     let mut cnt = vec![0usize; nx * ny];
     let mut label = "";
@@ -874,4 +880,88 @@ fn draw_xy<DB: DrawingBackend>(
     root.present()
         .map_err(|e| format!("cannot write the picture: {e:?}"))?;
     Ok(())
+}
+
+/// Small-strain tensor per cell: the symmetric part of the displacement
+/// gradient fitted by least squares to the displacements of the balls whose
+/// centre lies in the cell (at least 3, not collinear; else NaN).
+fn strain_grid(
+    w: &World,
+    comp: &str,
+    nx: usize,
+    ny: usize,
+    lo: Vec2,
+    hi: Vec2,
+) -> Result<Grid, String> {
+    // Raw moments per cell: n, Σx, Σy, Σu, Σv, Σxx, Σxy, Σyy, Σux, Σuy, Σvx, Σvy.
+    let mut m = vec![[0.0f64; 12]; nx * ny];
+    for i in 0..w.balls.len() {
+        let p = w.balls.pos[i];
+        let fx = (p.x - lo.x) / (hi.x - lo.x) * nx as f64;
+        let fy = (p.y - lo.y) / (hi.y - lo.y) * ny as f64;
+        if !(fx >= 0.0 && fy >= 0.0 && fx < nx as f64 && fy < ny as f64) {
+            continue;
+        }
+        let c = &mut m[fy as usize * nx + fx as usize];
+        let u = w.balls.disp[i];
+        let v = [
+            1.0,
+            p.x,
+            p.y,
+            u.x,
+            u.y,
+            p.x * p.x,
+            p.x * p.y,
+            p.y * p.y,
+            u.x * p.x,
+            u.x * p.y,
+            u.y * p.x,
+            u.y * p.y,
+        ];
+        for (a, b) in c.iter_mut().zip(v) {
+            *a += b;
+        }
+    }
+    let values = m
+        .iter()
+        .map(|c| {
+            let n = c[0];
+            if n < 3.0 {
+                return f64::NAN;
+            }
+            let (mx, my, mu, mv) = (c[1] / n, c[2] / n, c[3] / n, c[4] / n);
+            let axx = c[5] - n * mx * mx;
+            let axy = c[6] - n * mx * my;
+            let ayy = c[7] - n * my * my;
+            let (bxx, bxy) = (c[8] - n * mu * mx, c[9] - n * mu * my);
+            let (byx, byy) = (c[10] - n * mv * mx, c[11] - n * mv * my);
+            let det = axx * ayy - axy * axy;
+            if det.abs() <= 1e-12 * (axx * ayy).abs().max(f64::MIN_POSITIVE) {
+                return f64::NAN;
+            }
+            let (ixx, ixy, iyy) = (ayy / det, -axy / det, axx / det);
+            let gxx = bxx * ixx + bxy * ixy;
+            let gxy = bxx * ixy + bxy * iyy;
+            let gyx = byx * ixx + byy * ixy;
+            let gyy = byx * ixy + byy * iyy;
+            match comp {
+                "xx" => gxx,
+                "yy" => gyy,
+                _ => 0.5 * (gxy + gyx),
+            }
+        })
+        .collect();
+    let label = match comp {
+        "xx" => "strain-xx [-]",
+        "yy" => "strain-yy [-]",
+        _ => "strain-xy [-]",
+    };
+    Ok(Grid {
+        lo,
+        hi,
+        nx,
+        ny,
+        values,
+        label,
+    })
 }
