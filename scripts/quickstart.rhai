@@ -48,3 +48,6 @@ report("wall_stress", sigma_wall);
 history export 'ratio' 'bottom_fy' file [out.dir() + "/quickstart_history.csv"]
 plot model file [out.dir() + "/quickstart_forces.png"] size 500 500 contacts force
 plot rose file [out.dir() + "/quickstart_rose.png"] size 400 400 bins 24
+plot contour file [out.dir() + "/quickstart_contour.png"] quantity displacement-y grid 20 8 size 500 300
+plot history 'bottom_fy' file [out.dir() + "/quickstart_history.png"] size 500 350 title 'settling' ylabel 'bottom wall force-y [N]'
+model export vtk [out.dir() + "/vtk"]

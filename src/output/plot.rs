@@ -393,8 +393,8 @@ fn draw<DB: DrawingBackend>(
         .map_err(err)?;
         root.draw(&Text::new(
             label.to_string(),
-            (x0 - (bar_w as i32) / 8, y0 - 2 * fs as i32 - 8),
-            style,
+            (label_x(plot_w, bar_w, &label, fs), y0 - 2 * fs as i32 - 8),
+            label_style(&label, bar_w, fs),
         ))
         .map_err(err)?;
     }
@@ -750,8 +750,8 @@ fn draw_grid<DB: DrawingBackend>(
     .map_err(err)?;
     root.draw(&Text::new(
         g.label.to_string(),
-        (x0 - (bar_w as i32) / 8, y0 - 2 * fs as i32 - 8),
-        style,
+        (label_x(plot_w, bar_w, &g.label, fs), y0 - 2 * fs as i32 - 8),
+        label_style(&g.label, bar_w, fs),
     ))
     .map_err(err)?;
     root.present()
@@ -964,4 +964,22 @@ fn strain_grid(
         values,
         label,
     })
+}
+
+/// Left edge of a colour-bar label: inside the bar column, moved left into
+/// the picture only as far as a long label needs.
+fn label_x(plot_w: f64, bar_w: u32, label: &str, fs: u32) -> i32 {
+    let width = (label.chars().count() as f64 * 0.55 * label_fs(label, bar_w, fs) as f64) as i32;
+    (plot_w as i32 + bar_w as i32 - width - 4).max(2)
+}
+
+fn label_fs(label: &str, bar_w: u32, fs: u32) -> u32 {
+    let fit = ((2 * bar_w) as f64 / (0.55 * label.chars().count().max(1) as f64)) as u32;
+    fs.min(fit).max(8)
+}
+
+fn label_style(label: &str, bar_w: u32, fs: u32) -> TextStyle<'static> {
+    ("sans-serif", label_fs(label, bar_w, fs))
+        .into_font()
+        .color(&BLACK)
 }
