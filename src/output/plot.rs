@@ -393,8 +393,8 @@ fn draw<DB: DrawingBackend>(
         .map_err(err)?;
         root.draw(&Text::new(
             label.to_string(),
-            (label_x(plot_w, bar_w, &label, fs), y0 - 2 * fs as i32 - 8),
-            label_style(&label, bar_w, fs),
+            (label_x(plot_w, bar_w, label, fs), y0 - 2 * fs as i32 - 8),
+            label_style(label, bar_w, fs),
         ))
         .map_err(err)?;
     }
