@@ -750,8 +750,8 @@ fn draw_grid<DB: DrawingBackend>(
     .map_err(err)?;
     root.draw(&Text::new(
         g.label.to_string(),
-        (label_x(plot_w, bar_w, &g.label, fs), y0 - 2 * fs as i32 - 8),
-        label_style(&g.label, bar_w, fs),
+        (label_x(plot_w, bar_w, g.label, fs), y0 - 2 * fs as i32 - 8),
+        label_style(g.label, bar_w, fs),
     ))
     .map_err(err)?;
     root.present()
