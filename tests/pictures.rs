@@ -377,3 +377,40 @@ fn vtk_export_counts_and_values() {
         .unwrap_err();
     assert!(e.expected.contains("nothing to export"), "{e}");
 }
+
+/// `plot model ... color @f` colours by a rhai function of the ball, with
+/// the function's name on the colour bar; periodic images of discs crossing
+/// a periodic boundary are drawn on the other side.
+#[test]
+fn colour_by_function_and_periodic_images() {
+    let dir = temp_dir("pic");
+    let s = session();
+    let f = dir.join("f.svg");
+    run(
+        &s,
+        &format!(
+            "model domain extent -1 1 -1 1 condition periodic\n\
+             ball create id 1 radius 0.2 position (-0.95, 0)\n\
+             ball create id 2 radius 0.2 position (0.3, 0.3)\n\
+             fn height(b) {{ b.pos_y * 10.0 }}\n\
+             plot model file '{}' color @height window -1 1 -1 1",
+            f.display()
+        ),
+    );
+    let text = std::fs::read_to_string(&f).unwrap();
+    assert!(text.contains("\n@height\n"), "colour bar label");
+    assert!(
+        text.contains("3.000e0") && text.contains("0.000e0"),
+        "range of height values"
+    );
+    // Ball 1 (x = -0.95, r = 0.2) crosses x = -1: drawn twice; ball 2 once.
+    assert_eq!(
+        text.matches("<circle").count(),
+        3 * 2,
+        "discs with outlines"
+    );
+    let e = s
+        .command(&format!("plot model file '{}' color @nope", f.display()))
+        .unwrap_err();
+    assert_eq!(e.word, "@nope");
+}

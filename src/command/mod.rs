@@ -63,6 +63,12 @@ pub trait Host {
     fn plugins(&self) -> Vec<String> {
         Vec::new()
     }
+    /// Calls a function with a ball handle and returns a number (`plot ... color @f`).
+    fn fish_ball_number(&mut self, func: &str, _ball_id: u64) -> Result<f64, String> {
+        Err(format!(
+            "@{func}: functions of a ball need the script engine"
+        ))
+    }
 }
 
 /// Top-level command words (DESIGN §3), including PFC 5 spellings.

@@ -40,7 +40,9 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         walls: true,
         range: Range::default(),
         window: None,
+        values: None,
     };
+    let mut color_fn: Option<String> = None;
     let mut file = None;
     while let Some(k) = cur.keyword(&[
         "file", "size", "color", "colour", "contacts", "walls", "window", "range",
@@ -64,8 +66,19 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                 o.size = (a as u32, b as u32);
             }
             "color" | "colour" => {
-                let q = cur.expect_keyword(ColorBy::NAMES)?;
-                o.color = ColorBy::parse(q).unwrap_or(ColorBy::Uniform);
+                if let Some(super::token::Tok::At(_)) = cur.peek() {
+                    let f = cur.func("colour function")?;
+                    if !host.fish_exists(&f) {
+                        return Err(cur.err_word(
+                            format!("@{f}"),
+                            "no rhai function of that name is defined",
+                        ));
+                    }
+                    color_fn = Some(f);
+                } else {
+                    let q = cur.expect_keyword(ColorBy::NAMES)?;
+                    o.color = ColorBy::parse(q).unwrap_or(ColorBy::Uniform);
+                }
             }
             "contacts" => {
                 o.contacts = !matches!(cur.keyword(&["force", "off", "on"])?, Some("off"));
@@ -94,6 +107,18 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         return Err(cur.err_word("", "missing value: expected file 'name.png' or 'name.svg'"));
     };
     o.file = f.clone();
+    if let Some(func) = color_fn {
+        // Evaluated before the model is locked for drawing (the function reads it).
+        let ids: Vec<u64> = host.world().balls.id.clone();
+        let mut vals = Vec::with_capacity(ids.len());
+        for id in ids {
+            vals.push(
+                host.fish_ball_number(&func, id)
+                    .map_err(|e| cur.err_word(format!("@{func}"), e))?,
+            );
+        }
+        o.values = Some((vals, format!("@{func}")));
+    }
     let w = host.world();
     plot_model(&w, &o).map_err(|e| cur.err_word(f.clone(), e))?;
     Ok(format!("wrote {f}"))

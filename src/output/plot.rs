@@ -91,6 +91,9 @@ pub struct ModelPlot {
     pub size: (u32, u32),
     /// Ball colouring.
     pub color: ColorBy,
+    /// Values per ball (storage order) from a rhai function (`color @f`),
+    /// used instead of `color` when given, with this label.
+    pub values: Option<(Vec<f64>, String)>,
     /// Draw the force network.
     pub contacts: bool,
     /// Draw walls.
@@ -194,7 +197,7 @@ fn draw<DB: DrawingBackend>(
 ) -> Result<(), String> {
     root.fill(&WHITE).map_err(err)?;
     let (wpx, hpx) = root.dim_in_pixel();
-    let bar = !matches!(o.color, ColorBy::Uniform | ColorBy::Group);
+    let bar = o.values.is_some() || !matches!(o.color, ColorBy::Uniform | ColorBy::Group);
     let bar_w = if bar { (wpx / 6).max(60) } else { 0 };
     let plot_w = wpx.saturating_sub(bar_w) as f64;
     let plot_h = hpx as f64;
@@ -241,7 +244,13 @@ fn draw<DB: DrawingBackend>(
         )
     };
     // Colour values.
-    let vals: Vec<f64> = sel.iter().map(|&i| o.color.value(w, i).0).collect();
+    let vals: Vec<f64> = match &o.values {
+        Some((v, _)) => sel
+            .iter()
+            .map(|&i| v.get(i).copied().unwrap_or(f64::NAN))
+            .collect(),
+        None => sel.iter().map(|&i| o.color.value(w, i).0).collect(),
+    };
     let (vmin, vmax) = vals
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
@@ -258,6 +267,14 @@ fn draw<DB: DrawingBackend>(
     };
     let colour_of = |k: usize| -> RGBColor {
         let i = sel[k];
+        if o.values.is_some() {
+            let t = if vmax > vmin {
+                (vals[k] - vmin) / (vmax - vmin)
+            } else {
+                0.5
+            };
+            return ramp(t);
+        }
         match o.color {
             ColorBy::Uniform => RGBColor(170, 170, 170),
             ColorBy::Group => {
@@ -364,7 +381,10 @@ fn draw<DB: DrawingBackend>(
         }
     }
     if bar && !sel.is_empty() {
-        let label = o.color.value(w, sel[0]).1;
+        let label = match &o.values {
+            Some((_, l)) => l.as_str(),
+            None => o.color.value(w, sel[0]).1,
+        };
         let x0 = plot_w as i32 + (bar_w as i32) / 5;
         let x1 = x0 + (bar_w as i32) / 4;
         let (y0, y1) = ((hpx as f64 * 0.15) as i32, (hpx as f64 * 0.85) as i32);

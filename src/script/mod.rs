@@ -426,6 +426,16 @@ impl Host for CmdHost<'_> {
     fn call_point(&mut self, func: &str) -> Result<(), String> {
         call_fn(self.engine, self.shared, func, vec![]).map(|_| ())
     }
+    fn fish_ball_number(&mut self, func: &str, ball_id: u64) -> Result<f64, String> {
+        let v = call_fn(
+            self.engine,
+            self.shared,
+            func,
+            vec![Dynamic::from(api::BallRef { id: ball_id })],
+        )?;
+        api::to_f64(&v)
+            .ok_or_else(|| format!("@{func} returned {} ({}), not a number", v, v.type_name()))
+    }
     fn call_event(
         &mut self,
         func: &str,

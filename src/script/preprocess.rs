@@ -7,7 +7,7 @@
 //!   ``__cmd(`...`);`` with the PFC comment removed, `[expr]` turned into
 //!   rhai interpolation `${expr}` and `@name` into the value of the variable
 //!   or zero-argument function `name` — except where the command takes a
-//!   function (`fish callback`, `fish history`, `fish-halt`), where `@f`
+//!   function (`fish callback`, `fish history`, `fish-halt`, `plot ... color`), where `@f`
 //!   stays as the function's name.
 //! - A line ending in `...` continues on the next (the joined line is emitted
 //!   in place of the first, blank lines for the rest).
@@ -84,6 +84,7 @@ fn keeps_function_names(words: &[String], i: usize) -> bool {
     let w = |k: usize| words.get(k).map(|s| s.as_str()).unwrap_or("");
     (w(0) == "fish" && (w(1).starts_with("cal") || w(1).starts_with("his")))
         || (i > 0 && matches!(w(i - 1), "fish-halt" | "fishhalt" | "fish"))
+        || (w(0) == "plot" && i > 0 && matches!(w(i - 1), "color" | "colour"))
 }
 
 /// Converts one command line (without the PFC comment) to a `__cmd` call.
