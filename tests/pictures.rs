@@ -414,3 +414,13 @@ fn colour_by_function_and_periodic_images() {
         .unwrap_err();
     assert_eq!(e.word, "@nope");
 }
+
+/// `model export vtk 'dir' index` numbers the files by the given index.
+#[test]
+fn vtk_export_with_index() {
+    let dir = temp_dir("vtk");
+    let s = session();
+    run(&s, SCENE);
+    run(&s, &format!("model export vtk '{}' 7", dir.display()));
+    assert!(dir.join("balls_00000007.vtp").exists() && dir.join("walls_00000007.vtp").exists());
+}

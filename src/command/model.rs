@@ -170,9 +170,14 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         "export" => {
             cur.expect_keyword(&["vtk"])?;
             let dir = cur.file_name("folder name")?;
+            let index = if cur.next_is_number() {
+                Some(cur.uint("file index")?)
+            } else {
+                None
+            };
             cur.finish()?;
             let w = host.world();
-            let files = crate::output::vtk::export(&w, &dir)
+            let files = crate::output::vtk::export(&w, &dir, index)
                 .map_err(|e| CmdError::new(cur.cmd.clone(), dir.clone(), e))?;
             Ok(format!("wrote {} in {dir}", files.join(", ")))
         }

@@ -171,15 +171,16 @@ pub fn write_walls(w: &World) -> String {
     s
 }
 
-/// Writes one export into `dir` (created if needed) and updates `rpfc.pvd`.
+/// Writes one export into `dir` (created if needed) and updates `rpfc.pvd`;
+/// files are numbered by `index`, or by the model step when `None`.
 /// Returns the names of the files written.
-pub fn export(w: &World, dir: &str) -> Result<Vec<String>, String> {
+pub fn export(w: &World, dir: &str, index: Option<u64>) -> Result<Vec<String>, String> {
     if w.balls.is_empty() && w.walls.is_empty() {
         return Err("nothing to export: the model has no balls and no walls".into());
     }
     let d = Path::new(dir);
     std::fs::create_dir_all(d).map_err(|e| format!("cannot create the folder {dir}: {e}"))?;
-    let step = w.step;
+    let step = index.unwrap_or(w.step);
     let parts = [
         ("balls", write_balls(w)),
         ("contacts", write_contacts(w)),
