@@ -25,6 +25,26 @@ fn register_font() {
     });
 }
 
+/// Draws with the PNG or SVG backend chosen by the file's extension
+/// (checked by [`format_of`] first) and removes a partly written file on
+/// error.
+macro_rules! render {
+    ($file:expr, $size:expr, |$root:ident| $body:expr) => {{
+        register_font();
+        let res = if format_of($file)? == "png" {
+            let $root = BitMapBackend::new($file, $size).into_drawing_area();
+            $body
+        } else {
+            let $root = SVGBackend::new($file, $size).into_drawing_area();
+            $body
+        };
+        if res.is_err() {
+            let _ = std::fs::remove_file($file);
+        }
+        res
+    }};
+}
+
 /// What colours the balls.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ColorBy {
@@ -153,7 +173,7 @@ const PALETTE: [RGBColor; 8] = [
 
 /// Draws the model to the file in the options.
 pub fn plot_model(w: &World, o: &ModelPlot) -> Result<(), String> {
-    let fmt = format_of(&o.file)?;
+    format_of(&o.file)?;
     let (wpx, hpx) = o.size;
     if wpx < 16 || hpx < 16 || wpx > 20000 || hpx > 20000 {
         return Err(format!(
@@ -163,27 +183,20 @@ pub fn plot_model(w: &World, o: &ModelPlot) -> Result<(), String> {
     if w.balls.is_empty() && w.walls.is_empty() {
         return Err("nothing to plot: the model has no balls and no walls".into());
     }
-    if let Some(parent) = std::path::Path::new(&o.file).parent() {
-        if !parent.as_os_str().is_empty() && !parent.is_dir() {
-            return Err(format!(
-                "'{}': the folder {} does not exist",
-                o.file,
-                parent.display()
-            ));
-        }
-    }
-    register_font();
-    let res = if fmt == "png" {
-        let root = BitMapBackend::new(&o.file, (wpx, hpx)).into_drawing_area();
-        draw(w, o, &root)
-    } else {
-        let root = SVGBackend::new(&o.file, (wpx, hpx)).into_drawing_area();
-        draw(w, o, &root)
-    };
-    if res.is_err() {
-        let _ = std::fs::remove_file(&o.file);
-    }
+    check_folder(&o.file)?;
+    let res = render!(&o.file, (wpx, hpx), |root| draw(w, o, &root));
     res
+}
+
+/// Errors unless the folder of `file` exists (nothing is created).
+fn check_folder(file: &str) -> Result<(), String> {
+    match std::path::Path::new(file).parent() {
+        Some(parent) if !parent.as_os_str().is_empty() && !parent.is_dir() => Err(format!(
+            "'{file}': the folder {} does not exist",
+            parent.display()
+        )),
+        _ => Ok(()),
+    }
 }
 
 fn err<E: std::fmt::Debug>(e: E) -> String {
@@ -385,38 +398,7 @@ fn draw<DB: DrawingBackend>(
             Some((_, l)) => l.as_str(),
             None => o.color.value(w, sel[0]).1,
         };
-        let x0 = plot_w as i32 + (bar_w as i32) / 5;
-        let x1 = x0 + (bar_w as i32) / 4;
-        let (y0, y1) = ((hpx as f64 * 0.15) as i32, (hpx as f64 * 0.85) as i32);
-        let n = (y1 - y0).max(1);
-        for k in 0..n {
-            let t = 1.0 - k as f64 / n as f64;
-            root.draw(&Rectangle::new(
-                [(x0, y0 + k), (x1, y0 + k + 1)],
-                ramp(t).filled(),
-            ))
-            .map_err(err)?;
-        }
-        let fs = ((hpx as f64) / 40.0).clamp(9.0, 28.0) as u32;
-        let style = ("sans-serif", fs).into_font().color(&BLACK);
-        root.draw(&Text::new(
-            format!("{vmax:.3e}"),
-            (x0, y0 - fs as i32 - 2),
-            style.clone(),
-        ))
-        .map_err(err)?;
-        root.draw(&Text::new(
-            format!("{vmin:.3e}"),
-            (x0, y1 + 4),
-            style.clone(),
-        ))
-        .map_err(err)?;
-        root.draw(&Text::new(
-            label.to_string(),
-            (label_x(plot_w, bar_w, label, fs), y0 - 2 * fs as i32 - 8),
-            label_style(label, bar_w, fs),
-        ))
-        .map_err(err)?;
+        colour_bar(root, plot_w, bar_w, hpx, vmin, vmax, label)?;
     }
     root.present()
         .map_err(|e| format!("cannot write the picture: {e:?}"))?;
@@ -470,30 +452,13 @@ pub fn plot_rose(
     q: RoseQuantity,
     range: &Range,
 ) -> Result<Vec<f64>, String> {
-    let fmt = format_of(file)?;
+    format_of(file)?;
     if w.contacts.list.iter().all(|c| !c.active) {
         return Err("nothing to plot: the model has no active contacts".into());
     }
-    if let Some(parent) = std::path::Path::new(file).parent() {
-        if !parent.as_os_str().is_empty() && !parent.is_dir() {
-            return Err(format!(
-                "'{file}': the folder {} does not exist",
-                parent.display()
-            ));
-        }
-    }
+    check_folder(file)?;
     let bins = rose_bins(w, n, q, range);
-    register_font();
-    let res = if fmt == "png" {
-        let root = BitMapBackend::new(file, size).into_drawing_area();
-        draw_rose(&root, &bins, q)
-    } else {
-        let root = SVGBackend::new(file, size).into_drawing_area();
-        draw_rose(&root, &bins, q)
-    };
-    if res.is_err() {
-        let _ = std::fs::remove_file(file);
-    }
+    let res = render!(file, size, |root| draw_rose(&root, &bins, q));
     res.map(|_| bins)
 }
 
@@ -677,27 +642,10 @@ pub fn plot_contour(
     ny: usize,
     window: Option<(Vec2, Vec2)>,
 ) -> Result<Grid, String> {
-    let fmt = format_of(file)?;
-    if let Some(parent) = std::path::Path::new(file).parent() {
-        if !parent.as_os_str().is_empty() && !parent.is_dir() {
-            return Err(format!(
-                "'{file}': the folder {} does not exist",
-                parent.display()
-            ));
-        }
-    }
+    format_of(file)?;
+    check_folder(file)?;
     let g = contour_grid(w, q, nx, ny, window)?;
-    register_font();
-    let res = if fmt == "png" {
-        let root = BitMapBackend::new(file, size).into_drawing_area();
-        draw_grid(&root, &g)
-    } else {
-        let root = SVGBackend::new(file, size).into_drawing_area();
-        draw_grid(&root, &g)
-    };
-    if res.is_err() {
-        let _ = std::fs::remove_file(file);
-    }
+    let res = render!(file, size, |root| draw_grid(&root, &g));
     res.map(|_| g)
 }
 
@@ -743,37 +691,7 @@ fn draw_grid<DB: DrawingBackend>(
                 .map_err(err)?;
         }
     }
-    let x0 = plot_w as i32 + (bar_w as i32) / 5;
-    let x1 = x0 + (bar_w as i32) / 4;
-    let (y0, y1) = ((hpx as f64 * 0.15) as i32, (hpx as f64 * 0.85) as i32);
-    let n = (y1 - y0).max(1);
-    for k in 0..n {
-        root.draw(&Rectangle::new(
-            [(x0, y0 + k), (x1, y0 + k + 1)],
-            ramp(1.0 - k as f64 / n as f64).filled(),
-        ))
-        .map_err(err)?;
-    }
-    let fs = ((hpx as f64) / 40.0).clamp(9.0, 28.0) as u32;
-    let style = ("sans-serif", fs).into_font().color(&BLACK);
-    root.draw(&Text::new(
-        format!("{vmax:.3e}"),
-        (x0, y0 - fs as i32 - 2),
-        style.clone(),
-    ))
-    .map_err(err)?;
-    root.draw(&Text::new(
-        format!("{vmin:.3e}"),
-        (x0, y1 + 4),
-        style.clone(),
-    ))
-    .map_err(err)?;
-    root.draw(&Text::new(
-        g.label.to_string(),
-        (label_x(plot_w, bar_w, g.label, fs), y0 - 2 * fs as i32 - 8),
-        label_style(g.label, bar_w, fs),
-    ))
-    .map_err(err)?;
+    colour_bar(root, plot_w, bar_w, hpx, vmin, vmax, g.label)?;
     root.present()
         .map_err(|e| format!("cannot write the picture: {e:?}"))?;
     Ok(())
@@ -797,7 +715,7 @@ pub fn plot_xy(
     xlabel: &str,
     ylabel: &str,
 ) -> Result<(), String> {
-    let fmt = format_of(file)?;
+    format_of(file)?;
     if curves.iter().all(|c| {
         c.points
             .iter()
@@ -805,25 +723,10 @@ pub fn plot_xy(
     }) {
         return Err("nothing to plot: the curves have no finite points".into());
     }
-    if let Some(parent) = std::path::Path::new(file).parent() {
-        if !parent.as_os_str().is_empty() && !parent.is_dir() {
-            return Err(format!(
-                "'{file}': the folder {} does not exist",
-                parent.display()
-            ));
-        }
-    }
-    register_font();
-    let res = if fmt == "png" {
-        let root = BitMapBackend::new(file, size).into_drawing_area();
-        draw_xy(&root, curves, title, xlabel, ylabel)
-    } else {
-        let root = SVGBackend::new(file, size).into_drawing_area();
-        draw_xy(&root, curves, title, xlabel, ylabel)
-    };
-    if res.is_err() {
-        let _ = std::fs::remove_file(file);
-    }
+    check_folder(file)?;
+    let res = render!(file, size, |root| draw_xy(
+        &root, curves, title, xlabel, ylabel
+    ));
     res
 }
 
@@ -1002,4 +905,47 @@ fn label_style(label: &str, bar_w: u32, fs: u32) -> TextStyle<'static> {
     ("sans-serif", label_fs(label, bar_w, fs))
         .into_font()
         .color(&BLACK)
+}
+
+/// A vertical colour bar right of the plot: the ramp from `vmin` (bottom) to
+/// `vmax` (top), both values, and the quantity's label above it.
+#[allow(clippy::too_many_arguments)]
+fn colour_bar<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    plot_w: f64,
+    bar_w: u32,
+    hpx: u32,
+    vmin: f64,
+    vmax: f64,
+    label: &str,
+) -> Result<(), String> {
+    let x0 = plot_w as i32 + (bar_w as i32) / 5;
+    let x1 = x0 + (bar_w as i32) / 4;
+    let (y0, y1) = ((hpx as f64 * 0.15) as i32, (hpx as f64 * 0.85) as i32);
+    let n = (y1 - y0).max(1);
+    for k in 0..n {
+        let t = 1.0 - k as f64 / n as f64;
+        root.draw(&Rectangle::new(
+            [(x0, y0 + k), (x1, y0 + k + 1)],
+            ramp(t).filled(),
+        ))
+        .map_err(err)?;
+    }
+    let fs = ((hpx as f64) / 40.0).clamp(9.0, 28.0) as u32;
+    let style = ("sans-serif", fs).into_font().color(&BLACK);
+    root.draw(&Text::new(
+        format!("{vmax:.3e}"),
+        (x0, y0 - fs as i32 - 2),
+        style.clone(),
+    ))
+    .map_err(err)?;
+    root.draw(&Text::new(format!("{vmin:.3e}"), (x0, y1 + 4), style))
+        .map_err(err)?;
+    root.draw(&Text::new(
+        label.to_string(),
+        (label_x(plot_w, bar_w, label, fs), y0 - 2 * fs as i32 - 8),
+        label_style(label, bar_w, fs),
+    ))
+    .map_err(err)?;
+    Ok(())
 }
