@@ -48,23 +48,8 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         "file", "size", "color", "colour", "contacts", "walls", "window", "range",
     ])? {
         match k {
-            "file" => {
-                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
-                let f = cur.file_name("file name")?;
-                format_of(&f).map_err(|e| cur.err_word(t, e))?;
-                file = Some(f);
-            }
-            "size" => {
-                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
-                let (a, b) = (cur.uint("width")?, cur.uint("height")?);
-                if !(16..=20000).contains(&a) || !(16..=20000).contains(&b) {
-                    return Err(cur.err_word(
-                        t,
-                        "image width and height must be between 16 and 20000 pixels",
-                    ));
-                }
-                o.size = (a as u32, b as u32);
-            }
+            "file" => file = Some(picture_file(cur)?),
+            "size" => o.size = picture_size(cur)?,
             "color" | "colour" => {
                 if let Some(super::token::Tok::At(_)) = cur.peek() {
                     let f = cur.func("colour function")?;
@@ -84,18 +69,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                 o.contacts = !matches!(cur.keyword(&["force", "off", "on"])?, Some("off"));
             }
             "walls" => o.walls = cur.boolean("walls")?,
-            "window" => {
-                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
-                let (x1, x2) = (cur.number("window xmin")?, cur.number("window xmax")?);
-                let (y1, y2) = (cur.number("window ymin")?, cur.number("window ymax")?);
-                if !(x2 > x1 && y2 > y1 && (x2 - x1).is_finite() && (y2 - y1).is_finite()) {
-                    return Err(cur.err_word(
-                        t,
-                        "window bounds must be xmin xmax ymin ymax with max > min",
-                    ));
-                }
-                o.window = Some((Vec2::new(x1, y1), Vec2::new(x2, y2)));
-            }
+            "window" => o.window = Some(picture_window(cur)?),
             _ => {
                 o.range = parse_for(cur, Target::Ball)?;
                 break;
@@ -132,23 +106,8 @@ fn rose(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let mut range = Range::default();
     while let Some(k) = cur.keyword(&["file", "size", "quantity", "bins", "range"])? {
         match k {
-            "file" => {
-                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
-                let f = cur.file_name("file name")?;
-                format_of(&f).map_err(|e| cur.err_word(t, e))?;
-                file = Some(f);
-            }
-            "size" => {
-                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
-                let (a, b) = (cur.uint("width")?, cur.uint("height")?);
-                if !(16..=20000).contains(&a) || !(16..=20000).contains(&b) {
-                    return Err(cur.err_word(
-                        t,
-                        "image width and height must be between 16 and 20000 pixels",
-                    ));
-                }
-                size = (a as u32, b as u32);
-            }
+            "file" => file = Some(picture_file(cur)?),
+            "size" => size = picture_size(cur)?,
             "quantity" => {
                 q = match cur.expect_keyword(&["normal", "force"])? {
                     "force" => RoseQuantity::Force,
@@ -188,23 +147,8 @@ fn contour(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let mut window = None;
     while let Some(k) = cur.keyword(&["file", "size", "quantity", "grid", "window"])? {
         match k {
-            "file" => {
-                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
-                let f = cur.file_name("file name")?;
-                format_of(&f).map_err(|e| cur.err_word(t, e))?;
-                file = Some(f);
-            }
-            "size" => {
-                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
-                let (a, b) = (cur.uint("width")?, cur.uint("height")?);
-                if !(16..=20000).contains(&a) || !(16..=20000).contains(&b) {
-                    return Err(cur.err_word(
-                        t,
-                        "image width and height must be between 16 and 20000 pixels",
-                    ));
-                }
-                size = (a as u32, b as u32);
-            }
+            "file" => file = Some(picture_file(cur)?),
+            "size" => size = picture_size(cur)?,
             "quantity" => q = Some(cur.expect_keyword(CONTOUR_QUANTITIES)?),
             "grid" => {
                 let t = cur.peek().map(|t| t.text()).unwrap_or_default();
@@ -214,18 +158,7 @@ fn contour(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                 }
                 (nx, ny) = (a as usize, b as usize);
             }
-            _ => {
-                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
-                let (x1, x2) = (cur.number("window xmin")?, cur.number("window xmax")?);
-                let (y1, y2) = (cur.number("window ymin")?, cur.number("window ymax")?);
-                if !(x2 > x1 && y2 > y1 && (x2 - x1).is_finite() && (y2 - y1).is_finite()) {
-                    return Err(cur.err_word(
-                        t,
-                        "window bounds must be xmin xmax ymin ymax with max > min",
-                    ));
-                }
-                window = Some((Vec2::new(x1, y1), Vec2::new(x2, y2)));
-            }
+            _ => window = Some(picture_window(cur)?),
         }
     }
     cur.finish()?;
@@ -255,26 +188,11 @@ fn history(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     while !cur.at_end() {
         match cur.try_keyword(&["vs", "file", "title", "xlabel", "ylabel", "size"]) {
             Some("vs") => vs = cur.name("history name, step or time")?,
-            Some("file") => {
-                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
-                let f = cur.file_name("file name")?;
-                format_of(&f).map_err(|e| cur.err_word(t, e))?;
-                file = Some(f);
-            }
+            Some("file") => file = Some(picture_file(cur)?),
             Some("title") => title = cur.name("title")?,
             Some("xlabel") => xlabel = Some(cur.name("x label")?),
             Some("ylabel") => ylabel = cur.name("y label")?,
-            Some(_) => {
-                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
-                let (a, b) = (cur.uint("width")?, cur.uint("height")?);
-                if !(16..=20000).contains(&a) || !(16..=20000).contains(&b) {
-                    return Err(cur.err_word(
-                        t,
-                        "image width and height must be between 16 and 20000 pixels",
-                    ));
-                }
-                size = (a as u32, b as u32);
-            }
+            Some(_) => size = picture_size(cur)?,
             None => names.push(cur.name("history name")?),
         }
     }
@@ -348,4 +266,39 @@ fn history(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let xl = xlabel.unwrap_or_else(|| vs.clone());
     plot_xy(&f, size, &curves, &title, &xl, &ylabel).map_err(|e| cur.err_word(f.clone(), e))?;
     Ok(format!("wrote {f}"))
+}
+
+/// Reads a picture file name and checks its extension (.png or .svg).
+fn picture_file(cur: &mut Cursor) -> Result<String, CmdError> {
+    let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+    let f = cur.file_name("file name")?;
+    format_of(&f).map_err(|e| cur.err_word(t, e))?;
+    Ok(f)
+}
+
+/// Reads `width height` in pixels (16 to 20000).
+fn picture_size(cur: &mut Cursor) -> Result<(u32, u32), CmdError> {
+    let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+    let (a, b) = (cur.uint("width")?, cur.uint("height")?);
+    if !(16..=20000).contains(&a) || !(16..=20000).contains(&b) {
+        return Err(cur.err_word(
+            t,
+            "image width and height must be between 16 and 20000 pixels",
+        ));
+    }
+    Ok((a as u32, b as u32))
+}
+
+/// Reads `xmin xmax ymin ymax` of a picture window.
+fn picture_window(cur: &mut Cursor) -> Result<(Vec2, Vec2), CmdError> {
+    let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+    let (x1, x2) = (cur.number("window xmin")?, cur.number("window xmax")?);
+    let (y1, y2) = (cur.number("window ymin")?, cur.number("window ymax")?);
+    if !(x2 > x1 && y2 > y1 && (x2 - x1).is_finite() && (y2 - y1).is_finite()) {
+        return Err(cur.err_word(
+            t,
+            "window bounds must be xmin xmax ymin ymax with max > min",
+        ));
+    }
+    Ok((Vec2::new(x1, y1), Vec2::new(x2, y2)))
 }
