@@ -606,12 +606,9 @@ pub fn contour_grid(
     let mut label = "";
     for i in 0..w.balls.len() {
         let p = w.balls.pos[i];
-        let fx = (p.x - lo.x) / (hi.x - lo.x) * nx as f64;
-        let fy = (p.y - lo.y) / (hi.y - lo.y) * ny as f64;
-        if !(fx >= 0.0 && fy >= 0.0 && fx < nx as f64 && fy < ny as f64) {
+        let Some(k) = cell_index(p, lo, hi, nx, ny) else {
             continue;
-        }
-        let k = fy as usize * nx + fx as usize;
+        };
         let (v, l) = contour_value(w, q, i);
         label = l;
         sum[k] += v;
@@ -820,12 +817,10 @@ fn strain_grid(
     let mut m = vec![[0.0f64; 12]; nx * ny];
     for i in 0..w.balls.len() {
         let p = w.balls.pos[i];
-        let fx = (p.x - lo.x) / (hi.x - lo.x) * nx as f64;
-        let fy = (p.y - lo.y) / (hi.y - lo.y) * ny as f64;
-        if !(fx >= 0.0 && fy >= 0.0 && fx < nx as f64 && fy < ny as f64) {
+        let Some(k) = cell_index(p, lo, hi, nx, ny) else {
             continue;
-        }
-        let c = &mut m[fy as usize * nx + fx as usize];
+        };
+        let c = &mut m[k];
         let u = w.balls.disp[i];
         let v = [
             1.0,
@@ -948,4 +943,12 @@ fn colour_bar<DB: DrawingBackend>(
     ))
     .map_err(err)?;
     Ok(())
+}
+
+/// Index `j·nx + i` of the grid cell holding `p`, if inside [lo, hi).
+fn cell_index(p: Vec2, lo: Vec2, hi: Vec2, nx: usize, ny: usize) -> Option<usize> {
+    let fx = (p.x - lo.x) / (hi.x - lo.x) * nx as f64;
+    let fy = (p.y - lo.y) / (hi.y - lo.y) * ny as f64;
+    (fx >= 0.0 && fy >= 0.0 && fx < nx as f64 && fy < ny as f64)
+        .then(|| fy as usize * nx + fx as usize)
 }
