@@ -259,6 +259,17 @@ struct Radii {
     gauss: Option<f64>,
 }
 
+impl Default for Radii {
+    /// PFC's default radius range: 1.0.
+    fn default() -> Self {
+        Radii {
+            lo: 1.0,
+            hi: 1.0,
+            gauss: None,
+        }
+    }
+}
+
 impl Radii {
     fn sample(&self, rng: &mut impl Rng) -> f64 {
         match self.gauss {
@@ -412,11 +423,7 @@ impl PlaceGrid {
 
 fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let mut number = None;
-    let mut radii = Radii {
-        lo: 1.0,
-        hi: 1.0,
-        gauss: None,
-    };
+    let mut radii = Radii::default();
     let mut bx = None;
     let mut group = None;
     let mut tries: u64 = 20000;
@@ -516,11 +523,7 @@ const DISTRIBUTE_LIMIT: f64 = 5.0e7;
 
 fn distribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let mut porosity = 0.16;
-    let mut radii = Radii {
-        lo: 1.0,
-        hi: 1.0,
-        gauss: None,
-    };
+    let mut radii = Radii::default();
     let mut bx = None;
     let mut group = None;
     let mut bins: Vec<(Radii, f64, Option<String>)> = Vec::new();
@@ -561,11 +564,7 @@ fn distribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
                         "bin index must be between 1 and number-bins (give number-bins first)",
                     ));
                 }
-                let mut r = Radii {
-                    lo: 1.0,
-                    hi: 1.0,
-                    gauss: None,
-                };
+                let mut r = Radii::default();
                 let mut frac = None;
                 let mut g = None;
                 while let Some(kk) =
