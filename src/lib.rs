@@ -14,4 +14,5 @@ pub mod measure;
 pub mod model;
 pub mod output;
 pub mod repl;
+pub mod rheology;
 pub mod script;

@@ -64,6 +64,9 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                     m.set_prop(&mut row, pi, v)
                         .map_err(|e| cur.err_word(name.clone(), e))?;
                 }
+                m.validate(&row).map_err(|e| {
+                    cur.err_word(vals.last().map(|v| v.0.clone()).unwrap_or_default(), e)
+                })?;
             }
             for &c in &sel {
                 let m = w.registry.get(w.contacts.list[c].model as usize).get();
@@ -258,6 +261,23 @@ fn read_value(cur: &mut Cursor, name: &str, kind: PropKind) -> Result<PropValue,
             PropValue::Int(v as i64)
         }
         PropKind::Real => PropValue::Real(cur.number(name)?),
+        PropKind::List(max) => {
+            let mut v = Vec::new();
+            while cur.next_is_number() {
+                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+                if v.len() == max {
+                    return Err(cur.err_word(
+                        t,
+                        format!("{name} takes at most {max} values (one per Kelvin element)"),
+                    ));
+                }
+                v.push(cur.number(name)?);
+            }
+            if v.is_empty() {
+                return Err(cur.err(format!("one or more numbers for {name}")));
+            }
+            PropValue::List(v)
+        }
     })
 }
 
@@ -452,6 +472,8 @@ fn parse_slot(reg: &Registry, cur: &mut Cursor) -> Result<CmatSlot, CmdError> {
             _ => slot.proximity = cur.nonneg("proximity", false)?,
         }
     }
+    m.validate(&slot.row)
+        .map_err(|e| cur.err_word("property", e))?;
     Ok(slot)
 }
 
@@ -502,7 +524,7 @@ fn cmat(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             let r = parse_optional_for(cur, Target::Contact)?;
             cur.finish()?;
             let mut w = host.world();
-            let widest = w.registry.max_slots();
+            let widest = w.cmat.max_slots(&w.registry);
             w.contacts.ensure_stride(widest);
             let sel = selected(&w, &r);
             let stride = w.contacts.stride;

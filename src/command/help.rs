@@ -173,3 +173,46 @@ pub fn help_for(words: &[String]) -> Result<String, String> {
         None => format!("help: '{key}': no such command; type 'help' for the list"),
     })
 }
+
+/// `help MODEL`: the model's law and its property table.
+pub fn model_help(m: &dyn crate::contact_models::ContactModel) -> String {
+    use crate::contact_models::PropKind;
+    let mut s = format!("{}\nproperties:\n", m.help());
+    for p in m.props() {
+        let kind = match p.kind {
+            PropKind::Real => "real".to_string(),
+            PropKind::Integer => "integer".to_string(),
+            PropKind::Boolean => "boolean".to_string(),
+            PropKind::Vector => "vector".to_string(),
+            PropKind::List(n) => format!("list of up to {n} reals"),
+        };
+        let mut flags = Vec::new();
+        if p.read_only {
+            flags.push("read-only".to_string());
+        }
+        if p.inherit.is_some() {
+            flags.push("inheritable".to_string());
+        }
+        if !p.alias.is_empty() {
+            flags.push(format!("also '{}'", p.alias));
+        }
+        let flags = if flags.is_empty() {
+            String::new()
+        } else {
+            format!(" ({})", flags.join(", "))
+        };
+        s.push_str(&format!("  {:<12} {kind}{flags}: {}\n", p.name, p.help));
+    }
+    if !m.methods().is_empty() {
+        s.push_str("methods:\n");
+        for me in m.methods() {
+            s.push_str(&format!(
+                "  {} {}: {}\n",
+                me.name,
+                me.args.join(" "),
+                me.help
+            ));
+        }
+    }
+    s.trim_end().to_string()
+}

@@ -59,6 +59,10 @@ pub trait Host {
     fn globals_to_json(&self) -> serde_json::Value;
     /// Restores rhai globals from a save.
     fn globals_from_json(&mut self, v: &serde_json::Value) -> Result<(), String>;
+    /// Shows a warning raised while cycling (default: standard error).
+    fn warn(&mut self, msg: &str) {
+        eprintln!("warning: {msg}");
+    }
     /// Names of loaded plugins (for `program list plugins`).
     fn plugins(&self) -> Vec<String> {
         Vec::new()
@@ -154,6 +158,18 @@ pub fn execute(host: &mut dyn Host, line: &str) -> Result<String, CmdError> {
                     t => t.text(),
                 });
                 cur.pos += 1;
+            }
+            // `help burger`, `help contact model burger`: the model's own text.
+            let name = match words.as_slice() {
+                [m] => Some(m.clone()),
+                [c, m, n] if c.starts_with("cont") && m.starts_with("mod") => Some(n.clone()),
+                _ => None,
+            };
+            if let Some(n) = name {
+                let w = host.world();
+                if let Some(id) = w.registry.find(&n) {
+                    return Ok(help::model_help(w.registry.get(id).get()));
+                }
             }
             help::help_for(&words).map_err(|e| CmdError::new("help", words.join(" "), e))
         }

@@ -613,6 +613,19 @@ pub fn run_cycles(
             }
         }
         done += 1;
+        let new_warnings: Vec<String> = {
+            let mut w = host.world();
+            if w.warnings.len() > w.warnings_shown {
+                let v = w.warnings[w.warnings_shown..].to_vec();
+                w.warnings_shown = w.warnings.len();
+                v
+            } else {
+                Vec::new()
+            }
+        };
+        for m in &new_warnings {
+            host.warn(m);
+        }
         // Events (contact_activated, slip_change) to rhai callbacks.
         if !events.is_empty() {
             for &(cid, bits) in &evs {

@@ -72,7 +72,9 @@ pub fn tokenize(cmd: &str, line: &str) -> Result<Vec<Tok>, CmdError> {
     let mut i = 0;
     while i < chars.len() {
         let c = chars[i];
-        if c.is_whitespace() || c == ',' || c == '=' {
+        // Brackets separate like commas, so a rhai array interpolated with
+        // [expr] (`[1.0, 2.0]`) reads as the numbers of a list property.
+        if c.is_whitespace() || c == ',' || c == '=' || c == '[' || c == ']' {
             i += 1;
             continue;
         }
@@ -124,7 +126,7 @@ pub fn tokenize(cmd: &str, line: &str) -> Result<Vec<Tok>, CmdError> {
         }
         let start = i;
         while i < chars.len()
-            && !(chars[i].is_whitespace() || chars[i] == ',' || chars[i] == '(' || chars[i] == '=')
+            && !(chars[i].is_whitespace() || matches!(chars[i], ',' | '(' | '=' | '[' | ']'))
         {
             i += 1;
         }

@@ -65,6 +65,7 @@ const fn p(
 ) -> PropDef {
     PropDef {
         name,
+        alias: "",
         kind,
         default: 0.0,
         read_only,
@@ -394,7 +395,7 @@ impl ContactModel for Linear {
         s[slot::DFS] = 0.0;
     }
     #[inline]
-    fn stiffness(&self, s: &[f64]) -> Stiffness {
+    fn stiffness(&self, s: &[f64], _dt: f64) -> Stiffness {
         Stiffness {
             kn: s[slot::KN] * dashpot_stiffness_factor(s[slot::DP_N]),
             ks: s[slot::KS] * dashpot_stiffness_factor(s[slot::DP_S]),

@@ -21,6 +21,8 @@
 //!
 //! Plugin models (a later issue) enter through [`Model::Dyn`].
 
+pub mod burgers;
+pub mod chain;
 pub mod linear;
 pub mod null;
 
@@ -38,6 +40,9 @@ pub enum PropKind {
     Boolean,
     /// A 2D vector (two slots).
     Vector,
+    /// A list of up to `n` reals: a count slot, then `n` value slots
+    /// (`gb_knk 4.7e7 4.6e6 ...`).
+    List(usize),
 }
 
 /// How an inheritable property combines the surface properties of the two ends
@@ -55,6 +60,8 @@ pub enum InheritRule {
 pub struct PropDef {
     /// Property name as typed by the user (matched exactly, case-insensitive).
     pub name: &'static str,
+    /// Another accepted spelling ("" = none), e.g. `bur_fric` for `fric`.
+    pub alias: &'static str,
     /// Value kind.
     pub kind: PropKind,
     /// Default value (both components for vectors).
@@ -78,6 +85,7 @@ impl PropDef {
     pub fn width(&self) -> usize {
         match self.kind {
             PropKind::Vector => 2,
+            PropKind::List(n) => 1 + n,
             _ => 1,
         }
     }
@@ -94,6 +102,8 @@ pub enum PropValue {
     Bool(bool),
     /// Vector.
     Vec(Vec2),
+    /// List of reals.
+    List(Vec<f64>),
 }
 
 impl PropValue {
@@ -104,6 +114,8 @@ impl PropValue {
             PropValue::Int(i) => Some(i as f64),
             PropValue::Bool(b) => Some(if b { 1.0 } else { 0.0 }),
             PropValue::Vec(_) => None,
+            PropValue::List(ref v) if v.len() == 1 => Some(v[0]),
+            PropValue::List(_) => None,
         }
     }
 }
@@ -115,6 +127,10 @@ impl std::fmt::Display for PropValue {
             PropValue::Int(v) => write!(f, "{v}"),
             PropValue::Bool(v) => write!(f, "{v}"),
             PropValue::Vec(v) => write!(f, "({}, {})", v.x, v.y),
+            PropValue::List(v) => {
+                let items: Vec<String> = v.iter().map(|x| x.to_string()).collect();
+                write!(f, "[{}]", items.join(", "))
+            }
         }
     }
 }
@@ -171,6 +187,9 @@ pub mod event {
     pub const SLIP_START: u8 = 1;
     /// Sliding stopped (PFC `slip_change` with flag 1).
     pub const SLIP_END: u8 = 2;
+    /// The law has advice for the user at this timestep (the host then asks
+    /// [`super::ContactModel::warning`] once per model).
+    pub const WARN: u8 = 0x40;
 }
 
 /// What the law returns: the force on end 2 in the local frame (normal
@@ -261,11 +280,24 @@ pub trait ContactModel: Send + Sync {
     fn force_displacement(&self, s: &mut [f64], inp: &FdInput, out: &mut FdOutput);
     /// Called when the contact becomes inactive: forces and internal state reset.
     fn deactivate(&self, s: &mut [f64]);
-    /// Effective stiffness for the timestep.
-    fn stiffness(&self, s: &[f64]) -> Stiffness;
+    /// Effective stiffness for the timestep `dt` about to be used (rate
+    /// dependent for viscous models; `dt` is never zero).
+    fn stiffness(&self, s: &[f64], dt: f64) -> Stiffness;
+    /// The advice behind an [`event::WARN`] bit: a message naming the
+    /// parameter set and what to change (called on the cold path, once per
+    /// model and run).
+    fn warning(&self, _s: &[f64], _dt: f64) -> Option<String> {
+        None
+    }
     /// Current value of energy `idx` ([`ContactModel::energies`]).
     fn energy(&self, _s: &[f64], _idx: usize) -> f64 {
         0.0
+    }
+    /// Checks a row after one command set several properties (e.g. that
+    /// two lists set together have the same length); the row is not stored
+    /// when this fails.
+    fn validate(&self, _s: &[f64]) -> Result<(), String> {
+        Ok(())
     }
     /// Checks a row before cycling starts.
     fn check(&self, _s: &[f64]) -> Result<(), String> {
@@ -273,9 +305,12 @@ pub trait ContactModel: Send + Sync {
     }
 }
 
-/// Property index by name (case-insensitive, exact).
+/// Property index by name or alias (case-insensitive, exact).
 pub fn find_prop(props: &[PropDef], name: &str) -> Option<usize> {
-    props.iter().position(|p| p.name.eq_ignore_ascii_case(name))
+    props.iter().position(|p| {
+        p.name.eq_ignore_ascii_case(name)
+            || (!p.alias.is_empty() && p.alias.eq_ignore_ascii_case(name))
+    })
 }
 
 /// Default property setter: kind check, range check, store.
@@ -299,7 +334,51 @@ pub fn set_prop_generic(
             Ok(())
         }
         (PropKind::Vector, _) => Err(format!("property {} expects a vector (x,y)", p.name)),
+        (PropKind::List(max), v) => {
+            let vals: Vec<f64> = match v {
+                PropValue::List(l) => l.clone(),
+                PropValue::Vec(_) => {
+                    return Err(format!("property {} expects a list of numbers", p.name))
+                }
+                other => vec![other.as_f64().unwrap_or(f64::NAN)],
+            };
+            if vals.len() > max {
+                return Err(format!(
+                    "property {} takes at most {max} values, got {}",
+                    p.name,
+                    vals.len()
+                ));
+            }
+            for (i, &x) in vals.iter().enumerate() {
+                if !x.is_finite() {
+                    return Err(format!(
+                        "property {} value {} must be a finite number",
+                        p.name,
+                        i + 1
+                    ));
+                }
+                if let Some(m) = p.min {
+                    if x < m {
+                        return Err(format!(
+                            "property {} values must be >= {m}, got {x} (value {})",
+                            p.name,
+                            i + 1
+                        ));
+                    }
+                }
+            }
+            s[p.offset] = vals.len() as f64;
+            for k in 0..max {
+                s[p.offset + 1 + k] = vals.get(k).copied().unwrap_or(0.0);
+            }
+            Ok(())
+        }
         (_, PropValue::Vec(_)) => Err(format!("property {} expects a number", p.name)),
+        (_, PropValue::List(l)) if l.len() != 1 => Err(format!(
+            "property {} expects one number, got a list of {}",
+            p.name,
+            l.len()
+        )),
         (kind, v) => {
             let x = v.as_f64().unwrap_or(f64::NAN);
             if !x.is_finite() {
@@ -313,6 +392,14 @@ pub fn set_prop_generic(
                     "property {} expects true/false (0/1), got {x}",
                     p.name
                 ));
+            }
+            if let (PropKind::Integer, Some(lo), Some(hi)) = (kind, p.min, p.max) {
+                if x < lo || x > hi {
+                    return Err(format!(
+                        "property {} must be an integer from {lo} to {hi} ({}), got {x}",
+                        p.name, p.help
+                    ));
+                }
             }
             if let Some(m) = p.min {
                 if x < m {
@@ -338,6 +425,10 @@ pub fn get_prop_generic(props: &[PropDef], s: &[f64], idx: usize) -> PropValue {
         PropKind::Integer => PropValue::Int(s[p.offset] as i64),
         PropKind::Boolean => PropValue::Bool(s[p.offset] != 0.0),
         PropKind::Vector => PropValue::Vec(Vec2::new(s[p.offset], s[p.offset + 1])),
+        PropKind::List(max) => {
+            let n = (s[p.offset].max(0.0) as usize).min(max);
+            PropValue::List(s[p.offset + 1..p.offset + 1 + n].to_vec())
+        }
     }
 }
 
@@ -349,6 +440,8 @@ pub enum Model {
     Null(null::Null),
     /// `linear`: PFC's linear model.
     Linear(linear::Linear),
+    /// `burger` and `gburgers`: viscoelastic chains.
+    Burgers(burgers::Burgers),
     /// A model from elsewhere (plugins).
     Dyn(Arc<dyn ContactModel>),
 }
@@ -360,6 +453,7 @@ impl Model {
         match self {
             Model::Null(m) => m,
             Model::Linear(m) => m,
+            Model::Burgers(m) => m,
             Model::Dyn(m) => m.as_ref(),
         }
     }
@@ -369,6 +463,7 @@ impl Model {
         match self {
             Model::Null(m) => m.force_displacement(s, inp, out),
             Model::Linear(m) => m.force_displacement(s, inp, out),
+            Model::Burgers(m) => m.force_displacement(s, inp, out),
             Model::Dyn(m) => m.force_displacement(s, inp, out),
         }
     }
@@ -378,16 +473,18 @@ impl Model {
         match self {
             Model::Null(m) => m.is_active(s, gap),
             Model::Linear(m) => m.is_active(s, gap),
+            Model::Burgers(m) => m.is_active(s, gap),
             Model::Dyn(m) => m.is_active(s, gap),
         }
     }
     /// Effective stiffness, dispatched statically for built-ins.
     #[inline]
-    pub fn stiffness(&self, s: &[f64]) -> Stiffness {
+    pub fn stiffness(&self, s: &[f64], dt: f64) -> Stiffness {
         match self {
-            Model::Null(m) => m.stiffness(s),
-            Model::Linear(m) => m.stiffness(s),
-            Model::Dyn(m) => m.stiffness(s),
+            Model::Null(m) => m.stiffness(s, dt),
+            Model::Linear(m) => m.stiffness(s, dt),
+            Model::Burgers(m) => m.stiffness(s, dt),
+            Model::Dyn(m) => m.stiffness(s, dt),
         }
     }
 }
@@ -413,6 +510,16 @@ pub const BUILTINS: &[Builtin] = &[
         name: "linear",
         aliases: &[],
         make: || Model::Linear(linear::Linear),
+    },
+    Builtin {
+        name: "burger",
+        aliases: &["burgers"],
+        make: || Model::Burgers(burgers::Burgers::burger()),
+    },
+    Builtin {
+        name: "gburgers",
+        aliases: &[],
+        make: || Model::Burgers(burgers::Burgers::gburgers()),
     },
 ];
 

@@ -31,7 +31,7 @@ impl ContactModel for Null {
         *out = FdOutput::default();
     }
     fn deactivate(&self, _s: &mut [f64]) {}
-    fn stiffness(&self, _s: &[f64]) -> Stiffness {
+    fn stiffness(&self, _s: &[f64], _dt: f64) -> Stiffness {
         Stiffness::default()
     }
 }

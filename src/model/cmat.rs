@@ -57,3 +57,16 @@ pub struct Cmat {
     /// Ordered entries with their ranges.
     pub entries: Vec<(CmatSlot, Range)>,
 }
+
+impl Cmat {
+    /// The widest slot row any slot of the table gives a new contact.
+    pub fn max_slots(&self, reg: &Registry) -> usize {
+        self.defaults
+            .iter()
+            .flatten()
+            .chain(self.entries.iter().map(|(s, _)| s))
+            .map(|s| reg.get(s.model).get().slots())
+            .max()
+            .unwrap_or(0)
+    }
+}

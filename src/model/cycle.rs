@@ -22,7 +22,7 @@ use super::ball::fix;
 use super::contact::ContactKind;
 use super::domain::Condition;
 use super::{TimestepMode, World};
-use crate::contact_models::{FdInput, FdOutput, Registry};
+use crate::contact_models::{event, FdInput, FdOutput, Registry};
 use crate::math::Vec2;
 use rayon::prelude::*;
 
@@ -65,6 +65,23 @@ impl World {
             let m = self.registry.get(c.model as usize).get();
             m.check(self.contacts.row(i))
                 .map_err(|e| format!("contact {} ({}): {e}", c.id, m.name()))?;
+        }
+        // Contacts made while cycling get the table's rows: check them too.
+        let kinds = ["ball-ball", "ball-facet"];
+        let slots = self.cmat.defaults.iter().enumerate().filter_map(|(k, s)| {
+            s.as_ref()
+                .map(|s| (format!("contact cmat default type {}", kinds[k]), s))
+        });
+        let entries = self
+            .cmat
+            .entries
+            .iter()
+            .enumerate()
+            .map(|(k, (s, _))| (format!("contact cmat entry {}", k + 1), s));
+        for (what, slot) in slots.chain(entries) {
+            let m = self.registry.get(slot.model).get();
+            m.check(&slot.row)
+                .map_err(|e| format!("{what} (model {}): {e}", m.name()))?;
         }
         self.update_inheritance();
         if self.needs_search() {
@@ -132,71 +149,24 @@ impl World {
                 self.dt = f;
             }
             TimestepMode::Automatic => {
-                let b = &self.balls;
-                let mut crit = f64::INFINITY;
-                let mut kin = f64::INFINITY;
-                for i in 0..n {
-                    let m = b.mass(i) * b.mass_scale[i];
-                    // Kinematic limit for every ball, fixed or free.
-                    let s = KINEMATIC_FRACTION * b.radius[i];
-                    let v = b.vel[i].length();
-                    let f = b.force_contact[i] + b.force_app[i] + self.gravity * b.mass(i);
-                    let a = if b.fixed[i] == fix::VX | fix::VY | fix::SPIN {
-                        0.0
-                    } else {
-                        f.length() / m
-                    };
-                    // Root of v·t + a·t²/2 = s, in the form without cancellation
-                    // (−v + √(v² + 2as))/a loses everything when 2as ≪ v²).
-                    let t = if v > 0.0 || a > 0.0 {
-                        2.0 * s / (v + (v * v + 2.0 * a * s).sqrt())
-                    } else {
-                        f64::INFINITY
-                    };
-                    kin = kin.min(t);
-                    // Fixed bodies do not constrain the stiffness limit (reference §8.1).
-                    if b.fixed[i] == fix::VX | fix::VY | fix::SPIN {
-                        continue;
-                    }
-                    let kt = self.scratch.k_tran[i];
-                    if kt > 0.0 {
-                        crit = crit.min((m / kt).sqrt());
-                    }
-                    let kr = self.scratch.k_rot[i];
-                    if kr > 0.0 {
-                        crit = crit.min((b.moi(i) * b.moi_scale[i] / kr).sqrt());
-                    }
-                }
-                // Moving walls: no wall point moves more than the fraction of the smallest radius.
-                if n > 0
-                    && self
-                        .walls
-                        .iter()
-                        .any(|w| w.vel != Vec2::ZERO || w.spin != 0.0)
-                {
-                    let rmin = b.radius.iter().cloned().fold(f64::INFINITY, f64::min);
-                    for w in &self.walls {
-                        let c = w.center();
-                        let reach = w
-                            .vertices
-                            .iter()
-                            .map(|v| (*v - c).length())
-                            .fold(0.0, f64::max);
-                        let speed = w.vel.length() + w.spin.abs() * reach;
-                        if speed > 0.0 {
-                            kin = kin.min(KINEMATIC_FRACTION * rmin / speed);
+                let kin = self.kinematic_limit();
+                let mut dt = self.limited_dt(self.stiffness_limit(), kin);
+                if self.dt == 0.0 && !self.contacts.is_empty() {
+                    // First step: a viscous chain's stiffness depends on the
+                    // step it limits (1/C of thesis eq. 66), so iterate
+                    // h = safety·√(m/k(h)) from above to its fixed point.
+                    let mut h = self.stiffness_h();
+                    for _ in 0..64 {
+                        if (dt - h).abs() <= 1e-6 * h {
+                            break;
                         }
+                        h = dt;
+                        self.sum_stiffness_at(h);
+                        dt = self.limited_dt(self.stiffness_limit(), kin);
                     }
-                }
-                let mut dt = (crit * self.ts.safety).min(kin);
-                if !dt.is_finite() {
-                    dt = self.ts.maximum.unwrap_or(1.0);
                 }
                 if self.dt > 0.0 {
                     dt = dt.min(self.dt * self.ts.increment);
-                }
-                if let Some(mx) = self.ts.maximum {
-                    dt = dt.min(mx);
                 }
                 if !(dt > 0.0 && dt.is_finite()) {
                     return Err(format!(
@@ -207,6 +177,98 @@ impl World {
             }
         }
         Ok(())
+    }
+
+    /// The smallest √(m/Σk) and √(I/Σk_rot) over bodies not fully fixed
+    /// (fixed bodies do not constrain the stiffness limit, reference §8.1).
+    fn stiffness_limit(&self) -> f64 {
+        let b = &self.balls;
+        let mut crit = f64::INFINITY;
+        for i in 0..b.len() {
+            if b.fixed[i] == fix::VX | fix::VY | fix::SPIN {
+                continue;
+            }
+            let kt = self.scratch.k_tran[i];
+            if kt > 0.0 {
+                crit = crit.min((b.mass(i) * b.mass_scale[i] / kt).sqrt());
+            }
+            let kr = self.scratch.k_rot[i];
+            if kr > 0.0 {
+                crit = crit.min((b.moi(i) * b.moi_scale[i] / kr).sqrt());
+            }
+        }
+        crit
+    }
+
+    /// The kinematic limit: no ball (fixed or free) and no moving wall point
+    /// moves more than [`KINEMATIC_FRACTION`] of a radius in one step.
+    fn kinematic_limit(&self) -> f64 {
+        let b = &self.balls;
+        let n = b.len();
+        let mut kin = f64::INFINITY;
+        for i in 0..n {
+            let m = b.mass(i) * b.mass_scale[i];
+            let s = KINEMATIC_FRACTION * b.radius[i];
+            let v = b.vel[i].length();
+            let f = b.force_contact[i] + b.force_app[i] + self.gravity * b.mass(i);
+            let a = if b.fixed[i] == fix::VX | fix::VY | fix::SPIN {
+                0.0
+            } else {
+                f.length() / m
+            };
+            // Root of v·t + a·t²/2 = s, in the form without cancellation
+            // ((−v + √(v² + 2as))/a loses everything when 2as ≪ v²).
+            let t = if v > 0.0 || a > 0.0 {
+                2.0 * s / (v + (v * v + 2.0 * a * s).sqrt())
+            } else {
+                f64::INFINITY
+            };
+            kin = kin.min(t);
+        }
+        if n > 0
+            && self
+                .walls
+                .iter()
+                .any(|w| w.vel != Vec2::ZERO || w.spin != 0.0)
+        {
+            let rmin = b.radius.iter().cloned().fold(f64::INFINITY, f64::min);
+            for w in &self.walls {
+                let c = w.center();
+                let reach = w
+                    .vertices
+                    .iter()
+                    .map(|v| (*v - c).length())
+                    .fold(0.0, f64::max);
+                let speed = w.vel.length() + w.spin.abs() * reach;
+                if speed > 0.0 {
+                    kin = kin.min(KINEMATIC_FRACTION * rmin / speed);
+                }
+            }
+        }
+        kin
+    }
+
+    /// Safety factor, kinematic limit and `maximum` applied to a stiffness limit.
+    fn limited_dt(&self, crit: f64, kin: f64) -> f64 {
+        let mut dt = (crit * self.ts.safety).min(kin);
+        if !dt.is_finite() {
+            dt = self.ts.maximum.unwrap_or(1.0);
+        }
+        if let Some(mx) = self.ts.maximum {
+            dt = dt.min(mx);
+        }
+        dt
+    }
+
+    /// The timestep at which contact stiffnesses are evaluated: the step
+    /// about to be taken when known, else the last one, else an upper
+    /// bound the first-step iteration starts from.
+    pub fn stiffness_h(&self) -> f64 {
+        match self.ts.mode {
+            TimestepMode::Fix(d) | TimestepMode::Scale(d) => d,
+            TimestepMode::Automatic if self.dt > 0.0 => self.dt,
+            TimestepMode::Automatic => self.ts.maximum.unwrap_or(1.0),
+        }
     }
 
     /// Mechanical ratios (reference §8.5) from the forces of the force stage
@@ -419,6 +481,11 @@ impl World {
 
     /// Stiffness sums only (before the first cycle).
     pub fn sum_stiffness(&mut self) {
+        self.sum_stiffness_at(self.stiffness_h());
+    }
+
+    /// Stiffness sums with the contact stiffnesses evaluated for timestep `h`.
+    pub fn sum_stiffness_at(&mut self, h: f64) {
         let n = self.balls.len();
         self.scratch.k_tran.clear();
         self.scratch.k_tran.resize(n, 0.0);
@@ -429,7 +496,7 @@ impl World {
             let k = self
                 .registry
                 .get(c.model as usize)
-                .stiffness(self.contacts.row(i));
+                .stiffness(self.contacts.row(i), h);
             self.add_stiffness(i, k);
         }
     }
@@ -471,16 +538,28 @@ impl World {
             self.scratch.k_rot.resize(n, 0.0);
         }
         self.scratch.events.clear();
+        let dt = self.dt;
+        let mut advice: Option<usize> = None;
         for i in 0..self.contacts.list.len() {
             let c = &self.contacts.list[i];
-            if c.events != 0 && self.want_events {
-                self.scratch.events.push((c.id, c.events));
+            if c.events != 0 {
+                let ev = c.events & !event::WARN;
+                if ev != 0 && self.want_events {
+                    self.scratch.events.push((c.id, ev));
+                }
+                if c.events & event::WARN != 0
+                    && c.model < 64
+                    && self.warned_models & (1u64 << c.model) == 0
+                    && advice.is_none()
+                {
+                    advice = Some(i);
+                }
             }
             if auto && c.model as usize != Registry::NULL {
                 let k = self
                     .registry
                     .get(c.model as usize)
-                    .stiffness(self.contacts.row(i));
+                    .stiffness(self.contacts.row(i), dt);
                 self.add_stiffness(i, k);
             }
             let c = &self.contacts.list[i];
@@ -510,6 +589,14 @@ impl World {
                     w.force_contact += f;
                     w.moment_contact += (c.point - ctr).cross(f) + c.moment;
                 }
+            }
+        }
+        if let Some(i) = advice {
+            let c = &self.contacts.list[i];
+            let m = self.registry.get(c.model as usize).get();
+            self.warned_models |= 1u64 << c.model;
+            if let Some(msg) = m.warning(self.contacts.row(i), dt) {
+                self.warnings.push(format!("contact {}: {msg}", c.id));
             }
         }
     }

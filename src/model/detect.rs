@@ -312,7 +312,11 @@ impl World {
     }
 
     fn merge(&mut self, det: &mut Detector) -> Result<(), String> {
-        let stride = self.contacts.stride.max(self.registry.max_slots()).max(1);
+        let stride = self
+            .contacts
+            .stride
+            .max(self.cmat.max_slots(&self.registry))
+            .max(1);
         self.contacts.ensure_stride(stride);
         det.new_list.clear();
         det.new_data.clear();

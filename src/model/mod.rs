@@ -177,6 +177,16 @@ pub struct World {
     pub search_margin: f64,
     /// Contacts must be re-detected before the next force stage.
     pub dirty: bool,
+    /// Warnings raised while cycling (e.g. a viscous chain that rings at
+    /// this timestep), oldest first; the session prints new ones.
+    #[serde(skip)]
+    pub warnings: Vec<String>,
+    /// Models (bit per registry id) that have already warned in this model.
+    #[serde(skip)]
+    pub warned_models: u64,
+    /// How many of `warnings` the session has printed.
+    #[serde(skip)]
+    pub warnings_shown: usize,
     /// Scratch buffers.
     #[serde(skip)]
     pub scratch: Scratch,
@@ -212,6 +222,9 @@ impl Default for World {
             histories: Histories::default(),
             callbacks: Vec::new(),
             want_events: false,
+            warnings: Vec::new(),
+            warned_models: 0,
+            warnings_shown: 0,
             search_ref: Vec::new(),
             search_ref_walls: Vec::new(),
             search_margin: 0.0,

@@ -20,7 +20,7 @@ type R<T> = Result<T, Box<EvalAltResult>>;
 
 /// Global object names the resolver provides.
 pub const BUILTIN_OBJECTS: &[&str] = &[
-    "mech", "ball", "wall", "contact", "measure", "history", "out", "table", "plot",
+    "mech", "ball", "wall", "contact", "measure", "history", "out", "table", "plot", "rheo",
 ];
 
 /// `mech`: model-level values.
@@ -216,6 +216,7 @@ fn prop_to_dynamic(v: PropValue) -> Dynamic {
         PropValue::Int(i) => Dynamic::from(i as INT),
         PropValue::Bool(b) => Dynamic::from(b),
         PropValue::Vec(v) => Dynamic::from(v),
+        PropValue::List(l) => Dynamic::from(l.into_iter().map(Dynamic::from).collect::<Array>()),
     }
 }
 
@@ -253,6 +254,7 @@ pub fn build_engine(sh: Arc<Shared>) -> Engine {
                 "out" => Some(Dynamic::from(OutApi)),
                 "table" => Some(Dynamic::from(TableApi)),
                 "plot" => Some(Dynamic::from(PlotApi)),
+                "rheo" => Some(Dynamic::from(super::rheo_api::RheoApi)),
                 _ => None,
             })
         });
@@ -331,6 +333,7 @@ pub fn build_engine(sh: Arc<Shared>) -> Engine {
     register_walls(&mut e, &sh);
     register_contacts(&mut e, &sh);
     register_misc(&mut e, &sh);
+    super::rheo_api::register(&mut e);
     e
 }
 
@@ -765,6 +768,12 @@ fn register_contacts(e: &mut Engine, sh: &Arc<Shared>) {
                 })?;
                 let pv = if let Some(vv) = v.clone().try_cast::<Vec2>() {
                     PropValue::Vec(vv)
+                } else if let Some(a) = v.clone().try_cast::<Array>() {
+                    PropValue::List(
+                        a.iter()
+                            .map(|x| num(x, "c.set_prop"))
+                            .collect::<R<Vec<f64>>>()?,
+                    )
                 } else if let Ok(b) = v.as_bool() {
                     PropValue::Bool(b)
                 } else {
@@ -773,6 +782,7 @@ fn register_contacts(e: &mut Engine, sh: &Arc<Shared>) {
                 let mut row = w.contacts.row(i).to_vec();
                 m.set_prop(&mut row, pi, &pv)
                     .map_err(|e| format!("c.set_prop: {e}"))?;
+                m.validate(&row).map_err(|e| format!("c.set_prop: {e}"))?;
                 w.contacts.row_mut(i).copy_from_slice(&row);
                 if pi < 64 {
                     w.contacts.list[i].inherit &= !(1 << pi);

@@ -14,6 +14,7 @@
 
 pub mod api;
 pub mod preprocess;
+pub mod rheo_api;
 
 use crate::command::{self, CmdError, Host};
 use crate::model::World;

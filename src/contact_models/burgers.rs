@@ -1,0 +1,1041 @@
+//! PFC's `burger` model (reference §6.6; alias `burgers`) and the
+//! generalized `gburgers` model (one Maxwell element in series with up to 16
+//! Kelvin elements), in the normal and the shear direction.
+//!
+//! Law, per step (thesis §4.2.1 eqs. 54–67 and appendix A's
+//! `forceDisplacementLaw`; the chain algebra is in [`super::chain`]):
+//! 1. Overlap δ = g_r − g (g_r = `rgap`); the contact is active while
+//!    g ≤ g_r and its whole state is reset when it becomes inactive.
+//! 2. Normal increment Δuₙ = δ − δ_prev (δ_prev = 0 when the contact is new
+//!    or was reset, so a contact created overlapped feels its overlap at
+//!    once, as in appendix A).
+//! 3. Shear increment Δuₛ = −c·Δδₛ with the activation correction c of the
+//!    first active step (as `linear`: c = −δ/Δδₙ, 1 when that is negative,
+//!    at most 1).
+//! 4. Each direction's chain gives the new force from (f, u_k, Δu, Δt) by
+//!    the scheme of `*_scheme`: 0 = PFC central differences (default), 1 =
+//!    the exact solution for a rate constant within the step.
+//! 5. `*_mode 1`: a tensile normal force is set to 0 (scheme 0 updates the
+//!    Kelvin part with the clipped force, as appendix A does).
+//! 6. Shear: |Fₛ| ≤ μ·max(Fₙ, 0) when strength may fail (sliding, with
+//!    `slip_change` events); the Kelvin part keeps the update of the trial
+//!    force (appendix A updates it before the limit).
+//!
+//! Zero values mean the element is absent (see [`super::chain`]); negative
+//! values are refused when set; a direction whose values are all zero is an
+//! error when cycling starts. Timestep stiffness: 1/C of thesis eq. 66 for
+//! the current Δt, in each direction (≤ K_m when there is a Maxwell spring;
+//! finite for pure Kelvin and dashpot chains). With scheme 0 the law raises
+//! a warning when a chain's fastest relaxation rate p_max has p_max·Δt/2 > 1
+//! (central differences ring there; a chain without a spring rings at any Δt).
+//!
+//! Energies (`model energy on`): `estrain` the energy stored in the springs
+//! (f²/2 over the spring compliance plus K u²/2 per Kelvin element),
+//! `eslip` the work of frictional sliding and of the tension cut-off,
+//! `edashpot` the rest of the work done on the contact (its dashpots):
+//! per step W = ½(F_old + F_new)·Δu in each direction, edashpot += W − ΔE −
+//! slip work.
+//!
+//! The two models share all code; `gburgers` with one Kelvin element gives
+//! bit-identical results to `burger` for both schemes.
+
+use super::chain::{self, ChainParams, Spectral, SpectralCache, MAX_KELVIN};
+use super::{
+    event, ContactModel, FdInput, FdOutput, InheritRule, PropDef, PropKind, PropValue, Stiffness,
+};
+use std::sync::Arc;
+
+/// Where one direction's chain lives in the slot row.
+#[derive(Clone, Copy, Debug)]
+struct DirLayout {
+    km: usize,
+    cm: usize,
+    /// First Kelvin stiffness value.
+    kk: usize,
+    /// First Kelvin viscosity value.
+    ck: usize,
+    /// Count slots of the two lists (`gburgers`), or none (one element).
+    counts: Option<(usize, usize)>,
+    /// First Kelvin displacement (state).
+    uk: usize,
+}
+
+/// The slot layout of one of the two models.
+#[derive(Debug)]
+struct Layout {
+    name: &'static str,
+    prefix: &'static str,
+    props: &'static [PropDef],
+    slots: usize,
+    dir: [DirLayout; 2],
+    fric: usize,
+    mode: usize,
+    scheme: usize,
+    rgap: usize,
+    force: usize,
+    slip: usize,
+    un0: usize,
+    pmax: usize,
+    eslip: usize,
+    edash: usize,
+    help: &'static str,
+}
+
+#[allow(clippy::too_many_arguments)]
+const fn p(
+    name: &'static str,
+    alias: &'static str,
+    kind: PropKind,
+    offset: usize,
+    read_only: bool,
+    inherit: Option<InheritRule>,
+    min: Option<f64>,
+    max: Option<f64>,
+    help: &'static str,
+) -> PropDef {
+    PropDef {
+        name,
+        alias,
+        kind,
+        default: 0.0,
+        read_only,
+        inherit,
+        offset,
+        min,
+        max,
+        help,
+    }
+}
+
+use PropKind::*;
+const NONNEG: Option<f64> = Some(0.0);
+
+/// Slots of the `burger` row.
+mod bs {
+    pub const KNK: usize = 0;
+    pub const CNK: usize = 1;
+    pub const KNM: usize = 2;
+    pub const CNM: usize = 3;
+    pub const KSK: usize = 4;
+    pub const CSK: usize = 5;
+    pub const KSM: usize = 6;
+    pub const CSM: usize = 7;
+    pub const FRIC: usize = 8;
+    pub const MODE: usize = 9;
+    pub const SCHEME: usize = 10;
+    pub const RGAP: usize = 11;
+    pub const FORCE: usize = 12;
+    pub const SLIP: usize = 14;
+    pub const UN0: usize = 15;
+    pub const UKN: usize = 16;
+    pub const UKS: usize = 17;
+    pub const PMAX: usize = 18;
+    pub const ESLIP: usize = 20;
+    pub const EDASH: usize = 21;
+    pub const COUNT: usize = 22;
+}
+
+static BURGER_PROPS: &[PropDef] = &[
+    p(
+        "bur_knk",
+        "",
+        Real,
+        bs::KNK,
+        false,
+        None,
+        NONNEG,
+        None,
+        "normal Kelvin stiffness K_kn [force/length] (0: no Kelvin spring)",
+    ),
+    p(
+        "bur_cnk",
+        "",
+        Real,
+        bs::CNK,
+        false,
+        None,
+        NONNEG,
+        None,
+        "normal Kelvin viscosity C_kn [force·time/length] (0: Kelvin element is a plain spring)",
+    ),
+    p(
+        "bur_knm",
+        "",
+        Real,
+        bs::KNM,
+        false,
+        None,
+        NONNEG,
+        None,
+        "normal Maxwell stiffness K_mn (0: rigid)",
+    ),
+    p(
+        "bur_cnm",
+        "",
+        Real,
+        bs::CNM,
+        false,
+        None,
+        NONNEG,
+        None,
+        "normal Maxwell viscosity C_mn (0: rigid, no flow)",
+    ),
+    p(
+        "bur_ksk",
+        "",
+        Real,
+        bs::KSK,
+        false,
+        None,
+        NONNEG,
+        None,
+        "shear Kelvin stiffness K_ks",
+    ),
+    p(
+        "bur_csk",
+        "",
+        Real,
+        bs::CSK,
+        false,
+        None,
+        NONNEG,
+        None,
+        "shear Kelvin viscosity C_ks",
+    ),
+    p(
+        "bur_ksm",
+        "",
+        Real,
+        bs::KSM,
+        false,
+        None,
+        NONNEG,
+        None,
+        "shear Maxwell stiffness K_ms (0: rigid)",
+    ),
+    p(
+        "bur_csm",
+        "",
+        Real,
+        bs::CSM,
+        false,
+        None,
+        NONNEG,
+        None,
+        "shear Maxwell viscosity C_ms (0: rigid)",
+    ),
+    p(
+        "fric",
+        "bur_fric",
+        Real,
+        bs::FRIC,
+        false,
+        Some(InheritRule::Min),
+        NONNEG,
+        None,
+        "friction coefficient",
+    ),
+    p(
+        "bur_mode",
+        "",
+        Integer,
+        bs::MODE,
+        false,
+        None,
+        Some(0.0),
+        Some(1.0),
+        "0 tension allowed, 1 no tension",
+    ),
+    p(
+        "bur_scheme",
+        "",
+        Integer,
+        bs::SCHEME,
+        false,
+        None,
+        Some(0.0),
+        Some(1.0),
+        "0 PFC central differences, 1 exact for a constant rate within the step (stiff-safe)",
+    ),
+    p(
+        "rgap",
+        "",
+        Real,
+        bs::RGAP,
+        false,
+        None,
+        None,
+        None,
+        "reference gap: active while gap <= rgap",
+    ),
+    p(
+        "bur_force",
+        "",
+        Vector,
+        bs::FORCE,
+        true,
+        None,
+        None,
+        None,
+        "force (Fn compression positive, Fs)",
+    ),
+    p(
+        "bur_slip",
+        "",
+        Boolean,
+        bs::SLIP,
+        true,
+        None,
+        None,
+        None,
+        "sliding state",
+    ),
+];
+
+/// Slots of the `gburgers` row.
+mod gs {
+    use super::MAX_KELVIN as N;
+    pub const KNM: usize = 0;
+    pub const CNM: usize = 1;
+    pub const KSM: usize = 2;
+    pub const CSM: usize = 3;
+    pub const KNK: usize = 4;
+    pub const CNK: usize = KNK + 1 + N;
+    pub const KSK: usize = CNK + 1 + N;
+    pub const CSK: usize = KSK + 1 + N;
+    pub const FRIC: usize = CSK + 1 + N;
+    pub const MODE: usize = FRIC + 1;
+    pub const SCHEME: usize = MODE + 1;
+    pub const RGAP: usize = SCHEME + 1;
+    pub const FORCE: usize = RGAP + 1;
+    pub const SLIP: usize = FORCE + 2;
+    pub const UN0: usize = SLIP + 1;
+    pub const UKN: usize = UN0 + 1;
+    pub const UKS: usize = UKN + N;
+    pub const PMAX: usize = UKS + N;
+    pub const ESLIP: usize = PMAX + 2;
+    pub const EDASH: usize = ESLIP + 1;
+    pub const COUNT: usize = EDASH + 1;
+}
+
+const LIST: PropKind = List(MAX_KELVIN);
+static GBURGERS_PROPS: &[PropDef] = &[
+    p(
+        "gb_knm",
+        "",
+        Real,
+        gs::KNM,
+        false,
+        None,
+        NONNEG,
+        None,
+        "normal Maxwell stiffness (0: rigid)",
+    ),
+    p(
+        "gb_cnm",
+        "",
+        Real,
+        gs::CNM,
+        false,
+        None,
+        NONNEG,
+        None,
+        "normal Maxwell viscosity (0: rigid)",
+    ),
+    p(
+        "gb_ksm",
+        "",
+        Real,
+        gs::KSM,
+        false,
+        None,
+        NONNEG,
+        None,
+        "shear Maxwell stiffness (0: rigid)",
+    ),
+    p(
+        "gb_csm",
+        "",
+        Real,
+        gs::CSM,
+        false,
+        None,
+        NONNEG,
+        None,
+        "shear Maxwell viscosity (0: rigid)",
+    ),
+    p(
+        "gb_knk",
+        "",
+        LIST,
+        gs::KNK,
+        false,
+        None,
+        NONNEG,
+        None,
+        "normal Kelvin stiffnesses, one per element (up to 16)",
+    ),
+    p(
+        "gb_cnk",
+        "",
+        LIST,
+        gs::CNK,
+        false,
+        None,
+        NONNEG,
+        None,
+        "normal Kelvin viscosities (as many as gb_knk)",
+    ),
+    p(
+        "gb_ksk",
+        "",
+        LIST,
+        gs::KSK,
+        false,
+        None,
+        NONNEG,
+        None,
+        "shear Kelvin stiffnesses (up to 16)",
+    ),
+    p(
+        "gb_csk",
+        "",
+        LIST,
+        gs::CSK,
+        false,
+        None,
+        NONNEG,
+        None,
+        "shear Kelvin viscosities (as many as gb_ksk)",
+    ),
+    p(
+        "fric",
+        "gb_fric",
+        Real,
+        gs::FRIC,
+        false,
+        Some(InheritRule::Min),
+        NONNEG,
+        None,
+        "friction coefficient",
+    ),
+    p(
+        "gb_mode",
+        "",
+        Integer,
+        gs::MODE,
+        false,
+        None,
+        Some(0.0),
+        Some(1.0),
+        "0 tension allowed, 1 no tension",
+    ),
+    p(
+        "gb_scheme",
+        "",
+        Integer,
+        gs::SCHEME,
+        false,
+        None,
+        Some(0.0),
+        Some(1.0),
+        "0 PFC central differences, 1 exact for a constant rate within the step (stiff-safe)",
+    ),
+    p(
+        "rgap",
+        "",
+        Real,
+        gs::RGAP,
+        false,
+        None,
+        None,
+        None,
+        "reference gap: active while gap <= rgap",
+    ),
+    p(
+        "gb_force",
+        "",
+        Vector,
+        gs::FORCE,
+        true,
+        None,
+        None,
+        None,
+        "force (Fn compression positive, Fs)",
+    ),
+    p(
+        "gb_slip",
+        "",
+        Boolean,
+        gs::SLIP,
+        true,
+        None,
+        None,
+        None,
+        "sliding state",
+    ),
+];
+
+const BURGER_HELP: &str = "burger (alias burgers): PFC's Burger model. In each direction a Kelvin element \
+(K_k || C_k) in series with a Maxwell element (K_m - C_m): bur_knk bur_cnk bur_knm bur_cnm (normal), \
+bur_ksk bur_csk bur_ksm bur_csm (shear); Coulomb sliding |Fs| <= fric*max(Fn,0) (fric, also bur_fric); \
+bur_mode 0 allows tension, 1 clips it; rgap (active while gap <= rgap). \
+bur_scheme 0 (default): PFC central differences (thesis eqs. 57-67, appendix A); it rings when the chain's \
+fastest relaxation rate p_max has p_max*dt/2 > 1 (a warning names the parameters and 2/p_max). \
+bur_scheme 1: exact solution for a constant rate within the step, stable for any dt. \
+Zero means absent: K_m = 0 or C_m = 0 makes that Maxwell member rigid; a Kelvin element with C_k = 0 \
+is a plain spring K_k, with K_k = 0 a plain dashpot C_k, with both 0 it is removed (so Kelvin values 0 \
+give a Maxwell model, Maxwell values 0 a Kelvin model; a deliberate discontinuity at zero). Negative \
+values are refused; a direction with all values 0 is an error when cycling starts. The normal increment \
+is the change of overlap since the last step (0 before the first), state reset when inactive. \
+Read-only: bur_force, bur_slip. Energies: estrain, eslip, edashpot. Source: reference 6.6, thesis 4.2.1.";
+
+const GBURGERS_HELP: &str = "gburgers: generalized Burgers model, one Maxwell element (gb_knm gb_cnm; shear \
+gb_ksm gb_csm) in series with n Kelvin elements per direction, 0 <= n <= 16: list properties gb_knk gb_cnk \
+(normal) and gb_ksk gb_csk (shear) take as many numbers as follow the keyword, e.g. \
+'contact property gb_knk 4.7e7 4.6e6 1.4e6 5.5e5 0.29 gb_cnk 1.3e4 9.6e3 1.28e5 1.5e7 1.1e6' \
+(or a rhai array through [expr]); each K list needs a C list of the same length. Otherwise as burger: \
+fric (gb_fric), gb_mode, gb_scheme 0 (PFC central differences) or 1 (exact, stiff-safe), rgap, read-only \
+gb_force gb_slip, the same zero-means-absent rules. With one Kelvin element it reproduces burger exactly.";
+
+static BURGER: Layout = Layout {
+    name: "burger",
+    prefix: "bur",
+    props: BURGER_PROPS,
+    slots: bs::COUNT,
+    dir: [
+        DirLayout {
+            km: bs::KNM,
+            cm: bs::CNM,
+            kk: bs::KNK,
+            ck: bs::CNK,
+            counts: None,
+            uk: bs::UKN,
+        },
+        DirLayout {
+            km: bs::KSM,
+            cm: bs::CSM,
+            kk: bs::KSK,
+            ck: bs::CSK,
+            counts: None,
+            uk: bs::UKS,
+        },
+    ],
+    fric: bs::FRIC,
+    mode: bs::MODE,
+    scheme: bs::SCHEME,
+    rgap: bs::RGAP,
+    force: bs::FORCE,
+    slip: bs::SLIP,
+    un0: bs::UN0,
+    pmax: bs::PMAX,
+    eslip: bs::ESLIP,
+    edash: bs::EDASH,
+    help: BURGER_HELP,
+};
+
+static GBURGERS: Layout = Layout {
+    name: "gburgers",
+    prefix: "gb",
+    props: GBURGERS_PROPS,
+    slots: gs::COUNT,
+    dir: [
+        DirLayout {
+            km: gs::KNM,
+            cm: gs::CNM,
+            kk: gs::KNK + 1,
+            ck: gs::CNK + 1,
+            counts: Some((gs::KNK, gs::CNK)),
+            uk: gs::UKN,
+        },
+        DirLayout {
+            km: gs::KSM,
+            cm: gs::CSM,
+            kk: gs::KSK + 1,
+            ck: gs::CSK + 1,
+            counts: Some((gs::KSK, gs::CSK)),
+            uk: gs::UKS,
+        },
+    ],
+    fric: gs::FRIC,
+    mode: gs::MODE,
+    scheme: gs::SCHEME,
+    rgap: gs::RGAP,
+    force: gs::FORCE,
+    slip: gs::SLIP,
+    un0: gs::UN0,
+    pmax: gs::PMAX,
+    eslip: gs::ESLIP,
+    edash: gs::EDASH,
+    help: GBURGERS_HELP,
+};
+
+/// The `burger` or `gburgers` model (one type, two slot layouts).
+#[derive(Clone, Debug)]
+pub struct Burgers {
+    lay: &'static Layout,
+    cache: Arc<SpectralCache>,
+}
+
+const DIR_NAMES: [&str; 2] = ["normal", "shear"];
+
+impl DirLayout {
+    /// Kelvin counts of the K and C lists.
+    #[inline]
+    fn counts(&self, s: &[f64]) -> (usize, usize) {
+        match self.counts {
+            Some((a, b)) => (
+                (s[a].max(0.0) as usize).min(MAX_KELVIN),
+                (s[b].max(0.0) as usize).min(MAX_KELVIN),
+            ),
+            None => (1, 1),
+        }
+    }
+    #[inline]
+    fn params<'a>(&self, s: &'a [f64]) -> ChainParams<'a> {
+        let (a, b) = self.counts(s);
+        let n = a.min(b);
+        ChainParams {
+            km: s[self.km],
+            cm: s[self.cm],
+            kk: &s[self.kk..self.kk + n],
+            ck: &s[self.ck..self.ck + n],
+        }
+    }
+}
+
+impl Burgers {
+    /// PFC's `burger` model.
+    pub fn burger() -> Burgers {
+        Burgers {
+            lay: &BURGER,
+            cache: Arc::default(),
+        }
+    }
+    /// The generalized `gburgers` model.
+    pub fn gburgers() -> Burgers {
+        Burgers {
+            lay: &GBURGERS,
+            cache: Arc::default(),
+        }
+    }
+
+    /// Names of the properties of direction `d` (for messages).
+    fn dir_props(&self, d: usize) -> String {
+        let dl = &self.lay.dir[d];
+        // Scalars sit at their offset, list values one after the count slot.
+        let name = |off: usize| {
+            let ps = self.lay.props;
+            ps.iter()
+                .find(|p| p.offset == off)
+                .or_else(|| {
+                    ps.iter()
+                        .find(|p| matches!(p.kind, PropKind::List(_)) && p.offset + 1 == off)
+                })
+                .map(|p| p.name)
+                .unwrap_or("?")
+        };
+        format!(
+            "{} {} {} {}",
+            name(dl.kk),
+            name(dl.ck),
+            name(dl.km),
+            name(dl.cm)
+        )
+    }
+
+    /// Fastest relaxation rate of direction `d` (0 when not defined yet).
+    fn p_max(&self, s: &[f64], d: usize) -> f64 {
+        let dl = &self.lay.dir[d];
+        let (a, b) = dl.counts(s);
+        let p = dl.params(s);
+        if a != b || p.is_rigid() {
+            return 0.0;
+        }
+        // Built directly (not cached): intermediate parameter sets met while
+        // a user types properties one by one should not fill the cache.
+        Spectral::new(&p).p_max()
+    }
+
+    /// Recomputes the slots derived from the properties.
+    fn refresh(&self, s: &mut [f64]) {
+        for d in 0..2 {
+            s[self.lay.pmax + d] = self.p_max(s, d);
+        }
+    }
+
+    /// One direction's step: returns (trial force, force after the tension
+    /// cut-off, C of eq. 66). Updates the Kelvin state.
+    #[inline]
+    fn step_dir(
+        &self,
+        s: &mut [f64],
+        d: usize,
+        f_old: f64,
+        du: f64,
+        h: f64,
+        clip: bool,
+    ) -> (f64, f64, f64) {
+        let dl = self.lay.dir[d];
+        let mut uk = [0.0; MAX_KELVIN];
+        let (trial, f, c) = {
+            let p = dl.params(s);
+            let n = p.kk.len();
+            uk[..n].copy_from_slice(&s[dl.uk..dl.uk + n]);
+            if s[self.lay.scheme] == 0.0 {
+                let (trial, c) = chain::cd_force(&p, &uk[..n], f_old, du, h);
+                let f = if clip && trial < 0.0 { 0.0 } else { trial };
+                chain::cd_kelvin(&p, &mut uk[..n], f_old, f, h);
+                (trial, f, c)
+            } else {
+                let trial = match self.cache.get(&p) {
+                    Some(sp) => sp.step(f_old, &mut uk[..n], du, h),
+                    None => Spectral::new(&p).step(f_old, &mut uk[..n], du, h),
+                };
+                let f = if clip && trial < 0.0 { 0.0 } else { trial };
+                (trial, f, chain::cd_compliance(&p, h))
+            }
+        };
+        let n = dl.params(s).kk.len();
+        s[dl.uk..dl.uk + n].copy_from_slice(&uk[..n]);
+        (trial, f, c)
+    }
+
+    fn strain(&self, s: &[f64]) -> f64 {
+        (0..2)
+            .map(|d| {
+                let dl = &self.lay.dir[d];
+                let p = dl.params(s);
+                p.strain_energy(s[self.lay.force + d], &s[dl.uk..dl.uk + p.kk.len()])
+            })
+            .sum()
+    }
+}
+
+impl ContactModel for Burgers {
+    fn name(&self) -> &'static str {
+        self.lay.name
+    }
+    fn props(&self) -> &'static [PropDef] {
+        self.lay.props
+    }
+    fn slots(&self) -> usize {
+        self.lay.slots
+    }
+    fn energies(&self) -> &'static [&'static str] {
+        &["estrain", "eslip", "edashpot"]
+    }
+    fn events(&self) -> &'static [&'static str] {
+        &["contact_activated", "slip_change"]
+    }
+    fn help(&self) -> &'static str {
+        self.lay.help
+    }
+    fn init(&self, s: &mut [f64]) {
+        s.iter_mut().for_each(|v| *v = 0.0);
+        self.refresh(s);
+    }
+    fn set_prop(&self, s: &mut [f64], idx: usize, v: &PropValue) -> Result<(), String> {
+        super::set_prop_generic(self.lay.props, s, idx, v)?;
+        self.refresh(s);
+        Ok(())
+    }
+    fn validate(&self, s: &[f64]) -> Result<(), String> {
+        for dl in &self.lay.dir {
+            if let Some((ka, ca)) = dl.counts {
+                let (a, b) = dl.counts(s);
+                if a > 0 && b > 0 && a != b {
+                    let name = |o: usize| {
+                        self.lay
+                            .props
+                            .iter()
+                            .find(|p| p.offset == o)
+                            .map(|p| p.name)
+                            .unwrap_or("?")
+                    };
+                    return Err(format!(
+                        "{} has {a} values but {} has {b}; give both lists the same length (one value per Kelvin element, set both in one command to change their length)",
+                        name(ka),
+                        name(ca)
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+    fn check(&self, s: &[f64]) -> Result<(), String> {
+        for (d, dl) in self.lay.dir.iter().enumerate() {
+            let (a, b) = dl.counts(s);
+            if a != b {
+                self.validate(s)?;
+                let names = self.dir_props(d);
+                let mut it = names.split(' ');
+                return Err(format!(
+                    "{} has {a} values but {} has {b}; each Kelvin element needs a stiffness and a viscosity",
+                    it.next().unwrap_or("?"),
+                    it.next().unwrap_or("?")
+                ));
+            }
+            if dl.params(s).is_rigid() {
+                return Err(format!(
+                    "the {} chain is rigid: {} are all 0 (a zero value means that element is absent); set at least one of them",
+                    DIR_NAMES[d],
+                    self.dir_props(d)
+                ));
+            }
+        }
+        Ok(())
+    }
+    fn activity_distance(&self, s: &[f64]) -> f64 {
+        s[self.lay.rgap]
+    }
+    #[inline]
+    fn is_active(&self, s: &[f64], gap: f64) -> bool {
+        gap <= s[self.lay.rgap]
+    }
+    fn force_displacement(&self, s: &mut [f64], inp: &FdInput, out: &mut FdOutput) {
+        let l = self.lay;
+        let h = inp.dt;
+        let (fn_old, fs_old) = (s[l.force], s[l.force + 1]);
+        if h.is_nan() || h <= 0.0 {
+            out.fn_ = fn_old;
+            out.fs = fs_old;
+            return;
+        }
+        let overlap = s[l.rgap] - inp.gap;
+        let c = if inp.activated && inp.dn != 0.0 {
+            let c = -overlap / inp.dn;
+            if c < 0.0 {
+                1.0
+            } else {
+                c.min(1.0)
+            }
+        } else {
+            1.0
+        };
+        let du_n = overlap - s[l.un0];
+        s[l.un0] = overlap;
+        let du_s = -c * inp.ds;
+        let e0 = if inp.track_energy {
+            self.strain(s)
+        } else {
+            0.0
+        };
+        let clip = s[l.mode] != 0.0;
+        let (tn, fnew, cn) = self.step_dir(s, 0, fn_old, du_n, h, clip);
+        let (ts, _, cs) = self.step_dir(s, 1, fs_old, du_s, h, false);
+        let mut fs = ts;
+        let was_slip = s[l.slip] != 0.0;
+        let mut slip = false;
+        if inp.can_fail {
+            let fmax = s[l.fric] * fnew.max(0.0);
+            if ts.abs() > fmax {
+                fs = fmax * ts.signum();
+                slip = true;
+            }
+        }
+        if slip != was_slip {
+            out.events |= if slip {
+                event::SLIP_START
+            } else {
+                event::SLIP_END
+            };
+        }
+        s[l.force] = fnew;
+        s[l.force + 1] = fs;
+        s[l.slip] = slip as u8 as f64;
+        if inp.track_energy {
+            let w = 0.5 * (fn_old + fnew) * du_n + 0.5 * (fs_old + fs) * du_s;
+            let de = self.strain(s) - e0;
+            let mut lost = 0.0;
+            if slip {
+                lost += fs.abs() * (ts - fs).abs() * cs;
+            }
+            if tn != fnew {
+                lost += 0.5 * tn * tn * cn;
+            }
+            s[l.eslip] += lost;
+            s[l.edash] += w - de - lost;
+        }
+        if s[l.scheme] == 0.0 && (s[l.pmax] * h > 2.0 || s[l.pmax + 1] * h > 2.0) {
+            out.events |= event::WARN;
+        }
+        out.fn_ = fnew;
+        out.fs = fs;
+        out.moment = 0.0;
+    }
+    fn deactivate(&self, s: &mut [f64]) {
+        let l = self.lay;
+        s[l.force] = 0.0;
+        s[l.force + 1] = 0.0;
+        s[l.slip] = 0.0;
+        s[l.un0] = 0.0;
+        for dl in &l.dir {
+            let n = dl.params(s).kk.len();
+            s[dl.uk..dl.uk + n].iter_mut().for_each(|u| *u = 0.0);
+        }
+    }
+    #[inline]
+    fn stiffness(&self, s: &[f64], dt: f64) -> Stiffness {
+        let k = |d: usize| {
+            let c = chain::cd_compliance(&self.lay.dir[d].params(s), dt);
+            if c > 0.0 {
+                1.0 / c
+            } else {
+                0.0
+            }
+        };
+        Stiffness {
+            kn: k(0),
+            ks: k(1),
+            kr: 0.0,
+        }
+    }
+    fn warning(&self, s: &[f64], dt: f64) -> Option<String> {
+        if s[self.lay.scheme] != 0.0 {
+            return None;
+        }
+        for d in 0..2 {
+            let pm = s[self.lay.pmax + d];
+            if pm * dt > 2.0 {
+                let p = self.lay.dir[d].params(s);
+                let limit = if pm.is_finite() {
+                    format!("below 2/p_max = {:.4e}", 2.0 / pm)
+                } else {
+                    "at any timestep, because the chain has no spring (no instantaneous elasticity)"
+                        .to_string()
+                };
+                return Some(format!(
+                    "{}: the {} chain ({}) has fastest relaxation rate p_max = {:.4e} 1/s; at the timestep {:e}, p_max*dt/2 = {:.3e} > 1, so {}_scheme 0 (PFC central differences) rings; it stops ringing {limit}. Use {}_scheme 1 (exact, stable for any timestep) or a smaller timestep.",
+                    self.lay.name,
+                    DIR_NAMES[d],
+                    p.describe(),
+                    pm,
+                    dt,
+                    pm * dt / 2.0,
+                    self.lay.prefix,
+                    self.lay.prefix
+                ));
+            }
+        }
+        None
+    }
+    fn energy(&self, s: &[f64], idx: usize) -> f64 {
+        match idx {
+            0 => self.strain(s),
+            1 => s[self.lay.eslip],
+            2 => s[self.lay.edash],
+            _ => 0.0,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(m: &Burgers) -> Vec<f64> {
+        let mut s = vec![0.0; m.slots()];
+        m.init(&mut s);
+        s
+    }
+    fn set(m: &Burgers, s: &mut [f64], name: &str, v: PropValue) {
+        let i = super::super::find_prop(m.props(), name).unwrap();
+        m.set_prop(s, i, &v).unwrap();
+    }
+
+    #[test]
+    fn gburgers_with_one_kelvin_is_burger_bit_for_bit() {
+        for scheme in [0, 1] {
+            let b = Burgers::burger();
+            let g = Burgers::gburgers();
+            let mut sb = row(&b);
+            let mut sg = row(&g);
+            for (n, v) in [
+                ("bur_knk", 5e5),
+                ("bur_cnk", 2e3),
+                ("bur_knm", 1e6),
+                ("bur_cnm", 1e4),
+            ] {
+                set(&b, &mut sb, n, PropValue::Real(v));
+                set(
+                    &b,
+                    &mut sb,
+                    &n.replace("bur_kn", "bur_ks").replace("bur_cn", "bur_cs"),
+                    PropValue::Real(v / 2.0),
+                );
+            }
+            set(&b, &mut sb, "fric", PropValue::Real(0.3));
+            set(&b, &mut sb, "bur_scheme", PropValue::Int(scheme));
+            for (n, v) in [
+                ("gb_knm", 1e6),
+                ("gb_cnm", 1e4),
+                ("gb_ksm", 5e5),
+                ("gb_csm", 5e3),
+            ] {
+                set(&g, &mut sg, n, PropValue::Real(v));
+            }
+            set(&g, &mut sg, "gb_knk", PropValue::List(vec![5e5]));
+            set(&g, &mut sg, "gb_cnk", PropValue::List(vec![2e3]));
+            set(&g, &mut sg, "gb_ksk", PropValue::List(vec![2.5e5]));
+            set(&g, &mut sg, "gb_csk", PropValue::List(vec![1e3]));
+            set(&g, &mut sg, "gb_fric", PropValue::Real(0.3));
+            set(&g, &mut sg, "gb_scheme", PropValue::Int(scheme));
+            assert!(b.check(&sb).is_ok() && g.check(&sg).is_ok());
+            let mut gap = 0.0;
+            for k in 0..200 {
+                let dn = -1e-7 * (1.0 + (k as f64 * 0.1).sin());
+                gap += dn;
+                let inp = FdInput {
+                    gap,
+                    dn,
+                    ds: 3e-8 * (k as f64 * 0.07).cos(),
+                    dt: 1e-4,
+                    m_eff: 1.0,
+                    activated: k == 0,
+                    can_fail: true,
+                    track_energy: true,
+                    ..Default::default()
+                };
+                let (mut ob, mut og) = (FdOutput::default(), FdOutput::default());
+                b.force_displacement(&mut sb, &inp, &mut ob);
+                g.force_displacement(&mut sg, &inp, &mut og);
+                assert_eq!(
+                    ob.fn_.to_bits(),
+                    og.fn_.to_bits(),
+                    "scheme {scheme} step {k}"
+                );
+                assert_eq!(ob.fs.to_bits(), og.fs.to_bits(), "scheme {scheme} step {k}");
+                for e in 0..3 {
+                    assert_eq!(b.energy(&sb, e).to_bits(), g.energy(&sg, e).to_bits());
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn rigid_chain_and_list_lengths_are_errors() {
+        let b = Burgers::burger();
+        let s = row(&b);
+        let e = b.check(&s).unwrap_err();
+        assert!(
+            e.contains("normal chain is rigid") && e.contains("bur_knk"),
+            "{e}"
+        );
+        let g = Burgers::gburgers();
+        let mut s = row(&g);
+        set(&g, &mut s, "gb_knk", PropValue::List(vec![1.0, 2.0]));
+        set(&g, &mut s, "gb_cnk", PropValue::List(vec![1.0]));
+        let e = g.validate(&s).unwrap_err();
+        assert!(e.contains("gb_knk has 2 values but gb_cnk has 1"), "{e}");
+        let i = super::super::find_prop(g.props(), "gb_knk").unwrap();
+        let e = g
+            .set_prop(&mut s, i, &PropValue::List(vec![1.0; 17]))
+            .unwrap_err();
+        assert!(e.contains("at most 16"), "{e}");
+        let e = g
+            .set_prop(&mut s, i, &PropValue::List(vec![1.0, -1.0]))
+            .unwrap_err();
+        assert!(e.contains(">= 0"), "{e}");
+    }
+}

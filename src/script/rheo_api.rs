@@ -1,0 +1,400 @@
+//! The rhai `rheo` object (DESIGN §4): closed-form viscoelastic functions of a
+//! generalized Burgers chain, over [`crate::rheology`].
+//!
+//! `params` is a map `#{km, cm, kk: [..], ck: [..], ginf}` (Maxwell spring
+//! and dashpot, Kelvin springs and dashpots, parallel spring). Every key is
+//! optional, 0 means the element is absent (see [`crate::rheology`]), numbers
+//! may be integers or floats, `kk`/`ck` may be a single number, and when only
+//! one of `kk`, `ck` is given the other is taken as zeros of the same length.
+//! The chain must not be rigid (all absent).
+//!
+//! Methods (`xs` is an array of numbers; a single number instead gives a
+//! single result instead of an array):
+//!
+//! ```text
+//! rheo.modulus(params, omegas)    -> [#{omega, g1, g2, gabs, delta}]  (delta in degrees)
+//! rheo.compliance(params, omegas) -> [#{omega, j1, j2}]               (J* = j1 − i j2, chain alone)
+//! rheo.creep(params, times)       -> [J(t)]
+//! rheo.relax(params, times)       -> [G(t)]   (regular part; see relax_impulse)
+//! rheo.ramp(params, v, times)     -> [F(t)]   (constant displacement rate v from rest)
+//! rheo.sine(params, u0, omega, times) -> [F(t)] (steady force for u0 sin ωt)
+//! rheo.p_max(params)              -> fastest relaxation rate (inf without instantaneous spring)
+//! rheo.relax_impulse(params)      -> weight c of the Dirac term c δ(t) of G
+//! rheo.poles(params)              -> [#{rate, residue}]  (G = ginf + Σ residue e^{−rate t})
+//! rheo.table_4_1(col)             -> params of thesis Table 4.1, col 0..5 = −30, 0, 10, 30, 60, 90 °C
+//! ```
+//!
+//! Every error is a rhai runtime error whose message starts `rheo.<fn>:` and
+//! names the bad key or value; no input panics.
+
+use crate::rheology::{table_4_1, Chain, TABLE_4_1};
+use rhai::{Array, Dynamic, Engine, EvalAltResult, Map, FLOAT, INT};
+use std::fmt::Display;
+
+type R<T> = Result<T, Box<EvalAltResult>>;
+
+/// `rheo`: closed-form viscoelastic functions.
+#[derive(Clone, Copy)]
+pub struct RheoApi;
+
+/// The keys a `params` map may have.
+const KEYS: &[&str] = &["km", "cm", "kk", "ck", "ginf"];
+
+fn fail<T>(func: &str, msg: impl Display) -> R<T> {
+    Err(format!("rheo.{func}: {msg}").into())
+}
+
+/// A number (INT or FLOAT) from a Dynamic.
+fn num(func: &str, what: &str, v: &Dynamic) -> R<f64> {
+    if let Ok(x) = v.as_float() {
+        Ok(x)
+    } else if let Ok(i) = v.as_int() {
+        Ok(i as f64)
+    } else {
+        fail(
+            func,
+            format!("{what} must be a number, got {} ({v})", v.type_name()),
+        )
+    }
+}
+
+/// A list of numbers: an array, or a single number.
+fn num_list(func: &str, what: &str, v: &Dynamic) -> R<Vec<f64>> {
+    if v.is_array() {
+        let a = v.clone().cast::<Array>();
+        a.iter()
+            .enumerate()
+            .map(|(i, x)| num(func, &format!("{what}[{i}]"), x))
+            .collect()
+    } else {
+        Ok(vec![num(func, what, v)?])
+    }
+}
+
+/// The chain of a `params` map.
+fn chain(func: &str, params: &Dynamic) -> R<Chain> {
+    if !params.is_map() {
+        return fail(
+            func,
+            format!(
+                "params must be a map #{{km, cm, kk: [..], ck: [..], ginf}}, got {}",
+                params.type_name()
+            ),
+        );
+    }
+    let map = params.clone().cast::<Map>();
+    let (mut km, mut cm, mut ginf) = (0.0, 0.0, 0.0);
+    let (mut kk, mut ck): (Option<Vec<f64>>, Option<Vec<f64>>) = (None, None);
+    for (k, v) in &map {
+        let what = format!("params.{k}");
+        match k.as_str() {
+            "km" => km = num(func, &what, v)?,
+            "cm" => cm = num(func, &what, v)?,
+            "ginf" => ginf = num(func, &what, v)?,
+            "kk" => kk = Some(num_list(func, &what, v)?),
+            "ck" => ck = Some(num_list(func, &what, v)?),
+            _ => {
+                return fail(
+                    func,
+                    format!("unknown key '{k}' in params (allowed: {})", KEYS.join(", ")),
+                )
+            }
+        }
+    }
+    let (kk, ck) = match (kk, ck) {
+        (Some(a), Some(b)) => (a, b),
+        (Some(a), None) => {
+            let n = a.len();
+            (a, vec![0.0; n])
+        }
+        (None, Some(b)) => (vec![0.0; b.len()], b),
+        (None, None) => (Vec::new(), Vec::new()),
+    };
+    Chain::new(km, cm, kk, ck, ginf).or_else(|e| fail(func, format!("params: {e}")))
+}
+
+/// Argument values (times or omegas): an array or a single number, each
+/// finite (and `>= 0` when `nonneg`). The flag says whether it was a single number.
+fn args(func: &str, what: &str, v: &Dynamic, nonneg: bool) -> R<(Vec<f64>, bool)> {
+    let single = !v.is_array();
+    if single && v.as_float().is_err() && v.as_int().is_err() {
+        return fail(
+            func,
+            format!(
+                "{what} must be an array of numbers or a number, got {}",
+                v.type_name()
+            ),
+        );
+    }
+    let xs = num_list(func, what, v)?;
+    for (i, &x) in xs.iter().enumerate() {
+        let name = if single {
+            what.to_string()
+        } else {
+            format!("{what}[{i}]")
+        };
+        if !x.is_finite() || (nonneg && x < 0.0) {
+            let need = if nonneg {
+                "a finite number >= 0"
+            } else {
+                "a finite number"
+            };
+            return fail(func, format!("{name} must be {need}, got {x:?}"));
+        }
+    }
+    Ok((xs, single))
+}
+
+/// A finite scalar argument.
+fn scalar(func: &str, what: &str, v: &Dynamic) -> R<f64> {
+    let x = num(func, what, v)?;
+    if !x.is_finite() {
+        return fail(func, format!("{what} must be a finite number, got {x:?}"));
+    }
+    Ok(x)
+}
+
+/// Maps `f` over the values, giving one value for a single number.
+fn out<F: FnMut(f64) -> Dynamic>((xs, single): (Vec<f64>, bool), mut f: F) -> Dynamic {
+    if single {
+        f(xs[0])
+    } else {
+        Dynamic::from_array(xs.into_iter().map(f).collect())
+    }
+}
+
+fn map_of(pairs: &[(&str, f64)]) -> Dynamic {
+    let mut m = Map::new();
+    for &(k, v) in pairs {
+        m.insert(k.into(), Dynamic::from_float(v));
+    }
+    Dynamic::from_map(m)
+}
+
+/// The params map of thesis Table 4.1 column `col`.
+fn table_params(col: INT) -> R<Dynamic> {
+    if !(0..TABLE_4_1.len() as INT).contains(&col) {
+        return fail(
+            "table_4_1",
+            format!(
+                "col must be 0..{} (T = -30, 0, 10, 30, 60, 90 °C), got {col}",
+                TABLE_4_1.len() - 1
+            ),
+        );
+    }
+    let c = table_4_1(col as usize);
+    let arr = |v: &[f64]| -> Dynamic {
+        Dynamic::from_array(v.iter().map(|&x| Dynamic::from_float(x)).collect())
+    };
+    let mut m = Map::new();
+    m.insert("km".into(), Dynamic::from_float(c.km));
+    m.insert("cm".into(), Dynamic::from_float(c.cm));
+    m.insert("kk".into(), arr(&c.kk));
+    m.insert("ck".into(), arr(&c.ck));
+    m.insert("ginf".into(), Dynamic::from_float(c.ginf));
+    Ok(Dynamic::from_map(m))
+}
+
+/// Registers the `RheoApi` type and its methods (see the module documentation).
+/// The caller provides the `rheo` object itself (a `RheoApi` value).
+pub fn register(e: &mut Engine) {
+    e.register_type_with_name::<RheoApi>("RheoApi");
+    e.register_fn("to_string", |_: &mut RheoApi| "rheo".to_string());
+    e.register_fn("to_debug", |_: &mut RheoApi| "rheo".to_string());
+
+    e.register_fn(
+        "modulus",
+        |_: &mut RheoApi, params: Dynamic, omegas: Dynamic| -> R<Dynamic> {
+            const F: &str = "modulus";
+            let c = chain(F, &params)?;
+            let ws = args(F, "omegas", &omegas, true)?;
+            Ok(out(ws, |w| {
+                let (g1, g2) = c.modulus(w);
+                map_of(&[
+                    ("omega", w),
+                    ("g1", g1),
+                    ("g2", g2),
+                    ("gabs", g1.hypot(g2)),
+                    ("delta", g2.atan2(g1).to_degrees()),
+                ])
+            }))
+        },
+    );
+    e.register_fn(
+        "compliance",
+        |_: &mut RheoApi, params: Dynamic, omegas: Dynamic| -> R<Dynamic> {
+            const F: &str = "compliance";
+            let c = chain(F, &params)?;
+            let ws = args(F, "omegas", &omegas, true)?;
+            Ok(out(ws, |w| {
+                let (j1, j2) = c.compliance(w);
+                map_of(&[("omega", w), ("j1", j1), ("j2", j2)])
+            }))
+        },
+    );
+    e.register_fn(
+        "creep",
+        |_: &mut RheoApi, params: Dynamic, times: Dynamic| -> R<Dynamic> {
+            const F: &str = "creep";
+            let s = chain(F, &params)?.creep_spectrum();
+            let ts = args(F, "times", &times, false)?;
+            Ok(out(ts, |t| Dynamic::from_float(s.creep(t))))
+        },
+    );
+    e.register_fn(
+        "relax",
+        |_: &mut RheoApi, params: Dynamic, times: Dynamic| -> R<Dynamic> {
+            const F: &str = "relax";
+            let s = chain(F, &params)?.relax_spectrum();
+            let ts = args(F, "times", &times, false)?;
+            Ok(out(ts, |t| Dynamic::from_float(s.relax(t))))
+        },
+    );
+    e.register_fn(
+        "ramp",
+        |_: &mut RheoApi, params: Dynamic, v: Dynamic, times: Dynamic| -> R<Dynamic> {
+            const F: &str = "ramp";
+            let s = chain(F, &params)?.relax_spectrum();
+            let v = scalar(F, "v", &v)?;
+            let ts = args(F, "times", &times, false)?;
+            Ok(out(ts, |t| Dynamic::from_float(s.ramp_force(v, t))))
+        },
+    );
+    e.register_fn(
+        "sine",
+        |_: &mut RheoApi,
+         params: Dynamic,
+         u0: Dynamic,
+         omega: Dynamic,
+         times: Dynamic|
+         -> R<Dynamic> {
+            const F: &str = "sine";
+            let c = chain(F, &params)?;
+            let u0 = scalar(F, "u0", &u0)?;
+            let w = scalar(F, "omega", &omega)?;
+            if w < 0.0 {
+                return fail(F, format!("omega must be >= 0, got {w:?}"));
+            }
+            let ts = args(F, "times", &times, false)?;
+            Ok(out(ts, |t| Dynamic::from_float(c.sine_steady(u0, w, t))))
+        },
+    );
+    e.register_fn("p_max", |_: &mut RheoApi, params: Dynamic| -> R<FLOAT> {
+        Ok(chain("p_max", &params)?.p_max())
+    });
+    e.register_fn(
+        "relax_impulse",
+        |_: &mut RheoApi, params: Dynamic| -> R<FLOAT> {
+            Ok(chain("relax_impulse", &params)?.relax_impulse())
+        },
+    );
+    e.register_fn("poles", |_: &mut RheoApi, params: Dynamic| -> R<Array> {
+        let c = chain("poles", &params)?;
+        Ok(c.poles()
+            .into_iter()
+            .map(|(p, r)| map_of(&[("rate", p), ("residue", r)]))
+            .collect())
+    });
+    e.register_fn("table_4_1", |_: &mut RheoApi, col: INT| table_params(col));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rhai::Scope;
+
+    fn engine() -> Engine {
+        let mut e = Engine::new();
+        register(&mut e);
+        e
+    }
+
+    fn run(script: &str) -> Result<Dynamic, String> {
+        let e = engine();
+        let mut scope = Scope::new();
+        scope.push_constant("rheo", RheoApi);
+        e.eval_with_scope::<Dynamic>(&mut scope, script)
+            .map_err(|err| err.to_string())
+    }
+
+    #[test]
+    fn maxwell_modulus_from_script() {
+        // G' = Km ω²τ²/(1+ω²τ²), G'' = Km ωτ/(1+ω²τ²), τ = Cm/Km; INT km.
+        let r = run(r#"
+            let km = 2000000; let cm = 5.0e3; let tau = cm / km;
+            let ws = [0.1, 1, 40.0, 400.0, 1.0e5];
+            let res = rheo.modulus(#{km: km, cm: cm}, ws);
+            if res.len() != 5 { throw "len " + res.len(); }
+            let worst = 0.0;
+            for i in 0..5 {
+                let w = ws[i] * 1.0;
+                let x = w * tau;
+                let g1 = km * x * x / (1.0 + x * x);
+                let g2 = km * x / (1.0 + x * x);
+                let m = res[i];
+                if m.omega != w { throw "omega " + m.omega; }
+                let e1 = (m.g1 - g1).abs() / g1;
+                let e2 = (m.g2 - g2).abs() / g2;
+                let e3 = (m.gabs - (g1 * g1 + g2 * g2).sqrt()).abs() / m.gabs;
+                let e4 = (m.delta - atan(g2, g1) * 180.0 / PI()).abs();
+                for e in [e1, e2, e3, e4] { if e > worst { worst = e; } }
+            }
+            // a single omega gives a single map; creep of a Kelvin from a scalar kk
+            let one = rheo.modulus(#{km: km, cm: cm}, 40);
+            let j = rheo.creep(#{kk: 4, ck: [2]}, [0, 0.5]);
+            [worst, one.g2, j[0], j[1], rheo.p_max(#{km: km, cm: cm})]
+        "#)
+        .unwrap()
+        .cast::<Array>();
+        let worst = r[0].as_float().unwrap();
+        assert!(worst < 1e-13, "worst rel err {worst:e}");
+        let x = 40.0 * 5e3 / 2e6;
+        assert!((r[1].as_float().unwrap() - 2e6 * x / (1.0 + x * x)).abs() < 1e-6);
+        assert_eq!(r[2].as_float().unwrap(), 0.0);
+        let j = (1.0 - (-4.0f64 * 0.5 / 2.0).exp()) / 4.0;
+        assert!((r[3].as_float().unwrap() - j).abs() < 1e-15);
+        assert!((r[4].as_float().unwrap() - 2e6 / 5e3).abs() < 1e-12);
+    }
+
+    #[test]
+    fn errors_name_the_function_and_key() {
+        let e = run("rheo.creep(#{km: -1.0, cm: 3}, [1.0])").unwrap_err();
+        assert!(e.contains("rheo.creep:") && e.contains("km"), "{e}");
+        let e = run("rheo.modulus(#{km: 1, kx: 2}, [1.0])").unwrap_err();
+        assert!(
+            e.contains("rheo.modulus:") && e.contains("'kx'") && e.contains("km, cm, kk, ck, ginf"),
+            "{e}"
+        );
+        let e = run("rheo.relax(#{km: 1, kk: [1, 2], ck: [1]}, [1.0])").unwrap_err();
+        assert!(e.contains("rheo.relax:") && e.contains("kk has 2"), "{e}");
+        let e = run("rheo.relax(#{}, [1.0])").unwrap_err();
+        assert!(e.contains("rheo.relax:") && e.contains("rigid"), "{e}");
+        let e = run(r#"rheo.relax(#{km: 1, kk: [1, "a"]}, [1.0])"#).unwrap_err();
+        assert!(
+            e.contains("rheo.relax:") && e.contains("params.kk[1]"),
+            "{e}"
+        );
+        let e = run("rheo.modulus(#{km: 1}, [1.0, -2])").unwrap_err();
+        assert!(
+            e.contains("rheo.modulus:") && e.contains("omegas[1]"),
+            "{e}"
+        );
+        let e = run("rheo.ramp(#{km: 1}, \"x\", [1.0])").unwrap_err();
+        assert!(
+            e.contains("rheo.ramp:") && e.contains("v must be a number"),
+            "{e}"
+        );
+        let e = run("rheo.creep(42, [1.0])").unwrap_err();
+        assert!(
+            e.contains("rheo.creep:") && e.contains("params must be a map"),
+            "{e}"
+        );
+        let e = run("rheo.table_4_1(6)").unwrap_err();
+        assert!(e.contains("rheo.table_4_1:") && e.contains("got 6"), "{e}");
+        // Table 4.1 round trip: relax(0) = Km for every column.
+        let ok = run("let ok = true; for c in 0..6 { let p = rheo.table_4_1(c); \
+             let g = rheo.relax(p, 0.0); if (g - p.km).abs() > 1e-9 * p.km { ok = false; } } ok")
+        .unwrap();
+        assert!(ok.as_bool().unwrap());
+    }
+}
