@@ -906,7 +906,7 @@ impl ContactModel for Burgers {
                         .to_string()
                 };
                 return Some(format!(
-                    "{}: the {} chain ({}) has fastest relaxation rate p_max = {:.4e} 1/s; at the timestep {:e}, p_max*dt/2 = {:.3e} > 1, so {}_scheme 0 (PFC central differences) rings; it stops ringing {limit}. Use {}_scheme 1 (exact, stable for any timestep) or a smaller timestep.",
+                    "{}: the {} chain ({}) has fastest relaxation rate p_max = {:.4e} 1/s; at the timestep {:e}, p_max*dt/2 = {:.3e} > 1, so {}_scheme 0 (PFC central differences) rings, and coupled to a body's inertia it can become unstable; it stops ringing {limit}. Use {}_scheme 1 (exact, stable for any timestep) or a smaller timestep.",
                     self.lay.name,
                     DIR_NAMES[d],
                     p.describe(),

@@ -756,26 +756,23 @@ fn register_contacts(e: &mut Engine, sh: &Arc<Shared>) {
     }
     {
         let sh = sh.clone();
-        e.register_fn(
-            "energy",
-            move |c: &mut ContactRef, name: &str| -> R<f64> {
-                let w = lock_world(&sh);
-                let i = c.index(&w)?;
-                let m = w.registry.get(w.contacts.list[i].model as usize).get();
-                let k = m
-                    .energies()
-                    .iter()
-                    .position(|e| e.eq_ignore_ascii_case(name))
-                    .ok_or_else(|| {
-                        format!(
-                            "c.energy: model {} has no energy '{name}' (energies: {})",
-                            m.name(),
-                            m.energies().join(", ")
-                        )
-                    })?;
-                Ok(m.energy(w.contacts.row(i), k))
-            },
-        );
+        e.register_fn("energy", move |c: &mut ContactRef, name: &str| -> R<f64> {
+            let w = lock_world(&sh);
+            let i = c.index(&w)?;
+            let m = w.registry.get(w.contacts.list[i].model as usize).get();
+            let k = m
+                .energies()
+                .iter()
+                .position(|e| e.eq_ignore_ascii_case(name))
+                .ok_or_else(|| {
+                    format!(
+                        "c.energy: model {} has no energy '{name}' (energies: {})",
+                        m.name(),
+                        m.energies().join(", ")
+                    )
+                })?;
+            Ok(m.energy(w.contacts.row(i), k))
+        });
     }
     {
         let sh = sh.clone();
