@@ -1038,4 +1038,40 @@ mod tests {
             .unwrap_err();
         assert!(e.contains(">= 0"), "{e}");
     }
+
+    #[test]
+    fn sliding_limits_shear_and_raises_slip_events() {
+        for scheme in [0, 1] {
+            let b = Burgers::burger();
+            let mut s = row(&b);
+            for (n, v) in [("bur_knm", 1e6), ("bur_ksm", 1e6), ("fric", 0.2)] {
+                set(&b, &mut s, n, PropValue::Real(v));
+            }
+            set(&b, &mut s, "bur_scheme", PropValue::Int(scheme));
+            // Overlap 1e-4 (Fn = 100 N), then shear until |Fs| reaches 0.2·Fn.
+            let mut inp = FdInput {
+                gap: -1e-4,
+                dn: -1e-4,
+                dt: 1e-5,
+                m_eff: 1.0,
+                activated: true,
+                can_fail: true,
+                ..Default::default()
+            };
+            let mut events = Vec::new();
+            for k in 0..30 {
+                inp.ds = if k < 20 { 2e-6 } else { -2e-6 };
+                let mut o = FdOutput::default();
+                b.force_displacement(&mut s, &inp, &mut o);
+                inp.activated = false;
+                inp.dn = 0.0;
+                assert!(o.fs.abs() <= 0.2 * o.fn_ * (1.0 + 1e-15), "step {k}");
+                events.push(o.events);
+            }
+            let starts = events.iter().filter(|&&e| e & event::SLIP_START != 0).count();
+            let ends = events.iter().filter(|&&e| e & event::SLIP_END != 0).count();
+            assert_eq!((starts, ends), (1, 1), "scheme {scheme}: {events:?}");
+            assert!(s[bs::ESLIP] == 0.0, "energy tracking was off");
+        }
+    }
 }
