@@ -39,45 +39,21 @@
 //! The two models share all code; `gburgers` with one Kelvin element gives
 //! bit-identical results to `burger` for both schemes.
 
-use super::chain::{self, ChainParams, Spectral, SpectralCache, MAX_KELVIN};
 use super::{
     event, ContactModel, FdInput, FdOutput, InheritRule, PropDef, PropKind, PropValue, Stiffness,
 };
+use rpfc_plugin::burger::{self as law, burger_slot as bs, gburgers_slot as gs};
+use rpfc_plugin::chain::{SpectralCache, MAX_KELVIN};
 use std::sync::Arc;
 
-/// Where one direction's chain lives in the slot row.
-#[derive(Clone, Copy, Debug)]
-struct DirLayout {
-    km: usize,
-    cm: usize,
-    /// First Kelvin stiffness value.
-    kk: usize,
-    /// First Kelvin viscosity value.
-    ck: usize,
-    /// Count slots of the two lists (`gburgers`), or none (one element).
-    counts: Option<(usize, usize)>,
-    /// First Kelvin displacement (state).
-    uk: usize,
-}
-
-/// The slot layout of one of the two models.
+/// One of the two models: its names, property table and the law's layout.
 #[derive(Debug)]
 struct Layout {
     name: &'static str,
     prefix: &'static str,
     props: &'static [PropDef],
     slots: usize,
-    dir: [DirLayout; 2],
-    fric: usize,
-    mode: usize,
-    scheme: usize,
-    rgap: usize,
-    force: usize,
-    slip: usize,
-    un0: usize,
-    pmax: usize,
-    eslip: usize,
-    edash: usize,
+    law: law::Layout,
     help: &'static str,
 }
 
@@ -109,31 +85,6 @@ const fn p(
 
 use PropKind::*;
 const NONNEG: Option<f64> = Some(0.0);
-
-/// Slots of the `burger` row.
-mod bs {
-    pub const KNK: usize = 0;
-    pub const CNK: usize = 1;
-    pub const KNM: usize = 2;
-    pub const CNM: usize = 3;
-    pub const KSK: usize = 4;
-    pub const CSK: usize = 5;
-    pub const KSM: usize = 6;
-    pub const CSM: usize = 7;
-    pub const FRIC: usize = 8;
-    pub const MODE: usize = 9;
-    pub const SCHEME: usize = 10;
-    pub const RGAP: usize = 11;
-    pub const FORCE: usize = 12;
-    pub const SLIP: usize = 14;
-    pub const UN0: usize = 15;
-    pub const UKN: usize = 16;
-    pub const UKS: usize = 17;
-    pub const PMAX: usize = 18;
-    pub const ESLIP: usize = 20;
-    pub const EDASH: usize = 21;
-    pub const COUNT: usize = 22;
-}
 
 static BURGER_PROPS: &[PropDef] = &[
     p(
@@ -291,32 +242,6 @@ static BURGER_PROPS: &[PropDef] = &[
         "sliding state",
     ),
 ];
-
-/// Slots of the `gburgers` row.
-mod gs {
-    use super::MAX_KELVIN as N;
-    pub const KNM: usize = 0;
-    pub const CNM: usize = 1;
-    pub const KSM: usize = 2;
-    pub const CSM: usize = 3;
-    pub const KNK: usize = 4;
-    pub const CNK: usize = KNK + 1 + N;
-    pub const KSK: usize = CNK + 1 + N;
-    pub const CSK: usize = KSK + 1 + N;
-    pub const FRIC: usize = CSK + 1 + N;
-    pub const MODE: usize = FRIC + 1;
-    pub const SCHEME: usize = MODE + 1;
-    pub const RGAP: usize = SCHEME + 1;
-    pub const FORCE: usize = RGAP + 1;
-    pub const SLIP: usize = FORCE + 2;
-    pub const UN0: usize = SLIP + 1;
-    pub const UKN: usize = UN0 + 1;
-    pub const UKS: usize = UKN + N;
-    pub const PMAX: usize = UKS + N;
-    pub const ESLIP: usize = PMAX + 2;
-    pub const EDASH: usize = ESLIP + 1;
-    pub const COUNT: usize = EDASH + 1;
-}
 
 const LIST: PropKind = List(MAX_KELVIN);
 static GBURGERS_PROPS: &[PropDef] = &[
@@ -503,34 +428,7 @@ static BURGER: Layout = Layout {
     prefix: "bur",
     props: BURGER_PROPS,
     slots: bs::COUNT,
-    dir: [
-        DirLayout {
-            km: bs::KNM,
-            cm: bs::CNM,
-            kk: bs::KNK,
-            ck: bs::CNK,
-            counts: None,
-            uk: bs::UKN,
-        },
-        DirLayout {
-            km: bs::KSM,
-            cm: bs::CSM,
-            kk: bs::KSK,
-            ck: bs::CSK,
-            counts: None,
-            uk: bs::UKS,
-        },
-    ],
-    fric: bs::FRIC,
-    mode: bs::MODE,
-    scheme: bs::SCHEME,
-    rgap: bs::RGAP,
-    force: bs::FORCE,
-    slip: bs::SLIP,
-    un0: bs::UN0,
-    pmax: bs::PMAX,
-    eslip: bs::ESLIP,
-    edash: bs::EDASH,
+    law: law::BURGER,
     help: BURGER_HELP,
 };
 
@@ -539,34 +437,7 @@ static GBURGERS: Layout = Layout {
     prefix: "gb",
     props: GBURGERS_PROPS,
     slots: gs::COUNT,
-    dir: [
-        DirLayout {
-            km: gs::KNM,
-            cm: gs::CNM,
-            kk: gs::KNK + 1,
-            ck: gs::CNK + 1,
-            counts: Some((gs::KNK, gs::CNK)),
-            uk: gs::UKN,
-        },
-        DirLayout {
-            km: gs::KSM,
-            cm: gs::CSM,
-            kk: gs::KSK + 1,
-            ck: gs::CSK + 1,
-            counts: Some((gs::KSK, gs::CSK)),
-            uk: gs::UKS,
-        },
-    ],
-    fric: gs::FRIC,
-    mode: gs::MODE,
-    scheme: gs::SCHEME,
-    rgap: gs::RGAP,
-    force: gs::FORCE,
-    slip: gs::SLIP,
-    un0: gs::UN0,
-    pmax: gs::PMAX,
-    eslip: gs::ESLIP,
-    edash: gs::EDASH,
+    law: law::GBURGERS,
     help: GBURGERS_HELP,
 };
 
@@ -578,31 +449,6 @@ pub struct Burgers {
 }
 
 const DIR_NAMES: [&str; 2] = ["normal", "shear"];
-
-impl DirLayout {
-    /// Kelvin counts of the K and C lists.
-    #[inline]
-    fn counts(&self, s: &[f64]) -> (usize, usize) {
-        match self.counts {
-            Some((a, b)) => (
-                (s[a].max(0.0) as usize).min(MAX_KELVIN),
-                (s[b].max(0.0) as usize).min(MAX_KELVIN),
-            ),
-            None => (1, 1),
-        }
-    }
-    #[inline]
-    fn params<'a>(&self, s: &'a [f64]) -> ChainParams<'a> {
-        let (a, b) = self.counts(s);
-        let n = a.min(b);
-        ChainParams {
-            km: s[self.km],
-            cm: s[self.cm],
-            kk: &s[self.kk..self.kk + n],
-            ck: &s[self.ck..self.ck + n],
-        }
-    }
-}
 
 impl Burgers {
     /// PFC's `burger` model.
@@ -622,7 +468,7 @@ impl Burgers {
 
     /// Names of the properties of direction `d` (for messages).
     fn dir_props(&self, d: usize) -> String {
-        let dl = &self.lay.dir[d];
+        let dl = &self.lay.law.dir[d];
         // Scalars sit at their offset, list values one after the count slot.
         let name = |off: usize| {
             let ps = self.lay.props;
@@ -642,73 +488,6 @@ impl Burgers {
             name(dl.km),
             name(dl.cm)
         )
-    }
-
-    /// Fastest relaxation rate of direction `d` (0 when not defined yet).
-    fn p_max(&self, s: &[f64], d: usize) -> f64 {
-        let dl = &self.lay.dir[d];
-        let (a, b) = dl.counts(s);
-        let p = dl.params(s);
-        if a != b || p.is_rigid() {
-            return 0.0;
-        }
-        // Built directly (not cached): intermediate parameter sets met while
-        // a user types properties one by one should not fill the cache.
-        Spectral::new(&p).p_max()
-    }
-
-    /// Recomputes the slots derived from the properties.
-    fn refresh(&self, s: &mut [f64]) {
-        for d in 0..2 {
-            s[self.lay.pmax + d] = self.p_max(s, d);
-        }
-    }
-
-    /// One direction's step: returns (trial force, force after the tension
-    /// cut-off, C of eq. 66). Updates the Kelvin state.
-    #[inline]
-    fn step_dir(
-        &self,
-        s: &mut [f64],
-        d: usize,
-        f_old: f64,
-        du: f64,
-        h: f64,
-        clip: bool,
-    ) -> (f64, f64, f64) {
-        let dl = self.lay.dir[d];
-        let mut uk = [0.0; MAX_KELVIN];
-        let (trial, f, c) = {
-            let p = dl.params(s);
-            let n = p.kk.len();
-            uk[..n].copy_from_slice(&s[dl.uk..dl.uk + n]);
-            if s[self.lay.scheme] == 0.0 {
-                let (trial, c) = chain::cd_force(&p, &uk[..n], f_old, du, h);
-                let f = if clip && trial < 0.0 { 0.0 } else { trial };
-                chain::cd_kelvin(&p, &mut uk[..n], f_old, f, h);
-                (trial, f, c)
-            } else {
-                let trial = match self.cache.get(&p) {
-                    Some(sp) => sp.step(f_old, &mut uk[..n], du, h),
-                    None => Spectral::new(&p).step(f_old, &mut uk[..n], du, h),
-                };
-                let f = if clip && trial < 0.0 { 0.0 } else { trial };
-                (trial, f, chain::cd_compliance(&p, h))
-            }
-        };
-        let n = dl.params(s).kk.len();
-        s[dl.uk..dl.uk + n].copy_from_slice(&uk[..n]);
-        (trial, f, c)
-    }
-
-    fn strain(&self, s: &[f64]) -> f64 {
-        (0..2)
-            .map(|d| {
-                let dl = &self.lay.dir[d];
-                let p = dl.params(s);
-                p.strain_energy(s[self.lay.force + d], &s[dl.uk..dl.uk + p.kk.len()])
-            })
-            .sum()
     }
 }
 
@@ -733,15 +512,15 @@ impl ContactModel for Burgers {
     }
     fn init(&self, s: &mut [f64]) {
         s.iter_mut().for_each(|v| *v = 0.0);
-        self.refresh(s);
+        law::refresh(&self.lay.law, s);
     }
     fn set_prop(&self, s: &mut [f64], idx: usize, v: &PropValue) -> Result<(), String> {
         super::set_prop_generic(self.lay.props, s, idx, v)?;
-        self.refresh(s);
+        law::refresh(&self.lay.law, s);
         Ok(())
     }
     fn validate(&self, s: &[f64]) -> Result<(), String> {
-        for dl in &self.lay.dir {
+        for dl in &self.lay.law.dir {
             if let Some((ka, ca)) = dl.counts {
                 let (a, b) = dl.counts(s);
                 if a > 0 && b > 0 && a != b {
@@ -764,7 +543,7 @@ impl ContactModel for Burgers {
         Ok(())
     }
     fn check(&self, s: &[f64]) -> Result<(), String> {
-        for (d, dl) in self.lay.dir.iter().enumerate() {
+        for (d, dl) in self.lay.law.dir.iter().enumerate() {
             let (a, b) = dl.counts(s);
             if a != b {
                 self.validate(s)?;
@@ -776,129 +555,64 @@ impl ContactModel for Burgers {
                     it.next().unwrap_or("?")
                 ));
             }
-            if dl.params(s).is_rigid() {
-                return Err(format!(
-                    "the {} chain is rigid: {} are all 0 (a zero value means that element is absent); set at least one of them",
-                    DIR_NAMES[d],
-                    self.dir_props(d)
-                ));
-            }
+        }
+        if let Some(d) = law::rigid_direction(&self.lay.law, s) {
+            return Err(format!(
+                "the {} chain is rigid: {} are all 0 (a zero value means that element is absent); set at least one of them",
+                DIR_NAMES[d],
+                self.dir_props(d)
+            ));
         }
         Ok(())
     }
     fn activity_distance(&self, s: &[f64]) -> f64 {
-        s[self.lay.rgap]
+        s[self.lay.law.rgap]
     }
     #[inline]
     fn is_active(&self, s: &[f64], gap: f64) -> bool {
-        gap <= s[self.lay.rgap]
+        gap <= s[self.lay.law.rgap]
     }
+    #[inline]
     fn force_displacement(&self, s: &mut [f64], inp: &FdInput, out: &mut FdOutput) {
-        let l = self.lay;
-        let h = inp.dt;
-        let (fn_old, fs_old) = (s[l.force], s[l.force + 1]);
-        if h.is_nan() || h <= 0.0 {
-            out.fn_ = fn_old;
-            out.fs = fs_old;
-            return;
-        }
-        let overlap = s[l.rgap] - inp.gap;
-        let c = if inp.activated && inp.dn != 0.0 {
-            let c = -overlap / inp.dn;
-            if c < 0.0 {
-                1.0
-            } else {
-                c.min(1.0)
-            }
-        } else {
-            1.0
-        };
-        let du_n = overlap - s[l.un0];
-        s[l.un0] = overlap;
-        let du_s = -c * inp.ds;
-        let e0 = if inp.track_energy {
-            self.strain(s)
-        } else {
-            0.0
-        };
-        let clip = s[l.mode] != 0.0;
-        let (tn, fnew, cn) = self.step_dir(s, 0, fn_old, du_n, h, clip);
-        let (ts, _, cs) = self.step_dir(s, 1, fs_old, du_s, h, false);
-        let mut fs = ts;
-        let was_slip = s[l.slip] != 0.0;
-        let mut slip = false;
-        if inp.can_fail {
-            let fmax = s[l.fric] * fnew.max(0.0);
-            if ts.abs() > fmax {
-                fs = fmax * ts.signum();
-                slip = true;
-            }
-        }
-        if slip != was_slip {
-            out.events |= if slip {
-                event::SLIP_START
-            } else {
-                event::SLIP_END
-            };
-        }
-        s[l.force] = fnew;
-        s[l.force + 1] = fs;
-        s[l.slip] = slip as u8 as f64;
-        if inp.track_energy {
-            let w = 0.5 * (fn_old + fnew) * du_n + 0.5 * (fs_old + fs) * du_s;
-            let de = self.strain(s) - e0;
-            let mut lost = 0.0;
-            if slip {
-                lost += fs.abs() * (ts - fs).abs() * cs;
-            }
-            if tn != fnew {
-                lost += 0.5 * tn * tn * cn;
-            }
-            s[l.eslip] += lost;
-            s[l.edash] += w - de - lost;
-        }
-        if s[l.scheme] == 0.0 && (s[l.pmax] * h > 2.0 || s[l.pmax + 1] * h > 2.0) {
+        let r = law::step(
+            &self.lay.law,
+            &self.cache,
+            s,
+            &law::StepIn {
+                gap: inp.gap,
+                dn: inp.dn,
+                ds: inp.ds,
+                dt: inp.dt,
+                activated: inp.activated,
+                can_fail: inp.can_fail,
+                track_energy: inp.track_energy,
+            },
+        );
+        // The law's slip bits are the host's (both follow PFC's slip_change).
+        out.events |= r.events as u8;
+        if r.rings {
             out.events |= event::WARN;
         }
-        out.fn_ = fnew;
-        out.fs = fs;
+        out.fn_ = r.fn_;
+        out.fs = r.fs;
         out.moment = 0.0;
     }
     fn deactivate(&self, s: &mut [f64]) {
-        let l = self.lay;
-        s[l.force] = 0.0;
-        s[l.force + 1] = 0.0;
-        s[l.slip] = 0.0;
-        s[l.un0] = 0.0;
-        for dl in &l.dir {
-            let n = dl.params(s).kk.len();
-            s[dl.uk..dl.uk + n].iter_mut().for_each(|u| *u = 0.0);
-        }
+        law::reset(&self.lay.law, s);
     }
     #[inline]
     fn stiffness(&self, s: &[f64], dt: f64) -> Stiffness {
-        let k = |d: usize| {
-            let c = chain::cd_compliance(&self.lay.dir[d].params(s), dt);
-            if c > 0.0 {
-                1.0 / c
-            } else {
-                0.0
-            }
-        };
-        Stiffness {
-            kn: k(0),
-            ks: k(1),
-            kr: 0.0,
-        }
+        let [kn, ks] = law::stiffness(&self.lay.law, s, dt);
+        Stiffness { kn, ks, kr: 0.0 }
     }
     fn warning(&self, s: &[f64], dt: f64) -> Option<String> {
-        if s[self.lay.scheme] != 0.0 {
+        if s[self.lay.law.scheme] != 0.0 {
             return None;
         }
         for d in 0..2 {
-            let pm = s[self.lay.pmax + d];
+            let pm = s[self.lay.law.pmax + d];
             if pm * dt > 2.0 {
-                let p = self.lay.dir[d].params(s);
+                let p = self.lay.law.dir[d].params(s);
                 let limit = if pm.is_finite() {
                     format!("below 2/p_max = {:.4e}", 2.0 / pm)
                 } else {
@@ -922,9 +636,9 @@ impl ContactModel for Burgers {
     }
     fn energy(&self, s: &[f64], idx: usize) -> f64 {
         match idx {
-            0 => self.strain(s),
-            1 => s[self.lay.eslip],
-            2 => s[self.lay.edash],
+            0 => law::strain(&self.lay.law, s),
+            1 => s[self.lay.law.eslip],
+            2 => s[self.lay.law.edash],
             _ => 0.0,
         }
     }
@@ -1068,7 +782,10 @@ mod tests {
                 assert!(o.fs.abs() <= 0.2 * o.fn_ * (1.0 + 1e-15), "step {k}");
                 events.push(o.events);
             }
-            let starts = events.iter().filter(|&&e| e & event::SLIP_START != 0).count();
+            let starts = events
+                .iter()
+                .filter(|&&e| e & event::SLIP_START != 0)
+                .count();
             let ends = events.iter().filter(|&&e| e & event::SLIP_END != 0).count();
             assert_eq!((starts, ends), (1, 1), "scheme {scheme}: {events:?}");
             assert!(s[bs::ESLIP] == 0.0, "energy tracking was off");

@@ -22,7 +22,7 @@
 //! Plugin models (a later issue) enter through [`Model::Dyn`].
 
 pub mod burgers;
-pub mod chain;
+pub use rpfc_plugin::chain;
 pub mod linear;
 pub mod null;
 
