@@ -315,6 +315,7 @@ pub fn reset(lay: &Layout, s: &mut [f64]) {
 /// One direction's step: (trial force, force after the tension cut-off,
 /// C of eq. 66); updates the Kelvin state.
 #[inline]
+#[allow(clippy::too_many_arguments)]
 fn step_dir(
     lay: &Layout,
     cache: &SpectralCache,
