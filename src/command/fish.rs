@@ -49,13 +49,27 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                     Some("event") => {
                         let e = cur.name("event name")?;
                         let el = e.to_ascii_lowercase();
-                        if !EVENTS.contains(&el.as_str()) {
+                        // Built-in events and those of the registered models (plugins).
+                        let mut known: Vec<&str> = EVENTS.to_vec();
+                        {
+                            let w = host.world();
+                            for name in w.registry.names() {
+                                if let Some(id) = w.registry.find(name) {
+                                    for ev in w.registry.get(id).get().events() {
+                                        if !known.contains(ev) {
+                                            known.push(ev);
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                        if !known.contains(&el.as_str()) {
                             return Err(cur
                                 .err_word(
                                     e.clone(),
-                                    format!("unknown event; events: {}", EVENTS.join(", ")),
+                                    format!("unknown event; events: {}", known.join(", ")),
                                 )
-                                .suggest(super::error::closest(&el, EVENTS.iter().copied())));
+                                .suggest(super::error::closest(&el, known.iter().copied())));
                         }
                         event = Some(el);
                     }

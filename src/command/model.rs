@@ -41,7 +41,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         "new" => {
             cur.finish()?;
             let mut w = host.world();
-            *w = World::new();
+            *w = World::new_keeping_plugins(&w);
             Ok(String::new())
         }
         "domain" => domain(host, cur),
@@ -116,7 +116,11 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             let name = cur.file_name("file name")?;
             cur.finish()?;
             let path = crate::output::save::restore_path(&name);
-            let (w, globals) = crate::output::save::restore(&path)
+            let (reg, plugins) = {
+                let w = host.world();
+                (w.registry.clone(), w.plugins.clone())
+            };
+            let (w, globals) = crate::output::save::restore(&path, &reg, &plugins)
                 .map_err(|e| CmdError::new(cur.cmd.clone(), path.clone(), e))?;
             host.globals_from_json(&globals)
                 .map_err(|e| CmdError::new(cur.cmd.clone(), path.clone(), e))?;
@@ -577,7 +581,25 @@ pub fn run_cycles(
     let mut done = 0u64;
     let mut last_report = std::time::Instant::now();
     host.interrupted(true);
-    let mut evs: Vec<(u64, u8)> = Vec::new();
+    let mut evs: Vec<(u64, u32, u16)> = Vec::new();
+    // With plugin models a checkpoint per cycle lets a failing plugin call
+    // leave the model at the end of the last completed cycle.
+    let transactional = host.world().plugins_in_use();
+    let forces = |host: &mut dyn Host| -> Result<(), CmdError> {
+        let mut w = host.world();
+        w.stage_forces().map_err(|e| {
+            let rolled = w.abort_cycle();
+            CmdError::new(
+                cmd,
+                "",
+                if rolled {
+                    format!("{e}; the cycle was stopped and the model is at the end of the last completed cycle (step {})", w.step)
+                } else {
+                    e
+                },
+            )
+        })
+    };
     loop {
         if let Some(n) = n {
             if done >= n {
@@ -589,6 +611,9 @@ pub fn run_cycles(
             return Err(CmdError::new(cmd, "", format!("interrupted (Ctrl-C) after {done} cycles; the model is at the end of the last completed cycle")));
         }
         let step = host.world().step + 1;
+        if transactional {
+            host.world().begin_cycle();
+        }
         if any_cb {
             run_bucket(host, cmd, &cbs[0], step)?;
             host.world().stage_timestep().map_err(err)?;
@@ -597,7 +622,7 @@ pub fn run_cycles(
             run_bucket(host, cmd, &cbs[2], step)?;
             host.world().stage_search().map_err(err)?;
             run_bucket(host, cmd, &cbs[3], step)?;
-            host.world().stage_forces().map_err(err)?;
+            forces(host)?;
             // Events are taken before later callbacks can change the contacts.
             if !events.is_empty() {
                 evs.clear();
@@ -606,10 +631,14 @@ pub fn run_cycles(
             run_bucket(host, cmd, &cbs[4], step)?;
         } else {
             let mut w = host.world();
-            w.cycle_once().map_err(err)?;
+            w.stage_timestep().map_err(err)?;
+            w.stage_motion();
+            w.stage_search().map_err(err)?;
+            drop(w);
+            forces(host)?;
             if !events.is_empty() {
                 evs.clear();
-                evs.extend_from_slice(&w.scratch.events);
+                evs.extend_from_slice(&host.world().scratch.events);
             }
         }
         done += 1;
@@ -626,9 +655,17 @@ pub fn run_cycles(
         for m in &new_warnings {
             host.warn(m);
         }
-        // Events (contact_activated, slip_change) to rhai callbacks.
+        // Events (contact_activated, slip_change, a plugin's own) to rhai callbacks.
         if !events.is_empty() {
-            for &(cid, bits) in &evs {
+            for &(cid, bits, model) in &evs {
+                let custom: &[&str] = if bits >> 8 != 0 {
+                    match host.world().registry.get(model as usize) {
+                        crate::contact_models::Model::Plugin(p) => p.custom_events(),
+                        _ => &[],
+                    }
+                } else {
+                    &[]
+                };
                 for (f, ev) in &events {
                     let fire: Vec<Option<f64>> = match ev.as_str() {
                         "contact_activated" if bits & crate::model::cycle::EVENT_ACTIVATED != 0 => {
@@ -636,15 +673,18 @@ pub fn run_cycles(
                         }
                         "slip_change" => {
                             let mut v = Vec::new();
-                            if bits & crate::contact_models::event::SLIP_START != 0 {
+                            if bits & crate::contact_models::event::SLIP_START as u32 != 0 {
                                 v.push(Some(0.0));
                             }
-                            if bits & crate::contact_models::event::SLIP_END != 0 {
+                            if bits & crate::contact_models::event::SLIP_END as u32 != 0 {
                                 v.push(Some(1.0));
                             }
                             v
                         }
-                        _ => vec![],
+                        name => match custom.iter().position(|c| c.eq_ignore_ascii_case(name)) {
+                            Some(k) if bits & (rpfc_plugin::event::CUSTOM0 << k) != 0 => vec![None],
+                            _ => vec![],
+                        },
                     };
                     for val in fire {
                         host.call_event(f, cid, val).map_err(|e| {

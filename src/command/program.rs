@@ -33,16 +33,53 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         "list" => {
             cur.expect_keyword(&["plugins"])?;
             cur.finish()?;
-            let p = host.plugins();
-            Ok(if p.is_empty() {
+            let w = host.world();
+            Ok(if w.plugins.is_empty() {
                 "no plugins loaded".to_string()
             } else {
-                p.join("\n")
+                w.plugins
+                    .iter()
+                    .map(|p| {
+                        let m: Vec<&str> = p.models.iter().map(|(n, _)| n.as_str()).collect();
+                        format!("{}: {} (models: {})", p.name, p.path, m.join(", "))
+                    })
+                    .collect::<Vec<_>>()
+                    .join("\n")
             })
         }
-        _ => Err(cur.err_word(
-            "load",
-            "loading contact-model plugins is not available yet in this version",
-        )),
+        _ => {
+            cur.expect_keyword(&["contactmodelmechanical", "contactmodel"])?;
+            let spec = cur.file_name("plugin file")?;
+            cur.finish()?;
+            let path = crate::plugin::resolve(&spec).map_err(|e| cur.err_word(spec.clone(), e))?;
+            let mut w = host.world();
+            let abs = std::fs::canonicalize(&path).unwrap_or_else(|_| path.clone());
+            if let Some(p) = w
+                .plugins
+                .iter()
+                .find(|p| std::path::Path::new(&p.path) == abs)
+            {
+                return Ok(format!(
+                    "plugin {} is already loaded from {}",
+                    p.name, p.path
+                ));
+            }
+            let (info, models) = crate::plugin::load(&path, &w.registry)
+                .map_err(|e| cur.err_word(spec.clone(), e))?;
+            for m in models {
+                w.registry
+                    .add(crate::contact_models::Model::Plugin(std::sync::Arc::new(m)));
+            }
+            w.model_names = w.registry.names().iter().map(|s| s.to_string()).collect();
+            let names: Vec<&str> = info.models.iter().map(|(n, _)| n.as_str()).collect();
+            let out = format!(
+                "loaded plugin {} from {} (models: {})",
+                info.name,
+                info.path,
+                names.join(", ")
+            );
+            w.plugins.push(info);
+            Ok(out)
+        }
     }
 }

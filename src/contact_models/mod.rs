@@ -19,7 +19,7 @@
 //! 2. Add a variant to [`Model`] and one row to [`BUILTINS`] (name, aliases,
 //!    constructor). Nothing else in the host needs to change.
 //!
-//! Plugin models (a later issue) enter through [`Model::Dyn`].
+//! Plugin models enter through [`Model::Plugin`] (see [`crate::plugin`]).
 
 pub mod burgers;
 pub use rpfc_plugin::chain;
@@ -442,7 +442,9 @@ pub enum Model {
     Linear(linear::Linear),
     /// `burger` and `gburgers`: viscoelastic chains.
     Burgers(burgers::Burgers),
-    /// A model from elsewhere (plugins).
+    /// A model of a loaded plugin library (batched through the C ABI).
+    Plugin(Arc<crate::plugin::PluginModel>),
+    /// Any other model implemented in Rust (tests, embedding programs).
     Dyn(Arc<dyn ContactModel>),
 }
 
@@ -454,6 +456,7 @@ impl Model {
             Model::Null(m) => m,
             Model::Linear(m) => m,
             Model::Burgers(m) => m,
+            Model::Plugin(m) => m.as_ref(),
             Model::Dyn(m) => m.as_ref(),
         }
     }
@@ -464,6 +467,7 @@ impl Model {
             Model::Null(m) => m.force_displacement(s, inp, out),
             Model::Linear(m) => m.force_displacement(s, inp, out),
             Model::Burgers(m) => m.force_displacement(s, inp, out),
+            Model::Plugin(m) => m.force_displacement(s, inp, out),
             Model::Dyn(m) => m.force_displacement(s, inp, out),
         }
     }
@@ -474,6 +478,7 @@ impl Model {
             Model::Null(m) => m.is_active(s, gap),
             Model::Linear(m) => m.is_active(s, gap),
             Model::Burgers(m) => m.is_active(s, gap),
+            Model::Plugin(m) => m.is_active(s, gap),
             Model::Dyn(m) => m.is_active(s, gap),
         }
     }
@@ -484,6 +489,7 @@ impl Model {
             Model::Null(m) => m.stiffness(s, dt),
             Model::Linear(m) => m.stiffness(s, dt),
             Model::Burgers(m) => m.stiffness(s, dt),
+            Model::Plugin(m) => m.stiffness(s, dt),
             Model::Dyn(m) => m.stiffness(s, dt),
         }
     }
@@ -593,6 +599,16 @@ impl Registry {
     }
     /// The id of the `null` model.
     pub const NULL: usize = 0;
+    /// Adds a model (a plugin's); returns its id. The caller has checked
+    /// that the name is new.
+    pub fn add(&mut self, m: Model) -> usize {
+        self.models.push(m);
+        self.models.len() - 1
+    }
+    /// Whether any plugin model is registered.
+    pub fn has_plugins(&self) -> bool {
+        self.models.iter().any(|m| matches!(m, Model::Plugin(_)))
+    }
 }
 
 /// Combines two surface values by an inheritance rule (reference §5.5).

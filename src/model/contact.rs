@@ -79,9 +79,10 @@ pub struct Contact {
     pub fs: f64,
     /// Extra moment on end 2.
     pub moment: f64,
-    /// Events raised by the law this step.
+    /// Events raised by the law this step (low byte: built-in bits; from
+    /// bit 8: a plugin model's custom events).
     #[serde(skip)]
-    pub events: u8,
+    pub events: u32,
 }
 
 impl Contact {

@@ -22,7 +22,7 @@ use super::ball::fix;
 use super::contact::ContactKind;
 use super::domain::Condition;
 use super::{TimestepMode, World};
-use crate::contact_models::{event, FdInput, FdOutput, Registry};
+use crate::contact_models::{event, FdInput, FdOutput, Model, Registry};
 use crate::math::Vec2;
 use rayon::prelude::*;
 
@@ -33,7 +33,13 @@ pub const KINEMATIC_FRACTION: f64 = 0.1;
 const PAR_THRESHOLD: usize = 4096;
 
 /// Event bit added by the host when a contact became active.
-pub const EVENT_ACTIVATED: u8 = 0x80;
+pub const EVENT_ACTIVATED: u32 = 0x80;
+
+/// Contacts per parallel work item.
+const CHUNK: usize = 512;
+
+/// Plugin contacts per batched call.
+const BATCH: usize = 64;
 
 #[inline]
 fn sgn(v: f64) -> f64 {
@@ -149,7 +155,7 @@ impl World {
                 self.dt = f;
             }
             TimestepMode::Automatic => {
-                let kin = self.kinematic_limit();
+                let kin = self.kinematic_limit().min(self.plugin_timestep_limit());
                 let mut dt = self.limited_dt(self.stiffness_limit(), kin);
                 if self.dt == 0.0 && !self.contacts.is_empty() {
                     // First step: a viscous chain's stiffness depends on the
@@ -246,6 +252,22 @@ impl World {
             }
         }
         kin
+    }
+
+    /// The smallest timestep limit plugin models give for their contacts.
+    fn plugin_timestep_limit(&self) -> f64 {
+        if !self.registry.has_plugins() {
+            return f64::INFINITY;
+        }
+        let mut t = f64::INFINITY;
+        for (i, c) in self.contacts.list.iter().enumerate() {
+            if let Model::Plugin(p) = self.registry.get(c.model as usize) {
+                if p.has_timestep_limit() {
+                    t = t.min(p.timestep_limit(self.contacts.row(i)));
+                }
+            }
+        }
+        t
     }
 
     /// Safety factor, kinematic limit and `maximum` applied to a stiffness limit.
@@ -421,6 +443,12 @@ impl World {
             }
         }
         if !self.scratch.doomed.is_empty() {
+            // A checkpointed cycle keeps the bodies it deletes (rare: an allocation).
+            if let Some(cp) = self.checkpoint.as_mut() {
+                if cp.full_balls.is_none() {
+                    cp.full_balls = Some(self.balls.clone());
+                }
+            }
             let mut kill = vec![false; self.balls.len()];
             for &i in &self.scratch.doomed {
                 kill[i] = true;
@@ -450,20 +478,43 @@ impl World {
             can_fail: self.can_fail,
             track: self.energy_on,
         };
-        if data.len() < list.len() * stride {
-            data.resize(list.len() * stride, 0.0);
+        let n = list.len();
+        if data.len() < n * stride {
+            data.resize(n * stride, 0.0);
         }
-        if list.len() >= PAR_THRESHOLD && rayon::current_num_threads() > 1 {
-            list.par_iter_mut()
-                .zip(data.par_chunks_mut(stride))
-                .for_each(|(c, row)| ctx.contact(c, row));
+        // A failure (plugin error) is reported for the lowest contact index,
+        // whatever the thread count.
+        let failed = if n >= PAR_THRESHOLD && rayon::current_num_threads() > 1 {
+            list.par_chunks_mut(CHUNK)
+                .zip(data[..n * stride].par_chunks_mut(CHUNK * stride))
+                .enumerate()
+                .map(|(k, (l, d))| ctx.chunk(k * CHUNK, l, d, stride).err())
+                .reduce(
+                    || None,
+                    |a, b| match (a, b) {
+                        (Some(a), Some(b)) => Some(if a.0 <= b.0 { a } else { b }),
+                        (a, b) => a.or(b),
+                    },
+                )
         } else {
-            for (c, row) in list.iter_mut().zip(data.chunks_mut(stride)) {
-                ctx.contact(c, row);
-            }
-        }
+            ctx.chunk(0, &mut list, &mut data[..n * stride], stride)
+                .err()
+        };
         self.contacts.list = list;
         self.contacts.data = data;
+        if let Some((i, msg)) = failed {
+            let c = &self.contacts.list[i];
+            let who = match self.registry.get(c.model as usize) {
+                crate::contact_models::Model::Plugin(p) => format!(
+                    "model {} of plugin {} ({})",
+                    p.model_name(),
+                    p.plugin,
+                    p.path
+                ),
+                m => format!("model {}", m.get().name()),
+            };
+            return Err(format!("contact {} ({who}): {msg}", c.id));
+        }
         self.sum_forces();
         self.compute_ratios();
         // Blow-up guard: a non-finite force stops the cycle.
@@ -543,11 +594,11 @@ impl World {
         for i in 0..self.contacts.list.len() {
             let c = &self.contacts.list[i];
             if c.events != 0 {
-                let ev = c.events & !event::WARN;
+                let ev = c.events & !(event::WARN as u32);
                 if ev != 0 && self.want_events {
-                    self.scratch.events.push((c.id, ev));
+                    self.scratch.events.push((c.id, ev, c.model));
                 }
-                if c.events & event::WARN != 0
+                if c.events & event::WARN as u32 != 0
                     && c.model < 64
                     && self.warned_models & (1u64 << c.model) == 0
                     && advice.is_none()
@@ -612,8 +663,109 @@ struct ForceCtx<'a> {
 }
 
 impl ForceCtx<'_> {
+    /// The contacts `list` (rows in `data`), `base` the index of the first:
+    /// built-in models one by one, plugin models in batches.
+    fn chunk(
+        &self,
+        base: usize,
+        list: &mut [super::contact::Contact],
+        data: &mut [f64],
+        stride: usize,
+    ) -> Result<(), (usize, String)> {
+        let mut ins = [rpfc_plugin::FdIn::default(); BATCH];
+        let mut outs = [rpfc_plugin::FdOut::default(); BATCH];
+        let mut idx = [0usize; BATCH];
+        let mut nb = 0;
+        let mut bmodel = 0u16;
+        for k in 0..list.len() {
+            let model = list[k].model;
+            if let Model::Plugin(_) = self.w.registry.get(model as usize) {
+                if nb == BATCH || (nb > 0 && model != bmodel) {
+                    self.flush(bmodel, &ins[..nb], &mut outs[..nb], &idx[..nb], list)
+                        .map_err(|(j, m)| (base + j, m))?;
+                    nb = 0;
+                }
+                bmodel = model;
+                ins[nb] = self.plugin_input(&mut list[k], &mut data[k * stride..(k + 1) * stride]);
+                idx[nb] = k;
+                nb += 1;
+            } else {
+                self.contact(&mut list[k], &mut data[k * stride..(k + 1) * stride]);
+            }
+        }
+        if nb > 0 {
+            self.flush(bmodel, &ins[..nb], &mut outs[..nb], &idx[..nb], list)
+                .map_err(|(j, m)| (base + j, m))?;
+        }
+        Ok(())
+    }
+
+    /// One batched plugin call; applies the outputs to the contacts.
+    fn flush(
+        &self,
+        model: u16,
+        ins: &[rpfc_plugin::FdIn],
+        outs: &mut [rpfc_plugin::FdOut],
+        idx: &[usize],
+        list: &mut [super::contact::Contact],
+    ) -> Result<(), (usize, String)> {
+        let Model::Plugin(p) = self.w.registry.get(model as usize) else {
+            return Ok(());
+        };
+        p.batch(ins, outs).map_err(|e| (idx[e.index], e.message))?;
+        for (o, &k) in outs.iter().zip(idx) {
+            let c = &mut list[k];
+            let active = o.active != 0;
+            c.fn_ = if active { o.fn_ } else { 0.0 };
+            c.fs = if active { o.fs } else { 0.0 };
+            c.moment = if active { o.moment } else { 0.0 };
+            c.force = c.normal * c.fn_ + c.normal.perp() * c.fs;
+            c.events = if active {
+                (o.events & !0xC0) | if c.active { 0 } else { EVENT_ACTIVATED }
+            } else {
+                0
+            };
+            c.active = active;
+        }
+        Ok(())
+    }
+
+    /// Geometry of a plugin contact and its batch input.
+    fn plugin_input(&self, c: &mut super::contact::Contact, row: &mut [f64]) -> rpfc_plugin::FdIn {
+        let (g, d, dth, m_eff, r2) = self.kinematics(c);
+        let s = g.normal.perp();
+        c.gap = g.gap;
+        c.normal = g.normal;
+        c.point = g.point;
+        c.facet = g.facet;
+        c.events = 0;
+        rpfc_plugin::FdIn {
+            slots: row.as_mut_ptr(),
+            contact_id: c.id,
+            gap: g.gap,
+            dn: d.dot(g.normal),
+            ds: d.dot(s),
+            dtheta: dth,
+            dt: self.dt,
+            r1: self.w.balls.radius[c.e1 as usize],
+            r2,
+            m_eff,
+            normal: [g.normal.x, g.normal.y],
+            point: [g.point.x, g.point.y],
+            kind: (c.kind == ContactKind::BallFacet) as u32,
+            was_active: c.active as u32,
+            can_fail: self.can_fail as u32,
+            track_energy: self.track as u32,
+        }
+    }
+
+    /// Geometry, relative displacement over the step, relative rotation,
+    /// effective mass and radius of end 2 (0 for a facet).
     #[inline]
-    fn contact(&self, c: &mut super::contact::Contact, row: &mut [f64]) {
+    fn kinematics(
+        &self,
+        c: &super::contact::Contact,
+    ) -> (super::detect::Geometry, Vec2, f64, f64, f64) {
         let w = self.w;
         let (e1, e2) = (c.e1 as usize, c.e2 as usize);
         let g = w.pair_geometry(c.kind, e1, e2);
@@ -638,6 +790,13 @@ impl ForceCtx<'_> {
             }
         };
         let d = (v2 - v1) * self.dt;
+        (g, d, (w2 - b.spin[e1]) * self.dt, m_eff, r2)
+    }
+
+    #[inline]
+    fn contact(&self, c: &mut super::contact::Contact, row: &mut [f64]) {
+        let w = self.w;
+        let (g, d, dtheta, m_eff, r2) = self.kinematics(c);
         let s = g.normal.perp();
         let model = w.registry.get(c.model as usize);
         c.gap = g.gap;
@@ -651,10 +810,10 @@ impl ForceCtx<'_> {
                 gap: g.gap,
                 dn: d.dot(g.normal),
                 ds: d.dot(s),
-                dtheta: (w2 - b.spin[e1]) * self.dt,
+                dtheta,
                 dt: self.dt,
                 geom: crate::contact_models::EndGeometry {
-                    r1: b.radius[e1],
+                    r1: w.balls.radius[c.e1 as usize],
                     r2,
                 },
                 m_eff,
@@ -668,7 +827,7 @@ impl ForceCtx<'_> {
             c.fs = out.fs;
             c.moment = out.moment;
             c.force = g.normal * out.fn_ + s * out.fs;
-            c.events = out.events | if c.active { 0 } else { EVENT_ACTIVATED };
+            c.events = out.events as u32 | if c.active { 0 } else { EVENT_ACTIVATED };
         } else {
             if c.active {
                 model.get().deactivate(row);

@@ -9,6 +9,7 @@
 //! the cycle never allocates once buffers have grown.
 
 pub mod ball;
+pub mod checkpoint;
 pub mod cmat;
 pub mod contact;
 pub mod cycle;
@@ -116,7 +117,8 @@ pub struct Scratch {
     /// Balls to destroy (domain condition).
     pub doomed: Vec<usize>,
     /// Events of the last step: (contact id, event bits).
-    pub events: Vec<(u64, u8)>,
+    /// (contact id, event bits, model id).
+    pub events: Vec<(u64, u32, u16)>,
 }
 
 /// The whole mechanical model.
@@ -187,6 +189,12 @@ pub struct World {
     /// How many of `warnings` the session has printed.
     #[serde(skip)]
     pub warnings_shown: usize,
+    /// Plugins loaded in this session (recorded in saves).
+    #[serde(default)]
+    pub plugins: Vec<crate::plugin::PluginInfo>,
+    /// State before the current cycle, while plugin models are in use.
+    #[serde(skip)]
+    pub checkpoint: Option<checkpoint::Checkpoint>,
     /// Scratch buffers.
     #[serde(skip)]
     pub scratch: Scratch,
@@ -225,6 +233,8 @@ impl Default for World {
             warnings: Vec::new(),
             warned_models: 0,
             warnings_shown: 0,
+            plugins: Vec::new(),
+            checkpoint: None,
             search_ref: Vec::new(),
             search_ref_walls: Vec::new(),
             search_margin: 0.0,
@@ -239,6 +249,16 @@ impl World {
     /// A fresh, empty model (`model new`).
     pub fn new() -> World {
         World::default()
+    }
+
+    /// An empty model that keeps the loaded plugins of `old` (`model new`:
+    /// plugins stay loaded for the session, as in PFC).
+    pub fn new_keeping_plugins(old: &World) -> World {
+        let mut w = World::default();
+        w.registry = old.registry.clone();
+        w.model_names = w.registry.names().iter().map(|s| s.to_string()).collect();
+        w.plugins = old.plugins.clone();
+        w
     }
 
     /// Geometry of the ends of a contact (curvature radii; 0 for a facet).

@@ -66,8 +66,15 @@ pub fn save(w: &World, globals: serde_json::Value, path: &str) -> Result<(), Str
     std::fs::write(path, text).map_err(|e| format!("cannot write the file: {e}"))
 }
 
-/// Reads a save file; the returned world is ready to cycle.
-pub fn restore(path: &str) -> Result<(World, serde_json::Value), String> {
+/// Reads a save file into a world using the models of `reg` (built-ins and
+/// the plugins loaded now, `plugins`); the returned world is ready to cycle.
+/// A model the save uses but `reg` lacks is an error naming its plugin and
+/// file: restore never loads a library itself.
+pub fn restore(
+    path: &str,
+    reg: &crate::contact_models::Registry,
+    plugins: &[crate::plugin::PluginInfo],
+) -> Result<(World, serde_json::Value), String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read the file: {e}"))?;
     let f: SaveFile =
         serde_json::from_str(&text).map_err(|e| format!("not a valid rpfc save file ({e})"))?;
@@ -82,14 +89,7 @@ pub fn restore(path: &str) -> Result<(World, serde_json::Value), String> {
     }
     let mut w = f.world;
     w.balls.rebuild_index();
-    let names = w.registry.names();
-    for (i, n) in w.model_names.iter().enumerate() {
-        if names.get(i).copied() != Some(n.as_str()) {
-            return Err(format!(
-                "the save uses contact model '{n}', which is not available (load its plugin first)"
-            ));
-        }
-    }
+    attach(&mut w, reg, plugins)?;
     // Consistency checks so a damaged file cannot cause out-of-bounds access later.
     let nb = w.balls.len();
     let cols = [
@@ -151,6 +151,87 @@ pub fn restore(path: &str) -> Result<(World, serde_json::Value), String> {
         }
     }
     Ok((w, f.globals))
+}
+
+/// Maps the model ids of a restored world (the saving session's order) to
+/// those of `reg`, and installs `reg`.
+fn attach(
+    w: &mut World,
+    reg: &crate::contact_models::Registry,
+    plugins: &[crate::plugin::PluginInfo],
+) -> Result<(), String> {
+    let saved = std::mem::take(&mut w.model_names);
+    let mut map = vec![usize::MAX; saved.len()];
+    let mut used = vec![false; saved.len()];
+    for c in &w.contacts.list {
+        if let Some(u) = used.get_mut(c.model as usize) {
+            *u = true;
+        } else {
+            return Err(format!(
+                "corrupt save file: contact {} has model id {}",
+                c.id, c.model
+            ));
+        }
+    }
+    for s in w
+        .cmat
+        .defaults
+        .iter()
+        .flatten()
+        .chain(w.cmat.entries.iter().map(|(s, _)| s))
+    {
+        match used.get_mut(s.model) {
+            Some(u) => *u = true,
+            None => return Err(format!("corrupt save file: CMAT model id {}", s.model)),
+        }
+    }
+    for (i, n) in saved.iter().enumerate() {
+        if !used[i] {
+            continue;
+        }
+        let Some(id) = reg.find(n).filter(|&id| reg.get(id).get().name() == n) else {
+            let from = w
+                .plugins
+                .iter()
+                .find(|p| p.models.iter().any(|(m, _)| m == n));
+            return Err(match from {
+                Some(p) => format!(
+                    "the save uses contact model '{n}' of plugin '{}' (file '{}'), which is not loaded; load it first with: program load contactmodelmechanical '{}'",
+                    p.name, p.path, p.path
+                ),
+                None => format!("the save uses contact model '{n}', which is not available"),
+            });
+        };
+        // A plugin model must have the row it had when saved.
+        let want = w
+            .plugins
+            .iter()
+            .flat_map(|p| p.models.iter())
+            .find(|(m, _)| m == n)
+            .map(|(_, k)| *k);
+        if let Some(k) = want {
+            let have = reg.get(id).get().slots();
+            if have != k {
+                return Err(format!(
+                    "contact model '{n}' now has {have} slots per contact, but the save was made with a version that had {k}; load the plugin the save was made with"
+                ));
+            }
+        }
+        map[i] = id;
+    }
+    for c in &mut w.contacts.list {
+        c.model = map[c.model as usize] as u16;
+    }
+    for s in w.cmat.defaults.iter_mut().flatten() {
+        s.model = map[s.model];
+    }
+    for (s, _) in &mut w.cmat.entries {
+        s.model = map[s.model];
+    }
+    w.registry = reg.clone();
+    w.model_names = reg.names().iter().map(|s| s.to_string()).collect();
+    w.plugins = plugins.to_vec();
+    Ok(())
 }
 
 /// Serde for `Vec<f64>` that may hold NaN (JSON has no NaN): NaN travels as

@@ -756,6 +756,39 @@ fn register_contacts(e: &mut Engine, sh: &Arc<Shared>) {
     }
     {
         let sh = sh.clone();
+        e.register_fn(
+            "force_part",
+            move |c: &mut ContactRef, name: &str| -> R<Vec2> {
+                let w = lock_world(&sh);
+                let i = c.index(&w)?;
+                let model = w.registry.get(w.contacts.list[i].model as usize);
+                let crate::contact_models::Model::Plugin(p) = model else {
+                    return Err(format!(
+                        "c.force_part: model {} has no named force parts",
+                        model.get().name()
+                    )
+                    .into());
+                };
+                let k = p
+                    .force_parts()
+                    .iter()
+                    .position(|f| f.eq_ignore_ascii_case(name))
+                    .ok_or_else(|| {
+                        format!(
+                            "c.force_part: model {} has no force part '{name}' (parts: {})",
+                            p.model_name(),
+                            p.force_parts().join(", ")
+                        )
+                    })?;
+                let (fn_, fs) = p
+                    .force_part(w.contacts.row(i), k)
+                    .ok_or("c.force_part: the plugin failed")?;
+                Ok(Vec2::new(fn_, fs))
+            },
+        );
+    }
+    {
+        let sh = sh.clone();
         e.register_fn("energy", move |c: &mut ContactRef, name: &str| -> R<f64> {
             let w = lock_world(&sh);
             let i = c.index(&w)?;

@@ -504,6 +504,9 @@ pub trait Model: Send + Sync + Sized + 'static {
     const FORCE_PARTS: &'static [Str] = &[];
     /// Custom event names.
     const EVENTS: &'static [Str] = &[];
+    /// Set to true when [`Model::timestep_limit`] is implemented (the host
+    /// then asks every contact each automatic step).
+    const HAS_TIMESTEP_LIMIT: bool = false;
 
     /// The shared instance.
     fn new() -> Self;
@@ -799,7 +802,11 @@ pub const fn model_desc<T: Model>() -> ModelDesc {
         stiffness: Some(shim::stiffness::<T>),
         energy: Some(shim::energy::<T>),
         force_part: Some(shim::force_part::<T>),
-        timestep_limit: Some(shim::timestep_limit::<T>),
+        timestep_limit: if T::HAS_TIMESTEP_LIMIT {
+            Some(shim::timestep_limit::<T>)
+        } else {
+            None
+        },
     }
 }
 
