@@ -281,6 +281,33 @@ pub fn load(path: &Path, reg: &Registry) -> Result<(PluginInfo, Vec<PluginModel>
         }
         out.push((m, parsed));
     }
+    let mut insts = Vec::new();
+    for (m, p) in &out {
+        let inst = match m.create {
+            // SAFETY: create is the plugin's constructor.
+            Some(c) => {
+                let i = unsafe { c() };
+                if i.is_null() {
+                    // Free what the others made before refusing.
+                    for (k, (mm, _)) in out.iter().enumerate().take(insts.len()) {
+                        if let (Some(d), Some(&ik)) = (mm.destroy, insts.get(k)) {
+                            let ik: *mut c_void = ik;
+                            if !ik.is_null() {
+                                unsafe { d(ik) };
+                            }
+                        }
+                    }
+                    return Err(format!(
+                        "'{shown}' (plugin {pname}): creating model {} failed (create returned NULL)",
+                        p.name
+                    ));
+                }
+                i
+            }
+            None => std::ptr::null_mut(),
+        };
+        insts.push(inst);
+    }
     let plugin: &'static str = leak(pname.clone());
     let path_s: &'static str = leak(abs.display().to_string());
     let mut models = Vec::new();
@@ -643,6 +670,22 @@ impl ContactModel for PluginModel {
                         s[p.offset + k] = p.default;
                     }
                 }
+            }
+        }
+        // Let the plugin derive what depends on the defaults.
+        if let Some(f) = self.d.prop_changed {
+            let mut msg = [0 as c_char; MSG];
+            for i in 0..self.props.len() {
+                // SAFETY: ABI call with a row of n_slots values.
+                unsafe {
+                    f(
+                        self.owned.inst.0,
+                        s.as_mut_ptr(),
+                        i as u32,
+                        msg.as_mut_ptr(),
+                        MSG as u32,
+                    )
+                };
             }
         }
     }

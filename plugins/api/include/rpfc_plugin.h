@@ -115,7 +115,9 @@ typedef struct rpfc_fd_in {
     uint32_t track_energy;
 } rpfc_fd_in;
 
-/* What force_displacement returns per contact. */
+/* What force_displacement returns per contact. A failing call sets `error`
+ * of the contact that failed (that is how the host names it) and returns
+ * the error code. */
 typedef struct rpfc_fd_out {
     double fn;       /* normal force, compression positive */
     double fs;       /* shear force on end 2 along s */
@@ -146,7 +148,7 @@ typedef struct rpfc_model {
     /* Entry points. Required: activity_distance, force_displacement,
      * stiffness (and method/energy/force_part when the counts are non-zero).
      * The others may be NULL. */
-    void *(*create)(void);      /* the shared instance (NULL allowed) */
+    void *(*create)(void);      /* the shared instance; must not return NULL (leave create NULL for none) */
     void (*destroy)(void *inst);
     /* The host stored property `prop` in `slots`: update derived slots, or
      * refuse (non-zero; the host keeps the row as it was). */

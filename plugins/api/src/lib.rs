@@ -143,7 +143,7 @@ pub struct PropDesc {
     pub inherit: u32,
     /// [`PROP_HAS_MIN`] | [`PROP_HAS_MAX`].
     pub flags: u32,
-    /// Default value (every slot of a vector).
+    /// Default value (every slot of a vector; lists start empty).
     pub default_value: f64,
     /// Smallest accepted value when `flags & PROP_HAS_MIN`.
     pub min: f64,
@@ -311,7 +311,9 @@ impl Default for FdIn {
     }
 }
 
-/// What `force_displacement` returns per contact.
+/// What `force_displacement` returns per contact. A failing call sets
+/// `error` of the contact that failed (that is how the host names it) and
+/// returns the error code.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct FdOut {
@@ -332,7 +334,36 @@ pub struct FdOut {
     pub reserved: u32,
 }
 
-/// `create`: makes the model instance (NULL is allowed and passed back).
+impl FdOut {
+    /// An active contact carrying (fn, fs) and no moment.
+    pub const fn active(fn_: f64, fs: f64) -> FdOut {
+        FdOut {
+            fn_,
+            fs,
+            moment: 0.0,
+            active: 1,
+            events: 0,
+            error: OK,
+            reserved: 0,
+        }
+    }
+    /// An inactive contact (no force).
+    pub const fn inactive() -> FdOut {
+        FdOut {
+            fn_: 0.0,
+            fs: 0.0,
+            moment: 0.0,
+            active: 0,
+            events: 0,
+            error: OK,
+            reserved: 0,
+        }
+    }
+}
+
+/// `create`: makes the model instance. It must not return NULL (a host
+/// refuses the model then); a model without shared data leaves `create`
+/// NULL instead, and the instance passed to the other entry points is NULL.
 pub type CreateFn = unsafe extern "C" fn() -> *mut c_void;
 /// `destroy`: frees the instance.
 pub type DestroyFn = unsafe extern "C" fn(inst: *mut c_void);
@@ -406,8 +437,8 @@ pub struct ModelDesc {
     pub reserved: u32,
     /// Custom event names (raised by [`event::CUSTOM0`] bits).
     pub events: *const Str,
-    /// Required in the sense that the instance is made by it; may be None
-    /// (the instance is then NULL).
+    /// Optional: makes the shared instance (None: the instance is NULL);
+    /// returning NULL means failure and the host refuses the model.
     pub create: Option<CreateFn>,
     /// Optional.
     pub destroy: Option<DestroyFn>,

@@ -1,0 +1,191 @@
+//! `faulty`: deliberately misbehaving contact models for rpfc's plugin tests.
+//! Not an example to copy.
+//!
+//! Three models, each a normal linear spring (Fₙ = kn·overlap, no shear,
+//! active while gap ≤ 0) until a contact's overlap exceeds the property
+//! `trigger` (default 0, so any overlap triggers); then
+//! * `faulty_panic` panics inside `force_displacement` (the shim must catch
+//!   it and return `ERR_PANIC` with the panic message);
+//! * `faulty_nan` returns Fₙ = NaN with no error code (the host must notice);
+//! * `faulty_error` returns `Err("deliberate error at contact ID ...")`
+//!   (`ERR_VALUE` with that message).
+//!
+//! All three refuse `kn` > 1e12 in `prop_changed`, to test refusals coming
+//! from the plugin side.
+//!
+//! Build: `cargo build --release -p rpfc-test-faulty` gives
+//! `target/release/libfaulty.so`; load it with
+//! `program load contactmodelmechanical 'target/release/libfaulty.so'`.
+
+use rpfc_plugin::{export_models, FdIn, FdOut, Model, PropDesc};
+use std::ffi::CStr;
+
+const KN: usize = 0;
+const TRIGGER: usize = 1;
+const SLOTS: u32 = 2;
+
+/// Largest `kn` that `prop_changed` accepts.
+pub const KN_LIMIT: f64 = 1e12;
+
+const PROPS: &[PropDesc] = &[
+    PropDesc::real(c"kn", KN as u32)
+        .min(0.0)
+        .help(c"normal stiffness (refused above 1e12 by the plugin)"),
+    PropDesc::real(c"trigger", TRIGGER as u32)
+        .help(c"the fault happens once the overlap exceeds this"),
+];
+
+/// What goes wrong once the overlap exceeds `trigger`.
+#[derive(Clone, Copy)]
+enum Fault {
+    Panic,
+    Nan,
+    Error,
+}
+
+/// The shared law: a normal spring, then the fault.
+fn law(fault: Fault, s: &mut [f64], inp: &FdIn) -> Result<FdOut, String> {
+    if inp.gap > 0.0 {
+        return Ok(FdOut::default());
+    }
+    let overlap = -inp.gap;
+    let mut out = FdOut {
+        fn_: s[KN] * overlap,
+        active: 1,
+        ..FdOut::default()
+    };
+    if overlap > s[TRIGGER] {
+        let what = format!(
+            "at contact {}: overlap {overlap:e} > trigger {:e}",
+            inp.contact_id, s[TRIGGER]
+        );
+        match fault {
+            Fault::Panic => panic!("deliberate panic {what}"),
+            Fault::Nan => out.fn_ = f64::NAN,
+            Fault::Error => return Err(format!("deliberate error {what}")),
+        }
+    }
+    Ok(out)
+}
+
+fn refuse_big_kn(s: &[f64], prop: usize) -> Result<(), String> {
+    if prop == KN && s[KN] > KN_LIMIT {
+        return Err(format!(
+            "kn = {:e} is refused by the faulty plugin: kn must be at most 1e12",
+            s[KN]
+        ));
+    }
+    Ok(())
+}
+
+macro_rules! faulty_model {
+    ($ty:ident, $name:literal, $fault:expr, $help:literal) => {
+        /// See the crate documentation.
+        pub struct $ty;
+        impl Model for $ty {
+            const NAME: &'static CStr = $name;
+            const HELP: &'static CStr = $help;
+            const SLOTS: u32 = SLOTS;
+            const PROPS: &'static [PropDesc] = PROPS;
+            fn new() -> Self {
+                $ty
+            }
+            fn activity_distance(&self, _s: &[f64]) -> f64 {
+                0.0
+            }
+            fn force_displacement(&self, s: &mut [f64], inp: &FdIn) -> Result<FdOut, String> {
+                law($fault, s, inp)
+            }
+            fn stiffness(&self, s: &[f64], _dt: f64) -> [f64; 3] {
+                [s[KN], 0.0, 0.0]
+            }
+            fn prop_changed(&self, s: &mut [f64], prop: usize) -> Result<(), String> {
+                refuse_big_kn(s, prop)
+            }
+        }
+    };
+}
+
+faulty_model!(
+    FaultyPanic,
+    c"faulty_panic",
+    Fault::Panic,
+    c"test model: linear normal spring that panics once overlap > trigger"
+);
+faulty_model!(
+    FaultyNan,
+    c"faulty_nan",
+    Fault::Nan,
+    c"test model: linear normal spring whose force is NaN once overlap > trigger"
+);
+faulty_model!(
+    FaultyError,
+    c"faulty_error",
+    Fault::Error,
+    c"test model: linear normal spring that returns an error once overlap > trigger"
+);
+
+export_models!("faulty", FaultyPanic, FaultyNan, FaultyError);
+
+#[cfg(test)]
+mod tests {
+    //! Through the exported descriptor, as the host calls it.
+    use super::*;
+    use rpfc_plugin::{ERR_PANIC, ERR_VALUE, OK};
+    use std::ffi::c_char;
+
+    /// Calls model `m`'s force_displacement on one contact with `gap`.
+    fn call(m: usize, gap: f64, trigger: f64) -> (i32, FdOut, String) {
+        let p = unsafe { &*rpfc_contact_plugin_v1() };
+        let d = unsafe { &*p.models.add(m) };
+        let inst = unsafe { d.create.unwrap()() };
+        let mut row = [1e6, trigger];
+        let inp = FdIn {
+            slots: row.as_mut_ptr(),
+            contact_id: 42,
+            gap,
+            ..FdIn::default()
+        };
+        let mut out = FdOut::default();
+        let mut msg = [0 as c_char; 256];
+        let rc = unsafe {
+            d.force_displacement.unwrap()(inst, 1, &inp, &mut out, msg.as_mut_ptr(), 256)
+        };
+        unsafe { d.destroy.unwrap()(inst) };
+        let text = unsafe { CStr::from_ptr(msg.as_ptr()) };
+        (rc, out, text.to_string_lossy().into_owned())
+    }
+
+    #[test]
+    fn below_the_trigger_all_three_are_springs() {
+        for m in 0..3 {
+            let (rc, out, _) = call(m, -1e-3, 1e-2);
+            assert_eq!(rc, OK);
+            assert_eq!((out.fn_, out.active), (1e3, 1));
+        }
+    }
+
+    #[test]
+    fn above_the_trigger_each_fails_its_way() {
+        let (rc, out, msg) = call(0, -1e-3, 0.0);
+        assert_eq!((rc, out.error), (ERR_PANIC, ERR_PANIC));
+        assert!(
+            msg.starts_with("panic: deliberate panic at contact 42"),
+            "{msg}"
+        );
+        let (rc, out, _) = call(1, -1e-3, 0.0);
+        assert_eq!(rc, OK);
+        assert!(out.fn_.is_nan());
+        let (rc, out, msg) = call(2, -1e-3, 0.0);
+        assert_eq!((rc, out.error), (ERR_VALUE, ERR_VALUE));
+        assert!(msg.starts_with("deliberate error at contact 42"), "{msg}");
+    }
+
+    #[test]
+    fn kn_above_1e12_is_refused() {
+        assert!(FaultyNan.prop_changed(&mut [1e12, 0.0], KN).is_ok());
+        let e = FaultyNan.prop_changed(&mut [2e12, 0.0], KN).unwrap_err();
+        assert!(e.contains("at most 1e12"), "{e}");
+        assert!(FaultyNan.prop_changed(&mut [2e12, 0.0], TRIGGER).is_ok());
+    }
+}
