@@ -816,6 +816,21 @@ impl ContactModel for PluginModel {
     fn validate(&self, s: &[f64]) -> Result<(), String> {
         self.call_check(self.d.validate, s)
     }
+    fn warning(&self, s: &[f64], dt: f64) -> Option<String> {
+        let f = self.d.warning?;
+        let mut msg = [0 as c_char; MSG];
+        // SAFETY: ABI call with a row of n_slots values.
+        let r = unsafe {
+            f(
+                self.owned.inst.0,
+                s.as_ptr(),
+                dt,
+                msg.as_mut_ptr(),
+                MSG as u32,
+            )
+        };
+        (r != 0).then(|| format!("{} (plugin {}): {}", self.name, self.plugin, msg_text(&msg)))
+    }
     fn check(&self, s: &[f64]) -> Result<(), String> {
         self.call_check(self.d.check, s)
     }

@@ -721,7 +721,7 @@ impl ForceCtx<'_> {
             c.moment = if active { o.moment } else { 0.0 };
             c.force = c.normal * c.fn_ + c.normal.perp() * c.fs;
             c.events = if active {
-                (o.events & !0xC0) | if c.active { 0 } else { EVENT_ACTIVATED }
+                (o.events & !EVENT_ACTIVATED) | if c.active { 0 } else { EVENT_ACTIVATED }
             } else {
                 0
             };

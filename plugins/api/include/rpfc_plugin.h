@@ -70,6 +70,7 @@ extern "C" {
 /* Event bits of rpfc_fd_out.events. */
 #define RPFC_EV_SLIP_START 1u  /* slip_change, value 0 */
 #define RPFC_EV_SLIP_END 2u    /* slip_change, value 1 */
+#define RPFC_EV_WARN 0x40u       /* advice for the user: the host calls `warning` once per model */
 #define RPFC_EV_CUSTOM0 (1u << 8) /* RPFC_EV_CUSTOM0 << k: the model's events[k] */
 
 typedef struct rpfc_prop {
@@ -175,6 +176,8 @@ typedef struct rpfc_model {
     int32_t (*force_part)(void *inst, const double *slots, uint32_t idx, double *f);
     /* Largest timestep this contact allows (0 or infinity: none). */
     double (*timestep_limit)(void *inst, const double *slots);
+    /* After a step raised RPFC_EV_WARN: write the advice into msg and return non-zero. */
+    int32_t (*warning)(void *inst, const double *slots, double dt, char *msg, uint32_t msg_len);
 } rpfc_model;
 
 typedef struct rpfc_plugin {
@@ -206,7 +209,8 @@ _Static_assert(offsetof(rpfc_model, props) == 32, "rpfc_model.props");
 _Static_assert(offsetof(rpfc_model, events) == 80, "rpfc_model.events");
 _Static_assert(offsetof(rpfc_model, create) == 88, "rpfc_model.create");
 _Static_assert(offsetof(rpfc_model, timestep_limit) == 184, "rpfc_model.timestep_limit");
-_Static_assert(sizeof(rpfc_model) == 192, "rpfc_model size");
+_Static_assert(offsetof(rpfc_model, warning) == 192, "rpfc_model.warning");
+_Static_assert(sizeof(rpfc_model) == 200, "rpfc_model size");
 _Static_assert(sizeof(rpfc_plugin) == 40, "rpfc_plugin size");
 _Static_assert(offsetof(rpfc_plugin, models) == 32, "rpfc_plugin.models");
 #endif

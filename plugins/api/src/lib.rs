@@ -95,6 +95,9 @@ pub mod event {
     pub const SLIP_START: u32 = 1;
     /// Sliding stopped: `slip_change` with value 1.
     pub const SLIP_END: u32 = 2;
+    /// The model has advice for the user at this step (e.g. a scheme that
+    /// rings at this timestep); the host then calls `warning` once per model.
+    pub const WARN: u32 = 0x40;
     /// Bit `CUSTOM0 << k` raises the model's event `events[k]` (k < 24).
     pub const CUSTOM0: u32 = 1 << 8;
 }
@@ -402,6 +405,10 @@ pub type EnergyFn = unsafe extern "C" fn(*mut c_void, *const f64, u32) -> f64;
 pub type ForcePartFn = unsafe extern "C" fn(*mut c_void, *const f64, u32, *mut f64) -> i32;
 /// `timestep_limit(inst, slots)`: the largest step this contact allows (∞ or 0: none).
 pub type TimestepLimitFn = unsafe extern "C" fn(*mut c_void, *const f64) -> f64;
+/// `warning(inst, slots, dt, msg, len)`: after a step raised [`event::WARN`],
+/// writes the advice (naming the parameters and what to change) and returns
+/// non-zero; the host shows it once per model.
+pub type WarningFn = unsafe extern "C" fn(*mut c_void, *const f64, f64, *mut c_char, u32) -> i32;
 
 /// One contact model of a plugin.
 #[repr(C)]
@@ -464,6 +471,8 @@ pub struct ModelDesc {
     pub force_part: Option<ForcePartFn>,
     /// Optional.
     pub timestep_limit: Option<TimestepLimitFn>,
+    /// Optional (needed to explain [`event::WARN`] bits).
+    pub warning: Option<WarningFn>,
 }
 // SAFETY: points to immutable static data; entry points follow the threading contract.
 unsafe impl Sync for ModelDesc {}
@@ -585,6 +594,10 @@ pub trait Model: Send + Sync + Sized + 'static {
     /// The largest step this contact allows (∞: none).
     fn timestep_limit(&self, _slots: &[f64]) -> f64 {
         f64::INFINITY
+    }
+    /// The advice behind an [`event::WARN`] bit at timestep `dt`.
+    fn warning(&self, _slots: &[f64], _dt: f64) -> Option<String> {
+        None
     }
 }
 
@@ -794,6 +807,22 @@ pub mod shim {
             Err(_) => ERR_PANIC,
         }
     }
+    /// `warning`.
+    pub unsafe extern "C" fn warning<T: Model>(
+        p: *mut c_void,
+        s: *const f64,
+        dt: f64,
+        msg: *mut c_char,
+        len: u32,
+    ) -> i32 {
+        match catch_unwind(AssertUnwindSafe(|| inst::<T>(p).warning(row::<T>(s), dt))) {
+            Ok(Some(m)) => {
+                write_msg(msg, len, &m);
+                1
+            }
+            _ => 0,
+        }
+    }
     /// `timestep_limit`.
     pub unsafe extern "C" fn timestep_limit<T: Model>(p: *mut c_void, s: *const f64) -> f64 {
         catch_unwind(AssertUnwindSafe(|| {
@@ -838,6 +867,7 @@ pub const fn model_desc<T: Model>() -> ModelDesc {
         } else {
             None
         },
+        warning: Some(shim::warning::<T>),
     }
 }
 
@@ -891,7 +921,8 @@ mod tests {
         assert_eq!(offset_of!(ModelDesc, events), 80);
         assert_eq!(offset_of!(ModelDesc, create), 88);
         assert_eq!(offset_of!(ModelDesc, timestep_limit), 184);
-        assert_eq!(size_of::<ModelDesc>(), 192);
+        assert_eq!(offset_of!(ModelDesc, warning), 192);
+        assert_eq!(size_of::<ModelDesc>(), 200);
         assert_eq!(size_of::<PluginDesc>(), 40);
         assert_eq!(offset_of!(PluginDesc, models), 32);
     }

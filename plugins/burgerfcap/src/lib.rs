@@ -564,7 +564,8 @@ cap_force, cap_state.";
                     track_energy: inp.track_energy != 0,
                 },
             );
-            (r.fn_, r.fs, r.events)
+            let warn = if r.rings { rpfc_plugin::event::WARN } else { 0 };
+            (r.fn_, r.fs, r.events | warn)
         } else {
             law::reset(&law::BURGER, s);
             (0.0, 0.0, 0)
@@ -589,6 +590,24 @@ cap_force, cap_state.";
             active: 1,
             events,
             ..FdOut::default()
+        })
+    }
+
+    fn warning(&self, s: &[f64], dt: f64) -> Option<String> {
+        if s[bs::SCHEME] != 0.0 {
+            return None;
+        }
+        let pm = s[bs::PMAX].max(s[bs::PMAX + 1]);
+        (pm * dt > 2.0).then(|| {
+            let limit = if pm.is_finite() {
+                format!("below 2/p_max = {:.4e}", 2.0 / pm)
+            } else {
+                "at any timestep (a chain without a spring)".to_string()
+            };
+            format!(
+                "the Burgers chains (bur_knk {:e} bur_cnk {:e} bur_knm {:e} bur_cnm {:e}; shear bur_ksk {:e} bur_csk {:e} bur_ksm {:e} bur_csm {:e}) have fastest relaxation rate p_max = {pm:.4e} 1/s; at the timestep {dt:e}, p_max*dt/2 > 1, so bur_scheme 0 (PFC central differences) rings and can become unstable; it stops ringing {limit}. Use bur_scheme 1 or a smaller timestep.",
+                s[bs::KNK], s[bs::CNK], s[bs::KNM], s[bs::CNM], s[bs::KSK], s[bs::CSK], s[bs::KSM], s[bs::CSM]
+            )
         })
     }
 

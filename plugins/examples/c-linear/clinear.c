@@ -198,6 +198,7 @@ static const rpfc_model cl_models[] = {{
     cl_energy,
     NULL, /* force_part */
     NULL, /* timestep_limit */
+    NULL, /* warning */
 }};
 
 static const rpfc_plugin cl_plugin = {

@@ -132,7 +132,7 @@ static const rpfc_prop b_props[] = {
     {                                                                                           \
         MODEL_SIZE, 1, NAME, "deliberately broken test plugin (plugins/tests/broken)", 1, 0,    \
             b_props, NULL, 0, 0, NULL, NULL, 0, 0, NULL, NULL, NULL, NULL, NULL, NULL, NULL,    \
-            b_activity_distance, FD, NULL, b_stiffness, NULL, NULL, NULL                        \
+            b_activity_distance, FD, NULL, b_stiffness, NULL, NULL, NULL, NULL                      \
     }
 
 static const rpfc_model b_models[] = {
