@@ -38,6 +38,11 @@ pub struct PluginInfo {
 /// Message buffer size for plugin errors.
 const MSG: usize = 512;
 
+/// Size of the first version-1 model descriptor (before `warning` was
+/// appended); shorter descriptors are malformed, longer ones are read up to
+/// the fields this host knows.
+const MODEL_SIZE_V1_0: usize = 192;
+
 /// The instance pointer; plugins promise the threading contract of the ABI.
 #[derive(Clone, Copy)]
 struct Inst(*mut c_void);
@@ -244,20 +249,19 @@ pub fn load(path: &Path, reg: &Registry) -> Result<(PluginInfo, Vec<PluginModel>
     if d.n_models > 1024 {
         return Err(bad(format!("{} models", d.n_models)));
     }
-    if (d.model_size as usize) < std::mem::size_of::<abi::ModelDesc>() {
+    if (d.model_size as usize) < MODEL_SIZE_V1_0 {
         return Err(bad(format!(
-            "model_size {}, expected at least {}",
-            d.model_size,
-            std::mem::size_of::<abi::ModelDesc>()
+            "model_size {}, expected at least {MODEL_SIZE_V1_0}",
+            d.model_size
         )));
     }
     let lib = Arc::new(lib);
     let mut out: Vec<(abi::ModelDesc, Parsed)> = Vec::new();
     for i in 0..d.n_models as usize {
-        // SAFETY: models has n_models entries of model_size bytes.
-        let m: abi::ModelDesc = unsafe {
-            *((d.models as *const u8).add(i * d.model_size as usize) as *const abi::ModelDesc)
-        };
+        // SAFETY: models has n_models entries of model_size bytes; fields
+        // beyond the plugin's struct_size stay zero (None).
+        let m = unsafe { read_model((d.models as *const u8).add(i * d.model_size as usize)) }
+            .map_err(|e| bad(format!("model #{}: {e}", i + 1)))?;
         let parsed =
             unsafe { parse_model(&m) }.map_err(|e| bad(format!("model #{}: {e}", i + 1)))?;
         if let Some(id) = reg.find(&parsed.name) {
@@ -311,12 +315,7 @@ pub fn load(path: &Path, reg: &Registry) -> Result<(PluginInfo, Vec<PluginModel>
     let plugin: &'static str = leak(pname.clone());
     let path_s: &'static str = leak(abs.display().to_string());
     let mut models = Vec::new();
-    for (m, p) in out {
-        // SAFETY: create is the plugin's constructor.
-        let inst = m
-            .create
-            .map(|c| unsafe { c() })
-            .unwrap_or(std::ptr::null_mut());
+    for ((m, p), inst) in out.into_iter().zip(insts) {
         models.push(PluginModel {
             owned: Arc::new(Owned {
                 inst: Inst(inst),
@@ -365,6 +364,26 @@ pub fn load(path: &Path, reg: &Registry) -> Result<(PluginInfo, Vec<PluginModel>
     Ok((info, models))
 }
 
+/// Copies a model descriptor of `struct_size` bytes (at least the first v1
+/// layout) into a zeroed host descriptor.
+///
+/// # Safety
+/// `p` points to a model descriptor of the plugin.
+unsafe fn read_model(p: *const u8) -> Result<abi::ModelDesc, String> {
+    let size = *(p as *const u32) as usize;
+    if size < MODEL_SIZE_V1_0 {
+        return Err(format!(
+            "struct_size {size}, expected at least {MODEL_SIZE_V1_0}"
+        ));
+    }
+    let mut m = std::mem::MaybeUninit::<abi::ModelDesc>::zeroed();
+    let n = size.min(std::mem::size_of::<abi::ModelDesc>());
+    std::ptr::copy_nonoverlapping(p, m.as_mut_ptr() as *mut u8, n);
+    // SAFETY: every field is plain data or an Option of a function pointer,
+    // for which all-zero is None.
+    Ok(m.assume_init())
+}
+
 /// A model descriptor turned into host types.
 struct Parsed {
     name: String,
@@ -381,13 +400,6 @@ struct Parsed {
 /// # Safety
 /// `m` comes from a plugin's descriptor (pointers valid for its counts).
 unsafe fn parse_model(m: &abi::ModelDesc) -> Result<Parsed, String> {
-    if (m.struct_size as usize) < std::mem::size_of::<abi::ModelDesc>() {
-        return Err(format!(
-            "struct_size {}, expected at least {}",
-            m.struct_size,
-            std::mem::size_of::<abi::ModelDesc>()
-        ));
-    }
     let name = text(m.name, "name")?.ok_or("the model name is NULL")?;
     if !is_name(&name) {
         return Err(format!(

@@ -1,0 +1,2416 @@
+//! Contact-model plugins (DESIGN §6; `plugins/README.md`): the v1 C ABI,
+//! `program load contactmodelmechanical`, the refusals at load, faulty
+//! plugins and the rollback of a failing cycle, save/restore of plugin rows,
+//! and the `burgerfcap` liquid bridge–Burgers model against the thesis's
+//! formulas (§4.2.2, eqs. 68–73, appendix A).
+//!
+//! The libraries are built by this test binary itself, once per process
+//! (see [`libs`]): the Rust plugins with a nested `cargo build --release` in
+//! the separate target dir `target/plugin-build` (the outer cargo holds the
+//! lock of `target`), the C example and every case of
+//! `plugins/tests/broken/broken.c` with `cc` into a temp dir. The first test
+//! that needs them waits for that build (about 0.5 s when the plugin crates
+//! are up to date, about 2 s from scratch on 2 cores: they are small and
+//! have no dependencies but `rpfc-plugin`); the time is printed on stderr
+//! (`cargo test --release --test plugins -- --nocapture`). The whole file
+//! runs in about 2 s after that.
+//!
+//! Every scene is built from command lines a user would type, run through a
+//! scripting [`Session`]; expected values are written out here from the
+//! formulas (never by calling the plugins' own code).
+
+use rpfc::contact_models::{find_prop, Model, PropValue};
+use rpfc::math::Vec2;
+use rpfc::model::contact::ContactKind;
+use rpfc::model::World;
+use rpfc::script::Session;
+use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::sync::{Mutex, OnceLock};
+use std::time::Instant;
+mod common;
+use common::{eval_f64, rel, run, session, temp_dir};
+
+// ---------------------------------------------------------------------------
+// Building the libraries
+// ---------------------------------------------------------------------------
+
+/// The defects of `plugins/tests/broken/broken.c` (`-DBROKEN_<CASE>`).
+const BROKEN_CASES: [&str; 8] = [
+    "NO_SYMBOL",
+    "ABI_VERSION",
+    "DIM",
+    "DUPLICATE",
+    "MALFORMED_NULL_NAME",
+    "MALFORMED_SIZE",
+    "NO_FD",
+    "TWO_SAME",
+];
+
+/// Paths of the built plugin libraries (absolute).
+struct Libs {
+    rlinear: PathBuf,
+    faulty: PathBuf,
+    burgerfcap: PathBuf,
+    clinear: PathBuf,
+    /// `broken.c` built without a defect (model `broken_ok`).
+    broken_ok: PathBuf,
+    /// One library per [`BROKEN_CASES`] entry, in that order.
+    broken: Vec<PathBuf>,
+}
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// `lib<name>.so` (the platform's spelling).
+fn dll(name: &str) -> String {
+    format!(
+        "{}{name}{}",
+        std::env::consts::DLL_PREFIX,
+        std::env::consts::DLL_SUFFIX
+    )
+}
+
+fn cc() -> String {
+    std::env::var("CC").unwrap_or_else(|_| "cc".to_string())
+}
+
+/// Runs a command; panics with its output when it fails.
+fn must(mut c: Command, what: &str) -> String {
+    let out = c
+        .output()
+        .unwrap_or_else(|e| panic!("{what}: cannot run {c:?}: {e}"));
+    if !out.status.success() {
+        panic!(
+            "{what} failed ({}):\n{}\n{}",
+            out.status,
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// `cc -std=c11 -O2 -shared -fPIC -I plugins/api/include [defs] -o out src`.
+fn compile_c_library(src: &str, out: &Path, defs: &[String]) {
+    let mut c = Command::new(cc());
+    c.current_dir(root()).args(["-std=c11", "-O2"]);
+    if cfg!(target_os = "macos") {
+        c.arg("-dynamiclib");
+    } else {
+        c.args(["-shared", "-fPIC"]);
+    }
+    c.args(["-I", "plugins/api/include"])
+        .args(defs)
+        .arg("-o")
+        .arg(out)
+        .arg(src);
+    must(c, &format!("compiling {src} {defs:?}"));
+}
+
+/// The libraries, built once per test process.
+fn libs() -> &'static Libs {
+    static LIBS: OnceLock<Libs> = OnceLock::new();
+    LIBS.get_or_init(|| {
+        let t0 = Instant::now();
+        let target = std::env::var_os("CARGO_TARGET_DIR")
+            .map(PathBuf::from)
+            .map(|p| if p.is_relative() { root().join(p) } else { p })
+            .unwrap_or_else(|| root().join("target"))
+            .join("plugin-build");
+        let cargo = Command::new(env!("CARGO"))
+            .current_dir(root())
+            .args([
+                "build",
+                "--release",
+                "-p",
+                "rpfc-example-linear",
+                "-p",
+                "rpfc-test-faulty",
+                "-p",
+                "burgerfcap",
+                "--target-dir",
+            ])
+            .arg(&target)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("cannot start cargo");
+        // The C libraries build while cargo runs.
+        let dir = temp_dir("plugin-libs");
+        let clinear = dir.join(dll("clinear"));
+        compile_c_library("plugins/examples/c-linear/clinear.c", &clinear, &[]);
+        let broken_ok = dir.join(dll("broken_ok"));
+        compile_c_library("plugins/tests/broken/broken.c", &broken_ok, &[]);
+        let broken: Vec<PathBuf> = BROKEN_CASES
+            .iter()
+            .map(|case| {
+                let p = dir.join(dll(&format!("broken_{}", case.to_lowercase())));
+                compile_c_library(
+                    "plugins/tests/broken/broken.c",
+                    &p,
+                    &[format!("-DBROKEN_{case}")],
+                );
+                p
+            })
+            .collect();
+        let out = cargo.wait_with_output().expect("cargo did not finish");
+        if !out.status.success() {
+            panic!(
+                "building the plugin crates failed ({}):\n{}",
+                out.status,
+                String::from_utf8_lossy(&out.stderr)
+            );
+        }
+        let rel = target.join("release");
+        let libs = Libs {
+            rlinear: rel.join(dll("rlinear")),
+            faulty: rel.join(dll("faulty")),
+            burgerfcap: rel.join(dll("burgerfcap")),
+            clinear,
+            broken_ok,
+            broken,
+        };
+        for p in [&libs.rlinear, &libs.faulty, &libs.burgerfcap] {
+            assert!(p.is_file(), "cargo built no {}", p.display());
+        }
+        eprintln!(
+            "plugin libraries built in {:.1} s (cargo: {}, C: {})",
+            t0.elapsed().as_secs_f64(),
+            rel.display(),
+            dir.display()
+        );
+        libs
+    })
+}
+
+/// `path` canonicalized, as the host records it.
+fn canon(p: &Path) -> String {
+    std::fs::canonicalize(p).unwrap().display().to_string()
+}
+
+/// `program load contactmodelmechanical 'path'`.
+fn load_line(p: &Path) -> String {
+    format!("program load contactmodelmechanical '{}'", p.display())
+}
+
+// ---------------------------------------------------------------------------
+// Small helpers
+// ---------------------------------------------------------------------------
+
+/// Runs one command line; panics with the error.
+fn cmd(s: &Session, line: &str) -> String {
+    s.command(line).unwrap_or_else(|e| panic!("{line}: {e}"))
+}
+
+/// Runs one command line that must fail; returns the error text.
+fn cmd_err(s: &Session, line: &str) -> String {
+    match s.command(line) {
+        Ok(out) => panic!("{line}: expected an error, got Ok({out:?})"),
+        Err(e) => e.to_string(),
+    }
+}
+
+/// Asserts that `text` contains every one of `parts`.
+fn assert_has(text: &str, parts: &[&str]) {
+    for p in parts {
+        assert!(text.contains(p), "'{p}' missing from:\n{text}");
+    }
+}
+
+/// Property `name` of contact index `i` as a number.
+fn prop(w: &World, i: usize, name: &str) -> f64 {
+    let m = w.registry.get(w.contacts.list[i].model as usize).get();
+    let pi = find_prop(m.props(), name)
+        .unwrap_or_else(|| panic!("model {} has no property {name}", m.name()));
+    match m.get_prop(w.contacts.row(i), pi) {
+        PropValue::Real(x) => x,
+        PropValue::Int(k) => k as f64,
+        PropValue::Bool(b) => b as u8 as f64,
+        v => panic!("{name} is {v:?}"),
+    }
+}
+
+/// Named force part of a plugin contact (normal component).
+fn part(w: &World, i: usize, name: &str) -> f64 {
+    let Model::Plugin(p) = w.registry.get(w.contacts.list[i].model as usize) else {
+        panic!("contact {i} is not a plugin contact");
+    };
+    let k = p
+        .force_parts()
+        .iter()
+        .position(|f| *f == name)
+        .unwrap_or_else(|| panic!("no force part {name}"));
+    p.force_part(w.contacts.row(i), k).expect("force_part").0
+}
+
+/// Model name of contact index `i`.
+fn model_of(w: &World, i: usize) -> &'static str {
+    w.registry
+        .get(w.contacts.list[i].model as usize)
+        .get()
+        .name()
+}
+
+/// Index of the contact between balls with ids `a` and `b`.
+fn bb_contact(w: &World, a: u64, b: u64) -> Option<usize> {
+    w.contacts.list.iter().position(|c| {
+        c.kind == ContactKind::BallBall && {
+            let (x, y) = (w.balls.id[c.e1 as usize], w.balls.id[c.e2 as usize]);
+            (x, y) == (a, b) || (x, y) == (b, a)
+        }
+    })
+}
+
+/// Ball state bits (id, pos, vel, spin), in storage order.
+fn ball_bits(w: &World) -> Vec<[u64; 6]> {
+    let b = &w.balls;
+    (0..b.len())
+        .map(|i| {
+            [
+                b.id[i],
+                b.pos[i].x.to_bits(),
+                b.pos[i].y.to_bits(),
+                b.vel[i].x.to_bits(),
+                b.vel[i].y.to_bits(),
+                b.spin[i].to_bits(),
+            ]
+        })
+        .collect()
+}
+
+/// Contact bits: key, active, gap, forces, and the whole row.
+fn contact_bits(w: &World) -> Vec<(u64, bool, [u64; 5], Vec<u64>)> {
+    w.contacts
+        .list
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            (
+                c.id,
+                c.active,
+                [
+                    c.gap.to_bits(),
+                    c.fn_.to_bits(),
+                    c.fs.to_bits(),
+                    c.force.x.to_bits(),
+                    c.force.y.to_bits(),
+                ],
+                w.contacts.row(i).iter().map(|v| v.to_bits()).collect(),
+            )
+        })
+        .collect()
+}
+
+/// Asserts that two worlds hold the same cycle state, bit for bit.
+fn assert_same_state(got: &World, want: &World, what: &str) {
+    assert_eq!(got.step, want.step, "{what}: step");
+    assert_eq!(got.time.to_bits(), want.time.to_bits(), "{what}: time");
+    assert_eq!(got.dt.to_bits(), want.dt.to_bits(), "{what}: dt");
+    assert_eq!(ball_bits(got), ball_bits(want), "{what}: balls");
+    let fc = |w: &World| -> Vec<(u64, u64)> {
+        w.balls
+            .force_contact
+            .iter()
+            .map(|f| (f.x.to_bits(), f.y.to_bits()))
+            .collect()
+    };
+    assert_eq!(fc(got), fc(want), "{what}: ball contact forces");
+    assert_eq!(contact_bits(got), contact_bits(want), "{what}: contacts");
+    assert_eq!(got.state_hash(), want.state_hash(), "{what}: state hash");
+}
+
+// ---------------------------------------------------------------------------
+// 1. Layout: the C header and the Rust types
+// ---------------------------------------------------------------------------
+
+/// Size of a field, from a projection `|x: &T| &x.f`.
+fn field_size<T, F>(_f: impl Fn(&T) -> &F) -> usize {
+    std::mem::size_of::<F>()
+}
+
+/// `(key, value)` rows of a struct's layout: `sizeof T`, `alignof T`, then
+/// `T.f` (offset) and `sizeof T.f` for each field; C names are the Rust
+/// ones without a trailing `_` (`fn_` is `fn`).
+macro_rules! layout {
+    ($t:ty, $c:literal, [$($f:ident),* $(,)?]) => {{
+        let mut v: Vec<(String, usize)> = vec![
+            (format!("sizeof {}", $c), std::mem::size_of::<$t>()),
+            (format!("alignof {}", $c), std::mem::align_of::<$t>()),
+        ];
+        $(
+            let name = stringify!($f).trim_end_matches('_');
+            v.push((format!("{}.{}", $c, name), std::mem::offset_of!($t, $f)));
+            v.push((format!("sizeof {}.{}", $c, name), field_size(|x: &$t| &x.$f)));
+        )*
+        v
+    }};
+}
+
+/// Sizes, alignments, every field's offset and size of every struct of the
+/// v1 ABI, and every constant, as the C compiler sees `rpfc_plugin.h`
+/// (a program printing `sizeof`/`_Alignof`/`offsetof`, compiled with
+/// `-std=c11 -Wall -Wextra -pedantic -Werror`, which also evaluates the
+/// header's `_Static_assert`s) against `size_of`/`offset_of!` of the
+/// `rpfc_plugin` types. The C program is generated from the same list, so
+/// a field missing on either side fails to compile or to compare. The
+/// header also compiles as C++17, and the C example warning-free as C11 and
+/// C++17, as `plugins/README.md` claims.
+#[test]
+fn c_header_layout_matches_the_rust_types() {
+    use rpfc_plugin as abi;
+    let mut rows = Vec::new();
+    rows.extend(layout!(
+        abi::PropDesc,
+        "rpfc_prop",
+        [
+            name,
+            alias,
+            help,
+            kind,
+            list_max,
+            offset,
+            read_only,
+            inherit,
+            flags,
+            default_value,
+            min,
+            max
+        ]
+    ));
+    rows.extend(layout!(
+        abi::MethodDesc,
+        "rpfc_method",
+        [name, help, n_args, reserved, args]
+    ));
+    rows.extend(layout!(
+        abi::FdIn,
+        "rpfc_fd_in",
+        [
+            slots,
+            contact_id,
+            gap,
+            dn,
+            ds,
+            dtheta,
+            dt,
+            r1,
+            r2,
+            m_eff,
+            normal,
+            point,
+            kind,
+            was_active,
+            can_fail,
+            track_energy
+        ]
+    ));
+    rows.extend(layout!(
+        abi::FdOut,
+        "rpfc_fd_out",
+        [fn_, fs, moment, active, events, error, reserved]
+    ));
+    rows.extend(layout!(
+        abi::ModelDesc,
+        "rpfc_model",
+        [
+            struct_size,
+            n_slots,
+            name,
+            help,
+            n_props,
+            n_methods,
+            props,
+            methods,
+            n_energies,
+            n_force_parts,
+            energies,
+            force_parts,
+            n_events,
+            reserved,
+            events,
+            create,
+            destroy,
+            prop_changed,
+            validate,
+            check,
+            method,
+            activity_distance,
+            force_displacement,
+            deactivate,
+            stiffness,
+            energy,
+            force_part,
+            timestep_limit,
+            warning
+        ]
+    ));
+    rows.extend(layout!(
+        abi::PluginDesc,
+        "rpfc_plugin",
+        [
+            abi_version,
+            struct_size,
+            dim,
+            n_models,
+            model_size,
+            reserved,
+            name,
+            models
+        ]
+    ));
+    let consts: Vec<(&str, i64)> = vec![
+        ("RPFC_ABI_VERSION", abi::ABI_VERSION as i64),
+        ("RPFC_DIM", abi::DIM as i64),
+        ("RPFC_OK", abi::OK as i64),
+        ("RPFC_ERR_VALUE", abi::ERR_VALUE as i64),
+        ("RPFC_ERR_PANIC", abi::ERR_PANIC as i64),
+        ("RPFC_ERR_FAILED", abi::ERR_FAILED as i64),
+        ("RPFC_REAL", abi::kind::REAL as i64),
+        ("RPFC_INTEGER", abi::kind::INTEGER as i64),
+        ("RPFC_BOOLEAN", abi::kind::BOOLEAN as i64),
+        ("RPFC_VECTOR", abi::kind::VECTOR as i64),
+        ("RPFC_LIST", abi::kind::LIST as i64),
+        ("RPFC_INHERIT_NONE", abi::inherit::NONE as i64),
+        ("RPFC_INHERIT_SERIES", abi::inherit::SERIES as i64),
+        ("RPFC_INHERIT_MIN", abi::inherit::MIN as i64),
+        ("RPFC_PROP_HAS_MIN", abi::PROP_HAS_MIN as i64),
+        ("RPFC_PROP_HAS_MAX", abi::PROP_HAS_MAX as i64),
+        ("RPFC_EV_SLIP_START", abi::event::SLIP_START as i64),
+        ("RPFC_EV_SLIP_END", abi::event::SLIP_END as i64),
+        ("RPFC_EV_WARN", abi::event::WARN as i64),
+        ("RPFC_EV_CUSTOM0", abi::event::CUSTOM0 as i64),
+    ];
+    // The C program, generated from the rows.
+    let mut src = String::from(
+        "#include <stdio.h>\n#include <stddef.h>\n#include \"rpfc_plugin.h\"\nint main(void) {\n",
+    );
+    for (key, _) in &rows {
+        let expr = if let Some(t) = key.strip_prefix("alignof ") {
+            format!("_Alignof({t})")
+        } else if let Some(tf) = key.strip_prefix("sizeof ") {
+            match tf.split_once('.') {
+                Some((t, f)) => format!("sizeof(((const {t} *)0)->{f})"),
+                None => format!("sizeof({tf})"),
+            }
+        } else {
+            let (t, f) = key.split_once('.').unwrap();
+            format!("offsetof({t}, {f})")
+        };
+        src.push_str(&format!(
+            "    printf(\"{key} %zu\\n\", (size_t)({expr}));\n"
+        ));
+    }
+    for (name, _) in &consts {
+        src.push_str(&format!(
+            "    printf(\"{name} %lld\\n\", (long long)({name}));\n"
+        ));
+    }
+    src.push_str("    printf(\"RPFC_ENTRY_SYMBOL %s\\n\", RPFC_ENTRY_SYMBOL);\n    return 0;\n}\n");
+    let dir = temp_dir("layout");
+    let c_file = dir.join("layout.c");
+    std::fs::write(&c_file, &src).unwrap();
+    let exe = dir.join("layout");
+    let mut c = Command::new(cc());
+    c.current_dir(root())
+        .args(["-std=c11", "-Wall", "-Wextra", "-pedantic", "-Werror"])
+        .args(["-I", "plugins/api/include", "-o"])
+        .arg(&exe)
+        .arg(&c_file);
+    must(c, "compiling the layout program");
+    let out = must(Command::new(&exe), "running the layout program");
+    let c_vals: std::collections::BTreeMap<String, String> = out
+        .lines()
+        .map(|l| {
+            let (k, v) = l.rsplit_once(' ').unwrap();
+            (k.to_string(), v.to_string())
+        })
+        .collect();
+    let mut compared = 0;
+    for (key, want) in &rows {
+        let got = c_vals
+            .get(key)
+            .unwrap_or_else(|| panic!("C printed no {key}"));
+        assert_eq!(got, &want.to_string(), "{key}: C {got}, Rust {want}");
+        compared += 1;
+    }
+    for (name, want) in &consts {
+        assert_eq!(c_vals[*name], want.to_string(), "{name}");
+    }
+    let sym = std::str::from_utf8(&abi::ENTRY_SYMBOL[..abi::ENTRY_SYMBOL.len() - 1]).unwrap();
+    assert_eq!(c_vals["RPFC_ENTRY_SYMBOL"], sym);
+    // The field lists are complete: sorted by offset, each field starts
+    // where the previous one ends (up to its alignment, min(size, 8)), and
+    // the last one ends, up to the struct's alignment, at its size.
+    let get = |k: &str| -> usize { c_vals[k].parse().unwrap() };
+    for t in [
+        "rpfc_prop",
+        "rpfc_method",
+        "rpfc_fd_in",
+        "rpfc_fd_out",
+        "rpfc_model",
+        "rpfc_plugin",
+    ] {
+        let mut fields: Vec<(usize, usize, &str)> = rows
+            .iter()
+            .filter_map(|(k, _)| k.strip_prefix(&format!("{t}.")))
+            .map(|f| (get(&format!("{t}.{f}")), get(&format!("sizeof {t}.{f}")), f))
+            .collect();
+        fields.sort();
+        let up = |x: usize, a: usize| x.div_ceil(a) * a;
+        let mut end = 0;
+        for &(off, size, f) in &fields {
+            assert_eq!(
+                off,
+                up(end, size.min(8)),
+                "{t}.{f}: a field is missing before it"
+            );
+            end = off + size;
+        }
+        assert_eq!(
+            up(end, get(&format!("alignof {t}"))),
+            get(&format!("sizeof {t}")),
+            "{t}: a field is missing at its end"
+        );
+    }
+    eprintln!(
+        "layout: {compared} sizes/alignments/offsets and {} constants agree",
+        consts.len() + 1
+    );
+
+    // The header as C++17, and the C example warning-free in both languages.
+    let cxx = std::env::var("CXX").unwrap_or_else(|_| "c++".to_string());
+    let have_cxx = Command::new(&cxx).arg("--version").output().is_ok();
+    if !have_cxx {
+        eprintln!("layout: no C++ compiler '{cxx}': the C++ checks are skipped");
+    }
+    let hdr = dir.join("hdr.cpp");
+    std::fs::write(
+        &hdr,
+        "#include \"rpfc_plugin.h\"\nint main() { return 0; }\n",
+    )
+    .unwrap();
+    let mut c = Command::new(&cxx);
+    c.current_dir(root())
+        .args(["-std=c++17", "-Wall", "-Wextra", "-Werror", "-fsyntax-only"])
+        .args(["-I", "plugins/api/include"])
+        .arg(&hdr);
+    if have_cxx {
+        must(c, "compiling rpfc_plugin.h as C++17");
+    }
+    let mut c = Command::new(cc());
+    c.current_dir(root())
+        .args([
+            "-std=c11",
+            "-Wall",
+            "-Wextra",
+            "-pedantic",
+            "-Werror",
+            "-fsyntax-only",
+        ])
+        .args([
+            "-I",
+            "plugins/api/include",
+            "plugins/examples/c-linear/clinear.c",
+        ]);
+    must(
+        c,
+        "compiling clinear.c with -Wall -Wextra -pedantic -Werror",
+    );
+    let mut c = Command::new(&cxx);
+    c.current_dir(root())
+        .args([
+            "-x",
+            "c++",
+            "-std=c++17",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-fsyntax-only",
+        ])
+        .args([
+            "-I",
+            "plugins/api/include",
+            "plugins/examples/c-linear/clinear.c",
+        ]);
+    if have_cxx {
+        must(c, "compiling clinear.c as C++17");
+    }
+}
+
+// ---------------------------------------------------------------------------
+// 2. Both authoring routes against the built-in linear model
+// ---------------------------------------------------------------------------
+
+/// Two discs (radius 0.1, density 1000) colliding obliquely: ball 1 at
+/// (−0.105, 0) moving +x at 1 m/s, ball 2 at (0.105, 0.03) moving −x at
+/// 1 m/s, kn 1e6, ks 5e5, fric 0.1 (so the contact slides), with `ts` the
+/// timestep setting.
+fn collision(load: &str, model: &str, ts: &str) -> Session {
+    let s = session();
+    run(
+        &s,
+        &format!(
+            "{load}
+model new
+model domain extent -1 1
+model mechanical timestep {ts}
+contact cmat default model {model} property kn 1e6 ks 5e5 fric 0.1
+ball create id 1 radius 0.1 position (-0.105,0)
+ball create id 2 radius 0.1 position (0.105,0.03)
+ball attribute density 1000
+ball attribute velocity-x 1 range id 1
+ball attribute velocity-x -1 range id 2"
+        ),
+    );
+    s
+}
+
+/// The Rust (`rlinear`) and the C (`clinear`) example are PFC's `linear`
+/// without dashpots (reference §6.1: Fn = kn·overlap, Fs −= c·ks·Δδs with
+/// the first-step fraction c, |Fs| ≤ fric·Fn). A two-disc collision with
+/// each gives, step by step, bit-identical ball positions, velocities,
+/// spins, timesteps and contact forces to the built-in `linear` with the
+/// same kn, ks, fric, with a fixed (1e-4 s, the whole collision resolved)
+/// and with the automatic timestep (the models report the same stiffness).
+/// The collision must rebound (elastic normal law) and slide (fric 0.1).
+#[test]
+fn rust_and_c_examples_match_builtin_linear() {
+    let l = libs();
+    let (lr, lc) = (load_line(&l.rlinear), load_line(&l.clinear));
+    for (ts, steps) in [("fix 1e-4", 250), ("automatic", 60)] {
+        let sims = [
+            collision("", "linear", ts),
+            collision(&lr, "rlinear", ts),
+            collision(&lc, "clinear", ts),
+        ];
+        let (mut active_steps, mut slip_steps, mut fn_max) = (0, 0, 0.0f64);
+        for k in 0..steps {
+            for s in &sims {
+                cmd(s, "model cycle 1");
+            }
+            let w0 = sims[0].world();
+            for (s, name) in sims[1..].iter().zip(["rlinear", "clinear"]) {
+                let w = s.world();
+                let tag = format!("{name}, timestep {ts}, step {k}");
+                assert_eq!(w.dt.to_bits(), w0.dt.to_bits(), "{tag}: dt");
+                assert_eq!(ball_bits(&w), ball_bits(&w0), "{tag}: balls");
+                assert_eq!(w.contacts.len(), w0.contacts.len(), "{tag}");
+                for (c, c0) in w.contacts.list.iter().zip(&w0.contacts.list) {
+                    assert_eq!(model_of(&w, 0), name);
+                    assert_eq!(c.active, c0.active, "{tag}: active");
+                    assert_eq!(c.fn_.to_bits(), c0.fn_.to_bits(), "{tag}: Fn");
+                    assert_eq!(c.fs.to_bits(), c0.fs.to_bits(), "{tag}: Fs");
+                    assert_eq!(c.force.x.to_bits(), c0.force.x.to_bits(), "{tag}");
+                    assert_eq!(c.force.y.to_bits(), c0.force.y.to_bits(), "{tag}");
+                }
+            }
+            if let Some(c) = w0.contacts.list.first() {
+                if c.active {
+                    active_steps += 1;
+                    fn_max = fn_max.max(c.fn_);
+                    if c.fn_ > 0.0 && rel(c.fs.abs(), 0.1 * c.fn_) < 1e-12 {
+                        slip_steps += 1;
+                    }
+                }
+            }
+        }
+        let w = sims[0].world();
+        let (v1, v2) = (w.balls.vel[0], w.balls.vel[1]);
+        eprintln!(
+            "linear/rlinear/clinear, timestep {ts}: {steps} steps identical; {active_steps} in contact, \
+             {slip_steps} sliding, max Fn {fn_max:.4e} N; final vx {:.6} / {:.6} m/s",
+            v1.x, v2.x
+        );
+        // The fixed step resolves the collision (sliding included); the
+        // automatic one takes a few steps of it.
+        if ts.starts_with("fix") {
+            assert!(
+                active_steps > 100 && slip_steps >= 1,
+                "collision not resolved"
+            );
+        } else {
+            assert!(active_steps >= 2, "no contact");
+        }
+        assert!(v1.x < 0.0 && v2.x > 0.0, "the discs must rebound");
+        assert!(
+            w.contacts.list.first().is_none_or(|c| !c.active),
+            "separated at the end"
+        );
+    }
+}
+
+/// `program list plugins` names both examples with their files and models;
+/// `help rlinear`/`help clinear` print the law and the property table;
+/// `contact property kn 2e6` and `c.prop("kn")` work on a plugin contact
+/// (Fn = kn·overlap afterwards), read-only `rl_force` is (Fn, Fs) and is
+/// refused to `contact property`; kn is inherited in series from `ball
+/// property 'kn'` (k1k2/(k1+k2) = 1e6·3e6/4e6 = 7.5e5) and fric as the
+/// minimum; a `contact history force-normal` of a plugin contact records
+/// the contact's Fn of every step.
+#[test]
+fn plugin_contacts_work_like_builtin_ones() {
+    let l = libs();
+    let s = session();
+    let out1 = cmd(&s, &load_line(&l.rlinear));
+    assert_has(
+        &out1,
+        &["loaded plugin rlinear-example", "(models: rlinear)"],
+    );
+    // `contactmodel` is accepted for `contactmodelmechanical`.
+    let out2 = cmd(
+        &s,
+        &format!("program load contactmodel '{}'", l.clinear.display()),
+    );
+    assert_has(
+        &out2,
+        &["loaded plugin clinear-example", "(models: clinear)"],
+    );
+    let list = cmd(&s, "program list plugins");
+    assert_eq!(
+        list,
+        format!(
+            "rlinear-example: {} (models: rlinear)\nclinear-example: {} (models: clinear)",
+            canon(&l.rlinear),
+            canon(&l.clinear)
+        )
+    );
+    for (m, force) in [("rlinear", "rl_force"), ("clinear", "cl_force")] {
+        let h = cmd(&s, &format!("help {m}"));
+        assert_has(
+            &h,
+            &[
+                &format!("{m}: linear spring with Coulomb friction"),
+                "properties:",
+                "  kn           real (inheritable): normal stiffness [force/length]",
+                "  ks           real (inheritable): shear stiffness [force/length]",
+                "  fric         real (inheritable): friction coefficient",
+                &format!("  {force:<12} vector (read-only): contact force"),
+            ],
+        );
+    }
+
+    for (m, force) in [("rlinear", "rl_force"), ("clinear", "cl_force")] {
+        // Two fixed discs overlapping by 1e-3, sheared by ball 2's spin.
+        run(
+            &s,
+            &format!(
+                "model new
+model domain extent -1 1
+model mechanical timestep fix 1e-3
+history interval 1
+contact cmat default model {m} property fric 0.3
+ball create id 1 radius 0.1 position (-0.1,0)
+ball create id 2 radius 0.1 position (0.099,0)
+ball attribute density 1000
+ball property 'kn' 1e6 'ks' 2e6 'fric' 0.5 range id 1
+ball property 'kn' 3e6 'ks' 2e6 'fric' 0.4 range id 2
+ball fix velocity spin
+ball attribute spin 0.01 range id 2
+model clean"
+            ),
+        );
+        // Inheritance: series kn, ks; fric given in the CMAT wins.
+        let c_kn = eval_f64(&s, "contact.list()[0].prop(\"kn\")");
+        assert!(rel(c_kn, 7.5e5) <= 1e-15, "{m}: inherited kn {c_kn}");
+        assert!(rel(eval_f64(&s, "contact.list()[0].prop(\"ks\")"), 1e6) <= 1e-15);
+        assert_eq!(eval_f64(&s, "contact.list()[0].prop(\"fric\")"), 0.3);
+        assert_eq!(model_of(&s.world(), 0), m);
+        let cid = s.world().contacts.list[0].id;
+        cmd(
+            &s,
+            &format!("contact history name 'fn' force-normal id {cid}"),
+        );
+        let mut fns = Vec::new();
+        for k in 0..6 {
+            if k == 3 {
+                // contact property on the plugin contact, read back by c.prop.
+                let out = cmd(&s, "contact property kn 2e6");
+                assert_eq!(out, "1 contacts changed");
+                assert_eq!(eval_f64(&s, "contact.list()[0].prop(\"kn\")"), 2e6);
+            }
+            cmd(&s, "model cycle 1");
+            let w = s.world();
+            let c = &w.contacts.list[0];
+            let kn = if k >= 3 { 2e6 } else { 7.5e5 };
+            // Fn = kn·overlap (overlap 1e-3 from positions: 1e-9).
+            assert!(rel(c.fn_, kn * 1e-3) <= 1e-9, "{m} step {k}: Fn {}", c.fn_);
+            fns.push(c.fn_);
+            drop(w);
+            let f: Vec2 = s
+                .eval(&format!("contact.list()[0].prop(\"{force}\")"))
+                .unwrap()
+                .cast();
+            let w = s.world();
+            let c = &w.contacts.list[0];
+            assert_eq!((f.x, f.y), (c.fn_, c.fs), "{m}: {force} is (Fn, Fs)");
+        }
+        {
+            let w = s.world();
+            assert_ne!(w.contacts.list[0].fs, 0.0, "{m}: sheared");
+        }
+        let e = cmd_err(&s, &format!("contact property {force} (1,1)"));
+        assert_has(&e, &[force, "read-only"]);
+        let hist: Vec<f64> = {
+            let w = s.world();
+            let h = &w.histories.list[w.histories.find("fn").unwrap()];
+            assert_eq!(h.steps, (1..=6).collect::<Vec<u64>>());
+            h.values.clone()
+        };
+        assert_eq!(hist, fns, "{m}: history of the contact's Fn");
+        // Energies through the plugin: estrain = Fn²/(2kn) + Fs²/(2ks).
+        let (fnn, fss) = {
+            let w = s.world();
+            (w.contacts.list[0].fn_, w.contacts.list[0].fs)
+        };
+        let es = eval_f64(&s, "contact.list()[0].energy(\"estrain\")");
+        let want = fnn * fnn / (2.0 * 2e6) + fss * fss / (2.0 * 1e6);
+        assert!(rel(es, want) <= 1e-12, "{m}: estrain {es:e} vs {want:e}");
+        assert_eq!(eval_f64(&s, "contact.list()[0].energy(\"eslip\")"), 0.0);
+        eprintln!("{m}: inherited kn 7.5e5, Fn history {fns:?}, estrain {es:e} J");
+    }
+}
+
+// ---------------------------------------------------------------------------
+// 3. Where `program load` looks
+// ---------------------------------------------------------------------------
+
+/// Serializes the tests that set environment variables (tests run as
+/// threads of one process).
+static ENV_LOCK: Mutex<()> = Mutex::new(());
+
+/// Removes a file when dropped.
+struct RemoveOnDrop(PathBuf);
+impl Drop for RemoveOnDrop {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.0);
+    }
+}
+
+/// `plugin::resolve`'s rule (`plugins/README.md`): a base name is looked up
+/// only in the `RPFC_PLUGIN_PATH` directories (as NAME, libNAME.so, ...)
+/// and the executable's directory, never in the current directory; a path
+/// with a directory part (relative or absolute) is opened as written.
+/// * a copy of `librlinear.so` under a unique name in a temp dir is found
+///   by its base name and by its file name through `RPFC_PLUGIN_PATH`
+///   (also as the second entry of a list), and `program list plugins` shows
+///   the file found;
+/// * without that entry the base name fails with a message naming
+///   `RPFC_PLUGIN_PATH` and suggesting `./NAME`, even when the file lies in
+///   the current directory (a copy is put there for the check), while
+///   `./FILE` and relative and absolute paths load.
+#[test]
+fn base_names_use_rpfc_plugin_path_and_never_the_current_directory() {
+    let l = libs();
+    let _env = ENV_LOCK.lock().unwrap_or_else(|p| p.into_inner());
+    let saved = std::env::var_os("RPFC_PLUGIN_PATH");
+    let base = format!("rpfc_searchtest_{}", std::process::id());
+    let dir = temp_dir("search");
+    let file = dir.join(dll(&base));
+    std::fs::copy(&l.rlinear, &file).unwrap();
+
+    // Found through RPFC_PLUGIN_PATH, as a base name and as a file name.
+    let empty = temp_dir("search-empty");
+    std::env::set_var(
+        "RPFC_PLUGIN_PATH",
+        std::env::join_paths([&empty, &dir]).unwrap(),
+    );
+    for spec in [base.clone(), dll(&base)] {
+        let s = session();
+        let out = cmd(&s, &format!("program load contactmodelmechanical '{spec}'"));
+        assert_has(&out, &["loaded plugin rlinear-example", &canon(&file)]);
+        assert_eq!(
+            cmd(&s, "program list plugins"),
+            format!("rlinear-example: {} (models: rlinear)", canon(&file))
+        );
+    }
+
+    // Not found without the entry, and not from the current directory.
+    std::env::set_var("RPFC_PLUGIN_PATH", &empty);
+    let cwd = std::env::current_dir().unwrap();
+    let in_cwd = cwd.join(dll(&base));
+    std::fs::copy(&l.rlinear, &in_cwd).unwrap();
+    let _cleanup = RemoveOnDrop(in_cwd.clone());
+    for unset in [false, true] {
+        if unset {
+            std::env::remove_var("RPFC_PLUGIN_PATH");
+        }
+        let s = session();
+        let e = cmd_err(&s, &format!("program load contactmodelmechanical '{base}'"));
+        assert_has(
+            &e,
+            &[
+                &format!("no plugin '{base}'"),
+                "RPFC_PLUGIN_PATH",
+                "executable's directory",
+                &format!("'./{base}'"),
+            ],
+        );
+        assert_eq!(cmd(&s, "program list plugins"), "no plugins loaded");
+    }
+    // Paths with a directory part are opened as written.
+    let rel_path = l
+        .rlinear
+        .strip_prefix(&cwd)
+        .map(|p| p.to_path_buf())
+        .unwrap_or_else(|_| l.rlinear.clone());
+    for spec in [
+        format!("./{}", dll(&base)),
+        rel_path.display().to_string(),
+        file.display().to_string(),
+    ] {
+        let s = session();
+        let out = cmd(&s, &format!("program load contactmodelmechanical '{spec}'"));
+        assert_has(&out, &["loaded plugin rlinear-example"]);
+    }
+    let s = session();
+    let e = cmd_err(
+        &s,
+        "program load contactmodelmechanical './no/such/libx.so'",
+    );
+    assert_has(&e, &["'./no/such/libx.so' does not exist"]);
+    match saved {
+        Some(v) => std::env::set_var("RPFC_PLUGIN_PATH", v),
+        None => std::env::remove_var("RPFC_PLUGIN_PATH"),
+    }
+}
+
+// ---------------------------------------------------------------------------
+// 4. What `program load` refuses
+// ---------------------------------------------------------------------------
+
+/// Two fixed discs overlapping by 1e-3 with the default model `model`
+/// (`props`), one cycle: returns the contact's Fn (kn·overlap).
+fn two_disc_force(s: &Session, model: &str, props: &str) -> f64 {
+    run(
+        s,
+        &format!(
+            "model new
+model domain extent -1 1
+contact cmat default model {model} property {props}
+ball create id 1 radius 0.1 position (-0.1,0)
+ball create id 2 radius 0.1 position (0.099,0)
+ball attribute density 1000
+ball fix velocity spin
+model cycle 1"
+        ),
+    );
+    s.world().contacts.list[0].fn_
+}
+
+/// Every refusal of `plugin::load` (issue: plugins, item 4; the wording of
+/// `broken.c`'s header comment): a missing file, a text file named
+/// `libx.so`, no entry symbol, ABI version 99, dimension 3, a model named
+/// like a built-in (`linear`), a model name already loaded from another
+/// copy of a library, a NULL model name, a model struct_size of 8, a NULL
+/// force_displacement, two models with the same name. Each `program load`
+/// is an error naming the file and the reason; the session goes on, the
+/// registry and `program list plugins` are unchanged after each, and a
+/// built-in and a plugin scene still work (Fn = kn·overlap = 1e6·1e-3).
+/// The defect-free build of `broken.c` loads; loading a file again only
+/// says it is already loaded.
+#[test]
+fn load_refusals_name_the_file_and_leave_the_registry_alone() {
+    let l = libs();
+    let s = session();
+    cmd(&s, &load_line(&l.rlinear));
+    let list0 = cmd(&s, "program list plugins");
+    let names0: Vec<&str> = s.world().registry.names();
+
+    let dir = temp_dir("refusals");
+    let missing = dir.join(dll("missing"));
+    let text = dir.join(dll("x"));
+    std::fs::write(&text, "this is not a shared library\n").unwrap();
+    let copy_dir = temp_dir("refusals-copy");
+    let copy = copy_dir.join(dll("rlinear"));
+    std::fs::copy(&l.rlinear, &copy).unwrap();
+    let b = |case: &str| l.broken[BROKEN_CASES.iter().position(|c| *c == case).unwrap()].clone();
+    let rl = canon(&l.rlinear);
+    let cases: Vec<(PathBuf, Vec<String>)> = vec![
+        (missing.clone(), vec!["does not exist".into()]),
+        (text.clone(), vec!["is not a loadable library".into()]),
+        (
+            b("NO_SYMBOL"),
+            vec![
+                "has no entry symbol rpfc_contact_plugin_v1".into(),
+                "ABI version 1".into(),
+            ],
+        ),
+        (
+            b("ABI_VERSION"),
+            vec![
+                "built for plugin ABI version 99".into(),
+                "supports version 1".into(),
+            ],
+        ),
+        (
+            b("DIM"),
+            vec!["built for dimension 3".into(), "rpfc is 2D".into()],
+        ),
+        (
+            b("DUPLICATE"),
+            vec![
+                "(plugin broken-duplicate)".into(),
+                "model name 'linear' is already defined as a built-in model".into(),
+            ],
+        ),
+        (
+            copy.clone(),
+            vec![
+                "(plugin rlinear-example)".into(),
+                format!("model name 'rlinear' is already defined by plugin rlinear-example ({rl})"),
+            ],
+        ),
+        (
+            b("MALFORMED_NULL_NAME"),
+            vec![
+                "(plugin broken-malformed_null_name)".into(),
+                "malformed descriptor".into(),
+                "model #1: the model name is NULL".into(),
+            ],
+        ),
+        (
+            b("MALFORMED_SIZE"),
+            vec![
+                "malformed descriptor".into(),
+                "model #1: struct_size 8, expected at least".into(),
+            ],
+        ),
+        (
+            b("NO_FD"),
+            vec![
+                "malformed descriptor".into(),
+                "model broken_no_fd: the required entry point force_displacement is NULL".into(),
+            ],
+        ),
+        (
+            b("TWO_SAME"),
+            vec![
+                "(plugin broken-two_same)".into(),
+                "model name 'twin' appears twice in the plugin".into(),
+            ],
+        ),
+    ];
+    for (path, reasons) in &cases {
+        let e = cmd_err(&s, &load_line(path));
+        let shown = path.display().to_string();
+        let mut want: Vec<&str> = vec![&shown];
+        want.extend(reasons.iter().map(|r| r.as_str()));
+        assert_has(&e, &want);
+        eprintln!("refused: {e}");
+        assert_eq!(cmd(&s, "program list plugins"), list0, "{shown}");
+        assert_eq!(s.world().registry.names(), names0, "{shown}");
+    }
+    // No model of a refused library became known.
+    for m in ["twin", "broken_no_fd", "broken_dim", "broken_abi_version"] {
+        let e = cmd_err(&s, &format!("contact cmat default model {m}"));
+        assert!(e.contains(m), "{e}");
+    }
+    // The session goes on: a built-in and a plugin scene.
+    assert!(rel(two_disc_force(&s, "linear", "kn 1e6"), 1e3) <= 1e-9);
+    assert!(rel(two_disc_force(&s, "rlinear", "kn 1e6"), 1e3) <= 1e-9);
+    // Loading a file again only says so (also through a symbolic link).
+    let again = cmd(&s, &load_line(&l.rlinear));
+    assert_has(&again, &["already loaded", &rl]);
+    #[cfg(unix)]
+    {
+        let link = dir.join(dll("link"));
+        std::os::unix::fs::symlink(&l.rlinear, &link).unwrap();
+        let again = cmd(&s, &load_line(&link));
+        assert_has(&again, &["already loaded", &rl]);
+    }
+    assert_eq!(cmd(&s, "program list plugins"), list0);
+    // broken.c without a defect is a valid plugin.
+    let ok = cmd(&s, &load_line(&l.broken_ok));
+    assert_has(&ok, &["loaded plugin broken-ok", "(models: broken_ok)"]);
+    assert_eq!(
+        cmd(&s, "program list plugins"),
+        format!(
+            "{list0}\nbroken-ok: {} (models: broken_ok)",
+            canon(&l.broken_ok)
+        )
+    );
+    assert!(rel(two_disc_force(&s, "broken_ok", "kn 2e6"), 2e3) <= 1e-9);
+}
+
+// ---------------------------------------------------------------------------
+// 5. Faulty plugins: the cycle stops, the model is rolled back
+// ---------------------------------------------------------------------------
+
+/// Ball 2 (fixed velocity, −0.05 m/s along x, 5e-6 per 1e-4 s step) pushes
+/// the free ball 1 (radius 0.1, density 1000) from a gap of 1e-5; ball 3
+/// flies free elsewhere under gravity. Model `model` of the faulty plugin,
+/// kn 1e6, trigger 5e-5: the overlap passes the trigger after ~13 cycles.
+fn faulty_scene(model: &str) -> Session {
+    let s = session();
+    run(
+        &s,
+        &format!(
+            "{}
+model new
+model domain extent -1 1
+model gravity 0 -9.81
+model mechanical timestep fix 1e-4
+contact cmat default model {model} property kn 1e6 trigger 5e-5
+ball create id 1 radius 0.1 position (0,0)
+ball create id 2 radius 0.1 position (0.20001,0)
+ball create id 3 radius 0.05 position (-0.5,0.5)
+ball attribute density 1000
+ball fix velocity spin range id 2
+ball attribute velocity-x -0.05 range id 2
+ball attribute velocity (0.3,-0.2) spin 1 range id 3",
+            load_line(&libs().faulty)
+        ),
+    );
+    s
+}
+
+/// A failing plugin call (issue: plugins, item 5; `run_cycles`): with
+/// `faulty_panic` (panic caught by the shim), `faulty_nan` (Fn = NaN, no
+/// error code) and `faulty_error` (the plugin's error), `model cycle 1000`
+/// returns an error naming the contact id, the model, the plugin and its
+/// file, and what happened; the model is at the end of the last completed
+/// cycle: bit-identical (step, time, dt, balls, contact rows and forces,
+/// state hash) to a copy of the world taken before the failing cycle when
+/// running cycle by cycle. The session stays usable: other commands work,
+/// `model cycle` again gives the same error and the same state, and after
+/// `contact property trigger 1` the cycle goes on. `prop_changed`'s
+/// refusal: `contact property kn 1e13` is an error with the plugin's
+/// message and leaves the row as it was (so does the CMAT).
+#[test]
+fn faulty_plugins_stop_the_cycle_and_roll_back() {
+    let lib = canon(&libs().faulty);
+    for (model, what) in [
+        (
+            "faulty_panic",
+            "panicked (error 2): panic: deliberate panic at contact",
+        ),
+        ("faulty_nan", "returned a non-finite force (fn NaN"),
+        (
+            "faulty_error",
+            "refused a value (error 1): deliberate error at contact",
+        ),
+    ] {
+        // Cycle by cycle: the last good state.
+        let a = faulty_scene(model);
+        let mut last_good = a.world().clone();
+        let mut failed_at = None;
+        for k in 1..=100u64 {
+            if let Err(e) = a.command("model cycle 1") {
+                failed_at = Some((k, e.to_string()));
+                break;
+            }
+            last_good = a.world().clone();
+        }
+        let (k, e1) = failed_at.unwrap_or_else(|| panic!("{model}: never failed"));
+        assert!(
+            k > 5,
+            "{model}: failed at cycle {k}, expected after some cycles"
+        );
+        assert_eq!(last_good.step, k - 1);
+        assert_same_state(&a.world(), &last_good, &format!("{model}, cycle by cycle"));
+        let cid = bb_contact(&last_good, 1, 2)
+            .map(|i| last_good.contacts.list[i].id)
+            .unwrap();
+
+        // In one command.
+        let b = faulty_scene(model);
+        let e = cmd_err(&b, "model cycle 1000");
+        let head = format!("contact {cid} (model {model} of plugin faulty ({lib})): {what}");
+        assert_has(
+            &e,
+            &[
+                &head,
+                &format!(
+                    "the cycle was stopped and the model is at the end of the last completed cycle (step {})",
+                    k - 1
+                ),
+            ],
+        );
+        if model != "faulty_nan" {
+            assert_has(
+                &e,
+                &[&format!("at contact {cid}: overlap"), "> trigger 5e-5"],
+            );
+        }
+        assert_eq!(e, e1, "{model}: the same report cycle by cycle");
+        eprintln!("{model}: {e}");
+        assert_same_state(
+            &b.world(),
+            &last_good,
+            &format!("{model}, model cycle 1000"),
+        );
+
+        // The session stays usable.
+        assert_has(&cmd(&b, "model list"), &[&format!("step: {}", k - 1)]);
+        assert_eq!(eval_f64(&b, "ball.num()"), 3.0);
+        assert_eq!(cmd_err(&b, "model cycle 1000"), e, "{model}: again");
+        assert_same_state(&b.world(), &last_good, &format!("{model}, again"));
+
+        // prop_changed refuses kn > 1e12; the row stays as it was.
+        let i = bb_contact(&b.world(), 1, 2).unwrap();
+        let row0 = b.world().contacts.row(i).to_vec();
+        let e = cmd_err(&b, "contact property kn 1e13");
+        assert_has(
+            &e,
+            &["kn refused: kn = 1e13 is refused by the faulty plugin: kn must be at most 1e12"],
+        );
+        assert_eq!(
+            b.world().contacts.row(i),
+            &row0[..],
+            "{model}: row unchanged"
+        );
+        let e = cmd_err(
+            &b,
+            &format!("contact cmat default model {model} property kn 2e12"),
+        );
+        assert_has(&e, &["kn must be at most 1e12"]);
+        assert_same_state(&b.world(), &last_good, &format!("{model}, after refusals"));
+
+        // Recovery: a higher trigger and the cycle goes on.
+        cmd(&b, "contact property trigger 1");
+        cmd(&b, "model cycle 10");
+        assert_eq!(b.world().step, k + 9);
+        let i = bb_contact(&b.world(), 1, 2).unwrap();
+        assert!(b.world().contacts.list[i].fn_ > 0.0);
+    }
+}
+
+// ---------------------------------------------------------------------------
+// 6. Save and restore with plugin rows
+// ---------------------------------------------------------------------------
+
+/// Burgers chains of the `burgerfcap`/`burger` scenes (normal Maxwell time
+/// 1 ms, Kelvin time 0.4 ms), fric 0.3.
+const BUR: &str = "bur_knk 5e5 bur_cnk 2e2 bur_knm 1e6 bur_cnm 1e3 bur_ksk 2.5e5 bur_csk 1e2 bur_ksm 5e5 bur_csm 5e2 fric 0.3";
+
+/// Balls (radius 1–1.5 mm, porosity 0.3) settling under gravity in a box
+/// of 4 cm with the CMAT line `cmat`; `load` lines first.
+fn packing(load: &str, cmat: &str) -> Session {
+    let s = session();
+    run(
+        &s,
+        &format!(
+            "{load}
+model new
+model domain extent -0.021 0.021
+model random 7
+wall generate box -0.02 0.02
+model gravity 0 -9.81
+{cmat}
+ball distribute porosity 0.3 radius 1e-3 1.5e-3 box -0.02 0.02
+ball attribute density 2650 damp 0.7"
+        ),
+    );
+    s
+}
+
+/// Saved mid-run, restored in a fresh session after `program load` of the
+/// same library and continued: bit-identical (`state_hash`, step) to the
+/// uninterrupted run, also when other plugins were loaded first (model ids
+/// are remapped by name: the restored contacts carry the right model).
+/// Without the plugin, `model restore` is an error naming the model, the
+/// plugin and its recorded file, and the session's model is unchanged.
+fn save_restore_case(
+    tag: &str,
+    lib: &Path,
+    model: &str,
+    plugin: &str,
+    cmat: &str,
+    bridged: bool,
+) -> PathBuf {
+    let l = libs();
+    let dir = temp_dir(&format!("save-{tag}"));
+    let file = dir.join("mid.p2sav");
+    let a = packing(&load_line(lib), cmat);
+    cmd(&a, "model cycle 150");
+    cmd(&a, &format!("model save '{}'", file.display()));
+    let (n_contacts, n_bridges) = {
+        let w = a.world();
+        let bridges = (0..w.contacts.len())
+            .filter(|&i| {
+                model_of(&w, i) == model
+                    && bridged
+                    && prop(&w, i, "cap_state") == 1.0
+                    && w.contacts.list[i].gap > 0.0
+            })
+            .count();
+        (w.contacts.len(), bridges)
+    };
+    if bridged {
+        assert!(n_bridges > 0, "{tag}: no bridge across a gap at the save");
+    }
+    cmd(&a, "model cycle 150");
+    let (h_full, step_full, id_a) = {
+        let w = a.world();
+        (w.state_hash(), w.step, w.registry.find(model).unwrap())
+    };
+    assert_eq!(step_full, 300);
+
+    // Same library, fresh session; and other plugins loaded first.
+    let others = [&l.faulty, &l.clinear, &l.rlinear, &l.burgerfcap]
+        .into_iter()
+        .filter(|p| *p != lib)
+        .map(|p| load_line(p))
+        .collect::<Vec<_>>()
+        .join("\n");
+    for (what, loads) in [
+        ("same order", load_line(lib)),
+        (
+            "other plugins first",
+            format!("{others}\n{}", load_line(lib)),
+        ),
+    ] {
+        let b = session();
+        run(&b, &loads);
+        cmd(&b, &format!("model restore '{}'", file.display()));
+        {
+            let w = b.world();
+            assert_eq!(w.step, 150);
+            let id = w.registry.find(model).unwrap();
+            if what != "same order" {
+                assert_ne!(id, id_a, "{tag}: the test must change the model id");
+            }
+            let mine = w
+                .contacts
+                .list
+                .iter()
+                .filter(|c| c.model as usize == id)
+                .count();
+            assert!(mine > 0, "{tag}, {what}: no contact has model {model}");
+        }
+        cmd(&b, "model cycle 150");
+        let w = b.world();
+        assert_eq!(w.step, 300);
+        assert_eq!(
+            w.state_hash(),
+            h_full,
+            "{tag}, {what}: continued run differs"
+        );
+    }
+
+    // Without the plugin: refused, the session's model unchanged.
+    let c = session();
+    two_disc_force(&c, "linear", "kn 1e6");
+    let (h0, balls0) = {
+        let w = c.world();
+        (w.state_hash(), ball_bits(&w))
+    };
+    let e = cmd_err(&c, &format!("model restore '{}'", file.display()));
+    let path = canon(lib);
+    assert_has(
+        &e,
+        &[
+            &format!("the save uses contact model '{model}' of plugin '{plugin}' (file '{path}'), which is not loaded"),
+            &format!("program load contactmodelmechanical '{path}'"),
+        ],
+    );
+    {
+        let w = c.world();
+        assert_eq!(w.state_hash(), h0);
+        assert_eq!(ball_bits(&w), balls0);
+        assert_eq!(w.step, 1);
+    }
+    cmd(&c, "model cycle 2");
+    eprintln!(
+        "save/restore {tag}: {n_contacts} contacts at the save ({n_bridges} bridged across a gap); \
+         continued runs bit-identical; without the plugin: {e}"
+    );
+    file
+}
+
+/// `rlinear` packing: see [`save_restore_case`]. Also: a library whose
+/// model is named `rlinear` but has another row (1 slot instead of 7) is
+/// refused by `model restore` (rows are restored slot by slot), and the
+/// session's model is unchanged.
+#[test]
+fn save_restore_with_rlinear_is_bit_identical() {
+    let file = save_restore_case(
+        "rlinear",
+        &libs().rlinear,
+        "rlinear",
+        "rlinear-example",
+        "contact cmat default model rlinear property kn 1e6 ks 1e6 fric 0.5",
+        false,
+    );
+    let fake = custom_plugin_named("COUNT", Some("rlinear"));
+    let s = session();
+    cmd(&s, &load_line(&fake));
+    two_disc_force(&s, "rlinear", "kn 1e6");
+    let h0 = s.world().state_hash();
+    let e = cmd_err(&s, &format!("model restore '{}'", file.display()));
+    assert_has(
+        &e,
+        &["contact model 'rlinear' now has 1 slots per contact, but the save was made with a version that had 7"],
+    );
+    assert_eq!(s.world().state_hash(), h0);
+}
+
+/// `burgerfcap` packing with liquid bridges (some across gaps at the save):
+/// see [`save_restore_case`].
+#[test]
+fn save_restore_with_burgerfcap_bridges_is_bit_identical() {
+    save_restore_case(
+        "burgerfcap",
+        &libs().burgerfcap,
+        "burgerfcap",
+        "burgerfcap",
+        &format!(
+            "contact cmat default model burgerfcap property {BUR} cap_phi 0.05 cap_sten 5 cap_theta 10"
+        ),
+        true,
+    );
+}
+
+// ---------------------------------------------------------------------------
+// 7. burgerfcap: the thesis's two-ball check (Fig. 4.28)
+// ---------------------------------------------------------------------------
+
+/// Surface tension of the bridge scenes (water, N/m) and layer factor φ.
+const GAMMA: f64 = 0.072;
+const PHI: f64 = 0.05;
+
+/// The data of a liquid bridge.
+#[derive(Clone, Copy, Debug)]
+struct Bridge {
+    v: f64,
+    dcreate: f64,
+    dbreak: f64,
+    f0: f64,
+    lambda: f64,
+}
+
+impl Bridge {
+    /// Eq. 72 below rupture: f0 at gap ≤ 0, f0·exp(−gap/λ) apart (0 for λ = 0).
+    fn force(&self, gap: f64) -> f64 {
+        if gap <= 0.0 {
+            self.f0
+        } else if self.lambda > 0.0 {
+            self.f0 * (-gap / self.lambda).exp()
+        } else {
+            0.0
+        }
+    }
+}
+
+/// `cap_compat 0`, the published law (thesis eqs. 68–73; `help burgerfcap`):
+/// V = Σ (4/3)πR³((1+φ)³ − 1) over the balls, dcreate = φ(R1+R2),
+/// f0 = −2πγ cosθ √(R1R2), dbreak = (1 + θ/2)V^(1/3),
+/// λ = (0.9/√2)√V·max(R1/R2, R2/R1)^(−1/2)·(1/R1 + 1/R2)^(1/2). Against a
+/// facet (`r2 == 0`) the mirror image: R2 = R1 in f0 and λ, V from the
+/// ball's own layer, dcreate = φR1 (the plugin's documented rule).
+fn bridge_published(r1: f64, r2: f64, theta_deg: f64) -> Bridge {
+    let th = theta_deg * PI / 180.0;
+    let layer = |r: f64| 4.0 / 3.0 * PI * r.powi(3) * ((1.0 + PHI).powi(3) - 1.0);
+    let (a, b, v, dcreate) = if r2 > 0.0 {
+        (r1, r2, layer(r1) + layer(r2), PHI * (r1 + r2))
+    } else {
+        (r1, r1, layer(r1), PHI * r1)
+    };
+    Bridge {
+        v,
+        dcreate,
+        dbreak: (1.0 + th / 2.0) * v.powf(1.0 / 3.0),
+        f0: -2.0 * PI * GAMMA * th.cos() * (a * b).sqrt(),
+        lambda: 0.9 / 2f64.sqrt()
+            * v.sqrt()
+            * (a / b).max(b / a).powf(-0.5)
+            * (1.0 / a + 1.0 / b).sqrt(),
+    }
+}
+
+/// `cap_compat 1`, appendix A's `TWOD` code as documented by the plugin:
+/// V = Σ πR²(φ² + 2φ) (an area), dcreate = φ(R1+R2), dbreak = V^(1/3) (no
+/// contact angle), f0 = −2πγ√(R1R2), λ = 0.9·√(V(1/R1 + 1/R2)·max(R1/R2,
+/// R2/R1)/2) (the ratio to the power +1/2); facet: V from the ball,
+/// dcreate = φR1, f0 = −2πγ√R1, λ = 0.
+fn bridge_appendix_a(r1: f64, r2: f64) -> Bridge {
+    let area = |r: f64| PI * r * r * (PHI * PHI + 2.0 * PHI);
+    if r2 > 0.0 {
+        let v = area(r1) + area(r2);
+        Bridge {
+            v,
+            dcreate: PHI * (r1 + r2),
+            dbreak: v.powf(1.0 / 3.0),
+            f0: -2.0 * PI * GAMMA * (r1 * r2).sqrt(),
+            lambda: 0.9 * (v * (1.0 / r1 + 1.0 / r2) * (r1 / r2).max(r2 / r1) / 2.0).sqrt(),
+        }
+    } else {
+        let v = area(r1);
+        Bridge {
+            v,
+            dcreate: PHI * r1,
+            dbreak: v.powf(1.0 / 3.0),
+            f0: -2.0 * PI * GAMMA * r1.sqrt(),
+            lambda: 0.0,
+        }
+    }
+}
+
+/// One case of the two-ball check.
+#[derive(Clone, Copy, Debug)]
+struct CapCase {
+    name: &'static str,
+    /// Radius of the fixed ball (the moving ball against a facet).
+    r1: f64,
+    /// Radius of the moving ball; 0: the moving ball r1 against a facet.
+    r2: f64,
+    theta: f64,
+    compat: bool,
+    /// `cap_compat 1`: store a property again at the first step below
+    /// dcreate, so the contact is validated there (as PFC validates at the
+    /// start of a cycle command; `help burgerfcap` item 5).
+    revalidate: bool,
+}
+
+/// What one step left in the contact.
+#[derive(Clone, Copy, Debug, Default)]
+struct Rec {
+    phase: u8,
+    exists: bool,
+    /// The contact's gap (the gap from the positions when it does not exist).
+    gap: f64,
+    fn_: f64,
+    active: bool,
+    state: bool,
+    cap: f64,
+    bur: f64,
+    /// Fn of the built-in `burger` at the same step (compat 0 only).
+    reference: f64,
+}
+
+/// The scene: fixed ball 1 at the origin, moving ball 2 above it (or ball
+/// 2 above a horizontal facet at y = 0), initial gap `g0`, fixed timestep
+/// 1e-6 s, all velocities prescribed (`ball fix velocity spin`).
+fn cap_scene(c: &CapCase, cmat: &str, g0: f64) -> Session {
+    let s = session();
+    let bodies = if c.r2 > 0.0 {
+        format!(
+            "ball create id 1 radius {:e} position (0,0)\nball create id 2 radius {:e} position (0,{:e})",
+            c.r1,
+            c.r2,
+            c.r1 + c.r2 + g0
+        )
+    } else {
+        format!(
+            "wall create id 1 vertices -0.04 0 0.04 0\nball create id 2 radius {:e} position (0,{:e})",
+            c.r1,
+            c.r1 + g0
+        )
+    };
+    run(
+        &s,
+        &format!(
+            "{}
+model new
+model domain extent -0.05 0.05
+model mechanical timestep fix 1e-6
+{cmat}
+{bodies}
+ball attribute density 1000
+ball fix velocity spin",
+            load_line(&libs().burgerfcap)
+        ),
+    );
+    s
+}
+
+/// The contact of the scene, if it exists.
+fn the_contact(w: &World) -> Option<usize> {
+    bb_contact(w, 1, 2).or_else(|| {
+        w.contacts
+            .list
+            .iter()
+            .position(|c| c.kind == ContactKind::BallFacet)
+    })
+}
+
+/// The gap from the positions (for driving the phases).
+fn geometric_gap(w: &World, c: &CapCase) -> f64 {
+    let i2 = w.balls.id.iter().position(|&id| id == 2).unwrap();
+    let p2 = w.balls.pos[i2];
+    if c.r2 > 0.0 {
+        p2.length() - c.r1 - c.r2
+    } else {
+        p2.y - c.r1
+    }
+}
+
+/// Runs one case: approach from 3·dcreate to an overlap of three approach
+/// steps (dcreate/25 each), hold 20 steps, separate (dbreak/80 per step)
+/// to 1.25·dbreak; returns the records and the bridge data of the row.
+fn run_cap_case(c: &CapCase) -> (Vec<Rec>, f64, f64) {
+    let e = if c.compat {
+        bridge_appendix_a(c.r1, c.r2)
+    } else {
+        bridge_published(c.r1, c.r2, c.theta)
+    };
+    let g0 = 3.0 * e.dcreate;
+    let cap = format!(
+        "cap_phi {PHI} cap_sten {GAMMA} cap_theta {} cap_compat {} bur_mode {}",
+        c.theta, c.compat as u8, c.compat as u8
+    );
+    let prox = format!("proximity {:e}", 4.0 * e.dcreate);
+    let s = cap_scene(
+        c,
+        &format!("contact cmat default model burgerfcap property {BUR} {cap} {prox}"),
+        g0,
+    );
+    let reference = (!c.compat).then(|| {
+        cap_scene(
+            c,
+            &format!("contact cmat default model burger property {BUR} {prox}"),
+            g0,
+        )
+    });
+    let dt = 1e-6;
+    let set_vy = |v: f64| {
+        let line = format!("ball attribute velocity-y {v:e} range id 2");
+        cmd(&s, &line);
+        if let Some(r) = &reference {
+            cmd(r, &line);
+        }
+    };
+    let mut recs = Vec::new();
+    let mut revalidated = false;
+    let mut step = |phase: u8, recs: &mut Vec<Rec>| -> f64 {
+        cmd(&s, "model cycle 1");
+        let ref_fn = reference.as_ref().map(|r| {
+            cmd(r, "model cycle 1");
+            let w = r.world();
+            the_contact(&w)
+                .map(|i| w.contacts.list[i].fn_)
+                .unwrap_or(0.0)
+        });
+        let w = s.world();
+        let mut rec = Rec {
+            phase,
+            reference: ref_fn.unwrap_or(f64::NAN),
+            ..Rec::default()
+        };
+        if let Some(i) = the_contact(&w) {
+            let ct = &w.contacts.list[i];
+            rec = Rec {
+                exists: true,
+                gap: ct.gap,
+                fn_: ct.fn_,
+                active: ct.active,
+                state: prop(&w, i, "cap_state") != 0.0,
+                cap: part(&w, i, "capillary"),
+                bur: part(&w, i, "burger"),
+                ..rec
+            };
+        }
+        let g = geometric_gap(&w, c);
+        if !rec.exists {
+            rec.gap = g;
+        }
+        drop(w);
+        if c.revalidate && !revalidated && rec.exists && rec.gap < e.dcreate {
+            cmd(&s, "contact property cap_compat 1");
+            revalidated = true;
+        }
+        recs.push(rec);
+        g
+    };
+    let h_a = e.dcreate / 25.0;
+    set_vy(-h_a / dt);
+    while step(0, &mut recs) > -3.0 * h_a {
+        assert!(recs.len() < 1000, "{}: approach never ends", c.name);
+    }
+    set_vy(0.0);
+    for _ in 0..20 {
+        step(1, &mut recs);
+    }
+    // c.force_part("capillary") from a script is the part read here.
+    let fp = eval_f64(&s, "contact.list()[0].force_part(\"capillary\").x");
+    assert_eq!(fp, recs.last().unwrap().cap, "{}: c.force_part", c.name);
+    let (dc, db) = {
+        let w = s.world();
+        let i = the_contact(&w).unwrap();
+        (prop(&w, i, "cap_dcreate"), prop(&w, i, "cap_dbreak"))
+    };
+    set_vy(e.dbreak / 80.0 / dt);
+    while step(2, &mut recs) < 1.25 * e.dbreak {
+        assert!(recs.len() < 2000, "{}: separation never ends", c.name);
+    }
+    (recs, dc, db)
+}
+
+/// Checks one case against the formulas; returns a summary line.
+fn check_cap_case(c: &CapCase) -> String {
+    let (recs, dc, db) = run_cap_case(c);
+    let e = if c.compat {
+        bridge_appendix_a(c.r1, c.r2)
+    } else {
+        bridge_published(c.r1, c.r2, c.theta)
+    };
+    let n = c.name;
+    // The row's creation and rupture distances are the formulas'.
+    assert!(
+        rel(dc, e.dcreate) <= 1e-12,
+        "{n}: cap_dcreate {dc:e} vs {:e}",
+        e.dcreate
+    );
+    assert!(
+        rel(db, e.dbreak) <= 1e-12,
+        "{n}: cap_dbreak {db:e} vs {:e}",
+        e.dbreak
+    );
+    assert!(db > 1.5 * dc, "{n}: no room for hysteresis");
+    let mut max_err: f64 = 0.0;
+    let mut formed: Option<f64> = None;
+    let mut bridged_after_reval = false;
+    let (mut broke_at, mut last_bridged) = (None, None);
+    let mut hyst_a = Vec::new();
+    let mut hyst_s = Vec::new();
+    for (k, r) in recs.iter().enumerate() {
+        let tag = format!("{n}: step {} (phase {}, gap {:e})", k + 1, r.phase, r.gap);
+        // The contact exists from the start (proximity) and may be deleted
+        // only when its gap is beyond rupture.
+        assert!(
+            r.exists || (r.phase == 2 && r.gap > db),
+            "{tag}: no contact"
+        );
+        let g = r.gap;
+        // The total is the Burgers part plus the capillary part.
+        let sum = if r.cap == 0.0 { r.bur } else { r.bur + r.cap };
+        assert_eq!(
+            r.fn_.to_bits(),
+            if r.active { sum } else { 0.0 }.to_bits(),
+            "{tag}: Fn = bur + cap"
+        );
+        if !c.compat {
+            // The Burgers part is the built-in burger's, bit for bit.
+            assert_eq!(
+                r.bur.to_bits(),
+                r.reference.to_bits(),
+                "{tag}: Burgers part vs burger"
+            );
+        }
+        let in_hyst = g > dc && g < db;
+        if r.phase == 0 && g >= dc {
+            // Approaching above dcreate: no force, no bridge.
+            assert!(
+                !r.active && r.fn_ == 0.0 && !r.state,
+                "{tag}: force above dcreate"
+            );
+            if in_hyst {
+                hyst_a.push((g, r.fn_, r.cap, r.active));
+            }
+            continue;
+        }
+        if !c.compat && formed.is_none() && g < dc {
+            // The bridge forms at the first step with gap < dcreate.
+            formed = Some(g);
+            assert!(k > 0 && recs[k - 1].gap >= dc, "{tag}");
+        }
+        let bridged_expected = if c.compat {
+            // Rule 5: the state is set only at a validation below dcreate.
+            bridged_after_reval && (g <= 0.0 || g < db)
+        } else {
+            formed.is_some() && g <= db
+        };
+        if c.compat && g < dc && r.phase == 0 && !bridged_after_reval {
+            // Appendix A's force without the state below dcreate.
+            assert!(
+                !r.state && r.active,
+                "{tag}: compat, below dcreate, not validated"
+            );
+            if c.revalidate {
+                bridged_after_reval = true; // from the next step on
+            }
+        } else if bridged_expected {
+            assert!(r.state && r.active, "{tag}: bridged expected");
+        } else if c.compat && g <= dc {
+            assert!(r.active && !r.state, "{tag}: compat active below dcreate");
+        } else {
+            // Beyond rupture (or never bridged): nothing, contact inactive.
+            assert!(
+                !r.active && r.fn_ == 0.0 && !r.state && r.cap == 0.0,
+                "{tag}: after rupture"
+            );
+            if r.phase == 2 && broke_at.is_none() {
+                broke_at = Some(g);
+            }
+            continue;
+        }
+        // Active: the capillary part follows eq. 72.
+        let want = e.force(g);
+        if want == 0.0 {
+            assert_eq!(r.cap, 0.0, "{tag}");
+        } else {
+            let err = rel(r.cap, want);
+            max_err = max_err.max(err);
+            assert!(
+                err <= 1e-10,
+                "{tag}: capillary {:e} vs {want:e} ({err:e})",
+                r.cap
+            );
+        }
+        if g <= 0.0 {
+            assert!(r.bur > 0.0, "{tag}: compressive Burgers part in contact");
+        } else if !c.compat {
+            assert_eq!(r.bur, 0.0, "{tag}: no Burgers part while apart");
+        }
+        if r.phase == 2 && g > 0.0 {
+            last_bridged = Some(g);
+            if in_hyst {
+                hyst_s.push((g, r.fn_, r.cap, r.active));
+            }
+        }
+    }
+    let bridges = !c.compat || c.revalidate;
+    if bridges {
+        // Ruptured at the first step beyond dbreak; hysteresis: at gaps in
+        // (dcreate, dbreak) no force approaching, attraction separating.
+        let (lb, ba) = (last_bridged.unwrap(), broke_at.unwrap());
+        assert!(
+            lb <= db && ba > db,
+            "{n}: rupture between {lb:e} and {ba:e}, dbreak {db:e}"
+        );
+        assert!(
+            !hyst_a.is_empty() && !hyst_s.is_empty(),
+            "{n}: no hysteresis samples"
+        );
+        assert!(hyst_a.iter().all(|p| p.1 == 0.0 && p.2 == 0.0 && !p.3));
+        // Separating: bridged (active) with an attraction (none for λ = 0).
+        assert!(hyst_s
+            .iter()
+            .all(|p| p.3 && (p.2 < 0.0 || (e.lambda == 0.0 && p.2 == 0.0))));
+    } else {
+        // No validation below dcreate: no state, no force beyond dcreate.
+        assert!(
+            recs.iter().all(|r| !r.state),
+            "{n}: bridged without validation"
+        );
+        assert!(recs
+            .iter()
+            .filter(|r| r.phase == 2 && r.gap > dc)
+            .all(|r| r.fn_ == 0.0));
+    }
+    let nan = (f64::NAN, f64::NAN, f64::NAN, false);
+    let (ga, fa, _, _) = hyst_a.first().copied().unwrap_or(nan);
+    let (gs, fs, _, _) = hyst_s
+        .iter()
+        .min_by(|a, b| (a.0 - ga).abs().total_cmp(&(b.0 - ga).abs()))
+        .copied()
+        .unwrap_or(nan);
+    format!(
+        "{n}: V {:.5e}, dcreate {:.5e}, dbreak {:.5e}, f0 {:.5e} N, lambda {:.5e}; {} steps; formed at gap {:?}; \
+         max rel err {max_err:.1e}; rupture after gap {:?}, first zero at {:?}; hysteresis: approach F({ga:.4e}) = {fa:e}, \
+         separation F({gs:.4e}) = {fs:.5e}",
+        e.v,
+        e.dcreate,
+        e.dbreak,
+        e.f0,
+        e.lambda,
+        recs.len(),
+        formed,
+        last_bridged,
+        broke_at
+    )
+}
+
+/// Thesis Fig. 4.28's two-ball check of `burgerfcap` (issue: plugins,
+/// item 7): the lower body fixed, the upper ball pushed down then pulled
+/// back at prescribed velocities, Fn recorded against the gap every step.
+/// `cap_compat 0` (equal radii; unequal radii with θ = 20°; a ball on a
+/// facet with θ = 20°): zero force approaching above dcreate = φ(R1+R2)
+/// (facet φR1); the bridge forms at the first step below it; apart, Fn =
+/// f0·e^(−gap/λ) to 1e-10; touching, Fn = Burgers part (bit-identical to
+/// the built-in `burger` in a twin scene) + f0; separating, the
+/// attraction follows f0·e^(−gap/λ) up to dbreak and is zero with the
+/// contact inactive beyond; hysteresis at equal gaps. `cap_compat 1`
+/// (appendix A's TWOD formulas; θ = 30° given and ignored; bur_mode 1):
+/// the same with the contact validated at its first step below dcreate,
+/// and without that validation no bridge (rule 5 of `help burgerfcap`).
+#[test]
+fn burgerfcap_two_ball_check_follows_the_thesis() {
+    let r = 1e-3;
+    let cases = [
+        CapCase {
+            name: "equal radii",
+            r1: r,
+            r2: r,
+            theta: 0.0,
+            compat: false,
+            revalidate: false,
+        },
+        CapCase {
+            name: "unequal radii, theta 20",
+            r1: r,
+            r2: 2.5 * r,
+            theta: 20.0,
+            compat: false,
+            revalidate: false,
+        },
+        CapCase {
+            name: "ball-facet, theta 20",
+            r1: r,
+            r2: 0.0,
+            theta: 20.0,
+            compat: false,
+            revalidate: false,
+        },
+        CapCase {
+            name: "compat 1, equal radii",
+            r1: r,
+            r2: r,
+            theta: 30.0,
+            compat: true,
+            revalidate: true,
+        },
+        CapCase {
+            name: "compat 1, unequal radii",
+            r1: r,
+            r2: 2.5 * r,
+            theta: 30.0,
+            compat: true,
+            revalidate: true,
+        },
+        CapCase {
+            name: "compat 1, ball-facet",
+            r1: r,
+            r2: 0.0,
+            theta: 30.0,
+            compat: true,
+            revalidate: true,
+        },
+        CapCase {
+            name: "compat 1, never validated below dcreate",
+            r1: r,
+            r2: r,
+            theta: 30.0,
+            compat: true,
+            revalidate: false,
+        },
+    ];
+    for c in &cases {
+        eprintln!("two-ball {}", check_cap_case(c));
+    }
+}
+
+// ---------------------------------------------------------------------------
+// 8. burgerfcap without surface tension is the built-in burger
+// ---------------------------------------------------------------------------
+
+/// Ball 1 (R = 1 mm) fixed at the origin; the free ball 2 (R = 1 mm,
+/// density 2650, damping 0.3) starts 20 µm above it moving (0.05, −0.1)
+/// m/s with an applied force of −1 N (approach, then hold under the
+/// load: Burgers creep with sliding), then +2 N (separation).
+fn equivalence_scene(model: &str, props: &str, ts: &str) -> Session {
+    let s = session();
+    run(
+        &s,
+        &format!(
+            "{}
+model new
+model domain extent -0.01 0.01
+model gravity 0 -9.81
+model mechanical timestep {ts}
+contact cmat default model {model} property {BUR} {props}
+ball create id 1 radius 1e-3 position (0,0)
+ball create id 2 radius 1e-3 position (0,2.00002e-3)
+ball attribute density 2650 damp 0.3
+ball fix velocity spin range id 1
+ball attribute velocity (0.05,-0.1) force-applied-y -1 range id 2",
+            load_line(&libs().burgerfcap)
+        ),
+    );
+    s
+}
+
+/// `help burgerfcap`: "with cap_sten 0 the forces are burger's exactly".
+/// Over an approach/hold/separation history of a free ball on a fixed one,
+/// burgerfcap (`cap_sten 0`, `cap_phi 0.05`, default mode) and the
+/// built-in `burger` with the same properties give, at every step,
+/// bit-identical Fn, Fs, ball positions, velocities, spins and automatic
+/// timesteps, for `bur_scheme 0` and `1` (the separation is stopped at a
+/// gap of 0.1 mm, before the built-in contact leaves the search reach: an
+/// existing contact adds its stiffness to the automatic timestep, and the
+/// bridge keeps the burgerfcap contact alive longer, to dbreak). Likewise
+/// `cap_compat 1` with `cap_sten 0`, `cap_phi 0` and a fixed timestep
+/// (2e-5 s; appendix A's timestep stiffness differs), there also with the
+/// same contact activity, for both schemes.
+#[test]
+fn burgerfcap_without_surface_tension_is_builtin_burger() {
+    for (scheme, compat) in [(0, false), (1, false), (0, true), (1, true)] {
+        let (ts, extra) = if compat {
+            ("fix 2e-5", "cap_compat 1 cap_phi 0 cap_sten 0")
+        } else {
+            ("automatic", "cap_phi 0.05 cap_sten 0")
+        };
+        let a = equivalence_scene("burger", &format!("bur_scheme {scheme}"), ts);
+        let b = equivalence_scene("burgerfcap", &format!("bur_scheme {scheme} {extra}"), ts);
+        let (mut touching, mut slipping, mut bridged_only) = (0, 0, 0);
+        let (mut phase, mut k) = (0, 0);
+        let gap_of = |w: &World| w.balls.pos[1].length() - 2e-3;
+        loop {
+            k += 1;
+            if phase == 0 && k == 400 {
+                for s in [&a, &b] {
+                    cmd(s, "ball attribute force-applied-y 2 range id 2");
+                }
+                phase = 1;
+            }
+            for s in [&a, &b] {
+                cmd(s, "model cycle 1");
+            }
+            let (wa, wb) = (a.world(), b.world());
+            let tag = format!("scheme {scheme}, compat {compat}, step {k}");
+            assert_eq!(wb.dt.to_bits(), wa.dt.to_bits(), "{tag}: dt");
+            assert_eq!(ball_bits(&wb), ball_bits(&wa), "{tag}: balls");
+            let ca = bb_contact(&wa, 1, 2).map(|i| &wa.contacts.list[i]);
+            let cb = bb_contact(&wb, 1, 2).map(|i| &wb.contacts.list[i]);
+            let f = |c: Option<&rpfc::model::contact::Contact>| {
+                c.map(|c| (c.fn_.to_bits(), c.fs.to_bits(), c.active))
+                    .unwrap_or((0, 0, false))
+            };
+            let ((fna, fsa, act_a), (fnb, fsb, act_b)) = (f(ca), f(cb));
+            assert_eq!((fnb, fsb), (fna, fsa), "{tag}: Fn, Fs");
+            if compat {
+                assert_eq!(act_b, act_a, "{tag}: activity");
+            } else if act_b && !act_a {
+                bridged_only += 1;
+            }
+            if act_a {
+                touching += 1;
+                let c = ca.unwrap();
+                if rel(c.fs.abs(), 0.3 * c.fn_) < 1e-12 {
+                    slipping += 1;
+                }
+            }
+            let g = gap_of(&wa);
+            if phase == 1 && (g > 1e-4 || k > 3000) {
+                break;
+            }
+        }
+        eprintln!(
+            "burger = burgerfcap (cap_sten 0), scheme {scheme}, compat {compat}, timestep {ts}: {k} steps bit-identical, \
+             {touching} touching, {slipping} sliding, {bridged_only} bridged apart with zero force"
+        );
+        assert!(touching > 100 && slipping > 0, "history too short");
+        assert!(k < 3000, "no separation");
+    }
+}
+
+// ---------------------------------------------------------------------------
+// 9. Threads
+// ---------------------------------------------------------------------------
+
+/// A burgerfcap packing (about 3000 balls of 0.3–0.45 mm with bridges,
+/// more than 4096 contacts, so the force stage runs in parallel chunks) gives the
+/// same state hash, ball bits and contact count with rayon pools of 1 and
+/// 2 threads (`stage_forces` sums per body in contact order).
+#[test]
+fn burgerfcap_packing_is_independent_of_the_thread_count() {
+    let lib = load_line(&libs().burgerfcap);
+    let go = |n: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let s = session();
+            run(
+                &s,
+                &format!(
+                    "{lib}
+model new
+model domain extent -0.021 0.021
+wall generate box -0.02 0.02
+model gravity 0 -9.81
+contact cmat default model burgerfcap property {BUR} cap_phi 0.05 cap_sten 0.5
+ball distribute porosity 0.16 radius 0.3e-3 0.45e-3 box -0.02 0.02
+ball attribute density 2650 damp 0.7
+model cycle 100"
+                ),
+            );
+            let w = s.world();
+            let bridged = (0..w.contacts.len())
+                .filter(|&i| model_of(&w, i) == "burgerfcap" && prop(&w, i, "cap_state") == 1.0)
+                .count();
+            (
+                w.state_hash(),
+                ball_bits(&w),
+                w.contacts.len(),
+                w.step,
+                bridged,
+            )
+        })
+    };
+    let one = go(1);
+    assert!(one.2 > 4096, "only {} contacts: not parallel", one.2);
+    assert_eq!(one.3, 100);
+    assert!(one.4 > 0, "no bridges");
+    let two = go(2);
+    assert_eq!(two.2, one.2, "2 threads: contact count differs");
+    assert!(two.1 == one.1, "2 threads: balls differ");
+    assert_eq!(two.0, one.0, "2 threads: state hash differs");
+    eprintln!(
+        "threads: {} balls, {} contacts ({} bridged), hash {:x} with 1 and 2 threads",
+        one.1.len(),
+        one.2,
+        one.4,
+        one.0
+    );
+}
+
+// ---------------------------------------------------------------------------
+// 10. Descriptor edge cases and ABI compatibility, with a plugin written here
+// ---------------------------------------------------------------------------
+
+/// A C plugin for the cases `broken.c` does not build (`-DCASE_<X>`):
+/// `COUNT` counts `create`/`destroy` calls (exported as
+/// `rpfc_test_creates`/`rpfc_test_destroys`); `CREATE_NULL`'s create
+/// returns NULL; `DESC_NULL`'s entry function returns NULL; `NO_MODELS`
+/// has `n_models` 0; `V10` is a plugin built against version 1's first
+/// header: `rpfc_model` without the `warning` field appended later
+/// (`struct_size` and `model_size` = offsetof(rpfc_model, warning), the
+/// descriptor copied into a zero-filled buffer).
+const CUSTOM_C: &str = r#"
+#include <string.h>
+#include "rpfc_plugin.h"
+#ifndef MODEL_NAME
+#define MODEL_NAME "custom_" CASE
+#endif
+static int creates, destroys, the_instance;
+RPFC_EXPORT int rpfc_test_creates(void);
+RPFC_EXPORT int rpfc_test_destroys(void);
+int rpfc_test_creates(void) { return creates; }
+int rpfc_test_destroys(void) { return destroys; }
+static void *c_create(void) {
+    ++creates;
+#if defined(CASE_CREATE_NULL)
+    return NULL;
+#else
+    return &the_instance;
+#endif
+}
+static void c_destroy(void *inst) { (void)inst; ++destroys; }
+static double c_activity(void *inst, const double *s) { (void)inst; (void)s; return 0.0; }
+static int32_t c_fd(void *inst, uint32_t n, const rpfc_fd_in *in, rpfc_fd_out *out, char *msg, uint32_t len) {
+    uint32_t i;
+    (void)msg; (void)len;
+    if (inst != &the_instance) return RPFC_ERR_FAILED;
+    for (i = 0; i < n; ++i) {
+        double ov = -in[i].gap;
+        memset(&out[i], 0, sizeof out[i]);
+        out[i].active = ov >= 0.0;
+        out[i].fn = ov >= 0.0 ? in[i].slots[0] * ov : 0.0;
+    }
+    return RPFC_OK;
+}
+static void c_stiffness(void *inst, const double *s, double dt, double *k) {
+    (void)inst; (void)dt; k[0] = s[0]; k[1] = 0.0; k[2] = 0.0;
+}
+static const rpfc_prop c_props[] = {
+    {"kn", NULL, "normal stiffness", RPFC_REAL, 0, 0, 0, RPFC_INHERIT_NONE, RPFC_PROP_HAS_MIN, 0.0, 0.0, 0.0},
+};
+static const rpfc_model c_models[] = {{
+    sizeof(rpfc_model), 1, MODEL_NAME, "test plugin written by tests/plugins.rs", 1, 0, c_props, NULL,
+    0, 0, NULL, NULL, 0, 0, NULL, c_create, c_destroy, NULL, NULL, NULL, NULL,
+    c_activity, c_fd, NULL, c_stiffness, NULL, NULL, NULL, NULL,
+}};
+static const rpfc_plugin c_plugin = {
+    RPFC_ABI_VERSION, sizeof(rpfc_plugin), RPFC_DIM,
+#if defined(CASE_NO_MODELS)
+    0,
+#else
+    1,
+#endif
+    sizeof(rpfc_model), 0, "custom-" CASE, c_models,
+};
+#if defined(CASE_V10)
+static union { rpfc_model m; unsigned char b[2 * sizeof(rpfc_model)]; } v10;
+static rpfc_plugin v10_plugin;
+#endif
+RPFC_EXPORT const rpfc_plugin *rpfc_contact_plugin_v1(void);
+const rpfc_plugin *rpfc_contact_plugin_v1(void) {
+#if defined(CASE_DESC_NULL)
+    return NULL;
+#elif defined(CASE_V10)
+    memcpy(v10.b, &c_models[0], offsetof(rpfc_model, warning));
+    v10.m.struct_size = (uint32_t)offsetof(rpfc_model, warning);
+    v10_plugin = c_plugin;
+    v10_plugin.model_size = (uint32_t)offsetof(rpfc_model, warning);
+    v10_plugin.models = &v10.m;
+    return &v10_plugin;
+#else
+    return &c_plugin;
+#endif
+}
+"#;
+
+/// Builds [`CUSTOM_C`] for `case` into a fresh temp dir.
+fn custom_plugin(case: &str) -> PathBuf {
+    custom_plugin_named(case, None)
+}
+
+/// [`custom_plugin`] with the model named `name` instead of `custom_<case>`.
+fn custom_plugin_named(case: &str, name: Option<&str>) -> PathBuf {
+    let dir = temp_dir(&format!("custom-{}", case.to_lowercase()));
+    let src = dir.join("custom.c");
+    std::fs::write(&src, CUSTOM_C).unwrap();
+    let out = dir.join(dll(&format!("custom_{}", case.to_lowercase())));
+    compile_c_library(
+        src.to_str().unwrap(),
+        &out,
+        &[
+            format!("-DCASE_{case}"),
+            format!("-DCASE=\"{}\"", case.to_lowercase()),
+            name.map(|n| format!("-DMODEL_NAME=\"{n}\""))
+                .unwrap_or_else(|| "-DCUSTOM".into()),
+        ],
+    );
+    out
+}
+
+/// The other refusals `plugins/README.md` lists ("an entry function that
+/// returns NULL, or a descriptor with no models"; `create` must not return
+/// NULL, rpfc_plugin.h): each an error naming the file and the reason, the
+/// registry unchanged. A valid plugin's `create` is called once per model
+/// at load (the instance every contact shares; `destroy` frees it when the
+/// model goes), and the model works (Fn = kn·overlap).
+#[test]
+fn descriptor_edge_cases_and_one_instance_per_model() {
+    let s = session();
+    let names0 = s.world().registry.names();
+    for (case, reason) in [
+        ("DESC_NULL", "malformed descriptor (the entry function returned NULL)"),
+        ("NO_MODELS", "(plugin custom-no_models): malformed descriptor (no models)"),
+        (
+            "CREATE_NULL",
+            "(plugin custom-create_null): creating model custom_create_null failed (create returned NULL)",
+        ),
+    ] {
+        let p = custom_plugin(case);
+        let e = cmd_err(&s, &load_line(&p));
+        assert_has(&e, &[&p.display().to_string(), reason]);
+        assert_eq!(s.world().registry.names(), names0, "{case}");
+        assert_eq!(cmd(&s, "program list plugins"), "no plugins loaded");
+    }
+
+    let p = custom_plugin("COUNT");
+    cmd(&s, &load_line(&p));
+    // SAFETY: the library rpfc just loaded (the same handle); the counters
+    // are plain functions of it.
+    let (creates, destroys) = unsafe {
+        let lib = libloading::Library::new(&p).unwrap();
+        let c = lib
+            .get::<unsafe extern "C" fn() -> i32>(b"rpfc_test_creates\0")
+            .unwrap();
+        let d = lib
+            .get::<unsafe extern "C" fn() -> i32>(b"rpfc_test_destroys\0")
+            .unwrap();
+        (c(), d())
+    };
+    assert!(rel(two_disc_force(&s, "custom_count", "kn 1e6"), 1e3) <= 1e-9);
+    assert_eq!(
+        (creates, destroys),
+        (1, 0),
+        "create must be called once per model at load (instances made: {creates}, freed: {destroys})"
+    );
+}
+
+/// `plugins/README.md`, "ABI versions": within version 1 later revisions
+/// only append fields, "a host reads the fields both sides know, so a
+/// plugin built against an older header keeps working", and only sizes
+/// "smaller than version 1's (40 and 192 bytes on 64-bit platforms)" are
+/// refused. A plugin built before `warning` was appended to `rpfc_model`
+/// (struct_size and model_size 192) must load and work, its `warning`
+/// taken as absent.
+#[test]
+fn a_plugin_built_against_the_first_v1_header_still_loads() {
+    let p = custom_plugin("V10");
+    let s = session();
+    let out = s.command(&load_line(&p));
+    assert!(
+        out.is_ok(),
+        "a version-1.0 plugin (rpfc_model of 192 bytes) is refused: {}",
+        out.unwrap_err()
+    );
+    assert!(rel(two_disc_force(&s, "custom_v10", "kn 1e6"), 1e3) <= 1e-9);
+}
+
+// ---------------------------------------------------------------------------
+// 11. Odds and ends
+// ---------------------------------------------------------------------------
+
+/// A failing plugin in the parallel force stage (> 4096 contacts, rayon
+/// pools of 1 and 2 threads): `faulty_error` with a trigger below the
+/// overlaps `ball distribute` leaves fails at many contacts of the first
+/// cycle; the report names the same contact (the lowest index, `stage_forces`)
+/// whatever the thread count, and the model is back at its state before
+/// the cycle (state hash, step 0).
+#[test]
+fn a_failure_in_the_parallel_force_stage_is_reported_and_rolled_back() {
+    let lib = load_line(&libs().faulty);
+    let go = |n: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let s = session();
+            run(
+                &s,
+                &format!(
+                    "{lib}
+model new
+model domain extent -0.021 0.021
+wall generate box -0.02 0.02
+model gravity 0 -9.81
+contact cmat default model faulty_error property kn 1e6 trigger 1e-6
+ball distribute porosity 0.16 radius 0.3e-3 0.45e-3 box -0.02 0.02
+ball attribute density 2650 damp 0.7
+model clean"
+                ),
+            );
+            let (h0, n_contacts, n_over) = {
+                let w = s.world();
+                let over = w.contacts.list.iter().filter(|c| c.gap < -1e-6).count();
+                (w.state_hash(), w.contacts.len(), over)
+            };
+            let e = cmd_err(&s, "model cycle 10");
+            let w = s.world();
+            assert_eq!(
+                (w.step, w.state_hash()),
+                (0, h0),
+                "{n} threads: not rolled back"
+            );
+            (e, n_contacts, n_over)
+        })
+    };
+    let (e1, n, over) = go(1);
+    assert!(
+        n > 4096 && over > 1,
+        "{n} contacts, {over} beyond the trigger"
+    );
+    assert_has(
+        &e1,
+        &[
+            "model faulty_error of plugin faulty",
+            "deliberate error at contact",
+            "(step 0)",
+        ],
+    );
+    let (e2, _, _) = go(2);
+    assert_eq!(e2, e1, "the report depends on the thread count");
+    eprintln!("parallel failure ({n} contacts, {over} beyond the trigger): {e1}");
+}
+
+/// `help program load` describes the command as it works now.
+#[test]
+fn help_describes_program_load_as_available() {
+    let s = session();
+    let h = cmd(&s, "help program load");
+    assert_has(&h, &["program load contactmodelmechanical 'path'"]);
+    assert!(
+        !h.contains("Not available"),
+        "help program load still says plugins are not available:\n{h}"
+    );
+}
