@@ -21,6 +21,22 @@
 //! when the dashpot ratio is non-zero (reference §6.1 step 8).
 //! Energies: estrain = Fₙ²/2kₙ + Fₛ²/2kₛ; eslip and edashpot accumulate the
 //! dissipated work.
+//!
+//! Methods: `deformability emod E kratio κ` (reference §5.4) and
+//! `restitution e`, which sets βₙ = −ln e/√(π² + ln² e) (verification.md
+//! §2.1: the damped linear oscillator, e.g. Schwager & Pöschel 2007). That
+//! closed form assumes the contact ends when the overlap returns to zero, so
+//! the dashpot may pull near the end: the method clears the no-tension part
+//! of `dp_mode` (1 → 0, 3 → 2; the default 0 stays 0). With `dp_mode` 1 or 3
+//! the contact ends earlier and e comes out higher.
+//!
+//! Shared pieces: [`activation_correction`], [`coulomb_limit`],
+//! [`slip_work`], [`Dashpots`] and [`dashpot_stiffness_factor`] are used by
+//! `rrlinear` (which runs this law on the prefix of its row) and `hertz`;
+//! a model built on PFC's framework should call them rather than copy them.
+//! To extend `linear` itself, add slots before [`slot::COUNT`] and rows to
+//! [`PROP_TABLE`] (after the existing ones: `rrlinear` copies the table as
+//! its prefix and relies on the indices of `kn`, `ks` and `dp_nratio`).
 
 use super::{
     event, ContactModel, EndGeometry, FdInput, FdOutput, InheritRule, MethodDef, PropDef, PropKind,
@@ -78,7 +94,13 @@ const fn p(
 }
 
 use PropKind::*;
-static PROPS: &[PropDef] = &[
+/// Number of properties of the linear model (the length of [`PROP_TABLE`]).
+pub const N_PROPS: usize = 14;
+
+/// The linear model's property table as an array, so that models built on
+/// `linear` (e.g. [`super::rrlinear`]) can copy it at compile time as the
+/// prefix of their own table (same indices, so method masks carry over).
+pub const PROP_TABLE: [PropDef; N_PROPS] = [
     p(
         "kn",
         Real,
@@ -220,16 +242,164 @@ static PROPS: &[PropDef] = &[
         "dashpot force (Fn, Fs)",
     ),
 ];
+static PROPS: &[PropDef] = &PROP_TABLE;
 
-static METHODS: &[MethodDef] = &[MethodDef {
-    name: "deformability",
-    args: &["emod", "kratio"],
-    help: "kn = A·E/L, ks = kn/kratio (2D: A = 2·min(R1,R2), L = R1+R2; facet: L = R_ball)",
-}];
+/// The methods of `linear` (shared by [`super::rrlinear`]): index 0
+/// `deformability`, index 1 `restitution`.
+pub static METHODS: &[MethodDef] = &[
+    MethodDef {
+        name: "deformability",
+        args: &["emod", "kratio"],
+        help: "kn = A·E/L, ks = kn/kratio (2D: A = 2·min(R1,R2), L = R1+R2; facet: L = R_ball)",
+    },
+    MethodDef {
+        name: "restitution",
+        args: &["e"],
+        help: "dp_nratio = -ln(e)/sqrt(pi^2 + ln^2(e)) for a normal restitution coefficient \
+               0 < e <= 1 (damped linear oscillator, verification.md 2.1). The closed form \
+               assumes the dashpot may pull at the end of the contact, so the method also \
+               clears dp_mode's no-tension part (1 -> 0, 3 -> 2); dp_mode 1/3 gives a higher e.",
+    },
+];
+
+/// Property indices (into [`PROP_TABLE`]) that methods report as set.
+const IDX_KN: u32 = 0;
+const IDX_KS: u32 = 1;
+const IDX_DP_N: u32 = 5;
+const IDX_DP_MODE: u32 = 7;
 
 /// PFC's linear model. See the module documentation for the law.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Linear;
+
+/// Activation correction c (reference §6.1 step 1), shared by the models
+/// built on PFC's framework (`linear`, `rrlinear`, `hertz`): on the step the
+/// contact becomes active, c = −δ/Δδₙ, the fraction of the step spent in
+/// contact, replaced by 1 when negative and capped at 1; otherwise 1.
+#[inline]
+pub fn activation_correction(inp: &FdInput, overlap: f64) -> f64 {
+    if inp.activated && inp.dn != 0.0 {
+        let c = -overlap / inp.dn;
+        if c < 0.0 {
+            1.0
+        } else {
+            c.min(1.0)
+        }
+    } else {
+        1.0
+    }
+}
+
+/// Coulomb limit of a trial shear force (reference §6.1 step 4): when
+/// strength may fail and |Fₛ*| > `fmax`, the force is scaled to `fmax`
+/// (sliding). Raises `slip_change` events on each transition from
+/// `was_slip`. Returns the limited force and the sliding state.
+#[inline]
+pub fn coulomb_limit(
+    trial: f64,
+    fmax: f64,
+    can_fail: bool,
+    was_slip: bool,
+    events: &mut u8,
+) -> (f64, bool) {
+    let mut f = trial;
+    let mut slip = false;
+    if can_fail && trial.abs() > fmax {
+        f = fmax * trial.signum();
+        slip = true;
+    }
+    if slip != was_slip {
+        *events |= if slip {
+            event::SLIP_START
+        } else {
+            event::SLIP_END
+        };
+    }
+    (f, slip)
+}
+
+/// Work dissipated by a capped increment: |F|·|F* − F|/k while sliding (the
+/// force times the slip part of the displacement), 0 otherwise or for k = 0.
+#[inline]
+pub fn slip_work(slip: bool, f: f64, trial: f64, k: f64) -> f64 {
+    if slip && k > 0.0 {
+        f.abs() * (trial - f).abs() / k
+    } else {
+        0.0
+    }
+}
+
+/// PFC's normal and shear dashpots (reference §6.1 step 5), shared by
+/// `linear`, `rrlinear` and `hertz`.
+#[derive(Clone, Copy, Debug)]
+pub struct Dashpots {
+    /// Normal critical damping ratio βₙ (`dp_nratio`).
+    pub bn: f64,
+    /// Shear critical damping ratio βₛ (`dp_sratio`).
+    pub bs: f64,
+    /// `dp_mode` 0–3.
+    pub mode: f64,
+}
+
+impl Dashpots {
+    /// Dashpot forces (normal, compression positive; shear on end 2):
+    /// F^d = fac·(−cₙΔδₙ/Δt, −cₛΔδₛ/Δt) with cₙ = 2βₙ√(m_c kₙ),
+    /// cₛ = 2βₛ√(m_c kₛ) (kₙ, kₛ: the stiffnesses the model damps with, e.g.
+    /// the tangent ones of `hertz`; `fac` = 1 for `linear`, δ^dp_alpha for
+    /// `hertz`). `dp_mode` 1/3: no net tension (Fₙ + F^dₙ ≥ 0 with
+    /// Fₙ = `f_el_n`); 2/3: no shear dashpot while sliding. Zero when both
+    /// ratios are zero or Δt = 0.
+    #[inline]
+    pub fn forces(
+        &self,
+        kn: f64,
+        ks: f64,
+        fac: f64,
+        f_el_n: f64,
+        slip: bool,
+        inp: &FdInput,
+    ) -> (f64, f64) {
+        let (bn, bs) = (self.bn, self.bs);
+        if !((bn != 0.0 || bs != 0.0) && inp.dt > 0.0) {
+            return (0.0, 0.0);
+        }
+        let mode = self.mode as i64;
+        let mut dfn = -2.0 * bn * (inp.m_eff * kn).sqrt() * fac * inp.dn / inp.dt;
+        let mut dfs = -2.0 * bs * (inp.m_eff * ks).sqrt() * fac * inp.ds / inp.dt;
+        if (mode == 1 || mode == 3) && f_el_n + dfn < 0.0 {
+            dfn = -f_el_n;
+        }
+        if (mode == 2 || mode == 3) && slip {
+            dfs = 0.0;
+        }
+        (dfn, dfs)
+    }
+}
+
+/// Reads the restitution coefficient argument of a `restitution` method:
+/// 0 < e ≤ 1, else an error naming `e`.
+pub fn restitution_arg(args: &[Option<f64>]) -> Result<f64, String> {
+    match args.first().copied().flatten() {
+        None => {
+            Err("restitution needs e (the normal coefficient of restitution, 0 < e <= 1)".into())
+        }
+        Some(e) if e.is_finite() && e > 0.0 && e <= 1.0 => Ok(e),
+        Some(e) => Err(format!(
+            "restitution e must be in (0, 1] (0 < e <= 1), got {e}"
+        )),
+    }
+}
+
+/// Critical damping ratio of a linear spring–dashpot contact for the normal
+/// restitution coefficient `e` (verification.md §2.1, the damped linear
+/// oscillator, e.g. Schwager & Pöschel 2007): β = −ln e/√(π² + ln² e). It
+/// assumes the contact ends when the overlap returns to zero, i.e. the
+/// dashpot may pull (`dp_mode` 0 or 2).
+#[inline]
+pub fn linear_damping_ratio(e: f64) -> f64 {
+    let l = e.ln();
+    -l / (std::f64::consts::PI * std::f64::consts::PI + l * l).sqrt()
+}
 
 /// Effective-stiffness correction for a dashpot ratio β: 1/(√(1+β²)−β)².
 #[inline]
@@ -279,6 +449,8 @@ impl ContactModel for Linear {
         "linear: Fn = kn*overlap (lin_mode 0) or incremental (lin_mode 1), no tension; \
          Coulomb shear |Fs| <= fric*Fn; optional dashpots dp_nratio/dp_sratio (dp_mode 0-3). \
          Inherits kn, ks (series) and fric (minimum) from ball/wall properties unless set. \
+         Methods: deformability emod kratio; restitution e (dp_nratio from the damped-oscillator \
+         closed form, which lets the dashpot pull: dp_mode 0/2). \
          Source: PFC linear model (reference 6.1)."
     }
     fn method(
@@ -288,28 +460,38 @@ impl ContactModel for Linear {
         args: &[Option<f64>],
         geom: &EndGeometry,
     ) -> Result<u64, String> {
-        if idx != 0 {
-            return Err(format!("linear has no method #{idx}"));
+        match idx {
+            0 => {
+                let emod = args.first().copied().flatten().unwrap_or(s[slot::EMOD]);
+                let kratio = args.get(1).copied().flatten().unwrap_or(s[slot::KRATIO]);
+                if !(emod.is_finite() && emod >= 0.0) {
+                    return Err(format!("emod must be >= 0, got {emod}"));
+                }
+                if !(kratio.is_finite() && kratio >= 0.0) {
+                    return Err(format!("kratio must be >= 0, got {kratio}"));
+                }
+                let (a, l) = deformability_geometry(geom, s[slot::USER_AREA]);
+                if !(l > 0.0 && a.is_finite()) {
+                    return Err("deformability needs at least one end with a radius".into());
+                }
+                let kn = a * emod / l;
+                s[slot::KN] = kn;
+                s[slot::KS] = if kratio == 0.0 { 0.0 } else { kn / kratio };
+                s[slot::EMOD] = emod;
+                s[slot::KRATIO] = kratio;
+                Ok((1 << IDX_KN) | (1 << IDX_KS))
+            }
+            1 => {
+                let e = restitution_arg(args)?;
+                s[slot::DP_N] = linear_damping_ratio(e);
+                // The closed form lets the dashpot pull: drop the no-tension
+                // part of dp_mode (1 -> 0, 3 -> 2), keep the shear part.
+                let mode = s[slot::DP_MODE] as i64;
+                s[slot::DP_MODE] = (mode & 2) as f64;
+                Ok((1 << IDX_DP_N) | (1 << IDX_DP_MODE))
+            }
+            _ => Err(format!("{} has no method #{idx}", self.name())),
         }
-        let emod = args.first().copied().flatten().unwrap_or(s[slot::EMOD]);
-        let kratio = args.get(1).copied().flatten().unwrap_or(s[slot::KRATIO]);
-        if !(emod.is_finite() && emod >= 0.0) {
-            return Err(format!("emod must be >= 0, got {emod}"));
-        }
-        if !(kratio.is_finite() && kratio >= 0.0) {
-            return Err(format!("kratio must be >= 0, got {kratio}"));
-        }
-        let (a, l) = deformability_geometry(geom, s[slot::USER_AREA]);
-        if !(l > 0.0 && a.is_finite()) {
-            return Err("deformability needs at least one end with a radius".into());
-        }
-        let kn = a * emod / l;
-        s[slot::KN] = kn;
-        s[slot::KS] = if kratio == 0.0 { 0.0 } else { kn / kratio };
-        s[slot::EMOD] = emod;
-        s[slot::KRATIO] = kratio;
-        // kn and ks are properties 0 and 1 of PROPS.
-        Ok(0b11)
     }
     fn activity_distance(&self, s: &[f64]) -> f64 {
         s[slot::RGAP]
@@ -323,59 +505,29 @@ impl ContactModel for Linear {
         let kn = s[slot::KN];
         let ks = s[slot::KS];
         let overlap = s[slot::RGAP] - inp.gap;
-        let c = if inp.activated && inp.dn != 0.0 {
-            let c = -overlap / inp.dn;
-            if c < 0.0 {
-                1.0
-            } else {
-                c.min(1.0)
-            }
-        } else {
-            1.0
-        };
+        let c = activation_correction(inp, overlap);
         let mut fnl = if s[slot::MODE] == 0.0 {
             kn * overlap
         } else {
             s[slot::FN] - c * kn * inp.dn
         };
         fnl = fnl.max(0.0);
-        let fs_old = s[slot::FS];
-        let trial = fs_old - c * ks * inp.ds;
-        let mut fs = trial;
-        let was_slip = s[slot::SLIP] != 0.0;
-        let mut slip = false;
-        if inp.can_fail {
-            let fmax = s[slot::FRIC] * fnl;
-            if trial.abs() > fmax {
-                fs = fmax * trial.signum();
-                slip = true;
-            }
-        }
-        if slip != was_slip {
-            out.events |= if slip {
-                event::SLIP_START
-            } else {
-                event::SLIP_END
-            };
-        }
-        // Dashpots.
-        let (mut dfn, mut dfs) = (0.0, 0.0);
-        let (bn, bs) = (s[slot::DP_N], s[slot::DP_S]);
-        if (bn != 0.0 || bs != 0.0) && inp.dt > 0.0 {
-            let mode = s[slot::DP_MODE] as i64;
-            dfn = -2.0 * bn * (inp.m_eff * kn).sqrt() * inp.dn / inp.dt;
-            dfs = -2.0 * bs * (inp.m_eff * ks).sqrt() * inp.ds / inp.dt;
-            if (mode == 1 || mode == 3) && fnl + dfn < 0.0 {
-                dfn = -fnl;
-            }
-            if (mode == 2 || mode == 3) && slip {
-                dfs = 0.0;
-            }
-        }
+        let trial = s[slot::FS] - c * ks * inp.ds;
+        let (fs, slip) = coulomb_limit(
+            trial,
+            s[slot::FRIC] * fnl,
+            inp.can_fail,
+            s[slot::SLIP] != 0.0,
+            &mut out.events,
+        );
+        let dp = Dashpots {
+            bn: s[slot::DP_N],
+            bs: s[slot::DP_S],
+            mode: s[slot::DP_MODE],
+        };
+        let (dfn, dfs) = dp.forces(kn, ks, 1.0, fnl, slip, inp);
         if inp.track_energy {
-            if slip && ks > 0.0 {
-                s[slot::ESLIP] += fs.abs() * (trial - fs).abs() / ks;
-            }
+            s[slot::ESLIP] += slip_work(slip, fs, trial, ks);
             s[slot::EDASH] -= dfn * inp.dn + dfs * inp.ds;
         }
         s[slot::FN] = fnl;
@@ -464,6 +616,57 @@ mod tests {
         m.force_displacement(&mut s, &inp, &mut out);
         assert!((out.fs + 50.0).abs() < 1e-9, "fs = {}", out.fs);
         assert_eq!(out.events, event::SLIP_START);
+    }
+    #[test]
+    fn restitution_closed_form() {
+        // verification.md §2.1: e = 0.1, 0.3, 0.5, 0.7, 0.9, 0.98 → β.
+        for (e, beta) in [
+            (0.1, 0.591155),
+            (0.3, 0.357857),
+            (0.5, 0.215454),
+            (0.7, 0.112808),
+            (0.9, 0.033518),
+            (0.98, 0.006431),
+        ] {
+            let mut s = vec![0.0; slot::COUNT];
+            Linear.init(&mut s);
+            let set = Linear
+                .method(&mut s, 1, &[Some(e)], &EndGeometry::default())
+                .unwrap();
+            assert!(
+                (s[slot::DP_N] - beta).abs() < 1e-6,
+                "e {e}: {}",
+                s[slot::DP_N]
+            );
+            assert_eq!(s[slot::DP_MODE], 0.0);
+            assert_eq!(set, (1 << 5) | (1 << 7));
+            // The forward map e = exp(−πβ/√(1−β²)) returns e.
+            let b = s[slot::DP_N];
+            let back = (-std::f64::consts::PI * b / (1.0 - b * b).sqrt()).exp();
+            assert!((back - e).abs() < 1e-12);
+        }
+        // e = 1: no damping; dp_mode keeps its shear part only (3 → 2, 1 → 0).
+        let mut s = vec![0.0; slot::COUNT];
+        for (mode, want) in [(3.0, 2.0), (1.0, 0.0), (2.0, 2.0)] {
+            s[slot::DP_MODE] = mode;
+            Linear
+                .method(&mut s, 1, &[Some(1.0)], &EndGeometry::default())
+                .unwrap();
+            assert_eq!(s[slot::DP_N], 0.0);
+            assert_eq!(s[slot::DP_MODE], want);
+        }
+        for e in [0.0, -0.2, 1.5, f64::INFINITY] {
+            let mut s = vec![0.0; slot::COUNT];
+            let err = Linear
+                .method(&mut s, 1, &[Some(e)], &EndGeometry::default())
+                .unwrap_err();
+            assert!(err.contains("restitution e must be in (0, 1]"), "{err}");
+            assert!(s.iter().all(|&x| x == 0.0));
+        }
+        let err = Linear
+            .method(&mut s, 1, &[None], &EndGeometry::default())
+            .unwrap_err();
+        assert!(err.contains("needs e"), "{err}");
     }
     #[test]
     fn deformability_2d() {

@@ -23,8 +23,10 @@
 
 pub mod burgers;
 pub use rpfc_plugin::chain;
+pub mod hertz;
 pub mod linear;
 pub mod null;
+pub mod rrlinear;
 
 use crate::math::Vec2;
 use std::sync::Arc;
@@ -270,6 +272,10 @@ pub trait ContactModel: Send + Sync {
     ) -> Result<u64, String> {
         Err(format!("model {} has no method #{idx}", self.name()))
     }
+    /// A contact with this row was just made between ends of this geometry
+    /// (e.g. to store an effective radius the timestep stiffness needs
+    /// before the contact is first active).
+    fn created(&self, _s: &mut [f64], _geom: &EndGeometry) {}
     /// Activity distance: the contact can be active when gap ≤ this.
     fn activity_distance(&self, s: &[f64]) -> f64;
     /// Whether the contact is active at this gap.
@@ -442,6 +448,10 @@ pub enum Model {
     Linear(linear::Linear),
     /// `burger` and `gburgers`: viscoelastic chains.
     Burgers(burgers::Burgers),
+    /// `hertz`: PFC's Hertz–Mindlin model.
+    Hertz(hertz::Hertz),
+    /// `rrlinear`: the linear model with rolling resistance.
+    RrLinear(rrlinear::RrLinear),
     /// A model of a loaded plugin library (batched through the C ABI).
     Plugin(Arc<crate::plugin::PluginModel>),
     /// Any other model implemented in Rust (tests, embedding programs).
@@ -456,6 +466,8 @@ impl Model {
             Model::Null(m) => m,
             Model::Linear(m) => m,
             Model::Burgers(m) => m,
+            Model::Hertz(m) => m,
+            Model::RrLinear(m) => m,
             Model::Plugin(m) => m.as_ref(),
             Model::Dyn(m) => m.as_ref(),
         }
@@ -467,6 +479,8 @@ impl Model {
             Model::Null(m) => m.force_displacement(s, inp, out),
             Model::Linear(m) => m.force_displacement(s, inp, out),
             Model::Burgers(m) => m.force_displacement(s, inp, out),
+            Model::Hertz(m) => m.force_displacement(s, inp, out),
+            Model::RrLinear(m) => m.force_displacement(s, inp, out),
             Model::Plugin(m) => m.force_displacement(s, inp, out),
             Model::Dyn(m) => m.force_displacement(s, inp, out),
         }
@@ -478,6 +492,8 @@ impl Model {
             Model::Null(m) => m.is_active(s, gap),
             Model::Linear(m) => m.is_active(s, gap),
             Model::Burgers(m) => m.is_active(s, gap),
+            Model::Hertz(m) => m.is_active(s, gap),
+            Model::RrLinear(m) => m.is_active(s, gap),
             Model::Plugin(m) => m.is_active(s, gap),
             Model::Dyn(m) => m.is_active(s, gap),
         }
@@ -489,6 +505,8 @@ impl Model {
             Model::Null(m) => m.stiffness(s, dt),
             Model::Linear(m) => m.stiffness(s, dt),
             Model::Burgers(m) => m.stiffness(s, dt),
+            Model::Hertz(m) => m.stiffness(s, dt),
+            Model::RrLinear(m) => m.stiffness(s, dt),
             Model::Plugin(m) => m.stiffness(s, dt),
             Model::Dyn(m) => m.stiffness(s, dt),
         }
@@ -526,6 +544,16 @@ pub const BUILTINS: &[Builtin] = &[
         name: "gburgers",
         aliases: &[],
         make: || Model::Burgers(burgers::Burgers::gburgers()),
+    },
+    Builtin {
+        name: "hertz",
+        aliases: &[],
+        make: || Model::Hertz(hertz::Hertz),
+    },
+    Builtin {
+        name: "rrlinear",
+        aliases: &[],
+        make: || Model::RrLinear(rrlinear::RrLinear),
     },
 ];
 

@@ -349,6 +349,7 @@ impl World {
         for (mi, args) in &slot.methods {
             inherit &= !m.method(row, *mi, args, &geom)?;
         }
+        m.created(row, &geom);
         Ok(inherit)
     }
 
