@@ -260,8 +260,13 @@ pub fn load(path: &Path, reg: &Registry) -> Result<(PluginInfo, Vec<PluginModel>
     for i in 0..d.n_models as usize {
         // SAFETY: models has n_models entries of model_size bytes; fields
         // beyond the plugin's struct_size stay zero (None).
-        let m = unsafe { read_model((d.models as *const u8).add(i * d.model_size as usize)) }
-            .map_err(|e| bad(format!("model #{}: {e}", i + 1)))?;
+        let m = unsafe {
+            read_model(
+                (d.models as *const u8).add(i * d.model_size as usize),
+                d.model_size as usize,
+            )
+        }
+        .map_err(|e| bad(format!("model #{}: {e}", i + 1)))?;
         let parsed =
             unsafe { parse_model(&m) }.map_err(|e| bad(format!("model #{}: {e}", i + 1)))?;
         if let Some(id) = reg.find(&parsed.name) {
@@ -369,8 +374,8 @@ pub fn load(path: &Path, reg: &Registry) -> Result<(PluginInfo, Vec<PluginModel>
 ///
 /// # Safety
 /// `p` points to a model descriptor of the plugin.
-unsafe fn read_model(p: *const u8) -> Result<abi::ModelDesc, String> {
-    let size = *(p as *const u32) as usize;
+unsafe fn read_model(p: *const u8, stride: usize) -> Result<abi::ModelDesc, String> {
+    let size = (*(p as *const u32) as usize).min(stride);
     if size < MODEL_SIZE_V1_0 {
         return Err(format!(
             "struct_size {size}, expected at least {MODEL_SIZE_V1_0}"
@@ -457,6 +462,11 @@ unsafe fn parse_model(m: &abi::ModelDesc) -> Result<Parsed, String> {
                 ))
             }
         };
+        if p.inherit != abi::inherit::NONE && p.kind != abi::kind::REAL {
+            return Err(format!(
+                "model {name}: property {pn} is inheritable but not real"
+            ));
+        }
         let inherit = match p.inherit {
             abi::inherit::NONE => None,
             abi::inherit::SERIES => Some(InheritRule::Series),
@@ -549,8 +559,12 @@ unsafe fn parse_model(m: &abi::ModelDesc) -> Result<Parsed, String> {
     })
 }
 
-fn msg_text(buf: &[c_char]) -> String {
-    // SAFETY: the buffer is NUL-terminated (zeroed, and the plugin writes a terminated string).
+fn msg_text(buf: &mut [c_char]) -> String {
+    // A plugin may fill the buffer without a terminator.
+    if let Some(last) = buf.last_mut() {
+        *last = 0;
+    }
+    // SAFETY: the buffer is NUL-terminated now.
     let s = unsafe { CStr::from_ptr(buf.as_ptr()) };
     let s = s.to_string_lossy().to_string();
     if s.is_empty() {
@@ -620,7 +634,7 @@ impl PluginModel {
             };
             return Err(FdError {
                 index: first_bad.unwrap_or(0),
-                message: format!("{what} (error {code}): {}", msg_text(&msg)),
+                message: format!("{what} (error {code}): {}", msg_text(&mut msg)),
             });
         }
         for (i, o) in outs.iter().enumerate() {
@@ -645,7 +659,7 @@ impl PluginModel {
         if r == abi::OK {
             Ok(())
         } else {
-            Err(msg_text(&msg))
+            Err(msg_text(&mut msg))
         }
     }
 }
@@ -719,7 +733,7 @@ impl ContactModel for PluginModel {
                 return Err(format!(
                     "{} refused: {}",
                     self.props[idx].name,
-                    msg_text(&msg)
+                    msg_text(&mut msg)
                 ));
             }
         }
@@ -755,7 +769,7 @@ impl ContactModel for PluginModel {
         if r == abi::OK {
             Ok(set)
         } else {
-            Err(msg_text(&msg))
+            Err(msg_text(&mut msg))
         }
     }
     fn activity_distance(&self, s: &[f64]) -> f64 {
@@ -811,7 +825,8 @@ impl ContactModel for PluginModel {
         let mut k = [0.0; 3];
         // SAFETY: ABI call with a row of n_slots values.
         unsafe { f(self.owned.inst.0, s.as_ptr(), dt, k.as_mut_ptr()) };
-        let ok = |x: f64| if x.is_finite() && x > 0.0 { x } else { 0.0 };
+        // NaN stays NaN (the timestep refuses it); negative means none.
+        let ok = |x: f64| if x.is_nan() || x > 0.0 { x } else { 0.0 };
         Stiffness {
             kn: ok(k[0]),
             ks: ok(k[1]),
@@ -841,7 +856,14 @@ impl ContactModel for PluginModel {
                 MSG as u32,
             )
         };
-        (r != 0).then(|| format!("{} (plugin {}): {}", self.name, self.plugin, msg_text(&msg)))
+        (r != 0).then(|| {
+            format!(
+                "{} (plugin {}): {}",
+                self.name,
+                self.plugin,
+                msg_text(&mut msg)
+            )
+        })
     }
     fn check(&self, s: &[f64]) -> Result<(), String> {
         self.call_check(self.d.check, s)

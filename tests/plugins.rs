@@ -2414,3 +2414,91 @@ fn help_describes_program_load_as_available() {
         "help program load still says plugins are not available:\n{h}"
     );
 }
+
+// ---------------------------------------------------------------------------
+// Regressions from review
+// ---------------------------------------------------------------------------
+
+/// A checkpoint belongs to one cycle: after a plugin failure and later
+/// plugin-free cycles, a blow-up of a built-in contact must not rewind the
+/// model to the old checkpoint (it used to go back to step 12).
+#[test]
+fn a_stale_checkpoint_is_never_restored() {
+    let s = faulty_scene("faulty_error");
+    cmd_err(&s, "model cycle 100");
+    let failed_at = s.world().step;
+    cmd(&s, "contact cmat default model linear property kn 1e6");
+    cmd(&s, "contact model linear");
+    cmd(&s, "model cycle 5");
+    let step = s.world().step;
+    assert_eq!(step, failed_at + 5);
+    // Whatever fails next, the old checkpoint is not the current cycle's:
+    // it must not be restored.
+    let mut w = s.world();
+    assert!(!w.cycle_checkpointed());
+    assert!(!w.abort_cycle());
+    assert_eq!(w.step, step);
+}
+
+/// A callback that deletes a ball in the failing cycle: the rollback cannot
+/// be exact, so it is not attempted and the message says why; the model
+/// stays consistent (listing contacts, saving and restoring work).
+#[test]
+fn a_rollback_after_a_callback_deleted_bodies_is_refused_cleanly() {
+    let s = faulty_scene("faulty_error");
+    run(
+        &s,
+        "fn drop_three() { if mech.step == 5 { command(\"ball delete range id 3\"); } }
+fish callback add @drop_three 35.0",
+    );
+    // Trigger after the deletion.
+    cmd(&s, "contact property trigger 1e-9");
+    let e = cmd_err(&s, "model cycle 100");
+    assert!(
+        e.contains("could not be undone") || e.contains("last completed cycle"),
+        "{e}"
+    );
+    cmd(&s, "contact list");
+    let dir = temp_dir("stale-rollback");
+    let f = dir.join("m.p2sav");
+    cmd(&s, &format!("model save '{}'", f.display()));
+    let t = session();
+    cmd(&t, &load_line(&libs().faulty));
+    cmd(&t, &format!("model restore '{}'", f.display()));
+    assert_eq!(t.world().balls.len(), s.world().balls.len());
+}
+
+/// A wall rotating about a set centre: the centre is part of the checkpoint,
+/// so a failed cycle followed by a successful rerun matches an uninterrupted
+/// run bit for bit.
+#[test]
+fn rollback_restores_a_walls_rotation_centre() {
+    let scene = |trigger: &str| {
+        let s = faulty_scene("faulty_error");
+        cmd(&s, "wall create id 7 vertices (0.5,0.5) (0.9,0.5)");
+        cmd(
+            &s,
+            "wall attribute velocity (1,0) spin 0.5 rotation-center (0.7,0.5) range id 7",
+        );
+        cmd(&s, &format!("contact property trigger {trigger}"));
+        s
+    };
+    let a = scene("5e-5");
+    cmd_err(&a, "model cycle 100");
+    cmd(&a, "contact property trigger 1");
+    cmd(&a, "model cycle 20");
+    let b = scene("5e-5");
+    let n = a.world().step - 20;
+    cmd(&b, &format!("model cycle {n}"));
+    cmd(&b, "contact property trigger 1");
+    cmd(&b, "model cycle 20");
+    let (wa, wb) = (a.world(), b.world());
+    let w7 = |w: &World| {
+        w.walls
+            .iter()
+            .find(|x| x.id == 7)
+            .map(|x| (x.rot_center, x.vertices.clone()))
+    };
+    assert_eq!(format!("{:?}", w7(&wa)), format!("{:?}", w7(&wb)));
+    assert_eq!(wa.state_hash(), wb.state_hash());
+}

@@ -583,17 +583,20 @@ pub fn run_cycles(
     host.interrupted(true);
     let mut evs: Vec<(u64, u32, u16)> = Vec::new();
     // With plugin models a checkpoint per cycle lets a failing plugin call
-    // leave the model at the end of the last completed cycle.
-    let transactional = host.world().plugins_in_use();
+    // leave the model at the end of the last completed cycle (decided per
+    // cycle: a callback may install a plugin model).
     let forces = |host: &mut dyn Host| -> Result<(), CmdError> {
         let mut w = host.world();
         w.stage_forces().map_err(|e| {
+            let had = w.cycle_checkpointed();
             let rolled = w.abort_cycle();
             CmdError::new(
                 cmd,
                 "",
                 if rolled {
                     format!("{e}; the cycle was stopped and the model is at the end of the last completed cycle (step {})", w.step)
+                } else if had {
+                    format!("{e}; the model is at the stage where the cycle stopped (a callback created or deleted bodies during the cycle, so it could not be undone)")
                 } else {
                     e
                 },
@@ -611,8 +614,13 @@ pub fn run_cycles(
             return Err(CmdError::new(cmd, "", format!("interrupted (Ctrl-C) after {done} cycles; the model is at the end of the last completed cycle")));
         }
         let step = host.world().step + 1;
-        if transactional {
-            host.world().begin_cycle();
+        {
+            let mut w = host.world();
+            if w.registry.has_plugins() && w.plugins_in_use() {
+                w.begin_cycle();
+            } else {
+                w.end_cycle();
+            }
         }
         if any_cb {
             run_bucket(host, cmd, &cbs[0], step)?;
@@ -642,6 +650,7 @@ pub fn run_cycles(
             }
         }
         done += 1;
+        host.world().end_cycle();
         let new_warnings: Vec<String> = {
             let mut w = host.world();
             if w.warnings.len() > w.warnings_shown {

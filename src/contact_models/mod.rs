@@ -372,6 +372,15 @@ pub fn set_prop_generic(
                         ));
                     }
                 }
+                if let Some(m) = p.max {
+                    if x > m {
+                        return Err(format!(
+                            "property {} values must be <= {m}, got {x} (value {})",
+                            p.name,
+                            i + 1
+                        ));
+                    }
+                }
             }
             s[p.offset] = vals.len() as f64;
             for k in 0..max {

@@ -11,10 +11,17 @@ use super::contact::Contacts;
 use super::{Energies, Ratios, World};
 use crate::math::Vec2;
 
+/// What a cycle changes in a wall: velocity, spin, rotation centre,
+/// force, moment, displacement, rotation.
+type WallState = (Vec2, f64, Option<Vec2>, Vec2, f64, Vec2, f64);
+
 /// The cycle-mutable state of a [`World`].
 #[derive(Clone, Debug, Default)]
 pub struct Checkpoint {
+    /// Taken for the cycle now running (a stale one is never restored).
+    armed: bool,
     n_balls: usize,
+    n_vertices: usize,
     pos: Vec<Vec2>,
     vel: Vec<Vec2>,
     spin: Vec<f64>,
@@ -28,7 +35,7 @@ pub struct Checkpoint {
     /// All balls, taken only when the cycle deletes some (domain condition).
     pub(super) full_balls: Option<Balls>,
     wall_vertices: Vec<Vec2>,
-    wall_state: Vec<(Vec2, f64, Vec2, f64, Vec2, f64)>,
+    wall_state: Vec<WallState>,
     contacts: Contacts,
     dt: f64,
     time: f64,
@@ -60,6 +67,7 @@ impl Checkpoint {
         self.moi_scale.clone_from(&b.moi_scale);
         self.force_unbal.clone_from(&b.force_unbal);
         self.full_balls = None;
+        self.armed = true;
         self.wall_vertices.clear();
         self.wall_state.clear();
         for wl in &w.walls {
@@ -67,6 +75,7 @@ impl Checkpoint {
             self.wall_state.push((
                 wl.vel,
                 wl.spin,
+                wl.rot_center,
                 wl.force_contact,
                 wl.moment_contact,
                 wl.disp,
@@ -89,10 +98,24 @@ impl Checkpoint {
         self.k_tran.clone_from(&w.scratch.k_tran);
         self.k_rot.clone_from(&w.scratch.k_rot);
         self.f_abs.clone_from(&w.scratch.f_abs);
+        self.n_vertices = self.wall_vertices.len();
     }
 
-    /// Puts the saved state back into `w`.
-    pub fn restore(&mut self, w: &mut World) {
+    /// Puts the saved state back into `w`; false (and `w` untouched) when
+    /// there is no checkpoint of this cycle or the cycle changed the set of
+    /// bodies in a way it cannot undo (a callback created or deleted balls
+    /// or walls).
+    pub fn restore(&mut self, w: &mut World) -> bool {
+        let nb = self.full_balls.as_ref().map_or(w.balls.len(), |b| b.len());
+        let nv: usize = w.walls.iter().map(|wl| wl.vertices.len()).sum();
+        if !self.armed
+            || nb != self.n_balls
+            || w.walls.len() != self.wall_state.len()
+            || nv != self.n_vertices
+        {
+            return false;
+        }
+        self.armed = false;
         if let Some(full) = self.full_balls.take() {
             w.balls = full;
             w.balls.rebuild_index();
@@ -118,6 +141,7 @@ impl Checkpoint {
             (
                 wl.vel,
                 wl.spin,
+                wl.rot_center,
                 wl.force_contact,
                 wl.moment_contact,
                 wl.disp,
@@ -140,6 +164,7 @@ impl Checkpoint {
         w.scratch.k_tran.clone_from(&self.k_tran);
         w.scratch.k_rot.clone_from(&self.k_rot);
         w.scratch.f_abs.clone_from(&self.f_abs);
+        true
     }
 }
 
@@ -176,14 +201,26 @@ impl World {
         self.checkpoint = Some(cp);
     }
 
+    /// Whether the cycle now running has a checkpoint.
+    pub fn cycle_checkpointed(&self) -> bool {
+        self.checkpoint.as_ref().is_some_and(|c| c.armed)
+    }
+
+    /// The cycle completed: its checkpoint can no longer be restored.
+    pub fn end_cycle(&mut self) {
+        if let Some(cp) = self.checkpoint.as_mut() {
+            cp.armed = false;
+        }
+    }
+
     /// Returns the model to the checkpoint of [`World::begin_cycle`];
-    /// false when there is none.
+    /// false when there is none for this cycle or it cannot be restored.
     pub fn abort_cycle(&mut self) -> bool {
         match self.checkpoint.take() {
             Some(mut cp) => {
-                cp.restore(self);
+                let ok = cp.restore(self);
                 self.checkpoint = Some(cp);
-                true
+                ok
             }
             None => false,
         }

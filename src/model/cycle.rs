@@ -174,6 +174,15 @@ impl World {
                 if self.dt > 0.0 {
                     dt = dt.min(self.dt * self.ts.increment);
                 }
+                if self
+                    .scratch
+                    .k_tran
+                    .iter()
+                    .chain(&self.scratch.k_rot)
+                    .any(|k| !k.is_finite())
+                {
+                    return Err("a contact model reported a non-finite stiffness for the timestep (check the contact properties, or the plugin)".into());
+                }
                 if !(dt > 0.0 && dt.is_finite()) {
                     return Err(format!(
                         "the automatic timestep collapsed to {dt:e} (a ball moves with a non-finite or enormous velocity); the model is numerically unstable"
@@ -497,8 +506,12 @@ impl World {
                     },
                 )
         } else {
-            ctx.chunk(0, &mut list, &mut data[..n * stride], stride)
-                .err()
+            // The same chunks as the parallel path, so plugin batches (and a
+            // failing contact's report) do not depend on the thread count.
+            list.chunks_mut(CHUNK)
+                .zip(data[..n * stride].chunks_mut(CHUNK * stride))
+                .enumerate()
+                .find_map(|(k, (l, d))| ctx.chunk(k * CHUNK, l, d, stride).err())
         };
         self.contacts.list = list;
         self.contacts.data = data;
@@ -599,9 +612,8 @@ impl World {
                     self.scratch.events.push((c.id, ev, c.model));
                 }
                 if c.events & event::WARN as u32 != 0
-                    && c.model < 64
-                    && self.warned_models & (1u64 << c.model) == 0
                     && advice.is_none()
+                    && !self.warned_models.contains(&c.model)
                 {
                     advice = Some(i);
                 }
@@ -645,7 +657,7 @@ impl World {
         if let Some(i) = advice {
             let c = &self.contacts.list[i];
             let m = self.registry.get(c.model as usize).get();
-            self.warned_models |= 1u64 << c.model;
+            self.warned_models.push(c.model);
             if let Some(msg) = m.warning(self.contacts.row(i), dt) {
                 self.warnings.push(format!("contact {}: {msg}", c.id));
             }
@@ -720,11 +732,14 @@ impl ForceCtx<'_> {
             c.fs = if active { o.fs } else { 0.0 };
             c.moment = if active { o.moment } else { 0.0 };
             c.force = c.normal * c.fn_ + c.normal.perp() * c.fs;
-            c.events = if active {
-                (o.events & !EVENT_ACTIVATED) | if c.active { 0 } else { EVENT_ACTIVATED }
-            } else {
-                0
-            };
+            // Events raised on the step a contact parts (a bridge's rupture,
+            // slip ending) still reach callbacks.
+            c.events = (o.events & !EVENT_ACTIVATED)
+                | if active && !c.active {
+                    EVENT_ACTIVATED
+                } else {
+                    0
+                };
             c.active = active;
         }
         Ok(())

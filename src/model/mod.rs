@@ -183,9 +183,9 @@ pub struct World {
     /// this timestep), oldest first; the session prints new ones.
     #[serde(skip)]
     pub warnings: Vec<String>,
-    /// Models (bit per registry id) that have already warned in this model.
+    /// Registry ids of the models that have already warned in this model.
     #[serde(skip)]
-    pub warned_models: u64,
+    pub warned_models: Vec<u16>,
     /// How many of `warnings` the session has printed.
     #[serde(skip)]
     pub warnings_shown: usize,
@@ -231,7 +231,7 @@ impl Default for World {
             callbacks: Vec::new(),
             want_events: false,
             warnings: Vec::new(),
-            warned_models: 0,
+            warned_models: Vec::new(),
             warnings_shown: 0,
             plugins: Vec::new(),
             checkpoint: None,
@@ -255,7 +255,11 @@ impl World {
     /// plugins stay loaded for the session, as in PFC).
     pub fn new_keeping_plugins(old: &World) -> World {
         let mut w = World::default();
-        w.registry = old.registry.clone();
+        for id in 0..old.registry.len() {
+            if let m @ crate::contact_models::Model::Plugin(_) = old.registry.get(id) {
+                w.registry.add(m.clone());
+            }
+        }
         w.model_names = w.registry.names().iter().map(|s| s.to_string()).collect();
         w.plugins = old.plugins.clone();
         w
@@ -308,7 +312,10 @@ impl World {
                 self.balls.prop(p.name, e1),
                 self.end2_prop(kind, e2, p.name),
             ) {
-                row[p.offset] = inherit_combine(rule, a, b);
+                // Through set_prop, so range checks and a plugin's
+                // prop_changed apply; a refused value leaves the row as it was.
+                let v = crate::contact_models::PropValue::Real(inherit_combine(rule, a, b));
+                let _ = m.set_prop(row, i, &v);
             }
         }
     }

@@ -126,6 +126,20 @@ pub fn restore(
             ));
         }
     }
+    for s in w
+        .cmat
+        .defaults
+        .iter()
+        .flatten()
+        .chain(w.cmat.entries.iter().map(|(s, _)| s))
+    {
+        if s.row.len() < w.registry.get(s.model).get().slots() {
+            return Err("corrupt save file: a CMAT row is shorter than its model's row".into());
+        }
+    }
+    if !w.contacts.list.is_empty() && w.contacts.stride == 0 {
+        return Err("corrupt save file: contacts without slot rows".into());
+    }
     if w.contacts.list.windows(2).any(|p| p[0].key() >= p[1].key()) {
         return Err("corrupt save file: contacts are not in key order".into());
     }
