@@ -2502,3 +2502,47 @@ fn rollback_restores_a_walls_rotation_centre() {
     assert_eq!(format!("{:?}", w7(&wa)), format!("{:?}", w7(&wb)));
     assert_eq!(wa.state_hash(), wb.state_hash());
 }
+
+/// Plugin events reach rhai callbacks (issue: plugins, item 1): the custom
+/// event `overlap_exceeded` of `faulty_event` (bit CUSTOM0 << 0) calls the
+/// registered function once, with the contact; `slip_change` raised by the
+/// Rust example during an oblique collision calls its callback with the
+/// PFC value 0 (slip starts) as often as the built-in `linear` does.
+#[test]
+fn plugin_events_reach_callbacks() {
+    let s = faulty_scene("faulty_event");
+    run(
+        &s,
+        "let hits = 0;
+let who = -1;
+fn on_exceeded(c) { hits += 1; who = c.id; }
+fish callback add @on_exceeded event overlap_exceeded
+model cycle 300",
+    );
+    assert_eq!(eval_f64(&s, "hits"), 1.0);
+    let id = s
+        .world()
+        .contacts
+        .list
+        .iter()
+        .map(|c| c.id)
+        .max()
+        .unwrap_or(0);
+    assert_eq!(eval_f64(&s, "who"), id as f64);
+
+    let count = |model: &str, load: &str| {
+        let s = collision(load, model, "fix 1e-4");
+        run(
+            &s,
+            "let starts = 0;
+fn on_slip(c, v) { if v == 0 { starts += 1; } }
+fish callback add @on_slip event slip_change
+model cycle 250",
+        );
+        eval_f64(&s, "starts")
+    };
+    let builtin = count("linear", "");
+    let plugin = count("rlinear", &load_line(&libs().rlinear));
+    assert!(builtin >= 1.0, "the collision should slide");
+    assert_eq!(plugin, builtin);
+}

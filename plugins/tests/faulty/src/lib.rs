@@ -1,7 +1,8 @@
 //! `faulty`: deliberately misbehaving contact models for rpfc's plugin tests.
 //! Not an example to copy.
 //!
-//! Three models, each a normal linear spring (Fₙ = kn·overlap, no shear,
+//! Three faulty models and one that raises a custom event
+//! (`faulty_event`, see its doc). The faulty ones are each a normal linear spring (Fₙ = kn·overlap, no shear,
 //! active while gap ≤ 0) until a contact's overlap exceeds the property
 //! `trigger` (default 0, so any overlap triggers); then
 //! * `faulty_panic` panics inside `force_displacement` (the shim must catch
@@ -125,7 +126,45 @@ faulty_model!(
     c"test model: linear normal spring that returns an error once overlap > trigger"
 );
 
-export_models!("faulty", FaultyPanic, FaultyNan, FaultyError);
+/// Not faulty: a normal spring raising its custom event `overlap_exceeded`
+/// (bit `CUSTOM0 << 0`) on the step its overlap first exceeds `trigger`, to
+/// test that plugin events reach `fish callback add @f event NAME`.
+pub struct FaultyEvent;
+
+/// Slot of `faulty_event`'s "already raised" flag.
+const RAISED: usize = 2;
+
+impl Model for FaultyEvent {
+    const NAME: &'static CStr = c"faulty_event";
+    const HELP: &'static CStr =
+        c"test model: linear normal spring raising overlap_exceeded once per contact when overlap > trigger";
+    const SLOTS: u32 = 3;
+    const PROPS: &'static [PropDesc] = PROPS;
+    const EVENTS: &'static [rpfc_plugin::Str] = &[rpfc_plugin::Str::new(c"overlap_exceeded")];
+    fn new() -> Self {
+        FaultyEvent
+    }
+    fn activity_distance(&self, _s: &[f64]) -> f64 {
+        0.0
+    }
+    fn force_displacement(&self, s: &mut [f64], inp: &FdIn) -> Result<FdOut, String> {
+        if inp.gap > 0.0 {
+            return Ok(FdOut::inactive());
+        }
+        let overlap = -inp.gap;
+        let mut out = FdOut::active(s[KN] * overlap, 0.0);
+        if overlap > s[TRIGGER] && s[RAISED] == 0.0 {
+            s[RAISED] = 1.0;
+            out.events |= rpfc_plugin::event::CUSTOM0;
+        }
+        Ok(out)
+    }
+    fn stiffness(&self, s: &[f64], _dt: f64) -> [f64; 3] {
+        [s[KN], 0.0, 0.0]
+    }
+}
+
+export_models!("faulty", FaultyPanic, FaultyNan, FaultyError, FaultyEvent);
 
 #[cfg(test)]
 mod tests {
