@@ -389,6 +389,52 @@ unsafe fn read_model(p: *const u8, stride: usize) -> Result<abi::ModelDesc, Stri
     Ok(m.assume_init())
 }
 
+/// One property descriptor as a host [`PropDef`] (strings copied and kept
+/// for the program's life, as the model that uses them is).
+///
+/// # Safety
+/// The string pointers of `p` are NULL or NUL-terminated.
+pub unsafe fn prop_def(p: &abi::PropDesc) -> Result<PropDef, String> {
+    let pn = text(p.name, "property name")?.ok_or("a property has no name")?;
+    if !is_name(&pn) {
+        return Err(format!("property name '{pn}' is not a word"));
+    }
+    let kind = match p.kind {
+        abi::kind::REAL => PropKind::Real,
+        abi::kind::INTEGER => PropKind::Integer,
+        abi::kind::BOOLEAN => PropKind::Boolean,
+        abi::kind::VECTOR => PropKind::Vector,
+        abi::kind::LIST if (1..=64).contains(&p.list_max) => PropKind::List(p.list_max as usize),
+        k => {
+            return Err(format!(
+                "property {pn} has kind {k} (list_max {})",
+                p.list_max
+            ))
+        }
+    };
+    if p.inherit != abi::inherit::NONE && p.kind != abi::kind::REAL {
+        return Err(format!("property {pn} is inheritable but not real"));
+    }
+    let inherit = match p.inherit {
+        abi::inherit::NONE => None,
+        abi::inherit::SERIES => Some(InheritRule::Series),
+        abi::inherit::MIN => Some(InheritRule::Min),
+        r => return Err(format!("property {pn} has inheritance rule {r}")),
+    };
+    Ok(PropDef {
+        name: leak(pn),
+        alias: text(p.alias, "alias")?.map(leak).unwrap_or(""),
+        kind,
+        default: p.default_value,
+        read_only: p.read_only != 0,
+        inherit,
+        offset: p.offset as usize,
+        min: (p.flags & abi::PROP_HAS_MIN != 0).then_some(p.min),
+        max: (p.flags & abi::PROP_HAS_MAX != 0).then_some(p.max),
+        help: text(p.help, "help")?.map(leak).unwrap_or(""),
+    })
+}
+
 /// A model descriptor turned into host types.
 struct Parsed {
     name: String,
@@ -441,54 +487,8 @@ unsafe fn parse_model(m: &abi::ModelDesc) -> Result<Parsed, String> {
     }
     let mut props = Vec::new();
     for i in 0..m.n_props as usize {
-        let p = *m.props.add(i);
-        let pn = text(p.name, "property name")?
-            .ok_or_else(|| format!("model {name}: property #{} has no name", i + 1))?;
-        if !is_name(&pn) {
-            return Err(format!("model {name}: property name '{pn}' is not a word"));
-        }
-        let kind = match p.kind {
-            abi::kind::REAL => PropKind::Real,
-            abi::kind::INTEGER => PropKind::Integer,
-            abi::kind::BOOLEAN => PropKind::Boolean,
-            abi::kind::VECTOR => PropKind::Vector,
-            abi::kind::LIST if (1..=64).contains(&p.list_max) => {
-                PropKind::List(p.list_max as usize)
-            }
-            k => {
-                return Err(format!(
-                    "model {name}: property {pn} has kind {k} (list_max {})",
-                    p.list_max
-                ))
-            }
-        };
-        if p.inherit != abi::inherit::NONE && p.kind != abi::kind::REAL {
-            return Err(format!(
-                "model {name}: property {pn} is inheritable but not real"
-            ));
-        }
-        let inherit = match p.inherit {
-            abi::inherit::NONE => None,
-            abi::inherit::SERIES => Some(InheritRule::Series),
-            abi::inherit::MIN => Some(InheritRule::Min),
-            r => {
-                return Err(format!(
-                    "model {name}: property {pn} has inheritance rule {r}"
-                ))
-            }
-        };
-        let def = PropDef {
-            name: leak(pn.clone()),
-            alias: text(p.alias, "alias")?.map(leak).unwrap_or(""),
-            kind,
-            default: p.default_value,
-            read_only: p.read_only != 0,
-            inherit,
-            offset: p.offset as usize,
-            min: (p.flags & abi::PROP_HAS_MIN != 0).then_some(p.min),
-            max: (p.flags & abi::PROP_HAS_MAX != 0).then_some(p.max),
-            help: text(p.help, "help")?.map(leak).unwrap_or(""),
-        };
+        let def = prop_def(&*m.props.add(i)).map_err(|e| format!("model {name}: {e}"))?;
+        let pn = def.name;
         if def.offset + def.width() > m.n_slots as usize {
             return Err(format!(
                 "model {name}: property {pn} (slots {}..{}) lies outside the {} slots of a row",
@@ -499,7 +499,7 @@ unsafe fn parse_model(m: &abi::ModelDesc) -> Result<Parsed, String> {
         }
         if props
             .iter()
-            .any(|q: &PropDef| q.name.eq_ignore_ascii_case(&pn))
+            .any(|q: &PropDef| q.name.eq_ignore_ascii_case(pn))
         {
             return Err(format!("model {name}: property {pn} appears twice"));
         }

@@ -51,7 +51,7 @@ use std::sync::Arc;
 struct Layout {
     name: &'static str,
     prefix: &'static str,
-    props: &'static [PropDef],
+    props: fn() -> &'static [PropDef],
     slots: usize,
     law: law::Layout,
     help: &'static str,
@@ -86,162 +86,22 @@ const fn p(
 use PropKind::*;
 const NONNEG: Option<f64> = Some(0.0);
 
-static BURGER_PROPS: &[PropDef] = &[
-    p(
-        "bur_knk",
-        "",
-        Real,
-        bs::KNK,
-        false,
-        None,
-        NONNEG,
-        None,
-        "normal Kelvin stiffness K_kn [force/length] (0: no Kelvin spring)",
-    ),
-    p(
-        "bur_cnk",
-        "",
-        Real,
-        bs::CNK,
-        false,
-        None,
-        NONNEG,
-        None,
-        "normal Kelvin viscosity C_kn [force·time/length] (0: Kelvin element is a plain spring)",
-    ),
-    p(
-        "bur_knm",
-        "",
-        Real,
-        bs::KNM,
-        false,
-        None,
-        NONNEG,
-        None,
-        "normal Maxwell stiffness K_mn (0: rigid)",
-    ),
-    p(
-        "bur_cnm",
-        "",
-        Real,
-        bs::CNM,
-        false,
-        None,
-        NONNEG,
-        None,
-        "normal Maxwell viscosity C_mn (0: rigid, no flow)",
-    ),
-    p(
-        "bur_ksk",
-        "",
-        Real,
-        bs::KSK,
-        false,
-        None,
-        NONNEG,
-        None,
-        "shear Kelvin stiffness K_ks",
-    ),
-    p(
-        "bur_csk",
-        "",
-        Real,
-        bs::CSK,
-        false,
-        None,
-        NONNEG,
-        None,
-        "shear Kelvin viscosity C_ks",
-    ),
-    p(
-        "bur_ksm",
-        "",
-        Real,
-        bs::KSM,
-        false,
-        None,
-        NONNEG,
-        None,
-        "shear Maxwell stiffness K_ms (0: rigid)",
-    ),
-    p(
-        "bur_csm",
-        "",
-        Real,
-        bs::CSM,
-        false,
-        None,
-        NONNEG,
-        None,
-        "shear Maxwell viscosity C_ms (0: rigid)",
-    ),
-    p(
-        "fric",
-        "bur_fric",
-        Real,
-        bs::FRIC,
-        false,
-        Some(InheritRule::Min),
-        NONNEG,
-        None,
-        "friction coefficient",
-    ),
-    p(
-        "bur_mode",
-        "",
-        Integer,
-        bs::MODE,
-        false,
-        None,
-        Some(0.0),
-        Some(1.0),
-        "0 tension allowed, 1 no tension",
-    ),
-    p(
-        "bur_scheme",
-        "",
-        Integer,
-        bs::SCHEME,
-        false,
-        None,
-        Some(0.0),
-        Some(1.0),
-        "0 PFC central differences, 1 exact for a constant rate within the step (stiff-safe)",
-    ),
-    p(
-        "rgap",
-        "",
-        Real,
-        bs::RGAP,
-        false,
-        None,
-        None,
-        None,
-        "reference gap: active while gap <= rgap",
-    ),
-    p(
-        "bur_force",
-        "",
-        Vector,
-        bs::FORCE,
-        true,
-        None,
-        None,
-        None,
-        "force (Fn compression positive, Fs)",
-    ),
-    p(
-        "bur_slip",
-        "",
-        Boolean,
-        bs::SLIP,
-        true,
-        None,
-        None,
-        None,
-        "sliding state",
-    ),
-];
+/// `burger`'s property table: the one of `rpfc_plugin::burger`, shared with
+/// plugins that extend the model (`burgerfcap`).
+fn burger_props() -> &'static [PropDef] {
+    static T: std::sync::OnceLock<Vec<PropDef>> = std::sync::OnceLock::new();
+    T.get_or_init(|| {
+        law::BURGER_PROPS
+            .iter()
+            // SAFETY: the table's strings are C string literals.
+            .map(|p| unsafe { crate::plugin::prop_def(p) }.expect("the built-in table is valid"))
+            .collect()
+    })
+}
+
+fn gburgers_props() -> &'static [PropDef] {
+    GBURGERS_PROPS
+}
 
 const LIST: PropKind = List(MAX_KELVIN);
 static GBURGERS_PROPS: &[PropDef] = &[
@@ -426,7 +286,7 @@ gb_force gb_slip, the same zero-means-absent rules. With one Kelvin element it r
 static BURGER: Layout = Layout {
     name: "burger",
     prefix: "bur",
-    props: BURGER_PROPS,
+    props: burger_props,
     slots: bs::COUNT,
     law: law::BURGER,
     help: BURGER_HELP,
@@ -435,7 +295,7 @@ static BURGER: Layout = Layout {
 static GBURGERS: Layout = Layout {
     name: "gburgers",
     prefix: "gb",
-    props: GBURGERS_PROPS,
+    props: gburgers_props,
     slots: gs::COUNT,
     law: law::GBURGERS,
     help: GBURGERS_HELP,
@@ -471,7 +331,7 @@ impl Burgers {
         let dl = &self.lay.law.dir[d];
         // Scalars sit at their offset, list values one after the count slot.
         let name = |off: usize| {
-            let ps = self.lay.props;
+            let ps = (self.lay.props)();
             ps.iter()
                 .find(|p| p.offset == off)
                 .or_else(|| {
@@ -496,7 +356,7 @@ impl ContactModel for Burgers {
         self.lay.name
     }
     fn props(&self) -> &'static [PropDef] {
-        self.lay.props
+        (self.lay.props)()
     }
     fn slots(&self) -> usize {
         self.lay.slots
@@ -515,7 +375,7 @@ impl ContactModel for Burgers {
         law::refresh(&self.lay.law, s);
     }
     fn set_prop(&self, s: &mut [f64], idx: usize, v: &PropValue) -> Result<(), String> {
-        super::set_prop_generic(self.lay.props, s, idx, v)?;
+        super::set_prop_generic((self.lay.props)(), s, idx, v)?;
         law::refresh(&self.lay.law, s);
         Ok(())
     }
@@ -525,8 +385,7 @@ impl ContactModel for Burgers {
                 let (a, b) = dl.counts(s);
                 if a > 0 && b > 0 && a != b {
                     let name = |o: usize| {
-                        self.lay
-                            .props
+                        (self.lay.props)()
                             .iter()
                             .find(|p| p.offset == o)
                             .map(|p| p.name)

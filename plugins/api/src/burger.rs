@@ -22,7 +22,7 @@
 //! [`Layout`] value; the law needs nothing else.
 
 use crate::chain::{self, ChainParams, Spectral, SpectralCache, MAX_KELVIN};
-use crate::event;
+use crate::{event, inherit, PropDesc};
 
 /// Where one direction's chain lives in the slot row.
 #[derive(Clone, Copy, Debug)]
@@ -146,6 +146,69 @@ pub mod gburgers_slot {
     pub const ESLIP: usize = PMAX + 2;
     pub const EDASH: usize = ESLIP + 1;
     pub const COUNT: usize = EDASH + 1;
+}
+
+/// Number of properties of PFC's `burger` model.
+pub const BURGER_N_PROPS: usize = 14;
+
+/// The property table of PFC's `burger` model (reference §6.6), on the
+/// [`BURGER`] layout: the built-in model and plugins extending it (append
+/// with [`concat_props`]) use this one table.
+pub const BURGER_PROPS: [PropDesc; BURGER_N_PROPS] = {
+    use burger_slot as b;
+    const fn r(name: &'static std::ffi::CStr, off: usize) -> PropDesc {
+        PropDesc::real(name, off as u32).min(0.0)
+    }
+    [
+        r(c"bur_knk", b::KNK).help(c"normal Kelvin stiffness K_kn [force/length] (0: no Kelvin spring)"),
+        r(c"bur_cnk", b::CNK).help(c"normal Kelvin viscosity C_kn [force*time/length] (0: the Kelvin element is a plain spring)"),
+        r(c"bur_knm", b::KNM).help(c"normal Maxwell stiffness K_mn (0: rigid)"),
+        r(c"bur_cnm", b::CNM).help(c"normal Maxwell viscosity C_mn (0: rigid, no flow)"),
+        r(c"bur_ksk", b::KSK).help(c"shear Kelvin stiffness K_ks"),
+        r(c"bur_csk", b::CSK).help(c"shear Kelvin viscosity C_ks"),
+        r(c"bur_ksm", b::KSM).help(c"shear Maxwell stiffness K_ms (0: rigid)"),
+        r(c"bur_csm", b::CSM).help(c"shear Maxwell viscosity C_ms (0: rigid)"),
+        r(c"fric", b::FRIC)
+            .alias(c"bur_fric")
+            .inherit(inherit::MIN)
+            .help(c"friction coefficient"),
+        PropDesc::integer(c"bur_mode", b::MODE as u32)
+            .min(0.0)
+            .max(1.0)
+            .help(c"0 tension allowed, 1 no tension"),
+        PropDesc::integer(c"bur_scheme", b::SCHEME as u32)
+            .min(0.0)
+            .max(1.0)
+            .help(c"0 PFC central differences, 1 exact for a constant rate within the step (stiff-safe)"),
+        PropDesc::real(c"rgap", b::RGAP as u32)
+            .help(c"reference gap: the Burgers chains act while gap <= rgap"),
+        PropDesc::vector(c"bur_force", b::FORCE as u32)
+            .read_only()
+            .help(c"Burgers force (Fn compression positive, Fs)"),
+        PropDesc::boolean(c"bur_slip", b::SLIP as u32)
+            .read_only()
+            .help(c"sliding state"),
+    ]
+};
+
+/// `a` followed by `b` (`N = A + B`), for property tables that extend
+/// another in a constant.
+pub const fn concat_props<const A: usize, const B: usize, const N: usize>(
+    a: &[PropDesc; A],
+    b: &[PropDesc; B],
+) -> [PropDesc; N] {
+    assert!(A + B == N, "concat_props: N must be A + B");
+    let mut out = [PropDesc::real(c"", 0); N];
+    let mut i = 0;
+    while i < A {
+        out[i] = a[i];
+        i += 1;
+    }
+    while i < N {
+        out[i] = b[i - A];
+        i += 1;
+    }
+    out
 }
 
 /// The `burger` layout.

@@ -61,7 +61,7 @@
 
 use rpfc_plugin::burger::{self as law, burger_slot as bs};
 use rpfc_plugin::chain::SpectralCache;
-use rpfc_plugin::{export_models, inherit, FdIn, FdOut, Model, PropDesc, Str};
+use rpfc_plugin::{export_models, FdIn, FdOut, Model, PropDesc, Str};
 use std::f64::consts::{PI, SQRT_2};
 use std::ffi::CStr;
 
@@ -315,6 +315,36 @@ fn check_input(inp: &FdIn) -> Result<(), String> {
     Ok(())
 }
 
+/// The capillary properties, appended to the built-in `burger` table.
+const CAP_PROPS: [PropDesc; 8] = [
+    PropDesc::real(c"cap_phi", slot::CAP_PHI as u32)
+        .min(0.0)
+        .help(c"fluid layer thickness factor phi: each ball's layer has radius (1+phi)R"),
+    PropDesc::real(c"cap_sten", slot::CAP_STEN as u32)
+        .min(0.0)
+        .help(c"fluid surface tension gamma [force/length] (0: no capillary force)"),
+    PropDesc::real(c"cap_theta", slot::CAP_THETA as u32)
+        .default(0.0)
+        .min(0.0)
+        .help(c"contact angle theta in degrees, in [0, 90) (eqs. 69, 71; ignored by cap_compat 1)"),
+    PropDesc::integer(c"cap_compat", slot::CAP_COMPAT as u32)
+        .min(0.0)
+        .max(1.0)
+        .help(c"0 the published law (eqs. 68-73, 3D bridge volume), 1 appendix A's code as printed for 2D"),
+    PropDesc::real(c"cap_dcreate", slot::CAP_DCREATE as u32)
+        .read_only()
+        .help(c"bridge creation distance (0 until the contact's first step)"),
+    PropDesc::real(c"cap_dbreak", slot::CAP_DBREAK as u32)
+        .read_only()
+        .help(c"bridge rupture distance (0 until the contact's first step)"),
+    PropDesc::real(c"cap_force", slot::CAP_FORCE as u32)
+        .read_only()
+        .help(c"capillary normal force (negative: attraction)"),
+    PropDesc::boolean(c"cap_state", slot::CAP_STATE as u32)
+        .read_only()
+        .help(c"1 while the liquid bridge exists"),
+];
+
 impl Model for BurgerFcap {
     const NAME: &'static CStr = c"burgerfcap";
     const HELP: &'static CStr = c"burgerfcap: liquid bridge-Burgers model (thesis sec. 4.2.2, eqs. 68-73, \
@@ -369,79 +399,11 @@ capillary force is not tracked (no energy receives it). Force parts: burger, cap
 >= 0; cap_theta in [0, 90) degrees. Read-only: cap_dcreate cap_dbreak (0 until the contact's first step), \
 cap_force, cap_state.";
     const SLOTS: u32 = slot::COUNT as u32;
-    const PROPS: &'static [PropDesc] = &[
-        PropDesc::real(c"bur_knk", bs::KNK as u32)
-            .min(0.0)
-            .help(c"normal Kelvin stiffness K_kn [force/length] (0: no Kelvin spring)"),
-        PropDesc::real(c"bur_cnk", bs::CNK as u32)
-            .min(0.0)
-            .help(c"normal Kelvin viscosity C_kn [force*time/length] (0: Kelvin element is a plain spring)"),
-        PropDesc::real(c"bur_knm", bs::KNM as u32)
-            .min(0.0)
-            .help(c"normal Maxwell stiffness K_mn (0: rigid)"),
-        PropDesc::real(c"bur_cnm", bs::CNM as u32)
-            .min(0.0)
-            .help(c"normal Maxwell viscosity C_mn (0: rigid, no flow)"),
-        PropDesc::real(c"bur_ksk", bs::KSK as u32)
-            .min(0.0)
-            .help(c"shear Kelvin stiffness K_ks"),
-        PropDesc::real(c"bur_csk", bs::CSK as u32)
-            .min(0.0)
-            .help(c"shear Kelvin viscosity C_ks"),
-        PropDesc::real(c"bur_ksm", bs::KSM as u32)
-            .min(0.0)
-            .help(c"shear Maxwell stiffness K_ms (0: rigid)"),
-        PropDesc::real(c"bur_csm", bs::CSM as u32)
-            .min(0.0)
-            .help(c"shear Maxwell viscosity C_ms (0: rigid)"),
-        PropDesc::real(c"fric", bs::FRIC as u32)
-            .alias(c"bur_fric")
-            .min(0.0)
-            .inherit(inherit::MIN)
-            .help(c"friction coefficient"),
-        PropDesc::integer(c"bur_mode", bs::MODE as u32)
-            .min(0.0)
-            .max(1.0)
-            .help(c"0 tension allowed, 1 no tension"),
-        PropDesc::integer(c"bur_scheme", bs::SCHEME as u32)
-            .min(0.0)
-            .max(1.0)
-            .help(c"0 PFC central differences, 1 exact for a constant rate within the step (stiff-safe)"),
-        PropDesc::real(c"rgap", bs::RGAP as u32)
-            .help(c"reference gap: the Burgers part acts while gap <= rgap"),
-        PropDesc::vector(c"bur_force", bs::FORCE as u32)
-            .read_only()
-            .help(c"Burgers part of the force (Fn compression positive, Fs)"),
-        PropDesc::boolean(c"bur_slip", bs::SLIP as u32)
-            .read_only()
-            .help(c"sliding state"),
-        PropDesc::real(c"cap_phi", slot::CAP_PHI as u32)
-            .min(0.0)
-            .help(c"fluid layer thickness factor phi: each ball's layer has radius (1+phi)R"),
-        PropDesc::real(c"cap_sten", slot::CAP_STEN as u32)
-            .min(0.0)
-            .help(c"fluid surface tension gamma [force/length] (0: no capillary force)"),
-        PropDesc::real(c"cap_theta", slot::CAP_THETA as u32)
-            .default(0.0)
-            .min(0.0)
-            .help(c"contact angle theta in degrees, in [0, 90) (eqs. 69, 71; ignored by cap_compat 1)"),
-        PropDesc::integer(c"cap_compat", slot::CAP_COMPAT as u32)
-            .min(0.0)
-            .max(1.0)
-            .help(c"0 the published law (eqs. 68-73, 3D bridge volume), 1 appendix A's code as printed for 2D"),
-        PropDesc::real(c"cap_dcreate", slot::CAP_DCREATE as u32)
-            .read_only()
-            .help(c"bridge creation distance (0 until the contact's first step)"),
-        PropDesc::real(c"cap_dbreak", slot::CAP_DBREAK as u32)
-            .read_only()
-            .help(c"bridge rupture distance (0 until the contact's first step)"),
-        PropDesc::real(c"cap_force", slot::CAP_FORCE as u32)
-            .read_only()
-            .help(c"capillary normal force (negative: attraction)"),
-        PropDesc::boolean(c"cap_state", slot::CAP_STATE as u32)
-            .read_only()
-            .help(c"1 while the liquid bridge exists"),
-    ];
+    const PROPS: &'static [PropDesc] = &law::concat_props::<
+        { law::BURGER_N_PROPS },
+        8,
+        { law::BURGER_N_PROPS + 8 },
+    >(&law::BURGER_PROPS, &CAP_PROPS);
     const ENERGIES: &'static [Str] = &[
         Str::new(c"estrain"),
         Str::new(c"eslip"),
@@ -1542,7 +1504,7 @@ mod tests {
             assert!(p.flags & rpfc_plugin::PROP_HAS_MIN != 0 && p.min == 0.0);
         }
         assert_eq!(name(props[8].alias), "bur_fric");
-        assert_eq!(props[8].inherit, inherit::MIN);
+        assert_eq!(props[8].inherit, rpfc_plugin::inherit::MIN);
         for p in &props[9..11] {
             assert_eq!((p.min, p.max, p.flags), (0.0, 1.0, 3));
         }
