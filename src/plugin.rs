@@ -142,6 +142,9 @@ pub fn resolve(spec: &str) -> Result<PathBuf, String> {
         if p.is_file() {
             return Ok(p.to_path_buf());
         }
+        if p.is_dir() {
+            return Err(format!("'{spec}' is a directory, not a plugin library"));
+        }
         return Err(format!("file '{spec}' does not exist"));
     }
     let mut dirs: Vec<PathBuf> = std::env::var_os("RPFC_PLUGIN_PATH")

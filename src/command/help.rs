@@ -169,8 +169,8 @@ pub fn help_for(words: &[String]) -> Result<String, String> {
     let paths: Vec<&str> = HELP.iter().map(|h| h.path).collect();
     let sugg = super::error::closest(&key, paths.iter().copied());
     Err(match sugg {
-        Some(s) => format!("help: '{key}': no such command (did you mean '{s}'?)"),
-        None => format!("help: '{key}': no such command; type 'help' for the list"),
+        Some(s) => format!("no such command or model (did you mean '{s}'?)"),
+        None => "no such command or model (a plugin's model needs its plugin loaded); type 'help' for the list".to_string(),
     })
 }
 

@@ -473,13 +473,13 @@ impl ContactModel for Burgers {
             if pm * dt > 2.0 {
                 let p = self.lay.law.dir[d].params(s);
                 let limit = if pm.is_finite() {
-                    format!("below 2/p_max = {:.4e}", 2.0 / pm)
+                    format!("it stops ringing below 2/p_max = {:.4e}", 2.0 / pm)
                 } else {
-                    "at any timestep, because the chain has no spring (no instantaneous elasticity)"
+                    "a chain without a spring (no instantaneous elasticity) rings at any timestep"
                         .to_string()
                 };
                 return Some(format!(
-                    "{}: the {} chain ({}) has fastest relaxation rate p_max = {:.4e} 1/s; at the timestep {:e}, p_max*dt/2 = {:.3e} > 1, so {}_scheme 0 (PFC central differences) rings, and coupled to a body's inertia it can become unstable; it stops ringing {limit}. Use {}_scheme 1 (exact, stable for any timestep) or a smaller timestep.",
+                    "{}: the {} chain ({}) has fastest relaxation rate p_max = {:.4e} 1/s; at the timestep {:e}, p_max*dt/2 = {:.3e} > 1, so {}_scheme 0 (PFC central differences) rings, and coupled to a body's inertia it can become unstable; {limit}. Use {}_scheme 1 (exact, stable for any timestep) or a smaller timestep.",
                     self.lay.name,
                     DIR_NAMES[d],
                     p.describe(),

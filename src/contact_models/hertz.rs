@@ -420,7 +420,13 @@ impl ContactModel for Hertz {
             return Err(format!("hertz has no method #{idx}"));
         }
         let e = restitution_arg(args)?;
-        s[slot::DP_N] = hertz_damping_ratio(e);
+        let beta = hertz_damping_ratio(e);
+        if e < 0.01 || !beta.is_finite() {
+            return Err(format!(
+                "restitution e = {e:e} is below the range of the Thornton et al. fit (it needs e >= 0.01)"
+            ));
+        }
+        s[slot::DP_N] = beta;
         // The fit clips the force at zero (no-tension dashpot) and uses a
         // plain dashpot: dp_mode 1 (3 keeps the shear part), dp_alpha 0.
         s[slot::DP_MODE] = ((s[slot::DP_MODE] as i64 & 2) | 1) as f64;
@@ -860,5 +866,16 @@ mod tests {
             .is_err());
         // Defaults: α = 1.5.
         assert_eq!(s0[slot::ALPHA], 1.5);
+    }
+
+    #[test]
+    fn restitution_below_the_fit_is_refused() {
+        let m = Hertz;
+        let mut s = vec![0.0; slot::COUNT];
+        m.init(&mut s);
+        let g = EndGeometry { r1: 1.0, r2: 1.0 };
+        let e = m.method(&mut s, 0, &[Some(1e-100)], &g).unwrap_err();
+        assert!(e.contains("Thornton"), "{e}");
+        assert_eq!(s[slot::DP_N], 0.0);
     }
 }

@@ -475,8 +475,14 @@ impl ContactModel for Linear {
                     return Err("deformability needs at least one end with a radius".into());
                 }
                 let kn = a * emod / l;
+                let ks = if kratio == 0.0 { 0.0 } else { kn / kratio };
+                if !(kn.is_finite() && ks.is_finite()) {
+                    return Err(format!(
+                        "deformability emod {emod:e} kratio {kratio:e} gives kn = {kn:e}, ks = {ks:e}, which are not finite"
+                    ));
+                }
                 s[slot::KN] = kn;
-                s[slot::KS] = if kratio == 0.0 { 0.0 } else { kn / kratio };
+                s[slot::KS] = ks;
                 s[slot::EMOD] = emod;
                 s[slot::KRATIO] = kratio;
                 Ok((1 << IDX_KN) | (1 << IDX_KS))
@@ -677,5 +683,18 @@ mod tests {
         // A = 2·1, L = 3: kn = 2e9.
         assert!((s[slot::KN] - 2e9).abs() < 1.0);
         assert!((s[slot::KS] - 1e9).abs() < 1.0);
+    }
+
+    #[test]
+    fn deformability_refuses_non_finite_stiffness() {
+        let m = Linear;
+        let mut s = vec![0.0; slot::COUNT];
+        m.init(&mut s);
+        let g = EndGeometry { r1: 1.0, r2: 1.0 };
+        let e = m
+            .method(&mut s, 0, &[Some(1e300), Some(1e-300)], &g)
+            .unwrap_err();
+        assert!(e.contains("not finite"), "{e}");
+        assert_eq!(s[slot::KS], 0.0);
     }
 }

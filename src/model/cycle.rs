@@ -531,12 +531,18 @@ impl World {
         self.sum_forces();
         self.compute_ratios();
         // Blow-up guard: a non-finite force stops the cycle.
-        for c in &self.contacts.list {
+        for (i, c) in self.contacts.list.iter().enumerate() {
             if !c.force.is_finite() {
+                let m = self.registry.get(c.model as usize).get();
+                // A row made invalid mid-cycle (e.g. a callback installed a
+                // model without properties) says why.
+                if let Err(e) = m.check(self.contacts.row(i)) {
+                    return Err(format!("contact {} ({}): {e}", c.id, m.name()));
+                }
                 return Err(format!(
                     "contact {} ({}) produced a non-finite force; the model is numerically unstable (check the timestep and stiffnesses)",
                     c.id,
-                    self.registry.get(c.model as usize).get().name()
+                    m.name()
                 ));
             }
         }

@@ -42,6 +42,12 @@ pub const MAX_KELVIN: usize = 16;
 /// Largest state dimension of the exact scheme (spring state + Kelvins).
 const MAX_DIM: usize = MAX_KELVIN + 1;
 
+/// Kelvin elements relaxing faster than this (K/C in 1/s) act as their
+/// spring in the exact scheme: no timestep resolves them, and keeping them
+/// would spread the chain's rates beyond what a double-precision
+/// eigen-decomposition can separate from the slow ones.
+pub const FAST_KELVIN_RATE: f64 = 1e15;
+
 /// One direction's parameters, borrowed from a slot row.
 #[derive(Clone, Copy, Debug)]
 pub struct ChainParams<'a> {
@@ -193,6 +199,8 @@ pub fn cd_kelvin(p: &ChainParams, uk: &mut [f64], f_old: f64, f_new: f64, h: f64
 /// shared cache of the exponentials for the last timestep.
 #[derive(Debug)]
 pub struct Spectral {
+    /// Kelvin elements treated as springs ([`FAST_KELVIN_RATE`]).
+    fast: Vec<usize>,
     km: f64,
     cm: f64,
     kk: Vec<f64>,
@@ -224,9 +232,14 @@ pub struct Spectral {
 impl Spectral {
     /// Builds the data of a non-rigid parameter set.
     pub fn new(p: &ChainParams) -> Spectral {
-        let jm = p.spring_compliance();
+        let fast: Vec<usize> = (0..p.kk.len())
+            .filter(|&i| p.is_kelvin(i) && p.kk[i] / p.ck[i] > FAST_KELVIN_RATE)
+            .collect();
+        let jm = p.spring_compliance() + fast.iter().map(|&i| 1.0 / p.kk[i]).sum::<f64>();
         let fm = p.fluidity();
-        let kel: Vec<usize> = (0..p.kk.len()).filter(|&i| p.is_kelvin(i)).collect();
+        let kel: Vec<usize> = (0..p.kk.len())
+            .filter(|&i| p.is_kelvin(i) && !fast.contains(&i))
+            .collect();
         let sqrt_k: Vec<f64> = kel.iter().map(|&i| p.kk[i].sqrt()).collect();
         let spring = jm > 0.0;
         let nk = kel.len();
@@ -278,6 +291,7 @@ impl Spectral {
             cache.push(AtomicU64::new(0));
         }
         Spectral {
+            fast,
             km: p.km,
             cm: p.cm,
             kk: p.kk.to_vec(),
@@ -382,7 +396,12 @@ impl Spectral {
             uk[i] = y[j + off] / self.sqrt_k[j];
         }
         if self.spring {
-            y[0] / self.sqrt_j
+            let f = y[0] / self.sqrt_j;
+            // A fast Kelvin element is at its spring's extension.
+            for &i in &self.fast {
+                uk[i] = f / self.kk[i];
+            }
+            f
         } else {
             let mut s = v;
             for (a, y) in self.a.iter().zip(&y[..m]) {
@@ -622,5 +641,28 @@ mod tests {
         assert_eq!(a, b);
         let q = ChainParams { km: 1.5, ..p };
         assert!(!std::ptr::eq(c.get(&q).unwrap(), a));
+    }
+
+    #[test]
+    fn a_very_fast_kelvin_element_acts_as_its_spring() {
+        // K/C = 1e60 1/s: the chain is a Maxwell element with spring
+        // compliance 1/Km + 1/Kk (Kk negligible here), so a ramp gives the
+        // Maxwell response v·Cm·(1 − e^{−t Km/Cm}).
+        let (km, cm, v, h) = (1e6, 1e4, 0.01, 1e-5);
+        let p = ChainParams {
+            km,
+            cm,
+            kk: &[1e30],
+            ck: &[1e-30],
+        };
+        let sp = Spectral::new(&p);
+        let (mut f, mut uk) = (0.0, [0.0]);
+        for n in 1..=200 {
+            f = sp.step(f, &mut uk, v * h, h);
+            let t = n as f64 * h;
+            let want = v * cm * (1.0 - (-t * km / cm).exp());
+            assert!((f - want).abs() <= 1e-9 * want, "step {n}: {f} vs {want}");
+        }
+        assert!((uk[0] - f / 1e30).abs() <= 1e-40);
     }
 }

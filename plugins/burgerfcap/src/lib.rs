@@ -562,12 +562,12 @@ cap_force, cap_state.";
         let pm = s[bs::PMAX].max(s[bs::PMAX + 1]);
         (pm * dt > 2.0).then(|| {
             let limit = if pm.is_finite() {
-                format!("below 2/p_max = {:.4e}", 2.0 / pm)
+                format!("it stops ringing below 2/p_max = {:.4e}", 2.0 / pm)
             } else {
-                "at any timestep (a chain without a spring)".to_string()
+                "a chain without a spring rings at any timestep".to_string()
             };
             format!(
-                "the Burgers chains (bur_knk {:e} bur_cnk {:e} bur_knm {:e} bur_cnm {:e}; shear bur_ksk {:e} bur_csk {:e} bur_ksm {:e} bur_csm {:e}) have fastest relaxation rate p_max = {pm:.4e} 1/s; at the timestep {dt:e}, p_max*dt/2 > 1, so bur_scheme 0 (PFC central differences) rings and can become unstable; it stops ringing {limit}. Use bur_scheme 1 or a smaller timestep.",
+                "the Burgers chains (bur_knk {:e} bur_cnk {:e} bur_knm {:e} bur_cnm {:e}; shear bur_ksk {:e} bur_csk {:e} bur_ksm {:e} bur_csm {:e}) have fastest relaxation rate p_max = {pm:.4e} 1/s; at the timestep {dt:e}, p_max*dt/2 > 1, so bur_scheme 0 (PFC central differences) rings and can become unstable; {limit}. Use bur_scheme 1 or a smaller timestep.",
                 s[bs::KNK], s[bs::CNK], s[bs::KNM], s[bs::CNM], s[bs::KSK], s[bs::CSK], s[bs::KSM], s[bs::CSM]
             )
         })
