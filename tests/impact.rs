@@ -1153,3 +1153,24 @@ model cycle 3",
     assert_eq!(prop("hz_alpha"), 1.01);
     assert_eq!(prop("dp_nratio"), 0.0);
 }
+
+/// A Poisson's ratio given as a ball property (inherited by `hertz`) that
+/// the model refuses is an error naming it when cycling starts, not a
+/// silently clamped value.
+#[test]
+fn refused_inherited_poisson_ratio_is_reported() {
+    let s = session();
+    run(
+        &s,
+        "model new
+model domain extent -1 1
+contact cmat default model hertz property hz_shear 1e8
+ball create id 1 radius 0.1 position (-0.1,0)
+ball create id 2 radius 0.1 position (0.095,0)
+ball attribute density 1000
+ball property hz_shear 1e8 hz_poiss 2.0",
+    );
+    let e = s.command("model cycle 1").unwrap_err().to_string();
+    assert!(e.contains("hz_poiss") && e.contains("inherited"), "{e}");
+    assert_eq!(s.world().step, 0);
+}

@@ -73,7 +73,8 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                 }
             }
             // Contacts see the new surface values at once (PFC's endPropertyUpdated).
-            w.update_inheritance();
+            // A refused inherited value is reported when cycling starts.
+            let _ = w.update_inheritance();
             Ok(String::new())
         }
         "import" => {

@@ -90,7 +90,8 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                 w.contacts.list[c].inherit = inh;
             }
             if vals.iter().any(|v| v.2 == Some(true)) {
-                w.update_inheritance();
+                // A refused inherited value is reported when cycling starts.
+                let _ = w.update_inheritance();
             }
             Ok(format!("{} contacts changed", sel.len()))
         }

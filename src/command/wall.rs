@@ -42,7 +42,8 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                     w.walls[k].props.insert(n.clone(), *v);
                 }
             }
-            w.update_inheritance();
+            // A refused inherited value is reported when cycling starts.
+            let _ = w.update_inheritance();
             Ok(String::new())
         }
         "delete" => {

@@ -67,6 +67,8 @@ impl World {
                 ));
             }
         }
+        // Inherited values first, so the checks see the rows that will cycle.
+        self.update_inheritance()?;
         for (i, c) in self.contacts.list.iter().enumerate() {
             let m = self.registry.get(c.model as usize).get();
             m.check(self.contacts.row(i))
@@ -89,7 +91,6 @@ impl World {
             m.check(&slot.row)
                 .map_err(|e| format!("{what} (model {}): {e}", m.name()))?;
         }
-        self.update_inheritance();
         if self.needs_search() {
             self.search()?;
         }

@@ -298,11 +298,12 @@ impl World {
         e1: usize,
         e2: usize,
         row: &mut [f64],
-    ) {
+    ) -> Result<(), String> {
         if inherit == 0 {
-            return;
+            return Ok(());
         }
         let m = self.registry.get(model).get();
+        let mut refused = Ok(());
         for (i, p) in m.props().iter().enumerate() {
             let Some(rule) = p.inherit else { continue };
             if i >= 64 || inherit & (1 << i) == 0 {
@@ -315,9 +316,17 @@ impl World {
                 // Through set_prop, so range checks and a plugin's
                 // prop_changed apply; a refused value leaves the row as it was.
                 let v = crate::contact_models::PropValue::Real(inherit_combine(rule, a, b));
-                let _ = m.set_prop(row, i, &v);
+                if let Err(e) = m.set_prop(row, i, &v) {
+                    if refused.is_ok() {
+                        refused = Err(format!(
+                            "the value of {} inherited from the ball/wall properties is refused: {e}",
+                            p.name
+                        ));
+                    }
+                }
             }
         }
+        refused
     }
 
     /// The CMAT slot a new contact receives.
@@ -349,7 +358,7 @@ impl World {
         let n = slot.row.len();
         row.iter_mut().for_each(|v| *v = 0.0);
         row[..n].copy_from_slice(&slot.row);
-        self.inherit_row(slot.model, slot.inherit, kind, e1, e2, row);
+        self.inherit_row(slot.model, slot.inherit, kind, e1, e2, row)?;
         let mut inherit = slot.inherit;
         let geom = self.end_geometry(kind, e1, e2);
         let m = self.registry.get(slot.model).get();
@@ -361,12 +370,15 @@ impl World {
     }
 
     /// Re-runs inheritance on every contact (start of cycling; `ball property`).
-    pub fn update_inheritance(&mut self) {
+    /// Every inheritable value is applied that the models accept; the first
+    /// refusal is returned (cycling then stops and names it).
+    pub fn update_inheritance(&mut self) -> Result<(), String> {
         let stride = self.contacts.stride;
         let mut data = std::mem::take(&mut self.contacts.data);
+        let mut first = Ok(());
         for (i, c) in self.contacts.list.iter().enumerate() {
             if c.inherit != 0 {
-                self.inherit_row(
+                let r = self.inherit_row(
                     c.model as usize,
                     c.inherit,
                     c.kind,
@@ -374,9 +386,17 @@ impl World {
                     c.e2 as usize,
                     &mut data[i * stride..(i + 1) * stride],
                 );
+                if let (Err(e), true) = (r, first.is_ok()) {
+                    first = Err(format!(
+                        "contact {} ({}): {e}",
+                        c.id,
+                        self.registry.get(c.model as usize).get().name()
+                    ));
+                }
             }
         }
         self.contacts.data = data;
+        first
     }
 
     /// Deletes the balls for which `kill[i]` is true, with their contacts.
