@@ -2546,3 +2546,24 @@ model cycle 250",
     assert!(builtin >= 1.0, "the collision should slide");
     assert_eq!(plugin, builtin);
 }
+
+/// The rollback when the failing cycle also ran a spatial search (a fast
+/// ball crosses the Verlet skin every step, so contacts are merged in the
+/// failing cycle): the contacts and rows copied before the merge come back.
+#[test]
+fn rollback_after_a_search_in_the_failing_cycle() {
+    let a = faulty_scene("faulty_error");
+    cmd(&a, "ball attribute velocity (100,0) range id 3");
+    let mut last_good = a.world().clone();
+    let mut failed = false;
+    for _ in 0..100 {
+        if a.command("model cycle 1").is_err() {
+            failed = true;
+            break;
+        }
+        last_good = a.world().clone();
+    }
+    assert!(failed, "the trigger should be reached");
+    assert_same_state(&a.world(), &last_good, "search in the failing cycle");
+    assert_eq!(a.world().state_hash(), last_good.state_hash());
+}

@@ -3,6 +3,13 @@
 //! cycle (issue 5). Only taken when plugin models are in use; the buffers
 //! are reused, so the steady cycle does not allocate.
 //!
+//! Contacts and their rows, the largest part, are not copied up front: a
+//! checkpointed force stage runs the laws on second buffers (each chunk
+//! copied there just before, while it is in cache) and swaps them in only
+//! when every contact succeeded, so a failure leaves the contacts as they
+//! were. A spatial search inside the cycle first copies them all
+//! (`World::checkpoint_rows`).
+//!
 //! A new piece of state that the cycle changes must be added to
 //! [`Checkpoint::save`] and [`Checkpoint::restore`].
 
@@ -19,7 +26,13 @@ type WallState = (Vec2, f64, Option<Vec2>, Vec2, f64, Vec2, f64);
 #[derive(Clone, Debug, Default)]
 pub struct Checkpoint {
     /// Taken for the cycle now running (a stale one is never restored).
-    armed: bool,
+    pub(super) armed: bool,
+    /// The rows before this cycle's search, when a search ran.
+    pub(super) rows: Vec<f64>,
+    pub(super) rows_full: bool,
+    /// The force stage's second row buffer and contact list.
+    pub(super) spare: Vec<f64>,
+    pub(super) spare_list: Vec<super::contact::Contact>,
     n_balls: usize,
     n_vertices: usize,
     pos: Vec<Vec2>,
@@ -82,8 +95,7 @@ impl Checkpoint {
                 wl.rotation,
             ));
         }
-        self.contacts.list.clone_from(&w.contacts.list);
-        self.contacts.data.clone_from(&w.contacts.data);
+        self.rows_full = false;
         self.contacts.stride = w.contacts.stride;
         self.contacts.next_id = w.contacts.next_id;
         self.dt = w.dt;
@@ -148,8 +160,12 @@ impl Checkpoint {
                 wl.rotation,
             ) = *st;
         }
-        w.contacts.list.clone_from(&self.contacts.list);
-        w.contacts.data.clone_from(&self.contacts.data);
+        // Without a search the contacts were never changed (the failed
+        // force stage worked on the spare buffers).
+        if self.rows_full {
+            w.contacts.list.clone_from(&self.contacts.list);
+            w.contacts.data.clone_from(&self.rows);
+        }
         w.contacts.stride = self.contacts.stride;
         w.contacts.next_id = self.contacts.next_id;
         w.dt = self.dt;
@@ -199,6 +215,18 @@ impl World {
         let mut cp = self.checkpoint.take().unwrap_or_default();
         cp.save(self);
         self.checkpoint = Some(cp);
+    }
+
+    /// Before a spatial search changes the contact rows of a checkpointed
+    /// cycle: copy them all.
+    pub fn checkpoint_rows(&mut self) {
+        if let Some(cp) = self.checkpoint.as_mut() {
+            if cp.armed && !cp.rows_full {
+                cp.contacts.list.clone_from(&self.contacts.list);
+                cp.rows.clone_from(&self.contacts.data);
+                cp.rows_full = true;
+            }
+        }
     }
 
     /// Whether the cycle now running has a checkpoint.

@@ -36,7 +36,7 @@ const PAR_THRESHOLD: usize = 4096;
 pub const EVENT_ACTIVATED: u32 = 0x80;
 
 /// Contacts per parallel work item.
-const CHUNK: usize = 512;
+pub const CHUNK: usize = 512;
 
 /// Plugin contacts per batched call.
 const BATCH: usize = 64;
@@ -482,40 +482,92 @@ impl World {
         // Borrow split: contacts are mutated, everything else is read.
         let mut list = std::mem::take(&mut self.contacts.list);
         let mut data = std::mem::take(&mut self.contacts.data);
+        let n = list.len();
+        if data.len() < n * stride {
+            data.resize(n * stride, 0.0);
+        }
+        // A checkpointed cycle runs the laws on a spare row buffer, each
+        // chunk copied there first, and keeps it only if all succeed.
+        let mut cp = self.checkpoint.take();
+        let mut spare = match cp.as_mut() {
+            Some(c) if c.armed => {
+                let mut v = std::mem::take(&mut c.spare);
+                v.resize(data.len(), 0.0);
+                let mut sl = std::mem::take(&mut c.spare_list);
+                if sl.len() != n {
+                    sl.clear();
+                    sl.extend_from_slice(&list);
+                }
+                Some((v, sl))
+            }
+            _ => None,
+        };
         let ctx = ForceCtx {
             w: &*self,
             dt: self.dt,
             can_fail: self.can_fail,
             track: self.energy_on,
         };
-        let n = list.len();
-        if data.len() < n * stride {
-            data.resize(n * stride, 0.0);
-        }
-        // A failure (plugin error) is reported for the lowest contact index,
-        // whatever the thread count.
-        let failed = if n >= PAR_THRESHOLD && rayon::current_num_threads() > 1 {
-            list.par_chunks_mut(CHUNK)
-                .zip(data[..n * stride].par_chunks_mut(CHUNK * stride))
-                .enumerate()
-                .map(|(k, (l, d))| ctx.chunk(k * CHUNK, l, d, stride).err())
-                .reduce(
-                    || None,
-                    |a, b| match (a, b) {
-                        (Some(a), Some(b)) => Some(if a.0 <= b.0 { a } else { b }),
-                        (a, b) => a.or(b),
-                    },
-                )
-        } else {
-            // The same chunks as the parallel path, so plugin batches (and a
-            // failing contact's report) do not depend on the thread count.
-            list.chunks_mut(CHUNK)
-                .zip(data[..n * stride].chunks_mut(CHUNK * stride))
-                .enumerate()
-                .find_map(|(k, (l, d))| ctx.chunk(k * CHUNK, l, d, stride).err())
+        let run = |k: usize, l: &mut [super::contact::Contact], d: &mut [f64]| {
+            ctx.chunk(k * CHUNK, l, d, stride).err()
         };
+        let copy_run = |k: usize,
+                        l: &[super::contact::Contact],
+                        sl: &mut [super::contact::Contact],
+                        d: &[f64],
+                        s: &mut [f64]| {
+            sl.clone_from_slice(l);
+            s.copy_from_slice(d);
+            run(k, sl, s)
+        };
+        // A failure (plugin error) is reported for the lowest contact index,
+        // whatever the thread count: the serial path uses the same chunks.
+        let lowest = |a: Option<(usize, String)>, b: Option<(usize, String)>| match (a, b) {
+            (Some(a), Some(b)) => Some(if a.0 <= b.0 { a } else { b }),
+            (a, b) => a.or(b),
+        };
+        let parallel = n >= PAR_THRESHOLD && rayon::current_num_threads() > 1;
+        let rows = &mut data[..n * stride];
+        let failed = match (parallel, spare.as_mut()) {
+            (true, Some((sp, sl))) => list
+                .par_chunks(CHUNK)
+                .zip(sl.par_chunks_mut(CHUNK))
+                .zip(rows.par_chunks(CHUNK * stride))
+                .zip(sp[..n * stride].par_chunks_mut(CHUNK * stride))
+                .enumerate()
+                .map(|(k, (((l, sl), d), s))| copy_run(k, l, sl, d, s))
+                .reduce(|| None, lowest),
+            (true, None) => list
+                .par_chunks_mut(CHUNK)
+                .zip(rows.par_chunks_mut(CHUNK * stride))
+                .enumerate()
+                .map(|(k, (l, d))| run(k, l, d))
+                .reduce(|| None, lowest),
+            (false, Some((sp, sl))) => list
+                .chunks(CHUNK)
+                .zip(sl.chunks_mut(CHUNK))
+                .zip(rows.chunks(CHUNK * stride))
+                .zip(sp[..n * stride].chunks_mut(CHUNK * stride))
+                .enumerate()
+                .find_map(|(k, (((l, sl), d), s))| copy_run(k, l, sl, d, s)),
+            (false, None) => list
+                .chunks_mut(CHUNK)
+                .zip(rows.chunks_mut(CHUNK * stride))
+                .enumerate()
+                .find_map(|(k, (l, d))| run(k, l, d)),
+        };
+        if let (Some((mut sp, mut sl)), Some(c)) = (spare, cp.as_mut()) {
+            if failed.is_none() {
+                // The new contacts become current; the old ones the spares.
+                std::mem::swap(&mut data, &mut sp);
+                std::mem::swap(&mut list, &mut sl);
+            }
+            c.spare = sp;
+            c.spare_list = sl;
+        }
         self.contacts.list = list;
         self.contacts.data = data;
+        self.checkpoint = cp;
         if let Some((i, msg)) = failed {
             let c = &self.contacts.list[i];
             let who = match self.registry.get(c.model as usize) {
