@@ -63,10 +63,6 @@ pub trait Host {
     fn warn(&mut self, msg: &str) {
         eprintln!("warning: {msg}");
     }
-    /// Names of loaded plugins (for `program list plugins`).
-    fn plugins(&self) -> Vec<String> {
-        Vec::new()
-    }
     /// Calls a function with a ball handle and returns a number (`plot ... color @f`).
     fn fish_ball_number(&mut self, func: &str, _ball_id: u64) -> Result<f64, String> {
         Err(format!(

@@ -144,16 +144,12 @@ const fn p(
     help: &'static str,
 ) -> PropDef {
     PropDef {
-        name,
-        alias: "",
-        kind,
         default,
         read_only,
         inherit,
-        offset,
         min,
         max,
-        help,
+        ..PropDef::new(name, kind, offset, help)
     }
 }
 

@@ -80,16 +80,11 @@ const fn p(
     help: &'static str,
 ) -> PropDef {
     PropDef {
-        name,
-        alias: "",
-        kind,
-        default: 0.0,
         read_only,
         inherit,
-        offset,
         min,
         max,
-        help,
+        ..PropDef::new(name, kind, offset, help)
     }
 }
 

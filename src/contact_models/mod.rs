@@ -83,6 +83,27 @@ pub struct PropDef {
 }
 
 impl PropDef {
+    /// A settable, non-inheritable property with default 0 and no range;
+    /// the model tables adjust the rest with struct update syntax.
+    pub const fn new(
+        name: &'static str,
+        kind: PropKind,
+        offset: usize,
+        help: &'static str,
+    ) -> PropDef {
+        PropDef {
+            name,
+            alias: "",
+            kind,
+            default: 0.0,
+            read_only: false,
+            inherit: None,
+            offset,
+            min: None,
+            max: None,
+            help,
+        }
+    }
     /// Number of slots the value occupies.
     pub fn width(&self) -> usize {
         match self.kind {
@@ -625,14 +646,6 @@ impl Registry {
     /// True when no model is registered (never, in practice).
     pub fn is_empty(&self) -> bool {
         self.models.is_empty()
-    }
-    /// Largest slot row among all models.
-    pub fn max_slots(&self) -> usize {
-        self.models
-            .iter()
-            .map(|m| m.get().slots())
-            .max()
-            .unwrap_or(0)
     }
     /// The id of the `null` model.
     pub const NULL: usize = 0;

@@ -60,16 +60,10 @@ const fn p(
     help: &'static str,
 ) -> PropDef {
     PropDef {
-        name,
-        alias: "",
-        kind,
-        default: 0.0,
         read_only,
         inherit,
-        offset,
         min,
-        max: None,
-        help,
+        ..PropDef::new(name, kind, offset, help)
     }
 }
 
