@@ -1144,18 +1144,23 @@ fn load_refusals_name_the_file_and_leave_the_registry_alone() {
 /// flies free elsewhere under gravity. Model `model` of the faulty plugin,
 /// kn 1e6, trigger 5e-5: the overlap passes the trigger after ~13 cycles.
 fn faulty_scene(model: &str) -> Session {
+    faulty_scene_at(model, "model domain extent -1 1", 0.20001)
+}
+
+/// [`faulty_scene`] with another domain command and ball 2 at `x2`.
+fn faulty_scene_at(model: &str, domain: &str, x2: f64) -> Session {
     let s = session();
     run(
         &s,
         &format!(
             "{}
 model new
-model domain extent -1 1
+{domain}
 model gravity 0 -9.81
 model mechanical timestep fix 1e-4
 contact cmat default model {model} property kn 1e6 trigger 5e-5
 ball create id 1 radius 0.1 position (0,0)
-ball create id 2 radius 0.1 position (0.20001,0)
+ball create id 2 radius 0.1 position ({x2},0)
 ball create id 3 radius 0.05 position (-0.5,0.5)
 ball attribute density 1000
 ball fix velocity spin range id 2
@@ -2435,8 +2440,8 @@ fn a_stale_checkpoint_is_never_restored() {
     // Whatever fails next, the old checkpoint is not the current cycle's:
     // it must not be restored.
     let mut w = s.world();
-    assert!(!w.cycle_checkpointed());
-    assert!(!w.abort_cycle());
+    assert!(!w.has_checkpoint());
+    assert!(!w.restore_checkpoint());
     assert_eq!(w.step, step);
 }
 
@@ -2566,4 +2571,173 @@ fn rollback_after_a_search_in_the_failing_cycle() {
     assert!(failed, "the trigger should be reached");
     assert_same_state(&a.world(), &last_good, "search in the failing cycle");
     assert_eq!(a.world().state_hash(), last_good.state_hash());
+}
+
+/// A history's name, steps, and times and values as bits.
+type HistoryBits = (String, Vec<u64>, Vec<u64>, Vec<u64>);
+
+/// Histories as bits, for exact comparisons.
+fn history_bits(w: &World) -> Vec<HistoryBits> {
+    w.histories
+        .list
+        .iter()
+        .map(|h| {
+            (
+                h.name.clone(),
+                h.steps.clone(),
+                h.times.iter().map(|t| t.to_bits()).collect(),
+                h.values.iter().map(|v| v.to_bits()).collect(),
+            )
+        })
+        .collect()
+}
+
+/// Runs `model cycle 1` (with `calm 1` every `calm`-th time, as `model
+/// cycle N calm C` calms) until it fails: the error, the cycle that failed
+/// and a copy of the world before it.
+fn cycle_by_cycle(s: &Session, calm: u64) -> (String, u64, World) {
+    let mut last_good = s.world().clone();
+    for k in 1..=5000u64 {
+        let line = if k % calm == 0 {
+            "model cycle 1 calm 1"
+        } else {
+            "model cycle 1"
+        };
+        match s.command(line) {
+            Err(e) => return (e.to_string(), k, last_good),
+            Ok(_) => last_good = s.world().clone(),
+        }
+    }
+    panic!("the scene never failed");
+}
+
+/// A failure long after the run's first checkpoint (issue 5, item 2).
+/// Without callbacks `model cycle` takes a checkpoint every
+/// `REPLAY_WINDOW` cycles and, after a failure, restores it and replays the
+/// cycles since: ball 2 starts 1.5 mm away, so the faulty contact fails
+/// after several windows, with a replay of more than one cycle, calming
+/// every 7 cycles and three histories sampled every 3 steps. The model,
+/// the histories and the report equal those of a run cycle by cycle, and
+/// the run goes on bit-identically afterwards.
+#[test]
+fn a_late_failure_is_replayed_to_the_last_completed_cycle() {
+    let window = rpfc::model::checkpoint::REPLAY_WINDOW;
+    let scene = || {
+        let s = faulty_scene_at("faulty_error", "model domain extent -1 1", 0.20151);
+        run(
+            &s,
+            "history interval 3
+ball history position-x id 1
+ball history velocity-y id 3
+model history mechanical time-total",
+        );
+        s
+    };
+    let a = scene();
+    let (e1, k, last_good) = cycle_by_cycle(&a, 7);
+    assert!(
+        k > 3 * window && (k - 1) % window > 1,
+        "failed at cycle {k}: the test needs a failure after several windows, replaying more than one cycle"
+    );
+    let b = scene();
+    let e = cmd_err(&b, "model cycle 5000 calm 7");
+    assert_eq!(e, e1);
+    assert_has(
+        &e,
+        &[&format!(
+            "the model is at the end of the last completed cycle (step {})",
+            k - 1
+        )],
+    );
+    assert_same_state(&b.world(), &last_good, "replayed");
+    assert_eq!(history_bits(&b.world()), history_bits(&last_good));
+    assert!(
+        last_good.histories.list[0].steps.len() as u64 >= (k - 1) / 3,
+        "histories were sampled"
+    );
+    for s in [&a, &b] {
+        cmd(s, "contact property trigger 1");
+        cmd(s, "model cycle 30");
+    }
+    assert_same_state(&b.world(), &a.world(), "after the failure");
+    assert_eq!(history_bits(&b.world()), history_bits(&a.world()));
+}
+
+/// A plugin that fails again while the cycles are being replayed
+/// (`faulty_sticky` fails at every call after its first error): the report
+/// says so and the model is at the checkpoint, the last multiple of
+/// `REPLAY_WINDOW` cycles, equal to a run of that many cycles.
+#[test]
+fn a_plugin_failing_again_during_the_replay_is_reported() {
+    let window = rpfc::model::checkpoint::REPLAY_WINDOW;
+    let scene = || faulty_scene_at("faulty_sticky", "model domain extent -1 1", 0.20151);
+    let a = scene();
+    let e = cmd_err(&a, "model cycle 5000");
+    let at = a.world().step;
+    assert!(at > 0 && at % window == 0, "left at step {at}");
+    assert_has(
+        &e,
+        &[
+            "deliberate error at contact",
+            &format!("(by replaying the cycles since step {at}), a cycle failed again"),
+            "sticky error at contact",
+            &format!("not reproducible, and the model is at step {at}"),
+        ],
+    );
+    let b = scene();
+    cmd(&b, &format!("model cycle {at}"));
+    assert_same_state(&a.world(), &b.world(), "at the checkpoint");
+}
+
+/// With a `destroy` domain condition a cycle may delete balls, so each
+/// cycle takes its own checkpoint: ball 3 leaves the domain (and is
+/// deleted) a few cycles before the faulty contact fails, within the same
+/// `REPLAY_WINDOW`, and the rollback is still exact.
+#[test]
+fn rollback_with_a_destroy_condition_is_exact() {
+    let window = rpfc::model::checkpoint::REPLAY_WINDOW;
+    let scene = || {
+        let s = faulty_scene_at(
+            "faulty_error",
+            "model domain extent -1 1 condition destroy",
+            0.20151,
+        );
+        cmd(
+            &s,
+            "ball attribute position (0.9,0.5) velocity (1.55,0) range id 3",
+        );
+        s
+    };
+    let a = scene();
+    let mut deleted_at = None;
+    let mut on = |w: &World, k: u64| {
+        if w.balls.len() == 2 && deleted_at.is_none() {
+            deleted_at = Some(k);
+        }
+    };
+    let mut last_good = a.world().clone();
+    let mut failed = None;
+    for k in 1..=5000u64 {
+        match a.command("model cycle 1") {
+            Err(e) => {
+                failed = Some((e.to_string(), k));
+                break;
+            }
+            Ok(_) => {
+                last_good = a.world().clone();
+                on(&last_good, k);
+            }
+        }
+    }
+    let (e1, k) = failed.expect("the scene fails");
+    let d = deleted_at.expect("ball 3 is deleted");
+    assert!(
+        d < k && d / window == (k - 1) / window,
+        "deleted at cycle {d}, failed at {k}: the test needs both in one window"
+    );
+    let b = scene();
+    let e = cmd_err(&b, "model cycle 5000");
+    assert_eq!(e, e1);
+    assert_has(&e, &[&format!("(step {})", k - 1)]);
+    assert_same_state(&b.world(), &last_good, "destroy");
 }

@@ -550,6 +550,49 @@ fn run_bucket(
     Ok(())
 }
 
+/// After a failed force stage: restore the run's checkpoint, taken when
+/// `cp_done` cycles of the run were complete, and replay the cycles up to
+/// `done` (the ones completed before the failing cycle). Returns the
+/// failure `e` with where the model was left.
+fn roll_back(
+    w: &mut World,
+    e: String,
+    done: u64,
+    cp_done: Option<u64>,
+    calm: Option<u64>,
+) -> String {
+    let Some(first) = cp_done else { return e };
+    if !w.restore_checkpoint() {
+        return format!("{e}; the model is at the stage where the cycle stopped (bodies or histories were created or deleted since its checkpoint, by a callback or a domain condition, so it could not be undone)");
+    }
+    let at = w.step;
+    match replay(w, first, done - first, calm) {
+        Ok(()) => format!("{e}; the cycle was stopped and the model is at the end of the last completed cycle (step {})", w.step),
+        Err(again) => {
+            // A plugin that fails differently the second time is not
+            // deterministic: go back to the checkpoint itself.
+            w.restore_checkpoint();
+            format!("{e}; while the model was being returned to the end of the last completed cycle (by replaying the cycles since step {at}), a cycle failed again: {again}; the plugin's results are not reproducible, and the model is at step {at}")
+        }
+    }
+}
+
+/// Runs `cycles` cycles again after a restore, as `run_cycles` ran them
+/// (a run without rhai callbacks): the stages, calming and history
+/// samples. `first` is the run's cycle count at the restored checkpoint.
+fn replay(w: &mut World, first: u64, cycles: u64, calm: Option<u64>) -> Result<(), String> {
+    for k in 1..=cycles {
+        w.cycle_once()?;
+        if calm.is_some_and(|c| (first + k).is_multiple_of(c)) {
+            w.calm();
+        }
+        if !w.histories.list.is_empty() && w.step.is_multiple_of(w.histories.interval.max(1)) {
+            w.sample_histories(&mut |f| Err(format!("no value for @{f}")))?;
+        }
+    }
+    Ok(())
+}
+
 /// Runs `n` cycles (or until `limits` are met) with callbacks, events,
 /// histories, calming, progress and Ctrl-C. Returns the cycles taken.
 pub fn run_cycles(
@@ -582,195 +625,217 @@ pub fn run_cycles(
     let mut last_report = std::time::Instant::now();
     host.interrupted(true);
     let mut evs: Vec<(u64, u32, u16)> = Vec::new();
-    // With plugin models a checkpoint per cycle lets a failing plugin call
-    // leave the model at the end of the last completed cycle (decided per
-    // cycle: a callback may install a plugin model).
-    let forces = |host: &mut dyn Host| -> Result<(), CmdError> {
-        let mut w = host.world();
-        w.stage_forces().map_err(|e| {
-            let had = w.cycle_checkpointed();
-            let rolled = w.abort_cycle();
-            CmdError::new(
-                cmd,
-                "",
-                if rolled {
-                    format!("{e}; the cycle was stopped and the model is at the end of the last completed cycle (step {})", w.step)
-                } else if had {
-                    format!("{e}; the model is at the stage where the cycle stopped (a callback created or deleted bodies during the cycle, so it could not be undone)")
-                } else {
-                    e
-                },
-            )
-        })
+    // With plugin models a checkpoint lets a failing plugin call leave the
+    // model at the end of the last completed cycle. Cycles are
+    // deterministic, so one is taken every REPLAY_WINDOW cycles and the
+    // cycles completed since are run again after restoring it; a run whose
+    // cycles act outside the model (rhai) or delete bodies takes one before
+    // every cycle (and decides per cycle whether plugins are in use: a
+    // callback may install a plugin model).
+    let replayable = !any_cb
+        && events.is_empty()
+        && !fish_hist
+        && limits.is_none_or(|l| l.fish_halt.is_none())
+        && host
+            .world()
+            .domain
+            .is_none_or(|d| !d.cond.contains(&crate::model::domain::Condition::Destroy));
+    let window = if replayable {
+        crate::model::checkpoint::REPLAY_WINDOW
+    } else {
+        1
     };
-    loop {
-        if let Some(n) = n {
-            if done >= n {
-                break;
+    // `done` when plugin use was last decided, and at the checkpoint.
+    let mut decided: Option<u64> = None;
+    let mut cp_done: Option<u64> = None;
+    host.world().drop_checkpoint();
+    let forces = |host: &mut dyn Host, done: u64, cp_done: Option<u64>| -> Result<(), CmdError> {
+        let mut w = host.world();
+        w.stage_forces()
+            .map_err(|e| CmdError::new(cmd, "", roll_back(&mut w, e, done, cp_done, calm)))
+    };
+    let result = (|| -> Result<(), CmdError> {
+        loop {
+            if let Some(n) = n {
+                if done >= n {
+                    break;
+                }
             }
-        }
-        if host.interrupted(true) {
-            host.progress(done, n, 0.0, true);
-            return Err(CmdError::new(cmd, "", format!("interrupted (Ctrl-C) after {done} cycles; the model is at the end of the last completed cycle")));
-        }
-        let step = host.world().step + 1;
-        {
-            let mut w = host.world();
-            if w.registry.has_plugins() && w.plugins_in_use() {
-                w.begin_cycle();
-            } else {
-                w.end_cycle();
+            if host.interrupted(true) {
+                host.progress(done, n, 0.0, true);
+                return Err(CmdError::new(cmd, "", format!("interrupted (Ctrl-C) after {done} cycles; the model is at the end of the last completed cycle")));
             }
-        }
-        if any_cb {
-            run_bucket(host, cmd, &cbs[0], step)?;
-            host.world().stage_timestep().map_err(err)?;
-            run_bucket(host, cmd, &cbs[1], step)?;
-            host.world().stage_motion();
-            run_bucket(host, cmd, &cbs[2], step)?;
-            host.world().stage_search().map_err(err)?;
-            run_bucket(host, cmd, &cbs[3], step)?;
-            forces(host)?;
-            // Events are taken before later callbacks can change the contacts.
-            if !events.is_empty() {
-                evs.clear();
-                evs.extend_from_slice(&host.world().scratch.events);
-            }
-            run_bucket(host, cmd, &cbs[4], step)?;
-        } else {
-            let mut w = host.world();
-            w.stage_timestep().map_err(err)?;
-            w.stage_motion();
-            w.stage_search().map_err(err)?;
-            drop(w);
-            forces(host)?;
-            if !events.is_empty() {
-                evs.clear();
-                evs.extend_from_slice(&host.world().scratch.events);
-            }
-        }
-        done += 1;
-        host.world().end_cycle();
-        let new_warnings: Vec<String> = {
-            let mut w = host.world();
-            if w.warnings.len() > w.warnings_shown {
-                let v = w.warnings[w.warnings_shown..].to_vec();
-                w.warnings_shown = w.warnings.len();
-                v
-            } else {
-                Vec::new()
-            }
-        };
-        for m in &new_warnings {
-            host.warn(m);
-        }
-        // Events (contact_activated, slip_change, a plugin's own) to rhai callbacks.
-        if !events.is_empty() {
-            for &(cid, bits, model) in &evs {
-                let custom: &[&str] = if bits >> 8 != 0 {
-                    match host.world().registry.get(model as usize) {
-                        crate::contact_models::Model::Plugin(p) => p.custom_events(),
-                        _ => &[],
-                    }
+            let step = host.world().step + 1;
+            if decided.is_none_or(|d| done - d >= window) {
+                let mut w = host.world();
+                decided = Some(done);
+                if w.registry.has_plugins() && w.plugins_in_use() {
+                    w.take_checkpoint(window);
+                    cp_done = Some(done);
                 } else {
-                    &[]
-                };
-                for (f, ev) in &events {
-                    let fire: Vec<Option<f64>> = match ev.as_str() {
-                        "contact_activated" if bits & crate::model::cycle::EVENT_ACTIVATED != 0 => {
-                            vec![None]
+                    w.drop_checkpoint();
+                    cp_done = None;
+                }
+            }
+            if any_cb {
+                run_bucket(host, cmd, &cbs[0], step)?;
+                host.world().stage_timestep().map_err(err)?;
+                run_bucket(host, cmd, &cbs[1], step)?;
+                host.world().stage_motion();
+                run_bucket(host, cmd, &cbs[2], step)?;
+                host.world().stage_search().map_err(err)?;
+                run_bucket(host, cmd, &cbs[3], step)?;
+                forces(host, done, cp_done)?;
+                // Events are taken before later callbacks can change the contacts.
+                if !events.is_empty() {
+                    evs.clear();
+                    evs.extend_from_slice(&host.world().scratch.events);
+                }
+                run_bucket(host, cmd, &cbs[4], step)?;
+            } else {
+                let mut w = host.world();
+                w.stage_timestep().map_err(err)?;
+                w.stage_motion();
+                w.stage_search().map_err(err)?;
+                drop(w);
+                forces(host, done, cp_done)?;
+                if !events.is_empty() {
+                    evs.clear();
+                    evs.extend_from_slice(&host.world().scratch.events);
+                }
+            }
+            done += 1;
+            let new_warnings: Vec<String> = {
+                let mut w = host.world();
+                if w.warnings.len() > w.warnings_shown {
+                    let v = w.warnings[w.warnings_shown..].to_vec();
+                    w.warnings_shown = w.warnings.len();
+                    v
+                } else {
+                    Vec::new()
+                }
+            };
+            for m in &new_warnings {
+                host.warn(m);
+            }
+            // Events (contact_activated, slip_change, a plugin's own) to rhai callbacks.
+            if !events.is_empty() {
+                for &(cid, bits, model) in &evs {
+                    let custom: &[&str] = if bits >> 8 != 0 {
+                        match host.world().registry.get(model as usize) {
+                            crate::contact_models::Model::Plugin(p) => p.custom_events(),
+                            _ => &[],
                         }
-                        "slip_change" => {
-                            let mut v = Vec::new();
-                            if bits & crate::contact_models::event::SLIP_START as u32 != 0 {
-                                v.push(Some(0.0));
-                            }
-                            if bits & crate::contact_models::event::SLIP_END as u32 != 0 {
-                                v.push(Some(1.0));
-                            }
-                            v
-                        }
-                        name => match custom.iter().position(|c| c.eq_ignore_ascii_case(name)) {
-                            Some(k) if bits & (rpfc_plugin::event::CUSTOM0 << k) != 0 => vec![None],
-                            _ => vec![],
-                        },
+                    } else {
+                        &[]
                     };
-                    for val in fire {
-                        host.call_event(f, cid, val).map_err(|e| {
-                            CmdError::new(
-                                cmd,
-                                format!("@{f}"),
-                                format!("event callback failed: {e}"),
-                            )
-                        })?;
+                    for (f, ev) in &events {
+                        let fire: Vec<Option<f64>> = match ev.as_str() {
+                            "contact_activated"
+                                if bits & crate::model::cycle::EVENT_ACTIVATED != 0 =>
+                            {
+                                vec![None]
+                            }
+                            "slip_change" => {
+                                let mut v = Vec::new();
+                                if bits & crate::contact_models::event::SLIP_START as u32 != 0 {
+                                    v.push(Some(0.0));
+                                }
+                                if bits & crate::contact_models::event::SLIP_END as u32 != 0 {
+                                    v.push(Some(1.0));
+                                }
+                                v
+                            }
+                            name => {
+                                match custom.iter().position(|c| c.eq_ignore_ascii_case(name)) {
+                                    Some(k) if bits & (rpfc_plugin::event::CUSTOM0 << k) != 0 => {
+                                        vec![None]
+                                    }
+                                    _ => vec![],
+                                }
+                            }
+                        };
+                        for val in fire {
+                            host.call_event(f, cid, val).map_err(|e| {
+                                CmdError::new(
+                                    cmd,
+                                    format!("@{f}"),
+                                    format!("event callback failed: {e}"),
+                                )
+                            })?;
+                        }
                     }
                 }
             }
-        }
-        if let Some(c) = calm {
-            if done.is_multiple_of(c) {
-                host.world().calm();
-            }
-        }
-        let (interval, step_now, has_hist) = {
-            let w = host.world();
-            (
-                w.histories.interval.max(1),
-                w.step,
-                !w.histories.list.is_empty(),
-            )
-        };
-        if has_hist && step_now % interval == 0 {
-            let mut fish_vals: Vec<(String, f64)> = Vec::new();
-            if fish_hist {
-                let names: Vec<String> = host
-                    .world()
-                    .histories
-                    .list
-                    .iter()
-                    .filter_map(|h| match &h.source {
-                        HistSource::Fish(f) => Some(f.clone()),
-                        _ => None,
-                    })
-                    .collect();
-                for f in names {
-                    let v = host.fish_number(&f).map_err(|e| {
-                        CmdError::new(cmd, format!("@{f}"), format!("fish history failed: {e}"))
-                    })?;
-                    fish_vals.push((f, v));
+            if let Some(c) = calm {
+                if done.is_multiple_of(c) {
+                    host.world().calm();
                 }
             }
-            let mut w = host.world();
-            w.sample_histories(&mut |f| {
-                fish_vals
-                    .iter()
-                    .find(|(n, _)| n == f)
-                    .map(|(_, v)| *v)
-                    .ok_or_else(|| format!("no value for @{f}"))
-            })
-            .map_err(err)?;
-        }
-        if let Some(l) = limits {
-            let halt = match &l.fish_halt {
-                Some(f) => Some(host.fish_truthy(f).map_err(|e| {
-                    CmdError::new(cmd, format!("@{f}"), format!("fish-halt failed: {e}"))
-                })?),
-                None => None,
-            };
-            let met = {
+            let (interval, step_now, has_hist) = {
                 let w = host.world();
-                l.met(&w, start_time, done, started, halt)
+                (
+                    w.histories.interval.max(1),
+                    w.step,
+                    !w.histories.list.is_empty(),
+                )
             };
-            if met {
-                break;
+            if has_hist && step_now % interval == 0 {
+                let mut fish_vals: Vec<(String, f64)> = Vec::new();
+                if fish_hist {
+                    let names: Vec<String> = host
+                        .world()
+                        .histories
+                        .list
+                        .iter()
+                        .filter_map(|h| match &h.source {
+                            HistSource::Fish(f) => Some(f.clone()),
+                            _ => None,
+                        })
+                        .collect();
+                    for f in names {
+                        let v = host.fish_number(&f).map_err(|e| {
+                            CmdError::new(cmd, format!("@{f}"), format!("fish history failed: {e}"))
+                        })?;
+                        fish_vals.push((f, v));
+                    }
+                }
+                let mut w = host.world();
+                w.sample_histories(&mut |f| {
+                    fish_vals
+                        .iter()
+                        .find(|(n, _)| n == f)
+                        .map(|(_, v)| *v)
+                        .ok_or_else(|| format!("no value for @{f}"))
+                })
+                .map_err(err)?;
+            }
+            if let Some(l) = limits {
+                let halt = match &l.fish_halt {
+                    Some(f) => Some(host.fish_truthy(f).map_err(|e| {
+                        CmdError::new(cmd, format!("@{f}"), format!("fish-halt failed: {e}"))
+                    })?),
+                    None => None,
+                };
+                let met = {
+                    let w = host.world();
+                    l.met(&w, start_time, done, started, halt)
+                };
+                if met {
+                    break;
+                }
+            }
+            if last_report.elapsed().as_millis() >= 200 {
+                last_report = std::time::Instant::now();
+                let r = host.world().ratios.average;
+                host.progress(done, n, r, false);
             }
         }
-        if last_report.elapsed().as_millis() >= 200 {
-            last_report = std::time::Instant::now();
-            let r = host.world().ratios.average;
-            host.progress(done, n, r, false);
-        }
-    }
+        Ok(())
+    })();
+    // A checkpoint belongs to this run: never restored by a later one.
+    host.world().drop_checkpoint();
+    result?;
     let r = host.world().ratios.average;
     host.progress(done, n, r, true);
     Ok(done)

@@ -1,14 +1,14 @@
-//! Cycle checkpoints: what a cycle changes, copied before the cycle so a
-//! failing plugin call can leave the model at the end of the last completed
-//! cycle (issue 5). Only taken when plugin models are in use; the buffers
-//! are reused, so the steady cycle does not allocate.
+//! Checkpoints: what cycling changes, copied so that a failing plugin call
+//! can leave the model at the end of the last completed cycle (issue 5).
+//! Only taken while plugin models are in use; the buffers are reused, so
+//! the steady cycle does not allocate.
 //!
-//! Contacts and their rows, the largest part, are not copied up front: a
-//! checkpointed force stage runs the laws on second buffers (each chunk
-//! copied there just before, while it is in cache) and swaps them in only
-//! when every contact succeeded, so a failure leaves the contacts as they
-//! were. A spatial search inside the cycle first copies them all
-//! (`World::checkpoint_rows`).
+//! A checkpoint need not be taken before every cycle. Cycling is
+//! deterministic, so `model cycle` (`command::model::run_cycles`) takes one
+//! every [`REPLAY_WINDOW`] cycles and, when a cycle fails, restores it and
+//! runs the completed cycles after it again. Runs whose cycles have effects
+//! outside the model (rhai callbacks, fish histories, fish-halt) or delete
+//! bodies (a `destroy` domain condition) take one before every cycle.
 //!
 //! A new piece of state that the cycle changes must be added to
 //! [`Checkpoint::save`] and [`Checkpoint::restore`].
@@ -18,6 +18,11 @@ use super::contact::Contacts;
 use super::{Energies, Ratios, World};
 use crate::math::Vec2;
 
+/// Cycles between checkpoints when failed cycles can be replayed: the cost
+/// of a checkpoint is spread over this many cycles, and a failure replays
+/// at most this many less one.
+pub const REPLAY_WINDOW: u64 = 64;
+
 /// What a cycle changes in a wall: velocity, spin, rotation centre,
 /// force, moment, displacement, rotation.
 type WallState = (Vec2, f64, Option<Vec2>, Vec2, f64, Vec2, f64);
@@ -25,14 +30,13 @@ type WallState = (Vec2, f64, Option<Vec2>, Vec2, f64, Vec2, f64);
 /// The cycle-mutable state of a [`World`].
 #[derive(Clone, Debug, Default)]
 pub struct Checkpoint {
-    /// Taken for the cycle now running (a stale one is never restored).
-    pub(super) armed: bool,
-    /// The rows before this cycle's search, when a search ran.
-    pub(super) rows: Vec<f64>,
-    pub(super) rows_full: bool,
-    /// The force stage's second row buffer and contact list.
-    pub(super) spare: Vec<f64>,
-    pub(super) spare_list: Vec<super::contact::Contact>,
+    /// Taken in the `model cycle` now running (a stale one is never restored).
+    armed: bool,
+    /// Cycles the checkpoint is kept for (1: taken before every cycle).
+    pub(super) window: u64,
+    /// A ball deletion in a checkpoint kept over several cycles: it can no
+    /// longer be restored exactly.
+    pub(super) broken: bool,
     n_balls: usize,
     n_vertices: usize,
     pos: Vec<Vec2>,
@@ -50,6 +54,8 @@ pub struct Checkpoint {
     wall_vertices: Vec<Vec2>,
     wall_state: Vec<WallState>,
     contacts: Contacts,
+    /// Lengths of each history's steps, times and values.
+    histories: Vec<(usize, usize, usize)>,
     dt: f64,
     time: f64,
     step: u64,
@@ -65,8 +71,8 @@ pub struct Checkpoint {
 }
 
 impl Checkpoint {
-    /// Copies the cycle-mutable state of `w`.
-    pub fn save(&mut self, w: &World) {
+    /// Copies the cycle-mutable state of `w`, to be kept for `window` cycles.
+    pub fn save(&mut self, w: &World, window: u64) {
         let b = &w.balls;
         self.n_balls = b.len();
         self.pos.clone_from(&b.pos);
@@ -81,6 +87,8 @@ impl Checkpoint {
         self.force_unbal.clone_from(&b.force_unbal);
         self.full_balls = None;
         self.armed = true;
+        self.broken = false;
+        self.window = window.max(1);
         self.wall_vertices.clear();
         self.wall_state.clear();
         for wl in &w.walls {
@@ -95,7 +103,8 @@ impl Checkpoint {
                 wl.rotation,
             ));
         }
-        self.rows_full = false;
+        self.contacts.list.clone_from(&w.contacts.list);
+        self.contacts.data.clone_from(&w.contacts.data);
         self.contacts.stride = w.contacts.stride;
         self.contacts.next_id = w.contacts.next_id;
         self.dt = w.dt;
@@ -111,23 +120,32 @@ impl Checkpoint {
         self.k_rot.clone_from(&w.scratch.k_rot);
         self.f_abs.clone_from(&w.scratch.f_abs);
         self.n_vertices = self.wall_vertices.len();
+        self.histories.clear();
+        self.histories.extend(
+            w.histories
+                .list
+                .iter()
+                .map(|h| (h.steps.len(), h.times.len(), h.values.len())),
+        );
     }
 
     /// Puts the saved state back into `w`; false (and `w` untouched) when
-    /// there is no checkpoint of this cycle or the cycle changed the set of
-    /// bodies in a way it cannot undo (a callback created or deleted balls
-    /// or walls).
+    /// there is no checkpoint of this run or the cycles since changed the
+    /// set of bodies in a way it cannot undo (a callback created or deleted
+    /// balls, walls or histories). The checkpoint stays: it can be restored
+    /// again.
     pub fn restore(&mut self, w: &mut World) -> bool {
         let nb = self.full_balls.as_ref().map_or(w.balls.len(), |b| b.len());
         let nv: usize = w.walls.iter().map(|wl| wl.vertices.len()).sum();
         if !self.armed
+            || self.broken
             || nb != self.n_balls
             || w.walls.len() != self.wall_state.len()
             || nv != self.n_vertices
+            || w.histories.list.len() != self.histories.len()
         {
             return false;
         }
-        self.armed = false;
         if let Some(full) = self.full_balls.take() {
             w.balls = full;
             w.balls.rebuild_index();
@@ -160,12 +178,8 @@ impl Checkpoint {
                 wl.rotation,
             ) = *st;
         }
-        // Without a search the contacts were never changed (the failed
-        // force stage worked on the spare buffers).
-        if self.rows_full {
-            w.contacts.list.clone_from(&self.contacts.list);
-            w.contacts.data.clone_from(&self.rows);
-        }
+        w.contacts.list.clone_from(&self.contacts.list);
+        w.contacts.data.clone_from(&self.contacts.data);
         w.contacts.stride = self.contacts.stride;
         w.contacts.next_id = self.contacts.next_id;
         w.dt = self.dt;
@@ -180,6 +194,11 @@ impl Checkpoint {
         w.scratch.k_tran.clone_from(&self.k_tran);
         w.scratch.k_rot.clone_from(&self.k_rot);
         w.scratch.f_abs.clone_from(&self.f_abs);
+        for (h, &(s, t, v)) in w.histories.list.iter_mut().zip(&self.histories) {
+            h.steps.truncate(s);
+            h.times.truncate(t);
+            h.values.truncate(v);
+        }
         true
     }
 }
@@ -210,40 +229,30 @@ impl World {
                 .any(|s| is_plugin(s.model))
     }
 
-    /// Takes the checkpoint of the cycle about to start.
-    pub fn begin_cycle(&mut self) {
+    /// Takes a checkpoint before the next cycle, kept for `window` cycles.
+    pub fn take_checkpoint(&mut self, window: u64) {
         let mut cp = self.checkpoint.take().unwrap_or_default();
-        cp.save(self);
+        cp.save(self, window);
         self.checkpoint = Some(cp);
     }
 
-    /// Before a spatial search changes the contact rows of a checkpointed
-    /// cycle: copy them all.
-    pub fn checkpoint_rows(&mut self) {
-        if let Some(cp) = self.checkpoint.as_mut() {
-            if cp.armed && !cp.rows_full {
-                cp.contacts.list.clone_from(&self.contacts.list);
-                cp.rows.clone_from(&self.contacts.data);
-                cp.rows_full = true;
-            }
-        }
-    }
-
-    /// Whether the cycle now running has a checkpoint.
-    pub fn cycle_checkpointed(&self) -> bool {
+    /// Whether this run has a checkpoint to go back to.
+    pub fn has_checkpoint(&self) -> bool {
         self.checkpoint.as_ref().is_some_and(|c| c.armed)
     }
 
-    /// The cycle completed: its checkpoint can no longer be restored.
-    pub fn end_cycle(&mut self) {
+    /// The run ended (or stopped taking checkpoints): its checkpoint can no
+    /// longer be restored.
+    pub fn drop_checkpoint(&mut self) {
         if let Some(cp) = self.checkpoint.as_mut() {
             cp.armed = false;
+            cp.full_balls = None;
         }
     }
 
-    /// Returns the model to the checkpoint of [`World::begin_cycle`];
-    /// false when there is none for this cycle or it cannot be restored.
-    pub fn abort_cycle(&mut self) -> bool {
+    /// Returns the model to the checkpoint of [`World::take_checkpoint`];
+    /// false when there is none for this run or it cannot be restored.
+    pub fn restore_checkpoint(&mut self) -> bool {
         match self.checkpoint.take() {
             Some(mut cp) => {
                 let ok = cp.restore(self);

@@ -453,9 +453,13 @@ impl World {
             }
         }
         if !self.scratch.doomed.is_empty() {
-            // A checkpointed cycle keeps the bodies it deletes (rare: an allocation).
+            // A checkpoint taken before this cycle keeps the bodies it
+            // deletes (rare: an allocation); one kept over several cycles
+            // cannot (runs that may delete take one before every cycle).
             if let Some(cp) = self.checkpoint.as_mut() {
-                if cp.full_balls.is_none() {
+                if cp.window > 1 {
+                    cp.broken = true;
+                } else if cp.full_balls.is_none() {
                     cp.full_balls = Some(self.balls.clone());
                 }
             }
@@ -486,22 +490,6 @@ impl World {
         if data.len() < n * stride {
             data.resize(n * stride, 0.0);
         }
-        // A checkpointed cycle runs the laws on a spare row buffer, each
-        // chunk copied there first, and keeps it only if all succeed.
-        let mut cp = self.checkpoint.take();
-        let mut spare = match cp.as_mut() {
-            Some(c) if c.armed => {
-                let mut v = std::mem::take(&mut c.spare);
-                v.resize(data.len(), 0.0);
-                let mut sl = std::mem::take(&mut c.spare_list);
-                if sl.len() != n {
-                    sl.clear();
-                    sl.extend_from_slice(&list);
-                }
-                Some((v, sl))
-            }
-            _ => None,
-        };
         let ctx = ForceCtx {
             w: &*self,
             dt: self.dt,
@@ -511,15 +499,6 @@ impl World {
         let run = |k: usize, l: &mut [super::contact::Contact], d: &mut [f64]| {
             ctx.chunk(k * CHUNK, l, d, stride).err()
         };
-        let copy_run = |k: usize,
-                        l: &[super::contact::Contact],
-                        sl: &mut [super::contact::Contact],
-                        d: &[f64],
-                        s: &mut [f64]| {
-            sl.clone_from_slice(l);
-            s.copy_from_slice(d);
-            run(k, sl, s)
-        };
         // A failure (plugin error) is reported for the lowest contact index,
         // whatever the thread count: the serial path uses the same chunks.
         let lowest = |a: Option<(usize, String)>, b: Option<(usize, String)>| match (a, b) {
@@ -528,46 +507,20 @@ impl World {
         };
         let parallel = n >= PAR_THRESHOLD && rayon::current_num_threads() > 1;
         let rows = &mut data[..n * stride];
-        let failed = match (parallel, spare.as_mut()) {
-            (true, Some((sp, sl))) => list
-                .par_chunks(CHUNK)
-                .zip(sl.par_chunks_mut(CHUNK))
-                .zip(rows.par_chunks(CHUNK * stride))
-                .zip(sp[..n * stride].par_chunks_mut(CHUNK * stride))
-                .enumerate()
-                .map(|(k, (((l, sl), d), s))| copy_run(k, l, sl, d, s))
-                .reduce(|| None, lowest),
-            (true, None) => list
-                .par_chunks_mut(CHUNK)
+        let failed = if parallel {
+            list.par_chunks_mut(CHUNK)
                 .zip(rows.par_chunks_mut(CHUNK * stride))
                 .enumerate()
                 .map(|(k, (l, d))| run(k, l, d))
-                .reduce(|| None, lowest),
-            (false, Some((sp, sl))) => list
-                .chunks(CHUNK)
-                .zip(sl.chunks_mut(CHUNK))
-                .zip(rows.chunks(CHUNK * stride))
-                .zip(sp[..n * stride].chunks_mut(CHUNK * stride))
-                .enumerate()
-                .find_map(|(k, (((l, sl), d), s))| copy_run(k, l, sl, d, s)),
-            (false, None) => list
-                .chunks_mut(CHUNK)
+                .reduce(|| None, lowest)
+        } else {
+            list.chunks_mut(CHUNK)
                 .zip(rows.chunks_mut(CHUNK * stride))
                 .enumerate()
-                .find_map(|(k, (l, d))| run(k, l, d)),
+                .find_map(|(k, (l, d))| run(k, l, d))
         };
-        if let (Some((mut sp, mut sl)), Some(c)) = (spare, cp.as_mut()) {
-            if failed.is_none() {
-                // The new contacts become current; the old ones the spares.
-                std::mem::swap(&mut data, &mut sp);
-                std::mem::swap(&mut list, &mut sl);
-            }
-            c.spare = sp;
-            c.spare_list = sl;
-        }
         self.contacts.list = list;
         self.contacts.data = data;
-        self.checkpoint = cp;
         if let Some((i, msg)) = failed {
             let c = &self.contacts.list[i];
             let who = match self.registry.get(c.model as usize) {

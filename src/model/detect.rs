@@ -165,7 +165,6 @@ impl World {
 
     /// Runs the spatial search and creates/deletes contacts.
     pub fn search(&mut self) -> Result<(), String> {
-        self.checkpoint_rows();
         let n = self.balls.len();
         let Some(dom) = self.domain else {
             self.dirty = false;

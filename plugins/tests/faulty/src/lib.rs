@@ -11,7 +11,11 @@
 //! * `faulty_error` returns `Err("deliberate error at contact ID ...")`
 //!   (`ERR_VALUE` with that message).
 //!
-//! All three refuse `kn` > 1e12 in `prop_changed`, to test refusals coming
+//! `faulty_sticky` is not reproducible on purpose: once it has returned an
+//! error (overlap > trigger), every later call of that model instance fails
+//! too, so replaying the cycles before the failure fails earlier.
+//!
+//! All four refuse `kn` > 1e12 in `prop_changed`, to test refusals coming
 //! from the plugin side.
 //!
 //! Build: `cargo build --release -p rpfc-test-faulty` gives
@@ -126,6 +130,40 @@ faulty_model!(
     c"test model: linear normal spring that returns an error once overlap > trigger"
 );
 
+/// The error of `faulty_error`, then an error at every later call.
+pub struct FaultySticky(std::sync::atomic::AtomicBool);
+
+impl Model for FaultySticky {
+    const NAME: &'static CStr = c"faulty_sticky";
+    const HELP: &'static CStr =
+        c"test model: like faulty_error, then fails at every call (not reproducible)";
+    const SLOTS: u32 = SLOTS;
+    const PROPS: &'static [PropDesc] = PROPS;
+    fn new() -> Self {
+        FaultySticky(std::sync::atomic::AtomicBool::new(false))
+    }
+    fn activity_distance(&self, _s: &[f64]) -> f64 {
+        0.0
+    }
+    fn force_displacement(&self, s: &mut [f64], inp: &FdIn) -> Result<FdOut, String> {
+        use std::sync::atomic::Ordering::Relaxed;
+        if self.0.load(Relaxed) {
+            return Err(format!("sticky error at contact {}", inp.contact_id));
+        }
+        let r = law(Fault::Error, s, inp);
+        if r.is_err() {
+            self.0.store(true, Relaxed);
+        }
+        r
+    }
+    fn stiffness(&self, s: &[f64], _dt: f64) -> [f64; 3] {
+        [s[KN], 0.0, 0.0]
+    }
+    fn prop_changed(&self, s: &mut [f64], prop: usize) -> Result<(), String> {
+        refuse_big_kn(s, prop)
+    }
+}
+
 /// Not faulty: a normal spring raising its custom event `overlap_exceeded`
 /// (bit `CUSTOM0 << 0`) on the step its overlap first exceeds `trigger`, to
 /// test that plugin events reach `fish callback add @f event NAME`.
@@ -164,7 +202,14 @@ impl Model for FaultyEvent {
     }
 }
 
-export_models!("faulty", FaultyPanic, FaultyNan, FaultyError, FaultyEvent);
+export_models!(
+    "faulty",
+    FaultyPanic,
+    FaultyNan,
+    FaultyError,
+    FaultyEvent,
+    FaultySticky
+);
 
 #[cfg(test)]
 mod tests {
