@@ -2741,3 +2741,49 @@ fn rollback_with_a_destroy_condition_is_exact() {
     assert_has(&e, &[&format!("(step {})", k - 1)]);
     assert_same_state(&b.world(), &last_good, "destroy");
 }
+
+/// Callbacks that fire now and then (after the force stage, kicking the
+/// free ball 3 and counting their calls) do not force a checkpoint before
+/// every cycle, and a replay never runs them again: the cycle after one
+/// takes a new checkpoint. The interval puts the last call after the last
+/// multiple of `REPLAY_WINDOW` before the failure, so a replay from there
+/// would miss or repeat it. The model and the call count equal those of a
+/// run cycle by cycle.
+#[test]
+fn a_replay_never_runs_callbacks_again() {
+    let window = rpfc::model::checkpoint::REPLAY_WINDOW;
+    let base = || faulty_scene_at("faulty_error", "model domain extent -1 1", 0.20151);
+    // Ball 3 does not touch balls 1 and 2: the failing cycle is the same
+    // with and without the kicks.
+    let (_, k, _) = cycle_by_cycle(&base(), u64::MAX);
+    let every = (k - 1) / 2;
+    assert!(
+        2 * every > (k - 1) / window * window,
+        "failed at {k}: the last call must fall after the last multiple of the window"
+    );
+    let scene = || {
+        let s = base();
+        run(
+            &s,
+            &format!(
+                "let hits = 0;
+fn kick() {{ hits += 1; command(\"ball attribute velocity-y 0.1 range id 3\"); }}
+fish callback add @kick 45.0 interval {every}"
+            ),
+        );
+        s
+    };
+    let a = scene();
+    let (e1, k2, last_good) = cycle_by_cycle(&a, u64::MAX);
+    assert_eq!(k2, k);
+    assert_eq!(eval_f64(&a, "hits"), 2.0);
+    let b = scene();
+    let e = cmd_err(&b, "model cycle 5000");
+    assert_eq!(e, e1);
+    assert_eq!(
+        eval_f64(&b, "hits"),
+        2.0,
+        "callbacks ran again or were lost"
+    );
+    assert_same_state(&b.world(), &last_good, "callbacks");
+}

@@ -534,20 +534,23 @@ fn buckets(w: &World) -> [Vec<(String, u64)>; 5] {
     b
 }
 
+/// Runs the callbacks of bucket `b` due at `step`; true when any ran.
 fn run_bucket(
     host: &mut dyn Host,
     cmd: &str,
     b: &[(String, u64)],
     step: u64,
-) -> Result<(), CmdError> {
+) -> Result<bool, CmdError> {
+    let mut ran = false;
     for (f, every) in b {
         if step.is_multiple_of(*every) {
+            ran = true;
             host.call_point(f).map_err(|e| {
                 CmdError::new(cmd, format!("@{f}"), format!("callback failed: {e}"))
             })?;
         }
     }
-    Ok(())
+    Ok(ran)
 }
 
 /// After a failed force stage: restore the run's checkpoint, taken when
@@ -628,23 +631,22 @@ pub fn run_cycles(
     // With plugin models a checkpoint lets a failing plugin call leave the
     // model at the end of the last completed cycle. Cycles are
     // deterministic, so one is taken every REPLAY_WINDOW cycles and the
-    // cycles completed since are run again after restoring it; a run whose
-    // cycles act outside the model (rhai) or delete bodies takes one before
-    // every cycle (and decides per cycle whether plugins are in use: a
-    // callback may install a plugin model).
-    let replayable = !any_cb
-        && events.is_empty()
-        && !fish_hist
-        && limits.is_none_or(|l| l.fish_halt.is_none())
-        && host
-            .world()
-            .domain
-            .is_none_or(|d| !d.cond.contains(&crate::model::domain::Condition::Destroy));
-    let window = if replayable {
+    // cycles completed since are run again after restoring it. A cycle in
+    // which rhai code ran (callbacks, events, fish histories, fish-halt)
+    // acted outside the model and must not run again: the next cycle takes
+    // a new checkpoint (and decides again whether plugins are in use: the
+    // code may have installed a plugin model). A run that may delete bodies
+    // (a `destroy` domain condition) takes one before every cycle.
+    let window = if host
+        .world()
+        .domain
+        .is_none_or(|d| !d.cond.contains(&crate::model::domain::Condition::Destroy))
+    {
         crate::model::checkpoint::REPLAY_WINDOW
     } else {
         1
     };
+    let mut rhai_ran = false;
     // `done` when plugin use was last decided, and at the checkpoint.
     let mut decided: Option<u64> = None;
     let mut cp_done: Option<u64> = None;
@@ -666,9 +668,10 @@ pub fn run_cycles(
                 return Err(CmdError::new(cmd, "", format!("interrupted (Ctrl-C) after {done} cycles; the model is at the end of the last completed cycle")));
             }
             let step = host.world().step + 1;
-            if decided.is_none_or(|d| done - d >= window) {
+            if rhai_ran || decided.is_none_or(|d| done - d >= window) {
                 let mut w = host.world();
                 decided = Some(done);
+                rhai_ran = false;
                 if w.registry.has_plugins() && w.plugins_in_use() {
                     w.take_checkpoint(window);
                     cp_done = Some(done);
@@ -678,20 +681,20 @@ pub fn run_cycles(
                 }
             }
             if any_cb {
-                run_bucket(host, cmd, &cbs[0], step)?;
+                rhai_ran |= run_bucket(host, cmd, &cbs[0], step)?;
                 host.world().stage_timestep().map_err(err)?;
-                run_bucket(host, cmd, &cbs[1], step)?;
+                rhai_ran |= run_bucket(host, cmd, &cbs[1], step)?;
                 host.world().stage_motion();
-                run_bucket(host, cmd, &cbs[2], step)?;
+                rhai_ran |= run_bucket(host, cmd, &cbs[2], step)?;
                 host.world().stage_search().map_err(err)?;
-                run_bucket(host, cmd, &cbs[3], step)?;
+                rhai_ran |= run_bucket(host, cmd, &cbs[3], step)?;
                 forces(host, done, cp_done)?;
                 // Events are taken before later callbacks can change the contacts.
                 if !events.is_empty() {
                     evs.clear();
                     evs.extend_from_slice(&host.world().scratch.events);
                 }
-                run_bucket(host, cmd, &cbs[4], step)?;
+                rhai_ran |= run_bucket(host, cmd, &cbs[4], step)?;
             } else {
                 let mut w = host.world();
                 w.stage_timestep().map_err(err)?;
@@ -756,6 +759,7 @@ pub fn run_cycles(
                             }
                         };
                         for val in fire {
+                            rhai_ran = true;
                             host.call_event(f, cid, val).map_err(|e| {
                                 CmdError::new(
                                     cmd,
@@ -794,6 +798,7 @@ pub fn run_cycles(
                         })
                         .collect();
                     for f in names {
+                        rhai_ran = true;
                         let v = host.fish_number(&f).map_err(|e| {
                             CmdError::new(cmd, format!("@{f}"), format!("fish history failed: {e}"))
                         })?;
@@ -812,9 +817,12 @@ pub fn run_cycles(
             }
             if let Some(l) = limits {
                 let halt = match &l.fish_halt {
-                    Some(f) => Some(host.fish_truthy(f).map_err(|e| {
-                        CmdError::new(cmd, format!("@{f}"), format!("fish-halt failed: {e}"))
-                    })?),
+                    Some(f) => Some({
+                        rhai_ran = true;
+                        host.fish_truthy(f).map_err(|e| {
+                            CmdError::new(cmd, format!("@{f}"), format!("fish-halt failed: {e}"))
+                        })?
+                    }),
                     None => None,
                 };
                 let met = {
