@@ -785,6 +785,18 @@ impl ContactModel for PluginModel {
             d
         }
     }
+    fn creation_distance(&self, s: &[f64], r1: f64, r2: f64) -> f64 {
+        let Some(f) = self.d.creation_distance else {
+            return self.activity_distance(s);
+        };
+        // SAFETY: ABI call with a row of n_slots values.
+        let d = unsafe { f(self.owned.inst.0, s.as_ptr(), r1, r2) };
+        if d.is_nan() {
+            f64::NEG_INFINITY
+        } else {
+            d
+        }
+    }
     fn force_displacement(&self, s: &mut [f64], inp: &FdInput, out: &mut FdOutput) {
         // Single-contact path (the cycle batches instead); errors become NaN,
         // which the host's blow-up guard reports.

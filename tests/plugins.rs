@@ -444,7 +444,8 @@ fn c_header_layout_matches_the_rust_types() {
             energy,
             force_part,
             timestep_limit,
-            warning
+            warning,
+            creation_distance
         ]
     ));
     rows.extend(layout!(
@@ -2786,4 +2787,51 @@ fish callback add @kick 45.0 interval {every}"
         "callbacks ran again or were lost"
     );
     assert_same_state(&b.world(), &last_good, "callbacks");
+}
+
+/// The spatial search creates contacts out to the model's creation
+/// distance (the ABI's `creation_distance`): with no CMAT `proximity` and
+/// `cap_dcreate` three times the search margin (φ = 0.3, radius 1 mm:
+/// dcreate = 6e-4 against the margin 0.2·r = 2e-4), the bridge between two
+/// balls, and between a ball and a facet (dcreate = Rφ, the ball's own
+/// layer: 1.5 times the margin), forms on the step the gap first falls
+/// below dcreate (ball 2 approaches at 1 m/s, 1e-6 m per step).
+#[test]
+fn bridges_form_at_cap_dcreate_without_a_cmat_proximity() {
+    for r2 in [1e-3, 0.0] {
+        let c = CapCase {
+            name: "creation distance",
+            r1: 1e-3,
+            r2,
+            theta: 0.0,
+            compat: false,
+            revalidate: false,
+        };
+        let s = cap_scene(
+            &c,
+            &format!(
+                "contact cmat default model burgerfcap property {BUR} cap_phi 0.3 cap_sten 0.072"
+            ),
+            1.5e-3,
+        );
+        cmd(&s, "ball attribute velocity-y -1 range id 2");
+        let dcreate = 0.3 * (c.r1 + c.r2);
+        let mut formed = None;
+        for _ in 0..2000 {
+            cmd(&s, "model cycle 1");
+            let w = s.world();
+            if let Some(i) = the_contact(&w) {
+                if prop(&w, i, "cap_state") != 0.0 {
+                    formed = Some((w.contacts.list[i].gap, prop(&w, i, "cap_dcreate")));
+                    break;
+                }
+            }
+        }
+        let (gap, d) = formed.unwrap_or_else(|| panic!("r2 {r2}: no bridge"));
+        assert!((d - dcreate).abs() <= 1e-15, "r2 {r2}: cap_dcreate {d}");
+        assert!(
+            gap < dcreate && gap > dcreate - 1.0001e-6,
+            "r2 {r2}: the bridge formed at gap {gap:e}, dcreate {dcreate:e}"
+        );
+    }
 }

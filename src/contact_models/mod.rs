@@ -299,6 +299,14 @@ pub trait ContactModel: Send + Sync {
     fn created(&self, _s: &mut [f64], _geom: &EndGeometry) {}
     /// Activity distance: the contact can be active when gap ≤ this.
     fn activity_distance(&self, s: &[f64]) -> f64;
+    /// The gap below which a new contact with CMAT row `s` between ends of
+    /// radii `r1`, `r2` (0: a facet) may become active (a liquid bridge
+    /// forms farther out than its row's activity distance says before the
+    /// contact exists); not decreasing in the radii. The spatial search
+    /// looks this far, with the largest radius.
+    fn creation_distance(&self, s: &[f64], _r1: f64, _r2: f64) -> f64 {
+        self.activity_distance(s)
+    }
     /// Whether the contact is active at this gap.
     fn is_active(&self, s: &[f64], gap: f64) -> bool {
         gap <= self.activity_distance(s)

@@ -100,8 +100,9 @@ impl World {
         }
     }
 
-    /// Largest activity distance of any CMAT slot or existing contact.
-    fn activity_reach(&self) -> f64 {
+    /// Largest creation distance of any CMAT slot (for ends of radius
+    /// `rmax`, plus its proximity) or activity distance of an existing contact.
+    fn activity_reach(&self, rmax: f64) -> f64 {
         let mut a: f64 = 0.0;
         for s in self
             .cmat
@@ -110,7 +111,11 @@ impl World {
             .flatten()
             .chain(self.cmat.entries.iter().map(|(s, _)| s))
         {
-            let d = self.registry.get(s.model).get().activity_distance(&s.row);
+            let d = self
+                .registry
+                .get(s.model)
+                .get()
+                .creation_distance(&s.row, rmax, rmax);
             if d.is_finite() {
                 a = a.max(d + s.proximity);
             }
@@ -179,7 +184,7 @@ impl World {
             rmin = 0.0;
         }
         let margin = 0.2 * rmin;
-        let prox = self.activity_reach() + margin;
+        let prox = self.activity_reach(rmax) + margin;
         let mut det = std::mem::take(&mut self.detector);
         det.pairs.clear();
         // Grid.

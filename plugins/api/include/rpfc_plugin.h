@@ -178,6 +178,10 @@ typedef struct rpfc_model {
     double (*timestep_limit)(void *inst, const double *slots);
     /* After a step raised RPFC_EV_WARN: write the advice into msg and return non-zero. */
     int32_t (*warning)(void *inst, const double *slots, double dt, char *msg, uint32_t msg_len);
+    /* Optional (NULL: activity_distance). The gap below which a new contact between ends of
+       radii r1, r2 (0: a facet) with this CMAT row may become active; the spatial search creates
+       contacts out to it. Must not decrease as r1 or r2 grow. Appended after `warning`. */
+    double (*creation_distance)(void *inst, const double *slots, double r1, double r2);
 } rpfc_model;
 
 typedef struct rpfc_plugin {
@@ -210,7 +214,8 @@ _Static_assert(offsetof(rpfc_model, events) == 80, "rpfc_model.events");
 _Static_assert(offsetof(rpfc_model, create) == 88, "rpfc_model.create");
 _Static_assert(offsetof(rpfc_model, timestep_limit) == 184, "rpfc_model.timestep_limit");
 _Static_assert(offsetof(rpfc_model, warning) == 192, "rpfc_model.warning");
-_Static_assert(sizeof(rpfc_model) == 200, "rpfc_model size");
+_Static_assert(offsetof(rpfc_model, creation_distance) == 200, "rpfc_model.creation_distance");
+_Static_assert(sizeof(rpfc_model) == 208, "rpfc_model size");
 _Static_assert(sizeof(rpfc_plugin) == 40, "rpfc_plugin size");
 _Static_assert(offsetof(rpfc_plugin, models) == 32, "rpfc_plugin.models");
 #endif

@@ -392,6 +392,10 @@ pub type MethodFn = unsafe extern "C" fn(
 /// `activity_distance(inst, slots)`: the contact may be active while gap ≤ this
 /// (the host keeps contacts within it).
 pub type ActivityFn = unsafe extern "C" fn(*mut c_void, *const f64) -> f64;
+/// `creation_distance(inst, slots, r1, r2)`: the gap below which a new
+/// contact between ends of radii `r1` and `r2` (0: a facet) with this row
+/// may become active; must not decrease as `r1` or `r2` grow.
+pub type CreationDistanceFn = unsafe extern "C" fn(*mut c_void, *const f64, f64, f64) -> f64;
 /// `force_displacement(inst, n, in, out, msg, len)`: the batched law.
 pub type FdFn =
     unsafe extern "C" fn(*mut c_void, u32, *const FdIn, *mut FdOut, *mut c_char, u32) -> i32;
@@ -473,6 +477,9 @@ pub struct ModelDesc {
     pub timestep_limit: Option<TimestepLimitFn>,
     /// Optional (needed to explain [`event::WARN`] bits).
     pub warning: Option<WarningFn>,
+    /// Optional (absent: `activity_distance`). Appended after `warning`:
+    /// descriptors without it (`struct_size` 200 or 192) still load.
+    pub creation_distance: Option<CreationDistanceFn>,
 }
 // SAFETY: points to immutable static data; entry points follow the threading contract.
 unsafe impl Sync for ModelDesc {}
@@ -552,6 +559,15 @@ pub trait Model: Send + Sync + Sized + 'static {
     fn new() -> Self;
     /// Activity distance: the contact may be active while gap ≤ this.
     fn activity_distance(&self, slots: &[f64]) -> f64;
+    /// How far apart two ends of radii `r1` and `r2` (0: a facet) may be
+    /// for a new contact with the CMAT row `slots` to become active: the
+    /// spatial search creates contacts out to this gap (with the largest
+    /// radius), so a model acting at a distance (a liquid bridge) starts on
+    /// time whatever the CMAT `proximity`. Must not decrease as `r1` or
+    /// `r2` grow. The default is [`Model::activity_distance`].
+    fn creation_distance(&self, slots: &[f64], _r1: f64, _r2: f64) -> f64 {
+        self.activity_distance(slots)
+    }
     /// The law for one contact: decide activity, update the row, return
     /// forces (all zero and `active = 0` when inactive, with state reset).
     fn force_displacement(&self, slots: &mut [f64], inp: &FdIn) -> Result<FdOut, String>;
@@ -734,6 +750,18 @@ pub mod shim {
         }))
         .unwrap_or(f64::NEG_INFINITY)
     }
+    /// `creation_distance`.
+    pub unsafe extern "C" fn creation_distance<T: Model>(
+        p: *mut c_void,
+        s: *const f64,
+        r1: f64,
+        r2: f64,
+    ) -> f64 {
+        catch_unwind(AssertUnwindSafe(|| {
+            inst::<T>(p).creation_distance(row::<T>(s), r1, r2)
+        }))
+        .unwrap_or(f64::NEG_INFINITY)
+    }
     /// `force_displacement`, batched.
     pub unsafe extern "C" fn force_displacement<T: Model>(
         p: *mut c_void,
@@ -868,6 +896,7 @@ pub const fn model_desc<T: Model>() -> ModelDesc {
             None
         },
         warning: Some(shim::warning::<T>),
+        creation_distance: Some(shim::creation_distance::<T>),
     }
 }
 
@@ -922,7 +951,8 @@ mod tests {
         assert_eq!(offset_of!(ModelDesc, create), 88);
         assert_eq!(offset_of!(ModelDesc, timestep_limit), 184);
         assert_eq!(offset_of!(ModelDesc, warning), 192);
-        assert_eq!(size_of::<ModelDesc>(), 200);
+        assert_eq!(offset_of!(ModelDesc, creation_distance), 200);
+        assert_eq!(size_of::<ModelDesc>(), 208);
         assert_eq!(size_of::<PluginDesc>(), 40);
         assert_eq!(offset_of!(PluginDesc, models), 32);
     }

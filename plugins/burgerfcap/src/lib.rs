@@ -424,6 +424,17 @@ cap_force, cap_state.";
         }
     }
 
+    /// A bridge forms below `cap_dcreate` of the two radii: the search must
+    /// create contacts that far out (a facet: `r2` = 0, the mirror image).
+    fn creation_distance(&self, s: &[f64], r1: f64, r2: f64) -> f64 {
+        let rgap = s[bs::RGAP];
+        if s[slot::CAP_STEN] > 0.0 && s[slot::CAP_PHI] > 0.0 {
+            rgap.max(Self::bridge(s, r1, r2).dcreate)
+        } else {
+            rgap
+        }
+    }
+
     /// One step of one contact:
     /// 1. bridge data: computed when not valid for this row (fresh row,
     ///    after a property change or the host's reset, or other radii); in

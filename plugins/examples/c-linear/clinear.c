@@ -199,6 +199,7 @@ static const rpfc_model cl_models[] = {{
     NULL, /* force_part */
     NULL, /* timestep_limit */
     NULL, /* warning */
+    NULL, /* creation_distance: activity_distance */
 }};
 
 static const rpfc_plugin cl_plugin = {
