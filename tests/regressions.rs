@@ -176,3 +176,38 @@ fn kinematic_limit_without_cancellation() {
     let dt = s.world().dt;
     assert!(((dt - 0.01) / 0.01).abs() < 1e-12, "dt = {dt}");
 }
+
+/// A callback that calls `model cycle` (or `model solve`) would cycle
+/// within a cycle (and drop the running command's rollback checkpoint): it
+/// is refused with a message naming the command, and the outer command
+/// stops with that error after the cycles it completed.
+#[test]
+fn cycling_from_a_callback_is_refused() {
+    for inner in ["model cycle 1", "model solve ratio 1e-3"] {
+        let s = session();
+        run(
+            &s,
+            &format!(
+                "model domain extent -1 1
+ball create id 1 radius 0.1 position (0,0)
+ball attribute density 1000
+model gravity 0 -9.81
+model mechanical timestep fix 1e-4
+fn again() {{ if mech.step == 5 {{ command(\"{inner}\"); }} }}
+fish callback add @again 45.0"
+            ),
+        );
+        let e = s.command("model cycle 10").unwrap_err().to_string();
+        assert!(
+            e.contains("@again")
+                && e.contains(
+                    "refused inside a callback or fish function while the model is cycling"
+                ),
+            "{inner}: {e}"
+        );
+        assert_eq!(eval_f64(&s, "mech.step"), 5.0, "{inner}");
+        // The session cycles normally afterwards.
+        run(&s, "fish callback remove @again\nmodel cycle 3");
+        assert_eq!(eval_f64(&s, "mech.step"), 8.0, "{inner}");
+    }
+}

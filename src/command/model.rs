@@ -606,6 +606,11 @@ pub fn run_cycles(
     calm: Option<u64>,
 ) -> Result<u64, CmdError> {
     let err = |e: String| CmdError::new(cmd, "", e);
+    if host.world().cycling {
+        return Err(err(
+            "refused inside a callback or fish function while the model is cycling (it would cycle within a cycle); call it after the running cycle command returns".into(),
+        ));
+    }
     let (cbs, events, fish_hist, start_time) = {
         let mut w = host.world();
         w.prepare_cycling().map_err(err)?;
@@ -651,6 +656,7 @@ pub fn run_cycles(
     let mut decided: Option<u64> = None;
     let mut cp_done: Option<u64> = None;
     host.world().drop_checkpoint();
+    host.world().cycling = true;
     let forces = |host: &mut dyn Host, done: u64, cp_done: Option<u64>| -> Result<(), CmdError> {
         let mut w = host.world();
         w.stage_forces()
@@ -843,6 +849,7 @@ pub fn run_cycles(
     })();
     // A checkpoint belongs to this run: never restored by a later one.
     host.world().drop_checkpoint();
+    host.world().cycling = false;
     result?;
     let r = host.world().ratios.average;
     host.progress(done, n, r, true);

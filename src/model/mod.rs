@@ -195,6 +195,10 @@ pub struct World {
     /// State before the current cycle, while plugin models are in use.
     #[serde(skip)]
     pub checkpoint: Option<checkpoint::Checkpoint>,
+    /// `model cycle`/`model solve` is running (a callback may not start
+    /// another).
+    #[serde(skip)]
+    pub cycling: bool,
     /// Scratch buffers.
     #[serde(skip)]
     pub scratch: Scratch,
@@ -235,6 +239,7 @@ impl Default for World {
             warnings_shown: 0,
             plugins: Vec::new(),
             checkpoint: None,
+            cycling: false,
             search_ref: Vec::new(),
             search_ref_walls: Vec::new(),
             search_margin: 0.0,
