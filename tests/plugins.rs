@@ -2835,3 +2835,47 @@ fn bridges_form_at_cap_dcreate_without_a_cmat_proximity() {
         );
     }
 }
+
+/// A callback due before the force stage of the failing cycle (point −1,
+/// every `k` steps, `k` the failing cycle; it sets gravity to −100): the
+/// checkpoint is taken before it, so the rollback replays no cycle under
+/// the callback's gravity, and the result equals the run cycle by cycle.
+/// A callback at point 35 that deletes ball 3 and creates ball 4 in the
+/// failing cycle keeps the body count: the rollback sees the other ids
+/// and is refused, saying why, instead of putting ball 3's state on ball 4.
+#[test]
+fn callbacks_before_the_force_stage_of_the_failing_cycle() {
+    let base = || faulty_scene_at("faulty_error", "model domain extent -1 1", 0.20151);
+    let (_, k, _) = cycle_by_cycle(&base(), u64::MAX);
+    let scene = || {
+        let s = base();
+        run(
+            &s,
+            &format!(
+                "fn grav() {{ command(\"model gravity 0 -100\"); }}
+fish callback add @grav -1.0 interval {k}"
+            ),
+        );
+        s
+    };
+    let a = scene();
+    let (e1, k2, last_good) = cycle_by_cycle(&a, u64::MAX);
+    let b = scene();
+    let e = cmd_err(&b, "model cycle 5000");
+    assert_eq!(e, e1);
+    assert_has(&e, &[&format!("(step {})", k2 - 1)]);
+    assert_same_state(&b.world(), &last_good, "gravity callback");
+
+    let c = base();
+    run(
+        &c,
+        &format!(
+            "fn swap() {{ command(\"ball delete range id 3\"); command(\"ball create id 4 radius 0.05 position (-0.5,-0.5)\"); command(\"ball attribute density 1000 range id 4\"); }}
+fish callback add @swap 35.0 interval {k}"
+        ),
+    );
+    let e = cmd_err(&c, "model cycle 5000");
+    assert_has(&e, &["deliberate error", "could not be undone"]);
+    let w = c.world();
+    assert!(w.balls.id.contains(&4) && !w.balls.id.contains(&3));
+}

@@ -178,12 +178,18 @@ fn kinematic_limit_without_cancellation() {
 }
 
 /// A callback that calls `model cycle` (or `model solve`) would cycle
-/// within a cycle (and drop the running command's rollback checkpoint): it
-/// is refused with a message naming the command, and the outer command
-/// stops with that error after the cycles it completed.
+/// within a cycle (and drop the running command's rollback checkpoint);
+/// `model new` and `model restore` would replace the model being cycled.
+/// Each is refused with a message naming the command, and the outer
+/// command stops with that error after the cycles it completed.
 #[test]
 fn cycling_from_a_callback_is_refused() {
-    for inner in ["model cycle 1", "model solve ratio 1e-3"] {
+    for inner in [
+        "model cycle 1",
+        "model solve ratio 1e-3",
+        "model new",
+        "model restore 'nothing.p2sav'",
+    ] {
         let s = session();
         run(
             &s,

@@ -34,12 +34,26 @@ pub const SUBS: &[&str] = &[
     "export",
 ];
 
+/// A callback may not replace the model the running cycle command works on
+/// (nor start another cycle command).
+fn refuse_while_cycling(host: &mut dyn Host, cur: &Cursor) -> Result<(), CmdError> {
+    if host.world().cycling {
+        return Err(CmdError::new(
+            cur.cmd.clone(),
+            "",
+            "refused inside a callback or fish function while the model is cycling; call it after the running cycle command returns",
+        ));
+    }
+    Ok(())
+}
+
 /// Runs a `model` command.
 pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let s = sub(cur, SUBS)?;
     match s {
         "new" => {
             cur.finish()?;
+            refuse_while_cycling(host, cur)?;
             let mut w = host.world();
             *w = World::new_keeping_plugins(&w);
             Ok(String::new())
@@ -120,6 +134,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                 let w = host.world();
                 (w.registry.clone(), w.plugins.clone())
             };
+            refuse_while_cycling(host, cur)?;
             let (w, globals) = crate::output::save::restore(&path, &reg, &plugins)
                 .map_err(|e| CmdError::new(cur.cmd.clone(), path.clone(), e))?;
             host.globals_from_json(&globals)
@@ -657,10 +672,16 @@ pub fn run_cycles(
     let mut cp_done: Option<u64> = None;
     host.world().drop_checkpoint();
     host.world().cycling = true;
-    let forces = |host: &mut dyn Host, done: u64, cp_done: Option<u64>| -> Result<(), CmdError> {
+    // A failing stage (a plugin's force law, a plugin method while a
+    // search installs contacts, a non-finite plugin stiffness) goes back to
+    // the end of the last completed cycle.
+    let stage = |host: &mut dyn Host,
+                 f: fn(&mut World) -> Result<(), String>,
+                 done: u64,
+                 cp_done: Option<u64>|
+     -> Result<(), CmdError> {
         let mut w = host.world();
-        w.stage_forces()
-            .map_err(|e| CmdError::new(cmd, "", roll_back(&mut w, e, done, cp_done, calm)))
+        f(&mut w).map_err(|e| CmdError::new(cmd, "", roll_back(&mut w, e, done, cp_done, calm)))
     };
     let result = (|| -> Result<(), CmdError> {
         loop {
@@ -674,7 +695,13 @@ pub fn run_cycles(
                 return Err(CmdError::new(cmd, "", format!("interrupted (Ctrl-C) after {done} cycles; the model is at the end of the last completed cycle")));
             }
             let step = host.world().step + 1;
-            if rhai_ran || decided.is_none_or(|d| done - d >= window) {
+            // A callback due before the force stage runs in the cycle that
+            // may fail: the checkpoint must be taken before it.
+            let early = cbs[..4]
+                .iter()
+                .flatten()
+                .any(|(_, e)| step.is_multiple_of(*e));
+            if rhai_ran || early || decided.is_none_or(|d| done - d >= window) {
                 let mut w = host.world();
                 decided = Some(done);
                 rhai_ran = false;
@@ -688,13 +715,13 @@ pub fn run_cycles(
             }
             if any_cb {
                 rhai_ran |= run_bucket(host, cmd, &cbs[0], step)?;
-                host.world().stage_timestep().map_err(err)?;
+                stage(host, World::stage_timestep, done, cp_done)?;
                 rhai_ran |= run_bucket(host, cmd, &cbs[1], step)?;
                 host.world().stage_motion();
                 rhai_ran |= run_bucket(host, cmd, &cbs[2], step)?;
-                host.world().stage_search().map_err(err)?;
+                stage(host, World::stage_search, done, cp_done)?;
                 rhai_ran |= run_bucket(host, cmd, &cbs[3], step)?;
-                forces(host, done, cp_done)?;
+                stage(host, World::stage_forces, done, cp_done)?;
                 // Events are taken before later callbacks can change the contacts.
                 if !events.is_empty() {
                     evs.clear();
@@ -702,12 +729,10 @@ pub fn run_cycles(
                 }
                 rhai_ran |= run_bucket(host, cmd, &cbs[4], step)?;
             } else {
-                let mut w = host.world();
-                w.stage_timestep().map_err(err)?;
-                w.stage_motion();
-                w.stage_search().map_err(err)?;
-                drop(w);
-                forces(host, done, cp_done)?;
+                stage(host, World::stage_timestep, done, cp_done)?;
+                host.world().stage_motion();
+                stage(host, World::stage_search, done, cp_done)?;
+                stage(host, World::stage_forces, done, cp_done)?;
                 if !events.is_empty() {
                     evs.clear();
                     evs.extend_from_slice(&host.world().scratch.events);

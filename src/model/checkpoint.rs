@@ -6,9 +6,11 @@
 //! A checkpoint need not be taken before every cycle. Cycling is
 //! deterministic, so `model cycle` (`command::model::run_cycles`) takes one
 //! every [`REPLAY_WINDOW`] cycles and, when a cycle fails, restores it and
-//! runs the completed cycles after it again. Runs whose cycles have effects
-//! outside the model (rhai callbacks, fish histories, fish-halt) or delete
-//! bodies (a `destroy` domain condition) take one before every cycle.
+//! runs the completed cycles after it again. A cycle that ran rhai code
+//! (callbacks, events, fish histories, fish-halt) must not run again, so the
+//! next one takes a new checkpoint; a cycle with a callback due before its
+//! force stage takes one first; runs that may delete bodies (a `destroy`
+//! domain condition) take one before every cycle.
 //!
 //! A new piece of state that the cycle changes must be added to
 //! [`Checkpoint::save`] and [`Checkpoint::restore`].
@@ -38,6 +40,10 @@ pub struct Checkpoint {
     /// longer be restored exactly.
     pub(super) broken: bool,
     n_balls: usize,
+    /// Ball and wall ids: the restored arrays must land on the same bodies
+    /// (a callback may have deleted one and created another).
+    ball_ids: Vec<u64>,
+    wall_ids: Vec<u64>,
     n_vertices: usize,
     pos: Vec<Vec2>,
     vel: Vec<Vec2>,
@@ -71,10 +77,18 @@ pub struct Checkpoint {
 }
 
 impl Checkpoint {
+    /// Taken in the running cycle command and not yet dropped.
+    pub fn is_armed(&self) -> bool {
+        self.armed
+    }
+
     /// Copies the cycle-mutable state of `w`, to be kept for `window` cycles.
     pub fn save(&mut self, w: &World, window: u64) {
         let b = &w.balls;
         self.n_balls = b.len();
+        self.ball_ids.clone_from(&b.id);
+        self.wall_ids.clear();
+        self.wall_ids.extend(w.walls.iter().map(|wl| wl.id));
         self.pos.clone_from(&b.pos);
         self.vel.clone_from(&b.vel);
         self.spin.clone_from(&b.spin);
@@ -135,12 +149,16 @@ impl Checkpoint {
     /// balls, walls or histories). The checkpoint stays: it can be restored
     /// again.
     pub fn restore(&mut self, w: &mut World) -> bool {
-        let nb = self.full_balls.as_ref().map_or(w.balls.len(), |b| b.len());
+        let ids = self.full_balls.as_ref().map_or(&w.balls.id, |b| &b.id);
         let nv: usize = w.walls.iter().map(|wl| wl.vertices.len()).sum();
         if !self.armed
             || self.broken
-            || nb != self.n_balls
-            || w.walls.len() != self.wall_state.len()
+            || *ids != self.ball_ids
+            || !w
+                .walls
+                .iter()
+                .map(|wl| wl.id)
+                .eq(self.wall_ids.iter().copied())
             || nv != self.n_vertices
             || w.histories.list.len() != self.histories.len()
         {

@@ -456,7 +456,7 @@ impl World {
             // A checkpoint taken before this cycle keeps the bodies it
             // deletes (rare: an allocation); one kept over several cycles
             // cannot (runs that may delete take one before every cycle).
-            if let Some(cp) = self.checkpoint.as_mut() {
+            if let Some(cp) = self.checkpoint.as_mut().filter(|c| c.is_armed()) {
                 if cp.window > 1 {
                     cp.broken = true;
                 } else if cp.full_balls.is_none() {
