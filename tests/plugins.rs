@@ -2879,3 +2879,35 @@ fish callback add @swap 35.0 interval {k}"
     let w = c.world();
     assert!(w.balls.id.contains(&4) && !w.balls.id.contains(&3));
 }
+
+/// A failure outside the force stage rolls back too: `faulty_stiffness`
+/// reports a NaN timestep stiffness once its overlap exceeded the trigger,
+/// so with the automatic timestep the next cycle's timestep stage fails.
+/// The report says so, and the model equals the run cycle by cycle.
+#[test]
+fn a_failing_timestep_stage_rolls_back() {
+    let scene = || {
+        let s = faulty_scene_at("faulty_stiffness", "model domain extent -1 1", 0.20151);
+        cmd(&s, "model mechanical timestep automatic");
+        s
+    };
+    let a = scene();
+    let (e1, k, last_good) = cycle_by_cycle(&a, u64::MAX);
+    // The failure comes after a few cycles (the automatic step is about
+    // 4.5 ms), so the rollback replays those from the run's first checkpoint.
+    assert!(k > 3, "failed at {k}: {e1}");
+    let b = scene();
+    let e = cmd_err(&b, "model cycle 5000");
+    assert_eq!(e, e1);
+    assert_has(
+        &e,
+        &[
+            "non-finite stiffness",
+            &format!(
+                "the model is at the end of the last completed cycle (step {})",
+                k - 1
+            ),
+        ],
+    );
+    assert_same_state(&b.world(), &last_good, "timestep stage");
+}

@@ -15,7 +15,11 @@
 //! error (overlap > trigger), every later call of that model instance fails
 //! too, so replaying the cycles before the failure fails earlier.
 //!
-//! All four refuse `kn` > 1e12 in `prop_changed`, to test refusals coming
+//! `faulty_stiffness` reports a NaN timestep stiffness once a contact's
+//! overlap has exceeded `trigger` (its force stays finite), so the failure
+//! comes in the next cycle's timestep stage.
+//!
+//! All five refuse `kn` > 1e12 in `prop_changed`, to test refusals coming
 //! from the plugin side.
 //!
 //! Build: `cargo build --release -p rpfc-test-faulty` gives
@@ -164,6 +168,40 @@ impl Model for FaultySticky {
     }
 }
 
+/// A normal spring whose timestep stiffness is NaN once the overlap has
+/// exceeded `trigger` (slot 2 remembers it).
+pub struct FaultyStiffness;
+
+impl Model for FaultyStiffness {
+    const NAME: &'static CStr = c"faulty_stiffness";
+    const HELP: &'static CStr =
+        c"test model: linear normal spring whose timestep stiffness is NaN once overlap > trigger";
+    const SLOTS: u32 = 3;
+    const PROPS: &'static [PropDesc] = PROPS;
+    fn new() -> Self {
+        FaultyStiffness
+    }
+    fn activity_distance(&self, _s: &[f64]) -> f64 {
+        0.0
+    }
+    fn force_displacement(&self, s: &mut [f64], inp: &FdIn) -> Result<FdOut, String> {
+        if inp.gap > 0.0 {
+            return Ok(FdOut::inactive());
+        }
+        if -inp.gap > s[TRIGGER] {
+            s[2] = 1.0;
+        }
+        Ok(FdOut::active(s[KN] * -inp.gap, 0.0))
+    }
+    fn stiffness(&self, s: &[f64], _dt: f64) -> [f64; 3] {
+        let k = if s[2] != 0.0 { f64::NAN } else { s[KN] };
+        [k, 0.0, 0.0]
+    }
+    fn prop_changed(&self, s: &mut [f64], prop: usize) -> Result<(), String> {
+        refuse_big_kn(s, prop)
+    }
+}
+
 /// Not faulty: a normal spring raising its custom event `overlap_exceeded`
 /// (bit `CUSTOM0 << 0`) on the step its overlap first exceeds `trigger`, to
 /// test that plugin events reach `fish callback add @f event NAME`.
@@ -208,7 +246,8 @@ export_models!(
     FaultyNan,
     FaultyError,
     FaultyEvent,
-    FaultySticky
+    FaultySticky,
+    FaultyStiffness
 );
 
 #[cfg(test)]
