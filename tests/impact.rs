@@ -1174,3 +1174,82 @@ ball property hz_shear 1e8 hz_poiss 2.0",
     assert!(e.contains("hz_poiss") && e.contains("inherited"), "{e}");
     assert_eq!(s.world().step, 0);
 }
+
+/// Hertz inheritance of G and ν as a pair (reference §5.5): the contact's
+/// (G, ν) must be the one material whose effective moduli E* = G/(1−ν)
+/// (per end, halved sum) and G* = G/(2(2−ν)) equal those of the two ends,
+/// E* = 1/[(1−ν₁)/(2G₁) + (1−ν₂)/(2G₂)], G* = 1/[(2−ν₁)/G₁ + (2−ν₂)/G₂].
+/// Cases: two balls of different materials; ends giving only G (the
+/// contact's ν = 0.2 stands for both ends: ν kept, G the harmonic mean);
+/// one material (unchanged); a ball against a facet with wall properties.
+#[test]
+fn hertz_inherits_shear_modulus_and_poisson_ratio_as_a_pair() {
+    let cases: [(&str, f64, f64, f64, f64); 4] = [
+        ("two materials", 3e10, 1e9, 0.25, 0.4),
+        ("moduli only", 3e10, 1e9, f64::NAN, f64::NAN),
+        ("one material", 2e9, 2e9, 0.3, 0.3),
+        ("facet", 3e10, 5e9, 0.1, -0.5),
+    ];
+    for (what, g1, g2, n1, n2) in cases {
+        let s = session();
+        let facet = what == "facet";
+        let nu_prop = |n: f64| {
+            if n.is_nan() {
+                String::new()
+            } else {
+                format!(" hz_poiss {n}")
+            }
+        };
+        let second = if facet {
+            format!(
+                "wall create id 1 vertices -0.5 -0.1 0.5 -0.1\nwall property hz_shear {g2:e}{}",
+                nu_prop(n2)
+            )
+        } else {
+            format!(
+                "ball create id 2 radius 0.1 position (0.199,0)\nball property hz_shear {g2:e}{} range id 2",
+                nu_prop(n2)
+            )
+        };
+        run(
+            &s,
+            &format!(
+                "model domain extent -1 1
+contact cmat default model hertz property hz_poiss 0.2 fric 0.3
+ball create id 1 radius 0.1 position (0,0)
+ball property hz_shear {g1:e}{} range id 1
+{second}
+ball attribute density 1000
+model mechanical timestep fix 1e-7
+model cycle 1",
+                nu_prop(n1)
+            ),
+        );
+        let g = eval_f64(&s, "contact.list()[0].prop(\"hz_shear\")");
+        let nu = eval_f64(&s, "contact.list()[0].prop(\"hz_poiss\")");
+        let (n1, n2) = if n1.is_nan() { (0.2, 0.2) } else { (n1, n2) };
+        let es = 1.0 / ((1.0 - n1) / (2.0 * g1) + (1.0 - n2) / (2.0 * g2));
+        let gs = 1.0 / ((2.0 - n1) / g1 + (2.0 - n2) / g2);
+        assert!(
+            rel(g / (1.0 - nu), es) <= 1e-13,
+            "{what}: E* of G {g:e}, nu {nu}"
+        );
+        assert!(
+            rel(g / (2.0 * (2.0 - nu)), gs) <= 1e-13,
+            "{what}: G* of G {g:e}, nu {nu}"
+        );
+        match what {
+            "moduli only" => {
+                assert!((nu - 0.2).abs() <= 1e-14, "{what}: nu {nu}");
+                assert!(
+                    rel(g, 2.0 * g1 * g2 / (g1 + g2)) <= 1e-13,
+                    "{what}: G {g:e}"
+                );
+            }
+            "one material" => {
+                assert!(rel(g, g1) <= 1e-14 && (nu - n1).abs() <= 1e-14, "{what}");
+            }
+            _ => assert!(nu > n1.min(n2) && nu < n1.max(n2), "{what}: nu {nu}"),
+        }
+    }
+}

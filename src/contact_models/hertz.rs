@@ -44,16 +44,14 @@
 //! that brings it into contact, and a stiff, fast impact then needs a fixed
 //! or a maximum timestep.
 //!
-//! Inheritance: `hz_shear`, `hz_poiss` and `fric` inherit the ends' surface
-//! properties of the same name with the minimum rule. PFC combines G and ν
-//! of the two ends as a pair (reference §5.5: E* = 1/[(1−ν₁)/(2G₁) +
-//! (1−ν₂)/(2G₂)], G* = 1/[(2−ν₁)/G₁ + (2−ν₂)/G₂], ν = (4G*−E*)/(2G*−E*),
-//! G = 2G*(2−ν)); that rule returns G and ν unchanged when both ends carry
-//! the same values, as the minimum does. The host combines each property on
-//! its own (series or minimum), so for ends of different materials this
-//! crate takes the softer G and the smaller ν, and a negative inherited ν is
-//! clipped to 0 by the minimum rule; set `hz_shear`/`hz_poiss` on the
-//! contacts (or in the CMAT) for such pairs.
+//! Inheritance (reference §5.5): `fric` takes the smaller of the ends'
+//! values; `hz_shear` and `hz_poiss` are combined as a pair, as PFC does
+//! ([`super::hertz_pair`]: E* = 1/[(1−ν₁)/(2G₁) + (1−ν₂)/(2G₂)],
+//! G* = 1/[(2−ν₁)/G₁ + (2−ν₂)/G₂], ν = (4G*−E*)/(2G*−E*), G = 2G*(2−ν)).
+//! When the ends carry only one of the two, the contact's own value stands
+//! in for the other; with either flag on both are set, as in PFC's code.
+//! One material gives its G and ν back; one ν with two moduli gives the
+//! harmonic mean 2G₁G₂/(G₁+G₂).
 //!
 //! Method `restitution e` (0 < e ≤ 1): βₙ from the fit of Thornton, Cummins
 //! & Cleary (2013, Powder Technol. 233, 30–46) for a Hertz contact with a
@@ -162,7 +160,7 @@ pub const PROP_TABLE: [PropDef; 13] = [
         slot::SHEAR,
         0.0,
         false,
-        Some(InheritRule::Min),
+        Some(InheritRule::HertzPair),
         Some(0.0),
         None,
         "shear modulus G [stress]",
@@ -173,7 +171,7 @@ pub const PROP_TABLE: [PropDef; 13] = [
         slot::POISS,
         0.0,
         false,
-        Some(InheritRule::Min),
+        Some(InheritRule::HertzPair),
         None,
         Some(0.5),
         "Poisson's ratio, in (-1, 0.5]",
@@ -385,8 +383,10 @@ impl ContactModel for Hertz {
          (a facet: R_h = 2R); shear incremental with ks = hs*Fn^((a-1)/a), \
          hs = (2(1-nu)/(2-nu)) a hn^(1/a) (hz_mode 1: Fs scaled by ks/ks_old when Fn drops); \
          Coulomb |Fs| <= fric*Fn; dashpots on the tangent stiffnesses (dp_mode 0-3, \
-         times overlap^dp_alpha). G = hz_shear, nu = hz_poiss in (-1, 0.5], both and fric \
-         inherited (minimum) from ball/wall properties unless set. Method restitution e \
+         times overlap^dp_alpha). G = hz_shear, nu = hz_poiss in (-1, 0.5], fric inherited \
+         (minimum) and G, nu as a pair (PFC's rule: E* = 1/((1-nu1)/(2G1) + (1-nu2)/(2G2)), \
+         G* = 1/((2-nu1)/G1 + (2-nu2)/G2), nu = (4G*-E*)/(2G*-E*), G = 2G*(2-nu)) from \
+         ball/wall properties unless set. Method restitution e \
          (Thornton et al. 2013; sets dp_mode 1, dp_alpha 0). Source: PFC hertz model \
          (reference 6.4)."
     }

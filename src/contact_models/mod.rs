@@ -55,6 +55,25 @@ pub enum InheritRule {
     Series,
     /// The smaller value, negatives clipped to zero (friction).
     Min,
+    /// Hertz's G and ν, combined as a pair from both ends' `hz_shear` and
+    /// `hz_poiss` ([`hertz_pair`]); either flag on sets both.
+    HertzPair,
+}
+
+/// The Hertz pair rule (reference §5.5, PFC's hertz model \[C6\]): from the
+/// ends' shear moduli G₁, G₂ and Poisson's ratios ν₁, ν₂,
+/// E* = 1/[(1−ν₁)/(2G₁) + (1−ν₂)/(2G₂)], G* = 1/[(2−ν₁)/G₁ + (2−ν₂)/G₂],
+/// ν = (4G*−E*)/(2G*−E*), G = 2G*(2−ν). Returns (G, ν); one material
+/// gives (G, ν) back, one ν with two moduli gives 2G₁G₂/(G₁+G₂) and ν.
+/// None when a modulus is 0 (nothing is inherited, as in PFC).
+pub fn hertz_pair(g1: f64, g2: f64, nu1: f64, nu2: f64) -> Option<(f64, f64)> {
+    if g1 * g2 == 0.0 {
+        return None;
+    }
+    let es = 1.0 / ((1.0 - nu1) / (2.0 * g1) + (1.0 - nu2) / (2.0 * g2));
+    let gs = 1.0 / ((2.0 - nu1) / g1 + (2.0 - nu2) / g2);
+    let nu = (4.0 * gs - es) / (2.0 * gs - es);
+    Some((2.0 * gs * (2.0 - nu), nu))
 }
 
 /// Where a property lives in the slot row.
@@ -682,6 +701,9 @@ pub fn inherit_combine(rule: InheritRule, a: f64, b: f64) -> f64 {
             }
         }
         InheritRule::Min => a.max(0.0).min(b.max(0.0)),
+        // Combined as a pair by `World::inherit_row`; one value on its own
+        // (unused) is the minimum.
+        InheritRule::HertzPair => a.min(b),
     }
 }
 
@@ -694,6 +716,13 @@ mod tests {
         assert_eq!(inherit_combine(InheritRule::Series, 0.0, 3.0), 3.0);
         assert_eq!(inherit_combine(InheritRule::Min, 0.3, -1.0), 0.0);
         assert_eq!(inherit_combine(InheritRule::Min, 0.3, 0.5), 0.3);
+        // The Hertz pair: one material is itself; one ν with two moduli
+        // gives the harmonic mean of the moduli and keeps ν.
+        let (g, nu) = hertz_pair(3e10, 3e10, 0.25, 0.25).unwrap();
+        assert!((g / 3e10 - 1.0).abs() < 1e-15 && (nu - 0.25).abs() < 1e-15);
+        let (g, nu) = hertz_pair(1e9, 3e9, 0.3, 0.3).unwrap();
+        assert!((g / 1.5e9 - 1.0).abs() < 1e-14 && (nu - 0.3).abs() < 1e-14);
+        assert_eq!(hertz_pair(0.0, 3e9, 0.3, 0.3), None);
     }
     #[test]
     fn registry_finds_builtins() {

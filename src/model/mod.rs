@@ -309,9 +309,21 @@ impl World {
         }
         let m = self.registry.get(model).get();
         let mut refused = Ok(());
+        let mut pair_done = false;
         for (i, p) in m.props().iter().enumerate() {
             let Some(rule) = p.inherit else { continue };
             if i >= 64 || inherit & (1 << i) == 0 {
+                continue;
+            }
+            if rule == crate::contact_models::InheritRule::HertzPair {
+                if !pair_done {
+                    pair_done = true;
+                    if let Err(e) = self.inherit_hertz_pair(m, kind, e1, e2, row) {
+                        if refused.is_ok() {
+                            refused = Err(e);
+                        }
+                    }
+                }
                 continue;
             }
             if let (Some(a), Some(b)) = (
@@ -332,6 +344,61 @@ impl World {
             }
         }
         refused
+    }
+
+    /// The Hertz pair rule for a row (reference §5.5): `hz_shear` and
+    /// `hz_poiss` from both ends' surface properties of those names, an end
+    /// pair missing one of them using the row's own value for it; both are
+    /// set (as PFC's hertz does), through `set_prop`.
+    fn inherit_hertz_pair(
+        &self,
+        m: &dyn crate::contact_models::ContactModel,
+        kind: ContactKind,
+        e1: usize,
+        e2: usize,
+        row: &mut [f64],
+    ) -> Result<(), String> {
+        use crate::contact_models::PropValue;
+        let props = m.props();
+        let (Some(ig), Some(iv)) = (
+            props.iter().position(|p| p.name == "hz_shear"),
+            props.iter().position(|p| p.name == "hz_poiss"),
+        ) else {
+            return Ok(());
+        };
+        let own = |i: usize| match m.get_prop(row, i) {
+            PropValue::Real(v) => v,
+            _ => 0.0,
+        };
+        let ends = |name: &str, own: f64| match (
+            self.balls.prop(name, e1),
+            self.end2_prop(kind, e2, name),
+        ) {
+            (Some(a), Some(b)) => (a, b),
+            _ => (own, own),
+        };
+        let (g1, g2) = ends("hz_shear", own(ig));
+        let (n1, n2) = ends("hz_poiss", own(iv));
+        let refuse = |what: String| {
+            Err(format!(
+                "the values of hz_shear and hz_poiss inherited from the ball/wall properties are refused: {what}"
+            ))
+        };
+        if g1 < 0.0 || g2 < 0.0 {
+            return refuse(format!("hz_shear {g1:e} and {g2:e} must not be negative"));
+        }
+        if !(n1 > -1.0 && n1 <= 0.5 && n2 > -1.0 && n2 <= 0.5) {
+            return refuse(format!("hz_poiss {n1} and {n2} must be in (-1, 0.5]"));
+        }
+        let Some((g, nu)) = crate::contact_models::hertz_pair(g1, g2, n1, n2) else {
+            return Ok(());
+        };
+        for (i, v) in [(ig, g), (iv, nu)] {
+            if let Err(e) = m.set_prop(row, i, &PropValue::Real(v)) {
+                return refuse(e);
+            }
+        }
+        Ok(())
     }
 
     /// The CMAT slot a new contact receives.
