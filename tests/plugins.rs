@@ -2911,3 +2911,84 @@ fn a_failing_timestep_stage_rolls_back() {
     );
     assert_same_state(&b.world(), &last_good, "timestep stage");
 }
+
+/// A late failure in the parallel force stage: a packing of more than 4096
+/// contacts (so the force stage runs in parallel) with `faulty_error`,
+/// relaxed for 600 cycles, then every ball thrown down at 2 m/s without
+/// damping; the trigger is the largest overlap of the next 200 cycles, so
+/// the growing overlaps pass it later. Run in one command on 2 threads, the
+/// rollback (checkpoint and replay) leaves the model bit-identical to a
+/// 1-thread run cycle by cycle stopped before the failing cycle.
+#[test]
+fn a_late_parallel_failure_matches_a_serial_run_cycle_by_cycle() {
+    let lib = load_line(&libs().faulty);
+    let cmat =
+        |t: f64| format!("contact cmat default model faulty_error property kn 1e6 trigger {t:e}");
+    let scene = || {
+        let s = session();
+        run(
+            &s,
+            &format!(
+                "{lib}
+model new
+model domain extent -0.021 0.021
+wall generate box -0.02 0.02
+model gravity 0 -9.81
+{}
+ball distribute porosity 0.16 radius 0.3e-3 0.45e-3 box -0.02 0.02
+ball attribute density 2650 damp 0.7
+model mechanical timestep fix 2e-6
+model clean
+model cycle 600
+ball attribute velocity-y -2 damp 0",
+                cmat(1.0)
+            ),
+        );
+        s
+    };
+    let with_trigger = |t: f64| {
+        let s = scene();
+        cmd(&s, &cmat(t));
+        cmd(&s, &format!("contact property trigger {t:e}"));
+        s
+    };
+    let max_overlap = |w: &World| w.contacts.list.iter().map(|c| -c.gap).fold(0.0, f64::max);
+    let pool = |n: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .unwrap()
+    };
+    let trigger = pool(1).install(|| {
+        let s = scene();
+        let mut m: f64 = 0.0;
+        for _ in 0..200 {
+            cmd(&s, "model cycle 1");
+            let w = s.world();
+            m = m.max(max_overlap(&w));
+        }
+        m
+    });
+    let (e1, k, last_good) = pool(1).install(|| {
+        let s = with_trigger(trigger);
+        assert!(s.world().contacts.len() > 4096);
+        cycle_by_cycle(&s, u64::MAX)
+    });
+    let window = rpfc::model::checkpoint::REPLAY_WINDOW;
+    assert!(
+        k > 200 && (k - 1) % window > 1,
+        "failed at cycle {k}: the test needs a failure after the first window, replaying several cycles"
+    );
+    let (e2, h2) = pool(2).install(|| {
+        let s = with_trigger(trigger);
+        let e = cmd_err(&s, "model cycle 1000");
+        let w = s.world();
+        assert_same_state(&w, &last_good, "2 threads");
+        let h = w.state_hash();
+        drop(w);
+        (e, h)
+    });
+    assert_eq!(e2, e1);
+    assert_eq!(h2, last_good.state_hash());
+    eprintln!("late parallel failure at cycle {k} (trigger {trigger:e}): {e1}");
+}
