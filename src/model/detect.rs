@@ -48,7 +48,9 @@ pub struct Geometry {
 
 impl World {
     /// Geometry of a pair at the current positions.
-    #[inline]
+    // Always inlined: the force stage calls it per contact, and when LLVM
+    // chose not to inline it the peer bench bed lost about 12 %.
+    #[inline(always)]
     pub fn pair_geometry(&self, kind: ContactKind, e1: usize, e2: usize) -> Geometry {
         let b = &self.balls;
         let p1 = b.pos[e1];
