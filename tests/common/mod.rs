@@ -50,15 +50,25 @@ pub fn assert_close(what: &str, got: f64, want: f64, tol: f64) {
     );
 }
 
-/// A fresh, empty folder under the system temp dir.
+/// A fresh, empty folder for one test, under cargo's `target/tmp` (never
+/// the system temp dir): `rpfc-<test binary>/<tag>-<n>`. The first call of
+/// a test binary's run removes what its previous runs left.
 pub fn temp_dir(tag: &str) -> PathBuf {
     use std::sync::atomic::{AtomicUsize, Ordering};
+    use std::sync::Once;
     static N: AtomicUsize = AtomicUsize::new(0);
-    let d = std::env::temp_dir().join(format!(
-        "rpfc-test-{tag}-{}-{}",
-        std::process::id(),
-        N.fetch_add(1, Ordering::Relaxed)
+    static WIPE: Once = Once::new();
+    let root = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!(
+        "rpfc-{}",
+        std::env::current_exe()
+            .ok()
+            .and_then(|p| p.file_stem().map(|s| s.to_string_lossy().into_owned()))
+            .unwrap_or_default()
     ));
+    WIPE.call_once(|| {
+        let _ = std::fs::remove_dir_all(&root);
+    });
+    let d = root.join(format!("{tag}-{}", N.fetch_add(1, Ordering::Relaxed)));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d
