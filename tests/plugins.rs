@@ -2107,6 +2107,31 @@ fn burgerfcap_without_surface_tension_is_builtin_burger() {
 // 9. Threads
 // ---------------------------------------------------------------------------
 
+/// A rayon pool of `n` threads.
+fn pool(n: usize) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .unwrap()
+}
+
+/// A box of 4 cm with about 3000 balls of 0.3–0.45 mm (porosity 0.16,
+/// density 2650, local damping 0.7, gravity) and the CMAT line `cmat`;
+/// `load` lines first. More than 4096 contacts once detected, so the force
+/// stage runs in parallel chunks.
+fn packing_box(load: &str, cmat: &str) -> String {
+    format!(
+        "{load}
+model new
+model domain extent -0.021 0.021
+wall generate box -0.02 0.02
+model gravity 0 -9.81
+{cmat}
+ball distribute porosity 0.16 radius 0.3e-3 0.45e-3 box -0.02 0.02
+ball attribute density 2650 damp 0.7"
+    )
+}
+
 /// A burgerfcap packing (about 3000 balls of 0.3–0.45 mm with bridges,
 /// more than 4096 contacts, so the force stage runs in parallel chunks) gives the
 /// same state hash, ball bits and contact count with rayon pools of 1 and
@@ -2115,25 +2140,14 @@ fn burgerfcap_without_surface_tension_is_builtin_burger() {
 fn burgerfcap_packing_is_independent_of_the_thread_count() {
     let lib = load_line(&libs().burgerfcap);
     let go = |n: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .unwrap();
-        pool.install(|| {
+        pool(n).install(|| {
             let s = session();
             run(
                 &s,
-                &format!(
-                    "{lib}
-model new
-model domain extent -0.021 0.021
-wall generate box -0.02 0.02
-model gravity 0 -9.81
-contact cmat default model burgerfcap property {BUR} cap_phi 0.05 cap_sten 0.5
-ball distribute porosity 0.16 radius 0.3e-3 0.45e-3 box -0.02 0.02
-ball attribute density 2650 damp 0.7
-model cycle 100"
-                ),
+                &(packing_box(
+                    &lib,
+                    &format!("contact cmat default model burgerfcap property {BUR} cap_phi 0.05 cap_sten 0.5"),
+                ) + "\nmodel cycle 100"),
             );
             let w = s.world();
             let bridged = (0..w.contacts.len())
@@ -2356,25 +2370,14 @@ fn a_plugin_built_against_the_first_v1_header_still_loads() {
 fn a_failure_in_the_parallel_force_stage_is_reported_and_rolled_back() {
     let lib = load_line(&libs().faulty);
     let go = |n: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .unwrap();
-        pool.install(|| {
+        pool(n).install(|| {
             let s = session();
             run(
                 &s,
-                &format!(
-                    "{lib}
-model new
-model domain extent -0.021 0.021
-wall generate box -0.02 0.02
-model gravity 0 -9.81
-contact cmat default model faulty_error property kn 1e6 trigger 1e-6
-ball distribute porosity 0.16 radius 0.3e-3 0.45e-3 box -0.02 0.02
-ball attribute density 2650 damp 0.7
-model clean"
-                ),
+                &(packing_box(
+                    &lib,
+                    "contact cmat default model faulty_error property kn 1e6 trigger 1e-6",
+                ) + "\nmodel clean"),
             );
             let (h0, n_contacts, n_over) = {
                 let w = s.world();
@@ -2928,21 +2931,8 @@ fn a_late_parallel_failure_matches_a_serial_run_cycle_by_cycle() {
         let s = session();
         run(
             &s,
-            &format!(
-                "{lib}
-model new
-model domain extent -0.021 0.021
-wall generate box -0.02 0.02
-model gravity 0 -9.81
-{}
-ball distribute porosity 0.16 radius 0.3e-3 0.45e-3 box -0.02 0.02
-ball attribute density 2650 damp 0.7
-model mechanical timestep fix 2e-6
-model clean
-model cycle 600
-ball attribute velocity-y -2 damp 0",
-                cmat(1.0)
-            ),
+            &(packing_box(&lib, &cmat(1.0))
+                + "\nmodel mechanical timestep fix 2e-6\nmodel clean\nmodel cycle 600\nball attribute velocity-y -2 damp 0"),
         );
         s
     };
@@ -2953,12 +2943,6 @@ ball attribute velocity-y -2 damp 0",
         s
     };
     let max_overlap = |w: &World| w.contacts.list.iter().map(|c| -c.gap).fold(0.0, f64::max);
-    let pool = |n: usize| {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .unwrap()
-    };
     let trigger = pool(1).install(|| {
         let s = scene();
         let mut m: f64 = 0.0;
