@@ -39,7 +39,6 @@ pub struct Checkpoint {
     /// A ball deletion in a checkpoint kept over several cycles: it can no
     /// longer be restored exactly.
     pub(super) broken: bool,
-    n_balls: usize,
     /// Ball and wall ids: the restored arrays must land on the same bodies
     /// (a callback may have deleted one and created another).
     ball_ids: Vec<u64>,
@@ -85,7 +84,6 @@ impl Checkpoint {
     /// Copies the cycle-mutable state of `w`, to be kept for `window` cycles.
     pub fn save(&mut self, w: &World, window: u64) {
         let b = &w.balls;
-        self.n_balls = b.len();
         self.ball_ids.clone_from(&b.id);
         self.wall_ids.clear();
         self.wall_ids.extend(w.walls.iter().map(|wl| wl.id));
@@ -169,7 +167,7 @@ impl Checkpoint {
             w.balls.rebuild_index();
         }
         let b = &mut w.balls;
-        if b.len() == self.n_balls {
+        if b.len() == self.ball_ids.len() {
             b.pos.clone_from(&self.pos);
             b.vel.clone_from(&self.vel);
             b.spin.clone_from(&self.spin);
