@@ -1,9 +1,9 @@
-// Peer benchmark scene (../shared/bench): a settled bed of discs, periodic in
-// x, walls at y = 0 and y = 0.25, linear contacts, fixed timestep 5e-6 s.
+// Peer benchmark scene (docs/peer-benchmark.md; discs from benches/data): a
+// settled bed of discs, periodic in x, walls at y = 0 and y = 0.25, linear contacts, fixed timestep 5e-6 s.
 // Prints particle-steps/s for `cycles` cycles (default 2000), as the LAMMPS
 // driver does (N × cycles / loop time).
 //   cargo run --release -- benches/bed2d.rhai [--threads 1] [--set cycles=2000]
-let file = param("file", "../shared/bench/settled-base-n10000.xyr");
+let file = param("file", "benches/data/settled-base-n10000.xyr");
 let cycles = param("cycles", 2000);
 
 model new

@@ -1,5 +1,5 @@
 // Cost of plugin contact models against the built-ins (issue 5 item 6), on
-// the peer benchmark bed (../shared/bench: 10 000 settled discs, periodic in
+// the peer benchmark bed (docs/peer-benchmark.md: 10 000 settled discs, periodic in
 // x, walls at the bottom and top, gravity, fixed timestep 5e-6 s):
 //   linear (no dashpots)      against the C example  `clinear` and the Rust example `rlinear`
 //   burger                    against the plugin     `burgerfcap` with cap_phi 0 (no bridges)
@@ -14,7 +14,7 @@
 //   cargo build --release -p rpfc-example-linear -p burgerfcap
 //   cc -O2 -shared -fPIC -I plugins/api/include -o target/release/libclinear.so plugins/examples/c-linear/clinear.c
 //   cargo run --release -- benches/plugins.rhai --threads 1
-let file = param("file", "../shared/bench/settled-base-n10000.xyr");
+let file = param("file", "benches/data/settled-base-n10000.xyr");
 let cycles = param("cycles", 1000);
 let repeat = param("repeat", 3);
 let dir = param("dir", "target/release");

@@ -1,0 +1,166 @@
+//! Fixtures recorded at commit f4e07bd, before the architecture redesign
+//! (issue 11): the quickstart scene and the peer benchmark bed, each after
+//! 200 cycles (`tests/fixtures/scenes`). The same runs must give
+//! byte-identical `ball export`, `history export` and `contact list`, and
+//! the saves written then must still restore, to the same exports and to
+//! the same continuation as a run that never stopped.
+//!
+//! `RPFC_WRITE_FIXTURES=1 cargo test --release --test fixtures` rewrites
+//! the files of `tests/fixtures/f4e07bd` (only ever from the commit they
+//! are named after; see `tests/fixtures/README.md`). Files over 100 kB are
+//! stored gzipped (`NAME.gz`).
+
+mod common;
+
+use common::{session, temp_dir};
+use rpfc::script::{Options, Session};
+use std::collections::BTreeMap;
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+
+/// Fixture files larger than this are stored gzipped.
+const GZIP_OVER: usize = 100_000;
+
+const BED_FILE: &str = "benches/data/settled-base-n10000.xyr";
+
+fn fixture_dir(scene: &str) -> PathBuf {
+    Path::new("tests/fixtures/f4e07bd").join(scene)
+}
+
+/// A quiet session running a fixture scene, with its output folder in `out`.
+fn run_scene(scene: &str, out: &Path) -> Session {
+    let mut params = BTreeMap::new();
+    params.insert("file".to_string(), BED_FILE.to_string());
+    let s = Session::new(Options {
+        params,
+        out_dir: Some(out.to_path_buf()),
+        quiet: true,
+        ..Default::default()
+    });
+    let path = format!("tests/fixtures/scenes/{scene}.rhai");
+    if let Err(e) = s.run_file(&path) {
+        panic!("{path}: {e}");
+    }
+    s
+}
+
+fn command(s: &Session, line: &str) -> String {
+    s.command(line).unwrap_or_else(|e| panic!("{line}: {e}"))
+}
+
+/// The three exports of a model, as files in `dir`; returns their paths.
+fn export(s: &Session, dir: &Path) -> [PathBuf; 3] {
+    let balls = dir.join("balls.txt");
+    let hist = dir.join("history.csv");
+    let contacts = dir.join("contacts.txt");
+    command(s, &format!("ball export file '{}'", balls.display()));
+    command(s, &format!("history export file '{}'", hist.display()));
+    let list = command(s, "contact list");
+    std::fs::write(&contacts, list + "\n").unwrap();
+    [balls, hist, contacts]
+}
+
+/// Stores `src` as the fixture `dir/NAME` (or `dir/NAME.gz` when large).
+fn record(src: &Path, dir: &Path) {
+    let name = src.file_name().unwrap().to_string_lossy().to_string();
+    let bytes = std::fs::read(src).unwrap();
+    let _ = std::fs::remove_file(dir.join(&name));
+    let _ = std::fs::remove_file(dir.join(format!("{name}.gz")));
+    if bytes.len() > GZIP_OVER {
+        let f = std::fs::File::create(dir.join(format!("{name}.gz"))).unwrap();
+        let mut gz = flate2::write::GzEncoder::new(f, flate2::Compression::best());
+        gz.write_all(&bytes).unwrap();
+        gz.finish().unwrap();
+    } else {
+        std::fs::write(dir.join(name), bytes).unwrap();
+    }
+}
+
+/// The bytes of fixture `dir/NAME`, from `NAME.gz` when stored gzipped.
+fn fixture(dir: &Path, name: &str) -> Vec<u8> {
+    let gz = dir.join(format!("{name}.gz"));
+    if gz.is_file() {
+        let mut out = Vec::new();
+        flate2::read::GzDecoder::new(std::fs::File::open(&gz).unwrap())
+            .read_to_end(&mut out)
+            .unwrap_or_else(|e| panic!("{}: {e}", gz.display()));
+        return out;
+    }
+    let p = dir.join(name);
+    std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+fn assert_same_file(got: &Path, fix: &Path) {
+    let name = got.file_name().unwrap().to_string_lossy().to_string();
+    let want = fix.join(&name);
+    let g = std::fs::read(got).unwrap_or_else(|e| panic!("{}: {e}", got.display()));
+    let w = fixture(fix, &name);
+    if g != w {
+        let (gs, ws) = (String::from_utf8_lossy(&g), String::from_utf8_lossy(&w));
+        let line = gs
+            .lines()
+            .zip(ws.lines())
+            .position(|(a, b)| a != b)
+            .unwrap_or(gs.lines().count().min(ws.lines().count()));
+        panic!(
+            "{} differs from the fixture {} (first at line {}):\n  got:  {}\n  want: {}",
+            got.display(),
+            want.display(),
+            line + 1,
+            gs.lines().nth(line).unwrap_or("<end>"),
+            ws.lines().nth(line).unwrap_or("<end>")
+        );
+    }
+}
+
+fn writing() -> bool {
+    std::env::var_os("RPFC_WRITE_FIXTURES").is_some_and(|v| v == "1")
+}
+
+/// Runs a scene and compares (or, when writing, records) its exports and save.
+fn check_scene(scene: &str) {
+    let out = temp_dir(scene);
+    let s = run_scene(scene, &out);
+    let files = export(&s, &out);
+    let fix = fixture_dir(scene);
+    let save = out.join("save.p2sav");
+    if writing() {
+        std::fs::create_dir_all(&fix).unwrap();
+        command(&s, &format!("model save '{}'", save.display()));
+        for f in files.iter().chain([&save]) {
+            record(f, &fix);
+        }
+        return;
+    }
+    for f in &files {
+        assert_same_file(f, &fix);
+    }
+
+    // The f4e07bd save restores to the same exports...
+    std::fs::write(&save, fixture(&fix, "save.p2sav")).unwrap();
+    let r = session();
+    command(&r, &format!("model restore '{}'", save.display()));
+    let rdir = out.join("restored");
+    std::fs::create_dir_all(&rdir).unwrap();
+    for f in export(&r, &rdir) {
+        assert_same_file(&f, &fix);
+    }
+    // ...and continues exactly as the run that never stopped.
+    command(&s, "model cycle 30");
+    command(&r, "model cycle 30");
+    let (a, b) = (s.world().state_hash(), r.world().state_hash());
+    assert_eq!(
+        a, b,
+        "{scene}: restored save and uninterrupted run differ after 30 more cycles"
+    );
+}
+
+#[test]
+fn quickstart_scene_matches_the_f4e07bd_fixtures() {
+    check_scene("quickstart");
+}
+
+#[test]
+fn bench_bed_matches_the_f4e07bd_fixtures() {
+    check_scene("bed");
+}
