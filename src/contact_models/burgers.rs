@@ -42,8 +42,8 @@
 use super::{
     event, ContactModel, FdInput, FdOutput, InheritRule, PropDef, PropKind, PropValue, Stiffness,
 };
-use rpfc_plugin::burger::{self as law, burger_slot as bs, gburgers_slot as gs};
-use rpfc_plugin::chain::{SpectralCache, MAX_KELVIN};
+use rpfc_burgers::burger::{self as law, burger_slot as bs, gburgers_slot as gs};
+use rpfc_burgers::chain::{SpectralCache, MAX_KELVIN};
 use std::sync::Arc;
 
 /// One of the two models: its names, property table and the law's layout.
@@ -82,7 +82,7 @@ const fn p(
 use PropKind::*;
 const NONNEG: Option<f64> = Some(0.0);
 
-/// `burger`'s property table: the one of `rpfc_plugin::burger`, shared with
+/// `burger`'s property table: the one of `rpfc_burgers::burger`, shared with
 /// plugins that extend the model (`burgerfcap`).
 fn burger_props() -> &'static [PropDef] {
     static T: std::sync::OnceLock<Vec<PropDef>> = std::sync::OnceLock::new();

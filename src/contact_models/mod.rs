@@ -22,7 +22,7 @@
 //! Plugin models enter through [`Model::Plugin`] (see [`crate::plugin`]).
 
 pub mod burgers;
-pub use rpfc_plugin::chain;
+pub use rpfc_burgers::chain;
 pub mod hertz;
 pub mod linear;
 pub mod null;

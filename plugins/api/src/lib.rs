@@ -38,14 +38,9 @@
 //! crate built as `crate-type = ["cdylib"]`; see `plugins/README.md` and
 //! `plugins/examples/rust-linear`.
 //!
-//! # Shared kernels
-//! [`chain`] (Maxwell + Kelvin chains, both update schemes) and [`burger`]
-//! (PFC's Burgers contact law over a slot row) are used by rpfc's built-in
-//! `burger`/`gburgers` models and by the `burgerfcap` plugin, so the two
-//! give the same forces by construction.
-
-pub mod burger;
-pub mod chain;
+//! The crate has no dependencies. The viscoelastic kernels that rpfc's
+//! built-in Burgers models share with the `burgerfcap` plugin live in their
+//! own crate, `rpfc-burgers` (`crates/burgers`).
 
 use std::ffi::{c_char, c_void, CStr};
 

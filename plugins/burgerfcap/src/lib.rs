@@ -7,7 +7,7 @@
 //! capillary attraction is negative):
 //!
 //! * the **Burgers part**: rpfc's built-in `burger` model, i.e.
-//!   [`rpfc_plugin::burger::step`] on the [`rpfc_plugin::burger::BURGER`]
+//!   [`rpfc_burgers::burger::step`] on the [`rpfc_burgers::burger::BURGER`]
 //!   layout (same properties, same PFC central-difference scheme and the
 //!   exact `bur_scheme 1`), which also gives the whole shear force and its
 //!   friction limit;
@@ -32,7 +32,7 @@
 //! `force_displacement`.
 //!
 //! # The slot row
-//! The row is the `burger` row ([`rpfc_plugin::burger::burger_slot`], slots
+//! The row is the `burger` row ([`rpfc_burgers::burger::burger_slot`], slots
 //! `0..burger_slot::COUNT`) followed by the capillary slots of [`slot`]. The
 //! host stores the property values at the offsets of the property table and
 //! checks their kinds and ranges; the model keeps its state in the other
@@ -47,7 +47,7 @@
 //!   [`bridge_published`]) and select it by a new value of `cap_compat`
 //!   (raise the property's maximum) in `BurgerFcap::bridge`; the force of a
 //!   bridge is [`Bridge::force`].
-//! * Another viscoelastic part: use another [`rpfc_plugin::burger::Layout`]
+//! * Another viscoelastic part: use another [`rpfc_burgers::burger::Layout`]
 //!   (e.g. `GBURGERS`) and move the capillary slots after its `COUNT`.
 //!
 //! Build and load:
@@ -59,8 +59,8 @@
 
 #![warn(missing_docs)]
 
-use rpfc_plugin::burger::{self as law, burger_slot as bs};
-use rpfc_plugin::chain::SpectralCache;
+use rpfc_burgers::burger::{self as law, burger_slot as bs};
+use rpfc_burgers::chain::SpectralCache;
 use rpfc_plugin::{export_models, FdIn, FdOut, Model, PropDesc, Str};
 use std::f64::consts::{PI, SQRT_2};
 use std::ffi::CStr;
@@ -68,7 +68,7 @@ use std::ffi::CStr;
 /// Slots of the capillary part, appended after the Burgers row
 /// (`0..burger_slot::COUNT` is exactly the built-in `burger` row).
 pub mod slot {
-    use rpfc_plugin::burger::burger_slot as bs;
+    use rpfc_burgers::burger::burger_slot as bs;
     /// `cap_phi`: fluid layer thickness factor φ (layer radius (1+φ)R).
     pub const CAP_PHI: usize = bs::COUNT;
     /// `cap_sten`: surface tension γ.

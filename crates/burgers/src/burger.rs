@@ -22,7 +22,7 @@
 //! [`Layout`] value; the law needs nothing else.
 
 use crate::chain::{self, ChainParams, Spectral, SpectralCache, MAX_KELVIN};
-use crate::{event, inherit, PropDesc};
+use rpfc_plugin::{event, inherit, PropDesc};
 
 /// Where one direction's chain lives in the slot row.
 #[derive(Clone, Copy, Debug)]
