@@ -13,7 +13,6 @@ pub mod math;
 pub mod measure;
 pub mod model;
 pub mod output;
-pub mod plugin;
 pub mod repl;
 pub mod rheology;
 pub mod script;

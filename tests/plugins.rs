@@ -19,7 +19,7 @@
 //! scripting [`Session`]; expected values are written out here from the
 //! formulas (never by calling the plugins' own code).
 
-use rpfc::contact_models::{find_prop, Model, PropValue};
+use rpfc::contact_models::{find_prop, PropValue};
 use rpfc::math::Vec2;
 use rpfc::model::contact::ContactKind;
 use rpfc::model::World;
@@ -235,9 +235,11 @@ fn prop(w: &World, i: usize, name: &str) -> f64 {
 
 /// Named force part of a plugin contact (normal component).
 fn part(w: &World, i: usize, name: &str) -> f64 {
-    let Model::Plugin(p) = w.registry.get(w.contacts.list[i].model as usize) else {
-        panic!("contact {i} is not a plugin contact");
-    };
+    let p = w.registry.get(w.contacts.list[i].model as usize).get();
+    assert!(
+        !p.force_parts().is_empty(),
+        "contact {i} has no named force parts"
+    );
     let k = p
         .force_parts()
         .iter()

@@ -705,7 +705,7 @@ pub fn run_cycles(
                 let mut w = host.world();
                 decided = Some(done);
                 rhai_ran = false;
-                if w.registry.has_plugins() && w.plugins_in_use() {
+                if w.plugins_in_use() {
                     w.take_checkpoint(window);
                     cp_done = Some(done);
                 } else {
@@ -756,33 +756,37 @@ pub fn run_cycles(
             if !events.is_empty() {
                 for &(cid, bits, model) in &evs {
                     let custom: &[&str] = if bits >> 8 != 0 {
-                        match host.world().registry.get(model as usize) {
-                            crate::contact_models::Model::Plugin(p) => p.custom_events(),
-                            _ => &[],
-                        }
+                        host.world()
+                            .registry
+                            .get(model as usize)
+                            .get()
+                            .custom_events()
                     } else {
                         &[]
                     };
                     for (f, ev) in &events {
                         let fire: Vec<Option<f64>> = match ev.as_str() {
                             "contact_activated"
-                                if bits & crate::model::cycle::EVENT_ACTIVATED != 0 =>
+                                if bits & crate::contact_models::event::ACTIVATED != 0 =>
                             {
                                 vec![None]
                             }
                             "slip_change" => {
                                 let mut v = Vec::new();
-                                if bits & crate::contact_models::event::SLIP_START as u32 != 0 {
+                                if bits & crate::contact_models::event::SLIP_START != 0 {
                                     v.push(Some(0.0));
                                 }
-                                if bits & crate::contact_models::event::SLIP_END as u32 != 0 {
+                                if bits & crate::contact_models::event::SLIP_END != 0 {
                                     v.push(Some(1.0));
                                 }
                                 v
                             }
                             name => {
                                 match custom.iter().position(|c| c.eq_ignore_ascii_case(name)) {
-                                    Some(k) if bits & (rpfc_plugin::event::CUSTOM0 << k) != 0 => {
+                                    Some(k)
+                                        if bits & (crate::contact_models::event::CUSTOM0 << k)
+                                            != 0 =>
+                                    {
                                         vec![None]
                                     }
                                     _ => vec![],

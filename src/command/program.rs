@@ -51,7 +51,8 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             cur.expect_keyword(&["contactmodelmechanical", "contactmodel"])?;
             let spec = cur.file_name("plugin file")?;
             cur.finish()?;
-            let path = crate::plugin::resolve(&spec).map_err(|e| cur.err_word(spec.clone(), e))?;
+            let path = crate::contact_models::plugin::resolve(&spec)
+                .map_err(|e| cur.err_word(spec.clone(), e))?;
             let mut w = host.world();
             let abs = std::fs::canonicalize(&path).unwrap_or_else(|_| path.clone());
             if let Some(p) = w
@@ -64,11 +65,10 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                     p.name, p.path
                 ));
             }
-            let (info, models) = crate::plugin::load(&path, &w.registry)
+            let (info, models) = crate::contact_models::plugin::load(&path, &w.registry)
                 .map_err(|e| cur.err_word(spec.clone(), e))?;
             for m in models {
-                w.registry
-                    .add(crate::contact_models::Model::Plugin(std::sync::Arc::new(m)));
+                w.registry.add_plugin(m);
             }
             w.model_names = w.registry.names().iter().map(|s| s.to_string()).collect();
             let names: Vec<&str> = info.models.iter().map(|(n, _)| n.as_str()).collect();

@@ -90,7 +90,7 @@ fn burger_props() -> &'static [PropDef] {
         law::BURGER_PROPS
             .iter()
             // SAFETY: the table's strings are C string literals.
-            .map(|p| unsafe { crate::plugin::prop_def(p) }.expect("the built-in table is valid"))
+            .map(|p| unsafe { super::plugin::prop_def(p) }.expect("the built-in table is valid"))
             .collect()
     })
 }
@@ -444,7 +444,7 @@ impl ContactModel for Burgers {
             },
         );
         // The law's slip bits are the host's (both follow PFC's slip_change).
-        out.events |= r.events as u8;
+        out.events |= r.events;
         if r.rings {
             out.events |= event::WARN;
         }

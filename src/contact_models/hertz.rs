@@ -46,7 +46,7 @@
 //!
 //! Inheritance (reference §5.5): `fric` takes the smaller of the ends'
 //! values; `hz_shear` and `hz_poiss` are combined as a pair, as PFC does
-//! ([`super::hertz_pair`]: E* = 1/[(1−ν₁)/(2G₁) + (1−ν₂)/(2G₂)],
+//! ([`hertz_pair`], [`Hertz::inherit`]: E* = 1/[(1−ν₁)/(2G₁) + (1−ν₂)/(2G₂)],
 //! G* = 1/[(2−ν₁)/G₁ + (2−ν₂)/G₂], ν = (4G*−E*)/(2G*−E*), G = 2G*(2−ν)).
 //! When the ends carry only one of the two, the contact's own value stands
 //! in for the other; with either flag on both are set, as in PFC's code.
@@ -76,8 +76,8 @@ use super::linear::{
     Dashpots,
 };
 use super::{
-    ContactModel, EndGeometry, FdInput, FdOutput, InheritRule, MethodDef, PropDef, PropKind,
-    PropValue, Stiffness,
+    ContactModel, EndGeometry, EndProps, FdInput, FdOutput, InheritRule, MethodDef, PropDef,
+    PropKind, PropValue, Stiffness,
 };
 
 /// Slot indices of the hertz row: properties, then state.
@@ -112,11 +112,28 @@ pub mod slot {
 }
 
 /// Property indices (into [`PROP_TABLE`]).
+const IDX_SHEAR: usize = 0;
 const IDX_POISS: usize = 1;
 const IDX_ALPHA: usize = 3;
 const IDX_DP_N: u32 = 6;
 const IDX_DP_MODE: u32 = 8;
 const IDX_DP_ALPHA: u32 = 9;
+
+/// The Hertz pair rule (reference §5.5, PFC's hertz model \[C6\]): from the
+/// ends' shear moduli G₁, G₂ and Poisson's ratios ν₁, ν₂,
+/// E* = 1/[(1−ν₁)/(2G₁) + (1−ν₂)/(2G₂)], G* = 1/[(2−ν₁)/G₁ + (2−ν₂)/G₂],
+/// ν = (4G*−E*)/(2G*−E*), G = 2G*(2−ν). Returns (G, ν); one material
+/// gives (G, ν) back, one ν with two moduli gives 2G₁G₂/(G₁+G₂) and ν.
+/// None when a modulus is 0 (nothing is inherited, as in PFC).
+pub fn hertz_pair(g1: f64, g2: f64, nu1: f64, nu2: f64) -> Option<(f64, f64)> {
+    if g1 * g2 == 0.0 {
+        return None;
+    }
+    let es = 1.0 / ((1.0 - nu1) / (2.0 * g1) + (1.0 - nu2) / (2.0 * g2));
+    let gs = 1.0 / ((2.0 - nu1) / g1 + (2.0 - nu2) / g2);
+    let nu = (4.0 * gs - es) / (2.0 * gs - es);
+    Some((2.0 * gs * (2.0 - nu), nu))
+}
 
 /// Relative overlap floor for the timestep stiffness: the tangent
 /// stiffnesses are evaluated at δ ≥ `STIFFNESS_FLOOR`·R_h.
@@ -160,7 +177,7 @@ pub const PROP_TABLE: [PropDef; 13] = [
         slot::SHEAR,
         0.0,
         false,
-        Some(InheritRule::HertzPair),
+        Some(InheritRule::ByModel),
         Some(0.0),
         None,
         "shear modulus G [stress]",
@@ -171,7 +188,7 @@ pub const PROP_TABLE: [PropDef; 13] = [
         slot::POISS,
         0.0,
         false,
-        Some(InheritRule::HertzPair),
+        Some(InheritRule::ByModel),
         None,
         Some(0.5),
         "Poisson's ratio, in (-1, 0.5]",
@@ -359,9 +376,53 @@ pub fn hertz_damping_ratio(e: f64) -> f64 {
     (1.0 / (1.0 - x) - 1.0).sqrt()
 }
 
+impl Hertz {
+    /// The pair rule for a row: `hz_shear` and `hz_poiss` from both ends'
+    /// surface properties of those names, an end pair missing one of them
+    /// using the row's own value for it; both are set (as PFC's hertz
+    /// does), through `set_prop`.
+    fn inherit_pair(&self, s: &mut [f64], ends: &dyn EndProps) -> Result<(), String> {
+        let (own_g, own_nu) = (s[slot::SHEAR], s[slot::POISS]);
+        let (g1, g2) = ends.pair("hz_shear").unwrap_or((own_g, own_g));
+        let (n1, n2) = ends.pair("hz_poiss").unwrap_or((own_nu, own_nu));
+        let refuse = |what: String| {
+            Err(format!(
+                "the values of hz_shear and hz_poiss inherited from the ball/wall properties are refused: {what}"
+            ))
+        };
+        if g1 < 0.0 || g2 < 0.0 {
+            return refuse(format!("hz_shear {g1:e} and {g2:e} must not be negative"));
+        }
+        if !(n1 > -1.0 && n1 <= 0.5 && n2 > -1.0 && n2 <= 0.5) {
+            return refuse(format!("hz_poiss {n1} and {n2} must be in (-1, 0.5]"));
+        }
+        let Some((g, nu)) = hertz_pair(g1, g2, n1, n2) else {
+            return Ok(());
+        };
+        for (i, v) in [(IDX_SHEAR, g), (IDX_POISS, nu)] {
+            if let Err(e) = self.set_prop(s, i, &PropValue::Real(v)) {
+                return refuse(e);
+            }
+        }
+        Ok(())
+    }
+}
+
 impl ContactModel for Hertz {
     fn name(&self) -> &'static str {
         "hertz"
+    }
+    /// `fric` by the generic rule; `hz_shear` and `hz_poiss` as a pair
+    /// ([`hertz_pair`]) when either flag is on. Every value is applied that
+    /// the model accepts; the pair's refusal is reported first.
+    fn inherit(&self, s: &mut [f64], mask: u64, ends: &dyn EndProps) -> Result<(), String> {
+        let pair = if mask & ((1 << IDX_SHEAR) | (1 << IDX_POISS)) != 0 {
+            self.inherit_pair(s, ends)
+        } else {
+            Ok(())
+        };
+        let rest = super::props::inherit_generic(self, s, mask, ends);
+        pair.and(rest)
     }
     fn props(&self) -> &'static [PropDef] {
         PROPS
@@ -542,6 +603,17 @@ impl ContactModel for Hertz {
 mod tests {
     use super::*;
     use crate::contact_models::event;
+
+    #[test]
+    fn the_pair_rule_of_one_material_and_of_one_poisson_ratio() {
+        // One material is itself; one ν with two moduli gives the harmonic
+        // mean of the moduli and keeps ν.
+        let (g, nu) = hertz_pair(3e10, 3e10, 0.25, 0.25).unwrap();
+        assert!((g / 3e10 - 1.0).abs() < 1e-15 && (nu - 0.25).abs() < 1e-15);
+        let (g, nu) = hertz_pair(1e9, 3e9, 0.3, 0.3).unwrap();
+        assert!((g / 1.5e9 - 1.0).abs() < 1e-14 && (nu - 0.3).abs() < 1e-14);
+        assert_eq!(hertz_pair(0.0, 3e9, 0.3, 0.3), None);
+    }
 
     const G: f64 = 3e9;
     const NU: f64 = 0.25;

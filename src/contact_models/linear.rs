@@ -295,7 +295,7 @@ pub fn coulomb_limit(
     fmax: f64,
     can_fail: bool,
     was_slip: bool,
-    events: &mut u8,
+    events: &mut u32,
 ) -> (f64, bool) {
     let mut f = trial;
     let mut slip = false;

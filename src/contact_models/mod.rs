@@ -1,5 +1,7 @@
-//! Contact models: the [`ContactModel`] trait, the table of built-in models and
-//! the per-contact slot layout.
+//! Contact models: the [`ContactModel`] trait, what the host and a law
+//! exchange each step, property tables ([`props`]), the table of built-in
+//! models and the registry ([`registry`]), and plugin models loaded at run
+//! time ([`plugin`]).
 //!
 //! # Storage decision (DESIGN §6)
 //! Every contact owns a row of f64 *slots* in a host-owned array
@@ -11,171 +13,41 @@
 //! per-contact allocation, save/restore is a copy of the row, and the force
 //! phase can run in parallel over rows.
 //!
+//! # One contract
+//! Everything the host asks of a model is a method of [`ContactModel`]:
+//! the law, stiffness for the timestep, activity, properties and methods,
+//! inheritance, energies, named force parts, events, warnings, and the
+//! capabilities plugins brought (a timestep limit, calls that may fail, a
+//! batched law). Built-ins and plugins answer the same calls, so the rest
+//! of the program never asks which kind a model is.
+//!
 //! # Adding a model
 //! 1. Write a type implementing [`ContactModel`] in its own file: a `PROPS`
 //!    table ([`PropDef`]) whose offsets index the slot row, the law in
 //!    [`ContactModel::force_displacement`] with the formula and its source
-//!    in the doc comment.
-//! 2. Add a variant to [`Model`] and one row to [`BUILTINS`] (name, aliases,
-//!    constructor). Nothing else in the host needs to change.
+//!    in the doc comment, and, if its properties combine in a way of their
+//!    own, [`ContactModel::inherit`].
+//! 2. Add one row to the table in [`registry`] (variant, type, names,
+//!    constructor). Nothing else in the host changes; a unit test checks
+//!    that its property table fits its row.
 //!
-//! Plugin models enter through [`Model::Plugin`] (see [`crate::plugin`]).
+//! Plugin models enter through [`plugin`]; the kernels the `burger` models
+//! share with the `burgerfcap` plugin are the crate `rpfc-burgers`.
 
 pub mod burgers;
-pub use rpfc_burgers::chain;
 pub mod hertz;
 pub mod linear;
 pub mod null;
+pub mod plugin;
+pub mod props;
+pub mod registry;
 pub mod rrlinear;
 
-use crate::math::Vec2;
-use std::sync::Arc;
-
-/// What kind of value a property holds.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum PropKind {
-    /// A real number (one slot).
-    Real,
-    /// An integer stored in one slot.
-    Integer,
-    /// A boolean stored as 0/1 in one slot.
-    Boolean,
-    /// A 2D vector (two slots).
-    Vector,
-    /// A list of up to `n` reals: a count slot, then `n` value slots
-    /// (`gb_knk 4.7e7 4.6e6 ...`).
-    List(usize),
-}
-
-/// How an inheritable property combines the surface properties of the two ends
-/// (reference §5.5).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum InheritRule {
-    /// Series stiffness k₁k₂/(k₁+k₂); the non-zero one when the other is zero.
-    Series,
-    /// The smaller value, negatives clipped to zero (friction).
-    Min,
-    /// Hertz's G and ν, combined as a pair from both ends' `hz_shear` and
-    /// `hz_poiss` ([`hertz_pair`]); either flag on sets both.
-    HertzPair,
-}
-
-/// The Hertz pair rule (reference §5.5, PFC's hertz model \[C6\]): from the
-/// ends' shear moduli G₁, G₂ and Poisson's ratios ν₁, ν₂,
-/// E* = 1/[(1−ν₁)/(2G₁) + (1−ν₂)/(2G₂)], G* = 1/[(2−ν₁)/G₁ + (2−ν₂)/G₂],
-/// ν = (4G*−E*)/(2G*−E*), G = 2G*(2−ν). Returns (G, ν); one material
-/// gives (G, ν) back, one ν with two moduli gives 2G₁G₂/(G₁+G₂) and ν.
-/// None when a modulus is 0 (nothing is inherited, as in PFC).
-pub fn hertz_pair(g1: f64, g2: f64, nu1: f64, nu2: f64) -> Option<(f64, f64)> {
-    if g1 * g2 == 0.0 {
-        return None;
-    }
-    let es = 1.0 / ((1.0 - nu1) / (2.0 * g1) + (1.0 - nu2) / (2.0 * g2));
-    let gs = 1.0 / ((2.0 - nu1) / g1 + (2.0 - nu2) / g2);
-    let nu = (4.0 * gs - es) / (2.0 * gs - es);
-    Some((2.0 * gs * (2.0 - nu), nu))
-}
-
-/// Where a property lives in the slot row.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PropDef {
-    /// Property name as typed by the user (matched exactly, case-insensitive).
-    pub name: &'static str,
-    /// Another accepted spelling ("" = none), e.g. `bur_fric` for `fric`.
-    pub alias: &'static str,
-    /// Value kind.
-    pub kind: PropKind,
-    /// Default value (both components for vectors).
-    pub default: f64,
-    /// Read-only properties report state and cannot be set.
-    pub read_only: bool,
-    /// Inheritance rule if the property is inheritable.
-    pub inherit: Option<InheritRule>,
-    /// First slot of the value.
-    pub offset: usize,
-    /// Smallest value accepted when set (None: any finite value).
-    pub min: Option<f64>,
-    /// Largest value accepted when set.
-    pub max: Option<f64>,
-    /// Short description for `help`.
-    pub help: &'static str,
-}
-
-impl PropDef {
-    /// A settable, non-inheritable property with default 0 and no range;
-    /// the model tables adjust the rest with struct update syntax.
-    pub const fn new(
-        name: &'static str,
-        kind: PropKind,
-        offset: usize,
-        help: &'static str,
-    ) -> PropDef {
-        PropDef {
-            name,
-            alias: "",
-            kind,
-            default: 0.0,
-            read_only: false,
-            inherit: None,
-            offset,
-            min: None,
-            max: None,
-            help,
-        }
-    }
-    /// Number of slots the value occupies.
-    pub fn width(&self) -> usize {
-        match self.kind {
-            PropKind::Vector => 2,
-            PropKind::List(n) => 1 + n,
-            _ => 1,
-        }
-    }
-}
-
-/// A property value as commands and scripts see it.
-#[derive(Clone, Debug, PartialEq)]
-pub enum PropValue {
-    /// Real number.
-    Real(f64),
-    /// Integer.
-    Int(i64),
-    /// Boolean.
-    Bool(bool),
-    /// Vector.
-    Vec(Vec2),
-    /// List of reals.
-    List(Vec<f64>),
-}
-
-impl PropValue {
-    /// The value as a real number, when it is scalar.
-    pub fn as_f64(&self) -> Option<f64> {
-        match *self {
-            PropValue::Real(v) => Some(v),
-            PropValue::Int(i) => Some(i as f64),
-            PropValue::Bool(b) => Some(if b { 1.0 } else { 0.0 }),
-            PropValue::Vec(_) => None,
-            PropValue::List(ref v) if v.len() == 1 => Some(v[0]),
-            PropValue::List(_) => None,
-        }
-    }
-}
-
-impl std::fmt::Display for PropValue {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            PropValue::Real(v) => write!(f, "{v}"),
-            PropValue::Int(v) => write!(f, "{v}"),
-            PropValue::Bool(v) => write!(f, "{v}"),
-            PropValue::Vec(v) => write!(f, "({}, {})", v.x, v.y),
-            PropValue::List(v) => {
-                let items: Vec<String> = v.iter().map(|x| x.to_string()).collect();
-                write!(f, "[{}]", items.join(", "))
-            }
-        }
-    }
-}
+pub use props::{
+    check_table, find_prop, get_prop_generic, inherit_combine, set_prop_generic, EndProps,
+    InheritRule, PropDef, PropKind, PropValue,
+};
+pub use registry::{Builtin, Model, Registry, BUILTINS};
 
 /// A method a model offers (`contact method deformability emod 1e9 kratio 1`).
 #[derive(Clone, Copy, Debug)]
@@ -223,16 +95,9 @@ pub struct FdInput {
     pub track_energy: bool,
 }
 
-/// Event bits a law may raise in [`FdOutput::events`].
-pub mod event {
-    /// Sliding started (PFC `slip_change` with flag 0).
-    pub const SLIP_START: u8 = 1;
-    /// Sliding stopped (PFC `slip_change` with flag 1).
-    pub const SLIP_END: u8 = 2;
-    /// The law has advice for the user at this timestep (the host then asks
-    /// [`super::ContactModel::warning`] once per model).
-    pub const WARN: u8 = 0x40;
-}
+/// Event bits of [`FdOutput::events`] and of a contact's events: the plugin
+/// ABI's one set, for built-in laws and plugins alike.
+pub use rpfc_plugin::event;
 
 /// What the law returns: the force on end 2 in the local frame (normal
 /// component positive in compression), an extra moment, events.
@@ -245,7 +110,7 @@ pub struct FdOutput {
     /// Extra moment on end 2 (end 1 receives the opposite).
     pub moment: f64,
     /// Event bits ([`event`]).
-    pub events: u8,
+    pub events: u32,
 }
 
 /// Effective stiffnesses a model reports for the automatic timestep (§8.1).
@@ -257,6 +122,28 @@ pub struct Stiffness {
     pub ks: f64,
     /// Rotational stiffness (rolling resistance), if any.
     pub kr: f64,
+}
+
+/// One contact's input to a batched law: the plugin ABI's record (its slot
+/// row, geometry, increments, flags).
+pub use rpfc_plugin::FdIn as BatchIn;
+/// One contact's output of a batched law.
+pub use rpfc_plugin::FdOut as BatchOut;
+
+/// A failed call of a batched law.
+#[derive(Clone, Debug)]
+pub struct BatchError {
+    /// Index of the failing contact in the batch.
+    pub index: usize,
+    /// What happened.
+    pub message: String,
+}
+
+/// A law that runs on batches of contacts of one model ([`ContactModel::batch_law`]).
+pub trait BatchLaw: Sync {
+    /// Runs the law on `ins`, writing `outs` (same length); a failure names
+    /// the first failing contact by its index in the batch.
+    fn forces(&self, ins: &[BatchIn], outs: &mut [BatchOut]) -> Result<(), BatchError>;
 }
 
 /// A contact model: property table, law, stiffness, energies.
@@ -278,9 +165,57 @@ pub trait ContactModel: Send + Sync {
     fn energies(&self) -> &'static [&'static str] {
         &[]
     }
-    /// Event names this model raises.
+    /// Event names this model raises (`contact_activated`, `slip_change`,
+    /// and its own).
     fn events(&self) -> &'static [&'static str] {
         &[]
+    }
+    /// The model's own events: bit [`event::CUSTOM0`]` << k` of
+    /// [`FdOutput::events`] raises `custom_events()[k]`.
+    fn custom_events(&self) -> &'static [&'static str] {
+        &[]
+    }
+    /// Names of the parallel parts the contact force is the sum of (e.g.
+    /// a Burgers force and a capillary force), for [`ContactModel::force_part`].
+    fn force_parts(&self) -> &'static [&'static str] {
+        &[]
+    }
+    /// Part `idx` of [`ContactModel::force_parts`] of a row: (normal, shear);
+    /// None when the model has no such part or could not give it.
+    fn force_part(&self, _s: &[f64], _idx: usize) -> Option<(f64, f64)> {
+        None
+    }
+    /// Whether the model limits the timestep by itself
+    /// ([`ContactModel::timestep_limit`]), beyond its stiffness.
+    fn limits_timestep(&self) -> bool {
+        false
+    }
+    /// The largest timestep a contact with this row allows (∞: none).
+    fn timestep_limit(&self, _s: &[f64]) -> f64 {
+        f64::INFINITY
+    }
+    /// Whether the model's calls may fail (a plugin returning an error):
+    /// cycling then keeps a checkpoint to roll back to.
+    fn may_fail(&self) -> bool {
+        false
+    }
+    /// The law on batches of contacts, for models that are cheaper to call
+    /// that way (a plugin: one library call per batch).
+    fn batch_law(&self) -> Option<&dyn BatchLaw> {
+        None
+    }
+    /// How messages name the model (`model linear`; a plugin's adds the
+    /// plugin and its file).
+    fn origin(&self) -> String {
+        format!("model {}", self.name())
+    }
+    /// Inheritance (reference §5.5): sets the properties whose bit is on in
+    /// `mask` from the surface properties of the two ends. The default is
+    /// the generic rule of each property ([`props::inherit_generic`]); a
+    /// model with a rule of its own ([`InheritRule::ByModel`], e.g. Hertz's
+    /// G and ν as a pair) overrides this and keeps the rule next to its law.
+    fn inherit(&self, s: &mut [f64], mask: u64, ends: &dyn EndProps) -> Result<(), String> {
+        props::inherit_generic(self, s, mask, ends)
     }
     /// Help text: the law and the source.
     fn help(&self) -> &'static str;
@@ -356,378 +291,5 @@ pub trait ContactModel: Send + Sync {
     /// Checks a row before cycling starts.
     fn check(&self, _s: &[f64]) -> Result<(), String> {
         Ok(())
-    }
-}
-
-/// Property index by name or alias (case-insensitive, exact).
-pub fn find_prop(props: &[PropDef], name: &str) -> Option<usize> {
-    props.iter().position(|p| {
-        p.name.eq_ignore_ascii_case(name)
-            || (!p.alias.is_empty() && p.alias.eq_ignore_ascii_case(name))
-    })
-}
-
-/// Default property setter: kind check, range check, store.
-pub fn set_prop_generic(
-    props: &[PropDef],
-    s: &mut [f64],
-    idx: usize,
-    v: &PropValue,
-) -> Result<(), String> {
-    let p = &props[idx];
-    if p.read_only {
-        return Err(format!("property {} is read-only", p.name));
-    }
-    match (p.kind, v) {
-        (PropKind::Vector, PropValue::Vec(w)) => {
-            if !w.is_finite() {
-                return Err(format!("property {} must be finite", p.name));
-            }
-            s[p.offset] = w.x;
-            s[p.offset + 1] = w.y;
-            Ok(())
-        }
-        (PropKind::Vector, _) => Err(format!("property {} expects a vector (x,y)", p.name)),
-        (PropKind::List(max), v) => {
-            let vals: Vec<f64> = match v {
-                PropValue::List(l) => l.clone(),
-                PropValue::Vec(_) => {
-                    return Err(format!("property {} expects a list of numbers", p.name))
-                }
-                other => vec![other.as_f64().unwrap_or(f64::NAN)],
-            };
-            if vals.len() > max {
-                return Err(format!(
-                    "property {} takes at most {max} values, got {}",
-                    p.name,
-                    vals.len()
-                ));
-            }
-            for (i, &x) in vals.iter().enumerate() {
-                if !x.is_finite() {
-                    return Err(format!(
-                        "property {} value {} must be a finite number",
-                        p.name,
-                        i + 1
-                    ));
-                }
-                if let Some(m) = p.min {
-                    if x < m {
-                        return Err(format!(
-                            "property {} values must be >= {m}, got {x} (value {})",
-                            p.name,
-                            i + 1
-                        ));
-                    }
-                }
-                if let Some(m) = p.max {
-                    if x > m {
-                        return Err(format!(
-                            "property {} values must be <= {m}, got {x} (value {})",
-                            p.name,
-                            i + 1
-                        ));
-                    }
-                }
-            }
-            s[p.offset] = vals.len() as f64;
-            for k in 0..max {
-                s[p.offset + 1 + k] = vals.get(k).copied().unwrap_or(0.0);
-            }
-            Ok(())
-        }
-        (_, PropValue::Vec(_)) => Err(format!("property {} expects a number", p.name)),
-        (_, PropValue::List(l)) if l.len() != 1 => Err(format!(
-            "property {} expects one number, got a list of {}",
-            p.name,
-            l.len()
-        )),
-        (kind, v) => {
-            let x = v.as_f64().unwrap_or(f64::NAN);
-            if !x.is_finite() {
-                return Err(format!("property {} must be a finite number", p.name));
-            }
-            if kind == PropKind::Integer && x.fract() != 0.0 {
-                return Err(format!("property {} expects an integer, got {x}", p.name));
-            }
-            if kind == PropKind::Boolean && x != 0.0 && x != 1.0 {
-                return Err(format!(
-                    "property {} expects true/false (0/1), got {x}",
-                    p.name
-                ));
-            }
-            if let (PropKind::Integer, Some(lo), Some(hi)) = (kind, p.min, p.max) {
-                if x < lo || x > hi {
-                    return Err(format!(
-                        "property {} must be an integer from {lo} to {hi} ({}), got {x}",
-                        p.name, p.help
-                    ));
-                }
-            }
-            if let Some(m) = p.min {
-                if x < m {
-                    return Err(format!("property {} must be >= {m}, got {x}", p.name));
-                }
-            }
-            if let Some(m) = p.max {
-                if x > m {
-                    return Err(format!("property {} must be <= {m}, got {x}", p.name));
-                }
-            }
-            s[p.offset] = x;
-            Ok(())
-        }
-    }
-}
-
-/// Default property getter.
-pub fn get_prop_generic(props: &[PropDef], s: &[f64], idx: usize) -> PropValue {
-    let p = &props[idx];
-    match p.kind {
-        PropKind::Real => PropValue::Real(s[p.offset]),
-        PropKind::Integer => PropValue::Int(s[p.offset] as i64),
-        PropKind::Boolean => PropValue::Bool(s[p.offset] != 0.0),
-        PropKind::Vector => PropValue::Vec(Vec2::new(s[p.offset], s[p.offset + 1])),
-        PropKind::List(max) => {
-            let n = (s[p.offset].max(0.0) as usize).min(max);
-            PropValue::List(s[p.offset + 1..p.offset + 1 + n].to_vec())
-        }
-    }
-}
-
-/// A contact model known to the program: built-ins are enum variants so the
-/// force loop dispatches statically; plugins are trait objects.
-#[derive(Clone)]
-pub enum Model {
-    /// `null`: no interaction.
-    Null(null::Null),
-    /// `linear`: PFC's linear model.
-    Linear(linear::Linear),
-    /// `burger` and `gburgers`: viscoelastic chains.
-    Burgers(burgers::Burgers),
-    /// `hertz`: PFC's Hertz–Mindlin model.
-    Hertz(hertz::Hertz),
-    /// `rrlinear`: the linear model with rolling resistance.
-    RrLinear(rrlinear::RrLinear),
-    /// A model of a loaded plugin library (batched through the C ABI).
-    Plugin(Arc<crate::plugin::PluginModel>),
-    /// Any other model implemented in Rust (tests, embedding programs).
-    Dyn(Arc<dyn ContactModel>),
-}
-
-impl Model {
-    /// The model as a trait object (for the cold paths).
-    #[inline]
-    pub fn get(&self) -> &dyn ContactModel {
-        match self {
-            Model::Null(m) => m,
-            Model::Linear(m) => m,
-            Model::Burgers(m) => m,
-            Model::Hertz(m) => m,
-            Model::RrLinear(m) => m,
-            Model::Plugin(m) => m.as_ref(),
-            Model::Dyn(m) => m.as_ref(),
-        }
-    }
-    /// The law, dispatched statically for built-ins.
-    #[inline]
-    pub fn force_displacement(&self, s: &mut [f64], inp: &FdInput, out: &mut FdOutput) {
-        match self {
-            Model::Null(m) => m.force_displacement(s, inp, out),
-            Model::Linear(m) => m.force_displacement(s, inp, out),
-            Model::Burgers(m) => m.force_displacement(s, inp, out),
-            Model::Hertz(m) => m.force_displacement(s, inp, out),
-            Model::RrLinear(m) => m.force_displacement(s, inp, out),
-            Model::Plugin(m) => m.force_displacement(s, inp, out),
-            Model::Dyn(m) => m.force_displacement(s, inp, out),
-        }
-    }
-    /// Activity test, dispatched statically for built-ins.
-    #[inline]
-    pub fn is_active(&self, s: &[f64], gap: f64) -> bool {
-        match self {
-            Model::Null(m) => m.is_active(s, gap),
-            Model::Linear(m) => m.is_active(s, gap),
-            Model::Burgers(m) => m.is_active(s, gap),
-            Model::Hertz(m) => m.is_active(s, gap),
-            Model::RrLinear(m) => m.is_active(s, gap),
-            Model::Plugin(m) => m.is_active(s, gap),
-            Model::Dyn(m) => m.is_active(s, gap),
-        }
-    }
-    /// Effective stiffness, dispatched statically for built-ins.
-    #[inline]
-    pub fn stiffness(&self, s: &[f64], dt: f64) -> Stiffness {
-        match self {
-            Model::Null(m) => m.stiffness(s, dt),
-            Model::Linear(m) => m.stiffness(s, dt),
-            Model::Burgers(m) => m.stiffness(s, dt),
-            Model::Hertz(m) => m.stiffness(s, dt),
-            Model::RrLinear(m) => m.stiffness(s, dt),
-            Model::Plugin(m) => m.stiffness(s, dt),
-            Model::Dyn(m) => m.stiffness(s, dt),
-        }
-    }
-}
-
-/// One row of the built-in table: canonical name, aliases, constructor.
-pub struct Builtin {
-    /// Canonical name.
-    pub name: &'static str,
-    /// Other accepted spellings.
-    pub aliases: &'static [&'static str],
-    /// Constructor.
-    pub make: fn() -> Model,
-}
-
-/// The built-in contact models, in registry order (index = model id).
-pub const BUILTINS: &[Builtin] = &[
-    Builtin {
-        name: "null",
-        aliases: &[],
-        make: || Model::Null(null::Null),
-    },
-    Builtin {
-        name: "linear",
-        aliases: &[],
-        make: || Model::Linear(linear::Linear),
-    },
-    Builtin {
-        name: "burger",
-        aliases: &["burgers"],
-        make: || Model::Burgers(burgers::Burgers::burger()),
-    },
-    Builtin {
-        name: "gburgers",
-        aliases: &[],
-        make: || Model::Burgers(burgers::Burgers::gburgers()),
-    },
-    Builtin {
-        name: "hertz",
-        aliases: &[],
-        make: || Model::Hertz(hertz::Hertz),
-    },
-    Builtin {
-        name: "rrlinear",
-        aliases: &[],
-        make: || Model::RrLinear(rrlinear::RrLinear),
-    },
-];
-
-/// The models known to a world: built-ins first, then any loaded plugins.
-#[derive(Clone)]
-pub struct Registry {
-    models: Vec<Model>,
-    aliases: Vec<(&'static str, usize)>,
-}
-
-impl std::fmt::Debug for Registry {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_list().entries(self.names()).finish()
-    }
-}
-
-impl Default for Registry {
-    fn default() -> Self {
-        let mut r = Registry {
-            models: Vec::new(),
-            aliases: Vec::new(),
-        };
-        for b in BUILTINS {
-            let i = r.models.len();
-            r.models.push((b.make)());
-            for a in b.aliases {
-                r.aliases.push((a, i));
-            }
-        }
-        r
-    }
-}
-
-impl Registry {
-    /// Model id by name or alias (case-insensitive; names are never prefix-matched).
-    pub fn find(&self, name: &str) -> Option<usize> {
-        self.models
-            .iter()
-            .position(|m| m.get().name().eq_ignore_ascii_case(name))
-            .or_else(|| {
-                self.aliases
-                    .iter()
-                    .find(|(a, _)| a.eq_ignore_ascii_case(name))
-                    .map(|&(_, i)| i)
-            })
-    }
-    /// The model with this id.
-    #[inline]
-    pub fn get(&self, id: usize) -> &Model {
-        &self.models[id]
-    }
-    /// All model names.
-    pub fn names(&self) -> Vec<&'static str> {
-        self.models.iter().map(|m| m.get().name()).collect()
-    }
-    /// Number of models.
-    pub fn len(&self) -> usize {
-        self.models.len()
-    }
-    /// True when no model is registered (never, in practice).
-    pub fn is_empty(&self) -> bool {
-        self.models.is_empty()
-    }
-    /// The id of the `null` model.
-    pub const NULL: usize = 0;
-    /// Adds a model (a plugin's); returns its id. The caller has checked
-    /// that the name is new.
-    pub fn add(&mut self, m: Model) -> usize {
-        self.models.push(m);
-        self.models.len() - 1
-    }
-    /// Whether any plugin model is registered.
-    pub fn has_plugins(&self) -> bool {
-        self.models.iter().any(|m| matches!(m, Model::Plugin(_)))
-    }
-}
-
-/// Combines two surface values by an inheritance rule (reference §5.5).
-pub fn inherit_combine(rule: InheritRule, a: f64, b: f64) -> f64 {
-    match rule {
-        InheritRule::Series => {
-            if a != 0.0 && b != 0.0 {
-                a * b / (a + b)
-            } else if a != 0.0 {
-                a
-            } else {
-                b
-            }
-        }
-        InheritRule::Min => a.max(0.0).min(b.max(0.0)),
-        // Combined as a pair by `World::inherit_row`; one value on its own
-        // (unused) is the minimum.
-        InheritRule::HertzPair => a.min(b),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    #[test]
-    fn series_and_min() {
-        assert_eq!(inherit_combine(InheritRule::Series, 2.0, 2.0), 1.0);
-        assert_eq!(inherit_combine(InheritRule::Series, 0.0, 3.0), 3.0);
-        assert_eq!(inherit_combine(InheritRule::Min, 0.3, -1.0), 0.0);
-        assert_eq!(inherit_combine(InheritRule::Min, 0.3, 0.5), 0.3);
-        // The Hertz pair: one material is itself; one ν with two moduli
-        // gives the harmonic mean of the moduli and keeps ν.
-        let (g, nu) = hertz_pair(3e10, 3e10, 0.25, 0.25).unwrap();
-        assert!((g / 3e10 - 1.0).abs() < 1e-15 && (nu - 0.25).abs() < 1e-15);
-        let (g, nu) = hertz_pair(1e9, 3e9, 0.3, 0.3).unwrap();
-        assert!((g / 1.5e9 - 1.0).abs() < 1e-14 && (nu - 0.3).abs() < 1e-14);
-        assert_eq!(hertz_pair(0.0, 3e9, 0.3, 0.3), None);
-    }
-    #[test]
-    fn registry_finds_builtins() {
-        let r = Registry::default();
-        assert_eq!(r.find("LINEAR"), Some(1));
-        assert_eq!(r.find("lin"), None);
     }
 }

@@ -223,15 +223,10 @@ impl World {
     /// Whether a plugin model is in use (by a contact or the CMAT): cycles
     /// then take a checkpoint so a failing plugin leaves the model intact.
     pub fn plugins_in_use(&self) -> bool {
-        if !self.registry.has_plugins() {
+        if !self.registry.any_may_fail() {
             return false;
         }
-        let is_plugin = |m: usize| {
-            matches!(
-                self.registry.get(m),
-                crate::contact_models::Model::Plugin(_)
-            )
-        };
+        let is_plugin = |m: usize| self.registry.get(m).may_fail();
         self.contacts
             .list
             .iter()

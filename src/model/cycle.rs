@@ -22,7 +22,7 @@ use super::ball::fix;
 use super::contact::ContactKind;
 use super::domain::Condition;
 use super::{TimestepMode, World};
-use crate::contact_models::{event, FdInput, FdOutput, Model, Registry};
+use crate::contact_models::{event, BatchIn, BatchLaw, BatchOut, FdInput, FdOutput, Registry};
 use crate::math::Vec2;
 use rayon::prelude::*;
 
@@ -31,9 +31,6 @@ pub const KINEMATIC_FRACTION: f64 = 0.1;
 
 /// Contacts below this count are processed serially (same results, less overhead).
 const PAR_THRESHOLD: usize = 4096;
-
-/// Event bit added by the host when a contact became active.
-pub const EVENT_ACTIVATED: u32 = 0x80;
 
 /// Contacts per parallel work item.
 pub const CHUNK: usize = 512;
@@ -156,7 +153,7 @@ impl World {
                 self.dt = f;
             }
             TimestepMode::Automatic => {
-                let kin = self.kinematic_limit().min(self.plugin_timestep_limit());
+                let kin = self.kinematic_limit().min(self.model_timestep_limit());
                 let mut dt = self.limited_dt(self.stiffness_limit(), kin);
                 if self.dt == 0.0 && !self.contacts.is_empty() {
                     // First step: a viscous chain's stiffness depends on the
@@ -264,17 +261,17 @@ impl World {
         kin
     }
 
-    /// The smallest timestep limit plugin models give for their contacts.
-    fn plugin_timestep_limit(&self) -> f64 {
-        if !self.registry.has_plugins() {
+    /// The smallest timestep limit the contact models give for their
+    /// contacts (models that limit it themselves, beyond their stiffness).
+    fn model_timestep_limit(&self) -> f64 {
+        if !self.registry.any_limits_timestep() {
             return f64::INFINITY;
         }
         let mut t = f64::INFINITY;
         for (i, c) in self.contacts.list.iter().enumerate() {
-            if let Model::Plugin(p) = self.registry.get(c.model as usize) {
-                if p.has_timestep_limit() {
-                    t = t.min(p.timestep_limit(self.contacts.row(i)));
-                }
+            let m = self.registry.get(c.model as usize);
+            if m.limits_timestep() {
+                t = t.min(m.get().timestep_limit(self.contacts.row(i)));
             }
         }
         t
@@ -523,15 +520,7 @@ impl World {
         self.contacts.data = data;
         if let Some((i, msg)) = failed {
             let c = &self.contacts.list[i];
-            let who = match self.registry.get(c.model as usize) {
-                crate::contact_models::Model::Plugin(p) => format!(
-                    "model {} of plugin {} ({})",
-                    p.model_name(),
-                    p.plugin,
-                    p.path
-                ),
-                m => format!("model {}", m.get().name()),
-            };
+            let who = self.registry.get(c.model as usize).get().origin();
             return Err(format!("contact {} ({who}): {msg}", c.id));
         }
         self.sum_forces();
@@ -619,11 +608,11 @@ impl World {
         for i in 0..self.contacts.list.len() {
             let c = &self.contacts.list[i];
             if c.events != 0 {
-                let ev = c.events & !(event::WARN as u32);
+                let ev = c.events & !event::WARN;
                 if ev != 0 && self.want_events {
                     self.scratch.events.push((c.id, ev, c.model));
                 }
-                if c.events & event::WARN as u32 != 0
+                if c.events & event::WARN != 0
                     && advice.is_none()
                     && !self.warned_models.contains(&c.model)
                 {
@@ -688,7 +677,8 @@ struct ForceCtx<'a> {
 
 impl ForceCtx<'_> {
     /// The contacts `list` (rows in `data`), `base` the index of the first:
-    /// built-in models one by one, plugin models in batches.
+    /// models with a batched law (plugins) in batches of consecutive
+    /// contacts of one model, the others one by one.
     fn chunk(
         &self,
         base: usize,
@@ -696,47 +686,46 @@ impl ForceCtx<'_> {
         data: &mut [f64],
         stride: usize,
     ) -> Result<(), (usize, String)> {
-        let mut ins = [rpfc_plugin::FdIn::default(); BATCH];
-        let mut outs = [rpfc_plugin::FdOut::default(); BATCH];
+        let mut ins = [BatchIn::default(); BATCH];
+        let mut outs = [BatchOut::default(); BATCH];
         let mut idx = [0usize; BATCH];
         let mut nb = 0;
-        let mut bmodel = 0u16;
+        let mut batch: Option<(u16, &dyn BatchLaw)> = None;
         for k in 0..list.len() {
             let model = list[k].model;
-            if let Model::Plugin(_) = self.w.registry.get(model as usize) {
-                if nb == BATCH || (nb > 0 && model != bmodel) {
-                    self.flush(bmodel, &ins[..nb], &mut outs[..nb], &idx[..nb], list)
+            let Some(law) = self.w.registry.get(model as usize).batch_law() else {
+                self.contact(&mut list[k], &mut data[k * stride..(k + 1) * stride]);
+                continue;
+            };
+            if let Some((bm, bl)) = batch {
+                if nb == BATCH || bm != model {
+                    Self::flush(bl, &ins[..nb], &mut outs[..nb], &idx[..nb], list)
                         .map_err(|(j, m)| (base + j, m))?;
                     nb = 0;
                 }
-                bmodel = model;
-                ins[nb] = self.plugin_input(&mut list[k], &mut data[k * stride..(k + 1) * stride]);
-                idx[nb] = k;
-                nb += 1;
-            } else {
-                self.contact(&mut list[k], &mut data[k * stride..(k + 1) * stride]);
             }
+            batch = Some((model, law));
+            ins[nb] = self.batch_input(&mut list[k], &mut data[k * stride..(k + 1) * stride]);
+            idx[nb] = k;
+            nb += 1;
         }
-        if nb > 0 {
-            self.flush(bmodel, &ins[..nb], &mut outs[..nb], &idx[..nb], list)
+        if let (Some((_, bl)), true) = (batch, nb > 0) {
+            Self::flush(bl, &ins[..nb], &mut outs[..nb], &idx[..nb], list)
                 .map_err(|(j, m)| (base + j, m))?;
         }
         Ok(())
     }
 
-    /// One batched plugin call; applies the outputs to the contacts.
+    /// One call of a batched law; applies the outputs to the contacts.
     fn flush(
-        &self,
-        model: u16,
-        ins: &[rpfc_plugin::FdIn],
-        outs: &mut [rpfc_plugin::FdOut],
+        law: &dyn BatchLaw,
+        ins: &[BatchIn],
+        outs: &mut [BatchOut],
         idx: &[usize],
         list: &mut [super::contact::Contact],
     ) -> Result<(), (usize, String)> {
-        let Model::Plugin(p) = self.w.registry.get(model as usize) else {
-            return Ok(());
-        };
-        p.batch(ins, outs).map_err(|e| (idx[e.index], e.message))?;
+        law.forces(ins, outs)
+            .map_err(|e| (idx[e.index], e.message))?;
         for (o, &k) in outs.iter().zip(idx) {
             let c = &mut list[k];
             let active = o.active != 0;
@@ -746,9 +735,9 @@ impl ForceCtx<'_> {
             c.force = c.normal * c.fn_ + c.normal.perp() * c.fs;
             // Events raised on the step a contact parts (a bridge's rupture,
             // slip ending) still reach callbacks.
-            c.events = (o.events & !EVENT_ACTIVATED)
+            c.events = (o.events & !event::ACTIVATED)
                 | if active && !c.active {
-                    EVENT_ACTIVATED
+                    event::ACTIVATED
                 } else {
                     0
                 };
@@ -757,8 +746,8 @@ impl ForceCtx<'_> {
         Ok(())
     }
 
-    /// Geometry of a plugin contact and its batch input.
-    fn plugin_input(&self, c: &mut super::contact::Contact, row: &mut [f64]) -> rpfc_plugin::FdIn {
+    /// Geometry of a contact and its batch input.
+    fn batch_input(&self, c: &mut super::contact::Contact, row: &mut [f64]) -> BatchIn {
         let (g, d, dth, m_eff, r2) = self.kinematics(c);
         let s = g.normal.perp();
         c.gap = g.gap;
@@ -766,7 +755,7 @@ impl ForceCtx<'_> {
         c.point = g.point;
         c.facet = g.facet;
         c.events = 0;
-        rpfc_plugin::FdIn {
+        BatchIn {
             slots: row.as_mut_ptr(),
             contact_id: c.id,
             gap: g.gap,
@@ -854,7 +843,7 @@ impl ForceCtx<'_> {
             c.fs = out.fs;
             c.moment = out.moment;
             c.force = g.normal * out.fn_ + s * out.fs;
-            c.events = out.events as u32 | if c.active { 0 } else { EVENT_ACTIVATED };
+            c.events = out.events | if c.active { 0 } else { event::ACTIVATED };
         } else {
             if c.active {
                 model.get().deactivate(row);

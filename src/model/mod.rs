@@ -18,7 +18,7 @@ pub mod domain;
 pub mod range;
 pub mod wall;
 
-use crate::contact_models::{inherit_combine, EndGeometry, Registry};
+use crate::contact_models::{EndGeometry, EndProps, Registry};
 use crate::math::Vec2;
 use crate::measure::{history::Histories, Measure};
 use ball::Balls;
@@ -191,7 +191,7 @@ pub struct World {
     pub warnings_shown: usize,
     /// Plugins loaded in this session (recorded in saves).
     #[serde(default)]
-    pub plugins: Vec<crate::plugin::PluginInfo>,
+    pub plugins: Vec<crate::contact_models::plugin::PluginInfo>,
     /// State before the current cycle, while plugin models are in use.
     #[serde(skip)]
     pub checkpoint: Option<checkpoint::Checkpoint>,
@@ -205,6 +205,25 @@ pub struct World {
     /// Spatial search buffers.
     #[serde(skip)]
     pub detector: detect::Detector,
+}
+
+/// The two ends of a contact, for inheritance.
+struct Ends<'a> {
+    w: &'a World,
+    kind: ContactKind,
+    e1: usize,
+    e2: usize,
+}
+
+impl EndProps for Ends<'_> {
+    fn pair(&self, name: &str) -> Option<(f64, f64)> {
+        let a = self.w.balls.prop(name, self.e1)?;
+        let b = match self.kind {
+            ContactKind::BallBall => self.w.balls.prop(name, self.e2),
+            ContactKind::BallFacet => self.w.walls[self.e2].props.get(name).copied(),
+        }?;
+        Some((a, b))
+    }
 }
 
 impl Default for World {
@@ -260,11 +279,7 @@ impl World {
     /// plugins stay loaded for the session, as in PFC).
     pub fn new_keeping_plugins(old: &World) -> World {
         let mut w = World::default();
-        for id in 0..old.registry.len() {
-            if let m @ crate::contact_models::Model::Plugin(_) = old.registry.get(id) {
-                w.registry.add(m.clone());
-            }
-        }
+        w.registry = old.registry.keeping_loaded();
         w.model_names = w.registry.names().iter().map(|s| s.to_string()).collect();
         w.plugins = old.plugins.clone();
         w
@@ -284,17 +299,9 @@ impl World {
         }
     }
 
-    /// Surface property `name` of end 2 of a contact.
-    fn end2_prop(&self, kind: ContactKind, e2: usize, name: &str) -> Option<f64> {
-        match kind {
-            ContactKind::BallBall => self.balls.prop(name, e2),
-            ContactKind::BallFacet => self.walls[e2].props.get(name).copied(),
-        }
-    }
-
-    /// Runs property inheritance for one slot row (reference §5.5): each
-    /// inheritable property whose flag is on takes the combined surface
-    /// properties of both ends, if both ends have it.
+    /// Runs property inheritance for one slot row (reference §5.5): the
+    /// model combines the surface properties of both ends for each
+    /// inheritable property whose flag is on ([`crate::contact_models::ContactModel::inherit`]).
     pub fn inherit_row(
         &self,
         model: usize,
@@ -307,98 +314,13 @@ impl World {
         if inherit == 0 {
             return Ok(());
         }
-        let m = self.registry.get(model).get();
-        let mut refused = Ok(());
-        let mut pair_done = false;
-        for (i, p) in m.props().iter().enumerate() {
-            let Some(rule) = p.inherit else { continue };
-            if i >= 64 || inherit & (1 << i) == 0 {
-                continue;
-            }
-            if rule == crate::contact_models::InheritRule::HertzPair {
-                if !pair_done {
-                    pair_done = true;
-                    if let Err(e) = self.inherit_hertz_pair(m, kind, e1, e2, row) {
-                        if refused.is_ok() {
-                            refused = Err(e);
-                        }
-                    }
-                }
-                continue;
-            }
-            if let (Some(a), Some(b)) = (
-                self.balls.prop(p.name, e1),
-                self.end2_prop(kind, e2, p.name),
-            ) {
-                // Through set_prop, so range checks and a plugin's
-                // prop_changed apply; a refused value leaves the row as it was.
-                let v = crate::contact_models::PropValue::Real(inherit_combine(rule, a, b));
-                if let Err(e) = m.set_prop(row, i, &v) {
-                    if refused.is_ok() {
-                        refused = Err(format!(
-                            "the value of {} inherited from the ball/wall properties is refused: {e}",
-                            p.name
-                        ));
-                    }
-                }
-            }
-        }
-        refused
-    }
-
-    /// The Hertz pair rule for a row (reference §5.5): `hz_shear` and
-    /// `hz_poiss` from both ends' surface properties of those names, an end
-    /// pair missing one of them using the row's own value for it; both are
-    /// set (as PFC's hertz does), through `set_prop`.
-    fn inherit_hertz_pair(
-        &self,
-        m: &dyn crate::contact_models::ContactModel,
-        kind: ContactKind,
-        e1: usize,
-        e2: usize,
-        row: &mut [f64],
-    ) -> Result<(), String> {
-        use crate::contact_models::PropValue;
-        let props = m.props();
-        let (Some(ig), Some(iv)) = (
-            props.iter().position(|p| p.name == "hz_shear"),
-            props.iter().position(|p| p.name == "hz_poiss"),
-        ) else {
-            return Ok(());
+        let ends = Ends {
+            w: self,
+            kind,
+            e1,
+            e2,
         };
-        let own = |i: usize| match m.get_prop(row, i) {
-            PropValue::Real(v) => v,
-            _ => 0.0,
-        };
-        let ends = |name: &str, own: f64| match (
-            self.balls.prop(name, e1),
-            self.end2_prop(kind, e2, name),
-        ) {
-            (Some(a), Some(b)) => (a, b),
-            _ => (own, own),
-        };
-        let (g1, g2) = ends("hz_shear", own(ig));
-        let (n1, n2) = ends("hz_poiss", own(iv));
-        let refuse = |what: String| {
-            Err(format!(
-                "the values of hz_shear and hz_poiss inherited from the ball/wall properties are refused: {what}"
-            ))
-        };
-        if g1 < 0.0 || g2 < 0.0 {
-            return refuse(format!("hz_shear {g1:e} and {g2:e} must not be negative"));
-        }
-        if !(n1 > -1.0 && n1 <= 0.5 && n2 > -1.0 && n2 <= 0.5) {
-            return refuse(format!("hz_poiss {n1} and {n2} must be in (-1, 0.5]"));
-        }
-        let Some((g, nu)) = crate::contact_models::hertz_pair(g1, g2, n1, n2) else {
-            return Ok(());
-        };
-        for (i, v) in [(ig, g), (iv, nu)] {
-            if let Err(e) = m.set_prop(row, i, &PropValue::Real(v)) {
-                return refuse(e);
-            }
-        }
-        Ok(())
+        self.registry.get(model).get().inherit(row, inherit, &ends)
     }
 
     /// The CMAT slot a new contact receives.

@@ -73,7 +73,7 @@ pub fn save(w: &World, globals: serde_json::Value, path: &str) -> Result<(), Str
 pub fn restore(
     path: &str,
     reg: &crate::contact_models::Registry,
-    plugins: &[crate::plugin::PluginInfo],
+    plugins: &[crate::contact_models::plugin::PluginInfo],
 ) -> Result<(World, serde_json::Value), String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read the file: {e}"))?;
     let f: SaveFile =
@@ -172,7 +172,7 @@ pub fn restore(
 fn attach(
     w: &mut World,
     reg: &crate::contact_models::Registry,
-    plugins: &[crate::plugin::PluginInfo],
+    plugins: &[crate::contact_models::plugin::PluginInfo],
 ) -> Result<(), String> {
     let saved = std::mem::take(&mut w.model_names);
     let mut map = vec![usize::MAX; saved.len()];

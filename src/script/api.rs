@@ -761,14 +761,14 @@ fn register_contacts(e: &mut Engine, sh: &Arc<Shared>) {
             move |c: &mut ContactRef, name: &str| -> R<Vec2> {
                 let w = lock_world(&sh);
                 let i = c.index(&w)?;
-                let model = w.registry.get(w.contacts.list[i].model as usize);
-                let crate::contact_models::Model::Plugin(p) = model else {
+                let p = w.registry.get(w.contacts.list[i].model as usize).get();
+                if p.force_parts().is_empty() {
                     return Err(format!(
                         "c.force_part: model {} has no named force parts",
-                        model.get().name()
+                        p.name()
                     )
                     .into());
-                };
+                }
                 let k = p
                     .force_parts()
                     .iter()
@@ -776,7 +776,7 @@ fn register_contacts(e: &mut Engine, sh: &Arc<Shared>) {
                     .ok_or_else(|| {
                         format!(
                             "c.force_part: model {} has no force part '{name}' (parts: {})",
-                            p.model_name(),
+                            p.name(),
                             p.force_parts().join(", ")
                         )
                     })?;

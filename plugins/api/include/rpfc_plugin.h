@@ -71,6 +71,7 @@ extern "C" {
 #define RPFC_EV_SLIP_START 1u  /* slip_change, value 0 */
 #define RPFC_EV_SLIP_END 2u    /* slip_change, value 1 */
 #define RPFC_EV_WARN 0x40u       /* advice for the user: the host calls `warning` once per model */
+#define RPFC_EV_ACTIVATED 0x80u  /* set by the host when a contact became active; ignored from plugins */
 #define RPFC_EV_CUSTOM0 (1u << 8) /* RPFC_EV_CUSTOM0 << k: the model's events[k] */
 
 typedef struct rpfc_prop {

@@ -93,6 +93,9 @@ pub mod event {
     /// The model has advice for the user at this step (e.g. a scheme that
     /// rings at this timestep); the host then calls `warning` once per model.
     pub const WARN: u32 = 0x40;
+    /// Set by the host when a contact became active this step (for
+    /// `contact_activated` callbacks); a plugin's value of this bit is ignored.
+    pub const ACTIVATED: u32 = 0x80;
     /// Bit `CUSTOM0 << k` raises the model's event `events[k]` (k < 24).
     pub const CUSTOM0: u32 = 1 << 8;
 }
