@@ -1,0 +1,579 @@
+//! Helpers shared by the tests of the submodules, and the one test that
+//! belongs to no single submodule.
+//!
+//! The random-chain test compares both spectra with Laplace transforms
+//! computed straight from the raw parameters, so it checks normalization,
+//! the two root analyses and the root finder together. Add a helper here
+//! only when the tests of two submodules need it; a test of one submodule
+//! goes next to its code.
+
+use super::*;
+
+pub(super) fn rel(a: f64, b: f64) -> f64 {
+    if a == b {
+        0.0
+    } else {
+        (a - b).abs() / a.abs().max(b.abs())
+    }
+}
+
+pub(super) fn assert_rel(a: f64, b: f64, tol: f64, what: &str) {
+    assert!(
+        rel(a, b) <= tol,
+        "{what}: {a:e} vs {b:e} (rel {:e} > {tol:e})",
+        rel(a, b)
+    );
+}
+
+/// verification.md §3.3 two-exponential form (p2 = P/p1, the same value
+/// without the cancellation of S − sqrt(...)).
+fn burgers_relax(km: f64, cm: f64, kk: f64, ck: f64, t: f64) -> (f64, f64, f64) {
+    let s = km / cm + km / ck + kk / ck;
+    let pp = km * kk / (cm * ck);
+    let p1 = 0.5 * (s + (s * s - 4.0 * pp).sqrt());
+    let p2 = pp / p1;
+    let r = kk / ck;
+    let f = km / (p1 - p2) * ((p1 - r) * (-p1 * t).exp() - (p2 - r) * (-p2 * t).exp());
+    (f, p1, p2)
+}
+
+#[test]
+fn burgers_four_parameter_closed_forms() {
+    let (km, cm, kk, ck) = (1e6, 1e4, 5e5, 2e3);
+    let c = Chain::burgers(km, cm, kk, ck).unwrap();
+    // f(0+) = Km
+    assert_rel(c.relax(0.0), km, 1e-13, "relax(0)");
+    for &t in &[0.0, 1e-5, 1e-4, 1e-3, 3e-3, 1e-2, 3e-2, 0.1, 0.3] {
+        let (f, _, _) = burgers_relax(km, cm, kk, ck, t);
+        assert_rel(c.relax(t), f, 1e-12, &format!("relax({t})"));
+        let j = 1.0 / km + t / cm + (1.0 / kk) * (1.0 - (-kk * t / ck).exp());
+        assert_rel(c.creep(t), j, 1e-13, &format!("creep({t})"));
+    }
+    let (_, p1, p2) = burgers_relax(km, cm, kk, ck, 0.0);
+    let poles = c.poles();
+    assert_eq!(poles.len(), 2);
+    assert_rel(poles[0].0, p2, 1e-14, "p2");
+    assert_rel(poles[1].0, p1, 1e-14, "p1");
+    assert_rel(c.p_max(), p1, 1e-14, "p_max");
+    assert_eq!(c.relax_impulse(), 0.0);
+    // f(∞) = 0: the Maxwell dashpot relaxes fully.
+    assert!(c.relax(10.0) < 1e-100);
+}
+
+/// RK4 of the chain ODE under a constant displacement rate `v`:
+/// state (f, u_k1..u_kn), ḟ = Km (v − f/Cm − Σ u̇_k), u̇_k = (f − Kk u_k)/Ck.
+fn rk4_ramp(c: &Chain, v: f64, t_end: f64, steps: usize) -> f64 {
+    let n = c.kk.len();
+    let rhs = |x: &[f64], d: &mut [f64]| {
+        let f = x[0];
+        let mut sum = f / c.cm;
+        for k in 0..n {
+            let du = (f - c.kk[k] * x[k + 1]) / c.ck[k];
+            d[k + 1] = du;
+            sum += du;
+        }
+        d[0] = c.km * (v - sum);
+    };
+    let h = t_end / steps as f64;
+    let m = n + 1;
+    let mut x = vec![0.0; m];
+    let (mut k1, mut k2, mut k3, mut k4, mut y) = (
+        vec![0.0; m],
+        vec![0.0; m],
+        vec![0.0; m],
+        vec![0.0; m],
+        vec![0.0; m],
+    );
+    for _ in 0..steps {
+        rhs(&x, &mut k1);
+        for i in 0..m {
+            y[i] = x[i] + 0.5 * h * k1[i];
+        }
+        rhs(&y, &mut k2);
+        for i in 0..m {
+            y[i] = x[i] + 0.5 * h * k2[i];
+        }
+        rhs(&y, &mut k3);
+        for i in 0..m {
+            y[i] = x[i] + h * k3[i];
+        }
+        rhs(&y, &mut k4);
+        for i in 0..m {
+            x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+    }
+    x[0]
+}
+
+/// ∫0^t G(t−τ) J(τ) dτ by composite 5-point Gauss–Legendre.
+pub(super) fn boltzmann(c: &Chain, t: f64, panels: usize) -> f64 {
+    let rs = c.relax_spectrum();
+    let cs = c.creep_spectrum();
+    const X: [f64; 5] = [
+        -0.906_179_845_938_664,
+        -0.538_469_310_105_683,
+        0.0,
+        0.538_469_310_105_683,
+        0.906_179_845_938_664,
+    ];
+    const W: [f64; 5] = [
+        0.236_926_885_056_189,
+        0.478_628_670_499_366,
+        0.568_888_888_888_889,
+        0.478_628_670_499_366,
+        0.236_926_885_056_189,
+    ];
+    let h = t / panels as f64;
+    let mut s = 0.0;
+    for i in 0..panels {
+        let a = i as f64 * h;
+        for k in 0..5 {
+            let tau = a + 0.5 * h * (X[k] + 1.0);
+            s += 0.5 * h * W[k] * rs.relax(t - tau) * cs.creep(tau);
+        }
+    }
+    // Dirac term: c δ(t−τ) J(τ) → c J(t).
+    s + rs.impulse * cs.creep(t)
+}
+
+pub(super) fn gen3() -> Chain {
+    Chain::new(2e3, 50.0, vec![1e3, 5e2, 3e3], vec![2e3, 50.0, 1.5e4], 0.0).unwrap()
+}
+
+#[test]
+fn generalized_ramp_matches_rk4_and_boltzmann() {
+    let c = gen3();
+    assert_eq!(c.poles().len(), 4);
+    for &t in &[0.01f64, 0.1, 0.5, 1.0, 2.0] {
+        let steps = (t / 1e-5).round() as usize;
+        let r = rk4_ramp(&c, 0.7, t, steps);
+        assert_rel(c.ramp_force(0.7, t), r, 1e-8, &format!("ramp({t})"));
+    }
+    // Boltzmann: ∫0^t G(t−τ) J(τ) dτ = t (Laplace: Ĝ Ĵ = 1/s²).
+    for &t in &[0.05, 0.5, 2.0] {
+        assert_rel(boltzmann(&c, t, 4000), t, 1e-9, &format!("boltzmann({t})"));
+    }
+}
+
+#[test]
+fn compliance_times_modulus_is_one() {
+    let c = gen3();
+    for &w in &[1e-3, 0.1, 1.0, 7.0, 100.0, 1e5] {
+        let (j1, j2) = c.compliance(w);
+        let (g1, g2) = c.modulus(w);
+        // (J' − iJ'')(G' + iG'') = 1
+        let re = j1 * g1 + j2 * g2;
+        let im = j1 * g2 - j2 * g1;
+        assert!(
+            (re - 1.0).abs() < 1e-14 && im.abs() < 1e-14,
+            "w={w}: {re} {im}"
+        );
+        // thesis eqs. 26–27 term by term
+        let mut e1 = 1.0 / c.km;
+        let mut e2 = 1.0 / (w * c.cm);
+        for i in 0..3 {
+            let d = c.kk[i] * c.kk[i] + w * w * c.ck[i] * c.ck[i];
+            e1 += c.kk[i] / d;
+            e2 += w * c.ck[i] / d;
+        }
+        assert_rel(j1, e1, 1e-14, "J'");
+        assert_rel(j2, e2, 1e-14, "J''");
+    }
+    // Maxwell alone: tan δ = J''/J' = Km/(ω Cm); modulus closed form.
+    let m = Chain::new(3e4, 1.5e2, vec![], vec![], 0.0).unwrap();
+    for &w in &[0.01, 1.0, 200.0, 1e4] {
+        let (j1, j2) = m.compliance(w);
+        assert_rel(j2 / j1, 3e4 / (w * 1.5e2), 1e-15, "tan delta");
+        let wt = w * 1.5e2 / 3e4;
+        let (g1, g2) = m.modulus(w);
+        assert_rel(g1, 3e4 * wt * wt / (1.0 + wt * wt), 1e-14, "G'");
+        assert_rel(g2, 3e4 * wt / (1.0 + wt * wt), 1e-14, "G''");
+        let t = 0.37;
+        let f = m.sine_steady(2.0, w, t);
+        let e = 2.0 * (g1 * (w * t).sin() + g2 * (w * t).cos());
+        assert_rel(f, e, 1e-15, "sine_steady");
+    }
+    // ginf adds to G' only.
+    let mut g = gen3();
+    g.ginf = 123.0;
+    let (a1, a2) = g.modulus(3.0);
+    let (b1, b2) = gen3().modulus(3.0);
+    assert_rel(a1, b1 + 123.0, 1e-15, "G' + ginf");
+    assert_eq!(a2, b2);
+    // ω = 0 with flow: the static modulus is ginf.
+    assert_eq!(g.modulus(0.0), (123.0, 0.0));
+}
+
+#[test]
+fn zero_value_limits() {
+    let (km, cm, kk) = (1e6, 1e4, 5e5);
+    // ck = 0: the Kelvin is a spring in series → Maxwell with Ks = Km Kk/(Km+Kk).
+    let b = Chain::burgers(km, cm, kk, 0.0).unwrap();
+    let ks = km * kk / (km + kk);
+    for &t in &[0.0, 1e-3, 1e-2, 0.1] {
+        assert_rel(b.relax(t), ks * (-ks * t / cm).exp(), 1e-14, "ck=0 relax");
+        assert_rel(b.creep(t), 1.0 / ks + t / cm, 1e-14, "ck=0 creep");
+    }
+    assert_rel(b.p_max(), ks / cm, 1e-15, "ck=0 p_max");
+    // ... and Ck → 0 tends to it (relax at t ≫ Ck/Kk).
+    let b2 = Chain::burgers(km, cm, kk, 1e-9).unwrap();
+    assert_rel(b2.relax(1e-3), b.relax(1e-3), 1e-9, "ck→0");
+    // cm = 0: standard linear solid G = Ge + (Km − Ge) e^{−t (Km+Kk)/Ck}.
+    let ck = 2e3;
+    let s = Chain::burgers(km, 0.0, kk, ck).unwrap();
+    let ge = 1.0 / (1.0 / km + 1.0 / kk);
+    for &t in &[0.0, 1e-4, 1e-3, 1e-2] {
+        let e = ge + (km - ge) * (-t * (km + kk) / ck).exp();
+        assert_rel(s.relax(t), e, 1e-13, "SLS relax");
+    }
+    assert_rel(s.relax(1e3), ge, 1e-15, "SLS equilibrium");
+    assert_eq!(s.poles()[0].0, 0.0);
+    // Pure Kelvin (km = cm = 0).
+    let (k, c) = (4e3, 2e2);
+    let kv = Chain::new(0.0, 0.0, vec![k], vec![c], 0.0).unwrap();
+    for &t in &[0.0, 0.01, 0.05, 0.2, 1.0] {
+        assert_rel(
+            kv.creep(t),
+            (1.0 - (-k * t / c).exp()) / k,
+            1e-14,
+            "Kelvin creep",
+        );
+        assert_rel(kv.relax(t), k, 1e-15, "Kelvin relax");
+        assert_rel(
+            kv.ramp_force(2.0, t),
+            2.0 * (c + k * t),
+            1e-15,
+            "Kelvin ramp",
+        );
+    }
+    assert_rel(kv.relax_impulse(), c, 1e-15, "Kelvin impulse");
+    assert_eq!(kv.p_max(), f64::INFINITY);
+    // kk = 0 Kelvin is a plain dashpot: km + that = Maxwell.
+    let md = Chain::new(km, 0.0, vec![0.0, 0.0], vec![cm, 0.0], 0.0).unwrap();
+    assert_rel(
+        md.relax(1e-3),
+        km * (-km * 1e-3 / cm).exp(),
+        1e-14,
+        "kk=0 dashpot",
+    );
+    // Equal τ Kelvins merge exactly into one: K = K1K2/(K1+K2).
+    let two = Chain::new(km, cm, vec![kk, 2.0 * kk], vec![ck, 2.0 * ck], 0.0).unwrap();
+    let k12 = kk * 2.0 * kk / (3.0 * kk);
+    let one = Chain::burgers(km, cm, k12, k12 * ck / kk).unwrap();
+    assert_eq!(two.poles().len(), 2);
+    for &t in &[0.0, 1e-3, 1e-2] {
+        assert_rel(two.relax(t), one.relax(t), 1e-14, "merged");
+    }
+    // Nearly equal τ (1e-9 apart) is not merged and stays close.
+    let near = Chain::new(
+        km,
+        cm,
+        vec![kk, 2.0 * kk],
+        vec![ck, 2.0 * ck * (1.0 + 1e-9)],
+        0.0,
+    )
+    .unwrap();
+    assert_eq!(near.poles().len(), 3);
+    for &t in &[0.0, 1e-3, 1e-2] {
+        assert_rel(near.relax(t), one.relax(t), 1e-8, "nearly merged");
+    }
+    // A plain dashpot alone: relaxation is the Dirac term only.
+    let d = Chain::new(0.0, 7.0, vec![], vec![], 0.0).unwrap();
+    assert_eq!(d.relax(1.0), 0.0);
+    assert_rel(d.relax_impulse(), 7.0, 1e-15, "dashpot impulse");
+    assert_rel(d.ramp_force(2.0, 5.0), 14.0, 1e-15, "dashpot ramp");
+}
+
+/// Independent reference for Table 4.1: the chain ODE in energy
+/// coordinates w0 = f/√Km, w_k = √Kk u_k is ẇ = −M w + b with M a
+/// symmetric arrowhead matrix, M00 = Km(1/Cm + Σ1/Ck), M0k = √(Km Kk)/Ck,
+/// Mkk = Kk/Ck. Its eigen-decomposition by cyclic Jacobi (relative
+/// accuracy on graded positive definite matrices, Demmel–Veselić) gives
+/// G(t) = Km Σ_j V0j² e^{−λj t} and ramp = v Km Σ_j V0j² (1 − e^{−λj t})/λj.
+#[allow(clippy::needless_range_loop)] // index-symmetric matrix updates
+fn jacobi_reference(c: &Chain) -> Vec<(f64, f64)> {
+    let n = c.kk.len() + 1;
+    let mut a = vec![vec![0.0; n]; n];
+    a[0][0] = c.km * (1.0 / c.cm + c.ck.iter().map(|x| 1.0 / x).sum::<f64>());
+    for k in 0..n - 1 {
+        let off = (c.km * c.kk[k]).sqrt() / c.ck[k];
+        a[0][k + 1] = off;
+        a[k + 1][0] = off;
+        a[k + 1][k + 1] = c.kk[k] / c.ck[k];
+    }
+    let mut v = vec![vec![0.0; n]; n];
+    for (i, row) in v.iter_mut().enumerate() {
+        row[i] = 1.0;
+    }
+    for _sweep in 0..100 {
+        let mut rotated = false;
+        for p in 0..n {
+            for q in p + 1..n {
+                let apq = a[p][q];
+                if apq.abs() <= f64::EPSILON * (a[p][p] * a[q][q]).sqrt() {
+                    continue;
+                }
+                rotated = true;
+                let theta = (a[q][q] - a[p][p]) / (2.0 * apq);
+                let t = if theta.abs() > 1e150 {
+                    0.5 / theta
+                } else {
+                    theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt())
+                };
+                let cs = 1.0 / (t * t + 1.0).sqrt();
+                let sn = t * cs;
+                for r in 0..n {
+                    if r == p || r == q {
+                        continue;
+                    }
+                    let (arp, arq) = (a[r][p], a[r][q]);
+                    a[r][p] = cs * arp - sn * arq;
+                    a[r][q] = sn * arp + cs * arq;
+                    a[p][r] = a[r][p];
+                    a[q][r] = a[r][q];
+                }
+                // Rutishauser's diagonal updates (keep small entries accurate).
+                a[p][p] -= t * apq;
+                a[q][q] += t * apq;
+                a[p][q] = 0.0;
+                a[q][p] = 0.0;
+                for row in v.iter_mut() {
+                    let (vp, vq) = (row[p], row[q]);
+                    row[p] = cs * vp - sn * vq;
+                    row[q] = sn * vp + cs * vq;
+                }
+            }
+        }
+        if !rotated {
+            break;
+        }
+    }
+    let mut out: Vec<(f64, f64)> = (0..n)
+        .map(|j| (a[j][j], c.km * v[0][j] * v[0][j]))
+        .collect();
+    out.sort_by(|x, y| x.0.total_cmp(&y.0));
+    out
+}
+
+#[test]
+fn table_4_1_stiff_sets() {
+    for (col, &(temp, _)) in TABLE_4_1.iter().enumerate() {
+        let c = table_4_1(col);
+        c.validate().unwrap();
+        let rs = c.relax_spectrum();
+        let reference = jacobi_reference(&c);
+        assert_eq!(rs.poles.len(), 6, "col {col}");
+        let mut worst_pole: f64 = 0.0;
+        for (&(p, r), &(l, w)) in rs.poles.iter().zip(&reference) {
+            worst_pole = worst_pole.max(rel(p, l));
+            // residues of modes carrying < 1e-12 of Km are not compared
+            if w > 1e-12 * c.km {
+                assert_rel(r, w, 1e-6, &format!("col {col} residue at rate {p:e}"));
+            }
+        }
+        assert!(worst_pole < 1e-9, "col {col}: pole rel err {worst_pole:e}");
+        assert_rel(c.relax(0.0), c.km, 1e-9, &format!("col {col} relax(0)"));
+        let mut prev = f64::INFINITY;
+        let mut worst_ramp: f64 = 0.0;
+        for &t in &[0.0, 1e-6, 1e-3, 1.0] {
+            let g = c.relax(t);
+            assert!(
+                g.is_finite() && g >= 0.0 && g <= prev,
+                "col {col} G({t}) = {g:e}"
+            );
+            prev = g;
+            let f = c.ramp_force(1.0, t);
+            let e: f64 = reference
+                .iter()
+                .map(|&(l, w)| w * (-(-l * t).exp_m1()) / l)
+                .sum();
+            let err = (f - e).abs();
+            assert!(
+                err <= 1e-6 * e.abs() + 1e-12,
+                "col {col} ramp({t}): {f:e} vs {e:e}"
+            );
+            worst_ramp = worst_ramp.max(if e != 0.0 { err / e } else { err });
+            let ge: f64 = reference.iter().map(|&(l, w)| w * (-l * t).exp()).sum();
+            assert!(
+                (g - ge).abs() <= 1e-6 * ge + 1e-12,
+                "col {col} G({t}): {g:e} vs {ge:e}"
+            );
+        }
+        eprintln!(
+            "Table 4.1 T={}: rates {:.3e}..{:.3e}, pole rel err {worst_pole:.1e}, ramp rel err {worst_ramp:.1e}",
+            temp,
+            rs.poles[0].0,
+            rs.p_max()
+        );
+    }
+}
+
+#[test]
+fn ginf_creep_and_laplace_identity() {
+    // Zener (Maxwell ∥ ginf): J = 1/g − (1/g − 1/(km+g)) e^{−t/τc},
+    // τc = cm (km + g)/(km g).
+    let (km, cm, g) = (3e3, 60.0, 500.0);
+    let z = Chain::new(km, cm, vec![], vec![], g).unwrap();
+    let tc = cm * (km + g) / (km * g);
+    for &t in &[0.0, 0.01, 0.1, 0.5, 2.0] {
+        let e = 1.0 / g - (1.0 / g - 1.0 / (km + g)) * (-t / tc).exp();
+        assert_rel(z.creep(t), e, 1e-13, "Zener creep");
+    }
+    // Generalized chain with ginf, with flow: J(∞) = 1/ginf.
+    let mut c = gen3();
+    c.ginf = 300.0;
+    let cs = c.creep_spectrum();
+    assert_eq!(cs.terms.len(), 4);
+    assert_rel(cs.creep_limit(), 1.0 / 300.0, 1e-13, "J(inf) with flow");
+    assert_rel(c.creep(1e4), 1.0 / 300.0, 1e-13, "creep(1e4)");
+    assert_rel(
+        c.creep(0.0),
+        (1.0 / 2e3) / (1.0 + 300.0 / 2e3),
+        1e-15,
+        "J(0)",
+    );
+    for &t in &[0.05, 0.5, 3.0] {
+        assert_rel(
+            boltzmann(&c, t, 6000),
+            t,
+            1e-9,
+            &format!("ginf boltzmann({t})"),
+        );
+    }
+    // Without flow (cm = 0): J(∞) = 1/(1/J0 + ginf), J0 = jm + Σ 1/Kk.
+    let mut s = gen3();
+    s.cm = 0.0;
+    s.ginf = 300.0;
+    let j0 = 1.0 / 2e3 + 1.0 / 1e3 + 1.0 / 5e2 + 1.0 / 3e3;
+    assert_eq!(s.creep_spectrum().terms.len(), 3);
+    assert_rel(
+        s.creep(1e4),
+        1.0 / (1.0 / j0 + 300.0),
+        1e-13,
+        "J(inf) no flow",
+    );
+    assert_rel(s.relax(1e4), 1.0 / j0 + 300.0, 1e-13, "G(inf) no flow");
+    for &t in &[0.05, 0.5, 3.0] {
+        assert_rel(
+            boltzmann(&s, t, 6000),
+            t,
+            1e-9,
+            &format!("no-flow boltzmann({t})"),
+        );
+    }
+    // No instantaneous spring (Dirac term) with ginf: still consistent.
+    let mut d = gen3();
+    d.km = 0.0;
+    d.ginf = 300.0;
+    assert!(d.relax_impulse() > 0.0);
+    assert_eq!(d.creep(0.0), 0.0);
+    for &t in &[0.05, 0.5, 3.0] {
+        assert_rel(
+            boltzmann(&d, t, 6000),
+            t,
+            1e-9,
+            &format!("dirac boltzmann({t})"),
+        );
+    }
+}
+
+/// Operational compliance straight from the raw parameters (zero
+/// convention by the formula itself: 1/(kk + s ck) is 1/kk for ck = 0 and
+/// 1/(s ck) for kk = 0), independent of the normalization.
+fn jc_raw(c: &Chain, s: f64) -> f64 {
+    let mut j = 0.0;
+    if c.km > 0.0 {
+        j += 1.0 / c.km;
+    }
+    if c.cm > 0.0 {
+        j += 1.0 / (s * c.cm);
+    }
+    for (&k, &d) in c.kk.iter().zip(&c.ck) {
+        if k > 0.0 || d > 0.0 {
+            j += 1.0 / (k + s * d);
+        }
+    }
+    j
+}
+
+#[test]
+fn random_chains_match_laplace_transforms() {
+    // The spectra must be the exact inverse transforms: for real s > 0,
+    // ∫ e^{-st} G = c + ginf/s + Σ res/(s + p) = 1/(s Jc(s)) + ginf/s and
+    // ∫ e^{-st} J = j0/s + flow/s² + Σ w q/(s (s + q)) = 1/(s (1/Jc + ginf)).
+    // Parameters 10^U(-40, 40) (10% zeros), 0..6 Kelvins, ginf in a third.
+    let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+    let mut rnd = move || {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        (x >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let (mut worst_g, mut worst_j, mut tested) = (0.0f64, 0.0f64, 0);
+    for it in 0..3000 {
+        let mut v = || {
+            if rnd() < 0.1 {
+                0.0
+            } else {
+                10f64.powf((rnd() - 0.5) * 80.0)
+            }
+        };
+        let n = it % 7;
+        let (km, cm) = (v(), v());
+        let ginf = if it % 3 == 0 { v() } else { 0.0 };
+        let kk: Vec<f64> = (0..n).map(|_| v()).collect();
+        let ck: Vec<f64> = (0..n).map(|_| v()).collect();
+        let Ok(c) = Chain::new(km, cm, kk, ck, ginf) else {
+            continue;
+        };
+        tested += 1;
+        let rs = c.relax_spectrum();
+        let cs = c.creep_spectrum();
+        for &s in &[1e-6, 1e-2, 1.0, 1e3, 1e7] {
+            let jc = jc_raw(&c, s);
+            let g_ref = 1.0 / (s * jc);
+            let g = rs.impulse + rs.poles.iter().map(|&(p, r)| r / (s + p)).sum::<f64>();
+            worst_g = worst_g.max(rel(g, g_ref));
+            let j_ref = 1.0 / (s * (1.0 / jc + ginf));
+            let j = cs.j0 / s
+                + cs.flow / (s * s)
+                + cs.terms
+                    .iter()
+                    .map(|&(q, w)| w * q / (s * (s + q)))
+                    .sum::<f64>();
+            worst_j = worst_j.max(rel(j, j_ref));
+            assert!(
+                rel(g, g_ref) < 1e-12 && rel(j, j_ref) < 1e-12,
+                "s={s}: G^ {g:e} vs {g_ref:e}, J^ {j:e} vs {j_ref:e}: {c:?}"
+            );
+        }
+        // Initial values: G(0+) = 1/J(0+) + ginf with an instantaneous spring.
+        if rs.impulse == 0.0 {
+            assert_rel(c.relax(0.0), 1.0 / jc_raw(&c, 1e300) + ginf, 1e-12, "G(0+)");
+        }
+    }
+    assert!(tested > 2500, "only {tested} valid chains");
+    eprintln!("random chains: {tested}, worst G^ rel err {worst_g:.1e}, J^ {worst_j:.1e}");
+}
+
+#[test]
+fn bad_parameters_are_errors() {
+    let e = Chain::new(-1.0, 1.0, vec![], vec![], 0.0).unwrap_err();
+    assert!(e.contains("km") && e.contains("-1"), "{e}");
+    let e = Chain::new(1.0, f64::NAN, vec![], vec![], 0.0).unwrap_err();
+    assert!(e.starts_with("cm"), "{e}");
+    let e = Chain::new(1.0, 1.0, vec![1.0, -2.0], vec![1.0, 1.0], 0.0).unwrap_err();
+    assert!(e.starts_with("kk[1]"), "{e}");
+    let e = Chain::new(1.0, 1.0, vec![1.0], vec![f64::INFINITY], 0.0).unwrap_err();
+    assert!(e.starts_with("ck[0]"), "{e}");
+    let e = Chain::new(1.0, 1.0, vec![], vec![], -3.0).unwrap_err();
+    assert!(e.starts_with("ginf"), "{e}");
+    let e = Chain::new(1.0, 1.0, vec![1.0, 2.0, 3.0], vec![1.0, 2.0], 0.0).unwrap_err();
+    assert!(e.contains("kk has 3") && e.contains("ck has 2"), "{e}");
+    let e = Chain::new(0.0, 0.0, vec![0.0], vec![0.0], 5.0).unwrap_err();
+    assert!(e.contains("rigid") && e.contains("km"), "{e}");
+    assert!(Chain::new(0.0, 0.0, vec![], vec![], 0.0).is_err());
+    // The smallest valid chains.
+    assert!(Chain::new(0.0, 0.0, vec![0.0], vec![1.0], 0.0).is_ok());
+    assert!(Chain::new(1.0, 0.0, vec![], vec![], 0.0).is_ok());
+}
