@@ -119,15 +119,15 @@
 //! parallel branch other than `ginf` changes `E(s)` and needs its own root
 //! analysis like the `ginf` creep above.
 
+mod chain;
 mod roots;
 #[cfg(test)]
 mod tests;
 
-use roots::{find_root, Root};
+pub use chain::{Chain, MERGE_RTOL, PARAM_RANGE};
 
-/// Relative tolerance under which two Kelvin rates `p = K/C` count as equal,
-/// so that the two elements are merged into one (exact for equal `τ`).
-pub const MERGE_RTOL: f64 = 1e-14;
+use chain::Norm;
+use roots::{find_root, Root};
 
 /// Thesis Table 4.1 ("Generalized Burgers Model Parameters for Bitumen",
 /// Gbadam, PhD dissertation, Missouri S&T): one entry per reference
@@ -189,44 +189,6 @@ pub fn table_4_1(col: usize) -> Chain {
         ck: v[7..12].to_vec(),
         ginf: 0.0,
     }
-}
-
-/// A generalized Burgers chain: Maxwell (`km` in series with `cm`) in series
-/// with Kelvin–Voigt elements (`kk[i]` parallel to `ck[i]`), with an optional
-/// spring `ginf` parallel to the whole chain. Zero means absent (see the
-/// module documentation). Build it with [`Chain::new`] to have it validated;
-/// the methods never panic, but on an invalid chain they return meaningless
-/// (possibly non-finite) numbers.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Chain {
-    /// Maxwell spring (0 = rigid).
-    pub km: f64,
-    /// Maxwell dashpot (0 = rigid, no flow).
-    pub cm: f64,
-    /// Kelvin springs (0 = none: the Kelvin is a plain dashpot).
-    pub kk: Vec<f64>,
-    /// Kelvin dashpots (0 = none: the Kelvin is a plain spring).
-    pub ck: Vec<f64>,
-    /// Spring in parallel with the whole chain (0 = none).
-    pub ginf: f64,
-}
-
-/// A Kelvin element of a normalized chain: compliance `a = 1/K`, rate `p = K/C`.
-#[derive(Debug, Clone, Copy)]
-struct Kel {
-    a: f64,
-    p: f64,
-}
-
-/// A normalized chain (see the module documentation).
-#[derive(Debug, Clone)]
-struct Norm {
-    /// Instantaneous compliance.
-    jm: f64,
-    /// Flow fluidity (1/viscosity).
-    fm: f64,
-    /// Kelvin elements with distinct rates, sorted by rate.
-    kel: Vec<Kel>,
 }
 
 /// The relaxation function of a chain as a spectrum of decaying exponentials:
@@ -316,113 +278,7 @@ impl CreepSpectrum {
     }
 }
 
-/// Checks one parameter: finite and `>= 0`.
-/// Nonzero parameters must lie within this factor of 1 (products of rates
-/// and residues overflow a double beyond it).
-pub const PARAM_RANGE: f64 = 1e100;
-
-fn check(name: &str, v: f64, zero: &str) -> Result<(), String> {
-    if v.is_finite() && v > 0.0 && !(1.0 / PARAM_RANGE..=PARAM_RANGE).contains(&v) {
-        return Err(format!(
-            "{name} = {v:e} is outside the supported range [1e-100, 1e100] (or 0 = {zero})"
-        ));
-    }
-    if v.is_finite() && v >= 0.0 {
-        Ok(())
-    } else {
-        Err(format!(
-            "{name} must be a finite number >= 0 (0 = {zero}), got {v:?}"
-        ))
-    }
-}
-
 impl Chain {
-    /// A validated chain (see [`Chain::validate`] for the errors).
-    pub fn new(km: f64, cm: f64, kk: Vec<f64>, ck: Vec<f64>, ginf: f64) -> Result<Chain, String> {
-        let c = Chain {
-            km,
-            cm,
-            kk,
-            ck,
-            ginf,
-        };
-        c.validate()?;
-        Ok(c)
-    }
-
-    /// The 4-parameter Burgers model (one Kelvin element), validated.
-    pub fn burgers(km: f64, cm: f64, kk: f64, ck: f64) -> Result<Chain, String> {
-        Chain::new(km, cm, vec![kk], vec![ck], 0.0)
-    }
-
-    /// Checks the parameters: every value finite and `>= 0` (error names
-    /// `km`, `cm`, `kk[i]`, `ck[i]` or `ginf`), `kk` and `ck` of equal length
-    /// (error names both lengths), and the chain not rigid (some compliance).
-    pub fn validate(&self) -> Result<(), String> {
-        check("km", self.km, "rigid spring")?;
-        check("cm", self.cm, "rigid dashpot, no flow")?;
-        if self.kk.len() != self.ck.len() {
-            return Err(format!(
-                "kk and ck must have the same length (kk has {}, ck has {})",
-                self.kk.len(),
-                self.ck.len()
-            ));
-        }
-        for (i, &v) in self.kk.iter().enumerate() {
-            check(&format!("kk[{i}]"), v, "no spring: plain dashpot")?;
-        }
-        for (i, &v) in self.ck.iter().enumerate() {
-            check(&format!("ck[{i}]"), v, "no dashpot: plain spring")?;
-        }
-        check("ginf", self.ginf, "none")?;
-        let n = self.normalize();
-        if n.jm == 0.0 && n.fm == 0.0 && n.kel.is_empty() {
-            return Err(
-                "the chain is rigid: km, cm, kk and ck are all 0 (absent), so it has \
-                        no compliance at all; give at least one nonzero km, cm, kk or ck"
-                    .into(),
-            );
-        }
-        if !(n.jm.is_finite() && n.fm.is_finite()) {
-            return Err("km, cm, kk or ck too small: its reciprocal overflows".into());
-        }
-        Ok(())
-    }
-
-    /// The normalized chain (zero convention applied, equal rates merged).
-    fn normalize(&self) -> Norm {
-        let mut jm = if self.km > 0.0 { 1.0 / self.km } else { 0.0 };
-        let mut fm = if self.cm > 0.0 { 1.0 / self.cm } else { 0.0 };
-        let mut raw: Vec<Kel> = Vec::new();
-        for (&k, &c) in self.kk.iter().zip(&self.ck) {
-            let (hk, hc) = (k > 0.0, c > 0.0);
-            match (hk, hc) {
-                (false, false) => {}
-                (true, false) => jm += 1.0 / k,
-                (false, true) => fm += 1.0 / c,
-                (true, true) => {
-                    let p = k / c;
-                    if p.is_infinite() {
-                        jm += 1.0 / k;
-                    } else if p == 0.0 {
-                        fm += 1.0 / c;
-                    } else {
-                        raw.push(Kel { a: 1.0 / k, p });
-                    }
-                }
-            }
-        }
-        raw.sort_by(|x, y| x.p.total_cmp(&y.p));
-        let mut kel: Vec<Kel> = Vec::with_capacity(raw.len());
-        for e in raw {
-            match kel.last_mut() {
-                Some(last) if e.p - last.p <= MERGE_RTOL * e.p => last.a += e.a,
-                _ => kel.push(e),
-            }
-        }
-        Norm { jm, fm, kel }
-    }
-
     /// Complex compliance `J*(ω) = J' − i J''` of the chain alone (without
     /// `ginf`): returns `(J', J'')`. `ω` in radians per unit time; at `ω = 0`
     /// `J''` is `+∞` when the chain flows.

@@ -204,86 +204,6 @@ fn compliance_times_modulus_is_one() {
     assert_eq!(g.modulus(0.0), (123.0, 0.0));
 }
 
-#[test]
-fn zero_value_limits() {
-    let (km, cm, kk) = (1e6, 1e4, 5e5);
-    // ck = 0: the Kelvin is a spring in series → Maxwell with Ks = Km Kk/(Km+Kk).
-    let b = Chain::burgers(km, cm, kk, 0.0).unwrap();
-    let ks = km * kk / (km + kk);
-    for &t in &[0.0, 1e-3, 1e-2, 0.1] {
-        assert_rel(b.relax(t), ks * (-ks * t / cm).exp(), 1e-14, "ck=0 relax");
-        assert_rel(b.creep(t), 1.0 / ks + t / cm, 1e-14, "ck=0 creep");
-    }
-    assert_rel(b.p_max(), ks / cm, 1e-15, "ck=0 p_max");
-    // ... and Ck → 0 tends to it (relax at t ≫ Ck/Kk).
-    let b2 = Chain::burgers(km, cm, kk, 1e-9).unwrap();
-    assert_rel(b2.relax(1e-3), b.relax(1e-3), 1e-9, "ck→0");
-    // cm = 0: standard linear solid G = Ge + (Km − Ge) e^{−t (Km+Kk)/Ck}.
-    let ck = 2e3;
-    let s = Chain::burgers(km, 0.0, kk, ck).unwrap();
-    let ge = 1.0 / (1.0 / km + 1.0 / kk);
-    for &t in &[0.0, 1e-4, 1e-3, 1e-2] {
-        let e = ge + (km - ge) * (-t * (km + kk) / ck).exp();
-        assert_rel(s.relax(t), e, 1e-13, "SLS relax");
-    }
-    assert_rel(s.relax(1e3), ge, 1e-15, "SLS equilibrium");
-    assert_eq!(s.poles()[0].0, 0.0);
-    // Pure Kelvin (km = cm = 0).
-    let (k, c) = (4e3, 2e2);
-    let kv = Chain::new(0.0, 0.0, vec![k], vec![c], 0.0).unwrap();
-    for &t in &[0.0, 0.01, 0.05, 0.2, 1.0] {
-        assert_rel(
-            kv.creep(t),
-            (1.0 - (-k * t / c).exp()) / k,
-            1e-14,
-            "Kelvin creep",
-        );
-        assert_rel(kv.relax(t), k, 1e-15, "Kelvin relax");
-        assert_rel(
-            kv.ramp_force(2.0, t),
-            2.0 * (c + k * t),
-            1e-15,
-            "Kelvin ramp",
-        );
-    }
-    assert_rel(kv.relax_impulse(), c, 1e-15, "Kelvin impulse");
-    assert_eq!(kv.p_max(), f64::INFINITY);
-    // kk = 0 Kelvin is a plain dashpot: km + that = Maxwell.
-    let md = Chain::new(km, 0.0, vec![0.0, 0.0], vec![cm, 0.0], 0.0).unwrap();
-    assert_rel(
-        md.relax(1e-3),
-        km * (-km * 1e-3 / cm).exp(),
-        1e-14,
-        "kk=0 dashpot",
-    );
-    // Equal τ Kelvins merge exactly into one: K = K1K2/(K1+K2).
-    let two = Chain::new(km, cm, vec![kk, 2.0 * kk], vec![ck, 2.0 * ck], 0.0).unwrap();
-    let k12 = kk * 2.0 * kk / (3.0 * kk);
-    let one = Chain::burgers(km, cm, k12, k12 * ck / kk).unwrap();
-    assert_eq!(two.poles().len(), 2);
-    for &t in &[0.0, 1e-3, 1e-2] {
-        assert_rel(two.relax(t), one.relax(t), 1e-14, "merged");
-    }
-    // Nearly equal τ (1e-9 apart) is not merged and stays close.
-    let near = Chain::new(
-        km,
-        cm,
-        vec![kk, 2.0 * kk],
-        vec![ck, 2.0 * ck * (1.0 + 1e-9)],
-        0.0,
-    )
-    .unwrap();
-    assert_eq!(near.poles().len(), 3);
-    for &t in &[0.0, 1e-3, 1e-2] {
-        assert_rel(near.relax(t), one.relax(t), 1e-8, "nearly merged");
-    }
-    // A plain dashpot alone: relaxation is the Dirac term only.
-    let d = Chain::new(0.0, 7.0, vec![], vec![], 0.0).unwrap();
-    assert_eq!(d.relax(1.0), 0.0);
-    assert_rel(d.relax_impulse(), 7.0, 1e-15, "dashpot impulse");
-    assert_rel(d.ramp_force(2.0, 5.0), 14.0, 1e-15, "dashpot ramp");
-}
-
 /// Independent reference for Table 4.1: the chain ODE in energy
 /// coordinates w0 = f/√Km, w_k = √Kk u_k is ẇ = −M w + b with M a
 /// symmetric arrowhead matrix, M00 = Km(1/Cm + Σ1/Ck), M0k = √(Km Kk)/Ck,
@@ -554,26 +474,4 @@ fn random_chains_match_laplace_transforms() {
     }
     assert!(tested > 2500, "only {tested} valid chains");
     eprintln!("random chains: {tested}, worst G^ rel err {worst_g:.1e}, J^ {worst_j:.1e}");
-}
-
-#[test]
-fn bad_parameters_are_errors() {
-    let e = Chain::new(-1.0, 1.0, vec![], vec![], 0.0).unwrap_err();
-    assert!(e.contains("km") && e.contains("-1"), "{e}");
-    let e = Chain::new(1.0, f64::NAN, vec![], vec![], 0.0).unwrap_err();
-    assert!(e.starts_with("cm"), "{e}");
-    let e = Chain::new(1.0, 1.0, vec![1.0, -2.0], vec![1.0, 1.0], 0.0).unwrap_err();
-    assert!(e.starts_with("kk[1]"), "{e}");
-    let e = Chain::new(1.0, 1.0, vec![1.0], vec![f64::INFINITY], 0.0).unwrap_err();
-    assert!(e.starts_with("ck[0]"), "{e}");
-    let e = Chain::new(1.0, 1.0, vec![], vec![], -3.0).unwrap_err();
-    assert!(e.starts_with("ginf"), "{e}");
-    let e = Chain::new(1.0, 1.0, vec![1.0, 2.0, 3.0], vec![1.0, 2.0], 0.0).unwrap_err();
-    assert!(e.contains("kk has 3") && e.contains("ck has 2"), "{e}");
-    let e = Chain::new(0.0, 0.0, vec![0.0], vec![0.0], 5.0).unwrap_err();
-    assert!(e.contains("rigid") && e.contains("km"), "{e}");
-    assert!(Chain::new(0.0, 0.0, vec![], vec![], 0.0).is_err());
-    // The smallest valid chains.
-    assert!(Chain::new(0.0, 0.0, vec![0.0], vec![1.0], 0.0).is_ok());
-    assert!(Chain::new(1.0, 0.0, vec![], vec![], 0.0).is_ok());
 }
