@@ -121,75 +121,15 @@
 
 mod chain;
 mod roots;
+mod table;
 #[cfg(test)]
 mod tests;
 
 pub use chain::{Chain, MERGE_RTOL, PARAM_RANGE};
+pub use table::{table_4_1, TABLE_4_1};
 
 use chain::Norm;
 use roots::{find_root, Root};
-
-/// Thesis Table 4.1 ("Generalized Burgers Model Parameters for Bitumen",
-/// Gbadam, PhD dissertation, Missouri S&T): one entry per reference
-/// temperature, `(T in °C, [Km, Cm, Kk1..Kk5, Ck1..Ck5])`, in Pa and Pa·s.
-pub const TABLE_4_1: [(f64, [f64; 12]); 6] = [
-    (
-        -30.0,
-        [
-            1.05e8, 4.3e7, 4.7e7, 4.6e6, 1.4e6, 5.5e5, 0.29, 1.3e4, 9.6e3, 1.28e5, 1.5e7, 1.1e6,
-        ],
-    ),
-    (
-        0.0,
-        [
-            7.2e7, 1.03e4, 1.6e5, 8.5e5, 0.05, 1.2e3, 2.4e4, 5.8e1, 8.7, 1.8e4, 3.5e2, 3.03,
-        ],
-    ),
-    (
-        10.0,
-        [
-            7.4e6, 9.57e2, 1.53e5, 6.9e5, 1.57e2, 1.3e3, 2.6e4, 3.95e1, 0.40, 1.11e4, 7.28, 0.78,
-        ],
-    ),
-    (
-        30.0,
-        [
-            7.8e6, 1.8e1, 1.91e5, 1.25e6, 1.25e3, 0.00341, 1.4e4, 0.40, 0.003671, 1.5e1, 0.0068,
-            0.06,
-        ],
-    ),
-    (
-        60.0,
-        [
-            8.0e6, 0.307, 1.1e6, 1.5e5, 1.0e3, 0.008, 1.02e4, 0.000289, 0.000114, 0.399, 0.0132,
-            0.00192,
-        ],
-    ),
-    (
-        90.0,
-        [
-            7.3e6, 0.034, 1.09e6, 1.18e5, 1.3e3, 0.0053, 1.28e4, 2.69e-5, 0.000197, 0.0444,
-            1.55e-5, 0.0011,
-        ],
-    ),
-];
-
-/// The chain of column `col` (0..6: −30, 0, 10, 30, 60, 90 °C) of thesis
-/// Table 4.1 ([`TABLE_4_1`]), with `ginf = 0`.
-///
-/// # Panics
-/// If `col >= 6`.
-pub fn table_4_1(col: usize) -> Chain {
-    assert!(col < TABLE_4_1.len(), "table_4_1: column {col} (0..6)");
-    let v = TABLE_4_1[col].1;
-    Chain {
-        km: v[0],
-        cm: v[1],
-        kk: v[2..7].to_vec(),
-        ck: v[7..12].to_vec(),
-        ginf: 0.0,
-    }
-}
 
 /// The relaxation function of a chain as a spectrum of decaying exponentials:
 /// `G(t) = ginf + Σ residue·e^{−rate·t}` for `t > 0`, plus `impulse·δ(t)`.
