@@ -120,6 +120,7 @@
 //! analysis like the `ginf` creep above.
 
 mod chain;
+mod frequency;
 mod roots;
 mod table;
 #[cfg(test)]
@@ -219,48 +220,6 @@ impl CreepSpectrum {
 }
 
 impl Chain {
-    /// Complex compliance `J*(ω) = J' − i J''` of the chain alone (without
-    /// `ginf`): returns `(J', J'')`. `ω` in radians per unit time; at `ω = 0`
-    /// `J''` is `+∞` when the chain flows.
-    pub fn compliance(&self, omega: f64) -> (f64, f64) {
-        let n = self.normalize();
-        let mut j1 = n.jm;
-        let mut j2 = if n.fm > 0.0 { n.fm / omega } else { 0.0 };
-        for e in &n.kel {
-            let x = omega / e.p;
-            let d = 1.0 + x * x;
-            j1 += e.a / d;
-            j2 += e.a * x / d;
-        }
-        (j1, j2)
-    }
-
-    /// Complex modulus `G*(ω) = 1/J*(ω) + ginf = G' + i G''` of the complete
-    /// element: returns `(G', G'')`.
-    pub fn modulus(&self, omega: f64) -> (f64, f64) {
-        let (a, b) = self.compliance(omega);
-        // 1/(a − ib) = (a + ib)/(a² + b²), scaled against overflow.
-        let m = a.abs().max(b.abs());
-        let (g1, g2) = if m.is_infinite() {
-            (0.0, 0.0)
-        } else if m == 0.0 {
-            (f64::INFINITY, 0.0)
-        } else {
-            let (x, y) = (a / m, b / m);
-            let d = m * (x * x + y * y);
-            (x / d, y / d)
-        };
-        (g1 + self.ginf, g2)
-    }
-
-    /// Steady periodic force for the displacement `u0 sin ωt`:
-    /// `u0 (G' sin ωt + G'' cos ωt)`.
-    pub fn sine_steady(&self, u0: f64, omega: f64, t: f64) -> f64 {
-        let (g1, g2) = self.modulus(omega);
-        let (s, c) = (omega * t).sin_cos();
-        u0 * (g1 * s + g2 * c)
-    }
-
     /// The creep compliance as a spectrum (see the module documentation).
     pub fn creep_spectrum(&self) -> CreepSpectrum {
         let n = self.normalize();

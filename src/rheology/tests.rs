@@ -156,55 +156,6 @@ fn generalized_ramp_matches_rk4_and_boltzmann() {
 }
 
 #[test]
-fn compliance_times_modulus_is_one() {
-    let c = gen3();
-    for &w in &[1e-3, 0.1, 1.0, 7.0, 100.0, 1e5] {
-        let (j1, j2) = c.compliance(w);
-        let (g1, g2) = c.modulus(w);
-        // (J' − iJ'')(G' + iG'') = 1
-        let re = j1 * g1 + j2 * g2;
-        let im = j1 * g2 - j2 * g1;
-        assert!(
-            (re - 1.0).abs() < 1e-14 && im.abs() < 1e-14,
-            "w={w}: {re} {im}"
-        );
-        // thesis eqs. 26–27 term by term
-        let mut e1 = 1.0 / c.km;
-        let mut e2 = 1.0 / (w * c.cm);
-        for i in 0..3 {
-            let d = c.kk[i] * c.kk[i] + w * w * c.ck[i] * c.ck[i];
-            e1 += c.kk[i] / d;
-            e2 += w * c.ck[i] / d;
-        }
-        assert_rel(j1, e1, 1e-14, "J'");
-        assert_rel(j2, e2, 1e-14, "J''");
-    }
-    // Maxwell alone: tan δ = J''/J' = Km/(ω Cm); modulus closed form.
-    let m = Chain::new(3e4, 1.5e2, vec![], vec![], 0.0).unwrap();
-    for &w in &[0.01, 1.0, 200.0, 1e4] {
-        let (j1, j2) = m.compliance(w);
-        assert_rel(j2 / j1, 3e4 / (w * 1.5e2), 1e-15, "tan delta");
-        let wt = w * 1.5e2 / 3e4;
-        let (g1, g2) = m.modulus(w);
-        assert_rel(g1, 3e4 * wt * wt / (1.0 + wt * wt), 1e-14, "G'");
-        assert_rel(g2, 3e4 * wt / (1.0 + wt * wt), 1e-14, "G''");
-        let t = 0.37;
-        let f = m.sine_steady(2.0, w, t);
-        let e = 2.0 * (g1 * (w * t).sin() + g2 * (w * t).cos());
-        assert_rel(f, e, 1e-15, "sine_steady");
-    }
-    // ginf adds to G' only.
-    let mut g = gen3();
-    g.ginf = 123.0;
-    let (a1, a2) = g.modulus(3.0);
-    let (b1, b2) = gen3().modulus(3.0);
-    assert_rel(a1, b1 + 123.0, 1e-15, "G' + ginf");
-    assert_eq!(a2, b2);
-    // ω = 0 with flow: the static modulus is ginf.
-    assert_eq!(g.modulus(0.0), (123.0, 0.0));
-}
-
-#[test]
 fn ginf_creep_and_laplace_identity() {
     // Zener (Maxwell ∥ ginf): J = 1/g − (1/g − 1/(km+g)) e^{−t/τc},
     // τc = cm (km + g)/(km g).
