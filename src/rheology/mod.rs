@@ -121,69 +121,17 @@
 
 mod chain;
 mod frequency;
+mod relax;
 mod roots;
 mod table;
 #[cfg(test)]
 mod tests;
 
 pub use chain::{Chain, MERGE_RTOL, PARAM_RANGE};
+pub use relax::RelaxSpectrum;
 pub use table::{table_4_1, TABLE_4_1};
 
-use chain::Norm;
 use roots::{find_root, Root};
-
-/// The relaxation function of a chain as a spectrum of decaying exponentials:
-/// `G(t) = ginf + Σ residue·e^{−rate·t}` for `t > 0`, plus `impulse·δ(t)`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RelaxSpectrum {
-    /// The parallel spring.
-    pub ginf: f64,
-    /// Weight `c` of the Dirac term `c δ(t)` (0 when there is an instantaneous spring).
-    pub impulse: f64,
-    /// `(rate ≥ 0, residue > 0)` pairs, sorted by rate.
-    pub poles: Vec<(f64, f64)>,
-}
-
-impl RelaxSpectrum {
-    /// Regular part of the relaxation function at `t` (the value at `0+` for
-    /// `t = 0`, 0 for `t < 0`), including `ginf`; the Dirac term is left out.
-    pub fn relax(&self, t: f64) -> f64 {
-        if t < 0.0 {
-            return 0.0;
-        }
-        let mut s = self.ginf;
-        for &(p, r) in &self.poles {
-            s += if p == 0.0 { r } else { r * (-p * t).exp() };
-        }
-        s
-    }
-
-    /// Force at `t` under a constant displacement rate `v` from rest at
-    /// `t = 0`: `v (impulse + ginf t + Σ residue (1 − e^{−rate t})/rate)`
-    /// (the value at `0+` for `t = 0`, 0 for `t < 0`).
-    pub fn ramp_force(&self, v: f64, t: f64) -> f64 {
-        if t < 0.0 {
-            return 0.0;
-        }
-        let mut s = self.impulse + if self.ginf > 0.0 { self.ginf * t } else { 0.0 };
-        for &(p, r) in &self.poles {
-            s += if p == 0.0 {
-                r * t
-            } else {
-                r * (-(-p * t).exp_m1()) / p
-            };
-        }
-        v * s
-    }
-
-    /// The fastest rate; `+∞` when there is a Dirac term (no instantaneous spring).
-    pub fn p_max(&self) -> f64 {
-        if self.impulse > 0.0 {
-            return f64::INFINITY;
-        }
-        self.poles.last().map_or(0.0, |&(p, _)| p)
-    }
-}
 
 /// The creep compliance of a chain as a spectrum:
 /// `J(t) = j0 + flow·t + Σ weight·(1 − e^{−rate·t})` for `t ≥ 0`.
@@ -284,106 +232,4 @@ impl Chain {
     pub fn creep(&self, t: f64) -> f64 {
         self.creep_spectrum().creep(t)
     }
-
-    /// The relaxation function as a spectrum (poles, residues, Dirac weight, `ginf`).
-    pub fn relax_spectrum(&self) -> RelaxSpectrum {
-        let n = self.normalize();
-        RelaxSpectrum {
-            ginf: self.ginf,
-            impulse: impulse(&n),
-            poles: relax_poles(&n),
-        }
-    }
-
-    /// Relaxation function `G(t)`: force per unit displacement step at
-    /// `t = 0` (the value at `0+` for `t = 0`, 0 for `t < 0`), including
-    /// `ginf`. When the chain has no instantaneous spring (`jm = 0`) the true
-    /// relaxation function also has a Dirac term `c δ(t)`; this returns the
-    /// regular part only, `c` is [`Chain::relax_impulse`].
-    pub fn relax(&self, t: f64) -> f64 {
-        self.relax_spectrum().relax(t)
-    }
-
-    /// Weight `c` of the Dirac term `c δ(t)` of the relaxation function:
-    /// `1/(fm + Σ 1/Ck_i)` when the chain has no instantaneous spring, else 0.
-    pub fn relax_impulse(&self) -> f64 {
-        impulse(&self.normalize())
-    }
-
-    /// The `(rate p = −r ≥ 0, residue)` pairs of the chain's relaxation
-    /// poles, sorted by rate: `relax(t) = ginf + Σ residue e^{−p t}`
-    /// (`ginf` is not among them).
-    pub fn poles(&self) -> Vec<(f64, f64)> {
-        relax_poles(&self.normalize())
-    }
-
-    /// The fastest relaxation rate (largest pole rate); `+∞` when there is no
-    /// instantaneous spring. For the 4-parameter Burgers model this is
-    /// `p1 = (S + sqrt(S² − 4P))/2` of verification.md §3.3, the rate whose
-    /// step-size limit matters for explicit integration.
-    pub fn p_max(&self) -> f64 {
-        self.relax_spectrum().p_max()
-    }
-
-    /// Force under a constant displacement rate `v` from rest at `t = 0`:
-    /// `v ∫0^t G(s) ds`, including the Dirac term (`v·relax_impulse()`) and
-    /// `ginf`.
-    pub fn ramp_force(&self, v: f64, t: f64) -> f64 {
-        self.relax_spectrum().ramp_force(v, t)
-    }
-}
-
-/// Dirac weight of the relaxation function of a normalized chain.
-fn impulse(n: &Norm) -> f64 {
-    if n.jm > 0.0 {
-        return 0.0;
-    }
-    let s = n.fm + n.kel.iter().map(|e| e.a * e.p).sum::<f64>();
-    1.0 / s
-}
-
-/// Relaxation poles `(rate, residue)` of a normalized chain, sorted by rate.
-fn relax_poles(n: &Norm) -> Vec<(f64, f64)> {
-    let (jm, fm) = (n.jm, n.fm);
-    let kel = &n.kel;
-    if kel.is_empty() {
-        return if jm > 0.0 {
-            vec![(fm / jm, 1.0 / jm)]
-        } else {
-            Vec::new()
-        };
-    }
-    // g(−q): positive left of each root, negative right (decreasing in q).
-    let f = |r: Root| {
-        let q = r.q();
-        let mut s = fm - q * jm;
-        for e in kel {
-            s += e.a * e.p * (q / r.minus(e.p));
-        }
-        s
-    };
-    // g'(−q) > 0.
-    let dg = |r: Root| {
-        let mut s = jm;
-        for e in kel {
-            let d = r.minus(e.p);
-            let x = e.p / d;
-            s += e.a * x * x;
-        }
-        s
-    };
-    let mut out = Vec::with_capacity(kel.len() + 1);
-    let mut push = |r: Root| out.push((r.q(), 1.0 / dg(r)));
-    if fm == 0.0 {
-        push(Root::at(0.0));
-    } else {
-        push(find_root(&f, 0.0, kel[0].p));
-    }
-    for w in kel.windows(2) {
-        push(find_root(&f, w[0].p, w[1].p));
-    }
-    if jm > 0.0 {
-        push(find_root(&f, kel[kel.len() - 1].p, f64::INFINITY));
-    }
-    out
 }

@@ -25,86 +25,6 @@ pub(super) fn assert_rel(a: f64, b: f64, tol: f64, what: &str) {
     );
 }
 
-/// verification.md §3.3 two-exponential form (p2 = P/p1, the same value
-/// without the cancellation of S − sqrt(...)).
-fn burgers_relax(km: f64, cm: f64, kk: f64, ck: f64, t: f64) -> (f64, f64, f64) {
-    let s = km / cm + km / ck + kk / ck;
-    let pp = km * kk / (cm * ck);
-    let p1 = 0.5 * (s + (s * s - 4.0 * pp).sqrt());
-    let p2 = pp / p1;
-    let r = kk / ck;
-    let f = km / (p1 - p2) * ((p1 - r) * (-p1 * t).exp() - (p2 - r) * (-p2 * t).exp());
-    (f, p1, p2)
-}
-
-#[test]
-fn burgers_four_parameter_closed_forms() {
-    let (km, cm, kk, ck) = (1e6, 1e4, 5e5, 2e3);
-    let c = Chain::burgers(km, cm, kk, ck).unwrap();
-    // f(0+) = Km
-    assert_rel(c.relax(0.0), km, 1e-13, "relax(0)");
-    for &t in &[0.0, 1e-5, 1e-4, 1e-3, 3e-3, 1e-2, 3e-2, 0.1, 0.3] {
-        let (f, _, _) = burgers_relax(km, cm, kk, ck, t);
-        assert_rel(c.relax(t), f, 1e-12, &format!("relax({t})"));
-        let j = 1.0 / km + t / cm + (1.0 / kk) * (1.0 - (-kk * t / ck).exp());
-        assert_rel(c.creep(t), j, 1e-13, &format!("creep({t})"));
-    }
-    let (_, p1, p2) = burgers_relax(km, cm, kk, ck, 0.0);
-    let poles = c.poles();
-    assert_eq!(poles.len(), 2);
-    assert_rel(poles[0].0, p2, 1e-14, "p2");
-    assert_rel(poles[1].0, p1, 1e-14, "p1");
-    assert_rel(c.p_max(), p1, 1e-14, "p_max");
-    assert_eq!(c.relax_impulse(), 0.0);
-    // f(∞) = 0: the Maxwell dashpot relaxes fully.
-    assert!(c.relax(10.0) < 1e-100);
-}
-
-/// RK4 of the chain ODE under a constant displacement rate `v`:
-/// state (f, u_k1..u_kn), ḟ = Km (v − f/Cm − Σ u̇_k), u̇_k = (f − Kk u_k)/Ck.
-fn rk4_ramp(c: &Chain, v: f64, t_end: f64, steps: usize) -> f64 {
-    let n = c.kk.len();
-    let rhs = |x: &[f64], d: &mut [f64]| {
-        let f = x[0];
-        let mut sum = f / c.cm;
-        for k in 0..n {
-            let du = (f - c.kk[k] * x[k + 1]) / c.ck[k];
-            d[k + 1] = du;
-            sum += du;
-        }
-        d[0] = c.km * (v - sum);
-    };
-    let h = t_end / steps as f64;
-    let m = n + 1;
-    let mut x = vec![0.0; m];
-    let (mut k1, mut k2, mut k3, mut k4, mut y) = (
-        vec![0.0; m],
-        vec![0.0; m],
-        vec![0.0; m],
-        vec![0.0; m],
-        vec![0.0; m],
-    );
-    for _ in 0..steps {
-        rhs(&x, &mut k1);
-        for i in 0..m {
-            y[i] = x[i] + 0.5 * h * k1[i];
-        }
-        rhs(&y, &mut k2);
-        for i in 0..m {
-            y[i] = x[i] + 0.5 * h * k2[i];
-        }
-        rhs(&y, &mut k3);
-        for i in 0..m {
-            y[i] = x[i] + h * k3[i];
-        }
-        rhs(&y, &mut k4);
-        for i in 0..m {
-            x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-        }
-    }
-    x[0]
-}
-
 /// ∫0^t G(t−τ) J(τ) dτ by composite 5-point Gauss–Legendre.
 pub(super) fn boltzmann(c: &Chain, t: f64, panels: usize) -> f64 {
     let rs = c.relax_spectrum();
@@ -138,21 +58,6 @@ pub(super) fn boltzmann(c: &Chain, t: f64, panels: usize) -> f64 {
 
 pub(super) fn gen3() -> Chain {
     Chain::new(2e3, 50.0, vec![1e3, 5e2, 3e3], vec![2e3, 50.0, 1.5e4], 0.0).unwrap()
-}
-
-#[test]
-fn generalized_ramp_matches_rk4_and_boltzmann() {
-    let c = gen3();
-    assert_eq!(c.poles().len(), 4);
-    for &t in &[0.01f64, 0.1, 0.5, 1.0, 2.0] {
-        let steps = (t / 1e-5).round() as usize;
-        let r = rk4_ramp(&c, 0.7, t, steps);
-        assert_rel(c.ramp_force(0.7, t), r, 1e-8, &format!("ramp({t})"));
-    }
-    // Boltzmann: ∫0^t G(t−τ) J(τ) dτ = t (Laplace: Ĝ Ĵ = 1/s²).
-    for &t in &[0.05, 0.5, 2.0] {
-        assert_rel(boltzmann(&c, t, 4000), t, 1e-9, &format!("boltzmann({t})"));
-    }
 }
 
 #[test]
