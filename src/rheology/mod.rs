@@ -118,8 +118,21 @@
 //! `Chain::normalize`; every closed form works on the normalized chain. A
 //! parallel branch other than `ginf` changes `E(s)` and needs its own root
 //! analysis like the `ginf` creep above.
+//!
+//! # Layout
+//!
+//! The submodules are private; everything public is re-exported here.
+//!
+//! * `chain.rs`: [`Chain`], its validation and normalization;
+//! * `frequency.rs`: complex compliance and modulus, steady sine response;
+//! * `relax.rs`: [`RelaxSpectrum`], relaxation function, Dirac term, ramp;
+//! * `creep.rs`: [`CreepSpectrum`], creep compliance;
+//! * `roots.rs`: the bracketed root finder both spectra use;
+//! * `table.rs`: [`TABLE_4_1`] and [`table_4_1`];
+//! * `tests.rs`: test helpers and the random-chain Laplace-transform check.
 
 mod chain;
+mod creep;
 mod frequency;
 mod relax;
 mod roots;
@@ -128,108 +141,6 @@ mod table;
 mod tests;
 
 pub use chain::{Chain, MERGE_RTOL, PARAM_RANGE};
+pub use creep::CreepSpectrum;
 pub use relax::RelaxSpectrum;
 pub use table::{table_4_1, TABLE_4_1};
-
-use roots::{find_root, Root};
-
-/// The creep compliance of a chain as a spectrum:
-/// `J(t) = j0 + flow·t + Σ weight·(1 − e^{−rate·t})` for `t ≥ 0`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct CreepSpectrum {
-    /// Instantaneous compliance `J(0+)`.
-    pub j0: f64,
-    /// Steady flow rate per unit force (0 with `ginf > 0` or without dashpot flow).
-    pub flow: f64,
-    /// `(rate > 0, weight > 0)` pairs, sorted by rate.
-    pub terms: Vec<(f64, f64)>,
-}
-
-impl CreepSpectrum {
-    /// Creep compliance at `t` (`J(0+)` for `t = 0`, 0 for `t < 0`).
-    pub fn creep(&self, t: f64) -> f64 {
-        if t < 0.0 {
-            return 0.0;
-        }
-        let mut s = self.j0 + if self.flow > 0.0 { self.flow * t } else { 0.0 };
-        for &(p, w) in &self.terms {
-            s += w * (-(-p * t).exp_m1());
-        }
-        s
-    }
-
-    /// Long-time limit `J(∞)` (`+∞` with flow).
-    pub fn creep_limit(&self) -> f64 {
-        if self.flow > 0.0 {
-            return f64::INFINITY;
-        }
-        self.j0 + self.terms.iter().map(|&(_, w)| w).sum::<f64>()
-    }
-}
-
-impl Chain {
-    /// The creep compliance as a spectrum (see the module documentation).
-    pub fn creep_spectrum(&self) -> CreepSpectrum {
-        let n = self.normalize();
-        let g = self.ginf;
-        if g <= 0.0 {
-            return CreepSpectrum {
-                j0: n.jm,
-                flow: n.fm,
-                terms: n.kel.iter().map(|e| (e.p, e.a)).collect(),
-            };
-        }
-        let (jm, fm) = (n.jm, n.fm);
-        let kel = &n.kel;
-        let j0 = jm / (1.0 + g * jm);
-        // −(1 + g Jc(−q)): positive left of each root, negative right.
-        let f = |r: Root| {
-            let mut s = jm - fm / r.q();
-            for e in kel {
-                s -= e.a * (e.p / r.minus(e.p));
-            }
-            -(1.0 + g * s)
-        };
-        // −dJc/ds at s = −q (> 0).
-        let dd = |r: Root| {
-            let q = r.q();
-            let mut s = fm / q / q;
-            for e in kel {
-                let d = r.minus(e.p);
-                s += (e.a / d) * (e.p / d);
-            }
-            s
-        };
-        let mut roots = Vec::new();
-        if kel.is_empty() {
-            if fm > 0.0 {
-                roots.push(Root::at(g * fm / (1.0 + g * jm)));
-            }
-        } else {
-            if fm > 0.0 {
-                roots.push(find_root(&f, 0.0, kel[0].p));
-            }
-            for w in kel.windows(2) {
-                roots.push(find_root(&f, w[0].p, w[1].p));
-            }
-            roots.push(find_root(&f, kel[kel.len() - 1].p, f64::INFINITY));
-        }
-        let terms = roots
-            .into_iter()
-            .map(|r| (r.q(), (1.0 / g) / (g * r.q() * dd(r))))
-            .collect();
-        CreepSpectrum {
-            j0,
-            flow: 0.0,
-            terms,
-        }
-    }
-
-    /// Creep compliance `J(t)`: displacement per unit force step applied at
-    /// `t = 0` (the value at `0+` for `t = 0`, 0 for `t < 0`). Without `ginf`,
-    /// `J(t) = 1/Km + t/Cm + Σ (1/Kk_i)(1 − e^{−Kk_i t/Ck_i})` with the zero
-    /// convention; with `ginf > 0` from the poles of `1/(s E(s))`.
-    pub fn creep(&self, t: f64) -> f64 {
-        self.creep_spectrum().creep(t)
-    }
-}

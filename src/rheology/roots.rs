@@ -3,9 +3,9 @@
 //! Both secular functions are monotone between poles known in advance, so
 //! bracketed bisection that never evaluates a pole always terminates, and
 //! holding a root as pole plus offset keeps relative accuracy where it sits
-//! closer to the pole than one rounding unit (see "Numerics" in the module
-//! documentation). A new spectrum needs only its secular function, positive
-//! left of each root and negative right, and the brackets.
+//! closer to the pole than one rounding unit (see "Numerics" in the
+//! `rheology` overview). A new spectrum needs only its secular function,
+//! positive left of each root and negative right, and the brackets.
 
 /// A root `q = o + d` of a secular function, held as the pole (or 0) it lies
 /// next to, `o`, and the offset `d`, so that `q − o` is exact even where the

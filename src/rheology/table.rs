@@ -1,11 +1,11 @@
 //! Thesis Table 4.1: generalized Burgers parameters of bitumen at six
 //! temperatures.
 //!
-//! It is data shared by these tests, the `rheo` script object and the
-//! viscoelastic integration tests. Its stiff sets (rates 1e-7 … 1e12 s⁻¹)
-//! are the hardest case for the root finder, hence the test against an
-//! independent eigen-solution. Another published parameter set belongs here
-//! as its own constant and constructor.
+//! Kept apart from the formulas because it is data, used also by the `rheo`
+//! script object and the viscoelastic integration tests. Its stiff sets
+//! (relaxation rates over some twenty decades) are the hardest case for the
+//! root finder, hence the test against an independent eigen-solution. Another
+//! published parameter set belongs here as its own constant and constructor.
 
 use super::chain::Chain;
 

@@ -7,7 +7,7 @@
 //! only when the tests of two submodules need it; a test of one submodule
 //! goes next to its code.
 
-use super::*;
+use super::Chain;
 
 pub(super) fn rel(a: f64, b: f64) -> f64 {
     if a == b {
@@ -58,75 +58,6 @@ pub(super) fn boltzmann(c: &Chain, t: f64, panels: usize) -> f64 {
 
 pub(super) fn gen3() -> Chain {
     Chain::new(2e3, 50.0, vec![1e3, 5e2, 3e3], vec![2e3, 50.0, 1.5e4], 0.0).unwrap()
-}
-
-#[test]
-fn ginf_creep_and_laplace_identity() {
-    // Zener (Maxwell ∥ ginf): J = 1/g − (1/g − 1/(km+g)) e^{−t/τc},
-    // τc = cm (km + g)/(km g).
-    let (km, cm, g) = (3e3, 60.0, 500.0);
-    let z = Chain::new(km, cm, vec![], vec![], g).unwrap();
-    let tc = cm * (km + g) / (km * g);
-    for &t in &[0.0, 0.01, 0.1, 0.5, 2.0] {
-        let e = 1.0 / g - (1.0 / g - 1.0 / (km + g)) * (-t / tc).exp();
-        assert_rel(z.creep(t), e, 1e-13, "Zener creep");
-    }
-    // Generalized chain with ginf, with flow: J(∞) = 1/ginf.
-    let mut c = gen3();
-    c.ginf = 300.0;
-    let cs = c.creep_spectrum();
-    assert_eq!(cs.terms.len(), 4);
-    assert_rel(cs.creep_limit(), 1.0 / 300.0, 1e-13, "J(inf) with flow");
-    assert_rel(c.creep(1e4), 1.0 / 300.0, 1e-13, "creep(1e4)");
-    assert_rel(
-        c.creep(0.0),
-        (1.0 / 2e3) / (1.0 + 300.0 / 2e3),
-        1e-15,
-        "J(0)",
-    );
-    for &t in &[0.05, 0.5, 3.0] {
-        assert_rel(
-            boltzmann(&c, t, 6000),
-            t,
-            1e-9,
-            &format!("ginf boltzmann({t})"),
-        );
-    }
-    // Without flow (cm = 0): J(∞) = 1/(1/J0 + ginf), J0 = jm + Σ 1/Kk.
-    let mut s = gen3();
-    s.cm = 0.0;
-    s.ginf = 300.0;
-    let j0 = 1.0 / 2e3 + 1.0 / 1e3 + 1.0 / 5e2 + 1.0 / 3e3;
-    assert_eq!(s.creep_spectrum().terms.len(), 3);
-    assert_rel(
-        s.creep(1e4),
-        1.0 / (1.0 / j0 + 300.0),
-        1e-13,
-        "J(inf) no flow",
-    );
-    assert_rel(s.relax(1e4), 1.0 / j0 + 300.0, 1e-13, "G(inf) no flow");
-    for &t in &[0.05, 0.5, 3.0] {
-        assert_rel(
-            boltzmann(&s, t, 6000),
-            t,
-            1e-9,
-            &format!("no-flow boltzmann({t})"),
-        );
-    }
-    // No instantaneous spring (Dirac term) with ginf: still consistent.
-    let mut d = gen3();
-    d.km = 0.0;
-    d.ginf = 300.0;
-    assert!(d.relax_impulse() > 0.0);
-    assert_eq!(d.creep(0.0), 0.0);
-    for &t in &[0.05, 0.5, 3.0] {
-        assert_rel(
-            boltzmann(&d, t, 6000),
-            t,
-            1e-9,
-            &format!("dirac boltzmann({t})"),
-        );
-    }
 }
 
 /// Operational compliance straight from the raw parameters (zero
