@@ -49,11 +49,11 @@ pub(super) struct Norm {
     pub(super) kel: Vec<Kel>,
 }
 
-/// Checks one parameter: finite and `>= 0`.
 /// Nonzero parameters must lie within this factor of 1 (products of rates
 /// and residues overflow a double beyond it).
 pub const PARAM_RANGE: f64 = 1e100;
 
+/// Checks one parameter: finite and `>= 0`.
 fn check(name: &str, v: f64, zero: &str) -> Result<(), String> {
     if v.is_finite() && v > 0.0 && !(1.0 / PARAM_RANGE..=PARAM_RANGE).contains(&v) {
         return Err(format!(
