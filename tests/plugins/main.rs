@@ -29,6 +29,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::sync::{Mutex, OnceLock};
 use std::time::Instant;
+#[path = "../common/mod.rs"]
 mod common;
 use common::{eval_f64, rel, run, session, temp_dir};
 
