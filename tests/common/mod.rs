@@ -73,3 +73,31 @@ pub fn temp_dir(tag: &str) -> PathBuf {
     std::fs::create_dir_all(&d).unwrap();
     d
 }
+
+/// Runs one command line; panics with the error.
+pub fn cmd(s: &Session, line: &str) -> String {
+    s.command(line).unwrap_or_else(|e| panic!("{line}: {e}"))
+}
+
+/// Runs one command line that must fail; returns the error text.
+pub fn cmd_err(s: &Session, line: &str) -> String {
+    match s.command(line) {
+        Ok(out) => panic!("{line}: expected an error, got Ok({out:?})"),
+        Err(e) => e.to_string(),
+    }
+}
+
+/// Asserts that `text` contains every one of `parts`.
+pub fn assert_has(text: &str, parts: &[&str]) {
+    for p in parts {
+        assert!(text.contains(p), "'{p}' missing from:\n{text}");
+    }
+}
+
+/// A rayon pool of `n` threads.
+pub fn pool(n: usize) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .unwrap()
+}
