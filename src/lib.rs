@@ -10,9 +10,9 @@
 pub mod command;
 pub mod contact_models;
 pub mod math;
-pub mod measure;
 pub mod model;
 pub mod output;
 pub mod repl;
 pub mod rheology;
 pub mod script;
+pub mod serde_util;

@@ -38,9 +38,9 @@ fn scene() -> Session {
     let s = session();
     run(&s, SCENE);
     let w = s.world();
-    assert_eq!(w.balls.len(), 30);
+    assert_eq!(w.balls().len(), 30);
     assert!(
-        w.contacts.list.iter().any(|c| c.active),
+        w.contacts().list.iter().any(|c| c.active),
         "the scene should have active contacts"
     );
     drop(w);
@@ -54,9 +54,9 @@ fn snapshot(s: &Session) -> (u64, String, usize, usize) {
     let w = s.world();
     (
         w.state_hash(),
-        serde_json::to_string(&*w).unwrap(),
-        w.balls.len(),
-        w.contacts.len(),
+        rpfc::output::save::encode(&w, serde_json::Value::Null).unwrap(),
+        w.balls().len(),
+        w.contacts().len(),
     )
 }
 
@@ -227,7 +227,7 @@ fn huge_generate_count_fails_quickly() {
     );
     assert!(e.expected.contains("cannot hold"), "{e}");
     assert!(t.elapsed().as_secs_f64() < 5.0, "took {:?}", t.elapsed());
-    assert_eq!(s.world().balls.len(), 0);
+    assert_eq!(s.world().balls().len(), 0);
 }
 
 #[test]
@@ -243,8 +243,8 @@ fn bodies_need_a_domain() {
         assert!(e.expected.contains("domain"), "{line}: {e}");
         assert!(e.expected.contains("model domain extent"), "{line}: {e}");
     }
-    assert_eq!(s.world().balls.len(), 0);
-    assert_eq!(s.world().walls.len(), 0);
+    assert_eq!(s.world().balls().len(), 0);
+    assert_eq!(s.world().walls().len(), 0);
     // The rng is untouched, so a later generate is the same as a fresh one.
     s.command("model domain extent -1 1").unwrap();
     s.command("ball generate number 3 radius 0.1").unwrap();
@@ -285,7 +285,11 @@ fn restore_of_missing_or_corrupt_files_keeps_the_model() {
         ),
         (
             "wrong-version",
-            text.replacen("\"version\":1", "\"version\":99", 1),
+            text.replacen(
+                &format!("\"version\":{}", rpfc::output::save::VERSION),
+                "\"version\":99",
+                1,
+            ),
         ),
     ];
     for (name, body) in bad {
@@ -583,7 +587,7 @@ fn rejected_non_finite_extents() {
     let s = session();
     let e = cmd_err(&s, "model domain extent -1e308 1e308");
     assert!(e.expected.contains("finite"), "{e}");
-    assert!(s.world().domain.is_none());
+    assert!(s.world().domain().is_none());
     s.command("model domain extent -1 1").unwrap();
     let e = cmd_err(&s, "ball generate number 5 radius 0.01 box -1e308 1e308");
     assert!(e.expected.contains("finite"), "{e}");
@@ -602,9 +606,9 @@ fn abbreviations_case_and_exact_match() {
     );
     {
         let w = s.world();
-        assert_eq!(w.balls.len(), 5);
-        assert!(w.balls.radius.iter().all(|&r| r == 0.1));
-        assert!(w.balls.density.iter().all(|&d| d == 2000.0));
+        assert_eq!(w.balls().len(), 5);
+        assert!(w.balls().radius.iter().all(|&r| r == 0.1));
+        assert!(w.balls().density.iter().all(|&d| d == 2000.0));
     }
     // The same command spelled out gives the same balls.
     let t = session();
@@ -619,8 +623,8 @@ fn abbreviations_case_and_exact_match() {
         .unwrap();
     let (x, y) = {
         let w = s.world();
-        let i = w.balls.index_of(6).unwrap();
-        (w.balls.pos[i].x, w.balls.pos[i].y)
+        let i = w.balls().index_of(6).unwrap();
+        (w.balls().pos[i].x, w.balls().pos[i].y)
     };
     assert_eq!((x, y), (0.9, -0.9));
     // 'velocity' is a prefix of 'velocity-x' and 'velocity-y'.
@@ -628,8 +632,8 @@ fn abbreviations_case_and_exact_match() {
         .unwrap();
     {
         let w = s.world();
-        let i = w.balls.index_of(6).unwrap();
-        assert_eq!((w.balls.vel[i].x, w.balls.vel[i].y), (1.0, 2.0));
+        let i = w.balls().index_of(6).unwrap();
+        assert_eq!((w.balls().vel[i].x, w.balls().vel[i].y), (1.0, 2.0));
     }
     s.command("ball attr velocity-x 3 range id 6").unwrap();
     assert_eq!(
@@ -667,9 +671,9 @@ fn pfc5_spellings() {
     );
     {
         let (wa, wb) = (a.world(), b.world());
-        assert_eq!(wa.step, 10);
-        assert_eq!((wa.gravity.x, wa.gravity.y), (0.0, -9.81));
-        assert!(wa.cmat.defaults.iter().all(|d| d.is_some()));
+        assert_eq!(wa.step(), 10);
+        assert_eq!((wa.gravity().x, wa.gravity().y), (0.0, -9.81));
+        assert!(wa.cmat().defaults.iter().all(|d| d.is_some()));
         assert_eq!(wa.state_hash(), wb.state_hash());
     }
     // 'set timestep fix', 'solve aratio', 'restore'/'save'.
@@ -677,8 +681,8 @@ fn pfc5_spellings() {
     {
         let w = a.world();
         // One free ball under gravity: the ratio stays 1, so the cycle limit stops it.
-        assert_eq!(w.step, 60);
-        assert_eq!(w.dt, 1e-4);
+        assert_eq!(w.step(), 60);
+        assert_eq!(w.dt(), 1e-4);
     }
     let dir = temp_dir("pfc5");
     let f = dir.join("p5.sav");
@@ -842,34 +846,34 @@ struct Outcome {
 fn outcome(s: &Session) -> Outcome {
     let w = s.world();
     let mut measures = Vec::new();
-    for m in &w.measures {
-        for q in rpfc::measure::QUANTITIES {
+    for m in w.measures() {
+        for q in rpfc::model::records::measure::QUANTITIES {
             measures.push(m.quantity(&w, q).unwrap().to_bits());
         }
     }
-    let hist = serde_json::to_string(&w.histories).unwrap();
+    let hist = serde_json::to_string(&w.histories()).unwrap();
     let o = Outcome {
         hash: w.state_hash(),
         pos: w
-            .balls
+            .balls()
             .pos
             .iter()
             .map(|p| (p.x.to_bits(), p.y.to_bits()))
             .collect(),
         vel: w
-            .balls
+            .balls()
             .vel
             .iter()
             .map(|p| (p.x.to_bits(), p.y.to_bits()))
             .collect(),
-        contacts: w.contacts.list.iter().filter(|c| c.active).count(),
+        contacts: w.contacts().list.iter().filter(|c| c.active).count(),
         hist,
         measures,
-        cmat: serde_json::to_string(&w.cmat).unwrap(),
+        cmat: serde_json::to_string(&w.cmat()).unwrap(),
         calls: 0,
         seen: String::new(),
         label: String::new(),
-        step: w.step,
+        step: w.step(),
     };
     drop(w);
     Outcome {
@@ -897,7 +901,7 @@ fn save_restore_continues_bit_identically() {
     let b = save_scene();
     b.command(&format!("model cycle {k}")).unwrap();
     assert!(
-        b.world().contacts.list.iter().any(|c| c.active),
+        b.world().contacts().list.iter().any(|c| c.active),
         "the save must be made with contacts present"
     );
     run(&b, "label = \"saved\";");
@@ -947,7 +951,7 @@ fn restore_needs_callback_functions_to_cycle() {
         .unwrap();
     let e = cmd_err(&c, "model cycle 5");
     assert!(e.word.contains('@'), "{e}");
-    assert_eq!(c.world().step, 3);
+    assert_eq!(c.world().step(), 3);
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -978,7 +982,7 @@ fn history_export_csv() {
     let rows: Vec<Vec<&str>> = text.lines().map(|l| l.split(',').collect()).collect();
     assert_eq!(rows[0], ["step", "time", "1", "1", "2", "px"]);
     assert_eq!(rows.len(), 1 + 5, "samples at steps 4, 8, 12, 16, 20");
-    let time_total = s.world().time;
+    let time_total = s.world().time();
     for (k, r) in rows[1..].iter().enumerate() {
         let step: u64 = r[0].parse().unwrap();
         assert_eq!(step, 4 * (k as u64 + 1));
@@ -1025,9 +1029,9 @@ fn history_export_csv() {
     assert_eq!(n, 5 + 2, "steps 21 and 24");
     // Purge clears samples; delete removes.
     s.command("history purge").unwrap();
-    assert_eq!(s.world().histories.list[0].values.len(), 0);
+    assert_eq!(s.world().histories().list[0].values.len(), 0);
     s.command("history delete 'px'").unwrap();
-    assert_eq!(s.world().histories.list.len(), 2);
+    assert_eq!(s.world().histories().list.len(), 2);
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -1051,7 +1055,7 @@ fn hex_lattice(s: &Session, r: f64, d: f64, n: i64) {
             e = (n as f64 + 2.0) * d
         ),
     );
-    assert_eq!(s.world().balls.len(), (n * n) as usize);
+    assert_eq!(s.world().balls().len(), (n * n) as usize);
 }
 
 #[test]
@@ -1145,10 +1149,14 @@ fn coordination_six_inside_a_hexagonal_lattice() {
     );
     {
         let w = s.world();
-        let active = w.contacts.list.iter().filter(|c| c.active).count();
+        let active = w.contacts().list.iter().filter(|c| c.active).count();
         // 16 x 16 hexagonal patch: 3n² - 4n + 1 neighbour pairs.
         assert_eq!(active, 3 * 16 * 16 - 4 * 16 + 1);
-        assert!(w.contacts.list.iter().all(|c| c.gap < 0.0 && c.gap > -1e-6));
+        assert!(w
+            .contacts()
+            .list
+            .iter()
+            .all(|c| c.gap < 0.0 && c.gap > -1e-6));
     }
     s.command("measure create id 1 position (0.3,0.2) radius 6")
         .unwrap();
@@ -1213,7 +1221,7 @@ fn stress_of_two_pressed_discs() {
         .unwrap();
     let dist = {
         let w = s.world();
-        (w.balls.pos[1] - w.balls.pos[0]).length()
+        (w.balls().pos[1] - w.balls().pos[0]).length()
     };
     assert!(
         (fnorm - kn * (2.0 * r - dist)).abs() < 1e-6 * fnorm,
@@ -1336,7 +1344,7 @@ fn contact_history_records_normal_force() {
     )
     .unwrap();
     let w = s.world();
-    let h = &w.histories.list[w.histories.find("fn").unwrap()];
+    let h = &w.histories().list[w.histories().find("fn").unwrap()];
     assert_eq!(h.values.len(), 5);
     for v in &h.values {
         assert!((v - 1e5 * 0.001).abs() < 1e-9, "Fn = {v}");
@@ -1360,7 +1368,7 @@ fn generate_gauss_radii() {
         "model domain extent -10 10\nball generate number 2000 radius 0.01 0.03 gauss 0.5 box -10 10",
     );
     let w = s.world();
-    let r = &w.balls.radius;
+    let r = &w.balls().radius;
     let n = r.len() as f64;
     let mean = r.iter().sum::<f64>() / n;
     let sd = (r.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
@@ -1392,15 +1400,15 @@ fn distribute_reaches_the_target_area() {
          ball distribute porosity 0.3 radius 0.02 0.03 box -0.5 0.5",
     );
     let w = s.world();
-    let area: f64 = w.balls.radius.iter().map(|r| PI * r * r).sum();
+    let area: f64 = w.balls().radius.iter().map(|r| PI * r * r).sum();
     let target = 0.7 * 1.0;
     assert!(
         area >= target && area - target < PI * 0.03 * 0.03,
         "area {area}"
     );
-    assert!(w.balls.radius.iter().all(|&r| (0.02..=0.03).contains(&r)));
+    assert!(w.balls().radius.iter().all(|&r| (0.02..=0.03).contains(&r)));
     assert!(w
-        .balls
+        .balls()
         .pos
         .iter()
         .all(|p| p.x.abs() <= 0.5 && p.y.abs() <= 0.5));
@@ -1415,15 +1423,15 @@ fn distribute_reaches_the_target_area() {
     );
     let w = t.world();
     let (mut fine, mut coarse) = (0.0, 0.0);
-    for i in 0..w.balls.len() {
-        let a = PI * w.balls.radius[i] * w.balls.radius[i];
-        match w.balls.group_name(i) {
+    for i in 0..w.balls().len() {
+        let a = PI * w.balls().radius[i] * w.balls().radius[i];
+        match w.balls().group_name(i) {
             "fine" => {
-                assert!((0.01..=0.02).contains(&w.balls.radius[i]));
+                assert!((0.01..=0.02).contains(&w.balls().radius[i]));
                 fine += a
             }
             "coarse" => {
-                assert!((0.04..=0.05).contains(&w.balls.radius[i]));
+                assert!((0.04..=0.05).contains(&w.balls().radius[i]));
                 coarse += a
             }
             g => panic!("unexpected group '{g}'"),
@@ -1465,10 +1473,10 @@ fn export_import_round_trip() {
         ),
     );
     let (a, b) = (s.world(), t.world());
-    assert_eq!(a.balls.len(), b.balls.len());
-    for i in 0..a.balls.len() {
-        assert_eq!(a.balls.pos[i], b.balls.pos[i]);
-        assert_eq!(a.balls.radius[i], b.balls.radius[i]);
-        assert_eq!(b.balls.group_name(i), "imp");
+    assert_eq!(a.balls().len(), b.balls().len());
+    for i in 0..a.balls().len() {
+        assert_eq!(a.balls().pos[i], b.balls().pos[i]);
+        assert_eq!(a.balls().radius[i], b.balls().radius[i]);
+        assert_eq!(b.balls().group_name(i), "imp");
     }
 }

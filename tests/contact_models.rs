@@ -19,18 +19,18 @@ use common::{assert_close, eval_f64, rel, run, session};
 
 /// Storage index of the contact between ball `id1` and ball or wall `id2`.
 fn contact_index(w: &World, kind: ContactKind, id1: u64, id2: u64) -> usize {
-    w.contacts
+    w.contacts()
         .list
         .iter()
         .position(|c| {
-            let a = w.balls.id[c.e1 as usize];
+            let a = w.balls().id[c.e1 as usize];
             c.kind == kind
                 && match kind {
                     ContactKind::BallBall => {
-                        let b = w.balls.id[c.e2 as usize];
+                        let b = w.balls().id[c.e2 as usize];
                         (a, b) == (id1, id2) || (a, b) == (id2, id1)
                     }
-                    ContactKind::BallFacet => a == id1 && w.walls[c.e2 as usize].id == id2,
+                    ContactKind::BallFacet => a == id1 && w.walls()[c.e2 as usize].id == id2,
                 }
         })
         .unwrap_or_else(|| panic!("no {} contact {id1}-{id2}", kind.name()))
@@ -194,10 +194,11 @@ fn inheritance_clips_negative_friction() {
         WALL,
     );
     {
+        // Values the commands refuse, set through the model directly.
         let mut w = s.world();
-        let i2 = w.balls.index_of(2).unwrap();
-        w.balls.set_prop("fric", i2, -0.2);
-        w.walls[0].props.insert("fric".into(), -1.0);
+        let i2 = w.balls().index_of(2).unwrap();
+        w.set_ball_props(&[i2], &[("fric".into(), -0.2)]);
+        w.set_wall_props(&[0], &[("fric".into(), -1.0)]);
     }
     run(&s, "model cycle 1");
     assert_eq!(bb(&s, 1, 2, "fric"), 0.0, "min(0.5, max(-0.2, 0))");
@@ -444,12 +445,16 @@ model cycle 20",
     );
     {
         let w = s.world();
-        assert_eq!(w.contacts.len(), 2, "a ball-ball and a ball-facet contact");
+        assert_eq!(
+            w.contacts().len(),
+            2,
+            "a ball-ball and a ball-facet contact"
+        );
         for i in 0..3 {
-            assert_eq!(w.balls.vel[i].length(), 0.0, "ball {i} moved");
-            assert_eq!(w.balls.force_contact[i].length(), 0.0);
+            assert_eq!(w.balls().vel[i].length(), 0.0, "ball {i} moved");
+            assert_eq!(w.balls().force_contact[i].length(), 0.0);
         }
-        assert_eq!(w.balls.pos[1].x, 0.19);
+        assert_eq!(w.balls().pos[1].x, 0.19);
     }
     for (kind, a, b) in [
         (ContactKind::BallBall, 1, 2),
@@ -600,7 +605,7 @@ model clean",
 
 fn pair_state(s: &Session) -> (f64, bool, f64) {
     let w = s.world();
-    let c = &w.contacts.list[0];
+    let c = &w.contacts().list[0];
     (c.gap, c.active, c.fn_)
 }
 
@@ -621,7 +626,7 @@ fn reference_gap_activity() {
     assert_close("Fn = kn·(rgap − gap)", fnn, 1e6 * 1e-3, 1e-9);
     assert_close(
         "ball 1 pushed away",
-        -s.world().balls.force_contact[0].x,
+        -s.world().balls().force_contact[0].x,
         1e3,
         1e-9,
     );
@@ -632,7 +637,7 @@ fn reference_gap_activity() {
     let (gap, active, fnn) = pair_state(&s);
     assert!(!active, "gap {gap:e} > rgap: inactive");
     assert_eq!(fnn, 0.0);
-    assert_eq!(s.world().balls.force_contact[0].x, 0.0);
+    assert_eq!(s.world().balls().force_contact[0].x, 0.0);
 }
 
 /// Activation correction (ref §6.1 step 1; Itasca linear model): on the step
@@ -687,7 +692,7 @@ fn activation_while_opening_takes_the_full_increment() {
         "ball attribute velocity-y 0.02 range id 2\nmodel cycle 1",
     );
     let w = s.world();
-    let c = &w.contacts.list[0];
+    let c = &w.contacts().list[0];
     assert!(c.active);
     // Δδs = (Δv·Δt)·s with s the normal turned +90° (DESIGN §5); the normal
     // has turned by ~1e-4 rad, so Δδs = 2e-5 − 1e-9.
@@ -782,7 +787,7 @@ model cycle 20",
     let energy = |s: &Session| -> (f64, f64, f64, f64, bool) {
         let (fn_, fs) = {
             let w = s.world();
-            let c = &w.contacts.list[0];
+            let c = &w.contacts().list[0];
             (c.fn_, c.fs)
         };
         (
@@ -886,7 +891,7 @@ model solve time 3e-4",
     let ed = eval_f64(&s, "mech.energy(\"edashpot\")");
     {
         let w = s.world();
-        assert!(w.contacts.list.iter().all(|c| !c.active), "separated");
+        assert!(w.contacts().list.iter().all(|c| !c.active), "separated");
     }
     assert!(ed > 0.0, "edashpot {ed:e} must be positive");
     assert_close("KE + edashpot = KE0", ke + ed, ke0, 5e-3);
@@ -923,7 +928,7 @@ ball attribute density {rho} damp {alpha}
 model cycle {n}"
             ),
         );
-        let y = s.world().balls.pos[0].y;
+        let y = s.world().balls().pos[0].y;
         let body = eval_f64(&s, "mech.energy(\"body\")");
         let damp = eval_f64(&s, "mech.energy(\"local-damping\")");
         let ke = eval_f64(&s, "mech.energy(\"kinetic\")");
@@ -993,8 +998,8 @@ model solve elastic only ratio-average 1e-6",
     let slip = || eval_f64(&s, "contact.list()[0].prop(\"lin_slip\")") != 0.0;
     let (fn_, fs) = {
         let w = s.world();
-        assert!(w.can_fail, "strength restored after the elastic stage");
-        let c = &w.contacts.list[0];
+        assert!(w.can_fail(), "strength restored after the elastic stage");
+        let c = &w.contacts().list[0];
         (c.fn_, c.fs)
     };
     assert!(!slip(), "no sliding in the elastic stage");
@@ -1004,7 +1009,7 @@ model solve elastic only ratio-average 1e-6",
     run(&s, "model cycle 1");
     let (fn_, fs) = {
         let w = s.world();
-        (w.contacts.list[0].fn_, w.contacts.list[0].fs)
+        (w.contacts().list[0].fn_, w.contacts().list[0].fs)
     };
     assert!(slip(), "slides once strength may fail");
     assert_close("|Fs| = μFn", fs.abs(), mu * fn_, 1e-12);
@@ -1028,7 +1033,7 @@ model solve elastic cycles 200",
             fx = 0.5 * mg
         ),
     );
-    assert_eq!(s2.world().step, 400, "200 elastic + 200 normal cycles");
+    assert_eq!(s2.world().step(), 400, "200 elastic + 200 normal cycles");
     assert!(eval_f64(&s2, "contact.list()[0].prop(\"lin_slip\")") != 0.0);
 }
 
@@ -1070,5 +1075,11 @@ fn per_property_inheritance_flag_and_immediate_update() {
         "model mechanical timestep automatic increment 1.2 safety-factor 0.5",
     );
     let w = s.world();
-    assert_eq!((w.ts.increment, w.ts.safety), (1.2, 0.5));
+    assert_eq!(
+        (
+            w.timestep_settings().increment,
+            w.timestep_settings().safety
+        ),
+        (1.2, 0.5)
+    );
 }

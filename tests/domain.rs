@@ -17,10 +17,10 @@ use common::{assert_close, eval_f64, run, session};
 fn ball(s: &Session, id: u64) -> (f64, f64, f64, f64, f64) {
     let w = s.world();
     let i = w
-        .balls
+        .balls()
         .index_of(id)
         .unwrap_or_else(|| panic!("no ball {id}"));
-    let b = &w.balls;
+    let b = &w.balls();
     (b.pos[i].x, b.pos[i].y, b.vel[i].x, b.vel[i].y, b.spin[i])
 }
 
@@ -66,7 +66,7 @@ fn stop_zeroes_velocity_and_spin_when_the_centre_leaves() {
     run(&s, "model cycle 5");
     let (x2, y2, ..) = ball(&s, 1);
     assert_eq!((x2, y2), (x, y), "stays where it left");
-    let d = s.world().domain.unwrap();
+    let d = *s.world().domain().unwrap();
     assert_eq!(d.cond[0].name(), "stop", "stop is the default");
 }
 
@@ -99,17 +99,17 @@ ball fix velocity spin",
         run(&s, "model cycle 1");
         let (x, ..) = ball(&s, 1);
         assert!(x + r <= 1.0, "step {step}: box inside");
-        assert_eq!(s.world().contacts.len(), 2, "step {step}");
+        assert_eq!(s.world().contacts().len(), 2, "step {step}");
     }
     run(&s, "model cycle 1");
     assert_eq!(eval_f64(&s, "ball.num()"), 1.0, "ball 1 destroyed");
-    assert!(s.world().balls.index_of(1).is_none());
+    assert!(s.world().balls().index_of(1).is_none());
     assert_eq!(eval_f64(&s, "contact.num()"), 1.0, "its contact is gone");
     run(&s, "model cycle 1");
     let w = s.world();
-    let c = &w.contacts.list[0];
+    let c = &w.contacts().list[0];
     assert_eq!(c.kind, ContactKind::BallFacet);
-    assert_eq!(w.balls.id[c.e1 as usize], 2, "the contact is ball 2's");
+    assert_eq!(w.balls().id[c.e1 as usize], 2, "the contact is ball 2's");
     assert!(c.active);
     assert_close("ball 2 still carries kn·overlap", c.fn_, kn * ov, 1e-9);
 }
@@ -160,7 +160,7 @@ fn periodic_in_x_only() {
 ball attribute density 1000 velocity (0.0,1.0) range id 2",
     );
     {
-        let d = s.world().domain.unwrap();
+        let d = *s.world().domain().unwrap();
         assert_eq!([d.cond[0].name(), d.cond[1].name()], ["periodic", "stop"]);
     }
     for step in 1..=20 {
@@ -210,7 +210,7 @@ model cycle 1",
     {
         let w = s.world();
         let c = w
-            .contacts
+            .contacts()
             .list
             .iter()
             .find(|c| c.kind == ContactKind::BallBall)
@@ -279,14 +279,14 @@ fn automatic_timestep_of_a_resting_disc() {
     run(&s, "model cycle 1");
     assert_close(
         "0.8·√(m/(kn+ks))",
-        s.world().dt,
+        s.world().dt(),
         0.8 * (m / (1.5 * KN)).sqrt(),
         1e-12,
     );
     assert_close(
         "mech.timestep",
         eval_f64(&s, "mech.timestep"),
-        s.world().dt,
+        s.world().dt(),
         0.0,
     );
 
@@ -294,7 +294,7 @@ fn automatic_timestep_of_a_resting_disc() {
     run(&s, "model cycle 1");
     assert_close(
         "rotational limit",
-        s.world().dt,
+        s.world().dt(),
         0.8 * (m / (4.0 * KN)).sqrt(),
         1e-12,
     );
@@ -303,19 +303,19 @@ fn automatic_timestep_of_a_resting_disc() {
     run(&s, "model cycle 1");
     assert_close(
         "safety 0.5",
-        s.world().dt,
+        s.world().dt(),
         0.5 * (m / (1.5 * KN)).sqrt(),
         1e-12,
     );
 
     let s = resting_disc(0.5 * KN, "model mechanical timestep maximum 1e-6");
     run(&s, "model cycle 3");
-    assert_eq!(s.world().dt, 1e-6, "maximum");
+    assert_eq!(s.world().dt(), 1e-6, "maximum");
 
     let s = resting_disc(0.5 * KN, "model mechanical timestep fix 1e-7");
     run(&s, "model cycle 3");
-    assert_eq!(s.world().dt, 1e-7, "fix");
-    assert_close("time = 3·1e-7", s.world().time, 3e-7, 1e-12);
+    assert_eq!(s.world().dt(), 1e-7, "fix");
+    assert_close("time = 3·1e-7", s.world().time(), 3e-7, 1e-12);
 }
 
 /// Growth is limited to `increment` per cycle (default 1.05; ref §1, §8.1),
@@ -343,7 +343,7 @@ fn timestep_growth_is_limited_by_increment() {
             grown += 1;
             assert_close(
                 &format!("increment {inc}, cycle {grown}"),
-                s.world().dt,
+                s.world().dt(),
                 want,
                 1e-12,
             );
@@ -351,7 +351,7 @@ fn timestep_growth_is_limited_by_increment() {
         run(&s, "model cycle 2");
         assert_close(
             &format!("increment {inc}: limit"),
-            s.world().dt,
+            s.world().dt(),
             limit,
             1e-12,
         );
@@ -360,7 +360,7 @@ fn timestep_growth_is_limited_by_increment() {
         run(&s, "contact property kn 1e8\nmodel cycle 1");
         assert_close(
             "decrease in one cycle",
-            s.world().dt,
+            s.world().dt(),
             0.8 * (m / (1e8 + 0.5 * KN)).sqrt(),
             1e-12,
         );
@@ -391,19 +391,19 @@ model cycle 1"
         s
     };
     let s = setup("ball attribute velocity (2.0,0.0) range id 1");
-    assert_close("free disc", s.world().dt, 0.1 * 0.02 / 2.0, 1e-12);
+    assert_close("free disc", s.world().dt(), 0.1 * 0.02 / 2.0, 1e-12);
     run(&s, "model cycle 10");
-    assert_close("free disc, later", s.world().dt, 0.1 * 0.02 / 2.0, 1e-12);
+    assert_close("free disc, later", s.world().dt(), 0.1 * 0.02 / 2.0, 1e-12);
 
     let s = setup("ball attribute velocity (0.0,3.0) range id 2");
-    assert_close("free disc 2", s.world().dt, 0.1 * 0.05 / 3.0, 1e-12);
+    assert_close("free disc 2", s.world().dt(), 0.1 * 0.05 / 3.0, 1e-12);
 
     let s =
         setup("ball attribute velocity (3.0,4.0) range id 2\nball fix velocity spin range id 2");
-    assert_close("fixed moving disc", s.world().dt, 0.1 * 0.05 / 5.0, 1e-12);
+    assert_close("fixed moving disc", s.world().dt(), 0.1 * 0.05 / 5.0, 1e-12);
 
     let s = setup("wall create id 1 vertices -0.9 -0.9 -0.5 -0.9\nwall attribute velocity-x 4.0");
-    assert_close("moving wall", s.world().dt, 0.1 * 0.02 / 4.0, 1e-12);
+    assert_close("moving wall", s.world().dt(), 0.1 * 0.02 / 4.0, 1e-12);
 }
 
 /// Timestep scaling (ref §8.3): `model mechanical timestep scale` makes
@@ -435,11 +435,11 @@ model mechanical timestep scale
     ));
     run(&s, &src);
     let w = s.world();
-    assert_eq!(w.dt, 1.0, "scaled timestep");
-    assert!(w.step < 20000, "settled in {} cycles", w.step);
-    assert!(w.ratios.average <= 1e-4);
+    assert_eq!(w.dt(), 1.0, "scaled timestep");
+    assert!(w.step() < 20000, "settled in {} cycles", w.step());
+    assert!(w.ratios().average <= 1e-4);
     let wall_fn: f64 = w
-        .contacts
+        .contacts()
         .list
         .iter()
         .filter(|c| c.kind == ContactKind::BallFacet)
@@ -448,7 +448,7 @@ model mechanical timestep scale
     assert_close("wall carries 5mg", wall_fn, 5.0 * disc_mass(R) * G, 1e-3);
     drop(w);
     run(&s, "model mechanical timestep scale 0.5\nmodel cycle 2");
-    assert_eq!(s.world().dt, 0.5, "scale 0.5");
+    assert_eq!(s.world().dt(), 0.5, "scale 0.5");
 }
 
 /// Momentum is kept when the inertial mass changes (ref §8.3: velocities
@@ -477,22 +477,22 @@ model cycle 1",
     let m = disc_mass(R);
     {
         let w = s.world();
-        assert_eq!(w.contacts.len(), 1, "the open wall contact exists");
-        assert!(!w.contacts.list[0].active);
-        assert_eq!(w.balls.vel[0].x, v0);
+        assert_eq!(w.contacts().len(), 1, "the open wall contact exists");
+        assert!(!w.contacts().list[0].active);
+        assert_eq!(w.balls().vel[0].x, v0);
     }
     run(&s, "model mechanical timestep scale\nmodel cycle 1");
     {
         let w = s.world();
-        assert!(!w.contacts.list[0].active, "still open");
-        let ms = w.balls.mass_scale[0];
+        assert!(!w.contacts().list[0].active, "still open");
+        let ms = w.balls().mass_scale[0];
         assert_close("inertial mass", m * ms, (KN + ks) / 0.64, 1e-12);
-        assert_close("momentum kept", m * ms * w.balls.vel[0].x, m * v0, 1e-12);
+        assert_close("momentum kept", m * ms * w.balls().vel[0].x, m * v0, 1e-12);
     }
     run(&s, "model mechanical timestep automatic");
     let w = s.world();
-    assert_eq!(w.balls.mass_scale[0], 1.0);
-    assert_close("velocity restored", w.balls.vel[0].x, v0, 1e-12);
+    assert_eq!(w.balls().mass_scale[0], 1.0);
+    assert_close("velocity restored", w.balls().vel[0].x, v0, 1e-12);
 }
 
 // ---------------------------------------------------------------------------
@@ -612,7 +612,7 @@ model cycle {n}"
 fn gravity_magnitude_and_free_fall() {
     let s = session();
     let gravity = |s: &Session| {
-        let g = s.world().gravity;
+        let g = s.world().gravity();
         (g.x, g.y)
     };
     run(&s, "model new\nmodel gravity 9.81");
@@ -636,7 +636,7 @@ ball attribute density 1000"
     let mut dts = Vec::new();
     for _ in 0..100 {
         run(&s, "model cycle 1");
-        let dt = s.world().dt;
+        let dt = s.world().dt();
         t += dt;
         fall += 9.81 * t * dt;
         dts.push(dt);
@@ -740,9 +740,9 @@ fn calm_and_small_strain() {
         eval_f64(&s, "ball.find(1).pos_y") < 0.3,
         "the disc reached the wall"
     );
-    let n_small = s.world().contacts.len();
+    let n_small = s.world().contacts().len();
     run(&s, "model large-strain on\nmodel cycle 1");
-    let n_large = s.world().contacts.len();
+    let n_large = s.world().contacts().len();
     assert_eq!(n_small, 0);
     assert_eq!(n_large, 1);
 }
@@ -761,6 +761,6 @@ fn periodic_annulus_range() {
          ball group 'near' range annulus center (0.95,0) radius 0 0.2",
     );
     let w = s.world();
-    assert_eq!(w.balls.group_name(0), "near");
-    assert_eq!(w.balls.group_name(1), "");
+    assert_eq!(w.balls().group_name(0), "near");
+    assert_eq!(w.balls().group_name(1), "");
 }

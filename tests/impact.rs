@@ -42,10 +42,10 @@ const HERTZ_TC: f64 = 2.943_275_184_324_705;
 fn history(s: &Session, name: &str) -> (Vec<f64>, Vec<f64>) {
     let w = s.world();
     let i = w
-        .histories
+        .histories()
         .find(name)
         .unwrap_or_else(|| panic!("no history '{name}'"));
-    let h = &w.histories.list[i];
+    let h = &w.histories().list[i];
     (h.times.clone(), h.values.clone())
 }
 
@@ -200,7 +200,7 @@ model cycle {n}",
         let fmax = f.iter().fold(0.0f64, |a, &g| a.max(g));
         let (vn, vt, spin) = {
             let w = s.world();
-            let b = &w.balls;
+            let b = &w.balls();
             match self.target {
                 Target::Wall => (b.vel[0].y, b.vel[0].x, b.spin[0]),
                 _ => (b.vel[1].x - b.vel[0].x, 0.0, b.spin[0]),
@@ -967,12 +967,12 @@ fn snapshot(s: &Session) -> (u64, Vec<(u64, u16, u64)>, String, String) {
         let w = s.world();
         (
             w.state_hash(),
-            w.contacts
+            w.contacts()
                 .list
                 .iter()
                 .map(|c| (c.id, c.model, c.inherit))
                 .collect(),
-            serde_json::to_string(&w.cmat).unwrap(),
+            serde_json::to_string(&w.cmat()).unwrap(),
         )
     };
     (
@@ -1014,7 +1014,7 @@ model cycle 3",
     );
     {
         let w = s.world();
-        let active = w.contacts.list.iter().filter(|c| c.active).count();
+        let active = w.contacts().list.iter().filter(|c| c.active).count();
         assert_eq!(active, 3, "expected a disc–disc and two disc–wall contacts");
     }
     let before = snapshot(&s);
@@ -1143,7 +1143,7 @@ model cycle 3",
     }
     let k = s
         .world()
-        .contacts
+        .contacts()
         .list
         .iter()
         .position(|c| c.kind == ContactKind::BallBall)
@@ -1172,7 +1172,7 @@ ball property hz_shear 1e8 hz_poiss 2.0",
     );
     let e = s.command("model cycle 1").unwrap_err().to_string();
     assert!(e.contains("hz_poiss") && e.contains("inherited"), "{e}");
-    assert_eq!(s.world().step, 0);
+    assert_eq!(s.world().step(), 0);
 }
 
 /// Hertz inheritance of G and ν as a pair (reference §5.5): the contact's

@@ -30,10 +30,10 @@ fn disc_mass(r: f64) -> f64 {
 fn history(s: &Session, name: &str) -> (Vec<f64>, Vec<f64>) {
     let w = s.world();
     let i = w
-        .histories
+        .histories()
         .find(name)
         .unwrap_or_else(|| panic!("no history '{name}'"));
-    let h = &w.histories.list[i];
+    let h = &w.histories().list[i];
     (h.times.clone(), h.values.clone())
 }
 
@@ -126,7 +126,7 @@ model solve time {t:e}",
     let dt = dts.iter().fold(f64::INFINITY, |a, &b| a.min(b));
     let dmax = gap.iter().fold(0.0f64, |a, &g| a.max(-g));
     let w = s.world();
-    let b = &w.balls;
+    let b = &w.balls();
     let m = b.mass(0);
     let ke = 0.5 * m * (b.vel[0].length_sq() + b.vel[1].length_sq());
     let ke0 = 0.5 * m * (0.25 + 0.25);
@@ -325,17 +325,17 @@ fn automatic_timestep_collision_is_stable() {
 /// contact strain energy; and whether any contact is active.
 fn synced_energy(s: &Session) -> (f64, bool) {
     let w = s.world();
-    let b = &w.balls;
+    let b = &w.balls();
     let mut e = 0.0;
     for i in 0..b.len() {
         let m = b.mass(i);
-        let f = b.force_contact[i] + w.gravity * m + b.force_app[i];
-        let v = b.vel[i] + f * (0.5 * w.dt / m);
-        let om = b.spin[i] + (b.moment_contact[i] + b.moment_app[i]) * (0.5 * w.dt / b.moi(i));
+        let f = b.force_contact[i] + w.gravity() * m + b.force_app[i];
+        let v = b.vel[i] + f * (0.5 * w.dt() / m);
+        let om = b.spin[i] + (b.moment_contact[i] + b.moment_app[i]) * (0.5 * w.dt() / b.moi(i));
         e += 0.5 * m * v.length_sq() + 0.5 * b.moi(i) * om * om;
     }
     e += w.contact_energy("estrain");
-    (e, w.contacts.list.iter().any(|c| c.active))
+    (e, w.contacts().list.iter().any(|c| c.active))
 }
 
 /// Test 3. Two discs bouncing between two fixed walls (and off each other),
@@ -386,7 +386,7 @@ ball attribute velocity-x -0.6 range id 2"
         worst = worst.max((e / e0 - 1.0).abs());
         {
             let w = s.world();
-            for c in &w.contacts.list {
+            for c in &w.contacts().list {
                 let was = active.insert(c.id, c.active).unwrap_or(false);
                 if c.active && !was {
                     activations += 1;
@@ -403,7 +403,7 @@ ball attribute velocity-x -0.6 range id 2"
             free_checked += 1;
         }
     }
-    assert_eq!(s.world().step, 100_000);
+    assert_eq!(s.world().step(), 100_000);
     assert!(activations >= 8, "only {activations} contact activations");
     assert!(free_checked >= 10, "only {free_checked} free-flight checks");
     assert!(worst < 1e-6, "energy deviated by {worst:e} (relative)");
@@ -437,7 +437,7 @@ model solve ratio-average 1e-10"
     );
     let mg = disc_mass(R) * G;
     let w = s.world();
-    let active: Vec<_> = w.contacts.list.iter().filter(|c| c.active).collect();
+    let active: Vec<_> = w.contacts().list.iter().filter(|c| c.active).collect();
     assert_eq!(active.len(), 2, "expected a wall and a disc contact");
     for c in active {
         let (what, expect) = match c.kind {
@@ -576,7 +576,7 @@ wall attribute velocity-x 0 velocity-y 0
 model solve ratio-average 1e-4
 measure create id 1 position (0,0) radius 0.004",
     );
-    let n = s.world().balls.len();
+    let n = s.world().balls().len();
     assert!((300..600).contains(&n), "{n} balls");
     let f = |e: &str| eval_f64(&s, e);
     let (fb, fr) = (
@@ -679,15 +679,15 @@ model cycle 1",
     let dfs = KN * om * (R - 0.5 * delta) * dt;
     let (id0, mut fs_prev) = {
         let w = s.world();
-        assert_eq!(w.contacts.list.len(), 1);
-        (w.contacts.list[0].id, w.contacts.list[0].fs)
+        assert_eq!(w.contacts().list.len(), 1);
+        (w.contacts().list[0].id, w.contacts().list[0].fs)
     };
     let (mut wrapped_x, mut wrapped_y) = (false, false);
     for step in 2..=4000 {
         run(&s, "model cycle 1");
         let w = s.world();
-        assert_eq!(w.contacts.list.len(), 1, "step {step}");
-        let c = &w.contacts.list[0];
+        assert_eq!(w.contacts().list.len(), 1, "step {step}");
+        let c = &w.contacts().list[0];
         assert_eq!(c.id, id0, "step {step}: contact replaced");
         assert!(c.active, "step {step}: contact inactive");
         assert!(
@@ -702,7 +702,7 @@ model cycle 1",
             c.fs - fs_prev
         );
         fs_prev = c.fs;
-        let b = &w.balls;
+        let b = &w.balls();
         let (i1, i2) = (c.e1 as usize, c.e2 as usize);
         assert_eq!(b.force_contact[i1], -b.force_contact[i2], "step {step}");
         let m1 = b.moment_contact[i1];
@@ -729,7 +729,7 @@ model cycle 1",
 /// Σ m v (x, y) and Σ m |v|.
 fn momentum(s: &Session) -> (f64, f64, f64) {
     let w = s.world();
-    let b = &w.balls;
+    let b = &w.balls();
     let (mut px, mut py, mut sc) = (0.0, 0.0, 0.0);
     for i in 0..b.len() {
         let m = b.mass(i);
@@ -764,7 +764,13 @@ for b in ball.list() {
 }
 model cycle 1",
     );
-    let active0 = s.world().contacts.list.iter().filter(|c| c.active).count();
+    let active0 = s
+        .world()
+        .contacts()
+        .list
+        .iter()
+        .filter(|c| c.active)
+        .count();
     assert!(active0 > 200, "only {active0} active contacts");
     let p0 = momentum(&s);
     let pmag = p0.0.hypot(p0.1);
@@ -772,7 +778,7 @@ model cycle 1",
     // |P|²/2M, cannot be dissipated).
     let ke_rel = |s: &Session| {
         let w = s.world();
-        let mass: f64 = (0..w.balls.len()).map(|i| w.balls.mass(i)).sum();
+        let mass: f64 = (0..w.balls().len()).map(|i| w.balls().mass(i)).sum();
         w.kinetic_energy() - 0.5 * pmag * pmag / mass
     };
     let ke0 = ke_rel(&s);
@@ -817,12 +823,12 @@ model cycle 300",
             );
             let w = s.world();
             let bits: Vec<(u64, u64)> = w
-                .balls
+                .balls()
                 .pos
                 .iter()
                 .map(|p| (p.x.to_bits(), p.y.to_bits()))
                 .collect();
-            (w.state_hash(), bits, w.contacts.list.len(), w.step)
+            (w.state_hash(), bits, w.contacts().list.len(), w.step())
         })
     };
     let one = go(1);

@@ -55,7 +55,7 @@ fn loaded_and_unloaded_force_networks_differ() {
     run(&s, "model gravity 0 -9.81\nmodel cycle 4000");
     assert!(s
         .world()
-        .contacts
+        .contacts()
         .list
         .iter()
         .any(|c| c.active && c.fn_ > 0.0));
@@ -146,7 +146,10 @@ fn rose_of_a_hexagonal_packing_has_six_equal_peaks() {
     );
     let n = 64.0;
     let w = s.world();
-    assert_eq!(w.contacts.list.iter().filter(|c| c.active).count(), 3 * 64);
+    assert_eq!(
+        w.contacts().list.iter().filter(|c| c.active).count(),
+        3 * 64
+    );
     let range = rpfc::model::range::Range::default();
     use rpfc::output::plot::{rose_bins, RoseQuantity};
     let six = rose_bins(&w, 6, RoseQuantity::Normal, &range);
@@ -351,15 +354,15 @@ fn vtk_export_counts_and_values() {
         &format!("model cycle 10\nmodel export vtk '{}'", out.display()),
     );
     let w = s.world();
-    let step = w.step;
+    let step = w.step();
     let balls = std::fs::read_to_string(out.join(format!("balls_{step:08}.vtp"))).unwrap();
-    assert!(balls.contains(&format!("NumberOfPoints=\"{}\"", w.balls.len())));
-    assert_eq!(vtp_array(&balls, "radius"), w.balls.radius);
+    assert!(balls.contains(&format!("NumberOfPoints=\"{}\"", w.balls().len())));
+    assert_eq!(vtp_array(&balls, "radius"), w.balls().radius);
     let vel = vtp_array(&balls, "velocity");
-    assert_eq!(vel.len(), 3 * w.balls.len());
-    assert_eq!((vel[0], vel[1]), (w.balls.vel[0].x, w.balls.vel[0].y));
+    assert_eq!(vel.len(), 3 * w.balls().len());
+    assert_eq!((vel[0], vel[1]), (w.balls().vel[0].x, w.balls().vel[0].y));
     let contacts = std::fs::read_to_string(out.join(format!("contacts_{step:08}.vtp"))).unwrap();
-    let active: Vec<_> = w.contacts.list.iter().filter(|c| c.active).collect();
+    let active: Vec<_> = w.contacts().list.iter().filter(|c| c.active).collect();
     assert!(contacts.contains(&format!("NumberOfLines=\"{}\"", active.len())));
     let fnorm = vtp_array(&contacts, "force_normal");
     assert_eq!(fnorm, active.iter().map(|c| c.fn_).collect::<Vec<_>>());
@@ -367,7 +370,7 @@ fn vtk_export_counts_and_values() {
     assert!(walls.contains("NumberOfLines=\"4\""));
     let pvd = std::fs::read_to_string(out.join("rpfc.pvd")).unwrap();
     assert_eq!(pvd.matches("<DataSet").count(), 6);
-    assert!(pvd.contains(&format!("timestep=\"{:e}\"", w.time)));
+    assert!(pvd.contains(&format!("timestep=\"{:e}\"", w.time())));
     drop(w);
     let e = session()
         .command(&format!(

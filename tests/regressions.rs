@@ -46,8 +46,8 @@ fn solve_right_after_creation_relaxes() {
          model solve ratio-average 1e-3",
     );
     let w = s.world();
-    assert!(w.step > 10, "stopped after {} cycles", w.step);
-    let d = (w.balls.pos[1] - w.balls.pos[0]).length();
+    assert!(w.step() > 10, "stopped after {} cycles", w.step());
+    let d = (w.balls().pos[1] - w.balls().pos[0]).length();
     assert!(d > 0.19, "overlap not relaxed: distance {d}");
 }
 
@@ -73,8 +73,8 @@ fn surface_properties_and_vec_globals_round_trip() {
     let t = session();
     run(&t, &format!("model restore '{}'", file.display()));
     let w = t.world();
-    assert_eq!(w.balls.prop("kn", 0), Some(1e6));
-    assert_eq!(w.balls.prop("kn", 1), None);
+    assert_eq!(w.balls().prop("kn", 0), Some(1e6));
+    assert_eq!(w.balls().prop("kn", 1), None);
     drop(w);
     assert_eq!(eval_f64(&t, "p.x"), 1.5);
     assert_eq!(eval_f64(&t, "p.y"), -2.0);
@@ -133,7 +133,7 @@ fn generation_box_must_be_inside_the_domain() {
         let e = s.command(cmd).unwrap_err();
         assert!(e.expected.contains("inside the model domain"), "{e}");
     }
-    assert_eq!(s.world().balls.len(), 0);
+    assert_eq!(s.world().balls().len(), 0);
 }
 
 /// Range elements that cannot apply are refused, not silently matched.
@@ -155,8 +155,8 @@ fn inapplicable_range_elements_are_refused() {
         assert_eq!(e.word, word, "{cmd}: {e}");
     }
     assert_eq!(s.world().state_hash(), h);
-    assert_eq!(s.world().balls.len(), 1);
-    assert!(s.world().cmat.entries.is_empty());
+    assert_eq!(s.world().balls().len(), 1);
+    assert!(s.world().cmat().entries.is_empty());
 }
 
 /// The kinematic timestep limit solves v·t + a·t²/2 = 0.1·r without
@@ -173,7 +173,7 @@ fn kinematic_limit_without_cancellation() {
          ball attribute density 1000 velocity-x 1\n\
          model cycle 1",
     );
-    let dt = s.world().dt;
+    let dt = s.world().dt();
     assert!(((dt - 0.01) / 0.01).abs() < 1e-12, "dt = {dt}");
 }
 

@@ -99,7 +99,7 @@ outer();
     assert_eq!((e.line, e.col), (4, 3), "{e}");
     assert!(e.msg.contains("radius must be positive"), "{e}");
     assert!(e.msg.contains("called from line 10"), "{e}");
-    assert_eq!(s.world().balls.len(), 0);
+    assert_eq!(s.world().balls().len(), 0);
     // A function defined by an earlier input (another source) is reported
     // at the call in this source.
     let e = s.run_source("\n\nouter();", "g.rhai", false).unwrap_err();
@@ -280,12 +280,12 @@ ball create id [1 + 3] radius [if px > 0.2 { 0.01 } else { 0.02 }] position ([px
     );
     let w = s.world();
     let get = |id: u64| {
-        let i = w.balls.index_of(id).unwrap();
-        (w.balls.radius[i], w.balls.pos[i].x, w.balls.pos[i].y)
+        let i = w.balls().index_of(id).unwrap();
+        (w.balls().radius[i], w.balls().pos[i].x, w.balls().pos[i].y)
     };
     assert_eq!(get(1), (0.1, 0.3, 0.3 - 0.1));
     assert_eq!(get(2), (0.05, 0.3, -0.5));
-    assert_eq!(w.balls.group_name(w.balls.index_of(2).unwrap()), "sand");
+    assert_eq!(w.balls().group_name(w.balls().index_of(2).unwrap()), "sand");
     assert_eq!(get(3), (0.1, -0.2, 0.4));
     assert_eq!(get(4), (0.01, 0.3 / 3.0, 0.0));
     drop(w);
@@ -378,8 +378,8 @@ made = ball.num();
     );
     assert_eq!(int(&s, "made"), 4 + 1 + 4 + 2);
     let w = s.world();
-    assert!(w.balls.density.iter().all(|&d| d == 1234.0));
-    let ys: Vec<f64> = w.balls.pos.iter().map(|p| p.y).collect();
+    assert!(w.balls().density.iter().all(|&d| d == 1234.0));
+    let ys: Vec<f64> = w.balls().pos.iter().map(|p| p.y).collect();
     assert_eq!(ys.iter().filter(|&&y| y == 0.6).count(), 4);
     assert_eq!(ys.iter().filter(|&&y| y == 0.0).count(), 4);
     assert_eq!(ys.iter().filter(|&&y| y == -1.5).count(), 2);
@@ -465,11 +465,11 @@ model cycle 10
         &s,
         "fn bad() { throw \"servo broke\"; }\nfish callback add @bad 9.0",
     );
-    let step = s.world().step;
+    let step = s.world().step();
     let e = s.command("model cycle 5").unwrap_err();
     assert_eq!(e.word, "@bad");
     assert!(e.expected.contains("servo broke"), "{e}");
-    assert_eq!(s.world().step, step, "no cycle completed");
+    assert_eq!(s.world().step(), step, "no cycle completed");
 }
 
 #[test]
@@ -595,17 +595,17 @@ model cycle 20
     );
     // fish-halt stops the solve at the first cycle where it is true.
     s.command("model solve fish-halt @stop_at_37").unwrap();
-    assert_eq!(s.world().step, 37);
+    assert_eq!(s.world().step(), 37);
     // Combined with another limit: whichever comes first (or both with 'and').
     s.command("model solve fish-halt @stop_at_37 cycles 5")
         .unwrap();
     assert_eq!(
-        s.world().step,
+        s.world().step(),
         38,
         "fish-halt is already true after one cycle"
     );
     s.command("model solve cycles 3").unwrap();
-    assert_eq!(s.world().step, 41);
+    assert_eq!(s.world().step(), 41);
     // Errors: unknown function, and a history function that is not numeric.
     assert!(s.command("model solve fish-halt @nope").is_err());
     assert!(s.command("fish history @nope").is_err());
@@ -653,7 +653,7 @@ fn program_call_of_command_and_rhai_files() {
     assert_eq!(int(&s, "added"), 3, "the called file's globals are globals");
     // Its functions stay defined.
     run(&s, "place(0.7);");
-    assert_eq!(s.world().balls.len(), 6);
+    assert_eq!(s.world().balls().len(), 6);
     assert!((float(&s, "ball.find(2).radius") - 0.05).abs() == 0.0);
 
     // An error in a called file names that file and line.

@@ -79,9 +79,9 @@ struct Snap {
 
 fn snap(s: &Session) -> Snap {
     let w = s.world();
-    assert_eq!(w.contacts.list.len(), 1, "one contact expected");
-    let c = &w.contacts.list[0];
-    let b = &w.balls;
+    assert_eq!(w.contacts().list.len(), 1, "one contact expected");
+    let c = &w.contacts().list[0];
+    let b = &w.balls();
     let (e1, e2) = (c.e1 as usize, c.e2 as usize);
     let vc = |i: usize| {
         let r = c.point - b.pos[i];
@@ -89,7 +89,7 @@ fn snap(s: &Session) -> Snap {
     };
     let (v1, v2) = (vc(e1), vc(e2));
     let sdir = (-c.normal.y, c.normal.x);
-    let ds = ((v2.0 - v1.0) * w.dt) * sdir.0 + ((v2.1 - v1.1) * w.dt) * sdir.1;
+    let ds = ((v2.0 - v1.0) * w.dt()) * sdir.0 + ((v2.1 - v1.1) * w.dt()) * sdir.1;
     Snap {
         fn_: c.fn_,
         fs: c.fs,
@@ -393,11 +393,11 @@ ball attribute damp 0.7 force-applied {fapp} range id 2",
         run(&s, &format!("model solve time-total {t:e}"));
         let w = s.world();
         let u = if shear {
-            -w.balls.pos[1].y
+            -w.balls().pos[1].y
         } else {
-            -w.contacts.list[0].gap
+            -w.contacts().list[0].gap
         };
-        out.push((w.time, u, f * burgers_creep(b, w.time)));
+        out.push((w.time(), u, f * burgers_creep(b, w.time())));
     }
     (out, ratio)
 }
@@ -466,13 +466,13 @@ fn relax_run(
     cycle1(&s);
     let first = snap(&s);
     run(&s, "ball attribute spin 0 range id 2");
-    let mut out = vec![(s.world().time, first.fn_, first.fs)];
+    let mut out = vec![(s.world().time(), first.fn_, first.fs)];
     for _ in 1..steps {
         cycle1(&s);
         let sn = snap(&s);
         assert_eq!(sn.dus, 0.0);
         assert_eq!(sn.gap, first.gap, "the overlap is held");
-        out.push((s.world().time, sn.fn_, sn.fs));
+        out.push((s.world().time(), sn.fn_, sn.fs));
     }
     (out, -first.gap, first.dus)
 }
@@ -633,8 +633,8 @@ fn burger_steady_sinusoid_matches_complex_compliance() {
             if n >= 11 * nper {
                 let w_ = s.world();
                 ts.push(n as f64 * dt);
-                fs.push(w_.contacts.list[0].fn_);
-                us.push(-w_.contacts.list[0].gap);
+                fs.push(w_.contacts().list[0].fn_);
+                us.push(-w_.contacts().list[0].gap);
                 ed.push(w_.energy_by_name("edashpot").unwrap());
             }
         }
@@ -764,7 +764,7 @@ fn burger_convergence_order_and_exactness() {
             cycle1(&s);
             let t = n as f64 * dt;
             let want = v * poles.iter().map(|&(p, r)| r * phi(p, t)).sum::<f64>();
-            let got = s.world().contacts.list[0].fn_;
+            let got = s.world().contacts().list[0].fn_;
             assert!(got.is_finite());
             worst[scheme as usize] = worst[scheme as usize].max(rel(got, want));
         }
@@ -934,20 +934,23 @@ fn tiny_maxwell_time_scheme1_exact_scheme0_rings_and_warns_once() {
         );
         for _ in 0..60 {
             cycle1(&s);
-            hist[scheme].push(s.world().contacts.list[0].fn_);
+            hist[scheme].push(s.world().contacts().list[0].fn_);
         }
         let w = s.world();
         let n = w
-            .warnings
+            .warnings()
             .iter()
             .filter(|m| m.contains("p_max") && m.contains("burger"))
             .count();
-        eprintln!("test 6 Maxwell scheme {scheme}: warnings {:?}", w.warnings);
+        eprintln!(
+            "test 6 Maxwell scheme {scheme}: warnings {:?}",
+            w.warnings()
+        );
         assert_eq!(
             n,
             if scheme == 0 { 1 } else { 0 },
             "scheme {scheme}: {:?}",
-            w.warnings
+            w.warnings()
         );
     }
     let exact = 0.03 * v;
@@ -1062,7 +1065,7 @@ fn zero_values_give_the_limit_models() {
     for n in 1..=100 {
         cycle1(&s);
         let u = v * n as f64 * dt;
-        let f = s.world().contacts.list[0].fn_;
+        let f = s.world().contacts().list[0].fn_;
         worst = worst.max(rel(f, kk * u + ck * v));
     }
     eprintln!("test 7: Maxwell 0 (Kelvin): max rel error {worst:.2e}");
@@ -1096,7 +1099,7 @@ ball attribute density 1000",
     );
     let state = |s: &Session| {
         let w = s.world();
-        let h = (w.state_hash(), w.step);
+        let h = (w.state_hash(), w.step());
         drop(w);
         (h, s.command("contact cmat list").unwrap())
     };
@@ -1107,7 +1110,7 @@ ball attribute density 1000",
         .to_string();
     eprintln!("test 7: rigid: {e}");
     assert!(e.contains("rigid") && e.contains("bur_knk"), "{e}");
-    assert_eq!(s.world().step, 0);
+    assert_eq!(s.world().step(), 0);
     assert_eq!(state(&s), before, "a failed cycle changed the model");
 
     let bad = [
@@ -1183,14 +1186,14 @@ fn fingerprint(s: &Session) -> (u64, Vec<(u64, u64)>, u64, u64, u64) {
     let w = s.world();
     (
         w.state_hash(),
-        w.contacts
+        w.contacts()
             .list
             .iter()
             .map(|c| (c.fn_.to_bits(), c.fs.to_bits()))
             .collect(),
         w.energy_by_name("edashpot").unwrap().to_bits(),
         w.energy_by_name("estrain").unwrap().to_bits(),
-        w.step,
+        w.step(),
     )
 }
 
@@ -1222,7 +1225,13 @@ fn burger_save_restore_is_bit_identical() {
         let b = session();
         run(&b, &src);
         run(&b, "model cycle 120");
-        let active = b.world().contacts.list.iter().filter(|c| c.active).count();
+        let active = b
+            .world()
+            .contacts()
+            .list
+            .iter()
+            .filter(|c| c.active)
+            .count();
         assert!(active > 100, "only {active} active contacts");
         run(&b, &format!("model save '{}'", file.display()));
         if i == 1 {
@@ -1278,10 +1287,10 @@ fn burger_thread_count_does_not_change_results() {
             run(&s, "model cycle 100");
             let models: std::collections::BTreeSet<String> = {
                 let w = s.world();
-                w.contacts
+                w.contacts()
                     .list
                     .iter()
-                    .map(|c| w.registry.get(c.model as usize).get().name().to_string())
+                    .map(|c| w.registry().get(c.model as usize).get().name().to_string())
                     .collect()
             };
             (fingerprint(&s), models)
@@ -1326,7 +1335,7 @@ fn burger_state_resets_when_the_contact_opens() {
         1e-5,
     );
     run(&s, "model cycle 50");
-    let f50 = s.world().contacts.list[0].fn_;
+    let f50 = s.world().contacts().list[0].fn_;
     run(
         &s,
         &format!("ball attribute velocity-x {:e} range id 2", 3e-5 / dt),
@@ -1335,7 +1344,7 @@ fn burger_state_resets_when_the_contact_opens() {
     {
         let w = s.world();
         assert!(
-            w.contacts.list.iter().all(|c| !c.active && c.fn_ == 0.0),
+            w.contacts().list.iter().all(|c| !c.active && c.fn_ == 0.0),
             "open contact carries a force"
         );
     }
@@ -1352,7 +1361,7 @@ fn burger_state_resets_when_the_contact_opens() {
     let mut worst = rel(first.fn_, relax_ramped(&poles, u0, dt, dt));
     for k in 2..=500 {
         cycle1(&s);
-        let f = s.world().contacts.list[0].fn_;
+        let f = s.world().contacts().list[0].fn_;
         worst = worst.max(rel(f, relax_ramped(&poles, u0, dt, k as f64 * dt)));
     }
     eprintln!(

@@ -28,25 +28,25 @@ fn wall_moves_rigidly() {
     let t = 1.0;
     let a: f64 = 0.5 * t;
     // Wall 1 about its centroid (0,0): end (1,0) goes to (cos a, sin a).
-    let v = w.walls[0].vertices[1];
+    let v = w.walls()[0].vertices[1];
     assert!(
         (v.x - a.cos()).abs() < 1e-9 && (v.y - a.sin()).abs() < 1e-9,
         "{v:?}"
     );
     // Wall 2 about (2,0): end (4,0) goes to (2 + 2cos a, 2 sin a).
-    let v = w.walls[1].vertices[1];
+    let v = w.walls()[1].vertices[1];
     assert!(
         (v.x - (2.0 + 2.0 * a.cos())).abs() < 1e-9 && (v.y - 2.0 * a.sin()).abs() < 1e-9,
         "{v:?}"
     );
     // Wall 3 translated by (0.2, -0.1)·t.
-    let v = w.walls[2].vertices[0];
+    let v = w.walls()[2].vertices[0];
     assert!(
         (v.x + 0.8).abs() < 1e-9 && (v.y + 3.1).abs() < 1e-9,
         "{v:?}"
     );
-    assert!((w.walls[2].disp.x - 0.2).abs() < 1e-9);
-    assert!((w.walls[0].rotation - a).abs() < 1e-12);
+    assert!((w.walls()[2].disp.x - 0.2).abs() < 1e-9);
+    assert!((w.walls()[0].rotation - a).abs() < 1e-12);
 }
 
 /// The force a wall reports is the force the balls exert on it: for a disc
@@ -68,13 +68,13 @@ fn wall_reports_contact_force() {
     )
     .unwrap();
     let w = s.world();
-    let f = w.walls[0].force_contact;
+    let f = w.walls()[0].force_contact;
     let expect = 2e5 * 0.001;
     assert!(f.x.abs() < 1e-9 && (f.y + expect).abs() < 1e-6, "{f:?}");
-    let fb = w.balls.force_contact[0];
+    let fb = w.balls().force_contact[0];
     assert!((fb.x + f.x).abs() < 1e-12 && (fb.y + f.y).abs() < 1e-12);
     // The moment about the wall centroid (0,0): r × F with r = (0.2, ~0).
-    assert!((w.walls[0].moment_contact - 0.2 * f.y).abs() < 1e-6);
+    assert!((w.walls()[0].moment_contact - 0.2 * f.y).abs() < 1e-6);
 }
 
 /// One contact per ball per wall, at the closest point over all facets (ends
@@ -98,7 +98,7 @@ fn one_contact_per_wall_at_closest_point() {
     .unwrap();
     let w = s.world();
     let facet: Vec<_> = w
-        .contacts
+        .contacts()
         .list
         .iter()
         .filter(|c| c.kind == rpfc::model::contact::ContactKind::BallFacet)

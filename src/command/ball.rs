@@ -7,10 +7,11 @@
 use super::range::{parse_optional_for, Target};
 use super::{sub, CmdError, Cursor, Host};
 use crate::math::Vec2;
-use crate::measure::history::{HistSource, BALL_QUANTITIES};
 use crate::model::ball::{fix, NewBall};
 use crate::model::domain::Domain;
+use crate::model::quantity::{self, Part};
 use crate::model::range::Range;
+use crate::model::records::history::HistSource;
 use crate::model::World;
 use rand::Rng;
 
@@ -45,7 +46,9 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             let r = parse_optional_for(cur, Target::Ball)?;
             cur.finish()?;
             let mut w = host.world();
-            let kill: Vec<bool> = (0..w.balls.len()).map(|i| r.matches_ball(&w, i)).collect();
+            let kill: Vec<bool> = (0..w.balls().len())
+                .map(|i| r.matches_ball(&w, i))
+                .collect();
             let n = kill.iter().filter(|&&k| k).count();
             w.delete_balls(&kill);
             Ok(format!("{n} balls deleted"))
@@ -57,7 +60,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             let mut w = host.world();
             let sel = selected(&w, &r);
             for &i in &sel {
-                w.balls.set_group(i, &g, &slot);
+                w.set_ball_group(i, &g, &slot);
             }
             Ok(format!("{} balls in group '{g}'", sel.len()))
         }
@@ -67,14 +70,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             cur.finish()?;
             let mut w = host.world();
             let sel = selected(&w, &r);
-            for &i in &sel {
-                for (n, v) in &pairs {
-                    w.balls.set_prop(n, i, *v);
-                }
-            }
-            // Contacts see the new surface values at once (PFC's endPropertyUpdated).
-            // A refused inherited value is reported when cycling starts.
-            let _ = w.update_inheritance();
+            w.set_ball_props(&sel, &pairs);
             Ok(String::new())
         }
         "import" => {
@@ -94,15 +90,17 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             cur.finish()?;
             let w = host.world();
             let mut s = String::from("# x y r (rpfc ball export)\n");
-            for i in 0..w.balls.len() {
+            for i in 0..w.balls().len() {
                 s.push_str(&format!(
                     "{:e} {:e} {:e}\n",
-                    w.balls.pos[i].x, w.balls.pos[i].y, w.balls.radius[i]
+                    w.balls().pos[i].x,
+                    w.balls().pos[i].y,
+                    w.balls().radius[i]
                 ));
             }
             std::fs::write(&f, s)
                 .map_err(|e| cur.err_word(f.clone(), format!("cannot write the file: {e}")))?;
-            Ok(format!("{} balls written to {f}", w.balls.len()))
+            Ok(format!("{} balls written to {f}", w.balls().len()))
         }
         "list" => {
             let r = parse_optional_for(cur, Target::Ball)?;
@@ -113,7 +111,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                 "id", "x", "y", "radius", "vx", "vy", "group"
             );
             for i in selected(&w, &r) {
-                let b = &w.balls;
+                let b = &w.balls();
                 s.push_str(&format!(
                     "{:>8} {:>13.6e} {:>13.6e} {:>11.4e} {:>13.5e} {:>13.5e} {:>10}\n",
                     b.id[i],
@@ -129,17 +127,16 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         }
         "history" => {
             let name = super::history::opt_name(cur)?;
-            let q = cur.expect_keyword(BALL_QUANTITIES)?;
+            let q = cur.expect_keyword(&quantity::BALL.number_keywords())?;
             cur.expect_keyword(&["id"])?;
             let id = cur.uint("ball id")?;
             cur.finish()?;
             let mut w = host.world();
-            if w.balls.index_of(id).is_none() {
+            if w.balls().index_of(id).is_none() {
                 return Err(cur.err_word(id.to_string(), "no ball with this id"));
             }
             let n = w
-                .histories
-                .add(name, HistSource::Ball(id, q.to_string()))
+                .add_history(name, HistSource::Ball(id, q.to_string()))
                 .map_err(|e| cur.err_word("name", e))?;
             Ok(format!("history '{n}'"))
         }
@@ -160,7 +157,7 @@ pub fn group_slot(cur: &mut Cursor) -> Result<(String, String), CmdError> {
 
 /// Storage indices of the balls a range selects.
 pub fn selected(w: &World, r: &Range) -> Vec<usize> {
-    (0..w.balls.len())
+    (0..w.balls().len())
         .filter(|&i| r.matches_ball(w, i))
         .collect()
 }
@@ -192,7 +189,7 @@ pub fn surface_props(cur: &mut Cursor) -> Result<Vec<(String, f64)>, CmdError> {
 }
 
 fn need_domain(w: &World, cur: &Cursor) -> Result<Domain, CmdError> {
-    w.domain.ok_or_else(|| cur.err_word("", "the model domain is not set: use 'model domain extent xmin xmax [ymin ymax]' before creating bodies"))
+    w.domain().copied().ok_or_else(|| cur.err_word("", "the model domain is not set: use 'model domain extent xmin xmax [ymin ymax]' before creating bodies"))
 }
 
 fn create(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
@@ -236,19 +233,18 @@ fn create(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     }
     let id = match id {
         Some(0) => return Err(cur.err_word("0", "ids start at 1")),
-        Some(i) if w.balls.index_of(i).is_some() => {
+        Some(i) if w.balls().index_of(i).is_some() => {
             return Err(cur.err_word(i.to_string(), "a ball with this id already exists"))
         }
         Some(i) => i,
-        None => w.balls.next_id(),
+        None => w.balls().next_id(),
     };
-    w.balls.push(NewBall {
+    w.add_balls([NewBall {
         id,
         pos,
         radius: r,
         group,
-    });
-    w.dirty = true;
+    }]);
     Ok(String::new())
 }
 
@@ -462,20 +458,26 @@ fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     } else {
         radii.hi
     };
-    let rmax = w.balls.radius.iter().cloned().fold(rmax_new, f64::max);
+    let rmax = w.balls().radius.iter().cloned().fold(rmax_new, f64::max);
     let mut grid = PlaceGrid::new(&dom, rmax);
-    for i in 0..w.balls.len() {
-        grid.insert(w.balls.pos[i], w.balls.radius[i]);
+    for i in 0..w.balls().len() {
+        grid.insert(w.balls().pos[i], w.balls().radius[i]);
     }
-    let first = id0.unwrap_or_else(|| w.balls.next_id()).max(1);
+    let first = id0.unwrap_or_else(|| w.balls().next_id()).max(1);
     // Existing ids in [first, first + n): look at the balls, not at every
     // requested id (n may be huge).
     let last = first.saturating_add(n);
-    if let Some(&taken) = w.balls.id.iter().filter(|&&i| i >= first && i < last).min() {
+    if let Some(&taken) = w
+        .balls()
+        .id
+        .iter()
+        .filter(|&&i| i >= first && i < last)
+        .min()
+    {
         return Err(cur.err_word(taken.to_string(), "a ball with this id already exists"));
     }
     // Work on a copy of the generator: nothing changes unless all balls fit.
-    let mut rng = w.rng.clone();
+    let mut rng = w.rng().clone();
     let mut placed: Vec<(Vec2, f64)> = Vec::new();
     let mut attempts = 0u64;
     while (placed.len() as u64) < n {
@@ -506,16 +508,13 @@ fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         grid.insert(p, r);
         placed.push((p, r));
     }
-    for (k, (p, r)) in placed.iter().enumerate() {
-        w.balls.push(NewBall {
-            id: first + k as u64,
-            pos: *p,
-            radius: *r,
-            group: group.clone(),
-        });
-    }
-    w.rng = rng;
-    w.dirty = true;
+    w.add_balls(placed.iter().enumerate().map(|(k, (p, r))| NewBall {
+        id: first + k as u64,
+        pos: *p,
+        radius: *r,
+        group: group.clone(),
+    }));
+    w.set_rng(rng);
     Ok(format!("{n} balls generated"))
 }
 
@@ -612,7 +611,7 @@ fn distribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
     let (lo, hi) = bx.unwrap_or((dom.lo, dom.hi));
     box_in_domain(cur, &dom, lo, hi)?;
     let target = (1.0 - porosity) * (hi.x - lo.x) * (hi.y - lo.y);
-    let mut rng = w.rng.clone();
+    let mut rng = w.rng().clone();
     let mut placed = Vec::new();
     for (r, f, g) in &bins {
         let goal = target * f;
@@ -646,99 +645,83 @@ fn distribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
             area += a;
         }
     }
-    let first = w.balls.next_id();
+    let first = w.balls().next_id();
     let n = placed.len();
-    for (k, (p, r, g)) in placed.into_iter().enumerate() {
-        w.balls.push(NewBall {
-            id: first + k as u64,
-            pos: p,
-            radius: r,
-            group: g.map(|g| ("Default".to_string(), g)),
-        });
-    }
-    w.rng = rng;
-    w.dirty = true;
+    w.add_balls(
+        placed
+            .into_iter()
+            .enumerate()
+            .map(|(k, (p, r, g))| NewBall {
+                id: first + k as u64,
+                pos: p,
+                radius: r,
+                group: g.map(|g| ("Default".to_string(), g)),
+            }),
+    );
+    w.set_rng(rng);
     Ok(format!("{n} balls distributed"))
 }
 
-enum AttrVal {
-    S(f64),
-    V(Vec2),
-}
-
+/// How `ball attribute` changes a value.
+#[derive(Clone, Copy)]
 enum Modifier {
     Set,
     Add,
     Multiply,
 }
 
+impl Modifier {
+    fn scalar(self, old: f64, x: f64) -> f64 {
+        match self {
+            Modifier::Set => x,
+            Modifier::Add => old + x,
+            Modifier::Multiply => old * x,
+        }
+    }
+}
+
+/// A value given to `ball attribute`: a vector for a whole vector
+/// quantity (set or add), else a number (a factor for a vector).
+#[derive(Clone, Copy)]
+enum AttrVal {
+    S(f64),
+    V(Vec2),
+}
+
+/// `ball attribute NAME [add|multiply] value ... [range ...]`, the names
+/// those of the settable ball quantities ([`quantity::BALL`]).
 fn attribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
-    const ATTRS: &[&str] = &[
-        "density",
-        "damp",
-        "radius",
-        "spin",
-        "velocity",
-        "velocity-x",
-        "velocity-y",
-        "position",
-        "position-x",
-        "position-y",
-        "displacement",
-        "displacement-x",
-        "displacement-y",
-        "force-applied",
-        "force-applied-x",
-        "force-applied-y",
-        "moment-applied",
-        "force-contact",
-        "moment-contact",
-        "xvelocity",
-        "yvelocity",
-        "contactforce",
-        "range",
-    ];
-    let mut ops: Vec<(&'static str, Modifier, AttrVal)> = Vec::new();
+    let mut kws = quantity::BALL.keywords(true);
+    kws.push("range");
+    type Op = (&'static quantity::Quantity<usize>, Part, Modifier, AttrVal);
+    let mut ops: Vec<Op> = Vec::new();
     let mut range = Range::default();
-    while let Some(k) = cur.keyword(ATTRS)? {
+    while let Some(k) = cur.keyword(&kws)? {
         if k == "range" {
             range = super::range::parse_for(cur, Target::Ball)?;
             break;
         }
-        let k = match k {
-            "xvelocity" => "velocity-x",
-            "yvelocity" => "velocity-y",
-            "contactforce" => "force-contact",
-            k => k,
+        let Some((q, part)) = quantity::BALL.find(k) else {
+            return Err(cur.err_word(k, "not a ball attribute"));
         };
+        let name = q.part_name(part);
         let modifier = match cur.try_keyword(&["add", "multiply", "replace"]) {
             Some("add") => Modifier::Add,
             Some("multiply") => Modifier::Multiply,
             _ => Modifier::Set,
         };
-        let vector = matches!(
-            k,
-            "velocity" | "position" | "displacement" | "force-applied" | "force-contact"
-        );
+        let vector = q.is_vector() && part == Part::Whole;
         let val = if vector && !matches!(modifier, Modifier::Multiply) {
-            AttrVal::V(cur.vector(k)?)
+            AttrVal::V(cur.vector(name)?)
         } else {
             let t = cur.peek().map(|t| t.text()).unwrap_or_default();
-            let v = cur.number(k)?;
-            if matches!(modifier, Modifier::Set) {
-                if k == "density" && v <= 0.0 {
-                    return Err(cur.err_word(t, "density must be positive"));
-                }
-                if k == "radius" && v <= 0.0 {
-                    return Err(cur.err_word(t, "radius must be positive"));
-                }
-                if k == "damp" && v < 0.0 {
-                    return Err(cur.err_word(t, "damp must be zero or positive"));
-                }
+            let v = cur.number(name)?;
+            if matches!(modifier, Modifier::Set) && !q.bound.admits(v) {
+                return Err(cur.err_word(t, format!("{name} must be {}", q.bound.wording())));
             }
             AttrVal::S(v)
         };
-        ops.push((k, modifier, val));
+        ops.push((q, part, modifier, val));
     }
     cur.finish()?;
     if ops.is_empty() {
@@ -747,84 +730,50 @@ fn attribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> 
     let mut w = host.world();
     let sel = selected(&w, &range);
     // Validate results first (e.g. multiply radius by -1).
-    for (k, m, v) in &ops {
-        if let (Modifier::Multiply | Modifier::Add, AttrVal::S(x)) = (m, v) {
+    for &(q, part, m, v) in &ops {
+        if let (Modifier::Multiply | Modifier::Add, AttrVal::S(x), false) = (m, v, q.is_vector()) {
             for &i in &sel {
-                let cur_v = match *k {
-                    "density" => w.balls.density[i],
-                    "radius" => w.balls.radius[i],
-                    "damp" => w.balls.damp[i],
-                    _ => continue,
-                };
-                let nv = if matches!(m, Modifier::Add) {
-                    cur_v + x
-                } else {
-                    cur_v * x
-                };
-                if !(nv > 0.0 || (*k == "damp" && nv >= 0.0)) {
+                let nv = m.scalar((q.get)(&w, i).part(part), x);
+                if !q.bound.admits(nv) {
                     return Err(cur.err_word(
                         x.to_string(),
-                        format!("{k} would become {nv} for ball {}", w.balls.id[i]),
+                        format!(
+                            "{} would become {nv} for ball {}",
+                            q.part_name(part),
+                            w.balls().id[i]
+                        ),
                     ));
                 }
             }
         }
     }
-    let apply_s = |old: f64, m: &Modifier, x: f64| match m {
-        Modifier::Set => x,
-        Modifier::Add => old + x,
-        Modifier::Multiply => old * x,
-    };
-    let apply_v = |old: Vec2, m: &Modifier, v: &AttrVal| match (m, v) {
-        (Modifier::Set, AttrVal::V(x)) => *x,
-        (Modifier::Add, AttrVal::V(x)) => old + *x,
-        (Modifier::Multiply, AttrVal::S(x)) => old * *x,
-        (_, AttrVal::S(x)) => Vec2::new(*x, *x),
-        (Modifier::Multiply, AttrVal::V(x)) => Vec2::new(old.x * x.x, old.y * x.y),
-    };
-    let mut moved = false;
-    for (k, m, v) in &ops {
+    for &(q, part, m, v) in &ops {
+        let Some(set) = q.set else { continue };
         for &i in &sel {
-            let b = &mut w.balls;
-            let s = if let AttrVal::S(x) = v { *x } else { 0.0 };
-            match *k {
-                "density" => b.density[i] = apply_s(b.density[i], m, s),
-                "damp" => b.damp[i] = apply_s(b.damp[i], m, s),
-                "radius" => {
-                    b.radius[i] = apply_s(b.radius[i], m, s);
-                    moved = true;
+            match v {
+                AttrVal::V(x) => {
+                    let old = match (q.get)(&w, i) {
+                        quantity::Value::Vector(o) => o,
+                        quantity::Value::Scalar(o) => Vec2::new(o, o),
+                    };
+                    let new = if matches!(m, Modifier::Add) {
+                        old + x
+                    } else {
+                        x
+                    };
+                    set(&mut w, i, quantity::Value::Vector(new));
                 }
-                "spin" => b.spin[i] = apply_s(b.spin[i], m, s),
-                "moment-applied" => b.moment_app[i] = apply_s(b.moment_app[i], m, s),
-                "moment-contact" => b.moment_contact[i] = apply_s(b.moment_contact[i], m, s),
-                "velocity" => b.vel[i] = apply_v(b.vel[i], m, v),
-                "velocity-x" => b.vel[i].x = apply_s(b.vel[i].x, m, s),
-                "velocity-y" => b.vel[i].y = apply_s(b.vel[i].y, m, s),
-                "position" => {
-                    b.pos[i] = apply_v(b.pos[i], m, v);
-                    moved = true;
+                AttrVal::S(f) if q.is_vector() && part == Part::Whole => {
+                    if let quantity::Value::Vector(o) = (q.get)(&w, i) {
+                        set(&mut w, i, quantity::Value::Vector(o * f));
+                    }
                 }
-                "position-x" => {
-                    b.pos[i].x = apply_s(b.pos[i].x, m, s);
-                    moved = true;
+                AttrVal::S(x) => {
+                    let nv = m.scalar((q.get)(&w, i).part(part), x);
+                    q.set_part(&mut w, i, part, nv);
                 }
-                "position-y" => {
-                    b.pos[i].y = apply_s(b.pos[i].y, m, s);
-                    moved = true;
-                }
-                "displacement" => b.disp[i] = apply_v(b.disp[i], m, v),
-                "displacement-x" => b.disp[i].x = apply_s(b.disp[i].x, m, s),
-                "displacement-y" => b.disp[i].y = apply_s(b.disp[i].y, m, s),
-                "force-applied" => b.force_app[i] = apply_v(b.force_app[i], m, v),
-                "force-applied-x" => b.force_app[i].x = apply_s(b.force_app[i].x, m, s),
-                "force-applied-y" => b.force_app[i].y = apply_s(b.force_app[i].y, m, s),
-                "force-contact" => b.force_contact[i] = apply_v(b.force_contact[i], m, v),
-                _ => {}
             }
         }
-    }
-    if moved {
-        w.dirty = true;
     }
     Ok(String::new())
 }
@@ -857,13 +806,8 @@ fn fix_free(host: &mut dyn Host, cur: &mut Cursor, on: bool) -> Result<String, C
         return Err(cur.err("velocity, velocity-x, velocity-y or spin"));
     }
     let mut w = host.world();
-    for i in selected(&w, &range) {
-        if on {
-            w.balls.fixed[i] |= bits;
-        } else {
-            w.balls.fixed[i] &= !bits;
-        }
-    }
+    let sel = selected(&w, &range);
+    w.set_balls_fixed(&sel, bits, on);
     Ok(String::new())
 }
 
@@ -908,15 +852,12 @@ fn import(
             "position outside the model domain",
         ));
     }
-    let first = w.balls.next_id();
-    for (k, (p, r)) in new.iter().enumerate() {
-        w.balls.push(NewBall {
-            id: first + k as u64,
-            pos: *p,
-            radius: *r,
-            group: group.clone().map(|g| ("Default".to_string(), g)),
-        });
-    }
-    w.dirty = true;
+    let first = w.balls().next_id();
+    w.add_balls(new.iter().enumerate().map(|(k, (p, r))| NewBall {
+        id: first + k as u64,
+        pos: *p,
+        radius: *r,
+        group: group.clone().map(|g| ("Default".to_string(), g)),
+    }));
     Ok(format!("{} balls imported", new.len()))
 }

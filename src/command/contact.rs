@@ -9,6 +9,7 @@ use super::range::{parse_optional_for, Target};
 use super::token::Tok;
 use super::{sub, CmdError, Cursor, Host};
 use crate::contact_models::{find_prop, PropKind, PropValue, Registry};
+use crate::model::assign::PropEditError;
 use crate::model::cmat::CmatSlot;
 use crate::model::contact::ContactKind;
 use crate::model::range::Range;
@@ -32,13 +33,15 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     match s {
         "cmat" => cmat(host, cur),
         "model" => {
-            let w = host.world();
-            let id = model_name(&w.registry, cur)?;
+            let mut w = host.world();
+            let id = model_name(w.registry(), cur)?;
             let r = parse_optional_for(cur, Target::Contact)?;
             cur.finish()?;
-            let slot = CmatSlot::new(&w.registry, id);
-            drop(w);
-            install_on(host, cur, &slot, &r)
+            let slot = CmatSlot::new(w.registry(), id);
+            let sel = selected(&w, &r);
+            w.install_on_contacts(&sel, &slot)
+                .map_err(|e| cur.err_word("", e))?;
+            Ok(format!("{} contacts assigned", sel.len()))
         }
         "property" => {
             let mut w = host.world();
@@ -46,53 +49,12 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             let r = parse_optional_for(cur, Target::Contact)?;
             cur.finish()?;
             let sel = selected(&w, &r);
-            // Validate on copies first.
-            for &c in &sel {
-                let m = w.registry.get(w.contacts.list[c].model as usize).get();
-                let mut row = w.contacts.row(c).to_vec();
-                for (name, v, _) in &vals {
-                    let Some(pi) = find_prop(m.props(), name) else {
-                        return Err(cur.err_word(
-                            name.clone(),
-                            format!(
-                                "contact {} has model {}, which has no property {name}",
-                                w.contacts.list[c].id,
-                                m.name()
-                            ),
-                        ));
-                    };
-                    m.set_prop(&mut row, pi, v)
-                        .map_err(|e| cur.err_word(name.clone(), e))?;
+            w.set_contact_props(&sel, &vals).map_err(|e| match e {
+                PropEditError::NoProperty { ref name, .. } => {
+                    cur.err_word(name.clone(), e.to_string())
                 }
-                m.validate(&row).map_err(|e| {
-                    cur.err_word(vals.last().map(|v| v.0.clone()).unwrap_or_default(), e)
-                })?;
-            }
-            for &c in &sel {
-                let m = w.registry.get(w.contacts.list[c].model as usize).get();
-                let mut row = w.contacts.row(c).to_vec();
-                let mut inh = w.contacts.list[c].inherit;
-                for (name, v, flag) in &vals {
-                    if let Some(pi) = find_prop(m.props(), name) {
-                        let _ = m.set_prop(&mut row, pi, v);
-                        // An explicit value switches inheritance off unless
-                        // `inheritance on` follows it.
-                        if pi < 64 {
-                            if *flag == Some(true) && m.props()[pi].inherit.is_some() {
-                                inh |= 1 << pi;
-                            } else {
-                                inh &= !(1 << pi);
-                            }
-                        }
-                    }
-                }
-                w.contacts.row_mut(c)[..row.len()].copy_from_slice(&row);
-                w.contacts.list[c].inherit = inh;
-            }
-            if vals.iter().any(|v| v.2 == Some(true)) {
-                // A refused inherited value is reported when cycling starts.
-                let _ = w.update_inheritance();
-            }
+                PropEditError::Refused { name, message } => cur.err_word(name, message),
+            })?;
             Ok(format!("{} contacts changed", sel.len()))
         }
         "method" => {
@@ -106,10 +68,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             let r = parse_optional_for(cur, Target::Contact)?;
             cur.finish()?;
             let sel = selected(&w, &r);
-            let mut rows = Vec::with_capacity(sel.len());
-            for &c in &sel {
-                let ct = &w.contacts.list[c];
-                let m = w.registry.get(ct.model as usize).get();
+            let resolve = |m: &dyn crate::contact_models::ContactModel| {
                 let names: Vec<&'static str> = m.methods().iter().map(|x| x.name).collect();
                 let mi = super::cursor::match_keyword(&cur.cmd, &mname, &names).map_err(|_| {
                     cur.err_word(
@@ -122,38 +81,27 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                     )
                 })?;
                 let mi = names.iter().position(|n| *n == mi).unwrap_or(0);
-                let vals = resolve_args(cur, m.methods()[mi].args, &args)?;
-                let mut row = w.contacts.row(c).to_vec();
-                let geom = w.end_geometry(ct.kind, ct.e1 as usize, ct.e2 as usize);
-                let set = m
-                    .method(&mut row, mi, &vals, &geom)
-                    .map_err(|e| cur.err_word(mname.clone(), e))?;
-                rows.push((c, row, set));
-            }
-            for (c, row, set) in rows {
-                let n = row.len();
-                w.contacts.row_mut(c)[..n].copy_from_slice(&row);
-                w.contacts.list[c].inherit &= !set;
-            }
+                Ok((mi, resolve_args(cur, m.methods()[mi].args, &args)?))
+            };
+            w.run_contact_method(&sel, resolve, |e| cur.err_word(mname.clone(), e))?;
             Ok(format!("{} contacts changed", sel.len()))
         }
         "history" => {
             let name = super::history::opt_name(cur)?;
-            let q = cur.expect_keyword(crate::measure::history::CONTACT_QUANTITIES)?;
+            let q = cur.expect_keyword(&crate::model::quantity::CONTACT.number_keywords())?;
             cur.expect_keyword(&["id"])?;
             let id = cur.uint("contact id")?;
             cur.finish()?;
             let mut w = host.world();
-            if w.contacts.index_of_id(id).is_none() {
+            if w.contacts().index_of_id(id).is_none() {
                 return Err(
                     cur.err_word(id.to_string(), "no contact with this id (see contact list)")
                 );
             }
             let n = w
-                .histories
-                .add(
+                .add_history(
                     name,
-                    crate::measure::history::HistSource::Contact(id, q.to_string()),
+                    crate::model::records::history::HistSource::Contact(id, q.to_string()),
                 )
                 .map_err(|e| cur.err_word("name", e))?;
             Ok(format!("history '{n}'"))
@@ -167,18 +115,18 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                 "id", "type", "end1", "end2", "model", "active", "gap", "Fn", "Fs"
             );
             for c in selected(&w, &r) {
-                let ct = &w.contacts.list[c];
+                let ct = &w.contacts().list[c];
                 let e2 = match ct.kind {
-                    ContactKind::BallBall => w.balls.id[ct.e2 as usize],
-                    ContactKind::BallFacet => w.walls[ct.e2 as usize].id,
+                    ContactKind::BallBall => w.balls().id[ct.e2 as usize],
+                    ContactKind::BallFacet => w.walls()[ct.e2 as usize].id,
                 };
                 s.push_str(&format!(
                     "{:>7} {:<10} {:>6} {:>6} {:<8} {:>6} {:>12.4e} {:>12.4e} {:>12.4e}\n",
                     ct.id,
                     ct.kind.name(),
-                    w.balls.id[ct.e1 as usize],
+                    w.balls().id[ct.e1 as usize],
                     e2,
-                    w.registry.get(ct.model as usize).get().name(),
+                    w.registry().get(ct.model as usize).get().name(),
                     ct.active,
                     ct.gap,
                     ct.fn_,
@@ -192,7 +140,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
 }
 
 fn selected(w: &World, r: &Range) -> Vec<usize> {
-    (0..w.contacts.len())
+    (0..w.contacts().len())
         .filter(|&c| r.matches_contact(w, c))
         .collect()
 }
@@ -339,21 +287,21 @@ fn prop_values_any(
     while !cur.at_end() && !is_structural(cur) {
         let n = cur.name("property name")?;
         let kind = w
-            .registry
+            .registry()
             .names()
             .iter()
-            .filter_map(|mn| w.registry.find(mn))
+            .filter_map(|mn| w.registry().find(mn))
             .find_map(|id| {
-                let m = w.registry.get(id).get();
+                let m = w.registry().get(id).get();
                 find_prop(m.props(), &n).map(|pi| m.props()[pi].kind)
             });
         let Some(kind) = kind else {
             let all: Vec<&str> = w
-                .registry
+                .registry()
                 .names()
                 .iter()
-                .filter_map(|mn| w.registry.find(mn))
-                .flat_map(|id| w.registry.get(id).get().props().iter().map(|p| p.name))
+                .filter_map(|mn| w.registry().find(mn))
+                .flat_map(|id| w.registry().get(id).get().props().iter().map(|p| p.name))
                 .collect();
             return Err(cur
                 .err_word(n.clone(), "no contact model has a property of this name")
@@ -490,15 +438,10 @@ fn cmat(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                     cur.err_word(t, "a contact type: 'ball-ball' or 'ball-facet'")
                 })?];
             }
-            let reg = host.world().registry.clone();
+            let reg = host.world().registry().clone();
             let slot = parse_slot(&reg, cur)?;
             cur.finish()?;
-            let mut w = host.world();
-            for k in kinds {
-                w.cmat.defaults[k.index()] = Some(slot.clone());
-            }
-            w.contacts.ensure_stride(reg.get(slot.model).get().slots());
-            w.dirty = true;
+            host.world().set_cmat_default(&kinds, slot);
             Ok(String::new())
         }
         "add" => {
@@ -507,51 +450,23 @@ fn cmat(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             } else {
                 None
             };
-            let reg = host.world().registry.clone();
+            let reg = host.world().registry().clone();
             let slot = parse_slot(&reg, cur)?;
             if cur.try_keyword(&["range"]).is_none() {
                 return Err(cur.err("'range ...' (a CMAT entry needs a range)"));
             }
             let r = super::range::parse_for(cur, Target::NewContact)?;
             cur.finish()?;
-            let mut w = host.world();
-            let n = w.cmat.entries.len();
-            let at = pos.map(|p| (p.max(1) as usize - 1).min(n)).unwrap_or(n);
-            w.cmat.entries.insert(at, (slot, r));
-            w.dirty = true;
+            let at = pos.map_or(usize::MAX, |p| p.max(1) as usize - 1);
+            host.world().insert_cmat_entry(at, slot, r);
             Ok(String::new())
         }
         "apply" => {
             let r = parse_optional_for(cur, Target::Contact)?;
             cur.finish()?;
             let mut w = host.world();
-            let widest = w.cmat.max_slots(&w.registry);
-            w.contacts.ensure_stride(widest);
             let sel = selected(&w, &r);
-            let stride = w.contacts.stride;
-            let mut rows = Vec::with_capacity(sel.len());
-            for &c in &sel {
-                let ct = &w.contacts.list[c];
-                let (kind, e1, e2) = (ct.kind, ct.e1 as usize, ct.e2 as usize);
-                let mut row = vec![0.0; stride.max(1)];
-                let (model, inh) = match w.cmat_slot_for(kind, e1, e2, ct.point).cloned() {
-                    Some(slot) => {
-                        let inh = w
-                            .install(&slot, kind, e1, e2, &mut row)
-                            .map_err(|e| cur.err_word("", e))?;
-                        (slot.model, inh)
-                    }
-                    None => (Registry::NULL, 0),
-                };
-                rows.push((c, row, model, inh));
-            }
-            for (c, row, model, inh) in rows {
-                w.contacts.row_mut(c).copy_from_slice(&row[..stride]);
-                let ct = &mut w.contacts.list[c];
-                ct.model = model as u16;
-                ct.inherit = inh;
-                ct.active = false;
-            }
+            w.apply_cmat(&sel).map_err(|e| cur.err_word("", e))?;
             Ok(format!("{} contacts re-assigned", sel.len()))
         }
         "list" => {
@@ -559,7 +474,7 @@ fn cmat(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             let w = host.world();
             let mut s = String::new();
             let show = |s: &mut String, label: &str, slot: &CmatSlot| {
-                let m = w.registry.get(slot.model).get();
+                let m = w.registry().get(slot.model).get();
                 let props: Vec<String> = m
                     .props()
                     .iter()
@@ -582,12 +497,12 @@ fn cmat(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                 ));
             };
             for k in ContactKind::ALL {
-                match &w.cmat.defaults[k.index()] {
+                match &w.cmat().defaults[k.index()] {
                     Some(slot) => show(&mut s, &format!("default {}", k.name()), slot),
                     None => s.push_str(&format!("default {}: null\n", k.name())),
                 }
             }
-            for (i, (slot, r)) in w.cmat.entries.iter().enumerate() {
+            for (i, (slot, r)) in w.cmat().entries.iter().enumerate() {
                 show(&mut s, &format!("entry {} ({:?})", i + 1, r.elems), slot);
             }
             s.push_str("(* = inherited from ball/wall properties when both ends have them)");
@@ -597,63 +512,25 @@ fn cmat(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             let mut w = host.world();
             if cur.try_keyword(&["all"]).is_some() {
                 cur.finish()?;
-                w.cmat.entries.clear();
+                w.clear_cmat_entries();
                 return Ok(String::new());
             }
             let t = cur.peek().map(|t| t.text()).unwrap_or_default();
             let i = cur.uint("entry index")? as usize;
             cur.finish()?;
-            if i == 0 || i > w.cmat.entries.len() {
+            if i == 0 || !w.remove_cmat_entry(i - 1) {
                 return Err(cur.err_word(
                     t,
-                    format!("no CMAT entry {i} (there are {})", w.cmat.entries.len()),
+                    format!("no CMAT entry {i} (there are {})", w.cmat().entries.len()),
                 ));
             }
-            w.cmat.entries.remove(i - 1);
             Ok(String::new())
         }
         _ => {
             let d = cur.nonneg("proximity", false)?;
             cur.finish()?;
-            let mut w = host.world();
-            for s in w.cmat.defaults.iter_mut().flatten() {
-                s.proximity = d;
-            }
-            for (s, _) in &mut w.cmat.entries {
-                s.proximity = d;
-            }
-            w.dirty = true;
+            host.world().set_cmat_proximity(d);
             Ok(String::new())
         }
     }
-}
-
-fn install_on(
-    host: &mut dyn Host,
-    cur: &Cursor,
-    slot: &CmatSlot,
-    r: &Range,
-) -> Result<String, CmdError> {
-    let mut w = host.world();
-    let slots = w.registry.get(slot.model).get().slots();
-    w.contacts.ensure_stride(slots);
-    let stride = w.contacts.stride;
-    let sel = selected(&w, r);
-    let mut rows = Vec::with_capacity(sel.len());
-    for &c in &sel {
-        let ct = &w.contacts.list[c];
-        let mut row = vec![0.0; stride];
-        let inh = w
-            .install(slot, ct.kind, ct.e1 as usize, ct.e2 as usize, &mut row)
-            .map_err(|e| cur.err_word("", e))?;
-        rows.push((c, row, inh));
-    }
-    for (c, row, inh) in rows {
-        w.contacts.row_mut(c).copy_from_slice(&row);
-        let ct = &mut w.contacts.list[c];
-        ct.model = slot.model as u16;
-        ct.inherit = inh;
-        ct.active = false;
-    }
-    Ok(format!("{} contacts assigned", sel.len()))
 }

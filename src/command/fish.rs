@@ -6,7 +6,7 @@
 //! `help::HELP`.
 
 use super::{sub, CmdError, Cursor, Host};
-use crate::measure::history::HistSource;
+use crate::model::records::history::HistSource;
 use crate::model::Callback;
 
 /// Sub-commands (the executor and [`super::canonical`] match against these).
@@ -26,7 +26,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                 cur.finish()?;
                 let w = host.world();
                 let v: Vec<String> = w
-                    .callbacks
+                    .callbacks()
                     .iter()
                     .map(|c| match (&c.point, &c.event) {
                         (Some(p), _) => format!("@{} at {p} every {}", c.func, c.interval),
@@ -53,9 +53,9 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                         let mut known: Vec<&str> = EVENTS.to_vec();
                         {
                             let w = host.world();
-                            for name in w.registry.names() {
-                                if let Some(id) = w.registry.find(name) {
-                                    for ev in w.registry.get(id).get().events() {
+                            for name in w.registry().names() {
+                                if let Some(id) = w.registry().find(name) {
+                                    for ev in w.registry().get(id).get().events() {
                                         if !known.contains(ev) {
                                             known.push(ev);
                                         }
@@ -89,8 +89,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                         cur.err_word(format!("@{f}"), "no rhai function of that name is defined")
                     );
                 }
-                let mut w = host.world();
-                w.callbacks.push(Callback {
+                host.world().add_callback(Callback {
                     func: f,
                     point,
                     event,
@@ -99,14 +98,14 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                 Ok(String::new())
             } else {
                 let mut w = host.world();
-                let pos = w.callbacks.iter().position(|c| {
+                let pos = w.callbacks().iter().position(|c| {
                     c.func == f
                         && (point.is_none() || c.point == point)
                         && (event.is_none() || c.event == event)
                 });
                 match pos {
                     Some(i) => {
-                        w.callbacks.remove(i);
+                        w.remove_callback(i);
                         Ok(String::new())
                     }
                     None => Err(cur.err_word(format!("@{f}"), "no such callback is registered")),
@@ -124,8 +123,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             }
             let n = host
                 .world()
-                .histories
-                .add(name, HistSource::Fish(f))
+                .add_history(name, HistSource::Fish(f))
                 .map_err(|e| cur.err_word("name", e))?;
             Ok(format!("history '{n}'"))
         }
@@ -133,7 +131,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             cur.finish()?;
             let w = host.world();
             let mut lines: Vec<String> = w
-                .callbacks
+                .callbacks()
                 .iter()
                 .map(|c| match (&c.point, &c.event) {
                     (Some(p), _) => format!("callback @{} at {p} every {}", c.func, c.interval),
@@ -141,7 +139,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                     _ => format!("callback @{}", c.func),
                 })
                 .collect();
-            for h in &w.histories.list {
+            for h in &w.histories().list {
                 if let HistSource::Fish(f) = &h.source {
                     lines.push(format!("history '{}' @{f}", h.name));
                 }

@@ -5,7 +5,7 @@
 //! `help::HELP`.
 
 use super::{sub, CmdError, Cursor, Host};
-use crate::measure::history::History;
+use crate::model::records::history::History;
 
 /// Sub-commands (the executor and [`super::canonical`] match against these).
 pub const SUBS: &[&str] = &[
@@ -32,7 +32,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             if i == 0 {
                 return Err(cur.err_word(t, "the interval must be at least 1"));
             }
-            host.world().histories.interval = i;
+            host.world().set_history_interval(i);
             Ok(String::new())
         }
         "export" | "write" => {
@@ -54,15 +54,15 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             };
             let w = host.world();
             if names.is_empty() {
-                names = w.histories.list.iter().map(|h| h.name.clone()).collect();
+                names = w.histories().list.iter().map(|h| h.name.clone()).collect();
             }
             let find = |n: &String| -> Result<&History, CmdError> {
-                w.histories
+                w.histories()
                     .find(n)
-                    .map(|i| &w.histories.list[i])
+                    .map(|i| &w.histories().list[i])
                     .ok_or_else(|| {
                         let all: Vec<&str> =
-                            w.histories.list.iter().map(|h| h.name.as_str()).collect();
+                            w.histories().list.iter().map(|h| h.name.as_str()).collect();
                         cur.err_word(
                             n.clone(),
                             format!("no history of this name (histories: {})", all.join(", ")),
@@ -83,8 +83,8 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         "list" => {
             cur.finish()?;
             let w = host.world();
-            let mut s = format!("interval {}\n", w.histories.interval);
-            for h in &w.histories.list {
+            let mut s = format!("interval {}\n", w.histories().interval);
+            for h in &w.histories().list {
                 s.push_str(&format!(
                     "'{}': {:?}, {} samples\n",
                     h.name,
@@ -99,26 +99,14 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             while !cur.at_end() {
                 names.push(cur.name("history name")?);
             }
-            let mut w = host.world();
-            if names.is_empty() {
-                w.histories.list.clear();
-                return Ok(String::new());
-            }
-            for n in &names {
-                if w.histories.find(n).is_none() {
-                    return Err(cur.err_word(n.clone(), "no history of this name"));
-                }
-            }
-            w.histories.list.retain(|h| !names.contains(&h.name));
+            host.world()
+                .delete_histories(&names)
+                .map_err(|n| cur.err_word(n, "no history of this name"))?;
             Ok(String::new())
         }
         _ => {
             cur.finish()?;
-            for h in &mut host.world().histories.list {
-                h.steps.clear();
-                h.times.clear();
-                h.values.clear();
-            }
+            host.world().purge_histories();
             Ok(String::new())
         }
     }

@@ -6,8 +6,8 @@
 
 use super::{sub, CmdError, Cursor, Host};
 use crate::math::Vec2;
-use crate::measure::history::HistSource;
-use crate::measure::{Measure, QUANTITIES};
+use crate::model::records::history::HistSource;
+use crate::model::records::measure::{Measure, QUANTITIES};
 
 /// Sub-commands (the executor and [`super::canonical`] match against these).
 pub const SUBS: &[&str] = &["create", "modify", "delete", "list", "history"];
@@ -40,8 +40,8 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             let mut w = host.world();
             if s == "create" {
                 let id =
-                    id.unwrap_or_else(|| w.measures.iter().map(|m| m.id).max().unwrap_or(0) + 1);
-                if w.measures.iter().any(|m| m.id == id) {
+                    id.unwrap_or_else(|| w.measures().iter().map(|m| m.id).max().unwrap_or(0) + 1);
+                if w.measures().iter().any(|m| m.id == id) {
                     return Err(
                         cur.err_word(id.to_string(), "a measurement circle with this id exists")
                     );
@@ -53,11 +53,12 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                 if let Some(y) = py {
                     p.y = y;
                 }
-                w.measures.push(Measure {
+                w.add_measure(Measure {
                     id,
                     pos: p,
                     radius: radius.unwrap_or(1.0),
-                });
+                })
+                .map_err(|e| cur.err_word(id.to_string(), e))?;
                 Ok(format!("measure {id}"))
             } else {
                 let Some(id) = id else {
@@ -65,7 +66,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                         cur.err_word("", "missing value: expected 'id i' of the circle to modify")
                     );
                 };
-                let Some(m) = w.measures.iter_mut().find(|m| m.id == id) else {
+                let Some(m) = w.measure_mut(id) else {
                     return Err(cur.err_word(id.to_string(), "no measurement circle with this id"));
                 };
                 if let Some(p) = pos {
@@ -91,17 +92,9 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             };
             cur.finish()?;
             let mut w = host.world();
-            match id {
-                Some(id) => {
-                    let n = w.measures.len();
-                    w.measures.retain(|m| m.id != id);
-                    if w.measures.len() == n {
-                        return Err(
-                            cur.err_word(id.to_string(), "no measurement circle with this id")
-                        );
-                    }
-                }
-                None => w.measures.clear(),
+            if !w.delete_measures(id) {
+                let id = id.unwrap_or_default();
+                return Err(cur.err_word(id.to_string(), "no measurement circle with this id"));
             }
             Ok(String::new())
         }
@@ -112,7 +105,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                 "{:>4} {:>11} {:>11} {:>9} {:>9} {:>7} {:>12} {:>12} {:>12}\n",
                 "id", "x", "y", "radius", "porosity", "coord", "sxx", "syy", "sxy"
             );
-            for m in &w.measures {
+            for m in w.measures() {
                 let st = m.stress(&w);
                 s.push_str(&format!(
                     "{:>4} {:>11.4e} {:>11.4e} {:>9.3e} {:>9.4} {:>7.3} {:>12.4e} {:>12.4e} {:>12.4e}\n",
@@ -136,12 +129,11 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             let id = cur.uint("measure id")?;
             cur.finish()?;
             let mut w = host.world();
-            if !w.measures.iter().any(|m| m.id == id) {
+            if !w.measures().iter().any(|m| m.id == id) {
                 return Err(cur.err_word(id.to_string(), "no measurement circle with this id"));
             }
             let n = w
-                .histories
-                .add(name, HistSource::Measure(id, q.to_string()))
+                .add_history(name, HistSource::Measure(id, q.to_string()))
                 .map_err(|e| cur.err_word("name", e))?;
             Ok(format!("history '{n}'"))
         }

@@ -71,6 +71,52 @@ pub trait Host {
     }
 }
 
+/// The loop's hooks for a command's host: the world behind the host's
+/// lock, script code through the host.
+struct HostHooks<'h>(&'h mut dyn Host);
+
+impl crate::model::run::RunHooks for HostHooks<'_> {
+    type World<'a>
+        = MutexGuard<'a, World>
+    where
+        Self: 'a;
+    fn world(&mut self) -> MutexGuard<'_, World> {
+        self.0.world()
+    }
+    fn call_point(&mut self, func: &str) -> Result<(), String> {
+        self.0.call_point(func)
+    }
+    fn call_event(&mut self, func: &str, id: u64, value: Option<f64>) -> Result<(), String> {
+        self.0.call_event(func, id, value)
+    }
+    fn fish_number(&mut self, func: &str) -> Result<f64, String> {
+        self.0.fish_number(func)
+    }
+    fn fish_truthy(&mut self, func: &str) -> Result<bool, String> {
+        self.0.fish_truthy(func)
+    }
+    fn interrupted(&mut self) -> bool {
+        self.0.interrupted(true)
+    }
+    fn progress(&mut self, p: &crate::model::run::Progress) {
+        self.0.progress(p.done, p.total, p.ratio, p.finished)
+    }
+    fn warn(&mut self, msg: &str) {
+        self.0.warn(msg)
+    }
+}
+
+/// Runs cycles for command `cmd` (`model cycle`, `model solve`) through the
+/// loop of [`crate::model::run`]; returns the cycles taken.
+pub fn run_cycles(
+    host: &mut dyn Host,
+    cmd: &str,
+    spec: &crate::model::run::RunSpec,
+) -> Result<u64, CmdError> {
+    crate::model::run::run(&mut HostHooks(host), spec)
+        .map_err(|e| CmdError::new(cmd, e.word(), e.to_string()))
+}
+
 /// Top-level command words (DESIGN §3), including PFC 5 spellings.
 pub const COMMAND_WORDS: &[&str] = &[
     "model", "ball", "wall", "clump", "contact", "measure", "history", "program", "plot", "fish",
@@ -163,8 +209,8 @@ pub fn execute(host: &mut dyn Host, line: &str) -> Result<String, CmdError> {
             };
             if let Some(n) = name {
                 let w = host.world();
-                if let Some(id) = w.registry.find(&n) {
-                    return Ok(help::model_help(w.registry.get(id).get()));
+                if let Some(id) = w.registry().find(&n) {
+                    return Ok(help::model_help(w.registry().get(id).get()));
                 }
             }
             help::help_for(&words).map_err(|e| CmdError::new("help", words.join(" "), e))

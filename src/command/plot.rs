@@ -83,7 +83,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     o.file = f.clone();
     if let Some(func) = color_fn {
         // Evaluated before the model is locked for drawing (the function reads it).
-        let ids: Vec<u64> = host.world().balls.id.clone();
+        let ids: Vec<u64> = host.world().balls().id.clone();
         let mut vals = Vec::with_capacity(ids.len());
         for id in ids {
             vals.push(
@@ -207,11 +207,11 @@ fn history(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     }
     let w = host.world();
     let find = |n: &str| {
-        w.histories
+        w.histories()
             .find(n)
-            .map(|i| &w.histories.list[i])
+            .map(|i| &w.histories().list[i])
             .ok_or_else(|| {
-                let all: Vec<&str> = w.histories.list.iter().map(|h| h.name.as_str()).collect();
+                let all: Vec<&str> = w.histories().list.iter().map(|h| h.name.as_str()).collect();
                 cur.err_word(
                     n.to_string(),
                     format!("no history of this name (histories: {})", all.join(", ")),

@@ -34,10 +34,10 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             cur.expect_keyword(&["plugins"])?;
             cur.finish()?;
             let w = host.world();
-            Ok(if w.plugins.is_empty() {
+            Ok(if w.plugins().is_empty() {
                 "no plugins loaded".to_string()
             } else {
-                w.plugins
+                w.plugins()
                     .iter()
                     .map(|p| {
                         let m: Vec<&str> = p.models.iter().map(|(n, _)| n.as_str()).collect();
@@ -56,7 +56,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             let mut w = host.world();
             let abs = std::fs::canonicalize(&path).unwrap_or_else(|_| path.clone());
             if let Some(p) = w
-                .plugins
+                .plugins()
                 .iter()
                 .find(|p| std::path::Path::new(&p.path) == abs)
             {
@@ -65,12 +65,8 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                     p.name, p.path
                 ));
             }
-            let (info, models) = crate::contact_models::plugin::load(&path, &w.registry)
+            let (info, models) = crate::contact_models::plugin::load(&path, w.registry())
                 .map_err(|e| cur.err_word(spec.clone(), e))?;
-            for m in models {
-                w.registry.add_plugin(m);
-            }
-            w.model_names = w.registry.names().iter().map(|s| s.to_string()).collect();
             let names: Vec<&str> = info.models.iter().map(|(n, _)| n.as_str()).collect();
             let out = format!(
                 "loaded plugin {} from {} (models: {})",
@@ -78,7 +74,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                 info.path,
                 names.join(", ")
             );
-            w.plugins.push(info);
+            w.add_plugin(info, models);
             Ok(out)
         }
     }

@@ -7,8 +7,9 @@
 use super::range::{parse_optional_for, Target};
 use super::{sub, CmdError, Cursor, Host};
 use crate::math::Vec2;
-use crate::measure::history::{HistSource, WALL_QUANTITIES};
+use crate::model::quantity::{self, Part};
 use crate::model::range::Range;
+use crate::model::records::history::HistSource;
 use crate::model::wall::Wall;
 use crate::model::World;
 
@@ -37,13 +38,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             cur.finish()?;
             let mut w = host.world();
             let sel = selected(&w, &r);
-            for k in sel {
-                for (n, v) in &pairs {
-                    w.walls[k].props.insert(n.clone(), *v);
-                }
-            }
-            // A refused inherited value is reported when cycling starts.
-            let _ = w.update_inheritance();
+            w.set_wall_props(&sel, &pairs);
             Ok(String::new())
         }
         "delete" => {
@@ -51,7 +46,9 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             let r = parse_optional_for(cur, Target::Wall)?;
             cur.finish()?;
             let mut w = host.world();
-            let kill: Vec<bool> = (0..w.walls.len()).map(|k| r.matches_wall(&w, k)).collect();
+            let kill: Vec<bool> = (0..w.walls().len())
+                .map(|k| r.matches_wall(&w, k))
+                .collect();
             let n = kill.iter().filter(|&&k| k).count();
             w.delete_walls(&kill);
             Ok(format!("{n} walls deleted"))
@@ -65,7 +62,7 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                 "id", "name", "facets", "x", "y", "fx", "fy"
             );
             for k in selected(&w, &r) {
-                let wl = &w.walls[k];
+                let wl = &w.walls()[k];
                 let c = wl.centroid();
                 s.push_str(&format!(
                     "{:>5} {:<18} {:>7} {:>13.6e} {:>13.6e} {:>13.5e} {:>13.5e}\n",
@@ -82,13 +79,13 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         }
         "history" => {
             let name = super::history::opt_name(cur)?;
-            let q = cur.expect_keyword(WALL_QUANTITIES)?;
+            let q = cur.expect_keyword(&quantity::WALL.number_keywords())?;
             let id = match cur.expect_keyword(&["id", "name"])? {
                 "id" => cur.uint("wall id")?,
                 _ => {
                     let n = cur.name("wall name")?;
                     let w = host.world();
-                    match w.walls.iter().find(|wl| wl.name == n) {
+                    match w.walls().iter().find(|wl| wl.name == n) {
                         Some(wl) => wl.id,
                         None => return Err(cur.err_word(n, "no wall with this name")),
                     }
@@ -96,12 +93,11 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             };
             cur.finish()?;
             let mut w = host.world();
-            if !w.walls.iter().any(|wl| wl.id == id) {
+            if !w.walls().iter().any(|wl| wl.id == id) {
                 return Err(cur.err_word(id.to_string(), "no wall with this id"));
             }
             let n = w
-                .histories
-                .add(name, HistSource::Wall(id, q.to_string()))
+                .add_history(name, HistSource::Wall(id, q.to_string()))
                 .map_err(|e| cur.err_word("name", e))?;
             Ok(format!("history '{n}'"))
         }
@@ -110,13 +106,13 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
 }
 
 fn selected(w: &World, r: &Range) -> Vec<usize> {
-    (0..w.walls.len())
+    (0..w.walls().len())
         .filter(|&k| r.matches_wall(w, k))
         .collect()
 }
 
 fn next_id(w: &World) -> u64 {
-    w.walls.iter().map(|wl| wl.id).max().unwrap_or(0) + 1
+    w.walls().iter().map(|wl| wl.id).max().unwrap_or(0) + 1
 }
 
 fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
@@ -143,7 +139,7 @@ fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         return Err(cur.err_word("", "missing value: expected 'box xmin xmax [ymin ymax]'"));
     };
     let mut w = host.world();
-    if w.domain.is_none() {
+    if w.domain().is_none() {
         return Err(cur.err_word(
             "",
             "the model domain is not set: use 'model domain extent ...' before creating walls",
@@ -151,7 +147,7 @@ fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     }
     let first = id.unwrap_or_else(|| next_id(&w)).max(1);
     for k in 0..4 {
-        if w.walls.iter().any(|wl| wl.id == first + k) {
+        if w.walls().iter().any(|wl| wl.id == first + k) {
             return Err(cur.err_word(
                 (first + k).to_string(),
                 "a wall with this id already exists",
@@ -168,9 +164,8 @@ fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         let wid = first + k as u64;
         let mut wl = Wall::new(wid, format!("{name}{side}{wid}"), verts);
         wl.group = group.clone();
-        w.walls.push(wl);
+        w.add_wall(wl);
     }
-    w.dirty = true;
     Ok(String::new())
 }
 
@@ -206,61 +201,44 @@ fn create(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         ));
     }
     let mut w = host.world();
-    if w.domain.is_none() {
+    if w.domain().is_none() {
         return Err(cur.err_word(
             "",
             "the model domain is not set: use 'model domain extent ...' before creating walls",
         ));
     }
     let wid = id.unwrap_or_else(|| next_id(&w)).max(1);
-    if w.walls.iter().any(|wl| wl.id == wid) {
+    if w.walls().iter().any(|wl| wl.id == wid) {
         return Err(cur.err_word(wid.to_string(), "a wall with this id already exists"));
     }
     let mut wl = Wall::new(wid, name.unwrap_or_else(|| format!("wall{wid}")), verts);
     wl.group = group;
-    w.walls.push(wl);
-    w.dirty = true;
+    w.add_wall(wl);
     Ok(String::new())
 }
 
+/// `wall attribute NAME value ... [range ...]`, the names those of the
+/// settable wall quantities ([`quantity::WALL`]).
 fn attribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
-    enum Op {
-        Vel(Vec2),
-        Vx(f64),
-        Vy(f64),
-        Spin(f64),
-        Center(Vec2),
-        Pos(Vec2),
-        Disp(Vec2),
-    }
-    let mut ops = Vec::new();
+    let mut kws = quantity::WALL.keywords(true);
+    kws.push("range");
+    let mut ops: Vec<(&'static quantity::Quantity<usize>, Part, quantity::Value)> = Vec::new();
     let mut range = Range::default();
-    while let Some(k) = cur.keyword(&[
-        "velocity",
-        "velocity-x",
-        "velocity-y",
-        "spin",
-        "rotation-center",
-        "center-rotation",
-        "position",
-        "displacement",
-        "xvelocity",
-        "yvelocity",
-        "range",
-    ])? {
-        ops.push(match k {
-            "velocity" => Op::Vel(cur.vector("velocity")?),
-            "velocity-x" | "xvelocity" => Op::Vx(cur.number("velocity-x")?),
-            "velocity-y" | "yvelocity" => Op::Vy(cur.number("velocity-y")?),
-            "spin" => Op::Spin(cur.number("spin")?),
-            "rotation-center" | "center-rotation" => Op::Center(cur.vector("rotation-center")?),
-            "position" => Op::Pos(cur.vector("position")?),
-            "displacement" => Op::Disp(cur.vector("displacement")?),
-            _ => {
-                range = super::range::parse_for(cur, Target::Wall)?;
-                break;
-            }
-        });
+    while let Some(k) = cur.keyword(&kws)? {
+        if k == "range" {
+            range = super::range::parse_for(cur, Target::Wall)?;
+            break;
+        }
+        let Some((q, part)) = quantity::WALL.find(k) else {
+            return Err(cur.err_word(k, "not a wall attribute"));
+        };
+        let name = q.part_name(part);
+        let v = if q.is_vector() && part == Part::Whole {
+            quantity::Value::Vector(cur.vector(name)?)
+        } else {
+            quantity::Value::Scalar(cur.number(name)?)
+        };
+        ops.push((q, part, v));
     }
     cur.finish()?;
     if ops.is_empty() {
@@ -268,28 +246,16 @@ fn attribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> 
     }
     let mut w = host.world();
     let sel = selected(&w, &range);
-    for op in &ops {
+    for &(q, part, v) in &ops {
+        let Some(set) = q.set else { continue };
         for &k in &sel {
-            let wl = &mut w.walls[k];
-            match op {
-                Op::Vel(v) => wl.vel = *v,
-                Op::Vx(v) => wl.vel.x = *v,
-                Op::Vy(v) => wl.vel.y = *v,
-                Op::Spin(v) => wl.spin = *v,
-                Op::Center(c) => wl.rot_center = Some(*c),
-                Op::Pos(p) => {
-                    let d = *p - wl.centroid();
-                    for v in &mut wl.vertices {
-                        *v += d;
-                    }
-                    if let Some(c) = &mut wl.rot_center {
-                        *c += d;
-                    }
-                }
-                Op::Disp(d) => wl.disp = *d,
+            match v {
+                quantity::Value::Vector(_) => set(&mut w, k, v),
+                quantity::Value::Scalar(x) => q.set_part(&mut w, k, part, x),
             }
         }
     }
-    w.dirty = true;
+    // As PFC does after a wall change, the next cycle searches again.
+    w.invalidate_search();
     Ok(String::new())
 }

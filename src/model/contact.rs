@@ -47,7 +47,7 @@ impl ContactKind {
 }
 
 /// One contact.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
 pub struct Contact {
     /// Stable id.
     pub id: u64,
@@ -86,6 +86,27 @@ pub struct Contact {
 }
 
 impl Contact {
+    /// A new contact between two pieces: `null` model, inactive, no force.
+    pub fn new(id: u64, kind: ContactKind, e1: usize, e2: usize) -> Contact {
+        Contact {
+            id,
+            kind,
+            e1: e1 as u32,
+            e2: e2 as u32,
+            model: crate::contact_models::Registry::NULL as u16,
+            active: false,
+            inherit: 0,
+            facet: 0,
+            gap: f64::INFINITY,
+            normal: Vec2::new(1.0, 0.0),
+            point: Vec2::ZERO,
+            force: Vec2::ZERO,
+            fn_: 0.0,
+            fs: 0.0,
+            moment: 0.0,
+            events: 0,
+        }
+    }
     /// Sort key.
     #[inline]
     pub fn key(&self) -> (ContactKind, u32, u32) {
@@ -94,7 +115,7 @@ impl Contact {
 }
 
 /// All contacts and their slot rows.
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[derive(Debug, Default, Serialize, Deserialize)]
 pub struct Contacts {
     /// Contacts, sorted by key.
     pub list: Vec<Contact>,
@@ -104,6 +125,27 @@ pub struct Contacts {
     pub stride: usize,
     /// Next contact id.
     pub next_id: u64,
+}
+
+impl Clone for Contacts {
+    fn clone(&self) -> Self {
+        let mut c = Contacts::default();
+        c.clone_from(self);
+        c
+    }
+    /// Reuses the buffers (a rollback checkpoint copies the contacts).
+    fn clone_from(&mut self, o: &Self) {
+        let Contacts {
+            list,
+            data,
+            stride,
+            next_id,
+        } = self;
+        list.clone_from(&o.list);
+        data.clone_from(&o.data);
+        *stride = o.stride;
+        *next_id = o.next_id;
+    }
 }
 
 impl Contacts {

@@ -14,13 +14,16 @@
 //! limited so that no ball moves more than [`KINEMATIC_FRACTION`] of its
 //! radius in one step, growing at most by `increment` per cycle.
 //!
-//! A new stage is a `stage_*` method called from [`World::cycle_once`] and
-//! from the callback loop in `command/model.rs` (which runs the callbacks
-//! registered between stage numbers); keep each stage free of allocation.
+//! A new stage is a `stage_*` method here and a [`Stage`] variant with its
+//! case in [`World::run_stage`]; the loop over cycles
+//! ([`super::run`]) and [`World::cycle_once`] then run it in order, with
+//! the callbacks registered between stage numbers. Keep each stage free of
+//! allocation.
 
 use super::ball::fix;
 use super::contact::ContactKind;
 use super::domain::Condition;
+use super::run::Stage;
 use super::{TimestepMode, World};
 use crate::contact_models::{event, BatchIn, BatchLaw, BatchOut, FdInput, FdOutput, Registry};
 use crate::math::Vec2;
@@ -53,43 +56,52 @@ impl World {
     /// Checks the model and brings contacts and sums up to date before
     /// cycling (PFC's cycle initialisation).
     pub fn prepare_cycling(&mut self) -> Result<(), String> {
-        if self.domain.is_none() && (!self.balls.is_empty() || !self.walls.is_empty()) {
+        if self.setup.domain.is_none()
+            && (!self.bodies.balls.is_empty() || !self.bodies.walls.is_empty())
+        {
             return Err("the model domain is not set (model domain extent ...)".into());
         }
-        for i in 0..self.balls.len() {
-            if self.balls.density[i].is_nan() || self.balls.density[i] <= 0.0 {
+        for i in 0..self.bodies.balls.len() {
+            if self.bodies.balls.density[i].is_nan() || self.bodies.balls.density[i] <= 0.0 {
                 return Err(format!(
                     "ball id {} has density {}; set a positive density (ball attribute density ...) before cycling",
-                    self.balls.id[i], self.balls.density[i]
+                    self.bodies.balls.id[i], self.bodies.balls.density[i]
                 ));
             }
         }
         // Inherited values first, so the checks see the rows that will cycle.
         self.update_inheritance()?;
         for (i, c) in self.contacts.list.iter().enumerate() {
-            let m = self.registry.get(c.model as usize).get();
+            let m = self.models.registry.get(c.model as usize).get();
             m.check(self.contacts.row(i))
                 .map_err(|e| format!("contact {} ({}): {e}", c.id, m.name()))?;
         }
         // Contacts made while cycling get the table's rows: check them too.
         let kinds = ["ball-ball", "ball-facet"];
-        let slots = self.cmat.defaults.iter().enumerate().filter_map(|(k, s)| {
-            s.as_ref()
-                .map(|s| (format!("contact cmat default type {}", kinds[k]), s))
-        });
+        let slots = self
+            .setup
+            .cmat
+            .defaults
+            .iter()
+            .enumerate()
+            .filter_map(|(k, s)| {
+                s.as_ref()
+                    .map(|s| (format!("contact cmat default type {}", kinds[k]), s))
+            });
         let entries = self
+            .setup
             .cmat
             .entries
             .iter()
             .enumerate()
             .map(|(k, (s, _))| (format!("contact cmat entry {}", k + 1), s));
         for (what, slot) in slots.chain(entries) {
-            let m = self.registry.get(slot.model).get();
+            let m = self.models.registry.get(slot.model).get();
             m.check(&slot.row)
                 .map_err(|e| format!("{what} (model {}): {e}", m.name()))?;
         }
         if self.needs_search() {
-            self.search()?;
+            self.run_search()?;
         }
         self.sum_stiffness();
         Ok(())
@@ -97,7 +109,7 @@ impl World {
 
     /// Zeroes all velocities and spins that are not fixed (`model calm`).
     pub fn calm(&mut self) {
-        let b = &mut self.balls;
+        let b = &mut self.bodies.balls;
         for i in 0..b.len() {
             if b.fixed[i] & fix::VX == 0 {
                 b.vel[i].x = 0.0;
@@ -111,30 +123,43 @@ impl World {
         }
     }
 
-    /// One full cycle without callbacks.
+    /// One full cycle without callbacks: every stage in order.
     pub fn cycle_once(&mut self) -> Result<(), String> {
-        self.stage_timestep()?;
-        self.stage_motion();
-        self.stage_search()?;
-        self.stage_forces()
+        for s in Stage::ALL {
+            self.run_stage(s)?;
+        }
+        Ok(())
+    }
+
+    /// Runs one stage of the cycle.
+    pub fn run_stage(&mut self, s: Stage) -> Result<(), String> {
+        match s {
+            Stage::Timestep => self.stage_timestep(),
+            Stage::Motion => {
+                self.stage_motion();
+                Ok(())
+            }
+            Stage::Search => self.stage_search(),
+            Stage::Forces => self.stage_forces(),
+        }
     }
 
     /// Stage 0: the timestep.
     pub fn stage_timestep(&mut self) -> Result<(), String> {
-        let n = self.balls.len();
-        if self.scratch.k_tran.len() != n {
+        let n = self.bodies.balls.len();
+        if self.scratch.sums.k_tran.len() != n {
             self.sum_stiffness();
         }
-        match self.ts.mode {
-            TimestepMode::Fix(dt) => self.dt = dt,
+        match self.setup.timestep.mode {
+            TimestepMode::Fix(dt) => self.clock.dt = dt,
             TimestepMode::Scale(f) => {
-                let b = &mut self.balls;
-                let k = (f / self.ts.safety).powi(2);
+                let b = &mut self.bodies.balls;
+                let k = (f / self.setup.timestep.safety).powi(2);
                 for i in 0..n {
                     let m = b.density[i] * std::f64::consts::PI * b.radius[i] * b.radius[i];
                     let moi = 0.5 * m * b.radius[i] * b.radius[i];
-                    let kt = self.scratch.k_tran[i];
-                    let kr = self.scratch.k_rot[i];
+                    let kt = self.scratch.sums.k_tran[i];
+                    let kr = self.scratch.sums.k_rot[i];
                     let ms = if kt > 0.0 && m > 0.0 { kt * k / m } else { 1.0 };
                     let is = if kr > 0.0 && moi > 0.0 {
                         kr * k / moi
@@ -150,12 +175,12 @@ impl World {
                         b.moi_scale[i] = is;
                     }
                 }
-                self.dt = f;
+                self.clock.dt = f;
             }
             TimestepMode::Automatic => {
                 let kin = self.kinematic_limit().min(self.model_timestep_limit());
                 let mut dt = self.limited_dt(self.stiffness_limit(), kin);
-                if self.dt == 0.0 && !self.contacts.is_empty() {
+                if self.clock.dt == 0.0 && !self.contacts.is_empty() {
                     // First step: a viscous chain's stiffness depends on the
                     // step it limits (1/C of thesis eq. 66), so iterate
                     // h = safety·√(m/k(h)) from above to its fixed point.
@@ -169,14 +194,15 @@ impl World {
                         dt = self.limited_dt(self.stiffness_limit(), kin);
                     }
                 }
-                if self.dt > 0.0 {
-                    dt = dt.min(self.dt * self.ts.increment);
+                if self.clock.dt > 0.0 {
+                    dt = dt.min(self.clock.dt * self.setup.timestep.increment);
                 }
                 if self
                     .scratch
+                    .sums
                     .k_tran
                     .iter()
-                    .chain(&self.scratch.k_rot)
+                    .chain(&self.scratch.sums.k_rot)
                     .any(|k| !k.is_finite())
                 {
                     return Err("a contact model reported a non-finite stiffness for the timestep (check the contact properties, or the plugin)".into());
@@ -186,7 +212,7 @@ impl World {
                         "the automatic timestep collapsed to {dt:e} (a ball moves with a non-finite or enormous velocity); the model is numerically unstable"
                     ));
                 }
-                self.dt = dt;
+                self.clock.dt = dt;
             }
         }
         Ok(())
@@ -195,17 +221,17 @@ impl World {
     /// The smallest √(m/Σk) and √(I/Σk_rot) over bodies not fully fixed
     /// (fixed bodies do not constrain the stiffness limit, reference §8.1).
     fn stiffness_limit(&self) -> f64 {
-        let b = &self.balls;
+        let b = &self.bodies.balls;
         let mut crit = f64::INFINITY;
         for i in 0..b.len() {
             if b.fixed[i] == fix::VX | fix::VY | fix::SPIN {
                 continue;
             }
-            let kt = self.scratch.k_tran[i];
+            let kt = self.scratch.sums.k_tran[i];
             if kt > 0.0 {
                 crit = crit.min((b.mass(i) * b.mass_scale[i] / kt).sqrt());
             }
-            let kr = self.scratch.k_rot[i];
+            let kr = self.scratch.sums.k_rot[i];
             if kr > 0.0 {
                 crit = crit.min((b.moi(i) * b.moi_scale[i] / kr).sqrt());
             }
@@ -216,14 +242,14 @@ impl World {
     /// The kinematic limit: no ball (fixed or free) and no moving wall point
     /// moves more than [`KINEMATIC_FRACTION`] of a radius in one step.
     fn kinematic_limit(&self) -> f64 {
-        let b = &self.balls;
+        let b = &self.bodies.balls;
         let n = b.len();
         let mut kin = f64::INFINITY;
         for i in 0..n {
             let m = b.mass(i) * b.mass_scale[i];
             let s = KINEMATIC_FRACTION * b.radius[i];
             let v = b.vel[i].length();
-            let f = b.force_contact[i] + b.force_app[i] + self.gravity * b.mass(i);
+            let f = b.force_contact[i] + b.force_app[i] + self.setup.gravity * b.mass(i);
             let a = if b.fixed[i] == fix::VX | fix::VY | fix::SPIN {
                 0.0
             } else {
@@ -240,13 +266,14 @@ impl World {
         }
         if n > 0
             && self
+                .bodies
                 .walls
                 .iter()
                 .any(|w| w.vel != Vec2::ZERO || w.spin != 0.0)
         {
             let rmin = b.radius.iter().cloned().fold(f64::INFINITY, f64::min);
-            for w in &self.walls {
-                let c = w.center();
+            for w in &self.bodies.walls {
+                let c = w.rotation_center();
                 let reach = w
                     .vertices
                     .iter()
@@ -264,12 +291,12 @@ impl World {
     /// The smallest timestep limit the contact models give for their
     /// contacts (models that limit it themselves, beyond their stiffness).
     fn model_timestep_limit(&self) -> f64 {
-        if !self.registry.any_limits_timestep() {
+        if !self.models.registry.any_limits_timestep() {
             return f64::INFINITY;
         }
         let mut t = f64::INFINITY;
         for (i, c) in self.contacts.list.iter().enumerate() {
-            let m = self.registry.get(c.model as usize);
+            let m = self.models.registry.get(c.model as usize);
             if m.limits_timestep() {
                 t = t.min(m.get().timestep_limit(self.contacts.row(i)));
             }
@@ -279,11 +306,11 @@ impl World {
 
     /// Safety factor, kinematic limit and `maximum` applied to a stiffness limit.
     fn limited_dt(&self, crit: f64, kin: f64) -> f64 {
-        let mut dt = (crit * self.ts.safety).min(kin);
+        let mut dt = (crit * self.setup.timestep.safety).min(kin);
         if !dt.is_finite() {
-            dt = self.ts.maximum.unwrap_or(1.0);
+            dt = self.setup.timestep.maximum.unwrap_or(1.0);
         }
-        if let Some(mx) = self.ts.maximum {
+        if let Some(mx) = self.setup.timestep.maximum {
             dt = dt.min(mx);
         }
         dt
@@ -293,10 +320,10 @@ impl World {
     /// about to be taken when known, else the last one, else an upper
     /// bound the first-step iteration starts from.
     pub fn stiffness_h(&self) -> f64 {
-        match self.ts.mode {
+        match self.setup.timestep.mode {
             TimestepMode::Fix(d) | TimestepMode::Scale(d) => d,
-            TimestepMode::Automatic if self.dt > 0.0 => self.dt,
-            TimestepMode::Automatic => self.ts.maximum.unwrap_or(1.0),
+            TimestepMode::Automatic if self.clock.dt > 0.0 => self.clock.dt,
+            TimestepMode::Automatic => self.setup.timestep.maximum.unwrap_or(1.0),
         }
     }
 
@@ -304,8 +331,8 @@ impl World {
     /// just completed: per ball not fully fixed, |F_unbalanced| against
     /// Σ|contact forces| + |m g| + |applied force|.
     fn compute_ratios(&mut self) {
-        let g = self.gravity;
-        let b = &self.balls;
+        let g = self.setup.gravity;
+        let b = &self.bodies.balls;
         let (mut sum_u, mut sum_a, mut max_u, mut local) = (0.0, 0.0, 0.0f64, 0.0f64);
         let mut counted = 0usize;
         for i in 0..b.len() {
@@ -314,7 +341,7 @@ impl World {
             }
             let m = b.mass(i);
             let fu = (b.force_contact[i] + g * m + b.force_app[i]).length();
-            let fa = self.scratch.f_abs[i] + (g * m).length() + b.force_app[i].length();
+            let fa = self.scratch.sums.f_abs[i] + (g * m).length() + b.force_app[i].length();
             sum_u += fu;
             sum_a += fa;
             max_u = max_u.max(fu);
@@ -323,7 +350,7 @@ impl World {
             }
             counted += 1;
         }
-        self.ratios = if counted > 0 && sum_a > 0.0 {
+        self.clock.ratios = if counted > 0 && sum_a > 0.0 {
             let ma = sum_a / counted as f64;
             super::Ratios {
                 average: sum_u / counted as f64 / ma,
@@ -340,13 +367,13 @@ impl World {
     /// Stage 10 and 20: law of motion for balls, wall motion, domain
     /// conditions, time advance.
     pub fn stage_motion(&mut self) {
-        let dt = self.dt;
-        let g = self.gravity;
-        let track = self.energy_on;
-        let n = self.balls.len();
+        let dt = self.clock.dt;
+        let g = self.setup.gravity;
+        let track = self.setup.energy_on;
+        let n = self.bodies.balls.len();
         let mut body_work = 0.0;
         let mut damp_work = 0.0;
-        let b = &mut self.balls;
+        let b = &mut self.bodies.balls;
         for i in 0..n {
             let m = b.mass(i);
             let mi = m * b.mass_scale[i];
@@ -380,27 +407,27 @@ impl World {
             }
         }
         if track {
-            self.energy.body_work += body_work;
-            self.energy.local_damping += damp_work;
+            self.clock.energy.body_work += body_work;
+            self.clock.energy.local_damping += damp_work;
         }
         let mut bw = 0.0;
-        for w in &mut self.walls {
+        for w in &mut self.bodies.walls {
             if track {
                 bw -= w.force_contact.dot(w.vel * dt) + w.moment_contact * w.spin * dt;
             }
             w.advance(dt);
         }
         if track {
-            self.energy.boundary_work += bw;
+            self.clock.energy.boundary_work += bw;
         }
         self.apply_domain_conditions();
-        self.time += dt;
-        self.step += 1;
+        self.clock.time += dt;
+        self.clock.step += 1;
     }
 
     fn apply_domain_conditions(&mut self) {
-        let Some(dom) = self.domain else { return };
-        let b = &mut self.balls;
+        let Some(dom) = self.setup.domain else { return };
+        let b = &mut self.bodies.balls;
         self.scratch.doomed.clear();
         for i in 0..b.len() {
             let p = b.pos[i];
@@ -450,17 +477,18 @@ impl World {
             }
         }
         if !self.scratch.doomed.is_empty() {
-            // A checkpoint taken before this cycle keeps the bodies it
-            // deletes (rare: an allocation); one kept over several cycles
-            // cannot (runs that may delete take one before every cycle).
-            if let Some(cp) = self.checkpoint.as_mut().filter(|c| c.is_armed()) {
+            // A checkpoint taken before this cycle notes which bodies it
+            // had (rare: an allocation); one kept over several cycles
+            // cannot be restored exactly (runs that may delete take one
+            // before every cycle).
+            if let Some(cp) = self.run.checkpoint.as_mut().filter(|c| c.is_armed()) {
                 if cp.window > 1 {
                     cp.broken = true;
-                } else if cp.full_balls.is_none() {
-                    cp.full_balls = Some(self.balls.clone());
+                } else if cp.ids_at_delete.is_none() {
+                    cp.ids_at_delete = Some(self.bodies.balls.id.clone());
                 }
             }
-            let mut kill = vec![false; self.balls.len()];
+            let mut kill = vec![false; self.bodies.balls.len()];
             for &i in &self.scratch.doomed {
                 kill[i] = true;
             }
@@ -470,8 +498,8 @@ impl World {
 
     /// Stage 30: spatial search when a body moved far enough.
     pub fn stage_search(&mut self) -> Result<(), String> {
-        if (self.large_strain || self.dirty) && self.needs_search() {
-            self.search()?;
+        if (self.setup.large_strain || self.search.stale) && self.needs_search() {
+            self.run_search()?;
         }
         Ok(())
     }
@@ -489,9 +517,9 @@ impl World {
         }
         let ctx = ForceCtx {
             w: &*self,
-            dt: self.dt,
-            can_fail: self.can_fail,
-            track: self.energy_on,
+            dt: self.clock.dt,
+            can_fail: self.run.can_fail,
+            track: self.setup.energy_on,
         };
         let run = |k: usize, l: &mut [super::contact::Contact], d: &mut [f64]| {
             ctx.chunk(k * CHUNK, l, d, stride).err()
@@ -520,7 +548,7 @@ impl World {
         self.contacts.data = data;
         if let Some((i, msg)) = failed {
             let c = &self.contacts.list[i];
-            let who = self.registry.get(c.model as usize).get().origin();
+            let who = self.models.registry.get(c.model as usize).get().origin();
             return Err(format!("contact {} ({who}): {msg}", c.id));
         }
         self.sum_forces();
@@ -528,7 +556,7 @@ impl World {
         // Blow-up guard: a non-finite force stops the cycle.
         for (i, c) in self.contacts.list.iter().enumerate() {
             if !c.force.is_finite() {
-                let m = self.registry.get(c.model as usize).get();
+                let m = self.models.registry.get(c.model as usize).get();
                 // A row made invalid mid-cycle (e.g. a callback installed a
                 // model without properties) says why.
                 if let Err(e) = m.check(self.contacts.row(i)) {
@@ -551,14 +579,15 @@ impl World {
 
     /// Stiffness sums with the contact stiffnesses evaluated for timestep `h`.
     pub fn sum_stiffness_at(&mut self, h: f64) {
-        let n = self.balls.len();
-        self.scratch.k_tran.clear();
-        self.scratch.k_tran.resize(n, 0.0);
-        self.scratch.k_rot.clear();
-        self.scratch.k_rot.resize(n, 0.0);
+        let n = self.bodies.balls.len();
+        self.scratch.sums.k_tran.clear();
+        self.scratch.sums.k_tran.resize(n, 0.0);
+        self.scratch.sums.k_rot.clear();
+        self.scratch.sums.k_rot.resize(n, 0.0);
         for i in 0..self.contacts.list.len() {
             let c = &self.contacts.list[i];
             let k = self
+                .models
                 .registry
                 .get(c.model as usize)
                 .stiffness(self.contacts.row(i), h);
@@ -573,54 +602,55 @@ impl World {
             return;
         }
         let e1 = c.e1 as usize;
-        let r1 = self.balls.radius[e1];
-        self.scratch.k_tran[e1] += k.kn + k.ks;
-        self.scratch.k_rot[e1] += k.ks * r1 * r1 + k.kr;
+        let r1 = self.bodies.balls.radius[e1];
+        self.scratch.sums.k_tran[e1] += k.kn + k.ks;
+        self.scratch.sums.k_rot[e1] += k.ks * r1 * r1 + k.kr;
         if c.kind == ContactKind::BallBall {
             let e2 = c.e2 as usize;
-            let r2 = self.balls.radius[e2];
-            self.scratch.k_tran[e2] += k.kn + k.ks;
-            self.scratch.k_rot[e2] += k.ks * r2 * r2 + k.kr;
+            let r2 = self.bodies.balls.radius[e2];
+            self.scratch.sums.k_tran[e2] += k.kn + k.ks;
+            self.scratch.sums.k_rot[e2] += k.ks * r2 * r2 + k.kr;
         }
     }
 
     fn sum_forces(&mut self) {
-        let n = self.balls.len();
-        let b = &mut self.balls;
+        let n = self.bodies.balls.len();
+        let b = &mut self.bodies.balls;
         b.force_contact.iter_mut().for_each(|f| *f = Vec2::ZERO);
         b.moment_contact.iter_mut().for_each(|m| *m = 0.0);
-        self.scratch.f_abs.clear();
-        self.scratch.f_abs.resize(n, 0.0);
-        for w in &mut self.walls {
+        self.scratch.sums.f_abs.clear();
+        self.scratch.sums.f_abs.resize(n, 0.0);
+        for w in &mut self.bodies.walls {
             w.force_contact = Vec2::ZERO;
             w.moment_contact = 0.0;
         }
-        let auto = !matches!(self.ts.mode, TimestepMode::Fix(_));
+        let auto = !matches!(self.setup.timestep.mode, TimestepMode::Fix(_));
         if auto {
-            self.scratch.k_tran.clear();
-            self.scratch.k_tran.resize(n, 0.0);
-            self.scratch.k_rot.clear();
-            self.scratch.k_rot.resize(n, 0.0);
+            self.scratch.sums.k_tran.clear();
+            self.scratch.sums.k_tran.resize(n, 0.0);
+            self.scratch.sums.k_rot.clear();
+            self.scratch.sums.k_rot.resize(n, 0.0);
         }
         self.scratch.events.clear();
-        let dt = self.dt;
+        let dt = self.clock.dt;
         let mut advice: Option<usize> = None;
         for i in 0..self.contacts.list.len() {
             let c = &self.contacts.list[i];
             if c.events != 0 {
                 let ev = c.events & !event::WARN;
-                if ev != 0 && self.want_events {
+                if ev != 0 && self.run.want_events {
                     self.scratch.events.push((c.id, ev, c.model));
                 }
                 if c.events & event::WARN != 0
                     && advice.is_none()
-                    && !self.warned_models.contains(&c.model)
+                    && !self.run.warned_models.contains(&c.model)
                 {
                     advice = Some(i);
                 }
             }
             if auto && c.model as usize != Registry::NULL {
                 let k = self
+                    .models
                     .registry
                     .get(c.model as usize)
                     .stiffness(self.contacts.row(i), dt);
@@ -632,12 +662,12 @@ impl World {
             }
             let f = c.force;
             let e1 = c.e1 as usize;
-            let b = &mut self.balls;
+            let b = &mut self.bodies.balls;
             let x1 = b.pos[e1];
             b.force_contact[e1] -= f;
             b.moment_contact[e1] += (c.point - x1).cross(-f) - c.moment;
             let fl = f.length();
-            self.scratch.f_abs[e1] += fl;
+            self.scratch.sums.f_abs[e1] += fl;
             match c.kind {
                 ContactKind::BallBall => {
                     let e2 = c.e2 as usize;
@@ -645,11 +675,11 @@ impl World {
                     let x2 = c.point + c.normal * (b.radius[e2] + 0.5 * c.gap);
                     b.force_contact[e2] += f;
                     b.moment_contact[e2] += (c.point - x2).cross(f) + c.moment;
-                    self.scratch.f_abs[e2] += fl;
+                    self.scratch.sums.f_abs[e2] += fl;
                 }
                 ContactKind::BallFacet => {
-                    let w = &mut self.walls[c.e2 as usize];
-                    let ctr = w.center();
+                    let w = &mut self.bodies.walls[c.e2 as usize];
+                    let ctr = w.rotation_center();
                     w.force_contact += f;
                     w.moment_contact += (c.point - ctr).cross(f) + c.moment;
                 }
@@ -657,10 +687,10 @@ impl World {
         }
         if let Some(i) = advice {
             let c = &self.contacts.list[i];
-            let m = self.registry.get(c.model as usize).get();
-            self.warned_models.push(c.model);
+            let m = self.models.registry.get(c.model as usize).get();
+            self.run.warned_models.push(c.model);
             if let Some(msg) = m.warning(self.contacts.row(i), dt) {
-                self.warnings.push(format!("contact {}: {msg}", c.id));
+                self.run.warnings.push(format!("contact {}: {msg}", c.id));
             }
         }
     }
@@ -693,7 +723,7 @@ impl ForceCtx<'_> {
         let mut batch: Option<(u16, &dyn BatchLaw)> = None;
         for k in 0..list.len() {
             let model = list[k].model;
-            let Some(law) = self.w.registry.get(model as usize).batch_law() else {
+            let Some(law) = self.w.models.registry.get(model as usize).batch_law() else {
                 self.contact(&mut list[k], &mut data[k * stride..(k + 1) * stride]);
                 continue;
             };
@@ -763,7 +793,7 @@ impl ForceCtx<'_> {
             ds: d.dot(s),
             dtheta: dth,
             dt: self.dt,
-            r1: self.w.balls.radius[c.e1 as usize],
+            r1: self.w.bodies.balls.radius[c.e1 as usize],
             r2,
             m_eff,
             normal: [g.normal.x, g.normal.y],
@@ -785,7 +815,7 @@ impl ForceCtx<'_> {
         let w = self.w;
         let (e1, e2) = (c.e1 as usize, c.e2 as usize);
         let g = w.pair_geometry(c.kind, e1, e2);
-        let b = &w.balls;
+        let b = &w.bodies.balls;
         let x1 = b.pos[e1];
         let v1 = b.vel[e1] + Vec2::spin_cross(b.spin[e1], g.point - x1);
         let m1 = b.mass(e1) * b.mass_scale[e1];
@@ -801,7 +831,7 @@ impl ForceCtx<'_> {
                 )
             }
             ContactKind::BallFacet => {
-                let wall = &w.walls[e2];
+                let wall = &w.bodies.walls[e2];
                 (wall.velocity_at(g.point), wall.spin, m1, 0.0)
             }
         };
@@ -814,7 +844,7 @@ impl ForceCtx<'_> {
         let w = self.w;
         let (g, d, dtheta, m_eff, r2) = self.kinematics(c);
         let s = g.normal.perp();
-        let model = w.registry.get(c.model as usize);
+        let model = w.models.registry.get(c.model as usize);
         c.gap = g.gap;
         c.normal = g.normal;
         c.point = g.point;
@@ -829,7 +859,7 @@ impl ForceCtx<'_> {
                 dtheta,
                 dt: self.dt,
                 geom: crate::contact_models::EndGeometry {
-                    r1: w.balls.radius[c.e1 as usize],
+                    r1: w.bodies.balls.radius[c.e1 as usize],
                     r2,
                 },
                 m_eff,

@@ -69,24 +69,24 @@ impl Range {
     }
     /// Whether ball `i` matches.
     pub fn matches_ball(&self, w: &World, i: usize) -> bool {
-        let b = &w.balls;
+        let b = &w.bodies.balls;
         self.combine(|e| match e {
             RangeElem::Id(lo, hi) => (*lo..=*hi).contains(&b.id[i]),
             RangeElem::Group { name, slot, .. } => b.in_group(i, name, slot.as_deref()),
             RangeElem::Radius(lo, hi) => b.radius[i] >= *lo && b.radius[i] <= *hi,
             RangeElem::ContactType(_) | RangeElem::ContactModel(_) | RangeElem::Active(_) => true,
-            other => pos_matches(other, b.pos[i], w.domain.as_ref()),
+            other => pos_matches(other, b.pos[i], w.setup.domain.as_ref()),
         })
     }
     /// Whether wall `k` matches.
     pub fn matches_wall(&self, w: &World, k: usize) -> bool {
-        let wall = &w.walls[k];
+        let wall = &w.bodies.walls[k];
         self.combine(|e| match e {
             RangeElem::Id(lo, hi) => (*lo..=*hi).contains(&wall.id),
             RangeElem::Group { name, .. } => &wall.group == name || &wall.name == name,
             RangeElem::Radius(..) => false,
             RangeElem::ContactType(_) | RangeElem::ContactModel(_) | RangeElem::Active(_) => true,
-            other => pos_matches(other, wall.centroid(), w.domain.as_ref()),
+            other => pos_matches(other, wall.centroid(), w.setup.domain.as_ref()),
         })
     }
     /// Whether contact `c` matches.
@@ -95,13 +95,18 @@ impl Range {
         self.combine(|e| match e {
             RangeElem::Id(lo, hi) => (*lo..=*hi).contains(&ct.id),
             RangeElem::Group { name, slot, both } => {
-                let g1 = w.balls.in_group(ct.e1 as usize, name, slot.as_deref());
+                let g1 = w
+                    .bodies
+                    .balls
+                    .in_group(ct.e1 as usize, name, slot.as_deref());
                 let g2 = match ct.kind {
                     ContactKind::BallBall => {
-                        w.balls.in_group(ct.e2 as usize, name, slot.as_deref())
+                        w.bodies
+                            .balls
+                            .in_group(ct.e2 as usize, name, slot.as_deref())
                     }
                     ContactKind::BallFacet => {
-                        let wall = &w.walls[ct.e2 as usize];
+                        let wall = &w.bodies.walls[ct.e2 as usize];
                         &wall.group == name || &wall.name == name
                     }
                 };
@@ -114,13 +119,14 @@ impl Range {
             RangeElem::Radius(..) => false,
             RangeElem::ContactType(kinds) => kinds.contains(&ct.kind),
             RangeElem::ContactModel(name) => w
+                .models
                 .registry
                 .get(ct.model as usize)
                 .get()
                 .name()
                 .eq_ignore_ascii_case(name),
             RangeElem::Active(a) => ct.active == *a,
-            other => pos_matches(other, ct.point, w.domain.as_ref()),
+            other => pos_matches(other, ct.point, w.setup.domain.as_ref()),
         })
     }
     /// Whether a candidate disc at `p` with radius `rad` matches (position and
@@ -142,11 +148,11 @@ impl Range {
     ) -> bool {
         self.combine(|e| match e {
             RangeElem::Group { name, slot, both } => {
-                let g1 = w.balls.in_group(e1, name, slot.as_deref());
+                let g1 = w.bodies.balls.in_group(e1, name, slot.as_deref());
                 let g2 = match kind {
-                    ContactKind::BallBall => w.balls.in_group(e2, name, slot.as_deref()),
+                    ContactKind::BallBall => w.bodies.balls.in_group(e2, name, slot.as_deref()),
                     ContactKind::BallFacet => {
-                        let wall = &w.walls[e2];
+                        let wall = &w.bodies.walls[e2];
                         &wall.group == name || &wall.name == name
                     }
                 };
@@ -161,7 +167,7 @@ impl Range {
             | RangeElem::Radius(..)
             | RangeElem::ContactModel(_)
             | RangeElem::Active(_) => true,
-            other => pos_matches(other, point, w.domain.as_ref()),
+            other => pos_matches(other, point, w.setup.domain.as_ref()),
         })
     }
 }

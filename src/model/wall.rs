@@ -6,15 +6,18 @@
 //! facets (facet ends included).
 //!
 //! To add a wall shape (circle, line of several facets), build its vertex
-//! list in `command/wall.rs` and push a [`Wall`]; detection and the cycle
-//! only see facets.
+//! list in `command/wall.rs` and add a [`Wall`] with `World::add_wall`;
+//! detection and the cycle only see facets. A new field goes into the
+//! `Clone` impl too (it takes every field apart by name), whose
+//! `clone_from` reuses memory so a rollback checkpoint does not allocate.
 
+use super::ball::clone_map_from;
 use crate::math::{closest_on_segment, Vec2};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// One wall.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Debug, Serialize, Deserialize)]
 pub struct Wall {
     /// Stable id.
     pub id: u64,
@@ -42,6 +45,42 @@ pub struct Wall {
     pub props: BTreeMap<String, f64>,
 }
 
+impl Clone for Wall {
+    fn clone(&self) -> Self {
+        let mut w = Wall::new(self.id, String::new(), Vec::new());
+        w.clone_from(self);
+        w
+    }
+    fn clone_from(&mut self, o: &Self) {
+        let Wall {
+            id,
+            name,
+            group,
+            vertices,
+            vel,
+            spin,
+            rot_center,
+            force_contact,
+            moment_contact,
+            disp,
+            rotation,
+            props,
+        } = self;
+        *id = o.id;
+        name.clone_from(&o.name);
+        group.clone_from(&o.group);
+        vertices.clone_from(&o.vertices);
+        *vel = o.vel;
+        *spin = o.spin;
+        *rot_center = o.rot_center;
+        *force_contact = o.force_contact;
+        *moment_contact = o.moment_contact;
+        *disp = o.disp;
+        *rotation = o.rotation;
+        clone_map_from(props, &o.props);
+    }
+}
+
 impl Wall {
     /// A wall at rest from its vertices.
     pub fn new(id: u64, name: String, vertices: Vec<Vec2>) -> Wall {
@@ -65,8 +104,8 @@ impl Wall {
         let n = self.vertices.len().max(1) as f64;
         self.vertices.iter().fold(Vec2::ZERO, |a, &v| a + v) / n
     }
-    /// Centre of rotation.
-    pub fn center(&self) -> Vec2 {
+    /// Centre of rotation: the rotation centre if set, else the centroid.
+    pub fn rotation_center(&self) -> Vec2 {
         self.rot_center.unwrap_or_else(|| self.centroid())
     }
     /// Number of facets.
@@ -89,12 +128,12 @@ impl Wall {
     }
     /// Velocity of the wall's material point at `p`.
     pub fn velocity_at(&self, p: Vec2) -> Vec2 {
-        self.vel + Vec2::spin_cross(self.spin, p - self.center())
+        self.vel + Vec2::spin_cross(self.spin, p - self.rotation_center())
     }
     /// Moves the wall by one step.
     pub fn advance(&mut self, dt: f64) {
         if self.spin != 0.0 {
-            let c = self.center();
+            let c = self.rotation_center();
             let a = self.spin * dt;
             for v in &mut self.vertices {
                 *v = c + (*v - c).rotated(a);

@@ -1,7 +1,7 @@
 //! CSV output of histories (with a header) and tables. New tables should
 //! use [`write_table`] so quoting stays in one place.
 
-use crate::measure::history::History;
+use crate::model::records::history::History;
 
 fn quote(s: &str) -> String {
     if s.contains([',', '"', '\n']) {

@@ -90,7 +90,7 @@ impl ColorBy {
     }
     /// Value of ball `i` and the label of the quantity with its unit.
     pub fn value(self, w: &World, i: usize) -> (f64, &'static str) {
-        let b = &w.balls;
+        let b = &w.balls();
         match self {
             ColorBy::Uniform | ColorBy::Group => (0.0, ""),
             ColorBy::Velocity => (b.vel[i].length(), "velocity [m/s]"),
@@ -180,7 +180,7 @@ pub fn plot_model(w: &World, o: &ModelPlot) -> Result<(), String> {
             "image size {wpx}x{hpx} must be between 16 and 20000 pixels"
         ));
     }
-    if w.balls.is_empty() && w.walls.is_empty() {
+    if w.balls().is_empty() && w.walls().is_empty() {
         return Err("nothing to plot: the model has no balls and no walls".into());
     }
     check_folder(&o.file)?;
@@ -215,7 +215,7 @@ fn draw<DB: DrawingBackend>(
     let plot_w = wpx.saturating_sub(bar_w) as f64;
     let plot_h = hpx as f64;
     // World window: everything (balls, walls) unless given.
-    let sel: Vec<usize> = (0..w.balls.len())
+    let sel: Vec<usize> = (0..w.balls().len())
         .filter(|&i| o.range.matches_ball(w, i))
         .collect();
     let (lo, hi) = match o.window {
@@ -224,12 +224,12 @@ fn draw<DB: DrawingBackend>(
             let mut lo = Vec2::new(f64::INFINITY, f64::INFINITY);
             let mut hi = Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
             for &i in &sel {
-                let (p, r) = (w.balls.pos[i], w.balls.radius[i]);
+                let (p, r) = (w.balls().pos[i], w.balls().radius[i]);
                 lo = Vec2::new(lo.x.min(p.x - r), lo.y.min(p.y - r));
                 hi = Vec2::new(hi.x.max(p.x + r), hi.y.max(p.y + r));
             }
             if o.walls {
-                for wl in &w.walls {
+                for wl in w.walls() {
                     let (a, b) = wl.bbox();
                     lo = Vec2::new(lo.x.min(a.x), lo.y.min(a.y));
                     hi = Vec2::new(hi.x.max(b.x), hi.y.max(b.y));
@@ -272,7 +272,7 @@ fn draw<DB: DrawingBackend>(
     let groups: Vec<String> = {
         let mut g: Vec<String> = sel
             .iter()
-            .map(|&i| w.balls.group_name(i).to_string())
+            .map(|&i| w.balls().group_name(i).to_string())
             .collect();
         g.sort();
         g.dedup();
@@ -291,7 +291,7 @@ fn draw<DB: DrawingBackend>(
         match o.color {
             ColorBy::Uniform => RGBColor(170, 170, 170),
             ColorBy::Group => {
-                let g = w.balls.group_name(i);
+                let g = w.balls().group_name(i);
                 PALETTE[groups.iter().position(|x| x == g).unwrap_or(0) % PALETTE.len()]
             }
             _ => {
@@ -305,9 +305,9 @@ fn draw<DB: DrawingBackend>(
         }
     };
     // Discs, with periodic images across periodic boundaries.
-    let dom = w.domain;
+    let dom = w.domain();
     for (k, &i) in sel.iter().enumerate() {
-        let (p, r) = (w.balls.pos[i], w.balls.radius[i]);
+        let (p, r) = (w.balls().pos[i], w.balls().radius[i]);
         let c = colour_of(k);
         let mut shifts = vec![Vec2::ZERO];
         if let Some(d) = &dom {
@@ -347,7 +347,7 @@ fn draw<DB: DrawingBackend>(
         }
     }
     if o.walls {
-        for wl in &w.walls {
+        for wl in w.walls() {
             let pts: Vec<(i32, i32)> = wl.vertices.iter().map(|v| px(*v)).collect();
             root.draw(&PathElement::new(pts, BLACK.stroke_width(2)))
                 .map_err(err)?;
@@ -355,26 +355,26 @@ fn draw<DB: DrawingBackend>(
     }
     if o.contacts {
         let fmax = w
-            .contacts
+            .contacts()
             .list
             .iter()
             .filter(|c| c.active)
             .map(|c| c.force.length())
             .fold(0.0, f64::max);
         if fmax > 0.0 {
-            let wmax =
-                (0.5 * scale * w.balls.radius.iter().cloned().fold(0.0, f64::max)).clamp(1.0, 12.0);
-            for c in w.contacts.list.iter().filter(|c| c.active) {
+            let wmax = (0.5 * scale * w.balls().radius.iter().cloned().fold(0.0, f64::max))
+                .clamp(1.0, 12.0);
+            for c in w.contacts().list.iter().filter(|c| c.active) {
                 let f = c.force.length();
                 if f <= 0.0 {
                     continue;
                 }
-                let p1 = w.balls.pos[c.e1 as usize];
+                let p1 = w.balls().pos[c.e1 as usize];
                 let p2 = match c.kind {
                     ContactKind::BallBall => {
                         p1 + c.normal
-                            * (w.balls.radius[c.e1 as usize]
-                                + w.balls.radius[c.e2 as usize]
+                            * (w.balls().radius[c.e1 as usize]
+                                + w.balls().radius[c.e2 as usize]
                                 + c.gap)
                     }
                     ContactKind::BallFacet => c.point,
@@ -422,7 +422,7 @@ pub fn rose_bins(w: &World, n: usize, q: RoseQuantity, range: &Range) -> Vec<f64
     let mut count = vec![0.0; n];
     let mut force = vec![0.0; n];
     let d = std::f64::consts::TAU / n as f64;
-    for (ci, c) in w.contacts.list.iter().enumerate() {
+    for (ci, c) in w.contacts().list.iter().enumerate() {
         if !c.active || !range.matches_contact(w, ci) {
             continue;
         }
@@ -453,7 +453,7 @@ pub fn plot_rose(
     range: &Range,
 ) -> Result<Vec<f64>, String> {
     format_of(file)?;
-    if w.contacts.list.iter().all(|c| !c.active) {
+    if w.contacts().list.iter().all(|c| !c.active) {
         return Err("nothing to plot: the model has no active contacts".into());
     }
     check_folder(file)?;
@@ -543,7 +543,7 @@ pub const CONTOUR_QUANTITIES: &[&str] = &[
 ];
 
 fn contour_value(w: &World, q: &str, i: usize) -> (f64, &'static str) {
-    let b = &w.balls;
+    let b = &w.balls();
     match q {
         "displacement-x" => (b.disp[i].x, "displacement-x [m]"),
         "displacement-y" => (b.disp[i].y, "displacement-y [m]"),
@@ -584,11 +584,11 @@ pub fn contour_grid(
     ny: usize,
     window: Option<(Vec2, Vec2)>,
 ) -> Result<Grid, String> {
-    if w.balls.is_empty() {
+    if w.balls().is_empty() {
         return Err("nothing to plot: the model has no balls".into());
     }
     let (lo, hi) = window.unwrap_or_else(|| {
-        let b = &w.balls;
+        let b = &w.balls();
         let mut lo = Vec2::new(f64::INFINITY, f64::INFINITY);
         let mut hi = Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
         for i in 0..b.len() {
@@ -604,8 +604,8 @@ pub fn contour_grid(
     let mut sum = vec![0.0; nx * ny];
     let mut cnt = vec![0usize; nx * ny];
     let mut label = "";
-    for i in 0..w.balls.len() {
-        let p = w.balls.pos[i];
+    for i in 0..w.balls().len() {
+        let p = w.balls().pos[i];
         let Some(k) = cell_index(p, lo, hi, nx, ny) else {
             continue;
         };
@@ -815,13 +815,13 @@ fn strain_grid(
 ) -> Result<Grid, String> {
     // Raw moments per cell: n, Σx, Σy, Σu, Σv, Σxx, Σxy, Σyy, Σux, Σuy, Σvx, Σvy.
     let mut m = vec![[0.0f64; 12]; nx * ny];
-    for i in 0..w.balls.len() {
-        let p = w.balls.pos[i];
+    for i in 0..w.balls().len() {
+        let p = w.balls().pos[i];
         let Some(k) = cell_index(p, lo, hi, nx, ny) else {
             continue;
         };
         let c = &mut m[k];
-        let u = w.balls.disp[i];
+        let u = w.balls().disp[i];
         let v = [
             1.0,
             p.x,

@@ -1,30 +1,50 @@
 //! `model save` / `model restore`: JSON (serde_json with `float_roundtrip`,
 //! keys in struct order) holding everything needed to continue
-//! bit-identically: bodies in storage order, contacts with their slot rows,
-//! CMAT, properties, the random generator, histories, measurement circles,
-//! callback registrations, detection state and the rhai globals that hold
-//! plain values (DESIGN §7).
+//! bit-identically: the world's saved parts ([`crate::model`]: setup with
+//! the CMAT and the random generator, bodies in storage order, contacts with
+//! their slot rows, clock, model names and plugins, records, search state)
+//! and the rhai globals that hold plain values (DESIGN §7).
 //!
-//! A new field of [`World`] is saved automatically (serde); give it
-//! `#[serde(default)]` so older files still restore, or bump [`VERSION`]
-//! when the meaning of existing fields changes. Buffers rebuilt by the cycle
-//! are `#[serde(skip)]`.
+//! The format is versioned. Version 2 (written now) stores the world by its
+//! parts; version 1 (rpfc up to commit f4e07bd) stored one flat object and
+//! is still read ([`v1`]). A new field of a saved part is saved
+//! automatically (serde); give it `#[serde(default)]` so older files still
+//! restore. A change of meaning or layout is a new [`VERSION`] with a
+//! reader for the old one here, and a fixture save of the old version in
+//! `tests/fixtures`.
 
-use crate::model::World;
+use crate::contact_models::plugin::PluginInfo;
+use crate::contact_models::Registry;
+use crate::model::contact::ContactKind;
+use crate::model::detect::Search;
+use crate::model::{Bodies, Clock, Models, Records, Setup, World};
 use serde::{Deserialize, Serialize};
 
 /// File format tag.
 pub const FORMAT: &str = "rpfc-save";
-/// Format version.
-pub const VERSION: u32 = 1;
+/// Format version written.
+pub const VERSION: u32 = 2;
+/// Oldest format version read.
+pub const OLDEST: u32 = 1;
 
+/// The saved parts of a world, as in version 2.
+#[derive(Deserialize)]
+struct Parts {
+    setup: Setup,
+    bodies: Bodies,
+    contacts: crate::model::contact::Contacts,
+    clock: Clock,
+    models: SavedModels,
+    records: Records,
+    search: Search,
+}
+
+/// Contact models by id in the saving session, and its plugins.
 #[derive(Serialize, Deserialize)]
-struct SaveFile {
-    format: String,
-    version: u32,
-    program: String,
-    world: World,
-    globals: serde_json::Value,
+struct SavedModels {
+    names: Vec<String>,
+    #[serde(default)]
+    plugins: Vec<PluginInfo>,
 }
 
 /// Path of a save: '.p2sav' is added when the name has no extension.
@@ -47,23 +67,49 @@ pub fn restore_path(name: &str) -> String {
 
 /// Writes a save file.
 pub fn save(w: &World, globals: serde_json::Value, path: &str) -> Result<(), String> {
+    let text = encode(w, globals)?;
+    std::fs::write(path, text).map_err(|e| format!("cannot write the file: {e}"))
+}
+
+/// The text of a save file of `w` with the script globals `globals`.
+pub fn encode(w: &World, globals: serde_json::Value) -> Result<String, String> {
+    #[derive(Serialize)]
+    struct PartsOut<'a> {
+        setup: &'a Setup,
+        bodies: &'a Bodies,
+        contacts: &'a crate::model::contact::Contacts,
+        clock: &'a Clock,
+        models: SavedModels,
+        records: &'a Records,
+        search: &'a Search,
+    }
     #[derive(Serialize)]
     struct Out<'a> {
         format: &'a str,
         version: u32,
         program: String,
-        world: &'a World,
+        world: PartsOut<'a>,
         globals: serde_json::Value,
     }
     let out = Out {
         format: FORMAT,
         version: VERSION,
         program: format!("rpfc {}", env!("CARGO_PKG_VERSION")),
-        world: w,
+        world: PartsOut {
+            setup: w.setup(),
+            bodies: w.bodies(),
+            contacts: w.contacts(),
+            clock: w.clock(),
+            models: SavedModels {
+                names: w.registry().names().iter().map(|s| s.to_string()).collect(),
+                plugins: w.plugins().to_vec(),
+            },
+            records: w.records(),
+            search: w.search_state(),
+        },
         globals,
     };
-    let text = serde_json::to_string(&out).map_err(|e| format!("cannot encode the model: {e}"))?;
-    std::fs::write(path, text).map_err(|e| format!("cannot write the file: {e}"))
+    serde_json::to_string(&out).map_err(|e| format!("cannot encode the model: {e}"))
 }
 
 /// Reads a save file into a world using the models of `reg` (built-ins and
@@ -72,53 +118,67 @@ pub fn save(w: &World, globals: serde_json::Value, path: &str) -> Result<(), Str
 /// file: restore never loads a library itself.
 pub fn restore(
     path: &str,
-    reg: &crate::contact_models::Registry,
-    plugins: &[crate::contact_models::plugin::PluginInfo],
+    reg: &Registry,
+    plugins: &[PluginInfo],
 ) -> Result<(World, serde_json::Value), String> {
+    #[derive(Deserialize)]
+    struct Header {
+        format: String,
+        version: u32,
+    }
+    #[derive(Deserialize)]
+    struct File<W> {
+        world: W,
+        #[serde(default)]
+        globals: serde_json::Value,
+    }
     let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read the file: {e}"))?;
-    let f: SaveFile =
-        serde_json::from_str(&text).map_err(|e| format!("not a valid rpfc save file ({e})"))?;
-    if f.format != FORMAT {
-        return Err(format!("not an rpfc save file (format '{}')", f.format));
+    let bad = |e: serde_json::Error| format!("not a valid rpfc save file ({e})");
+    let head: Header = serde_json::from_str(&text).map_err(bad)?;
+    if head.format != FORMAT {
+        return Err(format!("not an rpfc save file (format '{}')", head.format));
     }
-    if f.version != VERSION {
-        return Err(format!(
-            "save format version {} is not supported (expected {VERSION})",
-            f.version
-        ));
-    }
-    let mut w = f.world;
-    w.balls.rebuild_index();
-    attach(&mut w, reg, plugins)?;
-    // Consistency checks so a damaged file cannot cause out-of-bounds access later.
-    let nb = w.balls.len();
-    let cols = [
-        w.balls.pos.len(),
-        w.balls.vel.len(),
-        w.balls.spin.len(),
-        w.balls.radius.len(),
-        w.balls.density.len(),
-        w.balls.damp.len(),
-        w.balls.force_contact.len(),
-        w.balls.moment_contact.len(),
-        w.balls.force_app.len(),
-        w.balls.moment_app.len(),
-        w.balls.disp.len(),
-        w.balls.rotation.len(),
-        w.balls.fixed.len(),
-        w.balls.mass_scale.len(),
-        w.balls.moi_scale.len(),
-        w.balls.force_unbal.len(),
-        w.balls.groups.len(),
-    ];
-    if cols.iter().any(|&c| c != nb) || w.balls.props.values().any(|c| c.len() != nb) {
+    let (mut parts, globals) = match head.version {
+        1 => {
+            let f: File<v1::World> = serde_json::from_str(&text).map_err(bad)?;
+            (f.world.into_parts(), f.globals)
+        }
+        2 => {
+            let f: File<Parts> = serde_json::from_str(&text).map_err(bad)?;
+            (f.world, f.globals)
+        }
+        v => {
+            return Err(format!(
+                "save format version {v} is not supported (this rpfc reads versions {OLDEST} to {VERSION})"
+            ))
+        }
+    };
+    attach(&mut parts, reg)?;
+    check(&parts, reg)?;
+    let models = Models {
+        registry: reg.clone(),
+        plugins: plugins.to_vec(),
+    };
+    let p = parts;
+    let w = World::from_parts(
+        p.setup, p.bodies, p.contacts, p.clock, models, p.records, p.search,
+    );
+    Ok((w, globals))
+}
+
+/// Consistency checks, so a damaged file cannot cause out-of-bounds access later.
+fn check(p: &Parts, reg: &Registry) -> Result<(), String> {
+    let balls = &p.bodies.balls;
+    let nb = balls.len();
+    if !balls.columns_agree() {
         return Err("corrupt save file: ball columns differ in length".into());
     }
-    let stride = w.contacts.stride.max(1);
-    if w.contacts.data.len() != w.contacts.list.len() * w.contacts.stride {
+    let c = &p.contacts;
+    let stride = c.stride.max(1);
+    if c.data.len() != c.list.len() * c.stride {
         return Err("corrupt save file: contact rows do not match the contacts".into());
     }
-    for h in &w.histories.list {
+    for h in &p.records.histories.list {
         if h.steps.len() != h.values.len() || h.times.len() != h.values.len() {
             return Err(format!(
                 "corrupt save file: history '{}' has columns of different lengths",
@@ -126,55 +186,51 @@ pub fn restore(
             ));
         }
     }
-    for s in w
-        .cmat
+    let cmat = &p.setup.cmat;
+    for s in cmat
         .defaults
         .iter()
         .flatten()
-        .chain(w.cmat.entries.iter().map(|(s, _)| s))
+        .chain(cmat.entries.iter().map(|(s, _)| s))
     {
-        if s.row.len() < w.registry.get(s.model).get().slots() {
+        if s.row.len() < reg.get(s.model).get().slots() {
             return Err("corrupt save file: a CMAT row is shorter than its model's row".into());
         }
     }
-    if !w.contacts.list.is_empty() && w.contacts.stride == 0 {
+    if !c.list.is_empty() && c.stride == 0 {
         return Err("corrupt save file: contacts without slot rows".into());
     }
-    if w.contacts.list.windows(2).any(|p| p[0].key() >= p[1].key()) {
+    if c.list.windows(2).any(|p| p[0].key() >= p[1].key()) {
         return Err("corrupt save file: contacts are not in key order".into());
     }
-    let mut ids = w.balls.id.clone();
+    let mut ids = balls.id.clone();
     ids.sort_unstable();
     if ids.windows(2).any(|p| p[0] == p[1]) {
         return Err("corrupt save file: duplicate ball ids".into());
     }
-    for c in &w.contacts.list {
-        let e2_ok = match c.kind {
-            crate::model::contact::ContactKind::BallBall => (c.e2 as usize) < nb,
-            crate::model::contact::ContactKind::BallFacet => (c.e2 as usize) < w.walls.len(),
+    for ct in &c.list {
+        let e2_ok = match ct.kind {
+            ContactKind::BallBall => (ct.e2 as usize) < nb,
+            ContactKind::BallFacet => (ct.e2 as usize) < p.bodies.walls.len(),
         };
-        if (c.e1 as usize) >= nb
+        if (ct.e1 as usize) >= nb
             || !e2_ok
-            || (c.model as usize) >= w.registry.len()
-            || w.registry.get(c.model as usize).get().slots() > stride
+            || (ct.model as usize) >= reg.len()
+            || reg.get(ct.model as usize).get().slots() > stride
         {
             return Err(format!(
                 "corrupt save file: contact {} refers to missing bodies or models",
-                c.id
+                ct.id
             ));
         }
     }
-    Ok((w, f.globals))
+    Ok(())
 }
 
-/// Maps the model ids of a restored world (the saving session's order) to
-/// those of `reg`, and installs `reg`.
-fn attach(
-    w: &mut World,
-    reg: &crate::contact_models::Registry,
-    plugins: &[crate::contact_models::plugin::PluginInfo],
-) -> Result<(), String> {
-    let saved = std::mem::take(&mut w.model_names);
+/// Maps the model ids of restored parts (the saving session's order) to
+/// those of `reg`.
+fn attach(w: &mut Parts, reg: &Registry) -> Result<(), String> {
+    let saved = std::mem::take(&mut w.models.names);
     let mut map = vec![usize::MAX; saved.len()];
     let mut used = vec![false; saved.len()];
     for c in &w.contacts.list {
@@ -188,11 +244,12 @@ fn attach(
         }
     }
     for s in w
+        .setup
         .cmat
         .defaults
         .iter()
         .flatten()
-        .chain(w.cmat.entries.iter().map(|(s, _)| s))
+        .chain(w.setup.cmat.entries.iter().map(|(s, _)| s))
     {
         match used.get_mut(s.model) {
             Some(u) => *u = true,
@@ -205,6 +262,7 @@ fn attach(
         }
         let Some(id) = reg.find(n).filter(|&id| reg.get(id).get().name() == n) else {
             let from = w
+                .models
                 .plugins
                 .iter()
                 .find(|p| p.models.iter().any(|(m, _)| m == n));
@@ -218,6 +276,7 @@ fn attach(
         };
         // A plugin model must have the row it had when saved.
         let want = w
+            .models
             .plugins
             .iter()
             .flat_map(|p| p.models.iter())
@@ -236,70 +295,106 @@ fn attach(
     for c in &mut w.contacts.list {
         c.model = map[c.model as usize] as u16;
     }
-    for s in w.cmat.defaults.iter_mut().flatten() {
+    for s in w.setup.cmat.defaults.iter_mut().flatten() {
         s.model = map[s.model];
     }
-    for (s, _) in &mut w.cmat.entries {
+    for (s, _) in &mut w.setup.cmat.entries {
         s.model = map[s.model];
     }
-    w.registry = reg.clone();
-    w.model_names = reg.names().iter().map(|s| s.to_string()).collect();
-    w.plugins = plugins.to_vec();
     Ok(())
 }
 
-/// Serde for `Vec<f64>` that may hold NaN (JSON has no NaN): NaN travels as
-/// `null` and comes back as NaN. Use with `#[serde(with = "...::nan_vec")]`.
-pub mod nan_vec {
-    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+/// Version 1: the world as one flat object (rpfc up to commit f4e07bd).
+mod v1 {
+    use crate::contact_models::plugin::PluginInfo;
+    use crate::math::Vec2;
+    use crate::model::ball::Balls;
+    use crate::model::cmat::Cmat;
+    use crate::model::contact::Contacts;
+    use crate::model::detect::Search;
+    use crate::model::domain::Domain;
+    use crate::model::records::{history::Histories, measure::Measure};
+    use crate::model::wall::Wall;
+    use crate::model::{
+        Bodies, Callback, Clock, Energies, Ratios, Records, Setup, TimestepSettings,
+    };
+    use rand_xoshiro::Xoshiro256PlusPlus;
+    use serde::Deserialize;
 
-    /// Writes NaN as null.
-    pub fn serialize<S: Serializer>(v: &[f64], s: S) -> Result<S::Ok, S::Error> {
-        let o: Vec<Option<f64>> = v
-            .iter()
-            .map(|x| if x.is_finite() { Some(*x) } else { None })
-            .collect();
-        o.serialize(s)
+    /// The fields a version-1 save holds (`can_fail` and `want_events`,
+    /// run state, are ignored).
+    #[derive(Deserialize)]
+    pub struct World {
+        title: String,
+        domain: Option<Domain>,
+        gravity: Vec2,
+        balls: Balls,
+        walls: Vec<Wall>,
+        contacts: Contacts,
+        cmat: Cmat,
+        model_names: Vec<String>,
+        ts: TimestepSettings,
+        dt: f64,
+        time: f64,
+        step: u64,
+        rng: Xoshiro256PlusPlus,
+        energy_on: bool,
+        energy: Energies,
+        large_strain: bool,
+        ratios: Ratios,
+        measures: Vec<Measure>,
+        histories: Histories,
+        callbacks: Vec<Callback>,
+        search_ref: Vec<Vec2>,
+        search_ref_walls: Vec<Vec2>,
+        search_margin: f64,
+        dirty: bool,
+        #[serde(default)]
+        plugins: Vec<PluginInfo>,
     }
 
-    /// Reads null as NaN.
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
-        let o: Vec<Option<f64>> = Vec::deserialize(d)?;
-        Ok(o.into_iter().map(|x| x.unwrap_or(f64::NAN)).collect())
-    }
-}
-
-/// [`nan_vec`] for a map of named columns (ball surface properties).
-pub mod nan_map {
-    use serde::{Deserialize, Deserializer, Serialize, Serializer};
-    use std::collections::BTreeMap;
-
-    /// Writes NaN as null.
-    pub fn serialize<S: Serializer>(
-        m: &BTreeMap<String, Vec<f64>>,
-        s: S,
-    ) -> Result<S::Ok, S::Error> {
-        let o: BTreeMap<&String, Vec<Option<f64>>> = m
-            .iter()
-            .map(|(k, v)| {
-                (
-                    k,
-                    v.iter()
-                        .map(|x| if x.is_finite() { Some(*x) } else { None })
-                        .collect(),
-                )
-            })
-            .collect();
-        o.serialize(s)
-    }
-
-    /// Reads null as NaN.
-    pub fn deserialize<'de, D: Deserializer<'de>>(
-        d: D,
-    ) -> Result<BTreeMap<String, Vec<f64>>, D::Error> {
-        let o: BTreeMap<String, Vec<Option<f64>>> = BTreeMap::deserialize(d)?;
-        Ok(o.into_iter()
-            .map(|(k, v)| (k, v.into_iter().map(|x| x.unwrap_or(f64::NAN)).collect()))
-            .collect())
+    impl World {
+        /// The same world by parts.
+        pub(super) fn into_parts(self) -> super::Parts {
+            super::Parts {
+                setup: Setup {
+                    title: self.title,
+                    domain: self.domain,
+                    gravity: self.gravity,
+                    cmat: self.cmat,
+                    timestep: self.ts,
+                    large_strain: self.large_strain,
+                    energy_on: self.energy_on,
+                    rng: self.rng,
+                    callbacks: self.callbacks,
+                },
+                bodies: Bodies {
+                    balls: self.balls,
+                    walls: self.walls,
+                },
+                contacts: self.contacts,
+                clock: Clock {
+                    dt: self.dt,
+                    time: self.time,
+                    step: self.step,
+                    ratios: self.ratios,
+                    energy: self.energy,
+                },
+                models: super::SavedModels {
+                    names: self.model_names,
+                    plugins: self.plugins,
+                },
+                records: Records {
+                    measures: self.measures,
+                    histories: self.histories,
+                },
+                search: Search {
+                    refs: self.search_ref,
+                    wall_refs: self.search_ref_walls,
+                    margin: self.search_margin,
+                    stale: self.dirty,
+                },
+            }
+        }
     }
 }

@@ -59,7 +59,7 @@ fn cells(out: &mut String, tag: &str, conn: &[usize], offsets: &[usize]) {
 
 /// The balls as a point set with their fields.
 pub fn write_balls(w: &World) -> String {
-    let b = &w.balls;
+    let b = &w.balls();
     let n = b.len();
     let mut s = header(n, n, 0);
     points(&mut s, &b.pos);
@@ -108,12 +108,12 @@ pub fn write_contacts(w: &World) -> String {
     let mut pts = Vec::new();
     let mut force = Vec::new();
     let mut fnorm = Vec::new();
-    for c in w.contacts.list.iter().filter(|c| c.active) {
-        let p1 = w.balls.pos[c.e1 as usize];
+    for c in w.contacts().list.iter().filter(|c| c.active) {
+        let p1 = w.balls().pos[c.e1 as usize];
         let p2 = match c.kind {
             ContactKind::BallBall => {
                 p1 + c.normal
-                    * (w.balls.radius[c.e1 as usize] + w.balls.radius[c.e2 as usize] + c.gap)
+                    * (w.balls().radius[c.e1 as usize] + w.balls().radius[c.e2 as usize] + c.gap)
             }
             ContactKind::BallFacet => c.point,
         };
@@ -146,22 +146,22 @@ pub fn write_walls(w: &World) -> String {
     let mut pts = Vec::new();
     let mut conn = Vec::new();
     let mut offs = Vec::new();
-    for wl in &w.walls {
+    for wl in w.walls() {
         for v in &wl.vertices {
             conn.push(pts.len());
             pts.push(*v);
         }
         offs.push(conn.len());
     }
-    let mut s = header(pts.len(), 0, w.walls.len());
+    let mut s = header(pts.len(), 0, w.walls().len());
     points(&mut s, &pts);
     s.push_str("      <CellData>\n");
-    data_array(&mut s, "id", 1, w.walls.iter().map(|wl| wl.id as f64));
+    data_array(&mut s, "id", 1, w.walls().iter().map(|wl| wl.id as f64));
     data_array(
         &mut s,
         "force_contact",
         3,
-        w.walls
+        w.walls()
             .iter()
             .flat_map(|wl| [wl.force_contact.x, wl.force_contact.y, 0.0]),
     );
@@ -175,12 +175,12 @@ pub fn write_walls(w: &World) -> String {
 /// files are numbered by `index`, or by the model step when `None`.
 /// Returns the names of the files written.
 pub fn export(w: &World, dir: &str, index: Option<u64>) -> Result<Vec<String>, String> {
-    if w.balls.is_empty() && w.walls.is_empty() {
+    if w.balls().is_empty() && w.walls().is_empty() {
         return Err("nothing to export: the model has no balls and no walls".into());
     }
     let d = Path::new(dir);
     std::fs::create_dir_all(d).map_err(|e| format!("cannot create the folder {dir}: {e}"))?;
-    let step = index.unwrap_or(w.step);
+    let step = index.unwrap_or(w.step());
     let parts = [
         ("balls", write_balls(w)),
         ("contacts", write_contacts(w)),
@@ -207,7 +207,7 @@ pub fn export(w: &World, dir: &str, index: Option<u64>) -> Result<Vec<String>, S
     for (k, n) in names.iter().enumerate() {
         entries.push(format!(
             "<DataSet timestep=\"{:e}\" part=\"{k}\" file=\"{n}\"/>",
-            w.time
+            w.time()
         ));
     }
     let mut s = String::from(

@@ -54,10 +54,10 @@ pub fn candidates(session: &Session, words: &[&str]) -> Vec<String> {
             v.push("range".into());
             if words[0].eq_ignore_ascii_case("contact") {
                 let w = session.world();
-                for n in w.registry.names() {
+                for n in w.registry().names() {
                     v.push(n.to_string());
-                    if let Some(id) = w.registry.find(n) {
-                        let m = w.registry.get(id).get();
+                    if let Some(id) = w.registry().find(n) {
+                        let m = w.registry().get(id).get();
                         v.extend(m.props().iter().map(|p| p.name.to_string()));
                         v.extend(m.methods().iter().map(|p| p.name.to_string()));
                         for me in m.methods() {

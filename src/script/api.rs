@@ -12,6 +12,7 @@ use crate::command;
 use crate::contact_models::{find_prop, PropValue};
 use crate::math::Vec2;
 use crate::model::contact::ContactKind;
+use crate::model::quantity;
 use crate::model::World;
 use rhai::{Array, Dynamic, Engine, EvalAltResult, Map, NativeCallContext, FLOAT, INT};
 use std::sync::Arc;
@@ -83,14 +84,14 @@ impl ContactRef {
         ContactRef { id, hint: 0 }
     }
     fn index(&mut self, w: &World) -> R<usize> {
-        if w.contacts
+        if w.contacts()
             .list
             .get(self.hint)
             .is_some_and(|c| c.id == self.id)
         {
             return Ok(self.hint);
         }
-        match w.contacts.index_of_id(self.id) {
+        match w.contacts().index_of_id(self.id) {
             Some(i) => {
                 self.hint = i;
                 Ok(i)
@@ -198,13 +199,13 @@ pub fn json_to_dynamic(j: &serde_json::Value) -> Dynamic {
 }
 
 fn ball_index(w: &World, id: u64) -> R<usize> {
-    w.balls
+    w.balls()
         .index_of(id)
         .ok_or_else(|| format!("ball {id} does not exist").into())
 }
 
 fn wall_index(w: &World, id: u64) -> R<usize> {
-    w.walls
+    w.walls()
         .iter()
         .position(|x| x.id == id)
         .ok_or_else(|| format!("wall {id} does not exist").into())
@@ -350,17 +351,17 @@ fn register_mech(e: &mut Engine, sh: &Arc<Shared>) {
         let sh = sh.clone();
         e.register_get(name, move |_: &mut Mech| f(&lock_world(&sh)));
     };
-    get(e, "age", |w| w.time, sh);
-    get(e, "time", |w| w.time, sh);
-    get(e, "timestep", |w| w.dt, sh);
-    get(e, "ratio_average", |w| w.ratios.average, sh);
-    get(e, "ratio_maximum", |w| w.ratios.maximum, sh);
-    get(e, "ratio_local", |w| w.ratios.local, sh);
-    get(e, "ratio", |w| w.ratios.average, sh);
+    get(e, "age", |w| w.time(), sh);
+    get(e, "time", |w| w.time(), sh);
+    get(e, "timestep", |w| w.dt(), sh);
+    get(e, "ratio_average", |w| w.ratios().average, sh);
+    get(e, "ratio_maximum", |w| w.ratios().maximum, sh);
+    get(e, "ratio_local", |w| w.ratios().local, sh);
+    get(e, "ratio", |w| w.ratios().average, sh);
     get(e, "energy_kinetic", |w| w.kinetic_energy(), sh);
     {
         let sh = sh.clone();
-        e.register_get("step", move |_: &mut Mech| lock_world(&sh).step as INT);
+        e.register_get("step", move |_: &mut Mech| lock_world(&sh).step() as INT);
     }
     {
         let sh = sh.clone();
@@ -378,27 +379,87 @@ fn register_mech(e: &mut Engine, sh: &Arc<Shared>) {
     }
 }
 
-macro_rules! ball_get {
-    ($e:expr, $sh:expr, $name:expr, |$w:ident, $i:ident| $body:expr) => {{
-        let sh = $sh.clone();
-        $e.register_get($name, move |b: &mut BallRef| -> R<Dynamic> {
-            let $w = lock_world(&sh);
-            let $i = ball_index(&$w, b.id)?;
-            Ok(Dynamic::from($body))
-        });
-    }};
+/// A script handle of an object the quantity tables describe.
+trait Handle: Clone + Send + Sync + 'static {
+    /// `b`, `w` or `c`, for messages (`b.radius: ...`).
+    const PREFIX: &'static str;
+    /// The object's storage index now, or an error when it is gone.
+    fn index(&mut self, w: &World) -> R<usize>;
 }
 
-macro_rules! ball_set {
-    ($e:expr, $sh:expr, $name:expr, |$w:ident, $i:ident, $v:ident| $body:expr) => {{
-        let sh = $sh.clone();
-        $e.register_set($name, move |b: &mut BallRef, $v: Dynamic| -> R<()> {
-            let mut $w = lock_world(&sh);
-            let $i = ball_index(&$w, b.id)?;
-            $body;
+impl Handle for BallRef {
+    const PREFIX: &'static str = "b";
+    fn index(&mut self, w: &World) -> R<usize> {
+        ball_index(w, self.id)
+    }
+}
+
+impl Handle for WallRef {
+    const PREFIX: &'static str = "w";
+    fn index(&mut self, w: &World) -> R<usize> {
+        wall_index(w, self.id)
+    }
+}
+
+impl Handle for ContactRef {
+    const PREFIX: &'static str = "c";
+    fn index(&mut self, w: &World) -> R<usize> {
+        ContactRef::index(self, w)
+    }
+}
+
+fn value_to_dynamic(v: quantity::Value) -> Dynamic {
+    match v {
+        quantity::Value::Scalar(x) => Dynamic::from(x),
+        quantity::Value::Vector(v) => Dynamic::from(v),
+    }
+}
+
+/// Registers a getter (and the component getters `NAME_x`, `NAME_y` of a
+/// vector) for every row of `table` with a script name, and a setter for
+/// every row users may set.
+fn register_table<T: Handle>(
+    e: &mut Engine,
+    sh: &Arc<Shared>,
+    table: &'static quantity::Table<usize>,
+) {
+    for q in table.rows.iter().filter(|q| !q.script.is_empty()) {
+        let mut parts = vec![(q.script.to_string(), quantity::Part::Whole)];
+        if q.is_vector() {
+            parts.push((format!("{}_x", q.script), quantity::Part::X));
+            parts.push((format!("{}_y", q.script), quantity::Part::Y));
+        }
+        for (name, part) in parts {
+            let sh = sh.clone();
+            e.register_get(&name, move |h: &mut T| -> R<Dynamic> {
+                let w = lock_world(&sh);
+                let i = h.index(&w)?;
+                let v = (q.get)(&w, i);
+                Ok(match part {
+                    quantity::Part::Whole => value_to_dynamic(v),
+                    p => Dynamic::from(v.part(p)),
+                })
+            });
+        }
+        let Some(set) = q.set else { continue };
+        let sh = sh.clone();
+        e.register_set(q.script, move |h: &mut T, v: Dynamic| -> R<()> {
+            let what = format!("{}.{}", T::PREFIX, q.script);
+            let val = if q.is_vector() {
+                quantity::Value::Vector(vecv(&v, &what)?)
+            } else {
+                let x = num(&v, &what)?;
+                if !q.bound.admits(x) {
+                    return Err(format!("{what}: must be {}, got {x}", q.bound.wording()).into());
+                }
+                quantity::Value::Scalar(x)
+            };
+            let mut w = lock_world(&sh);
+            let i = h.index(&w)?;
+            set(&mut w, i, val);
             Ok(())
         });
-    }};
+    }
 }
 
 fn register_balls(e: &mut Engine, sh: &Arc<Shared>) {
@@ -407,14 +468,14 @@ fn register_balls(e: &mut Engine, sh: &Arc<Shared>) {
     {
         let sh = sh.clone();
         e.register_fn("num", move |_: &mut BallApi| {
-            lock_world(&sh).balls.len() as INT
+            lock_world(&sh).balls().len() as INT
         });
     }
     {
         let sh = sh.clone();
         e.register_fn("list", move |_: &mut BallApi| -> Array {
             lock_world(&sh)
-                .balls
+                .balls()
                 .id
                 .iter()
                 .map(|&id| Dynamic::from(BallRef { id }))
@@ -425,7 +486,7 @@ fn register_balls(e: &mut Engine, sh: &Arc<Shared>) {
         let sh = sh.clone();
         e.register_fn("find", move |_: &mut BallApi, id: INT| -> Dynamic {
             let w = lock_world(&sh);
-            if id > 0 && w.balls.index_of(id as u64).is_some() {
+            if id > 0 && w.balls().index_of(id as u64).is_some() {
                 Dynamic::from(BallRef { id: id as u64 })
             } else {
                 Dynamic::UNIT
@@ -438,13 +499,13 @@ fn register_balls(e: &mut Engine, sh: &Arc<Shared>) {
             let w = lock_world(&sh);
             let p = Vec2::new(x, y);
             let mut best: Option<(f64, u64)> = None;
-            for i in 0..w.balls.len() {
-                let d = match &w.domain {
-                    Some(dm) => dm.delta(p, w.balls.pos[i]).length(),
-                    None => (w.balls.pos[i] - p).length(),
-                } - w.balls.radius[i];
+            for i in 0..w.balls().len() {
+                let d = match &w.domain() {
+                    Some(dm) => dm.delta(p, w.balls().pos[i]).length(),
+                    None => (w.balls().pos[i] - p).length(),
+                } - w.balls().radius[i];
                 if best.is_none_or(|(bd, _)| d < bd) {
-                    best = Some((d, w.balls.id[i]));
+                    best = Some((d, w.balls().id[i]));
                 }
             }
             best.map(|(_, id)| Dynamic::from(BallRef { id }))
@@ -462,67 +523,41 @@ fn register_balls(e: &mut Engine, sh: &Arc<Shared>) {
         });
     }
     e.register_get("id", |b: &mut BallRef| b.id as INT);
-    ball_get!(e, sh, "pos", |w, i| w.balls.pos[i]);
-    ball_get!(e, sh, "pos_x", |w, i| w.balls.pos[i].x);
-    ball_get!(e, sh, "pos_y", |w, i| w.balls.pos[i].y);
-    ball_get!(e, sh, "vel", |w, i| w.balls.vel[i]);
-    ball_get!(e, sh, "vel_x", |w, i| w.balls.vel[i].x);
-    ball_get!(e, sh, "vel_y", |w, i| w.balls.vel[i].y);
-    ball_get!(e, sh, "spin", |w, i| w.balls.spin[i]);
-    ball_get!(e, sh, "radius", |w, i| w.balls.radius[i]);
-    ball_get!(e, sh, "mass", |w, i| w.balls.mass(i));
-    ball_get!(e, sh, "density", |w, i| w.balls.density[i]);
-    ball_get!(e, sh, "damp", |w, i| w.balls.damp[i]);
-    ball_get!(e, sh, "force_unbal", |w, i| w.balls.force_unbal[i]);
-    ball_get!(e, sh, "force_contact", |w, i| w.balls.force_contact[i]);
-    ball_get!(e, sh, "force_app", |w, i| w.balls.force_app[i]);
-    ball_get!(e, sh, "disp", |w, i| w.balls.disp[i]);
-    ball_get!(e, sh, "rotation", |w, i| w.balls.rotation[i]);
-    ball_get!(e, sh, "group", |w, i| w.balls.group_name(i).to_string());
-    ball_get!(e, sh, "fixed", |w, i| w.balls.fixed[i] as INT);
-    ball_set!(e, sh, "pos", |w, i, v| {
-        w.balls.pos[i] = vecv(&v, "b.pos")?;
-        w.dirty = true
-    });
-    ball_set!(e, sh, "vel", |w, i, v| w.balls.vel[i] = vecv(&v, "b.vel")?);
-    ball_set!(e, sh, "spin", |w, i, v| w.balls.spin[i] =
-        num(&v, "b.spin")?);
-    ball_set!(e, sh, "force_app", |w, i, v| w.balls.force_app[i] =
-        vecv(&v, "b.force_app")?);
-    ball_set!(e, sh, "radius", |w, i, v| {
-        let r = num(&v, "b.radius")?;
-        if !(r > 0.0 && r.is_finite()) {
-            return Err(format!("b.radius: must be positive, got {r}").into());
-        }
-        w.balls.radius[i] = r;
-        w.dirty = true
-    });
-    ball_set!(e, sh, "density", |w, i, v| {
-        let d = num(&v, "b.density")?;
-        if !(d > 0.0 && d.is_finite()) {
-            return Err(format!("b.density: must be positive, got {d}").into());
-        }
-        w.balls.density[i] = d
-    });
-    ball_set!(e, sh, "damp", |w, i, v| {
-        let d = num(&v, "b.damp")?;
-        if !(d >= 0.0 && d.is_finite()) {
-            return Err(format!("b.damp: must be zero or positive, got {d}").into());
-        }
-        w.balls.damp[i] = d
-    });
-    ball_set!(e, sh, "group", |w, i, v| {
-        let g = v
-            .into_string()
-            .map_err(|t| format!("b.group: expected a string, got {t}"))?;
-        w.balls.set_group(i, &g, "Default")
-    });
+    register_table::<BallRef>(e, sh, &quantity::BALL);
+    {
+        let sh = sh.clone();
+        e.register_get("group", move |b: &mut BallRef| -> R<String> {
+            let w = lock_world(&sh);
+            let i = ball_index(&w, b.id)?;
+            Ok(w.balls().group_name(i).to_string())
+        });
+    }
+    {
+        let sh = sh.clone();
+        e.register_get("fixed", move |b: &mut BallRef| -> R<INT> {
+            let w = lock_world(&sh);
+            let i = ball_index(&w, b.id)?;
+            Ok(w.balls().fixed[i] as INT)
+        });
+    }
+    {
+        let sh = sh.clone();
+        e.register_set("group", move |b: &mut BallRef, v: Dynamic| -> R<()> {
+            let g = v
+                .into_string()
+                .map_err(|t| format!("b.group: expected a string, got {t}"))?;
+            let mut w = lock_world(&sh);
+            let i = ball_index(&w, b.id)?;
+            w.set_ball_group(i, &g, "Default");
+            Ok(())
+        });
+    }
     {
         let sh = sh.clone();
         e.register_fn("contacts", move |b: &mut BallRef| -> R<Array> {
             let w = lock_world(&sh);
             let i = ball_index(&w, b.id)? as u32;
-            Ok(w.contacts
+            Ok(w.contacts()
                 .list
                 .iter()
                 .enumerate()
@@ -541,14 +576,14 @@ fn register_walls(e: &mut Engine, sh: &Arc<Shared>) {
     {
         let sh = sh.clone();
         e.register_fn("num", move |_: &mut WallApi| {
-            lock_world(&sh).walls.len() as INT
+            lock_world(&sh).walls().len() as INT
         });
     }
     {
         let sh = sh.clone();
         e.register_fn("list", move |_: &mut WallApi| -> Array {
             lock_world(&sh)
-                .walls
+                .walls()
                 .iter()
                 .map(|w| Dynamic::from(WallRef { id: w.id }))
                 .collect()
@@ -558,7 +593,7 @@ fn register_walls(e: &mut Engine, sh: &Arc<Shared>) {
         let sh = sh.clone();
         e.register_fn("find", move |_: &mut WallApi, id: INT| -> Dynamic {
             let w = lock_world(&sh);
-            if w.walls.iter().any(|x| id > 0 && x.id == id as u64) {
+            if w.walls().iter().any(|x| id > 0 && x.id == id as u64) {
                 Dynamic::from(WallRef { id: id as u64 })
             } else {
                 Dynamic::UNIT
@@ -569,7 +604,7 @@ fn register_walls(e: &mut Engine, sh: &Arc<Shared>) {
         let sh = sh.clone();
         e.register_fn("find", move |_: &mut WallApi, name: &str| -> Dynamic {
             let w = lock_world(&sh);
-            w.walls
+            w.walls()
                 .iter()
                 .find(|x| x.name == name)
                 .map(|x| Dynamic::from(WallRef { id: x.id }))
@@ -577,48 +612,13 @@ fn register_walls(e: &mut Engine, sh: &Arc<Shared>) {
         });
     }
     e.register_get("id", |w: &mut WallRef| w.id as INT);
-    type WG = fn(&crate::model::wall::Wall) -> Dynamic;
-    let getters: [(&str, WG); 6] = [
-        ("name", |w| Dynamic::from(w.name.clone())),
-        ("pos", |w| Dynamic::from(w.centroid())),
-        ("vel", |w| Dynamic::from(w.vel)),
-        ("force_contact", |w| Dynamic::from(w.force_contact)),
-        ("disp", |w| Dynamic::from(w.disp)),
-        ("spin", |w| Dynamic::from(w.spin)),
-    ];
-    for (name, f) in getters {
+    register_table::<WallRef>(e, sh, &quantity::WALL);
+    {
         let sh = sh.clone();
-        e.register_get(name, move |r: &mut WallRef| -> R<Dynamic> {
+        e.register_get("name", move |r: &mut WallRef| -> R<String> {
             let w = lock_world(&sh);
             let k = wall_index(&w, r.id)?;
-            Ok(f(&w.walls[k]))
-        });
-    }
-    {
-        let sh = sh.clone();
-        e.register_set("vel", move |r: &mut WallRef, v: Dynamic| -> R<()> {
-            let mut w = lock_world(&sh);
-            let k = wall_index(&w, r.id)?;
-            w.walls[k].vel = vecv(&v, "w.vel")?;
-            Ok(())
-        });
-    }
-    {
-        let sh = sh.clone();
-        e.register_set("pos", move |r: &mut WallRef, v: Dynamic| -> R<()> {
-            let mut w = lock_world(&sh);
-            let k = wall_index(&w, r.id)?;
-            let p = vecv(&v, "w.pos")?;
-            let wl = &mut w.walls[k];
-            let d = p - wl.centroid();
-            for x in &mut wl.vertices {
-                *x += d;
-            }
-            if let Some(c) = &mut wl.rot_center {
-                *c += d;
-            }
-            w.dirty = true;
-            Ok(())
+            Ok(w.walls()[k].name.clone())
         });
     }
     {
@@ -626,7 +626,7 @@ fn register_walls(e: &mut Engine, sh: &Arc<Shared>) {
         e.register_fn("contacts", move |r: &mut WallRef| -> R<Array> {
             let w = lock_world(&sh);
             let k = wall_index(&w, r.id)? as u32;
-            Ok(w.contacts
+            Ok(w.contacts()
                 .list
                 .iter()
                 .enumerate()
@@ -644,14 +644,14 @@ fn register_contacts(e: &mut Engine, sh: &Arc<Shared>) {
     {
         let sh = sh.clone();
         e.register_fn("num", move |_: &mut ContactApi| {
-            lock_world(&sh).contacts.len() as INT
+            lock_world(&sh).contacts().len() as INT
         });
     }
     {
         let sh = sh.clone();
         e.register_fn("num_active", move |_: &mut ContactApi| {
             lock_world(&sh)
-                .contacts
+                .contacts()
                 .list
                 .iter()
                 .filter(|c| c.active)
@@ -662,7 +662,7 @@ fn register_contacts(e: &mut Engine, sh: &Arc<Shared>) {
         let sh = sh.clone();
         e.register_fn("list", move |_: &mut ContactApi| -> Array {
             lock_world(&sh)
-                .contacts
+                .contacts()
                 .list
                 .iter()
                 .enumerate()
@@ -688,7 +688,7 @@ fn register_contacts(e: &mut Engine, sh: &Arc<Shared>) {
                 .into());
             }
             Ok(lock_world(&sh)
-                .contacts
+                .contacts()
                 .list
                 .iter()
                 .enumerate()
@@ -698,44 +698,38 @@ fn register_contacts(e: &mut Engine, sh: &Arc<Shared>) {
         });
     }
     type G = fn(&World, usize) -> Dynamic;
-    let getters: [(&str, G); 12] = [
+    let getters: [(&str, G); 5] = [
         ("id1", |w, i| {
-            Dynamic::from(w.balls.id[w.contacts.list[i].e1 as usize] as INT)
+            Dynamic::from(w.balls().id[w.contacts().list[i].e1 as usize] as INT)
         }),
         ("id2", |w, i| {
-            let c = &w.contacts.list[i];
+            let c = &w.contacts().list[i];
             Dynamic::from(match c.kind {
-                ContactKind::BallBall => w.balls.id[c.e2 as usize],
-                ContactKind::BallFacet => w.walls[c.e2 as usize].id,
+                ContactKind::BallBall => w.balls().id[c.e2 as usize],
+                ContactKind::BallFacet => w.walls()[c.e2 as usize].id,
             } as INT)
         }),
         ("kind", |w, i| {
-            Dynamic::from(w.contacts.list[i].kind.name().to_string())
+            Dynamic::from(w.contacts().list[i].kind.name().to_string())
         }),
         ("model", |w, i| {
             Dynamic::from(
-                w.registry
-                    .get(w.contacts.list[i].model as usize)
+                w.registry()
+                    .get(w.contacts().list[i].model as usize)
                     .get()
                     .name()
                     .to_string(),
             )
         }),
-        ("gap", |w, i| Dynamic::from(w.contacts.list[i].gap)),
-        ("normal", |w, i| Dynamic::from(w.contacts.list[i].normal)),
-        ("pos", |w, i| Dynamic::from(w.contacts.list[i].point)),
-        ("force", |w, i| Dynamic::from(w.contacts.list[i].force)),
-        ("force_normal", |w, i| Dynamic::from(w.contacts.list[i].fn_)),
-        ("force_shear", |w, i| Dynamic::from(w.contacts.list[i].fs)),
-        ("active", |w, i| Dynamic::from(w.contacts.list[i].active)),
-        ("moment", |w, i| Dynamic::from(w.contacts.list[i].moment)),
+        ("active", |w, i| Dynamic::from(w.contacts().list[i].active)),
     ];
+    register_table::<ContactRef>(e, sh, &quantity::CONTACT);
     e.register_get("id", |c: &mut ContactRef| c.id as INT);
     for (name, f) in getters {
         let sh = sh.clone();
         e.register_get(name, move |c: &mut ContactRef| -> R<Dynamic> {
             let w = lock_world(&sh);
-            let i = c.index(&w)?;
+            let i = ContactRef::index(c, &w)?;
             Ok(f(&w, i))
         });
     }
@@ -746,11 +740,11 @@ fn register_contacts(e: &mut Engine, sh: &Arc<Shared>) {
             move |c: &mut ContactRef, name: &str| -> R<Dynamic> {
                 let w = lock_world(&sh);
                 let i = c.index(&w)?;
-                let m = w.registry.get(w.contacts.list[i].model as usize).get();
+                let m = w.registry().get(w.contacts().list[i].model as usize).get();
                 let pi = find_prop(m.props(), name).ok_or_else(|| {
                     format!("c.prop: model {} has no property '{name}'", m.name())
                 })?;
-                Ok(prop_to_dynamic(m.get_prop(w.contacts.row(i), pi)))
+                Ok(prop_to_dynamic(m.get_prop(w.contacts().row(i), pi)))
             },
         );
     }
@@ -761,7 +755,7 @@ fn register_contacts(e: &mut Engine, sh: &Arc<Shared>) {
             move |c: &mut ContactRef, name: &str| -> R<Vec2> {
                 let w = lock_world(&sh);
                 let i = c.index(&w)?;
-                let p = w.registry.get(w.contacts.list[i].model as usize).get();
+                let p = w.registry().get(w.contacts().list[i].model as usize).get();
                 if p.force_parts().is_empty() {
                     return Err(format!(
                         "c.force_part: model {} has no named force parts",
@@ -781,7 +775,7 @@ fn register_contacts(e: &mut Engine, sh: &Arc<Shared>) {
                         )
                     })?;
                 let (fn_, fs) = p
-                    .force_part(w.contacts.row(i), k)
+                    .force_part(w.contacts().row(i), k)
                     .ok_or("c.force_part: the plugin failed")?;
                 Ok(Vec2::new(fn_, fs))
             },
@@ -792,7 +786,7 @@ fn register_contacts(e: &mut Engine, sh: &Arc<Shared>) {
         e.register_fn("energy", move |c: &mut ContactRef, name: &str| -> R<f64> {
             let w = lock_world(&sh);
             let i = c.index(&w)?;
-            let m = w.registry.get(w.contacts.list[i].model as usize).get();
+            let m = w.registry().get(w.contacts().list[i].model as usize).get();
             let k = m
                 .energies()
                 .iter()
@@ -804,7 +798,7 @@ fn register_contacts(e: &mut Engine, sh: &Arc<Shared>) {
                         m.energies().join(", ")
                     )
                 })?;
-            Ok(m.energy(w.contacts.row(i), k))
+            Ok(m.energy(w.contacts().row(i), k))
         });
     }
     {
@@ -814,11 +808,12 @@ fn register_contacts(e: &mut Engine, sh: &Arc<Shared>) {
             move |c: &mut ContactRef, name: &str, v: Dynamic| -> R<()> {
                 let mut w = lock_world(&sh);
                 let i = c.index(&w)?;
-                let m = w.registry.get(w.contacts.list[i].model as usize).clone();
-                let m = m.get();
-                let pi = find_prop(m.props(), name).ok_or_else(|| {
-                    format!("c.set_prop: model {} has no property '{name}'", m.name())
-                })?;
+                let m = w.registry().get(w.contacts().list[i].model as usize).get();
+                if find_prop(m.props(), name).is_none() {
+                    return Err(
+                        format!("c.set_prop: model {} has no property '{name}'", m.name()).into(),
+                    );
+                }
                 let pv = if let Some(vv) = v.clone().try_cast::<Vec2>() {
                     PropValue::Vec(vv)
                 } else if let Some(a) = v.clone().try_cast::<Array>() {
@@ -832,15 +827,8 @@ fn register_contacts(e: &mut Engine, sh: &Arc<Shared>) {
                 } else {
                     PropValue::Real(num(&v, "c.set_prop")?)
                 };
-                let mut row = w.contacts.row(i).to_vec();
-                m.set_prop(&mut row, pi, &pv)
-                    .map_err(|e| format!("c.set_prop: {e}"))?;
-                m.validate(&row).map_err(|e| format!("c.set_prop: {e}"))?;
-                w.contacts.row_mut(i).copy_from_slice(&row);
-                if pi < 64 {
-                    w.contacts.list[i].inherit &= !(1 << pi);
-                }
-                Ok(())
+                w.set_contact_props(&[i], &[(name.to_string(), pv, None)])
+                    .map_err(|e| format!("c.set_prop: {e}").into())
             },
         );
     }
@@ -857,21 +845,21 @@ fn register_misc(e: &mut Engine, sh: &Arc<Shared>) {
         let sh = sh.clone();
         e.register_fn("find", move |_: &mut MeasureApi, id: INT| -> Dynamic {
             let w = lock_world(&sh);
-            if w.measures.iter().any(|m| id > 0 && m.id == id as u64) {
+            if w.measures().iter().any(|m| id > 0 && m.id == id as u64) {
                 Dynamic::from(MeasureRef { id: id as u64 })
             } else {
                 Dynamic::UNIT
             }
         });
     }
-    for q in crate::measure::QUANTITIES {
+    for q in crate::model::records::measure::QUANTITIES {
         let sh = sh.clone();
         let prop = q.replace('-', "_");
         let q = q.to_string();
         e.register_get(&prop, move |m: &mut MeasureRef| -> R<f64> {
             let w = lock_world(&sh);
             let ms = w
-                .measures
+                .measures()
                 .iter()
                 .find(|x| x.id == m.id)
                 .ok_or_else(|| format!("measure {} does not exist", m.id))?;
@@ -887,9 +875,9 @@ fn register_misc(e: &mut Engine, sh: &Arc<Shared>) {
         e.register_fn("get", move |_: &mut HistoryApi, name: &str| -> R<Array> {
             let w = lock_world(&sh);
             let h = w
-                .histories
+                .histories()
                 .find(name)
-                .map(|i| &w.histories.list[i])
+                .map(|i| &w.histories().list[i])
                 .ok_or_else(|| format!("history.get: no history '{name}'"))?;
             Ok(h.steps
                 .iter()
@@ -905,9 +893,9 @@ fn register_misc(e: &mut Engine, sh: &Arc<Shared>) {
             move |_: &mut HistoryApi, name: &str| -> R<Array> {
                 let w = lock_world(&sh);
                 let h = w
-                    .histories
+                    .histories()
                     .find(name)
-                    .map(|i| &w.histories.list[i])
+                    .map(|i| &w.histories().list[i])
                     .ok_or_else(|| format!("history.values: no history '{name}'"))?;
                 Ok(h.values.iter().map(|v| Dynamic::from(*v)).collect())
             },
@@ -918,9 +906,9 @@ fn register_misc(e: &mut Engine, sh: &Arc<Shared>) {
         e.register_fn("times", move |_: &mut HistoryApi, name: &str| -> R<Array> {
             let w = lock_world(&sh);
             let h = w
-                .histories
+                .histories()
                 .find(name)
-                .map(|i| &w.histories.list[i])
+                .map(|i| &w.histories().list[i])
                 .ok_or_else(|| format!("history.times: no history '{name}'"))?;
             Ok(h.times.iter().map(|v| Dynamic::from(*v)).collect())
         });

@@ -18,7 +18,7 @@ use std::f64::consts::PI;
 
 /// Named force part of a plugin contact (normal component).
 fn part(w: &World, i: usize, name: &str) -> f64 {
-    let p = w.registry.get(w.contacts.list[i].model as usize).get();
+    let p = w.registry().get(w.contacts().list[i].model as usize).get();
     assert!(
         !p.force_parts().is_empty(),
         "contact {i} has no named force parts"
@@ -28,7 +28,7 @@ fn part(w: &World, i: usize, name: &str) -> f64 {
         .iter()
         .position(|f| *f == name)
         .unwrap_or_else(|| panic!("no force part {name}"));
-    p.force_part(w.contacts.row(i), k).expect("force_part").0
+    p.force_part(w.contacts().row(i), k).expect("force_part").0
 }
 
 /// Surface tension of the bridge scenes (water, N/m) and layer factor φ.
@@ -183,7 +183,7 @@ ball fix velocity spin",
 /// The contact of the scene, if it exists.
 fn the_contact(w: &World) -> Option<usize> {
     bb_contact(w, 1, 2).or_else(|| {
-        w.contacts
+        w.contacts()
             .list
             .iter()
             .position(|c| c.kind == ContactKind::BallFacet)
@@ -192,8 +192,8 @@ fn the_contact(w: &World) -> Option<usize> {
 
 /// The gap from the positions (for driving the phases).
 fn geometric_gap(w: &World, c: &CapCase) -> f64 {
-    let i2 = w.balls.id.iter().position(|&id| id == 2).unwrap();
-    let p2 = w.balls.pos[i2];
+    let i2 = w.balls().id.iter().position(|&id| id == 2).unwrap();
+    let p2 = w.balls().pos[i2];
     if c.r2 > 0.0 {
         p2.length() - c.r1 - c.r2
     } else {
@@ -244,7 +244,7 @@ fn run_cap_case(c: &CapCase) -> (Vec<Rec>, f64, f64) {
             cmd(r, "model cycle 1");
             let w = r.world();
             the_contact(&w)
-                .map(|i| w.contacts.list[i].fn_)
+                .map(|i| w.contacts().list[i].fn_)
                 .unwrap_or(0.0)
         });
         let w = s.world();
@@ -254,7 +254,7 @@ fn run_cap_case(c: &CapCase) -> (Vec<Rec>, f64, f64) {
             ..Rec::default()
         };
         if let Some(i) = the_contact(&w) {
-            let ct = &w.contacts.list[i];
+            let ct = &w.contacts().list[i];
             rec = Rec {
                 exists: true,
                 gap: ct.gap,
@@ -589,7 +589,7 @@ fn bridges_form_at_cap_dcreate_without_a_cmat_proximity() {
             let w = s.world();
             if let Some(i) = the_contact(&w) {
                 if prop(&w, i, "cap_state") != 0.0 {
-                    formed = Some((w.contacts.list[i].gap, prop(&w, i, "cap_dcreate")));
+                    formed = Some((w.contacts().list[i].gap, prop(&w, i, "cap_dcreate")));
                     break;
                 }
             }
@@ -657,7 +657,7 @@ fn burgerfcap_without_surface_tension_is_builtin_burger() {
         let b = equivalence_scene("burgerfcap", &format!("bur_scheme {scheme} {extra}"), ts);
         let (mut touching, mut slipping, mut bridged_only) = (0, 0, 0);
         let (mut phase, mut k) = (0, 0);
-        let gap_of = |w: &World| w.balls.pos[1].length() - 2e-3;
+        let gap_of = |w: &World| w.balls().pos[1].length() - 2e-3;
         loop {
             k += 1;
             if phase == 0 && k == 400 {
@@ -671,10 +671,10 @@ fn burgerfcap_without_surface_tension_is_builtin_burger() {
             }
             let (wa, wb) = (a.world(), b.world());
             let tag = format!("scheme {scheme}, compat {compat}, step {k}");
-            assert_eq!(wb.dt.to_bits(), wa.dt.to_bits(), "{tag}: dt");
+            assert_eq!(wb.dt().to_bits(), wa.dt().to_bits(), "{tag}: dt");
             assert_eq!(ball_bits(&wb), ball_bits(&wa), "{tag}: balls");
-            let ca = bb_contact(&wa, 1, 2).map(|i| &wa.contacts.list[i]);
-            let cb = bb_contact(&wb, 1, 2).map(|i| &wb.contacts.list[i]);
+            let ca = bb_contact(&wa, 1, 2).map(|i| &wa.contacts().list[i]);
+            let cb = bb_contact(&wb, 1, 2).map(|i| &wb.contacts().list[i]);
             let f = |c: Option<&rpfc::model::contact::Contact>| {
                 c.map(|c| (c.fn_.to_bits(), c.fs.to_bits(), c.active))
                     .unwrap_or((0, 0, false))

@@ -65,10 +65,10 @@ fn rust_and_c_examples_match_builtin_linear() {
             for (s, name) in sims[1..].iter().zip(["rlinear", "clinear"]) {
                 let w = s.world();
                 let tag = format!("{name}, timestep {ts}, step {k}");
-                assert_eq!(w.dt.to_bits(), w0.dt.to_bits(), "{tag}: dt");
+                assert_eq!(w.dt().to_bits(), w0.dt().to_bits(), "{tag}: dt");
                 assert_eq!(ball_bits(&w), ball_bits(&w0), "{tag}: balls");
-                assert_eq!(w.contacts.len(), w0.contacts.len(), "{tag}");
-                for (c, c0) in w.contacts.list.iter().zip(&w0.contacts.list) {
+                assert_eq!(w.contacts().len(), w0.contacts().len(), "{tag}");
+                for (c, c0) in w.contacts().list.iter().zip(&w0.contacts().list) {
                     assert_eq!(model_of(&w, 0), name);
                     assert_eq!(c.active, c0.active, "{tag}: active");
                     assert_eq!(c.fn_.to_bits(), c0.fn_.to_bits(), "{tag}: Fn");
@@ -77,7 +77,7 @@ fn rust_and_c_examples_match_builtin_linear() {
                     assert_eq!(c.force.y.to_bits(), c0.force.y.to_bits(), "{tag}");
                 }
             }
-            if let Some(c) = w0.contacts.list.first() {
+            if let Some(c) = w0.contacts().list.first() {
                 if c.active {
                     active_steps += 1;
                     fn_max = fn_max.max(c.fn_);
@@ -88,7 +88,7 @@ fn rust_and_c_examples_match_builtin_linear() {
             }
         }
         let w = sims[0].world();
-        let (v1, v2) = (w.balls.vel[0], w.balls.vel[1]);
+        let (v1, v2) = (w.balls().vel[0], w.balls().vel[1]);
         eprintln!(
             "linear/rlinear/clinear, timestep {ts}: {steps} steps identical; {active_steps} in contact, \
              {slip_steps} sliding, max Fn {fn_max:.4e} N; final vx {:.6} / {:.6} m/s",
@@ -106,7 +106,7 @@ fn rust_and_c_examples_match_builtin_linear() {
         }
         assert!(v1.x < 0.0 && v2.x > 0.0, "the discs must rebound");
         assert!(
-            w.contacts.list.first().is_none_or(|c| !c.active),
+            w.contacts().list.first().is_none_or(|c| !c.active),
             "separated at the end"
         );
     }
@@ -188,7 +188,7 @@ model clean"
         assert!(rel(eval_f64(&s, "contact.list()[0].prop(\"ks\")"), 1e6) <= 1e-15);
         assert_eq!(eval_f64(&s, "contact.list()[0].prop(\"fric\")"), 0.3);
         assert_eq!(model_of(&s.world(), 0), m);
-        let cid = s.world().contacts.list[0].id;
+        let cid = s.world().contacts().list[0].id;
         cmd(
             &s,
             &format!("contact history name 'fn' force-normal id {cid}"),
@@ -203,7 +203,7 @@ model clean"
             }
             cmd(&s, "model cycle 1");
             let w = s.world();
-            let c = &w.contacts.list[0];
+            let c = &w.contacts().list[0];
             let kn = if k >= 3 { 2e6 } else { 7.5e5 };
             // Fn = kn·overlap (overlap 1e-3 from positions: 1e-9).
             assert!(rel(c.fn_, kn * 1e-3) <= 1e-9, "{m} step {k}: Fn {}", c.fn_);
@@ -214,18 +214,18 @@ model clean"
                 .unwrap()
                 .cast();
             let w = s.world();
-            let c = &w.contacts.list[0];
+            let c = &w.contacts().list[0];
             assert_eq!((f.x, f.y), (c.fn_, c.fs), "{m}: {force} is (Fn, Fs)");
         }
         {
             let w = s.world();
-            assert_ne!(w.contacts.list[0].fs, 0.0, "{m}: sheared");
+            assert_ne!(w.contacts().list[0].fs, 0.0, "{m}: sheared");
         }
         let e = cmd_err(&s, &format!("contact property {force} (1,1)"));
         assert_has(&e, &[force, "read-only"]);
         let hist: Vec<f64> = {
             let w = s.world();
-            let h = &w.histories.list[w.histories.find("fn").unwrap()];
+            let h = &w.histories().list[w.histories().find("fn").unwrap()];
             assert_eq!(h.steps, (1..=6).collect::<Vec<u64>>());
             h.values.clone()
         };
@@ -233,7 +233,7 @@ model clean"
         // Energies through the plugin: estrain = Fn²/(2kn) + Fs²/(2ks).
         let (fnn, fss) = {
             let w = s.world();
-            (w.contacts.list[0].fn_, w.contacts.list[0].fs)
+            (w.contacts().list[0].fn_, w.contacts().list[0].fs)
         };
         let es = eval_f64(&s, "contact.list()[0].energy(\"estrain\")");
         let want = fnn * fnn / (2.0 * 2e6) + fss * fss / (2.0 * 1e6);
@@ -278,7 +278,7 @@ model cycle 300",
     assert_eq!(eval_f64(&s, "hits"), 1.0);
     let id = s
         .world()
-        .contacts
+        .contacts()
         .list
         .iter()
         .map(|c| c.id)

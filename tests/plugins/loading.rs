@@ -136,7 +136,7 @@ fn load_refusals_name_the_file_and_leave_the_registry_alone() {
     let s = session();
     cmd(&s, &load_line(&l.rlinear));
     let list0 = cmd(&s, "program list plugins");
-    let names0: Vec<&str> = s.world().registry.names();
+    let names0: Vec<&str> = s.world().registry().names();
 
     let dir = temp_dir("refusals");
     let missing = dir.join(dll("missing"));
@@ -220,7 +220,7 @@ fn load_refusals_name_the_file_and_leave_the_registry_alone() {
         assert_has(&e, &want);
         eprintln!("refused: {e}");
         assert_eq!(cmd(&s, "program list plugins"), list0, "{shown}");
-        assert_eq!(s.world().registry.names(), names0, "{shown}");
+        assert_eq!(s.world().registry().names(), names0, "{shown}");
     }
     // No model of a refused library became known.
     for m in ["twin", "broken_no_fd", "broken_dim", "broken_abi_version"] {
@@ -267,7 +267,7 @@ fn load_refusals_name_the_file_and_leave_the_registry_alone() {
 #[test]
 fn descriptor_edge_cases_and_one_instance_per_model() {
     let s = session();
-    let names0 = s.world().registry.names();
+    let names0 = s.world().registry().names();
     for (case, reason) in [
         ("DESC_NULL", "malformed descriptor (the entry function returned NULL)"),
         ("NO_MODELS", "(plugin custom-no_models): malformed descriptor (no models)"),
@@ -279,7 +279,7 @@ fn descriptor_edge_cases_and_one_instance_per_model() {
         let p = custom_plugin(case);
         let e = cmd_err(&s, &load_line(&p));
         assert_has(&e, &[&p.display().to_string(), reason]);
-        assert_eq!(s.world().registry.names(), names0, "{case}");
+        assert_eq!(s.world().registry().names(), names0, "{case}");
         assert_eq!(cmd(&s, "program list plugins"), "no plugins loaded");
     }
 

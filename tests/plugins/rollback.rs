@@ -60,10 +60,10 @@ fn faulty_plugins_stop_the_cycle_and_roll_back() {
             k > 5,
             "{model}: failed at cycle {k}, expected after some cycles"
         );
-        assert_eq!(last_good.step, k - 1);
+        assert_eq!(last_good.step(), k - 1);
         assert_same_state(&a.world(), &last_good, &format!("{model}, cycle by cycle"));
         let cid = bb_contact(&last_good, 1, 2)
-            .map(|i| last_good.contacts.list[i].id)
+            .map(|i| last_good.contacts().list[i].id)
             .unwrap();
 
         // In one command.
@@ -102,14 +102,14 @@ fn faulty_plugins_stop_the_cycle_and_roll_back() {
 
         // prop_changed refuses kn > 1e12; the row stays as it was.
         let i = bb_contact(&b.world(), 1, 2).unwrap();
-        let row0 = b.world().contacts.row(i).to_vec();
+        let row0 = b.world().contacts().row(i).to_vec();
         let e = cmd_err(&b, "contact property kn 1e13");
         assert_has(
             &e,
             &["kn refused: kn = 1e13 is refused by the faulty plugin: kn must be at most 1e12"],
         );
         assert_eq!(
-            b.world().contacts.row(i),
+            b.world().contacts().row(i),
             &row0[..],
             "{model}: row unchanged"
         );
@@ -123,9 +123,9 @@ fn faulty_plugins_stop_the_cycle_and_roll_back() {
         // Recovery: a higher trigger and the cycle goes on.
         cmd(&b, "contact property trigger 1");
         cmd(&b, "model cycle 10");
-        assert_eq!(b.world().step, k + 9);
+        assert_eq!(b.world().step(), k + 9);
         let i = bb_contact(&b.world(), 1, 2).unwrap();
-        assert!(b.world().contacts.list[i].fn_ > 0.0);
+        assert!(b.world().contacts().list[i].fn_ > 0.0);
     }
 }
 
@@ -150,13 +150,13 @@ fn a_failure_in_the_parallel_force_stage_is_reported_and_rolled_back() {
             );
             let (h0, n_contacts, n_over) = {
                 let w = s.world();
-                let over = w.contacts.list.iter().filter(|c| c.gap < -1e-6).count();
-                (w.state_hash(), w.contacts.len(), over)
+                let over = w.contacts().list.iter().filter(|c| c.gap < -1e-6).count();
+                (w.state_hash(), w.contacts().len(), over)
             };
             let e = cmd_err(&s, "model cycle 10");
             let w = s.world();
             assert_eq!(
-                (w.step, w.state_hash()),
+                (w.step(), w.state_hash()),
                 (0, h0),
                 "{n} threads: not rolled back"
             );
@@ -192,18 +192,18 @@ fn a_failure_in_the_parallel_force_stage_is_reported_and_rolled_back() {
 fn a_stale_checkpoint_is_never_restored() {
     let s = faulty_scene("faulty_error");
     cmd_err(&s, "model cycle 100");
-    let failed_at = s.world().step;
+    let failed_at = s.world().step();
     cmd(&s, "contact cmat default model linear property kn 1e6");
     cmd(&s, "contact model linear");
     cmd(&s, "model cycle 5");
-    let step = s.world().step;
+    let step = s.world().step();
     assert_eq!(step, failed_at + 5);
     // Whatever fails next, the old checkpoint is not the current cycle's:
     // it must not be restored.
     let mut w = s.world();
     assert!(!w.has_checkpoint());
     assert!(!w.restore_checkpoint());
-    assert_eq!(w.step, step);
+    assert_eq!(w.step(), step);
 }
 
 /// A callback that deletes a ball in the failing cycle: the rollback cannot
@@ -231,7 +231,7 @@ fish callback add @drop_three 35.0",
     let t = session();
     cmd(&t, &load_line(&libs().faulty));
     cmd(&t, &format!("model restore '{}'", f.display()));
-    assert_eq!(t.world().balls.len(), s.world().balls.len());
+    assert_eq!(t.world().balls().len(), s.world().balls().len());
 }
 
 /// A wall rotating about a set centre: the centre is part of the checkpoint,
@@ -254,13 +254,13 @@ fn rollback_restores_a_walls_rotation_centre() {
     cmd(&a, "contact property trigger 1");
     cmd(&a, "model cycle 20");
     let b = scene("5e-5");
-    let n = a.world().step - 20;
+    let n = a.world().step() - 20;
     cmd(&b, &format!("model cycle {n}"));
     cmd(&b, "contact property trigger 1");
     cmd(&b, "model cycle 20");
     let (wa, wb) = (a.world(), b.world());
     let w7 = |w: &World| {
-        w.walls
+        w.walls()
             .iter()
             .find(|x| x.id == 7)
             .map(|x| (x.rot_center, x.vertices.clone()))
@@ -295,7 +295,7 @@ type HistoryBits = (String, Vec<u64>, Vec<u64>, Vec<u64>);
 
 /// Histories as bits, for exact comparisons.
 fn history_bits(w: &World) -> Vec<HistoryBits> {
-    w.histories
+    w.histories()
         .list
         .iter()
         .map(|h| {
@@ -369,7 +369,7 @@ model history mechanical time-total",
     assert_same_state(&b.world(), &last_good, "replayed");
     assert_eq!(history_bits(&b.world()), history_bits(&last_good));
     assert!(
-        last_good.histories.list[0].steps.len() as u64 >= (k - 1) / 3,
+        last_good.histories().list[0].steps.len() as u64 >= (k - 1) / 3,
         "histories were sampled"
     );
     for s in [&a, &b] {
@@ -390,7 +390,7 @@ fn a_plugin_failing_again_during_the_replay_is_reported() {
     let scene = || faulty_scene_at("faulty_sticky", "model domain extent -1 1", 0.20151);
     let a = scene();
     let e = cmd_err(&a, "model cycle 5000");
-    let at = a.world().step;
+    let at = a.world().step();
     assert!(at > 0 && at % window == 0, "left at step {at}");
     assert_has(
         &e,
@@ -428,7 +428,7 @@ fn rollback_with_a_destroy_condition_is_exact() {
     let a = scene();
     let mut deleted_at = None;
     let mut on = |w: &World, k: u64| {
-        if w.balls.len() == 2 && deleted_at.is_none() {
+        if w.balls().len() == 2 && deleted_at.is_none() {
             deleted_at = Some(k);
         }
     };
@@ -546,7 +546,7 @@ fish callback add @swap 35.0 interval {k}"
     let e = cmd_err(&c, "model cycle 5000");
     assert_has(&e, &["deliberate error", "could not be undone"]);
     let w = c.world();
-    assert!(w.balls.id.contains(&4) && !w.balls.id.contains(&3));
+    assert!(w.balls().id.contains(&4) && !w.balls().id.contains(&3));
 }
 
 /// A failure outside the force stage rolls back too: `faulty_stiffness`
@@ -608,7 +608,7 @@ fn a_late_parallel_failure_matches_a_serial_run_cycle_by_cycle() {
         cmd(&s, &format!("contact property trigger {t:e}"));
         s
     };
-    let max_overlap = |w: &World| w.contacts.list.iter().map(|c| -c.gap).fold(0.0, f64::max);
+    let max_overlap = |w: &World| w.contacts().list.iter().map(|c| -c.gap).fold(0.0, f64::max);
     let trigger = pool(1).install(|| {
         let s = scene();
         let mut m: f64 = 0.0;
@@ -621,7 +621,7 @@ fn a_late_parallel_failure_matches_a_serial_run_cycle_by_cycle() {
     });
     let (e1, k, last_good) = pool(1).install(|| {
         let s = with_trigger(trigger);
-        assert!(s.world().contacts.len() > 4096);
+        assert!(s.world().contacts().len() > 4096);
         cycle_by_cycle(&s, u64::MAX)
     });
     let window = rpfc::model::checkpoint::REPLAY_WINDOW;

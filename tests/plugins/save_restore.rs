@@ -56,15 +56,15 @@ fn save_restore_case(
     cmd(&a, &format!("model save '{}'", file.display()));
     let (n_contacts, n_bridges) = {
         let w = a.world();
-        let bridges = (0..w.contacts.len())
+        let bridges = (0..w.contacts().len())
             .filter(|&i| {
                 model_of(&w, i) == model
                     && bridged
                     && prop(&w, i, "cap_state") == 1.0
-                    && w.contacts.list[i].gap > 0.0
+                    && w.contacts().list[i].gap > 0.0
             })
             .count();
-        (w.contacts.len(), bridges)
+        (w.contacts().len(), bridges)
     };
     if bridged {
         assert!(n_bridges > 0, "{tag}: no bridge across a gap at the save");
@@ -72,7 +72,7 @@ fn save_restore_case(
     cmd(&a, "model cycle 150");
     let (h_full, step_full, id_a) = {
         let w = a.world();
-        (w.state_hash(), w.step, w.registry.find(model).unwrap())
+        (w.state_hash(), w.step(), w.registry().find(model).unwrap())
     };
     assert_eq!(step_full, 300);
 
@@ -95,13 +95,13 @@ fn save_restore_case(
         cmd(&b, &format!("model restore '{}'", file.display()));
         {
             let w = b.world();
-            assert_eq!(w.step, 150);
-            let id = w.registry.find(model).unwrap();
+            assert_eq!(w.step(), 150);
+            let id = w.registry().find(model).unwrap();
             if what != "same order" {
                 assert_ne!(id, id_a, "{tag}: the test must change the model id");
             }
             let mine = w
-                .contacts
+                .contacts()
                 .list
                 .iter()
                 .filter(|c| c.model as usize == id)
@@ -110,7 +110,7 @@ fn save_restore_case(
         }
         cmd(&b, "model cycle 150");
         let w = b.world();
-        assert_eq!(w.step, 300);
+        assert_eq!(w.step(), 300);
         assert_eq!(
             w.state_hash(),
             h_full,
@@ -138,7 +138,7 @@ fn save_restore_case(
         let w = c.world();
         assert_eq!(w.state_hash(), h0);
         assert_eq!(ball_bits(&w), balls0);
-        assert_eq!(w.step, 1);
+        assert_eq!(w.step(), 1);
     }
     cmd(&c, "model cycle 2");
     eprintln!(

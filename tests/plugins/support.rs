@@ -186,10 +186,10 @@ pub fn load_line(p: &Path) -> String {
 
 /// Property `name` of contact index `i` as a number.
 pub fn prop(w: &World, i: usize, name: &str) -> f64 {
-    let m = w.registry.get(w.contacts.list[i].model as usize).get();
+    let m = w.registry().get(w.contacts().list[i].model as usize).get();
     let pi = find_prop(m.props(), name)
         .unwrap_or_else(|| panic!("model {} has no property {name}", m.name()));
-    match m.get_prop(w.contacts.row(i), pi) {
+    match m.get_prop(w.contacts().row(i), pi) {
         PropValue::Real(x) => x,
         PropValue::Int(k) => k as f64,
         PropValue::Bool(b) => b as u8 as f64,
@@ -199,17 +199,17 @@ pub fn prop(w: &World, i: usize, name: &str) -> f64 {
 
 /// Model name of contact index `i`.
 pub fn model_of(w: &World, i: usize) -> &'static str {
-    w.registry
-        .get(w.contacts.list[i].model as usize)
+    w.registry()
+        .get(w.contacts().list[i].model as usize)
         .get()
         .name()
 }
 
 /// Index of the contact between balls with ids `a` and `b`.
 pub fn bb_contact(w: &World, a: u64, b: u64) -> Option<usize> {
-    w.contacts.list.iter().position(|c| {
+    w.contacts().list.iter().position(|c| {
         c.kind == ContactKind::BallBall && {
-            let (x, y) = (w.balls.id[c.e1 as usize], w.balls.id[c.e2 as usize]);
+            let (x, y) = (w.balls().id[c.e1 as usize], w.balls().id[c.e2 as usize]);
             (x, y) == (a, b) || (x, y) == (b, a)
         }
     })
@@ -221,7 +221,7 @@ pub fn bb_contact(w: &World, a: u64, b: u64) -> Option<usize> {
 
 /// Ball state bits (id, pos, vel, spin), in storage order.
 pub fn ball_bits(w: &World) -> Vec<[u64; 6]> {
-    let b = &w.balls;
+    let b = &w.balls();
     (0..b.len())
         .map(|i| {
             [
@@ -238,7 +238,7 @@ pub fn ball_bits(w: &World) -> Vec<[u64; 6]> {
 
 /// Contact bits: key, active, gap, forces, and the whole row.
 fn contact_bits(w: &World) -> Vec<(u64, bool, [u64; 5], Vec<u64>)> {
-    w.contacts
+    w.contacts()
         .list
         .iter()
         .enumerate()
@@ -253,7 +253,7 @@ fn contact_bits(w: &World) -> Vec<(u64, bool, [u64; 5], Vec<u64>)> {
                     c.force.x.to_bits(),
                     c.force.y.to_bits(),
                 ],
-                w.contacts.row(i).iter().map(|v| v.to_bits()).collect(),
+                w.contacts().row(i).iter().map(|v| v.to_bits()).collect(),
             )
         })
         .collect()
@@ -261,12 +261,12 @@ fn contact_bits(w: &World) -> Vec<(u64, bool, [u64; 5], Vec<u64>)> {
 
 /// Asserts that two worlds hold the same cycle state, bit for bit.
 pub fn assert_same_state(got: &World, want: &World, what: &str) {
-    assert_eq!(got.step, want.step, "{what}: step");
-    assert_eq!(got.time.to_bits(), want.time.to_bits(), "{what}: time");
-    assert_eq!(got.dt.to_bits(), want.dt.to_bits(), "{what}: dt");
+    assert_eq!(got.step(), want.step(), "{what}: step");
+    assert_eq!(got.time().to_bits(), want.time().to_bits(), "{what}: time");
+    assert_eq!(got.dt().to_bits(), want.dt().to_bits(), "{what}: dt");
     assert_eq!(ball_bits(got), ball_bits(want), "{what}: balls");
     let fc = |w: &World| -> Vec<(u64, u64)> {
-        w.balls
+        w.balls()
             .force_contact
             .iter()
             .map(|f| (f.x.to_bits(), f.y.to_bits()))
@@ -301,7 +301,7 @@ ball fix velocity spin
 model cycle 1"
         ),
     );
-    s.world().contacts.list[0].fn_
+    s.world().contacts().list[0].fn_
 }
 
 /// Ball 2 (fixed velocity, −0.05 m/s along x, 5e-6 per 1e-4 s step) pushes

@@ -24,14 +24,14 @@ fn burgerfcap_packing_is_independent_of_the_thread_count() {
                 ) + "\nmodel cycle 100"),
             );
             let w = s.world();
-            let bridged = (0..w.contacts.len())
+            let bridged = (0..w.contacts().len())
                 .filter(|&i| model_of(&w, i) == "burgerfcap" && prop(&w, i, "cap_state") == 1.0)
                 .count();
             (
                 w.state_hash(),
                 ball_bits(&w),
-                w.contacts.len(),
-                w.step,
+                w.contacts().len(),
+                w.step(),
                 bridged,
             )
         })

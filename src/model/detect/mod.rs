@@ -10,22 +10,89 @@
 //! no pair can come within its activity distance unseen. New and old contact
 //! lists are merged in key order: kept contacts keep their state.
 //!
-//! A new kind of piece (clump pebbles) adds its pairs to `Detector::pairs`
-//! in [`World::search`] with its own [`ContactKind`] and its geometry to
+//! The search is three steps: bin the balls ([`grid`]), find candidate
+//! pairs ([`pairs`]), merge them with the contacts that exist
+//! ([`World::run_search`]). A new kind of piece (clump pebbles) adds a pair
+//! finder in [`pairs`] with its own [`ContactKind`] and its geometry to
 //! [`World::pair_geometry`]; the merge and the CMAT lookup stay as they are.
+
+pub mod grid;
+pub mod pairs;
 
 use super::contact::{Contact, ContactKind};
 use super::World;
 use crate::math::Vec2;
+use serde::{Deserialize, Serialize};
+
+/// Where the bodies were at the last search, and whether the contacts must
+/// be searched again before the next force stage. Saved: whether the next
+/// cycle searches depends on it.
+#[derive(Debug, Serialize, Deserialize)]
+pub struct Search {
+    /// Ball positions at the last search.
+    pub refs: Vec<Vec2>,
+    /// Wall vertices at the last search (all walls, concatenated).
+    pub wall_refs: Vec<Vec2>,
+    /// Proximity margin used by the last search.
+    pub margin: f64,
+    /// The contacts must be searched again (bodies or the CMAT changed).
+    pub stale: bool,
+}
+
+impl Default for Search {
+    fn default() -> Self {
+        Search {
+            refs: Vec::new(),
+            wall_refs: Vec::new(),
+            margin: 0.0,
+            stale: true,
+        }
+    }
+}
+
+impl Clone for Search {
+    fn clone(&self) -> Self {
+        let mut s = Search::default();
+        s.clone_from(self);
+        s
+    }
+    fn clone_from(&mut self, o: &Self) {
+        let Search {
+            refs,
+            wall_refs,
+            margin,
+            stale,
+        } = self;
+        refs.clone_from(&o.refs);
+        wall_refs.clone_from(&o.wall_refs);
+        *margin = o.margin;
+        *stale = o.stale;
+    }
+}
+
+impl Search {
+    /// The contacts must be searched again before the next force stage.
+    pub fn invalidate(&mut self) {
+        self.stale = true;
+    }
+    /// Keeps the reference positions of the balls that stay.
+    pub(crate) fn retain_balls(&mut self, keep: &[bool]) {
+        if self.refs.len() == keep.len() {
+            let mut it = keep.iter();
+            self.refs.retain(|_| *it.next().unwrap_or(&false));
+        }
+    }
+    /// Forgets the walls' reference vertices (walls were deleted).
+    pub(crate) fn forget_walls(&mut self) {
+        self.wall_refs.clear();
+    }
+}
 
 /// Reused buffers of the spatial search.
 #[derive(Clone, Debug, Default)]
 pub struct Detector {
-    cell_start: Vec<u32>,
-    cell_items: Vec<u32>,
-    ball_cell: Vec<u32>,
-    fill: Vec<u32>,
-    pairs: Vec<(ContactKind, u32, u32)>,
+    grid: grid::Grid,
+    pairs: Vec<pairs::Pair>,
     new_list: Vec<Contact>,
     new_data: Vec<f64>,
     row: Vec<f64>,
@@ -47,17 +114,23 @@ pub struct Geometry {
 }
 
 impl World {
+    /// The contacts are searched again before the next force stage (a
+    /// command whose effect on the contacts is not known in advance).
+    pub fn invalidate_search(&mut self) {
+        self.search.invalidate();
+    }
+
     /// Geometry of a pair at the current positions.
     // Always inlined: the force stage calls it per contact, and when LLVM
     // chose not to inline it the peer bench bed lost about 12 %.
     #[inline(always)]
     pub fn pair_geometry(&self, kind: ContactKind, e1: usize, e2: usize) -> Geometry {
-        let b = &self.balls;
+        let b = &self.bodies.balls;
         let p1 = b.pos[e1];
         let r1 = b.radius[e1];
         match kind {
             ContactKind::BallBall => {
-                let d = match &self.domain {
+                let d = match &self.setup.domain {
                     Some(dom) => dom.delta(p1, b.pos[e2]),
                     None => b.pos[e2] - p1,
                 };
@@ -77,7 +150,7 @@ impl World {
                 }
             }
             ContactKind::BallFacet => {
-                let w = &self.walls[e2];
+                let w = &self.bodies.walls[e2];
                 let (facet, cp) = w.closest(p1);
                 let d = cp - p1;
                 let dist = d.length();
@@ -106,14 +179,15 @@ impl World {
     /// `rmax`, plus its proximity) or activity distance of an existing contact.
     fn activity_reach(&self, rmax: f64) -> f64 {
         let mut a: f64 = 0.0;
-        for s in self
-            .cmat
+        let cmat = &self.setup.cmat;
+        for s in cmat
             .defaults
             .iter()
             .flatten()
-            .chain(self.cmat.entries.iter().map(|(s, _)| s))
+            .chain(cmat.entries.iter().map(|(s, _)| s))
         {
             let d = self
+                .models
                 .registry
                 .get(s.model)
                 .get()
@@ -125,6 +199,7 @@ impl World {
         }
         for (i, c) in self.contacts.list.iter().enumerate() {
             let d = self
+                .models
                 .registry
                 .get(c.model as usize)
                 .get()
@@ -138,17 +213,15 @@ impl World {
 
     /// Whether a body moved far enough since the last search to need a new one.
     pub fn needs_search(&self) -> bool {
-        let nv: usize = self.walls.iter().map(|w| w.vertices.len()).sum();
-        if self.dirty
-            || self.search_ref.len() != self.balls.len()
-            || self.search_ref_walls.len() != nv
-        {
+        let nv: usize = self.bodies.walls.iter().map(|w| w.vertices.len()).sum();
+        let s = &self.search;
+        if s.stale || s.refs.len() != self.bodies.balls.len() || s.wall_refs.len() != nv {
             return true;
         }
-        let half = 0.5 * self.search_margin;
+        let half = 0.5 * s.margin;
         let lim = half * half;
-        let dom = self.domain;
-        for (p, r) in self.balls.pos.iter().zip(&self.search_ref) {
+        let dom = self.setup.domain;
+        for (p, r) in self.bodies.balls.pos.iter().zip(&s.refs) {
             let d = match &dom {
                 Some(d) => d.delta(*r, *p),
                 None => *p - *r,
@@ -157,8 +230,8 @@ impl World {
                 return true;
             }
         }
-        let mut refs = self.search_ref_walls.iter();
-        for w in &self.walls {
+        let mut refs = s.wall_refs.iter();
+        for w in &self.bodies.walls {
             for v in &w.vertices {
                 if let Some(r) = refs.next() {
                     if (*v - *r).length_sq() > lim {
@@ -171,14 +244,14 @@ impl World {
     }
 
     /// Runs the spatial search and creates/deletes contacts.
-    pub fn search(&mut self) -> Result<(), String> {
-        let n = self.balls.len();
-        let Some(dom) = self.domain else {
-            self.dirty = false;
+    pub fn run_search(&mut self) -> Result<(), String> {
+        let n = self.bodies.balls.len();
+        let Some(dom) = self.setup.domain else {
+            self.search.stale = false;
             return Ok(());
         };
         let (mut rmin, mut rmax) = (f64::INFINITY, 0.0f64);
-        for &r in &self.balls.radius {
+        for &r in &self.bodies.balls.radius {
             rmin = rmin.min(r);
             rmax = rmax.max(r);
         }
@@ -187,134 +260,33 @@ impl World {
         }
         let margin = 0.2 * rmin;
         let prox = self.activity_reach(rmax) + margin;
-        let mut det = std::mem::take(&mut self.detector);
+        let mut det = std::mem::take(&mut self.scratch.detector);
         det.pairs.clear();
-        // Grid.
-        let size = dom.size();
-        let mut cell = (2.0 * rmax + prox).max(f64::MIN_POSITIVE);
-        // Never more cells than a few per ball: a few small balls in a large
-        // domain get larger cells instead of a huge, empty grid.
-        let max_cells = (4 * n).max(1024) as f64;
-        if (size.x / cell) * (size.y / cell) > max_cells {
-            cell = (size.x * size.y / max_cells).sqrt();
-        }
-        let nx = ((size.x / cell).floor() as usize).clamp(1, 1 << 15);
-        let ny = ((size.y / cell).floor() as usize).clamp(1, 1 << 15);
-        let (cx, cy) = (size.x / nx as f64, size.y / ny as f64);
-        let cell_of = |p: Vec2| -> (usize, usize) {
-            let i = ((p.x - dom.lo.x) / cx).floor();
-            let j = ((p.y - dom.lo.y) / cy).floor();
-            let i = if i.is_finite() {
-                (i.max(0.0) as usize).min(nx - 1)
-            } else {
-                0
-            };
-            let j = if j.is_finite() {
-                (j.max(0.0) as usize).min(ny - 1)
-            } else {
-                0
-            };
-            (i, j)
-        };
-        let ncell = nx * ny;
-        det.cell_start.clear();
-        det.cell_start.resize(ncell + 1, 0);
-        det.ball_cell.clear();
-        for p in &self.balls.pos {
-            let (i, j) = cell_of(*p);
-            let c = j * nx + i;
-            det.ball_cell.push(c as u32);
-            det.cell_start[c + 1] += 1;
-        }
-        for c in 0..ncell {
-            det.cell_start[c + 1] += det.cell_start[c];
-        }
-        det.cell_items.clear();
-        det.cell_items.resize(n, 0);
-        det.fill.clear();
-        det.fill.extend_from_slice(&det.cell_start[..ncell]);
-        for (b, &c) in det.ball_cell.iter().enumerate() {
-            det.cell_items[det.fill[c as usize] as usize] = b as u32;
-            det.fill[c as usize] += 1;
-        }
-        let per = [dom.periodic(0), dom.periodic(1)];
-        let pos = &self.balls.pos;
-        let rad = &self.balls.radius;
-        for a in 0..n {
-            let c = det.ball_cell[a] as usize;
-            let (i, j) = ((c % nx) as i64, (c / nx) as i64);
-            let mut seen = [usize::MAX; 9];
-            let mut k = 0;
-            for dj in -1..=1i64 {
-                for di in -1..=1i64 {
-                    let (mut ii, mut jj) = (i + di, j + dj);
-                    if per[0] {
-                        ii = ii.rem_euclid(nx as i64);
-                    }
-                    if per[1] {
-                        jj = jj.rem_euclid(ny as i64);
-                    }
-                    if ii < 0 || jj < 0 || ii >= nx as i64 || jj >= ny as i64 {
-                        continue;
-                    }
-                    let cc = jj as usize * nx + ii as usize;
-                    if seen[..k].contains(&cc) {
-                        continue;
-                    }
-                    seen[k] = cc;
-                    k += 1;
-                    for &bb in &det.cell_items
-                        [det.cell_start[cc] as usize..det.cell_start[cc + 1] as usize]
-                    {
-                        let bb = bb as usize;
-                        if bb <= a {
-                            continue;
-                        }
-                        let d = dom.delta(pos[a], pos[bb]);
-                        let reach = rad[a] + rad[bb] + prox;
-                        if d.length_sq() <= reach * reach {
-                            det.pairs.push((ContactKind::BallBall, a as u32, bb as u32));
-                        }
-                    }
-                }
-            }
-        }
-        for (k, w) in self.walls.iter().enumerate() {
-            if w.facets() == 0 {
-                continue;
-            }
-            let (lo, hi) = w.bbox();
-            let e = rmax + prox;
-            let (i0, j0) = cell_of(lo - Vec2::new(e, e));
-            let (i1, j1) = cell_of(hi + Vec2::new(e, e));
-            for j in j0..=j1 {
-                for i in i0..=i1 {
-                    let cc = j * nx + i;
-                    for &bb in &det.cell_items
-                        [det.cell_start[cc] as usize..det.cell_start[cc + 1] as usize]
-                    {
-                        let bb = bb as usize;
-                        let (_, cp) = w.closest(pos[bb]);
-                        if (cp - pos[bb]).length() - rad[bb] <= prox {
-                            det.pairs
-                                .push((ContactKind::BallFacet, bb as u32, k as u32));
-                        }
-                    }
-                }
-            }
-        }
+        let (pos, rad) = (&self.bodies.balls.pos, &self.bodies.balls.radius);
+        det.grid.build(&dom, pos, 2.0 * rmax + prox);
+        pairs::ball_pairs(&det.grid, &dom, pos, rad, prox, &mut det.pairs);
+        pairs::wall_pairs(
+            &det.grid,
+            &self.bodies.walls,
+            pos,
+            rad,
+            rmax,
+            prox,
+            &mut det.pairs,
+        );
         det.pairs.sort_unstable();
         det.pairs.dedup();
         let res = self.merge(&mut det);
-        self.detector = det;
-        self.search_margin = margin;
-        self.search_ref.clear();
-        self.search_ref.extend_from_slice(&self.balls.pos);
-        self.search_ref_walls.clear();
-        for w in &self.walls {
-            self.search_ref_walls.extend_from_slice(&w.vertices);
+        self.scratch.detector = det;
+        let s = &mut self.search;
+        s.margin = margin;
+        s.refs.clear();
+        s.refs.extend_from_slice(&self.bodies.balls.pos);
+        s.wall_refs.clear();
+        for w in &self.bodies.walls {
+            s.wall_refs.extend_from_slice(&w.vertices);
         }
-        self.dirty = false;
+        s.stale = false;
         res
     }
 
@@ -322,7 +294,7 @@ impl World {
         let stride = self
             .contacts
             .stride
-            .max(self.cmat.max_slots(&self.registry))
+            .max(self.setup.cmat.max_slots(&self.models.registry))
             .max(1);
         self.contacts.ensure_stride(stride);
         det.new_list.clear();
@@ -339,7 +311,7 @@ impl World {
                 oi += 1; // no longer near: deleted
             }
             if oi < old.len() && old[oi].key() == (kind, e1, e2) {
-                det.new_list.push(old[oi].clone());
+                det.new_list.push(old[oi]);
                 det.new_data
                     .extend_from_slice(&old_data[oi * stride..(oi + 1) * stride]);
                 oi += 1;

@@ -1,4 +1,4 @@
-//! Measurement circles (reference §7.2) and histories ([`history`]).
+//! Measurement circles (reference §7.2).
 //!
 //! A circle reports, on demand (nothing is computed while cycling unless a
 //! history asks for it):
@@ -17,8 +17,6 @@
 //!
 //! Add a quantity by adding a case to [`Measure::quantity`] and its name to
 //! [`QUANTITIES`].
-
-pub mod history;
 
 use crate::math::{lens_area, Vec2};
 use crate::model::contact::ContactKind;
@@ -65,21 +63,21 @@ pub struct Tensor2 {
 
 impl Measure {
     fn rel(&self, w: &World, p: Vec2) -> Vec2 {
-        match &w.domain {
+        match w.domain() {
             Some(d) => d.delta(self.pos, p),
             None => p - self.pos,
         }
     }
     /// Porosity of the circle.
     pub fn porosity(&self, w: &World) -> f64 {
-        let b = &w.balls;
+        let b = w.balls();
         let area = PI * self.radius * self.radius;
         let mut mat = 0.0;
         for i in 0..b.len() {
             let d = self.rel(w, b.pos[i]).length();
             mat += lens_area(self.radius, b.radius[i], d);
         }
-        for c in &w.contacts.list {
+        for c in &w.contacts().list {
             if c.kind != ContactKind::BallBall || !c.active || c.gap >= 0.0 {
                 continue;
             }
@@ -92,7 +90,7 @@ impl Measure {
     }
     /// Coordination number of the balls with centre inside.
     pub fn coordination(&self, w: &World) -> f64 {
-        let b = &w.balls;
+        let b = w.balls();
         let inside: Vec<bool> = (0..b.len())
             .map(|i| self.rel(w, b.pos[i]).length() <= self.radius)
             .collect();
@@ -101,7 +99,7 @@ impl Measure {
             return 0.0;
         }
         let mut count = 0usize;
-        for c in &w.contacts.list {
+        for c in &w.contacts().list {
             if !c.active {
                 continue;
             }
@@ -116,10 +114,10 @@ impl Measure {
     }
     /// Average stress tensor (negative in compression).
     pub fn stress(&self, w: &World) -> Tensor2 {
-        let b = &w.balls;
+        let b = w.balls();
         let area = PI * self.radius * self.radius;
         let (mut xx, mut yy, mut xy, mut yx) = (0.0, 0.0, 0.0, 0.0);
-        for c in &w.contacts.list {
+        for c in &w.contacts().list {
             if !c.active || self.rel(w, c.point).length() > self.radius {
                 continue;
             }
@@ -143,7 +141,7 @@ impl Measure {
     }
     /// Strain rate: symmetric part of the least-squares velocity gradient.
     pub fn strain_rate(&self, w: &World) -> Tensor2 {
-        let b = &w.balls;
+        let b = w.balls();
         let idx: Vec<usize> = (0..b.len())
             .filter(|&i| self.rel(w, b.pos[i]).length() <= self.radius)
             .collect();

@@ -1,0 +1,307 @@
+//! Models and properties of contacts: which CMAT slot a new contact gets,
+//! installing a configured model on a row, inheritance from the ends'
+//! surface properties (reference §5.1, §5.5), and the edits of existing
+//! contacts (`contact model`, `contact property`, `contact method`,
+//! `contact cmat apply`, `c.set_prop`).
+//!
+//! Every edit is a transaction: the new rows are computed and checked on
+//! copies first, and the contacts change only when all of them passed, so a
+//! refused edit leaves the model as it was. A new edit of contacts follows
+//! the same two passes.
+
+use super::cmat::CmatSlot;
+use super::contact::ContactKind;
+use super::World;
+use crate::contact_models::{find_prop, ContactModel, EndProps, PropValue, Registry};
+use crate::math::Vec2;
+
+/// The two ends of a contact, for inheritance.
+struct Ends<'a> {
+    w: &'a World,
+    kind: ContactKind,
+    e1: usize,
+    e2: usize,
+}
+
+impl EndProps for Ends<'_> {
+    fn pair(&self, name: &str) -> Option<(f64, f64)> {
+        let b = &self.w.bodies;
+        let a = b.balls.prop(name, self.e1)?;
+        let z = match self.kind {
+            ContactKind::BallBall => b.balls.prop(name, self.e2),
+            ContactKind::BallFacet => b.walls[self.e2].props.get(name).copied(),
+        }?;
+        Some((a, z))
+    }
+}
+
+/// Why an edit of contact properties was refused.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum PropEditError {
+    /// A contact's model has no property of that name.
+    #[error("contact {contact} has model {model}, which has no property {name}")]
+    NoProperty {
+        /// The contact id.
+        contact: u64,
+        /// Its model.
+        model: &'static str,
+        /// The name given.
+        name: String,
+    },
+    /// The model refused a value (`name`), or the row it made.
+    #[error("{message}")]
+    Refused {
+        /// The property whose value (or whose row) was refused.
+        name: String,
+        /// The model's reason.
+        message: String,
+    },
+}
+
+impl World {
+    /// The CMAT slot a new contact receives: the first entry whose range
+    /// holds it, else the default of its kind.
+    pub fn cmat_slot_for(
+        &self,
+        kind: ContactKind,
+        e1: usize,
+        e2: usize,
+        point: Vec2,
+    ) -> Option<&CmatSlot> {
+        let cmat = &self.setup.cmat;
+        for (slot, range) in &cmat.entries {
+            if range.matches_new_contact(self, kind, e1, e2, point) {
+                return Some(slot);
+            }
+        }
+        cmat.defaults[kind.index()].as_ref()
+    }
+
+    /// Runs property inheritance for one slot row (reference §5.5): the
+    /// model combines the surface properties of both ends for each
+    /// inheritable property whose flag is on ([`ContactModel::inherit`]).
+    pub fn inherit_row(
+        &self,
+        model: usize,
+        inherit: u64,
+        kind: ContactKind,
+        e1: usize,
+        e2: usize,
+        row: &mut [f64],
+    ) -> Result<(), String> {
+        if inherit == 0 {
+            return Ok(());
+        }
+        let ends = Ends {
+            w: self,
+            kind,
+            e1,
+            e2,
+        };
+        self.models
+            .registry
+            .get(model)
+            .get()
+            .inherit(row, inherit, &ends)
+    }
+
+    /// Installs a configured model on an (existing or new) contact row:
+    /// prototype values, inheritance, methods. Returns the inheritance
+    /// flags; errors come from inheritance and methods.
+    pub fn install(
+        &self,
+        slot: &CmatSlot,
+        kind: ContactKind,
+        e1: usize,
+        e2: usize,
+        row: &mut [f64],
+    ) -> Result<u64, String> {
+        let n = slot.row.len();
+        row.iter_mut().for_each(|v| *v = 0.0);
+        row[..n].copy_from_slice(&slot.row);
+        self.inherit_row(slot.model, slot.inherit, kind, e1, e2, row)?;
+        let mut inherit = slot.inherit;
+        let geom = self.end_geometry(kind, e1, e2);
+        let m = self.models.registry.get(slot.model).get();
+        for (mi, args) in &slot.methods {
+            inherit &= !m.method(row, *mi, args, &geom)?;
+        }
+        m.created(row, &geom);
+        Ok(inherit)
+    }
+
+    /// Re-runs inheritance on every contact (start of cycling; `ball property`).
+    /// Every inheritable value is applied that the models accept; the first
+    /// refusal is returned (cycling then stops and names it).
+    pub fn update_inheritance(&mut self) -> Result<(), String> {
+        let stride = self.contacts.stride;
+        let mut data = std::mem::take(&mut self.contacts.data);
+        let mut first = Ok(());
+        for (i, c) in self.contacts.list.iter().enumerate() {
+            if c.inherit != 0 {
+                let r = self.inherit_row(
+                    c.model as usize,
+                    c.inherit,
+                    c.kind,
+                    c.e1 as usize,
+                    c.e2 as usize,
+                    &mut data[i * stride..(i + 1) * stride],
+                );
+                if let (Err(e), true) = (r, first.is_ok()) {
+                    first = Err(format!(
+                        "contact {} ({}): {e}",
+                        c.id,
+                        self.models.registry.get(c.model as usize).get().name()
+                    ));
+                }
+            }
+        }
+        self.contacts.data = data;
+        first
+    }
+
+    /// Sets properties of the contacts `sel` (`contact property`,
+    /// `c.set_prop`): each `(name, value, inheritance)` on every contact.
+    /// An explicit value switches the property's inheritance off unless the
+    /// flag is `Some(true)`. All rows are checked first; on a refusal
+    /// nothing changes.
+    pub fn set_contact_props(
+        &mut self,
+        sel: &[usize],
+        vals: &[(String, PropValue, Option<bool>)],
+    ) -> Result<(), PropEditError> {
+        let reg = &self.models.registry;
+        for &c in sel {
+            let ct = &self.contacts.list[c];
+            let m = reg.get(ct.model as usize).get();
+            let mut row = self.contacts.row(c).to_vec();
+            for (name, v, _) in vals {
+                let Some(pi) = find_prop(m.props(), name) else {
+                    return Err(PropEditError::NoProperty {
+                        contact: ct.id,
+                        model: m.name(),
+                        name: name.clone(),
+                    });
+                };
+                m.set_prop(&mut row, pi, v)
+                    .map_err(|message| PropEditError::Refused {
+                        name: name.clone(),
+                        message,
+                    })?;
+            }
+            m.validate(&row).map_err(|message| PropEditError::Refused {
+                name: vals.last().map(|v| v.0.clone()).unwrap_or_default(),
+                message,
+            })?;
+        }
+        for &c in sel {
+            let m = self
+                .models
+                .registry
+                .get(self.contacts.list[c].model as usize)
+                .clone();
+            let m = m.get();
+            let mut row = self.contacts.row(c).to_vec();
+            let mut inh = self.contacts.list[c].inherit;
+            for (name, v, flag) in vals {
+                if let Some(pi) = find_prop(m.props(), name) {
+                    let _ = m.set_prop(&mut row, pi, v);
+                    if pi < 64 {
+                        if *flag == Some(true) && m.props()[pi].inherit.is_some() {
+                            inh |= 1 << pi;
+                        } else {
+                            inh &= !(1 << pi);
+                        }
+                    }
+                }
+            }
+            self.contacts.row_mut(c)[..row.len()].copy_from_slice(&row);
+            self.contacts.list[c].inherit = inh;
+        }
+        if vals.iter().any(|v| v.2 == Some(true)) {
+            // A refused inherited value is reported when cycling starts.
+            let _ = self.update_inheritance();
+        }
+        Ok(())
+    }
+
+    /// Installs `slot`'s model on the contacts `sel` (`contact model`): state
+    /// reset, properties from the slot with inheritance and methods.
+    pub fn install_on_contacts(&mut self, sel: &[usize], slot: &CmatSlot) -> Result<(), String> {
+        let slots = self.models.registry.get(slot.model).get().slots();
+        self.contacts.ensure_stride(slots);
+        let stride = self.contacts.stride;
+        let mut rows = Vec::with_capacity(sel.len());
+        for &c in sel {
+            let ct = &self.contacts.list[c];
+            let mut row = vec![0.0; stride];
+            let inh = self.install(slot, ct.kind, ct.e1 as usize, ct.e2 as usize, &mut row)?;
+            rows.push((c, row, slot.model, inh));
+        }
+        self.write_installed(rows);
+        Ok(())
+    }
+
+    /// Gives the contacts `sel` the model the CMAT gives a new contact
+    /// (`contact cmat apply`; `null` where no slot applies).
+    pub fn apply_cmat(&mut self, sel: &[usize]) -> Result<(), String> {
+        let widest = self.setup.cmat.max_slots(&self.models.registry);
+        self.contacts.ensure_stride(widest);
+        let stride = self.contacts.stride.max(1);
+        let mut rows = Vec::with_capacity(sel.len());
+        for &c in sel {
+            let ct = &self.contacts.list[c];
+            let (kind, e1, e2) = (ct.kind, ct.e1 as usize, ct.e2 as usize);
+            let mut row = vec![0.0; stride];
+            let (model, inh) = match self.cmat_slot_for(kind, e1, e2, ct.point) {
+                Some(slot) => (slot.model, self.install(slot, kind, e1, e2, &mut row)?),
+                None => (Registry::NULL, 0),
+            };
+            rows.push((c, row, model, inh));
+        }
+        self.write_installed(rows);
+        Ok(())
+    }
+
+    /// Writes rows made by [`World::install`]: model, flags, inactive.
+    fn write_installed(&mut self, rows: Vec<(usize, Vec<f64>, usize, u64)>) {
+        let stride = self.contacts.stride;
+        for (c, row, model, inh) in rows {
+            self.contacts.row_mut(c).copy_from_slice(&row[..stride]);
+            let ct = &mut self.contacts.list[c];
+            ct.model = model as u16;
+            ct.inherit = inh;
+            ct.active = false;
+        }
+    }
+
+    /// Runs a model method on the contacts `sel` (`contact method`).
+    /// `resolve` names the method and its arguments for a contact's model
+    /// (method index, argument values), in contact order; the first error,
+    /// of `resolve` or of the method, is returned and nothing changes.
+    pub fn run_contact_method<E>(
+        &mut self,
+        sel: &[usize],
+        mut resolve: impl FnMut(&dyn ContactModel) -> Result<(usize, Vec<Option<f64>>), E>,
+        method_error: impl Fn(String) -> E,
+    ) -> Result<(), E> {
+        let mut rows = Vec::with_capacity(sel.len());
+        for &c in sel {
+            let ct = &self.contacts.list[c];
+            let m = self.models.registry.get(ct.model as usize).get();
+            let (mi, vals) = resolve(m)?;
+            let mut row = self.contacts.row(c).to_vec();
+            let geom = self.end_geometry(ct.kind, ct.e1 as usize, ct.e2 as usize);
+            let set = m
+                .method(&mut row, mi, &vals, &geom)
+                .map_err(&method_error)?;
+            rows.push((c, row, set));
+        }
+        for (c, row, set) in rows {
+            let n = row.len();
+            self.contacts.row_mut(c)[..n].copy_from_slice(&row);
+            self.contacts.list[c].inherit &= !set;
+        }
+        Ok(())
+    }
+}

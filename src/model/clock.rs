@@ -1,0 +1,114 @@
+//! The clock of the model: time, step and timestep, and the scalar results
+//! of the last cycle (mechanical ratios, energy partitions), plus the
+//! scene's energies computed on demand.
+//!
+//! A new per-cycle scalar is a field of [`Clock`] (saved, and copied whole
+//! by a rollback checkpoint) set by the stage that computes it.
+
+use super::World;
+use serde::{Deserialize, Serialize};
+
+/// Energy partitions (only updated while `model energy` is on).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Energies {
+    /// Work done on the balls by gravity and applied forces.
+    pub body_work: f64,
+    /// Work done on the balls by moving walls.
+    pub boundary_work: f64,
+    /// Energy dissipated by local damping (positive).
+    pub local_damping: f64,
+}
+
+/// Mechanical ratios of the last cycle (reference §8.5).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Ratios {
+    /// mean |F_unbalanced| / mean |F_applied|.
+    pub average: f64,
+    /// max |F_unbalanced| / mean |F_applied|.
+    pub maximum: f64,
+    /// max over bodies of |F_unbalanced| / |F_applied|.
+    pub local: f64,
+    /// mean |F_unbalanced|.
+    pub unbal_average: f64,
+    /// max |F_unbalanced|.
+    pub unbal_maximum: f64,
+}
+
+/// Time, step, timestep and the scalar results of the last cycle.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Clock {
+    /// Current timestep.
+    pub dt: f64,
+    /// Mechanical time.
+    pub time: f64,
+    /// Cycles taken.
+    pub step: u64,
+    /// Ratios of the last cycle.
+    pub ratios: Ratios,
+    /// Energy partitions.
+    pub energy: Energies,
+}
+
+impl World {
+    /// Total kinetic energy (translational and rotational, inertial masses).
+    pub fn kinetic_energy(&self) -> f64 {
+        let b = &self.bodies.balls;
+        (0..b.len())
+            .map(|i| {
+                let m = b.mass(i) * b.mass_scale[i];
+                let mi = b.moi(i) * b.moi_scale[i];
+                0.5 * m * b.vel[i].length_sq() + 0.5 * mi * b.spin[i] * b.spin[i]
+            })
+            .sum()
+    }
+
+    /// Sum over contacts of model energy `name` (e.g. `estrain`).
+    pub fn contact_energy(&self, name: &str) -> f64 {
+        let mut e = 0.0;
+        for (i, c) in self.contacts.list.iter().enumerate() {
+            let m = self.models.registry.get(c.model as usize).get();
+            if let Some(k) = m
+                .energies()
+                .iter()
+                .position(|n| n.eq_ignore_ascii_case(name))
+            {
+                e += m.energy(self.contacts.row(i), k);
+            }
+        }
+        e
+    }
+
+    /// Energy by PFC partition name (`kinetic`, `body`, `boundary`,
+    /// `local-damping`, or a contact energy such as `estrain`).
+    pub fn energy_by_name(&self, name: &str) -> Option<f64> {
+        Some(match name.to_ascii_lowercase().as_str() {
+            "kinetic" | "ekinetic" => self.kinetic_energy(),
+            "body" | "ebody" => self.clock.energy.body_work,
+            "boundary" | "eboundary" => self.clock.energy.boundary_work,
+            "local-damping" | "localdamping" | "elocaldamping" | "edamp" => {
+                self.clock.energy.local_damping
+            }
+            other => {
+                let known = self
+                    .models
+                    .registry
+                    .names()
+                    .iter()
+                    .filter_map(|n| self.models.registry.find(n))
+                    .any(|id| {
+                        self.models
+                            .registry
+                            .get(id)
+                            .get()
+                            .energies()
+                            .iter()
+                            .any(|e| e.eq_ignore_ascii_case(other))
+                    });
+                if !known {
+                    return None;
+                }
+                self.contact_energy(other)
+            }
+        })
+    }
+}

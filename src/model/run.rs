@@ -1,0 +1,724 @@
+//! The loop over cycles (`model cycle`, `model solve`): the stages of
+//! [`super::cycle`] in PFC's order with the callbacks registered between
+//! them, contact events to event callbacks, calming, history samples, solve
+//! limits, Ctrl-C, progress, and the rollback of a failing cycle.
+//!
+//! What the loop needs from outside the model — running script code,
+//! reporting progress, being interrupted — it asks of a [`RunHooks`]
+//! implementation: the script session in the program, [`Bare`] (no script
+//! engine) for tests and embedding programs. The world is reached through
+//! the hooks too, a guard at a time, so that script code the loop calls can
+//! lock it in turn.
+//!
+//! Rollback: while models whose calls may fail (plugins) are in use, the
+//! loop keeps a checkpoint ([`super::checkpoint`]) taken every
+//! [`REPLAY_WINDOW`] cycles. After a failing stage it restores the
+//! checkpoint and runs the cycles completed since then again (cycling is
+//! deterministic), which leaves the model at the end of the last completed
+//! cycle. A cycle in which script code ran acted outside the model and must
+//! not run again, so the next cycle takes a new checkpoint, and a cycle
+//! with a callback due before its force stage takes one first. Runs that
+//! may delete bodies (a `destroy` domain condition) take one every cycle.
+//!
+//! A new stage is a [`Stage`] variant (see [`super::cycle`]); a new job
+//! between cycles goes in [`run`], and in [`replay`] if a replayed cycle
+//! must do it too.
+
+use super::checkpoint::REPLAY_WINDOW;
+use super::domain::Condition;
+use super::records::history::HistSource;
+use super::World;
+use crate::contact_models::event;
+use std::ops::DerefMut;
+use std::time::Instant;
+
+/// The stages of a cycle, in PFC's order (reference §8.4), each with the
+/// cycle point its callbacks run before.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    /// (0) The timestep.
+    Timestep,
+    /// (10) Law of motion, walls, domain conditions, time.
+    Motion,
+    /// (30) Spatial search: contacts created and deleted.
+    Search,
+    /// (40, 42) Force–displacement of every contact, sums per body.
+    Forces,
+}
+
+impl Stage {
+    /// Every stage, in order.
+    pub const ALL: [Stage; 4] = [Stage::Timestep, Stage::Motion, Stage::Search, Stage::Forces];
+    /// PFC's cycle point of the stage: callbacks at points below it (and at
+    /// or above the previous stage's) run before it.
+    pub fn point(self) -> f64 {
+        match self {
+            Stage::Timestep => 0.0,
+            Stage::Motion => 10.0,
+            Stage::Search => 30.0,
+            Stage::Forces => 40.0,
+        }
+    }
+    /// Name, for messages and timings.
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::Timestep => "timestep",
+            Stage::Motion => "motion",
+            Stage::Search => "search",
+            Stage::Forces => "forces",
+        }
+    }
+}
+
+/// What the loop asks of its surroundings.
+pub trait RunHooks {
+    /// A guard giving the world.
+    type World<'a>: DerefMut<Target = World>
+    where
+        Self: 'a;
+    /// The world, until the guard is dropped (never held across the other calls).
+    fn world(&mut self) -> Self::World<'_>;
+    /// Runs the callback `func` registered at a cycle point.
+    fn call_point(&mut self, func: &str) -> Result<(), String>;
+    /// Runs the event callback `func` for contact `contact_id` (with the
+    /// event's value, for `slip_change`).
+    fn call_event(&mut self, func: &str, contact_id: u64, value: Option<f64>)
+        -> Result<(), String>;
+    /// The number function `func` returns (fish history).
+    fn fish_number(&mut self, func: &str) -> Result<f64, String>;
+    /// Whether function `func` asks to stop (fish-halt).
+    fn fish_truthy(&mut self, func: &str) -> Result<bool, String>;
+    /// Whether the user asked to stop (Ctrl-C); asking clears the request.
+    fn interrupted(&mut self) -> bool {
+        false
+    }
+    /// Progress of the run.
+    fn progress(&mut self, _p: &Progress) {}
+    /// A warning raised while cycling.
+    fn warn(&mut self, msg: &str) {
+        eprintln!("warning: {msg}");
+    }
+}
+
+/// Progress of a run, reported about every 200 ms and at its end.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Progress {
+    /// Cycles done.
+    pub done: u64,
+    /// Cycles asked for (None: until limits are met).
+    pub total: Option<u64>,
+    /// The average ratio of the last cycle.
+    pub ratio: f64,
+    /// The run has ended.
+    pub finished: bool,
+}
+
+/// Hooks without a script engine: callbacks and fish functions are errors,
+/// nothing interrupts, progress is not shown.
+pub struct Bare<'w>(pub &'w mut World);
+
+impl RunHooks for Bare<'_> {
+    type World<'a>
+        = &'a mut World
+    where
+        Self: 'a;
+    fn world(&mut self) -> &mut World {
+        self.0
+    }
+    fn call_point(&mut self, func: &str) -> Result<(), String> {
+        Err(format!("@{func}: callbacks need the script engine"))
+    }
+    fn call_event(&mut self, func: &str, _: u64, _: Option<f64>) -> Result<(), String> {
+        Err(format!("@{func}: callbacks need the script engine"))
+    }
+    fn fish_number(&mut self, func: &str) -> Result<f64, String> {
+        Err(format!("@{func}: functions need the script engine"))
+    }
+    fn fish_truthy(&mut self, func: &str) -> Result<bool, String> {
+        Err(format!("@{func}: functions need the script engine"))
+    }
+    fn warn(&mut self, _msg: &str) {}
+}
+
+/// Solve limits (reference §1 model solve).
+#[derive(Clone, Debug, Default)]
+pub struct Limits {
+    /// ratio-average limit.
+    pub ratio_avg: Option<f64>,
+    /// ratio-maximum limit.
+    pub ratio_max: Option<f64>,
+    /// ratio-local limit.
+    pub ratio_local: Option<f64>,
+    /// unbalanced-average limit.
+    pub unbal_avg: Option<f64>,
+    /// unbalanced-maximum limit.
+    pub unbal_max: Option<f64>,
+    /// Model time elapsed in this solve.
+    pub time: Option<f64>,
+    /// Total model time.
+    pub time_total: Option<f64>,
+    /// Cycles in this solve.
+    pub cycles: Option<u64>,
+    /// Total cycles.
+    pub cycles_total: Option<u64>,
+    /// Wall-clock minutes.
+    pub clock: Option<f64>,
+    /// Stop when this function returns true/non-zero.
+    pub fish_halt: Option<String>,
+    /// All limits must be met (instead of any).
+    pub and: bool,
+}
+
+impl Limits {
+    /// No limit is set (bare `model solve`).
+    pub fn is_empty(&self) -> bool {
+        self.ratio_avg.is_none()
+            && self.ratio_max.is_none()
+            && self.ratio_local.is_none()
+            && self.unbal_avg.is_none()
+            && self.unbal_max.is_none()
+            && self.time.is_none()
+            && self.time_total.is_none()
+            && self.cycles.is_none()
+            && self.cycles_total.is_none()
+            && self.clock.is_none()
+            && self.fish_halt.is_none()
+    }
+
+    /// Whether the limits are met after `done` cycles of a run that started
+    /// at time `start_time` and wall clock `started`; `halt` is fish-halt's
+    /// answer.
+    fn met(
+        &self,
+        w: &World,
+        start_time: f64,
+        done: u64,
+        started: Instant,
+        halt: Option<bool>,
+    ) -> bool {
+        let r = &w.clock.ratios;
+        let time = w.clock.time;
+        let tests = [
+            self.ratio_avg.map(|l| r.average <= l),
+            self.ratio_max.map(|l| r.maximum <= l),
+            self.ratio_local.map(|l| r.local <= l),
+            self.unbal_avg.map(|l| r.unbal_average <= l),
+            self.unbal_max.map(|l| r.unbal_maximum <= l),
+            self.time.map(|t| time - start_time >= t * (1.0 - 1e-12)),
+            self.time_total.map(|t| time >= t * (1.0 - 1e-12)),
+            self.cycles.map(|c| done >= c),
+            self.cycles_total.map(|c| w.clock.step >= c),
+            self.clock
+                .map(|c| started.elapsed().as_secs_f64() >= c * 60.0),
+            halt,
+        ];
+        let mut set = tests.iter().flatten().peekable();
+        if set.peek().is_none() {
+            return false;
+        }
+        if self.and {
+            set.all(|&t| t)
+        } else {
+            set.any(|&t| t)
+        }
+    }
+}
+
+/// What to run.
+#[derive(Clone, Debug)]
+pub struct RunSpec {
+    /// Cycles to take (None: until `limits` are met).
+    pub cycles: Option<u64>,
+    /// Solve limits.
+    pub limits: Option<Limits>,
+    /// Zero velocities every this many cycles (`calm i`).
+    pub calm: Option<u64>,
+    /// Strength may fail (false for the elastic stage of `solve elastic`).
+    pub strength: bool,
+}
+
+impl RunSpec {
+    /// `n` cycles.
+    pub fn cycles(n: u64) -> RunSpec {
+        RunSpec {
+            cycles: Some(n),
+            limits: None,
+            calm: None,
+            strength: true,
+        }
+    }
+    /// Cycles until `limits` are met.
+    pub fn solve(limits: Limits) -> RunSpec {
+        RunSpec {
+            cycles: None,
+            limits: Some(limits),
+            calm: None,
+            strength: true,
+        }
+    }
+}
+
+/// Why a run stopped early.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum RunError {
+    /// A run was asked for while one is running (from a callback).
+    #[error("refused inside a callback or fish function while the model is cycling (it would cycle within a cycle); call it after the running cycle command returns")]
+    Nested,
+    /// The model cannot cycle (checks before the first cycle).
+    #[error("{0}")]
+    Model(String),
+    /// A stage failed; the message says where the model was left.
+    #[error("{0}")]
+    Stage(String),
+    /// Ctrl-C.
+    #[error("interrupted (Ctrl-C) after {0} cycles; the model is at the end of the last completed cycle")]
+    Interrupted(u64),
+    /// Script code the run called failed.
+    #[error("{what} failed: {message}")]
+    Script {
+        /// The function.
+        func: String,
+        /// `callback`, `event callback`, `fish history` or `fish-halt`.
+        what: &'static str,
+        /// Its error.
+        message: String,
+    },
+}
+
+impl RunError {
+    /// The word a message points at: `@f` for script code, else nothing.
+    pub fn word(&self) -> String {
+        match self {
+            RunError::Script { func, .. } => format!("@{func}"),
+            _ => String::new(),
+        }
+    }
+}
+
+fn script<'a>(func: &'a str, what: &'static str) -> impl Fn(String) -> RunError + 'a {
+    move |message| RunError::Script {
+        func: func.to_string(),
+        what,
+        message,
+    }
+}
+
+/// Point callbacks by the stage they run before (the last bucket: after
+/// the force stage), each with its interval.
+type Buckets = [Vec<(String, u64)>; 5];
+
+fn buckets(w: &World) -> Buckets {
+    let mut b: Buckets = Default::default();
+    let mut cbs: Vec<_> = w
+        .setup
+        .callbacks
+        .iter()
+        .filter(|c| c.point.is_some())
+        .collect();
+    cbs.sort_by(|a, b| {
+        a.point
+            .partial_cmp(&b.point)
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    for c in cbs {
+        let p = c.point.unwrap_or(0.0);
+        let k = if p < 0.0 {
+            0
+        } else {
+            Stage::ALL
+                .iter()
+                .position(|s| p < s.point())
+                .unwrap_or(Stage::ALL.len())
+        };
+        b[k].push((c.func.clone(), c.interval.max(1)));
+    }
+    b
+}
+
+/// Runs the callbacks of a bucket due at `step`; true when any ran.
+fn run_bucket<H: RunHooks>(h: &mut H, b: &[(String, u64)], step: u64) -> Result<bool, RunError> {
+    let mut ran = false;
+    for (f, every) in b {
+        if step.is_multiple_of(*every) {
+            ran = true;
+            h.call_point(f).map_err(script(f, "callback"))?;
+        }
+    }
+    Ok(ran)
+}
+
+/// Runs contact events of the last force stage through the event
+/// callbacks `events` (function, event name); true when any ran.
+fn dispatch_events<H: RunHooks>(
+    h: &mut H,
+    events: &[(String, String)],
+    evs: &[(u64, u32, u16)],
+) -> Result<bool, RunError> {
+    let mut ran = false;
+    for &(cid, bits, model) in evs {
+        let custom: &[&str] = if bits >> 8 != 0 {
+            h.world()
+                .models
+                .registry
+                .get(model as usize)
+                .get()
+                .custom_events()
+        } else {
+            &[]
+        };
+        for (f, ev) in events {
+            let values: &[Option<f64>] = match ev.as_str() {
+                "contact_activated" if bits & event::ACTIVATED != 0 => &[None],
+                "slip_change" => match (bits & event::SLIP_START != 0, bits & event::SLIP_END != 0)
+                {
+                    (true, true) => &[Some(0.0), Some(1.0)],
+                    (true, false) => &[Some(0.0)],
+                    (false, true) => &[Some(1.0)],
+                    (false, false) => &[],
+                },
+                name => match custom.iter().position(|c| c.eq_ignore_ascii_case(name)) {
+                    Some(k) if bits & (event::CUSTOM0 << k) != 0 => &[None],
+                    _ => &[],
+                },
+            };
+            for &val in values {
+                ran = true;
+                h.call_event(f, cid, val)
+                    .map_err(script(f, "event callback"))?;
+            }
+        }
+    }
+    Ok(ran)
+}
+
+/// Zeroes velocities when `calm` is due after `done` cycles of the run.
+fn calm_due(w: &mut World, done: u64, calm: Option<u64>) {
+    if calm.is_some_and(|c| done.is_multiple_of(c)) {
+        w.calm();
+    }
+}
+
+/// Whether the histories take a sample at the current step.
+fn sample_due(w: &World) -> bool {
+    let h = &w.records.histories;
+    !h.list.is_empty() && w.clock.step.is_multiple_of(h.interval.max(1))
+}
+
+/// Samples the histories, the fish histories' values given.
+fn sample(w: &mut World, fish: &[(String, f64)]) -> Result<(), String> {
+    w.sample_histories(&mut |f| {
+        fish.iter()
+            .find(|(n, _)| n == f)
+            .map(|(_, v)| *v)
+            .ok_or_else(|| format!("no value for @{f}"))
+    })
+}
+
+/// Runs `cycles` cycles again after a restore, as [`run`] ran them (a run
+/// without script code): the stages, calming and history samples. `first`
+/// is the run's cycle count at the restored checkpoint.
+fn replay(w: &mut World, first: u64, cycles: u64, calm: Option<u64>) -> Result<(), String> {
+    for k in 1..=cycles {
+        w.cycle_once()?;
+        calm_due(w, first + k, calm);
+        if sample_due(w) {
+            sample(w, &[])?;
+        }
+    }
+    Ok(())
+}
+
+/// After a failed stage: restore the run's checkpoint, taken when `cp_done`
+/// cycles of the run were complete, and replay the cycles up to `done` (the
+/// ones completed before the failing cycle). Returns the failure `e` with
+/// where the model was left.
+fn roll_back(
+    w: &mut World,
+    e: String,
+    done: u64,
+    cp_done: Option<u64>,
+    calm: Option<u64>,
+) -> String {
+    let Some(first) = cp_done else { return e };
+    if !w.restore_checkpoint() {
+        return format!("{e}; the model is at the stage where the cycle stopped (bodies or histories were created or deleted since its checkpoint, by a callback or a domain condition, so it could not be undone)");
+    }
+    let at = w.clock.step;
+    match replay(w, first, done - first, calm) {
+        Ok(()) => format!("{e}; the cycle was stopped and the model is at the end of the last completed cycle (step {})", w.clock.step),
+        Err(again) => {
+            // A plugin that fails differently the second time is not
+            // deterministic: go back to the checkpoint itself.
+            w.restore_checkpoint();
+            format!("{e}; while the model was being returned to the end of the last completed cycle (by replaying the cycles since step {at}), a cycle failed again: {again}; the plugin's results are not reproducible, and the model is at step {at}")
+        }
+    }
+}
+
+/// The rollback bookkeeping of a run.
+struct Rollback {
+    /// Cycles a checkpoint is kept for.
+    window: u64,
+    /// Script code ran in the last cycle (the next takes a new checkpoint).
+    script_ran: bool,
+    /// Run cycles done when the use of fallible models was last decided.
+    decided: Option<u64>,
+    /// Run cycles done at the checkpoint, if one was taken.
+    at: Option<u64>,
+}
+
+impl Rollback {
+    /// Before a cycle: takes (or drops) the checkpoint when due; `early` is
+    /// a callback due before the force stage of this cycle.
+    fn before_cycle(&mut self, w: &mut World, done: u64, early: bool) {
+        if self.script_ran || early || self.decided.is_none_or(|d| done - d >= self.window) {
+            self.decided = Some(done);
+            self.script_ran = false;
+            if w.uses_models_that_may_fail() {
+                w.take_checkpoint(self.window);
+                self.at = Some(done);
+            } else {
+                w.drop_checkpoint();
+                self.at = None;
+            }
+        }
+    }
+}
+
+/// Runs the cycles `spec` asks for with callbacks, events, histories,
+/// calming, limits, progress and Ctrl-C; returns the cycles taken.
+pub fn run<H: RunHooks>(h: &mut H, spec: &RunSpec) -> Result<u64, RunError> {
+    let (cbs, events, start_time) = {
+        let mut w = h.world();
+        if w.run.cycling {
+            return Err(RunError::Nested);
+        }
+        w.prepare_cycling().map_err(RunError::Model)?;
+        let events: Vec<(String, String)> = w
+            .setup
+            .callbacks
+            .iter()
+            .filter_map(|c| c.event.clone().map(|e| (c.func.clone(), e)))
+            .collect();
+        w.run.want_events = !events.is_empty();
+        w.run.can_fail = spec.strength;
+        w.drop_checkpoint();
+        w.run.cycling = true;
+        (buckets(&w), events, w.clock.time)
+    };
+    h.interrupted();
+    let result = cycles(h, spec, &cbs, &events, start_time);
+    {
+        // A checkpoint belongs to this run: never restored by a later one.
+        let mut w = h.world();
+        w.drop_checkpoint();
+        w.run.cycling = false;
+        w.run.can_fail = true;
+    }
+    let done = result?;
+    let ratio = h.world().clock.ratios.average;
+    h.progress(&Progress {
+        done,
+        total: spec.cycles,
+        ratio,
+        finished: true,
+    });
+    Ok(done)
+}
+
+/// The loop of [`run`], between its set-up and its clean-up.
+fn cycles<H: RunHooks>(
+    h: &mut H,
+    spec: &RunSpec,
+    cbs: &Buckets,
+    events: &[(String, String)],
+    start_time: f64,
+) -> Result<u64, RunError> {
+    let calm = spec.calm;
+    let destroys = h
+        .world()
+        .setup
+        .domain
+        .is_some_and(|d| d.cond.contains(&Condition::Destroy));
+    let mut rb = Rollback {
+        window: if destroys { 1 } else { REPLAY_WINDOW },
+        script_ran: false,
+        decided: None,
+        at: None,
+    };
+    let fish_hist: Vec<String> = h
+        .world()
+        .records
+        .histories
+        .list
+        .iter()
+        .filter_map(|x| match &x.source {
+            HistSource::Fish(f) => Some(f.clone()),
+            _ => None,
+        })
+        .collect();
+    let mut fish_vals: Vec<(String, f64)> = Vec::with_capacity(fish_hist.len());
+    let mut evs: Vec<(u64, u32, u16)> = Vec::new();
+    let started = Instant::now();
+    let mut last_report = Instant::now();
+    let mut done = 0u64;
+    while spec.cycles.is_none_or(|n| done < n) {
+        if h.interrupted() {
+            let ratio = h.world().clock.ratios.average;
+            h.progress(&Progress {
+                done,
+                total: spec.cycles,
+                ratio,
+                finished: true,
+            });
+            return Err(RunError::Interrupted(done));
+        }
+        let step = h.world().clock.step + 1;
+        // A callback due before the force stage runs in the cycle that may
+        // fail: the checkpoint must be taken before it.
+        let early = cbs[..Stage::ALL.len()]
+            .iter()
+            .flatten()
+            .any(|(_, e)| step.is_multiple_of(*e));
+        rb.before_cycle(&mut h.world(), done, early);
+        for (k, stage) in Stage::ALL.into_iter().enumerate() {
+            rb.script_ran |= run_bucket(h, &cbs[k], step)?;
+            let mut w = h.world();
+            if let Err(e) = w.run_stage(stage) {
+                return Err(RunError::Stage(roll_back(&mut w, e, done, rb.at, calm)));
+            }
+        }
+        // Events are taken before later callbacks can change the contacts.
+        if !events.is_empty() {
+            evs.clear();
+            evs.extend_from_slice(&h.world().scratch.events);
+        }
+        rb.script_ran |= run_bucket(h, &cbs[Stage::ALL.len()], step)?;
+        done += 1;
+        let warnings = h.world().take_new_warnings();
+        for m in &warnings {
+            h.warn(m);
+        }
+        if !events.is_empty() {
+            rb.script_ran |= dispatch_events(h, events, &evs)?;
+        }
+        calm_due(&mut h.world(), done, calm);
+        if sample_due(&h.world()) {
+            fish_vals.clear();
+            for f in &fish_hist {
+                rb.script_ran = true;
+                let v = h.fish_number(f).map_err(script(f, "fish history"))?;
+                fish_vals.push((f.clone(), v));
+            }
+            sample(&mut h.world(), &fish_vals).map_err(RunError::Model)?;
+        }
+        if let Some(l) = &spec.limits {
+            let halt = match &l.fish_halt {
+                Some(f) => {
+                    rb.script_ran = true;
+                    Some(h.fish_truthy(f).map_err(script(f, "fish-halt"))?)
+                }
+                None => None,
+            };
+            if l.met(&h.world(), start_time, done, started, halt) {
+                break;
+            }
+        }
+        if last_report.elapsed().as_millis() >= 200 {
+            last_report = Instant::now();
+            let ratio = h.world().clock.ratios.average;
+            h.progress(&Progress {
+                done,
+                total: spec.cycles,
+                ratio,
+                finished: false,
+            });
+        }
+    }
+    Ok(done)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Vec2;
+    use crate::model::ball::NewBall;
+    use crate::model::domain::Domain;
+
+    /// A ball falling freely for `n` cycles of a fixed step, run by the loop
+    /// with no script engine, lands where the centred-difference recurrence
+    /// puts it: v_k = k·g·Δt, y_n = y_0 + g·Δt²·n(n+1)/2.
+    #[test]
+    fn free_fall_through_the_loop_without_a_script_engine() {
+        let mut w = World::new();
+        w.set_domain(Domain {
+            lo: Vec2::new(-10.0, -10.0),
+            hi: Vec2::new(10.0, 10.0),
+            cond: [Condition::Stop; 2],
+        });
+        w.add_balls([NewBall {
+            id: 1,
+            pos: Vec2::ZERO,
+            radius: 0.1,
+            group: None,
+        }]);
+        w.bodies.balls.density[0] = 1000.0;
+        w.set_gravity(Vec2::new(0.0, -9.81));
+        let mut ts = *w.timestep_settings();
+        ts.mode = crate::model::TimestepMode::Fix(1e-3);
+        w.set_timestep_settings(ts);
+        let done = run(&mut Bare(&mut w), &RunSpec::cycles(100)).unwrap();
+        assert_eq!((done, w.step()), (100, 100));
+        let (g, dt, n) = (-9.81, 1e-3, 100.0);
+        let y = g * dt * dt * n * (n + 1.0) / 2.0;
+        assert!(
+            (w.balls().pos[0].y - y).abs() <= 1e-12 * y.abs(),
+            "{}",
+            w.balls().pos[0].y
+        );
+        assert!((w.balls().vel[0].y - n * g * dt).abs() <= 1e-12);
+        // A limit stops the run; a callback is an error without a script engine.
+        let l = Limits {
+            cycles: Some(7),
+            ..Default::default()
+        };
+        assert_eq!(run(&mut Bare(&mut w), &RunSpec::solve(l)), Ok(7));
+        w.add_callback(crate::model::Callback {
+            func: "servo".into(),
+            point: Some(9.0),
+            event: None,
+            interval: 1,
+        });
+        let e = run(&mut Bare(&mut w), &RunSpec::cycles(1)).unwrap_err();
+        assert_eq!(e.word(), "@servo");
+        assert_eq!(w.step(), 107, "the callback runs before the cycle's stages");
+    }
+
+    #[test]
+    fn callback_points_fall_between_the_stages() {
+        let mut w = World::new();
+        for (f, p) in [
+            ("a", -1.0),
+            ("b", 9.0),
+            ("c", 10.0),
+            ("d", 35.0),
+            ("e", 42.0),
+        ] {
+            w.add_callback(crate::model::Callback {
+                func: f.into(),
+                point: Some(p),
+                event: None,
+                interval: 1,
+            });
+        }
+        let b = buckets(&w);
+        let names: Vec<Vec<&str>> = b
+            .iter()
+            .map(|v| v.iter().map(|(f, _)| f.as_str()).collect())
+            .collect();
+        assert_eq!(
+            names,
+            [vec!["a"], vec!["b"], vec!["c"], vec!["d"], vec!["e"]]
+        );
+    }
+}
