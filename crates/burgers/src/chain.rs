@@ -232,6 +232,15 @@ pub struct Spectral {
 impl Spectral {
     /// Builds the data of a non-rigid parameter set.
     pub fn new(p: &ChainParams) -> Spectral {
+        Spectral::with_eigen(p, sym_eigen)
+    }
+
+    /// [`Spectral::new`] with another eigen-solver of the same shape as
+    /// [`sym_eigen`] (the tests compare solvers on the matrices built here).
+    fn with_eigen(
+        p: &ChainParams,
+        eigen: fn(&mut [f64], usize, &mut [f64]) -> Vec<f64>,
+    ) -> Spectral {
         let fast: Vec<usize> = (0..p.kk.len())
             .filter(|&i| p.is_kelvin(i) && p.kk[i] / p.ck[i] > FAST_KELVIN_RATE)
             .collect();
@@ -275,7 +284,7 @@ impl Spectral {
             }
         }
         let mut q = vec![0.0; m * m];
-        let lam = sym_eigen(&mut mat, m, &mut q);
+        let lam = eigen(&mut mat, m, &mut q);
         let mut qb = vec![0.0; m];
         for j in 0..m {
             qb[j] = (0..m).map(|r| q[r * m + j] * b[r]).sum();
@@ -417,6 +426,8 @@ impl Spectral {
 /// |a_pq| ≤ ε√|a_pp a_qq| keeps small eigenvalues accurate relative to
 /// themselves for graded definite matrices (Demmel & Veselić 1992), which
 /// matters here: rates span 1e-7 … 1e12 s⁻¹ for thesis Table 4.1.
+/// nalgebra's `SymmetricEigen` loses the slow rates (test
+/// `jacobi_keeps_slow_rates_that_nalgebra_loses`).
 pub fn sym_eigen(a: &mut [f64], m: usize, v: &mut [f64]) -> Vec<f64> {
     v.iter_mut().for_each(|x| *x = 0.0);
     for i in 0..m {
@@ -664,5 +675,168 @@ mod tests {
             assert!((f - want).abs() <= 1e-9 * want, "step {n}: {f} vs {want}");
         }
         assert!((uk[0] - f / 1e30).abs() <= 1e-40);
+    }
+
+    /// Thesis Table 4.1 (Km, Cm, Kk1..5, Ck1..5), as `rpfc::rheology::TABLE_4_1`
+    /// (this crate cannot depend on rpfc).
+    const TABLE_4_1: [[f64; 12]; 6] = [
+        [
+            1.05e8, 4.3e7, 4.7e7, 4.6e6, 1.4e6, 5.5e5, 0.29, 1.3e4, 9.6e3, 1.28e5, 1.5e7, 1.1e6,
+        ],
+        [
+            7.2e7, 1.03e4, 1.6e5, 8.5e5, 0.05, 1.2e3, 2.4e4, 5.8e1, 8.7, 1.8e4, 3.5e2, 3.03,
+        ],
+        [
+            7.4e6, 9.57e2, 1.53e5, 6.9e5, 1.57e2, 1.3e3, 2.6e4, 3.95e1, 0.40, 1.11e4, 7.28, 0.78,
+        ],
+        [
+            7.8e6, 1.8e1, 1.91e5, 1.25e6, 1.25e3, 0.00341, 1.4e4, 0.40, 0.003671, 1.5e1, 0.0068,
+            0.06,
+        ],
+        [
+            8.0e6, 0.307, 1.1e6, 1.5e5, 1.0e3, 0.008, 1.02e4, 0.000289, 0.000114, 0.399, 0.0132,
+            0.00192,
+        ],
+        [
+            7.3e6, 0.034, 1.09e6, 1.18e5, 1.3e3, 0.0053, 1.28e4, 2.69e-5, 0.000197, 0.0444,
+            1.55e-5, 0.0011,
+        ],
+    ];
+
+    /// The poles (rate q, residue) of a chain with Km, Cm > 0 from its
+    /// parameters alone: the roots of the secular equation
+    /// φ(q) = fm/q − J − Σ 1/(C_i (p_i − q)) = 0, p_i = K_i/C_i, one in
+    /// (0, p_1), one between consecutive p_i and one above the fastest; φ
+    /// decreases on each bracket and every root is bisected to adjacent
+    /// doubles (geometric midpoints while the bracket spans a factor 4).
+    /// Agrees with 60-digit eigenvalues (mpmath) to ≤ 2.4e-16 relative.
+    fn secular_poles(km: f64, cm: f64, kk: &[f64], ck: &[f64]) -> Vec<(f64, f64)> {
+        let (jm, fm) = (1.0 / km, 1.0 / cm);
+        let mut pc: Vec<(f64, f64)> = kk.iter().zip(ck).map(|(&k, &c)| (k / c, c)).collect();
+        pc.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let phi = |q: f64| fm / q - jm - pc.iter().map(|&(p, c)| 1.0 / (c * (p - q))).sum::<f64>();
+        let mut out = vec![];
+        let mut lo = 0.0;
+        for k in 0..=pc.len() {
+            let mut hi = pc.get(k).map_or(2.0 * lo, |x| x.0);
+            while k == pc.len() && phi(hi) > 0.0 {
+                hi *= 2.0;
+            }
+            let (mut a, mut b) = (lo, hi);
+            loop {
+                let mid = if a == 0.0 {
+                    0.5 * b
+                } else if b > 4.0 * a {
+                    (a * b).sqrt()
+                } else {
+                    0.5 * (a + b)
+                };
+                if mid <= a || mid >= b {
+                    break;
+                }
+                if phi(mid) > 0.0 {
+                    a = mid
+                } else {
+                    b = mid
+                }
+            }
+            let q = 0.5 * (a + b);
+            let dg = jm
+                + pc.iter()
+                    .map(|&(p, c)| p / (c * (p - q) * (p - q)))
+                    .sum::<f64>();
+            out.push((q, 1.0 / dg));
+            lo = hi;
+        }
+        out
+    }
+
+    /// nalgebra's symmetric eigen-decomposition in the shape of [`sym_eigen`].
+    fn nalgebra_eigen(a: &mut [f64], m: usize, v: &mut [f64]) -> Vec<f64> {
+        let e = nalgebra::SymmetricEigen::new(nalgebra::DMatrix::from_row_slice(m, m, a));
+        for r in 0..m {
+            for c in 0..m {
+                v[r * m + c] = e.eigenvectors[(r, c)];
+            }
+        }
+        e.eigenvalues.iter().map(|l| l.min(0.0)).collect()
+    }
+
+    /// Why `sym_eigen` is hand-written (keep it until this test fails on
+    /// nalgebra's side). On the matrices [`Spectral`] builds, against the
+    /// parameters' own poles ([`secular_poles`]), measured with nalgebra
+    /// 0.35 `SymmetricEigen` (dynamic and fixed-size give the same):
+    ///
+    /// * Table 4.1 (rates 6.6e-9 … 8.0e11 1/s): Jacobi every rate ≤ 2.0e-12
+    ///   relative, nalgebra slowest rate up to 9.3e-9 (0 °C: 1.77e-6 1/s;
+    ///   1.0e-10 at 90 °C, 9.6e-11 at 30 °C). The matrix itself, rounded to
+    ///   doubles, fixes the slowest rate only to ≈ 1e-12 (its 60-digit
+    ///   eigenvalues), so Jacobi is as good as the scaled variables allow.
+    ///   Ramp from rest (one exact step of length t = 1e-12 … 1e9 s): Jacobi
+    ///   ≤ 2.0e-12 relative, nalgebra up to 3.3e-9.
+    /// * Eight Kelvins with rates 1e-7 … 1e12 1/s (chain rates 1e-7 … 8.4e12):
+    ///   Jacobi slowest rate 1.3e-16 relative, nalgebra 5.2e-5 1/s instead of
+    ///   1e-7 (error 5.2e2): QR-type solvers err relative to the largest
+    ///   eigenvalue.
+    #[test]
+    fn jacobi_keeps_slow_rates_that_nalgebra_loses() {
+        let rel = |a: f64, b: f64| ((a - b) / b).abs();
+        let (mut nal_rate, mut nal_ramp) = (0.0f64, 0.0f64);
+        for v in &TABLE_4_1 {
+            let p = ChainParams {
+                km: v[0],
+                cm: v[1],
+                kk: &v[2..7],
+                ck: &v[7..12],
+            };
+            let poles = secular_poles(p.km, p.cm, p.kk, p.ck);
+            let jac = Spectral::new(&p);
+            let nal = Spectral::with_eigen(&p, nalgebra_eigen);
+            for (&(q, _), rj) in poles.iter().zip(jac.rates()) {
+                assert!(
+                    rel(rj, q) <= 1e-11,
+                    "{}: Jacobi {rj:e} vs {q:e}",
+                    p.describe()
+                );
+            }
+            nal_rate = nal_rate.max(rel(nal.rates()[0], poles[0].0));
+            for e in -12..=9 {
+                let t = 10f64.powi(e);
+                let want: f64 = poles.iter().map(|&(q, r)| -r * (-q * t).exp_m1() / q).sum();
+                let fj = jac.step(0.0, &mut [0.0; 5], t, t);
+                let fnl = nal.step(0.0, &mut [0.0; 5], t, t);
+                assert!(
+                    rel(fj, want) <= 1e-11,
+                    "{} ramp({t:e}): {fj:e} vs {want:e}",
+                    p.describe()
+                );
+                nal_ramp = nal_ramp.max(rel(fnl, want));
+            }
+        }
+        assert!(nal_rate >= 1e-9, "nalgebra slowest-rate error {nal_rate:e}");
+        assert!(nal_ramp >= 1e-10, "nalgebra ramp error {nal_ramp:e}");
+        // Eight Kelvins, rates 1e-7 … 1e12 1/s, slow Maxwell flow.
+        let kk: Vec<f64> = (0..8).map(|i| 3e5 * (1.0 + 0.5 * i as f64)).collect();
+        let ck: Vec<f64> = (0..8)
+            .map(|i| kk[i] / 10f64.powf(-7.0 + 19.0 * i as f64 / 7.0))
+            .collect();
+        let p = ChainParams {
+            km: 1e7,
+            cm: 1e2,
+            kk: &kk,
+            ck: &ck,
+        };
+        let slow = secular_poles(p.km, p.cm, p.kk, p.ck)[0].0;
+        let rj = Spectral::new(&p).rates()[0];
+        let rn = Spectral::with_eigen(&p, nalgebra_eigen).rates()[0];
+        eprintln!(
+            "Table 4.1: nalgebra slowest-rate error {nal_rate:.1e}, ramp {nal_ramp:.1e}; \
+             8 Kelvins: slowest {slow:e}, Jacobi {rj:e}, nalgebra {rn:e}"
+        );
+        assert!(
+            rel(rj, slow) <= 4.0 * f64::EPSILON,
+            "Jacobi {rj:e} vs {slow:e}"
+        );
+        assert!(rel(rn, slow) >= 10.0, "nalgebra {rn:e} vs {slow:e}");
     }
 }
