@@ -9,6 +9,7 @@
 
 pub mod command;
 pub mod contact_models;
+pub mod lsq;
 pub mod math;
 pub mod measure;
 pub mod model;

@@ -144,47 +144,17 @@ impl Measure {
     /// Strain rate: symmetric part of the least-squares velocity gradient.
     pub fn strain_rate(&self, w: &World) -> Tensor2 {
         let b = &w.balls;
-        let idx: Vec<usize> = (0..b.len())
-            .filter(|&i| self.rel(w, b.pos[i]).length() <= self.radius)
+        let samples: Vec<(Vec2, Vec2)> = (0..b.len())
+            .map(|i| (self.rel(w, b.pos[i]), b.vel[i]))
+            .filter(|(d, _)| d.length() <= self.radius)
             .collect();
-        if idx.len() < 3 {
-            return Tensor2::default();
-        }
-        let n = idx.len() as f64;
-        let (mut xm, mut vm) = (Vec2::ZERO, Vec2::ZERO);
-        for &i in &idx {
-            xm += self.rel(w, b.pos[i]);
-            vm += b.vel[i];
-        }
-        xm = xm / n;
-        vm = vm / n;
-        // A = Σ dx⊗dx, B = Σ dv⊗dx, G = B A⁻¹.
-        let (mut axx, mut axy, mut ayy) = (0.0, 0.0, 0.0);
-        let (mut bxx, mut bxy, mut byx, mut byy) = (0.0, 0.0, 0.0, 0.0);
-        for &i in &idx {
-            let dx = self.rel(w, b.pos[i]) - xm;
-            let dv = b.vel[i] - vm;
-            axx += dx.x * dx.x;
-            axy += dx.x * dx.y;
-            ayy += dx.y * dx.y;
-            bxx += dv.x * dx.x;
-            bxy += dv.x * dx.y;
-            byx += dv.y * dx.x;
-            byy += dv.y * dx.y;
-        }
-        let det = axx * ayy - axy * axy;
-        if det.abs() <= f64::MIN_POSITIVE {
-            return Tensor2::default();
-        }
-        let (ixx, ixy, iyy) = (ayy / det, -axy / det, axx / det);
-        let gxx = bxx * ixx + bxy * ixy;
-        let gxy = bxx * ixy + bxy * iyy;
-        let gyx = byx * ixx + byy * ixy;
-        let gyy = byx * ixy + byy * iyy;
-        Tensor2 {
-            xx: gxx,
-            yy: gyy,
-            xy: 0.5 * (gxy + gyx),
+        match crate::lsq::gradient(&samples) {
+            Some(g) => Tensor2 {
+                xx: g[(0, 0)],
+                yy: g[(1, 1)],
+                xy: 0.5 * (g[(0, 1)] + g[(1, 0)]),
+            },
+            None => Tensor2::default(),
         }
     }
     /// A quantity by name ([`QUANTITIES`]).

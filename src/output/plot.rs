@@ -813,60 +813,23 @@ fn strain_grid(
     lo: Vec2,
     hi: Vec2,
 ) -> Result<Grid, String> {
-    // Raw moments per cell: n, Σx, Σy, Σu, Σv, Σxx, Σxy, Σyy, Σux, Σuy, Σvx, Σvy.
-    let mut m = vec![[0.0f64; 12]; nx * ny];
+    // (position, displacement) of the balls of each cell.
+    let mut cells = vec![Vec::new(); nx * ny];
     for i in 0..w.balls.len() {
         let p = w.balls.pos[i];
-        let Some(k) = cell_index(p, lo, hi, nx, ny) else {
-            continue;
-        };
-        let c = &mut m[k];
-        let u = w.balls.disp[i];
-        let v = [
-            1.0,
-            p.x,
-            p.y,
-            u.x,
-            u.y,
-            p.x * p.x,
-            p.x * p.y,
-            p.y * p.y,
-            u.x * p.x,
-            u.x * p.y,
-            u.y * p.x,
-            u.y * p.y,
-        ];
-        for (a, b) in c.iter_mut().zip(v) {
-            *a += b;
+        if let Some(k) = cell_index(p, lo, hi, nx, ny) {
+            cells[k].push((p, w.balls.disp[i]));
         }
     }
-    let values = m
+    let values = cells
         .iter()
-        .map(|c| {
-            let n = c[0];
-            if n < 3.0 {
-                return f64::NAN;
-            }
-            let (mx, my, mu, mv) = (c[1] / n, c[2] / n, c[3] / n, c[4] / n);
-            let axx = c[5] - n * mx * mx;
-            let axy = c[6] - n * mx * my;
-            let ayy = c[7] - n * my * my;
-            let (bxx, bxy) = (c[8] - n * mu * mx, c[9] - n * mu * my);
-            let (byx, byy) = (c[10] - n * mv * mx, c[11] - n * mv * my);
-            let det = axx * ayy - axy * axy;
-            if det.abs() <= 1e-12 * (axx * ayy).abs().max(f64::MIN_POSITIVE) {
-                return f64::NAN;
-            }
-            let (ixx, ixy, iyy) = (ayy / det, -axy / det, axx / det);
-            let gxx = bxx * ixx + bxy * ixy;
-            let gxy = bxx * ixy + bxy * iyy;
-            let gyx = byx * ixx + byy * ixy;
-            let gyy = byx * ixy + byy * iyy;
-            match comp {
-                "xx" => gxx,
-                "yy" => gyy,
-                _ => 0.5 * (gxy + gyx),
-            }
+        .map(|c| match crate::lsq::gradient(c) {
+            Some(g) => match comp {
+                "xx" => g[(0, 0)],
+                "yy" => g[(1, 1)],
+                _ => 0.5 * (g[(0, 1)] + g[(1, 0)]),
+            },
+            None => f64::NAN,
         })
         .collect();
     let label = match comp {
