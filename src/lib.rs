@@ -1,11 +1,17 @@
 //! rpfc: a 2D discrete element program for geomechanics that speaks the
 //! command language of Itasca PFC2D.
 //!
-//! The crate reads like the pipeline: [`model`] holds the DEM world and its
-//! cycle, [`contact_models`] the contact laws, [`measure`] measurement circles
-//! and histories, [`command`] the PFC command language, [`script`] the rhai
-//! engine that runs `.rhai` scripts and command lines, [`repl`] the
-//! interactive shell and [`output`] files (save/restore, CSV).
+//! The crate reads like the pipeline: [`model`] holds the DEM world, its
+//! cycle and the loop over cycles, what is measured and recorded about it;
+//! [`contact_models`] the contact laws (built-in and plugins); [`command`]
+//! the PFC command language; [`script`] the rhai engine that runs `.rhai`
+//! scripts and command lines; [`repl`] the interactive shell; [`output`]
+//! files (save/restore, CSV, pictures, VTK); [`rheology`] viscoelastic
+//! closed forms; [`lsq`], [`math`] and [`serde_util`] small leaves.
+//! `docs/ARCHITECTURE.md` says what each layer may touch and how to add a
+//! command, a quantity, a contact model or a stage.
+
+#![warn(missing_docs)]
 
 pub mod command;
 pub mod contact_models;

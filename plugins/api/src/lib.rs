@@ -42,6 +42,8 @@
 //! built-in Burgers models share with the `burgerfcap` plugin live in their
 //! own crate, `rpfc-burgers` (`crates/burgers`).
 
+#![warn(missing_docs)]
+
 use std::ffi::{c_char, c_void, CStr};
 
 /// ABI version of this crate (the `1` of the entry symbol).
