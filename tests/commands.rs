@@ -698,7 +698,7 @@ fn pfc5_spellings() {
 fn help_for_every_command() {
     let s = session();
     let top = s.command("help").unwrap();
-    for h in rpfc::command::help::HELP {
+    for h in rpfc::command::spec::COMMANDS {
         let out = s
             .command(&format!("help {}", h.path))
             .unwrap_or_else(|e| panic!("help {}: {e}", h.path));

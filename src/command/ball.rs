@@ -5,7 +5,7 @@
 //! `help::HELP`.
 
 use super::range::{parse_optional_for, Target};
-use super::{sub, CmdError, Cursor, Host};
+use super::{CmdError, Cursor, Host};
 use crate::math::Vec2;
 use crate::model::ball::{fix, NewBall};
 use crate::model::domain::Domain;
@@ -15,133 +15,126 @@ use crate::model::records::history::HistSource;
 use crate::model::World;
 use rand::Rng;
 
-/// Sub-commands (the executor and [`super::canonical`] match against these).
-pub const SUBS: &[&str] = &[
-    "create",
-    "generate",
-    "distribute",
-    "attribute",
-    "initialize",
-    "fix",
-    "free",
-    "delete",
-    "group",
-    "property",
-    "import",
-    "export",
-    "list",
-    "history",
-];
+/// `ball fix`.
+pub fn fix(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    fix_free(host, cur, true)
+}
 
-/// Runs a `ball` command.
-pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
-    let s = sub(cur, SUBS)?;
-    match s {
-        "create" => create(host, cur),
-        "generate" => generate(host, cur),
-        "distribute" => distribute(host, cur),
-        "attribute" | "initialize" => attribute(host, cur),
-        "fix" | "free" => fix_free(host, cur, s == "fix"),
-        "delete" => {
-            let r = parse_optional_for(cur, Target::Ball)?;
-            cur.finish()?;
-            let mut w = host.world();
-            let kill: Vec<bool> = (0..w.balls().len())
-                .map(|i| r.matches_ball(&w, i))
-                .collect();
-            let n = kill.iter().filter(|&&k| k).count();
-            w.delete_balls(&kill);
-            Ok(format!("{n} balls deleted"))
-        }
-        "group" => {
-            let (slot, g) = group_slot(cur)?;
-            let r = parse_optional_for(cur, Target::Ball)?;
-            cur.finish()?;
-            let mut w = host.world();
-            let sel = selected(&w, &r);
-            for &i in &sel {
-                w.set_ball_group(i, &g, &slot);
-            }
-            Ok(format!("{} balls in group '{g}'", sel.len()))
-        }
-        "property" => {
-            let pairs = surface_props(cur)?;
-            let r = parse_optional_for(cur, Target::Ball)?;
-            cur.finish()?;
-            let mut w = host.world();
-            let sel = selected(&w, &r);
-            w.set_ball_props(&sel, &pairs);
-            Ok(String::new())
-        }
-        "import" => {
-            cur.expect_keyword(&["file"])?;
-            let f = cur.file_name("file name")?;
-            let group = if cur.try_keyword(&["group"]).is_some() {
-                Some(cur.name("group")?)
-            } else {
-                None
-            };
-            cur.finish()?;
-            import(host, cur, &f, group)
-        }
-        "export" => {
-            cur.expect_keyword(&["file"])?;
-            let f = cur.file_name("file name")?;
-            cur.finish()?;
-            let w = host.world();
-            let mut s = String::from("# x y r (rpfc ball export)\n");
-            for i in 0..w.balls().len() {
-                s.push_str(&format!(
-                    "{:e} {:e} {:e}\n",
-                    w.balls().pos[i].x,
-                    w.balls().pos[i].y,
-                    w.balls().radius[i]
-                ));
-            }
-            std::fs::write(&f, s)
-                .map_err(|e| cur.err_word(f.clone(), format!("cannot write the file: {e}")))?;
-            Ok(format!("{} balls written to {f}", w.balls().len()))
-        }
-        "list" => {
-            let r = parse_optional_for(cur, Target::Ball)?;
-            cur.finish()?;
-            let w = host.world();
-            let mut s = format!(
-                "{:>8} {:>13} {:>13} {:>11} {:>13} {:>13} {:>10}\n",
-                "id", "x", "y", "radius", "vx", "vy", "group"
-            );
-            for i in selected(&w, &r) {
-                let b = &w.balls();
-                s.push_str(&format!(
-                    "{:>8} {:>13.6e} {:>13.6e} {:>11.4e} {:>13.5e} {:>13.5e} {:>10}\n",
-                    b.id[i],
-                    b.pos[i].x,
-                    b.pos[i].y,
-                    b.radius[i],
-                    b.vel[i].x,
-                    b.vel[i].y,
-                    b.group_name(i)
-                ));
-            }
-            Ok(s.trim_end().to_string())
-        }
-        "history" => {
-            let name = super::history::opt_name(cur)?;
-            let q = cur.expect_keyword(&quantity::BALL.number_keywords())?;
-            cur.expect_keyword(&["id"])?;
-            let id = cur.uint("ball id")?;
-            cur.finish()?;
-            let mut w = host.world();
-            if w.balls().index_of(id).is_none() {
-                return Err(cur.err_word(id.to_string(), "no ball with this id"));
-            }
-            let n = w
-                .add_history(name, HistSource::Ball(id, q.to_string()))
-                .map_err(|e| cur.err_word("name", e))?;
-            Ok(format!("history '{n}'"))
-        }
-        _ => Err(cur.err_word(s, "unknown ball command")),
+/// `ball free`.
+pub fn free(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    fix_free(host, cur, false)
+}
+
+/// `ball delete`.
+pub fn delete(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let r = parse_optional_for(cur, Target::Ball)?;
+    cur.finish()?;
+    let mut w = host.world();
+    let kill: Vec<bool> = (0..w.balls().len())
+        .map(|i| r.matches_ball(&w, i))
+        .collect();
+    let n = kill.iter().filter(|&&k| k).count();
+    w.delete_balls(&kill);
+    Ok(format!("{n} balls deleted"))
+}
+
+/// `ball group`.
+pub fn group(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let (slot, g) = group_slot(cur)?;
+    let r = parse_optional_for(cur, Target::Ball)?;
+    cur.finish()?;
+    let mut w = host.world();
+    let sel = selected(&w, &r);
+    for &i in &sel {
+        w.set_ball_group(i, &g, &slot);
     }
+    Ok(format!("{} balls in group '{g}'", sel.len()))
+}
+
+/// `ball property`.
+pub fn property(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let pairs = surface_props(cur)?;
+    let r = parse_optional_for(cur, Target::Ball)?;
+    cur.finish()?;
+    let mut w = host.world();
+    let sel = selected(&w, &r);
+    w.set_ball_props(&sel, &pairs);
+    Ok(String::new())
+}
+
+/// `ball import`.
+pub fn import(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    cur.expect_keyword(&["file"])?;
+    let f = cur.file_name("file name")?;
+    let group = if cur.try_keyword(&["group"]).is_some() {
+        Some(cur.name("group")?)
+    } else {
+        None
+    };
+    cur.finish()?;
+    import_file(host, cur, &f, group)
+}
+
+/// `ball export`.
+pub fn export(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    cur.expect_keyword(&["file"])?;
+    let f = cur.file_name("file name")?;
+    cur.finish()?;
+    let w = host.world();
+    let mut s = String::from("# x y r (rpfc ball export)\n");
+    for i in 0..w.balls().len() {
+        s.push_str(&format!(
+            "{:e} {:e} {:e}\n",
+            w.balls().pos[i].x,
+            w.balls().pos[i].y,
+            w.balls().radius[i]
+        ));
+    }
+    std::fs::write(&f, s)
+        .map_err(|e| cur.err_word(f.clone(), format!("cannot write the file: {e}")))?;
+    Ok(format!("{} balls written to {f}", w.balls().len()))
+}
+
+/// `ball list`.
+pub fn list(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let r = parse_optional_for(cur, Target::Ball)?;
+    cur.finish()?;
+    let w = host.world();
+    let mut s = format!(
+        "{:>8} {:>13} {:>13} {:>11} {:>13} {:>13} {:>10}\n",
+        "id", "x", "y", "radius", "vx", "vy", "group"
+    );
+    for i in selected(&w, &r) {
+        let b = &w.balls();
+        s.push_str(&format!(
+            "{:>8} {:>13.6e} {:>13.6e} {:>11.4e} {:>13.5e} {:>13.5e} {:>10}\n",
+            b.id[i],
+            b.pos[i].x,
+            b.pos[i].y,
+            b.radius[i],
+            b.vel[i].x,
+            b.vel[i].y,
+            b.group_name(i)
+        ));
+    }
+    Ok(s.trim_end().to_string())
+}
+
+/// `ball history`.
+pub fn history(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let name = super::history::opt_name(cur)?;
+    let q = cur.expect_keyword(&quantity::BALL.number_keywords())?;
+    cur.expect_keyword(&["id"])?;
+    let id = cur.uint("ball id")?;
+    cur.finish()?;
+    let mut w = host.world();
+    if w.balls().index_of(id).is_none() {
+        return Err(cur.err_word(id.to_string(), "no ball with this id"));
+    }
+    let n = w
+        .add_history(name, HistSource::Ball(id, q.to_string()))
+        .map_err(|e| cur.err_word("name", e))?;
+    Ok(format!("history '{n}'"))
 }
 
 /// Reads `'group' [slot 's']` (slot `Default` unless given): (slot, group).
@@ -192,7 +185,8 @@ fn need_domain(w: &World, cur: &Cursor) -> Result<Domain, CmdError> {
     w.domain().copied().ok_or_else(|| cur.err_word("", "the model domain is not set: use 'model domain extent xmin xmax [ymin ymax]' before creating bodies"))
 }
 
-fn create(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+/// `ball create`.
+pub fn create(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let (mut id, mut radius, mut pos, mut group) = (None, None, Vec2::ZERO, None);
     let (mut px, mut py) = (None, None);
     while let Some(k) = cur.keyword(&[
@@ -418,7 +412,8 @@ impl PlaceGrid {
     }
 }
 
-fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+/// `ball generate`: non-overlapping balls in a box.
+pub fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let mut number = None;
     let mut radii = Radii::default();
     let mut bx = None;
@@ -521,7 +516,8 @@ fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
 /// The most balls one `ball distribute` places (per bin).
 const DISTRIBUTE_LIMIT: f64 = 5.0e7;
 
-fn distribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+/// `ball distribute`: overlapping balls to a porosity.
+pub fn distribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let mut porosity = 0.16;
     let mut radii = Radii::default();
     let mut bx = None;
@@ -690,7 +686,7 @@ enum AttrVal {
 
 /// `ball attribute NAME [add|multiply] value ... [range ...]`, the names
 /// those of the settable ball quantities ([`quantity::BALL`]).
-fn attribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+pub fn attribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let mut kws = quantity::BALL.keywords(true);
     kws.push("range");
     type Op = (&'static quantity::Quantity<usize>, Part, Modifier, AttrVal);
@@ -811,7 +807,7 @@ fn fix_free(host: &mut dyn Host, cur: &mut Cursor, on: bool) -> Result<String, C
     Ok(String::new())
 }
 
-fn import(
+fn import_file(
     host: &mut dyn Host,
     cur: &Cursor,
     f: &str,

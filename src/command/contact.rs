@@ -7,7 +7,7 @@
 
 use super::range::{parse_optional_for, Target};
 use super::token::Tok;
-use super::{sub, CmdError, Cursor, Host};
+use super::{CmdError, Cursor, Host};
 use crate::contact_models::{find_prop, PropKind, PropValue, Registry};
 use crate::model::assign::PropEditError;
 use crate::model::cmat::CmatSlot;
@@ -15,8 +15,6 @@ use crate::model::contact::ContactKind;
 use crate::model::range::Range;
 use crate::model::World;
 
-/// Sub-commands (the executor and [`super::canonical`] match against these).
-pub const SUBS: &[&str] = &["cmat", "model", "property", "method", "list", "history"];
 const STRUCTURAL: &[&str] = &[
     "method",
     "inheritance",
@@ -27,116 +25,113 @@ const STRUCTURAL: &[&str] = &[
     "property",
 ];
 
-/// Runs a `contact` command.
-pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
-    let s = sub(cur, SUBS)?;
-    match s {
-        "cmat" => cmat(host, cur),
-        "model" => {
-            let mut w = host.world();
-            let id = model_name(w.registry(), cur)?;
-            let r = parse_optional_for(cur, Target::Contact)?;
-            cur.finish()?;
-            let slot = CmatSlot::new(w.registry(), id);
-            let sel = selected(&w, &r);
-            w.install_on_contacts(&sel, &slot)
-                .map_err(|e| cur.err_word("", e))?;
-            Ok(format!("{} contacts assigned", sel.len()))
-        }
-        "property" => {
-            let mut w = host.world();
-            let vals = prop_values_any(&w, cur)?;
-            let r = parse_optional_for(cur, Target::Contact)?;
-            cur.finish()?;
-            let sel = selected(&w, &r);
-            w.set_contact_props(&sel, &vals).map_err(|e| match e {
-                PropEditError::NoProperty { ref name, .. } => {
-                    cur.err_word(name.clone(), e.to_string())
-                }
-                PropEditError::Refused { name, message } => cur.err_word(name, message),
-            })?;
-            Ok(format!("{} contacts changed", sel.len()))
-        }
-        "method" => {
-            let mut w = host.world();
-            let mname = match cur.peek() {
-                Some(Tok::Word(m)) => m.clone(),
-                _ => return Err(cur.err("a method name (e.g. deformability)")),
-            };
-            cur.pos += 1;
-            let args = method_args(cur)?;
-            let r = parse_optional_for(cur, Target::Contact)?;
-            cur.finish()?;
-            let sel = selected(&w, &r);
-            let resolve = |m: &dyn crate::contact_models::ContactModel| {
-                let names: Vec<&'static str> = m.methods().iter().map(|x| x.name).collect();
-                let mi = super::cursor::match_keyword(&cur.cmd, &mname, &names).map_err(|_| {
-                    cur.err_word(
-                        mname.clone(),
-                        format!(
-                            "model {} has no method {mname} (methods: {})",
-                            m.name(),
-                            names.join(", ")
-                        ),
-                    )
-                })?;
-                let mi = names.iter().position(|n| *n == mi).unwrap_or(0);
-                Ok((mi, resolve_args(cur, m.methods()[mi].args, &args)?))
-            };
-            w.run_contact_method(&sel, resolve, |e| cur.err_word(mname.clone(), e))?;
-            Ok(format!("{} contacts changed", sel.len()))
-        }
-        "history" => {
-            let name = super::history::opt_name(cur)?;
-            let q = cur.expect_keyword(&crate::model::quantity::CONTACT.number_keywords())?;
-            cur.expect_keyword(&["id"])?;
-            let id = cur.uint("contact id")?;
-            cur.finish()?;
-            let mut w = host.world();
-            if w.contacts().index_of_id(id).is_none() {
-                return Err(
-                    cur.err_word(id.to_string(), "no contact with this id (see contact list)")
-                );
-            }
-            let n = w
-                .add_history(
-                    name,
-                    crate::model::records::history::HistSource::Contact(id, q.to_string()),
-                )
-                .map_err(|e| cur.err_word("name", e))?;
-            Ok(format!("history '{n}'"))
-        }
-        "list" => {
-            let r = parse_optional_for(cur, Target::Contact)?;
-            cur.finish()?;
-            let w = host.world();
-            let mut s = format!(
-                "{:>7} {:<10} {:>6} {:>6} {:<8} {:>6} {:>12} {:>12} {:>12}\n",
-                "id", "type", "end1", "end2", "model", "active", "gap", "Fn", "Fs"
-            );
-            for c in selected(&w, &r) {
-                let ct = &w.contacts().list[c];
-                let e2 = match ct.kind {
-                    ContactKind::BallBall => w.balls().id[ct.e2 as usize],
-                    ContactKind::BallFacet => w.walls()[ct.e2 as usize].id,
-                };
-                s.push_str(&format!(
-                    "{:>7} {:<10} {:>6} {:>6} {:<8} {:>6} {:>12.4e} {:>12.4e} {:>12.4e}\n",
-                    ct.id,
-                    ct.kind.name(),
-                    w.balls().id[ct.e1 as usize],
-                    e2,
-                    w.registry().get(ct.model as usize).get().name(),
-                    ct.active,
-                    ct.gap,
-                    ct.fn_,
-                    ct.fs
-                ));
-            }
-            Ok(s.trim_end().to_string())
-        }
-        _ => Err(cur.err_word(s, "unknown contact command")),
+/// `contact model`.
+pub fn model(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let mut w = host.world();
+    let id = model_name(w.registry(), cur)?;
+    let r = parse_optional_for(cur, Target::Contact)?;
+    cur.finish()?;
+    let slot = CmatSlot::new(w.registry(), id);
+    let sel = selected(&w, &r);
+    w.install_on_contacts(&sel, &slot)
+        .map_err(|e| cur.err_word("", e))?;
+    Ok(format!("{} contacts assigned", sel.len()))
+}
+
+/// `contact property`.
+pub fn property(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let mut w = host.world();
+    let vals = prop_values_any(&w, cur)?;
+    let r = parse_optional_for(cur, Target::Contact)?;
+    cur.finish()?;
+    let sel = selected(&w, &r);
+    w.set_contact_props(&sel, &vals).map_err(|e| match e {
+        PropEditError::NoProperty { ref name, .. } => cur.err_word(name.clone(), e.to_string()),
+        PropEditError::Refused { name, message } => cur.err_word(name, message),
+    })?;
+    Ok(format!("{} contacts changed", sel.len()))
+}
+
+/// `contact method`.
+pub fn method(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let mut w = host.world();
+    let mname = match cur.peek() {
+        Some(Tok::Word(m)) => m.clone(),
+        _ => return Err(cur.err("a method name (e.g. deformability)")),
+    };
+    cur.pos += 1;
+    let args = method_args(cur)?;
+    let r = parse_optional_for(cur, Target::Contact)?;
+    cur.finish()?;
+    let sel = selected(&w, &r);
+    let resolve = |m: &dyn crate::contact_models::ContactModel| {
+        let names: Vec<&'static str> = m.methods().iter().map(|x| x.name).collect();
+        let mi = super::cursor::match_keyword(&cur.cmd, &mname, &names).map_err(|_| {
+            cur.err_word(
+                mname.clone(),
+                format!(
+                    "model {} has no method {mname} (methods: {})",
+                    m.name(),
+                    names.join(", ")
+                ),
+            )
+        })?;
+        let mi = names.iter().position(|n| *n == mi).unwrap_or(0);
+        Ok((mi, resolve_args(cur, m.methods()[mi].args, &args)?))
+    };
+    w.run_contact_method(&sel, resolve, |e| cur.err_word(mname.clone(), e))?;
+    Ok(format!("{} contacts changed", sel.len()))
+}
+
+/// `contact history`.
+pub fn history(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let name = super::history::opt_name(cur)?;
+    let q = cur.expect_keyword(&crate::model::quantity::CONTACT.number_keywords())?;
+    cur.expect_keyword(&["id"])?;
+    let id = cur.uint("contact id")?;
+    cur.finish()?;
+    let mut w = host.world();
+    if w.contacts().index_of_id(id).is_none() {
+        return Err(cur.err_word(id.to_string(), "no contact with this id (see contact list)"));
     }
+    let n = w
+        .add_history(
+            name,
+            crate::model::records::history::HistSource::Contact(id, q.to_string()),
+        )
+        .map_err(|e| cur.err_word("name", e))?;
+    Ok(format!("history '{n}'"))
+}
+
+/// `contact list`.
+pub fn list(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let r = parse_optional_for(cur, Target::Contact)?;
+    cur.finish()?;
+    let w = host.world();
+    let mut s = format!(
+        "{:>7} {:<10} {:>6} {:>6} {:<8} {:>6} {:>12} {:>12} {:>12}\n",
+        "id", "type", "end1", "end2", "model", "active", "gap", "Fn", "Fs"
+    );
+    for c in selected(&w, &r) {
+        let ct = &w.contacts().list[c];
+        let e2 = match ct.kind {
+            ContactKind::BallBall => w.balls().id[ct.e2 as usize],
+            ContactKind::BallFacet => w.walls()[ct.e2 as usize].id,
+        };
+        s.push_str(&format!(
+            "{:>7} {:<10} {:>6} {:>6} {:<8} {:>6} {:>12.4e} {:>12.4e} {:>12.4e}\n",
+            ct.id,
+            ct.kind.name(),
+            w.balls().id[ct.e1 as usize],
+            e2,
+            w.registry().get(ct.model as usize).get().name(),
+            ct.active,
+            ct.gap,
+            ct.fn_,
+            ct.fs
+        ));
+    }
+    Ok(s.trim_end().to_string())
 }
 
 fn selected(w: &World, r: &Range) -> Vec<usize> {
@@ -426,7 +421,8 @@ fn parse_slot(reg: &Registry, cur: &mut Cursor) -> Result<CmatSlot, CmdError> {
     Ok(slot)
 }
 
-fn cmat(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+/// `contact cmat default|add|apply|list|remove|proximity`.
+pub fn cmat(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let s = cur.expect_keyword(&["default", "add", "apply", "list", "remove", "proximity"])?;
     cur.sub(s);
     match s {

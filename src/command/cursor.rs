@@ -1,6 +1,6 @@
 //! A cursor over the tokens of one command, with PFC's keyword rules:
 //! case-insensitive, a unique prefix is enough, an exact match wins over a
-//! prefix (DESIGN §3). Every value read is also written, in full spelling,
+//! prefix, hyphen parts abbreviate part by part (DESIGN §3). Every value read is also written, in full spelling,
 //! to the canonical form of the command ([`Cursor::canonical`]).
 //!
 //! A new kind of value gets a reader here that consumes its tokens, pushes
@@ -10,7 +10,19 @@ use super::error::{closest, CmdError};
 use super::token::Tok;
 use crate::math::Vec2;
 
-/// Resolves `word` against `kws`: exact match, else unique prefix.
+/// Whether each `-`-separated part of `word` starts the same part of `kw`
+/// (`vel-x` for `velocity-x`).
+fn parts_abbreviate(word: &str, kw: &str) -> bool {
+    let (w, k): (Vec<&str>, Vec<&str>) = (word.split('-').collect(), kw.split('-').collect());
+    w.len() == k.len() && w.iter().zip(&k).all(|(a, b)| b.starts_with(a))
+}
+
+/// Resolves `word` against `kws` by PFC's rules (DESIGN §3): an exact match,
+/// else a unique prefix, else a unique keyword abbreviated part by part at
+/// its hyphens (`vel-x`). A prefix of several keywords is ambiguous even
+/// when one of them is the others' stem (`vel` for `velocity`,
+/// `velocity-x`): the tests pin that, although DESIGN §3 reads it as the
+/// stem; the next issue on PFC spellings decides.
 pub fn match_keyword(
     cmd: &str,
     word: &str,
@@ -20,7 +32,14 @@ pub fn match_keyword(
     if let Some(k) = kws.iter().find(|k| **k == w) {
         return Ok(k);
     }
-    let hits: Vec<&'static str> = kws.iter().copied().filter(|k| k.starts_with(&w)).collect();
+    let mut hits: Vec<&'static str> = kws.iter().copied().filter(|k| k.starts_with(&w)).collect();
+    if hits.is_empty() && w.contains('-') {
+        hits = kws
+            .iter()
+            .copied()
+            .filter(|k| parts_abbreviate(&w, k))
+            .collect();
+    }
     match hits.len() {
         1 => Ok(hits[0]),
         0 => Err(CmdError::new(
@@ -253,5 +272,32 @@ impl<'a> Cursor<'a> {
             None => Ok(()),
             Some(t) => Err(self.err_word(t.text(), "unexpected extra input")),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::match_keyword;
+
+    #[test]
+    fn keywords_resolve_by_pfcs_rules() {
+        let kws = &[
+            "force-applied",
+            "force-applied-x",
+            "force-applied-y",
+            "velocity-x",
+            "velocity-y",
+            "position",
+        ];
+        let m = |w| match_keyword("t", w, kws);
+        assert_eq!(m("FORCE-APPLIED-X"), Ok("force-applied-x"), "exact");
+        assert_eq!(m("pos"), Ok("position"), "unique prefix");
+        assert_eq!(m("vel-x"), Ok("velocity-x"), "part by part");
+        assert_eq!(m("f-a-y"), Ok("force-applied-y"), "part by part");
+        let e = m("force-app").unwrap_err();
+        assert!(e.expected.contains("ambiguous"), "{e}");
+        let e = m("vel").unwrap_err();
+        assert!(e.expected.contains("ambiguous"), "{e}");
+        assert!(m("speed").is_err());
     }
 }

@@ -4,13 +4,8 @@
 //! parses the whole line before touching the model, and a row in
 //! `help::HELP`.
 
-use super::{sub, CmdError, Cursor, Host};
+use super::{CmdError, Cursor, Host};
 use crate::model::records::history::History;
-
-/// Sub-commands (the executor and [`super::canonical`] match against these).
-pub const SUBS: &[&str] = &[
-    "interval", "nstep", "export", "write", "list", "delete", "purge",
-];
 
 /// Reads an optional `name 's'` before a history quantity.
 pub fn opt_name(cur: &mut Cursor) -> Result<Option<String>, CmdError> {
@@ -21,93 +16,95 @@ pub fn opt_name(cur: &mut Cursor) -> Result<Option<String>, CmdError> {
     }
 }
 
-/// Runs a `history` command.
-pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
-    let s = sub(cur, SUBS)?;
-    match s {
-        "interval" | "nstep" => {
-            let t = cur.peek().map(|t| t.text()).unwrap_or_default();
-            let i = cur.uint("interval")?;
-            cur.finish()?;
-            if i == 0 {
-                return Err(cur.err_word(t, "the interval must be at least 1"));
-            }
-            host.world().set_history_interval(i);
-            Ok(String::new())
-        }
-        "export" | "write" => {
-            let mut names = Vec::new();
-            let mut vs = None;
-            let mut file = None;
-            let mut append = false;
-            while !cur.at_end() {
-                match cur.try_keyword(&["vs", "file", "truncate", "append"]) {
-                    Some("vs") => vs = Some(cur.name("history name")?),
-                    Some("file") => file = Some(cur.file_name("file name")?),
-                    Some("append") => append = true,
-                    Some(_) => append = false,
-                    None => names.push(cur.name("history name")?),
-                }
-            }
-            let Some(file) = file else {
-                return Err(cur.err_word("", "missing value: expected file 'name.csv'"));
-            };
-            let w = host.world();
-            if names.is_empty() {
-                names = w.histories().list.iter().map(|h| h.name.clone()).collect();
-            }
-            let find = |n: &String| -> Result<&History, CmdError> {
-                w.histories()
-                    .find(n)
-                    .map(|i| &w.histories().list[i])
-                    .ok_or_else(|| {
-                        let all: Vec<&str> =
-                            w.histories().list.iter().map(|h| h.name.as_str()).collect();
-                        cur.err_word(
-                            n.clone(),
-                            format!("no history of this name (histories: {})", all.join(", ")),
-                        )
-                    })
-            };
-            let hs: Vec<&History> = names.iter().map(find).collect::<Result<_, _>>()?;
-            let vsh = vs.as_ref().map(find).transpose()?;
-            let path = if std::path::Path::new(&file).extension().is_none() {
-                format!("{file}.csv")
-            } else {
-                file.clone()
-            };
-            crate::output::csv::write_histories(&path, &hs, vsh, append)
-                .map_err(|e| cur.err_word(path.clone(), e))?;
-            Ok(format!("wrote {path}"))
-        }
-        "list" => {
-            cur.finish()?;
-            let w = host.world();
-            let mut s = format!("interval {}\n", w.histories().interval);
-            for h in &w.histories().list {
-                s.push_str(&format!(
-                    "'{}': {:?}, {} samples\n",
-                    h.name,
-                    h.source,
-                    h.values.len()
-                ));
-            }
-            Ok(s.trim_end().to_string())
-        }
-        "delete" => {
-            let mut names = Vec::new();
-            while !cur.at_end() {
-                names.push(cur.name("history name")?);
-            }
-            host.world()
-                .delete_histories(&names)
-                .map_err(|n| cur.err_word(n, "no history of this name"))?;
-            Ok(String::new())
-        }
-        _ => {
-            cur.finish()?;
-            host.world().purge_histories();
-            Ok(String::new())
+/// `history interval`.
+pub fn interval(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+    let i = cur.uint("interval")?;
+    cur.finish()?;
+    if i == 0 {
+        return Err(cur.err_word(t, "the interval must be at least 1"));
+    }
+    host.world().set_history_interval(i);
+    Ok(String::new())
+}
+
+/// `history export`.
+pub fn export(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let mut names = Vec::new();
+    let mut vs = None;
+    let mut file = None;
+    let mut append = false;
+    while !cur.at_end() {
+        match cur.try_keyword(&["vs", "file", "truncate", "append"]) {
+            Some("vs") => vs = Some(cur.name("history name")?),
+            Some("file") => file = Some(cur.file_name("file name")?),
+            Some("append") => append = true,
+            Some(_) => append = false,
+            None => names.push(cur.name("history name")?),
         }
     }
+    let Some(file) = file else {
+        return Err(cur.err_word("", "missing value: expected file 'name.csv'"));
+    };
+    let w = host.world();
+    if names.is_empty() {
+        names = w.histories().list.iter().map(|h| h.name.clone()).collect();
+    }
+    let find = |n: &String| -> Result<&History, CmdError> {
+        w.histories()
+            .find(n)
+            .map(|i| &w.histories().list[i])
+            .ok_or_else(|| {
+                let all: Vec<&str> = w.histories().list.iter().map(|h| h.name.as_str()).collect();
+                cur.err_word(
+                    n.clone(),
+                    format!("no history of this name (histories: {})", all.join(", ")),
+                )
+            })
+    };
+    let hs: Vec<&History> = names.iter().map(find).collect::<Result<_, _>>()?;
+    let vsh = vs.as_ref().map(find).transpose()?;
+    let path = if std::path::Path::new(&file).extension().is_none() {
+        format!("{file}.csv")
+    } else {
+        file.clone()
+    };
+    crate::output::csv::write_histories(&path, &hs, vsh, append)
+        .map_err(|e| cur.err_word(path.clone(), e))?;
+    Ok(format!("wrote {path}"))
+}
+
+/// `history list`.
+pub fn list(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    cur.finish()?;
+    let w = host.world();
+    let mut s = format!("interval {}\n", w.histories().interval);
+    for h in &w.histories().list {
+        s.push_str(&format!(
+            "'{}': {:?}, {} samples\n",
+            h.name,
+            h.source,
+            h.values.len()
+        ));
+    }
+    Ok(s.trim_end().to_string())
+}
+
+/// `history delete`.
+pub fn delete(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let mut names = Vec::new();
+    while !cur.at_end() {
+        names.push(cur.name("history name")?);
+    }
+    host.world()
+        .delete_histories(&names)
+        .map_err(|n| cur.err_word(n, "no history of this name"))?;
+    Ok(String::new())
+}
+
+/// `history purge`.
+pub fn purge(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    cur.finish()?;
+    host.world().purge_histories();
+    Ok(String::new())
 }

@@ -1,15 +1,16 @@
-//! The PFC command language: tokens, the keyword cursor, range phrases, one
-//! module per command family, help text.
+//! The PFC command language: tokens, the keyword cursor, range phrases, the
+//! one table of commands ([`spec`]), one module per command family, help.
 //!
 //! Every command parses and validates its whole line first and only then
-//! changes the model, so a failing command leaves the model as it was
-//! (`model cycle`/`model solve` stop at the end of the last completed cycle).
-//! Commands that need the script engine (callbacks, fish histories, `program
-//! call`, progress, Ctrl-C) reach it through the [`Host`] trait.
+//! changes the model through `World` methods, so a failing command leaves
+//! the model as it was (`model cycle`/`model solve` stop at the end of the
+//! last completed cycle). Errors of the model's own come back typed and are
+//! turned into a [`CmdError`] naming the command, the word and what was
+//! expected here. Commands that need the script engine (callbacks, fish
+//! histories, `program call`, progress, Ctrl-C) reach it through [`Host`].
 //!
-//! Adding a command: write `fn name(host, cur) -> Result<String, CmdError>`
-//! in its family module, add it to the family's sub-command table, and add a
-//! row to [`help::HELP`].
+//! Adding a command: a function in its family module and a row in
+//! [`spec::COMMANDS`] (see [`spec`]).
 
 pub mod ball;
 pub mod contact;
@@ -23,6 +24,7 @@ pub mod model;
 pub mod plot;
 pub mod program;
 pub mod range;
+pub mod spec;
 pub mod token;
 pub mod wall;
 
@@ -117,45 +119,42 @@ pub fn run_cycles(
         .map_err(|e| CmdError::new(cmd, e.word(), e.to_string()))
 }
 
-/// Top-level command words (DESIGN §3), including PFC 5 spellings.
-pub const COMMAND_WORDS: &[&str] = &[
-    "model", "ball", "wall", "clump", "contact", "measure", "history", "program", "plot", "fish",
-    "help", "new", "cycle", "step", "solve", "set", "cmat", "domain", "save", "restore", "calm",
-    "title",
-];
-
-/// Rewrites PFC 5 spellings to PFC 7 ones.
-fn pfc5(toks: &mut Vec<Tok>) {
-    let Some(Tok::Word(w)) = toks.first() else {
-        return;
-    };
-    let w = w.to_ascii_lowercase();
-    let prefix: Option<&[&str]> = match w.as_str() {
-        "new" | "cycle" | "step" | "solve" | "domain" | "save" | "restore" | "calm" | "title" => {
-            Some(&["model"])
-        }
-        "cmat" => Some(&["contact"]),
-        _ => None,
-    };
-    if let Some(p) = prefix {
-        for (i, s) in p.iter().enumerate() {
-            toks.insert(i, Tok::Word(s.to_string()));
-        }
-        return;
-    }
-    if w == "set" && toks.len() >= 2 {
-        let sub = match &toks[1] {
-            Tok::Word(s) => s.to_ascii_lowercase(),
-            _ => return,
-        };
-        toks[0] = Tok::Word("model".into());
-        if sub.starts_with("timestep") {
-            toks.insert(1, Tok::Word("mechanical".into()));
-            if let Some(Tok::Word(m)) = toks.get(3) {
-                if m.eq_ignore_ascii_case("auto") {
-                    toks[3] = Tok::Word("automatic".into());
-                }
+/// Top-level command words (DESIGN §3): the families of the command table
+/// and the first words of the other spellings ([`spec::SPELLINGS`]).
+pub fn command_words() -> &'static [&'static str] {
+    static WORDS: std::sync::OnceLock<Vec<&'static str>> = std::sync::OnceLock::new();
+    WORDS.get_or_init(|| {
+        let mut v = spec::families().to_vec();
+        for (from, _) in spec::SPELLINGS {
+            let w = from.split(' ').next().unwrap_or(from);
+            if !v.contains(&w) {
+                v.push(w);
             }
+        }
+        v
+    })
+}
+
+/// Rewrites other spellings (PFC 5's: `cycle`, `set gravity`, `cmat`, ...)
+/// to the table's, by the rows of [`spec::SPELLINGS`].
+fn respell(toks: &mut Vec<Tok>) {
+    let words: Vec<String> = toks
+        .iter()
+        .take(3)
+        .map(|t| match t {
+            Tok::Word(w) => w.to_ascii_lowercase(),
+            _ => String::new(),
+        })
+        .collect();
+    for (from, to) in spec::SPELLINGS {
+        let f: Vec<&str> = from.split(' ').collect();
+        if f.len() <= words.len() && f.iter().zip(&words).all(|(a, b)| a == b) {
+            // `set X` respells only when a word follows.
+            if *from == "set" && words.get(1).is_none_or(|w| w.is_empty()) {
+                return;
+            }
+            toks.splice(0..f.len(), to.split(' ').map(|w| Tok::Word(w.to_string())));
+            return;
         }
     }
 }
@@ -166,10 +165,10 @@ pub fn execute(host: &mut dyn Host, line: &str) -> Result<String, CmdError> {
     if toks.is_empty() {
         return Ok(String::new());
     }
-    pfc5(&mut toks);
+    respell(&mut toks);
     let mut cur = Cursor::new("", &toks);
     let fam = match cur.peek() {
-        Some(Tok::Word(w)) => cursor::match_keyword("command", w, &FAMILIES)?,
+        Some(Tok::Word(w)) => cursor::match_keyword("command", w, spec::families())?,
         Some(t) => {
             return Err(CmdError::new(
                 "command",
@@ -183,15 +182,6 @@ pub fn execute(host: &mut dyn Host, line: &str) -> Result<String, CmdError> {
     cur.canon_push(fam);
     cur.cmd = fam.to_string();
     match fam {
-        "model" => model::run(host, &mut cur),
-        "ball" => ball::run(host, &mut cur),
-        "wall" => wall::run(host, &mut cur),
-        "contact" => contact::run(host, &mut cur),
-        "measure" => measure::run(host, &mut cur),
-        "history" => history::run(host, &mut cur),
-        "fish" => fish::run(host, &mut cur),
-        "program" => program::run(host, &mut cur),
-        "plot" => plot::run(host, &mut cur),
         "help" => {
             let mut words = Vec::new();
             while let Some(t) = cur.peek() {
@@ -220,7 +210,13 @@ pub fn execute(host: &mut dyn Host, line: &str) -> Result<String, CmdError> {
             fam,
             "not available in this version of rpfc (clumps are a coming issue)",
         )),
-        _ => Err(CmdError::new("command", fam, "unknown command")),
+        _ => {
+            let s = sub(&mut cur, spec::subcommands(fam))?;
+            match spec::find(fam, s) {
+                Some(row) => (row.run)(host, &mut cur),
+                None => Err(CmdError::new("command", fam, "unknown command")),
+            }
+        }
     }
 }
 
@@ -231,13 +227,13 @@ pub fn execute(host: &mut dyn Host, line: &str) -> Result<String, CmdError> {
 /// (comments removed).
 pub fn canonical(line: &str) -> Result<String, CmdError> {
     let mut toks = token::tokenize("command", line)?;
-    pfc5(&mut toks);
+    respell(&mut toks);
     let mut out = Vec::new();
     let mut it = toks.iter();
     if let Some(Tok::Word(w)) = it.next() {
-        let fam = cursor::match_keyword("command", w, &FAMILIES)?;
+        let fam = cursor::match_keyword("command", w, spec::families())?;
         out.push(fam.to_string());
-        let subs = subcommands(fam);
+        let subs = spec::subcommands(fam);
         if !subs.is_empty() {
             if let Some(Tok::Word(s)) = it.next() {
                 out.push(cursor::match_keyword(fam, s, subs)?.to_string());
@@ -247,28 +243,6 @@ pub fn canonical(line: &str) -> Result<String, CmdError> {
     out.extend(it.map(|t| t.text()));
     Ok(out.join(" "))
 }
-
-/// The sub-commands a family's executor accepts (empty for `help` and the
-/// families not available yet).
-pub fn subcommands(fam: &str) -> &'static [&'static str] {
-    match fam {
-        "model" => model::SUBS,
-        "ball" => ball::SUBS,
-        "wall" => wall::SUBS,
-        "contact" => contact::SUBS,
-        "measure" => measure::SUBS,
-        "history" => history::SUBS,
-        "fish" => fish::SUBS,
-        "program" => program::SUBS,
-        "plot" => plot::SUBS,
-        _ => &[],
-    }
-}
-
-const FAMILIES: [&str; 11] = [
-    "model", "ball", "wall", "clump", "contact", "measure", "history", "program", "plot", "fish",
-    "help",
-];
 
 /// Reads the sub-command of a family.
 pub fn sub(cur: &mut Cursor, subs: &[&'static str]) -> Result<&'static str, CmdError> {

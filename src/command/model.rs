@@ -1,37 +1,13 @@
 //! `model ...` commands. `model cycle` and `model solve` parse their
 //! request and hand it to the loop of [`crate::model::run`].
 
-use super::{sub, CmdError, Cursor, Host};
+use super::{CmdError, Cursor, Host};
 use crate::math::Vec2;
 use crate::model::domain::{Condition, Domain};
 use crate::model::quantity;
 use crate::model::records::history::HistSource;
 use crate::model::run::{Limits, RunSpec};
 use crate::model::{TimestepMode, World};
-
-/// Sub-commands (the executor and [`super::canonical`] match against these).
-pub const SUBS: &[&str] = &[
-    "new",
-    "domain",
-    "gravity",
-    "random",
-    "mechanical",
-    "cycle",
-    "step",
-    "solve",
-    "calm",
-    "clean",
-    "large-strain",
-    "largestrain",
-    "save",
-    "restore",
-    "list",
-    "title",
-    "energy",
-    "history",
-    "configure",
-    "export",
-];
 
 /// A callback may not replace the model the running cycle command works on
 /// (nor start another cycle command).
@@ -46,166 +22,185 @@ fn refuse_while_cycling(host: &mut dyn Host, cur: &Cursor) -> Result<(), CmdErro
     Ok(())
 }
 
-/// Runs a `model` command.
-pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
-    let s = sub(cur, SUBS)?;
-    match s {
-        "new" => {
-            cur.finish()?;
-            refuse_while_cycling(host, cur)?;
-            let mut w = host.world();
-            *w = World::new_keeping_plugins(&w);
-            Ok(String::new())
+/// `model new`.
+pub fn new(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    cur.finish()?;
+    refuse_while_cycling(host, cur)?;
+    let mut w = host.world();
+    *w = World::new_keeping_plugins(&w);
+    Ok(String::new())
+}
+
+/// `model gravity`.
+pub fn gravity(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let g = if let Some(super::token::Tok::Num(..)) = cur.peek() {
+        let a = cur.number("gravity")?;
+        if cur.next_is_number() {
+            Vec2::new(a, cur.number("gravity y")?)
+        } else {
+            Vec2::new(0.0, -a.abs())
         }
-        "domain" => domain(host, cur),
-        "gravity" => {
-            let g = if let Some(super::token::Tok::Num(..)) = cur.peek() {
-                let a = cur.number("gravity")?;
-                if cur.next_is_number() {
-                    Vec2::new(a, cur.number("gravity y")?)
-                } else {
-                    Vec2::new(0.0, -a.abs())
-                }
-            } else {
-                cur.vector("gravity")?
-            };
-            cur.finish()?;
-            host.world().set_gravity(g);
-            Ok(String::new())
-        }
-        "random" => {
-            let seed = if cur.at_end() {
-                10001
-            } else {
-                cur.uint("seed")?
-            };
-            cur.finish()?;
-            host.world().seed_random(seed);
-            Ok(String::new())
-        }
-        "mechanical" => mechanical(host, cur),
-        "cycle" | "step" => {
-            let n = cur.uint("number of cycles")?;
-            let mut calm = None;
-            if cur.try_keyword(&["calm"]).is_some() {
-                calm = Some(cur.uint("calm interval")?.max(1));
-            }
-            cur.finish()?;
-            let spec = RunSpec {
-                calm,
-                ..RunSpec::cycles(n)
-            };
-            let done = super::run_cycles(host, &cur.cmd, &spec)?;
-            Ok(format!("{done} cycles"))
-        }
-        "solve" => solve(host, cur),
-        "calm" => {
-            cur.finish()?;
-            host.world().calm();
-            Ok(String::new())
-        }
-        "clean" => {
-            cur.try_keyword(&["all"]);
-            cur.finish()?;
-            let mut w = host.world();
-            w.invalidate_search();
-            w.run_search()
-                .map_err(|e| CmdError::new(cur.cmd.clone(), "", e))?;
-            Ok(String::new())
-        }
-        "large-strain" | "largestrain" => {
-            let b = cur.boolean("large-strain")?;
-            cur.finish()?;
-            host.world().set_large_strain(b);
-            Ok(String::new())
-        }
-        "save" => {
-            let name = cur.file_name("file name")?;
-            cur.finish()?;
-            let path = crate::output::save::save_path(&name);
-            let globals = host.globals_to_json();
-            let w = host.world();
-            crate::output::save::save(&w, globals, &path)
-                .map_err(|e| CmdError::new(cur.cmd.clone(), path.clone(), e))?;
-            Ok(format!("saved {path}"))
-        }
-        "restore" => {
-            let name = cur.file_name("file name")?;
-            cur.finish()?;
-            let path = crate::output::save::restore_path(&name);
-            let (reg, plugins) = {
-                let w = host.world();
-                (w.registry().clone(), w.plugins().to_vec())
-            };
-            refuse_while_cycling(host, cur)?;
-            let (w, globals) = crate::output::save::restore(&path, &reg, &plugins)
-                .map_err(|e| CmdError::new(cur.cmd.clone(), path.clone(), e))?;
-            host.globals_from_json(&globals)
-                .map_err(|e| CmdError::new(cur.cmd.clone(), path.clone(), e))?;
-            *host.world() = w;
-            Ok(format!("restored {path}"))
-        }
-        "list" => {
-            cur.finish()?;
-            Ok(list(&host.world()))
-        }
-        "title" => {
-            let t = cur.name("title")?;
-            cur.finish()?;
-            host.world().set_title(t);
-            Ok(String::new())
-        }
-        "energy" => {
-            cur.try_keyword(&["mechanical"]);
-            let on = cur.boolean("energy")?;
-            cur.finish()?;
-            host.world().set_energy_tracking(on);
-            Ok(String::new())
-        }
-        "history" => {
-            let name = super::history::opt_name(cur)?;
-            let k = cur.expect_keyword(&["mechanical", "timestep"])?;
-            let q = if k == "timestep" {
-                "timestep".to_string()
-            } else {
-                let mut all = quantity::MECH.keywords(false);
-                all.push("energy");
-                match cur.expect_keyword(&all)? {
-                    "energy" => format!("energy-{}", cur.name("energy name")?),
-                    q => quantity::MECH
-                        .find(q)
-                        .map_or(q, |(row, _)| row.name)
-                        .to_string(),
-                }
-            };
-            cur.finish()?;
-            let n = host
-                .world()
-                .add_history(name, HistSource::Mech(q))
-                .map_err(|e| CmdError::new(cur.cmd.clone(), "", e))?;
-            Ok(format!("history '{n}'"))
-        }
-        "export" => {
-            cur.expect_keyword(&["vtk"])?;
-            let dir = cur.file_name("folder name")?;
-            let index = if cur.next_is_number() {
-                Some(cur.uint("file index")?)
-            } else {
-                None
-            };
-            cur.finish()?;
-            let w = host.world();
-            let files = crate::output::vtk::export(&w, &dir, index)
-                .map_err(|e| CmdError::new(cur.cmd.clone(), dir.clone(), e))?;
-            Ok(format!("wrote {} in {dir}", files.join(", ")))
-        }
-        "configure" => {
-            cur.try_keyword(&["plugins", "plugin"]);
-            cur.finish()?;
-            Ok(String::new())
-        }
-        _ => Err(cur.err_word(s, "unknown model command")),
+    } else {
+        cur.vector("gravity")?
+    };
+    cur.finish()?;
+    host.world().set_gravity(g);
+    Ok(String::new())
+}
+
+/// `model random`.
+pub fn random(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let seed = if cur.at_end() {
+        10001
+    } else {
+        cur.uint("seed")?
+    };
+    cur.finish()?;
+    host.world().seed_random(seed);
+    Ok(String::new())
+}
+
+/// `model cycle`.
+pub fn cycle(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let n = cur.uint("number of cycles")?;
+    let mut calm = None;
+    if cur.try_keyword(&["calm"]).is_some() {
+        calm = Some(cur.uint("calm interval")?.max(1));
     }
+    cur.finish()?;
+    let spec = RunSpec {
+        calm,
+        ..RunSpec::cycles(n)
+    };
+    let done = super::run_cycles(host, &cur.cmd, &spec)?;
+    Ok(format!("{done} cycles"))
+}
+
+/// `model calm`.
+pub fn calm(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    cur.finish()?;
+    host.world().calm();
+    Ok(String::new())
+}
+
+/// `model clean`.
+pub fn clean(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    cur.try_keyword(&["all"]);
+    cur.finish()?;
+    let mut w = host.world();
+    w.invalidate_search();
+    w.run_search()
+        .map_err(|e| CmdError::new(cur.cmd.clone(), "", e))?;
+    Ok(String::new())
+}
+
+/// `model large-strain`.
+pub fn large_strain(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let b = cur.boolean("large-strain")?;
+    cur.finish()?;
+    host.world().set_large_strain(b);
+    Ok(String::new())
+}
+
+/// `model save`.
+pub fn save(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let name = cur.file_name("file name")?;
+    cur.finish()?;
+    let path = crate::output::save::save_path(&name);
+    let globals = host.globals_to_json();
+    let w = host.world();
+    crate::output::save::save(&w, globals, &path)
+        .map_err(|e| CmdError::new(cur.cmd.clone(), path.clone(), e))?;
+    Ok(format!("saved {path}"))
+}
+
+/// `model restore`.
+pub fn restore(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let name = cur.file_name("file name")?;
+    cur.finish()?;
+    let path = crate::output::save::restore_path(&name);
+    let (reg, plugins) = {
+        let w = host.world();
+        (w.registry().clone(), w.plugins().to_vec())
+    };
+    refuse_while_cycling(host, cur)?;
+    let (w, globals) = crate::output::save::restore(&path, &reg, &plugins)
+        .map_err(|e| CmdError::new(cur.cmd.clone(), path.clone(), e))?;
+    host.globals_from_json(&globals)
+        .map_err(|e| CmdError::new(cur.cmd.clone(), path.clone(), e))?;
+    *host.world() = w;
+    Ok(format!("restored {path}"))
+}
+
+/// `model list`.
+pub fn list(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    cur.finish()?;
+    Ok(summary(&host.world()))
+}
+
+/// `model title`.
+pub fn title(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let t = cur.name("title")?;
+    cur.finish()?;
+    host.world().set_title(t);
+    Ok(String::new())
+}
+
+/// `model energy`.
+pub fn energy(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    cur.try_keyword(&["mechanical"]);
+    let on = cur.boolean("energy")?;
+    cur.finish()?;
+    host.world().set_energy_tracking(on);
+    Ok(String::new())
+}
+
+/// `model history`.
+pub fn history(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let name = super::history::opt_name(cur)?;
+    let k = cur.expect_keyword(&["mechanical", "timestep"])?;
+    let q = if k == "timestep" {
+        "timestep".to_string()
+    } else {
+        let mut all = quantity::MECH.keywords(false);
+        all.push("energy");
+        match cur.expect_keyword(&all)? {
+            "energy" => format!("energy-{}", cur.name("energy name")?),
+            q => quantity::MECH
+                .find(q)
+                .map_or(q, |(row, _)| row.name)
+                .to_string(),
+        }
+    };
+    cur.finish()?;
+    let n = host
+        .world()
+        .add_history(name, HistSource::Mech(q))
+        .map_err(|e| CmdError::new(cur.cmd.clone(), "", e))?;
+    Ok(format!("history '{n}'"))
+}
+
+/// `model export`.
+pub fn export(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    cur.expect_keyword(&["vtk"])?;
+    let dir = cur.file_name("folder name")?;
+    let index = if cur.next_is_number() {
+        Some(cur.uint("file index")?)
+    } else {
+        None
+    };
+    cur.finish()?;
+    let w = host.world();
+    let files = crate::output::vtk::export(&w, &dir, index)
+        .map_err(|e| CmdError::new(cur.cmd.clone(), dir.clone(), e))?;
+    Ok(format!("wrote {} in {dir}", files.join(", ")))
+}
+
+/// `model configure`.
+pub fn configure(_host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    cur.try_keyword(&["plugins", "plugin"]);
+    cur.finish()?;
+    Ok(String::new())
 }
 
 fn condition(cur: &mut Cursor) -> Result<Condition, CmdError> {
@@ -219,7 +214,8 @@ fn condition(cur: &mut Cursor) -> Result<Condition, CmdError> {
     )
 }
 
-fn domain(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+/// `model domain`.
+pub fn domain(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let cur_dom = host.world().domain().copied();
     let mut lo_hi: Option<(Vec2, Vec2)> = cur_dom.map(|d| (d.lo, d.hi));
     let mut cond = cur_dom.map(|d| d.cond).unwrap_or([Condition::Stop; 2]);
@@ -271,7 +267,8 @@ fn domain(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     Ok(String::new())
 }
 
-fn mechanical(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+/// `model mechanical timestep ...` and `time-total`.
+pub fn mechanical(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let mut ts = *host.world().timestep_settings();
     let mut time_total = None;
     let mut any = false;
@@ -341,7 +338,8 @@ fn mechanical(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
     Ok(String::new())
 }
 
-fn solve(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+/// `model solve`: cycles until the limits are met.
+pub fn solve(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let mut l = Limits::default();
     let mut calm = None;
     let mut elastic = None;
@@ -420,7 +418,7 @@ fn solve(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
 }
 
 /// Summary printed by `model list`.
-pub fn list(w: &World) -> String {
+pub fn summary(w: &World) -> String {
     let mut s = String::new();
     if !w.title().is_empty() {
         s.push_str(&format!("title: {}\n", w.title()));

@@ -5,7 +5,7 @@
 //! `help::HELP`.
 
 use super::range::{parse_for, Target};
-use super::{sub, CmdError, Cursor, Host};
+use super::{CmdError, Cursor, Host};
 use crate::math::Vec2;
 use crate::model::range::Range;
 use crate::output::plot::{
@@ -13,30 +13,27 @@ use crate::output::plot::{
     RoseQuantity, CONTOUR_QUANTITIES,
 };
 
-/// Sub-commands.
-pub const SUBS: &[&str] = &["model", "contacts", "rose", "contour", "history"];
+/// `plot model`.
+pub fn model(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    draw_model(host, cur, false)
+}
 
-/// Runs a `plot` command.
-pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
-    let s = sub(cur, SUBS)?;
-    if s == "rose" {
-        return rose(host, cur);
-    }
-    if s == "contour" {
-        return contour(host, cur);
-    }
-    if s == "history" {
-        return history(host, cur);
-    }
+/// `plot contacts`: the force network over grey discs.
+pub fn contacts(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    draw_model(host, cur, true)
+}
+
+/// `plot model` or, with `network`, `plot contacts`.
+fn draw_model(host: &mut dyn Host, cur: &mut Cursor, network: bool) -> Result<String, CmdError> {
     let mut o = ModelPlot {
         file: String::new(),
         size: (800, 800),
-        color: if s == "contacts" {
+        color: if network {
             ColorBy::Uniform
         } else {
             ColorBy::Group
         },
-        contacts: s == "contacts",
+        contacts: network,
         walls: true,
         range: Range::default(),
         window: None,
@@ -98,7 +95,8 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     Ok(format!("wrote {f}"))
 }
 
-fn rose(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+/// `plot rose`.
+pub fn rose(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let mut file = None;
     let mut size = (600u32, 600u32);
     let mut bins = 36usize;
@@ -139,7 +137,8 @@ fn rose(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     Ok(format!("wrote {f}; bins: {}", list.join(" ")))
 }
 
-fn contour(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+/// `plot contour`.
+pub fn contour(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let mut file = None;
     let mut size = (800u32, 700u32);
     let mut q = None;
@@ -179,7 +178,8 @@ fn contour(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     Ok(format!("wrote {f}"))
 }
 
-fn history(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+/// `plot history`.
+pub fn history(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let mut names: Vec<String> = Vec::new();
     let mut vs = "step".to_string();
     let mut file = None;

@@ -4,78 +4,76 @@
 //! parses the whole line before touching the model, and a row in
 //! `help::HELP`.
 
-use super::{sub, CmdError, Cursor, Host};
+use super::{CmdError, Cursor, Host};
 
-/// Sub-commands (the executor and [`super::canonical`] match against these).
-pub const SUBS: &[&str] = &["call", "echo", "list", "load"];
-
-/// Runs a `program` command.
-pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
-    let s = sub(cur, SUBS)?;
-    match s {
-        "call" => {
-            let f = cur.file_name("file name")?;
-            cur.try_keyword(&["suppress"]);
-            cur.finish()?;
-            if !std::path::Path::new(&f).is_file() {
-                return Err(cur.err_word(f, "no such file"));
-            }
-            host.run_file(&f)
-                .map_err(|e| CmdError::new(cur.cmd.clone(), f.clone(), e))?;
-            Ok(String::new())
-        }
-        "echo" => {
-            let on = cur.boolean("echo")?;
-            cur.finish()?;
-            host.set_echo(on);
-            Ok(String::new())
-        }
-        "list" => {
-            cur.expect_keyword(&["plugins"])?;
-            cur.finish()?;
-            let w = host.world();
-            Ok(if w.plugins().is_empty() {
-                "no plugins loaded".to_string()
-            } else {
-                w.plugins()
-                    .iter()
-                    .map(|p| {
-                        let m: Vec<&str> = p.models.iter().map(|(n, _)| n.as_str()).collect();
-                        format!("{}: {} (models: {})", p.name, p.path, m.join(", "))
-                    })
-                    .collect::<Vec<_>>()
-                    .join("\n")
-            })
-        }
-        _ => {
-            cur.expect_keyword(&["contactmodelmechanical", "contactmodel"])?;
-            let spec = cur.file_name("plugin file")?;
-            cur.finish()?;
-            let path = crate::contact_models::plugin::resolve(&spec)
-                .map_err(|e| cur.err_word(spec.clone(), e))?;
-            let mut w = host.world();
-            let abs = std::fs::canonicalize(&path).unwrap_or_else(|_| path.clone());
-            if let Some(p) = w
-                .plugins()
-                .iter()
-                .find(|p| std::path::Path::new(&p.path) == abs)
-            {
-                return Ok(format!(
-                    "plugin {} is already loaded from {}",
-                    p.name, p.path
-                ));
-            }
-            let (info, models) = crate::contact_models::plugin::load(&path, w.registry())
-                .map_err(|e| cur.err_word(spec.clone(), e))?;
-            let names: Vec<&str> = info.models.iter().map(|(n, _)| n.as_str()).collect();
-            let out = format!(
-                "loaded plugin {} from {} (models: {})",
-                info.name,
-                info.path,
-                names.join(", ")
-            );
-            w.add_plugin(info, models);
-            Ok(out)
-        }
+/// `program call`.
+pub fn call(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let f = cur.file_name("file name")?;
+    cur.try_keyword(&["suppress"]);
+    cur.finish()?;
+    if !std::path::Path::new(&f).is_file() {
+        return Err(cur.err_word(f, "no such file"));
     }
+    host.run_file(&f)
+        .map_err(|e| CmdError::new(cur.cmd.clone(), f.clone(), e))?;
+    Ok(String::new())
+}
+
+/// `program echo`.
+pub fn echo(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let on = cur.boolean("echo")?;
+    cur.finish()?;
+    host.set_echo(on);
+    Ok(String::new())
+}
+
+/// `program list`.
+pub fn list(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    cur.expect_keyword(&["plugins"])?;
+    cur.finish()?;
+    let w = host.world();
+    Ok(if w.plugins().is_empty() {
+        "no plugins loaded".to_string()
+    } else {
+        w.plugins()
+            .iter()
+            .map(|p| {
+                let m: Vec<&str> = p.models.iter().map(|(n, _)| n.as_str()).collect();
+                format!("{}: {} (models: {})", p.name, p.path, m.join(", "))
+            })
+            .collect::<Vec<_>>()
+            .join("\n")
+    })
+}
+
+/// `program load`.
+pub fn load(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    cur.expect_keyword(&["contactmodelmechanical", "contactmodel"])?;
+    let spec = cur.file_name("plugin file")?;
+    cur.finish()?;
+    let path =
+        crate::contact_models::plugin::resolve(&spec).map_err(|e| cur.err_word(spec.clone(), e))?;
+    let mut w = host.world();
+    let abs = std::fs::canonicalize(&path).unwrap_or_else(|_| path.clone());
+    if let Some(p) = w
+        .plugins()
+        .iter()
+        .find(|p| std::path::Path::new(&p.path) == abs)
+    {
+        return Ok(format!(
+            "plugin {} is already loaded from {}",
+            p.name, p.path
+        ));
+    }
+    let (info, models) = crate::contact_models::plugin::load(&path, w.registry())
+        .map_err(|e| cur.err_word(spec.clone(), e))?;
+    let names: Vec<&str> = info.models.iter().map(|(n, _)| n.as_str()).collect();
+    let out = format!(
+        "loaded plugin {} from {} (models: {})",
+        info.name,
+        info.path,
+        names.join(", ")
+    );
+    w.add_plugin(info, models);
+    Ok(out)
 }

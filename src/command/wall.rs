@@ -5,7 +5,7 @@
 //! `help::HELP`.
 
 use super::range::{parse_optional_for, Target};
-use super::{sub, CmdError, Cursor, Host};
+use super::{CmdError, Cursor, Host};
 use crate::math::Vec2;
 use crate::model::quantity::{self, Part};
 use crate::model::range::Range;
@@ -13,96 +13,81 @@ use crate::model::records::history::HistSource;
 use crate::model::wall::Wall;
 use crate::model::World;
 
-/// Sub-commands (the executor and [`super::canonical`] match against these).
-pub const SUBS: &[&str] = &[
-    "generate",
-    "create",
-    "attribute",
-    "initialize",
-    "property",
-    "delete",
-    "list",
-    "history",
-];
+/// `wall property`.
+pub fn property(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let pairs = super::ball::surface_props(cur)?;
+    let r = parse_optional_for(cur, Target::Wall)?;
+    cur.finish()?;
+    let mut w = host.world();
+    let sel = selected(&w, &r);
+    w.set_wall_props(&sel, &pairs);
+    Ok(String::new())
+}
 
-/// Runs a `wall` command.
-pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
-    let s = sub(cur, SUBS)?;
-    match s {
-        "generate" => generate(host, cur),
-        "create" => create(host, cur),
-        "attribute" | "initialize" => attribute(host, cur),
-        "property" => {
-            let pairs = super::ball::surface_props(cur)?;
-            let r = parse_optional_for(cur, Target::Wall)?;
-            cur.finish()?;
-            let mut w = host.world();
-            let sel = selected(&w, &r);
-            w.set_wall_props(&sel, &pairs);
-            Ok(String::new())
-        }
-        "delete" => {
-            cur.try_keyword(&["walls"]);
-            let r = parse_optional_for(cur, Target::Wall)?;
-            cur.finish()?;
-            let mut w = host.world();
-            let kill: Vec<bool> = (0..w.walls().len())
-                .map(|k| r.matches_wall(&w, k))
-                .collect();
-            let n = kill.iter().filter(|&&k| k).count();
-            w.delete_walls(&kill);
-            Ok(format!("{n} walls deleted"))
-        }
-        "list" => {
-            let r = parse_optional_for(cur, Target::Wall)?;
-            cur.finish()?;
-            let w = host.world();
-            let mut s = format!(
-                "{:>5} {:<18} {:>7} {:>13} {:>13} {:>13} {:>13}\n",
-                "id", "name", "facets", "x", "y", "fx", "fy"
-            );
-            for k in selected(&w, &r) {
-                let wl = &w.walls()[k];
-                let c = wl.centroid();
-                s.push_str(&format!(
-                    "{:>5} {:<18} {:>7} {:>13.6e} {:>13.6e} {:>13.5e} {:>13.5e}\n",
-                    wl.id,
-                    wl.name,
-                    wl.facets(),
-                    c.x,
-                    c.y,
-                    wl.force_contact.x,
-                    wl.force_contact.y
-                ));
-            }
-            Ok(s.trim_end().to_string())
-        }
-        "history" => {
-            let name = super::history::opt_name(cur)?;
-            let q = cur.expect_keyword(&quantity::WALL.number_keywords())?;
-            let id = match cur.expect_keyword(&["id", "name"])? {
-                "id" => cur.uint("wall id")?,
-                _ => {
-                    let n = cur.name("wall name")?;
-                    let w = host.world();
-                    match w.walls().iter().find(|wl| wl.name == n) {
-                        Some(wl) => wl.id,
-                        None => return Err(cur.err_word(n, "no wall with this name")),
-                    }
-                }
-            };
-            cur.finish()?;
-            let mut w = host.world();
-            if !w.walls().iter().any(|wl| wl.id == id) {
-                return Err(cur.err_word(id.to_string(), "no wall with this id"));
-            }
-            let n = w
-                .add_history(name, HistSource::Wall(id, q.to_string()))
-                .map_err(|e| cur.err_word("name", e))?;
-            Ok(format!("history '{n}'"))
-        }
-        _ => Err(cur.err_word(s, "unknown wall command")),
+/// `wall delete`.
+pub fn delete(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    cur.try_keyword(&["walls"]);
+    let r = parse_optional_for(cur, Target::Wall)?;
+    cur.finish()?;
+    let mut w = host.world();
+    let kill: Vec<bool> = (0..w.walls().len())
+        .map(|k| r.matches_wall(&w, k))
+        .collect();
+    let n = kill.iter().filter(|&&k| k).count();
+    w.delete_walls(&kill);
+    Ok(format!("{n} walls deleted"))
+}
+
+/// `wall list`.
+pub fn list(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let r = parse_optional_for(cur, Target::Wall)?;
+    cur.finish()?;
+    let w = host.world();
+    let mut s = format!(
+        "{:>5} {:<18} {:>7} {:>13} {:>13} {:>13} {:>13}\n",
+        "id", "name", "facets", "x", "y", "fx", "fy"
+    );
+    for k in selected(&w, &r) {
+        let wl = &w.walls()[k];
+        let c = wl.centroid();
+        s.push_str(&format!(
+            "{:>5} {:<18} {:>7} {:>13.6e} {:>13.6e} {:>13.5e} {:>13.5e}\n",
+            wl.id,
+            wl.name,
+            wl.facets(),
+            c.x,
+            c.y,
+            wl.force_contact.x,
+            wl.force_contact.y
+        ));
     }
+    Ok(s.trim_end().to_string())
+}
+
+/// `wall history`.
+pub fn history(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let name = super::history::opt_name(cur)?;
+    let q = cur.expect_keyword(&quantity::WALL.number_keywords())?;
+    let id = match cur.expect_keyword(&["id", "name"])? {
+        "id" => cur.uint("wall id")?,
+        _ => {
+            let n = cur.name("wall name")?;
+            let w = host.world();
+            match w.walls().iter().find(|wl| wl.name == n) {
+                Some(wl) => wl.id,
+                None => return Err(cur.err_word(n, "no wall with this name")),
+            }
+        }
+    };
+    cur.finish()?;
+    let mut w = host.world();
+    if !w.walls().iter().any(|wl| wl.id == id) {
+        return Err(cur.err_word(id.to_string(), "no wall with this id"));
+    }
+    let n = w
+        .add_history(name, HistSource::Wall(id, q.to_string()))
+        .map_err(|e| cur.err_word("name", e))?;
+    Ok(format!("history '{n}'"))
 }
 
 fn selected(w: &World, r: &Range) -> Vec<usize> {
@@ -115,7 +100,8 @@ fn next_id(w: &World) -> u64 {
     w.walls().iter().map(|wl| wl.id).max().unwrap_or(0) + 1
 }
 
-fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+/// `wall generate box`.
+pub fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let mut bx = None;
     let mut name = "boxWall".to_string();
     let mut id = None;
@@ -169,7 +155,8 @@ fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     Ok(String::new())
 }
 
-fn create(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+/// `wall create vertices`.
+pub fn create(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let mut verts = Vec::new();
     let mut id = None;
     let mut name = None;
@@ -219,7 +206,7 @@ fn create(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
 
 /// `wall attribute NAME value ... [range ...]`, the names those of the
 /// settable wall quantities ([`quantity::WALL`]).
-fn attribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+pub fn attribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let mut kws = quantity::WALL.keywords(true);
     kws.push("range");
     let mut ops: Vec<(&'static quantity::Quantity<usize>, Part, quantity::Value)> = Vec::new();

@@ -5,9 +5,9 @@
 //! cycle at the end of the current cycle; clears the line at the prompt) and
 //! Ctrl-D (exit).
 //!
-//! Completion words come from the help table ([`crate::command::help`]) and
-//! the contact-model registry, so a new command or model completes without
-//! changes here.
+//! Completion words come from the table of commands
+//! ([`crate::command::spec`]) and the contact-model registry, so a new
+//! command or model completes without changes here.
 
 use crate::command::help;
 use crate::script::Session;
@@ -25,7 +25,7 @@ pub fn candidates(session: &Session, words: &[&str]) -> Vec<String> {
     let fams = help::families();
     match words.len() {
         0 => {
-            let mut v: Vec<String> = crate::command::COMMAND_WORDS
+            let mut v: Vec<String> = crate::command::command_words()
                 .iter()
                 .map(|s| s.to_string())
                 .collect();

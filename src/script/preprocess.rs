@@ -1,7 +1,7 @@
 //! Turns a `.rhai` file (or a shell input) into plain rhai, line for line, so
 //! rhai's line numbers stay the user's.
 //!
-//! - A line whose first word is a command word ([`crate::command::COMMAND_WORDS`])
+//! - A line whose first word is a command word ([`crate::command::command_words`])
 //!   followed by whitespace or the end of the line, and not by `=`, `+=`,
 //!   `-=`, `.`, `(` or `[`, is a command line (DESIGN §3). It becomes
 //!   ``__cmd(`...`);`` with the PFC comment removed, `[expr]` turned into
@@ -15,7 +15,7 @@
 //!   `__gdef("x"); x = ...`: the variable is then a host-held global, visible
 //!   and writable inside rhai functions, like a FISH global.
 
-use crate::command::COMMAND_WORDS;
+use crate::command::command_words;
 
 /// A preprocessing error: line (1-based), column, message.
 #[derive(Debug, Clone, PartialEq)]
@@ -63,7 +63,7 @@ pub fn command_start(line: &str) -> Option<usize> {
         .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '-'))
         .unwrap_or(rest.len());
     let word = &rest[..end];
-    if word.is_empty() || !COMMAND_WORDS.iter().any(|w| w.eq_ignore_ascii_case(word)) {
+    if word.is_empty() || !command_words().iter().any(|w| w.eq_ignore_ascii_case(word)) {
         return None;
     }
     let after = &rest[end..];

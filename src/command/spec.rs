@@ -1,0 +1,617 @@
+//! The one table of commands: every command's path, other spellings, usage,
+//! help text and the function that parses and applies it, and the table of
+//! other spellings of command words (PFC 5's). Dispatch
+//! ([`super::execute`]), `help`, the canonical form of a line and the
+//! shell's completion all read these tables, so a command or a spelling is
+//! one row here.
+//!
+//! Adding a command: write `pub fn NAME(host, cur) -> Result<String, CmdError>`
+//! in its family module (parse the whole line into values first, then apply
+//! them through `World` methods, so a refused command changes nothing), and
+//! add its row here; a test checks every row's canonical path. A spelling of
+//! an existing command is a row of [`SPELLINGS`].
+
+use super::{ball, contact, fish, history, measure, model, plot, program, wall};
+use super::{CmdError, Cursor, Host};
+
+/// What runs a command: the host, and the cursor after the command's path.
+pub type Run = fn(&mut dyn Host, &mut Cursor) -> Result<String, CmdError>;
+
+/// One command.
+pub struct Spec {
+    /// Command path (`ball generate`).
+    pub path: &'static str,
+    /// Other spellings of the path's last word (`ball initialize`).
+    pub aliases: &'static [&'static str],
+    /// Usage with keywords and defaults.
+    pub usage: &'static str,
+    /// What it does.
+    pub text: &'static str,
+    /// Parses and applies the rest of the line.
+    pub run: Run,
+}
+
+/// `help` is answered by the dispatcher, which knows the models too.
+fn help(_: &mut dyn Host, _: &mut Cursor) -> Result<String, CmdError> {
+    Err(CmdError::new("help", "", "answered by the dispatcher"))
+}
+
+/// Every command, families in the order `help` lists them.
+pub static COMMANDS: &[Spec] = &[
+    Spec {
+        path: "model new",
+        aliases: &[],
+        usage: "model new",
+        text: "Wipes the model: bodies, contacts, CMAT, histories, callbacks (PFC 5: new).",
+        run: model::new,
+    },
+    Spec {
+        path: "model domain",
+        aliases: &[],
+        usage: "model domain extent xmin xmax [ymin ymax] [condition stop|destroy|reflect|periodic [c_y]]",
+        text: "Sets the domain, which must exist before bodies are created. One condition sets both directions, two set x then y. Default condition: stop. Omitted y bounds repeat the x bounds.",
+        run: model::domain,
+    },
+    Spec {
+        path: "model gravity",
+        aliases: &[],
+        usage: "model gravity gx gy | model gravity g",
+        text: "Sets gravity. A single value g means (0, -g). PFC 5: set gravity.",
+        run: model::gravity,
+    },
+    Spec {
+        path: "model random",
+        aliases: &[],
+        usage: "model random seed",
+        text: "Seeds the random generator used by ball generate/distribute (default seed 10001).",
+        run: model::random,
+    },
+    Spec {
+        path: "model mechanical",
+        aliases: &[],
+        usage: "model mechanical timestep automatic | fix dt | safety-factor f (0.8) | increment f (1.05) | maximum dt | scale [f (1)] ; model mechanical time-total t",
+        text: "Timestep control. automatic: safety*min(sqrt(m/k)) with a kinematic limit (no ball moves more than 0.1 of its radius per step), growth at most 'increment' per cycle. scale: density scaling, inertial masses set so the step is f. PFC 5: set timestep auto|fix|scale.",
+        run: model::mechanical,
+    },
+    Spec {
+        path: "model cycle",
+        aliases: &[],
+        usage: "model cycle n [calm i]",
+        text: "Takes n cycles; with calm, zeroes velocities every i cycles. PFC 5: cycle. Ctrl-C stops at the end of the current cycle.",
+        run: model::cycle,
+    },
+    Spec {
+        path: "model step",
+        aliases: &[],
+        usage: "model step n",
+        text: "Same as model cycle n.",
+        run: model::cycle,
+    },
+    Spec {
+        path: "model solve",
+        aliases: &[],
+        usage: "model solve [ratio f] [ratio-average f] [ratio-maximum f] [ratio-local f] [unbalanced-average f] [unbalanced-maximum f] [time f] [time-total f] [cycles i] [cycles-total i] [clock minutes] [calm i] [fish-halt @f] [elastic [only]] [and|or]",
+        text: "Cycles until a limit is met (any limit, or all with 'and'). Bare 'model solve' means ratio-average 1e-5. ratio = ratio-average. Ratios: mean/max unbalanced force over mean applied force magnitude (contact + body + applied). elastic: first a stage with strengths suppressed (no sliding), then a normal one. PFC 5: solve, solve aratio f.",
+        run: model::solve,
+    },
+    Spec {
+        path: "model calm",
+        aliases: &[],
+        usage: "model calm",
+        text: "Zeroes all velocities and spins that are not fixed.",
+        run: model::calm,
+    },
+    Spec {
+        path: "model clean",
+        aliases: &[],
+        usage: "model clean [all]",
+        text: "Creates and deletes contacts now, without cycling.",
+        run: model::clean,
+    },
+    Spec {
+        path: "model large-strain",
+        aliases: &["largestrain"],
+        usage: "model large-strain on|off",
+        text: "Large strain (default on). Off: no contacts are created or deleted while cycling (small-strain approximation).",
+        run: model::large_strain,
+    },
+    Spec {
+        path: "model save",
+        aliases: &[],
+        usage: "model save 'name'",
+        text: "Saves everything needed to continue bit-identically (JSON; '.p2sav' is added when the name has no extension). PFC 5: save.",
+        run: model::save,
+    },
+    Spec {
+        path: "model restore",
+        aliases: &[],
+        usage: "model restore 'name'",
+        text: "Restores a saved model. PFC 5: restore.",
+        run: model::restore,
+    },
+    Spec {
+        path: "model list",
+        aliases: &[],
+        usage: "model list",
+        text: "Prints a summary of the model.",
+        run: model::list,
+    },
+    Spec {
+        path: "model title",
+        aliases: &[],
+        usage: "model title 'text'",
+        text: "Sets the model title.",
+        run: model::title,
+    },
+    Spec {
+        path: "model energy",
+        aliases: &[],
+        usage: "model energy [mechanical] on|off",
+        text: "Energy tracking: kinetic, body work, boundary work, local damping, and per contact model strain, slip, dashpot.",
+        run: model::energy,
+    },
+    Spec {
+        path: "model history",
+        aliases: &[],
+        usage: "model history [name 's'] mechanical time-total|ratio|ratio-average|ratio-maximum|ratio-local|unbalanced-average|unbalanced-maximum|cycles-total|energy <e> ; model history [name 's'] timestep",
+        text: "Records a model quantity every 'history interval' cycles.",
+        run: model::history,
+    },
+    Spec {
+        path: "ball create",
+        aliases: &[],
+        usage: "ball create [id i] [radius r] [position (x,y) | position-x x position-y y] [group 's' [slot 's']]",
+        text: "Creates one ball. Default radius: 1/40 of the smallest domain extent; default position: the origin; an existing id is an error.",
+        run: ball::create,
+    },
+    Spec {
+        path: "ball generate",
+        aliases: &[],
+        usage: "ball generate [number n] [radius rlo [rhi] (1.0)] [box xlo xhi [ylo yhi] (domain)] [group 's' [slot 's']] [tries t (20000)] [id i] [gauss [f]]",
+        text: "Places n non-overlapping balls wholly inside the box, radii uniform in [rlo, rhi]. Unlike PFC, if the box cannot hold n balls after 'tries' attempts the command fails and creates nothing.",
+        run: ball::generate,
+    },
+    Spec {
+        path: "ball distribute",
+        aliases: &[],
+        usage: "ball distribute [porosity p (0.16)] [radius rlo rhi] [box xlo xhi [ylo yhi]] [group 's'] [number-bins n bin i radius rlo rhi volume-fraction f [group 's'] ...] [resolution f (1)]",
+        text: "Places overlapping balls at random until the area fraction 1-p (ignoring overlaps) is reached, with one radius range or a size distribution of bins whose volume fractions sum to 1. Relax afterwards, e.g. model cycle 1000 calm 10.",
+        run: ball::distribute,
+    },
+    Spec {
+        path: "ball attribute",
+        aliases: &["initialize"],
+        usage: "ball attribute NAME [add|multiply] value ... [range ...]; NAME: density|damp|radius|spin|velocity (x,y)|velocity-x|velocity-y|position (x,y)|position-x|position-y|displacement (x,y)|force-applied (x,y)|moment-applied|force-contact (x,y)",
+        text: "Sets ball attributes: 'NAME v' sets, 'NAME add v' adds, 'NAME multiply f' multiplies by f (e.g. ball attribute force-contact multiply 0). PFC alias: ball initialize.",
+        run: ball::attribute,
+    },
+    Spec {
+        path: "ball fix",
+        aliases: &[],
+        usage: "ball fix velocity|velocity-x|velocity-y|spin ... [range ...]",
+        text: "Fixes velocity components at their current values.",
+        run: ball::fix,
+    },
+    Spec {
+        path: "ball free",
+        aliases: &[],
+        usage: "ball free velocity|velocity-x|velocity-y|spin ... [range ...]",
+        text: "Frees fixed components.",
+        run: ball::free,
+    },
+    Spec {
+        path: "ball delete",
+        aliases: &[],
+        usage: "ball delete [range ...]",
+        text: "Deletes balls and their contacts.",
+        run: ball::delete,
+    },
+    Spec {
+        path: "ball group",
+        aliases: &[],
+        usage: "ball group 's' [slot 's'] [range ...]",
+        text: "Puts balls in a group (slot 'Default' unless given).",
+        run: ball::group,
+    },
+    Spec {
+        path: "ball property",
+        aliases: &[],
+        usage: "ball property 'name' value ['name' value ...] [range ...]",
+        text: "Surface properties of any name; contact models inherit the ones they know (kn, ks: series; fric: minimum).",
+        run: ball::property,
+    },
+    Spec {
+        path: "ball import",
+        aliases: &[],
+        usage: "ball import file 'f' [group 's']",
+        text: "Creates balls from a text file of 'x y r' lines ('#' starts a comment).",
+        run: ball::import,
+    },
+    Spec {
+        path: "ball export",
+        aliases: &[],
+        usage: "ball export file 'f'",
+        text: "Writes 'x y r' lines of all balls.",
+        run: ball::export,
+    },
+    Spec {
+        path: "ball list",
+        aliases: &[],
+        usage: "ball list [range ...]",
+        text: "Lists balls.",
+        run: ball::list,
+    },
+    Spec {
+        path: "ball history",
+        aliases: &[],
+        usage: "ball history [name 's'] position-x|position-y|velocity-x|velocity-y|displacement-x|displacement-y|spin|force-unbalanced-x|force-unbalanced-y|force-contact-x|force-contact-y id i",
+        text: "Records a ball quantity.",
+        run: ball::history,
+    },
+    Spec {
+        path: "wall generate",
+        aliases: &[],
+        usage: "wall generate box xlo xhi [ylo yhi] [name 's' (boxWall)] [id i]",
+        text: "Four line walls, ids i..i+3 = bottom, right, top, left, named boxWallBottom1, boxWallRight2, boxWallTop3, boxWallLeft4.",
+        run: wall::generate,
+    },
+    Spec {
+        path: "wall create",
+        aliases: &[],
+        usage: "wall create vertices x1 y1 x2 y2 ... [id i] [name 's'] [group 's']",
+        text: "A wall of consecutive facets through the vertices.",
+        run: wall::create,
+    },
+    Spec {
+        path: "wall attribute",
+        aliases: &["initialize"],
+        usage: "wall attribute velocity (x,y)|velocity-x|velocity-y|spin|rotation-center (x,y)|position (x,y)|displacement (x,y) value ... [range ...]",
+        text: "Kinematic state of walls. position moves the wall so its centroid is there.",
+        run: wall::attribute,
+    },
+    Spec {
+        path: "wall property",
+        aliases: &[],
+        usage: "wall property 'name' value ... [range ...]",
+        text: "Surface properties for inheritance (e.g. kn, ks, fric).",
+        run: wall::property,
+    },
+    Spec {
+        path: "wall delete",
+        aliases: &[],
+        usage: "wall delete [range ...]",
+        text: "Deletes walls and their contacts.",
+        run: wall::delete,
+    },
+    Spec {
+        path: "wall list",
+        aliases: &[],
+        usage: "wall list [range ...]",
+        text: "Lists walls with the contact force on them.",
+        run: wall::list,
+    },
+    Spec {
+        path: "wall history",
+        aliases: &[],
+        usage: "wall history [name 's'] force-contact-x|force-contact-y|velocity-x|velocity-y|position-x|position-y|displacement-x|displacement-y id i",
+        text: "Records a wall quantity.",
+        run: wall::history,
+    },
+    Spec {
+        path: "contact cmat",
+        aliases: &[],
+        usage: "contact cmat default [type 'ball-ball'|'ball-facet'] model NAME [property p v ...] [method m arg v ...] [inheritance p on|off ...] [proximity d] ; contact cmat add [i] model NAME ... range ... ; contact cmat apply [range ...] ; contact cmat list ; contact cmat remove i|all",
+        text: "The contact model assignment table: the first entry whose range holds a new contact wins, else the default of its type, else null. Setting a property explicitly switches its inheritance off. PFC 5: cmat.",
+        run: contact::cmat,
+    },
+    Spec {
+        path: "contact model",
+        aliases: &[],
+        usage: "contact model NAME [range ...]",
+        text: "Installs a model on existing contacts (state reset; properties from the model defaults with inheritance).",
+        run: contact::model,
+    },
+    Spec {
+        path: "contact property",
+        aliases: &[],
+        usage: "contact property p v ... [range ...]",
+        text: "Sets properties of existing contacts (switches inheritance off for them).",
+        run: contact::property,
+    },
+    Spec {
+        path: "contact method",
+        aliases: &[],
+        usage: "contact method NAME arg v ... [range ...]",
+        text: "Runs a model method on existing contacts, e.g. deformability emod E kratio k.",
+        run: contact::method,
+    },
+    Spec {
+        path: "contact list",
+        aliases: &[],
+        usage: "contact list [range ...]",
+        text: "Lists contacts.",
+        run: contact::list,
+    },
+    Spec {
+        path: "contact history",
+        aliases: &[],
+        usage: "contact history [name 's'] force-normal|force-shear|force-x|force-y|gap|position-x|position-y|active id i",
+        text: "Records a contact quantity by contact id (0 after the contact is deleted).",
+        run: contact::history,
+    },
+    Spec {
+        path: "measure create",
+        aliases: &[],
+        usage: "measure create [id i] [position (x,y)] [radius r (1)]",
+        text: "A measurement circle: porosity, coordination, stress (eq. 74), strain rate.",
+        run: measure::create,
+    },
+    Spec {
+        path: "measure modify",
+        aliases: &[],
+        usage: "measure modify id i [position (x,y)] [radius r]",
+        text: "Moves or resizes a circle.",
+        run: measure::modify,
+    },
+    Spec {
+        path: "measure delete",
+        aliases: &[],
+        usage: "measure delete [id i]",
+        text: "Deletes one circle or all.",
+        run: measure::delete,
+    },
+    Spec {
+        path: "measure list",
+        aliases: &[],
+        usage: "measure list",
+        text: "Lists circles and their current values.",
+        run: measure::list,
+    },
+    Spec {
+        path: "measure history",
+        aliases: &[],
+        usage: "measure history [name 's'] porosity|coordination|stress-xx|stress-yy|stress-xy|strainrate-xx|strainrate-yy|strainrate-xy|radius|position-x|position-y id i",
+        text: "Records a circle quantity.",
+        run: measure::history,
+    },
+    Spec {
+        path: "history interval",
+        aliases: &["nstep"],
+        usage: "history interval i (10)",
+        text: "Sampling interval of all histories, in cycles.",
+        run: history::interval,
+    },
+    Spec {
+        path: "history export",
+        aliases: &["write"],
+        usage: "history export name ... [vs name] file 'f.csv' [truncate|append]",
+        text: "Writes histories to CSV with a header (columns: step, time, then each history; with vs, the vs history first and its samples as rows; a history without a sample at a row's step leaves a blank). truncate (default) replaces the file, append adds rows.",
+        run: history::export,
+    },
+    Spec {
+        path: "history list",
+        aliases: &[],
+        usage: "history list",
+        text: "Lists histories.",
+        run: history::list,
+    },
+    Spec {
+        path: "history delete",
+        aliases: &[],
+        usage: "history delete [name ...]",
+        text: "Deletes histories (all when no name is given).",
+        run: history::delete,
+    },
+    Spec {
+        path: "history purge",
+        aliases: &[],
+        usage: "history purge",
+        text: "Clears the samples of all histories.",
+        run: history::purge,
+    },
+    Spec {
+        path: "fish callback",
+        aliases: &[],
+        usage: "fish callback add @f point [interval i] | fish callback add @f event contact_activated|slip_change ; fish callback remove @f [point|event e] ; fish callback list",
+        text: "Runs a rhai function at a cycle point (0 timestep, 10 motion, 30 search, 40 forces; servo at 9.0) or on a contact event (the function receives the contact and the event value).",
+        run: fish::callback,
+    },
+    Spec {
+        path: "fish history",
+        aliases: &[],
+        usage: "fish history [name 's'] @f",
+        text: "Records the value a rhai function returns.",
+        run: fish::history,
+    },
+    Spec {
+        path: "program call",
+        aliases: &[],
+        usage: "program call 'file'",
+        text: "Runs a .rhai script or a plain command file (.p2dat, .dat).",
+        run: program::call,
+    },
+    Spec {
+        path: "program echo",
+        aliases: &[],
+        usage: "program echo on|off",
+        text: "Echo command lines of scripts as they run.",
+        run: program::echo,
+    },
+    Spec {
+        path: "program list",
+        aliases: &[],
+        usage: "program list plugins",
+        text: "Lists loaded plugins.",
+        run: program::list,
+    },
+    Spec {
+        path: "fish list",
+        aliases: &[],
+        usage: "fish list",
+        text: "Lists callbacks and fish histories.",
+        run: fish::list,
+    },
+    Spec {
+        path: "program load",
+        aliases: &[],
+        usage: "program load contactmodelmechanical 'path'",
+        text: "Loads a contact-model plugin (a dynamic library exporting rpfc_contact_plugin_v1; contactmodel is accepted). A path loads that file; a base name is searched only in the RPFC_PLUGIN_PATH directories and the executable's directory. The models then work like built-ins; see plugins/README.md.",
+        run: program::load,
+    },
+    Spec {
+        path: "model configure",
+        aliases: &[],
+        usage: "model configure plugins",
+        text: "Accepted for PFC 7 compatibility (PFC needs it before cycling with plugin models); has no effect.",
+        run: model::configure,
+    },
+    Spec {
+        path: "plot model",
+        aliases: &[],
+        usage: "plot model file 'f.png'|'f.svg' [size w h (800 800)] [color group|velocity|displacement|rotation|spin|id|uniform|@f (group)] [contacts force|off] [walls on|off (on)] [window xmin xmax ymin ymax] [range ...]",
+        text: "Draws balls as filled discs coloured by a quantity (with a colour bar naming it and its unit), walls as lines and, with 'contacts force', the force network: segments between centres, width proportional to |F|, dark red in compression, blue in tension. Periodic images are drawn across periodic boundaries. PNG or SVG by the file extension.",
+        run: plot::model,
+    },
+    Spec {
+        path: "plot contacts",
+        aliases: &[],
+        usage: "plot contacts file 'f.png'|'f.svg' [size w h] [color ...] [walls on|off] [window ...] [range ...]",
+        text: "The force network over grey discs (same as plot model ... contacts force color uniform).",
+        run: plot::contacts,
+    },
+    Spec {
+        path: "plot rose",
+        aliases: &[],
+        usage: "plot rose file 'f.png'|'f.svg' [quantity normal|force (normal)] [bins n (36)] [size w h (600 600)] [range ...]",
+        text: "Polar histogram of the directions of active contact normals, each contact counted in both directions; bin k is centred on k*360/n degrees. quantity force shows the mean normal force per direction. The command prints the bin values.",
+        run: plot::rose,
+    },
+    Spec {
+        path: "plot contour",
+        aliases: &[],
+        usage: "plot contour file 'f.png'|'f.svg' quantity displacement-x|displacement-y|displacement|rotation|velocity|velocity-x|velocity-y|spin|strain-xx|strain-yy|strain-xy [grid nx ny (20 20)] [window xmin xmax ymin ymax] [size w h (800 700)]",
+        text: "A binned field: each grid cell shows the mean of the quantity over the balls whose centre lies in it (strain: the symmetric part of the least-squares displacement gradient of those balls, at least 3), empty cells blank, with a colour bar.",
+        run: plot::contour,
+    },
+    Spec {
+        path: "plot history",
+        aliases: &[],
+        usage: "plot history name ... [vs step|time|name (step)] file 'f.png'|'f.svg' [title 't'] [xlabel 'x'] [ylabel 'y'] [size w h (800 600)]",
+        text: "Line plot of histories against the step, the time or another history (paired by step), e.g. a stress-strain loop.",
+        run: plot::history,
+    },
+    Spec {
+        path: "model export",
+        aliases: &[],
+        usage: "model export vtk 'folder' [index (the step)]",
+        text: "Writes balls (points with radius, velocity, displacement, spin, rotation, group), active contacts (segments with force) and walls as VTK PolyData (.vtp) for ParaView, numbered by the step (or the index given), and updates the collection rpfc.pvd so repeated exports animate. Show balls with a Glyph filter scaled by radius.",
+        run: model::export,
+    },
+    Spec {
+        path: "help",
+        aliases: &[],
+        usage: "help [command [sub-command]]",
+        text: "Shows help.",
+        run: help,
+    },
+];
+
+/// Other spellings of command words (PFC 5 and older): a line whose first
+/// words are `from` is read as if they were `to`. The first match wins, so
+/// longer phrases come first.
+pub static SPELLINGS: &[(&str, &str)] = &[
+    ("set timestep", "model mechanical timestep"),
+    ("set", "model"),
+    ("new", "model new"),
+    ("cycle", "model cycle"),
+    ("step", "model step"),
+    ("solve", "model solve"),
+    ("domain", "model domain"),
+    ("save", "model save"),
+    ("restore", "model restore"),
+    ("calm", "model calm"),
+    ("title", "model title"),
+    ("cmat", "contact cmat"),
+];
+
+/// The family words, in the order `help` lists them, and `clump` (listed
+/// so that it gets a clear message until clumps exist).
+pub fn families() -> &'static [&'static str] {
+    static F: std::sync::OnceLock<Vec<&'static str>> = std::sync::OnceLock::new();
+    F.get_or_init(|| {
+        let mut v: Vec<&'static str> = Vec::new();
+        for s in COMMANDS {
+            let f = s.path.split(' ').next().unwrap_or("");
+            if !v.contains(&f) {
+                v.push(f);
+            }
+        }
+        v.push("clump");
+        v
+    })
+}
+
+/// The sub-command words of a family, aliases included (empty for a
+/// family without sub-commands).
+pub fn subcommands(family: &str) -> &'static [&'static str] {
+    static S: std::sync::OnceLock<Vec<(&'static str, Vec<&'static str>)>> =
+        std::sync::OnceLock::new();
+    let all = S.get_or_init(|| {
+        let mut out: Vec<(&'static str, Vec<&'static str>)> = Vec::new();
+        for s in COMMANDS {
+            let Some((f, sub)) = s.path.split_once(' ') else {
+                continue;
+            };
+            let i = match out.iter().position(|(x, _)| *x == f) {
+                Some(i) => i,
+                None => {
+                    out.push((f, Vec::new()));
+                    out.len() - 1
+                }
+            };
+            out[i].1.push(sub);
+            out[i].1.extend(s.aliases);
+        }
+        out
+    });
+    all.iter()
+        .find(|(f, _)| *f == family)
+        .map_or(&[], |(_, v)| v.as_slice())
+}
+
+/// The row of `family sub` (`sub` canonical or an alias).
+pub fn find(family: &str, sub: &str) -> Option<&'static Spec> {
+    COMMANDS.iter().find(|s| {
+        s.path
+            .split_once(' ')
+            .is_some_and(|(f, w)| f == family && (w == sub || s.aliases.contains(&sub)))
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Paths are unique; a family's sub-command words and aliases are
+    /// unique; every spelling leads to a family (and a command, when it
+    /// names one).
+    #[test]
+    fn the_table_is_consistent() {
+        let mut paths: Vec<&str> = COMMANDS.iter().map(|s| s.path).collect();
+        paths.sort_unstable();
+        assert!(paths.windows(2).all(|w| w[0] != w[1]), "duplicate path");
+        for f in families() {
+            let mut subs = subcommands(f).to_vec();
+            subs.sort_unstable();
+            assert!(subs.windows(2).all(|w| w[0] != w[1]), "{f}: duplicate word");
+        }
+        for (from, to) in SPELLINGS {
+            let mut w = to.split(' ');
+            let fam = w.next().unwrap_or("");
+            assert!(families().contains(&fam), "{from} -> {to}");
+            if let Some(sub) = w.next() {
+                assert!(find(fam, sub).is_some(), "{from} -> {to}");
+            }
+        }
+    }
+}
