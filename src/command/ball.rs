@@ -9,11 +9,11 @@ use super::{CmdError, Cursor, Host};
 use crate::math::Vec2;
 use crate::model::ball::{fix, NewBall};
 use crate::model::domain::Domain;
+use crate::model::generate::{Distribute, Generate, Radii};
 use crate::model::quantity::{self, Part};
 use crate::model::range::Range;
 use crate::model::records::history::HistSource;
 use crate::model::World;
-use rand::Rng;
 
 /// `ball fix`.
 pub fn fix(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
@@ -133,7 +133,7 @@ pub fn history(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError
     }
     let n = w
         .add_history(name, HistSource::Ball(id, q.to_string()))
-        .map_err(|e| cur.err_word("name", e))?;
+        .map_err(|e| cur.err_word("name", e.to_string()))?;
     Ok(format!("history '{n}'"))
 }
 
@@ -242,46 +242,6 @@ pub fn create(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
     Ok(String::new())
 }
 
-/// Radius sampler: uniform in [lo, hi], or Gaussian (mean (lo+hi)/2, std (hi−lo)/2, at least f·lo).
-#[derive(Clone, Copy)]
-struct Radii {
-    lo: f64,
-    hi: f64,
-    gauss: Option<f64>,
-}
-
-impl Default for Radii {
-    /// PFC's default radius range: 1.0.
-    fn default() -> Self {
-        Radii {
-            lo: 1.0,
-            hi: 1.0,
-            gauss: None,
-        }
-    }
-}
-
-impl Radii {
-    fn sample(&self, rng: &mut impl Rng) -> f64 {
-        match self.gauss {
-            None if self.hi > self.lo => rng.random_range(self.lo..=self.hi),
-            None => self.lo,
-            Some(f) => {
-                let (m, s) = (0.5 * (self.lo + self.hi), 0.5 * (self.hi - self.lo));
-                loop {
-                    let u1: f64 = rng.random_range(f64::MIN_POSITIVE..1.0);
-                    let u2: f64 = rng.random();
-                    let z = (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos();
-                    let r = m + s * z;
-                    if r >= f * self.lo && r > 0.0 {
-                        return r;
-                    }
-                }
-            }
-        }
-    }
-}
-
 fn read_radius(cur: &mut Cursor) -> Result<(f64, f64), CmdError> {
     let t = cur.peek().map(|t| t.text()).unwrap_or_default();
     let lo = cur.nonneg("radius", true)?;
@@ -297,20 +257,6 @@ fn read_radius(cur: &mut Cursor) -> Result<(f64, f64), CmdError> {
         ));
     }
     Ok((lo, hi))
-}
-
-/// Errors unless the box lies inside the domain.
-fn box_in_domain(cur: &Cursor, dom: &Domain, lo: Vec2, hi: Vec2) -> Result<(), CmdError> {
-    if dom.contains(lo) && dom.contains(hi) {
-        return Ok(());
-    }
-    Err(cur.err_word(
-        format!("box {} {} {} {}", lo.x, hi.x, lo.y, hi.y),
-        format!(
-            "the box must lie inside the model domain (x {} {}, y {} {})",
-            dom.lo.x, dom.hi.x, dom.lo.y, dom.hi.y
-        ),
-    ))
 }
 
 /// Reads the optional cutoff after `gauss` (radii below f·rlo are redrawn; default 0.1).
@@ -339,77 +285,6 @@ pub fn read_box(cur: &mut Cursor) -> Result<(Vec2, Vec2), CmdError> {
         return Err(cur.err_word(t, "the box size must be finite"));
     }
     Ok((Vec2::new(x1, y1), Vec2::new(x2, y2)))
-}
-
-/// A grid of placed discs for overlap tests while generating.
-struct PlaceGrid {
-    lo: Vec2,
-    cell: f64,
-    nx: usize,
-    ny: usize,
-    cells: Vec<Vec<(Vec2, f64)>>,
-}
-
-impl PlaceGrid {
-    fn new(dom: &Domain, rmax: f64) -> PlaceGrid {
-        let cell = (2.0 * rmax).max(dom.size().x.min(dom.size().y) / 4096.0);
-        let nx = ((dom.size().x / cell).ceil() as usize).clamp(1, 4096);
-        let ny = ((dom.size().y / cell).ceil() as usize).clamp(1, 4096);
-        let cell = (dom.size().x / nx as f64)
-            .max(dom.size().y / ny as f64)
-            .max(cell);
-        PlaceGrid {
-            lo: dom.lo,
-            cell,
-            nx,
-            ny,
-            cells: vec![Vec::new(); nx * ny],
-        }
-    }
-    fn idx(&self, p: Vec2) -> (i64, i64) {
-        (
-            ((p.x - self.lo.x) / self.cell).floor() as i64,
-            ((p.y - self.lo.y) / self.cell).floor() as i64,
-        )
-    }
-    fn insert(&mut self, p: Vec2, r: f64) {
-        let (i, j) = self.idx(p);
-        let (i, j) = (
-            i.clamp(0, self.nx as i64 - 1) as usize,
-            j.clamp(0, self.ny as i64 - 1) as usize,
-        );
-        self.cells[j * self.nx + i].push((p, r));
-    }
-    fn overlaps(&self, dom: &Domain, p: Vec2, r: f64, rmax: f64) -> bool {
-        let reach = ((r + rmax) / self.cell).ceil() as i64;
-        let (ci, cj) = self.idx(p);
-        let mut seen: Vec<usize> = Vec::new();
-        for dj in -reach..=reach {
-            for di in -reach..=reach {
-                let (mut i, mut j) = (ci + di, cj + dj);
-                if dom.periodic(0) {
-                    i = i.rem_euclid(self.nx as i64);
-                }
-                if dom.periodic(1) {
-                    j = j.rem_euclid(self.ny as i64);
-                }
-                if i < 0 || j < 0 || i >= self.nx as i64 || j >= self.ny as i64 {
-                    continue;
-                }
-                let c = j as usize * self.nx + i as usize;
-                if seen.contains(&c) {
-                    continue;
-                }
-                seen.push(c);
-                for &(q, rq) in &self.cells[c] {
-                    if dom.delta(p, q).length() < r + rq {
-                        return true;
-                    }
-                }
-            }
-        }
-        false
-    }
 }
 
 /// `ball generate`: non-overlapping balls in a box.
@@ -444,77 +319,20 @@ pub fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErro
             "missing value: expected 'number n' (how many balls to generate)",
         ));
     };
-    let mut w = host.world();
-    let dom = need_domain(&w, cur)?;
-    let (lo, hi) = bx.unwrap_or((dom.lo, dom.hi));
-    box_in_domain(cur, &dom, lo, hi)?;
-    let rmax_new = if radii.gauss.is_some() {
-        radii.hi + 4.0 * (radii.hi - radii.lo)
-    } else {
-        radii.hi
+    let request = Generate {
+        number: n,
+        radii,
+        bounds: bx,
+        group,
+        tries,
+        first_id: id0,
+        range,
     };
-    let rmax = w.balls().radius.iter().cloned().fold(rmax_new, f64::max);
-    let mut grid = PlaceGrid::new(&dom, rmax);
-    for i in 0..w.balls().len() {
-        grid.insert(w.balls().pos[i], w.balls().radius[i]);
-    }
-    let first = id0.unwrap_or_else(|| w.balls().next_id()).max(1);
-    // Existing ids in [first, first + n): look at the balls, not at every
-    // requested id (n may be huge).
-    let last = first.saturating_add(n);
-    if let Some(&taken) = w
-        .balls()
-        .id
-        .iter()
-        .filter(|&&i| i >= first && i < last)
-        .min()
-    {
-        return Err(cur.err_word(taken.to_string(), "a ball with this id already exists"));
-    }
-    // Work on a copy of the generator: nothing changes unless all balls fit.
-    let mut rng = w.rng().clone();
-    let mut placed: Vec<(Vec2, f64)> = Vec::new();
-    let mut attempts = 0u64;
-    while (placed.len() as u64) < n {
-        if attempts >= tries {
-            return Err(cur.err_word(
-                n.to_string(),
-                format!(
-                    "the box cannot hold {n} balls: only {} placed after {tries} tries; nothing was created (increase 'tries', enlarge the box or reduce the radius)",
-                    placed.len()
-                ),
-            ));
-        }
-        attempts += 1;
-        let r = radii.sample(&mut rng);
-        if hi.x - lo.x < 2.0 * r || hi.y - lo.y < 2.0 * r {
-            continue;
-        }
-        let p = Vec2::new(
-            rng.random_range(lo.x + r..=hi.x - r),
-            rng.random_range(lo.y + r..=hi.y - r),
-        );
-        if grid.overlaps(&dom, p, r, rmax) {
-            continue;
-        }
-        if !range.is_all() && !range.matches_point(p, r, Some(&dom)) {
-            continue;
-        }
-        grid.insert(p, r);
-        placed.push((p, r));
-    }
-    w.add_balls(placed.iter().enumerate().map(|(k, (p, r))| NewBall {
-        id: first + k as u64,
-        pos: *p,
-        radius: *r,
-        group: group.clone(),
-    }));
-    w.set_rng(rng);
+    host.world()
+        .generate_balls(&request)
+        .map_err(|e| cur.err_word(e.word(), e.to_string()))?;
     Ok(format!("{n} balls generated"))
 }
-
-/// The most balls one `ball distribute` places (per bin).
-const DISTRIBUTE_LIMIT: f64 = 5.0e7;
 
 /// `ball distribute`: overlapping balls to a porosity.
 pub fn distribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
@@ -602,59 +420,17 @@ pub fn distribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdEr
     } else {
         bins.push((radii, 1.0, group.clone()));
     }
-    let mut w = host.world();
-    let dom = need_domain(&w, cur)?;
-    let (lo, hi) = bx.unwrap_or((dom.lo, dom.hi));
-    box_in_domain(cur, &dom, lo, hi)?;
-    let target = (1.0 - porosity) * (hi.x - lo.x) * (hi.y - lo.y);
-    let mut rng = w.rng().clone();
-    let mut placed = Vec::new();
-    for (r, f, g) in &bins {
-        let goal = target * f;
-        // Uniform radii: at least goal / (π rmax²) balls are needed; refuse
-        // before placing (and allocating) them when that exceeds the limit.
-        let rmax = r.hi * resolution;
-        if r.gauss.is_none() && goal / (std::f64::consts::PI * rmax * rmax) > DISTRIBUTE_LIMIT {
-            return Err(cur.err_word("", "too many balls for this box and radius range"));
-        }
-        let mut area = 0.0;
-        let mut guard = 0u64;
-        while area < goal {
-            guard += 1;
-            if guard as f64 > DISTRIBUTE_LIMIT {
-                return Err(cur.err_word("", "too many balls for this box and radius range"));
-            }
-            let rad = r.sample(&mut rng) * resolution;
-            let a = std::f64::consts::PI * rad * rad;
-            let (xl, xh) = if hi.x - lo.x > 2.0 * rad {
-                (lo.x + rad, hi.x - rad)
-            } else {
-                (lo.x, hi.x)
-            };
-            let (yl, yh) = if hi.y - lo.y > 2.0 * rad {
-                (lo.y + rad, hi.y - rad)
-            } else {
-                (lo.y, hi.y)
-            };
-            let p = Vec2::new(rng.random_range(xl..=xh), rng.random_range(yl..=yh));
-            placed.push((p, rad, g.clone().or(group.clone())));
-            area += a;
-        }
-    }
-    let first = w.balls().next_id();
-    let n = placed.len();
-    w.add_balls(
-        placed
-            .into_iter()
-            .enumerate()
-            .map(|(k, (p, r, g))| NewBall {
-                id: first + k as u64,
-                pos: p,
-                radius: r,
-                group: g.map(|g| ("Default".to_string(), g)),
-            }),
-    );
-    w.set_rng(rng);
+    let request = Distribute {
+        porosity,
+        bins,
+        group,
+        bounds: bx,
+        resolution,
+    };
+    let n = host
+        .world()
+        .distribute_balls(&request)
+        .map_err(|e| cur.err_word(e.word(), e.to_string()))?;
     Ok(format!("{n} balls distributed"))
 }
 

@@ -99,7 +99,7 @@ pub fn history(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError
             name,
             crate::model::records::history::HistSource::Contact(id, q.to_string()),
         )
-        .map_err(|e| cur.err_word("name", e))?;
+        .map_err(|e| cur.err_word("name", e.to_string()))?;
     Ok(format!("history '{n}'"))
 }
 

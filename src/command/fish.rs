@@ -116,7 +116,7 @@ pub fn history(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError
     let n = host
         .world()
         .add_history(name, HistSource::Fish(f))
-        .map_err(|e| cur.err_word("name", e))?;
+        .map_err(|e| cur.err_word("name", e.to_string()))?;
     Ok(format!("history '{n}'"))
 }
 

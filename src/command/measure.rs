@@ -63,7 +63,7 @@ fn create_or_modify(
             pos: p,
             radius: radius.unwrap_or(1.0),
         })
-        .map_err(|e| cur.err_word(id.to_string(), e))?;
+        .map_err(|e| cur.err_word(id.to_string(), e.to_string()))?;
         Ok(format!("measure {id}"))
     } else {
         let Some(id) = id else {
@@ -143,6 +143,6 @@ pub fn history(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError
     }
     let n = w
         .add_history(name, HistSource::Measure(id, q.to_string()))
-        .map_err(|e| cur.err_word("name", e))?;
+        .map_err(|e| cur.err_word("name", e.to_string()))?;
     Ok(format!("history '{n}'"))
 }

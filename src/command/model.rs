@@ -90,7 +90,7 @@ pub fn clean(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> 
     let mut w = host.world();
     w.invalidate_search();
     w.run_search()
-        .map_err(|e| CmdError::new(cur.cmd.clone(), "", e))?;
+        .map_err(|e| CmdError::new(cur.cmd.clone(), "", e.to_string()))?;
     Ok(String::new())
 }
 
@@ -110,7 +110,7 @@ pub fn save(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let globals = host.globals_to_json();
     let w = host.world();
     crate::output::save::save(&w, globals, &path)
-        .map_err(|e| CmdError::new(cur.cmd.clone(), path.clone(), e))?;
+        .map_err(|e| CmdError::new(cur.cmd.clone(), path.clone(), e.to_string()))?;
     Ok(format!("saved {path}"))
 }
 
@@ -125,7 +125,7 @@ pub fn restore(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError
     };
     refuse_while_cycling(host, cur)?;
     let (w, globals) = crate::output::save::restore(&path, &reg, &plugins)
-        .map_err(|e| CmdError::new(cur.cmd.clone(), path.clone(), e))?;
+        .map_err(|e| CmdError::new(cur.cmd.clone(), path.clone(), e.to_string()))?;
     host.globals_from_json(&globals)
         .map_err(|e| CmdError::new(cur.cmd.clone(), path.clone(), e))?;
     *host.world() = w;
@@ -176,7 +176,7 @@ pub fn history(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError
     let n = host
         .world()
         .add_history(name, HistSource::Mech(q))
-        .map_err(|e| CmdError::new(cur.cmd.clone(), "", e))?;
+        .map_err(|e| CmdError::new(cur.cmd.clone(), "", e.to_string()))?;
     Ok(format!("history '{n}'"))
 }
 

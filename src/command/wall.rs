@@ -86,7 +86,7 @@ pub fn history(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError
     }
     let n = w
         .add_history(name, HistSource::Wall(id, q.to_string()))
-        .map_err(|e| cur.err_word("name", e))?;
+        .map_err(|e| cur.err_word("name", e.to_string()))?;
     Ok(format!("history '{n}'"))
 }
 

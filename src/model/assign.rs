@@ -11,7 +11,7 @@
 
 use super::cmat::CmatSlot;
 use super::contact::ContactKind;
-use super::World;
+use super::{Error, World};
 use crate::contact_models::{find_prop, ContactModel, EndProps, PropValue, Registry};
 use crate::math::Vec2;
 
@@ -133,7 +133,7 @@ impl World {
     /// Re-runs inheritance on every contact (start of cycling; `ball property`).
     /// Every inheritable value is applied that the models accept; the first
     /// refusal is returned (cycling then stops and names it).
-    pub fn update_inheritance(&mut self) -> Result<(), String> {
+    pub fn update_inheritance(&mut self) -> Result<(), Error> {
         let stride = self.contacts.stride;
         let mut data = std::mem::take(&mut self.contacts.data);
         let mut first = Ok(());
@@ -147,12 +147,18 @@ impl World {
                     c.e2 as usize,
                     &mut data[i * stride..(i + 1) * stride],
                 );
-                if let (Err(e), true) = (r, first.is_ok()) {
-                    first = Err(format!(
-                        "contact {} ({}): {e}",
-                        c.id,
-                        self.models.registry.get(c.model as usize).get().name()
-                    ));
+                if let (Err(message), true) = (r, first.is_ok()) {
+                    first = Err(Error::Contact {
+                        id: c.id,
+                        who: self
+                            .models
+                            .registry
+                            .get(c.model as usize)
+                            .get()
+                            .name()
+                            .to_string(),
+                        message,
+                    });
                 }
             }
         }

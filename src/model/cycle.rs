@@ -24,7 +24,7 @@ use super::ball::fix;
 use super::contact::ContactKind;
 use super::domain::Condition;
 use super::run::Stage;
-use super::{TimestepMode, World};
+use super::{Error, TimestepMode, World};
 use crate::contact_models::{event, BatchIn, BatchLaw, BatchOut, FdInput, FdOutput, Registry};
 use crate::math::Vec2;
 use rayon::prelude::*;
@@ -55,18 +55,18 @@ fn sgn(v: f64) -> f64 {
 impl World {
     /// Checks the model and brings contacts and sums up to date before
     /// cycling (PFC's cycle initialisation).
-    pub fn prepare_cycling(&mut self) -> Result<(), String> {
+    pub fn prepare_cycling(&mut self) -> Result<(), Error> {
         if self.setup.domain.is_none()
             && (!self.bodies.balls.is_empty() || !self.bodies.walls.is_empty())
         {
-            return Err("the model domain is not set (model domain extent ...)".into());
+            return Err(Error::NoDomain);
         }
         for i in 0..self.bodies.balls.len() {
             if self.bodies.balls.density[i].is_nan() || self.bodies.balls.density[i] <= 0.0 {
-                return Err(format!(
-                    "ball id {} has density {}; set a positive density (ball attribute density ...) before cycling",
-                    self.bodies.balls.id[i], self.bodies.balls.density[i]
-                ));
+                return Err(Error::Density {
+                    id: self.bodies.balls.id[i],
+                    density: self.bodies.balls.density[i],
+                });
             }
         }
         // Inherited values first, so the checks see the rows that will cycle.
@@ -74,7 +74,11 @@ impl World {
         for (i, c) in self.contacts.list.iter().enumerate() {
             let m = self.models.registry.get(c.model as usize).get();
             m.check(self.contacts.row(i))
-                .map_err(|e| format!("contact {} ({}): {e}", c.id, m.name()))?;
+                .map_err(|message| Error::Contact {
+                    id: c.id,
+                    who: m.name().to_string(),
+                    message,
+                })?;
         }
         // Contacts made while cycling get the table's rows: check them too.
         let kinds = ["ball-ball", "ball-facet"];
@@ -97,8 +101,11 @@ impl World {
             .map(|(k, (s, _))| (format!("contact cmat entry {}", k + 1), s));
         for (what, slot) in slots.chain(entries) {
             let m = self.models.registry.get(slot.model).get();
-            m.check(&slot.row)
-                .map_err(|e| format!("{what} (model {}): {e}", m.name()))?;
+            m.check(&slot.row).map_err(|message| Error::CmatSlot {
+                slot: what,
+                model: m.name(),
+                message,
+            })?;
         }
         if self.needs_search() {
             self.run_search()?;
@@ -124,7 +131,7 @@ impl World {
     }
 
     /// One full cycle without callbacks: every stage in order.
-    pub fn cycle_once(&mut self) -> Result<(), String> {
+    pub fn cycle_once(&mut self) -> Result<(), Error> {
         for s in Stage::ALL {
             self.run_stage(s)?;
         }
@@ -132,7 +139,7 @@ impl World {
     }
 
     /// Runs one stage of the cycle.
-    pub fn run_stage(&mut self, s: Stage) -> Result<(), String> {
+    pub fn run_stage(&mut self, s: Stage) -> Result<(), Error> {
         match s {
             Stage::Timestep => self.stage_timestep(),
             Stage::Motion => {
@@ -145,7 +152,7 @@ impl World {
     }
 
     /// Stage 0: the timestep.
-    pub fn stage_timestep(&mut self) -> Result<(), String> {
+    pub fn stage_timestep(&mut self) -> Result<(), Error> {
         let n = self.bodies.balls.len();
         if self.scratch.sums.k_tran.len() != n {
             self.sum_stiffness();
@@ -205,12 +212,10 @@ impl World {
                     .chain(&self.scratch.sums.k_rot)
                     .any(|k| !k.is_finite())
                 {
-                    return Err("a contact model reported a non-finite stiffness for the timestep (check the contact properties, or the plugin)".into());
+                    return Err(Error::NonFiniteStiffness);
                 }
                 if !(dt > 0.0 && dt.is_finite()) {
-                    return Err(format!(
-                        "the automatic timestep collapsed to {dt:e} (a ball moves with a non-finite or enormous velocity); the model is numerically unstable"
-                    ));
+                    return Err(Error::TimestepCollapsed(dt));
                 }
                 self.clock.dt = dt;
             }
@@ -497,7 +502,7 @@ impl World {
     }
 
     /// Stage 30: spatial search when a body moved far enough.
-    pub fn stage_search(&mut self) -> Result<(), String> {
+    pub fn stage_search(&mut self) -> Result<(), Error> {
         if (self.setup.large_strain || self.search.stale) && self.needs_search() {
             self.run_search()?;
         }
@@ -506,7 +511,7 @@ impl World {
 
     /// Stages 40 and 42: the force–displacement law of every contact, then
     /// force, moment and stiffness sums per body in contact order.
-    pub fn stage_forces(&mut self) -> Result<(), String> {
+    pub fn stage_forces(&mut self) -> Result<(), Error> {
         let stride = self.contacts.stride.max(1);
         // Borrow split: contacts are mutated, everything else is read.
         let mut list = std::mem::take(&mut self.contacts.list);
@@ -549,7 +554,11 @@ impl World {
         if let Some((i, msg)) = failed {
             let c = &self.contacts.list[i];
             let who = self.models.registry.get(c.model as usize).get().origin();
-            return Err(format!("contact {} ({who}): {msg}", c.id));
+            return Err(Error::Contact {
+                id: c.id,
+                who,
+                message: msg,
+            });
         }
         self.sum_forces();
         self.compute_ratios();
@@ -560,13 +569,16 @@ impl World {
                 // A row made invalid mid-cycle (e.g. a callback installed a
                 // model without properties) says why.
                 if let Err(e) = m.check(self.contacts.row(i)) {
-                    return Err(format!("contact {} ({}): {e}", c.id, m.name()));
+                    return Err(Error::Contact {
+                        id: c.id,
+                        who: m.name().to_string(),
+                        message: e,
+                    });
                 }
-                return Err(format!(
-                    "contact {} ({}) produced a non-finite force; the model is numerically unstable (check the timestep and stiffnesses)",
-                    c.id,
-                    m.name()
-                ));
+                return Err(Error::NonFiniteForce {
+                    id: c.id,
+                    model: m.name(),
+                });
             }
         }
         Ok(())

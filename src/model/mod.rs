@@ -45,6 +45,8 @@ pub mod contact;
 pub mod cycle;
 pub mod detect;
 pub mod domain;
+pub mod error;
+pub mod generate;
 pub mod quantity;
 pub mod range;
 pub mod records;
@@ -54,6 +56,7 @@ pub mod wall;
 
 pub use bodies::Bodies;
 pub use clock::{Clock, Energies, Ratios};
+pub use error::{Error, HistoryError};
 pub use records::Records;
 pub use setup::{Callback, Setup, TimestepMode, TimestepSettings};
 

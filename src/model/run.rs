@@ -27,7 +27,7 @@
 use super::checkpoint::REPLAY_WINDOW;
 use super::domain::Condition;
 use super::records::history::HistSource;
-use super::World;
+use super::{Error, World};
 use crate::contact_models::event;
 use std::ops::DerefMut;
 use std::time::Instant;
@@ -264,12 +264,18 @@ pub enum RunError {
     /// A run was asked for while one is running (from a callback).
     #[error("refused inside a callback or fish function while the model is cycling (it would cycle within a cycle); call it after the running cycle command returns")]
     Nested,
-    /// The model cannot cycle (checks before the first cycle).
-    #[error("{0}")]
-    Model(String),
-    /// A stage failed; the message says where the model was left.
-    #[error("{0}")]
-    Stage(String),
+    /// The model cannot cycle (checks before the first cycle), or a history
+    /// sample failed.
+    #[error(transparent)]
+    Model(#[from] Error),
+    /// A stage failed; `left` says where the model was left.
+    #[error("{error}{left}")]
+    Stage {
+        /// What failed.
+        error: Error,
+        /// Where the rollback left the model.
+        left: Left,
+    },
     /// Ctrl-C.
     #[error("interrupted (Ctrl-C) after {0} cycles; the model is at the end of the last completed cycle")]
     Interrupted(u64),
@@ -405,19 +411,20 @@ fn sample_due(w: &World) -> bool {
 }
 
 /// Samples the histories, the fish histories' values given.
-fn sample(w: &mut World, fish: &[(String, f64)]) -> Result<(), String> {
+fn sample(w: &mut World, fish: &[(String, f64)]) -> Result<(), Error> {
     w.sample_histories(&mut |f| {
         fish.iter()
             .find(|(n, _)| n == f)
             .map(|(_, v)| *v)
             .ok_or_else(|| format!("no value for @{f}"))
-    })
+    })?;
+    Ok(())
 }
 
 /// Runs `cycles` cycles again after a restore, as [`run`] ran them (a run
 /// without script code): the stages, calming and history samples. `first`
 /// is the run's cycle count at the restored checkpoint.
-fn replay(w: &mut World, first: u64, cycles: u64, calm: Option<u64>) -> Result<(), String> {
+fn replay(w: &mut World, first: u64, cycles: u64, calm: Option<u64>) -> Result<(), Error> {
     for k in 1..=cycles {
         w.cycle_once()?;
         calm_due(w, first + k, calm);
@@ -428,29 +435,61 @@ fn replay(w: &mut World, first: u64, cycles: u64, calm: Option<u64>) -> Result<(
     Ok(())
 }
 
+/// Where a failed cycle left the model.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Left {
+    /// No checkpoint was kept (no model that may fail is in use): at the
+    /// stage that failed.
+    AtStage,
+    /// The checkpoint could not be restored (bodies or histories were
+    /// created or deleted since it was taken): at the stage that failed.
+    NotUndone,
+    /// At the end of the last completed cycle, step `step`.
+    Completed {
+        /// The step.
+        step: u64,
+    },
+    /// The replay failed again: at the checkpoint, step `at`.
+    ReplayFailed {
+        /// The checkpoint's step.
+        at: u64,
+        /// The second failure.
+        again: Box<Error>,
+    },
+}
+
+impl std::fmt::Display for Left {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Left::AtStage => Ok(()),
+            Left::NotUndone => write!(f, "; the model is at the stage where the cycle stopped (bodies or histories were created or deleted since its checkpoint, by a callback or a domain condition, so it could not be undone)"),
+            Left::Completed { step } => write!(f, "; the cycle was stopped and the model is at the end of the last completed cycle (step {step})"),
+            Left::ReplayFailed { at, again } => write!(f, "; while the model was being returned to the end of the last completed cycle (by replaying the cycles since step {at}), a cycle failed again: {again}; the plugin's results are not reproducible, and the model is at step {at}"),
+        }
+    }
+}
+
 /// After a failed stage: restore the run's checkpoint, taken when `cp_done`
 /// cycles of the run were complete, and replay the cycles up to `done` (the
-/// ones completed before the failing cycle). Returns the failure `e` with
-/// where the model was left.
-fn roll_back(
-    w: &mut World,
-    e: String,
-    done: u64,
-    cp_done: Option<u64>,
-    calm: Option<u64>,
-) -> String {
-    let Some(first) = cp_done else { return e };
+/// ones completed before the failing cycle). Says where the model was left.
+fn roll_back(w: &mut World, done: u64, cp_done: Option<u64>, calm: Option<u64>) -> Left {
+    let Some(first) = cp_done else {
+        return Left::AtStage;
+    };
     if !w.restore_checkpoint() {
-        return format!("{e}; the model is at the stage where the cycle stopped (bodies or histories were created or deleted since its checkpoint, by a callback or a domain condition, so it could not be undone)");
+        return Left::NotUndone;
     }
     let at = w.clock.step;
     match replay(w, first, done - first, calm) {
-        Ok(()) => format!("{e}; the cycle was stopped and the model is at the end of the last completed cycle (step {})", w.clock.step),
+        Ok(()) => Left::Completed { step: w.clock.step },
         Err(again) => {
             // A plugin that fails differently the second time is not
             // deterministic: go back to the checkpoint itself.
             w.restore_checkpoint();
-            format!("{e}; while the model was being returned to the end of the last completed cycle (by replaying the cycles since step {at}), a cycle failed again: {again}; the plugin's results are not reproducible, and the model is at step {at}")
+            Left::ReplayFailed {
+                at,
+                again: Box::new(again),
+            }
         }
     }
 }
@@ -493,7 +532,7 @@ pub fn run<H: RunHooks>(h: &mut H, spec: &RunSpec) -> Result<u64, RunError> {
         if w.run.cycling {
             return Err(RunError::Nested);
         }
-        w.prepare_cycling().map_err(RunError::Model)?;
+        w.prepare_cycling()?;
         let events: Vec<(String, String)> = w
             .setup
             .callbacks
@@ -584,8 +623,9 @@ fn cycles<H: RunHooks>(
         for (k, stage) in Stage::ALL.into_iter().enumerate() {
             rb.script_ran |= run_bucket(h, &cbs[k], step)?;
             let mut w = h.world();
-            if let Err(e) = w.run_stage(stage) {
-                return Err(RunError::Stage(roll_back(&mut w, e, done, rb.at, calm)));
+            if let Err(error) = w.run_stage(stage) {
+                let left = roll_back(&mut w, done, rb.at, calm);
+                return Err(RunError::Stage { error, left });
             }
         }
         // Events are taken before later callbacks can change the contacts.
@@ -610,7 +650,7 @@ fn cycles<H: RunHooks>(
                 let v = h.fish_number(f).map_err(script(f, "fish history"))?;
                 fish_vals.push((f.clone(), v));
             }
-            sample(&mut h.world(), &fish_vals).map_err(RunError::Model)?;
+            sample(&mut h.world(), &fish_vals)?;
         }
         if let Some(l) = &spec.limits {
             let halt = match &l.fish_halt {

@@ -27,6 +27,61 @@ pub const VERSION: u32 = 2;
 /// Oldest format version read.
 pub const OLDEST: u32 = 1;
 
+/// Why a save could not be written or read.
+#[derive(Debug, thiserror::Error)]
+pub enum SaveError {
+    /// The file could not be written.
+    #[error("cannot write the file: {0}")]
+    Write(std::io::Error),
+    /// The model could not be encoded.
+    #[error("cannot encode the model: {0}")]
+    Encode(serde_json::Error),
+    /// The file could not be read.
+    #[error("cannot read the file: {0}")]
+    Read(std::io::Error),
+    /// Not JSON of a save file.
+    #[error("not a valid rpfc save file ({0})")]
+    Invalid(serde_json::Error),
+    /// Another kind of file.
+    #[error("not an rpfc save file (format '{0}')")]
+    Format(String),
+    /// A version this rpfc does not read.
+    #[error(
+        "save format version {0} is not supported (this rpfc reads versions {OLDEST} to {VERSION})"
+    )]
+    Version(u32),
+    /// The file is inconsistent.
+    #[error("corrupt save file: {0}")]
+    Corrupt(String),
+    /// A model of a plugin that is not loaded.
+    #[error("the save uses contact model '{model}' of plugin '{plugin}' (file '{path}'), which is not loaded; load it first with: program load contactmodelmechanical '{path}'")]
+    PluginNotLoaded {
+        /// The model.
+        model: String,
+        /// Its plugin.
+        plugin: String,
+        /// The plugin's file when saved.
+        path: String,
+    },
+    /// A model this rpfc does not know.
+    #[error("the save uses contact model '{0}', which is not available")]
+    UnknownModel(String),
+    /// A plugin model whose row changed since the save.
+    #[error("contact model '{model}' now has {have} slots per contact, but the save was made with a version that had {want}; load the plugin the save was made with")]
+    Slots {
+        /// The model.
+        model: String,
+        /// Its slots now.
+        have: usize,
+        /// Its slots when saved.
+        want: usize,
+    },
+}
+
+fn corrupt(what: impl Into<String>) -> SaveError {
+    SaveError::Corrupt(what.into())
+}
+
 /// The saved parts of a world, as in version 2.
 #[derive(Deserialize)]
 struct Parts {
@@ -66,13 +121,13 @@ pub fn restore_path(name: &str) -> String {
 }
 
 /// Writes a save file.
-pub fn save(w: &World, globals: serde_json::Value, path: &str) -> Result<(), String> {
+pub fn save(w: &World, globals: serde_json::Value, path: &str) -> Result<(), SaveError> {
     let text = encode(w, globals)?;
-    std::fs::write(path, text).map_err(|e| format!("cannot write the file: {e}"))
+    std::fs::write(path, text).map_err(SaveError::Write)
 }
 
 /// The text of a save file of `w` with the script globals `globals`.
-pub fn encode(w: &World, globals: serde_json::Value) -> Result<String, String> {
+pub fn encode(w: &World, globals: serde_json::Value) -> Result<String, SaveError> {
     #[derive(Serialize)]
     struct PartsOut<'a> {
         setup: &'a Setup,
@@ -109,7 +164,7 @@ pub fn encode(w: &World, globals: serde_json::Value) -> Result<String, String> {
         },
         globals,
     };
-    serde_json::to_string(&out).map_err(|e| format!("cannot encode the model: {e}"))
+    serde_json::to_string(&out).map_err(SaveError::Encode)
 }
 
 /// Reads a save file into a world using the models of `reg` (built-ins and
@@ -120,7 +175,7 @@ pub fn restore(
     path: &str,
     reg: &Registry,
     plugins: &[PluginInfo],
-) -> Result<(World, serde_json::Value), String> {
+) -> Result<(World, serde_json::Value), SaveError> {
     #[derive(Deserialize)]
     struct Header {
         format: String,
@@ -132,11 +187,11 @@ pub fn restore(
         #[serde(default)]
         globals: serde_json::Value,
     }
-    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read the file: {e}"))?;
-    let bad = |e: serde_json::Error| format!("not a valid rpfc save file ({e})");
+    let text = std::fs::read_to_string(path).map_err(SaveError::Read)?;
+    let bad = SaveError::Invalid;
     let head: Header = serde_json::from_str(&text).map_err(bad)?;
     if head.format != FORMAT {
-        return Err(format!("not an rpfc save file (format '{}')", head.format));
+        return Err(SaveError::Format(head.format));
     }
     let (mut parts, globals) = match head.version {
         1 => {
@@ -147,11 +202,7 @@ pub fn restore(
             let f: File<Parts> = serde_json::from_str(&text).map_err(bad)?;
             (f.world, f.globals)
         }
-        v => {
-            return Err(format!(
-                "save format version {v} is not supported (this rpfc reads versions {OLDEST} to {VERSION})"
-            ))
-        }
+        v => return Err(SaveError::Version(v)),
     };
     attach(&mut parts, reg)?;
     check(&parts, reg)?;
@@ -167,23 +218,23 @@ pub fn restore(
 }
 
 /// Consistency checks, so a damaged file cannot cause out-of-bounds access later.
-fn check(p: &Parts, reg: &Registry) -> Result<(), String> {
+fn check(p: &Parts, reg: &Registry) -> Result<(), SaveError> {
     let balls = &p.bodies.balls;
     let nb = balls.len();
     if !balls.columns_agree() {
-        return Err("corrupt save file: ball columns differ in length".into());
+        return Err(corrupt("ball columns differ in length"));
     }
     let c = &p.contacts;
     let stride = c.stride.max(1);
     if c.data.len() != c.list.len() * c.stride {
-        return Err("corrupt save file: contact rows do not match the contacts".into());
+        return Err(corrupt("contact rows do not match the contacts"));
     }
     for h in &p.records.histories.list {
         if h.steps.len() != h.values.len() || h.times.len() != h.values.len() {
-            return Err(format!(
-                "corrupt save file: history '{}' has columns of different lengths",
+            return Err(corrupt(format!(
+                "history '{}' has columns of different lengths",
                 h.name
-            ));
+            )));
         }
     }
     let cmat = &p.setup.cmat;
@@ -194,19 +245,19 @@ fn check(p: &Parts, reg: &Registry) -> Result<(), String> {
         .chain(cmat.entries.iter().map(|(s, _)| s))
     {
         if s.row.len() < reg.get(s.model).get().slots() {
-            return Err("corrupt save file: a CMAT row is shorter than its model's row".into());
+            return Err(corrupt("a CMAT row is shorter than its model's row"));
         }
     }
     if !c.list.is_empty() && c.stride == 0 {
-        return Err("corrupt save file: contacts without slot rows".into());
+        return Err(corrupt("contacts without slot rows"));
     }
     if c.list.windows(2).any(|p| p[0].key() >= p[1].key()) {
-        return Err("corrupt save file: contacts are not in key order".into());
+        return Err(corrupt("contacts are not in key order"));
     }
     let mut ids = balls.id.clone();
     ids.sort_unstable();
     if ids.windows(2).any(|p| p[0] == p[1]) {
-        return Err("corrupt save file: duplicate ball ids".into());
+        return Err(corrupt("duplicate ball ids"));
     }
     for ct in &c.list {
         let e2_ok = match ct.kind {
@@ -218,10 +269,10 @@ fn check(p: &Parts, reg: &Registry) -> Result<(), String> {
             || (ct.model as usize) >= reg.len()
             || reg.get(ct.model as usize).get().slots() > stride
         {
-            return Err(format!(
-                "corrupt save file: contact {} refers to missing bodies or models",
+            return Err(corrupt(format!(
+                "contact {} refers to missing bodies or models",
                 ct.id
-            ));
+            )));
         }
     }
     Ok(())
@@ -229,7 +280,7 @@ fn check(p: &Parts, reg: &Registry) -> Result<(), String> {
 
 /// Maps the model ids of restored parts (the saving session's order) to
 /// those of `reg`.
-fn attach(w: &mut Parts, reg: &Registry) -> Result<(), String> {
+fn attach(w: &mut Parts, reg: &Registry) -> Result<(), SaveError> {
     let saved = std::mem::take(&mut w.models.names);
     let mut map = vec![usize::MAX; saved.len()];
     let mut used = vec![false; saved.len()];
@@ -237,10 +288,10 @@ fn attach(w: &mut Parts, reg: &Registry) -> Result<(), String> {
         if let Some(u) = used.get_mut(c.model as usize) {
             *u = true;
         } else {
-            return Err(format!(
-                "corrupt save file: contact {} has model id {}",
+            return Err(corrupt(format!(
+                "contact {} has model id {}",
                 c.id, c.model
-            ));
+            )));
         }
     }
     for s in w
@@ -253,7 +304,7 @@ fn attach(w: &mut Parts, reg: &Registry) -> Result<(), String> {
     {
         match used.get_mut(s.model) {
             Some(u) => *u = true,
-            None => return Err(format!("corrupt save file: CMAT model id {}", s.model)),
+            None => return Err(corrupt(format!("CMAT model id {}", s.model))),
         }
     }
     for (i, n) in saved.iter().enumerate() {
@@ -267,11 +318,12 @@ fn attach(w: &mut Parts, reg: &Registry) -> Result<(), String> {
                 .iter()
                 .find(|p| p.models.iter().any(|(m, _)| m == n));
             return Err(match from {
-                Some(p) => format!(
-                    "the save uses contact model '{n}' of plugin '{}' (file '{}'), which is not loaded; load it first with: program load contactmodelmechanical '{}'",
-                    p.name, p.path, p.path
-                ),
-                None => format!("the save uses contact model '{n}', which is not available"),
+                Some(p) => SaveError::PluginNotLoaded {
+                    model: n.clone(),
+                    plugin: p.name.clone(),
+                    path: p.path.clone(),
+                },
+                None => SaveError::UnknownModel(n.clone()),
             });
         };
         // A plugin model must have the row it had when saved.
@@ -285,9 +337,11 @@ fn attach(w: &mut Parts, reg: &Registry) -> Result<(), String> {
         if let Some(k) = want {
             let have = reg.get(id).get().slots();
             if have != k {
-                return Err(format!(
-                    "contact model '{n}' now has {have} slots per contact, but the save was made with a version that had {k}; load the plugin the save was made with"
-                ));
+                return Err(SaveError::Slots {
+                    model: n.clone(),
+                    have,
+                    want: k,
+                });
             }
         }
         map[i] = id;

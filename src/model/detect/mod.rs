@@ -244,7 +244,7 @@ impl World {
     }
 
     /// Runs the spatial search and creates/deletes contacts.
-    pub fn run_search(&mut self) -> Result<(), String> {
+    pub fn run_search(&mut self) -> Result<(), super::Error> {
         let n = self.bodies.balls.len();
         let Some(dom) = self.setup.domain else {
             self.search.stale = false;
@@ -290,7 +290,7 @@ impl World {
         res
     }
 
-    fn merge(&mut self, det: &mut Detector) -> Result<(), String> {
+    fn merge(&mut self, det: &mut Detector) -> Result<(), super::Error> {
         let stride = self
             .contacts
             .stride
@@ -332,7 +332,7 @@ impl World {
                     }
                     Err(e) => {
                         if result.is_ok() {
-                            result = Err(e);
+                            result = Err(super::Error::Install(e));
                         }
                     }
                 }

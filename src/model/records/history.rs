@@ -9,7 +9,14 @@
 //! [`World::history_value`].
 
 use crate::model::quantity::{BALL, CONTACT, MECH, WALL};
-use crate::model::World;
+use crate::model::{HistoryError, World};
+
+fn unknown(kind: &'static str, name: &str) -> HistoryError {
+    HistoryError::UnknownQuantity {
+        kind,
+        name: name.to_string(),
+    }
+}
 use serde::{Deserialize, Serialize};
 
 /// What a history samples.
@@ -72,11 +79,15 @@ impl Histories {
         self.list.iter().position(|h| h.name == name)
     }
     /// Adds a history; the name defaults to the next number.
-    pub fn add(&mut self, name: Option<String>, source: HistSource) -> Result<String, String> {
+    pub fn add(
+        &mut self,
+        name: Option<String>,
+        source: HistSource,
+    ) -> Result<String, HistoryError> {
         self.counter += 1;
         let name = name.unwrap_or_else(|| self.counter.to_string());
         if self.find(&name).is_some() {
-            return Err(format!("a history named '{name}' already exists"));
+            return Err(HistoryError::NameTaken(name));
         }
         self.list.push(History {
             name: name.clone(),
@@ -91,17 +102,15 @@ impl Histories {
 
 impl World {
     /// Current value of a (non-fish) history source.
-    pub fn history_value(&self, s: &HistSource) -> Result<f64, String> {
+    pub fn history_value(&self, s: &HistSource) -> Result<f64, HistoryError> {
         match s {
             HistSource::Mech(q) => {
                 if let Some(e) = q.strip_prefix("energy-") {
                     return self
                         .energy_by_name(e)
-                        .ok_or_else(|| format!("unknown energy '{e}'"));
+                        .ok_or_else(|| HistoryError::UnknownEnergy(e.to_string()));
                 }
-                let (row, p) = MECH
-                    .find(q)
-                    .ok_or_else(|| format!("unknown model quantity '{q}'"))?;
+                let (row, p) = MECH.find(q).ok_or_else(|| unknown("model", q))?;
                 Ok((row.get)(self, ()).part(p))
             }
             HistSource::Ball(id, q) => {
@@ -109,41 +118,38 @@ impl World {
                     .bodies
                     .balls
                     .index_of(*id)
-                    .ok_or_else(|| format!("ball id {id} does not exist"))?;
-                let (row, p) = BALL
-                    .find(q)
-                    .ok_or_else(|| format!("unknown ball quantity '{q}'"))?;
+                    .ok_or(HistoryError::NoObject {
+                        kind: "ball",
+                        id: *id,
+                    })?;
+                let (row, p) = BALL.find(q).ok_or_else(|| unknown("ball", q))?;
                 Ok((row.get)(self, i).part(p))
             }
             HistSource::Wall(id, q) => {
-                let k = self
-                    .wall_index(*id)
-                    .ok_or_else(|| format!("wall id {id} does not exist"))?;
-                let (row, p) = WALL
-                    .find(q)
-                    .ok_or_else(|| format!("unknown wall quantity '{q}'"))?;
+                let k = self.wall_index(*id).ok_or(HistoryError::NoObject {
+                    kind: "wall",
+                    id: *id,
+                })?;
+                let (row, p) = WALL.find(q).ok_or_else(|| unknown("wall", q))?;
                 Ok((row.get)(self, k).part(p))
             }
             HistSource::Measure(id, q) => {
-                let m = self
-                    .records
-                    .measures
-                    .iter()
-                    .find(|m| m.id == *id)
-                    .ok_or_else(|| format!("measure id {id} does not exist"))?;
-                m.quantity(self, q)
-                    .ok_or_else(|| format!("unknown measure quantity '{q}'"))
+                let m = self.records.measures.iter().find(|m| m.id == *id).ok_or(
+                    HistoryError::NoObject {
+                        kind: "measure",
+                        id: *id,
+                    },
+                )?;
+                m.quantity(self, q).ok_or_else(|| unknown("measure", q))
             }
             HistSource::Contact(id, q) => {
                 let Some(i) = self.contacts.index_of_id(*id) else {
                     return Ok(0.0);
                 };
-                let (row, p) = CONTACT
-                    .find(q)
-                    .ok_or_else(|| format!("unknown contact quantity '{q}'"))?;
+                let (row, p) = CONTACT.find(q).ok_or_else(|| unknown("contact", q))?;
                 Ok((row.get)(self, i).part(p))
             }
-            HistSource::Fish(f) => Err(format!("fish history @{f} needs the script engine")),
+            HistSource::Fish(f) => Err(HistoryError::NeedsScript(f.clone())),
         }
     }
 
@@ -151,11 +157,11 @@ impl World {
     pub fn sample_histories(
         &mut self,
         fish: &mut dyn FnMut(&str) -> Result<f64, String>,
-    ) -> Result<(), String> {
+    ) -> Result<(), HistoryError> {
         let mut vals = Vec::with_capacity(self.records.histories.list.len());
         for h in &self.records.histories.list {
             vals.push(match &h.source {
-                HistSource::Fish(f) => fish(f)?,
+                HistSource::Fish(f) => fish(f).map_err(HistoryError::Script)?,
                 s => self.history_value(s)?,
             });
         }
@@ -174,7 +180,7 @@ impl World {
         &mut self,
         name: Option<String>,
         source: HistSource,
-    ) -> Result<String, String> {
+    ) -> Result<String, HistoryError> {
         if !matches!(source, HistSource::Fish(_)) {
             self.history_value(&source)?;
         }

@@ -23,9 +23,9 @@ pub struct Records {
 
 impl crate::model::World {
     /// Adds a measurement circle; an id already in use is refused.
-    pub fn add_measure(&mut self, m: Measure) -> Result<(), String> {
+    pub fn add_measure(&mut self, m: Measure) -> Result<(), crate::model::Error> {
         if self.records.measures.iter().any(|x| x.id == m.id) {
-            return Err("a measurement circle with this id exists".into());
+            return Err(crate::model::Error::MeasureExists);
         }
         self.records.measures.push(m);
         Ok(())
