@@ -58,7 +58,7 @@ fn draw_model(host: &mut dyn Host, cur: &mut Cursor, network: bool) -> Result<St
                     }
                     color_fn = Some(f);
                 } else {
-                    let q = cur.expect_keyword(ColorBy::NAMES)?;
+                    let q = cur.expect_keyword(&ColorBy::names())?;
                     o.color = ColorBy::parse(q).unwrap_or(ColorBy::Uniform);
                 }
             }

@@ -110,9 +110,14 @@ impl<I: Copy + 'static> Quantity<I> {
             Part::Y => self.xy[1],
         }
     }
-    /// The label of part `p` with its unit, for pictures: `velocity-x [m/s]`.
+    /// The label of part `p` with its unit, for pictures: `velocity-x [m/s]`
+    /// (a quantity without a unit, an id, is its name).
     pub fn label(&self, p: Part) -> String {
-        format!("{} [{}]", self.part_name(p), self.unit)
+        if self.unit.is_empty() {
+            self.part_name(p).to_string()
+        } else {
+            format!("{} [{}]", self.part_name(p), self.unit)
+        }
     }
     /// Sets part `p` of the value to `x` (a component keeps the other one).
     pub fn set_part(&self, w: &mut World, i: I, p: Part, x: f64) {
@@ -350,7 +355,7 @@ pub static BALL: Table<usize> = Table {
             })
         },
         q("mass", "kg", "mass", |w, i| s(w.bodies.balls.mass(i))),
-        q("id", "-", "", |w, i| s(w.bodies.balls.id[i] as f64)),
+        q("id", "", "", |w, i| s(w.bodies.balls.id[i] as f64)),
     ],
     aliases: &[
         ("xvelocity", "velocity-x"),

@@ -5,11 +5,14 @@
 //! colour bar naming it and its unit), walls as lines and, on request, the
 //! force network (segments between the centres, width ∝ |F|, dark red for
 //! compression, blue for tension). Periodic images of discs that cross a
-//! periodic boundary are drawn on the other side. To add a colouring, add a
-//! [`ColorBy`] variant with its value and unit in [`ColorBy::value`].
+//! periodic boundary are drawn on the other side. A colouring or a contour
+//! by another ball quantity is its name in [`COLOR_QUANTITIES`] or
+//! [`CONTOUR_QUANTITIES`]: values and units come from the quantity table
+//! ([`crate::model::quantity::BALL`]).
 
 use crate::math::Vec2;
 use crate::model::contact::ContactKind;
+use crate::model::quantity;
 use crate::model::range::Range;
 use crate::model::World;
 use plotters::prelude::*;
@@ -45,6 +48,10 @@ macro_rules! render {
     }};
 }
 
+/// The ball quantities a picture colours by (their values and units from
+/// [`quantity::BALL`]; a vector means its magnitude).
+pub const COLOR_QUANTITIES: &[&str] = &["velocity", "displacement", "rotation", "spin", "id"];
+
 /// What colours the balls.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ColorBy {
@@ -52,53 +59,40 @@ pub enum ColorBy {
     Uniform,
     /// By group (categorical).
     Group,
-    /// Speed |v| (m/s).
-    Velocity,
-    /// |displacement| (m).
-    Displacement,
-    /// Rotation (rad).
-    Rotation,
-    /// Spin (rad/s).
-    Spin,
-    /// Id.
-    Id,
+    /// By a ball quantity of [`COLOR_QUANTITIES`] (its name).
+    Quantity(&'static str),
 }
 
 impl ColorBy {
-    /// Keyword names, in the order of [`ColorBy::parse`].
-    pub const NAMES: &'static [&'static str] = &[
-        "group",
-        "velocity",
-        "displacement",
-        "rotation",
-        "spin",
-        "id",
-        "uniform",
-    ];
+    /// Keyword names.
+    pub fn names() -> Vec<&'static str> {
+        let mut v = vec!["group"];
+        v.extend(COLOR_QUANTITIES);
+        v.push("uniform");
+        v
+    }
     /// From a keyword.
     pub fn parse(s: &str) -> Option<ColorBy> {
         Some(match s {
             "group" => ColorBy::Group,
-            "velocity" => ColorBy::Velocity,
-            "displacement" => ColorBy::Displacement,
-            "rotation" => ColorBy::Rotation,
-            "spin" => ColorBy::Spin,
-            "id" => ColorBy::Id,
             "uniform" => ColorBy::Uniform,
-            _ => return None,
+            q => ColorBy::Quantity(COLOR_QUANTITIES.iter().find(|c| **c == q)?),
         })
     }
     /// Value of ball `i` and the label of the quantity with its unit.
-    pub fn value(self, w: &World, i: usize) -> (f64, &'static str) {
-        let b = &w.balls();
+    pub fn value(self, w: &World, i: usize) -> (f64, String) {
         match self {
-            ColorBy::Uniform | ColorBy::Group => (0.0, ""),
-            ColorBy::Velocity => (b.vel[i].length(), "velocity [m/s]"),
-            ColorBy::Displacement => (b.disp[i].length(), "displacement [m]"),
-            ColorBy::Rotation => (b.rotation[i], "rotation [rad]"),
-            ColorBy::Spin => (b.spin[i], "spin [rad/s]"),
-            ColorBy::Id => (b.id[i] as f64, "id"),
+            ColorBy::Uniform | ColorBy::Group => (0.0, String::new()),
+            ColorBy::Quantity(q) => ball_value(w, q, i),
         }
+    }
+}
+
+/// Ball quantity `q` of ball `i` (a vector's magnitude) and its label.
+fn ball_value(w: &World, q: &str, i: usize) -> (f64, String) {
+    match quantity::BALL.find(q) {
+        Some((row, part)) => ((row.get)(w, i).part(part), row.label(part)),
+        None => (f64::NAN, q.to_string()),
     }
 }
 
@@ -395,10 +389,10 @@ fn draw<DB: DrawingBackend>(
     }
     if bar && !sel.is_empty() {
         let label = match &o.values {
-            Some((_, l)) => l.as_str(),
+            Some((_, l)) => l.clone(),
             None => o.color.value(w, sel[0]).1,
         };
-        colour_bar(root, plot_w, bar_w, hpx, vmin, vmax, label)?;
+        colour_bar(root, plot_w, bar_w, hpx, vmin, vmax, &label)?;
     }
     root.present()
         .map_err(|e| format!("cannot write the picture: {e:?}"))?;
@@ -527,7 +521,8 @@ fn draw_rose<DB: DrawingBackend>(
     Ok(())
 }
 
-/// Quantities a contour shows (averaged over the balls whose centre is in a cell).
+/// Quantities a contour shows: ball quantities of [`quantity::BALL`]
+/// averaged over the balls whose centre is in a cell, and the strain.
 pub const CONTOUR_QUANTITIES: &[&str] = &[
     "displacement-x",
     "displacement-y",
@@ -541,20 +536,6 @@ pub const CONTOUR_QUANTITIES: &[&str] = &[
     "strain-yy",
     "strain-xy",
 ];
-
-fn contour_value(w: &World, q: &str, i: usize) -> (f64, &'static str) {
-    let b = &w.balls();
-    match q {
-        "displacement-x" => (b.disp[i].x, "displacement-x [m]"),
-        "displacement-y" => (b.disp[i].y, "displacement-y [m]"),
-        "displacement" => (b.disp[i].length(), "displacement [m]"),
-        "rotation" => (b.rotation[i], "rotation [rad]"),
-        "velocity" => (b.vel[i].length(), "velocity [m/s]"),
-        "velocity-x" => (b.vel[i].x, "velocity-x [m/s]"),
-        "velocity-y" => (b.vel[i].y, "velocity-y [m/s]"),
-        _ => (b.spin[i], "spin [rad/s]"),
-    }
-}
 
 /// A binned field: cell (i, j) of an nx × ny grid over [lo, hi] holds the
 /// mean of the quantity over the balls whose centre lies in it (NaN when
@@ -572,7 +553,7 @@ pub struct Grid {
     /// Cell means.
     pub values: Vec<f64>,
     /// Quantity and unit.
-    pub label: &'static str,
+    pub label: String,
 }
 
 /// Bins quantity `q` ([`CONTOUR_QUANTITIES`]) on a grid; the window defaults
@@ -603,17 +584,18 @@ pub fn contour_grid(
     }
     let mut sum = vec![0.0; nx * ny];
     let mut cnt = vec![0usize; nx * ny];
-    let mut label = "";
+    let Some((row, part)) = quantity::BALL.find(q) else {
+        return Err(format!("'{q}' is not a quantity a contour shows"));
+    };
     for i in 0..w.balls().len() {
         let p = w.balls().pos[i];
         let Some(k) = cell_index(p, lo, hi, nx, ny) else {
             continue;
         };
-        let (v, l) = contour_value(w, q, i);
-        label = l;
-        sum[k] += v;
+        sum[k] += (row.get)(w, i).part(part);
         cnt[k] += 1;
     }
+    let label = row.label(part);
     let values = sum
         .iter()
         .zip(&cnt)
@@ -688,7 +670,7 @@ fn draw_grid<DB: DrawingBackend>(
                 .map_err(err)?;
         }
     }
-    colour_bar(root, plot_w, bar_w, hpx, vmin, vmax, g.label)?;
+    colour_bar(root, plot_w, bar_w, hpx, vmin, vmax, &g.label)?;
     root.present()
         .map_err(|e| format!("cannot write the picture: {e:?}"))?;
     Ok(())
@@ -836,7 +818,8 @@ fn strain_grid(
         "xx" => "strain-xx [-]",
         "yy" => "strain-yy [-]",
         _ => "strain-xy [-]",
-    };
+    }
+    .to_string();
     Ok(Grid {
         lo,
         hi,
