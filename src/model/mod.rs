@@ -32,7 +32,9 @@
 //! [`contact`], [`cmat`] and [`assign`] (contacts, the assignment table,
 //! models and properties of contacts), [`clock`], [`records`]
 //! (measurements and histories), [`quantity`] (the named quantities
-//! commands and scripts read and set), [`range`] (range phrases).
+//! commands and scripts read and set), [`generate`] (sample generation),
+//! [`range`] (range phrases), [`error`], and [`scene`] (a builder of
+//! scenes for tests and embedding programs).
 //! The cycle never allocates once buffers have grown.
 
 pub mod assign;
@@ -51,6 +53,7 @@ pub mod quantity;
 pub mod range;
 pub mod records;
 pub mod run;
+pub mod scene;
 pub mod setup;
 pub mod wall;
 

@@ -681,32 +681,19 @@ fn cycles<H: RunHooks>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::math::Vec2;
-    use crate::model::ball::NewBall;
-    use crate::model::domain::Domain;
+    use crate::model::scene::Scene;
 
     /// A ball falling freely for `n` cycles of a fixed step, run by the loop
     /// with no script engine, lands where the centred-difference recurrence
     /// puts it: v_k = k·g·Δt, y_n = y_0 + g·Δt²·n(n+1)/2.
     #[test]
     fn free_fall_through_the_loop_without_a_script_engine() {
-        let mut w = World::new();
-        w.set_domain(Domain {
-            lo: Vec2::new(-10.0, -10.0),
-            hi: Vec2::new(10.0, 10.0),
-            cond: [Condition::Stop; 2],
-        });
-        w.add_balls([NewBall {
-            id: 1,
-            pos: Vec2::ZERO,
-            radius: 0.1,
-            group: None,
-        }]);
-        w.bodies.balls.density[0] = 1000.0;
-        w.set_gravity(Vec2::new(0.0, -9.81));
-        let mut ts = *w.timestep_settings();
-        ts.mode = crate::model::TimestepMode::Fix(1e-3);
-        w.set_timestep_settings(ts);
+        let mut w = Scene::new((-10.0, -10.0), (10.0, 10.0))
+            .ball(0.0, 0.0, 0.1)
+            .density(1000.0)
+            .gravity(0.0, -9.81)
+            .fixed_timestep(1e-3)
+            .build();
         let done = run(&mut Bare(&mut w), &RunSpec::cycles(100)).unwrap();
         assert_eq!((done, w.step()), (100, 100));
         let (g, dt, n) = (-9.81, 1e-3, 100.0);

@@ -92,7 +92,31 @@ impl std::fmt::Display for ScriptError {
 
 impl std::error::Error for ScriptError {}
 
-/// A scripting session: the engine and the shared model.
+/// A scripting session: the engine and the shared model. Command lines and
+/// rhai code run in it as in a `.rhai` script; the scripting API (DESIGN §4)
+/// reads the model.
+///
+/// ```
+/// use rpfc::script::{Options, Session};
+///
+/// let s = Session::new(Options { quiet: true, ..Default::default() });
+/// s.run_source(
+///     "model domain extent -1 1\n\
+///      ball create radius 0.1 position 0 0.5\n\
+///      ball attribute density 2650\n\
+///      let n = 0;\n\
+///      for b in ball.list() { n += 1; }",
+///     "example",
+///     false,
+/// )
+/// .unwrap();
+/// assert_eq!(s.eval("n").unwrap().as_int().unwrap(), 1);
+/// assert_eq!(s.eval("ball.find(1).pos_y").unwrap().as_float().unwrap(), 0.5);
+/// // A refused command says which word and why, and changes nothing.
+/// let e = s.command("ball create radius -1").unwrap_err();
+/// assert_eq!((e.command.as_str(), e.word.as_str()), ("ball create", "-1"));
+/// assert_eq!(s.world().balls().len(), 1);
+/// ```
 pub struct Session {
     /// The engine.
     pub engine: Engine,

@@ -534,6 +534,49 @@ pub unsafe fn write_msg(buf: *mut c_char, len: u32, text: &str) {
 /// the [`ModelDesc`]); the methods are its entry points. All per-contact
 /// data is in the `slots` row the host passes; `&self` is shared by every
 /// contact and thread.
+///
+/// A normal spring `Fn = kn·overlap`, exported as a plugin (build the crate
+/// as a `cdylib`; `plugins/examples/rust-linear` is a complete model):
+///
+/// ```
+/// use rpfc_plugin::{export_models, FdIn, FdOut, Model, PropDesc};
+/// use std::ffi::CStr;
+///
+/// struct Spring;
+///
+/// impl Model for Spring {
+///     const NAME: &'static CStr = c"spring";
+///     const HELP: &'static CStr = c"spring: Fn = kn*overlap while the gap is negative";
+///     const SLOTS: u32 = 1;
+///     const PROPS: &'static [PropDesc] =
+///         &[PropDesc::real(c"kn", 0).min(0.0).help(c"normal stiffness")];
+///     fn new() -> Self {
+///         Spring
+///     }
+///     fn activity_distance(&self, _s: &[f64]) -> f64 {
+///         0.0
+///     }
+///     fn force_displacement(&self, s: &mut [f64], inp: &FdIn) -> Result<FdOut, String> {
+///         Ok(if inp.gap <= 0.0 {
+///             FdOut::active(-s[0] * inp.gap, 0.0)
+///         } else {
+///             FdOut::inactive()
+///         })
+///     }
+///     fn stiffness(&self, s: &[f64], _dt: f64) -> [f64; 3] {
+///         [s[0], 0.0, 0.0]
+///     }
+/// }
+///
+/// export_models!("springs", Spring);
+///
+/// // What rpfc reads when it loads the library.
+/// let d = unsafe { &*rpfc_contact_plugin_v1() };
+/// assert_eq!((d.abi_version, d.dim, d.n_models), (rpfc_plugin::ABI_VERSION, 2, 1));
+/// let m = unsafe { &*d.models };
+/// assert_eq!(unsafe { CStr::from_ptr(m.name.0) }, c"spring");
+/// assert_eq!((m.n_slots, m.n_props), (1, 1));
+/// ```
 pub trait Model: Send + Sync + Sized + 'static {
     /// Model name.
     const NAME: &'static CStr;
