@@ -19,6 +19,7 @@ pub mod lsq;
 pub mod math;
 pub mod model;
 pub mod output;
+pub mod platform;
 pub mod repl;
 pub mod rheology;
 pub mod script;

@@ -1,0 +1,224 @@
+//! Everything that differs between Linux, macOS and Windows, in one place:
+//! plugin file names, how paths written in scripts and commands map to
+//! files, the terminal check for the progress bar, the Ctrl-C hookup and
+//! the user's home folder.
+//!
+//! The rest of the crate calls these functions and never tests the
+//! platform itself (no `cfg(windows)`, `cfg(unix)` or `std::env::consts`
+//! elsewhere in `src/`). To add something: write one function here whose
+//! doc says what it does on each platform; where the code of every
+//! platform compiles everywhere, prefer `cfg!(...)` to `#[cfg(...)]`, so
+//! that all branches are compiled and linted on Linux, where the tests
+//! run; add a unit test for the rule it implements.
+//!
+//! Only Linux is built and tested; the macOS and Windows branches are
+//! written to the documented behaviour of the standard library and of the
+//! crates used (`libloading`, `ctrlc`), but have not been run.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// The file names `program load` tries for a plugin base name, in order:
+/// the name as written, the platform's spelling
+/// ([`libloading::library_filename`]: `libNAME.so`, `libNAME.dylib` or
+/// `NAME.dll`), then the other platforms' spellings (`libNAME.so`,
+/// `NAME.so`, `libNAME.dylib`, `NAME.dll`) without repeats, and on Windows
+/// also `libNAME.dll` (what MinGW and CMake name a DLL). Loading a file of
+/// another platform then fails with "not a loadable library", which says
+/// more than "no plugin".
+pub fn plugin_file_names(base: &str) -> Vec<String> {
+    // `library_filename` only concatenates prefix, name and suffix, so a
+    // `&str` in gives valid UTF-8 out.
+    let native = libloading::library_filename(base)
+        .to_string_lossy()
+        .into_owned();
+    let mut names = vec![base.to_string(), native];
+    let mut others = vec![
+        format!("lib{base}.so"),
+        format!("{base}.so"),
+        format!("lib{base}.dylib"),
+        format!("{base}.dll"),
+    ];
+    if cfg!(windows) {
+        others.push(format!("lib{base}.dll"));
+    }
+    for n in others {
+        if !names.contains(&n) {
+            names.push(n);
+        }
+    }
+    names
+}
+
+/// Whether `written` (a file name from a command) has a directory part, so
+/// that it names a file rather than a plugin base name to search for:
+/// absolute, or more than one component, or, off Windows, containing `\`
+/// (a Windows separator, see [`input_path`]). On Windows `\` and `/` are
+/// both separators already.
+pub fn has_dir_part(written: &str) -> bool {
+    let p = Path::new(written);
+    p.is_absolute() || p.components().count() > 1 || (!cfg!(windows) && written.contains('\\'))
+}
+
+/// The other spelling of a path written with Windows separators, off
+/// Windows: every `\` turned into `/`. `None` when there is nothing to try
+/// (on Windows, which reads both separators, or without a `\`).
+fn slash_spelling(written: &str) -> Option<PathBuf> {
+    (!cfg!(windows) && written.contains('\\')).then(|| PathBuf::from(written.replace('\\', "/")))
+}
+
+/// The file to read for a path written in a script, a command or on the
+/// command line, so that `sub\file.p2dat` and `sub/file.p2dat` name the
+/// same file everywhere.
+///
+/// The rule: on Windows, the path as written (Windows takes `/` and `\`
+/// alike). Elsewhere, the path as written if it exists or has no `\`;
+/// otherwise the path with every `\` replaced by `/` if that exists; and
+/// otherwise the path as written, so that error messages name what the
+/// user wrote. A file whose name really contains `\` is still found first.
+///
+/// The result came from a `&str`, so `to_string_lossy` gives it back
+/// exactly. Apply this to the final file name (after adding a default
+/// extension), as `model restore` must to try `NAME` and `NAME.p2sav`.
+pub fn input_path(written: &str) -> PathBuf {
+    let p = PathBuf::from(written);
+    if p.exists() {
+        return p;
+    }
+    match slash_spelling(written) {
+        Some(alt) if alt.exists() => alt,
+        _ => p,
+    }
+}
+
+/// The file to write for a path written in a command (`model save`,
+/// `history export`, `plot`, `ball export`, `model export vtk`): the same
+/// idea as [`input_path`] for a file that need not exist yet.
+///
+/// On Windows, the path as written. Elsewhere, the path as written if it
+/// exists (it is overwritten, as before) or has no `\`; otherwise the path
+/// with every `\` replaced by `/` when the folder it names exists; and
+/// otherwise the path as written (a file whose name contains `\`, which
+/// is what a `\` meant before).
+pub fn output_path(written: &str) -> PathBuf {
+    let p = PathBuf::from(written);
+    if p.exists() {
+        return p;
+    }
+    match slash_spelling(written) {
+        Some(alt)
+            if alt
+                .parent()
+                .is_some_and(|d| !d.as_os_str().is_empty() && d.is_dir()) =>
+        {
+            alt
+        }
+        _ => p,
+    }
+}
+
+/// Whether standard error is a terminal, so a progress bar may be drawn
+/// there: a tty on Unix, a console (or an MSYS/Cygwin terminal) on Windows
+/// (`std::io::IsTerminal` covers all three). Redirected output gets none.
+pub fn stderr_is_terminal() -> bool {
+    use std::io::IsTerminal;
+    std::io::stderr().is_terminal()
+}
+
+/// Makes Ctrl-C set `flag` instead of ending the process, so the cycle
+/// loop can stop at the end of a cycle: `SIGINT` on Unix, the console's
+/// Ctrl-C and Ctrl-Break events on Windows (the `ctrlc` crate). Fails when
+/// a handler is already installed (only one per process).
+pub fn on_ctrl_c(flag: &'static AtomicBool) -> Result<(), String> {
+    ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed)).map_err(|e| e.to_string())
+}
+
+/// The user's home folder: `HOME` on Unix and macOS; on Windows
+/// `USERPROFILE` (`HOME` is usually unset there), then `HOME` (set by
+/// MSYS and Cygwin shells). For the shell's history file, which
+/// `src/repl` still finds through `HOME` alone.
+pub fn home_dir() -> Option<PathBuf> {
+    let vars: &[&str] = if cfg!(windows) {
+        &["USERPROFILE", "HOME"]
+    } else {
+        &["HOME"]
+    };
+    vars.iter()
+        .filter_map(std::env::var_os)
+        .find(|v| !v.is_empty())
+        .map(PathBuf::from)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A fresh folder under cargo's target directory for one test.
+    fn scratch(tag: &str) -> PathBuf {
+        let d = std::env::current_exe()
+            .ok()
+            .and_then(|e| e.parent().map(Path::to_path_buf))
+            .unwrap_or_else(std::env::temp_dir)
+            .join(format!("rpfc-platform-{tag}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(d.join("sub")).unwrap();
+        d
+    }
+
+    #[test]
+    fn backslash_paths_name_the_slash_file() {
+        let d = scratch("input");
+        std::fs::write(d.join("sub").join("f.p2dat"), "model new\n").unwrap();
+        let root = d.display().to_string();
+        let back = format!("{root}\\sub\\f.p2dat");
+        let slash = format!("{root}/sub/f.p2dat");
+        // Both spellings reach the one file; '/' is returned unchanged.
+        assert_eq!(input_path(&slash), PathBuf::from(&slash));
+        assert!(input_path(&back).is_file(), "{back}");
+        // A missing file keeps the spelling the user wrote (for messages).
+        let missing = format!("{root}\\sub\\none.p2dat");
+        assert_eq!(input_path(&missing), PathBuf::from(&missing));
+        // Writing: into the existing folder, else as written.
+        let out = format!("{root}\\sub\\new.csv");
+        assert!(output_path(&out).parent().unwrap().is_dir(), "{out}");
+        let nodir = format!("{root}\\nodir\\new.csv");
+        assert_eq!(output_path(&nodir), PathBuf::from(&nodir));
+        if !cfg!(windows) {
+            assert_eq!(input_path(&back), PathBuf::from(&slash));
+            assert_eq!(
+                output_path(&out),
+                PathBuf::from(format!("{root}/sub/new.csv"))
+            );
+            // A file whose name really contains '\' is still found first.
+            let odd = d.join("sub\\f.p2dat");
+            std::fs::write(&odd, "").unwrap();
+            let odd_s = odd.display().to_string();
+            assert_eq!(input_path(&odd_s), odd);
+            assert_eq!(output_path(&odd_s), odd);
+            assert!(has_dir_part("sub\\f.p2dat"));
+        }
+        assert!(has_dir_part("sub/f.p2dat") && !has_dir_part("f.p2dat"));
+        let _ = std::fs::remove_dir_all(&d);
+    }
+
+    #[test]
+    fn plugin_names_start_with_the_platform_spelling() {
+        let n = plugin_file_names("m");
+        assert_eq!(n[0], "m");
+        assert_eq!(
+            n[1],
+            format!(
+                "{}m{}",
+                std::env::consts::DLL_PREFIX,
+                std::env::consts::DLL_SUFFIX
+            )
+        );
+        for s in ["libm.so", "m.so", "libm.dylib", "m.dll"] {
+            assert_eq!(n.iter().filter(|x| *x == s).count(), 1, "{s} in {n:?}");
+        }
+        if cfg!(target_os = "linux") {
+            // Linux keeps the order the search had before this module.
+            assert_eq!(n, ["m", "libm.so", "m.so", "libm.dylib", "m.dll"]);
+        }
+    }
+}
