@@ -55,15 +55,18 @@ fn is_name(s: &str) -> bool {
 }
 
 /// Where `program load` looks for `spec`: a path (anything with a
-/// directory part, or absolute) as given; a base name only in the
-/// directories of `RPFC_PLUGIN_PATH` and the executable's directory, as
-/// `NAME`, `libNAME.so`, `NAME.so`, `libNAME.dylib`, `NAME.dll` — never
-/// the current directory implicitly.
+/// directory part, or absolute; `\` counts as a separator on every
+/// platform) as given, through [`crate::platform::input_path`]; a base
+/// name only in the directories of `RPFC_PLUGIN_PATH` and the
+/// executable's directory, as the names of
+/// [`crate::platform::plugin_file_names`] (`NAME`, the platform's
+/// `libNAME.so`/`libNAME.dylib`/`NAME.dll`, then the other spellings) —
+/// never the current directory implicitly.
 pub fn resolve(spec: &str) -> Result<PathBuf, String> {
-    let p = Path::new(spec);
-    if p.is_absolute() || p.components().count() > 1 {
+    if crate::platform::has_dir_part(spec) {
+        let p = crate::platform::input_path(spec);
         if p.is_file() {
-            return Ok(p.to_path_buf());
+            return Ok(p);
         }
         if p.is_dir() {
             return Err(format!("'{spec}' is a directory, not a plugin library"));
@@ -83,13 +86,7 @@ pub fn resolve(spec: &str) -> Result<PathBuf, String> {
     {
         dirs.push(d);
     }
-    let names = [
-        spec.to_string(),
-        format!("lib{spec}.so"),
-        format!("{spec}.so"),
-        format!("lib{spec}.dylib"),
-        format!("{spec}.dll"),
-    ];
+    let names = crate::platform::plugin_file_names(spec);
     for d in &dirs {
         for n in &names {
             let c = d.join(n);
