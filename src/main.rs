@@ -1,12 +1,11 @@
 //! Command-line entry of rpfc: the shell, scripts, `-e` command lists.
 
 use clap::Parser;
+use rpfc::platform;
 use rpfc::script::{Options, Session, INTERRUPT};
 use std::collections::BTreeMap;
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::sync::atomic::Ordering;
 
 /// rpfc: a 2D discrete element program that speaks PFC2D's command language.
 #[derive(Parser, Debug)]
@@ -72,20 +71,27 @@ fn main() -> ExitCode {
         return ExitCode::from(2);
     }
     let file = args.first().cloned();
-    let out_dir = cli.out.clone().or_else(|| {
+    // `--out results\run1` and `sub\run.rhai` as a Windows user writes them
+    // (platform::output_path, platform::input_path).
+    let out_dir = cli.out.as_ref().map(|d| match d.to_str() {
+        Some(s) => platform::output_path(s),
+        None => d.clone(),
+    });
+    let out_dir = out_dir.or_else(|| {
         file.as_ref().map(|f| {
-            let stem = std::path::Path::new(f)
+            let stem = platform::input_path(f)
                 .file_stem()
                 .map(|s| s.to_string_lossy().to_string())
                 .unwrap_or_else(|| "run".into());
             PathBuf::from("out").join(stem)
         })
     });
-    let _ = ctrlc::set_handler(|| INTERRUPT.store(true, Ordering::Relaxed));
+    // Without a handler Ctrl-C would end rpfc; a failure leaves it at that.
+    let _ = platform::on_ctrl_c(&INTERRUPT);
     let opts = Options {
         params,
         out_dir,
-        progress: std::io::stderr().is_terminal(),
+        progress: platform::stderr_is_terminal(),
         quiet: cli.quiet,
     };
     let session = Session::new(opts);

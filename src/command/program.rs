@@ -17,7 +17,8 @@ pub fn run(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             let f = cur.file_name("file name")?;
             cur.try_keyword(&["suppress"]);
             cur.finish()?;
-            if !std::path::Path::new(&f).is_file() {
+            // `sub\file.p2dat` as on Windows; run_file opens it the same way.
+            if !crate::platform::input_path(&f).is_file() {
                 return Err(cur.err_word(f, "no such file"));
             }
             host.run_file(&f)

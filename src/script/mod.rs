@@ -374,16 +374,19 @@ fn innermost_position(e: &EvalAltResult, ast: &AST) -> (Position, Option<usize>)
     (pos, called_from)
 }
 
-/// Runs a file by extension.
+/// Runs a file by extension. `path` as written names the file through
+/// [`crate::platform::input_path`] (`sub\f.p2dat` works on Linux too);
+/// messages show it as written.
 pub fn run_file(engine: &Engine, sh: &Shared, path: &str) -> Result<(), ScriptError> {
-    let src = std::fs::read_to_string(path).map_err(|e| ScriptError {
+    let file = crate::platform::input_path(path);
+    let src = std::fs::read_to_string(&file).map_err(|e| ScriptError {
         source: path.to_string(),
         line: 0,
         col: 0,
         msg: format!("cannot read the file: {e}"),
         text: String::new(),
     })?;
-    let is_rhai = std::path::Path::new(path)
+    let is_rhai = file
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("rhai"));
     run_source(engine, sh, &src, path, !is_rhai)
