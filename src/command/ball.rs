@@ -1,8 +1,6 @@
 //! `ball ...` commands.
 //!
-//! A new `ball` sub-command: add its word to `SUBS`, a match arm that
-//! parses the whole line before touching the model, and a row in
-//! `help::HELP`.
+//! A new sub-command is a `pub fn` here and a row in [`super::spec::COMMANDS`].
 
 use super::range::{parse_optional_for, Target};
 use super::{CmdError, Cursor, Host};
@@ -72,13 +70,13 @@ pub fn import(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
         None
     };
     cur.finish()?;
-    import_file(host, cur, &f, group)
+    import_file(host, cur, &crate::platform::input_file(&f), group)
 }
 
 /// `ball export`.
 pub fn export(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     cur.expect_keyword(&["file"])?;
-    let f = cur.file_name("file name")?;
+    let f = crate::platform::output_file(&cur.file_name("file name")?);
     cur.finish()?;
     let w = host.world();
     let mut s = String::from("# x y r (rpfc ball export)\n");

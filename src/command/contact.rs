@@ -1,9 +1,7 @@
 //! `contact ...` commands: the CMAT, models, properties and methods of
 //! existing contacts, listing.
 //!
-//! A new `contact` sub-command: add its word to `SUBS`, a match arm that
-//! parses the whole line before touching the model, and a row in
-//! `help::HELP`.
+//! A new sub-command is a `pub fn` here and a row in [`super::spec::COMMANDS`].
 
 use super::range::{parse_optional_for, Target};
 use super::token::Tok;

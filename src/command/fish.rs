@@ -1,9 +1,7 @@
 //! `fish ...` commands: callbacks at cycle points and on events, and
 //! histories of rhai functions (rhai plays FISH's part).
 //!
-//! A new `fish` sub-command: add its word to `SUBS`, a match arm that
-//! parses the whole line before touching the model, and a row in
-//! `help::HELP`.
+//! A new sub-command is a `pub fn` here and a row in [`super::spec::COMMANDS`].
 
 use super::{CmdError, Cursor, Host};
 use crate::model::records::history::HistSource;

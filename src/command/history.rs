@@ -1,8 +1,6 @@
 //! `history ...` commands (interval, export, list, delete, purge).
 //!
-//! A new `history` sub-command: add its word to `SUBS`, a match arm that
-//! parses the whole line before touching the model, and a row in
-//! `help::HELP`.
+//! A new sub-command is a `pub fn` here and a row in [`super::spec::COMMANDS`].
 
 use super::{CmdError, Cursor, Host};
 use crate::model::records::history::History;
@@ -64,11 +62,12 @@ pub fn export(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
     };
     let hs: Vec<&History> = names.iter().map(find).collect::<Result<_, _>>()?;
     let vsh = vs.as_ref().map(find).transpose()?;
-    let path = if std::path::Path::new(&file).extension().is_none() {
-        format!("{file}.csv")
-    } else {
-        file.clone()
-    };
+    let path =
+        crate::platform::output_file(&if std::path::Path::new(&file).extension().is_none() {
+            format!("{file}.csv")
+        } else {
+            file.clone()
+        });
     crate::output::csv::write_histories(&path, &hs, vsh, append)
         .map_err(|e| cur.err_word(path.clone(), e))?;
     Ok(format!("wrote {path}"))

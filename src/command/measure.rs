@@ -1,8 +1,6 @@
 //! `measure ...` commands.
 //!
-//! A new `measure` sub-command: add its word to `SUBS`, a match arm that
-//! parses the whole line before touching the model, and a row in
-//! `help::HELP`.
+//! A new sub-command is a `pub fn` here and a row in [`super::spec::COMMANDS`].
 
 use super::{CmdError, Cursor, Host};
 use crate::math::Vec2;

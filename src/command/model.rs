@@ -183,7 +183,7 @@ pub fn history(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError
 /// `model export`.
 pub fn export(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     cur.expect_keyword(&["vtk"])?;
-    let dir = cur.file_name("folder name")?;
+    let dir = crate::platform::output_file(&cur.file_name("folder name")?);
     let index = if cur.next_is_number() {
         Some(cur.uint("file index")?)
     } else {

@@ -1,8 +1,7 @@
 //! `plot ...` commands: pictures of the model (PNG or SVG by extension).
 //!
-//! A new `plot` sub-command: add its word to `SUBS`, a match arm that
-//! parses the whole line first, the drawing in `output::plot`, and a row in
-//! `help::HELP`.
+//! A new sub-command is a `pub fn` here (the drawing in `output::plot`)
+//! and a row in [`super::spec::COMMANDS`].
 
 use super::range::{parse_for, Target};
 use super::{CmdError, Cursor, Host};
@@ -273,7 +272,7 @@ fn picture_file(cur: &mut Cursor) -> Result<String, CmdError> {
     let t = cur.peek().map(|t| t.text()).unwrap_or_default();
     let f = cur.file_name("file name")?;
     format_of(&f).map_err(|e| cur.err_word(t, e))?;
-    Ok(f)
+    Ok(crate::platform::output_file(&f))
 }
 
 /// Reads `width height` in pixels (16 to 20000).

@@ -1,8 +1,6 @@
 //! `program ...` commands: run files, echo, list plugins.
 //!
-//! A new `program` sub-command: add its word to `SUBS`, a match arm that
-//! parses the whole line before touching the model, and a row in
-//! `help::HELP`.
+//! A new sub-command is a `pub fn` here and a row in [`super::spec::COMMANDS`].
 
 use super::{CmdError, Cursor, Host};
 
@@ -11,7 +9,8 @@ pub fn call(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let f = cur.file_name("file name")?;
     cur.try_keyword(&["suppress"]);
     cur.finish()?;
-    if !std::path::Path::new(&f).is_file() {
+    // `sub\file.p2dat` as on Windows; run_file opens it the same way.
+    if !crate::platform::input_path(&f).is_file() {
         return Err(cur.err_word(f, "no such file"));
     }
     host.run_file(&f)

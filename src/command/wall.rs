@@ -1,8 +1,6 @@
 //! `wall ...` commands.
 //!
-//! A new `wall` sub-command: add its word to `SUBS`, a match arm that
-//! parses the whole line before touching the model, and a row in
-//! `help::HELP`.
+//! A new sub-command is a `pub fn` here and a row in [`super::spec::COMMANDS`].
 
 use super::range::{parse_optional_for, Target};
 use super::{CmdError, Cursor, Host};

@@ -102,8 +102,13 @@ struct SavedModels {
     plugins: Vec<PluginInfo>,
 }
 
-/// Path of a save: '.p2sav' is added when the name has no extension.
+/// Path of a save: '.p2sav' is added when the name has no extension (and
+/// `\` separators work off Windows, [`crate::platform::output_path`]).
 pub fn save_path(name: &str) -> String {
+    crate::platform::output_file(&with_extension(name))
+}
+
+fn with_extension(name: &str) -> String {
     if std::path::Path::new(name).extension().is_none() {
         format!("{name}.p2sav")
     } else {
@@ -113,10 +118,11 @@ pub fn save_path(name: &str) -> String {
 
 /// Path to restore: the name as given if it exists, else with '.p2sav'.
 pub fn restore_path(name: &str) -> String {
-    if std::path::Path::new(name).exists() {
-        name.to_string()
+    let as_written = crate::platform::input_file(name);
+    if std::path::Path::new(&as_written).exists() {
+        as_written
     } else {
-        save_path(name)
+        crate::platform::input_file(&with_extension(name))
     }
 }
 

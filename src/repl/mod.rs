@@ -128,7 +128,7 @@ impl Validator for ShellHelper<'_> {
 impl Helper for ShellHelper<'_> {}
 
 fn history_path() -> Option<std::path::PathBuf> {
-    std::env::var_os("HOME").map(|h| std::path::PathBuf::from(h).join(".rpfc_history"))
+    crate::platform::home_dir().map(|h| h.join(".rpfc_history"))
 }
 
 /// Runs the shell until Ctrl-D or `exit`.
