@@ -286,7 +286,7 @@ fn plugin_names_and_paths_follow_the_platform() {
         std::fs::canonicalize(&file).unwrap()
     );
     let e = rpfc::contact_models::plugin::resolve("no\\such\\libx.so").unwrap_err();
-    assert_eq!(e, "file 'no\\such\\libx.so' does not exist");
+    assert_eq!(e.to_string(), "file 'no\\such\\libx.so' does not exist");
     let e = session()
         .command("program load contactmodel 'no\\such\\libx.so'")
         .unwrap_err();

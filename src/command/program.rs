@@ -50,8 +50,8 @@ pub fn load(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     cur.expect_keyword(&["contactmodelmechanical", "contactmodel"])?;
     let spec = cur.file_name("plugin file")?;
     cur.finish()?;
-    let path =
-        crate::contact_models::plugin::resolve(&spec).map_err(|e| cur.err_word(spec.clone(), e))?;
+    let path = crate::contact_models::plugin::resolve(&spec)
+        .map_err(|e| cur.err_word(spec.clone(), e.to_string()))?;
     let mut w = host.world();
     let abs = std::fs::canonicalize(&path).unwrap_or_else(|_| path.clone());
     if let Some(p) = w
@@ -65,7 +65,7 @@ pub fn load(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         ));
     }
     let (info, models) = crate::contact_models::plugin::load(&path, w.registry())
-        .map_err(|e| cur.err_word(spec.clone(), e))?;
+        .map_err(|e| cur.err_word(spec.clone(), e.to_string()))?;
     let names: Vec<&str> = info.models.iter().map(|(n, _)| n.as_str()).collect();
     let out = format!(
         "loaded plugin {} from {} (models: {})",

@@ -565,6 +565,149 @@ pub fn run<H: RunHooks>(h: &mut H, spec: &RunSpec) -> Result<u64, RunError> {
     Ok(done)
 }
 
+/// The state of a run between its set-up and its clean-up.
+struct Loop<'a> {
+    spec: &'a RunSpec,
+    /// Point callbacks by stage.
+    cbs: &'a Buckets,
+    /// Event callbacks: (function, event name).
+    events: &'a [(String, String)],
+    /// Model time when the run started (for `solve time`).
+    start_time: f64,
+    rb: Rollback,
+    /// The functions of fish histories, and their values this cycle.
+    fish_hist: Vec<String>,
+    fish_vals: Vec<(String, f64)>,
+    /// The events of the last force stage.
+    evs: Vec<(u64, u32, u16)>,
+    started: Instant,
+    last_report: Instant,
+    /// Cycles done.
+    done: u64,
+}
+
+impl<'a> Loop<'a> {
+    fn new<H: RunHooks>(
+        h: &mut H,
+        spec: &'a RunSpec,
+        cbs: &'a Buckets,
+        events: &'a [(String, String)],
+        start_time: f64,
+    ) -> Loop<'a> {
+        let w = h.world();
+        let destroys = w
+            .setup
+            .domain
+            .is_some_and(|d| d.cond.contains(&Condition::Destroy));
+        let fish_hist: Vec<String> = w
+            .records
+            .histories
+            .list
+            .iter()
+            .filter_map(|x| match &x.source {
+                HistSource::Fish(f) => Some(f.clone()),
+                _ => None,
+            })
+            .collect();
+        Loop {
+            spec,
+            cbs,
+            events,
+            start_time,
+            rb: Rollback {
+                window: if destroys { 1 } else { REPLAY_WINDOW },
+                script_ran: false,
+                decided: None,
+                at: None,
+            },
+            fish_vals: Vec::with_capacity(fish_hist.len()),
+            fish_hist,
+            evs: Vec::new(),
+            started: Instant::now(),
+            last_report: Instant::now(),
+            done: 0,
+        }
+    }
+
+    /// One cycle: the checkpoint when due, then each stage after the
+    /// callbacks registered before it, then the callbacks after the last.
+    fn cycle<H: RunHooks>(&mut self, h: &mut H) -> Result<(), RunError> {
+        let step = h.world().clock.step + 1;
+        // A callback due before the force stage runs in the cycle that may
+        // fail: the checkpoint must be taken before it.
+        let early = self.cbs[..Stage::ALL.len()]
+            .iter()
+            .flatten()
+            .any(|(_, e)| step.is_multiple_of(*e));
+        self.rb.before_cycle(&mut h.world(), self.done, early);
+        for (k, stage) in Stage::ALL.into_iter().enumerate() {
+            self.rb.script_ran |= run_bucket(h, &self.cbs[k], step)?;
+            let mut w = h.world();
+            if let Err(error) = w.run_stage(stage) {
+                let left = roll_back(&mut w, self.done, self.rb.at, self.spec.calm);
+                return Err(RunError::Stage { error, left });
+            }
+        }
+        // Events are taken before later callbacks can change the contacts.
+        if !self.events.is_empty() {
+            self.evs.clear();
+            self.evs.extend_from_slice(&h.world().scratch.events);
+        }
+        self.rb.script_ran |= run_bucket(h, &self.cbs[Stage::ALL.len()], step)?;
+        self.done += 1;
+        Ok(())
+    }
+
+    /// After a cycle: warnings, event callbacks, calming, history samples;
+    /// true when the solve limits are met.
+    fn after_cycle<H: RunHooks>(&mut self, h: &mut H) -> Result<bool, RunError> {
+        let warnings = h.world().take_new_warnings();
+        for m in &warnings {
+            h.warn(m);
+        }
+        if !self.events.is_empty() {
+            self.rb.script_ran |= dispatch_events(h, self.events, &self.evs)?;
+        }
+        calm_due(&mut h.world(), self.done, self.spec.calm);
+        if sample_due(&h.world()) {
+            self.fish_vals.clear();
+            for f in &self.fish_hist {
+                self.rb.script_ran = true;
+                let v = h.fish_number(f).map_err(script(f, "fish history"))?;
+                self.fish_vals.push((f.clone(), v));
+            }
+            sample(&mut h.world(), &self.fish_vals)?;
+        }
+        let Some(l) = &self.spec.limits else {
+            return Ok(false);
+        };
+        let halt = match &l.fish_halt {
+            Some(f) => {
+                self.rb.script_ran = true;
+                Some(h.fish_truthy(f).map_err(script(f, "fish-halt"))?)
+            }
+            None => None,
+        };
+        let w = h.world();
+        Ok(l.met(&w, self.start_time, self.done, self.started, halt))
+    }
+
+    /// Reports progress: about every 200 ms, and when `finished`.
+    fn report<H: RunHooks>(&mut self, h: &mut H, finished: bool) {
+        if !finished && self.last_report.elapsed().as_millis() < 200 {
+            return;
+        }
+        self.last_report = Instant::now();
+        let ratio = h.world().clock.ratios.average;
+        h.progress(&Progress {
+            done: self.done,
+            total: self.spec.cycles,
+            ratio,
+            finished,
+        });
+    }
+}
+
 /// The loop of [`run`], between its set-up and its clean-up.
 fn cycles<H: RunHooks>(
     h: &mut H,
@@ -573,109 +716,19 @@ fn cycles<H: RunHooks>(
     events: &[(String, String)],
     start_time: f64,
 ) -> Result<u64, RunError> {
-    let calm = spec.calm;
-    let destroys = h
-        .world()
-        .setup
-        .domain
-        .is_some_and(|d| d.cond.contains(&Condition::Destroy));
-    let mut rb = Rollback {
-        window: if destroys { 1 } else { REPLAY_WINDOW },
-        script_ran: false,
-        decided: None,
-        at: None,
-    };
-    let fish_hist: Vec<String> = h
-        .world()
-        .records
-        .histories
-        .list
-        .iter()
-        .filter_map(|x| match &x.source {
-            HistSource::Fish(f) => Some(f.clone()),
-            _ => None,
-        })
-        .collect();
-    let mut fish_vals: Vec<(String, f64)> = Vec::with_capacity(fish_hist.len());
-    let mut evs: Vec<(u64, u32, u16)> = Vec::new();
-    let started = Instant::now();
-    let mut last_report = Instant::now();
-    let mut done = 0u64;
-    while spec.cycles.is_none_or(|n| done < n) {
+    let mut run = Loop::new(h, spec, cbs, events, start_time);
+    while spec.cycles.is_none_or(|n| run.done < n) {
         if h.interrupted() {
-            let ratio = h.world().clock.ratios.average;
-            h.progress(&Progress {
-                done,
-                total: spec.cycles,
-                ratio,
-                finished: true,
-            });
-            return Err(RunError::Interrupted(done));
+            run.report(h, true);
+            return Err(RunError::Interrupted(run.done));
         }
-        let step = h.world().clock.step + 1;
-        // A callback due before the force stage runs in the cycle that may
-        // fail: the checkpoint must be taken before it.
-        let early = cbs[..Stage::ALL.len()]
-            .iter()
-            .flatten()
-            .any(|(_, e)| step.is_multiple_of(*e));
-        rb.before_cycle(&mut h.world(), done, early);
-        for (k, stage) in Stage::ALL.into_iter().enumerate() {
-            rb.script_ran |= run_bucket(h, &cbs[k], step)?;
-            let mut w = h.world();
-            if let Err(error) = w.run_stage(stage) {
-                let left = roll_back(&mut w, done, rb.at, calm);
-                return Err(RunError::Stage { error, left });
-            }
+        run.cycle(h)?;
+        if run.after_cycle(h)? {
+            break;
         }
-        // Events are taken before later callbacks can change the contacts.
-        if !events.is_empty() {
-            evs.clear();
-            evs.extend_from_slice(&h.world().scratch.events);
-        }
-        rb.script_ran |= run_bucket(h, &cbs[Stage::ALL.len()], step)?;
-        done += 1;
-        let warnings = h.world().take_new_warnings();
-        for m in &warnings {
-            h.warn(m);
-        }
-        if !events.is_empty() {
-            rb.script_ran |= dispatch_events(h, events, &evs)?;
-        }
-        calm_due(&mut h.world(), done, calm);
-        if sample_due(&h.world()) {
-            fish_vals.clear();
-            for f in &fish_hist {
-                rb.script_ran = true;
-                let v = h.fish_number(f).map_err(script(f, "fish history"))?;
-                fish_vals.push((f.clone(), v));
-            }
-            sample(&mut h.world(), &fish_vals)?;
-        }
-        if let Some(l) = &spec.limits {
-            let halt = match &l.fish_halt {
-                Some(f) => {
-                    rb.script_ran = true;
-                    Some(h.fish_truthy(f).map_err(script(f, "fish-halt"))?)
-                }
-                None => None,
-            };
-            if l.met(&h.world(), start_time, done, started, halt) {
-                break;
-            }
-        }
-        if last_report.elapsed().as_millis() >= 200 {
-            last_report = Instant::now();
-            let ratio = h.world().clock.ratios.average;
-            h.progress(&Progress {
-                done,
-                total: spec.cycles,
-                ratio,
-                finished: false,
-            });
-        }
+        run.report(h, false);
     }
-    Ok(done)
+    Ok(run.done)
 }
 
 #[cfg(test)]

@@ -13,6 +13,87 @@ use std::ffi::{c_void, CStr};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+/// Why a plugin could not be found or loaded (the registry is unchanged).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum LoadError {
+    /// No such file.
+    #[error("file '{0}' does not exist")]
+    NoFile(String),
+    /// A folder, not a library.
+    #[error("'{0}' is a directory, not a plugin library")]
+    Directory(String),
+    /// A base name found in no search directory.
+    #[error("no plugin '{spec}' in the RPFC_PLUGIN_PATH directories or the executable's directory ({dirs}); give a path (e.g. './{spec}') to load a file from elsewhere")]
+    NotFound {
+        /// The name given.
+        spec: String,
+        /// The directories searched.
+        dirs: String,
+    },
+    /// The system could not load the file.
+    #[error("'{file}' is not a loadable library ({reason})")]
+    NotLibrary {
+        /// The file.
+        file: String,
+        /// The loader's reason.
+        reason: String,
+    },
+    /// A library without the entry symbol.
+    #[error("'{0}' has no entry symbol rpfc_contact_plugin_v1: it is not an rpfc contact-model plugin of ABI version {ver}", ver = abi::ABI_VERSION)]
+    NoEntry(String),
+    /// Another ABI version.
+    #[error("'{file}' was built for plugin ABI version {version}; this rpfc supports version {ver}", ver = abi::ABI_VERSION)]
+    Version {
+        /// The file.
+        file: String,
+        /// Its ABI version.
+        version: u32,
+    },
+    /// Another dimension.
+    #[error("'{file}' was built for dimension {dim}; rpfc is 2D (a plugin must be built for dimension {d})", d = abi::DIM)]
+    Dimension {
+        /// The file.
+        file: String,
+        /// Its dimension.
+        dim: u32,
+    },
+    /// The descriptor breaks a rule of the ABI; `who` names the file (and
+    /// plugin), `reason` the rule.
+    #[error("{who}: malformed descriptor ({reason})")]
+    Malformed {
+        /// `'FILE'` or `'FILE' (plugin NAME)`.
+        who: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A model name in use.
+    #[error("{who}: model name '{name}' is already defined {by}")]
+    NameTaken {
+        /// `'FILE' (plugin NAME)`.
+        who: String,
+        /// The model name.
+        name: String,
+        /// `as a built-in model` or `by plugin ...`.
+        by: String,
+    },
+    /// A model name twice in one plugin.
+    #[error("{who}: model name '{name}' appears twice in the plugin")]
+    Twice {
+        /// `'FILE' (plugin NAME)`.
+        who: String,
+        /// The model name.
+        name: String,
+    },
+    /// A model's `create` returned NULL.
+    #[error("{who}: creating model {name} failed (create returned NULL)")]
+    CreateFailed {
+        /// `'FILE' (plugin NAME)`.
+        who: String,
+        /// The model name.
+        name: String,
+    },
+}
+
 fn leak(s: String) -> &'static str {
     Box::leak(s.into_boxed_str())
 }
@@ -62,16 +143,16 @@ fn is_name(s: &str) -> bool {
 /// [`crate::platform::plugin_file_names`] (`NAME`, the platform's
 /// `libNAME.so`/`libNAME.dylib`/`NAME.dll`, then the other spellings) —
 /// never the current directory implicitly.
-pub fn resolve(spec: &str) -> Result<PathBuf, String> {
+pub fn resolve(spec: &str) -> Result<PathBuf, LoadError> {
     if crate::platform::has_dir_part(spec) {
         let p = crate::platform::input_path(spec);
         if p.is_file() {
             return Ok(p);
         }
         if p.is_dir() {
-            return Err(format!("'{spec}' is a directory, not a plugin library"));
+            return Err(LoadError::Directory(spec.to_string()));
         }
-        return Err(format!("file '{spec}' does not exist"));
+        return Err(LoadError::NoFile(spec.to_string()));
     }
     let mut dirs: Vec<PathBuf> = std::env::var_os("RPFC_PLUGIN_PATH")
         .map(|v| {
@@ -100,27 +181,33 @@ pub fn resolve(spec: &str) -> Result<PathBuf, String> {
         .map(|d| d.display().to_string())
         .collect::<Vec<_>>()
         .join(", ");
-    Err(format!(
-        "no plugin '{spec}' in the RPFC_PLUGIN_PATH directories or the executable's directory ({where_}); give a path (e.g. './{spec}') to load a file from elsewhere"
-    ))
+    Err(LoadError::NotFound {
+        spec: spec.to_string(),
+        dirs: where_,
+    })
 }
 
 /// Loads a plugin library and checks its descriptor; the models are not yet
 /// registered. `reg` is the registry the names must not clash with.
-pub fn load(path: &Path, reg: &Registry) -> Result<(PluginInfo, Vec<PluginModel>), String> {
+pub fn load(path: &Path, reg: &Registry) -> Result<(PluginInfo, Vec<PluginModel>), LoadError> {
     let shown = path.display().to_string();
     if !path.is_file() {
-        return Err(format!("file '{shown}' does not exist"));
+        return Err(LoadError::NoFile(shown));
     }
     let abs = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
     // SAFETY: loading runs the library's initialisers; that is what loading
     // a plugin means (the user asked for this file).
-    let lib = unsafe { Library::new(&abs) }
-        .map_err(|e| format!("'{shown}' is not a loadable library ({e})"))?;
+    let lib = unsafe { Library::new(&abs) }.map_err(|e| LoadError::NotLibrary {
+        file: shown.clone(),
+        reason: e.to_string(),
+    })?;
     let d = descriptor(&lib, &shown)?;
     // SAFETY: the name is NULL or a NUL-terminated string of the descriptor.
     let pname = unsafe { text(d.name, "plugin name") }
-        .map_err(|e| format!("'{shown}': malformed descriptor ({e})"))?
+        .map_err(|reason| LoadError::Malformed {
+            who: format!("'{shown}'"),
+            reason,
+        })?
         .unwrap_or_else(|| {
             abs.file_stem()
                 .map(|s| s.to_string_lossy().to_string())
@@ -144,47 +231,44 @@ pub fn load(path: &Path, reg: &Registry) -> Result<(PluginInfo, Vec<PluginModel>
 
 /// The plugin descriptor of a loaded library: its entry symbol called,
 /// version, size and dimension checked.
-fn descriptor(lib: &Library, shown: &str) -> Result<abi::PluginDesc, String> {
+fn descriptor(lib: &Library, shown: &str) -> Result<abi::PluginDesc, LoadError> {
+    let malformed = |reason: String| LoadError::Malformed {
+        who: format!("'{shown}'"),
+        reason,
+    };
     // SAFETY: the symbol is the ABI's entry function.
     let entry: abi::EntryFn = unsafe {
-        *lib.get::<abi::EntryFn>(abi::ENTRY_SYMBOL).map_err(|_| {
-            format!(
-                "'{shown}' has no entry symbol rpfc_contact_plugin_v1: it is not an rpfc contact-model plugin of ABI version {}",
-                abi::ABI_VERSION
-            )
-        })?
+        *lib.get::<abi::EntryFn>(abi::ENTRY_SYMBOL)
+            .map_err(|_| LoadError::NoEntry(shown.to_string()))?
     };
     // SAFETY: calling the entry function of the plugin.
     let dp = unsafe { entry() };
     if dp.is_null() {
-        return Err(format!(
-            "'{shown}': malformed descriptor (the entry function returned NULL)"
-        ));
+        return Err(malformed("the entry function returned NULL".into()));
     }
     // Read the version and size first: a plugin of another version may
     // have a shorter descriptor.
     // SAFETY: every version starts with these two u32 fields.
     let (version, size) = unsafe { (*(dp as *const u32), *(dp as *const u32).add(1)) };
     if version != abi::ABI_VERSION {
-        return Err(format!(
-            "'{shown}' was built for plugin ABI version {version}; this rpfc supports version {}",
-            abi::ABI_VERSION
-        ));
+        return Err(LoadError::Version {
+            file: shown.to_string(),
+            version,
+        });
     }
     if (size as usize) < std::mem::size_of::<abi::PluginDesc>() {
-        return Err(format!(
-            "'{shown}': malformed descriptor (struct_size {size}, expected at least {})",
+        return Err(malformed(format!(
+            "struct_size {size}, expected at least {}",
             std::mem::size_of::<abi::PluginDesc>()
-        ));
+        )));
     }
     // SAFETY: the descriptor is at least as large as ours.
     let d: abi::PluginDesc = unsafe { *dp };
     if d.dim != abi::DIM {
-        return Err(format!(
-            "'{shown}' was built for dimension {}; rpfc is 2D (a plugin must be built for dimension {})",
-            d.dim,
-            abi::DIM
-        ));
+        return Err(LoadError::Dimension {
+            file: shown.to_string(),
+            dim: d.dim,
+        });
     }
     Ok(d)
 }
@@ -196,8 +280,11 @@ fn read_models(
     d: &abi::PluginDesc,
     reg: &Registry,
     who: &str,
-) -> Result<Vec<(abi::ModelDesc, Parsed)>, String> {
-    let bad = |e: String| format!("{who}: malformed descriptor ({e})");
+) -> Result<Vec<(abi::ModelDesc, Parsed)>, LoadError> {
+    let bad = |reason: String| LoadError::Malformed {
+        who: who.to_string(),
+        reason,
+    };
     if d.n_models == 0 || d.models.is_null() {
         return Err(bad("no models".into()));
     }
@@ -225,20 +312,20 @@ fn read_models(
         let parsed =
             unsafe { parse_model(&m) }.map_err(|e| bad(format!("model #{}: {e}", i + 1)))?;
         if let Some(id) = reg.find(&parsed.name) {
-            return Err(format!(
-                "{who}: model name '{}' is already defined {}",
-                parsed.name,
-                reg.get(id).defined_by()
-            ));
+            return Err(LoadError::NameTaken {
+                who: who.to_string(),
+                name: parsed.name,
+                by: reg.get(id).defined_by(),
+            });
         }
         if out
             .iter()
             .any(|(_, p)| p.name.eq_ignore_ascii_case(&parsed.name))
         {
-            return Err(format!(
-                "{who}: model name '{}' appears twice in the plugin",
-                parsed.name
-            ));
+            return Err(LoadError::Twice {
+                who: who.to_string(),
+                name: parsed.name,
+            });
         }
         out.push((m, parsed));
     }
@@ -250,7 +337,7 @@ fn read_models(
 fn create_instances(
     models: &[(abi::ModelDesc, Parsed)],
     who: &str,
-) -> Result<Vec<*mut c_void>, String> {
+) -> Result<Vec<*mut c_void>, LoadError> {
     let mut insts: Vec<*mut c_void> = Vec::new();
     for (m, p) in models {
         let Some(create) = m.create else {
@@ -266,10 +353,10 @@ fn create_instances(
                     unsafe { destroy(ik) };
                 }
             }
-            return Err(format!(
-                "{who}: creating model {} failed (create returned NULL)",
-                p.name
-            ));
+            return Err(LoadError::CreateFailed {
+                who: who.to_string(),
+                name: p.name.clone(),
+            });
         }
         insts.push(i);
     }

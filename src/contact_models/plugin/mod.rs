@@ -16,7 +16,7 @@
 
 pub mod load;
 
-pub use load::{load, prop_def, resolve};
+pub use load::{load, prop_def, resolve, LoadError};
 
 use crate::contact_models::{
     self, BatchError, BatchIn, BatchLaw, BatchOut, ContactModel, EndGeometry, FdInput, FdOutput,
