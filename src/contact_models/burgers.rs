@@ -3,7 +3,7 @@
 //! Kelvin elements), in the normal and the shear direction.
 //!
 //! Law, per step (thesis §4.2.1 eqs. 54–67 and appendix A's
-//! `forceDisplacementLaw`; the chain algebra is in [`super::chain`]):
+//! `forceDisplacementLaw`; the chain algebra is in [`rpfc_burgers::chain`]):
 //! 1. Overlap δ = g_r − g (g_r = `rgap`); the contact is active while
 //!    g ≤ g_r and its whole state is reset when it becomes inactive.
 //! 2. Normal increment Δuₙ = δ − δ_prev (δ_prev = 0 when the contact is new
@@ -21,7 +21,7 @@
 //!    `slip_change` events); the Kelvin part keeps the update of the trial
 //!    force (appendix A updates it before the limit).
 //!
-//! Zero values mean the element is absent (see [`super::chain`]); negative
+//! Zero values mean the element is absent (see [`rpfc_burgers::chain`]); negative
 //! values are refused when set; a direction whose values are all zero is an
 //! error when cycling starts. Timestep stiffness: 1/C of thesis eq. 66 for
 //! the current Δt, in each direction (≤ K_m when there is a Maxwell spring;

@@ -1,6 +1,6 @@
 //! The one table of built-in contact models and the registry of a world.
 //!
-//! [`builtin_models!`] below is the only place a built-in model is listed:
+//! `builtin_models!` below is the only place a built-in model is listed:
 //! each row names the [`Model`] variant, the type, and the command names
 //! with their aliases and constructors. From it come the [`Model`] enum,
 //! whose built-in variants the force loop dispatches statically (no

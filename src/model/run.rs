@@ -21,7 +21,7 @@
 //! may delete bodies (a `destroy` domain condition) take one every cycle.
 //!
 //! A new stage is a [`Stage`] variant (see [`super::cycle`]); a new job
-//! between cycles goes in [`run`], and in [`replay`] if a replayed cycle
+//! between cycles goes in [`run`], and in `replay` if a replayed cycle
 //! must do it too.
 
 use super::checkpoint::REPLAY_WINDOW;

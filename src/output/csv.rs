@@ -1,6 +1,6 @@
 //! CSV output of histories (with a header) and tables, written with the
 //! `csv` crate. New tables should use [`write_table`] so that the CSV dialect
-//! stays in one place ([`writer`]).
+//! stays in one place (`writer`).
 //!
 //! The dialect is set explicitly rather than left to the crate's defaults:
 //! `,` between fields, `\n` after each record, quotes only around fields
@@ -8,7 +8,7 @@
 //! records of any length. The crate also quotes an empty field that is a
 //! whole record (`""`), so that a reader does not take it for a blank line.
 //! Numbers are formatted here (`{:e}`), not by the crate. To change the
-//! dialect, change [`writer`] and the fixtures that pin the bytes
+//! dialect, change `writer` and the fixtures that pin the bytes
 //! (tests/fixtures.rs).
 
 use crate::model::records::history::History;
@@ -28,7 +28,7 @@ fn writer() -> csv::Writer<Vec<u8>> {
         .from_writer(Vec::new())
 }
 
-/// Writes `records` with [`writer`] and returns the bytes.
+/// Writes `records` with `writer` and returns the bytes.
 fn to_bytes<R, I, F>(records: R) -> Result<Vec<u8>, String>
 where
     R: IntoIterator<Item = I>,

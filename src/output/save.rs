@@ -7,7 +7,7 @@
 //!
 //! The format is versioned. Version 2 (written now) stores the world by its
 //! parts; version 1 (rpfc up to commit f4e07bd) stored one flat object and
-//! is still read ([`v1`]). A new field of a saved part is saved
+//! is still read (module `v1`). A new field of a saved part is saved
 //! automatically (serde); give it `#[serde(default)]` so older files still
 //! restore. A change of meaning or layout is a new [`VERSION`] with a
 //! reader for the old one here, and a fixture save of the old version in

@@ -1,7 +1,7 @@
 //! Contact-model plugins (DESIGN §6): [`PluginModel`] makes each model of a
 //! loaded library a [`ContactModel`] the host uses exactly like a built-in
 //! one (CMAT, `contact property`, `c.prop()`, save/restore, parallel
-//! cycling); finding and checking a library is [`load`].
+//! cycling); finding and checking a library is [`load()`].
 //!
 //! The ABI is the `rpfc-plugin` crate (`plugins/api`). Properties and state
 //! live in the host's slot rows; the host stores property values itself
@@ -11,7 +11,7 @@
 //! is unsound on several platforms.
 //!
 //! A capability a later ABI version adds is an optional entry point of the
-//! model descriptor (read in [`load`]) answered through the matching
+//! model descriptor (read in [`load()`]) answered through the matching
 //! [`ContactModel`] method here.
 
 pub mod load;

@@ -1,0 +1,448 @@
+//! Stages 40 and 42: the force–displacement law of every contact (in
+//! parallel chunks; models with a batched law, plugins, in batches), then
+//! the force, moment and stiffness sums per body in contact order, so
+//! results do not depend on the thread count, and the mechanical ratios.
+//! A new per-contact input of the laws goes in `ForceCtx::kinematics`.
+
+use crate::contact_models::{event, BatchIn, BatchLaw, BatchOut, FdInput, FdOutput, Registry};
+use crate::math::Vec2;
+use crate::model::ball::fix;
+use crate::model::contact::ContactKind;
+use crate::model::{Error, TimestepMode, World};
+use rayon::prelude::*;
+
+/// Contacts below this count are processed serially (same results, less overhead).
+const PAR_THRESHOLD: usize = 4096;
+
+/// Contacts per parallel work item.
+pub const CHUNK: usize = 512;
+
+/// Plugin contacts per batched call.
+const BATCH: usize = 64;
+
+impl World {
+    /// Mechanical ratios (reference §8.5) from the forces of the force stage
+    /// just completed: per ball not fully fixed, |F_unbalanced| against
+    /// Σ|contact forces| + |m g| + |applied force|.
+    fn compute_ratios(&mut self) {
+        let g = self.setup.gravity;
+        let b = &self.bodies.balls;
+        let (mut sum_u, mut sum_a, mut max_u, mut local) = (0.0, 0.0, 0.0f64, 0.0f64);
+        let mut counted = 0usize;
+        for i in 0..b.len() {
+            if b.fixed[i] == fix::VX | fix::VY | fix::SPIN {
+                continue;
+            }
+            let m = b.mass(i);
+            let fu = (b.force_contact[i] + g * m + b.force_app[i]).length();
+            let fa = self.scratch.sums.f_abs[i] + (g * m).length() + b.force_app[i].length();
+            sum_u += fu;
+            sum_a += fa;
+            max_u = max_u.max(fu);
+            if fa > 0.0 {
+                local = local.max(fu / fa);
+            }
+            counted += 1;
+        }
+        self.clock.ratios = if counted > 0 && sum_a > 0.0 {
+            let ma = sum_a / counted as f64;
+            crate::model::Ratios {
+                average: sum_u / counted as f64 / ma,
+                maximum: max_u / ma,
+                local,
+                unbal_average: sum_u / counted as f64,
+                unbal_maximum: max_u,
+            }
+        } else {
+            crate::model::Ratios::default()
+        };
+    }
+    /// Stages 40 and 42: the force–displacement law of every contact, then
+    /// force, moment and stiffness sums per body in contact order.
+    pub fn stage_forces(&mut self) -> Result<(), Error> {
+        let stride = self.contacts.stride.max(1);
+        // Borrow split: contacts are mutated, everything else is read.
+        let mut list = std::mem::take(&mut self.contacts.list);
+        let mut data = std::mem::take(&mut self.contacts.data);
+        let n = list.len();
+        if data.len() < n * stride {
+            data.resize(n * stride, 0.0);
+        }
+        let ctx = ForceCtx {
+            w: &*self,
+            dt: self.clock.dt,
+            can_fail: self.run.can_fail,
+            track: self.setup.energy_on,
+        };
+        let run = |k: usize, l: &mut [crate::model::contact::Contact], d: &mut [f64]| {
+            ctx.chunk(k * CHUNK, l, d, stride).err()
+        };
+        // A failure (plugin error) is reported for the lowest contact index,
+        // whatever the thread count: the serial path uses the same chunks.
+        let lowest = |a: Option<(usize, String)>, b: Option<(usize, String)>| match (a, b) {
+            (Some(a), Some(b)) => Some(if a.0 <= b.0 { a } else { b }),
+            (a, b) => a.or(b),
+        };
+        let parallel = n >= PAR_THRESHOLD && rayon::current_num_threads() > 1;
+        let rows = &mut data[..n * stride];
+        let failed = if parallel {
+            list.par_chunks_mut(CHUNK)
+                .zip(rows.par_chunks_mut(CHUNK * stride))
+                .enumerate()
+                .map(|(k, (l, d))| run(k, l, d))
+                .reduce(|| None, lowest)
+        } else {
+            list.chunks_mut(CHUNK)
+                .zip(rows.chunks_mut(CHUNK * stride))
+                .enumerate()
+                .find_map(|(k, (l, d))| run(k, l, d))
+        };
+        self.contacts.list = list;
+        self.contacts.data = data;
+        if let Some((i, msg)) = failed {
+            let c = &self.contacts.list[i];
+            let who = self.models.registry.get(c.model as usize).get().origin();
+            return Err(Error::Contact {
+                id: c.id,
+                who,
+                message: msg,
+            });
+        }
+        self.sum_forces();
+        self.compute_ratios();
+        // Blow-up guard: a non-finite force stops the cycle.
+        for (i, c) in self.contacts.list.iter().enumerate() {
+            if !c.force.is_finite() {
+                let m = self.models.registry.get(c.model as usize).get();
+                // A row made invalid mid-cycle (e.g. a callback installed a
+                // model without properties) says why.
+                if let Err(e) = m.check(self.contacts.row(i)) {
+                    return Err(Error::Contact {
+                        id: c.id,
+                        who: m.name().to_string(),
+                        message: e,
+                    });
+                }
+                return Err(Error::NonFiniteForce {
+                    id: c.id,
+                    model: m.name(),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Stiffness sums only (before the first cycle).
+    pub fn sum_stiffness(&mut self) {
+        self.sum_stiffness_at(self.stiffness_h());
+    }
+
+    /// Stiffness sums with the contact stiffnesses evaluated for timestep `h`.
+    pub fn sum_stiffness_at(&mut self, h: f64) {
+        let n = self.bodies.balls.len();
+        self.scratch.sums.k_tran.clear();
+        self.scratch.sums.k_tran.resize(n, 0.0);
+        self.scratch.sums.k_rot.clear();
+        self.scratch.sums.k_rot.resize(n, 0.0);
+        for i in 0..self.contacts.list.len() {
+            let c = &self.contacts.list[i];
+            let k = self
+                .models
+                .registry
+                .get(c.model as usize)
+                .stiffness(self.contacts.row(i), h);
+            self.add_stiffness(i, k);
+        }
+    }
+
+    #[inline]
+    fn add_stiffness(&mut self, i: usize, k: crate::contact_models::Stiffness) {
+        let c = &self.contacts.list[i];
+        if k.kn == 0.0 && k.ks == 0.0 && k.kr == 0.0 {
+            return;
+        }
+        let e1 = c.e1 as usize;
+        let r1 = self.bodies.balls.radius[e1];
+        self.scratch.sums.k_tran[e1] += k.kn + k.ks;
+        self.scratch.sums.k_rot[e1] += k.ks * r1 * r1 + k.kr;
+        if c.kind == ContactKind::BallBall {
+            let e2 = c.e2 as usize;
+            let r2 = self.bodies.balls.radius[e2];
+            self.scratch.sums.k_tran[e2] += k.kn + k.ks;
+            self.scratch.sums.k_rot[e2] += k.ks * r2 * r2 + k.kr;
+        }
+    }
+
+    fn sum_forces(&mut self) {
+        let n = self.bodies.balls.len();
+        let b = &mut self.bodies.balls;
+        b.force_contact.iter_mut().for_each(|f| *f = Vec2::ZERO);
+        b.moment_contact.iter_mut().for_each(|m| *m = 0.0);
+        self.scratch.sums.f_abs.clear();
+        self.scratch.sums.f_abs.resize(n, 0.0);
+        for w in &mut self.bodies.walls {
+            w.force_contact = Vec2::ZERO;
+            w.moment_contact = 0.0;
+        }
+        let auto = !matches!(self.setup.timestep.mode, TimestepMode::Fix(_));
+        if auto {
+            self.scratch.sums.k_tran.clear();
+            self.scratch.sums.k_tran.resize(n, 0.0);
+            self.scratch.sums.k_rot.clear();
+            self.scratch.sums.k_rot.resize(n, 0.0);
+        }
+        self.scratch.events.clear();
+        let dt = self.clock.dt;
+        let mut advice: Option<usize> = None;
+        for i in 0..self.contacts.list.len() {
+            let c = &self.contacts.list[i];
+            if c.events != 0 {
+                let ev = c.events & !event::WARN;
+                if ev != 0 && self.run.want_events {
+                    self.scratch.events.push((c.id, ev, c.model));
+                }
+                if c.events & event::WARN != 0
+                    && advice.is_none()
+                    && !self.run.warned_models.contains(&c.model)
+                {
+                    advice = Some(i);
+                }
+            }
+            if auto && c.model as usize != Registry::NULL {
+                let k = self
+                    .models
+                    .registry
+                    .get(c.model as usize)
+                    .stiffness(self.contacts.row(i), dt);
+                self.add_stiffness(i, k);
+            }
+            let c = &self.contacts.list[i];
+            if !c.active {
+                continue;
+            }
+            let f = c.force;
+            let e1 = c.e1 as usize;
+            let b = &mut self.bodies.balls;
+            let x1 = b.pos[e1];
+            b.force_contact[e1] -= f;
+            b.moment_contact[e1] += (c.point - x1).cross(-f) - c.moment;
+            let fl = f.length();
+            self.scratch.sums.f_abs[e1] += fl;
+            match c.kind {
+                ContactKind::BallBall => {
+                    let e2 = c.e2 as usize;
+                    // Image-corrected centre of end 2.
+                    let x2 = c.point + c.normal * (b.radius[e2] + 0.5 * c.gap);
+                    b.force_contact[e2] += f;
+                    b.moment_contact[e2] += (c.point - x2).cross(f) + c.moment;
+                    self.scratch.sums.f_abs[e2] += fl;
+                }
+                ContactKind::BallFacet => {
+                    let w = &mut self.bodies.walls[c.e2 as usize];
+                    let ctr = w.rotation_center();
+                    w.force_contact += f;
+                    w.moment_contact += (c.point - ctr).cross(f) + c.moment;
+                }
+            }
+        }
+        if let Some(i) = advice {
+            let c = &self.contacts.list[i];
+            let m = self.models.registry.get(c.model as usize).get();
+            self.run.warned_models.push(c.model);
+            if let Some(msg) = m.warning(self.contacts.row(i), dt) {
+                self.run.warnings.push(format!("contact {}: {msg}", c.id));
+            }
+        }
+    }
+}
+
+/// Read-only context of the force stage.
+#[derive(Clone, Copy)]
+struct ForceCtx<'a> {
+    w: &'a World,
+    dt: f64,
+    can_fail: bool,
+    track: bool,
+}
+
+impl ForceCtx<'_> {
+    /// The contacts `list` (rows in `data`), `base` the index of the first:
+    /// models with a batched law (plugins) in batches of consecutive
+    /// contacts of one model, the others one by one.
+    fn chunk(
+        &self,
+        base: usize,
+        list: &mut [crate::model::contact::Contact],
+        data: &mut [f64],
+        stride: usize,
+    ) -> Result<(), (usize, String)> {
+        let mut ins = [BatchIn::default(); BATCH];
+        let mut outs = [BatchOut::default(); BATCH];
+        let mut idx = [0usize; BATCH];
+        let mut nb = 0;
+        let mut batch: Option<(u16, &dyn BatchLaw)> = None;
+        for k in 0..list.len() {
+            let model = list[k].model;
+            let Some(law) = self.w.models.registry.get(model as usize).batch_law() else {
+                self.contact(&mut list[k], &mut data[k * stride..(k + 1) * stride]);
+                continue;
+            };
+            if let Some((bm, bl)) = batch {
+                if nb == BATCH || bm != model {
+                    Self::flush(bl, &ins[..nb], &mut outs[..nb], &idx[..nb], list)
+                        .map_err(|(j, m)| (base + j, m))?;
+                    nb = 0;
+                }
+            }
+            batch = Some((model, law));
+            ins[nb] = self.batch_input(&mut list[k], &mut data[k * stride..(k + 1) * stride]);
+            idx[nb] = k;
+            nb += 1;
+        }
+        if let (Some((_, bl)), true) = (batch, nb > 0) {
+            Self::flush(bl, &ins[..nb], &mut outs[..nb], &idx[..nb], list)
+                .map_err(|(j, m)| (base + j, m))?;
+        }
+        Ok(())
+    }
+
+    /// One call of a batched law; applies the outputs to the contacts.
+    fn flush(
+        law: &dyn BatchLaw,
+        ins: &[BatchIn],
+        outs: &mut [BatchOut],
+        idx: &[usize],
+        list: &mut [crate::model::contact::Contact],
+    ) -> Result<(), (usize, String)> {
+        law.forces(ins, outs)
+            .map_err(|e| (idx[e.index], e.message))?;
+        for (o, &k) in outs.iter().zip(idx) {
+            let c = &mut list[k];
+            let active = o.active != 0;
+            c.fn_ = if active { o.fn_ } else { 0.0 };
+            c.fs = if active { o.fs } else { 0.0 };
+            c.moment = if active { o.moment } else { 0.0 };
+            c.force = c.normal * c.fn_ + c.normal.perp() * c.fs;
+            // Events raised on the step a contact parts (a bridge's rupture,
+            // slip ending) still reach callbacks.
+            c.events = (o.events & !event::ACTIVATED)
+                | if active && !c.active {
+                    event::ACTIVATED
+                } else {
+                    0
+                };
+            c.active = active;
+        }
+        Ok(())
+    }
+
+    /// Geometry of a contact and its batch input.
+    fn batch_input(&self, c: &mut crate::model::contact::Contact, row: &mut [f64]) -> BatchIn {
+        let (g, d, dth, m_eff, r2) = self.kinematics(c);
+        let s = g.normal.perp();
+        c.gap = g.gap;
+        c.normal = g.normal;
+        c.point = g.point;
+        c.facet = g.facet;
+        c.events = 0;
+        BatchIn {
+            slots: row.as_mut_ptr(),
+            contact_id: c.id,
+            gap: g.gap,
+            dn: d.dot(g.normal),
+            ds: d.dot(s),
+            dtheta: dth,
+            dt: self.dt,
+            r1: self.w.bodies.balls.radius[c.e1 as usize],
+            r2,
+            m_eff,
+            normal: [g.normal.x, g.normal.y],
+            point: [g.point.x, g.point.y],
+            kind: (c.kind == ContactKind::BallFacet) as u32,
+            was_active: c.active as u32,
+            can_fail: self.can_fail as u32,
+            track_energy: self.track as u32,
+        }
+    }
+
+    /// Geometry, relative displacement over the step, relative rotation,
+    /// effective mass and radius of end 2 (0 for a facet).
+    #[inline]
+    fn kinematics(
+        &self,
+        c: &crate::model::contact::Contact,
+    ) -> (crate::model::detect::Geometry, Vec2, f64, f64, f64) {
+        let w = self.w;
+        let (e1, e2) = (c.e1 as usize, c.e2 as usize);
+        let g = w.pair_geometry(c.kind, e1, e2);
+        let b = &w.bodies.balls;
+        let x1 = b.pos[e1];
+        let v1 = b.vel[e1] + Vec2::spin_cross(b.spin[e1], g.point - x1);
+        let m1 = b.mass(e1) * b.mass_scale[e1];
+        let (v2, w2, m_eff, r2) = match c.kind {
+            ContactKind::BallBall => {
+                let x2 = x1 + g.branch;
+                let m2 = b.mass(e2) * b.mass_scale[e2];
+                (
+                    b.vel[e2] + Vec2::spin_cross(b.spin[e2], g.point - x2),
+                    b.spin[e2],
+                    m1 * m2 / (m1 + m2),
+                    b.radius[e2],
+                )
+            }
+            ContactKind::BallFacet => {
+                let wall = &w.bodies.walls[e2];
+                (wall.velocity_at(g.point), wall.spin, m1, 0.0)
+            }
+        };
+        let d = (v2 - v1) * self.dt;
+        (g, d, (w2 - b.spin[e1]) * self.dt, m_eff, r2)
+    }
+
+    #[inline]
+    fn contact(&self, c: &mut crate::model::contact::Contact, row: &mut [f64]) {
+        let w = self.w;
+        let (g, d, dtheta, m_eff, r2) = self.kinematics(c);
+        let s = g.normal.perp();
+        let model = w.models.registry.get(c.model as usize);
+        c.gap = g.gap;
+        c.normal = g.normal;
+        c.point = g.point;
+        c.facet = g.facet;
+        c.events = 0;
+        let active = model.is_active(row, g.gap);
+        if active {
+            let inp = FdInput {
+                gap: g.gap,
+                dn: d.dot(g.normal),
+                ds: d.dot(s),
+                dtheta,
+                dt: self.dt,
+                geom: crate::contact_models::EndGeometry {
+                    r1: w.bodies.balls.radius[c.e1 as usize],
+                    r2,
+                },
+                m_eff,
+                activated: !c.active,
+                can_fail: self.can_fail,
+                track_energy: self.track,
+            };
+            let mut out = FdOutput::default();
+            model.force_displacement(row, &inp, &mut out);
+            c.fn_ = out.fn_;
+            c.fs = out.fs;
+            c.moment = out.moment;
+            c.force = g.normal * out.fn_ + s * out.fs;
+            c.events = out.events | if c.active { 0 } else { event::ACTIVATED };
+        } else {
+            if c.active {
+                model.get().deactivate(row);
+            }
+            c.fn_ = 0.0;
+            c.fs = 0.0;
+            c.moment = 0.0;
+            c.force = Vec2::ZERO;
+        }
+        c.active = active;
+    }
+}

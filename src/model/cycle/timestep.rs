@@ -1,0 +1,192 @@
+//! Stage 0: the timestep — fixed, density-scaled, or automatic from the
+//! contacts' stiffnesses, the models' own limits and the kinematic limit
+//! (see [`super`] for the rule). A new limit is a function here folded into
+//! the automatic step.
+
+use super::KINEMATIC_FRACTION;
+use crate::math::Vec2;
+use crate::model::ball::fix;
+use crate::model::{Error, TimestepMode, World};
+
+impl World {
+    /// Stage 0: the timestep.
+    pub fn stage_timestep(&mut self) -> Result<(), Error> {
+        let n = self.bodies.balls.len();
+        if self.scratch.sums.k_tran.len() != n {
+            self.sum_stiffness();
+        }
+        match self.setup.timestep.mode {
+            TimestepMode::Fix(dt) => self.clock.dt = dt,
+            TimestepMode::Scale(f) => {
+                let b = &mut self.bodies.balls;
+                let k = (f / self.setup.timestep.safety).powi(2);
+                for i in 0..n {
+                    let m = b.density[i] * std::f64::consts::PI * b.radius[i] * b.radius[i];
+                    let moi = 0.5 * m * b.radius[i] * b.radius[i];
+                    let kt = self.scratch.sums.k_tran[i];
+                    let kr = self.scratch.sums.k_rot[i];
+                    let ms = if kt > 0.0 && m > 0.0 { kt * k / m } else { 1.0 };
+                    let is = if kr > 0.0 && moi > 0.0 {
+                        kr * k / moi
+                    } else {
+                        1.0
+                    };
+                    if ms != b.mass_scale[i] {
+                        b.vel[i] = b.vel[i] * (b.mass_scale[i] / ms);
+                        b.mass_scale[i] = ms;
+                    }
+                    if is != b.moi_scale[i] {
+                        b.spin[i] *= b.moi_scale[i] / is;
+                        b.moi_scale[i] = is;
+                    }
+                }
+                self.clock.dt = f;
+            }
+            TimestepMode::Automatic => {
+                let kin = self.kinematic_limit().min(self.model_timestep_limit());
+                let mut dt = self.limited_dt(self.stiffness_limit(), kin);
+                if self.clock.dt == 0.0 && !self.contacts.is_empty() {
+                    // First step: a viscous chain's stiffness depends on the
+                    // step it limits (1/C of thesis eq. 66), so iterate
+                    // h = safety·√(m/k(h)) from above to its fixed point.
+                    let mut h = self.stiffness_h();
+                    for _ in 0..64 {
+                        if (dt - h).abs() <= 1e-6 * h {
+                            break;
+                        }
+                        h = dt;
+                        self.sum_stiffness_at(h);
+                        dt = self.limited_dt(self.stiffness_limit(), kin);
+                    }
+                }
+                if self.clock.dt > 0.0 {
+                    dt = dt.min(self.clock.dt * self.setup.timestep.increment);
+                }
+                if self
+                    .scratch
+                    .sums
+                    .k_tran
+                    .iter()
+                    .chain(&self.scratch.sums.k_rot)
+                    .any(|k| !k.is_finite())
+                {
+                    return Err(Error::NonFiniteStiffness);
+                }
+                if !(dt > 0.0 && dt.is_finite()) {
+                    return Err(Error::TimestepCollapsed(dt));
+                }
+                self.clock.dt = dt;
+            }
+        }
+        Ok(())
+    }
+
+    /// The smallest √(m/Σk) and √(I/Σk_rot) over bodies not fully fixed
+    /// (fixed bodies do not constrain the stiffness limit, reference §8.1).
+    fn stiffness_limit(&self) -> f64 {
+        let b = &self.bodies.balls;
+        let mut crit = f64::INFINITY;
+        for i in 0..b.len() {
+            if b.fixed[i] == fix::VX | fix::VY | fix::SPIN {
+                continue;
+            }
+            let kt = self.scratch.sums.k_tran[i];
+            if kt > 0.0 {
+                crit = crit.min((b.mass(i) * b.mass_scale[i] / kt).sqrt());
+            }
+            let kr = self.scratch.sums.k_rot[i];
+            if kr > 0.0 {
+                crit = crit.min((b.moi(i) * b.moi_scale[i] / kr).sqrt());
+            }
+        }
+        crit
+    }
+
+    /// The kinematic limit: no ball (fixed or free) and no moving wall point
+    /// moves more than [`KINEMATIC_FRACTION`] of a radius in one step.
+    fn kinematic_limit(&self) -> f64 {
+        let b = &self.bodies.balls;
+        let n = b.len();
+        let mut kin = f64::INFINITY;
+        for i in 0..n {
+            let m = b.mass(i) * b.mass_scale[i];
+            let s = KINEMATIC_FRACTION * b.radius[i];
+            let v = b.vel[i].length();
+            let f = b.force_contact[i] + b.force_app[i] + self.setup.gravity * b.mass(i);
+            let a = if b.fixed[i] == fix::VX | fix::VY | fix::SPIN {
+                0.0
+            } else {
+                f.length() / m
+            };
+            // Root of v·t + a·t²/2 = s, in the form without cancellation
+            // ((−v + √(v² + 2as))/a loses everything when 2as ≪ v²).
+            let t = if v > 0.0 || a > 0.0 {
+                2.0 * s / (v + (v * v + 2.0 * a * s).sqrt())
+            } else {
+                f64::INFINITY
+            };
+            kin = kin.min(t);
+        }
+        if n > 0
+            && self
+                .bodies
+                .walls
+                .iter()
+                .any(|w| w.vel != Vec2::ZERO || w.spin != 0.0)
+        {
+            let rmin = b.radius.iter().cloned().fold(f64::INFINITY, f64::min);
+            for w in &self.bodies.walls {
+                let c = w.rotation_center();
+                let reach = w
+                    .vertices
+                    .iter()
+                    .map(|v| (*v - c).length())
+                    .fold(0.0, f64::max);
+                let speed = w.vel.length() + w.spin.abs() * reach;
+                if speed > 0.0 {
+                    kin = kin.min(KINEMATIC_FRACTION * rmin / speed);
+                }
+            }
+        }
+        kin
+    }
+
+    /// The smallest timestep limit the contact models give for their
+    /// contacts (models that limit it themselves, beyond their stiffness).
+    fn model_timestep_limit(&self) -> f64 {
+        if !self.models.registry.any_limits_timestep() {
+            return f64::INFINITY;
+        }
+        let mut t = f64::INFINITY;
+        for (i, c) in self.contacts.list.iter().enumerate() {
+            let m = self.models.registry.get(c.model as usize);
+            if m.limits_timestep() {
+                t = t.min(m.get().timestep_limit(self.contacts.row(i)));
+            }
+        }
+        t
+    }
+
+    /// Safety factor, kinematic limit and `maximum` applied to a stiffness limit.
+    fn limited_dt(&self, crit: f64, kin: f64) -> f64 {
+        let mut dt = (crit * self.setup.timestep.safety).min(kin);
+        if !dt.is_finite() {
+            dt = self.setup.timestep.maximum.unwrap_or(1.0);
+        }
+        if let Some(mx) = self.setup.timestep.maximum {
+            dt = dt.min(mx);
+        }
+        dt
+    }
+
+    /// The timestep at which contact stiffnesses are evaluated: the step
+    /// about to be taken when known, else the last one, else an upper
+    /// bound the first-step iteration starts from.
+    pub fn stiffness_h(&self) -> f64 {
+        match self.setup.timestep.mode {
+            TimestepMode::Fix(d) | TimestepMode::Scale(d) => d,
+            TimestepMode::Automatic if self.clock.dt > 0.0 => self.clock.dt,
+            TimestepMode::Automatic => self.setup.timestep.maximum.unwrap_or(1.0),
+        }
+    }
+}
