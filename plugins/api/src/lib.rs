@@ -975,7 +975,7 @@ mod tests {
     use super::*;
 
     /// Sizes and offsets the C header `include/rpfc_plugin.h` asserts too
-    /// (its `_Static_assert`s; `tests/plugins.rs` in rpfc compiles it).
+    /// (its `_Static_assert`s; `tests/plugins/` in rpfc compiles it).
     #[test]
     fn layout_is_the_documented_one() {
         use std::mem::{offset_of, size_of};
