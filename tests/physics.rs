@@ -800,7 +800,7 @@ model cycle 1",
 /// results (DESIGN §5: per-body sums in a fixed contact order, no float
 /// atomics). The scene (2995 discs in a box under gravity) has 6475
 /// contacts, more than the 4096 above which the force loop runs in parallel
-/// (PAR_THRESHOLD in src/model/cycle.rs).
+/// (PAR_THRESHOLD in src/model/cycle/forces.rs).
 #[test]
 fn thread_count_does_not_change_results() {
     let go = |n: usize| {

@@ -4,7 +4,7 @@
 //! the steady cycle does not allocate.
 //!
 //! A checkpoint need not be taken before every cycle. Cycling is
-//! deterministic, so `model cycle` (`command::model::run_cycles`) takes one
+//! deterministic, so `model cycle` (the loop of `model::run`) takes one
 //! every [`REPLAY_WINDOW`] cycles and, when a cycle fails, restores it and
 //! runs the completed cycles after it again. A cycle that ran rhai code
 //! (callbacks, events, fish histories, fish-halt) must not run again, so the

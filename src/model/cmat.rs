@@ -6,7 +6,7 @@
 //!
 //! A slot stores a prototype slot row, so any model (built-in or plugin)
 //! is configured the same way; new per-slot settings go in [`CmatSlot`]
-//! and are applied in `World::install`.
+//! and are applied in `World::install` (`model/assign.rs`).
 
 use super::range::Range;
 use crate::contact_models::Registry;

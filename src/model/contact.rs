@@ -8,7 +8,7 @@
 //!
 //! A new contact type (ball-pebble, pebble-facet) is a [`ContactKind`]
 //! variant, a CMAT default slot (its index) and a geometry case in
-//! `detect.rs`.
+//! `detect/`.
 
 use crate::math::Vec2;
 use serde::{Deserialize, Serialize};

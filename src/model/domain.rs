@@ -7,7 +7,7 @@
 //! interact through the nearest image).
 //!
 //! A new condition is a [`Condition`] variant plus its case in
-//! `World::apply_domain_conditions` (src/model/cycle.rs); anything that
+//! `World::apply_domain_conditions` (src/model/cycle/motion.rs); anything that
 //! compares positions should go through [`Domain::delta`].
 
 use crate::math::Vec2;
