@@ -6,9 +6,8 @@
 
 use rpfc::script::Session;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 mod common;
-use common::{run, session, temp_dir};
+use common::{rpfc, run, session, temp_dir};
 
 /// A rhai script touching every preprocessor path: `//` and block
 /// comments, top-level `let`, a function with a command inside, `[expr]`,
@@ -78,19 +77,6 @@ fn hash_and_balls(s: &Session) -> (u64, usize) {
 /// `path` written with `\` separators only (as on Windows).
 fn backslashed(path: &Path) -> String {
     path.display().to_string().replace('/', "\\")
-}
-
-fn rpfc(args: &[&str], dir: &Path) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_rpfc"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run rpfc");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
 }
 
 #[test]

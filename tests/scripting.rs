@@ -5,10 +5,8 @@
 
 use rpfc::script::{Options, Session};
 use std::collections::BTreeMap;
-use std::path::Path;
-use std::process::Command;
 mod common;
-use common::{run, session, temp_dir};
+use common::{rpfc, run, session, temp_dir};
 
 fn int(s: &Session, name: &str) -> i64 {
     s.global(name)
@@ -21,19 +19,6 @@ fn float(s: &Session, expr: &str) -> f64 {
     let v = s.eval(expr).unwrap_or_else(|e| panic!("{expr}: {e}"));
     v.as_float()
         .unwrap_or_else(|t| panic!("{expr} is {t}, not a float"))
-}
-
-fn rpfc(args: &[&str], dir: &Path) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_rpfc"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run rpfc");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
 }
 
 // ------------------------------------------------------- B. error places

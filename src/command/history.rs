@@ -4,6 +4,7 @@
 
 use super::{CmdError, Cursor, Host};
 use crate::model::records::history::History;
+use crate::model::World;
 
 /// Reads an optional `name 's'` before a history quantity.
 pub fn opt_name(cur: &mut Cursor) -> Result<Option<String>, CmdError> {
@@ -48,18 +49,7 @@ pub fn export(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
     if names.is_empty() {
         names = w.histories().list.iter().map(|h| h.name.clone()).collect();
     }
-    let find = |n: &String| -> Result<&History, CmdError> {
-        w.histories()
-            .find(n)
-            .map(|i| &w.histories().list[i])
-            .ok_or_else(|| {
-                let all: Vec<&str> = w.histories().list.iter().map(|h| h.name.as_str()).collect();
-                cur.err_word(
-                    n.clone(),
-                    format!("no history of this name (histories: {})", all.join(", ")),
-                )
-            })
-    };
+    let find = |n: &String| find_history(&w, cur, n);
     let hs: Vec<&History> = names.iter().map(find).collect::<Result<_, _>>()?;
     let vsh = vs.as_ref().map(find).transpose()?;
     let path =
@@ -71,6 +61,18 @@ pub fn export(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
     crate::output::csv::write_histories(&path, &hs, vsh, append)
         .map_err(|e| cur.err_word(path.clone(), e))?;
     Ok(format!("wrote {path}"))
+}
+
+/// The history named `n`, or an error listing the histories there are.
+pub fn find_history<'w>(w: &'w World, cur: &Cursor, n: &str) -> Result<&'w History, CmdError> {
+    let h = w.histories();
+    h.find(n).map(|i| &h.list[i]).ok_or_else(|| {
+        let all: Vec<&str> = h.list.iter().map(|h| h.name.as_str()).collect();
+        cur.err_word(
+            n.to_string(),
+            format!("no history of this name (histories: {})", all.join(", ")),
+        )
+    })
 }
 
 /// `history list`.

@@ -205,18 +205,7 @@ pub fn history(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError
         ));
     }
     let w = host.world();
-    let find = |n: &str| {
-        w.histories()
-            .find(n)
-            .map(|i| &w.histories().list[i])
-            .ok_or_else(|| {
-                let all: Vec<&str> = w.histories().list.iter().map(|h| h.name.as_str()).collect();
-                cur.err_word(
-                    n.to_string(),
-                    format!("no history of this name (histories: {})", all.join(", ")),
-                )
-            })
-    };
+    let find = |n: &str| super::history::find_history(&w, cur, n);
     let hs = names
         .iter()
         .map(|n| find(n))

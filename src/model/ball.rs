@@ -2,9 +2,10 @@
 //!
 //! Storage index and id are separate: ids are stable, storage can be re-sorted
 //! or compacted. Every per-ball column has the same length. Add a column by
-//! adding a field: [`Balls::push`], [`Balls::retain`], [`Balls::columns_agree`]
-//! and the `Clone` impl take every field apart by name, so the compiler
-//! lists each place the new column must be handled. `clone_from` reuses the
+//! adding a field and its name to `with_columns!`: [`Balls::push`] (which
+//! gives it its type's default; set another there), [`Balls::retain`],
+//! [`Balls::columns_agree`] and the `Clone` impl take every field apart by
+//! name, so a column missing from the list does not compile. `clone_from` reuses the
 //! columns' memory, which is how a rollback checkpoint copies all balls
 //! without allocating in the steady cycle.
 
@@ -116,6 +117,18 @@ pub(crate) fn clone_map_from<V: Clone>(dst: &mut BTreeMap<String, V>, src: &BTre
     }
 }
 
+/// Calls `$m!(self-pattern ...)` with the name of every per-ball column
+/// vector, so that each whole-column operation lists them once; the
+/// destructuring in each makes a column added to [`Balls`] but not here a
+/// compile error.
+macro_rules! with_columns {
+    ($m:ident!($($arg:tt)*)) => {
+        $m!($($arg)* [id, pos, vel, spin, radius, density, damp, force_contact,
+            moment_contact, force_app, moment_app, disp, rotation, fixed,
+            mass_scale, moi_scale, force_unbal, groups])
+    };
+}
+
 impl Clone for Balls {
     fn clone(&self) -> Self {
         let mut b = Balls::default();
@@ -123,48 +136,15 @@ impl Clone for Balls {
         b
     }
     fn clone_from(&mut self, o: &Self) {
-        let Balls {
-            id,
-            pos,
-            vel,
-            spin,
-            radius,
-            density,
-            damp,
-            force_contact,
-            moment_contact,
-            force_app,
-            moment_app,
-            disp,
-            rotation,
-            fixed,
-            mass_scale,
-            moi_scale,
-            force_unbal,
-            groups,
-            props,
-            index,
-        } = self;
-        id.clone_from(&o.id);
-        pos.clone_from(&o.pos);
-        vel.clone_from(&o.vel);
-        spin.clone_from(&o.spin);
-        radius.clone_from(&o.radius);
-        density.clone_from(&o.density);
-        damp.clone_from(&o.damp);
-        force_contact.clone_from(&o.force_contact);
-        moment_contact.clone_from(&o.moment_contact);
-        force_app.clone_from(&o.force_app);
-        moment_app.clone_from(&o.moment_app);
-        disp.clone_from(&o.disp);
-        rotation.clone_from(&o.rotation);
-        fixed.clone_from(&o.fixed);
-        mass_scale.clone_from(&o.mass_scale);
-        moi_scale.clone_from(&o.moi_scale);
-        force_unbal.clone_from(&o.force_unbal);
-        groups.clone_from(&o.groups);
-        clone_map_from(props, &o.props);
-        index.clone_from(&o.index);
+        macro_rules! copy {
+            ($s:ident, $o:ident [$($c:ident),*]) => {{
+                let Balls { $($c,)* props, index } = $s;
+                $( $c.clone_from(&$o.$c); )*
+                clone_map_from(props, &$o.props);
+                index.clone_from(&$o.index);
+            }};
+        }
+        with_columns!(copy!(self, o));
     }
 }
 
@@ -213,52 +193,27 @@ impl Balls {
     pub fn moi(&self, i: usize) -> f64 {
         0.5 * self.mass(i) * self.radius[i] * self.radius[i]
     }
-    /// Appends a ball with PFC's defaults (density 0 until set, damping 0).
+    /// Appends a ball with PFC's defaults (density 0 until set, damping 0,
+    /// no inertia scaling).
     pub fn push(&mut self, b: NewBall) {
-        let Balls {
-            id,
-            pos,
-            vel,
-            spin,
-            radius,
-            density,
-            damp,
-            force_contact,
-            moment_contact,
-            force_app,
-            moment_app,
-            disp,
-            rotation,
-            fixed,
-            mass_scale,
-            moi_scale,
-            force_unbal,
-            groups,
-            props,
-            index,
-        } = self;
-        index.insert(b.id, id.len());
-        id.push(b.id);
-        pos.push(b.pos);
-        vel.push(Vec2::ZERO);
-        spin.push(0.0);
-        radius.push(b.radius);
-        density.push(0.0);
-        damp.push(0.0);
-        force_contact.push(Vec2::ZERO);
-        moment_contact.push(0.0);
-        force_app.push(Vec2::ZERO);
-        moment_app.push(0.0);
-        disp.push(Vec2::ZERO);
-        rotation.push(0.0);
-        fixed.push(0);
-        mass_scale.push(1.0);
-        moi_scale.push(1.0);
-        force_unbal.push(Vec2::ZERO);
-        groups.push(b.group.into_iter().map(GroupEntry::from).collect());
-        for col in props.values_mut() {
-            col.push(f64::NAN);
+        macro_rules! push_default {
+            ($s:ident [$($c:ident),*]) => {{
+                let Balls { $($c,)* props, index: _ } = $s;
+                $( $c.push(Default::default()); )*
+                for col in props.values_mut() {
+                    col.push(f64::NAN);
+                }
+            }};
         }
+        let i = self.id.len();
+        with_columns!(push_default!(self));
+        self.index.insert(b.id, i);
+        self.id[i] = b.id;
+        self.pos[i] = b.pos;
+        self.radius[i] = b.radius;
+        self.mass_scale[i] = 1.0;
+        self.moi_scale[i] = 1.0;
+        self.groups[i] = b.group.into_iter().map(GroupEntry::from).collect();
     }
     /// Keeps the balls for which `keep[i]` is true, preserving order; returns
     /// the map old index → new index.
@@ -277,100 +232,30 @@ impl Balls {
             let mut it = keep.iter();
             v.retain(|_| *it.next().unwrap_or(&false));
         }
-        let Balls {
-            id,
-            pos,
-            vel,
-            spin,
-            radius,
-            density,
-            damp,
-            force_contact,
-            moment_contact,
-            force_app,
-            moment_app,
-            disp,
-            rotation,
-            fixed,
-            mass_scale,
-            moi_scale,
-            force_unbal,
-            groups,
-            props,
-            index: _,
-        } = self;
-        filt(id, keep);
-        filt(pos, keep);
-        filt(vel, keep);
-        filt(spin, keep);
-        filt(radius, keep);
-        filt(density, keep);
-        filt(damp, keep);
-        filt(force_contact, keep);
-        filt(moment_contact, keep);
-        filt(force_app, keep);
-        filt(moment_app, keep);
-        filt(disp, keep);
-        filt(rotation, keep);
-        filt(fixed, keep);
-        filt(mass_scale, keep);
-        filt(moi_scale, keep);
-        filt(force_unbal, keep);
-        filt(groups, keep);
-        for col in props.values_mut() {
-            filt(col, keep);
+        macro_rules! keep_rows {
+            ($s:ident, $keep:ident [$($c:ident),*]) => {{
+                let Balls { $($c,)* props, index: _ } = $s;
+                $( filt($c, $keep); )*
+                for col in props.values_mut() {
+                    filt(col, $keep);
+                }
+            }};
         }
+        with_columns!(keep_rows!(self, keep));
         self.rebuild_index();
         map
     }
     /// Whether every column has one value per ball (a save file could say
     /// otherwise).
     pub fn columns_agree(&self) -> bool {
-        let Balls {
-            id,
-            pos,
-            vel,
-            spin,
-            radius,
-            density,
-            damp,
-            force_contact,
-            moment_contact,
-            force_app,
-            moment_app,
-            disp,
-            rotation,
-            fixed,
-            mass_scale,
-            moi_scale,
-            force_unbal,
-            groups,
-            props,
-            index: _,
-        } = self;
-        let n = id.len();
-        [
-            pos.len(),
-            vel.len(),
-            spin.len(),
-            radius.len(),
-            density.len(),
-            damp.len(),
-            force_contact.len(),
-            moment_contact.len(),
-            force_app.len(),
-            moment_app.len(),
-            disp.len(),
-            rotation.len(),
-            fixed.len(),
-            mass_scale.len(),
-            moi_scale.len(),
-            force_unbal.len(),
-            groups.len(),
-        ]
-        .iter()
-        .all(|&c| c == n)
-            && props.values().all(|c| c.len() == n)
+        macro_rules! lengths {
+            ($s:ident [$($c:ident),*]) => {{
+                let Balls { $($c,)* props, index: _ } = $s;
+                let n = $s.id.len();
+                [$( $c.len() ),*].iter().all(|&c| c == n) && props.values().all(|c| c.len() == n)
+            }};
+        }
+        with_columns!(lengths!(self))
     }
     /// Surface property `name` of ball `i`, if set.
     pub fn prop(&self, name: &str, i: usize) -> Option<f64> {

@@ -101,3 +101,17 @@ pub fn pool(n: usize) -> rayon::ThreadPool {
         .build()
         .unwrap()
 }
+
+/// Runs the `rpfc` binary with `args` in `dir`: (exit code, stdout, stderr).
+pub fn rpfc(args: &[&str], dir: &std::path::Path) -> (i32, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_rpfc"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("run rpfc");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
