@@ -334,11 +334,25 @@ pub fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErro
 
 /// `ball distribute`: overlapping balls to a porosity.
 pub fn distribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let request = distribute_request(cur)?;
+    let n = host
+        .world()
+        .distribute_balls(&request)
+        .map_err(|e| cur.err_word(e.word(), e.to_string()))?;
+    Ok(format!("{n} balls distributed"))
+}
+
+/// One size bin of `ball distribute`: radii, volume fraction, group.
+type Bin = (Radii, f64, Option<String>);
+
+/// Parses the whole `ball distribute` line into a request, so every input
+/// error is reported before the world is touched.
+fn distribute_request(cur: &mut Cursor) -> Result<Distribute, CmdError> {
     let mut porosity = 0.16;
     let mut radii = Radii::default();
     let mut bx = None;
     let mut group = None;
-    let mut bins: Vec<(Radii, f64, Option<String>)> = Vec::new();
+    let mut bins: Vec<Bin> = Vec::new();
     let mut nbins: Option<u64> = None;
     let mut resolution = 1.0;
     while let Some(k) = cur.keyword(&[
@@ -352,13 +366,7 @@ pub fn distribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdEr
         "gauss",
     ])? {
         match k {
-            "porosity" => {
-                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
-                porosity = cur.number("porosity")?;
-                if !(0.0..1.0).contains(&porosity) {
-                    return Err(cur.err_word(t, "porosity must be in [0, 1)"));
-                }
-            }
+            "porosity" => porosity = read_porosity(cur)?,
             "radius" => (radii.lo, radii.hi) = read_radius(cur)?,
             "gauss" => {
                 radii.gauss = Some(gauss_cutoff(cur)?);
@@ -367,69 +375,81 @@ pub fn distribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdEr
             "group" => group = Some(cur.name("group")?),
             "resolution" => resolution = cur.nonneg("resolution", true)?,
             "number-bins" => nbins = Some(cur.uint("number-bins")?),
-            _ => {
-                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
-                let i = cur.uint("bin index")?;
-                if nbins.is_none_or(|nb| i == 0 || i > nb) {
-                    return Err(cur.err_word(
-                        t,
-                        "bin index must be between 1 and number-bins (give number-bins first)",
-                    ));
-                }
-                let mut r = Radii::default();
-                let mut frac = None;
-                let mut g = None;
-                while let Some(kk) =
-                    cur.try_keyword(&["radius", "volume-fraction", "group", "gauss"])
-                {
-                    match kk {
-                        "radius" => (r.lo, r.hi) = read_radius(cur)?,
-                        "volume-fraction" => frac = Some(cur.nonneg("volume-fraction", false)?),
-                        "gauss" => {
-                            r.gauss = Some(gauss_cutoff(cur)?);
-                        }
-                        _ => g = Some(cur.name("group")?),
-                    }
-                }
-                let Some(f) = frac else {
-                    return Err(
-                        cur.err_word(format!("bin {i}"), "each bin needs a volume-fraction")
-                    );
-                };
-                bins.push((r, f, g));
-            }
+            _ => bins.push(read_bin(cur, nbins)?),
         }
     }
     cur.finish()?;
     if let Some(nb) = nbins {
-        if bins.len() as u64 != nb {
-            return Err(cur.err_word(
-                nb.to_string(),
-                format!("number-bins is {nb} but {} bins were given", bins.len()),
-            ));
-        }
-        let sum: f64 = bins.iter().map(|b| b.1).sum();
-        if (sum - 1.0).abs() > 1e-6 {
-            return Err(cur.err_word(
-                format!("{sum}"),
-                "the volume fractions of the bins must sum to 1",
-            ));
-        }
+        check_bins(cur, &bins, nb)?;
     } else {
         bins.push((radii, 1.0, group.clone()));
     }
-    let request = Distribute {
+    Ok(Distribute {
         porosity,
         bins,
         group,
         bounds: bx,
         resolution,
+    })
+}
+
+/// Reads the porosity, refusing values a packing cannot have.
+fn read_porosity(cur: &mut Cursor) -> Result<f64, CmdError> {
+    let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+    let porosity = cur.number("porosity")?;
+    if !(0.0..1.0).contains(&porosity) {
+        return Err(cur.err_word(t, "porosity must be in [0, 1)"));
+    }
+    Ok(porosity)
+}
+
+/// Reads `bin i radius .. volume-fraction f [group g] [gauss c]`; the index
+/// is checked against `number-bins`, which must come first.
+fn read_bin(cur: &mut Cursor, nbins: Option<u64>) -> Result<Bin, CmdError> {
+    let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+    let i = cur.uint("bin index")?;
+    if nbins.is_none_or(|nb| i == 0 || i > nb) {
+        return Err(cur.err_word(
+            t,
+            "bin index must be between 1 and number-bins (give number-bins first)",
+        ));
+    }
+    let mut r = Radii::default();
+    let mut frac = None;
+    let mut g = None;
+    while let Some(kk) = cur.try_keyword(&["radius", "volume-fraction", "group", "gauss"]) {
+        match kk {
+            "radius" => (r.lo, r.hi) = read_radius(cur)?,
+            "volume-fraction" => frac = Some(cur.nonneg("volume-fraction", false)?),
+            "gauss" => {
+                r.gauss = Some(gauss_cutoff(cur)?);
+            }
+            _ => g = Some(cur.name("group")?),
+        }
+    }
+    let Some(f) = frac else {
+        return Err(cur.err_word(format!("bin {i}"), "each bin needs a volume-fraction"));
     };
-    let n = host
-        .world()
-        .distribute_balls(&request)
-        .map_err(|e| cur.err_word(e.word(), e.to_string()))?;
-    Ok(format!("{n} balls distributed"))
+    Ok((r, f, g))
+}
+
+/// Checks that all `nb` bins were given and that their volume fractions
+/// make up the whole solid volume.
+fn check_bins(cur: &Cursor, bins: &[Bin], nb: u64) -> Result<(), CmdError> {
+    if bins.len() as u64 != nb {
+        return Err(cur.err_word(
+            nb.to_string(),
+            format!("number-bins is {nb} but {} bins were given", bins.len()),
+        ));
+    }
+    let sum: f64 = bins.iter().map(|b| b.1).sum();
+    if (sum - 1.0).abs() > 1e-6 {
+        return Err(cur.err_word(
+            format!("{sum}"),
+            "the volume fractions of the bins must sum to 1",
+        ));
+    }
+    Ok(())
 }
 
 /// How `ball attribute` changes a value.
