@@ -424,107 +424,133 @@ pub fn cmat(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let s = cur.expect_keyword(&["default", "add", "apply", "list", "remove", "proximity"])?;
     cur.sub(s);
     match s {
-        "default" => {
-            let mut kinds = ContactKind::ALL.to_vec();
-            if cur.try_keyword(&["type"]).is_some() {
-                let t = cur.name("contact type")?;
-                kinds = vec![ContactKind::parse(&t).ok_or_else(|| {
-                    cur.err_word(t, "a contact type: 'ball-ball' or 'ball-facet'")
-                })?];
-            }
-            let reg = host.world().registry().clone();
-            let slot = parse_slot(&reg, cur)?;
-            cur.finish()?;
-            host.world().set_cmat_default(&kinds, slot);
-            Ok(String::new())
-        }
-        "add" => {
-            let pos = if cur.next_is_number() {
-                Some(cur.uint("entry index")?)
-            } else {
-                None
-            };
-            let reg = host.world().registry().clone();
-            let slot = parse_slot(&reg, cur)?;
-            if cur.try_keyword(&["range"]).is_none() {
-                return Err(cur.err("'range ...' (a CMAT entry needs a range)"));
-            }
-            let r = super::range::parse_for(cur, Target::NewContact)?;
-            cur.finish()?;
-            let at = pos.map_or(usize::MAX, |p| p.max(1) as usize - 1);
-            host.world().insert_cmat_entry(at, slot, r);
-            Ok(String::new())
-        }
-        "apply" => {
-            let r = parse_optional_for(cur, Target::Contact)?;
-            cur.finish()?;
-            let mut w = host.world();
-            let sel = selected(&w, &r);
-            w.apply_cmat(&sel).map_err(|e| cur.err_word("", e))?;
-            Ok(format!("{} contacts re-assigned", sel.len()))
-        }
-        "list" => {
-            cur.finish()?;
-            let w = host.world();
-            let mut s = String::new();
-            let show = |s: &mut String, label: &str, slot: &CmatSlot| {
-                let m = w.registry().get(slot.model).get();
-                let props: Vec<String> = m
-                    .props()
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, p)| !p.read_only)
-                    .map(|(i, p)| {
-                        let inh = if i < 64 && slot.inherit & (1 << i) != 0 {
-                            "*"
-                        } else {
-                            ""
-                        };
-                        format!("{}{inh}={}", p.name, m.get_prop(&slot.row, i))
-                    })
-                    .collect();
-                s.push_str(&format!(
-                    "{label}: model {} {} proximity {}\n",
-                    m.name(),
-                    props.join(" "),
-                    slot.proximity
-                ));
-            };
-            for k in ContactKind::ALL {
-                match &w.cmat().defaults[k.index()] {
-                    Some(slot) => show(&mut s, &format!("default {}", k.name()), slot),
-                    None => s.push_str(&format!("default {}: null\n", k.name())),
-                }
-            }
-            for (i, (slot, r)) in w.cmat().entries.iter().enumerate() {
-                show(&mut s, &format!("entry {} ({:?})", i + 1, r.elems), slot);
-            }
-            s.push_str("(* = inherited from ball/wall properties when both ends have them)");
-            Ok(s)
-        }
-        "remove" => {
-            let mut w = host.world();
-            if cur.try_keyword(&["all"]).is_some() {
-                cur.finish()?;
-                w.clear_cmat_entries();
-                return Ok(String::new());
-            }
-            let t = cur.peek().map(|t| t.text()).unwrap_or_default();
-            let i = cur.uint("entry index")? as usize;
-            cur.finish()?;
-            if i == 0 || !w.remove_cmat_entry(i - 1) {
-                return Err(cur.err_word(
-                    t,
-                    format!("no CMAT entry {i} (there are {})", w.cmat().entries.len()),
-                ));
-            }
-            Ok(String::new())
-        }
-        _ => {
-            let d = cur.nonneg("proximity", false)?;
-            cur.finish()?;
-            host.world().set_cmat_proximity(d);
-            Ok(String::new())
+        "default" => cmat_default(host, cur),
+        "add" => cmat_add(host, cur),
+        "apply" => cmat_apply(host, cur),
+        "list" => cmat_list(host, cur),
+        "remove" => cmat_remove(host, cur),
+        _ => cmat_proximity(host, cur),
+    }
+}
+
+/// `contact cmat default [type t] model ...`: the slot used for new
+/// contacts no entry matches, for one contact type or all.
+fn cmat_default(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let mut kinds = ContactKind::ALL.to_vec();
+    if cur.try_keyword(&["type"]).is_some() {
+        let t = cur.name("contact type")?;
+        kinds = vec![ContactKind::parse(&t)
+            .ok_or_else(|| cur.err_word(t, "a contact type: 'ball-ball' or 'ball-facet'"))?];
+    }
+    let reg = host.world().registry().clone();
+    let slot = parse_slot(&reg, cur)?;
+    cur.finish()?;
+    host.world().set_cmat_default(&kinds, slot);
+    Ok(String::new())
+}
+
+/// `contact cmat add [i] model ... range ...`: an entry at position `i`
+/// (1-based; at the end by default), so earlier entries take precedence.
+fn cmat_add(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let pos = if cur.next_is_number() {
+        Some(cur.uint("entry index")?)
+    } else {
+        None
+    };
+    let reg = host.world().registry().clone();
+    let slot = parse_slot(&reg, cur)?;
+    if cur.try_keyword(&["range"]).is_none() {
+        return Err(cur.err("'range ...' (a CMAT entry needs a range)"));
+    }
+    let r = super::range::parse_for(cur, Target::NewContact)?;
+    cur.finish()?;
+    let at = pos.map_or(usize::MAX, |p| p.max(1) as usize - 1);
+    host.world().insert_cmat_entry(at, slot, r);
+    Ok(String::new())
+}
+
+/// `contact cmat apply [range ...]`: re-assigns existing contacts, which
+/// otherwise keep the model they were created with.
+fn cmat_apply(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let r = parse_optional_for(cur, Target::Contact)?;
+    cur.finish()?;
+    let mut w = host.world();
+    let sel = selected(&w, &r);
+    w.apply_cmat(&sel).map_err(|e| cur.err_word("", e))?;
+    Ok(format!("{} contacts re-assigned", sel.len()))
+}
+
+/// `contact cmat list`: the defaults per contact type, then the entries in
+/// the order they are tried.
+fn cmat_list(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    cur.finish()?;
+    let w = host.world();
+    let mut s = String::new();
+    for k in ContactKind::ALL {
+        match &w.cmat().defaults[k.index()] {
+            Some(slot) => s.push_str(&cmat_slot_line(&w, &format!("default {}", k.name()), slot)),
+            None => s.push_str(&format!("default {}: null\n", k.name())),
         }
     }
+    for (i, (slot, r)) in w.cmat().entries.iter().enumerate() {
+        let label = format!("entry {} ({:?})", i + 1, r.elems);
+        s.push_str(&cmat_slot_line(&w, &label, slot));
+    }
+    s.push_str("(* = inherited from ball/wall properties when both ends have them)");
+    Ok(s)
+}
+
+/// One line of `contact cmat list`: the slot's model, its settable
+/// properties (`*` marks inherited ones) and its proximity.
+fn cmat_slot_line(w: &World, label: &str, slot: &CmatSlot) -> String {
+    let m = w.registry().get(slot.model).get();
+    let props: Vec<String> = m
+        .props()
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| !p.read_only)
+        .map(|(i, p)| {
+            let inh = if i < 64 && slot.inherit & (1 << i) != 0 {
+                "*"
+            } else {
+                ""
+            };
+            format!("{}{inh}={}", p.name, m.get_prop(&slot.row, i))
+        })
+        .collect();
+    format!(
+        "{label}: model {} {} proximity {}\n",
+        m.name(),
+        props.join(" "),
+        slot.proximity
+    )
+}
+
+/// `contact cmat remove i|all`: drops one entry (1-based) or all of them;
+/// the defaults stay.
+fn cmat_remove(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let mut w = host.world();
+    if cur.try_keyword(&["all"]).is_some() {
+        cur.finish()?;
+        w.clear_cmat_entries();
+        return Ok(String::new());
+    }
+    let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+    let i = cur.uint("entry index")? as usize;
+    cur.finish()?;
+    if i == 0 || !w.remove_cmat_entry(i - 1) {
+        return Err(cur.err_word(
+            t,
+            format!("no CMAT entry {i} (there are {})", w.cmat().entries.len()),
+        ));
+    }
+    Ok(String::new())
+}
+
+/// `contact cmat proximity d`: the proximity of every slot at once.
+fn cmat_proximity(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let d = cur.nonneg("proximity", false)?;
+    cur.finish()?;
+    host.world().set_cmat_proximity(d);
+    Ok(String::new())
 }
