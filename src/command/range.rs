@@ -45,113 +45,136 @@ pub fn parse(cur: &mut Cursor) -> Result<Range, CmdError> {
                 continue;
             }
             "not" => {
-                match r.elems.last_mut() {
-                    Some(last) => last.1 = !last.1,
-                    None => return Err(cur.err_word("not", "'not' follows a range element")),
-                }
+                negate_last(cur, &mut r)?;
                 continue;
             }
-            "id" => {
-                let lo = cur.uint("id")?;
-                let hi = if cur.next_is_number() {
-                    cur.uint("id")?
-                } else {
-                    lo
-                };
-                RangeElem::Id(lo.min(hi), lo.max(hi))
-            }
-            "group" => {
-                let name = cur.name("group")?;
-                let mut slot = None;
-                let mut both = false;
-                loop {
-                    match cur.try_keyword(&["slot", "matches"]) {
-                        Some("slot") => slot = Some(cur.name("slot")?),
-                        Some(_) => {
-                            let t = cur.peek().map(|t| t.text()).unwrap_or_default();
-                            match cur.uint("matches")? {
-                                1 => both = false,
-                                2 => both = true,
-                                _ => return Err(cur.err_word(t, "matches takes 1 or 2")),
-                            }
-                        }
-                        None => break,
-                    }
-                }
-                RangeElem::Group { name, slot, both }
-            }
-            "position-x" | "x" => {
-                let (a, b) = (cur.number("lower x")?, cur.number("upper x")?);
-                RangeElem::PositionX(a.min(b), a.max(b))
-            }
-            "position-y" | "y" => {
-                let (a, b) = (cur.number("lower y")?, cur.number("upper y")?);
-                RangeElem::PositionY(a.min(b), a.max(b))
-            }
-            "position" => {
-                let a = cur.vector("first corner")?;
-                let b = cur.vector("second corner")?;
-                RangeElem::Position(a, b)
-            }
-            "annulus" => {
-                cur.expect_keyword(&["center", "centre"])?;
-                let c = cur.vector("annulus center")?;
-                cur.expect_keyword(&["radius"])?;
-                let r1 = cur.nonneg("inner radius", false)?;
-                let r2 = cur.nonneg("outer radius", false)?;
-                RangeElem::Annulus(c, r1.min(r2), r1.max(r2))
-            }
-            "radius" => {
-                let a = cur.nonneg("lower radius", false)?;
-                let b = if cur.next_is_number() {
-                    cur.nonneg("upper radius", false)?
-                } else {
-                    a
-                };
-                RangeElem::Radius(a.min(b), a.max(b))
-            }
-            _ => {
-                // contact type 't' [model m] [active|inactive]
-                let sub =
-                    cur.expect_keyword(&["type", "model", "activity", "active", "inactive"])?;
-                match sub {
-                    "type" => {
-                        let mut kinds = Vec::new();
-                        loop {
-                            let before = cur.pos;
-                            let n = match cur.name("contact type") {
-                                Ok(n) => n,
-                                Err(e) if kinds.is_empty() => return Err(e),
-                                Err(_) => {
-                                    cur.pos = before;
-                                    break;
-                                }
-                            };
-                            match ContactKind::parse(&n) {
-                                Some(k) => kinds.push(k),
-                                None if kinds.is_empty() => {
-                                    return Err(cur.err_word(
-                                        n,
-                                        "a contact type: 'ball-ball' or 'ball-facet'",
-                                    ))
-                                }
-                                None => {
-                                    cur.pos = before;
-                                    break;
-                                }
-                            }
-                        }
-                        RangeElem::ContactType(kinds)
-                    }
-                    "model" => RangeElem::ContactModel(cur.name("contact model")?),
-                    "inactive" => RangeElem::Active(false),
-                    _ => RangeElem::Active(true),
-                }
-            }
+            _ => element(cur, k)?,
         };
         r.elems.push((e, false));
     }
     Ok(r)
+}
+
+/// `not` flips the element before it, so it cannot come first.
+fn negate_last(cur: &Cursor, r: &mut Range) -> Result<(), CmdError> {
+    match r.elems.last_mut() {
+        Some(last) => last.1 = !last.1,
+        None => return Err(cur.err_word("not", "'not' follows a range element")),
+    }
+    Ok(())
+}
+
+/// The arguments of element keyword `k` (not `union` or `not`); bounds
+/// given in either order are sorted.
+fn element(cur: &mut Cursor, k: &str) -> Result<RangeElem, CmdError> {
+    Ok(match k {
+        "id" => {
+            let lo = cur.uint("id")?;
+            let hi = if cur.next_is_number() {
+                cur.uint("id")?
+            } else {
+                lo
+            };
+            RangeElem::Id(lo.min(hi), lo.max(hi))
+        }
+        "group" => group(cur)?,
+        "position-x" | "x" => {
+            let (a, b) = (cur.number("lower x")?, cur.number("upper x")?);
+            RangeElem::PositionX(a.min(b), a.max(b))
+        }
+        "position-y" | "y" => {
+            let (a, b) = (cur.number("lower y")?, cur.number("upper y")?);
+            RangeElem::PositionY(a.min(b), a.max(b))
+        }
+        "position" => {
+            let a = cur.vector("first corner")?;
+            let b = cur.vector("second corner")?;
+            RangeElem::Position(a, b)
+        }
+        "annulus" => annulus(cur)?,
+        "radius" => {
+            let a = cur.nonneg("lower radius", false)?;
+            let b = if cur.next_is_number() {
+                cur.nonneg("upper radius", false)?
+            } else {
+                a
+            };
+            RangeElem::Radius(a.min(b), a.max(b))
+        }
+        _ => contact(cur)?,
+    })
+}
+
+/// `group 'name' [slot s] [matches 1|2]`: `matches 2` asks both ends of a
+/// contact to be in the group, where one is enough by default.
+fn group(cur: &mut Cursor) -> Result<RangeElem, CmdError> {
+    let name = cur.name("group")?;
+    let mut slot = None;
+    let mut both = false;
+    loop {
+        match cur.try_keyword(&["slot", "matches"]) {
+            Some("slot") => slot = Some(cur.name("slot")?),
+            Some(_) => {
+                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+                match cur.uint("matches")? {
+                    1 => both = false,
+                    2 => both = true,
+                    _ => return Err(cur.err_word(t, "matches takes 1 or 2")),
+                }
+            }
+            None => break,
+        }
+    }
+    Ok(RangeElem::Group { name, slot, both })
+}
+
+/// `annulus center (x, y) radius r1 r2`: the ring between the radii.
+fn annulus(cur: &mut Cursor) -> Result<RangeElem, CmdError> {
+    cur.expect_keyword(&["center", "centre"])?;
+    let c = cur.vector("annulus center")?;
+    cur.expect_keyword(&["radius"])?;
+    let r1 = cur.nonneg("inner radius", false)?;
+    let r2 = cur.nonneg("outer radius", false)?;
+    Ok(RangeElem::Annulus(c, r1.min(r2), r1.max(r2)))
+}
+
+/// `contact type t.. | model m | active | inactive | activity`.
+fn contact(cur: &mut Cursor) -> Result<RangeElem, CmdError> {
+    let sub = cur.expect_keyword(&["type", "model", "activity", "active", "inactive"])?;
+    Ok(match sub {
+        "type" => RangeElem::ContactType(contact_types(cur)?),
+        "model" => RangeElem::ContactModel(cur.name("contact model")?),
+        "inactive" => RangeElem::Active(false),
+        _ => RangeElem::Active(true),
+    })
+}
+
+/// One or more contact types after `contact type`; the list ends at the
+/// first word that is not one, which is left for the next element.
+fn contact_types(cur: &mut Cursor) -> Result<Vec<ContactKind>, CmdError> {
+    let mut kinds = Vec::new();
+    loop {
+        let before = cur.pos;
+        let n = match cur.name("contact type") {
+            Ok(n) => n,
+            Err(e) if kinds.is_empty() => return Err(e),
+            Err(_) => {
+                cur.pos = before;
+                break;
+            }
+        };
+        match ContactKind::parse(&n) {
+            Some(k) => kinds.push(k),
+            None if kinds.is_empty() => {
+                return Err(cur.err_word(n, "a contact type: 'ball-ball' or 'ball-facet'"))
+            }
+            None => {
+                cur.pos = before;
+                break;
+            }
+        }
+    }
+    Ok(kinds)
 }
 
 /// What a range is applied to (so elements that cannot apply are refused
