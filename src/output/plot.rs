@@ -11,7 +11,8 @@
 //! ([`crate::model::quantity::BALL`]).
 
 use crate::math::Vec2;
-use crate::model::contact::ContactKind;
+use crate::model::contact::{Contact, ContactKind};
+use crate::model::domain::Domain;
 use crate::model::quantity;
 use crate::model::range::Range;
 use crate::model::World;
@@ -197,60 +198,147 @@ fn err<E: std::fmt::Debug>(e: E) -> String {
     format!("drawing failed: {e:?}")
 }
 
+/// The model picture: discs, then walls, then the force network on top,
+/// and the colour bar beside them.
 fn draw<DB: DrawingBackend>(
     w: &World,
     o: &ModelPlot,
     root: &DrawingArea<DB, plotters::coord::Shift>,
 ) -> Result<(), String> {
     root.fill(&WHITE).map_err(err)?;
-    let (wpx, hpx) = root.dim_in_pixel();
     let bar = o.values.is_some() || !matches!(o.color, ColorBy::Uniform | ColorBy::Group);
-    let bar_w = if bar { (wpx / 6).max(60) } else { 0 };
-    let plot_w = wpx.saturating_sub(bar_w) as f64;
-    let plot_h = hpx as f64;
-    // World window: everything (balls, walls) unless given.
+    let layout = Layout::new(root.dim_in_pixel(), bar);
     let sel: Vec<usize> = (0..w.balls().len())
         .filter(|&i| o.range.matches_ball(w, i))
         .collect();
     let (lo, hi) = match o.window {
         Some(win) => win,
-        None => {
-            let mut lo = Vec2::new(f64::INFINITY, f64::INFINITY);
-            let mut hi = Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
-            for &i in &sel {
-                let (p, r) = (w.balls().pos[i], w.balls().radius[i]);
-                lo = Vec2::new(lo.x.min(p.x - r), lo.y.min(p.y - r));
-                hi = Vec2::new(hi.x.max(p.x + r), hi.y.max(p.y + r));
-            }
-            if o.walls {
-                for wl in w.walls() {
-                    let (a, b) = wl.bbox();
-                    lo = Vec2::new(lo.x.min(a.x), lo.y.min(a.y));
-                    hi = Vec2::new(hi.x.max(b.x), hi.y.max(b.y));
-                }
-            }
-            if !lo.is_finite() || !hi.is_finite() {
-                return Err("nothing to plot in the selected range".into());
-            }
-            let pad = 0.03 * (hi.x - lo.x).max(hi.y - lo.y).max(f64::MIN_POSITIVE);
-            (lo - Vec2::new(pad, pad), hi + Vec2::new(pad, pad))
-        }
+        None => model_extent(w, o, &sel)?,
     };
-    let span = hi - lo;
-    if !(span.x > 0.0 && span.y > 0.0) {
-        return Err("the plot window has zero size".into());
+    let view = View::new(lo, hi, layout.plot_w, layout.hpx as f64)?;
+    let colours = disc_colours(w, o, &sel);
+    draw_discs(root, w, &sel, &colours.of, &view)?;
+    if o.walls {
+        draw_walls(root, w, &view)?;
     }
-    // Equal scales in x and y, centred.
-    let scale = (plot_w / span.x).min(plot_h / span.y);
-    let ox = (plot_w - span.x * scale) / 2.0;
-    let oy = (plot_h - span.y * scale) / 2.0;
-    let px = |p: Vec2| -> (i32, i32) {
+    if o.contacts {
+        draw_force_network(root, w, &view)?;
+    }
+    if bar && !sel.is_empty() {
+        let label = match &o.values {
+            Some((_, l)) => l.clone(),
+            None => o.color.value(w, sel[0]).1,
+        };
+        colour_bar(root, &layout, colours.vmin, colours.vmax, &label)?;
+    }
+    root.present()
+        .map_err(|e| format!("cannot write the picture: {e:?}"))?;
+    Ok(())
+}
+
+/// How a picture is shared between the plot and, on its right, the column
+/// of the colour bar (none wide when there is no bar).
+struct Layout {
+    /// Width of the plot area in pixels.
+    plot_w: f64,
+    /// Width of the colour-bar column in pixels.
+    bar_w: u32,
+    /// Height of the picture in pixels.
+    hpx: u32,
+}
+
+impl Layout {
+    /// The layout of a `wpx` × `hpx` picture, with room for a bar if `bar`.
+    fn new((wpx, hpx): (u32, u32), bar: bool) -> Layout {
+        let bar_w = if bar { (wpx / 6).max(60) } else { 0 };
+        Layout {
+            plot_w: wpx.saturating_sub(bar_w) as f64,
+            bar_w,
+            hpx,
+        }
+    }
+}
+
+/// Maps world points to pixels with equal scales in x and y, the window
+/// centred in the plot area (y up).
+struct View {
+    /// Lower corner of the world window.
+    lo: Vec2,
+    /// Pixels per metre.
+    scale: f64,
+    /// Left margin in pixels.
+    ox: f64,
+    /// Bottom margin in pixels.
+    oy: f64,
+    /// Height of the plot area in pixels.
+    plot_h: f64,
+}
+
+impl View {
+    /// The view of the world window [lo, hi] in a plot area of the given
+    /// size; an empty window cannot be scaled.
+    fn new(lo: Vec2, hi: Vec2, plot_w: f64, plot_h: f64) -> Result<View, String> {
+        let span = hi - lo;
+        if !(span.x > 0.0 && span.y > 0.0) {
+            return Err("the plot window has zero size".into());
+        }
+        let scale = (plot_w / span.x).min(plot_h / span.y);
+        Ok(View {
+            lo,
+            scale,
+            ox: (plot_w - span.x * scale) / 2.0,
+            oy: (plot_h - span.y * scale) / 2.0,
+            plot_h,
+        })
+    }
+
+    /// The pixel of world point `p`.
+    fn px(&self, p: Vec2) -> (i32, i32) {
         (
-            (ox + (p.x - lo.x) * scale).round() as i32,
-            (plot_h - oy - (p.y - lo.y) * scale).round() as i32,
+            (self.ox + (p.x - self.lo.x) * self.scale).round() as i32,
+            (self.plot_h - self.oy - (p.y - self.lo.y) * self.scale).round() as i32,
         )
-    };
-    // Colour values.
+    }
+}
+
+/// The default window: the selected balls and (when drawn) the walls, with
+/// a small margin so nothing touches the edge.
+fn model_extent(w: &World, o: &ModelPlot, sel: &[usize]) -> Result<(Vec2, Vec2), String> {
+    let mut lo = Vec2::new(f64::INFINITY, f64::INFINITY);
+    let mut hi = Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
+    for &i in sel {
+        let (p, r) = (w.balls().pos[i], w.balls().radius[i]);
+        lo = Vec2::new(lo.x.min(p.x - r), lo.y.min(p.y - r));
+        hi = Vec2::new(hi.x.max(p.x + r), hi.y.max(p.y + r));
+    }
+    if o.walls {
+        for wl in w.walls() {
+            let (a, b) = wl.bbox();
+            lo = Vec2::new(lo.x.min(a.x), lo.y.min(a.y));
+            hi = Vec2::new(hi.x.max(b.x), hi.y.max(b.y));
+        }
+    }
+    if !lo.is_finite() || !hi.is_finite() {
+        return Err("nothing to plot in the selected range".into());
+    }
+    let pad = 0.03 * (hi.x - lo.x).max(hi.y - lo.y).max(f64::MIN_POSITIVE);
+    Ok((lo - Vec2::new(pad, pad), hi + Vec2::new(pad, pad)))
+}
+
+/// The colour of each selected disc, with the value range the colour bar
+/// must show for them to be read.
+struct DiscColours {
+    /// One colour per selected ball, in selection order.
+    of: Vec<RGBColor>,
+    /// Smallest value coloured.
+    vmin: f64,
+    /// Largest value coloured.
+    vmax: f64,
+}
+
+/// Colours the selected balls: script values or a quantity on the ramp
+/// over their own range, groups from the palette, or one grey.
+fn disc_colours(w: &World, o: &ModelPlot, sel: &[usize]) -> DiscColours {
     let vals: Vec<f64> = match &o.values {
         Some((v, _)) => sel
             .iter()
@@ -263,71 +351,62 @@ fn draw<DB: DrawingBackend>(
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
             (a.min(v), b.max(v))
         });
-    let groups: Vec<String> = {
-        let mut g: Vec<String> = sel
-            .iter()
-            .map(|&i| w.balls().group_name(i).to_string())
-            .collect();
-        g.sort();
-        g.dedup();
-        g
+    let on_ramp = |v: f64| {
+        let t = if vmax > vmin {
+            (v - vmin) / (vmax - vmin)
+        } else {
+            0.5
+        };
+        ramp(t)
     };
-    let colour_of = |k: usize| -> RGBColor {
-        let i = sel[k];
-        if o.values.is_some() {
-            let t = if vmax > vmin {
-                (vals[k] - vmin) / (vmax - vmin)
-            } else {
-                0.5
-            };
-            return ramp(t);
-        }
-        match o.color {
-            ColorBy::Uniform => RGBColor(170, 170, 170),
-            ColorBy::Group => {
-                let g = w.balls().group_name(i);
-                PALETTE[groups.iter().position(|x| x == g).unwrap_or(0) % PALETTE.len()]
+    let groups = group_names(w, sel);
+    let of = sel
+        .iter()
+        .zip(&vals)
+        .map(|(&i, &v)| {
+            if o.values.is_some() {
+                return on_ramp(v);
             }
-            _ => {
-                let t = if vmax > vmin {
-                    (vals[k] - vmin) / (vmax - vmin)
-                } else {
-                    0.5
-                };
-                ramp(t)
+            match o.color {
+                ColorBy::Uniform => RGBColor(170, 170, 170),
+                ColorBy::Group => {
+                    let g = w.balls().group_name(i);
+                    PALETTE[groups.iter().position(|x| x == g).unwrap_or(0) % PALETTE.len()]
+                }
+                _ => on_ramp(v),
             }
-        }
-    };
-    // Discs, with periodic images across periodic boundaries.
+        })
+        .collect();
+    DiscColours { of, vmin, vmax }
+}
+
+/// The sorted, distinct group names of the selected balls, so a group's
+/// palette colour does not depend on storage order.
+fn group_names(w: &World, sel: &[usize]) -> Vec<String> {
+    let mut g: Vec<String> = sel
+        .iter()
+        .map(|&i| w.balls().group_name(i).to_string())
+        .collect();
+    g.sort();
+    g.dedup();
+    g
+}
+
+/// Draws the selected balls as filled discs (outlined when big enough to
+/// show it), with their periodic images.
+fn draw_discs<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    w: &World,
+    sel: &[usize],
+    colours: &[RGBColor],
+    view: &View,
+) -> Result<(), String> {
     let dom = w.domain();
-    for (k, &i) in sel.iter().enumerate() {
+    for (&i, &c) in sel.iter().zip(colours) {
         let (p, r) = (w.balls().pos[i], w.balls().radius[i]);
-        let c = colour_of(k);
-        let mut shifts = vec![Vec2::ZERO];
-        if let Some(d) = &dom {
-            let l = d.size();
-            let sx: &[f64] = if d.periodic(0) && p.x - r < d.lo.x {
-                &[0.0, 1.0]
-            } else if d.periodic(0) && p.x + r > d.hi.x {
-                &[0.0, -1.0]
-            } else {
-                &[0.0]
-            };
-            let sy: &[f64] = if d.periodic(1) && p.y - r < d.lo.y {
-                &[0.0, 1.0]
-            } else if d.periodic(1) && p.y + r > d.hi.y {
-                &[0.0, -1.0]
-            } else {
-                &[0.0]
-            };
-            shifts = sx
-                .iter()
-                .flat_map(|&a| sy.iter().map(move |&b| Vec2::new(a * l.x, b * l.y)))
-                .collect();
-        }
-        let rp = ((r * scale).round() as i32).max(1) as u32;
-        for s in shifts {
-            let q = px(p + s);
+        let rp = ((r * view.scale).round() as i32).max(1) as u32;
+        for s in periodic_shifts(dom, p, r) {
+            let q = view.px(p + s);
             root.draw(&plotters::element::Circle::new(q, rp, c.filled()))
                 .map_err(err)?;
             if rp >= 4 {
@@ -340,63 +419,103 @@ fn draw<DB: DrawingBackend>(
             }
         }
     }
-    if o.walls {
-        for wl in w.walls() {
-            let pts: Vec<(i32, i32)> = wl.vertices.iter().map(|v| px(*v)).collect();
-            root.draw(&PathElement::new(pts, BLACK.stroke_width(2)))
-                .map_err(err)?;
-        }
-    }
-    if o.contacts {
-        let fmax = w
-            .contacts()
-            .list
-            .iter()
-            .filter(|c| c.active)
-            .map(|c| c.force.length())
-            .fold(0.0, f64::max);
-        if fmax > 0.0 {
-            let wmax = (0.5 * scale * w.balls().radius.iter().cloned().fold(0.0, f64::max))
-                .clamp(1.0, 12.0);
-            for c in w.contacts().list.iter().filter(|c| c.active) {
-                let f = c.force.length();
-                if f <= 0.0 {
-                    continue;
-                }
-                let p1 = w.balls().pos[c.e1 as usize];
-                let p2 = match c.kind {
-                    ContactKind::BallBall => {
-                        p1 + c.normal
-                            * (w.balls().radius[c.e1 as usize]
-                                + w.balls().radius[c.e2 as usize]
-                                + c.gap)
-                    }
-                    ContactKind::BallFacet => c.point,
-                };
-                let width = ((f / fmax) * wmax).round().max(1.0) as u32;
-                let col = if c.fn_ >= 0.0 {
-                    RGBColor(150, 0, 0)
-                } else {
-                    RGBColor(0, 60, 200)
-                };
-                root.draw(&PathElement::new(
-                    vec![px(p1), px(p2)],
-                    col.stroke_width(width),
-                ))
-                .map_err(err)?;
-            }
-        }
-    }
-    if bar && !sel.is_empty() {
-        let label = match &o.values {
-            Some((_, l)) => l.clone(),
-            None => o.color.value(w, sel[0]).1,
-        };
-        colour_bar(root, plot_w, bar_w, hpx, vmin, vmax, &label)?;
-    }
-    root.present()
-        .map_err(|e| format!("cannot write the picture: {e:?}"))?;
     Ok(())
+}
+
+/// The shifts at which a disc at `p` of radius `r` is drawn: itself, and
+/// its images one period over where it crosses a periodic boundary.
+fn periodic_shifts(dom: Option<&Domain>, p: Vec2, r: f64) -> Vec<Vec2> {
+    let Some(d) = dom else {
+        return vec![Vec2::ZERO];
+    };
+    let l = d.size();
+    let sx: &[f64] = if d.periodic(0) && p.x - r < d.lo.x {
+        &[0.0, 1.0]
+    } else if d.periodic(0) && p.x + r > d.hi.x {
+        &[0.0, -1.0]
+    } else {
+        &[0.0]
+    };
+    let sy: &[f64] = if d.periodic(1) && p.y - r < d.lo.y {
+        &[0.0, 1.0]
+    } else if d.periodic(1) && p.y + r > d.hi.y {
+        &[0.0, -1.0]
+    } else {
+        &[0.0]
+    };
+    sx.iter()
+        .flat_map(|&a| sy.iter().map(move |&b| Vec2::new(a * l.x, b * l.y)))
+        .collect()
+}
+
+/// Draws every wall as a black polyline through its vertices.
+fn draw_walls<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    w: &World,
+    view: &View,
+) -> Result<(), String> {
+    for wl in w.walls() {
+        let pts: Vec<(i32, i32)> = wl.vertices.iter().map(|v| view.px(*v)).collect();
+        root.draw(&PathElement::new(pts, BLACK.stroke_width(2)))
+            .map_err(err)?;
+    }
+    Ok(())
+}
+
+/// Draws the force network: a segment per active contact carrying force,
+/// its width scaled by the largest force (at most half the largest radius,
+/// 1 to 12 pixels), dark red in compression and blue in tension.
+fn draw_force_network<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    w: &World,
+    view: &View,
+) -> Result<(), String> {
+    let fmax = w
+        .contacts()
+        .list
+        .iter()
+        .filter(|c| c.active)
+        .map(|c| c.force.length())
+        .fold(0.0, f64::max);
+    if fmax <= 0.0 {
+        return Ok(());
+    }
+    let wmax =
+        (0.5 * view.scale * w.balls().radius.iter().cloned().fold(0.0, f64::max)).clamp(1.0, 12.0);
+    for c in w.contacts().list.iter().filter(|c| c.active) {
+        let f = c.force.length();
+        if f <= 0.0 {
+            continue;
+        }
+        let (p1, p2) = contact_segment(w, c);
+        let width = ((f / fmax) * wmax).round().max(1.0) as u32;
+        let col = if c.fn_ >= 0.0 {
+            RGBColor(150, 0, 0)
+        } else {
+            RGBColor(0, 60, 200)
+        };
+        root.draw(&PathElement::new(
+            vec![view.px(p1), view.px(p2)],
+            col.stroke_width(width),
+        ))
+        .map_err(err)?;
+    }
+    Ok(())
+}
+
+/// The ends of a contact's force segment: from the first ball's centre to
+/// the other ball's centre (along the normal, so periodic contacts stay
+/// short) or to the contact point on a wall.
+fn contact_segment(w: &World, c: &Contact) -> (Vec2, Vec2) {
+    let p1 = w.balls().pos[c.e1 as usize];
+    let p2 = match c.kind {
+        ContactKind::BallBall => {
+            p1 + c.normal
+                * (w.balls().radius[c.e1 as usize] + w.balls().radius[c.e2 as usize] + c.gap)
+        }
+        ContactKind::BallFacet => c.point,
+    };
+    (p1, p2)
 }
 
 /// What a rose diagram counts per direction.
@@ -633,10 +752,9 @@ fn draw_grid<DB: DrawingBackend>(
     g: &Grid,
 ) -> Result<(), String> {
     root.fill(&WHITE).map_err(err)?;
-    let (wpx, hpx) = root.dim_in_pixel();
-    let bar_w = (wpx / 6).max(60);
-    let plot_w = wpx.saturating_sub(bar_w) as f64;
-    let plot_h = hpx as f64;
+    let layout = Layout::new(root.dim_in_pixel(), true);
+    let plot_w = layout.plot_w;
+    let plot_h = layout.hpx as f64;
     let span = g.hi - g.lo;
     let scale = (plot_w / span.x).min(plot_h / span.y);
     let (ox, oy) = (
@@ -670,7 +788,7 @@ fn draw_grid<DB: DrawingBackend>(
                 .map_err(err)?;
         }
     }
-    colour_bar(root, plot_w, bar_w, hpx, vmin, vmax, &g.label)?;
+    colour_bar(root, &layout, vmin, vmax, &g.label)?;
     root.present()
         .map_err(|e| format!("cannot write the picture: {e:?}"))?;
     Ok(())
@@ -850,16 +968,14 @@ fn label_style(label: &str, bar_w: u32, fs: u32) -> TextStyle<'static> {
 
 /// A vertical colour bar right of the plot: the ramp from `vmin` (bottom) to
 /// `vmax` (top), both values, and the quantity's label above it.
-#[allow(clippy::too_many_arguments)]
 fn colour_bar<DB: DrawingBackend>(
     root: &DrawingArea<DB, plotters::coord::Shift>,
-    plot_w: f64,
-    bar_w: u32,
-    hpx: u32,
+    layout: &Layout,
     vmin: f64,
     vmax: f64,
     label: &str,
 ) -> Result<(), String> {
+    let &Layout { plot_w, bar_w, hpx } = layout;
     let x0 = plot_w as i32 + (bar_w as i32) / 5;
     let x1 = x0 + (bar_w as i32) / 4;
     let (y0, y1) = ((hpx as f64 * 0.15) as i32, (hpx as f64 * 0.85) as i32);
