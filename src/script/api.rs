@@ -223,6 +223,23 @@ fn prop_to_dynamic(v: PropValue) -> Dynamic {
 
 /// Builds the engine with the API registered.
 pub fn build_engine(sh: Arc<Shared>) -> Engine {
+    let mut e = limited_engine();
+    register_objects(&mut e, &sh);
+    register_globals(&mut e, &sh);
+    register_command(&mut e, &sh);
+    register_vec(&mut e);
+    register_mech(&mut e, &sh);
+    register_balls(&mut e, &sh);
+    register_walls(&mut e, &sh);
+    register_contacts(&mut e, &sh);
+    register_misc(&mut e, &sh);
+    super::rheo_api::register(&mut e);
+    e
+}
+
+/// A bare engine under the limits every script runs with: no modules,
+/// bounded work and depth, and a stop on Ctrl-C.
+fn limited_engine() -> Engine {
     let mut e = Engine::new();
     e.set_module_resolver(rhai::module_resolvers::DummyModuleResolver::new());
     e.set_max_operations(super::MAX_OPERATIONS);
@@ -235,32 +252,40 @@ pub fn build_engine(sh: Arc<Shared>) -> Engine {
             None
         }
     });
-    {
-        let sh = sh.clone();
-        #[allow(deprecated)]
-        e.on_var(move |name, _, ctx| {
-            if ctx.scope().contains(name) {
-                return Ok(None);
-            }
-            if let Some(v) = sh.globals.read().ok().and_then(|g| g.get(name).cloned()) {
-                return Ok(Some(v));
-            }
-            Ok(match name {
-                "mech" => Some(Dynamic::from(Mech)),
-                "ball" => Some(Dynamic::from(BallApi)),
-                "wall" => Some(Dynamic::from(WallApi)),
-                "contact" => Some(Dynamic::from(ContactApi)),
-                "measure" => Some(Dynamic::from(MeasureApi)),
-                "history" => Some(Dynamic::from(HistoryApi)),
-                "out" => Some(Dynamic::from(OutApi)),
-                "table" => Some(Dynamic::from(TableApi)),
-                "plot" => Some(Dynamic::from(PlotApi)),
-                "rheo" => Some(Dynamic::from(super::rheo_api::RheoApi)),
-                _ => None,
-            })
-        });
-    }
-    // Globals, command lines, @name.
+    e
+}
+
+/// Resolves names no local variable holds: host-held globals first, then
+/// the objects of [`BUILTIN_OBJECTS`], so scripts use them undeclared.
+fn register_objects(e: &mut Engine, sh: &Arc<Shared>) {
+    let sh = sh.clone();
+    #[allow(deprecated)]
+    e.on_var(move |name, _, ctx| {
+        if ctx.scope().contains(name) {
+            return Ok(None);
+        }
+        if let Some(v) = sh.globals.read().ok().and_then(|g| g.get(name).cloned()) {
+            return Ok(Some(v));
+        }
+        Ok(match name {
+            "mech" => Some(Dynamic::from(Mech)),
+            "ball" => Some(Dynamic::from(BallApi)),
+            "wall" => Some(Dynamic::from(WallApi)),
+            "contact" => Some(Dynamic::from(ContactApi)),
+            "measure" => Some(Dynamic::from(MeasureApi)),
+            "history" => Some(Dynamic::from(HistoryApi)),
+            "out" => Some(Dynamic::from(OutApi)),
+            "table" => Some(Dynamic::from(TableApi)),
+            "plot" => Some(Dynamic::from(PlotApi)),
+            "rheo" => Some(Dynamic::from(super::rheo_api::RheoApi)),
+            _ => None,
+        })
+    });
+}
+
+/// `__gdef` and `__at`, which the preprocessor writes for global variables
+/// and for `@name` in command lines (a global or a zero-argument function).
+fn register_globals(e: &mut Engine, sh: &Arc<Shared>) {
     {
         let sh = sh.clone();
         e.register_fn("__gdef", move |name: &str| {
@@ -269,21 +294,24 @@ pub fn build_engine(sh: Arc<Shared>) -> Engine {
             }
         });
     }
-    {
-        let sh = sh.clone();
-        e.register_fn(
-            "__at",
-            move |ctx: NativeCallContext, name: &str| -> R<Dynamic> {
-                if let Some(v) = sh.globals.read().ok().and_then(|g| g.get(name).cloned()) {
-                    return Ok(v.flatten_clone());
-                }
-                if super::fn_exists(&sh, name) {
-                    return call_fn(ctx.engine(), &sh, name, vec![]).map_err(|e| e.into());
-                }
-                Err(format!("@{name}: no variable or zero-argument function of this name").into())
-            },
-        );
-    }
+    let sh = sh.clone();
+    e.register_fn(
+        "__at",
+        move |ctx: NativeCallContext, name: &str| -> R<Dynamic> {
+            if let Some(v) = sh.globals.read().ok().and_then(|g| g.get(name).cloned()) {
+                return Ok(v.flatten_clone());
+            }
+            if super::fn_exists(&sh, name) {
+                return call_fn(ctx.engine(), &sh, name, vec![]).map_err(|e| e.into());
+            }
+            Err(format!("@{name}: no variable or zero-argument function of this name").into())
+        },
+    );
+}
+
+/// `__cmd` (the preprocessor's command lines) and `command`: run a command
+/// line, echoing it when asked and printing only listings.
+fn register_command(e: &mut Engine, sh: &Arc<Shared>) {
     for fname in ["__cmd", "command"] {
         let sh = sh.clone();
         e.register_fn(fname, move |ctx: NativeCallContext, line: &str| -> R<()> {
@@ -306,7 +334,11 @@ pub fn build_engine(sh: Arc<Shared>) -> Engine {
             }
         });
     }
-    // vec
+}
+
+/// The `vec` type: constructors from any mix of integers and reals, its
+/// components, arithmetic and printing.
+fn register_vec(e: &mut Engine) {
     e.register_type_with_name::<Vec2>("vec")
         .register_fn("vec", |x: FLOAT, y: FLOAT| Vec2::new(x, y))
         .register_fn("vec", |x: INT, y: INT| Vec2::new(x as f64, y as f64))
@@ -329,13 +361,6 @@ pub fn build_engine(sh: Arc<Shared>) -> Engine {
         .register_fn("to_debug", |a: &mut Vec2| {
             format!("vec({:?}, {:?})", a.x, a.y)
         });
-    register_mech(&mut e, &sh);
-    register_balls(&mut e, &sh);
-    register_walls(&mut e, &sh);
-    register_contacts(&mut e, &sh);
-    register_misc(&mut e, &sh);
-    super::rheo_api::register(&mut e);
-    e
 }
 
 /// Commands whose output is printed inside scripts (listings and help);
@@ -462,9 +487,17 @@ fn register_table<T: Handle>(
     }
 }
 
+/// The `ball` object and ball handles.
 fn register_balls(e: &mut Engine, sh: &Arc<Shared>) {
     e.register_type_with_name::<BallApi>("BallApi");
     e.register_type_with_name::<BallRef>("Ball");
+    register_ball_collection(e, sh);
+    register_ball_near(e, sh);
+    register_ball_handle(e, sh);
+}
+
+/// `ball.num`, `ball.list` and `ball.find`: how scripts get ball handles.
+fn register_ball_collection(e: &mut Engine, sh: &Arc<Shared>) {
     {
         let sh = sh.clone();
         e.register_fn("num", move |_: &mut BallApi| {
@@ -482,46 +515,52 @@ fn register_balls(e: &mut Engine, sh: &Arc<Shared>) {
                 .collect()
         });
     }
-    {
-        let sh = sh.clone();
-        e.register_fn("find", move |_: &mut BallApi, id: INT| -> Dynamic {
-            let w = lock_world(&sh);
-            if id > 0 && w.balls().index_of(id as u64).is_some() {
-                Dynamic::from(BallRef { id: id as u64 })
-            } else {
-                Dynamic::UNIT
+    let sh = sh.clone();
+    e.register_fn("find", move |_: &mut BallApi, id: INT| -> Dynamic {
+        let w = lock_world(&sh);
+        if id > 0 && w.balls().index_of(id as u64).is_some() {
+            Dynamic::from(BallRef { id: id as u64 })
+        } else {
+            Dynamic::UNIT
+        }
+    });
+}
+
+/// `ball.near(x, y)` and `ball.near(v)`: the ball whose surface is nearest
+/// a point (across periodic boundaries), or `()` without balls.
+fn register_ball_near(e: &mut Engine, sh: &Arc<Shared>) {
+    let sh = sh.clone();
+    let near = move |x: f64, y: f64| -> Dynamic {
+        let w = lock_world(&sh);
+        let p = Vec2::new(x, y);
+        let mut best: Option<(f64, u64)> = None;
+        for i in 0..w.balls().len() {
+            let d = match &w.domain() {
+                Some(dm) => dm.delta(p, w.balls().pos[i]).length(),
+                None => (w.balls().pos[i] - p).length(),
+            } - w.balls().radius[i];
+            if best.is_none_or(|(bd, _)| d < bd) {
+                best = Some((d, w.balls().id[i]));
             }
-        });
-    }
-    {
-        let sh = sh.clone();
-        let near = move |x: f64, y: f64| -> Dynamic {
-            let w = lock_world(&sh);
-            let p = Vec2::new(x, y);
-            let mut best: Option<(f64, u64)> = None;
-            for i in 0..w.balls().len() {
-                let d = match &w.domain() {
-                    Some(dm) => dm.delta(p, w.balls().pos[i]).length(),
-                    None => (w.balls().pos[i] - p).length(),
-                } - w.balls().radius[i];
-                if best.is_none_or(|(bd, _)| d < bd) {
-                    best = Some((d, w.balls().id[i]));
-                }
-            }
-            best.map(|(_, id)| Dynamic::from(BallRef { id }))
-                .unwrap_or(Dynamic::UNIT)
-        };
-        let n2 = near.clone();
-        e.register_fn(
-            "near",
-            move |_: &mut BallApi, x: Dynamic, y: Dynamic| -> R<Dynamic> {
-                Ok(n2(num(&x, "ball.near")?, num(&y, "ball.near")?))
-            },
-        );
-        e.register_fn("near", move |_: &mut BallApi, v: Vec2| -> Dynamic {
-            near(v.x, v.y)
-        });
-    }
+        }
+        best.map(|(_, id)| Dynamic::from(BallRef { id }))
+            .unwrap_or(Dynamic::UNIT)
+    };
+    let n2 = near.clone();
+    e.register_fn(
+        "near",
+        move |_: &mut BallApi, x: Dynamic, y: Dynamic| -> R<Dynamic> {
+            Ok(n2(num(&x, "ball.near")?, num(&y, "ball.near")?))
+        },
+    );
+    e.register_fn("near", move |_: &mut BallApi, v: Vec2| -> Dynamic {
+        near(v.x, v.y)
+    });
+}
+
+/// What a ball handle offers besides the quantity table: its group, fixity,
+/// contacts and printing.
+fn register_ball_handle(e: &mut Engine, sh: &Arc<Shared>) {
     e.register_get("id", |b: &mut BallRef| b.id as INT);
     register_table::<BallRef>(e, sh, &quantity::BALL);
     {
@@ -638,9 +677,22 @@ fn register_walls(e: &mut Engine, sh: &Arc<Shared>) {
     e.register_fn("to_string", |w: &mut WallRef| format!("wall {}", w.id));
 }
 
+/// The `contact` object and contact handles.
 fn register_contacts(e: &mut Engine, sh: &Arc<Shared>) {
     e.register_type_with_name::<ContactApi>("ContactApi");
     e.register_type_with_name::<ContactRef>("Contact");
+    register_contact_collection(e, sh);
+    register_contact_getters(e, sh);
+    register_contact_props(e, sh);
+    register_contact_model_values(e, sh);
+    e.register_fn("to_string", |c: &mut ContactRef| {
+        format!("contact {}", c.id)
+    });
+}
+
+/// `contact.num`, `contact.num_active` and `contact.list([type])`: how
+/// scripts get contact handles.
+fn register_contact_collection(e: &mut Engine, sh: &Arc<Shared>) {
     {
         let sh = sh.clone();
         e.register_fn("num", move |_: &mut ContactApi| {
@@ -670,33 +722,36 @@ fn register_contacts(e: &mut Engine, sh: &Arc<Shared>) {
                 .collect()
         });
     }
-    {
-        let sh = sh.clone();
-        e.register_fn("list", move |_: &mut ContactApi, kind: &str| -> R<Array> {
-            let k = ContactKind::parse(kind);
-            let known = [
-                "ball-ball",
-                "ball-facet",
-                "ball-pebble",
-                "pebble-pebble",
-                "pebble-facet",
-            ];
-            if k.is_none() && !known.contains(&kind) {
-                return Err(format!(
-                    "contact.list: unknown contact type '{kind}' (ball-ball, ball-facet, ...)"
-                )
-                .into());
-            }
-            Ok(lock_world(&sh)
-                .contacts()
-                .list
-                .iter()
-                .enumerate()
-                .filter(|(_, c)| Some(c.kind) == k)
-                .map(|(i, c)| Dynamic::from(ContactRef { id: c.id, hint: i }))
-                .collect())
-        });
-    }
+    let sh = sh.clone();
+    e.register_fn("list", move |_: &mut ContactApi, kind: &str| -> R<Array> {
+        let k = ContactKind::parse(kind);
+        let known = [
+            "ball-ball",
+            "ball-facet",
+            "ball-pebble",
+            "pebble-pebble",
+            "pebble-facet",
+        ];
+        if k.is_none() && !known.contains(&kind) {
+            return Err(format!(
+                "contact.list: unknown contact type '{kind}' (ball-ball, ball-facet, ...)"
+            )
+            .into());
+        }
+        Ok(lock_world(&sh)
+            .contacts()
+            .list
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| Some(c.kind) == k)
+            .map(|(i, c)| Dynamic::from(ContactRef { id: c.id, hint: i }))
+            .collect())
+    });
+}
+
+/// The read-only getters of a contact handle: the quantity table, its id,
+/// the ids of its ends, its type, model and activity.
+fn register_contact_getters(e: &mut Engine, sh: &Arc<Shared>) {
     type G = fn(&World, usize) -> Dynamic;
     let getters: [(&str, G); 5] = [
         ("id1", |w, i| {
@@ -733,6 +788,11 @@ fn register_contacts(e: &mut Engine, sh: &Arc<Shared>) {
             Ok(f(&w, i))
         });
     }
+}
+
+/// `c.prop(name)` and `c.set_prop(name, value)`: the properties of the
+/// contact's model, which differ from model to model.
+fn register_contact_props(e: &mut Engine, sh: &Arc<Shared>) {
     {
         let sh = sh.clone();
         e.register_fn(
@@ -748,6 +808,46 @@ fn register_contacts(e: &mut Engine, sh: &Arc<Shared>) {
             },
         );
     }
+    let sh = sh.clone();
+    e.register_fn(
+        "set_prop",
+        move |c: &mut ContactRef, name: &str, v: Dynamic| -> R<()> {
+            let mut w = lock_world(&sh);
+            let i = c.index(&w)?;
+            let m = w.registry().get(w.contacts().list[i].model as usize).get();
+            if find_prop(m.props(), name).is_none() {
+                return Err(
+                    format!("c.set_prop: model {} has no property '{name}'", m.name()).into(),
+                );
+            }
+            let pv = script_prop_value(&v)?;
+            w.set_contact_props(&[i], &[(name.to_string(), pv, None)])
+                .map_err(|e| format!("c.set_prop: {e}").into())
+        },
+    );
+}
+
+/// A script value as a property value (vector, list, flag or number); the
+/// model then checks it fits the property.
+fn script_prop_value(v: &Dynamic) -> R<PropValue> {
+    Ok(if let Some(vv) = v.clone().try_cast::<Vec2>() {
+        PropValue::Vec(vv)
+    } else if let Some(a) = v.clone().try_cast::<Array>() {
+        PropValue::List(
+            a.iter()
+                .map(|x| num(x, "c.set_prop"))
+                .collect::<R<Vec<f64>>>()?,
+        )
+    } else if let Ok(b) = v.as_bool() {
+        PropValue::Bool(b)
+    } else {
+        PropValue::Real(num(v, "c.set_prop")?)
+    })
+}
+
+/// `c.force_part(name)` and `c.energy(name)`: the named force parts and
+/// energies a model reports, looked up by name without regard to case.
+fn register_contact_model_values(e: &mut Engine, sh: &Arc<Shared>) {
     {
         let sh = sh.clone();
         e.register_fn(
@@ -755,90 +855,72 @@ fn register_contacts(e: &mut Engine, sh: &Arc<Shared>) {
             move |c: &mut ContactRef, name: &str| -> R<Vec2> {
                 let w = lock_world(&sh);
                 let i = c.index(&w)?;
-                let p = w.registry().get(w.contacts().list[i].model as usize).get();
-                if p.force_parts().is_empty() {
-                    return Err(format!(
-                        "c.force_part: model {} has no named force parts",
-                        p.name()
-                    )
-                    .into());
-                }
-                let k = p
-                    .force_parts()
-                    .iter()
-                    .position(|f| f.eq_ignore_ascii_case(name))
-                    .ok_or_else(|| {
-                        format!(
-                            "c.force_part: model {} has no force part '{name}' (parts: {})",
-                            p.name(),
-                            p.force_parts().join(", ")
-                        )
-                    })?;
-                let (fn_, fs) = p
-                    .force_part(w.contacts().row(i), k)
-                    .ok_or("c.force_part: the plugin failed")?;
-                Ok(Vec2::new(fn_, fs))
+                contact_force_part(&w, i, name)
             },
         );
     }
-    {
-        let sh = sh.clone();
-        e.register_fn("energy", move |c: &mut ContactRef, name: &str| -> R<f64> {
-            let w = lock_world(&sh);
-            let i = c.index(&w)?;
-            let m = w.registry().get(w.contacts().list[i].model as usize).get();
-            let k = m
-                .energies()
-                .iter()
-                .position(|e| e.eq_ignore_ascii_case(name))
-                .ok_or_else(|| {
-                    format!(
-                        "c.energy: model {} has no energy '{name}' (energies: {})",
-                        m.name(),
-                        m.energies().join(", ")
-                    )
-                })?;
-            Ok(m.energy(w.contacts().row(i), k))
-        });
-    }
-    {
-        let sh = sh.clone();
-        e.register_fn(
-            "set_prop",
-            move |c: &mut ContactRef, name: &str, v: Dynamic| -> R<()> {
-                let mut w = lock_world(&sh);
-                let i = c.index(&w)?;
-                let m = w.registry().get(w.contacts().list[i].model as usize).get();
-                if find_prop(m.props(), name).is_none() {
-                    return Err(
-                        format!("c.set_prop: model {} has no property '{name}'", m.name()).into(),
-                    );
-                }
-                let pv = if let Some(vv) = v.clone().try_cast::<Vec2>() {
-                    PropValue::Vec(vv)
-                } else if let Some(a) = v.clone().try_cast::<Array>() {
-                    PropValue::List(
-                        a.iter()
-                            .map(|x| num(x, "c.set_prop"))
-                            .collect::<R<Vec<f64>>>()?,
-                    )
-                } else if let Ok(b) = v.as_bool() {
-                    PropValue::Bool(b)
-                } else {
-                    PropValue::Real(num(&v, "c.set_prop")?)
-                };
-                w.set_contact_props(&[i], &[(name.to_string(), pv, None)])
-                    .map_err(|e| format!("c.set_prop: {e}").into())
-            },
-        );
-    }
-    e.register_fn("to_string", |c: &mut ContactRef| {
-        format!("contact {}", c.id)
+    let sh = sh.clone();
+    e.register_fn("energy", move |c: &mut ContactRef, name: &str| -> R<f64> {
+        let w = lock_world(&sh);
+        let i = c.index(&w)?;
+        contact_energy(&w, i, name)
     });
 }
 
+/// Force part `name` of contact `i` as (normal, shear); the message lists
+/// the parts the model has.
+fn contact_force_part(w: &World, i: usize, name: &str) -> R<Vec2> {
+    let p = w.registry().get(w.contacts().list[i].model as usize).get();
+    if p.force_parts().is_empty() {
+        return Err(format!("c.force_part: model {} has no named force parts", p.name()).into());
+    }
+    let k = p
+        .force_parts()
+        .iter()
+        .position(|f| f.eq_ignore_ascii_case(name))
+        .ok_or_else(|| {
+            format!(
+                "c.force_part: model {} has no force part '{name}' (parts: {})",
+                p.name(),
+                p.force_parts().join(", ")
+            )
+        })?;
+    let (fn_, fs) = p
+        .force_part(w.contacts().row(i), k)
+        .ok_or("c.force_part: the plugin failed")?;
+    Ok(Vec2::new(fn_, fs))
+}
+
+/// Energy `name` of contact `i`; the message lists the energies the model
+/// has.
+fn contact_energy(w: &World, i: usize, name: &str) -> R<f64> {
+    let m = w.registry().get(w.contacts().list[i].model as usize).get();
+    let k = m
+        .energies()
+        .iter()
+        .position(|e| e.eq_ignore_ascii_case(name))
+        .ok_or_else(|| {
+            format!(
+                "c.energy: model {} has no energy '{name}' (energies: {})",
+                m.name(),
+                m.energies().join(", ")
+            )
+        })?;
+    Ok(m.energy(w.contacts().row(i), k))
+}
+
+/// The `measure`, `history`, `out`, `plot` and `table` objects and the
+/// `report` and `param` functions.
 fn register_misc(e: &mut Engine, sh: &Arc<Shared>) {
-    // measure
+    register_measures(e, sh);
+    register_histories(e, sh);
+    register_report_param(e, sh);
+    register_output(e, sh);
+}
+
+/// `measure.find(id)` and the measured quantities of a circle handle (the
+/// names of the `measure` command with `_` for `-`).
+fn register_measures(e: &mut Engine, sh: &Arc<Shared>) {
     e.register_type_with_name::<MeasureApi>("MeasureApi");
     e.register_type_with_name::<MeasureRef>("Measure");
     {
@@ -868,17 +950,17 @@ fn register_misc(e: &mut Engine, sh: &Arc<Shared>) {
         });
     }
     e.register_get("id", |m: &mut MeasureRef| m.id as INT);
-    // history
+}
+
+/// `history.get`, `history.values` and `history.times`: a recorded history
+/// as (step, value) pairs, values or times.
+fn register_histories(e: &mut Engine, sh: &Arc<Shared>) {
     e.register_type_with_name::<HistoryApi>("HistoryApi");
     {
         let sh = sh.clone();
         e.register_fn("get", move |_: &mut HistoryApi, name: &str| -> R<Array> {
             let w = lock_world(&sh);
-            let h = w
-                .histories()
-                .find(name)
-                .map(|i| &w.histories().list[i])
-                .ok_or_else(|| format!("history.get: no history '{name}'"))?;
+            let h = history(&w, name, "history.get")?;
             Ok(h.steps
                 .iter()
                 .zip(&h.values)
@@ -892,28 +974,34 @@ fn register_misc(e: &mut Engine, sh: &Arc<Shared>) {
             "values",
             move |_: &mut HistoryApi, name: &str| -> R<Array> {
                 let w = lock_world(&sh);
-                let h = w
-                    .histories()
-                    .find(name)
-                    .map(|i| &w.histories().list[i])
-                    .ok_or_else(|| format!("history.values: no history '{name}'"))?;
+                let h = history(&w, name, "history.values")?;
                 Ok(h.values.iter().map(|v| Dynamic::from(*v)).collect())
             },
         );
     }
-    {
-        let sh = sh.clone();
-        e.register_fn("times", move |_: &mut HistoryApi, name: &str| -> R<Array> {
-            let w = lock_world(&sh);
-            let h = w
-                .histories()
-                .find(name)
-                .map(|i| &w.histories().list[i])
-                .ok_or_else(|| format!("history.times: no history '{name}'"))?;
-            Ok(h.times.iter().map(|v| Dynamic::from(*v)).collect())
-        });
-    }
-    // report, param
+    let sh = sh.clone();
+    e.register_fn("times", move |_: &mut HistoryApi, name: &str| -> R<Array> {
+        let w = lock_world(&sh);
+        let h = history(&w, name, "history.times")?;
+        Ok(h.times.iter().map(|v| Dynamic::from(*v)).collect())
+    });
+}
+
+/// History `name`, or an error naming the script function `what`.
+fn history<'w>(
+    w: &'w World,
+    name: &str,
+    what: &str,
+) -> R<&'w crate::model::records::history::History> {
+    w.histories()
+        .find(name)
+        .map(|i| &w.histories().list[i])
+        .ok_or_else(|| format!("{what}: no history '{name}'").into())
+}
+
+/// `report(name, value)`, which prints and records a result, and
+/// `param(name, default)`, which reads a value given on the command line.
+fn register_report_param(e: &mut Engine, sh: &Arc<Shared>) {
     {
         let sh = sh.clone();
         e.register_fn("report", move |name: &str, v: Dynamic| {
@@ -926,35 +1014,43 @@ fn register_misc(e: &mut Engine, sh: &Arc<Shared>) {
             }
         });
     }
-    {
-        let sh = sh.clone();
-        e.register_fn("param", move |name: &str, default: Dynamic| -> R<Dynamic> {
-            let Some(v) = sh.params.get(name) else {
-                return Ok(default);
-            };
-            if default.is_int() {
-                return v
-                    .parse::<INT>()
-                    .map(Dynamic::from)
-                    .map_err(|_| format!("param {name}: '{v}' is not an integer").into());
-            }
-            if default.is_float() {
-                return v
-                    .parse::<FLOAT>()
-                    .map(Dynamic::from)
-                    .map_err(|_| format!("param {name}: '{v}' is not a number").into());
-            }
-            if default.is_bool() {
-                return match v.as_str() {
-                    "true" | "on" | "1" => Ok(Dynamic::from(true)),
-                    "false" | "off" | "0" => Ok(Dynamic::from(false)),
-                    _ => Err(format!("param {name}: '{v}' is not true/false").into()),
-                };
-            }
-            Ok(Dynamic::from(v.clone()))
-        });
+    let sh = sh.clone();
+    e.register_fn("param", move |name: &str, default: Dynamic| -> R<Dynamic> {
+        match sh.params.get(name) {
+            Some(v) => param_value(name, v, default),
+            None => Ok(default),
+        }
+    });
+}
+
+/// The text `v` given for parameter `name` read as the type of its default
+/// (integer, number, flag or text), so scripts get the type they expect.
+fn param_value(name: &str, v: &str, default: Dynamic) -> R<Dynamic> {
+    if default.is_int() {
+        return v
+            .parse::<INT>()
+            .map(Dynamic::from)
+            .map_err(|_| format!("param {name}: '{v}' is not an integer").into());
     }
-    // out, table
+    if default.is_float() {
+        return v
+            .parse::<FLOAT>()
+            .map(Dynamic::from)
+            .map_err(|_| format!("param {name}: '{v}' is not a number").into());
+    }
+    if default.is_bool() {
+        return match v {
+            "true" | "on" | "1" => Ok(Dynamic::from(true)),
+            "false" | "off" | "0" => Ok(Dynamic::from(false)),
+            _ => Err(format!("param {name}: '{v}' is not true/false").into()),
+        };
+    }
+    Ok(Dynamic::from(v.to_string()))
+}
+
+/// `out.dir()`, `plot.xy(...)` and `table.write(...)`: what scripts write
+/// to the run's output folder.
+fn register_output(e: &mut Engine, sh: &Arc<Shared>) {
     e.register_type_with_name::<OutApi>("OutApi");
     {
         let sh = sh.clone();
@@ -972,40 +1068,47 @@ fn register_misc(e: &mut Engine, sh: &Arc<Shared>) {
         },
     );
     e.register_type_with_name::<TableApi>("TableApi");
+    let sh = sh.clone();
+    e.register_fn(
+        "write",
+        move |_: &mut TableApi, file: &str, header: Array, rows: Array| -> R<String> {
+            write_table_script(&sh.out_dir, file, header, rows)
+        },
+    );
+}
+
+/// `table.write(file, header, rows)`: a CSV file inside the output folder
+/// (a relative path that cannot climb out of it); returns its path.
+fn write_table_script(
+    out_dir: &std::path::Path,
+    file: &str,
+    header: Array,
+    rows: Array,
+) -> R<String> {
+    let rel = std::path::Path::new(file);
+    if rel.is_absolute()
+        || rel
+            .components()
+            .any(|c| matches!(c, std::path::Component::ParentDir))
     {
-        let sh = sh.clone();
-        e.register_fn(
-            "write",
-            move |_: &mut TableApi, file: &str, header: Array, rows: Array| -> R<String> {
-                let rel = std::path::Path::new(file);
-                if rel.is_absolute()
-                    || rel
-                        .components()
-                        .any(|c| matches!(c, std::path::Component::ParentDir))
-                {
-                    return Err(format!(
-                        "table.write: '{file}' must be a relative path inside out.dir()"
-                    )
-                    .into());
-                }
-                std::fs::create_dir_all(&sh.out_dir).map_err(|e| {
-                    format!("table.write: cannot create {}: {e}", sh.out_dir.display())
-                })?;
-                let path = sh.out_dir.join(rel);
-                let header: Vec<String> = header.iter().map(|h| h.to_string()).collect();
-                let mut out = Vec::with_capacity(rows.len());
-                for r in rows {
-                    let r = r
-                        .try_cast::<Array>()
-                        .ok_or("table.write: each row must be an array")?;
-                    out.push(r.iter().map(|c| c.to_string()).collect());
-                }
-                crate::output::csv::write_table(&path, &header, &out)
-                    .map_err(|e| format!("table.write: {e}"))?;
-                Ok(path.display().to_string())
-            },
+        return Err(
+            format!("table.write: '{file}' must be a relative path inside out.dir()").into(),
         );
     }
+    std::fs::create_dir_all(out_dir)
+        .map_err(|e| format!("table.write: cannot create {}: {e}", out_dir.display()))?;
+    let path = out_dir.join(rel);
+    let header: Vec<String> = header.iter().map(|h| h.to_string()).collect();
+    let mut out = Vec::with_capacity(rows.len());
+    for r in rows {
+        let r = r
+            .try_cast::<Array>()
+            .ok_or("table.write: each row must be an array")?;
+        out.push(r.iter().map(|c| c.to_string()).collect());
+    }
+    crate::output::csv::write_table(&path, &header, &out)
+        .map_err(|e| format!("table.write: {e}"))?;
+    Ok(path.display().to_string())
 }
 
 fn num_array(a: &Array, what: &str) -> R<Vec<f64>> {
