@@ -56,8 +56,10 @@ macro_rules! builtin_models {
                     Model::Dyn(m) => m.as_ref(),
                 }
             }
-            /// The law, dispatched statically for built-ins.
-            #[inline]
+            /// The law, dispatched statically for built-ins (always inlined:
+            /// the force stage calls it per contact, and a call there costs
+            /// more than the match).
+            #[inline(always)]
             pub fn force_displacement(&self, s: &mut [f64], inp: &FdInput, out: &mut FdOutput) {
                 match self {
                     $( Model::$variant(m) => m.force_displacement(s, inp, out), )*
@@ -66,7 +68,7 @@ macro_rules! builtin_models {
                 }
             }
             /// Activity test, dispatched statically for built-ins.
-            #[inline]
+            #[inline(always)]
             pub fn is_active(&self, s: &[f64], gap: f64) -> bool {
                 match self {
                     $( Model::$variant(m) => m.is_active(s, gap), )*
@@ -75,7 +77,7 @@ macro_rules! builtin_models {
                 }
             }
             /// Effective stiffness, dispatched statically for built-ins.
-            #[inline]
+            #[inline(always)]
             pub fn stiffness(&self, s: &[f64], dt: f64) -> Stiffness {
                 match self {
                     $( Model::$variant(m) => m.stiffness(s, dt), )*
@@ -248,6 +250,10 @@ impl Registry {
     /// Whether any registered model's calls may fail ([`Model::may_fail`]).
     pub fn any_may_fail(&self) -> bool {
         self.models.iter().any(Model::may_fail)
+    }
+    /// Whether any registered model has a batched law ([`Model::batch_law`]).
+    pub fn any_batched(&self) -> bool {
+        self.models.iter().any(|m| m.batch_law().is_some())
     }
     /// Whether any registered model reports a timestep limit.
     pub fn any_limits_timestep(&self) -> bool {

@@ -73,6 +73,7 @@ impl World {
             dt: self.clock.dt,
             can_fail: self.run.can_fail,
             track: self.setup.energy_on,
+            batched: self.models.registry.any_batched(),
         };
         let run = |k: usize, l: &mut [crate::model::contact::Contact], d: &mut [f64]| {
             ctx.chunk(k * CHUNK, l, d, stride).err()
@@ -263,6 +264,9 @@ struct ForceCtx<'a> {
     dt: f64,
     can_fail: bool,
     track: bool,
+    /// Some model in use has a batched law (a plugin is loaded); else every
+    /// contact goes straight to its law.
+    batched: bool,
 }
 
 impl ForceCtx<'_> {
@@ -276,6 +280,12 @@ impl ForceCtx<'_> {
         data: &mut [f64],
         stride: usize,
     ) -> Result<(), (usize, String)> {
+        if !self.batched {
+            for (k, c) in list.iter_mut().enumerate() {
+                self.contact(c, &mut data[k * stride..(k + 1) * stride]);
+            }
+            return Ok(());
+        }
         let mut ins = [BatchIn::default(); BATCH];
         let mut outs = [BatchOut::default(); BATCH];
         let mut idx = [0usize; BATCH];
@@ -399,7 +409,9 @@ impl ForceCtx<'_> {
         (g, d, (w2 - b.spin[e1]) * self.dt, m_eff, r2)
     }
 
-    #[inline]
+    // Always inlined into the loops of `chunk` (a call per contact costs
+    // about 2 % of the bench bed).
+    #[inline(always)]
     fn contact(&self, c: &mut crate::model::contact::Contact, row: &mut [f64]) {
         let w = self.w;
         let (g, d, dtheta, m_eff, r2) = self.kinematics(c);
