@@ -1143,6 +1143,7 @@ fn coordination_six_inside_a_hexagonal_lattice() {
         &s,
         "contact cmat default model linear property kn 1e6\n\
          ball attribute density 1000\n\
+         ball attribute density 2500\n\
          ball fix velocity spin\n\
          model clean\n\
          model cycle 1",
@@ -1205,7 +1206,8 @@ fn stress_of_two_pressed_discs() {
              ball create id 1 radius {r} position ({:?},{:?})\n\
              ball create id 2 radius {r} position ({:?},{:?})\n\
              ball attribute density 1000\n\
-             ball fix velocity spin\n\
+             ball attribute density 2500\n\
+         ball fix velocity spin\n\
              model cycle 1\n\
              measure create id 1 position ({cx},{cy}) radius 0.5",
             cx - half * nx,
@@ -1334,6 +1336,7 @@ fn contact_history_records_normal_force() {
          ball create id 1 radius 0.1 position (0,0)\n\
          ball create id 2 radius 0.1 position (0.199,0)\n\
          ball attribute density 1000\n\
+         ball attribute density 2500\n\
          ball fix velocity spin\n\
          model clean\n\
          history interval 1\n\
@@ -1479,4 +1482,105 @@ fn export_import_round_trip() {
         assert_eq!(a.balls().radius[i], b.balls().radius[i]);
         assert_eq!(b.balls().group_name(i), "imp");
     }
+}
+
+/// Any number of the quantity tables selects in a range (model/range.rs):
+/// balls by a velocity component, walls by a position component, contacts
+/// by normal force; new balls and CMAT entries refuse quantities (there is
+/// nothing to read yet), and PFC's own elements keep their abbreviations.
+#[test]
+fn ranges_select_by_quantity() {
+    let s = session();
+    run(
+        &s,
+        "model new\nmodel domain extent -1 1\n\
+         ball create id 1 radius 0.05 position (-0.5,0)\n\
+         ball create id 2 radius 0.05 position (0,0)\n\
+         ball create id 3 radius 0.05 position (0.5,0)\n\
+         ball attribute velocity-x 2 range id 2\n\
+         ball attribute velocity-x -3 range id 3\n\
+         ball attribute damp 0.25 range velocity-x 1 5\n\
+         ball attribute damp 0.5 range xvelocity -1 -5\n\
+         ball attribute density 900 range velocity 2.5 10\n",
+    );
+    let damp_density = |id: u64| {
+        let w = s.world();
+        let i = w.balls().index_of(id).unwrap();
+        (w.balls().damp[i], w.balls().density[i])
+    };
+    let d1 = damp_density(1);
+    assert_ne!(d1.0, 0.25);
+    assert_ne!(d1.0, 0.5);
+    assert_ne!(d1.1, 900.0);
+    assert_eq!(damp_density(2).0, 0.25);
+    assert_ne!(damp_density(2).1, 900.0);
+    assert_eq!(damp_density(3), (0.5, 900.0));
+    // `not` flips a quantity element like any other.
+    run(&s, "ball attribute damp 0.125 range velocity-x 1 5 not");
+    assert_eq!(damp_density(1).0, 0.125);
+    assert_eq!(damp_density(2).0, 0.25);
+    assert_eq!(damp_density(3).0, 0.125);
+
+    run(
+        &s,
+        "wall create vertices (-0.9,-0.9) (0.9,-0.9) name 'floor'\n\
+             wall create vertices (-0.9,0.9) (0.9,0.9) name 'roof'\n\
+             wall attribute velocity-y -1 range position-y 0.5 1",
+    );
+    let floor_roof = {
+        let w = s.world();
+        let v = |n: &str| w.walls().iter().find(|k| k.name == n).unwrap().vel.y;
+        (v("floor"), v("roof"))
+    };
+    assert_eq!(floor_roof, (0.0, -1.0));
+
+    // Contacts by normal force: two overlapping pairs, one pressed harder.
+    let c = session();
+    run(
+        &c,
+        "model new\nmodel domain extent -1 1\n\
+         contact cmat default model linear property kn 1e5 ks 1e5\n\
+         ball create id 1 radius 0.1 position (-0.5,0)\n\
+         ball create id 2 radius 0.1 position (-0.31,0)\n\
+         ball create id 3 radius 0.1 position (0.5,0)\n\
+         ball create id 4 radius 0.1 position (0.65,0)\n\
+         ball attribute density 2500\n\
+         ball fix velocity spin\n\
+         model cycle 1\n\
+         contact property fric 0.75 range force-normal 3000 1e9\n",
+    );
+    let n = c.eval("contact.list().len()").unwrap().as_int().unwrap();
+    assert_eq!(n, 2);
+    for k in 0..n {
+        let end = c.eval(&format!("contact.list()[{k}].id1")).unwrap();
+        let f = c
+            .eval(&format!("contact.list()[{k}].prop(\"fric\")"))
+            .unwrap();
+        let (end, f) = (end.as_int().unwrap(), f.as_float().unwrap());
+        // Overlap 0.05 m × 1e5 N/m = 5000 N passes; 0.01 m gives 1000 N.
+        assert_eq!(f == 0.75, end == 3, "contact from ball {end}: fric {f}");
+    }
+
+    for (line, word) in [
+        (
+            "ball generate number 3 radius 0.01 range velocity-x 0 1",
+            "velocity-x",
+        ),
+        (
+            "contact cmat add model linear range force-normal 0 1",
+            "force-normal",
+        ),
+        ("ball list range velocity-x 0", "velocity-x"),
+        ("ball list range weight 0 1", "weight"),
+        ("wall list range radius 0 1", "radius"),
+    ] {
+        let e = cmd_err(&s, line);
+        assert!(e.to_string().contains(word), "{line}: {e}");
+    }
+    // An unknown word lists the quantities too.
+    let e = cmd_err(&s, "ball list range weight 0 1");
+    assert!(e.expected.contains("ball quantity: position"), "{e}");
+    // PFC's elements still abbreviate; quantities are spelled out.
+    assert!(s.command("ball list range rad 0 1").is_ok());
+    assert!(s.command("ball list range posi-x -1 1").is_ok());
 }

@@ -307,7 +307,7 @@ pub fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErro
             "gauss" => {
                 radii.gauss = Some(gauss_cutoff(cur)?);
             }
-            _ => range = super::range::parse_for(cur, Target::Ball)?,
+            _ => range = super::range::parse_for(cur, Target::NewBall)?,
         }
     }
     cur.finish()?;

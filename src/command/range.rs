@@ -1,9 +1,15 @@
 //! Parsing of range phrases (`range id 1 10 group 'sand' not ...`).
 //! Evaluation lives in [`crate::model::range`].
+//!
+//! PFC's elements ([`ELEMENTS`]) are read with its abbreviation rules; a
+//! word that is none of them is looked up, spelled out, in the quantity table
+//! of what the range selects (`range velocity-y -1 0` for balls), so a new
+//! quantity is a new range element without code here.
 
 use super::cursor::Cursor;
 use super::error::CmdError;
 use crate::model::contact::ContactKind;
+use crate::model::quantity;
 use crate::model::range::{Range, RangeElem};
 
 /// Range element keywords.
@@ -22,37 +28,97 @@ pub const ELEMENTS: &[&str] = &[
     "y",
 ];
 
-/// Parses an optional trailing `range ...` phrase.
-pub fn parse_optional(cur: &mut Cursor) -> Result<Range, CmdError> {
+/// Parses an optional trailing `range ...` phrase selecting `target`.
+fn parse_optional(cur: &mut Cursor, target: Target) -> Result<Range, CmdError> {
     if cur.try_keyword(&["range"]).is_some() {
-        parse(cur)
+        parse(cur, target)
     } else {
         Ok(Range::default())
     }
 }
 
-/// Parses range elements up to the end of the line.
-pub fn parse(cur: &mut Cursor) -> Result<Range, CmdError> {
+/// Parses range elements selecting `target` up to the end of the line.
+fn parse(cur: &mut Cursor, target: Target) -> Result<Range, CmdError> {
     let mut r = Range::default();
     if cur.at_end() {
-        return Err(cur.err("range elements (id, group, position-x, position-y, position, annulus, radius, contact)"));
+        return Err(cur.err("range elements (id, group, position-x, position-y, position, annulus, radius, contact, or a quantity)"));
     }
     while !cur.at_end() {
-        let k = cur.expect_keyword(ELEMENTS)?;
+        let k = match cur.keyword(ELEMENTS) {
+            Ok(k) => k,
+            Err(mut e) => match quantity_element(cur, target)? {
+                Some(q) => {
+                    r.elems.push((q, false));
+                    continue;
+                }
+                None => {
+                    if let Some((kind, t)) = table(target) {
+                        if e.expected.starts_with("unknown") {
+                            let words = t.keywords(false).join(", ");
+                            e.expected += &format!("; or a {kind} quantity: {words}");
+                        }
+                    }
+                    return Err(e);
+                }
+            },
+        };
         let e = match k {
-            "union" => {
+            Some("union") => {
                 r.union = true;
                 continue;
             }
-            "not" => {
+            Some("not") => {
                 negate_last(cur, &mut r)?;
                 continue;
             }
-            _ => element(cur, k)?,
+            Some(k) => element(cur, k)?,
+            None => break,
         };
         r.elems.push((e, false));
     }
     Ok(r)
+}
+
+/// The quantity table of what a range selects, with its name for messages
+/// (none for objects not yet created).
+fn table(target: Target) -> Option<(&'static str, &'static quantity::Table<usize>)> {
+    match target {
+        Target::Ball => Some(("ball", &quantity::BALL)),
+        Target::Wall => Some(("wall", &quantity::WALL)),
+        Target::Contact => Some(("contact", &quantity::CONTACT)),
+        Target::NewBall | Target::NewContact => None,
+    }
+}
+
+/// `<quantity> lo hi` when the next word names a number of `target`'s
+/// quantity table (exactly or by an alias); `None` leaves the word alone.
+fn quantity_element(cur: &mut Cursor, target: Target) -> Result<Option<RangeElem>, CmdError> {
+    let Some(word) = cur.peek_word() else {
+        return Ok(None);
+    };
+    let Some((_, table)) = table(target) else {
+        let known = quantity::BALL.find(word).or(quantity::CONTACT.find(word));
+        return match known {
+            Some(_) => Err(cur.err_word(
+                word,
+                "a quantity selects existing objects; a range of new balls or contacts selects by position, radius, group or contact type",
+            )),
+            None => Ok(None),
+        };
+    };
+    let Some((q, part)) = table.find(word) else {
+        return Ok(None);
+    };
+    let name = q.part_name(part);
+    cur.pos += 1;
+    cur.canon_push(name);
+    let a = cur.number(&format!("lower {name}"))?;
+    let b = cur.number(&format!("upper {name}"))?;
+    Ok(Some(RangeElem::Quantity {
+        name: name.to_string(),
+        lo: a.min(b),
+        hi: a.max(b),
+    }))
 }
 
 /// `not` flips the element before it, so it cannot come first.
@@ -183,6 +249,8 @@ fn contact_types(cur: &mut Cursor) -> Result<Vec<ContactKind>, CmdError> {
 pub enum Target {
     /// Balls.
     Ball,
+    /// Balls about to be generated (position and radius only).
+    NewBall,
     /// Walls.
     Wall,
     /// Existing contacts.
@@ -196,7 +264,7 @@ pub fn check(cur: &Cursor, r: &Range, target: Target) -> Result<(), CmdError> {
     for (e, _) in &r.elems {
         let bad = match (target, e) {
             (
-                Target::Ball | Target::Wall,
+                Target::Ball | Target::NewBall | Target::Wall,
                 RangeElem::ContactType(_) | RangeElem::ContactModel(_) | RangeElem::Active(_),
             ) => Some("contact elements apply to contacts only"),
             (Target::Wall | Target::Contact | Target::NewContact, RangeElem::Radius(..)) => {
@@ -225,14 +293,14 @@ pub fn check(cur: &Cursor, r: &Range, target: Target) -> Result<(), CmdError> {
 
 /// Parses an optional trailing range and checks it for `target`.
 pub fn parse_optional_for(cur: &mut Cursor, target: Target) -> Result<Range, CmdError> {
-    let r = parse_optional(cur)?;
+    let r = parse_optional(cur, target)?;
     check(cur, &r, target)?;
     Ok(r)
 }
 
 /// Parses range elements and checks them for `target`.
 pub fn parse_for(cur: &mut Cursor, target: Target) -> Result<Range, CmdError> {
-    let r = parse(cur)?;
+    let r = parse(cur, target)?;
     check(cur, &r, target)?;
     Ok(r)
 }

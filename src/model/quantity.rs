@@ -168,6 +168,23 @@ impl<I: Copy + 'static> Table<I> {
             }
         })
     }
+    /// The number keyword `name` (canonical, lower case: a row's name or
+    /// component) gives for object `i`; `None` for a name not in the table.
+    /// Unlike [`Table::find`] it does not allocate, for per-object use.
+    pub fn number(&self, w: &World, i: I, name: &str) -> Option<f64> {
+        self.rows.iter().find_map(|q| {
+            let part = if q.name == name {
+                Part::Whole
+            } else if q.is_vector() && q.xy[0] == name {
+                Part::X
+            } else if q.is_vector() && q.xy[1] == name {
+                Part::Y
+            } else {
+                return None;
+            };
+            Some((q.get)(w, i).part(part))
+        })
+    }
     /// Every keyword: each row's name, then its components, then the
     /// aliases; `settable` keeps only the quantities users may set.
     pub fn keywords(&self, settable: bool) -> Vec<&'static str> {

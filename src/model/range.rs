@@ -4,8 +4,14 @@
 //! `union`); each element may be negated with `not`, as in PFC. Parsing lives
 //! in `command::range`; evaluation against the model lives here. Add an
 //! element by adding a variant to [`RangeElem`] and a case to each `matches_*`.
+//!
+//! Besides PFC's geometric elements (which also apply to balls and contacts
+//! not yet created), any number of the object's quantity table selects:
+//! `range velocity-y -1 0` reads the same getter as `history` and `ball
+//! attribute` (see [`super::quantity`]); a quantity needs no code here.
 
 use super::contact::ContactKind;
+use super::quantity::{self, Table};
 use super::World;
 use crate::math::Vec2;
 use serde::{Deserialize, Serialize};
@@ -40,6 +46,16 @@ pub enum RangeElem {
     ContactModel(String),
     /// Active (true) or inactive (false) contact.
     Active(bool),
+    /// A number from the object's quantity table (the keyword of a scalar,
+    /// a vector component, or a vector, meaning its magnitude) in [lo, hi].
+    Quantity {
+        /// The table's keyword (canonical spelling).
+        name: String,
+        /// Lower bound.
+        lo: f64,
+        /// Upper bound.
+        hi: f64,
+    },
 }
 
 /// A parsed range phrase.
@@ -75,6 +91,9 @@ impl Range {
             RangeElem::Group { name, slot, .. } => b.in_group(i, name, slot.as_deref()),
             RangeElem::Radius(lo, hi) => b.radius[i] >= *lo && b.radius[i] <= *hi,
             RangeElem::ContactType(_) | RangeElem::ContactModel(_) | RangeElem::Active(_) => true,
+            RangeElem::Quantity { name, lo, hi } => {
+                in_bounds(&quantity::BALL, w, i, name, *lo, *hi)
+            }
             other => pos_matches(other, b.pos[i], w.setup.domain.as_ref()),
         })
     }
@@ -86,6 +105,9 @@ impl Range {
             RangeElem::Group { name, .. } => &wall.group == name || &wall.name == name,
             RangeElem::Radius(..) => false,
             RangeElem::ContactType(_) | RangeElem::ContactModel(_) | RangeElem::Active(_) => true,
+            RangeElem::Quantity { name, lo, hi } => {
+                in_bounds(&quantity::WALL, w, k, name, *lo, *hi)
+            }
             other => pos_matches(other, wall.centroid(), w.setup.domain.as_ref()),
         })
     }
@@ -126,11 +148,16 @@ impl Range {
                 .name()
                 .eq_ignore_ascii_case(name),
             RangeElem::Active(a) => ct.active == *a,
+            RangeElem::Quantity { name, lo, hi } => {
+                in_bounds(&quantity::CONTACT, w, c, name, *lo, *hi)
+            }
             other => pos_matches(other, ct.point, w.setup.domain.as_ref()),
         })
     }
     /// Whether a candidate disc at `p` with radius `rad` matches (position and
     /// radius elements only; others match), e.g. while generating balls.
+    /// The command layer refuses quantity elements here: there is no ball
+    /// to read them from yet.
     pub fn matches_point(&self, p: Vec2, rad: f64, dom: Option<&super::domain::Domain>) -> bool {
         self.combine(|e| match e {
             RangeElem::Radius(lo, hi) => rad >= *lo && rad <= *hi,
@@ -166,10 +193,17 @@ impl Range {
             RangeElem::Id(..)
             | RangeElem::Radius(..)
             | RangeElem::ContactModel(_)
-            | RangeElem::Active(_) => true,
+            | RangeElem::Active(_)
+            | RangeElem::Quantity { .. } => true,
             other => pos_matches(other, point, w.setup.domain.as_ref()),
         })
     }
+}
+
+/// Whether quantity `name` of object `i` lies in [lo, hi] (a name the
+/// table does not know, which the parser never produces, matches nothing).
+fn in_bounds(t: &Table<usize>, w: &World, i: usize, name: &str, lo: f64, hi: f64) -> bool {
+    t.number(w, i, name).is_some_and(|x| x >= lo && x <= hi)
 }
 
 /// Position elements; an annulus measures distance through the nearest
