@@ -1584,3 +1584,50 @@ fn ranges_select_by_quantity() {
     assert!(s.command("ball list range rad 0 1").is_ok());
     assert!(s.command("ball list range posi-x -1 1").is_ok());
 }
+
+/// `range group 'a'` selects a contact with one end in the group, `matches
+/// 2` only one with both; a wall is in a group by its name.
+#[test]
+fn contact_group_ranges_count_ends() {
+    let s = session();
+    run(
+        &s,
+        "model new\nmodel domain extent -1 1\n\
+         contact cmat default model linear property kn 1e5 ks 1e5\n\
+         wall create vertices (-0.9,-0.2) (0.9,-0.2) name 'floor'\n\
+         ball create id 1 radius 0.1 position (-0.19,-0.11)\n\
+         ball create id 2 radius 0.1 position (0,-0.11)\n\
+         ball create id 3 radius 0.1 position (0.19,-0.11)\n\
+         ball group 'a' range id 1 2\n\
+         ball attribute density 2500\n\
+         ball fix velocity spin\n\
+         model cycle 1\n\
+         contact property fric 0.25 range group 'a'\n\
+         contact property fric 0.5 range group 'a' matches 2\n\
+         contact property fric 0.75 range group 'floor' matches 2\n\
+         contact property kn 2e5 range group 'floor'\n",
+    );
+    let n = s.eval("contact.list().len()").unwrap().as_int().unwrap();
+    let mut seen = Vec::new();
+    for k in 0..n {
+        let get = |f: &str| s.eval(&format!("contact.list()[{k}].{f}")).unwrap();
+        let kind = get("kind").into_string().unwrap();
+        let ends = (get("id1").as_int().unwrap(), get("id2").as_int().unwrap());
+        let fric = get("prop(\"fric\")").as_float().unwrap();
+        let kn = get("prop(\"kn\")").as_float().unwrap();
+        seen.push((kind, ends, fric, kn));
+    }
+    seen.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    let bb: Vec<_> = seen.iter().filter(|c| c.0 == "ball-ball").collect();
+    let bf: Vec<_> = seen.iter().filter(|c| c.0 == "ball-facet").collect();
+    assert_eq!((bb.len(), bf.len()), (2, 3), "{seen:?}");
+    // 1-2: both ends in 'a'; 2-3: one end; no wall end, so kn stays.
+    assert_eq!((bb[0].1, bb[0].2, bb[0].3), ((1, 2), 0.5, 1e5));
+    assert_eq!((bb[1].1, bb[1].2, bb[1].3), ((2, 3), 0.25, 1e5));
+    // Ball-facet: the wall end is in 'floor' by its name (kn), but no ball
+    // is, so `matches 2` never applies; balls 1 and 2 are in 'a'.
+    let fric: Vec<f64> = bf.iter().map(|c| c.2).collect();
+    assert_eq!(&fric[..2], &[0.25, 0.25], "{seen:?}");
+    assert!(fric[2] != 0.25 && fric[2] != 0.75, "{seen:?}");
+    assert!(bf.iter().all(|c| c.3 == 2e5), "{seen:?}");
+}
