@@ -116,28 +116,14 @@ impl Range {
         let ct = &w.contacts.list[c];
         self.combine(|e| match e {
             RangeElem::Id(lo, hi) => (*lo..=*hi).contains(&ct.id),
-            RangeElem::Group { name, slot, both } => {
-                let g1 = w
-                    .bodies
-                    .balls
-                    .in_group(ct.e1 as usize, name, slot.as_deref());
-                let g2 = match ct.kind {
-                    ContactKind::BallBall => {
-                        w.bodies
-                            .balls
-                            .in_group(ct.e2 as usize, name, slot.as_deref())
-                    }
-                    ContactKind::BallFacet => {
-                        let wall = &w.bodies.walls[ct.e2 as usize];
-                        &wall.group == name || &wall.name == name
-                    }
-                };
-                if *both {
-                    g1 && g2
-                } else {
-                    g1 || g2
-                }
-            }
+            RangeElem::Group { name, slot, both } => ends_in_group(
+                w,
+                ct.kind,
+                (ct.e1 as usize, ct.e2 as usize),
+                name,
+                slot.as_deref(),
+                *both,
+            ),
             RangeElem::Radius(..) => false,
             RangeElem::ContactType(kinds) => kinds.contains(&ct.kind),
             RangeElem::ContactModel(name) => w
@@ -175,19 +161,7 @@ impl Range {
     ) -> bool {
         self.combine(|e| match e {
             RangeElem::Group { name, slot, both } => {
-                let g1 = w.bodies.balls.in_group(e1, name, slot.as_deref());
-                let g2 = match kind {
-                    ContactKind::BallBall => w.bodies.balls.in_group(e2, name, slot.as_deref()),
-                    ContactKind::BallFacet => {
-                        let wall = &w.bodies.walls[e2];
-                        &wall.group == name || &wall.name == name
-                    }
-                };
-                if *both {
-                    g1 && g2
-                } else {
-                    g1 || g2
-                }
+                ends_in_group(w, kind, (e1, e2), name, slot.as_deref(), *both)
             }
             RangeElem::ContactType(kinds) => kinds.contains(&kind),
             RangeElem::Id(..)
@@ -197,6 +171,32 @@ impl Range {
             | RangeElem::Quantity { .. } => true,
             other => pos_matches(other, point, w.setup.domain.as_ref()),
         })
+    }
+}
+
+/// Whether the ends of a contact of `kind` between storage indices `ends`
+/// are in group `name` (one end, or both with `matches 2`); a wall is in a
+/// group by its group or its name.
+fn ends_in_group(
+    w: &World,
+    kind: ContactKind,
+    ends: (usize, usize),
+    name: &str,
+    slot: Option<&str>,
+    both: bool,
+) -> bool {
+    let g1 = w.bodies.balls.in_group(ends.0, name, slot);
+    let g2 = match kind {
+        ContactKind::BallBall => w.bodies.balls.in_group(ends.1, name, slot),
+        ContactKind::BallFacet => {
+            let wall = &w.bodies.walls[ends.1];
+            wall.group == name || wall.name == name
+        }
+    };
+    if both {
+        g1 && g2
+    } else {
+        g1 || g2
     }
 }
 
