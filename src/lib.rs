@@ -15,6 +15,7 @@
 
 pub mod command;
 pub mod contact_models;
+pub mod fish;
 pub mod lsq;
 pub mod math;
 pub mod model;

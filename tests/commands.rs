@@ -382,7 +382,7 @@ fn model_names_are_exact_with_suggestions() {
     assert_eq!(e.suggestion.as_deref(), Some("slip_change"));
     // A callback function that does not exist.
     let e = cmd_err(&s, "fish callback add @nosuchfn 9.0");
-    assert!(e.expected.contains("no rhai function"), "{e}");
+    assert!(e.expected.contains("no function of that name"), "{e}");
     assert_unchanged(&s, &before, "model names");
     // Case of model names does not matter (names are exact, not case-exact).
     s.command("contact cmat default model LINEAR property kn 1")
@@ -937,9 +937,9 @@ fn save_restore_continues_bit_identically() {
 }
 
 #[test]
-fn restore_needs_callback_functions_to_cycle() {
-    // A restored callback whose function is not defined fails when cycling,
-    // with a message naming it, and the model stays at the last cycle.
+fn restore_brings_back_the_callback_functions() {
+    // A save keeps the script's functions with its callbacks and globals, so
+    // a fresh session that restores it cycles on exactly like the first.
     let dir = temp_dir("cbmissing");
     let file = dir.join("s.p2sav");
     let a = save_scene();
@@ -949,9 +949,14 @@ fn restore_needs_callback_functions_to_cycle() {
     let c = session();
     c.command(&format!("model restore '{}'", file.display()))
         .unwrap();
-    let e = cmd_err(&c, "model cycle 5");
-    assert!(e.word.contains('@'), "{e}");
-    assert_eq!(c.world().step(), 3);
+    c.command("model cycle 5").unwrap();
+    a.command("model cycle 5").unwrap();
+    assert_eq!(c.world().step(), 8);
+    assert_eq!(c.world().state_hash(), a.world().state_hash());
+    assert_eq!(
+        c.global("calls").unwrap().as_int().unwrap(),
+        a.global("calls").unwrap().as_int().unwrap()
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -123,7 +123,7 @@ fn crlf_errors_have_the_same_place_and_text() {
         let e = session()
             .run_file(&dir.join(name).display().to_string())
             .unwrap_err();
-        assert_eq!((e.line, e.col), (3, 3), "{e}");
+        assert_eq!((e.line, e.col), (3, 22), "{e}");
         assert_eq!(
             e.text, "  ball create radius -3",
             "no '\\r' in the quoted line"

@@ -153,7 +153,7 @@ fn cli_exit_status_and_messages() {
     );
     assert_eq!(code, 1, "{err2}");
     assert!(
-        err2.starts_with("-e:3:1: error: ball generate: 'nuber'"),
+        err2.starts_with("-e:3:15: error: ball generate: 'nuber'"),
         "{err2}"
     );
     assert!(err2.contains("did you mean 'number'?"), "{err2}");
@@ -652,7 +652,7 @@ fn program_call_of_command_and_rhai_files() {
         )
         .unwrap_err();
     assert_eq!(e.line, 2, "{e}");
-    assert!(e.msg.contains("bad.p2dat:2:1"), "{e}");
+    assert!(e.msg.contains("bad.p2dat:2:20"), "{e}");
     assert!(e.msg.contains("radius must be positive"), "{e}");
     // A missing file.
     let e = s.command("program call 'no/such/file.p2dat'").unwrap_err();

@@ -77,7 +77,10 @@ pub fn callback(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErro
             ));
         }
         if !host.fish_exists(&f) {
-            return Err(cur.err_word(format!("@{f}"), "no rhai function of that name is defined"));
+            return Err(cur.err_word(
+                format!("@{f}"),
+                "no function of that name is defined (FISH or rhai)",
+            ));
         }
         host.world().add_callback(Callback {
             func: f,
@@ -108,8 +111,11 @@ pub fn history(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError
     let name = super::history::opt_name(cur)?;
     let f = cur.func("history function")?;
     cur.finish()?;
-    if !host.fish_exists(&f) {
-        return Err(cur.err_word(format!("@{f}"), "no rhai function of that name is defined"));
+    if !host.fish_exists(&f) && !host.fish_global_exists(&f) {
+        return Err(cur.err_word(
+            format!("@{f}"),
+            "no function or global variable of that name is defined",
+        ));
     }
     let n = host
         .world()

@@ -32,18 +32,43 @@ pub fn export(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
     let mut names = Vec::new();
     let mut vs = None;
     let mut file = None;
+    let mut table = None;
     let mut append = false;
     while !cur.at_end() {
-        match cur.try_keyword(&["vs", "file", "truncate", "append"]) {
+        match cur.try_keyword(&["vs", "file", "table", "truncate", "append"]) {
             Some("vs") => vs = Some(cur.name("history name")?),
             Some("file") => file = Some(cur.file_name("file name")?),
+            Some("table") => table = Some(cur.name("table name")?),
             Some("append") => append = true,
             Some(_) => append = false,
             None => names.push(cur.name("history name")?),
         }
     }
+    if let Some(t) = table {
+        // FISH's `history export 1 vs 2 table 1`: one history into a table,
+        // against another history or against time.
+        let pts = {
+            let w = host.world();
+            let n = names.first().cloned().unwrap_or_default();
+            if names.len() != 1 {
+                return Err(cur.err_word(n, "export to a table takes one history (and vs another)"));
+            }
+            let h = find_history(&w, cur, &n)?;
+            let xs: Vec<f64> = match &vs {
+                Some(v) => find_history(&w, cur, v)?.values.clone(),
+                None => h.times.clone(),
+            };
+            xs.into_iter()
+                .zip(h.values.iter().copied())
+                .collect::<Vec<_>>()
+        };
+        let n = pts.len();
+        host.set_table(&t, pts)
+            .map_err(|e| cur.err_word(t.clone(), e))?;
+        return Ok(format!("table '{t}': {n} points"));
+    }
     let Some(file) = file else {
-        return Err(cur.err_word("", "missing value: expected file 'name.csv'"));
+        return Err(cur.err_word("", "missing value: expected file 'name.csv' or table NAME"));
     };
     let w = host.world();
     if names.is_empty() {

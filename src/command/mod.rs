@@ -49,6 +49,14 @@ pub trait Host {
     fn fish_truthy(&mut self, func: &str) -> Result<bool, String>;
     /// Whether a rhai function of that name exists (any arity).
     fn fish_exists(&self, func: &str) -> bool;
+    /// Whether a global variable of that name exists (`fish history @v`).
+    fn fish_global_exists(&self, _name: &str) -> bool {
+        false
+    }
+    /// Replaces FISH table `name` with these (x, y) points.
+    fn set_table(&mut self, _name: &str, _points: Vec<(f64, f64)>) -> Result<(), String> {
+        Err("FISH tables need the script engine".into())
+    }
     /// Runs a script or command file.
     fn run_file(&mut self, path: &str) -> Result<(), String>;
     /// Echo of command lines on or off.

@@ -10,8 +10,11 @@ pub fn call(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     cur.try_keyword(&["suppress"]);
     cur.finish()?;
     // `sub\file.p2dat` as on Windows; run_file opens it the same way.
-    if !crate::platform::input_path(&f).is_file() {
-        return Err(cur.err_word(f, "no such file"));
+    if crate::script::resolve_call_path(&f).is_none() {
+        return Err(cur.err_word(
+            f,
+            "no such file (without an extension rpfc tries .p2dat, .dat, .p2fis, .fis)",
+        ));
     }
     host.run_file(&f)
         .map_err(|e| CmdError::new(cur.cmd.clone(), f.clone(), e))?;

@@ -282,6 +282,11 @@ impl World {
     pub fn rng(&self) -> &rand_xoshiro::Xoshiro256PlusPlus {
         &self.setup.rng
     }
+    /// The random generator, to draw from (FISH `math.random.uniform`); it
+    /// is part of the saved state, so draws continue across a restore.
+    pub fn rng_mut(&mut self) -> &mut rand_xoshiro::Xoshiro256PlusPlus {
+        &mut self.setup.rng
+    }
     /// Balls and walls.
     pub fn bodies(&self) -> &Bodies {
         &self.bodies

@@ -8,7 +8,7 @@
 //! [`BUILTIN_OBJECTS`].
 
 use super::{call_fn, lock_world, Shared};
-use crate::command;
+
 use crate::contact_models::{find_prop, PropValue};
 use crate::math::Vec2;
 use crate::model::contact::ContactKind;
@@ -17,7 +17,7 @@ use crate::model::World;
 use rhai::{Array, Dynamic, Engine, EvalAltResult, Map, NativeCallContext, FLOAT, INT};
 use std::sync::Arc;
 
-type R<T> = Result<T, Box<EvalAltResult>>;
+pub(crate) type R<T> = Result<T, Box<EvalAltResult>>;
 
 /// Global object names the resolver provides.
 pub const BUILTIN_OBJECTS: &[&str] = &[
@@ -75,7 +75,7 @@ pub struct MeasureRef {
 pub struct ContactRef {
     /// Contact id.
     pub id: u64,
-    hint: usize,
+    pub(crate) hint: usize,
 }
 
 impl ContactRef {
@@ -83,7 +83,7 @@ impl ContactRef {
     pub fn new(id: u64) -> ContactRef {
         ContactRef { id, hint: 0 }
     }
-    fn index(&mut self, w: &World) -> R<usize> {
+    pub(crate) fn index(&mut self, w: &World) -> R<usize> {
         if w.contacts()
             .list
             .get(self.hint)
@@ -109,11 +109,11 @@ pub fn to_f64(d: &Dynamic) -> Option<f64> {
     d.as_int().ok().map(|i| i as f64)
 }
 
-fn num(d: &Dynamic, what: &str) -> R<f64> {
+pub(crate) fn num(d: &Dynamic, what: &str) -> R<f64> {
     to_f64(d).ok_or_else(|| format!("{what}: expected a number, got {}", d.type_name()).into())
 }
 
-fn vecv(d: &Dynamic, what: &str) -> R<Vec2> {
+pub(crate) fn vecv(d: &Dynamic, what: &str) -> R<Vec2> {
     if let Some(v) = d.clone().try_cast::<Vec2>() {
         return Ok(v);
     }
@@ -198,20 +198,20 @@ pub fn json_to_dynamic(j: &serde_json::Value) -> Dynamic {
     }
 }
 
-fn ball_index(w: &World, id: u64) -> R<usize> {
+pub(crate) fn ball_index(w: &World, id: u64) -> R<usize> {
     w.balls()
         .index_of(id)
         .ok_or_else(|| format!("ball {id} does not exist").into())
 }
 
-fn wall_index(w: &World, id: u64) -> R<usize> {
+pub(crate) fn wall_index(w: &World, id: u64) -> R<usize> {
     w.walls()
         .iter()
         .position(|x| x.id == id)
         .ok_or_else(|| format!("wall {id} does not exist").into())
 }
 
-fn prop_to_dynamic(v: PropValue) -> Dynamic {
+pub(crate) fn prop_to_dynamic(v: PropValue) -> Dynamic {
     match v {
         PropValue::Real(x) => Dynamic::from(x),
         PropValue::Int(i) => Dynamic::from(i as INT),
@@ -234,6 +234,7 @@ pub fn build_engine(sh: Arc<Shared>) -> Engine {
     register_contacts(&mut e, &sh);
     register_misc(&mut e, &sh);
     super::rheo_api::register(&mut e);
+    crate::fish::intrinsics::register(&mut e, &sh);
     e
 }
 
@@ -267,20 +268,44 @@ fn register_objects(e: &mut Engine, sh: &Arc<Shared>) {
         if let Some(v) = sh.globals.read().ok().and_then(|g| g.get(name).cloned()) {
             return Ok(Some(v));
         }
-        Ok(match name {
-            "mech" => Some(Dynamic::from(Mech)),
-            "ball" => Some(Dynamic::from(BallApi)),
-            "wall" => Some(Dynamic::from(WallApi)),
-            "contact" => Some(Dynamic::from(ContactApi)),
-            "measure" => Some(Dynamic::from(MeasureApi)),
-            "history" => Some(Dynamic::from(HistoryApi)),
-            "out" => Some(Dynamic::from(OutApi)),
-            "table" => Some(Dynamic::from(TableApi)),
-            "plot" => Some(Dynamic::from(PlotApi)),
-            "rheo" => Some(Dynamic::from(super::rheo_api::RheoApi)),
-            _ => None,
-        })
+        let obj = builtin_object(name);
+        if obj.is_some() {
+            return Ok(obj);
+        }
+        // FISH names are case-insensitive and kept in lower case, so rhai
+        // finds a FISH global `numPnt` as `numpnt`.
+        if name.bytes().any(|b| b.is_ascii_uppercase()) {
+            let low = name.to_ascii_lowercase();
+            if let Some(v) = sh.globals.read().ok().and_then(|g| g.get(&low).cloned()) {
+                return Ok(Some(v));
+            }
+        }
+        // A FISH name that means a function defined after the code that
+        // reads it (`wlx` for `wlx()`).
+        if super::fn_exists(&sh, name) {
+            return call_fn(ctx.engine(), &sh, name, vec![])
+                .map(Some)
+                .map_err(|e| e.into());
+        }
+        Ok(None)
     });
+}
+
+/// The objects of [`BUILTIN_OBJECTS`] by name.
+fn builtin_object(name: &str) -> Option<Dynamic> {
+    match name {
+        "mech" => Some(Dynamic::from(Mech)),
+        "ball" => Some(Dynamic::from(BallApi)),
+        "wall" => Some(Dynamic::from(WallApi)),
+        "contact" => Some(Dynamic::from(ContactApi)),
+        "measure" => Some(Dynamic::from(MeasureApi)),
+        "history" => Some(Dynamic::from(HistoryApi)),
+        "out" => Some(Dynamic::from(OutApi)),
+        "table" => Some(Dynamic::from(TableApi)),
+        "plot" => Some(Dynamic::from(PlotApi)),
+        "rheo" => Some(Dynamic::from(super::rheo_api::RheoApi)),
+        _ => None,
+    }
 }
 
 /// `__gdef` and `__at`, which the preprocessor writes for global variables
@@ -315,23 +340,9 @@ fn register_command(e: &mut Engine, sh: &Arc<Shared>) {
     for fname in ["__cmd", "command"] {
         let sh = sh.clone();
         e.register_fn(fname, move |ctx: NativeCallContext, line: &str| -> R<()> {
-            use std::sync::atomic::Ordering;
-            if sh.echo.load(Ordering::Relaxed) {
-                println!("rpfc> {line}");
-            }
-            let mut host = super::CmdHost {
-                engine: ctx.engine(),
-                shared: &sh,
-            };
-            match command::execute(&mut host, line) {
-                Ok(out) => {
-                    if !out.is_empty() && !sh.quiet.load(Ordering::Relaxed) && is_listing(line) {
-                        println!("{out}");
-                    }
-                    Ok(())
-                }
-                Err(err) => Err(err.to_string().into()),
-            }
+            super::exec_command(ctx.engine(), &sh, line)
+                .map(|_| ())
+                .map_err(|err| err.to_string().into())
         });
     }
 }
@@ -365,7 +376,7 @@ fn register_vec(e: &mut Engine) {
 
 /// Commands whose output is printed inside scripts (listings and help);
 /// others stay quiet in scripts.
-fn is_listing(line: &str) -> bool {
+pub fn is_listing(line: &str) -> bool {
     let l = line.to_ascii_lowercase();
     l.split_whitespace().any(|w| w == "list" || w == "help") || l.trim_start().starts_with("help")
 }
@@ -405,7 +416,7 @@ fn register_mech(e: &mut Engine, sh: &Arc<Shared>) {
 }
 
 /// A script handle of an object the quantity tables describe.
-trait Handle: Clone + Send + Sync + 'static {
+pub(crate) trait Handle: Clone + Send + Sync + 'static {
     /// `b`, `w` or `c`, for messages (`b.radius: ...`).
     const PREFIX: &'static str;
     /// The object's storage index now, or an error when it is gone.
@@ -433,7 +444,7 @@ impl Handle for ContactRef {
     }
 }
 
-fn value_to_dynamic(v: quantity::Value) -> Dynamic {
+pub(crate) fn value_to_dynamic(v: quantity::Value) -> Dynamic {
     match v {
         quantity::Value::Scalar(x) => Dynamic::from(x),
         quantity::Value::Vector(v) => Dynamic::from(v),
@@ -829,7 +840,7 @@ fn register_contact_props(e: &mut Engine, sh: &Arc<Shared>) {
 
 /// A script value as a property value (vector, list, flag or number); the
 /// model then checks it fits the property.
-fn script_prop_value(v: &Dynamic) -> R<PropValue> {
+pub(crate) fn script_prop_value(v: &Dynamic) -> R<PropValue> {
     Ok(if let Some(vv) = v.clone().try_cast::<Vec2>() {
         PropValue::Vec(vv)
     } else if let Some(a) = v.clone().try_cast::<Array>() {

@@ -13,13 +13,14 @@
 //! registering its type there and naming it in [`api::BUILTIN_OBJECTS`].
 
 pub mod api;
+pub mod cmdfile;
 pub mod preprocess;
 pub mod rheo_api;
 
 use crate::command::{self, CmdError, Host};
 use crate::model::World;
 use rhai::{CallFnOptions, Dynamic, Engine, EvalAltResult, Position, Scope, AST};
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard, RwLock};
@@ -50,7 +51,54 @@ pub struct Shared {
     pub progress: AtomicBool,
     /// Results recorded with `report(name, value)`.
     pub reports: Mutex<Vec<(String, String)>>,
+    /// What translated FISH leaves behind (see [`FishState`]).
+    pub fish: Mutex<FishState>,
+    /// FISH tables.
+    pub tables: Mutex<crate::fish::intrinsics::Tables>,
     bar: Mutex<Option<indicatif::ProgressBar>>,
+}
+
+impl FishState {
+    /// Keeps a source that defines functions; one of the same key is
+    /// replaced.
+    pub fn remember(&mut self, key: String, source: &str, text: String) {
+        self.sources.retain(|(k, _, _)| *k != key);
+        self.sources.push((key, source.to_string(), text));
+    }
+}
+
+/// Key of the script part of a save's globals (functions and FISH tables).
+pub const SCRIPT_KEY: &str = "__rpfc_script__";
+
+/// Keeps the preprocessed text of a script that defines functions.
+fn remember_sources(sh: &Shared, ast: &AST, text: &str, name: &str) {
+    if ast.iter_functions().next().is_none() {
+        return;
+    }
+    if let Ok(mut st) = sh.fish.lock() {
+        st.remember(format!("rhai:{name}"), name, text.to_string());
+    }
+}
+
+impl Shared {
+    /// The FISH tables, locked.
+    pub fn fish_tables(&self) -> MutexGuard<'_, crate::fish::intrinsics::Tables> {
+        self.tables.lock().unwrap_or_else(|p| p.into_inner())
+    }
+}
+
+/// What translated FISH leaves behind in a session.
+#[derive(Default)]
+pub struct FishState {
+    /// Column maps of translated lines, by (source, line), for errors.
+    pub maps: HashMap<(String, usize), crate::fish::translate::ColMap>,
+    /// Sources that define functions, for `model save`: (key, source name,
+    /// rhai text), in the order they were defined; the key is `fish:NAME`
+    /// for a FISH function and `rhai:SOURCE` for a script.
+    pub sources: Vec<(String, String, String)>,
+    /// Globals created with 0 on first use (a later function of the same
+    /// name replaces them).
+    pub auto: BTreeSet<String>,
 }
 
 /// A script error with its place.
@@ -150,6 +198,8 @@ impl Session {
             quiet: AtomicBool::new(opts.quiet),
             progress: AtomicBool::new(opts.progress),
             reports: Mutex::new(Vec::new()),
+            fish: Mutex::new(FishState::default()),
+            tables: Mutex::new(Default::default()),
             bar: Mutex::new(None),
         });
         let engine = api::build_engine(shared.clone());
@@ -184,6 +234,19 @@ impl Session {
     pub fn is_incomplete(&self, src: &str) -> bool {
         let t = src.trim_end();
         if t.ends_with("...") || t.ends_with('&') {
+            return true;
+        }
+        // A FISH function typed at the prompt runs once its `end` is in.
+        let mut open_fish = false;
+        for l in src.lines() {
+            let body = crate::fish::lex::strip_comment(l);
+            if crate::fish::translate::define_header(body).is_some() {
+                open_fish = true;
+            } else if crate::fish::translate::is_end(body) {
+                open_fish = false;
+            }
+        }
+        if open_fish {
             return true;
         }
         let Ok(pre) = preprocess::preprocess(src, false) else {
@@ -313,6 +376,9 @@ pub fn run_source(
     name: &str,
     all_commands: bool,
 ) -> Result<(), ScriptError> {
+    if all_commands {
+        return cmdfile::run(engine, sh, src, name);
+    }
     let lines: Vec<&str> = src.lines().collect();
     let mk = |line: usize, col: usize, msg: String| ScriptError {
         source: name.to_string(),
@@ -324,9 +390,14 @@ pub fn run_source(
             .map(|s| s.to_string())
             .unwrap_or_default(),
     };
-    let (pre, shifts) =
-        preprocess::preprocess_mapped(src, all_commands).map_err(|e| mk(e.line, e.col, e.msg))?;
-    let ast = engine.compile(&pre).map_err(|e| {
+    let names = cmdfile::SessionNames(sh);
+    let p = preprocess::preprocess_with(src, all_commands, &names)
+        .map_err(|e| mk(e.line, e.col, e.msg))?;
+    let (pre, shifts) = (p.text, p.shifts);
+    for f in &p.fish {
+        create_globals(sh, &f.globals, true);
+    }
+    let mut ast = engine.compile(&pre).map_err(|e| {
         let p = e.position();
         let line = p.line().unwrap_or(0);
         mk(
@@ -335,12 +406,9 @@ pub fn run_source(
             e.err_type().to_string(),
         )
     })?;
-    {
-        let mut lib = sh.lib.write().unwrap_or_else(|p| p.into_inner());
-        let funcs = ast.clone_functions_only();
-        let merged = lib.merge(&funcs);
-        *lib = merged;
-    }
+    ast.set_source(name);
+    add_functions(sh, &ast);
+    remember_sources(sh, &ast, &pre, name);
     let full = lib_clone(sh).merge(&ast);
     let mut scope = Scope::new();
     let res = engine.run_ast_with_scope(&mut scope, &full);
@@ -398,24 +466,189 @@ fn innermost_position(e: &EvalAltResult, ast: &AST) -> (Position, Option<usize>)
     (pos, called_from)
 }
 
-/// Runs a file by extension. `path` as written names the file through
-/// [`crate::platform::input_path`] (`sub\f.p2dat` works on Linux too);
-/// messages show it as written.
-pub fn run_file(engine: &Engine, sh: &Shared, path: &str) -> Result<(), ScriptError> {
+/// The extensions `program call 'name'` tries, in PFC's order, when the
+/// name has none and no such file exists.
+pub const CALL_EXTENSIONS: &[&str] = &["p2dat", "dat", "p2fis", "fis"];
+
+/// The file `program call` runs for `path` as written: the file itself, or
+/// without an extension the first of [`CALL_EXTENSIONS`] that exists.
+pub fn resolve_call_path(path: &str) -> Option<PathBuf> {
     let file = crate::platform::input_path(path);
-    let src = std::fs::read_to_string(&file).map_err(|e| ScriptError {
-        source: path.to_string(),
+    if file.is_file() {
+        return Some(file);
+    }
+    if file.extension().is_some() {
+        return None;
+    }
+    CALL_EXTENSIONS
+        .iter()
+        .map(|e| file.with_extension(e))
+        .find(|f| f.is_file())
+}
+
+/// A file's text: UTF-8 (a byte-order mark dropped), or else decoded with
+/// the bytes that are not UTF-8 replaced, and a warning naming their lines
+/// (GBK or Latin-1 comments are common in PFC files; a replaced byte in a
+/// command is then an error at its column).
+pub fn read_text(file: &std::path::Path, shown: &str) -> Result<String, ScriptError> {
+    let bytes = std::fs::read(file).map_err(|e| ScriptError {
+        source: shown.to_string(),
         line: 0,
         col: 0,
         msg: format!("cannot read the file: {e}"),
         text: String::new(),
     })?;
+    let text = match String::from_utf8(bytes) {
+        Ok(s) => s,
+        Err(e) => {
+            let s = String::from_utf8_lossy(e.as_bytes()).into_owned();
+            let bad: Vec<String> = s
+                .lines()
+                .enumerate()
+                .filter(|(_, l)| l.contains('\u{fffd}'))
+                .map(|(i, _)| (i + 1).to_string())
+                .take(8)
+                .collect();
+            eprintln!(
+                "warning: {shown}: not UTF-8 text (line {}); the other bytes are read as they are and these are replaced",
+                bad.join(", ")
+            );
+            s
+        }
+    };
+    Ok(match text.strip_prefix('\u{feff}') {
+        Some(t) => t.to_string(),
+        None => text,
+    })
+}
+
+/// Runs a file by extension: `.rhai` as a script, anything else as a PFC
+/// command file, line by line ([`cmdfile`]). `path` as written names the
+/// file through [`resolve_call_path`] (`sub\f.p2dat` works on Linux too,
+/// `program call 'f'` finds `f.p2dat`); messages show it as written.
+pub fn run_file(engine: &Engine, sh: &Shared, path: &str) -> Result<(), ScriptError> {
+    let file = resolve_call_path(path).unwrap_or_else(|| crate::platform::input_path(path));
+    let src = read_text(&file, path)?;
     let is_rhai = file
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("rhai"));
-    // Windows editors often start UTF-8 files with a byte-order mark.
-    let src = src.strip_prefix('\u{feff}').unwrap_or(&src);
-    run_source(engine, sh, src, path, !is_rhai)
+    if is_rhai {
+        run_source(engine, sh, &src, path, false)
+    } else {
+        cmdfile::run(engine, sh, &src, path)
+    }
+}
+
+/// Adds the functions of `ast` to the session's library (a later
+/// definition replaces one of the same name and arity).
+pub fn add_functions(sh: &Shared, ast: &AST) {
+    let mut lib = sh.lib.write().unwrap_or_else(|p| p.into_inner());
+    let funcs = ast.clone_functions_only();
+    let merged = lib.merge(&funcs);
+    *lib = merged;
+}
+
+/// Creates globals that do not exist yet with FISH's 0; with `auto` they
+/// are remembered as created on first use.
+pub fn create_globals(sh: &Shared, names: &BTreeSet<String>, auto: bool) {
+    let mut g = sh.globals.write().unwrap_or_else(|p| p.into_inner());
+    let mut st = sh.fish.lock().unwrap_or_else(|p| p.into_inner());
+    for n in names {
+        let n = crate::fish::translate::rhai_name(n);
+        if fn_exists_in(&sh.lib, &n) && !g.contains_key(&n) {
+            continue;
+        }
+        if !g.contains_key(&n) {
+            g.insert(n.clone(), Dynamic::from(0 as rhai::INT).into_shared());
+            if auto {
+                st.auto.insert(n);
+            }
+        }
+    }
+}
+
+/// A function named like a global created on first use replaces it.
+pub fn forget_auto_global(sh: &Shared, name: &str) {
+    let mut st = sh.fish.lock().unwrap_or_else(|p| p.into_inner());
+    if st.auto.remove(name) {
+        let mut g = sh.globals.write().unwrap_or_else(|p| p.into_inner());
+        if g.get(name)
+            .is_some_and(|v| v.flatten_clone().as_int() == Ok(0))
+        {
+            g.remove(name);
+        }
+    }
+}
+
+fn fn_exists_in(lib: &RwLock<AST>, name: &str) -> bool {
+    lib.read()
+        .map(|a| a.iter_functions().any(|f| f.name == name))
+        .unwrap_or(false)
+}
+
+/// Evaluates a rhai expression with the session's functions.
+pub fn eval_rhai(
+    engine: &Engine,
+    sh: &Shared,
+    expr: &str,
+    name: &str,
+) -> Result<Dynamic, Box<EvalAltResult>> {
+    let mut ast = engine.compile_expression(expr)?;
+    ast.set_source(name);
+    let full = lib_clone(sh).merge(&ast);
+    engine.eval_ast_with_scope::<Dynamic>(&mut Scope::new(), &full)
+}
+
+/// Runs rhai statements with the session's functions.
+pub fn run_rhai(
+    engine: &Engine,
+    sh: &Shared,
+    src: &str,
+    name: &str,
+) -> Result<(), Box<EvalAltResult>> {
+    let mut ast = engine.compile(src)?;
+    ast.set_source(name);
+    let full = lib_clone(sh).merge(&ast);
+    engine.run_ast_with_scope(&mut Scope::new(), &full)
+}
+
+/// Runs one command line in the session: echoes it when asked, prints
+/// listings and warnings; returns its output.
+pub fn exec_command(engine: &Engine, sh: &Shared, line: &str) -> Result<String, CmdError> {
+    if sh.echo.load(Ordering::Relaxed) {
+        println!("rpfc> {line}");
+    }
+    let mut host = CmdHost { engine, shared: sh };
+    let out = command::execute(&mut host, line)?;
+    if !out.is_empty() && !sh.quiet.load(Ordering::Relaxed) {
+        if api::is_listing(line) {
+            println!("{out}");
+        } else {
+            for l in out.lines().filter(|l| l.starts_with("warning")) {
+                eprintln!("{l}");
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Where a runtime error happened inside translated FISH: the innermost
+/// FISH function's (source, line, user column).
+pub fn innermost_fish(sh: &Shared, e: &EvalAltResult) -> Option<(String, usize, usize)> {
+    let st = sh.fish.lock().ok()?;
+    let mut found = None;
+    let mut cur = e;
+    while let EvalAltResult::ErrorInFunctionCall(_, src, inner, _) = cur {
+        let p = position_of(inner);
+        if let Some(line) = p.line() {
+            if let Some(m) = st.maps.get(&(src.clone(), line)) {
+                let col = crate::fish::translate::user_col(m, p.position().unwrap_or(0));
+                found = Some((src.clone(), line, col));
+            }
+        }
+        cur = inner;
+    }
+    found
 }
 
 /// Calls a rhai function by name with arguments.
@@ -441,6 +674,45 @@ pub fn fn_exists(sh: &Shared, name: &str) -> bool {
         .unwrap_or(false)
 }
 
+impl CmdHost<'_> {
+    /// Brings back the functions and FISH tables of a save.
+    fn restore_script(&mut self, v: &serde_json::Value) -> Result<(), String> {
+        let funcs: Vec<(String, String, String)> =
+            serde_json::from_value(v.get("functions").cloned().unwrap_or_default())
+                .unwrap_or_default();
+        for (key, source, text) in &funcs {
+            let mut ast = self
+                .engine
+                .compile(text)
+                .map_err(|e| format!("the saved functions of {source} do not compile: {e}"))?;
+            ast.set_source(source.as_str());
+            add_functions(self.shared, &ast.clone_functions_only());
+            if let Ok(mut st) = self.shared.fish.lock() {
+                st.remember(key.clone(), source, text.clone());
+            }
+        }
+        if let Some(t) = v.get("tables") {
+            let tables: crate::fish::intrinsics::Tables =
+                serde_json::from_value(t.clone()).map_err(|e| format!("saved FISH tables: {e}"))?;
+            *self.shared.fish_tables() = tables;
+        }
+        Ok(())
+    }
+}
+
+/// The name a command's `@f` means: as written, or FISH's lower-case
+/// spelling when only that exists (FISH names are case-insensitive).
+fn fish_name(sh: &Shared, name: &str) -> String {
+    let low = crate::fish::translate::rhai_name(&name.to_ascii_lowercase());
+    if fn_exists(sh, name) || sh.globals.read().is_ok_and(|g| g.contains_key(name)) {
+        return name.to_string();
+    }
+    if fn_exists(sh, &low) || sh.globals.read().is_ok_and(|g| g.contains_key(&low)) {
+        return low;
+    }
+    name.to_string()
+}
+
 /// The [`Host`] commands see while running inside the engine.
 pub struct CmdHost<'a> {
     /// The engine.
@@ -454,6 +726,7 @@ impl Host for CmdHost<'_> {
         lock_world(self.shared)
     }
     fn call_point(&mut self, func: &str) -> Result<(), String> {
+        let func = &fish_name(self.shared, func);
         call_fn(self.engine, self.shared, func, vec![]).map(|_| ())
     }
     fn fish_ball_number(&mut self, func: &str, ball_id: u64) -> Result<f64, String> {
@@ -480,11 +753,22 @@ impl Host for CmdHost<'_> {
         call_fn(self.engine, self.shared, func, args).map(|_| ())
     }
     fn fish_number(&mut self, func: &str) -> Result<f64, String> {
-        let v = call_fn(self.engine, self.shared, func, vec![])?;
+        let func = &fish_name(self.shared, func);
+        let v = if !fn_exists(self.shared, func) && self.fish_global_exists(func) {
+            self.shared
+                .globals
+                .read()
+                .ok()
+                .and_then(|g| g.get(func).map(|v| v.flatten_clone()))
+                .unwrap_or(Dynamic::UNIT)
+        } else {
+            call_fn(self.engine, self.shared, func, vec![])?
+        };
         api::to_f64(&v)
             .ok_or_else(|| format!("@{func} returned {} ({}), not a number", v, v.type_name()))
     }
     fn fish_truthy(&mut self, func: &str) -> Result<bool, String> {
+        let func = &fish_name(self.shared, func);
         let v = call_fn(self.engine, self.shared, func, vec![])?;
         if let Ok(b) = v.as_bool() {
             return Ok(b);
@@ -497,7 +781,19 @@ impl Host for CmdHost<'_> {
         })
     }
     fn fish_exists(&self, func: &str) -> bool {
-        fn_exists(self.shared, func)
+        fn_exists(self.shared, &fish_name(self.shared, func))
+    }
+    fn fish_global_exists(&self, name: &str) -> bool {
+        let name = fish_name(self.shared, name);
+        self.shared
+            .globals
+            .read()
+            .map(|g| g.contains_key(&name))
+            .unwrap_or(false)
+    }
+    fn set_table(&mut self, name: &str, points: Vec<(f64, f64)>) -> Result<(), String> {
+        self.shared.fish_tables().insert(name.to_string(), points);
+        Ok(())
     }
     fn run_file(&mut self, path: &str) -> Result<(), String> {
         run_file(self.engine, self.shared, path).map_err(|e| e.to_string())
@@ -555,19 +851,35 @@ impl Host for CmdHost<'_> {
                 m.insert(k.clone(), j);
             }
         }
+        let st = self.shared.fish.lock().unwrap_or_else(|p| p.into_inner());
+        let tables = self.shared.fish_tables();
+        if !st.sources.is_empty() || !tables.is_empty() {
+            m.insert(
+                SCRIPT_KEY.to_string(),
+                serde_json::json!({
+                    "functions": st.sources,
+                    "tables": *tables,
+                }),
+            );
+        }
         serde_json::Value::Object(m)
     }
     fn globals_from_json(&mut self, v: &serde_json::Value) -> Result<(), String> {
         let Some(m) = v.as_object() else {
             return Err("globals are not an object".into());
         };
+        if let Some(script) = m.get(SCRIPT_KEY) {
+            self.restore_script(script)?;
+        }
         let mut g = self
             .shared
             .globals
             .write()
             .unwrap_or_else(|p| p.into_inner());
         for (k, j) in m {
-            g.insert(k.clone(), api::json_to_dynamic(j).into_shared());
+            if k != SCRIPT_KEY {
+                g.insert(k.clone(), api::json_to_dynamic(j).into_shared());
+            }
         }
         Ok(())
     }

@@ -11,11 +11,16 @@
 //!   stays as the function's name.
 //! - A line ending in `...` continues on the next (the joined line is emitted
 //!   in place of the first, blank lines for the rest).
+//! - A line starting with `;` is a PFC comment; `//` after a command line
+//!   is a comment too.
+//! - `fish define f … end` is FISH, translated to a rhai function line for
+//!   line ([`crate::fish`]).
 //! - A top-level `let x = ...` (outside any braces) becomes
 //!   `__gdef("x"); x = ...`: the variable is then a host-held global, visible
 //!   and writable inside rhai functions, like a FISH global.
 
 use crate::command::command_words;
+use crate::fish::translate::{define_header, is_end, Function, Names};
 
 /// A preprocessing error: line (1-based), column, message.
 #[derive(Debug, Clone, PartialEq)]
@@ -204,7 +209,55 @@ pub fn preprocess_mapped(
     src: &str,
     all_commands: bool,
 ) -> Result<(String, Vec<ColShift>), PreError> {
+    preprocess_with(src, all_commands, &NoSession).map(|p| (p.text, p.shifts))
+}
+
+/// Names a translation knows without a session: only the intrinsics.
+struct NoSession;
+
+impl Names for NoSession {
+    fn is_function(&self, _: &str) -> bool {
+        false
+    }
+    fn is_global(&self, _: &str) -> bool {
+        false
+    }
+    fn is_intrinsic(&self, name: &str, set: bool) -> bool {
+        crate::fish::intrinsics::known(name, set)
+    }
+}
+
+/// A preprocessed source.
+pub struct Pre {
+    /// The rhai text, line for line.
+    pub text: String,
+    /// Where columns of rewritten `let` lines moved.
+    pub shifts: Vec<ColShift>,
+    /// FISH functions defined in it, translated in place.
+    pub fish: Vec<Function>,
+}
+
+/// `// comment` after a command line removed (quotes respected).
+fn strip_slashes(text: &str) -> &str {
+    let mut q: Option<char> = None;
+    let b = text.as_bytes();
+    for (i, ch) in text.char_indices() {
+        match q {
+            Some(c) if ch == c => q = None,
+            Some(_) => {}
+            None if ch == '\'' || ch == '"' => q = Some(ch),
+            None if ch == '/' && b.get(i + 1) == Some(&b'/') => return &text[..i],
+            None => {}
+        }
+    }
+    text
+}
+
+/// [`preprocess_mapped`] with FISH functions (`fish define … end`)
+/// translated to rhai in place, knowing the session's names.
+pub fn preprocess_with(src: &str, all_commands: bool, names: &dyn Names) -> Result<Pre, PreError> {
     let lines: Vec<&str> = src.lines().collect();
+    let mut fish = Vec::new();
     let mut out: Vec<String> = Vec::with_capacity(lines.len());
     let mut shifts: Vec<ColShift> = Vec::new();
     let mut depth: i64 = 0;
@@ -214,11 +267,44 @@ pub fn preprocess_mapped(
     while i < lines.len() {
         let line_no = i + 1;
         let raw = lines[i];
+        let plain = !in_block_comment && !in_backtick && depth == 0;
+        if plain && raw.trim_start().starts_with(';') {
+            // A PFC comment line.
+            out.push(String::new());
+            i += 1;
+            continue;
+        }
+        if plain
+            && raw.trim_start().to_ascii_lowercase().starts_with("fish")
+            && define_header(crate::fish::lex::strip_comment(raw)).is_some()
+        {
+            let Some(end) = (i + 1..lines.len()).find(|&j| is_end(lines[j])) else {
+                return Err(PreError {
+                    line: line_no,
+                    col: raw.len() - raw.trim_start().len() + 1,
+                    msg: "fish define: no 'end' closes this function".into(),
+                });
+            };
+            let block = lines[i..=end].join("\n");
+            let mut src_lines = crate::script::cmdfile::logical_lines(&block);
+            for l in &mut src_lines {
+                l.no += i;
+            }
+            let f = crate::fish::translate::function(&src_lines, names).map_err(|e| PreError {
+                line: e.line,
+                col: e.col,
+                msg: e.msg,
+            })?;
+            out.extend(f.lines.iter().cloned());
+            fish.push(f);
+            i = end + 1;
+            continue;
+        }
         let is_cmd =
             !in_block_comment && !in_backtick && (all_commands || command_start(raw).is_some());
         if is_cmd {
             // Join continuation lines.
-            let mut text = crate::command::token::strip_comment(raw)
+            let mut text = strip_slashes(crate::command::token::strip_comment(raw))
                 .trim_end()
                 .to_string();
             let mut extra = 0;
@@ -291,7 +377,11 @@ pub fn preprocess_mapped(
         out.push(line);
         i += 1;
     }
-    Ok((out.join("\n"), shifts))
+    Ok(Pre {
+        text: out.join("\n"),
+        shifts,
+        fish,
+    })
 }
 
 /// Updates brace depth and multi-line comment/string state over one line of rhai.

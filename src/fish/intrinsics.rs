@@ -1,0 +1,1153 @@
+//! FISH intrinsics as native rhai functions: `ball.pos.x(bp)` is
+//! `__fx_ball_pos_x(bp)`, its setter `__fx_ball_pos_x_set(bp, v)`.
+//!
+//! The body quantities come from the quantity tables (`ball.vel.x`,
+//! `wall.force.contact.y`, `contact.force.normal`, …: the table's script
+//! name with `.` for `_`), the rest are written here. Also here: the helpers
+//! the translation calls (`__fb` truth, `__frange` loops, `__feach`,
+//! `__fidx`/`__fset` 1-based indexing, `__fs` exact values in commands) and
+//! FISH's values: matrices and tables.
+//!
+//! Adding an intrinsic: one `get!`/`set!` line in the section of its
+//! namespace; [`catalog`] then knows it, so the translator accepts it.
+
+use super::translate::intrinsic_fn;
+use crate::math::Vec2;
+use crate::model::contact::ContactKind;
+use crate::model::quantity;
+use crate::model::World;
+use crate::script::api::{
+    self, ball_index, num, vecv, wall_index, BallRef, ContactRef, Handle, MeasureRef, WallRef, R,
+};
+use crate::script::{lock_world, Shared};
+use rhai::{Array, Dynamic, Engine, Map, FLOAT, INT};
+use std::collections::{BTreeMap, BTreeSet};
+use std::sync::{Arc, OnceLock};
+
+/// A FISH matrix (`matrix(2, 2)`, `measure.stress(mp)`), indexed from 1.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Matrix {
+    /// Rows.
+    pub rows: usize,
+    /// Columns.
+    pub cols: usize,
+    /// Values, row by row.
+    pub v: Vec<f64>,
+}
+
+impl Matrix {
+    fn zeros(rows: usize, cols: usize) -> Matrix {
+        Matrix {
+            rows,
+            cols,
+            v: vec![0.0; rows * cols],
+        }
+    }
+    fn tensor(t: crate::model::records::measure::Tensor2) -> Matrix {
+        Matrix {
+            rows: 2,
+            cols: 2,
+            v: vec![t.xx, t.xy, t.xy, t.yy],
+        }
+    }
+    fn zip(&self, o: &Matrix, f: impl Fn(f64, f64) -> f64) -> R<Matrix> {
+        if (self.rows, self.cols) != (o.rows, o.cols) {
+            return Err(format!(
+                "matrix sizes differ: {}x{} and {}x{}",
+                self.rows, self.cols, o.rows, o.cols
+            )
+            .into());
+        }
+        Ok(Matrix {
+            rows: self.rows,
+            cols: self.cols,
+            v: self.v.iter().zip(&o.v).map(|(a, b)| f(*a, *b)).collect(),
+        })
+    }
+}
+
+/// FISH tables (`table.x(1, n)`, `history export … table 1`): named lists
+/// of (x, y) points.
+pub type Tables = BTreeMap<String, Vec<(f64, f64)>>;
+
+static CATALOG: OnceLock<BTreeSet<String>> = OnceLock::new();
+
+/// Whether intrinsic `name` exists as a getter, or with `set`, a setter.
+pub fn known(name: &str, set: bool) -> bool {
+    CATALOG.get().is_some_and(|c| {
+        if set {
+            c.contains(&format!("{name}="))
+        } else {
+            c.contains(name)
+        }
+    })
+}
+
+/// Every intrinsic's FISH name (setters end in `=`), for docs and help.
+pub fn catalog() -> Vec<String> {
+    CATALOG
+        .get()
+        .map(|c| c.iter().cloned().collect())
+        .unwrap_or_default()
+}
+
+struct Reg<'e> {
+    e: &'e mut Engine,
+    names: BTreeSet<String>,
+}
+
+macro_rules! get {
+    ($r:expr, $name:expr, $f:expr) => {{
+        let n: &str = $name;
+        $r.names.insert(n.to_string());
+        $r.e.register_fn(intrinsic_fn(n, false), $f);
+    }};
+}
+macro_rules! set {
+    ($r:expr, $name:expr, $f:expr) => {{
+        let n: &str = $name;
+        $r.names.insert(format!("{n}="));
+        $r.e.register_fn(intrinsic_fn(n, true), $f);
+    }};
+}
+
+/// Registers the intrinsics and the translation's helpers.
+pub fn register(e: &mut Engine, sh: &Arc<Shared>) {
+    let mut r = Reg {
+        e,
+        names: BTreeSet::new(),
+    };
+    helpers(&mut r);
+    maths(&mut r, sh);
+    values(&mut r, sh);
+    tables(&mut r, sh);
+    model(&mut r, sh);
+    table_rows::<BallRef>(&mut r, sh, "ball", &quantity::BALL);
+    table_rows::<WallRef>(&mut r, sh, "wall", &quantity::WALL);
+    table_rows::<ContactRef>(&mut r, sh, "contact", &quantity::CONTACT);
+    balls(&mut r, sh);
+    walls(&mut r, sh);
+    contacts(&mut r, sh);
+    measures(&mut r, sh);
+    let names = std::mem::take(&mut r.names);
+    let _ = CATALOG.set(names);
+}
+
+/// FISH truth: booleans, and numbers other than 0.
+pub fn truthy(d: &Dynamic) -> R<bool> {
+    if let Ok(b) = d.as_bool() {
+        return Ok(b);
+    }
+    if let Ok(i) = d.as_int() {
+        return Ok(i != 0);
+    }
+    if let Ok(f) = d.as_float() {
+        return Ok(f != 0.0);
+    }
+    Err(format!("expected true/false or a number, got {}", d.type_name()).into())
+}
+
+/// A value as a command-line word, exactly (reals round-trip).
+pub fn command_word(d: &Dynamic) -> String {
+    if let Ok(f) = d.as_float() {
+        return format!("{f:?}");
+    }
+    if let Some(v) = d.clone().try_cast::<Vec2>() {
+        return format!("({:?},{:?})", v.x, v.y);
+    }
+    if d.is_unit() {
+        return "0".into();
+    }
+    d.to_string()
+}
+
+/// A value as FISH's `string(x)` and `io.out` write it.
+pub fn fish_string(d: &Dynamic) -> String {
+    if let Ok(f) = d.as_float() {
+        return format!("{f}");
+    }
+    if let Some(v) = d.clone().try_cast::<Vec2>() {
+        return format!("({},{})", v.x, v.y);
+    }
+    if d.is_unit() {
+        return "null".into();
+    }
+    d.to_string()
+}
+
+fn idx(i: &Dynamic, n: usize, what: &str) -> R<usize> {
+    let k = i
+        .as_int()
+        .ok()
+        .or_else(|| {
+            i.as_float()
+                .ok()
+                .filter(|f| f.fract() == 0.0)
+                .map(|f| f as INT)
+        })
+        .ok_or_else(|| format!("{what}: an index must be an integer, got {}", i.type_name()))?;
+    if k < 1 || k as usize > n {
+        return Err(format!("{what}: index {k} is outside 1..{n}").into());
+    }
+    Ok(k as usize - 1)
+}
+
+fn map_key(k: &Dynamic) -> String {
+    fish_string(k)
+}
+
+fn helpers(r: &mut Reg) {
+    r.e.register_fn("__fb", |d: Dynamic| truthy(&d));
+    r.e.register_fn("__fs", |d: Dynamic| command_word(&d));
+    r.e.register_fn("__frange", |a: INT, b: INT| a..=b);
+    r.e.register_fn(
+        "__frange",
+        |a: Dynamic, b: Dynamic| -> R<std::ops::RangeInclusive<INT>> {
+            let a = num(&a, "loop")?;
+            let b = num(&b, "loop")?;
+            Ok((a.round() as INT)..=(b.floor() as INT))
+        },
+    );
+    r.e.register_fn("__feach", |d: Dynamic| -> R<Array> {
+        if let Some(a) = d.clone().try_cast::<Array>() {
+            return Ok(a);
+        }
+        if let Some(m) = d.clone().try_cast::<Map>() {
+            return Ok(m.values().cloned().collect());
+        }
+        if let Some(m) = d.clone().try_cast::<Matrix>() {
+            return Ok(m.v.iter().map(|x| Dynamic::from(*x)).collect());
+        }
+        if let Some(v) = d.clone().try_cast::<Vec2>() {
+            return Ok(vec![Dynamic::from(v.x), Dynamic::from(v.y)]);
+        }
+        Err(format!("loop foreach: cannot go through a {}", d.type_name()).into())
+    });
+    r.e.register_fn("__fidx", |d: Dynamic, i: Dynamic| -> R<Dynamic> {
+        if let Some(a) = d.clone().try_cast::<Array>() {
+            return Ok(a[idx(&i, a.len(), "array")?].clone());
+        }
+        if let Some(m) = d.clone().try_cast::<Map>() {
+            return m
+                .get(map_key(&i).as_str())
+                .cloned()
+                .ok_or_else(|| format!("map: no key {}", map_key(&i)).into());
+        }
+        if let Some(v) = d.clone().try_cast::<Vec2>() {
+            return Ok(Dynamic::from(if idx(&i, 2, "vector")? == 0 {
+                v.x
+            } else {
+                v.y
+            }));
+        }
+        if let Some(m) = d.clone().try_cast::<Matrix>() {
+            if m.cols == 1 || m.rows == 1 {
+                return Ok(Dynamic::from(m.v[idx(&i, m.v.len(), "matrix")?]));
+            }
+        }
+        Err(format!("cannot index a {} with one index", d.type_name()).into())
+    });
+    r.e.register_fn(
+        "__fidx",
+        |d: Dynamic, i: Dynamic, j: Dynamic| -> R<Dynamic> {
+            if let Some(m) = d.clone().try_cast::<Matrix>() {
+                let a = idx(&i, m.rows, "matrix row")?;
+                let b = idx(&j, m.cols, "matrix column")?;
+                return Ok(Dynamic::from(m.v[a * m.cols + b]));
+            }
+            if let Some(a) = d.clone().try_cast::<Array>() {
+                let row = &a[idx(&i, a.len(), "array")?];
+                if let Some(inner) = row.clone().try_cast::<Array>() {
+                    return Ok(inner[idx(&j, inner.len(), "array")?].clone());
+                }
+            }
+            Err(format!("cannot index a {} with two indices", d.type_name()).into())
+        },
+    );
+    r.e.register_fn("__fset", |a: &mut Array, ix: Array, v: Dynamic| -> R<()> {
+        match ix.len() {
+            1 => {
+                let k = idx(&ix[0], a.len(), "array")?;
+                a[k] = v;
+            }
+            2 => {
+                let k = idx(&ix[0], a.len(), "array")?;
+                let mut row = a[k]
+                    .clone()
+                    .try_cast::<Array>()
+                    .ok_or("array: two indices on an array of numbers")?;
+                let j = idx(&ix[1], row.len(), "array")?;
+                row[j] = v;
+                a[k] = Dynamic::from(row);
+            }
+            n => return Err(format!("array: {n} indices; expected 1 or 2").into()),
+        }
+        Ok(())
+    });
+    r.e.register_fn("__fset", |m: &mut Matrix, ix: Array, v: Dynamic| -> R<()> {
+        let x = num(&v, "matrix")?;
+        let k = match ix.len() {
+            1 if m.cols == 1 || m.rows == 1 => idx(&ix[0], m.v.len(), "matrix")?,
+            2 => {
+                idx(&ix[0], m.rows, "matrix row")? * m.cols + idx(&ix[1], m.cols, "matrix column")?
+            }
+            n => return Err(format!("matrix: {n} indices; expected 2").into()),
+        };
+        m.v[k] = x;
+        Ok(())
+    });
+    r.e.register_fn("__fset", |m: &mut Map, ix: Array, v: Dynamic| -> R<()> {
+        if ix.len() != 1 {
+            return Err("map: expected one key".into());
+        }
+        m.insert(map_key(&ix[0]).into(), v);
+        Ok(())
+    });
+    r.e.register_fn(
+        "__fset",
+        |d: &mut Dynamic, _ix: Array, _v: Dynamic| -> R<()> {
+            Err(format!(
+                "cannot set an element of a {} (not an array, matrix or map)",
+                d.type_name()
+            )
+            .into())
+        },
+    );
+}
+
+fn maths(r: &mut Reg, sh: &Arc<Shared>) {
+    use std::f64::consts::PI;
+    get!(r, "math.pi", || PI);
+    get!(r, "math.degrad", || PI / 180.0);
+    get!(r, "math.raddeg", || 180.0 / PI);
+    get!(r, "math.e", || std::f64::consts::E);
+    type F1 = fn(f64) -> f64;
+    let f1: [(&str, F1); 17] = [
+        ("math.sqrt", f64::sqrt),
+        ("math.sin", f64::sin),
+        ("math.cos", f64::cos),
+        ("math.tan", f64::tan),
+        ("math.asin", f64::asin),
+        ("math.acos", f64::acos),
+        ("math.atan", f64::atan),
+        ("math.exp", f64::exp),
+        ("math.log", f64::log10),
+        ("math.ln", f64::ln),
+        ("math.floor", f64::floor),
+        ("math.ceiling", f64::ceil),
+        ("math.round", f64::round),
+        ("math.sinh", f64::sinh),
+        ("math.cosh", f64::cosh),
+        ("math.tanh", f64::tanh),
+        ("math.sgn", |x| {
+            if x > 0.0 {
+                1.0
+            } else if x < 0.0 {
+                -1.0
+            } else {
+                0.0
+            }
+        }),
+    ];
+    for (n, f) in f1 {
+        let what = n.to_string();
+        get!(r, n, move |x: Dynamic| -> R<f64> { Ok(f(num(&x, &what)?)) });
+    }
+    get!(r, "math.abs", |x: Dynamic| -> R<Dynamic> {
+        if let Ok(i) = x.as_int() {
+            return Ok(Dynamic::from(i.abs()));
+        }
+        if let Some(v) = x.clone().try_cast::<Vec2>() {
+            return Ok(Dynamic::from(v.length()));
+        }
+        Ok(Dynamic::from(num(&x, "math.abs")?.abs()))
+    });
+    for (n, pick_max) in [("math.max", true), ("math.min", false)] {
+        get!(r, n, move |a: Dynamic, b: Dynamic| -> R<Dynamic> {
+            if let (Ok(x), Ok(y)) = (a.as_int(), b.as_int()) {
+                return Ok(Dynamic::from(if pick_max { x.max(y) } else { x.min(y) }));
+            }
+            let (x, y) = (num(&a, "math.max")?, num(&b, "math.max")?);
+            Ok(Dynamic::from(if pick_max { x.max(y) } else { x.min(y) }))
+        });
+    }
+    get!(r, "math.atan2", |y: Dynamic, x: Dynamic| -> R<f64> {
+        Ok(num(&y, "math.atan2")?.atan2(num(&x, "math.atan2")?))
+    });
+    get!(r, "math.mod", |a: Dynamic, b: Dynamic| -> R<Dynamic> {
+        if let (Ok(x), Ok(y)) = (a.as_int(), b.as_int()) {
+            if y == 0 {
+                return Err("math.mod: division by zero".into());
+            }
+            return Ok(Dynamic::from(x % y));
+        }
+        Ok(Dynamic::from(num(&a, "math.mod")? % num(&b, "math.mod")?))
+    });
+    get!(r, "math.mag", |v: Vec2| v.length());
+    get!(r, "math.mag2", |v: Vec2| v.dot(v));
+    get!(r, "math.dot", |a: Vec2, b: Vec2| a.dot(b));
+    get!(r, "math.cross", |a: Vec2, b: Vec2| a.x * b.y - a.y * b.x);
+    get!(r, "math.unit", |v: Vec2| -> R<Vec2> {
+        let l = v.length();
+        if l == 0.0 {
+            return Err("math.unit: zero vector".into());
+        }
+        Ok(v / l)
+    });
+    {
+        let sh = sh.clone();
+        get!(r, "math.random.uniform", move || {
+            use rand::Rng;
+            lock_world(&sh).rng_mut().random::<f64>()
+        });
+    }
+    let sh = sh.clone();
+    get!(r, "math.random.gauss", move || {
+        use rand::Rng;
+        let mut w = lock_world(&sh);
+        let rng = w.rng_mut();
+        // Box–Muller: two uniforms give one standard normal value.
+        let u1: f64 = rng.random::<f64>().max(f64::MIN_POSITIVE);
+        let u2: f64 = rng.random::<f64>();
+        (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+    });
+}
+
+fn values(r: &mut Reg, sh: &Arc<Shared>) {
+    r.e.register_type_with_name::<Matrix>("matrix");
+    get!(r, "comp.x", |v: Vec2| v.x);
+    get!(r, "comp.y", |v: Vec2| v.y);
+    r.e.register_fn("__fx_comp_x", |v: Vec2| v.x);
+    r.e.register_fn("__fx_comp_y", |v: Vec2| v.y);
+    get!(r, "comp", |v: Vec2, i: INT| -> R<f64> {
+        Ok(if idx(&Dynamic::from(i), 2, "comp")? == 0 {
+            v.x
+        } else {
+            v.y
+        })
+    });
+    r.e.register_fn("vector", |x: Dynamic, y: Dynamic| -> R<Vec2> {
+        Ok(Vec2::new(num(&x, "vector")?, num(&y, "vector")?))
+    });
+    r.names.insert("vector".into());
+    r.e.register_fn("matrix", |a: INT, b: INT| -> R<Matrix> {
+        if a < 1 || b < 1 || a * b > 1 << 24 {
+            return Err(format!("matrix: sizes {a} x {b}; expected positive and not huge").into());
+        }
+        Ok(Matrix::zeros(a as usize, b as usize))
+    });
+    r.e.register_fn("+", |a: Matrix, b: Matrix| a.zip(&b, |x, y| x + y));
+    r.e.register_fn("-", |a: Matrix, b: Matrix| a.zip(&b, |x, y| x - y));
+    r.e.register_fn("*", |a: Matrix, s: FLOAT| Matrix {
+        v: a.v.iter().map(|x| x * s).collect(),
+        ..a
+    });
+    r.e.register_fn("*", |s: FLOAT, a: Matrix| Matrix {
+        v: a.v.iter().map(|x| x * s).collect(),
+        ..a
+    });
+    r.e.register_fn("to_string", |m: &mut Matrix| {
+        format!("matrix {}x{} {:?}", m.rows, m.cols, m.v)
+    });
+    get!(r, "array", |n: INT| -> R<Array> {
+        if !(0..=1 << 24).contains(&n) {
+            return Err(format!("array: size {n}; expected 0 to 16777216").into());
+        }
+        Ok(vec![Dynamic::from(0 as INT); n as usize])
+    });
+    get!(r, "array.create", |n: INT| -> R<Array> {
+        if !(0..=1 << 24).contains(&n) {
+            return Err(format!("array.create: size {n}; expected 0 to 16777216").into());
+        }
+        Ok(vec![Dynamic::from(0 as INT); n as usize])
+    });
+    get!(r, "array.size", |a: Array| a.len() as INT);
+    get!(r, "list.size", |a: Array| a.len() as INT);
+    get!(r, "list.sequence", |n: INT| -> Array {
+        (1..=n.max(0)).map(Dynamic::from).collect()
+    });
+    get!(r, "list.sum", |a: Array| -> R<f64> {
+        a.iter().map(|x| num(x, "list.sum")).sum()
+    });
+    get!(r, "map.size", |m: Map| m.len() as INT);
+    get!(r, "map.keys", |m: Map| -> Array {
+        m.keys().map(|k| key_value(k.as_str())).collect()
+    });
+    get!(r, "map.has", |m: Map, k: Dynamic| m
+        .contains_key(map_key(&k).as_str()));
+    get!(r, "map.value", |m: Map, k: Dynamic| -> R<Dynamic> {
+        m.get(map_key(&k).as_str())
+            .cloned()
+            .ok_or_else(|| format!("map.value: no key {}", map_key(&k)).into())
+    });
+    get!(r, "map.add", |m: &mut Map, k: Dynamic, v: Dynamic| {
+        m.insert(map_key(&k).into(), v);
+    });
+    get!(r, "map.remove", |m: &mut Map, k: Dynamic| {
+        m.remove(map_key(&k).as_str());
+    });
+    r.e.register_fn("map", Map::new);
+    r.e.register_fn("map", |k: Dynamic, v: Dynamic| {
+        let mut m = Map::new();
+        m.insert(map_key(&k).into(), v);
+        m
+    });
+    r.e.register_fn("map", |k: Dynamic, v: Dynamic, k2: Dynamic, v2: Dynamic| {
+        let mut m = Map::new();
+        m.insert(map_key(&k).into(), v);
+        m.insert(map_key(&k2).into(), v2);
+        m
+    });
+    r.names.insert("map".into());
+    r.e.register_fn("string", |d: Dynamic| fish_string(&d));
+    r.names.insert("string".into());
+    get!(r, "string.len", |s: &str| s.chars().count() as INT);
+    get!(r, "string.upper", |s: &str| s.to_uppercase());
+    get!(r, "string.lower", |s: &str| s.to_lowercase());
+    macro_rules! build {
+        ($($a:ident),*) => {
+            get!(r, "string.build", |f: &str, $($a: Dynamic),*| {
+                let args: Vec<Dynamic> = vec![$($a),*];
+                build_string(f, &args)
+            });
+        };
+    }
+    build!();
+    build!(a1);
+    build!(a1, a2);
+    build!(a1, a2, a3);
+    build!(a1, a2, a3, a4);
+    build!(a1, a2, a3, a4, a5);
+    build!(a1, a2, a3, a4, a5, a6);
+    let quiet = sh.clone();
+    get!(r, "io.out", move |d: Dynamic| {
+        if !quiet.quiet.load(std::sync::atomic::Ordering::Relaxed) {
+            println!("{}", fish_string(&d));
+        }
+    });
+    get!(r, "type", |d: Dynamic| -> INT {
+        // FISH type codes: 1 integer, 2 real, 3 string, 4 pointer, 5 vector.
+        if d.is_int() {
+            1
+        } else if d.is_float() {
+            2
+        } else if d.is_string() {
+            3
+        } else if d.is::<Vec2>() {
+            5
+        } else {
+            4
+        }
+    });
+}
+
+/// A map key as FISH gave it: integers come back as integers.
+fn key_value(k: &str) -> Dynamic {
+    k.parse::<INT>()
+        .map(Dynamic::from)
+        .unwrap_or_else(|_| Dynamic::from(k.to_string()))
+}
+
+/// `string.build`: `%1` … `%9` replaced by the arguments.
+fn build_string(f: &str, args: &[Dynamic]) -> String {
+    let mut out = String::new();
+    let mut c = f.chars().peekable();
+    while let Some(ch) = c.next() {
+        if ch == '%' {
+            if let Some(d) = c.peek().and_then(|d| d.to_digit(10)) {
+                if d >= 1 && (d as usize) <= args.len() {
+                    c.next();
+                    out.push_str(&fish_string(&args[d as usize - 1]));
+                    continue;
+                }
+            }
+        }
+        out.push(ch);
+    }
+    out
+}
+
+fn table_name(d: &Dynamic) -> String {
+    fish_string(d)
+}
+
+fn tables(r: &mut Reg, sh: &Arc<Shared>) {
+    let t = |sh: &Arc<Shared>| sh.clone();
+    {
+        let sh = t(sh);
+        get!(r, "table.size", move |id: Dynamic| -> INT {
+            sh.fish_tables()
+                .get(&table_name(&id))
+                .map(|v| v.len())
+                .unwrap_or(0) as INT
+        });
+    }
+    for (name, y) in [("table.x", false), ("table.y", true)] {
+        {
+            let sh = t(sh);
+            get!(r, name, move |id: Dynamic, i: Dynamic| -> R<f64> {
+                let tabs = sh.fish_tables();
+                let tb = tabs
+                    .get(&table_name(&id))
+                    .ok_or_else(|| format!("table {}: no such table", table_name(&id)))?;
+                let k = idx(&i, tb.len(), "table")?;
+                Ok(if y { tb[k].1 } else { tb[k].0 })
+            });
+        }
+        let sh = t(sh);
+        set!(r, name, move |id: Dynamic,
+                            i: Dynamic,
+                            v: Dynamic|
+              -> R<()> {
+            let x = num(&v, "table")?;
+            let mut tabs = sh.fish_tables();
+            let tb = tabs.entry(table_name(&id)).or_default();
+            // Setting the entry after the last adds one, as FISH does.
+            let k = idx(&i, tb.len() + 1, "table")?;
+            if k == tb.len() {
+                tb.push((0.0, 0.0));
+            }
+            if y {
+                tb[k].1 = x;
+            } else {
+                tb[k].0 = x;
+            }
+            Ok(())
+        });
+    }
+    {
+        let sh = t(sh);
+        get!(r, "table.create", move |id: Dynamic| -> Dynamic {
+            sh.fish_tables().entry(table_name(&id)).or_default();
+            id
+        });
+    }
+    {
+        let sh = t(sh);
+        get!(r, "table.delete", move |id: Dynamic| {
+            sh.fish_tables().remove(&table_name(&id));
+        });
+    }
+    let sh = t(sh);
+    get!(r, "table.add", move |id: Dynamic,
+                               x: Dynamic,
+                               y: Dynamic|
+          -> R<()> {
+        let p = (num(&x, "table.add")?, num(&y, "table.add")?);
+        sh.fish_tables().entry(table_name(&id)).or_default().push(p);
+        Ok(())
+    });
+}
+
+fn model(r: &mut Reg, sh: &Arc<Shared>) {
+    type G = fn(&World) -> Dynamic;
+    let rows: [(&str, G); 9] = [
+        ("mech.age", |w| Dynamic::from(w.time())),
+        ("mech.time.total", |w| Dynamic::from(w.time())),
+        ("mech.time", |w| Dynamic::from(w.time())),
+        ("mech.timestep", |w| Dynamic::from(w.dt())),
+        ("global.timestep", |w| Dynamic::from(w.dt())),
+        ("mech.step", |w| Dynamic::from(w.step() as INT)),
+        ("global.step", |w| Dynamic::from(w.step() as INT)),
+        ("mech.cycle", |w| Dynamic::from(w.step() as INT)),
+        ("global.cycle", |w| Dynamic::from(w.step() as INT)),
+    ];
+    for (n, f) in rows {
+        let sh = sh.clone();
+        get!(r, n, move || f(&lock_world(&sh)));
+    }
+    get!(r, "global.dim", || 2 as INT);
+    {
+        let sh = sh.clone();
+        get!(r, "mech.solve", move |what: &str| -> R<f64> {
+            let w = lock_world(&sh);
+            let rt = w.ratios();
+            Ok(match what.to_ascii_lowercase().as_str() {
+                "ratio-average" | "aratio" | "ratio" => rt.average,
+                "ratio-maximum" | "mratio" => rt.maximum,
+                "ratio-local" | "lratio" => rt.local,
+                "time-total" | "age" => w.time(),
+                "cycles" | "step" => w.step() as f64,
+                other => {
+                    return Err(format!(
+                        "mech.solve: unknown limit '{other}' (ratio-average, ratio-maximum, ratio-local, time-total)"
+                    )
+                    .into())
+                }
+            })
+        });
+    }
+    let sh = sh.clone();
+    get!(r, "mech.energy", move |name: &str| -> R<f64> {
+        let n = name.trim_start_matches("energy-");
+        lock_world(&sh)
+            .energy_by_name(n)
+            .ok_or_else(|| format!("mech.energy: unknown energy '{name}'").into())
+    });
+}
+
+/// Getters and setters of a quantity table's rows: `ball.vel`,
+/// `ball.vel.x`, `ball.vel.x(bp) = v`.
+fn table_rows<T: Handle>(
+    r: &mut Reg,
+    sh: &Arc<Shared>,
+    ns: &str,
+    table: &'static quantity::Table<usize>,
+) {
+    for q in table.rows.iter().filter(|q| !q.script.is_empty()) {
+        let base = format!("{ns}.{}", q.script.replace('_', "."));
+        let mut parts = vec![(base.clone(), quantity::Part::Whole)];
+        if q.is_vector() {
+            parts.push((format!("{base}.x"), quantity::Part::X));
+            parts.push((format!("{base}.y"), quantity::Part::Y));
+        }
+        for (name, part) in parts {
+            {
+                let sh = sh.clone();
+                get!(r, &name, move |mut h: T| -> R<Dynamic> {
+                    let w = lock_world(&sh);
+                    let i = h.index(&w)?;
+                    let v = (q.get)(&w, i);
+                    Ok(match part {
+                        quantity::Part::Whole => api::value_to_dynamic(v),
+                        p => Dynamic::from(v.part(p)),
+                    })
+                });
+            }
+            let Some(setf) = q.set else { continue };
+            let sh = sh.clone();
+            let what = name.clone();
+            set!(r, &name, move |mut h: T, v: Dynamic| -> R<()> {
+                let mut w = lock_world(&sh);
+                let i = h.index(&w)?;
+                let val = match (part, (q.get)(&w, i)) {
+                    (quantity::Part::Whole, quantity::Value::Vector(_)) => {
+                        quantity::Value::Vector(vecv(&v, &what)?)
+                    }
+                    (quantity::Part::X, quantity::Value::Vector(old)) => {
+                        quantity::Value::Vector(Vec2::new(num(&v, &what)?, old.y))
+                    }
+                    (quantity::Part::Y, quantity::Value::Vector(old)) => {
+                        quantity::Value::Vector(Vec2::new(old.x, num(&v, &what)?))
+                    }
+                    _ => {
+                        let x = num(&v, &what)?;
+                        if !q.bound.admits(x) {
+                            return Err(
+                                format!("{what}: must be {}, got {x}", q.bound.wording()).into()
+                            );
+                        }
+                        quantity::Value::Scalar(x)
+                    }
+                };
+                setf(&mut w, i, val);
+                Ok(())
+            });
+        }
+    }
+}
+
+fn balls(r: &mut Reg, sh: &Arc<Shared>) {
+    get!(r, "ball.id", |b: BallRef| b.id as INT);
+    {
+        let sh = sh.clone();
+        get!(r, "ball.num", move || lock_world(&sh).balls().len() as INT);
+    }
+    {
+        let sh = sh.clone();
+        get!(r, "ball.list", move || -> Array {
+            lock_world(&sh)
+                .balls()
+                .id
+                .iter()
+                .map(|&id| Dynamic::from(BallRef { id }))
+                .collect()
+        });
+    }
+    {
+        let sh = sh.clone();
+        get!(r, "ball.find", move |id: INT| -> Dynamic {
+            let w = lock_world(&sh);
+            if id > 0 && w.balls().index_of(id as u64).is_some() {
+                Dynamic::from(BallRef { id: id as u64 })
+            } else {
+                Dynamic::UNIT
+            }
+        });
+    }
+    {
+        let sh = sh.clone();
+        get!(r, "ball.near", move |p: Vec2| -> Dynamic {
+            let w = lock_world(&sh);
+            let mut best: Option<(f64, u64)> = None;
+            for i in 0..w.balls().len() {
+                let d = match w.domain() {
+                    Some(dm) => dm.delta(p, w.balls().pos[i]).length(),
+                    None => (w.balls().pos[i] - p).length(),
+                } - w.balls().radius[i];
+                if best.is_none_or(|(bd, _)| d < bd) {
+                    best = Some((d, w.balls().id[i]));
+                }
+            }
+            best.map(|(_, id)| Dynamic::from(BallRef { id }))
+                .unwrap_or(Dynamic::UNIT)
+        });
+    }
+    {
+        let sh = sh.clone();
+        get!(r, "ball.group", move |b: BallRef| -> R<String> {
+            let w = lock_world(&sh);
+            let i = ball_index(&w, b.id)?;
+            Ok(w.balls().group_name(i).to_string())
+        });
+    }
+    {
+        let sh = sh.clone();
+        set!(r, "ball.group", move |b: BallRef, g: Dynamic| -> R<()> {
+            let g = g
+                .into_string()
+                .map_err(|t| format!("ball.group: expected a string, got {t}"))?;
+            let mut w = lock_world(&sh);
+            let i = ball_index(&w, b.id)?;
+            w.set_ball_group(i, &g, "Default");
+            Ok(())
+        });
+    }
+    {
+        let sh = sh.clone();
+        get!(r, "ball.isgroup", move |b: BallRef, g: &str| -> R<bool> {
+            let w = lock_world(&sh);
+            let i = ball_index(&w, b.id)?;
+            Ok(w.balls().group_name(i) == g)
+        });
+    }
+    let sh = sh.clone();
+    get!(r, "ball.contactmap", move |b: BallRef| -> R<Array> {
+        let w = lock_world(&sh);
+        let i = ball_index(&w, b.id)? as u32;
+        Ok(w.contacts()
+            .list
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| c.e1 == i || (c.kind == ContactKind::BallBall && c.e2 == i))
+            .map(|(k, c)| Dynamic::from(ContactRef { id: c.id, hint: k }))
+            .collect())
+    });
+}
+
+/// Box walls by the names PFC scripts use: `vesselLeft` finds `vesselLeft4`.
+fn find_wall(w: &World, name: &str) -> Option<u64> {
+    if let Some(x) = w.walls().iter().find(|x| x.name.eq_ignore_ascii_case(name)) {
+        return Some(x.id);
+    }
+    w.walls()
+        .iter()
+        .find(|x| {
+            x.name.len() > name.len()
+                && x.name[..name.len()].eq_ignore_ascii_case(name)
+                && x.name[name.len()..].chars().all(|c| c.is_ascii_digit())
+        })
+        .map(|x| x.id)
+}
+
+fn walls(r: &mut Reg, sh: &Arc<Shared>) {
+    get!(r, "wall.id", |w: WallRef| w.id as INT);
+    {
+        let sh = sh.clone();
+        get!(r, "wall.num", move || lock_world(&sh).walls().len() as INT);
+    }
+    {
+        let sh = sh.clone();
+        get!(r, "wall.list", move || -> Array {
+            lock_world(&sh)
+                .walls()
+                .iter()
+                .map(|w| Dynamic::from(WallRef { id: w.id }))
+                .collect()
+        });
+    }
+    {
+        let sh = sh.clone();
+        get!(r, "wall.find", move |k: Dynamic| -> Dynamic {
+            let w = lock_world(&sh);
+            let id = if let Ok(id) = k.as_int() {
+                w.walls()
+                    .iter()
+                    .find(|x| id > 0 && x.id == id as u64)
+                    .map(|x| x.id)
+            } else {
+                find_wall(&w, &k.to_string())
+            };
+            id.map(|id| Dynamic::from(WallRef { id }))
+                .unwrap_or(Dynamic::UNIT)
+        });
+    }
+    {
+        let sh = sh.clone();
+        get!(r, "wall.name", move |r: WallRef| -> R<String> {
+            let w = lock_world(&sh);
+            let k = wall_index(&w, r.id)?;
+            Ok(w.walls()[k].name.clone())
+        });
+    }
+    {
+        let sh = sh.clone();
+        get!(r, "wall.group", move |r: WallRef| -> R<String> {
+            let w = lock_world(&sh);
+            let k = wall_index(&w, r.id)?;
+            Ok(w.walls()[k].group.clone())
+        });
+    }
+    {
+        let sh = sh.clone();
+        get!(r, "wall.contactmap", move |r: WallRef| -> R<Array> {
+            let w = lock_world(&sh);
+            let k = wall_index(&w, r.id)? as u32;
+            Ok(w.contacts()
+                .list
+                .iter()
+                .enumerate()
+                .filter(|(_, c)| c.kind == ContactKind::BallFacet && c.e2 == k)
+                .map(|(i, c)| Dynamic::from(ContactRef { id: c.id, hint: i }))
+                .collect())
+        });
+    }
+    {
+        let sh = sh.clone();
+        get!(r, "wall.vertex.num", move |r: WallRef| -> R<INT> {
+            let w = lock_world(&sh);
+            let k = wall_index(&w, r.id)?;
+            Ok(w.walls()[k].vertices.len() as INT)
+        });
+    }
+    for (name, part) in [
+        ("wall.vertex.pos", 0),
+        ("wall.vertex.pos.x", 1),
+        ("wall.vertex.pos.y", 2),
+    ] {
+        let sh = sh.clone();
+        get!(r, name, move |r: WallRef, i: Dynamic| -> R<Dynamic> {
+            let w = lock_world(&sh);
+            let k = wall_index(&w, r.id)?;
+            let vs = &w.walls()[k].vertices;
+            let p = vs[idx(&i, vs.len(), "wall.vertex.pos")?];
+            Ok(match part {
+                0 => Dynamic::from(p),
+                1 => Dynamic::from(p.x),
+                _ => Dynamic::from(p.y),
+            })
+        });
+    }
+}
+
+fn contacts(r: &mut Reg, sh: &Arc<Shared>) {
+    get!(r, "contact.id", |c: ContactRef| c.id as INT);
+    {
+        let sh = sh.clone();
+        get!(r, "contact.num", move || lock_world(&sh).contacts().len()
+            as INT);
+    }
+    let list = |sh: &Arc<Shared>, kind: Option<&str>| -> R<Array> {
+        let k = match kind {
+            None => None,
+            Some(s) => Some(ContactKind::parse(s).ok_or_else(|| {
+                format!("contact.list: unknown contact type '{s}' (ball-ball, ball-facet)")
+            })?),
+        };
+        Ok(lock_world(sh)
+            .contacts()
+            .list
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| k.is_none_or(|k| c.kind == k))
+            .map(|(i, c)| Dynamic::from(ContactRef { id: c.id, hint: i }))
+            .collect())
+    };
+    {
+        let sh = sh.clone();
+        get!(r, "contact.list", move || list(&sh, None));
+    }
+    {
+        let sh = sh.clone();
+        get!(r, "contact.list", move |k: &str| list(&sh, Some(k)));
+    }
+    {
+        let sh = sh.clone();
+        get!(r, "contact.list.all", move || list(&sh, None));
+    }
+    {
+        let sh = sh.clone();
+        get!(r, "contact.find", move |kind: &str,
+                                      id: INT|
+              -> R<Dynamic> {
+            let k = ContactKind::parse(kind).ok_or_else(|| {
+                format!("contact.find: unknown contact type '{kind}' (ball-ball, ball-facet)")
+            })?;
+            let w = lock_world(&sh);
+            Ok(w.contacts()
+                .list
+                .iter()
+                .enumerate()
+                .find(|(_, c)| c.kind == k && id > 0 && c.id == id as u64)
+                .map(|(i, c)| Dynamic::from(ContactRef { id: c.id, hint: i }))
+                .unwrap_or(Dynamic::UNIT))
+        });
+    }
+    type G = fn(&World, usize) -> Dynamic;
+    let getters: [(&str, G); 6] = [
+        ("contact.end1", |w, i| {
+            Dynamic::from(BallRef {
+                id: w.balls().id[w.contacts().list[i].e1 as usize],
+            })
+        }),
+        ("contact.end2", |w, i| {
+            let c = &w.contacts().list[i];
+            match c.kind {
+                ContactKind::BallBall => Dynamic::from(BallRef {
+                    id: w.balls().id[c.e2 as usize],
+                }),
+                ContactKind::BallFacet => Dynamic::from(WallRef {
+                    id: w.walls()[c.e2 as usize].id,
+                }),
+            }
+        }),
+        ("contact.model", |w, i| {
+            Dynamic::from(
+                w.registry()
+                    .get(w.contacts().list[i].model as usize)
+                    .get()
+                    .name()
+                    .to_string(),
+            )
+        }),
+        ("contact.type", |w, i| {
+            Dynamic::from(w.contacts().list[i].kind.name().to_string())
+        }),
+        ("contact.active", |w, i| {
+            Dynamic::from(w.contacts().list[i].active)
+        }),
+        ("contact.force.global", |w, i| {
+            let (q, _) = quantity::CONTACT
+                .find("force")
+                .expect("the contact table has force");
+            api::value_to_dynamic((q.get)(w, i))
+        }),
+    ];
+    for (name, f) in getters {
+        let sh = sh.clone();
+        get!(r, name, move |mut c: ContactRef| -> R<Dynamic> {
+            let w = lock_world(&sh);
+            let i = c.index(&w)?;
+            Ok(f(&w, i))
+        });
+    }
+    {
+        let sh = sh.clone();
+        get!(r, "contact.prop", move |mut c: ContactRef,
+                                      name: &str|
+              -> R<Dynamic> {
+            let w = lock_world(&sh);
+            let i = c.index(&w)?;
+            let m = w.registry().get(w.contacts().list[i].model as usize).get();
+            let pi = crate::contact_models::find_prop(m.props(), name).ok_or_else(|| {
+                format!("contact.prop: model {} has no property '{name}'", m.name())
+            })?;
+            Ok(api::prop_to_dynamic(m.get_prop(w.contacts().row(i), pi)))
+        });
+    }
+    let sh = sh.clone();
+    set!(r, "contact.prop", move |mut c: ContactRef,
+                                  name: &str,
+                                  v: Dynamic|
+          -> R<()> {
+        let mut w = lock_world(&sh);
+        let i = c.index(&w)?;
+        let pv = api::script_prop_value(&v)?;
+        w.set_contact_props(&[i], &[(name.to_string(), pv, None)])
+            .map_err(|e| format!("contact.prop: {e}").into())
+    });
+}
+
+fn measures(r: &mut Reg, sh: &Arc<Shared>) {
+    {
+        let sh = sh.clone();
+        get!(r, "measure.find", move |id: INT| -> Dynamic {
+            let w = lock_world(&sh);
+            if w.measures().iter().any(|m| id > 0 && m.id == id as u64) {
+                Dynamic::from(MeasureRef { id: id as u64 })
+            } else {
+                Dynamic::UNIT
+            }
+        });
+    }
+    get!(r, "measure.id", |m: MeasureRef| m.id as INT);
+    for q in crate::model::records::measure::QUANTITIES {
+        let name = format!(
+            "measure.{}",
+            q.replace("strainrate", "strain.rate").replace('-', ".")
+        );
+        let sh = sh.clone();
+        let q = q.to_string();
+        get!(r, &name, move |m: MeasureRef| -> R<f64> {
+            let w = lock_world(&sh);
+            let ms = w
+                .measures()
+                .iter()
+                .find(|x| x.id == m.id)
+                .ok_or_else(|| format!("measure {} does not exist", m.id))?;
+            ms.quantity(&w, &q)
+                .ok_or_else(|| format!("measure: unknown quantity {q}").into())
+        });
+    }
+    for (name, strain) in [("measure.stress", false), ("measure.strain.rate", true)] {
+        let sh = sh.clone();
+        get!(r, name, move |m: MeasureRef| -> R<Matrix> {
+            let w = lock_world(&sh);
+            let ms = w
+                .measures()
+                .iter()
+                .find(|x| x.id == m.id)
+                .ok_or_else(|| format!("measure {} does not exist", m.id))?;
+            Ok(Matrix::tensor(if strain {
+                ms.strain_rate(&w)
+            } else {
+                ms.stress(&w)
+            }))
+        });
+    }
+    let sh = sh.clone();
+    get!(r, "measure.pos", move |m: MeasureRef| -> R<Vec2> {
+        let w = lock_world(&sh);
+        let ms = w
+            .measures()
+            .iter()
+            .find(|x| x.id == m.id)
+            .ok_or_else(|| format!("measure {} does not exist", m.id))?;
+        Ok(ms.pos)
+    });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn strings_are_built_as_fish_builds_them() {
+        let a = [
+            Dynamic::from("x"),
+            Dynamic::from(2 as INT),
+            Dynamic::from(0.5),
+        ];
+        assert_eq!(
+            build_string("%1_t%2.png %3 %4 100%", &a),
+            "x_t2.png 0.5 %4 100%"
+        );
+        assert_eq!(
+            command_word(&Dynamic::from(0.1 + 0.2)),
+            "0.30000000000000004"
+        );
+        assert_eq!(
+            command_word(&Dynamic::from(Vec2::new(1.0, -2.5))),
+            "(1.0,-2.5)"
+        );
+    }
+}
