@@ -647,11 +647,18 @@ fn abbreviations_case_and_exact_match() {
     for k in ["solve", "step", "save"] {
         assert!(e.expected.contains(k), "{e}");
     }
-    let e = cmd_err(&s, "ball attribute vel 1");
-    assert!(e.expected.contains("ambiguous"), "{e}");
-    assert!(e.expected.contains("velocity-x"), "{e}");
-    let e = cmd_err(&s, "ball create pos 0 0");
-    assert!(e.expected.contains("ambiguous"), "{e}");
+    // A prefix of a keyword and of keywords extending it means the stem
+    // (DESIGN §3): `vel` is `velocity`, `pos` is `position`.
+    s.command("ball attribute vel (4,5) range id 6").unwrap();
+    {
+        let w = s.world();
+        let i = w.balls().index_of(6).unwrap();
+        assert_eq!((w.balls().vel[i].x, w.balls().vel[i].y), (4.0, 5.0));
+    }
+    s.command("ball create id 7 rad 0.05 pos 0.5 -0.5").unwrap();
+    let w = s.world();
+    let i = w.balls().index_of(7).unwrap();
+    assert_eq!((w.balls().pos[i].x, w.balls().pos[i].y), (0.5, -0.5));
 }
 
 #[test]

@@ -19,10 +19,10 @@ fn parts_abbreviate(word: &str, kw: &str) -> bool {
 
 /// Resolves `word` against `kws` by PFC's rules (DESIGN §3): an exact match,
 /// else a unique prefix, else a unique keyword abbreviated part by part at
-/// its hyphens (`vel-x`). A prefix of several keywords is ambiguous even
-/// when one of them is the others' stem (`vel` for `velocity`,
-/// `velocity-x`): the tests pin that, although DESIGN §3 reads it as the
-/// stem; the next issue on PFC spellings decides.
+/// its hyphens (`vel-x`, `force-app-x`). Where the hits are one keyword
+/// and keywords that all extend it (`vel` hits `velocity`, `velocity-x`,
+/// `velocity-y`), the word means that stem, as PFC users type it; other
+/// ambiguities are errors listing the choices.
 pub fn match_keyword(
     cmd: &str,
     word: &str,
@@ -39,6 +39,15 @@ pub fn match_keyword(
             .copied()
             .filter(|k| parts_abbreviate(&w, k))
             .collect();
+    }
+    hits.dedup();
+    if hits.len() > 1 {
+        // The stem: the shortest hit, when every other hit extends it.
+        if let Some(stem) = hits.iter().copied().min_by_key(|k| k.len()) {
+            if hits.iter().all(|k| k.starts_with(stem)) {
+                return Ok(stem);
+            }
+        }
     }
     match hits.len() {
         1 => Ok(hits[0]),
@@ -95,6 +104,10 @@ impl<'a> Cursor<'a> {
     /// The next token.
     pub fn peek(&self) -> Option<&'a Tok> {
         self.toks.get(self.pos)
+    }
+    /// The tokens not read yet.
+    pub fn rest(&self) -> &'a [Tok] {
+        &self.toks[self.pos.min(self.toks.len())..]
     }
     /// The next token if it is a word.
     pub fn peek_word(&self) -> Option<&'a str> {
@@ -188,6 +201,19 @@ impl<'a> Cursor<'a> {
             return Err(self.err_word(t, format!("{what} must be a non-negative integer")));
         }
         Ok(v as u64)
+    }
+    /// True if the next token is a number or a vector `(x,y)`.
+    pub fn next_is_value(&self) -> bool {
+        matches!(self.peek(), Some(Tok::Num(..) | Tok::Vec(..)))
+    }
+    /// Reads two numbers written `(a,b)` or `a b` (a pair of bounds such as
+    /// `extent (-30,30)`), naming each in errors.
+    pub fn pair(&mut self, a: &str, b: &str) -> Result<(f64, f64), CmdError> {
+        if let Some(Tok::Vec(..)) = self.peek() {
+            let v = self.vector(&format!("{a} and {b}"))?;
+            return Ok((v.x, v.y));
+        }
+        Ok((self.number(a)?, self.number(b)?))
     }
     /// Reads a vector: `(x,y)` or two numbers.
     pub fn vector(&mut self, what: &str) -> Result<Vec2, CmdError> {
@@ -294,10 +320,16 @@ mod tests {
         assert_eq!(m("pos"), Ok("position"), "unique prefix");
         assert_eq!(m("vel-x"), Ok("velocity-x"), "part by part");
         assert_eq!(m("f-a-y"), Ok("force-applied-y"), "part by part");
-        let e = m("force-app").unwrap_err();
-        assert!(e.expected.contains("ambiguous"), "{e}");
+        assert_eq!(m("force-app"), Ok("force-applied"), "the stem");
+        assert_eq!(m("force-app-x"), Ok("force-applied-x"), "part by part");
+        assert_eq!(m("f"), Ok("force-applied"), "the stem");
         let e = m("vel").unwrap_err();
-        assert!(e.expected.contains("ambiguous"), "{e}");
+        assert!(e.expected.contains("ambiguous"), "no stem: {e}");
         assert!(m("speed").is_err());
+        let kws = &["velocity", "velocity-x", "velocity-y", "vertices"];
+        let m = |w| match_keyword("t", w, kws);
+        assert_eq!(m("vel"), Ok("velocity"), "the stem");
+        assert_eq!(m("vel-y"), Ok("velocity-y"));
+        assert!(m("ve").unwrap_err().expected.contains("ambiguous"));
     }
 }
