@@ -266,13 +266,13 @@ fn gauss_cutoff(cur: &mut Cursor) -> Result<f64, CmdError> {
     }
 }
 
-/// Reads `xmin xmax [ymin ymax]` (y bounds repeat x when omitted).
+/// Reads `xmin xmax [ymin ymax]` (y bounds repeat x when omitted); each
+/// pair may be written `(min,max)`.
 pub fn read_box(cur: &mut Cursor) -> Result<(Vec2, Vec2), CmdError> {
     let t = cur.peek().map(|t| t.text()).unwrap_or_default();
-    let x1 = cur.number("box xmin")?;
-    let x2 = cur.number("box xmax")?;
-    let (y1, y2) = if cur.next_is_number() {
-        (cur.number("box ymin")?, cur.number("box ymax")?)
+    let (x1, x2) = cur.pair("box xmin", "box xmax")?;
+    let (y1, y2) = if cur.next_is_value() {
+        cur.pair("box ymin", "box ymax")?
     } else {
         (x1, x2)
     };
@@ -355,6 +355,8 @@ fn distribute_request(cur: &mut Cursor) -> Result<Distribute, CmdError> {
     let mut bins: Vec<Bin> = Vec::new();
     let mut nbins: Option<u64> = None;
     let mut resolution = 1.0;
+    let mut slot = "Default".to_string();
+    let mut range = Range::default();
     while let Some(k) = cur.keyword(&[
         "porosity",
         "radius",
@@ -364,6 +366,7 @@ fn distribute_request(cur: &mut Cursor) -> Result<Distribute, CmdError> {
         "bin",
         "resolution",
         "gauss",
+        "range",
     ])? {
         match k {
             "porosity" => porosity = read_porosity(cur)?,
@@ -372,7 +375,11 @@ fn distribute_request(cur: &mut Cursor) -> Result<Distribute, CmdError> {
                 radii.gauss = Some(gauss_cutoff(cur)?);
             }
             "box" => bx = Some(read_box(cur)?),
-            "group" => group = Some(cur.name("group")?),
+            "group" => {
+                let (sl, g) = group_slot(cur)?;
+                (slot, group) = (sl, Some(g));
+            }
+            "range" => range = super::range::parse_for(cur, Target::NewBall)?,
             "resolution" => resolution = cur.nonneg("resolution", true)?,
             "number-bins" => nbins = Some(cur.uint("number-bins")?),
             _ => bins.push(read_bin(cur, nbins)?),
@@ -388,8 +395,10 @@ fn distribute_request(cur: &mut Cursor) -> Result<Distribute, CmdError> {
         porosity,
         bins,
         group,
+        slot,
         bounds: bx,
         resolution,
+        range,
     })
 }
 

@@ -223,12 +223,16 @@ fn read_value(cur: &mut Cursor, name: &str, kind: PropKind) -> Result<PropValue,
     })
 }
 
+/// Whether the next token ends a list of property values: the end of the
+/// line, a number, or a word of the slot's structure (a quoted string is a
+/// property name, `'bur_knk'`).
 fn is_structural(cur: &Cursor) -> bool {
-    match cur.peek_word() {
-        Some(w) => STRUCTURAL
+    match cur.peek() {
+        Some(Tok::Word(w)) => STRUCTURAL
             .iter()
             .any(|s| s.starts_with(&w.to_ascii_lowercase()) && w.len() >= 3),
-        None => true,
+        Some(Tok::Str(_)) => false,
+        _ => true,
     }
 }
 
@@ -342,14 +346,45 @@ fn resolve_args(
     Ok(vals)
 }
 
-/// Parses `model NAME [property ...] [method ...] [inheritance ...] [proximity d]` into a slot.
-fn parse_slot(reg: &Registry, cur: &mut Cursor) -> Result<CmatSlot, CmdError> {
-    cur.expect_keyword(&["model"])?;
-    let id = model_name(reg, cur)?;
-    let mut slot = CmatSlot::new(reg, id);
+/// Parses `model NAME [property ...] [method ...] [inheritance ...]
+/// [proximity d]` into a slot. Without `model`, the settings change `base`
+/// (the slot `contact cmat default` already has), which keeps its model;
+/// `type t`, read beforehand by [`scan_type`], is skipped wherever it is.
+fn parse_slot(
+    reg: &Registry,
+    cur: &mut Cursor,
+    base: Option<CmatSlot>,
+    label: &str,
+) -> Result<CmatSlot, CmdError> {
+    skip_type(cur);
+    let (id, mut slot) = if cur.try_keyword(&["model"]).is_some() {
+        let id = model_name(reg, cur)?;
+        (id, CmatSlot::new(reg, id))
+    } else {
+        match base {
+            Some(b) => (b.model, b),
+            None if label.is_empty() => return Err(cur.err("model NAME")),
+            None => {
+                return Err(cur.err(format!(
+                    "model NAME (the {label} default has no model to keep yet)"
+                )))
+            }
+        }
+    };
     let m = reg.get(id).get();
-    while let Some(k) = cur.try_keyword(&["property", "method", "inheritance", "proximity"]) {
+    loop {
+        skip_type(cur);
+        let Some(k) = cur.try_keyword(&["property", "method", "inheritance", "proximity", "model"])
+        else {
+            break;
+        };
         match k {
+            "model" => {
+                return Err(cur.err_word(
+                    "model",
+                    "model NAME comes before property, method, inheritance and proximity",
+                ))
+            }
             "property" => {
                 for (pi, v, flag) in prop_values(reg, id, cur)? {
                     m.set_prop(&mut slot.row, pi, &v)
@@ -393,6 +428,8 @@ fn parse_slot(reg: &Registry, cur: &mut Cursor) -> Result<CmatSlot, CmdError> {
                     &crate::contact_models::EndGeometry { r1: 1.0, r2: 1.0 },
                 )
                 .map_err(|e| cur.err_word(mname.clone(), e))?;
+                // Given again (on a kept slot), a method replaces its earlier call.
+                slot.methods.retain(|(i, _)| *i != mi);
                 slot.methods.push((mi, vals));
             }
             "inheritance" => {
@@ -433,19 +470,64 @@ pub fn cmat(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     }
 }
 
-/// `contact cmat default [type t] model ...`: the slot used for new
-/// contacts no entry matches, for one contact type or all.
-fn cmat_default(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
-    let mut kinds = ContactKind::ALL.to_vec();
-    if cur.try_keyword(&["type"]).is_some() {
-        let t = cur.name("contact type")?;
-        kinds = vec![ContactKind::parse(&t)
-            .ok_or_else(|| cur.err_word(t, "a contact type: 'ball-ball' or 'ball-facet'"))?];
+/// Skips `type t` (read beforehand by [`scan_type`]).
+fn skip_type(cur: &mut Cursor) {
+    while cur
+        .peek_word()
+        .is_some_and(|w| super::cursor::match_keyword("", w, &["type"]).is_ok() && w.len() >= 2)
+    {
+        cur.pos += 2;
     }
-    let reg = host.world().registry().clone();
-    let slot = parse_slot(&reg, cur)?;
-    cur.finish()?;
-    host.world().set_cmat_default(&kinds, slot);
+}
+
+/// Finds `type 'ball-ball'|'ball-facet'` anywhere after the cursor (PFC
+/// accepts it before or after the model and its properties); `None` when
+/// there is none. A slot's words after it are never `type`, so the scan
+/// cannot mistake a value for it.
+fn scan_type(cur: &Cursor) -> Result<Option<ContactKind>, CmdError> {
+    let mut probe = Cursor::new(cur.cmd.clone(), cur.rest());
+    let mut found = None;
+    while let Some(t) = probe.peek() {
+        probe.pos += 1;
+        let Tok::Word(w) = t else { continue };
+        if w.len() < 2 || super::cursor::match_keyword("", w, &["type"]).is_err() {
+            continue;
+        }
+        let t = probe.name("contact type")?;
+        let k = ContactKind::parse(&t)
+            .ok_or_else(|| cur.err_word(t, "a contact type: 'ball-ball' or 'ball-facet'"))?;
+        if found.is_some_and(|f| f != k) {
+            return Err(cur.err_word("type", "give one contact type (or none for both)"));
+        }
+        found = Some(k);
+    }
+    Ok(found)
+}
+
+/// `contact cmat default [type t] [model NAME] ...`: the slot used for new
+/// contacts no entry matches, for one contact type or all. Without
+/// `model`, each type's default keeps its model and the settings change it.
+fn cmat_default(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let kinds = match scan_type(cur)? {
+        Some(k) => vec![k],
+        None => ContactKind::ALL.to_vec(),
+    };
+    let (reg, defaults) = {
+        let w = host.world();
+        (w.registry().clone(), w.cmat().defaults.clone())
+    };
+    let start = cur.pos;
+    let mut slots = Vec::new();
+    for &k in &kinds {
+        cur.pos = start;
+        let base = defaults[k.index()].clone();
+        slots.push((k, parse_slot(&reg, cur, base, k.name())?));
+        cur.finish()?;
+    }
+    let mut w = host.world();
+    for (k, slot) in slots {
+        w.set_cmat_default(&[k], slot);
+    }
     Ok(String::new())
 }
 
@@ -458,7 +540,7 @@ fn cmat_add(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         None
     };
     let reg = host.world().registry().clone();
-    let slot = parse_slot(&reg, cur)?;
+    let slot = parse_slot(&reg, cur, None, "")?;
     if cur.try_keyword(&["range"]).is_none() {
         return Err(cur.err("'range ...' (a CMAT entry needs a range)"));
     }

@@ -165,7 +165,17 @@ pub fn history(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError
         let mut all = quantity::MECH.keywords(false);
         all.push("energy");
         match cur.expect_keyword(&all)? {
-            "energy" => format!("energy-{}", cur.name("energy name")?),
+            "energy" => {
+                let e = cur.name("energy name")?;
+                let name = energy_name(&e);
+                if host.world().energy_by_name(&name).is_none() {
+                    return Err(cur.err_word(
+                        e,
+                        "an energy: energy-kinetic, energy-body, energy-boundary, energy-local-damping, or one the contact models keep (energy-strain, energy-slip, energy-dashpot, energy-rrstrain, energy-rrslip, ...)",
+                    ));
+                }
+                format!("energy-{name}")
+            }
             q => quantity::MECH
                 .find(q)
                 .map_or(q, |(row, _)| row.name)
@@ -178,6 +188,22 @@ pub fn history(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError
         .add_history(name, HistSource::Mech(q))
         .map_err(|e| CmdError::new(cur.cmd.clone(), "", e.to_string()))?;
     Ok(format!("history '{n}'"))
+}
+
+/// rpfc's name of an energy written the PFC 7 way (`energy-kinetic`,
+/// `energy-local-damping`, `energy-strain` → `estrain`, `energy-rrslip` →
+/// `errslip`) or the older way (`kinetic`, `estrain`). A contact energy
+/// that no contact of the scene has sums to 0, as in PFC; a name that no
+/// contact model keeps is refused by the caller.
+fn energy_name(word: &str) -> String {
+    let w = word.to_ascii_lowercase();
+    let w = w.strip_prefix("energy-").unwrap_or(&w);
+    match w {
+        "kinetic" | "body" | "boundary" | "local-damping" => w.to_string(),
+        "localdamping" | "damping" => "local-damping".to_string(),
+        _ if w.starts_with('e') => w.to_string(),
+        _ => format!("e{w}"),
+    }
 }
 
 /// `model export`.
@@ -194,6 +220,19 @@ pub fn export(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
     let files = crate::output::vtk::export(&w, &dir, index)
         .map_err(|e| CmdError::new(cur.cmd.clone(), dir.clone(), e))?;
     Ok(format!("wrote {} in {dir}", files.join(", ")))
+}
+
+/// `model orientation-tracking on|off`: rpfc always tracks each ball's
+/// rotation (`rotation`, `b.rotation`), so the switch is accepted and
+/// changes nothing; the output says so.
+pub fn orientation_tracking(_host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let on = cur.boolean("orientation-tracking")?;
+    cur.finish()?;
+    Ok(if on {
+        "orientation-tracking: ball rotations are always tracked".to_string()
+    } else {
+        "orientation-tracking: ball rotations are always tracked (off has no effect)".to_string()
+    })
 }
 
 /// `model configure`.
@@ -224,10 +263,9 @@ pub fn domain(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
         any = true;
         if k == "extent" {
             let t = cur.peek().map(|t| t.text()).unwrap_or_default();
-            let x1 = cur.number("xmin")?;
-            let x2 = cur.number("xmax")?;
-            let (y1, y2) = if cur.next_is_number() {
-                (cur.number("ymin")?, cur.number("ymax")?)
+            let (x1, x2) = cur.pair("xmin", "xmax")?;
+            let (y1, y2) = if cur.next_is_value() {
+                cur.pair("ymin", "ymax")?
             } else {
                 (x1, x2)
             };

@@ -12,6 +12,19 @@ use crate::output::plot::{
     RoseQuantity, CONTOUR_QUANTITIES,
 };
 
+/// `plot bitmap ...` and `plot movie ...` (PFC's screen captures of its
+/// plot windows): accepted so PFC scripts run, and say in one line that
+/// nothing was drawn. The rest of the line is not read.
+pub fn capture(_host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    while !cur.at_end() {
+        cur.pos += 1;
+    }
+    Ok(format!(
+        "{}: no effect in rpfc (no plot windows); draw files with plot model file 'f.png'",
+        cur.cmd
+    ))
+}
+
 /// `plot model`.
 pub fn model(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     draw_model(host, cur, false)

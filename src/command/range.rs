@@ -20,7 +20,10 @@ pub const ELEMENTS: &[&str] = &[
     "position-y",
     "position",
     "annulus",
+    "circle",
+    "polygon",
     "radius",
+    "set",
     "contact",
     "union",
     "not",
@@ -41,7 +44,7 @@ fn parse_optional(cur: &mut Cursor, target: Target) -> Result<Range, CmdError> {
 fn parse(cur: &mut Cursor, target: Target) -> Result<Range, CmdError> {
     let mut r = Range::default();
     if cur.at_end() {
-        return Err(cur.err("range elements (id, group, position-x, position-y, position, annulus, radius, contact, or a quantity)"));
+        return Err(cur.err("range elements (id, group, position-x, position-y, position, annulus, circle, polygon, radius, set, contact, or a quantity)"));
     }
     while !cur.at_end() {
         let k = match cur.keyword(ELEMENTS) {
@@ -158,6 +161,15 @@ fn element(cur: &mut Cursor, k: &str) -> Result<RangeElem, CmdError> {
             RangeElem::Position(a, b)
         }
         "annulus" => annulus(cur)?,
+        "circle" => circle(cur)?,
+        "polygon" => polygon(cur)?,
+        "set" => match cur.expect_keyword(&["id", "name"])? {
+            "id" => {
+                let id = cur.uint("set id")?;
+                RangeElem::Id(id, id)
+            }
+            _ => RangeElem::Name(cur.name("wall name")?),
+        },
         "radius" => {
             let a = cur.nonneg("lower radius", false)?;
             let b = if cur.next_is_number() {
@@ -202,6 +214,41 @@ fn annulus(cur: &mut Cursor) -> Result<RangeElem, CmdError> {
     let r1 = cur.nonneg("inner radius", false)?;
     let r2 = cur.nonneg("outer radius", false)?;
     Ok(RangeElem::Annulus(c, r1.min(r2), r1.max(r2)))
+}
+
+/// `circle [center|position (x, y)] radius r`: the disc (centre default the
+/// origin), an annulus from 0.
+fn circle(cur: &mut Cursor) -> Result<RangeElem, CmdError> {
+    let mut c = crate::math::Vec2::ZERO;
+    let mut r = None;
+    while let Some(k) = cur.try_keyword(&["center", "centre", "position", "radius"]) {
+        match k {
+            "radius" => r = Some(cur.nonneg("circle radius", false)?),
+            _ => c = cur.vector("circle center")?,
+        }
+    }
+    match r {
+        Some(r) => Ok(RangeElem::Annulus(c, 0.0, r)),
+        None => Err(cur.err("radius r (range circle [center x y] radius r)")),
+    }
+}
+
+/// `polygon x1 y1 x2 y2 x3 y3 ...` (or `(x,y)` vertices): at least three.
+fn polygon(cur: &mut Cursor) -> Result<RangeElem, CmdError> {
+    let mut v = Vec::new();
+    while cur.next_is_value() {
+        v.push(cur.vector("polygon vertex")?);
+    }
+    if v.len() < 3 {
+        return Err(cur.err_word(
+            "polygon",
+            format!(
+                "a polygon needs at least three vertices x1 y1 x2 y2 x3 y3 (got {})",
+                v.len()
+            ),
+        ));
+    }
+    Ok(RangeElem::Polygon(v))
 }
 
 /// `contact type t.. | model m | active | inactive | activity`.
@@ -270,6 +317,9 @@ pub fn check(cur: &Cursor, r: &Range, target: Target) -> Result<(), CmdError> {
             (Target::Wall | Target::Contact | Target::NewContact, RangeElem::Radius(..)) => {
                 Some("radius applies to balls only")
             }
+            (t, RangeElem::Name(_)) if t != Target::Wall => {
+                Some("set name selects walls by name; use group for other objects")
+            }
             (
                 Target::NewContact,
                 RangeElem::Id(..) | RangeElem::ContactModel(_) | RangeElem::Active(_),
@@ -282,6 +332,7 @@ pub fn check(cur: &Cursor, r: &Range, target: Target) -> Result<(), CmdError> {
                 RangeElem::Radius(..) => "radius",
                 RangeElem::ContactType(_) => "contact type",
                 RangeElem::ContactModel(_) => "contact model",
+                RangeElem::Name(_) => "set name",
                 RangeElem::Active(_) => "contact active",
                 _ => "range",
             };

@@ -48,7 +48,7 @@ pub static COMMANDS: &[Spec] = &[
     Spec {
         path: "model domain",
         aliases: &[],
-        usage: "model domain extent xmin xmax [ymin ymax] [condition stop|destroy|reflect|periodic [c_y]]",
+        usage: "model domain extent xmin xmax [ymin ymax] [condition stop|destroy|reflect|periodic [c_y]] ; pairs may be written extent (xmin,xmax) (ymin,ymax)",
         text: "Sets the domain, which must exist before bodies are created. One condition sets both directions, two set x then y. Default condition: stop. Omitted y bounds repeat the x bounds.",
         run: model::domain,
     },
@@ -153,8 +153,8 @@ pub static COMMANDS: &[Spec] = &[
     Spec {
         path: "model history",
         aliases: &[],
-        usage: "model history [name 's'] mechanical time-total|ratio|ratio-average|ratio-maximum|ratio-local|unbalanced-average|unbalanced-maximum|cycles-total|energy <e> ; model history [name 's'] timestep",
-        text: "Records a model quantity every 'history interval' cycles.",
+        usage: "model history [name 's'] mechanical time-total|ratio|ratio-average|ratio-maximum|ratio-local|unbalanced-average|unbalanced-maximum|cycles-total|energy <e> ; model history [name 's'] timestep ; <e>: energy-kinetic|energy-body|energy-boundary|energy-local-damping|energy-strain|energy-slip|energy-dashpot|energy-rrstrain|energy-rrslip",
+        text: "Records a model quantity every 'history interval' cycles. A contact energy sums over the contacts whose model keeps it (0 when there are none, as in PFC); a name no contact model keeps is refused.",
         run: model::history,
     },
     Spec {
@@ -174,8 +174,8 @@ pub static COMMANDS: &[Spec] = &[
     Spec {
         path: "ball distribute",
         aliases: &[],
-        usage: "ball distribute [porosity p (0.16)] [radius rlo rhi] [box xlo xhi [ylo yhi]] [group 's'] [number-bins n bin i radius rlo rhi volume-fraction f [group 's'] ...] [resolution f (1)]",
-        text: "Places overlapping balls at random until the area fraction 1-p (ignoring overlaps) is reached, with one radius range or a size distribution of bins whose volume fractions sum to 1. Relax afterwards, e.g. model cycle 1000 calm 10.",
+        usage: "ball distribute [porosity p (0.16)] [radius rlo rhi] [box xlo xhi [ylo yhi]] [group 's' [slot 's']] [number-bins n bin i radius rlo rhi volume-fraction f [group 's'] ...] [resolution f (1)] [range ...]",
+        text: "Places overlapping balls at random until the area fraction 1-p (ignoring overlaps) is reached, with one radius range or a size distribution of bins whose volume fractions sum to 1. With a range, only centres it admits are used and the fraction refers to the part of the box the range covers. Relax afterwards, e.g. model cycle 1000 calm 10.",
         run: ball::distribute,
     },
     Spec {
@@ -251,14 +251,14 @@ pub static COMMANDS: &[Spec] = &[
     Spec {
         path: "wall generate",
         aliases: &[],
-        usage: "wall generate box xlo xhi [ylo yhi] [name 's' (boxWall)] [id i]",
-        text: "Four line walls, ids i..i+3 = bottom, right, top, left, named boxWallBottom1, boxWallRight2, boxWallTop3, boxWallLeft4.",
+        usage: "wall generate [id i] box xlo xhi [ylo yhi] [one-wall] [name 's' (boxWall)] [group 's'] ; wall generate [id i] plane [position x y (0 0)] [dip d (0)] [name 's']",
+        text: "box: four line walls, ids i..i+3 = bottom, right, top, left, named boxWallBottom1, boxWallRight2, boxWallTop3, boxWallLeft4 (the name gives the prefix); with one-wall, one wall of the four sides as a closed polyline (counter-clockwise, facing inwards), named vessel<i> unless a name is given. Bounds may be written (xlo,xhi) (ylo,yhi). plane: one straight wall through the position, descending at dip degrees towards +x, across the whole domain, named plane<i> unless a name is given; balls above it rest on it.",
         run: wall::generate,
     },
     Spec {
         path: "wall create",
         aliases: &[],
-        usage: "wall create vertices x1 y1 x2 y2 ... [id i] [name 's'] [group 's']",
+        usage: "wall create vertices x1 y1 x2 y2 ... | (x1,y1) (x2,y2) ... [id i] [name 's'] [group 's']",
         text: "A wall of consecutive facets through the vertices.",
         run: wall::create,
     },
@@ -300,8 +300,8 @@ pub static COMMANDS: &[Spec] = &[
     Spec {
         path: "contact cmat",
         aliases: &[],
-        usage: "contact cmat default [type 'ball-ball'|'ball-facet'] model NAME [property p v ...] [method m arg v ...] [inheritance p on|off ...] [proximity d] ; contact cmat add [i] model NAME ... range ... ; contact cmat apply [range ...] ; contact cmat list ; contact cmat remove i|all",
-        text: "The contact model assignment table: the first entry whose range holds a new contact wins, else the default of its type, else null. Setting a property explicitly switches its inheritance off. PFC 5: cmat.",
+        usage: "contact cmat default [type 'ball-ball'|'ball-facet'] [model NAME] [property p v ...] [method m arg v ...] [inheritance p on|off ...] [proximity d] ; contact cmat add [i] model NAME ... range ... ; contact cmat apply [range ...] ; contact cmat list ; contact cmat remove i|all",
+        text: "The contact model assignment table: the first entry whose range holds a new contact wins, else the default of its type, else null. Setting a property explicitly switches its inheritance off. default without model keeps the default's model and changes its settings; type may come anywhere on the line. Property names may be quoted ('bur_knk'). PFC 5: cmat.",
         run: contact::cmat,
     },
     Spec {
@@ -459,6 +459,13 @@ pub static COMMANDS: &[Spec] = &[
         run: program::load,
     },
     Spec {
+        path: "model orientation-tracking",
+        aliases: &[],
+        usage: "model orientation-tracking on|off",
+        text: "Accepted for PFC 7 compatibility: rpfc always tracks ball rotations (ball attribute rotation, b.rotation); off changes nothing.",
+        run: model::orientation_tracking,
+    },
+    Spec {
         path: "model configure",
         aliases: &[],
         usage: "model configure plugins",
@@ -499,6 +506,20 @@ pub static COMMANDS: &[Spec] = &[
         usage: "plot history name ... [vs step|time|name (step)] file 'f.png'|'f.svg' [title 't'] [xlabel 'x'] [ylabel 'y'] [size w h (800 600)]",
         text: "Line plot of histories against the step, the time or another history (paired by step), e.g. a stress-strain loop.",
         run: plot::history,
+    },
+    Spec {
+        path: "plot bitmap",
+        aliases: &[],
+        usage: "plot bitmap ...",
+        text: "Accepted so PFC scripts run: PFC saves a plot window as a picture; rpfc has no plot windows, so it draws nothing and says so (use plot model file 'f.png').",
+        run: plot::capture,
+    },
+    Spec {
+        path: "plot movie",
+        aliases: &[],
+        usage: "plot movie ...",
+        text: "Accepted so PFC scripts run, with no effect (as plot bitmap); for animations use model export vtk at intervals.",
+        run: plot::capture,
     },
     Spec {
         path: "model export",

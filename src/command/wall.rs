@@ -98,19 +98,45 @@ fn next_id(w: &World) -> u64 {
     w.walls().iter().map(|wl| wl.id).max().unwrap_or(0) + 1
 }
 
-/// `wall generate box`.
+/// What `wall generate` makes.
+enum Shape {
+    /// Four walls, or one closed wall with `one-wall`.
+    Box { lo: Vec2, hi: Vec2, one: bool },
+    /// A straight wall through a point, across the domain.
+    Plane { at: Vec2, dip: f64 },
+}
+
+/// `wall generate box xmin xmax [ymin ymax] [one-wall]` and `wall generate
+/// plane [position x y] [dip d]`.
 pub fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
-    let mut bx = None;
-    let mut name = "boxWall".to_string();
+    let mut shape = None;
+    let mut one = false;
+    let (mut at, mut dip) = (Vec2::ZERO, 0.0);
+    let mut name = None;
     let mut id = None;
     let mut group = String::new();
-    while let Some(k) = cur.keyword(&["box", "name", "id", "group", "expand"])? {
+    while let Some(k) = cur.keyword(&[
+        "box", "plane", "one-wall", "position", "dip", "name", "id", "group", "expand",
+    ])? {
         match k {
             "box" => {
                 let (lo, hi) = super::ball::read_box(cur)?;
-                bx = Some((lo.x, hi.x, lo.y, hi.y));
+                shape = Some(Shape::Box { lo, hi, one: false });
             }
-            "name" => name = cur.name("name")?,
+            "plane" => shape = Some(Shape::Plane { at, dip }),
+            "one-wall" => one = true,
+            "position" => at = cur.vector("plane position")?,
+            "dip" => {
+                let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+                dip = cur.number("dip (degrees)")?;
+                if dip.abs() >= 90.0 {
+                    return Err(cur.err_word(
+                        t,
+                        "dip must lie between -90 and 90 degrees (a vertical plane is a wall create)",
+                    ));
+                }
+            }
+            "name" => name = Some(cur.name("name")?),
             "id" => id = Some(cur.uint("id")?),
             "group" => group = cur.name("group")?,
             _ => {
@@ -119,18 +145,51 @@ pub fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErro
         }
     }
     cur.finish()?;
-    let Some((x1, x2, y1, y2)) = bx else {
-        return Err(cur.err_word("", "missing value: expected 'box xmin xmax [ymin ymax]'"));
+    let shape = match shape {
+        Some(Shape::Box { lo, hi, .. }) => Shape::Box { lo, hi, one },
+        Some(Shape::Plane { .. }) => Shape::Plane { at, dip },
+        None => return Err(cur.err_word(
+            "",
+            "missing value: expected 'box xmin xmax [ymin ymax]' or 'plane [position x y] [dip d]'",
+        )),
     };
+    if one && !matches!(shape, Shape::Box { .. }) {
+        return Err(cur.err_word("one-wall", "one-wall applies to box"));
+    }
     let mut w = host.world();
-    if w.domain().is_none() {
+    let Some(dom) = w.domain().copied() else {
         return Err(cur.err_word(
             "",
             "the model domain is not set: use 'model domain extent ...' before creating walls",
         ));
-    }
+    };
+    // Vertices run so that the inside of a box, and the upper side of a
+    // plane, lie to their left.
+    let walls: Vec<(String, Vec<Vec2>)> = match shape {
+        Shape::Box { lo, hi, one } => {
+            let c = [lo, Vec2::new(hi.x, lo.y), hi, Vec2::new(lo.x, hi.y)];
+            if one {
+                vec![("".to_string(), vec![c[0], c[1], c[2], c[3], c[0]])]
+            } else {
+                ["Bottom", "Right", "Top", "Left"]
+                    .iter()
+                    .enumerate()
+                    .map(|(k, side)| (side.to_string(), vec![c[k], c[(k + 1) % 4]]))
+                    .collect()
+            }
+        }
+        Shape::Plane { at, dip } => {
+            let Some((a, b)) = across_domain(&dom, at, dip) else {
+                return Err(cur.err_word(
+                    "plane",
+                    "the plane does not cross the model domain (check position and dip)",
+                ));
+            };
+            vec![("".to_string(), vec![a, b])]
+        }
+    };
     let first = id.unwrap_or_else(|| next_id(&w)).max(1);
-    for k in 0..4 {
+    for k in 0..walls.len() as u64 {
         if w.walls().iter().any(|wl| wl.id == first + k) {
             return Err(cur.err_word(
                 (first + k).to_string(),
@@ -138,19 +197,43 @@ pub fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErro
             ));
         }
     }
-    let sides = [
-        ("Bottom", vec![Vec2::new(x1, y1), Vec2::new(x2, y1)]),
-        ("Right", vec![Vec2::new(x2, y1), Vec2::new(x2, y2)]),
-        ("Top", vec![Vec2::new(x2, y2), Vec2::new(x1, y2)]),
-        ("Left", vec![Vec2::new(x1, y2), Vec2::new(x1, y1)]),
-    ];
-    for (k, (side, verts)) in sides.into_iter().enumerate() {
+    let n = walls.len();
+    for (k, (side, verts)) in walls.into_iter().enumerate() {
         let wid = first + k as u64;
-        let mut wl = Wall::new(wid, format!("{name}{side}{wid}"), verts);
+        let wname = match (&shape, &name) {
+            (Shape::Box { one: false, .. }, n) => {
+                format!("{}{side}{wid}", n.as_deref().unwrap_or("boxWall"))
+            }
+            (_, Some(n)) => n.clone(),
+            (Shape::Box { .. }, None) => format!("vessel{wid}"),
+            (Shape::Plane { .. }, None) => format!("plane{wid}"),
+        };
+        let mut wl = Wall::new(wid, wname, verts);
         wl.group = group.clone();
         w.add_wall(wl);
     }
-    Ok(String::new())
+    Ok(match n {
+        1 => format!("wall {first} generated"),
+        _ => format!("walls {first}-{} generated", first + n as u64 - 1),
+    })
+}
+
+/// The segment where the line through `at`, descending at `dip` degrees
+/// towards +x, crosses the domain (left end first); `None` if it misses.
+fn across_domain(dom: &crate::model::domain::Domain, at: Vec2, dip: f64) -> Option<(Vec2, Vec2)> {
+    let slope = -dip.to_radians().tan();
+    let y = |x: f64| at.y + slope * (x - at.x);
+    // Clip x so that y stays inside the domain (Liang-Barsky on one axis).
+    let (mut x0, mut x1) = (dom.lo.x, dom.hi.x);
+    if slope != 0.0 {
+        let xa = at.x + (dom.lo.y - at.y) / slope;
+        let xb = at.x + (dom.hi.y - at.y) / slope;
+        x0 = x0.max(xa.min(xb));
+        x1 = x1.min(xa.max(xb));
+    } else if at.y < dom.lo.y || at.y > dom.hi.y {
+        return None;
+    }
+    (x1 > x0).then(|| (Vec2::new(x0, y(x0)), Vec2::new(x1, y(x1))))
 }
 
 /// `wall create vertices`.

@@ -161,10 +161,38 @@ pub struct Distribute {
     pub bins: Vec<(Radii, f64, Option<String>)>,
     /// Group of balls of bins without their own.
     pub group: Option<String>,
+    /// The slot of the groups (`Default` unless given).
+    pub slot: String,
     /// The box; the domain if None.
     pub bounds: Option<(Vec2, Vec2)>,
     /// Radii scale factor.
     pub resolution: f64,
+    /// Only centres this range admits; the porosity then refers to the part
+    /// of the box the range covers.
+    pub range: Range,
+}
+
+/// Points per side of the grid that measures which part of a box a range
+/// covers (`ball distribute ... range`).
+const COVER_GRID: usize = 256;
+
+/// The fraction of the box [lo, hi] whose points `r` admits, counted on a
+/// regular grid of cell centres (deterministic, no random numbers).
+fn covered_fraction(r: &Range, lo: Vec2, hi: Vec2, dom: &Domain) -> f64 {
+    let n = COVER_GRID;
+    let mut inside = 0usize;
+    for j in 0..n {
+        for i in 0..n {
+            let p = Vec2::new(
+                lo.x + (i as f64 + 0.5) / n as f64 * (hi.x - lo.x),
+                lo.y + (j as f64 + 0.5) / n as f64 * (hi.y - lo.y),
+            );
+            if r.matches_point(p, 0.0, Some(dom)) {
+                inside += 1;
+            }
+        }
+    }
+    inside as f64 / (n * n) as f64
 }
 
 /// Why a generation request was refused (nothing was created).
@@ -199,6 +227,9 @@ pub enum GenerateError {
     /// The request needs more balls than one command places.
     #[error("too many balls for this box and radius range")]
     TooMany,
+    /// The range admits no point of the box.
+    #[error("the range admits no point of the box: no ball can be placed")]
+    EmptyRange,
 }
 
 impl GenerateError {
@@ -210,7 +241,9 @@ impl GenerateError {
             }
             GenerateError::IdTaken(id) => id.to_string(),
             GenerateError::DoesNotFit { number, .. } => number.to_string(),
-            GenerateError::NoDomain | GenerateError::TooMany => String::new(),
+            GenerateError::NoDomain | GenerateError::TooMany | GenerateError::EmptyRange => {
+                String::new()
+            }
         }
     }
 }
@@ -296,8 +329,16 @@ impl World {
 
     /// Runs `ball distribute`; returns the number of balls made.
     pub fn distribute_balls(&mut self, d: &Distribute) -> Result<usize, GenerateError> {
-        let (_, lo, hi) = self.request_box(d.bounds)?;
-        let target = (1.0 - d.porosity) * (hi.x - lo.x) * (hi.y - lo.y);
+        let (dom, lo, hi) = self.request_box(d.bounds)?;
+        let cover = if d.range.is_all() {
+            1.0
+        } else {
+            covered_fraction(&d.range, lo, hi, &dom)
+        };
+        if cover == 0.0 {
+            return Err(GenerateError::EmptyRange);
+        }
+        let target = (1.0 - d.porosity) * (hi.x - lo.x) * (hi.y - lo.y) * cover;
         let mut rng = self.setup.rng.clone();
         let mut placed = Vec::new();
         for (r, f, g) in &d.bins {
@@ -328,6 +369,9 @@ impl World {
                     (lo.y, hi.y)
                 };
                 let p = Vec2::new(rng.random_range(xl..=xh), rng.random_range(yl..=yh));
+                if !d.range.is_all() && !d.range.matches_point(p, rad, Some(&dom)) {
+                    continue;
+                }
                 placed.push((p, rad, g.clone().or(d.group.clone())));
                 area += a;
             }
@@ -342,7 +386,7 @@ impl World {
                     id: first + k as u64,
                     pos: p,
                     radius: r,
-                    group: g.map(|g| ("Default".to_string(), g)),
+                    group: g.map(|g| (d.slot.clone(), g)),
                 }),
         );
         self.setup.rng = rng;

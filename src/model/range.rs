@@ -40,6 +40,10 @@ pub enum RangeElem {
     Annulus(Vec2, f64, f64),
     /// Radius of a ball in [lo, hi].
     Radius(f64, f64),
+    /// Position inside the polygon with these vertices (even-odd rule).
+    Polygon(Vec<Vec2>),
+    /// A wall of this name (`range set name 'n'`).
+    Name(String),
     /// Contact of one of these kinds.
     ContactType(Vec<ContactKind>),
     /// Contact whose model has this name.
@@ -91,6 +95,7 @@ impl Range {
             RangeElem::Group { name, slot, .. } => b.in_group(i, name, slot.as_deref()),
             RangeElem::Radius(lo, hi) => b.radius[i] >= *lo && b.radius[i] <= *hi,
             RangeElem::ContactType(_) | RangeElem::ContactModel(_) | RangeElem::Active(_) => true,
+            RangeElem::Name(_) => false,
             RangeElem::Quantity { name, lo, hi } => {
                 in_bounds(&quantity::BALL, w, i, name, *lo, *hi)
             }
@@ -103,6 +108,7 @@ impl Range {
         self.combine(|e| match e {
             RangeElem::Id(lo, hi) => (*lo..=*hi).contains(&wall.id),
             RangeElem::Group { name, .. } => &wall.group == name || &wall.name == name,
+            RangeElem::Name(name) => &wall.name == name,
             RangeElem::Radius(..) => false,
             RangeElem::ContactType(_) | RangeElem::ContactModel(_) | RangeElem::Active(_) => true,
             RangeElem::Quantity { name, lo, hi } => {
@@ -134,6 +140,7 @@ impl Range {
                 .name()
                 .eq_ignore_ascii_case(name),
             RangeElem::Active(a) => ct.active == *a,
+            RangeElem::Name(_) => false,
             RangeElem::Quantity { name, lo, hi } => {
                 in_bounds(&quantity::CONTACT, w, c, name, *lo, *hi)
             }
@@ -147,6 +154,7 @@ impl Range {
     pub fn matches_point(&self, p: Vec2, rad: f64, dom: Option<&super::domain::Domain>) -> bool {
         self.combine(|e| match e {
             RangeElem::Radius(lo, hi) => rad >= *lo && rad <= *hi,
+            RangeElem::Name(_) => false,
             other => pos_matches(other, p, dom),
         })
     }
@@ -169,6 +177,7 @@ impl Range {
             | RangeElem::ContactModel(_)
             | RangeElem::Active(_)
             | RangeElem::Quantity { .. } => true,
+            RangeElem::Name(_) => false,
             other => pos_matches(other, point, w.setup.domain.as_ref()),
         })
     }
@@ -222,6 +231,43 @@ fn pos_matches(e: &RangeElem, p: Vec2, dom: Option<&super::domain::Domain>) -> b
             };
             d >= *r1 && d <= *r2
         }
+        RangeElem::Polygon(v) => in_polygon(v, p),
         _ => true,
+    }
+}
+
+/// Whether `p` lies inside the polygon `v` (even-odd rule: a ray towards
+/// +x crosses its edges an odd number of times).
+fn in_polygon(v: &[Vec2], p: Vec2) -> bool {
+    let mut inside = false;
+    for k in 0..v.len() {
+        let (a, b) = (v[k], v[(k + 1) % v.len()]);
+        if (a.y > p.y) != (b.y > p.y) {
+            let x = a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x);
+            if p.x < x {
+                inside = !inside;
+            }
+        }
+    }
+    inside
+}
+
+#[cfg(test)]
+mod tests {
+    use super::in_polygon;
+    use crate::math::Vec2;
+
+    #[test]
+    fn polygon_contains_by_even_odd() {
+        // An L-shaped hexagon: the notch at the upper right is outside.
+        let l: Vec<Vec2> = [(0., 0.), (2., 0.), (2., 1.), (1., 1.), (1., 2.), (0., 2.)]
+            .iter()
+            .map(|&(x, y)| Vec2::new(x, y))
+            .collect();
+        assert!(in_polygon(&l, Vec2::new(0.5, 0.5)));
+        assert!(in_polygon(&l, Vec2::new(1.5, 0.5)));
+        assert!(in_polygon(&l, Vec2::new(0.5, 1.5)));
+        assert!(!in_polygon(&l, Vec2::new(1.5, 1.5)));
+        assert!(!in_polygon(&l, Vec2::new(-0.1, 0.5)));
     }
 }
