@@ -430,3 +430,105 @@ fn accepted_no_ops_say_so() {
     }
     assert_eq!(s.world().state_hash(), h);
 }
+
+// ---------------------------------------------------------------- item 1
+
+/// PFC 5 command words abbreviate (`cy`, `cyc`, `sol`, `res`), `call`,
+/// `set echo`; the same run spelled in PFC 7 gives the same state.
+#[test]
+fn pfc5_words_abbreviate() {
+    let dir = common::temp_dir("pfc5-words");
+    let sub = dir.join("sub.p2dat");
+    std::fs::write(&sub, "ball create id 2 radius 0.1 position 0.5 0\n").unwrap();
+    let a = session();
+    run(
+        &a,
+        &format!(
+            "new\ndomain extent -1 1\nset gravity 0 -9.81\nset echo off\n\
+             ball create id 1 radius 0.1 position 0 0\ncall '{}'\nball attribute density 1000\n\
+             cy 10\ncyc 5\nsol cycles 7\nsav '{}'",
+            sub.display(),
+            dir.join("a").display()
+        ),
+    );
+    let b = session();
+    run(
+        &b,
+        "model new\nmodel domain extent -1 1\nmodel gravity 0 -9.81\nprogram echo off\n\
+         ball create id 1 radius 0.1 position 0 0\nball create id 2 radius 0.1 position 0.5 0\n\
+         ball attribute density 1000\nmodel cycle 22",
+    );
+    assert_eq!(a.world().step(), 22);
+    assert_eq!(a.world().balls().len(), 2, "call ran the file");
+    assert_eq!(a.world().state_hash(), b.world().state_hash());
+    let c = session();
+    cmd(&c, &format!("res '{}'", dir.join("a").display()));
+    assert_eq!(c.world().step(), 22, "res = restore");
+    // An exact PFC 7 family still wins; `ca` (calm or call) is ambiguous.
+    let e = cmd_err(&c, "ca");
+    assert!(
+        e.expected.contains("unknown") || e.expected.contains("ambiguous"),
+        "{e}"
+    );
+    assert_eq!(c.world().step(), 22);
+}
+
+/// `set fish callback p @f` registers, `... remove @f` removes; `history
+/// id n @f`, `history add id n fish @f`, `history id n mechanical age`,
+/// `history id n ball xvelocity id i` name histories 'n'; `hist write 1 2
+/// file f` writes the first two histories by position.
+#[test]
+fn pfc5_callbacks_and_histories() {
+    let s = session();
+    run(
+        &s,
+        "model domain extent -1 1
+ball create id 1 radius 0.1 position 0 0
+ball attribute density 1000 velocity-x 0.5
+let calls = 0;
+fn tick() { calls += 1; }
+fn answer() { 42.0 }
+history interval 2",
+    );
+    cmd(&s, "set fish callback -1.0 @tick");
+    assert_eq!(s.world().callbacks().len(), 1);
+    assert_eq!(s.world().callbacks()[0].point, Some(-1.0));
+    cmd(&s, "history id 5 @answer");
+    cmd(&s, "history add id 6 fish @answer");
+    cmd(&s, "history id 7 mechanical age");
+    cmd(&s, "history id 8 ball xvelocity id 1");
+    cmd(&s, "model cycle 10");
+    assert_eq!(
+        common::eval_f64(&s, "calls"),
+        10.0,
+        "the callback ran every cycle"
+    );
+    cmd(&s, "set fish callback -1.0 remove @tick");
+    assert!(s.world().callbacks().is_empty());
+    {
+        let w = s.world();
+        let names: Vec<&str> = w.histories().list.iter().map(|h| h.name.as_str()).collect();
+        assert_eq!(names, ["5", "6", "7", "8"]);
+        let h = &w.histories().list;
+        assert!(h[0].values.iter().chain(&h[1].values).all(|&v| v == 42.0));
+        assert_eq!(*h[2].values.last().unwrap(), w.time(), "age = time-total");
+        assert_eq!(*h[3].values.last().unwrap(), 0.5, "xvelocity = velocity-x");
+    }
+    let e = cmd_err(&s, "set fish callback @tick");
+    assert!(e.expected.contains("cycle point"), "{e}");
+    let dir = common::temp_dir("pfc5-hist");
+    let f = dir.join("h.csv");
+    cmd(&s, &format!("hist write 1 2 file '{}'", f.display()));
+    let text = std::fs::read_to_string(&f).unwrap();
+    let header = text.lines().next().unwrap();
+    assert_eq!(
+        header.split(',').count(),
+        4,
+        "step, time, two histories: {header}"
+    );
+    assert!(header.contains('5') && header.contains('6') && !header.contains('7'));
+    // A name wins over a position: history '7' exists.
+    cmd(&s, &format!("history write 7 file '{}'", f.display()));
+    let text = std::fs::read_to_string(&f).unwrap();
+    assert!(text.lines().next().unwrap().contains('7'));
+}

@@ -121,7 +121,8 @@ pub fn list(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
 /// `ball history`.
 pub fn history(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let name = super::history::opt_name(cur)?;
-    let q = cur.expect_keyword(&quantity::BALL.number_keywords())?;
+    let k = cur.expect_keyword(&quantity::BALL.number_keywords_and_aliases())?;
+    let q = quantity::BALL.number_name(k).unwrap_or(k);
     cur.expect_keyword(&["id"])?;
     let id = cur.uint("ball id")?;
     cur.finish()?;

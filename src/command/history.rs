@@ -1,9 +1,12 @@
-//! `history ...` commands (interval, export, list, delete, purge).
+//! `history ...` commands (interval, export, list, delete, purge), and
+//! PFC 5's `history id n ...` / `history add ...`, which name a history and
+//! hand the rest of the line to the history command of its source.
 //!
 //! A new sub-command is a `pub fn` here and a row in [`super::spec::COMMANDS`].
 
+use super::token::Tok;
 use super::{CmdError, Cursor, Host};
-use crate::model::records::history::History;
+use crate::model::records::history::{HistSource, History};
 use crate::model::World;
 
 /// Reads an optional `name 's'` before a history quantity.
@@ -63,32 +66,128 @@ pub fn export(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
     Ok(format!("wrote {path}"))
 }
 
-/// The history named `n`, or an error listing the histories there are.
+/// The history named `n`, or an error listing the histories there are. A
+/// number that names no history is its position in `history list` (from
+/// 1), as PFC 5's `history write 1 2` reads it.
 pub fn find_history<'w>(w: &'w World, cur: &Cursor, n: &str) -> Result<&'w History, CmdError> {
     let h = w.histories();
-    h.find(n).map(|i| &h.list[i]).ok_or_else(|| {
-        let all: Vec<&str> = h.list.iter().map(|h| h.name.as_str()).collect();
-        cur.err_word(
-            n.to_string(),
-            format!("no history of this name (histories: {})", all.join(", ")),
-        )
-    })
+    let by_index = || {
+        n.parse::<usize>()
+            .ok()
+            .filter(|&k| k >= 1 && k <= h.list.len())
+            .map(|k| k - 1)
+    };
+    h.find(n)
+        .or_else(by_index)
+        .map(|i| &h.list[i])
+        .ok_or_else(|| {
+            let all: Vec<&str> = h.list.iter().map(|h| h.name.as_str()).collect();
+            cur.err_word(
+                n.to_string(),
+                format!("no history of this name (histories: {})", all.join(", ")),
+            )
+        })
 }
 
-/// `history list`.
+/// `history list`: position, name, source in words and samples.
 pub fn list(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     cur.finish()?;
     let w = host.world();
-    let mut s = format!("interval {}\n", w.histories().interval);
-    for h in &w.histories().list {
+    let hs = &w.histories().list;
+    let mut s = format!(
+        "interval {} cycles, {} histories\n",
+        w.histories().interval,
+        hs.len()
+    );
+    for (k, h) in hs.iter().enumerate() {
         s.push_str(&format!(
-            "'{}': {:?}, {} samples\n",
+            "{:>4} '{}': {}, {} samples\n",
+            k + 1,
             h.name,
-            h.source,
+            source_words(&h.source),
             h.values.len()
         ));
     }
     Ok(s.trim_end().to_string())
+}
+
+/// A history's source as the command that made it reads (`ball 3
+/// velocity-y`, `model energy kinetic`, `fish @f`).
+pub fn source_words(s: &HistSource) -> String {
+    match s {
+        HistSource::Mech(q) => match q.strip_prefix("energy-") {
+            Some(e) => format!("model mechanical energy {e}"),
+            None => format!("model mechanical {q}"),
+        },
+        HistSource::Ball(id, q) => format!("ball {id} {q}"),
+        HistSource::Wall(id, q) => format!("wall {id} {q}"),
+        HistSource::Measure(id, q) => format!("measure {id} {q}"),
+        HistSource::Contact(id, q) => format!("contact {id} {q}"),
+        HistSource::Fish(f) => format!("fish @{f}"),
+    }
+}
+
+/// PFC 5's `history id n <source> ...`: the history named 'n'.
+pub fn pfc5_id(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let name = cur.name("history id")?;
+    pfc5_source(host, cur, Some(name))
+}
+
+/// PFC 5's `history add [id n] <source> ...`.
+pub fn pfc5_add(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let name = match cur.try_keyword(&["id", "name"]) {
+        Some(_) => Some(cur.name("history id")?),
+        None => None,
+    };
+    pfc5_source(host, cur, name)
+}
+
+/// Runs the history command of the source that follows (`@f` or `fish @f`,
+/// `mechanical ...`, `model ...`, `ball|wall|contact|measure ...`) on
+/// `name 'n'` and the rest of the line.
+fn pfc5_source(
+    host: &mut dyn Host,
+    cur: &mut Cursor,
+    name: Option<String>,
+) -> Result<String, CmdError> {
+    const SOURCES: &[&str] = &[
+        "fish",
+        "mechanical",
+        "model",
+        "ball",
+        "wall",
+        "contact",
+        "measure",
+    ];
+    let source = match cur.peek() {
+        Some(Tok::At(_)) => "fish",
+        Some(Tok::Word(_)) => {
+            let k = cur.expect_keyword(SOURCES)?;
+            if k == "mechanical" {
+                cur.pos -= 1; // `model history` reads `mechanical` itself.
+            }
+            k
+        }
+        _ => {
+            return Err(cur.err(format!(
+                "a history source: @f or one of {}",
+                SOURCES.join(", ")
+            )))
+        }
+    };
+    let family = if source == "mechanical" {
+        "model"
+    } else {
+        source
+    };
+    let mut toks = Vec::new();
+    if let Some(n) = name {
+        toks.push(Tok::Word("name".to_string()));
+        toks.push(Tok::Str(n));
+    }
+    toks.extend(cur.rest().iter().cloned());
+    let row = super::spec::find(family, "history").expect("every source has a history command");
+    (row.run)(host, &mut Cursor::new(format!("{family} history"), &toks))
 }
 
 /// `history delete`.

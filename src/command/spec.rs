@@ -11,6 +11,7 @@
 //! add its row here; a test checks every row's canonical path. A spelling of
 //! an existing command is a row of [`SPELLINGS`].
 
+use super::token::Tok;
 use super::{ball, contact, fish, history, measure, model, plot, program, wall};
 use super::{CmdError, Cursor, Host};
 
@@ -389,6 +390,20 @@ pub static COMMANDS: &[Spec] = &[
         run: history::export,
     },
     Spec {
+        path: "history id",
+        aliases: &[],
+        usage: "history id n @f | history id n mechanical age|<quantity> | history id n ball|wall|contact|measure <quantity> id i",
+        text: "PFC 5 spelling: a history named 'n' (as fish history name 'n' @f, model history name 'n' mechanical ..., ball history name 'n' ...).",
+        run: history::pfc5_id,
+    },
+    Spec {
+        path: "history add",
+        aliases: &[],
+        usage: "history add [id n] fish @f | history add [id n] mechanical ... | history add [id n] ball ...",
+        text: "PFC 5 spelling, as history id n ...",
+        run: history::pfc5_add,
+    },
+    Spec {
         path: "history list",
         aliases: &[],
         usage: "history list",
@@ -415,6 +430,13 @@ pub static COMMANDS: &[Spec] = &[
         usage: "fish callback add @f point [interval i] | fish callback add @f event contact_activated|slip_change ; fish callback remove @f [point|event e] ; fish callback list",
         text: "Runs a rhai function at a cycle point (0 timestep, 10 motion, 30 search, 40 forces; servo at 9.0) or on a contact event (the function receives the contact and the event value).",
         run: fish::callback,
+    },
+    Spec {
+        path: "fish set",
+        aliases: &[],
+        usage: "set fish callback point @f ; set fish callback point remove @f",
+        text: "PFC 5 spelling (set fish callback) of fish callback add @f point and fish callback remove @f point.",
+        run: set_fish,
     },
     Spec {
         path: "fish history",
@@ -537,12 +559,40 @@ pub static COMMANDS: &[Spec] = &[
     },
 ];
 
+/// `set fish callback p [remove] @f` (PFC 5), which [`SPELLINGS`] turns
+/// into `fish set callback ...`: runs `fish callback add|remove @f p`.
+fn set_fish(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    cur.expect_keyword(&["callback"])?;
+    let point = match cur.peek() {
+        Some(t @ Tok::Num(..)) => t.clone(),
+        _ => return Err(cur.err("a cycle point (e.g. -1.0 or 9.0) before the function")),
+    };
+    cur.pos += 1;
+    let action = if cur.try_keyword(&["remove"]).is_some() {
+        "remove"
+    } else {
+        "add"
+    };
+    let f = cur.func("callback function")?;
+    cur.finish()?;
+    let toks = [Tok::Word(action.to_string()), Tok::At(f), point];
+    (find("fish", "callback")
+        .expect("the table has fish callback")
+        .run)(host, &mut Cursor::new("fish callback", &toks))
+}
+
 /// Other spellings of command words (PFC 5 and older): a line whose first
 /// words are `from` is read as if they were `to`. The first match wins, so
-/// longer phrases come first.
+/// longer phrases come first. PFC 5's own command words abbreviate as its
+/// keywords do: every unique prefix of two letters or more among the top-level
+/// words is a row (a unit test checks the list is complete), except those
+/// that are rhai keywords (`do`).
 pub static SPELLINGS: &[(&str, &str)] = &[
     ("set timestep", "model mechanical timestep"),
+    ("set echo", "program echo"),
+    ("set fish", "fish set"),
     ("set", "model"),
+    ("call", "program call"),
     ("new", "model new"),
     ("cycle", "model cycle"),
     ("step", "model step"),
@@ -553,6 +603,31 @@ pub static SPELLINGS: &[(&str, &str)] = &[
     ("calm", "model calm"),
     ("title", "model title"),
     ("cmat", "contact cmat"),
+    // Abbreviations of PFC 5 words (exact words above win).
+    ("cy", "model cycle"),
+    ("cyc", "model cycle"),
+    ("cycl", "model cycle"),
+    ("st", "model step"),
+    ("ste", "model step"),
+    ("so", "model solve"),
+    ("sol", "model solve"),
+    ("solv", "model solve"),
+    ("sa", "model save"),
+    ("sav", "model save"),
+    ("re", "model restore"),
+    ("res", "model restore"),
+    ("rest", "model restore"),
+    ("resto", "model restore"),
+    ("restor", "model restore"),
+    ("ti", "model title"),
+    ("tit", "model title"),
+    ("titl", "model title"),
+    ("ne", "model new"),
+    ("dom", "model domain"),
+    ("doma", "model domain"),
+    ("domai", "model domain"),
+    ("cm", "contact cmat"),
+    ("cma", "contact cmat"),
 ];
 
 /// The family words, in the order `help` lists them, and `clump` (listed
@@ -634,5 +709,49 @@ mod tests {
                 assert!(find(fam, sub).is_some(), "{from} -> {to}");
             }
         }
+    }
+
+    /// The abbreviation rows are exactly the unique prefixes (two letters or
+    /// more, not rhai keywords, not prefixes of a family) of the PFC 5
+    /// words that are commands by themselves.
+    #[test]
+    fn pfc5_abbreviations_are_complete() {
+        let words: Vec<&str> = SPELLINGS
+            .iter()
+            .map(|(f, _)| *f)
+            .filter(|f| !f.contains(' '))
+            .collect();
+        let full: Vec<&str> = words
+            .iter()
+            .copied()
+            .filter(|w| !words.iter().any(|o| o != w && o.starts_with(*w)))
+            .filter(|w| *w != "set")
+            .collect();
+        let mut top: Vec<&str> = families().to_vec();
+        top.extend(
+            words
+                .iter()
+                .copied()
+                .filter(|w| full.contains(w) || *w == "set"),
+        );
+        let mut want: Vec<(String, String)> = Vec::new();
+        for w in &full {
+            let to = SPELLINGS.iter().find(|(f, _)| f == w).unwrap().1;
+            for n in 2..w.len() {
+                let p = &w[..n];
+                let hits = top.iter().filter(|t| t.starts_with(p)).count();
+                if hits == 1 && !["do", "in", "fn", "if", "as"].contains(&p) {
+                    want.push((p.to_string(), to.to_string()));
+                }
+            }
+        }
+        let mut have: Vec<(String, String)> = SPELLINGS
+            .iter()
+            .filter(|(f, _)| !f.contains(' ') && !full.contains(f) && *f != "set")
+            .map(|(f, t)| (f.to_string(), t.to_string()))
+            .collect();
+        want.sort();
+        have.sort();
+        assert_eq!(have, want);
     }
 }

@@ -65,7 +65,8 @@ pub fn list(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
 /// `wall history`.
 pub fn history(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let name = super::history::opt_name(cur)?;
-    let q = cur.expect_keyword(&quantity::WALL.number_keywords())?;
+    let k = cur.expect_keyword(&quantity::WALL.number_keywords_and_aliases())?;
+    let q = quantity::WALL.number_name(k).unwrap_or(k);
     let id = match cur.expect_keyword(&["id", "name"])? {
         "id" => cur.uint("wall id")?,
         _ => {

@@ -221,6 +221,24 @@ impl<I: Copy + 'static> Table<I> {
         }
         v
     }
+    /// [`Self::number_keywords`] and the aliases that name a number (PFC 5's
+    /// `xvelocity`); [`Self::number_name`] gives the canonical keyword.
+    pub fn number_keywords_and_aliases(&self) -> Vec<&'static str> {
+        let mut v = self.number_keywords();
+        for (a, _) in self.aliases {
+            if self
+                .find(a)
+                .is_some_and(|(q, p)| !q.is_vector() || p != Part::Whole)
+            {
+                v.push(a);
+            }
+        }
+        v
+    }
+    /// The canonical keyword of a number keyword or alias.
+    pub fn number_name(&self, word: &str) -> Option<&'static str> {
+        self.find(word).map(|(q, p)| q.part_name(p))
+    }
 }
 
 const fn q<I: Copy + 'static>(
