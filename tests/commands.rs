@@ -193,11 +193,11 @@ fn negative_and_out_of_range_values() {
 fn generate_that_cannot_fit_creates_nothing() {
     let s = scene();
     let before = snapshot(&s);
-    // 100 discs of radius 0.3 cannot fit in a 2 x 2 box; unlike PFC this is
-    // an error and nothing (not even the random generator) changes.
+    // 100 discs of radius 0.3 cannot fit in a 2 x 2 box; with `strict` this
+    // is an error and nothing (not even the random generator) changes.
     let e = cmd_err(
         &s,
-        "ball generate number 100 radius 0.3 box -1 1 tries 2000",
+        "ball generate number 100 radius 0.3 box -1 1 tries 2000 strict",
     );
     assert_eq!(e.command, "ball generate");
     assert_eq!(e.word, "100");
@@ -223,11 +223,17 @@ fn huge_generate_count_fails_quickly() {
     let t = std::time::Instant::now();
     let e = cmd_err(
         &s,
-        "ball generate number 1000000000000 radius 0.001 tries 10",
+        "ball generate number 1000000000000 radius 0.001 tries 10 strict",
     );
     assert!(e.expected.contains("cannot hold"), "{e}");
-    assert!(t.elapsed().as_secs_f64() < 5.0, "took {:?}", t.elapsed());
     assert_eq!(s.world().balls().len(), 0);
+    // Without strict, the balls placed within the tries stay (as PFC).
+    let out = s
+        .command("ball generate number 1000000000000 radius 0.001 tries 10")
+        .unwrap();
+    assert!(out.starts_with("10 of 1000000000000"), "{out}");
+    assert!(t.elapsed().as_secs_f64() < 5.0, "took {:?}", t.elapsed());
+    assert_eq!(s.world().balls().len(), 10);
 }
 
 #[test]

@@ -532,3 +532,43 @@ history interval 2",
     let text = std::fs::read_to_string(&f).unwrap();
     assert!(text.lines().next().unwrap().contains('7'));
 }
+
+// ---------------------------------------------------------------- item 4
+
+/// A `ball generate` whose balls do not all fit keeps those placed and
+/// says how many, as PFC does; `strict` refuses and creates nothing.
+#[test]
+fn generate_places_what_fits() {
+    let line = "ball generate number 100 radius 0.3 box -1 1 tries 3000";
+    let s = session();
+    run(&s, "model domain extent -1 1\nmodel random 5");
+    let e = cmd_err(&s, &format!("{line} strict"));
+    assert!(e.expected.contains("cannot hold 100"), "{e}");
+    assert_eq!(s.world().balls().len(), 0);
+    let out = cmd(&s, line);
+    let n = s.world().balls().len();
+    assert!(n > 3 && n < 100, "{n} balls");
+    assert!(out.starts_with(&format!("{n} of 100 balls")), "{out}");
+    // They do not overlap and lie inside the box.
+    let w = s.world();
+    let b = w.balls();
+    for i in 0..n {
+        assert!(b.pos[i].x.abs() <= 0.7 + 1e-12 && b.pos[i].y.abs() <= 0.7 + 1e-12);
+        for j in 0..i {
+            assert!((b.pos[i] - b.pos[j]).length() >= 0.6, "{i} {j}");
+        }
+    }
+}
+
+/// `contact method NAME` checks the name with no contacts to run it on.
+#[test]
+fn contact_method_checks_the_name_without_contacts() {
+    let s = session();
+    run(&s, "model domain extent -1 1");
+    let e = cmd_err(&s, "contact method deformibility emod 1e8 kratio 1");
+    assert!(e.expected.contains("no contact model has a method"), "{e}");
+    assert!(e.expected.contains("deformability"), "{e}");
+    assert_eq!(e.suggestion.as_deref(), Some("deformability"));
+    let out = cmd(&s, "contact method deform emod 1e8 kratio 1");
+    assert!(out.starts_with("0 contacts"), "{out}");
+}

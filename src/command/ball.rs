@@ -295,10 +295,12 @@ pub fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErro
     let mut tries: u64 = 20000;
     let mut id0 = None;
     let mut range = Range::default();
+    let mut strict = false;
     while let Some(k) = cur.keyword(&[
-        "number", "radius", "box", "group", "tries", "id", "gauss", "range",
+        "number", "radius", "box", "group", "tries", "id", "gauss", "range", "strict",
     ])? {
         match k {
+            "strict" => strict = true,
             "number" => number = Some(cur.uint("number")?),
             "radius" => (radii.lo, radii.hi) = read_radius(cur)?,
             "box" => bx = Some(read_box(cur)?),
@@ -326,10 +328,19 @@ pub fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErro
         tries,
         first_id: id0,
         range,
+        strict,
     };
-    host.world()
+    let made = host
+        .world()
         .generate_balls(&request)
         .map_err(|e| cur.err_word(e.word(), e.to_string()))?;
+    if made < n {
+        // As PFC: the balls that fit stay, with a warning (shown in scripts too).
+        host.warn(&format!(
+            "ball generate: placed {made} of {n} balls (no room after {tries} tries); add 'strict' to refuse instead"
+        ));
+        return Ok(format!("{made} of {n} balls generated"));
+    }
     Ok(format!("{n} balls generated"))
 }
 

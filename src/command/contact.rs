@@ -58,6 +58,29 @@ pub fn method(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
         _ => return Err(cur.err("a method name (e.g. deformability)")),
     };
     cur.pos += 1;
+    // The name is checked against every model's methods even when the range
+    // holds no contact, so a misspelt method never passes silently.
+    let mut known: Vec<&'static str> = Vec::new();
+    for n in w.registry().names() {
+        if let Some(id) = w.registry().find(n) {
+            for me in w.registry().get(id).get().methods() {
+                if !known.contains(&me.name) {
+                    known.push(me.name);
+                }
+            }
+        }
+    }
+    if super::cursor::match_keyword(&cur.cmd, &mname, &known).is_err() {
+        return Err(cur
+            .err_word(
+                mname.clone(),
+                format!(
+                    "no contact model has a method of this name; methods: {}",
+                    known.join(", ")
+                ),
+            )
+            .suggest(super::error::closest(&mname, known.iter().copied())));
+    }
     let args = method_args(cur)?;
     let r = parse_optional_for(cur, Target::Contact)?;
     cur.finish()?;

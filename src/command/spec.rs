@@ -168,8 +168,8 @@ pub static COMMANDS: &[Spec] = &[
     Spec {
         path: "ball generate",
         aliases: &[],
-        usage: "ball generate [number n] [radius rlo [rhi] (1.0)] [box xlo xhi [ylo yhi] (domain)] [group 's' [slot 's']] [tries t (20000)] [id i] [gauss [f]]",
-        text: "Places n non-overlapping balls wholly inside the box, radii uniform in [rlo, rhi]. Unlike PFC, if the box cannot hold n balls after 'tries' attempts the command fails and creates nothing.",
+        usage: "ball generate [number n] [radius rlo [rhi] (1.0)] [box xlo xhi [ylo yhi] (domain)] [group 's' [slot 's']] [tries t (20000)] [id i] [gauss [f]] [range ...] [strict]",
+        text: "Places n non-overlapping balls wholly inside the box, radii uniform in [rlo, rhi]. As in PFC, if the box cannot hold n balls after 'tries' attempts, the balls placed so far stay and a warning gives the count; with strict the command fails instead and creates nothing.",
         run: ball::generate,
     },
     Spec {

@@ -1,8 +1,10 @@
 //! Sample generation: `ball generate` (non-overlapping balls placed at
 //! random in a box) and `ball distribute` (overlapping balls to a target
 //! porosity, in size bins), as requests the command layer parses and the
-//! world applies. Nothing changes unless the whole request succeeds: the
-//! balls are placed with a copy of the random generator first.
+//! world applies. Nothing changes unless the request succeeds: the balls
+//! are placed with a copy of the random generator first. A `ball generate`
+//! whose balls do not all fit keeps those placed, as PFC does, unless it is
+//! strict.
 //!
 //! A new generator (clumps, a grain-size curve) is a request type and a
 //! `World` method here with its own [`GenerateError`] cases.
@@ -145,6 +147,9 @@ pub struct Generate {
     pub group: Option<(String, String)>,
     /// Attempts before giving up.
     pub tries: u64,
+    /// All or nothing: refuse (create nothing) when not all balls fit;
+    /// otherwise, as PFC, keep the balls placed within `tries`.
+    pub strict: bool,
     /// The first id (then consecutive); the next free id if None.
     pub first_id: Option<u64>,
     /// Only positions and radii this range admits.
@@ -215,7 +220,7 @@ pub enum GenerateError {
     #[error("a ball with this id already exists")]
     IdTaken(u64),
     /// Not all balls fit.
-    #[error("the box cannot hold {number} balls: only {placed} placed after {tries} tries; nothing was created (increase 'tries', enlarge the box or reduce the radius)")]
+    #[error("the box cannot hold {number} balls: only {placed} placed after {tries} tries; with strict nothing was created (increase 'tries', enlarge the box or reduce the radius)")]
     DoesNotFit {
         /// Balls asked for.
         number: u64,
@@ -266,7 +271,8 @@ impl World {
         Ok((dom, lo, hi))
     }
 
-    /// Runs `ball generate`; returns the number of balls made.
+    /// Runs `ball generate`; returns the number of balls made (fewer than
+    /// asked when they do not fit and the request is not strict).
     pub fn generate_balls(&mut self, g: &Generate) -> Result<u64, GenerateError> {
         let (dom, lo, hi) = self.request_box(g.bounds)?;
         let (n, radii) = (g.number, g.radii);
@@ -292,6 +298,9 @@ impl World {
         let mut placed: Vec<(Vec2, f64)> = Vec::new();
         let mut attempts = 0u64;
         while (placed.len() as u64) < n {
+            if attempts >= g.tries && !g.strict {
+                break;
+            }
             if attempts >= g.tries {
                 return Err(GenerateError::DoesNotFit {
                     number: n,
@@ -324,7 +333,7 @@ impl World {
             group: g.group.clone(),
         }));
         self.setup.rng = rng;
-        Ok(n)
+        Ok(placed.len() as u64)
     }
 
     /// Runs `ball distribute`; returns the number of balls made.
