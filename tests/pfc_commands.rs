@@ -572,3 +572,116 @@ fn contact_method_checks_the_name_without_contacts() {
     let out = cmd(&s, "contact method deform emod 1e8 kratio 1");
     assert!(out.starts_with("0 contacts"), "{out}");
 }
+
+// ---------------------------------------------------------------- item 5
+
+/// `model cycle` and `model solve` say how they ended, with numbers the
+/// model holds.
+#[test]
+fn cycle_and_solve_summaries() {
+    let s = session();
+    run(
+        &s,
+        "model domain extent -1 1
+contact cmat default model linear property kn 1e5 ks 1e5 fric 0.5
+wall generate box -0.5 0.5
+model random 7
+ball generate number 30 radius 0.04 0.06 box -0.5 0.5
+ball attribute density 2500 damp 0.7
+model gravity 0 -9.81",
+    );
+    let out = cmd(&s, "model cycle 100");
+    let time = s.world().time();
+    assert_eq!(
+        out,
+        format!("cycle: 100 cycles, time {time:.6e} s (step 100)")
+    );
+    let out = cmd(&s, "model solve ratio-average 1e-3");
+    let w = s.world();
+    let ratio = w.ratios().average;
+    assert!(ratio <= 1e-3);
+    let steps = w.step() - 100;
+    assert_eq!(
+        out,
+        format!(
+            "solve: ratio-average {ratio:.3e} <= {:.3e} after {steps} cycles, time {:.6e} s",
+            1e-3,
+            w.time()
+        )
+    );
+    drop(w);
+    let out = cmd(&s, "model solve ratio-average 1e-30 cycles 20");
+    assert!(
+        out.starts_with("solve: cycles 20 >= 20 after 20 cycles"),
+        "{out}"
+    );
+}
+
+/// A command whose range selects nothing says so; listings are in words.
+#[test]
+fn empty_ranges_and_listings_in_words() {
+    let s = session();
+    run(
+        &s,
+        "model domain extent -1 1
+ball create id 1 radius 0.1 position 0 0
+wall generate box -0.5 0.5
+contact cmat default model linear method deformability emod 1e8 kratio 2.5 property fric 0.4
+contact cmat add 1 model linear property kn 3e5 range group 'sand' position-x -1 0 not
+ball history velocity-y id 1
+model history name 'e' mechanical energy energy-kinetic",
+    );
+    let out = cmd(&s, "ball attribute damp 0.1 range id 5");
+    assert_eq!(out, "ball attribute: the range matched no balls");
+    assert_eq!(
+        cmd(&s, "wall attribute velocity-x 1 range set id 9"),
+        "wall attribute: the range matched no walls"
+    );
+    assert_eq!(
+        cmd(&s, "ball fix velocity range id 1"),
+        "",
+        "a ball was fixed"
+    );
+    let t = session();
+    run(&t, "model domain extent -1 1");
+    assert_eq!(
+        cmd(&t, "ball property kn 1"),
+        "ball property: there are no balls"
+    );
+
+    let cm = cmd(&s, "contact cmat list");
+    let lines: Vec<&str> = cm.lines().collect();
+    // Deformability gives kn = E (equal radii) and kn = 2E (ball on a
+    // wall), ks = kn / kratio.
+    assert!(
+        lines[0].starts_with("default ball-ball: model linear")
+            && lines[0].contains("kn=100000000 (by deformability)")
+            && lines[0].contains("ks=40000000 (by deformability)")
+            && lines[0].contains("fric=0.4")
+            && lines[0].contains("method deformability emod 100000000 kratio 2.5"),
+        "{}",
+        lines[0]
+    );
+    assert!(
+        lines[1].contains("kn=200000000 (by deformability)"),
+        "{}",
+        lines[1]
+    );
+    assert!(!cm.contains("kn*=0"), "{cm}");
+    assert!(
+        lines[2].starts_with("entry 1 (range group 'sand' position-x -1 0 not)")
+            && lines[2].contains("kn=300000"),
+        "{}",
+        lines[2]
+    );
+
+    let hl = cmd(&s, "history list");
+    let lines: Vec<&str> = hl.lines().collect();
+    assert_eq!(lines[0], "interval 10 cycles, 2 histories");
+    assert_eq!(lines[1].trim(), "1 '1': ball 1 velocity-y, 0 samples");
+    assert_eq!(
+        lines[2].trim(),
+        "2 'e': model mechanical energy kinetic, 0 samples"
+    );
+    assert!(!hl.contains("Ball("), "{hl}");
+}

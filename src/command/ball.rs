@@ -56,6 +56,9 @@ pub fn property(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErro
     cur.finish()?;
     let mut w = host.world();
     let sel = selected(&w, &r);
+    if sel.is_empty() {
+        return Ok(super::range::nothing_selected(cur, &r, "balls"));
+    }
     w.set_ball_props(&sel, &pairs);
     Ok(String::new())
 }
@@ -540,6 +543,9 @@ pub fn attribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErr
     }
     let mut w = host.world();
     let sel = selected(&w, &range);
+    if sel.is_empty() {
+        return Ok(super::range::nothing_selected(cur, &range, "balls"));
+    }
     // Validate results first (e.g. multiply radius by -1).
     for &(q, part, m, v) in &ops {
         if let (Modifier::Multiply | Modifier::Add, AttrVal::S(x), false) = (m, v, q.is_vector()) {
@@ -618,6 +624,9 @@ fn fix_free(host: &mut dyn Host, cur: &mut Cursor, on: bool) -> Result<String, C
     }
     let mut w = host.world();
     let sel = selected(&w, &range);
+    if sel.is_empty() {
+        return Ok(super::range::nothing_selected(cur, &range, "balls"));
+    }
     w.set_balls_fixed(&sel, bits, on);
     Ok(String::new())
 }

@@ -586,47 +586,94 @@ fn cmat_apply(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
 }
 
 /// `contact cmat list`: the defaults per contact type, then the entries in
-/// the order they are tried.
+/// the order they are tried, each with its model, properties, methods,
+/// proximity and range.
 fn cmat_list(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     cur.finish()?;
     let w = host.world();
     let mut s = String::new();
     for k in ContactKind::ALL {
         match &w.cmat().defaults[k.index()] {
-            Some(slot) => s.push_str(&cmat_slot_line(&w, &format!("default {}", k.name()), slot)),
+            Some(slot) => s.push_str(&cmat_slot_line(
+                &w,
+                &format!("default {}", k.name()),
+                slot,
+                k,
+            )),
             None => s.push_str(&format!("default {}: null\n", k.name())),
         }
     }
     for (i, (slot, r)) in w.cmat().entries.iter().enumerate() {
-        let label = format!("entry {} ({:?})", i + 1, r.elems);
-        s.push_str(&cmat_slot_line(&w, &label, slot));
+        let label = format!("entry {} (range {})", i + 1, super::range::words(r));
+        s.push_str(&cmat_slot_line(&w, &label, slot, ContactKind::BallBall));
     }
-    s.push_str("(* = inherited from ball/wall properties when both ends have them)");
+    s.push_str("(* = inherited from ball/wall properties when both ends have them; ");
+    s.push_str("values a method sets are shown as it gives them for balls of equal radii, or a ball on a wall)");
     Ok(s)
 }
 
 /// One line of `contact cmat list`: the slot's model, its settable
-/// properties (`*` marks inherited ones) and its proximity.
-fn cmat_slot_line(w: &World, label: &str, slot: &CmatSlot) -> String {
+/// properties (`*` marks inherited ones), its methods with their arguments,
+/// and its proximity. A property a method sets (deformability's kn, ks)
+/// is shown with the value the method gives a contact of `kind` between
+/// equal radii (ball-ball) or a ball and a wall (ball-facet), marked by
+/// the method's name, since the slot itself holds no value for it.
+fn cmat_slot_line(w: &World, label: &str, slot: &CmatSlot, kind: ContactKind) -> String {
     let m = w.registry().get(slot.model).get();
+    let geom = match kind {
+        ContactKind::BallBall => crate::contact_models::EndGeometry { r1: 1.0, r2: 1.0 },
+        ContactKind::BallFacet => crate::contact_models::EndGeometry { r1: 1.0, r2: 0.0 },
+    };
+    let mut given = slot.row.clone();
+    let mut by: Vec<Option<&str>> = vec![None; m.props().len()];
+    for (mi, vals) in &slot.methods {
+        let before = given.clone();
+        if m.method(&mut given, *mi, vals, &geom).is_ok() {
+            for (i, b) in by.iter_mut().enumerate() {
+                if m.get_prop(&before, i) != m.get_prop(&given, i) {
+                    *b = Some(m.methods()[*mi].name);
+                }
+            }
+        }
+    }
     let props: Vec<String> = m
         .props()
         .iter()
         .enumerate()
         .filter(|(_, p)| !p.read_only)
-        .map(|(i, p)| {
-            let inh = if i < 64 && slot.inherit & (1 << i) != 0 {
-                "*"
-            } else {
-                ""
-            };
-            format!("{}{inh}={}", p.name, m.get_prop(&slot.row, i))
+        .map(|(i, p)| match by[i] {
+            Some(meth) => format!("{}={} (by {meth})", p.name, m.get_prop(&given, i)),
+            None => {
+                let inh = if i < 64 && slot.inherit & (1 << i) != 0 {
+                    "*"
+                } else {
+                    ""
+                };
+                format!("{}{inh}={}", p.name, m.get_prop(&slot.row, i))
+            }
+        })
+        .collect();
+    let methods: Vec<String> = slot
+        .methods
+        .iter()
+        .map(|(mi, vals)| {
+            let me = &m.methods()[*mi];
+            let args: Vec<String> = me
+                .args
+                .iter()
+                .zip(vals)
+                .filter_map(|(a, v)| v.map(|v| format!("{a} {v}")))
+                .collect();
+            format!(" method {} {}", me.name, args.join(" "))
+                .trim_end()
+                .to_string()
         })
         .collect();
     format!(
-        "{label}: model {} {} proximity {}\n",
+        "{label}: model {} {}{} proximity {}\n",
         m.name(),
         props.join(" "),
+        methods.concat(),
         slot.proximity
     )
 }

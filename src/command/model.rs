@@ -73,7 +73,12 @@ pub fn cycle(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> 
         ..RunSpec::cycles(n)
     };
     let done = super::run_cycles(host, &cur.cmd, &spec)?;
-    Ok(format!("{done} cycles"))
+    let w = host.world();
+    Ok(format!(
+        "cycle: {done} cycles, time {:.6e} s (step {})",
+        w.time(),
+        w.step()
+    ))
 }
 
 /// `model calm`.
@@ -438,9 +443,10 @@ pub fn solve(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> 
     }
     let spec = RunSpec {
         calm,
-        ..RunSpec::solve(l)
+        ..RunSpec::solve(l.clone())
     };
     let mut total = 0;
+    let mut start = host.world().time();
     if let Some(only) = elastic {
         let stage = RunSpec {
             strength: false,
@@ -448,11 +454,64 @@ pub fn solve(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> 
         };
         total += super::run_cycles(host, &cur.cmd, &stage)?;
         if only {
-            return Ok(format!("{total} cycles (elastic stage only)"));
+            let w = host.world();
+            let how = solve_ending(&w, &l, start, total);
+            return Ok(format!(
+                "solve (elastic stage only): {how} after {total} cycles, time {:.6e} s",
+                w.time()
+            ));
         }
+        start = host.world().time();
     }
-    total += super::run_cycles(host, &cur.cmd, &spec)?;
-    Ok(format!("{total} cycles"))
+    let last = super::run_cycles(host, &cur.cmd, &spec)?;
+    total += last;
+    let w = host.world();
+    let how = solve_ending(&w, &l, start, last);
+    Ok(format!(
+        "solve: {how} after {total} cycles, time {:.6e} s",
+        w.time()
+    ))
+}
+
+/// How a solve ended, in words: the limits met after its `done` cycles
+/// (from model time `start`), joined by `and`/`or` as given; a run that
+/// met none stopped on fish-halt or by an interrupt.
+fn solve_ending(w: &World, l: &Limits, start: f64, done: u64) -> String {
+    let r = w.ratios();
+    let le = |name: &str, v: f64, lim: Option<f64>| {
+        lim.filter(|&x| v <= x)
+            .map(|x| format!("{name} {v:.3e} <= {x:.3e}"))
+    };
+    let ge = |name: &str, v: f64, lim: Option<f64>| {
+        lim.filter(|&x| v >= x * (1.0 - 1e-12))
+            .map(|x| format!("{name} {v:.6e} >= {x:.6e}"))
+    };
+    let met: Vec<String> = [
+        le("ratio-average", r.average, l.ratio_avg),
+        le("ratio-maximum", r.maximum, l.ratio_max),
+        le("ratio-local", r.local, l.ratio_local),
+        le("unbalanced-average", r.unbal_average, l.unbal_avg),
+        le("unbalanced-maximum", r.unbal_maximum, l.unbal_max),
+        ge("time", w.time() - start, l.time),
+        ge("time-total", w.time(), l.time_total),
+        l.cycles
+            .filter(|&c| done >= c)
+            .map(|c| format!("cycles {done} >= {c}")),
+        l.cycles_total
+            .filter(|&c| w.step() >= c)
+            .map(|c| format!("cycles-total {} >= {c}", w.step())),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    if met.is_empty() {
+        return match (&l.fish_halt, l.clock) {
+            (Some(f), _) => format!("fish-halt @{f} asked to stop"),
+            (None, Some(m)) => format!("clock {m} minutes reached"),
+            _ => "stopped before a limit was met".to_string(),
+        };
+    }
+    met.join(if l.and { " and " } else { ", " })
 }
 
 /// Summary printed by `model list`.

@@ -342,6 +342,72 @@ pub fn check(cur: &Cursor, r: &Range, target: Target) -> Result<(), CmdError> {
     Ok(())
 }
 
+/// A range as the words that select it (`group 'sand' position-x 0 1`),
+/// for listings.
+pub fn words(r: &Range) -> String {
+    let v = |p: crate::math::Vec2| format!("({},{})", p.x, p.y);
+    let mut out: Vec<String> = Vec::new();
+    for (e, not) in &r.elems {
+        let mut t = match e {
+            RangeElem::Id(a, b) if a == b => format!("id {a}"),
+            RangeElem::Id(a, b) => format!("id {a} {b}"),
+            RangeElem::Group { name, slot, both } => {
+                let mut t = format!("group '{name}'");
+                if let Some(sl) = slot {
+                    t += &format!(" slot '{sl}'");
+                }
+                if *both {
+                    t += " matches 2";
+                }
+                t
+            }
+            RangeElem::PositionX(a, b) => format!("position-x {a} {b}"),
+            RangeElem::PositionY(a, b) => format!("position-y {a} {b}"),
+            RangeElem::Position(a, b) => format!("position {} {}", v(*a), v(*b)),
+            RangeElem::Annulus(c, 0.0, r2) => format!("circle center {} radius {r2}", v(*c)),
+            RangeElem::Annulus(c, r1, r2) => {
+                format!("annulus center {} radius {r1} {r2}", v(*c))
+            }
+            RangeElem::Radius(a, b) => format!("radius {a} {b}"),
+            RangeElem::Polygon(p) => {
+                let pts: Vec<String> = p.iter().map(|q| v(*q)).collect();
+                format!("polygon {}", pts.join(" "))
+            }
+            RangeElem::Name(n) => format!("set name '{n}'"),
+            RangeElem::ContactType(k) => {
+                let names: Vec<&str> = k.iter().map(|k| k.name()).collect();
+                format!("contact type {}", names.join(" "))
+            }
+            RangeElem::ContactModel(m) => format!("contact model {m}"),
+            RangeElem::Active(true) => "contact active".to_string(),
+            RangeElem::Active(false) => "contact inactive".to_string(),
+            RangeElem::Quantity { name, lo, hi } => format!("{name} {lo} {hi}"),
+        };
+        if *not {
+            t += " not";
+        }
+        out.push(t);
+    }
+    if r.union {
+        out.push("union".to_string());
+    }
+    if out.is_empty() {
+        "everything".to_string()
+    } else {
+        out.join(" ")
+    }
+}
+
+/// The output of a command that selected no object (`what`: "balls"): says
+/// whether its range matched none or there are none at all.
+pub fn nothing_selected(cur: &Cursor, r: &Range, what: &str) -> String {
+    if r.is_all() {
+        format!("{}: there are no {what}", cur.cmd)
+    } else {
+        format!("{}: the range matched no {what}", cur.cmd)
+    }
+}
+
 /// Parses an optional trailing range and checks it for `target`.
 pub fn parse_optional_for(cur: &mut Cursor, target: Target) -> Result<Range, CmdError> {
     let r = parse_optional(cur, target)?;

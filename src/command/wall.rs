@@ -18,6 +18,9 @@ pub fn property(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErro
     cur.finish()?;
     let mut w = host.world();
     let sel = selected(&w, &r);
+    if sel.is_empty() {
+        return Ok(super::range::nothing_selected(cur, &r, "walls"));
+    }
     w.set_wall_props(&sel, &pairs);
     Ok(String::new())
 }
@@ -315,6 +318,9 @@ pub fn attribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErr
     }
     let mut w = host.world();
     let sel = selected(&w, &range);
+    if sel.is_empty() {
+        return Ok(super::range::nothing_selected(cur, &range, "walls"));
+    }
     for &(q, part, v) in &ops {
         let Some(set) = q.set else { continue };
         for &k in &sel {
