@@ -9,7 +9,10 @@
 //! in its family module (parse the whole line into values first, then apply
 //! them through `World` methods, so a refused command changes nothing), and
 //! add its row here; a test checks every row's canonical path. A spelling of
-//! an existing command is a row of [`SPELLINGS`].
+//! an existing command is a row of [`SPELLINGS`]; a spelling whose words
+//! must be reordered is a row there leading to a row here whose function
+//! rewrites the tokens and runs the target row (`set fish callback` →
+//! `fish set` → `fish callback add`; `history id n ...`).
 
 use super::token::Tok;
 use super::{ball, contact, fish, history, measure, model, plot, program, wall};
