@@ -193,11 +193,11 @@ fn negative_and_out_of_range_values() {
 fn generate_that_cannot_fit_creates_nothing() {
     let s = scene();
     let before = snapshot(&s);
-    // 100 discs of radius 0.3 cannot fit in a 2 x 2 box; unlike PFC this is
-    // an error and nothing (not even the random generator) changes.
+    // 100 discs of radius 0.3 cannot fit in a 2 x 2 box; with `strict` this
+    // is an error and nothing (not even the random generator) changes.
     let e = cmd_err(
         &s,
-        "ball generate number 100 radius 0.3 box -1 1 tries 2000",
+        "ball generate number 100 radius 0.3 box -1 1 tries 2000 strict",
     );
     assert_eq!(e.command, "ball generate");
     assert_eq!(e.word, "100");
@@ -223,11 +223,17 @@ fn huge_generate_count_fails_quickly() {
     let t = std::time::Instant::now();
     let e = cmd_err(
         &s,
-        "ball generate number 1000000000000 radius 0.001 tries 10",
+        "ball generate number 1000000000000 radius 0.001 tries 10 strict",
     );
     assert!(e.expected.contains("cannot hold"), "{e}");
-    assert!(t.elapsed().as_secs_f64() < 5.0, "took {:?}", t.elapsed());
     assert_eq!(s.world().balls().len(), 0);
+    // Without strict, the balls placed within the tries stay (as PFC).
+    let out = s
+        .command("ball generate number 1000000000000 radius 0.001 tries 10")
+        .unwrap();
+    assert!(out.starts_with("10 of 1000000000000"), "{out}");
+    assert!(t.elapsed().as_secs_f64() < 5.0, "took {:?}", t.elapsed());
+    assert_eq!(s.world().balls().len(), 10);
 }
 
 #[test]
@@ -647,11 +653,18 @@ fn abbreviations_case_and_exact_match() {
     for k in ["solve", "step", "save"] {
         assert!(e.expected.contains(k), "{e}");
     }
-    let e = cmd_err(&s, "ball attribute vel 1");
-    assert!(e.expected.contains("ambiguous"), "{e}");
-    assert!(e.expected.contains("velocity-x"), "{e}");
-    let e = cmd_err(&s, "ball create pos 0 0");
-    assert!(e.expected.contains("ambiguous"), "{e}");
+    // A prefix of a keyword and of keywords extending it means the stem
+    // (DESIGN §3): `vel` is `velocity`, `pos` is `position`.
+    s.command("ball attribute vel (4,5) range id 6").unwrap();
+    {
+        let w = s.world();
+        let i = w.balls().index_of(6).unwrap();
+        assert_eq!((w.balls().vel[i].x, w.balls().vel[i].y), (4.0, 5.0));
+    }
+    s.command("ball create id 7 rad 0.05 pos 0.5 -0.5").unwrap();
+    let w = s.world();
+    let i = w.balls().index_of(7).unwrap();
+    assert_eq!((w.balls().pos[i].x, w.balls().pos[i].y), (0.5, -0.5));
 }
 
 #[test]

@@ -56,6 +56,9 @@ pub fn property(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErro
     cur.finish()?;
     let mut w = host.world();
     let sel = selected(&w, &r);
+    if sel.is_empty() {
+        return Ok(super::range::nothing_selected(cur, &r, "balls"));
+    }
     w.set_ball_props(&sel, &pairs);
     Ok(String::new())
 }
@@ -121,7 +124,8 @@ pub fn list(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
 /// `ball history`.
 pub fn history(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let name = super::history::opt_name(cur)?;
-    let q = cur.expect_keyword(&quantity::BALL.number_keywords())?;
+    let k = cur.expect_keyword(&quantity::BALL.number_keywords_and_aliases())?;
+    let q = quantity::BALL.number_name(k).unwrap_or(k);
     cur.expect_keyword(&["id"])?;
     let id = cur.uint("ball id")?;
     cur.finish()?;
@@ -266,13 +270,13 @@ fn gauss_cutoff(cur: &mut Cursor) -> Result<f64, CmdError> {
     }
 }
 
-/// Reads `xmin xmax [ymin ymax]` (y bounds repeat x when omitted).
+/// Reads `xmin xmax [ymin ymax]` (y bounds repeat x when omitted); each
+/// pair may be written `(min,max)`.
 pub fn read_box(cur: &mut Cursor) -> Result<(Vec2, Vec2), CmdError> {
     let t = cur.peek().map(|t| t.text()).unwrap_or_default();
-    let x1 = cur.number("box xmin")?;
-    let x2 = cur.number("box xmax")?;
-    let (y1, y2) = if cur.next_is_number() {
-        (cur.number("box ymin")?, cur.number("box ymax")?)
+    let (x1, x2) = cur.pair("box xmin", "box xmax")?;
+    let (y1, y2) = if cur.next_is_value() {
+        cur.pair("box ymin", "box ymax")?
     } else {
         (x1, x2)
     };
@@ -294,10 +298,12 @@ pub fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErro
     let mut tries: u64 = 20000;
     let mut id0 = None;
     let mut range = Range::default();
+    let mut strict = false;
     while let Some(k) = cur.keyword(&[
-        "number", "radius", "box", "group", "tries", "id", "gauss", "range",
+        "number", "radius", "box", "group", "tries", "id", "gauss", "range", "strict",
     ])? {
         match k {
+            "strict" => strict = true,
             "number" => number = Some(cur.uint("number")?),
             "radius" => (radii.lo, radii.hi) = read_radius(cur)?,
             "box" => bx = Some(read_box(cur)?),
@@ -325,10 +331,19 @@ pub fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErro
         tries,
         first_id: id0,
         range,
+        strict,
     };
-    host.world()
+    let made = host
+        .world()
         .generate_balls(&request)
         .map_err(|e| cur.err_word(e.word(), e.to_string()))?;
+    if made < n {
+        // As PFC: the balls that fit stay, with a warning (shown in scripts too).
+        host.warn(&format!(
+            "ball generate: placed {made} of {n} balls (no room after {tries} tries); add 'strict' to refuse instead"
+        ));
+        return Ok(format!("{made} of {n} balls generated"));
+    }
     Ok(format!("{n} balls generated"))
 }
 
@@ -355,6 +370,8 @@ fn distribute_request(cur: &mut Cursor) -> Result<Distribute, CmdError> {
     let mut bins: Vec<Bin> = Vec::new();
     let mut nbins: Option<u64> = None;
     let mut resolution = 1.0;
+    let mut slot = "Default".to_string();
+    let mut range = Range::default();
     while let Some(k) = cur.keyword(&[
         "porosity",
         "radius",
@@ -364,6 +381,7 @@ fn distribute_request(cur: &mut Cursor) -> Result<Distribute, CmdError> {
         "bin",
         "resolution",
         "gauss",
+        "range",
     ])? {
         match k {
             "porosity" => porosity = read_porosity(cur)?,
@@ -372,7 +390,11 @@ fn distribute_request(cur: &mut Cursor) -> Result<Distribute, CmdError> {
                 radii.gauss = Some(gauss_cutoff(cur)?);
             }
             "box" => bx = Some(read_box(cur)?),
-            "group" => group = Some(cur.name("group")?),
+            "group" => {
+                let (sl, g) = group_slot(cur)?;
+                (slot, group) = (sl, Some(g));
+            }
+            "range" => range = super::range::parse_for(cur, Target::NewBall)?,
             "resolution" => resolution = cur.nonneg("resolution", true)?,
             "number-bins" => nbins = Some(cur.uint("number-bins")?),
             _ => bins.push(read_bin(cur, nbins)?),
@@ -388,8 +410,10 @@ fn distribute_request(cur: &mut Cursor) -> Result<Distribute, CmdError> {
         porosity,
         bins,
         group,
+        slot,
         bounds: bx,
         resolution,
+        range,
     })
 }
 
@@ -519,6 +543,9 @@ pub fn attribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErr
     }
     let mut w = host.world();
     let sel = selected(&w, &range);
+    if sel.is_empty() {
+        return Ok(super::range::nothing_selected(cur, &range, "balls"));
+    }
     // Validate results first (e.g. multiply radius by -1).
     for &(q, part, m, v) in &ops {
         if let (Modifier::Multiply | Modifier::Add, AttrVal::S(x), false) = (m, v, q.is_vector()) {
@@ -597,6 +624,9 @@ fn fix_free(host: &mut dyn Host, cur: &mut Cursor, on: bool) -> Result<String, C
     }
     let mut w = host.world();
     let sel = selected(&w, &range);
+    if sel.is_empty() {
+        return Ok(super::range::nothing_selected(cur, &range, "balls"));
+    }
     w.set_balls_fixed(&sel, bits, on);
     Ok(String::new())
 }

@@ -58,6 +58,29 @@ pub fn method(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
         _ => return Err(cur.err("a method name (e.g. deformability)")),
     };
     cur.pos += 1;
+    // The name is checked against every model's methods even when the range
+    // holds no contact, so a misspelt method never passes silently.
+    let mut known: Vec<&'static str> = Vec::new();
+    for n in w.registry().names() {
+        if let Some(id) = w.registry().find(n) {
+            for me in w.registry().get(id).get().methods() {
+                if !known.contains(&me.name) {
+                    known.push(me.name);
+                }
+            }
+        }
+    }
+    if super::cursor::match_keyword(&cur.cmd, &mname, &known).is_err() {
+        return Err(cur
+            .err_word(
+                mname.clone(),
+                format!(
+                    "no contact model has a method of this name; methods: {}",
+                    known.join(", ")
+                ),
+            )
+            .suggest(super::error::closest(&mname, known.iter().copied())));
+    }
     let args = method_args(cur)?;
     let r = parse_optional_for(cur, Target::Contact)?;
     cur.finish()?;
@@ -223,12 +246,16 @@ fn read_value(cur: &mut Cursor, name: &str, kind: PropKind) -> Result<PropValue,
     })
 }
 
+/// Whether the next token ends a list of property values: the end of the
+/// line, a number, or a word of the slot's structure (a quoted string is a
+/// property name, `'bur_knk'`).
 fn is_structural(cur: &Cursor) -> bool {
-    match cur.peek_word() {
-        Some(w) => STRUCTURAL
+    match cur.peek() {
+        Some(Tok::Word(w)) => STRUCTURAL
             .iter()
             .any(|s| s.starts_with(&w.to_ascii_lowercase()) && w.len() >= 3),
-        None => true,
+        Some(Tok::Str(_)) => false,
+        _ => true,
     }
 }
 
@@ -342,14 +369,45 @@ fn resolve_args(
     Ok(vals)
 }
 
-/// Parses `model NAME [property ...] [method ...] [inheritance ...] [proximity d]` into a slot.
-fn parse_slot(reg: &Registry, cur: &mut Cursor) -> Result<CmatSlot, CmdError> {
-    cur.expect_keyword(&["model"])?;
-    let id = model_name(reg, cur)?;
-    let mut slot = CmatSlot::new(reg, id);
+/// Parses `model NAME [property ...] [method ...] [inheritance ...]
+/// [proximity d]` into a slot. Without `model`, the settings change `base`
+/// (the slot `contact cmat default` already has), which keeps its model;
+/// `type t`, read beforehand by [`scan_type`], is skipped wherever it is.
+fn parse_slot(
+    reg: &Registry,
+    cur: &mut Cursor,
+    base: Option<CmatSlot>,
+    label: &str,
+) -> Result<CmatSlot, CmdError> {
+    skip_type(cur);
+    let (id, mut slot) = if cur.try_keyword(&["model"]).is_some() {
+        let id = model_name(reg, cur)?;
+        (id, CmatSlot::new(reg, id))
+    } else {
+        match base {
+            Some(b) => (b.model, b),
+            None if label.is_empty() => return Err(cur.err("model NAME")),
+            None => {
+                return Err(cur.err(format!(
+                    "model NAME (the {label} default has no model to keep yet)"
+                )))
+            }
+        }
+    };
     let m = reg.get(id).get();
-    while let Some(k) = cur.try_keyword(&["property", "method", "inheritance", "proximity"]) {
+    loop {
+        skip_type(cur);
+        let Some(k) = cur.try_keyword(&["property", "method", "inheritance", "proximity", "model"])
+        else {
+            break;
+        };
         match k {
+            "model" => {
+                return Err(cur.err_word(
+                    "model",
+                    "model NAME comes before property, method, inheritance and proximity",
+                ))
+            }
             "property" => {
                 for (pi, v, flag) in prop_values(reg, id, cur)? {
                     m.set_prop(&mut slot.row, pi, &v)
@@ -393,6 +451,8 @@ fn parse_slot(reg: &Registry, cur: &mut Cursor) -> Result<CmatSlot, CmdError> {
                     &crate::contact_models::EndGeometry { r1: 1.0, r2: 1.0 },
                 )
                 .map_err(|e| cur.err_word(mname.clone(), e))?;
+                // Given again (on a kept slot), a method replaces its earlier call.
+                slot.methods.retain(|(i, _)| *i != mi);
                 slot.methods.push((mi, vals));
             }
             "inheritance" => {
@@ -433,19 +493,64 @@ pub fn cmat(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     }
 }
 
-/// `contact cmat default [type t] model ...`: the slot used for new
-/// contacts no entry matches, for one contact type or all.
-fn cmat_default(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
-    let mut kinds = ContactKind::ALL.to_vec();
-    if cur.try_keyword(&["type"]).is_some() {
-        let t = cur.name("contact type")?;
-        kinds = vec![ContactKind::parse(&t)
-            .ok_or_else(|| cur.err_word(t, "a contact type: 'ball-ball' or 'ball-facet'"))?];
+/// Skips `type t` (read beforehand by [`scan_type`]).
+fn skip_type(cur: &mut Cursor) {
+    while cur
+        .peek_word()
+        .is_some_and(|w| super::cursor::match_keyword("", w, &["type"]).is_ok() && w.len() >= 2)
+    {
+        cur.pos += 2;
     }
-    let reg = host.world().registry().clone();
-    let slot = parse_slot(&reg, cur)?;
-    cur.finish()?;
-    host.world().set_cmat_default(&kinds, slot);
+}
+
+/// Finds `type 'ball-ball'|'ball-facet'` anywhere after the cursor (PFC
+/// accepts it before or after the model and its properties); `None` when
+/// there is none. A slot's words after it are never `type`, so the scan
+/// cannot mistake a value for it.
+fn scan_type(cur: &Cursor) -> Result<Option<ContactKind>, CmdError> {
+    let mut probe = Cursor::new(cur.cmd.clone(), cur.rest());
+    let mut found = None;
+    while let Some(t) = probe.peek() {
+        probe.pos += 1;
+        let Tok::Word(w) = t else { continue };
+        if w.len() < 2 || super::cursor::match_keyword("", w, &["type"]).is_err() {
+            continue;
+        }
+        let t = probe.name("contact type")?;
+        let k = ContactKind::parse(&t)
+            .ok_or_else(|| cur.err_word(t, "a contact type: 'ball-ball' or 'ball-facet'"))?;
+        if found.is_some_and(|f| f != k) {
+            return Err(cur.err_word("type", "give one contact type (or none for both)"));
+        }
+        found = Some(k);
+    }
+    Ok(found)
+}
+
+/// `contact cmat default [type t] [model NAME] ...`: the slot used for new
+/// contacts no entry matches, for one contact type or all. Without
+/// `model`, each type's default keeps its model and the settings change it.
+fn cmat_default(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let kinds = match scan_type(cur)? {
+        Some(k) => vec![k],
+        None => ContactKind::ALL.to_vec(),
+    };
+    let (reg, defaults) = {
+        let w = host.world();
+        (w.registry().clone(), w.cmat().defaults.clone())
+    };
+    let start = cur.pos;
+    let mut slots = Vec::new();
+    for &k in &kinds {
+        cur.pos = start;
+        let base = defaults[k.index()].clone();
+        slots.push((k, parse_slot(&reg, cur, base, k.name())?));
+        cur.finish()?;
+    }
+    let mut w = host.world();
+    for (k, slot) in slots {
+        w.set_cmat_default(&[k], slot);
+    }
     Ok(String::new())
 }
 
@@ -458,7 +563,7 @@ fn cmat_add(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         None
     };
     let reg = host.world().registry().clone();
-    let slot = parse_slot(&reg, cur)?;
+    let slot = parse_slot(&reg, cur, None, "")?;
     if cur.try_keyword(&["range"]).is_none() {
         return Err(cur.err("'range ...' (a CMAT entry needs a range)"));
     }
@@ -481,47 +586,94 @@ fn cmat_apply(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
 }
 
 /// `contact cmat list`: the defaults per contact type, then the entries in
-/// the order they are tried.
+/// the order they are tried, each with its model, properties, methods,
+/// proximity and range.
 fn cmat_list(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     cur.finish()?;
     let w = host.world();
     let mut s = String::new();
     for k in ContactKind::ALL {
         match &w.cmat().defaults[k.index()] {
-            Some(slot) => s.push_str(&cmat_slot_line(&w, &format!("default {}", k.name()), slot)),
+            Some(slot) => s.push_str(&cmat_slot_line(
+                &w,
+                &format!("default {}", k.name()),
+                slot,
+                k,
+            )),
             None => s.push_str(&format!("default {}: null\n", k.name())),
         }
     }
     for (i, (slot, r)) in w.cmat().entries.iter().enumerate() {
-        let label = format!("entry {} ({:?})", i + 1, r.elems);
-        s.push_str(&cmat_slot_line(&w, &label, slot));
+        let label = format!("entry {} (range {})", i + 1, super::range::words(r));
+        s.push_str(&cmat_slot_line(&w, &label, slot, ContactKind::BallBall));
     }
-    s.push_str("(* = inherited from ball/wall properties when both ends have them)");
+    s.push_str("(* = inherited from ball/wall properties when both ends have them; ");
+    s.push_str("values a method sets are shown as it gives them for balls of equal radii, or a ball on a wall)");
     Ok(s)
 }
 
 /// One line of `contact cmat list`: the slot's model, its settable
-/// properties (`*` marks inherited ones) and its proximity.
-fn cmat_slot_line(w: &World, label: &str, slot: &CmatSlot) -> String {
+/// properties (`*` marks inherited ones), its methods with their arguments,
+/// and its proximity. A property a method sets (deformability's kn, ks)
+/// is shown with the value the method gives a contact of `kind` between
+/// equal radii (ball-ball) or a ball and a wall (ball-facet), marked by
+/// the method's name, since the slot itself holds no value for it.
+fn cmat_slot_line(w: &World, label: &str, slot: &CmatSlot, kind: ContactKind) -> String {
     let m = w.registry().get(slot.model).get();
+    let geom = match kind {
+        ContactKind::BallBall => crate::contact_models::EndGeometry { r1: 1.0, r2: 1.0 },
+        ContactKind::BallFacet => crate::contact_models::EndGeometry { r1: 1.0, r2: 0.0 },
+    };
+    let mut given = slot.row.clone();
+    let mut by: Vec<Option<&str>> = vec![None; m.props().len()];
+    for (mi, vals) in &slot.methods {
+        let before = given.clone();
+        if m.method(&mut given, *mi, vals, &geom).is_ok() {
+            for (i, b) in by.iter_mut().enumerate() {
+                if m.get_prop(&before, i) != m.get_prop(&given, i) {
+                    *b = Some(m.methods()[*mi].name);
+                }
+            }
+        }
+    }
     let props: Vec<String> = m
         .props()
         .iter()
         .enumerate()
         .filter(|(_, p)| !p.read_only)
-        .map(|(i, p)| {
-            let inh = if i < 64 && slot.inherit & (1 << i) != 0 {
-                "*"
-            } else {
-                ""
-            };
-            format!("{}{inh}={}", p.name, m.get_prop(&slot.row, i))
+        .map(|(i, p)| match by[i] {
+            Some(meth) => format!("{}={} (by {meth})", p.name, m.get_prop(&given, i)),
+            None => {
+                let inh = if i < 64 && slot.inherit & (1 << i) != 0 {
+                    "*"
+                } else {
+                    ""
+                };
+                format!("{}{inh}={}", p.name, m.get_prop(&slot.row, i))
+            }
+        })
+        .collect();
+    let methods: Vec<String> = slot
+        .methods
+        .iter()
+        .map(|(mi, vals)| {
+            let me = &m.methods()[*mi];
+            let args: Vec<String> = me
+                .args
+                .iter()
+                .zip(vals)
+                .filter_map(|(a, v)| v.map(|v| format!("{a} {v}")))
+                .collect();
+            format!(" method {} {}", me.name, args.join(" "))
+                .trim_end()
+                .to_string()
         })
         .collect();
     format!(
-        "{label}: model {} {} proximity {}\n",
+        "{label}: model {} {}{} proximity {}\n",
         m.name(),
         props.join(" "),
+        methods.concat(),
         slot.proximity
     )
 }

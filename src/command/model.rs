@@ -73,7 +73,12 @@ pub fn cycle(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> 
         ..RunSpec::cycles(n)
     };
     let done = super::run_cycles(host, &cur.cmd, &spec)?;
-    Ok(format!("{done} cycles"))
+    let w = host.world();
+    Ok(format!(
+        "cycle: {done} cycles, time {:.6e} s (step {})",
+        w.time(),
+        w.step()
+    ))
 }
 
 /// `model calm`.
@@ -165,7 +170,17 @@ pub fn history(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError
         let mut all = quantity::MECH.keywords(false);
         all.push("energy");
         match cur.expect_keyword(&all)? {
-            "energy" => format!("energy-{}", cur.name("energy name")?),
+            "energy" => {
+                let e = cur.name("energy name")?;
+                let name = energy_name(&e);
+                if host.world().energy_by_name(&name).is_none() {
+                    return Err(cur.err_word(
+                        e,
+                        "an energy: energy-kinetic, energy-body, energy-boundary, energy-local-damping, or one the contact models keep (energy-strain, energy-slip, energy-dashpot, energy-rrstrain, energy-rrslip, ...)",
+                    ));
+                }
+                format!("energy-{name}")
+            }
             q => quantity::MECH
                 .find(q)
                 .map_or(q, |(row, _)| row.name)
@@ -178,6 +193,22 @@ pub fn history(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError
         .add_history(name, HistSource::Mech(q))
         .map_err(|e| CmdError::new(cur.cmd.clone(), "", e.to_string()))?;
     Ok(format!("history '{n}'"))
+}
+
+/// rpfc's name of an energy written the PFC 7 way (`energy-kinetic`,
+/// `energy-local-damping`, `energy-strain` → `estrain`, `energy-rrslip` →
+/// `errslip`) or the older way (`kinetic`, `estrain`). A contact energy
+/// that no contact of the scene has sums to 0, as in PFC; a name that no
+/// contact model keeps is refused by the caller.
+fn energy_name(word: &str) -> String {
+    let w = word.to_ascii_lowercase();
+    let w = w.strip_prefix("energy-").unwrap_or(&w);
+    match w {
+        "kinetic" | "body" | "boundary" | "local-damping" => w.to_string(),
+        "localdamping" | "damping" => "local-damping".to_string(),
+        _ if w.starts_with('e') => w.to_string(),
+        _ => format!("e{w}"),
+    }
 }
 
 /// `model export`.
@@ -194,6 +225,19 @@ pub fn export(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
     let files = crate::output::vtk::export(&w, &dir, index)
         .map_err(|e| CmdError::new(cur.cmd.clone(), dir.clone(), e))?;
     Ok(format!("wrote {} in {dir}", files.join(", ")))
+}
+
+/// `model orientation-tracking on|off`: rpfc always tracks each ball's
+/// rotation (`rotation`, `b.rotation`), so the switch is accepted and
+/// changes nothing; the output says so.
+pub fn orientation_tracking(_host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let on = cur.boolean("orientation-tracking")?;
+    cur.finish()?;
+    Ok(if on {
+        "orientation-tracking: ball rotations are always tracked".to_string()
+    } else {
+        "orientation-tracking: ball rotations are always tracked (off has no effect)".to_string()
+    })
 }
 
 /// `model configure`.
@@ -224,10 +268,9 @@ pub fn domain(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
         any = true;
         if k == "extent" {
             let t = cur.peek().map(|t| t.text()).unwrap_or_default();
-            let x1 = cur.number("xmin")?;
-            let x2 = cur.number("xmax")?;
-            let (y1, y2) = if cur.next_is_number() {
-                (cur.number("ymin")?, cur.number("ymax")?)
+            let (x1, x2) = cur.pair("xmin", "xmax")?;
+            let (y1, y2) = if cur.next_is_value() {
+                cur.pair("ymin", "ymax")?
             } else {
                 (x1, x2)
             };
@@ -400,9 +443,10 @@ pub fn solve(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> 
     }
     let spec = RunSpec {
         calm,
-        ..RunSpec::solve(l)
+        ..RunSpec::solve(l.clone())
     };
     let mut total = 0;
+    let mut start = host.world().time();
     if let Some(only) = elastic {
         let stage = RunSpec {
             strength: false,
@@ -410,11 +454,64 @@ pub fn solve(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> 
         };
         total += super::run_cycles(host, &cur.cmd, &stage)?;
         if only {
-            return Ok(format!("{total} cycles (elastic stage only)"));
+            let w = host.world();
+            let how = solve_ending(&w, &l, start, total);
+            return Ok(format!(
+                "solve (elastic stage only): {how} after {total} cycles, time {:.6e} s",
+                w.time()
+            ));
         }
+        start = host.world().time();
     }
-    total += super::run_cycles(host, &cur.cmd, &spec)?;
-    Ok(format!("{total} cycles"))
+    let last = super::run_cycles(host, &cur.cmd, &spec)?;
+    total += last;
+    let w = host.world();
+    let how = solve_ending(&w, &l, start, last);
+    Ok(format!(
+        "solve: {how} after {total} cycles, time {:.6e} s",
+        w.time()
+    ))
+}
+
+/// How a solve ended, in words: the limits met after its `done` cycles
+/// (from model time `start`), joined by `and`/`or` as given; a run that
+/// met none stopped on fish-halt or by an interrupt.
+fn solve_ending(w: &World, l: &Limits, start: f64, done: u64) -> String {
+    let r = w.ratios();
+    let le = |name: &str, v: f64, lim: Option<f64>| {
+        lim.filter(|&x| v <= x)
+            .map(|x| format!("{name} {v:.3e} <= {x:.3e}"))
+    };
+    let ge = |name: &str, v: f64, lim: Option<f64>| {
+        lim.filter(|&x| v >= x * (1.0 - 1e-12))
+            .map(|x| format!("{name} {v:.6e} >= {x:.6e}"))
+    };
+    let met: Vec<String> = [
+        le("ratio-average", r.average, l.ratio_avg),
+        le("ratio-maximum", r.maximum, l.ratio_max),
+        le("ratio-local", r.local, l.ratio_local),
+        le("unbalanced-average", r.unbal_average, l.unbal_avg),
+        le("unbalanced-maximum", r.unbal_maximum, l.unbal_max),
+        ge("time", w.time() - start, l.time),
+        ge("time-total", w.time(), l.time_total),
+        l.cycles
+            .filter(|&c| done >= c)
+            .map(|c| format!("cycles {done} >= {c}")),
+        l.cycles_total
+            .filter(|&c| w.step() >= c)
+            .map(|c| format!("cycles-total {} >= {c}", w.step())),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    if met.is_empty() {
+        return match (&l.fish_halt, l.clock) {
+            (Some(f), _) => format!("fish-halt @{f} asked to stop"),
+            (None, Some(m)) => format!("clock {m} minutes reached"),
+            _ => "stopped before a limit was met".to_string(),
+        };
+    }
+    met.join(if l.and { " and " } else { ", " })
 }
 
 /// Summary printed by `model list`.

@@ -20,7 +20,10 @@ pub const ELEMENTS: &[&str] = &[
     "position-y",
     "position",
     "annulus",
+    "circle",
+    "polygon",
     "radius",
+    "set",
     "contact",
     "union",
     "not",
@@ -41,7 +44,7 @@ fn parse_optional(cur: &mut Cursor, target: Target) -> Result<Range, CmdError> {
 fn parse(cur: &mut Cursor, target: Target) -> Result<Range, CmdError> {
     let mut r = Range::default();
     if cur.at_end() {
-        return Err(cur.err("range elements (id, group, position-x, position-y, position, annulus, radius, contact, or a quantity)"));
+        return Err(cur.err("range elements (id, group, position-x, position-y, position, annulus, circle, polygon, radius, set, contact, or a quantity)"));
     }
     while !cur.at_end() {
         let k = match cur.keyword(ELEMENTS) {
@@ -158,6 +161,15 @@ fn element(cur: &mut Cursor, k: &str) -> Result<RangeElem, CmdError> {
             RangeElem::Position(a, b)
         }
         "annulus" => annulus(cur)?,
+        "circle" => circle(cur)?,
+        "polygon" => polygon(cur)?,
+        "set" => match cur.expect_keyword(&["id", "name"])? {
+            "id" => {
+                let id = cur.uint("set id")?;
+                RangeElem::Id(id, id)
+            }
+            _ => RangeElem::Name(cur.name("wall name")?),
+        },
         "radius" => {
             let a = cur.nonneg("lower radius", false)?;
             let b = if cur.next_is_number() {
@@ -202,6 +214,41 @@ fn annulus(cur: &mut Cursor) -> Result<RangeElem, CmdError> {
     let r1 = cur.nonneg("inner radius", false)?;
     let r2 = cur.nonneg("outer radius", false)?;
     Ok(RangeElem::Annulus(c, r1.min(r2), r1.max(r2)))
+}
+
+/// `circle [center|position (x, y)] radius r`: the disc (centre default the
+/// origin), an annulus from 0.
+fn circle(cur: &mut Cursor) -> Result<RangeElem, CmdError> {
+    let mut c = crate::math::Vec2::ZERO;
+    let mut r = None;
+    while let Some(k) = cur.try_keyword(&["center", "centre", "position", "radius"]) {
+        match k {
+            "radius" => r = Some(cur.nonneg("circle radius", false)?),
+            _ => c = cur.vector("circle center")?,
+        }
+    }
+    match r {
+        Some(r) => Ok(RangeElem::Annulus(c, 0.0, r)),
+        None => Err(cur.err("radius r (range circle [center x y] radius r)")),
+    }
+}
+
+/// `polygon x1 y1 x2 y2 x3 y3 ...` (or `(x,y)` vertices): at least three.
+fn polygon(cur: &mut Cursor) -> Result<RangeElem, CmdError> {
+    let mut v = Vec::new();
+    while cur.next_is_value() {
+        v.push(cur.vector("polygon vertex")?);
+    }
+    if v.len() < 3 {
+        return Err(cur.err_word(
+            "polygon",
+            format!(
+                "a polygon needs at least three vertices x1 y1 x2 y2 x3 y3 (got {})",
+                v.len()
+            ),
+        ));
+    }
+    Ok(RangeElem::Polygon(v))
 }
 
 /// `contact type t.. | model m | active | inactive | activity`.
@@ -270,6 +317,9 @@ pub fn check(cur: &Cursor, r: &Range, target: Target) -> Result<(), CmdError> {
             (Target::Wall | Target::Contact | Target::NewContact, RangeElem::Radius(..)) => {
                 Some("radius applies to balls only")
             }
+            (t, RangeElem::Name(_)) if t != Target::Wall => {
+                Some("set name selects walls by name; use group for other objects")
+            }
             (
                 Target::NewContact,
                 RangeElem::Id(..) | RangeElem::ContactModel(_) | RangeElem::Active(_),
@@ -282,6 +332,7 @@ pub fn check(cur: &Cursor, r: &Range, target: Target) -> Result<(), CmdError> {
                 RangeElem::Radius(..) => "radius",
                 RangeElem::ContactType(_) => "contact type",
                 RangeElem::ContactModel(_) => "contact model",
+                RangeElem::Name(_) => "set name",
                 RangeElem::Active(_) => "contact active",
                 _ => "range",
             };
@@ -289,6 +340,72 @@ pub fn check(cur: &Cursor, r: &Range, target: Target) -> Result<(), CmdError> {
         }
     }
     Ok(())
+}
+
+/// A range as the words that select it (`group 'sand' position-x 0 1`),
+/// for listings.
+pub fn words(r: &Range) -> String {
+    let v = |p: crate::math::Vec2| format!("({},{})", p.x, p.y);
+    let mut out: Vec<String> = Vec::new();
+    for (e, not) in &r.elems {
+        let mut t = match e {
+            RangeElem::Id(a, b) if a == b => format!("id {a}"),
+            RangeElem::Id(a, b) => format!("id {a} {b}"),
+            RangeElem::Group { name, slot, both } => {
+                let mut t = format!("group '{name}'");
+                if let Some(sl) = slot {
+                    t += &format!(" slot '{sl}'");
+                }
+                if *both {
+                    t += " matches 2";
+                }
+                t
+            }
+            RangeElem::PositionX(a, b) => format!("position-x {a} {b}"),
+            RangeElem::PositionY(a, b) => format!("position-y {a} {b}"),
+            RangeElem::Position(a, b) => format!("position {} {}", v(*a), v(*b)),
+            RangeElem::Annulus(c, 0.0, r2) => format!("circle center {} radius {r2}", v(*c)),
+            RangeElem::Annulus(c, r1, r2) => {
+                format!("annulus center {} radius {r1} {r2}", v(*c))
+            }
+            RangeElem::Radius(a, b) => format!("radius {a} {b}"),
+            RangeElem::Polygon(p) => {
+                let pts: Vec<String> = p.iter().map(|q| v(*q)).collect();
+                format!("polygon {}", pts.join(" "))
+            }
+            RangeElem::Name(n) => format!("set name '{n}'"),
+            RangeElem::ContactType(k) => {
+                let names: Vec<&str> = k.iter().map(|k| k.name()).collect();
+                format!("contact type {}", names.join(" "))
+            }
+            RangeElem::ContactModel(m) => format!("contact model {m}"),
+            RangeElem::Active(true) => "contact active".to_string(),
+            RangeElem::Active(false) => "contact inactive".to_string(),
+            RangeElem::Quantity { name, lo, hi } => format!("{name} {lo} {hi}"),
+        };
+        if *not {
+            t += " not";
+        }
+        out.push(t);
+    }
+    if r.union {
+        out.push("union".to_string());
+    }
+    if out.is_empty() {
+        "everything".to_string()
+    } else {
+        out.join(" ")
+    }
+}
+
+/// The output of a command that selected no object (`what`: "balls"): says
+/// whether its range matched none or there are none at all.
+pub fn nothing_selected(cur: &Cursor, r: &Range, what: &str) -> String {
+    if r.is_all() {
+        format!("{}: there are no {what}", cur.cmd)
+    } else {
+        format!("{}: the range matched no {what}", cur.cmd)
+    }
 }
 
 /// Parses an optional trailing range and checks it for `target`.

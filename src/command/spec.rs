@@ -9,8 +9,12 @@
 //! in its family module (parse the whole line into values first, then apply
 //! them through `World` methods, so a refused command changes nothing), and
 //! add its row here; a test checks every row's canonical path. A spelling of
-//! an existing command is a row of [`SPELLINGS`].
+//! an existing command is a row of [`SPELLINGS`]; a spelling whose words
+//! must be reordered is a row there leading to a row here whose function
+//! rewrites the tokens and runs the target row (`set fish callback` →
+//! `fish set` → `fish callback add`; `history id n ...`).
 
+use super::token::Tok;
 use super::{ball, contact, fish, history, measure, model, plot, program, wall};
 use super::{CmdError, Cursor, Host};
 
@@ -48,7 +52,7 @@ pub static COMMANDS: &[Spec] = &[
     Spec {
         path: "model domain",
         aliases: &[],
-        usage: "model domain extent xmin xmax [ymin ymax] [condition stop|destroy|reflect|periodic [c_y]]",
+        usage: "model domain extent xmin xmax [ymin ymax] [condition stop|destroy|reflect|periodic [c_y]] ; pairs may be written extent (xmin,xmax) (ymin,ymax)",
         text: "Sets the domain, which must exist before bodies are created. One condition sets both directions, two set x then y. Default condition: stop. Omitted y bounds repeat the x bounds.",
         run: model::domain,
     },
@@ -153,8 +157,8 @@ pub static COMMANDS: &[Spec] = &[
     Spec {
         path: "model history",
         aliases: &[],
-        usage: "model history [name 's'] mechanical time-total|ratio|ratio-average|ratio-maximum|ratio-local|unbalanced-average|unbalanced-maximum|cycles-total|energy <e> ; model history [name 's'] timestep",
-        text: "Records a model quantity every 'history interval' cycles.",
+        usage: "model history [name 's'] mechanical time-total|ratio|ratio-average|ratio-maximum|ratio-local|unbalanced-average|unbalanced-maximum|cycles-total|energy <e> ; model history [name 's'] timestep ; <e>: energy-kinetic|energy-body|energy-boundary|energy-local-damping|energy-strain|energy-slip|energy-dashpot|energy-rrstrain|energy-rrslip",
+        text: "Records a model quantity every 'history interval' cycles. A contact energy sums over the contacts whose model keeps it (0 when there are none, as in PFC); a name no contact model keeps is refused.",
         run: model::history,
     },
     Spec {
@@ -167,15 +171,15 @@ pub static COMMANDS: &[Spec] = &[
     Spec {
         path: "ball generate",
         aliases: &[],
-        usage: "ball generate [number n] [radius rlo [rhi] (1.0)] [box xlo xhi [ylo yhi] (domain)] [group 's' [slot 's']] [tries t (20000)] [id i] [gauss [f]]",
-        text: "Places n non-overlapping balls wholly inside the box, radii uniform in [rlo, rhi]. Unlike PFC, if the box cannot hold n balls after 'tries' attempts the command fails and creates nothing.",
+        usage: "ball generate [number n] [radius rlo [rhi] (1.0)] [box xlo xhi [ylo yhi] (domain)] [group 's' [slot 's']] [tries t (20000)] [id i] [gauss [f]] [range ...] [strict]",
+        text: "Places n non-overlapping balls wholly inside the box, radii uniform in [rlo, rhi]. As in PFC, if the box cannot hold n balls after 'tries' attempts, the balls placed so far stay and a warning gives the count; with strict the command fails instead and creates nothing.",
         run: ball::generate,
     },
     Spec {
         path: "ball distribute",
         aliases: &[],
-        usage: "ball distribute [porosity p (0.16)] [radius rlo rhi] [box xlo xhi [ylo yhi]] [group 's'] [number-bins n bin i radius rlo rhi volume-fraction f [group 's'] ...] [resolution f (1)]",
-        text: "Places overlapping balls at random until the area fraction 1-p (ignoring overlaps) is reached, with one radius range or a size distribution of bins whose volume fractions sum to 1. Relax afterwards, e.g. model cycle 1000 calm 10.",
+        usage: "ball distribute [porosity p (0.16)] [radius rlo rhi] [box xlo xhi [ylo yhi]] [group 's' [slot 's']] [number-bins n bin i radius rlo rhi volume-fraction f [group 's'] ...] [resolution f (1)] [range ...]",
+        text: "Places overlapping balls at random until the area fraction 1-p (ignoring overlaps) is reached, with one radius range or a size distribution of bins whose volume fractions sum to 1. With a range, only centres it admits are used and the fraction refers to the part of the box the range covers. Relax afterwards, e.g. model cycle 1000 calm 10.",
         run: ball::distribute,
     },
     Spec {
@@ -251,14 +255,14 @@ pub static COMMANDS: &[Spec] = &[
     Spec {
         path: "wall generate",
         aliases: &[],
-        usage: "wall generate box xlo xhi [ylo yhi] [name 's' (boxWall)] [id i]",
-        text: "Four line walls, ids i..i+3 = bottom, right, top, left, named boxWallBottom1, boxWallRight2, boxWallTop3, boxWallLeft4.",
+        usage: "wall generate [id i] box xlo xhi [ylo yhi] [one-wall] [name 's' (boxWall)] [group 's'] ; wall generate [id i] plane [position x y (0 0)] [dip d (0)] [name 's']",
+        text: "box: four line walls, ids i..i+3 = bottom, right, top, left, named boxWallBottom1, boxWallRight2, boxWallTop3, boxWallLeft4 (the name gives the prefix); with one-wall, one wall of the four sides as a closed polyline (counter-clockwise, facing inwards), named vessel<i> unless a name is given. Bounds may be written (xlo,xhi) (ylo,yhi). plane: one straight wall through the position, descending at dip degrees towards +x, across the whole domain, named plane<i> unless a name is given; balls above it rest on it.",
         run: wall::generate,
     },
     Spec {
         path: "wall create",
         aliases: &[],
-        usage: "wall create vertices x1 y1 x2 y2 ... [id i] [name 's'] [group 's']",
+        usage: "wall create vertices x1 y1 x2 y2 ... | (x1,y1) (x2,y2) ... [id i] [name 's'] [group 's']",
         text: "A wall of consecutive facets through the vertices.",
         run: wall::create,
     },
@@ -300,8 +304,8 @@ pub static COMMANDS: &[Spec] = &[
     Spec {
         path: "contact cmat",
         aliases: &[],
-        usage: "contact cmat default [type 'ball-ball'|'ball-facet'] model NAME [property p v ...] [method m arg v ...] [inheritance p on|off ...] [proximity d] ; contact cmat add [i] model NAME ... range ... ; contact cmat apply [range ...] ; contact cmat list ; contact cmat remove i|all",
-        text: "The contact model assignment table: the first entry whose range holds a new contact wins, else the default of its type, else null. Setting a property explicitly switches its inheritance off. PFC 5: cmat.",
+        usage: "contact cmat default [type 'ball-ball'|'ball-facet'] [model NAME] [property p v ...] [method m arg v ...] [inheritance p on|off ...] [proximity d] ; contact cmat add [i] model NAME ... range ... ; contact cmat apply [range ...] ; contact cmat list ; contact cmat remove i|all",
+        text: "The contact model assignment table: the first entry whose range holds a new contact wins, else the default of its type, else null. Setting a property explicitly switches its inheritance off. default without model keeps the default's model and changes its settings; type may come anywhere on the line. Property names may be quoted ('bur_knk'). PFC 5: cmat.",
         run: contact::cmat,
     },
     Spec {
@@ -389,6 +393,20 @@ pub static COMMANDS: &[Spec] = &[
         run: history::export,
     },
     Spec {
+        path: "history id",
+        aliases: &[],
+        usage: "history id n @f | history id n mechanical age|<quantity> | history id n ball|wall|contact|measure <quantity> id i",
+        text: "PFC 5 spelling: a history named 'n' (as fish history name 'n' @f, model history name 'n' mechanical ..., ball history name 'n' ...).",
+        run: history::pfc5_id,
+    },
+    Spec {
+        path: "history add",
+        aliases: &[],
+        usage: "history add [id n] fish @f | history add [id n] mechanical ... | history add [id n] ball ...",
+        text: "PFC 5 spelling, as history id n ...",
+        run: history::pfc5_add,
+    },
+    Spec {
         path: "history list",
         aliases: &[],
         usage: "history list",
@@ -415,6 +433,13 @@ pub static COMMANDS: &[Spec] = &[
         usage: "fish callback add @f point [interval i] | fish callback add @f event contact_activated|slip_change ; fish callback remove @f [point|event e] ; fish callback list",
         text: "Runs a rhai function at a cycle point (0 timestep, 10 motion, 30 search, 40 forces; servo at 9.0) or on a contact event (the function receives the contact and the event value).",
         run: fish::callback,
+    },
+    Spec {
+        path: "fish set",
+        aliases: &[],
+        usage: "set fish callback point @f ; set fish callback point remove @f",
+        text: "PFC 5 spelling (set fish callback) of fish callback add @f point and fish callback remove @f point.",
+        run: set_fish,
     },
     Spec {
         path: "fish history",
@@ -459,6 +484,13 @@ pub static COMMANDS: &[Spec] = &[
         run: program::load,
     },
     Spec {
+        path: "model orientation-tracking",
+        aliases: &[],
+        usage: "model orientation-tracking on|off",
+        text: "Accepted for PFC 7 compatibility: rpfc always tracks ball rotations (ball attribute rotation, b.rotation); off changes nothing.",
+        run: model::orientation_tracking,
+    },
+    Spec {
         path: "model configure",
         aliases: &[],
         usage: "model configure plugins",
@@ -501,6 +533,20 @@ pub static COMMANDS: &[Spec] = &[
         run: plot::history,
     },
     Spec {
+        path: "plot bitmap",
+        aliases: &[],
+        usage: "plot bitmap ...",
+        text: "Accepted so PFC scripts run: PFC saves a plot window as a picture; rpfc has no plot windows, so it draws nothing and says so (use plot model file 'f.png').",
+        run: plot::capture,
+    },
+    Spec {
+        path: "plot movie",
+        aliases: &[],
+        usage: "plot movie ...",
+        text: "Accepted so PFC scripts run, with no effect (as plot bitmap); for animations use model export vtk at intervals.",
+        run: plot::capture,
+    },
+    Spec {
         path: "model export",
         aliases: &[],
         usage: "model export vtk 'folder' [index (the step)]",
@@ -516,12 +562,40 @@ pub static COMMANDS: &[Spec] = &[
     },
 ];
 
+/// `set fish callback p [remove] @f` (PFC 5), which [`SPELLINGS`] turns
+/// into `fish set callback ...`: runs `fish callback add|remove @f p`.
+fn set_fish(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    cur.expect_keyword(&["callback"])?;
+    let point = match cur.peek() {
+        Some(t @ Tok::Num(..)) => t.clone(),
+        _ => return Err(cur.err("a cycle point (e.g. -1.0 or 9.0) before the function")),
+    };
+    cur.pos += 1;
+    let action = if cur.try_keyword(&["remove"]).is_some() {
+        "remove"
+    } else {
+        "add"
+    };
+    let f = cur.func("callback function")?;
+    cur.finish()?;
+    let toks = [Tok::Word(action.to_string()), Tok::At(f), point];
+    (find("fish", "callback")
+        .expect("the table has fish callback")
+        .run)(host, &mut Cursor::new("fish callback", &toks))
+}
+
 /// Other spellings of command words (PFC 5 and older): a line whose first
 /// words are `from` is read as if they were `to`. The first match wins, so
-/// longer phrases come first.
+/// longer phrases come first. PFC 5's own command words abbreviate as its
+/// keywords do: every unique prefix of two letters or more among the top-level
+/// words is a row (a unit test checks the list is complete), except those
+/// that are rhai keywords (`do`).
 pub static SPELLINGS: &[(&str, &str)] = &[
     ("set timestep", "model mechanical timestep"),
+    ("set echo", "program echo"),
+    ("set fish", "fish set"),
     ("set", "model"),
+    ("call", "program call"),
     ("new", "model new"),
     ("cycle", "model cycle"),
     ("step", "model step"),
@@ -532,6 +606,31 @@ pub static SPELLINGS: &[(&str, &str)] = &[
     ("calm", "model calm"),
     ("title", "model title"),
     ("cmat", "contact cmat"),
+    // Abbreviations of PFC 5 words (exact words above win).
+    ("cy", "model cycle"),
+    ("cyc", "model cycle"),
+    ("cycl", "model cycle"),
+    ("st", "model step"),
+    ("ste", "model step"),
+    ("so", "model solve"),
+    ("sol", "model solve"),
+    ("solv", "model solve"),
+    ("sa", "model save"),
+    ("sav", "model save"),
+    ("re", "model restore"),
+    ("res", "model restore"),
+    ("rest", "model restore"),
+    ("resto", "model restore"),
+    ("restor", "model restore"),
+    ("ti", "model title"),
+    ("tit", "model title"),
+    ("titl", "model title"),
+    ("ne", "model new"),
+    ("dom", "model domain"),
+    ("doma", "model domain"),
+    ("domai", "model domain"),
+    ("cm", "contact cmat"),
+    ("cma", "contact cmat"),
 ];
 
 /// The family words, in the order `help` lists them, and `clump` (listed
@@ -613,5 +712,49 @@ mod tests {
                 assert!(find(fam, sub).is_some(), "{from} -> {to}");
             }
         }
+    }
+
+    /// The abbreviation rows are exactly the unique prefixes (two letters or
+    /// more, not rhai keywords, not prefixes of a family) of the PFC 5
+    /// words that are commands by themselves.
+    #[test]
+    fn pfc5_abbreviations_are_complete() {
+        let words: Vec<&str> = SPELLINGS
+            .iter()
+            .map(|(f, _)| *f)
+            .filter(|f| !f.contains(' '))
+            .collect();
+        let full: Vec<&str> = words
+            .iter()
+            .copied()
+            .filter(|w| !words.iter().any(|o| o != w && o.starts_with(*w)))
+            .filter(|w| *w != "set")
+            .collect();
+        let mut top: Vec<&str> = families().to_vec();
+        top.extend(
+            words
+                .iter()
+                .copied()
+                .filter(|w| full.contains(w) || *w == "set"),
+        );
+        let mut want: Vec<(String, String)> = Vec::new();
+        for w in &full {
+            let to = SPELLINGS.iter().find(|(f, _)| f == w).unwrap().1;
+            for n in 2..w.len() {
+                let p = &w[..n];
+                let hits = top.iter().filter(|t| t.starts_with(p)).count();
+                if hits == 1 && !["do", "in", "fn", "if", "as"].contains(&p) {
+                    want.push((p.to_string(), to.to_string()));
+                }
+            }
+        }
+        let mut have: Vec<(String, String)> = SPELLINGS
+            .iter()
+            .filter(|(f, _)| !f.contains(' ') && !full.contains(f) && *f != "set")
+            .map(|(f, t)| (f.to_string(), t.to_string()))
+            .collect();
+        want.sort();
+        have.sort();
+        assert_eq!(have, want);
     }
 }

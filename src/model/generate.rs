@@ -1,8 +1,10 @@
 //! Sample generation: `ball generate` (non-overlapping balls placed at
 //! random in a box) and `ball distribute` (overlapping balls to a target
 //! porosity, in size bins), as requests the command layer parses and the
-//! world applies. Nothing changes unless the whole request succeeds: the
-//! balls are placed with a copy of the random generator first.
+//! world applies. Nothing changes unless the request succeeds: the balls
+//! are placed with a copy of the random generator first. A `ball generate`
+//! whose balls do not all fit keeps those placed, as PFC does, unless it is
+//! strict.
 //!
 //! A new generator (clumps, a grain-size curve) is a request type and a
 //! `World` method here with its own [`GenerateError`] cases.
@@ -145,6 +147,9 @@ pub struct Generate {
     pub group: Option<(String, String)>,
     /// Attempts before giving up.
     pub tries: u64,
+    /// All or nothing: refuse (create nothing) when not all balls fit;
+    /// otherwise, as PFC, keep the balls placed within `tries`.
+    pub strict: bool,
     /// The first id (then consecutive); the next free id if None.
     pub first_id: Option<u64>,
     /// Only positions and radii this range admits.
@@ -161,10 +166,38 @@ pub struct Distribute {
     pub bins: Vec<(Radii, f64, Option<String>)>,
     /// Group of balls of bins without their own.
     pub group: Option<String>,
+    /// The slot of the groups (`Default` unless given).
+    pub slot: String,
     /// The box; the domain if None.
     pub bounds: Option<(Vec2, Vec2)>,
     /// Radii scale factor.
     pub resolution: f64,
+    /// Only centres this range admits; the porosity then refers to the part
+    /// of the box the range covers.
+    pub range: Range,
+}
+
+/// Points per side of the grid that measures which part of a box a range
+/// covers (`ball distribute ... range`).
+const COVER_GRID: usize = 256;
+
+/// The fraction of the box [lo, hi] whose points `r` admits, counted on a
+/// regular grid of cell centres (deterministic, no random numbers).
+fn covered_fraction(r: &Range, lo: Vec2, hi: Vec2, dom: &Domain) -> f64 {
+    let n = COVER_GRID;
+    let mut inside = 0usize;
+    for j in 0..n {
+        for i in 0..n {
+            let p = Vec2::new(
+                lo.x + (i as f64 + 0.5) / n as f64 * (hi.x - lo.x),
+                lo.y + (j as f64 + 0.5) / n as f64 * (hi.y - lo.y),
+            );
+            if r.matches_point(p, 0.0, Some(dom)) {
+                inside += 1;
+            }
+        }
+    }
+    inside as f64 / (n * n) as f64
 }
 
 /// Why a generation request was refused (nothing was created).
@@ -187,7 +220,7 @@ pub enum GenerateError {
     #[error("a ball with this id already exists")]
     IdTaken(u64),
     /// Not all balls fit.
-    #[error("the box cannot hold {number} balls: only {placed} placed after {tries} tries; nothing was created (increase 'tries', enlarge the box or reduce the radius)")]
+    #[error("the box cannot hold {number} balls: only {placed} placed after {tries} tries; with strict nothing was created (increase 'tries', enlarge the box or reduce the radius)")]
     DoesNotFit {
         /// Balls asked for.
         number: u64,
@@ -199,6 +232,9 @@ pub enum GenerateError {
     /// The request needs more balls than one command places.
     #[error("too many balls for this box and radius range")]
     TooMany,
+    /// The range admits no point of the box.
+    #[error("the range admits no point of the box: no ball can be placed")]
+    EmptyRange,
 }
 
 impl GenerateError {
@@ -210,7 +246,9 @@ impl GenerateError {
             }
             GenerateError::IdTaken(id) => id.to_string(),
             GenerateError::DoesNotFit { number, .. } => number.to_string(),
-            GenerateError::NoDomain | GenerateError::TooMany => String::new(),
+            GenerateError::NoDomain | GenerateError::TooMany | GenerateError::EmptyRange => {
+                String::new()
+            }
         }
     }
 }
@@ -233,7 +271,8 @@ impl World {
         Ok((dom, lo, hi))
     }
 
-    /// Runs `ball generate`; returns the number of balls made.
+    /// Runs `ball generate`; returns the number of balls made (fewer than
+    /// asked when they do not fit and the request is not strict).
     pub fn generate_balls(&mut self, g: &Generate) -> Result<u64, GenerateError> {
         let (dom, lo, hi) = self.request_box(g.bounds)?;
         let (n, radii) = (g.number, g.radii);
@@ -259,6 +298,9 @@ impl World {
         let mut placed: Vec<(Vec2, f64)> = Vec::new();
         let mut attempts = 0u64;
         while (placed.len() as u64) < n {
+            if attempts >= g.tries && !g.strict {
+                break;
+            }
             if attempts >= g.tries {
                 return Err(GenerateError::DoesNotFit {
                     number: n,
@@ -291,13 +333,21 @@ impl World {
             group: g.group.clone(),
         }));
         self.setup.rng = rng;
-        Ok(n)
+        Ok(placed.len() as u64)
     }
 
     /// Runs `ball distribute`; returns the number of balls made.
     pub fn distribute_balls(&mut self, d: &Distribute) -> Result<usize, GenerateError> {
-        let (_, lo, hi) = self.request_box(d.bounds)?;
-        let target = (1.0 - d.porosity) * (hi.x - lo.x) * (hi.y - lo.y);
+        let (dom, lo, hi) = self.request_box(d.bounds)?;
+        let cover = if d.range.is_all() {
+            1.0
+        } else {
+            covered_fraction(&d.range, lo, hi, &dom)
+        };
+        if cover == 0.0 {
+            return Err(GenerateError::EmptyRange);
+        }
+        let target = (1.0 - d.porosity) * (hi.x - lo.x) * (hi.y - lo.y) * cover;
         let mut rng = self.setup.rng.clone();
         let mut placed = Vec::new();
         for (r, f, g) in &d.bins {
@@ -328,6 +378,9 @@ impl World {
                     (lo.y, hi.y)
                 };
                 let p = Vec2::new(rng.random_range(xl..=xh), rng.random_range(yl..=yh));
+                if !d.range.is_all() && !d.range.matches_point(p, rad, Some(&dom)) {
+                    continue;
+                }
                 placed.push((p, rad, g.clone().or(d.group.clone())));
                 area += a;
             }
@@ -342,7 +395,7 @@ impl World {
                     id: first + k as u64,
                     pos: p,
                     radius: r,
-                    group: g.map(|g| ("Default".to_string(), g)),
+                    group: g.map(|g| (d.slot.clone(), g)),
                 }),
         );
         self.setup.rng = rng;
