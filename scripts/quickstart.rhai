@@ -34,19 +34,19 @@ let m = measure.find(1);
 let weight = 0.0;
 for b in ball.list() { weight += b.mass * 9.81; }
 let bottom = wall.find(1);
-let sigma_wall = -bottom.force_contact.y / 1.0;   // force per unit length of the bottom wall
+let sigma_wall = -bottom.force_contact.y / 1.0;   // force on the 1 m wide bottom wall, per unit thickness: Pa
 
 print(`balls: ${ball.num()}, contacts: ${contact.num_active()} active, cycles: ${mech.step}`);
 print(`porosity:           ${m.porosity}`);
 print(`coordination:       ${m.coordination}`);
-print(`bottom wall stress: ${sigma_wall} N/m (weight / width = ${weight / 1.0} N/m)`);
-print(`measured stress_yy: ${m.stress_yy} N/m at mid-height (compression negative)`);
+print(`bottom wall stress: ${sigma_wall} Pa (weight / width = ${weight / 1.0} Pa; 2D, per unit thickness)`);
+print(`measured stress_yy: ${m.stress_yy} Pa at mid-height (compression negative)`);
 
 report("porosity", m.porosity);
 report("coordination", m.coordination);
 report("wall_stress", sigma_wall);
 history export 'ratio' 'bottom_fy' file [out.dir() + "/quickstart_history.csv"]
-plot model file [out.dir() + "/quickstart_forces.png"] size 500 500 contacts force
+plot model file [out.dir() + "/quickstart_forces.png"] size 640 240 contacts force
 plot rose file [out.dir() + "/quickstart_rose.png"] size 400 400 bins 24
 plot contour file [out.dir() + "/quickstart_contour.png"] quantity displacement-y grid 20 8 size 500 300
 plot history 'bottom_fy' file [out.dir() + "/quickstart_history.png"] size 500 350 title 'settling' ylabel 'bottom wall force-y [N]'

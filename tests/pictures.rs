@@ -427,3 +427,163 @@ fn vtk_export_with_index() {
     run(&s, &format!("model export vtk '{}' 7", dir.display()));
     assert!(dir.join("balls_00000007.vtp").exists() && dir.join("walls_00000007.vtp").exists());
 }
+
+/// A history plot of a noisy curve that turns back on itself at every
+/// point (the settling force of the quickstart looks like this) stays
+/// inside its frame: no pixel of the curve's colour lies outside it.
+/// (plotters joins a wide polyline with unlimited mitres, which drew long
+/// spikes out of the frame, over the axes and off the picture.)
+#[test]
+fn history_curve_stays_inside_its_frame() {
+    use rpfc::output::plot::{plot_xy_pixels, Curve};
+    // A zigzag with steep, near-reversing turns and a known range.
+    let points: Vec<(f64, f64)> = (0..3000)
+        .map(|i| {
+            let x = i as f64 * 50.0;
+            let y = if i % 2 == 0 {
+                -5000.0
+            } else {
+                -5000.0 + 40.0 * ((i * 7919) % 97) as f64
+            };
+            (x, y)
+        })
+        .collect();
+    let curves = [Curve {
+        label: "bottom_fy".into(),
+        points,
+    }];
+    let (w, h) = (500u32, 350u32);
+    let (px, frame) = plot_xy_pixels((w, h), &curves, "settling", "step", "force [N]").unwrap();
+    assert!(frame.x0 > 0 && frame.x1 < w as i32 && frame.y0 > 0 && frame.y1 < h as i32);
+    // The first curve's colour (31, 119, 180); text and axes are grey or black.
+    let bluish = |k: usize| {
+        let (r, g, b) = (px[k] as i32, px[k + 1] as i32, px[k + 2] as i32);
+        b - r > 60 && b - g > 20
+    };
+    let (mut inside, mut outside) = (0, 0);
+    for y in 0..h as i32 {
+        for x in 0..w as i32 {
+            let k = 3 * (y as usize * w as usize + x as usize);
+            if !bluish(k) {
+                continue;
+            }
+            if x >= frame.x0 && x < frame.x1 && y >= frame.y0 && y < frame.y1 {
+                inside += 1;
+            } else {
+                outside += 1;
+            }
+        }
+    }
+    assert!(inside > 1000, "the curve was not drawn ({inside} pixels)");
+    assert_eq!(
+        outside, 0,
+        "{outside} curve pixels outside the frame {frame:?}"
+    );
+}
+
+/// Tick labels are numbers as a user writes them.
+#[test]
+fn tick_labels_read_as_written_numbers() {
+    use rpfc::output::plot::tick_label;
+    let cases = [
+        (20000.0, (0.0, 160000.0), "20000"),
+        (-7000.0, (-7350.0, 350.0), "-7000"),
+        (0.0, (-7350.0, 350.0), "0"),
+        (0.5, (0.0, 1.0), "0.5"),
+        (0.1 + 0.2, (0.0, 1.0), "0.3"),
+        (1e-17, (-1.0, 1.0), "0"),
+        (-0.25, (-1.0, 1.0), "-0.25"),
+        (0.0025, (0.0, 0.01), "0.0025"),
+        (1e-4, (0.0, 5e-4), "1e-4"),
+        (2.5e-5, (0.0, 1e-4), "2.5e-5"),
+        (1.5e6, (0.0, 4e6), "1.5e6"),
+        (3e9, (0.0, 1e10), "3e9"),
+        (12.0, (10.0, 14.0), "12"),
+    ];
+    for (v, r, want) in cases {
+        assert_eq!(tick_label(v, r), want, "tick {v} on {r:?}");
+    }
+}
+
+/// Without a window, a model picture frames the balls (their bounding box
+/// with a margin of 4 % of its larger side), not the box of walls around.
+#[test]
+fn model_picture_frames_the_balls() {
+    let s = session();
+    run(
+        &s,
+        "model domain extent -2 2\n\
+         wall generate box -1.5 1.5\n\
+         ball create radius 0.1 position (-0.5, -1.2)\n\
+         ball create radius 0.2 position (0.7, -1.0)\n\
+         ball create radius 0.05 position (0.0, -0.6)",
+    );
+    let w = s.world();
+    let all: Vec<usize> = (0..w.balls().len()).collect();
+    let (lo, hi) = rpfc::output::plot::frame_of(&w, true, &all).unwrap();
+    // Balls span x -0.6..0.9, y -1.3..-0.55: the larger side is 1.5.
+    let pad = 0.04 * 1.5;
+    for (got, want) in [
+        (lo.x, -0.6 - pad),
+        (lo.y, -1.3 - pad),
+        (hi.x, 0.9 + pad),
+        (hi.y, -0.55 + pad),
+    ] {
+        assert!((got - want).abs() < 1e-12, "frame {lo:?} {hi:?}");
+    }
+    // Only one ball selected: its own box.
+    let (lo, hi) = rpfc::output::plot::frame_of(&w, true, &[2]).unwrap();
+    assert!((lo.x + 0.05 + 0.004).abs() < 1e-12 && (hi.y + 0.55 - 0.004).abs() < 1e-12);
+    // No balls: the walls' box.
+    let (lo, hi) = rpfc::output::plot::frame_of(&w, true, &[]).unwrap();
+    assert!((lo.x + 1.5 + 0.12).abs() < 1e-12 && (hi.y - 1.5 - 0.12).abs() < 1e-12);
+    assert!(rpfc::output::plot::frame_of(&w, false, &[]).is_err());
+}
+
+/// The fill colours of the `<circle>` elements of an SVG written by plotters.
+fn circle_fills(svg: &str) -> Vec<(u8, u8, u8)> {
+    svg.split("<circle")
+        .skip(1)
+        .filter_map(|c| {
+            let c = &c[..c.find('>')?];
+            let k = c.find("fill=\"#")? + 7;
+            let hex = |a: usize| u8::from_str_radix(&c[k + a..k + a + 2], 16).ok();
+            Some((hex(0)?, hex(2)?, hex(4)?))
+        })
+        .collect()
+}
+
+/// With the force network drawn, the discs are light (the chains, dark
+/// red, stand out over them) and a legend relates the line width to |F|;
+/// without it they keep their full colour and there is no legend.
+#[test]
+fn force_chains_stand_out_over_light_discs() {
+    let dir = temp_dir("pic");
+    let s = session();
+    run(&s, SCENE);
+    run(&s, "model gravity 0 -9.81\nmodel cycle 3000");
+    let with = dir.join("net.svg");
+    let without = dir.join("plain.svg");
+    run(
+        &s,
+        &format!(
+            "plot model file '{}' contacts force\nplot model file '{}'",
+            with.display(),
+            without.display()
+        ),
+    );
+    let net = std::fs::read_to_string(&with).unwrap();
+    let plain = std::fs::read_to_string(&without).unwrap();
+    let light = |c: &(u8, u8, u8)| c.0.min(c.1).min(c.2) >= 150;
+    let fills = circle_fills(&net);
+    assert!(fills.len() >= 120, "discs drawn: {}", fills.len());
+    assert!(fills.iter().all(light), "a dark disc under the network");
+    assert!(net.contains("#960000"), "no compression segments");
+    assert!(net.contains("|F| [N]"), "no force legend");
+    let plain_fills = circle_fills(&plain);
+    assert!(
+        plain_fills.iter().any(|c| !light(c)),
+        "plain discs should keep their colour"
+    );
+    assert!(!plain.contains("|F| [N]"));
+}

@@ -3,9 +3,11 @@
 //!
 //! `plot model` draws balls as filled discs (coloured by a quantity, with a
 //! colour bar naming it and its unit), walls as lines and, on request, the
-//! force network (segments between the centres, width ∝ |F|, dark red for
-//! compression, blue for tension). Periodic images of discs that cross a
-//! periodic boundary are drawn on the other side. A colouring or a contour
+//! force network (segments between the centres, width ∝ |F| with a legend,
+//! dark red for compression, blue for tension, over discs drawn light).
+//! It frames the balls ([`frame_of`]) unless given a window. Periodic
+//! images of discs that cross a periodic boundary are drawn on the other
+//! side. History and `plot.xy` plots label their ticks with [`tick_label`]. A colouring or a contour
 //! by another ball quantity is its name in [`COLOR_QUANTITIES`] or
 //! [`CONTOUR_QUANTITIES`]: values and units come from the quantity table
 //! ([`crate::model::quantity::BALL`]).
@@ -115,7 +117,8 @@ pub struct ModelPlot {
     pub walls: bool,
     /// Balls to draw.
     pub range: Range,
-    /// Part of the model to show (lower, upper corner); default: everything.
+    /// Part of the model to show (lower, upper corner); default: the
+    /// balls' box, [`frame_of`].
     pub window: Option<(Vec2, Vec2)>,
 }
 
@@ -199,7 +202,9 @@ fn err<E: std::fmt::Debug>(e: E) -> String {
 }
 
 /// The model picture: discs, then walls, then the force network on top,
-/// and the colour bar beside them.
+/// and the column beside them with the colour bar and the force legend.
+/// With the force network the discs are drawn light, so the chains stand
+/// out.
 fn draw<DB: DrawingBackend>(
     w: &World,
     o: &ModelPlot,
@@ -207,33 +212,78 @@ fn draw<DB: DrawingBackend>(
 ) -> Result<(), String> {
     root.fill(&WHITE).map_err(err)?;
     let bar = o.values.is_some() || !matches!(o.color, ColorBy::Uniform | ColorBy::Group);
-    let layout = Layout::new(root.dim_in_pixel(), bar);
+    let fmax = if o.contacts { max_force(w) } else { 0.0 };
+    let legend = fmax > 0.0;
+    let layout = Layout::new(root.dim_in_pixel(), bar || legend);
     let sel: Vec<usize> = (0..w.balls().len())
         .filter(|&i| o.range.matches_ball(w, i))
         .collect();
     let (lo, hi) = match o.window {
         Some(win) => win,
-        None => model_extent(w, o, &sel)?,
+        None => frame_of(w, o.walls, &sel)?,
     };
     let view = View::new(lo, hi, layout.plot_w, layout.hpx as f64)?;
-    let colours = disc_colours(w, o, &sel);
-    draw_discs(root, w, &sel, &colours.of, &view)?;
-    if o.walls {
-        draw_walls(root, w, &view)?;
-    }
+    let mut colours = disc_colours(w, o, &sel);
     if o.contacts {
-        draw_force_network(root, w, &view)?;
+        for c in &mut colours.of {
+            *c = lighten(*c, 0.7);
+        }
     }
+    let outline = if o.contacts {
+        RGBColor(150, 150, 150)
+    } else {
+        RGBColor(60, 60, 60)
+    };
+    draw_discs(root, w, &sel, &colours.of, outline, &view)?;
+    if o.walls {
+        draw_walls(root, w, &view, (layout.plot_w, layout.hpx as f64))?;
+    }
+    let wmax = force_width_max(w, &view);
+    if legend {
+        draw_force_network(root, w, &view, fmax, wmax)?;
+    }
+    if layout.bar_w > 0 {
+        // Whatever reached into the column (walls, discs of a window) is cut off.
+        root.draw(&Rectangle::new(
+            [
+                (layout.plot_w as i32, 0),
+                (
+                    layout.plot_w as i32 + layout.bar_w as i32,
+                    layout.hpx as i32,
+                ),
+            ],
+            WHITE.filled(),
+        ))
+        .map_err(err)?;
+    }
+    // The column: the colour bar on top, the force legend below it.
+    let bar_rows = if legend { (0.12, 0.5) } else { (0.15, 0.85) };
     if bar && !sel.is_empty() {
         let label = match &o.values {
             Some((_, l)) => l.clone(),
             None => o.color.value(w, sel[0]).1,
         };
-        colour_bar(root, &layout, colours.vmin, colours.vmax, &label)?;
+        colour_bar(
+            root,
+            &layout,
+            (colours.vmin, colours.vmax),
+            &label,
+            bar_rows,
+        )?;
+    }
+    if legend {
+        let top = if bar { 0.62 } else { 0.15 };
+        force_legend(root, &layout, fmax, wmax, top)?;
     }
     root.present()
         .map_err(|e| format!("cannot write the picture: {e:?}"))?;
     Ok(())
+}
+
+/// Colour `c` mixed with white by `t` (0: `c`, 1: white).
+fn lighten(c: RGBColor, t: f64) -> RGBColor {
+    let m = |x: u8| (x as f64 + (255.0 - x as f64) * t).round() as u8;
+    RGBColor(m(c.0), m(c.1), m(c.2))
 }
 
 /// How a picture is shared between the plot and, on its right, the column
@@ -294,16 +344,25 @@ impl View {
 
     /// The pixel of world point `p`.
     fn px(&self, p: Vec2) -> (i32, i32) {
+        let (x, y) = self.pxf(p);
+        (x.round() as i32, y.round() as i32)
+    }
+
+    /// The pixel position of world point `p`, unrounded.
+    fn pxf(&self, p: Vec2) -> (f64, f64) {
         (
-            (self.ox + (p.x - self.lo.x) * self.scale).round() as i32,
-            (self.plot_h - self.oy - (p.y - self.lo.y) * self.scale).round() as i32,
+            self.ox + (p.x - self.lo.x) * self.scale,
+            self.plot_h - self.oy - (p.y - self.lo.y) * self.scale,
         )
     }
 }
 
-/// The default window: the selected balls and (when drawn) the walls, with
-/// a small margin so nothing touches the edge.
-fn model_extent(w: &World, o: &ModelPlot, sel: &[usize]) -> Result<(Vec2, Vec2), String> {
+/// The part of the model a picture shows when no `window` is given: the
+/// bounding box of the selected balls (the pile, not the mostly empty box
+/// around it) with a margin of 4 % of its larger side; walls reaching past
+/// it are cut at the picture's edge. Without balls, the walls' box (when
+/// they are drawn).
+pub fn frame_of(w: &World, walls: bool, sel: &[usize]) -> Result<(Vec2, Vec2), String> {
     let mut lo = Vec2::new(f64::INFINITY, f64::INFINITY);
     let mut hi = Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
     for &i in sel {
@@ -311,7 +370,7 @@ fn model_extent(w: &World, o: &ModelPlot, sel: &[usize]) -> Result<(Vec2, Vec2),
         lo = Vec2::new(lo.x.min(p.x - r), lo.y.min(p.y - r));
         hi = Vec2::new(hi.x.max(p.x + r), hi.y.max(p.y + r));
     }
-    if o.walls {
+    if sel.is_empty() && walls {
         for wl in w.walls() {
             let (a, b) = wl.bbox();
             lo = Vec2::new(lo.x.min(a.x), lo.y.min(a.y));
@@ -321,7 +380,7 @@ fn model_extent(w: &World, o: &ModelPlot, sel: &[usize]) -> Result<(Vec2, Vec2),
     if !lo.is_finite() || !hi.is_finite() {
         return Err("nothing to plot in the selected range".into());
     }
-    let pad = 0.03 * (hi.x - lo.x).max(hi.y - lo.y).max(f64::MIN_POSITIVE);
+    let pad = 0.04 * (hi.x - lo.x).max(hi.y - lo.y).max(f64::MIN_POSITIVE);
     Ok((lo - Vec2::new(pad, pad), hi + Vec2::new(pad, pad)))
 }
 
@@ -399,6 +458,7 @@ fn draw_discs<DB: DrawingBackend>(
     w: &World,
     sel: &[usize],
     colours: &[RGBColor],
+    outline: RGBColor,
     view: &View,
 ) -> Result<(), String> {
     let dom = w.domain();
@@ -413,7 +473,7 @@ fn draw_discs<DB: DrawingBackend>(
                 root.draw(&plotters::element::Circle::new(
                     q,
                     rp,
-                    RGBColor(60, 60, 60).stroke_width(1),
+                    outline.stroke_width(1),
                 ))
                 .map_err(err)?;
             }
@@ -448,57 +508,141 @@ fn periodic_shifts(dom: Option<&Domain>, p: Vec2, r: f64) -> Vec<Vec2> {
         .collect()
 }
 
-/// Draws every wall as a black polyline through its vertices.
+/// Draws every wall as a black polyline through its vertices, each
+/// segment clipped to the plot area (a raster backend would pile a segment
+/// far outside onto the picture's edge).
 fn draw_walls<DB: DrawingBackend>(
     root: &DrawingArea<DB, plotters::coord::Shift>,
     w: &World,
     view: &View,
+    area: (f64, f64),
 ) -> Result<(), String> {
     for wl in w.walls() {
-        let pts: Vec<(i32, i32)> = wl.vertices.iter().map(|v| view.px(*v)).collect();
-        root.draw(&PathElement::new(pts, BLACK.stroke_width(2)))
-            .map_err(err)?;
+        for s in wl.vertices.windows(2) {
+            let Some((a, b)) = clip_segment(view.pxf(s[0]), view.pxf(s[1]), area) else {
+                continue;
+            };
+            let r = |p: (f64, f64)| (p.0.round() as i32, p.1.round() as i32);
+            root.draw(&PathElement::new(vec![r(a), r(b)], BLACK.stroke_width(2)))
+                .map_err(err)?;
+        }
     }
     Ok(())
 }
 
-/// Draws the force network: a segment per active contact carrying force,
-/// its width scaled by the largest force (at most half the largest radius,
-/// 1 to 12 pixels), dark red in compression and blue in tension.
-fn draw_force_network<DB: DrawingBackend>(
-    root: &DrawingArea<DB, plotters::coord::Shift>,
-    w: &World,
-    view: &View,
-) -> Result<(), String> {
-    let fmax = w
-        .contacts()
+/// The part of the segment a–b inside [0, w] × [0, h] (Liang–Barsky), if any.
+fn clip_segment(
+    a: (f64, f64),
+    b: (f64, f64),
+    (w, h): (f64, f64),
+) -> Option<((f64, f64), (f64, f64))> {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [(-dx, a.0), (dx, w - a.0), (-dy, a.1), (dy, h - a.1)] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let t = q / p;
+            if p < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+        }
+    }
+    (t0 <= t1).then_some((
+        (a.0 + t0 * dx, a.1 + t0 * dy),
+        (a.0 + t1 * dx, a.1 + t1 * dy),
+    ))
+}
+
+/// The largest contact force magnitude of the active contacts (0 if none).
+fn max_force(w: &World) -> f64 {
+    w.contacts()
         .list
         .iter()
         .filter(|c| c.active)
         .map(|c| c.force.length())
-        .fold(0.0, f64::max);
-    if fmax <= 0.0 {
-        return Ok(());
-    }
-    let wmax =
-        (0.5 * view.scale * w.balls().radius.iter().cloned().fold(0.0, f64::max)).clamp(1.0, 12.0);
+        .fold(0.0, f64::max)
+}
+
+/// The width in pixels of the largest force's segment: half the largest
+/// radius, 1 to 12 pixels.
+fn force_width_max(w: &World, view: &View) -> f64 {
+    (0.5 * view.scale * w.balls().radius.iter().cloned().fold(0.0, f64::max)).clamp(1.0, 12.0)
+}
+
+/// The width of the segment of a force `f`: ∝ |F|, at least one pixel.
+fn force_width(f: f64, fmax: f64, wmax: f64) -> u32 {
+    ((f / fmax) * wmax).round().max(1.0) as u32
+}
+
+/// Draws the force network: a segment per active contact carrying force,
+/// its width [`force_width`], dark red in compression and blue in tension.
+fn draw_force_network<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    w: &World,
+    view: &View,
+    fmax: f64,
+    wmax: f64,
+) -> Result<(), String> {
     for c in w.contacts().list.iter().filter(|c| c.active) {
         let f = c.force.length();
         if f <= 0.0 {
             continue;
         }
         let (p1, p2) = contact_segment(w, c);
-        let width = ((f / fmax) * wmax).round().max(1.0) as u32;
-        let col = if c.fn_ >= 0.0 {
-            RGBColor(150, 0, 0)
-        } else {
-            RGBColor(0, 60, 200)
-        };
+        let col = if c.fn_ >= 0.0 { COMPRESSION } else { TENSION };
         root.draw(&PathElement::new(
             vec![view.px(p1), view.px(p2)],
-            col.stroke_width(width),
+            col.stroke_width(force_width(f, fmax, wmax)),
         ))
         .map_err(err)?;
+    }
+    Ok(())
+}
+
+/// Colour of a force segment in compression.
+const COMPRESSION: RGBColor = RGBColor(150, 0, 0);
+/// Colour of a force segment in tension.
+const TENSION: RGBColor = RGBColor(0, 60, 200);
+
+/// The force legend in the column right of the plot, from `top` (a
+/// fraction of the height) down: `|F| [N]` and a sample segment for the
+/// largest force, a half and a quarter of it, each with its value.
+fn force_legend<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    layout: &Layout,
+    fmax: f64,
+    wmax: f64,
+    top: f64,
+) -> Result<(), String> {
+    let &Layout { plot_w, bar_w, hpx } = layout;
+    let fs = ((hpx as f64) / 40.0).clamp(9.0, 28.0) as u32;
+    let style = ("sans-serif", fs).into_font().color(&BLACK);
+    let x0 = plot_w as i32 + (bar_w as i32) / 10;
+    let x1 = x0 + (bar_w as i32) * 3 / 10;
+    let mut y = (hpx as f64 * top) as i32;
+    root.draw(&Text::new("|F| [N]", (x0, y), style.clone()))
+        .map_err(err)?;
+    let step = (fs as i32 + 6).max(wmax as i32 + 6);
+    y += fs as i32 + step / 2 + 4;
+    for frac in [1.0, 0.5, 0.25] {
+        let f = fmax * frac;
+        root.draw(&PathElement::new(
+            vec![(x0, y), (x1, y)],
+            COMPRESSION.stroke_width(force_width(f, fmax, wmax)),
+        ))
+        .map_err(err)?;
+        root.draw(&Text::new(
+            tick_label(f, (0.0, f)),
+            (x1 + 4, y - fs as i32 / 2),
+            style.clone(),
+        ))
+        .map_err(err)?;
+        y += step;
     }
     Ok(())
 }
@@ -788,7 +932,7 @@ fn draw_grid<DB: DrawingBackend>(
                 .map_err(err)?;
         }
     }
-    colour_bar(root, &layout, vmin, vmax, &g.label)?;
+    colour_bar(root, &layout, (vmin, vmax), &g.label, (0.15, 0.85))?;
     root.present()
         .map_err(|e| format!("cannot write the picture: {e:?}"))?;
     Ok(())
@@ -813,6 +957,51 @@ pub fn plot_xy(
     ylabel: &str,
 ) -> Result<(), String> {
     format_of(file)?;
+    check_curves(curves)?;
+    check_folder(file)?;
+    let png = format_of(file)? == "png";
+    let res = render!(file, size, |root| draw_xy(
+        &root, curves, title, xlabel, ylabel, png
+    ));
+    res.map(|_| ())
+}
+
+/// The pixel rectangle of a plot's frame (the area inside its axes):
+/// columns `x0..x1`, rows `y0..y1` (end exclusive, row 0 at the top).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Frame {
+    /// First column inside the frame.
+    pub x0: i32,
+    /// One past the last column.
+    pub x1: i32,
+    /// First row inside the frame.
+    pub y0: i32,
+    /// One past the last row.
+    pub y1: i32,
+}
+
+/// The x–y plot of [`plot_xy`] drawn into memory instead of a file: the
+/// RGB bytes (row by row from the top, 3 per pixel) and the frame, so the
+/// picture can be checked pixel by pixel.
+pub fn plot_xy_pixels(
+    size: (u32, u32),
+    curves: &[Curve],
+    title: &str,
+    xlabel: &str,
+    ylabel: &str,
+) -> Result<(Vec<u8>, Frame), String> {
+    check_curves(curves)?;
+    register_font();
+    let mut buf = vec![0u8; size.0 as usize * size.1 as usize * 3];
+    let frame = {
+        let root = BitMapBackend::with_buffer(&mut buf, size).into_drawing_area();
+        draw_xy(&root, curves, title, xlabel, ylabel, true)?
+    };
+    Ok((buf, frame))
+}
+
+/// Refuses curves without a single finite point.
+fn check_curves(curves: &[Curve]) -> Result<(), String> {
     if curves.iter().all(|c| {
         c.points
             .iter()
@@ -820,20 +1009,64 @@ pub fn plot_xy(
     }) {
         return Err("nothing to plot: the curves have no finite points".into());
     }
-    check_folder(file)?;
-    let res = render!(file, size, |root| draw_xy(
-        &root, curves, title, xlabel, ylabel
-    ));
-    res
+    Ok(())
 }
 
+/// A tick label as a user would write the number: `20000`, `0.5`, `-1.25`,
+/// `1e-4`, `2.5e6`. `range` is the axis (low, high): its span sets how many
+/// decimals the ticks need (so `0.30000000000000004` reads `0.3` and a
+/// rounding residue at zero reads `0`), its magnitude whether the whole
+/// axis is written with exponents (below 1e-3 or from 1e6 up).
+pub fn tick_label(v: f64, range: (f64, f64)) -> String {
+    let span = (range.1 - range.0).abs();
+    let mag = range.0.abs().max(range.1.abs());
+    if !v.is_finite() {
+        return format!("{v}");
+    }
+    if !(span > 0.0 && span.is_finite()) {
+        return trim_number(&format!("{v:.6}"));
+    }
+    if v.abs() <= span * 1e-9 {
+        return "0".into();
+    }
+    if !(1e-3..1e6).contains(&mag) {
+        let sig = ((mag / span).log10().floor() as i64 + 3).clamp(2, 12) as usize;
+        let s = format!("{:.*e}", sig - 1, v);
+        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+        return format!("{}e{e}", trim_number(m));
+    }
+    let decimals = (3 - span.log10().floor() as i64).clamp(0, 15) as usize;
+    trim_number(&format!("{v:.decimals$}"))
+}
+
+/// Drops trailing zeros after a decimal point (and the point itself), and
+/// the sign of a negative zero.
+fn trim_number(s: &str) -> String {
+    let t = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        s
+    };
+    if t == "-0" {
+        "0".into()
+    } else {
+        t.to_string()
+    }
+}
+
+/// Draws the plot; returns its frame. On a raster (`raster`) each curve is
+/// drawn segment by segment: plotters joins a wide polyline with mitres
+/// that shoot far out of the frame where a noisy curve turns back on
+/// itself (the spikes of the quickstart's settling history). SVG viewers
+/// limit mitres themselves, so SVG keeps one polyline per curve.
 fn draw_xy<DB: DrawingBackend>(
     root: &DrawingArea<DB, plotters::coord::Shift>,
     curves: &[Curve],
     title: &str,
     xlabel: &str,
     ylabel: &str,
-) -> Result<(), String> {
+    raster: bool,
+) -> Result<Frame, String> {
     root.fill(&WHITE).map_err(err)?;
     let finite = curves
         .iter()
@@ -869,10 +1102,14 @@ fn draw_xy<DB: DrawingBackend>(
         .y_label_area_size(fs * 5)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(err)?;
+    let xfmt = move |v: &f64| tick_label(*v, (x0, x1));
+    let yfmt = move |v: &f64| tick_label(*v, (y0, y1));
     chart
         .configure_mesh()
         .x_desc(xlabel)
         .y_desc(ylabel)
+        .x_label_formatter(&xfmt)
+        .y_label_formatter(&yfmt)
         .label_style(("sans-serif", (fs * 3) / 4))
         .draw()
         .map_err(err)?;
@@ -884,11 +1121,19 @@ fn draw_xy<DB: DrawingBackend>(
             .copied()
             .filter(|p| p.0.is_finite() && p.1.is_finite())
             .collect();
-        chart
-            .draw_series(LineSeries::new(pts, col.stroke_width(2)))
+        let style = col.stroke_width(2);
+        let series = if raster {
+            chart.draw_series(
+                pts.windows(2)
+                    .map(|s| PathElement::new(vec![s[0], s[1]], style)),
+            )
+        } else {
+            chart.draw_series(LineSeries::new(pts, style))
+        };
+        series
             .map_err(err)?
             .label(c.label.clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
     }
     chart
         .configure_series_labels()
@@ -897,9 +1142,15 @@ fn draw_xy<DB: DrawingBackend>(
         .label_font(("sans-serif", (fs * 3) / 4))
         .draw()
         .map_err(err)?;
+    let (xr, yr) = chart.plotting_area().get_pixel_range();
     root.present()
         .map_err(|e| format!("cannot write the picture: {e:?}"))?;
-    Ok(())
+    Ok(Frame {
+        x0: xr.start,
+        x1: xr.end,
+        y0: yr.start,
+        y1: yr.end,
+    })
 }
 
 /// Small-strain tensor per cell: the symmetric part of the displacement
@@ -966,19 +1217,20 @@ fn label_style(label: &str, bar_w: u32, fs: u32) -> TextStyle<'static> {
         .color(&BLACK)
 }
 
-/// A vertical colour bar right of the plot: the ramp from `vmin` (bottom) to
-/// `vmax` (top), both values, and the quantity's label above it.
+/// A vertical colour bar right of the plot, over the rows `rows` (fractions
+/// of the height, top and bottom): the ramp from `vmin` (bottom) to `vmax`
+/// (top), both values, and the quantity's label above it.
 fn colour_bar<DB: DrawingBackend>(
     root: &DrawingArea<DB, plotters::coord::Shift>,
     layout: &Layout,
-    vmin: f64,
-    vmax: f64,
+    (vmin, vmax): (f64, f64),
     label: &str,
+    rows: (f64, f64),
 ) -> Result<(), String> {
     let &Layout { plot_w, bar_w, hpx } = layout;
     let x0 = plot_w as i32 + (bar_w as i32) / 5;
     let x1 = x0 + (bar_w as i32) / 4;
-    let (y0, y1) = ((hpx as f64 * 0.15) as i32, (hpx as f64 * 0.85) as i32);
+    let (y0, y1) = ((hpx as f64 * rows.0) as i32, (hpx as f64 * rows.1) as i32);
     let n = (y1 - y0).max(1);
     for k in 0..n {
         let t = 1.0 - k as f64 / n as f64;
@@ -1013,4 +1265,23 @@ fn cell_index(p: Vec2, lo: Vec2, hi: Vec2, nx: usize, ny: usize) -> Option<usize
     let fy = (p.y - lo.y) / (hi.y - lo.y) * ny as f64;
     (fx >= 0.0 && fy >= 0.0 && fx < nx as f64 && fy < ny as f64)
         .then(|| fy as usize * nx + fx as usize)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::clip_segment;
+
+    /// A wall segment far above the picture is dropped, not laid on its
+    /// top edge; one crossing the area keeps only its inside part.
+    #[test]
+    fn wall_segments_are_clipped_to_the_plot_area() {
+        let area = (100.0, 50.0);
+        assert_eq!(clip_segment((-20.0, -300.0), (120.0, -300.0), area), None);
+        let (a, b) = clip_segment((-50.0, 25.0), (150.0, 25.0), area).unwrap();
+        assert_eq!((a, b), ((0.0, 25.0), (100.0, 25.0)));
+        let (a, b) = clip_segment((10.0, -100.0), (10.0, 20.0), area).unwrap();
+        assert_eq!((a, b), ((10.0, 0.0), (10.0, 20.0)));
+        let inside = ((5.0, 5.0), (60.0, 40.0));
+        assert_eq!(clip_segment(inside.0, inside.1, area), Some(inside));
+    }
 }
