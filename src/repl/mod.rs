@@ -5,11 +5,19 @@
 //! cycle at the end of the current cycle; clears the line at the prompt) and
 //! Ctrl-D (exit).
 //!
+//! [`respond`] decides what an input is (a command, a rhai expression whose
+//! value is printed, rhai statements whose top-level `let`s all persist, a
+//! mistyped command) and runs it; [`candidates`] gives the completions.
 //! Completion words come from the table of commands
 //! ([`crate::command::spec`]) and the contact-model registry, so a new
 //! command or model completes without changes here.
 
-use crate::command::help;
+mod complete;
+mod input;
+
+pub use complete::candidates;
+pub use input::{lets_on_own_lines, respond, swap_distance, Reply};
+
 use crate::script::Session;
 use rustyline::completion::{Completer, Pair};
 use rustyline::error::ReadlineError;
@@ -19,59 +27,6 @@ use rustyline::history::DefaultHistory;
 use rustyline::validate::{ValidationContext, ValidationResult, Validator};
 use rustyline::{Context, Editor, Helper};
 use std::process::ExitCode;
-
-/// Words that can follow `word_path` (the words typed so far on the line).
-pub fn candidates(session: &Session, words: &[&str]) -> Vec<String> {
-    let fams = help::families();
-    match words.len() {
-        0 => {
-            let mut v: Vec<String> = crate::command::command_words()
-                .iter()
-                .map(|s| s.to_string())
-                .collect();
-            v.push("exit".into());
-            v
-        }
-        1 => {
-            let w = words[0].to_ascii_lowercase();
-            fams.iter()
-                .find(|(f, _)| *f == w)
-                .map(|(_, s)| s.iter().map(|x| x.to_string()).collect())
-                .unwrap_or_default()
-        }
-        _ => {
-            let path = format!(
-                "{} {}",
-                words[0].to_ascii_lowercase(),
-                words[1].to_ascii_lowercase()
-            );
-            let mut v = help::keywords(&path);
-            v.extend(
-                crate::command::range::ELEMENTS
-                    .iter()
-                    .map(|s| s.to_string()),
-            );
-            v.push("range".into());
-            if words[0].eq_ignore_ascii_case("contact") {
-                let w = session.world();
-                for n in w.registry().names() {
-                    v.push(n.to_string());
-                    if let Some(id) = w.registry().find(n) {
-                        let m = w.registry().get(id).get();
-                        v.extend(m.props().iter().map(|p| p.name.to_string()));
-                        v.extend(m.methods().iter().map(|p| p.name.to_string()));
-                        for me in m.methods() {
-                            v.extend(me.args.iter().map(|a| a.to_string()));
-                        }
-                    }
-                }
-            }
-            v.sort();
-            v.dedup();
-            v
-        }
-    }
-}
 
 struct ShellHelper<'a> {
     session: &'a Session,
@@ -174,9 +129,11 @@ pub fn run(session: &Session) -> ExitCode {
                     break;
                 }
                 crate::script::INTERRUPT.store(false, std::sync::atomic::Ordering::Relaxed);
-                if let Err(e) = session.run_source(&line, "shell", false) {
+                match respond(session, &line) {
+                    Reply::Nothing => {}
+                    Reply::Value(v) => println!("{v}"),
                     // In the shell, the source line is on screen already.
-                    eprintln!("error: {}", e.msg);
+                    Reply::Error(e) => eprintln!("error: {e}"),
                 }
                 if let Some(h) = &hist {
                     let _ = ed.append_history(h);

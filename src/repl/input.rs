@@ -1,0 +1,333 @@
+//! What the shell does with one input (a line, or several lines of an
+//! unfinished block): [`respond`] decides, runs it in the session and says
+//! what to print, so the behaviour is testable without a terminal.
+//!
+//! In order: a command line runs as a command (except `fish define`, which
+//! points to command files); a first word that looks like a mistyped command
+//! (`modle cycle 10`) is reported with the closest command word; an input
+//! that is a rhai expression (`ball.num()`) is evaluated and its value
+//! printed; anything else runs as rhai, with every top-level `let` of the
+//! input made a persistent global ([`lets_on_own_lines`]). A new kind of
+//! input is a case in [`respond`] before the last one.
+
+use crate::script::preprocess::command_start;
+use crate::script::Session;
+
+/// What the shell prints for an input.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Reply {
+    /// Nothing (the input ran; commands print their own output).
+    Nothing,
+    /// The value of an expression, as printed.
+    Value(String),
+    /// An error message (printed after `error: `).
+    Error(String),
+}
+
+/// rhai keywords and the built-in statement words a line may start with;
+/// such a line is never taken for a mistyped command.
+const RHAI_WORDS: &[&str] = &[
+    "let", "const", "fn", "private", "if", "else", "switch", "for", "in", "while", "loop", "do",
+    "until", "break", "continue", "return", "throw", "try", "catch", "import", "export", "as",
+    "global", "print", "debug", "type_of", "eval", "true", "false", "this", "exit", "quit",
+];
+
+/// Runs one shell input in the session and says what to print.
+pub fn respond(session: &Session, input: &str) -> Reply {
+    let first = input.lines().find(|l| !l.trim().is_empty()).unwrap_or("");
+    if first.trim().is_empty() {
+        return Reply::Nothing;
+    }
+    if command_start(first).is_some() {
+        if let Some(msg) = fish_define(first) {
+            return Reply::Error(msg);
+        }
+        return run(session, input);
+    }
+    if let Some(msg) = mistyped_command(first) {
+        return Reply::Error(msg);
+    }
+    if is_expression(session, input) {
+        return match session.eval(input) {
+            Ok(v) if v.is_unit() => Reply::Nothing,
+            Ok(v) => Reply::Value(v.to_string()),
+            Err(e) => Reply::Error(e.msg),
+        };
+    }
+    run(session, &lets_on_own_lines(input))
+}
+
+fn run(session: &Session, src: &str) -> Reply {
+    match session.run_source(src, "shell", false) {
+        Ok(()) => Reply::Nothing,
+        Err(e) => Reply::Error(e.msg),
+    }
+}
+
+/// Whether the input is one rhai expression (no command line in it, not a
+/// statement ended by `;`), whose value the shell prints.
+fn is_expression(session: &Session, input: &str) -> bool {
+    let t = input.trim();
+    !t.ends_with(';')
+        && input.lines().all(|l| command_start(l).is_none())
+        && session.engine.compile_expression(t).is_ok()
+}
+
+/// `fish define ...` in the shell: FISH definitions are read from command
+/// files, so the message says how to run one.
+fn fish_define(line: &str) -> Option<String> {
+    let mut w = line.split_whitespace().map(|s| s.to_ascii_lowercase());
+    let (a, b) = (w.next()?, w.next()?);
+    (a == "fish" && b.len() >= 3 && "define".starts_with(&b)).then(|| {
+        format!(
+            "fish {b}: FISH definitions are read from command files: put the \
+             definition in a file and run it with program call 'file' \
+             (at this prompt, write a rhai function: fn name() {{ ... }})"
+        )
+    })
+}
+
+/// A first word that is not a command word but is used like one: an
+/// identifier followed by whitespace and another word (not by `=`, `(`,
+/// `.`, an operator), and not a rhai keyword. Such a line is not rhai
+/// either, so a rhai parse error would only confuse.
+fn mistyped_command(line: &str) -> Option<String> {
+    let t = line.trim_start();
+    let end = t
+        .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '-'))
+        .unwrap_or(t.len());
+    let word = &t[..end];
+    if word.is_empty() || !word.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') {
+        return None;
+    }
+    let after = &t[end..];
+    if !after.starts_with(char::is_whitespace) {
+        return None;
+    }
+    let next = after.trim_start();
+    if !next.starts_with(|c: char| c.is_ascii_alphanumeric() || c == '\'' || c == '"') {
+        return None;
+    }
+    let lower = word.to_ascii_lowercase();
+    if RHAI_WORDS.contains(&lower.as_str()) {
+        return None;
+    }
+    let words = crate::command::command_words();
+    Some(match closest_word(&lower, words) {
+        Some(c) => format!("unknown command '{word}'; did you mean '{c}'?"),
+        None => format!(
+            "unknown command '{word}': expected a command ({}) or a rhai statement",
+            crate::command::help::families()
+                .iter()
+                .map(|(f, _)| *f)
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    })
+}
+
+/// The command word closest to `word` by edit distance with swaps of two
+/// neighbouring letters counted as one edit (`modle` → `model`), if close
+/// enough to be a typo: at most a third of the longer word, at least one.
+fn closest_word<'a>(word: &str, candidates: &[&'a str]) -> Option<&'a str> {
+    let (d, c) = candidates
+        .iter()
+        .map(|c| (swap_distance(word, c), *c))
+        .min_by_key(|&(d, c)| (d, c.len()))?;
+    let limit = (word.len().max(c.len()) / 3).max(1);
+    (d <= limit).then_some(c)
+}
+
+/// Optimal-string-alignment distance: insertions, deletions, substitutions
+/// and transpositions of neighbours each cost one.
+pub fn swap_distance(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.chars().collect();
+    let b: Vec<char> = b.chars().collect();
+    let mut d = vec![vec![0usize; b.len() + 1]; a.len() + 1];
+    for (i, row) in d.iter_mut().enumerate() {
+        row[0] = i;
+    }
+    for (j, v) in d[0].iter_mut().enumerate() {
+        *v = j;
+    }
+    for i in 1..=a.len() {
+        for j in 1..=b.len() {
+            let cost = usize::from(a[i - 1] != b[j - 1]);
+            let mut v = (d[i - 1][j] + 1)
+                .min(d[i][j - 1] + 1)
+                .min(d[i - 1][j - 1] + cost);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                v = v.min(d[i - 2][j - 2] + 1);
+            }
+            d[i][j] = v;
+        }
+    }
+    d[a.len()][b.len()]
+}
+
+/// The input with a line break put before every top-level `let` that does
+/// not start a line, so the preprocessor (which makes a `let` at the start
+/// of a top-level line a persistent global) sees each of them: after
+/// `let a = 1; let b = 2;` both `a` and `b` stay defined. Only whitespace
+/// is added, outside strings, comments, brackets and command lines, so the
+/// rhai means the same.
+pub fn lets_on_own_lines(src: &str) -> String {
+    let mut out = String::with_capacity(src.len() + 8);
+    let mut depth = 0i64;
+    let (mut in_block, mut in_bt, mut continued) = (false, false, false);
+    for (n, line) in src.split('\n').enumerate() {
+        if n > 0 {
+            out.push('\n');
+        }
+        if continued || (!in_block && !in_bt && command_start(line).is_some()) {
+            // A command line (and its `...` continuations) stays as typed.
+            let t = crate::command::token::strip_comment(line)
+                .trim_end()
+                .to_string();
+            continued = t.ends_with("...") || t.ends_with('&');
+            out.push_str(line);
+            continue;
+        }
+        scan_line(line, &mut out, &mut depth, &mut in_block, &mut in_bt);
+    }
+    out
+}
+
+/// Copies one rhai line to `out`, breaking the line before a top-level
+/// `let` that follows a `;` or `}`; tracks bracket depth and multi-line
+/// comment and back-tick string state.
+fn scan_line(line: &str, out: &mut String, depth: &mut i64, in_block: &mut bool, in_bt: &mut bool) {
+    let c: Vec<char> = line.chars().collect();
+    let mut quote: Option<char> = None;
+    // The last character of code (not whitespace) copied on this line.
+    let mut last: Option<char> = None;
+    let mut i = 0;
+    while i < c.len() {
+        let ch = c[i];
+        if *in_block {
+            out.push(ch);
+            if ch == '*' && c.get(i + 1) == Some(&'/') {
+                out.push('/');
+                *in_block = false;
+                i += 1;
+            }
+            i += 1;
+            continue;
+        }
+        if *in_bt {
+            out.push(ch);
+            if ch == '`' {
+                *in_bt = false;
+                last = Some(ch);
+            }
+            i += 1;
+            continue;
+        }
+        if let Some(q) = quote {
+            out.push(ch);
+            if ch == '\\' {
+                if let Some(&e) = c.get(i + 1) {
+                    out.push(e);
+                }
+                i += 2;
+                continue;
+            }
+            if ch == q {
+                quote = None;
+                last = Some(ch);
+            }
+            i += 1;
+            continue;
+        }
+        match ch {
+            '/' if c.get(i + 1) == Some(&'/') => {
+                out.extend(&c[i..]);
+                return;
+            }
+            '/' if c.get(i + 1) == Some(&'*') => {
+                out.push_str("/*");
+                *in_block = true;
+                i += 2;
+                continue;
+            }
+            '"' | '\'' => quote = Some(ch),
+            '`' => *in_bt = true,
+            '{' | '(' | '[' => *depth += 1,
+            '}' | ')' | ']' => *depth -= 1,
+            _ => {}
+        }
+        let word_start = (ch.is_ascii_alphabetic() || ch == '_')
+            && (i == 0 || !(c[i - 1].is_ascii_alphanumeric() || c[i - 1] == '_'));
+        if word_start {
+            let end = (i..c.len())
+                .find(|&k| !(c[k].is_ascii_alphanumeric() || c[k] == '_'))
+                .unwrap_or(c.len());
+            let word: String = c[i..end].iter().collect();
+            if word == "let" && *depth == 0 && matches!(last, Some(';') | Some('}')) {
+                out.push('\n');
+            }
+            out.push_str(&word);
+            last = c.get(end - 1).copied();
+            i = end;
+            continue;
+        }
+        out.push(ch);
+        if !ch.is_whitespace() {
+            last = Some(ch);
+        }
+        i += 1;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lets_after_statements_get_their_own_line() {
+        assert_eq!(
+            lets_on_own_lines("let a = 1; let b = a + 1;"),
+            "let a = 1; \nlet b = a + 1;"
+        );
+        // Inside strings, comments, blocks and command lines nothing moves.
+        for same in [
+            "let s = \"x; let y = 2\";",
+            "print(`a; let b`);",
+            "let a = 1; // let b = 2;",
+            "for i in 0..3 { let t = i; let u = t; }",
+            "ball create radius [1] position 0 0 ; let x = 1",
+            "let a = 1; /* let b = 2; */",
+            "let c = 'x'; letter = 3;",
+        ] {
+            assert_eq!(lets_on_own_lines(same), same, "{same}");
+        }
+        assert_eq!(
+            lets_on_own_lines("if true { 1 } let z = 3;"),
+            "if true { 1 } \nlet z = 3;"
+        );
+    }
+
+    #[test]
+    fn swaps_count_once() {
+        assert_eq!(swap_distance("modle", "model"), 1);
+        assert_eq!(swap_distance("bal", "ball"), 1);
+        assert_eq!(swap_distance("wall", "wall"), 0);
+        assert_eq!(
+            closest_word("modle", &["model", "ball", "wall"]),
+            Some("model")
+        );
+        assert_eq!(closest_word("zebra", &["model", "ball", "wall"]), None);
+    }
+
+    #[test]
+    fn what_looks_like_a_command() {
+        assert!(mistyped_command("modle cycle 10").is_some());
+        assert!(mistyped_command("x = 3").is_none());
+        assert!(mistyped_command("a + b").is_none());
+        assert!(mistyped_command("foo(1)").is_none());
+        assert!(mistyped_command("b.radius = 1").is_none());
+        assert!(mistyped_command("return 5").is_none());
+        assert!(mistyped_command("print m").is_none());
+        assert!(mistyped_command("step").is_none());
+    }
+}
