@@ -66,7 +66,7 @@ fn a_bare_expression_prints_its_value() {
     assert_eq!(value(respond(&s, "n")), "3");
     assert_eq!(respond(&s, "n = 7"), Reply::Nothing);
     assert_eq!(value(respond(&s, "n")), "7");
-    assert_eq!(respond(&s, "ball delete range id 1"), Reply::Nothing);
+    assert!(value(respond(&s, "ball delete range id 1")).contains('1'));
     assert_eq!(value(respond(&s, "ball.num()")), "2");
     // An expression that fails says why.
     let e = error(respond(&s, "no_such_var + 1"));
@@ -164,4 +164,102 @@ fn property_completion_follows_the_model_on_the_line() {
     let c = candidates(&s, &["contact", "cmat", "default", "model"]);
     assert!(c.contains(&"burger".to_string()) && c.contains(&"linear".to_string()));
     assert!(!c.contains(&"kn".to_string()));
+}
+
+/// A command typed at the prompt shows its report (scripts stay quiet):
+/// generating balls says how many, cycling how far.
+#[test]
+fn a_command_at_the_prompt_shows_its_report() {
+    let s = session();
+    run(&s, "model domain extent -1 1");
+    let out = value(respond(
+        &s,
+        "ball generate number 7 radius 0.05 box -0.5 0.5",
+    ));
+    assert!(out.contains('7'), "{out}");
+    assert_eq!(s.world().balls().len(), 7);
+    respond(&s, "ball attribute density 2600");
+    let out = value(respond(&s, "model cycle 4"));
+    assert!(out.contains('4'), "{out}");
+    assert_eq!(s.world().step(), 4);
+    // With a substitution the line goes through rhai and still runs.
+    assert_eq!(respond(&s, "let k = 3"), Reply::Nothing);
+    respond(&s, "model cycle [k]");
+    assert_eq!(s.world().step(), 7);
+    let e = error(respond(&s, "ball generate numbr 3"));
+    assert!(
+        e.contains("'numbr'") && e.contains("did you mean 'number'"),
+        "{e}"
+    );
+}
+
+/// `burgerfcap` built as the README says (`cargo build --release -p
+/// burgerfcap`, here into `target/plugin-build` because the outer cargo
+/// holds the lock of `target`).
+fn burgerfcap() -> std::path::PathBuf {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(std::path::PathBuf::from)
+        .map(|p| if p.is_relative() { root.join(p) } else { p })
+        .unwrap_or_else(|| root.join("target"))
+        .join("plugin-build");
+    let out = std::process::Command::new(env!("CARGO"))
+        .current_dir(root)
+        .args(["build", "--release", "-p", "burgerfcap", "--target-dir"])
+        .arg(&target)
+        .output()
+        .expect("cannot start cargo");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    target.join("release").join(format!(
+        "{}burgerfcap{}",
+        std::env::consts::DLL_PREFIX,
+        std::env::consts::DLL_SUFFIX
+    ))
+}
+
+/// The README's plugin lines work at the prompt, and loading the library a
+/// second time only says it is already loaded (the registry is unchanged).
+#[test]
+fn a_plugin_loaded_twice_says_already_loaded() {
+    let lib = burgerfcap();
+    let s = session();
+    let load = format!("program load contactmodelmechanical '{}'", lib.display());
+    let first = value(respond(&s, &load));
+    assert!(first.contains("loaded plugin burgerfcap"), "{first}");
+    let models = s.world().registry().len();
+    let again = value(respond(&s, &load));
+    let canon = std::fs::canonicalize(&lib).unwrap();
+    assert!(
+        again.contains("already loaded") && again.contains(&canon.display().to_string()),
+        "{again}"
+    );
+    assert_eq!(s.world().registry().len(), models);
+    let list = value(respond(&s, "program list plugins"));
+    assert_eq!(list.matches("burgerfcap:").count(), 1, "{list}");
+    assert_eq!(
+        respond(
+            &s,
+            "contact cmat default model burgerfcap property bur_knm 1e6 bur_cnm 1e4 bur_knk 5e5 \
+             bur_cnk 1e3 bur_ksm 4e5 bur_csm 1e4 bur_ksk 2e5 bur_csk 1e3 fric 0.5 cap_phi 0.05 \
+             cap_sten 0.072"
+        ),
+        Reply::Nothing
+    );
+    // Tab now offers burgerfcap's settable properties on its line.
+    let c = candidates(
+        &s,
+        &[
+            "contact",
+            "cmat",
+            "default",
+            "model",
+            "burgerfcap",
+            "property",
+        ],
+    );
+    assert!(c.contains(&"cap_sten".to_string()) && !c.contains(&"cap_force".to_string()));
 }

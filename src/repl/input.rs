@@ -2,8 +2,8 @@
 //! unfinished block): [`respond`] decides, runs it in the session and says
 //! what to print, so the behaviour is testable without a terminal.
 //!
-//! In order: a command line runs as a command (except `fish define`, which
-//! points to command files); a first word that looks like a mistyped command
+//! In order: a command line runs as a command and its report is printed
+//! (except `fish define`, which points to command files); a first word that looks like a mistyped command
 //! (`modle cycle 10`) is reported with the closest command word; an input
 //! that is a rhai expression (`ball.num()`) is evaluated and its value
 //! printed; anything else runs as rhai, with every top-level `let` of the
@@ -42,6 +42,16 @@ pub fn respond(session: &Session, input: &str) -> Reply {
         if let Some(msg) = fish_define(first) {
             return Reply::Error(msg);
         }
+        if let Some(line) = plain_command(input) {
+            // Run directly, so its report ("loaded plugin ...", "plugin ...
+            // is already loaded", "wrote f.png") is shown: rhai's command
+            // call prints only listings, which suits scripts, not a prompt.
+            return match session.command(line) {
+                Ok(out) if out.trim().is_empty() => Reply::Nothing,
+                Ok(out) => Reply::Value(out),
+                Err(e) => Reply::Error(e.to_string()),
+            };
+        }
         return run(session, input);
     }
     if let Some(msg) = mistyped_command(first) {
@@ -62,6 +72,18 @@ fn run(session: &Session, src: &str) -> Reply {
         Ok(()) => Reply::Nothing,
         Err(e) => Reply::Error(e.msg),
     }
+}
+
+/// The input's one command line if it needs nothing from rhai: a single
+/// line, no `...` continuation, no `[expr]` or `@name` to substitute.
+fn plain_command(input: &str) -> Option<&str> {
+    let t = input.trim();
+    let code = crate::command::token::strip_comment(t).trim_end();
+    (!t.contains('\n')
+        && !code.ends_with("...")
+        && !code.ends_with('&')
+        && !code.contains(['[', '@', '`']))
+    .then_some(t)
 }
 
 /// Whether the input is one rhai expression (no command line in it, not a
