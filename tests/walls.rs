@@ -77,11 +77,11 @@ fn wall_reports_contact_force() {
     assert!((w.walls()[0].moment_contact - 0.2 * f.y).abs() < 1e-6);
 }
 
-/// One contact per ball per wall, at the closest point over all facets (ends
-/// included): a disc in the corner of an L-shaped wall touches the nearer
-/// facet; a disc beyond a facet end touches the end point.
+/// A contact per facet a disc is near, at the facet's closest point (ends
+/// included): a disc over one facet of an L-shaped wall touches that facet;
+/// a disc beyond the wall's open end touches the end point.
 #[test]
-fn one_contact_per_wall_at_closest_point() {
+fn one_contact_per_facet_at_closest_point() {
     let s = session();
     s.run_source(
         "model domain extent -2 2\n\
@@ -112,4 +112,83 @@ fn one_contact_per_wall_at_closest_point() {
     let d = (0.06f64 * 0.06 * 2.0).sqrt();
     assert!((c2.gap - (d - 0.1)).abs() < 1e-12, "gap {}", c2.gap);
     assert!(c2.active);
+}
+
+/// A disc pressed into the inside corner of one L-shaped wall touches both
+/// facets (PFC's ball–facet contacts), and the wall carries the sum. At a
+/// convex vertex shared by two facets it has one contact, not two: the
+/// vertex belongs to the facet that starts there.
+#[test]
+fn inside_corners_touch_both_facets_and_vertices_count_once() {
+    let s = session();
+    s.run_source(
+        "model domain extent -2 2\n\
+         contact cmat default model linear property kn 1e5\n\
+         wall create vertices 0 1 0 0 1 0 id 1\n\
+         ball create id 1 radius 0.1 position (0.09, 0.09)\n\
+         wall create vertices -1.5 -1 -1 -1.5 -0.5 -1 id 2\n\
+         ball create id 2 radius 0.1 position (-1, -1.59)\n\
+         ball attribute density 1000\n\
+         ball fix velocity spin\n\
+         model cycle 1",
+        "t",
+        false,
+    )
+    .unwrap();
+    let w = s.world();
+    let active = |ball: u32, wall: u32| -> Vec<rpfc::model::contact::Contact> {
+        w.contacts()
+            .list
+            .iter()
+            .filter(|c| c.e1 == ball && c.e2 == wall && c.active)
+            .copied()
+            .collect()
+    };
+    let corner = active(0, 0);
+    assert_eq!(corner.len(), 2, "both facets of the corner touch the disc");
+    // Overlap 0.01 against each facet: kn * 0.01 each, along -x and -y.
+    let f = w.walls()[0].force_contact;
+    assert!(
+        (f.x + 1e3).abs() < 1e-6 && (f.y + 1e3).abs() < 1e-6,
+        "{f:?}"
+    );
+    // The disc under the convex vertex (-1,-1.5) of wall 2: overlap 0.01.
+    let vertex = active(1, 1);
+    assert_eq!(vertex.len(), 1, "one contact at a shared vertex");
+    let f = w.walls()[1].force_contact;
+    assert!((f.length() - 1e3).abs() < 1e-6, "{f:?}");
+}
+
+/// Discs settled under gravity in a `one-wall` box (one closed wall of four
+/// facets) rest on it with their whole weight and stay inside.
+#[test]
+fn a_one_wall_box_holds_its_pile() {
+    let s = session();
+    s.run_source(
+        "model domain extent -1.5e-2 1.5e-2 condition destroy\n\
+         model random 10001\n\
+         wall generate box -1.0e-2 1.0e-2 one-wall\n\
+         ball generate number 120 radius 0.4e-3 0.6e-3 box -1.0e-2 1.0e-2\n\
+         ball attribute density 2500.0\n\
+         contact cmat default model linear property kn 1e6 dp_nratio 0.2\n\
+         model gravity 9.81\n\
+         model solve ratio-average 1e-5",
+        "t",
+        false,
+    )
+    .unwrap();
+    let w = s.world();
+    assert_eq!(w.balls().len(), 120, "no disc left the box");
+    let weight: f64 = (0..w.balls().len()).map(|i| w.balls().mass(i) * 9.81).sum();
+    let fy = w.walls()[0].force_contact.y;
+    assert!(
+        (fy + weight).abs() < 1e-3 * weight,
+        "floor {fy} vs weight {weight}"
+    );
+    for p in &w.balls().pos {
+        assert!(
+            p.x.abs() < 1.0e-2 && p.y.abs() < 1.0e-2,
+            "{p:?} outside the box"
+        );
+    }
 }

@@ -107,10 +107,11 @@ impl Contact {
             events: 0,
         }
     }
-    /// Sort key.
+    /// Sort key: a ball touches each facet of a wall through a contact of
+    /// its own (facet 0 for ball–ball).
     #[inline]
-    pub fn key(&self) -> (ContactKind, u32, u32) {
-        (self.kind, self.e1, self.e2)
+    pub fn key(&self) -> (ContactKind, u32, u32, u32) {
+        (self.kind, self.e1, self.e2, self.facet)
     }
 }
 

@@ -428,7 +428,13 @@ impl World {
             }
         }
         for (i, c) in self.contacts.list.iter().enumerate() {
-            c.key().hash(&mut h);
+            // Facet 0 is left out so that states of one-facet walls hash
+            // as before contacts were kept per facet.
+            let (kind, e1, e2, facet) = c.key();
+            (kind, e1, e2).hash(&mut h);
+            if facet != 0 {
+                facet.hash(&mut h);
+            }
             c.force.x.to_bits().hash(&mut h);
             c.force.y.to_bits().hash(&mut h);
             for v in self.contacts.row(i) {

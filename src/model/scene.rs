@@ -171,7 +171,7 @@ mod tests {
                 (ContactKind::BallFacet, 4, 1)
             ]
         );
-        let g = w.pair_geometry(ContactKind::BallBall, 0, 1);
+        let g = w.pair_geometry(ContactKind::BallBall, 0, 1, 0);
         assert!(
             (g.gap - (0.09 - 0.1)).abs() < 1e-12,
             "gap through the image: {}",

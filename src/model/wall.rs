@@ -126,6 +126,25 @@ impl Wall {
         }
         best
     }
+    /// The point of facet `k` closest to `p`, or `None` where that point is
+    /// the facet's end vertex and the next facet (the first, on a closed
+    /// wall) starts there: each vertex belongs to the facet that starts at
+    /// it, so a ball at a convex corner has one contact there, not two.
+    pub fn facet_point(&self, k: usize, p: Vec2) -> Option<Vec2> {
+        let n = self.facets();
+        if k >= n {
+            return None;
+        }
+        let (a, b) = (self.vertices[k], self.vertices[k + 1]);
+        let ab = b - a;
+        let l2 = ab.length_sq();
+        let t = if l2 > 0.0 { (p - a).dot(ab) / l2 } else { 0.0 };
+        let closed = n >= 2 && self.vertices.first() == self.vertices.last();
+        if t >= 1.0 && (k + 1 < n || closed) {
+            return None;
+        }
+        Some(a + ab * t.clamp(0.0, 1.0))
+    }
     /// Velocity of the wall's material point at `p`.
     pub fn velocity_at(&self, p: Vec2) -> Vec2 {
         self.vel + Vec2::spin_cross(self.spin, p - self.rotation_center())

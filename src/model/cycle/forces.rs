@@ -384,7 +384,7 @@ impl ForceCtx<'_> {
     ) -> (crate::model::detect::Geometry, Vec2, f64, f64, f64) {
         let w = self.w;
         let (e1, e2) = (c.e1 as usize, c.e2 as usize);
-        let g = w.pair_geometry(c.kind, e1, e2);
+        let g = w.pair_geometry(c.kind, e1, e2, c.facet as usize);
         let b = &w.bodies.balls;
         let x1 = b.pos[e1];
         let v1 = b.vel[e1] + Vec2::spin_cross(b.spin[e1], g.point - x1);

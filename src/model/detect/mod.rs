@@ -107,7 +107,7 @@ pub struct Geometry {
     pub normal: Vec2,
     /// Contact point (middle of the gap or overlap).
     pub point: Vec2,
-    /// Closest facet (ball–facet).
+    /// The facet (ball–facet).
     pub facet: u32,
     /// Vector from end 1's centre to end 2's centre (image-corrected) or to the closest point.
     pub branch: Vec2,
@@ -124,7 +124,7 @@ impl World {
     // Always inlined: the force stage calls it per contact, and when LLVM
     // chose not to inline it the peer bench bed lost about 12 %.
     #[inline(always)]
-    pub fn pair_geometry(&self, kind: ContactKind, e1: usize, e2: usize) -> Geometry {
+    pub fn pair_geometry(&self, kind: ContactKind, e1: usize, e2: usize, facet: usize) -> Geometry {
         let b = &self.bodies.balls;
         let p1 = b.pos[e1];
         let r1 = b.radius[e1];
@@ -151,7 +151,17 @@ impl World {
             }
             ContactKind::BallFacet => {
                 let w = &self.bodies.walls[e2];
-                let (facet, cp) = w.closest(p1);
+                let Some(cp) = w.facet_point(facet, p1) else {
+                    // The vertex belongs to the next facet, which carries
+                    // the contact there (no double force at a convex corner).
+                    return Geometry {
+                        gap: f64::INFINITY,
+                        normal: Vec2::new(1.0, 0.0),
+                        point: p1,
+                        facet: facet as u32,
+                        branch: Vec2::ZERO,
+                    };
+                };
                 let d = cp - p1;
                 let dist = d.length();
                 let normal = if dist > 0.0 {
@@ -306,11 +316,11 @@ impl World {
         let mut row = std::mem::take(&mut det.row);
         row.clear();
         row.resize(stride, 0.0);
-        for &(kind, e1, e2) in &det.pairs {
-            while oi < old.len() && old[oi].key() < (kind, e1, e2) {
+        for &(kind, e1, e2, facet) in &det.pairs {
+            while oi < old.len() && old[oi].key() < (kind, e1, e2, facet) {
                 oi += 1; // no longer near: deleted
             }
-            if oi < old.len() && old[oi].key() == (kind, e1, e2) {
+            if oi < old.len() && old[oi].key() == (kind, e1, e2, facet) {
                 det.new_list.push(old[oi]);
                 det.new_data
                     .extend_from_slice(&old_data[oi * stride..(oi + 1) * stride]);
@@ -318,7 +328,8 @@ impl World {
                 continue;
             }
             let mut c = self.new_contact(kind, e1 as usize, e2 as usize);
-            let g = self.pair_geometry(kind, e1 as usize, e2 as usize);
+            c.facet = facet;
+            let g = self.pair_geometry(kind, e1 as usize, e2 as usize, facet as usize);
             c.gap = g.gap;
             c.normal = g.normal;
             c.point = g.point;

@@ -13,7 +13,7 @@ use crate::model::domain::Domain;
 use crate::model::wall::Wall;
 
 /// A candidate pair: kind and the storage indices of the two ends.
-pub type Pair = (ContactKind, u32, u32);
+pub type Pair = (ContactKind, u32, u32, u32);
 
 /// Ball pairs (a < b) within `prox` of touching.
 pub fn ball_pairs(
@@ -58,7 +58,7 @@ pub fn ball_pairs(
                     let d = dom.delta(pos[a], pos[bb]);
                     let reach = rad[a] + rad[bb] + prox;
                     if d.length_sq() <= reach * reach {
-                        out.push((ContactKind::BallBall, a as u32, bb as u32));
+                        out.push((ContactKind::BallBall, a as u32, bb as u32, 0));
                     }
                 }
             }
@@ -88,9 +88,15 @@ pub fn wall_pairs(
             for i in i0..=i1 {
                 for &bb in grid.balls_in(j * grid.nx + i) {
                     let bb = bb as usize;
-                    let (_, cp) = w.closest(pos[bb]);
-                    if (cp - pos[bb]).length() - rad[bb] <= prox {
-                        out.push((ContactKind::BallFacet, bb as u32, k as u32));
+                    for f in 0..w.facets() {
+                        let cp = crate::math::closest_on_segment(
+                            pos[bb],
+                            w.vertices[f],
+                            w.vertices[f + 1],
+                        );
+                        if (cp - pos[bb]).length() - rad[bb] <= prox {
+                            out.push((ContactKind::BallFacet, bb as u32, k as u32, f as u32));
+                        }
                     }
                 }
             }

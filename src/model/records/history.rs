@@ -162,7 +162,13 @@ impl World {
         for h in &self.records.histories.list {
             vals.push(match &h.source {
                 HistSource::Fish(f) => fish(f).map_err(HistoryError::Script)?,
-                s => self.history_value(s)?,
+                s => match self.history_value(s) {
+                    // A body that left the model (deleted, or destroyed at
+                    // the domain's edge) keeps its last value, and the run
+                    // goes on as in PFC.
+                    Err(HistoryError::NoObject { .. }) => h.values.last().copied().unwrap_or(0.0),
+                    other => other?,
+                },
             });
         }
         let (step, time) = (self.clock.step, self.clock.time);
