@@ -148,3 +148,16 @@ pub fn list(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
         lines.join("\n")
     })
 }
+
+/// `fish automatic-create on|off`.
+pub fn automatic_create(_: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let on = cur.boolean("automatic-create")?;
+    cur.finish()?;
+    if !on {
+        return Err(cur.err_word(
+            "off",
+            "rpfc's FISH always creates a variable on first use; only 'on' is available",
+        ));
+    }
+    Ok(String::new())
+}

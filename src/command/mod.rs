@@ -57,6 +57,14 @@ pub trait Host {
     fn set_table(&mut self, _name: &str, _points: Vec<(f64, f64)>) -> Result<(), String> {
         Err("FISH tables need the script engine".into())
     }
+    /// Sets a script global (FISH or rhai) to a JSON value (`model results map @v`).
+    fn set_global(&mut self, _name: &str, _value: serde_json::Value) -> Result<(), String> {
+        Err("script variables need the script engine".into())
+    }
+    /// Prints a line of output (`program echo-line`, FISH `io.out`).
+    fn print(&mut self, text: &str) {
+        println!("{text}");
+    }
     /// Runs a script or command file.
     fn run_file(&mut self, path: &str) -> Result<(), String>;
     /// Echo of command lines on or off.

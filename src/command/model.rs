@@ -234,9 +234,10 @@ pub fn orientation_tracking(_host: &mut dyn Host, cur: &mut Cursor) -> Result<St
     let on = cur.boolean("orientation-tracking")?;
     cur.finish()?;
     Ok(if on {
-        "orientation-tracking: ball rotations are always tracked".to_string()
+        "note: orientation-tracking: ball rotations are always tracked".to_string()
     } else {
-        "orientation-tracking: ball rotations are always tracked (off has no effect)".to_string()
+        "note: orientation-tracking: ball rotations are always tracked (off has no effect)"
+            .to_string()
     })
 }
 
@@ -558,4 +559,125 @@ pub fn summary(w: &World) -> String {
         if w.energy_on() { "on" } else { "off" }
     ));
     s
+}
+
+/// `model results`: record the bodies at intervals while cycling, and
+/// bring records back (PFC's results files; see
+/// [`crate::model::records::results`]).
+pub fn results(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    use crate::model::records::results::Every;
+    let what = cur.expect_keyword(&["interval", "prefix", "export", "import", "map", "list"])?;
+    match what {
+        "interval" => {
+            let every = match cur.try_keyword(&["mechanical", "time", "off"]) {
+                Some("off") => None,
+                Some(_) => {
+                    let t = cur.number("interval of model time")?;
+                    if !(t > 0.0 && t.is_finite()) {
+                        return Err(
+                            cur.err_word(t.to_string(), "a positive interval of model time")
+                        );
+                    }
+                    Some(Every::Time(t))
+                }
+                None => {
+                    let n = cur.uint("interval in cycles")?;
+                    if n == 0 {
+                        return Err(cur.err_word("0", "at least 1 cycle"));
+                    }
+                    Some(Every::Cycles(n))
+                }
+            };
+            // PFC's `warn on|off` (about filling the disk) is accepted.
+            if cur.try_keyword(&["warn"]).is_some() {
+                cur.boolean("warn")?;
+            }
+            cur.finish()?;
+            host.world().set_results_interval(every);
+            Ok(String::new())
+        }
+        "prefix" => {
+            let p = cur.file_name("file-name prefix")?;
+            cur.finish()?;
+            host.world().set_results_options(Some(p), None, None);
+            Ok(String::new())
+        }
+        "export" => {
+            let p = cur.file_name("results file")?;
+            cur.finish()?;
+            let path = if std::path::Path::new(&p).extension().is_none() {
+                format!("{p}.p2res")
+            } else {
+                p
+            };
+            host.world()
+                .write_results(Some(&path))
+                .map_err(|e| cur.err_word(path.clone(), e.to_string()))?;
+            Ok(format!("wrote {path}"))
+        }
+        "import" => {
+            let p = cur.file_name("results file")?;
+            cur.try_keyword(&["skip-fish"]);
+            cur.finish()?;
+            refuse_while_cycling(host, cur)?;
+            let path = if std::path::Path::new(&p).extension().is_none() {
+                format!("{p}.p2res")
+            } else {
+                p
+            };
+            host.world()
+                .import_results(&path)
+                .map_err(|e| cur.err_word(path.clone(), e.to_string()))?;
+            Ok(format!("imported {path}"))
+        }
+        "map" => {
+            let v = cur.func("FISH variable for the map")?;
+            cur.finish()?;
+            let mut m = serde_json::Map::new();
+            for (t, f) in &host.world().results().files {
+                m.insert(format!("{t}"), serde_json::Value::String(f.clone()));
+            }
+            let n = m.len();
+            host.set_global(&v, serde_json::Value::Object(m))
+                .map_err(|e| cur.err_word(format!("@{v}"), e))?;
+            Ok(format!("@{v}: {n} results"))
+        }
+        _ => {
+            cur.finish()?;
+            let w = host.world();
+            let r = w.results();
+            let every = match r.every {
+                None => "not recording".to_string(),
+                Some(Every::Time(t)) => format!("every {t} s of model time"),
+                Some(Every::Cycles(n)) => format!("every {n} cycles"),
+            };
+            let mut s = format!("results: {every}, files {}_NNNN.p2res", r.prefix());
+            for (t, f) in &r.files {
+                s.push_str(&format!("\n  time {t}: {f}"));
+            }
+            Ok(s)
+        }
+    }
+}
+
+/// `ball results` / `wall results`: `active on|off` and PFC's
+/// `add-attribute NAME` (a results file holds every attribute already).
+pub fn body_results(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let balls = cur.cmd.starts_with("ball");
+    let mut active = None;
+    while !cur.at_end() {
+        match cur.expect_keyword(&["active", "add-attribute", "remove-attribute"])? {
+            "active" => active = Some(cur.boolean("active")?),
+            _ => {
+                cur.name("attribute")?;
+            }
+        }
+    }
+    let mut w = host.world();
+    if balls {
+        w.set_results_options(None, active, None);
+    } else {
+        w.set_results_options(None, None, active);
+    }
+    Ok(String::new())
 }

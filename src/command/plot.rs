@@ -20,7 +20,7 @@ pub fn capture(_host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErro
         cur.pos += 1;
     }
     Ok(format!(
-        "{}: no effect in rpfc (no plot windows); draw files with plot model file 'f.png'",
+        "note: {}: no effect in rpfc (no plot windows); draw files with plot model file 'f.png'",
         cur.cmd
     ))
 }

@@ -79,3 +79,58 @@ pub fn load(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     w.add_plugin(info, models);
     Ok(out)
 }
+
+/// `program thread`: threads are fixed when rpfc starts, and results do not
+/// depend on them.
+pub fn thread(_: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    if cur.try_keyword(&["automatic"]).is_none() && !cur.at_end() {
+        let n = cur.uint("thread count")?;
+        if n == 0 {
+            return Err(cur.err_word("0", "at least 1 thread (or automatic)"));
+        }
+    }
+    cur.finish()?;
+    Ok(format!(
+        "note: program thread: rpfc runs on {} threads (set with --threads); results are the same for any count",
+        rayon::current_num_threads()
+    ))
+}
+
+/// `program log` / `program log-file`: no log file in rpfc.
+pub fn log(_: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    while !cur.at_end() {
+        cur.pos += 1;
+    }
+    Ok(
+        "note: program log: rpfc writes no log file (redirect its output instead); nothing changed"
+            .into(),
+    )
+}
+
+/// `program echo-line 'text'`.
+pub fn echo_line(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let mut words = Vec::new();
+    while let Some(t) = cur.peek() {
+        words.push(match t {
+            super::token::Tok::Word(w) | super::token::Tok::Str(w) => w.clone(),
+            t => t.text(),
+        });
+        cur.pos += 1;
+    }
+    host.print(&words.join(" "));
+    Ok(String::new())
+}
+
+/// `program return` outside a command file.
+pub fn ret(_: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    cur.finish()?;
+    Ok("note: program return: ends a command file; here there is nothing to end".into())
+}
+
+/// `project save|new|restore`: rpfc has no project files.
+pub fn project(_: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    while !cur.at_end() {
+        cur.pos += 1;
+    }
+    Ok("note: project: rpfc has no project files (the command files are the project); nothing changed".into())
+}

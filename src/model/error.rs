@@ -63,6 +63,9 @@ pub enum Error {
     /// A measurement circle id is taken.
     #[error("a measurement circle with this id exists")]
     MeasureExists,
+    /// A file could not be written or read (results files).
+    #[error("{0}")]
+    Io(String),
 }
 
 /// Why a history was refused or could not be sampled.

@@ -678,6 +678,11 @@ impl<'a> Loop<'a> {
             }
             sample(&mut h.world(), &self.fish_vals)?;
         }
+        if h.world().results_due() {
+            // Written outside the model: a replayed cycle must not write again.
+            self.rb.script_ran = true;
+            h.world().write_results(None)?;
+        }
         let Some(l) = &self.spec.limits else {
             return Ok(false);
         };

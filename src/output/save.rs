@@ -447,6 +447,7 @@ mod v1 {
                 records: Records {
                     measures: self.measures,
                     histories: self.histories,
+                    results: Default::default(),
                 },
                 search: Search {
                     refs: self.search_ref,

@@ -624,7 +624,12 @@ pub fn exec_command(engine: &Engine, sh: &Shared, line: &str) -> Result<String, 
         if api::is_listing(line) {
             println!("{out}");
         } else {
-            for l in out.lines().filter(|l| l.starts_with("warning")) {
+            // Warnings and notes (a command accepted for PFC's sake that
+            // does nothing) show in scripts too.
+            for l in out
+                .lines()
+                .filter(|l| l.starts_with("warning") || l.starts_with("note:"))
+            {
                 eprintln!("{l}");
             }
         }
@@ -790,6 +795,16 @@ impl Host for CmdHost<'_> {
             .read()
             .map(|g| g.contains_key(&name))
             .unwrap_or(false)
+    }
+    fn set_global(&mut self, name: &str, value: serde_json::Value) -> Result<(), String> {
+        let name = fish_name(self.shared, name);
+        let mut g = self
+            .shared
+            .globals
+            .write()
+            .unwrap_or_else(|p| p.into_inner());
+        g.insert(name, api::json_to_dynamic(&value).into_shared());
+        Ok(())
     }
     fn set_table(&mut self, name: &str, points: Vec<(f64, f64)>) -> Result<(), String> {
         self.shared.fish_tables().insert(name.to_string(), points);

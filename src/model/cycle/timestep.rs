@@ -20,16 +20,45 @@ impl World {
             TimestepMode::Scale(f) => {
                 let b = &mut self.bodies.balls;
                 let k = (f / self.setup.timestep.safety).powi(2);
+                let mass = |b: &crate::model::ball::Balls, i: usize| {
+                    b.density[i] * std::f64::consts::PI * b.radius[i] * b.radius[i]
+                };
+                // A ball without contacts has no stiffness to scale by; it
+                // takes the mean scale of the balls that have contacts, so
+                // it falls or flies at the pace of the rest (at the real
+                // mass and a step of 1 it would leave the model in a few
+                // cycles under gravity, as the Hopper tutorial's balls did).
+                let (mut sm, mut si, mut cm, mut ci) = (0.0, 0.0, 0usize, 0usize);
                 for i in 0..n {
-                    let m = b.density[i] * std::f64::consts::PI * b.radius[i] * b.radius[i];
+                    let m = mass(b, i);
+                    let moi = 0.5 * m * b.radius[i] * b.radius[i];
+                    if self.scratch.sums.k_tran[i] > 0.0 && m > 0.0 {
+                        sm += self.scratch.sums.k_tran[i] * k / m;
+                        cm += 1;
+                    }
+                    if self.scratch.sums.k_rot[i] > 0.0 && moi > 0.0 {
+                        si += self.scratch.sums.k_rot[i] * k / moi;
+                        ci += 1;
+                    }
+                }
+                for i in 0..n {
+                    let m = mass(b, i);
                     let moi = 0.5 * m * b.radius[i] * b.radius[i];
                     let kt = self.scratch.sums.k_tran[i];
                     let kr = self.scratch.sums.k_rot[i];
-                    let ms = if kt > 0.0 && m > 0.0 { kt * k / m } else { 1.0 };
+                    let ms = if kt > 0.0 && m > 0.0 {
+                        kt * k / m
+                    } else if cm > 0 {
+                        sm / cm as f64
+                    } else {
+                        b.mass_scale[i]
+                    };
                     let is = if kr > 0.0 && moi > 0.0 {
                         kr * k / moi
+                    } else if ci > 0 {
+                        si / ci as f64
                     } else {
-                        1.0
+                        b.moi_scale[i]
                     };
                     if ms != b.mass_scale[i] {
                         b.vel[i] = b.vel[i] * (b.mass_scale[i] / ms);

@@ -1,5 +1,5 @@
-//! What is recorded about the model: measurement circles ([`measure`]) and
-//! histories ([`history`]), saved with it.
+//! What is recorded about the model: measurement circles ([`measure`]),
+//! histories ([`history`]) and results files ([`results`]), saved with it.
 //!
 //! A new kind of record is a field of [`Records`] and a module here; the
 //! run loop samples what must be sampled while cycling
@@ -7,6 +7,7 @@
 
 pub mod history;
 pub mod measure;
+pub mod results;
 
 use history::Histories;
 use measure::Measure;
@@ -19,6 +20,9 @@ pub struct Records {
     pub measures: Vec<Measure>,
     /// Histories.
     pub histories: Histories,
+    /// Results recorded while cycling.
+    #[serde(default)]
+    pub results: results::Results,
 }
 
 impl crate::model::World {
