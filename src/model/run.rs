@@ -280,12 +280,14 @@ pub enum RunError {
     #[error("interrupted (Ctrl-C) after {0} cycles; the model is at the end of the last completed cycle")]
     Interrupted(u64),
     /// Script code the run called failed.
-    #[error("{what} failed: {message}")]
+    #[error("{what} @{func} failed in cycle {step}: {message}")]
     Script {
         /// The function.
         func: String,
         /// `callback`, `event callback`, `fish history` or `fish-halt`.
         what: &'static str,
+        /// The cycle (the model's step count) it failed in.
+        step: u64,
         /// Its error.
         message: String,
     },
@@ -301,10 +303,11 @@ impl RunError {
     }
 }
 
-fn script<'a>(func: &'a str, what: &'static str) -> impl Fn(String) -> RunError + 'a {
+fn script<'a>(func: &'a str, what: &'static str, step: u64) -> impl Fn(String) -> RunError + 'a {
     move |message| RunError::Script {
         func: func.to_string(),
         what,
+        step,
         message,
     }
 }
@@ -347,7 +350,7 @@ fn run_bucket<H: RunHooks>(h: &mut H, b: &[(String, u64)], step: u64) -> Result<
     for (f, every) in b {
         if step.is_multiple_of(*every) {
             ran = true;
-            h.call_point(f).map_err(script(f, "callback"))?;
+            h.call_point(f).map_err(script(f, "callback", step))?;
         }
     }
     Ok(ran)
@@ -390,7 +393,7 @@ fn dispatch_events<H: RunHooks>(
             for &val in values {
                 ran = true;
                 h.call_event(f, cid, val)
-                    .map_err(script(f, "event callback"))?;
+                    .map_err(script(f, "event callback", h.world().step()))?;
             }
         }
     }
@@ -673,7 +676,8 @@ impl<'a> Loop<'a> {
             self.fish_vals.clear();
             for f in &self.fish_hist {
                 self.rb.script_ran = true;
-                let v = h.fish_number(f).map_err(script(f, "fish history"))?;
+                let step = h.world().step();
+                let v = h.fish_number(f).map_err(script(f, "fish history", step))?;
                 self.fish_vals.push((f.clone(), v));
             }
             sample(&mut h.world(), &self.fish_vals)?;
@@ -689,7 +693,8 @@ impl<'a> Loop<'a> {
         let halt = match &l.fish_halt {
             Some(f) => {
                 self.rb.script_ran = true;
-                Some(h.fish_truthy(f).map_err(script(f, "fish-halt"))?)
+                let step = h.world().step();
+                Some(h.fish_truthy(f).map_err(script(f, "fish-halt", step))?)
             }
             None => None,
         };

@@ -133,6 +133,21 @@ pub fn run(engine: &Engine, sh: &Shared, src: &str, name: &str) -> Result<(), Sc
                 )
             })?)
         } else if let Some(rest) = l.text.strip_prefix('@') {
+            // A bare `@f` calls a function; an unknown name is an error, not
+            // a new variable.
+            let fname: String = rest
+                .chars()
+                .take_while(|c| c.is_alphanumeric() || *c == '_')
+                .collect::<String>()
+                .to_lowercase();
+            let names = SessionNames(sh);
+            if !names.is_function(&fname) && !names.is_global(&fname) {
+                return Err(mk(
+                    l.no,
+                    l.col0,
+                    format!("@{fname}: no FISH or rhai function of this name is defined (yet)"),
+                ));
+            }
             Some(rest.to_string())
         } else if (w0 == "fish" && w1 == "set") || (w0 == "set" && w1.starts_with('@')) {
             let skip = if w0 == "fish" { 2 } else { 1 };

@@ -668,7 +668,38 @@ pub fn call_fn(
     let opts = CallFnOptions::new().eval_ast(false).rewind_scope(true);
     engine
         .call_fn_with_options::<Dynamic>(opts, &mut scope, &ast, name, args)
-        .map_err(|e| clean_msg(&e))
+        .map_err(|e| call_error(sh, name, &e))
+}
+
+/// The message of an error in a called function, with the place in the
+/// user's file where it happened (`f` at `file:line:col`).
+fn call_error(sh: &Shared, name: &str, e: &EvalAltResult) -> String {
+    let msg = clean_msg(e);
+    if let Some((src, line, col)) = innermost_fish(sh, e) {
+        return format!("{msg} (at {src}:{line}:{col})");
+    }
+    let p = position_of(e);
+    let Some(line) = p.line() else {
+        return msg;
+    };
+    let st = sh.fish.lock().unwrap_or_else(|p| p.into_inner());
+    let src = st
+        .sources
+        .iter()
+        .rev()
+        .find(|(k, _, _)| k == &format!("fish:{name}"))
+        .map(|(_, s, _)| s.clone());
+    match src {
+        Some(src) => {
+            let col = st
+                .maps
+                .get(&(src.clone(), line))
+                .map(|m| crate::fish::translate::user_col(m, p.position().unwrap_or(0)))
+                .unwrap_or(0);
+            format!("in @{name} at {src}:{line}:{col}: {msg}")
+        }
+        None => format!("in @{name} at line {line}: {msg}"),
+    }
 }
 
 /// Whether a function of this name exists.
