@@ -486,6 +486,9 @@ pub struct Translator<'n> {
     pub globals: BTreeSet<String>,
     blocks: Vec<Block>,
     cases: usize,
+    /// The values of the `case` lines of each `caseof` line (by line):
+    /// (text, line, column).
+    case_values: std::collections::HashMap<usize, Vec<(String, usize, usize)>>,
     whilestepping: bool,
 }
 
@@ -500,6 +503,7 @@ impl<'n> Translator<'n> {
             globals: BTreeSet::new(),
             blocks: Vec::new(),
             cases: 0,
+            case_values: Default::default(),
             whilestepping: false,
         }
     }
@@ -935,7 +939,19 @@ impl<'n> Translator<'n> {
                 let v = format!("__case{}", self.cases);
                 o.push(&format!("{{ let {v} = "), Some(c0));
                 self.emit(&e, o, line)?;
-                o.push("; if false {", None);
+                // The lines before the first `case` run when no case
+                // matches (FISH's default), so the case values come first.
+                o.push(&format!("; if !({v} in ["), None);
+                let values = self.case_values.get(&line).cloned().unwrap_or_default();
+                for (k, (text, vline, vcol)) in values.iter().enumerate() {
+                    if k > 0 {
+                        o.push(", ", None);
+                    }
+                    let t = lex::tokens(text, *vline, *vcol)?;
+                    let ve = self.full_expr(&t, *vline, vcol + text.chars().count())?;
+                    self.emit(&ve, o, line)?;
+                }
+                o.push("]) {", None);
                 self.blocks.push(Block::Case(self.cases));
             }
             "case" => {
@@ -1429,6 +1445,24 @@ pub fn function(lines: &[SrcLine], names: &dyn Names) -> Result<Function, FishEr
                             && t.iter().any(|s| s.tok == Tok::Op("=")))) =>
             {
                 tr.vars.insert(n.clone());
+            }
+            _ => {}
+        }
+    }
+    // The case values of each caseof, for its default branch.
+    let mut open: Vec<usize> = Vec::new();
+    for l in &lines[1..lines.len() - 1] {
+        let Ok(t) = lex::tokens(&l.text, l.no, l.col0) else { continue };
+        match t.first().map(|s| &s.tok) {
+            Some(Tok::Name(w)) if w == "caseof" || w == "case_of" => open.push(l.no),
+            Some(Tok::Name(w)) if w == "endcase" || w == "end_case" => {
+                open.pop();
+            }
+            Some(Tok::Name(w)) if w == "case" && t.len() > 1 => {
+                if let Some(&k) = open.last() {
+                    let start = l.text.char_indices().nth(t[1].col - l.col0).map(|(b, _)| b).unwrap_or(0);
+                    tr.case_values.entry(k).or_default().push((l.text[start..].to_string(), l.no, t[1].col));
+                }
             }
             _ => {}
         }

@@ -121,6 +121,13 @@ pub fn run(engine: &Engine, sh: &Shared, src: &str, name: &str) -> Result<(), Sc
             k = end + 1;
             continue;
         }
+        if let Some(c) = l.text.chars().position(|c| c == '\u{fffd}') {
+            return Err(mk(
+                l.no,
+                l.col0 + c,
+                "bytes that are not UTF-8 text here (a GBK or Latin-1 character?); save the file as UTF-8 or use plain ASCII in commands".into(),
+            ));
+        }
         if w0 == "return" || (w0 == "program" && w1 == "return") {
             break;
         }

@@ -1,0 +1,529 @@
+//! FISH in PFC command files (issue 12): command files run line by line,
+//! FISH functions, parameter lines, inline values, callbacks, histories,
+//! tables, save/restore with functions, FISH and rhai as one world, and
+//! errors at the user's line and column. Every command file here is written
+//! for these tests, in the style of published PFC scripts.
+
+mod common;
+use common::{session, temp_dir};
+use rpfc::script::Session;
+use std::path::Path;
+
+/// Writes `text` as `dir/name` and returns the path as a string.
+fn file(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.display().to_string()
+}
+
+fn run_file(s: &Session, path: &str) {
+    if let Err(e) = s.run_file(path) {
+        panic!("{path}: {e}");
+    }
+}
+
+fn f64_of(s: &Session, name: &str) -> f64 {
+    let v = s
+        .global(name)
+        .unwrap_or_else(|| panic!("no global {name}"));
+    v.as_float()
+        .or_else(|_| v.as_int().map(|i| i as f64))
+        .unwrap_or_else(|t| panic!("{name} is a {t}"))
+}
+
+/// A box of discs settling under gravity with the parameters on `[x = …]`
+/// lines, shared by several tests.
+const SETTLE: &str = "\
+; settle discs in a box (parameters first, PFC 6 style)
+model new
+[rlo = 0.04]
+[rhi = rlo*1.5]
+[dens = 2500.0]
+model domain extent -1 1
+model random 12345
+contact cmat default model linear property kn 1e6 ks 1e6 fric 0.4 dp_nratio 0.5
+wall generate box -0.5 0.5 -0.5 0.5
+ball generate number 40 radius @rlo @rhi box -0.45 0.45 -0.45 0.45
+ball attribute density @dens damp 0.7
+model gravity 0 -9.81
+";
+
+/// The floor carries the weight of the discs once they rest (closed form:
+/// ΣF = Σ m g), computed by FISH functions over ball.list and the wall.
+#[test]
+fn weight_on_the_floor_from_fish_functions() {
+    let dir = temp_dir("weight");
+    let src = format!(
+        "{SETTLE}\
+fish define total_weight
+  local w = 0.0
+  loop foreach local bp ball.list
+    w = w + ball.mass(bp) * 9.81
+  endloop
+  total_weight = w
+end
+fish define wall_force
+  ; side walls carry part of the weight through friction
+  local f = 0.0
+  loop foreach local wp wall.list
+    f = f + wall.force.contact.y(wp)
+  endloop
+  wall_force = f
+end
+fish define floor_force
+  floor_force = wall.force.contact.y(wall.find('boxWallBottom'))
+end
+model solve ratio-average 1e-6
+[weight = total_weight]
+[floor = floor_force]
+[walls = wall_force]
+[n = ball.num]
+"
+    );
+    let s = session();
+    run_file(&s, &file(&dir, "weight.p2dat", &src));
+    let (weight, walls) = (f64_of(&s, "weight"), f64_of(&s, "walls"));
+    assert_eq!(f64_of(&s, "n"), 40.0);
+    assert!(
+        (walls + weight).abs() < 1e-3 * weight,
+        "walls {walls} vs weight {weight}"
+    );
+    // The box walls are found by PFC's names without the id suffix; the
+    // floor carries most of the weight.
+    let floor = f64_of(&s, "floor");
+    assert!(floor < -0.5 * weight && floor >= -weight * 1.001, "{floor}");
+    // The parameter lines made the radii.
+    let w = s.world();
+    assert!(w.balls().radius.iter().all(|r| (0.04..=0.06).contains(r)));
+}
+
+/// A FISH servo that reads the stiffness of the wall's contacts and sets
+/// the wall's velocity reaches its target force; the same servo in rhai
+/// gives the bit-identical model (FISH runs as the same rhai).
+#[test]
+fn fish_servo_reaches_its_target_and_matches_rhai_bit_for_bit() {
+    let dir = temp_dir("servo");
+    let scene = "\
+model new
+model domain extent -1 1
+model random 7
+contact cmat default model linear property kn 1e7 ks 1e7 fric 0.3
+wall create id 1 vertices -0.5 0.0 0.5 0.0
+wall create id 2 vertices 0.5 0.3 -0.5 0.3
+ball generate number 12 radius 0.04 0.05 box -0.45 0.45 0.02 0.28
+ball attribute density 2600 damp 0.7
+";
+    let fish = format!(
+        "{scene}\
+[target = 1.0e4]
+fish define servo
+  local wp = wall.find(2)
+  local f = wall.force.contact.y(wp)
+  local k = 0.0
+  loop foreach local cp wall.contactmap(wp)
+    k = k + contact.prop(cp, 'kn')
+  endloop
+  if k = 0 then
+    k = 1e7
+  endif
+  global gain = 0.5 / (k * mech.timestep)
+  wall.vel.y(wp) = gain * (f - target)
+end
+fish callback add @servo 9.0
+model cycle 3000
+[fy = wall.force.contact.y(wall.find(2))]
+"
+    );
+    let rhai = format!(
+        "{}\
+let target = 1.0e4;
+let gain = 0.0;
+fn servo() {{
+  let wp = wall.find(2);
+  let f = wp.force_contact_y;
+  let k = 0.0;
+  for cp in wp.contacts() {{ k = k + cp.prop(\"kn\"); }}
+  if k == 0 {{ k = 1e7; }}
+  gain = 0.5 / (k * mech.timestep);
+  wp.vel = vec(wp.vel_x, gain * (f - target));
+}}
+fish callback add @servo 9.0
+model cycle 3000
+let fy = wall.find(2).force_contact_y;
+",
+        scene
+    );
+    let a = session();
+    run_file(&a, &file(&dir, "servo.p2dat", &fish));
+    let b = session();
+    run_file(&b, &file(&dir, "servo.rhai", &rhai));
+    let fy = f64_of(&a, "fy");
+    assert!((fy - 1e4).abs() < 1.0, "servo force {fy}");
+    assert_eq!(a.world().state_hash(), b.world().state_hash());
+    assert_eq!(f64_of(&a, "gain").to_bits(), f64_of(&b, "gain").to_bits());
+}
+
+/// The FISH statements and values a PFC user writes, each checked.
+#[test]
+fn fish_constructs_compute_what_fish_computes() {
+    let dir = temp_dir("constructs");
+    let src = "\
+model new
+fish define fact(n)
+  ; a function returns the value of its own name
+  fact = 1
+  loop k (2, n)
+    fact = fact * k
+  endloop
+end
+fish define classify(x)
+  if x < 0 then
+    classify = 'negative'
+  else if x = 0 then
+    classify = 'zero'
+  else
+    classify = 'positive'
+  endif
+end
+fish define pick(i)
+  caseof i
+    pick = -1
+  case 1
+    pick = 10
+  case 2
+    pick = 20
+  endcase
+end
+fish define first_over(limit)
+  local i = 0
+  loop while i < 100
+    i = i + 1
+    if i * i > limit
+      exit loop
+    endif
+  endloop
+  first_over = i
+end
+fish define early(x)
+  early = 1
+  if x > 5
+    exit
+  endif
+  early = 2
+end
+fish define sections
+  local s = 0
+  section
+    s = 1
+    if s = 1
+      exitsection
+    endif
+    s = 2
+  endsection
+  sections = s
+end
+fish define arrays
+  local a = array.create(3)
+  a(1) = 5
+  a(2) = a(1) * 2
+  a(3) = a(1) + a(2)
+  local m = matrix(2, 2)
+  m(1, 2) = 4.5
+  local mp = map('a', 1, 'b', 2)
+  map.add(mp, 'c', 3)
+  local total = 0
+  loop foreach local v mp
+    total = total + v
+  endloop
+  arrays = a(3) * 100 + m(1,2) * 10 + total
+end
+[f5 = fact(5)]
+[c1 = classify(-2)]
+[c2 = classify(0)]
+[c3 = classify(0.5)]
+[p0 = pick(7)]
+[p2 = pick(2)]
+[fo = first_over(30)]
+[e1 = early(9)]
+[e2 = early(1)]
+[sec = sections]
+[arr = arrays]
+[pw = 2^3^2]
+[neg = -2^2]
+[idiv = 7/2]
+[mixed = 7/2.0]
+[ne = 3 # 4]
+[logic = (1 < 2) & (3 > 4) | true]
+[v = vector(3.0, 4.0)]
+[vx = comp.x(v) + v->y]
+[len = math.mag(v)]
+[s = string.build('%1-%2', 'run', 7)]
+[deg = math.atan2(1.0, 1.0) / math.degrad]
+";
+    let s = session();
+    run_file(&s, &file(&dir, "constructs.p2dat", src));
+    let g = |n: &str| s.global(n).unwrap().to_string();
+    assert_eq!(f64_of(&s, "f5"), 120.0);
+    assert_eq!(
+        (g("c1"), g("c2"), g("c3")),
+        ("negative".into(), "zero".into(), "positive".into())
+    );
+    assert_eq!((f64_of(&s, "p0"), f64_of(&s, "p2")), (-1.0, 20.0));
+    assert_eq!(f64_of(&s, "fo"), 6.0);
+    assert_eq!((f64_of(&s, "e1"), f64_of(&s, "e2")), (1.0, 2.0));
+    assert_eq!(f64_of(&s, "sec"), 1.0);
+    assert_eq!(f64_of(&s, "arr"), 1500.0 + 45.0 + 6.0);
+    assert_eq!(f64_of(&s, "pw"), 512.0, "^ is right-associative");
+    assert_eq!(f64_of(&s, "neg"), -4.0, "-2^2 is -(2^2)");
+    assert_eq!(f64_of(&s, "idiv"), 3.0, "integer division");
+    assert_eq!(f64_of(&s, "mixed"), 3.5);
+    assert_eq!(g("ne"), "true");
+    assert_eq!(g("logic"), "true");
+    assert_eq!((f64_of(&s, "vx"), f64_of(&s, "len")), (7.0, 5.0));
+    assert_eq!(g("s"), "run-7");
+    assert!((f64_of(&s, "deg") - 45.0).abs() < 1e-12);
+}
+
+/// `fish history` of a function and of a variable, `history export … table`
+/// and the table intrinsics, `fish-halt`: the Burger-relaxation style of
+/// verification file. Checks a two-ball linear contact's force history
+/// against kn·overlap and that fish-halt stops the solve where it says.
+#[test]
+fn histories_tables_and_fish_halt() {
+    let dir = temp_dir("hist");
+    let src = "\
+model new
+[kn = 2.0e6]
+[un = 0.002]
+model domain extent -1 1
+contact cmat default model linear property kn @kn
+ball create id 1 radius 0.05 position-y 0.0
+ball create id 2 radius 0.05 position-y [0.1 - un]
+ball attribute density 1000
+ball fix velocity-x velocity-y spin
+fish define fn_now
+  fn_now = 0.0
+  loop foreach local cp contact.list('ball-ball')
+    fn_now = fn_now + contact.force.normal(cp)
+  endloop
+  t_now = mech.time.total
+end
+fish define enough
+  enough = mech.step >= 250
+end
+fish history name 'f' @fn_now
+fish history name 't' @t_now
+history interval 10
+model mechanical timestep fix 1e-4
+model solve time 1.0 fish-halt @enough
+history export 'f' vs 't' table 'force'
+[npts = table.size('force')]
+[f_last = table.y('force', npts)]
+[t_last = table.x('force', npts)]
+[steps = mech.step]
+";
+    let s = session();
+    run_file(&s, &file(&dir, "hist.p2dat", src));
+    assert_eq!(f64_of(&s, "steps"), 250.0, "fish-halt stopped the solve");
+    assert_eq!(f64_of(&s, "npts"), 25.0, "one sample every 10 cycles");
+    let f = f64_of(&s, "f_last");
+    assert!((f - 2.0e6 * 0.002).abs() < 1e-6 * 4000.0, "kn·overlap: {f}");
+    assert!((f64_of(&s, "t_last") - 250.0 * 1e-4).abs() < 1e-12);
+}
+
+/// Errors name the file, the line and the column as the user wrote them,
+/// and the lines before the failing one have run (the model is as the last
+/// line that ran left it).
+#[test]
+fn errors_are_at_the_users_line_and_column() {
+    let dir = temp_dir("errors");
+    let head = "model new\nmodel domain extent -1 1\nball create radius 0.1 position 0 0\n";
+    let cases: &[(&str, &str, usize, usize, &str)] = &[
+        (
+            "intrinsic.p2dat",
+            "fish define f\n  x = 1 + ball.frobnicate(2)\nend\n",
+            5,
+            11,
+            "ball.frobnicate",
+        ),
+        ("syntax.p2dat", "[a = (1 + ]\n", 4, 10, "expected a value"),
+        ("undefined.p2dat", "@nosuchfn\n", 4, 1, "nosuchfn"),
+        (
+            "block.p2dat",
+            "fish define g\n  command\n    ball frobnicate\n  endcommand\nend\n@g\n",
+            6,
+            5,
+            "frobnicate",
+        ),
+        (
+            "unsupported.p2dat",
+            "fish define h\n  loop for (i = 1, i < 3, i = i + 1)\n  endloop\nend\n",
+            5,
+            3,
+            "loop for",
+        ),
+        (
+            "unclosed.p2dat",
+            "fish define u\n  if 1 = 1 then\nend\n",
+            6,
+            1,
+            "'if'",
+        ),
+        (
+            "command.p2dat",
+            "ball create radius -1 position 0.5 0\n",
+            4,
+            20,
+            "positive",
+        ),
+    ];
+    for (name, tail, line, col, needle) in cases {
+        let s = session();
+        let path = file(&dir, name, &format!("{head}{tail}ball create radius 0.1 position 0.5 0.5\n"));
+        let e = s.run_file(&path).unwrap_err();
+        assert_eq!((e.line, e.col), (*line, *col), "{name}: {e}");
+        assert!(e.msg.contains(needle), "{name}: {e}");
+        assert!(e.source.ends_with(name), "{name}: {e}");
+        // The lines before ran; the line after did not.
+        assert_eq!(s.world().balls().len(), 1, "{name}");
+    }
+}
+
+/// A byte that is not UTF-8 in a comment (a GBK comment) is read with a
+/// warning and the file runs; in a command word it is an error at its
+/// column.
+#[test]
+fn files_that_are_not_utf8_run_or_fail_at_the_byte() {
+    let dir = temp_dir("gbk");
+    let mut bytes = b"model new\nmodel domain extent -1 1 ; \xb2\xe2\xca\xd4 GBK\n".to_vec();
+    bytes.extend_from_slice(b"ball create radius 0.1 position 0 0\n");
+    let p = dir.join("gbk.p2dat");
+    std::fs::write(&p, &bytes).unwrap();
+    let s = session();
+    run_file(&s, &p.display().to_string());
+    assert_eq!(s.world().balls().len(), 1);
+    bytes.extend_from_slice(b"ball group \xb2\xe2 range id 1\n");
+    std::fs::write(&p, &bytes).unwrap();
+    let s = session();
+    let e = s.run_file(&p.display().to_string()).unwrap_err();
+    assert_eq!((e.line, e.col), (4, 12), "{e}");
+    assert_eq!(s.world().balls().len(), 1);
+}
+
+/// `return` ends a file; `program call 'name'` finds `name.p2dat`; the
+/// functions a called file defines stay callable by the caller; PFC 5
+/// spellings (`def … end`, `call`, `set fish callback`, `history id`,
+/// `cy`) run.
+#[test]
+fn called_files_return_and_pfc5_spellings() {
+    let dir = temp_dir("call");
+    let lib = "\
+; a PFC 5 library
+def wlen(a, b)
+  wlen = math.sqrt(a*a + b*b)
+end
+def counter
+  ncalls = ncalls + 1
+  counter = ncalls
+end
+return
+this line is never read
+";
+    file(&dir, "lib.p2dat", lib);
+    let main = format!(
+        "\
+new
+domain extent -1 1
+call '{}'
+[len = wlen(3, 4)]
+ball create radius 0.1 position 0 0
+ball attribute density 1000
+set fish callback 9.0 @counter
+history id 1 @counter
+cy 20
+",
+        dir.join("lib").display()
+    );
+    let s = session();
+    run_file(&s, &file(&dir, "main.p2dat", &main));
+    assert_eq!(f64_of(&s, "len"), 5.0);
+    assert_eq!(f64_of(&s, "ncalls"), 20.0 + 2.0, "20 callbacks and 2 history samples");
+    assert_eq!(s.world().step(), 20);
+    assert_eq!(s.world().histories().list.len(), 1);
+}
+
+/// FISH and rhai are one world: a `.rhai` script defines FISH functions
+/// (`fish define` … `end`) and rhai functions, each calls the other, the
+/// globals are shared; `;` lines are comments and `//` ends a command line.
+#[test]
+fn fish_and_rhai_call_each_other_and_share_globals() {
+    let dir = temp_dir("world");
+    let src = "\
+; a PFC comment line in a .rhai file
+model domain extent -1 1   // a rhai comment after a command
+let scale = 2.0;
+fn twice(x) { x * scale }
+fish define area(r)
+  area = math.pi * r^2 * twice(1)
+  global fish_made = 42
+end
+let a = area(0.5);
+let b = fish_made + 1;
+ball create radius [twice(0.05)] position 0 0
+";
+    let s = session();
+    run_file(&s, &file(&dir, "world.rhai", src));
+    let a = f64_of(&s, "a");
+    assert!((a - std::f64::consts::PI * 0.25 * 2.0).abs() < 1e-12, "{a}");
+    assert_eq!(f64_of(&s, "b"), 43.0);
+    assert_eq!(s.world().balls().radius[0], 0.1);
+    // A command file then calls the rhai function and reads the rhai global.
+    let p = file(&dir, "more.p2dat", "[c = twice(scale) + fish_made]\n");
+    run_file(&s, &p);
+    assert_eq!(f64_of(&s, "c"), 46.0);
+}
+
+/// A two-stage project: stage 1 builds the model with a FISH servo callback
+/// and saves; stage 2, in a fresh session, restores and goes on with the
+/// callback still on and its functions and globals back, exactly as one
+/// uninterrupted run.
+#[test]
+fn a_two_stage_project_restores_functions_and_callbacks() {
+    let dir = temp_dir("stages");
+    let save = dir.join("stage1.p2sav").display().to_string();
+    let build = "\
+model new
+model domain extent -1 1
+model random 3
+contact cmat default model linear property kn 1e6 ks 1e6 fric 0.5
+wall create id 1 vertices -0.5 0 0.5 0
+ball generate number 8 radius 0.04 0.05 box -0.4 0.4 0.05 0.4
+ball attribute density 2000 damp 0.3
+model gravity 0 -9.81
+[vtop = -0.01]
+fish define push
+  loop foreach local bp ball.list
+    if ball.pos.y(bp) > 0.3 then
+      ball.vel.y(bp) = vtop
+    endif
+  endloop
+  pushes = pushes + 1
+end
+fish callback add @push -1.0
+model cycle 200
+";
+    let stage1 = format!("{build}model save '{save}'\n");
+    let stage2 = format!("model restore '{save}'\nmodel cycle 300\n");
+    let one = session();
+    run_file(&one, &file(&dir, "stage1.p2dat", &stage1));
+    let two = session();
+    run_file(&two, &file(&dir, "stage2.p2dat", &stage2));
+    let whole = session();
+    run_file(
+        &whole,
+        &file(&dir, "whole.p2dat", &format!("{build}model cycle 300\n")),
+    );
+    assert_eq!(two.world().state_hash(), whole.world().state_hash());
+    assert_eq!(f64_of(&two, "pushes"), 500.0);
+    assert_eq!(f64_of(&two, "vtop"), -0.01);
+}
