@@ -23,9 +23,7 @@ fn run_file(s: &Session, path: &str) {
 }
 
 fn f64_of(s: &Session, name: &str) -> f64 {
-    let v = s
-        .global(name)
-        .unwrap_or_else(|| panic!("no global {name}"));
+    let v = s.global(name).unwrap_or_else(|| panic!("no global {name}"));
     v.as_float()
         .or_else(|_| v.as_int().map(|i| i as f64))
         .unwrap_or_else(|t| panic!("{name} is a {t}"))
@@ -379,7 +377,11 @@ fn errors_are_at_the_users_line_and_column() {
     ];
     for (name, tail, line, col, needle) in cases {
         let s = session();
-        let path = file(&dir, name, &format!("{head}{tail}ball create radius 0.1 position 0.5 0.5\n"));
+        let path = file(
+            &dir,
+            name,
+            &format!("{head}{tail}ball create radius 0.1 position 0.5 0.5\n"),
+        );
         let e = s.run_file(&path).unwrap_err();
         assert_eq!((e.line, e.col), (*line, *col), "{name}: {e}");
         assert!(e.msg.contains(needle), "{name}: {e}");
@@ -447,7 +449,11 @@ cy 20
     let s = session();
     run_file(&s, &file(&dir, "main.p2dat", &main));
     assert_eq!(f64_of(&s, "len"), 5.0);
-    assert_eq!(f64_of(&s, "ncalls"), 20.0 + 2.0, "20 callbacks and 2 history samples");
+    assert_eq!(
+        f64_of(&s, "ncalls"),
+        20.0 + 2.0,
+        "20 callbacks and 2 history samples"
+    );
     assert_eq!(s.world().step(), 20);
     assert_eq!(s.world().histories().list.len(), 1);
 }

@@ -706,3 +706,34 @@ fn cmat_proximity(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdEr
     host.world().set_cmat_proximity(d);
     Ok(String::new())
 }
+
+/// `contact group 'name' [slot s] [remove] [range ...]`: names the selected
+/// contacts' group (or, with `remove`, takes them out of group `name`).
+pub fn group(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let name = cur.name("group name")?;
+    let mut remove = false;
+    loop {
+        match cur.try_keyword(&["remove", "slot"]) {
+            Some("remove") => remove = true,
+            Some(_) => {
+                cur.name("slot")?;
+            }
+            None => break,
+        }
+    }
+    let r = parse_optional_for(cur, Target::Contact)?;
+    cur.finish()?;
+    let mut w = host.world();
+    let sel = selected(&w, &r);
+    let ids: Vec<u64> = sel
+        .iter()
+        .map(|&i| w.contacts().list[i].id)
+        .filter(|id| !remove || w.contact_group(*id) == name)
+        .collect();
+    w.set_contact_group(&ids, if remove { None } else { Some(&name) });
+    Ok(format!(
+        "{} contacts {} group '{name}'",
+        ids.len(),
+        if remove { "removed from" } else { "in" }
+    ))
+}

@@ -330,6 +330,13 @@ pub static COMMANDS: &[Spec] = &[
         run: contact::method,
     },
     Spec {
+        path: "contact group",
+        aliases: &[],
+        usage: "contact group 'name' [slot s] [remove] [range ...]",
+        text: "Puts the contacts in the range in a group (FISH contact.groupmap, contact.group); remove takes them out of it. Contacts that end leave their group.",
+        run: contact::group,
+    },
+    Spec {
         path: "contact list",
         aliases: &[],
         usage: "contact list [range ...]",

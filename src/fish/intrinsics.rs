@@ -815,6 +815,20 @@ fn balls(r: &mut Reg, sh: &Arc<Shared>) {
     }
     {
         let sh = sh.clone();
+        get!(r, "ball.group.remove", move |b: BallRef,
+                                           g: &str|
+              -> R<bool> {
+            let mut w = lock_world(&sh);
+            let i = ball_index(&w, b.id)?;
+            let was = w.balls().group_name(i) == g;
+            if was {
+                w.set_ball_group(i, "", "Default");
+            }
+            Ok(was)
+        });
+    }
+    {
+        let sh = sh.clone();
         get!(r, "ball.isgroup", move |b: BallRef, g: &str| -> R<bool> {
             let w = lock_world(&sh);
             let i = ball_index(&w, b.id)?;
@@ -880,6 +894,25 @@ fn walls(r: &mut Reg, sh: &Arc<Shared>) {
             };
             id.map(|id| Dynamic::from(WallRef { id }))
                 .unwrap_or(Dynamic::UNIT)
+        });
+    }
+    // The built-in wall servo is not there yet: FISH that uses it
+    // translates, and says so when it runs.
+    for n in [
+        "wall.servo.force",
+        "wall.servo.force.x",
+        "wall.servo.force.y",
+        "wall.servo.gain",
+        "wall.servo.vmax",
+        "wall.servo.active",
+    ] {
+        let what = n.to_string();
+        get!(r, n, move |_: WallRef| -> R<Dynamic> {
+            Err(format!("{what}: rpfc has no built-in wall servo yet; write the servo in FISH (wall.vel.x(wp) = ...)").into())
+        });
+        let what = n.to_string();
+        set!(r, n, move |_: WallRef, _: Dynamic| -> R<()> {
+            Err(format!("{what}: rpfc has no built-in wall servo yet; write the servo in FISH (wall.vel.x(wp) = ...)").into())
         });
     }
     {
@@ -974,6 +1007,52 @@ fn contacts(r: &mut Reg, sh: &Arc<Shared>) {
     {
         let sh = sh.clone();
         get!(r, "contact.list.all", move || list(&sh, None));
+    }
+    for two in [false, true] {
+        let sh = sh.clone();
+        let groupmap = move |g: &str, kind: Option<&str>| -> R<Array> {
+            let k = match kind {
+                None => None,
+                Some(s) => Some(ContactKind::parse(s).ok_or_else(|| {
+                    format!("contact.groupmap: unknown contact type '{s}' (ball-ball, ball-facet)")
+                })?),
+            };
+            let w = lock_world(&sh);
+            Ok(w.contacts()
+                .list
+                .iter()
+                .enumerate()
+                .filter(|(_, c)| k.is_none_or(|k| c.kind == k) && w.contact_group(c.id) == g)
+                .map(|(i, c)| Dynamic::from(ContactRef { id: c.id, hint: i }))
+                .collect())
+        };
+        if two {
+            get!(r, "contact.groupmap", move |g: &str, k: &str| groupmap(
+                g,
+                Some(k)
+            ));
+        } else {
+            get!(r, "contact.groupmap", move |g: &str| groupmap(g, None));
+        }
+    }
+    {
+        let sh = sh.clone();
+        get!(r, "contact.group", move |mut c: ContactRef| -> R<String> {
+            let w = lock_world(&sh);
+            c.index(&w)?;
+            Ok(w.contact_group(c.id).to_string())
+        });
+    }
+    {
+        let sh = sh.clone();
+        set!(r, "contact.group", move |mut c: ContactRef,
+                                       g: &str|
+              -> R<()> {
+            let mut w = lock_world(&sh);
+            c.index(&w)?;
+            w.set_contact_group(&[c.id], Some(g));
+            Ok(())
+        });
     }
     {
         let sh = sh.clone();

@@ -1452,7 +1452,9 @@ pub fn function(lines: &[SrcLine], names: &dyn Names) -> Result<Function, FishEr
     // The case values of each caseof, for its default branch.
     let mut open: Vec<usize> = Vec::new();
     for l in &lines[1..lines.len() - 1] {
-        let Ok(t) = lex::tokens(&l.text, l.no, l.col0) else { continue };
+        let Ok(t) = lex::tokens(&l.text, l.no, l.col0) else {
+            continue;
+        };
         match t.first().map(|s| &s.tok) {
             Some(Tok::Name(w)) if w == "caseof" || w == "case_of" => open.push(l.no),
             Some(Tok::Name(w)) if w == "endcase" || w == "end_case" => {
@@ -1460,8 +1462,17 @@ pub fn function(lines: &[SrcLine], names: &dyn Names) -> Result<Function, FishEr
             }
             Some(Tok::Name(w)) if w == "case" && t.len() > 1 => {
                 if let Some(&k) = open.last() {
-                    let start = l.text.char_indices().nth(t[1].col - l.col0).map(|(b, _)| b).unwrap_or(0);
-                    tr.case_values.entry(k).or_default().push((l.text[start..].to_string(), l.no, t[1].col));
+                    let start = l
+                        .text
+                        .char_indices()
+                        .nth(t[1].col - l.col0)
+                        .map(|(b, _)| b)
+                        .unwrap_or(0);
+                    tr.case_values.entry(k).or_default().push((
+                        l.text[start..].to_string(),
+                        l.no,
+                        t[1].col,
+                    ));
                 }
             }
             _ => {}

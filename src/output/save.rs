@@ -448,6 +448,7 @@ mod v1 {
                     measures: self.measures,
                     histories: self.histories,
                     results: Default::default(),
+                    contact_groups: Default::default(),
                 },
                 search: Search {
                     refs: self.search_ref,

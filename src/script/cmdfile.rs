@@ -407,3 +407,31 @@ mod tests {
         assert_eq!(bracket_statements("[a = 1] x").unwrap_err(), 8);
     }
 }
+
+/// Translates every FISH function of a command file without running
+/// anything (for checking a file, and for files whose commands need what
+/// rpfc does not have yet); returns the functions' names.
+pub fn translate_functions(sh: &Shared, src: &str) -> Result<Vec<String>, FishError> {
+    let lines = logical_lines(src);
+    let mut names = Vec::new();
+    let mut k = 0;
+    while k < lines.len() {
+        if translate::define_header(&lines[k].text).is_some() {
+            let Some(end) = (k + 1..lines.len()).find(|&j| translate::is_end(&lines[j].text))
+            else {
+                return Err(FishError {
+                    line: lines[k].no,
+                    col: lines[k].col0,
+                    msg: "fish define: no 'end' closes this function before the end of the file"
+                        .into(),
+                });
+            };
+            let f = translate::function(&lines[k..=end], &SessionNames(sh))?;
+            names.push(f.name);
+            k = end + 1;
+        } else {
+            k += 1;
+        }
+    }
+    Ok(names)
+}

@@ -930,3 +930,11 @@ impl Host for CmdHost<'_> {
         Ok(())
     }
 }
+
+impl Session {
+    /// Translates the FISH functions of a command file's text without
+    /// running it ([`cmdfile::translate_functions`]).
+    pub fn check_fish(&self, src: &str) -> Result<Vec<String>, crate::fish::FishError> {
+        cmdfile::translate_functions(&self.shared, src)
+    }
+}

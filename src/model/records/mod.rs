@@ -23,9 +23,39 @@ pub struct Records {
     /// Results recorded while cycling.
     #[serde(default)]
     pub results: results::Results,
+    /// Contact groups (`contact group`), by contact id; ids of contacts
+    /// that no longer exist are ignored.
+    #[serde(default)]
+    pub contact_groups: std::collections::BTreeMap<u64, String>,
 }
 
 impl crate::model::World {
+    /// The group of the contact with this id ("" for none).
+    pub fn contact_group(&self, id: u64) -> &str {
+        self.records
+            .contact_groups
+            .get(&id)
+            .map(|s| s.as_str())
+            .unwrap_or("")
+    }
+    /// Puts the contacts with these ids in group `name` (`None`: out of
+    /// any group); forgets contacts that no longer exist.
+    pub fn set_contact_group(&mut self, ids: &[u64], name: Option<&str>) {
+        let live: std::collections::BTreeSet<u64> =
+            self.contacts.list.iter().map(|c| c.id).collect();
+        let g = &mut self.records.contact_groups;
+        g.retain(|id, _| live.contains(id));
+        for id in ids {
+            match name {
+                Some(n) => {
+                    g.insert(*id, n.to_string());
+                }
+                None => {
+                    g.remove(id);
+                }
+            }
+        }
+    }
     /// Adds a measurement circle; an id already in use is refused.
     pub fn add_measure(&mut self, m: Measure) -> Result<(), crate::model::Error> {
         if self.records.measures.iter().any(|x| x.id == m.id) {
