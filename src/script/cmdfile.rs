@@ -384,30 +384,6 @@ pub fn eval_expression(
         .map_err(|e| fish_runtime_error(sh, &e, line, &map, ""))
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    #[test]
-    fn continuations_and_comments() {
-        let l = logical_lines("a b ; c\n  x ...\n   y ; z\n\nq");
-        assert_eq!(l.len(), 4);
-        assert_eq!((l[0].text.as_str(), l[0].no), ("a b", 1));
-        assert_eq!(
-            (l[1].text.as_str(), l[1].no, l[1].extra, l[1].col0),
-            ("x  y", 2, 1, 3)
-        );
-        assert_eq!(l[3].no, 5);
-    }
-    #[test]
-    fn bracket_lines() {
-        assert_eq!(
-            bracket_statements("[a = 1] [b = 2]").unwrap(),
-            " a = 1\u{1}  b = 2\u{1}"
-        );
-        assert_eq!(bracket_statements("[a = 1] x").unwrap_err(), 8);
-    }
-}
-
 /// Translates every FISH function of a command file without running
 /// anything (for checking a file, and for files whose commands need what
 /// rpfc does not have yet); returns the functions' names.
@@ -434,4 +410,28 @@ pub fn translate_functions(sh: &Shared, src: &str) -> Result<Vec<String>, FishEr
         }
     }
     Ok(names)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn continuations_and_comments() {
+        let l = logical_lines("a b ; c\n  x ...\n   y ; z\n\nq");
+        assert_eq!(l.len(), 4);
+        assert_eq!((l[0].text.as_str(), l[0].no), ("a b", 1));
+        assert_eq!(
+            (l[1].text.as_str(), l[1].no, l[1].extra, l[1].col0),
+            ("x  y", 2, 1, 3)
+        );
+        assert_eq!(l[3].no, 5);
+    }
+    #[test]
+    fn bracket_lines() {
+        assert_eq!(
+            bracket_statements("[a = 1] [b = 2]").unwrap(),
+            " a = 1\u{1}  b = 2\u{1}"
+        );
+        assert_eq!(bracket_statements("[a = 1] x").unwrap_err(), 8);
+    }
 }
