@@ -309,7 +309,20 @@ pub fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErro
             "box" => bx = Some(read_box(cur)?),
             "group" => group = Some(group_slot(cur)?),
             "tries" => tries = cur.uint("tries")?,
-            "id" => id0 = Some(cur.uint("id")?),
+            "id" => {
+                let a = cur.uint("id")?;
+                id0 = Some(a);
+                // PFC's `id a b`: the balls get ids a to b, so b - a + 1 of them.
+                if cur.next_is_number() {
+                    let b = cur.uint("last id")?;
+                    if b < a {
+                        return Err(
+                            cur.err_word(b.to_string(), format!("a last id of at least {a}"))
+                        );
+                    }
+                    number.get_or_insert(b - a + 1);
+                }
+            }
             "gauss" => {
                 radii.gauss = Some(gauss_cutoff(cur)?);
             }

@@ -470,6 +470,9 @@ fn values(r: &mut Reg, sh: &Arc<Shared>) {
         a.iter().map(|x| num(x, "list.sum")).sum()
     });
     get!(r, "map.size", |m: Map| m.len() as INT);
+    // ball.contactmap and friends give arrays here; FISH sizes them as maps.
+    get!(r, "map.size", |a: Array| a.len() as INT);
+    get!(r, "list.size", |m: Map| m.len() as INT);
     get!(r, "map.keys", |m: Map| -> Array {
         m.keys().map(|k| key_value(k.as_str())).collect()
     });
@@ -1160,6 +1163,21 @@ fn measures(r: &mut Reg, sh: &Arc<Shared>) {
         });
     }
     get!(r, "measure.id", |m: MeasureRef| m.id as INT);
+    {
+        let sh = sh.clone();
+        get!(r, "measure.list", move || -> Array {
+            lock_world(&sh)
+                .measures()
+                .iter()
+                .map(|m| Dynamic::from(MeasureRef { id: m.id }))
+                .collect()
+        });
+    }
+    {
+        let sh = sh.clone();
+        get!(r, "measure.num", move || lock_world(&sh).measures().len()
+            as INT);
+    }
     for q in crate::model::records::measure::QUANTITIES {
         let name = format!(
             "measure.{}",

@@ -221,6 +221,8 @@ enum Ex {
     Null(usize),
     Name(String, usize),
     Call(String, Vec<Ex>, usize),
+    /// `a[i]`, `m[i, j]` (FISH 7's brackets): always an index.
+    Index(String, Vec<Ex>, usize),
     Un(&'static str, Box<Ex>, usize),
     Bin(&'static str, Box<Ex>, Box<Ex>, usize),
     Comp(Box<Ex>, &'static str, usize),
@@ -236,6 +238,7 @@ impl Ex {
             | Ex::Null(c)
             | Ex::Name(_, c)
             | Ex::Call(_, _, c)
+            | Ex::Index(_, _, c)
             | Ex::Un(_, _, c)
             | Ex::Bin(_, _, _, c)
             | Ex::Comp(_, _, c) => *c,
@@ -441,6 +444,12 @@ impl<'t> Parser<'t> {
                 self.expect_op(")")?;
                 e
             }
+            // Inline FISH `[expr]` inside FISH is the value itself.
+            Tok::Op("[") => {
+                let e = self.expr()?;
+                self.expect_op("]")?;
+                e
+            }
             Tok::Op("@") => return self.primary(),
             Tok::Name(n) => match n.as_str() {
                 "true" => Ex::Bool(true, c),
@@ -450,6 +459,15 @@ impl<'t> Parser<'t> {
                     if self.is_op("(") {
                         let a = self.args()?;
                         Ex::Call(n.clone(), a, c)
+                    } else if self.is_op("[") && !n.contains('.') {
+                        self.i += 1;
+                        let mut a = vec![self.expr()?];
+                        while self.is_op(",") {
+                            self.i += 1;
+                            a.push(self.expr()?);
+                        }
+                        self.expect_op("]")?;
+                        Ex::Index(n.clone(), a, c)
                     } else {
                         Ex::Name(n.clone(), c)
                     }
@@ -548,6 +566,16 @@ impl<'n> Translator<'n> {
                     o.push(&rhai_name(n), Some(*c));
                     self.emit_args(args, o, line)?;
                 }
+            }
+            Ex::Index(n, args, c) => {
+                self.note_global(n);
+                o.push("__fidx(", Some(*c));
+                o.push(&rhai_name(n), None);
+                for a in args {
+                    o.push(", ", None);
+                    self.emit(a, o, line)?;
+                }
+                o.push(")", None);
             }
             Ex::Un(op, x, c) => {
                 o.push("(", Some(*c));
@@ -707,8 +735,8 @@ impl<'n> Translator<'n> {
         let mut eq = None;
         for (k, s) in t.iter().enumerate() {
             match s.tok {
-                Tok::Op("(") => depth += 1,
-                Tok::Op(")") => depth -= 1,
+                Tok::Op("(") | Tok::Op("[") => depth += 1,
+                Tok::Op(")") | Tok::Op("]") => depth -= 1,
                 Tok::Op("=") if depth == 0 => {
                     eq = Some(k);
                     break;
@@ -736,7 +764,7 @@ impl<'n> Translator<'n> {
             }
             Ex::Name(n, c) => self.setter(&n, &[], &rhs, c, o, line)?,
             Ex::Call(n, args, c) if n.contains('.') => self.setter(&n, &args, &rhs, c, o, line)?,
-            Ex::Call(n, args, c) => {
+            Ex::Call(n, args, c) | Ex::Index(n, args, c) => {
                 self.note_global(&n);
                 o.push(&rhai_name(&n), Some(c));
                 o.push(".__fset(", None);
@@ -798,6 +826,15 @@ impl<'n> Translator<'n> {
             if matches!(w.as_str(), "endcommand" | "end_command") {
                 self.blocks.pop();
                 o.push("", None);
+                return Ok(());
+            }
+            if let Some(rest) = l.text.strip_prefix('@') {
+                // `@f(args)` alone on a line in a command block calls f.
+                let t = lex::tokens(rest, line, l.col0 + 1)?;
+                let end = l.col0 + l.text.chars().count();
+                let e = self.full_expr(&t, line, end)?;
+                self.emit(&e, o, line)?;
+                o.push(";", None);
                 return Ok(());
             }
             let call = self.command_template(&l.text, line, l.col0)?;
@@ -1441,8 +1478,10 @@ pub fn function(lines: &[SrcLine], names: &dyn Names) -> Result<Function, FishEr
                 if !n.contains('.')
                     && !STATEMENT_WORDS.contains(&n.as_str())
                     && (t.get(1).map(|s| &s.tok) == Some(&Tok::Op("="))
-                        || (t.get(1).map(|s| &s.tok) == Some(&Tok::Op("("))
-                            && t.iter().any(|s| s.tok == Tok::Op("=")))) =>
+                        || (matches!(
+                            t.get(1).map(|s| &s.tok),
+                            Some(Tok::Op("(")) | Some(Tok::Op("["))
+                        ) && t.iter().any(|s| s.tok == Tok::Op("=")))) =>
             {
                 tr.vars.insert(n.clone());
             }
