@@ -199,6 +199,19 @@ pub trait ContactModel: Send + Sync {
     fn may_fail(&self) -> bool {
         false
     }
+    /// Whether the model validates each contact with its geometry
+    /// ([`ContactModel::validate_contacts`]); only plugins that export
+    /// `validate_contact` do.
+    fn validates_contacts(&self) -> bool {
+        false
+    }
+    /// PFC's `validate(state)`: called with each contact's geometry (the
+    /// plugin ABI's input, rows included) at the start of each cycle
+    /// command and after a command changed its properties; may update the
+    /// rows.
+    fn validate_contacts(&self, _ins: &[rpfc_plugin::FdIn]) -> Result<(), String> {
+        Ok(())
+    }
     /// The law on batches of contacts, for models that are cheaper to call
     /// that way (a plugin: one library call per batch).
     fn batch_law(&self) -> Option<&dyn BatchLaw> {

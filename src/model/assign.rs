@@ -228,6 +228,76 @@ impl World {
             // A refused inherited value is reported when cycling starts.
             let _ = self.update_inheritance();
         }
+        self.validate_contacts(Some(sel))
+            .map_err(|e| PropEditError::Refused {
+                name: vals.last().map(|v| v.0.clone()).unwrap_or_default(),
+                message: e.to_string(),
+            })
+    }
+
+    /// PFC's `validate(state)` for the contacts `sel` (all: `None`) whose
+    /// model asks for it (plugins exporting `validate_contact`), with each
+    /// contact's geometry now; the model may update their rows. Runs at
+    /// the start of each cycle command and after property changes. Free
+    /// when no model in use asks for it.
+    pub fn validate_contacts(&mut self, sel: Option<&[usize]>) -> Result<(), super::Error> {
+        let reg = &self.models.registry;
+        if !reg
+            .names()
+            .iter()
+            .filter_map(|n| reg.find(n))
+            .any(|id| reg.get(id).get().validates_contacts())
+        {
+            return Ok(());
+        }
+        let all: Vec<usize>;
+        let sel = match sel {
+            Some(s) => s,
+            None => {
+                all = (0..self.contacts.list.len()).collect();
+                &all
+            }
+        };
+        for &i in sel {
+            let c = self.contacts.list[i];
+            let m = self.models.registry.get(c.model as usize).clone();
+            let m = m.get();
+            if !m.validates_contacts() {
+                continue;
+            }
+            let (e1, e2) = (c.e1 as usize, c.e2 as usize);
+            let g = self.pair_geometry(c.kind, e1, e2, c.facet as usize);
+            let b = &self.bodies.balls;
+            let (r2, m_eff, kind) = match c.kind {
+                ContactKind::BallBall => {
+                    let (m1, m2) = (b.mass(e1), b.mass(e2));
+                    (b.radius[e2], m1 * m2 / (m1 + m2), 0)
+                }
+                ContactKind::BallFacet => (0.0, b.mass(e1), 1),
+            };
+            let r1 = b.radius[e1];
+            let row = self.contacts.row_mut(i);
+            let inp = rpfc_plugin::FdIn {
+                slots: row.as_mut_ptr(),
+                contact_id: c.id,
+                gap: g.gap,
+                dt: self.clock.dt,
+                r1,
+                r2,
+                m_eff,
+                normal: [g.normal.x, g.normal.y],
+                point: [g.point.x, g.point.y],
+                kind,
+                was_active: c.active as u32,
+                ..Default::default()
+            };
+            m.validate_contacts(&[inp])
+                .map_err(|message| super::Error::Contact {
+                    id: c.id,
+                    who: m.origin(),
+                    message,
+                })?;
+        }
         Ok(())
     }
 

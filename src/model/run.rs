@@ -536,6 +536,8 @@ pub fn run<H: RunHooks>(h: &mut H, spec: &RunSpec) -> Result<u64, RunError> {
             return Err(RunError::Nested);
         }
         w.prepare_cycling()?;
+        // PFC validates every contact when a cycle command starts.
+        w.validate_contacts(None)?;
         let events: Vec<(String, String)> = w
             .setup
             .callbacks

@@ -488,8 +488,10 @@ fn check_cap_case(c: &CapCase) -> String {
 /// attraction follows f0·e^(−gap/λ) up to dbreak and is zero with the
 /// contact inactive beyond; hysteresis at equal gaps. `cap_compat 1`
 /// (appendix A's TWOD formulas; θ = 30° given and ignored; bur_mode 1):
-/// the same with the contact validated at its first step below dcreate,
-/// and without that validation no bridge (rule 5 of `help burgerfcap`).
+/// the same with the contact validated at its first step below dcreate
+/// (each step here is a cycle command of its own, which validates; see
+/// [`appendix_a_bridges_form_when_a_cycle_command_validates`] for one
+/// long command).
 #[test]
 fn burgerfcap_two_ball_check_follows_the_thesis() {
     let r = 1e-3;
@@ -541,14 +543,6 @@ fn burgerfcap_two_ball_check_follows_the_thesis() {
             theta: 30.0,
             compat: true,
             revalidate: true,
-        },
-        CapCase {
-            name: "compat 1, never validated below dcreate",
-            r1: r,
-            r2: r,
-            theta: 30.0,
-            compat: true,
-            revalidate: false,
         },
     ];
     for c in &cases {
@@ -705,4 +699,59 @@ fn burgerfcap_without_surface_tension_is_builtin_burger() {
         assert!(touching > 100 && slipping > 0, "history too short");
         assert!(k < 3000, "no separation");
     }
+}
+
+/// `cap_compat 1` follows appendix A's `validate()`: the bridge state is
+/// set only where PFC validates a contact (its creation, a property change,
+/// the start of each cycle command) and the gap is at most dcreate. A
+/// contact created beyond dcreate that approaches within it during one
+/// `model cycle` command has no bridge (only the `else if` force); the next
+/// cycle command's validation (the plugin ABI's `validate_contact`) forms
+/// it, so a run split into several commands bridges where PFC's does.
+#[test]
+fn appendix_a_bridges_form_when_a_cycle_command_validates() {
+    let r = 1e-3;
+    let c = CapCase {
+        name: "validation",
+        r1: r,
+        r2: r,
+        theta: 30.0,
+        compat: true,
+        revalidate: false,
+    };
+    let e = bridge_appendix_a(r, r);
+    let cap = format!("cap_phi {PHI} cap_sten {GAMMA} cap_theta 30 cap_compat 1 bur_mode 1");
+    let prox = format!("proximity {:e}", 4.0 * e.dcreate);
+    let s = cap_scene(
+        &c,
+        &format!("contact cmat default model burgerfcap property {BUR} {cap} {prox}"),
+        2.0 * e.dcreate,
+    );
+    // 1.5·dcreate closer in 150 steps of one command: gap 0.5·dcreate.
+    let dt = 1e-6;
+    let v = 1.5 * e.dcreate / (150.0 * dt);
+    cmd(
+        &s,
+        &format!("ball attribute velocity-y {:e} range id 2", -v),
+    );
+    cmd(&s, "model cycle 150");
+    cmd(&s, "ball attribute velocity-y 0 range id 2");
+    let state = |s: &Session| {
+        let w = s.world();
+        let i = the_contact(&w).expect("the contact");
+        let g = w.contacts().list[i].gap;
+        (prop(&w, i, "cap_state"), g, part(&w, i, "capillary"))
+    };
+    let (st, g, fcap) = state(&s);
+    assert!(g < e.dcreate && g > 0.0, "gap {g:e}");
+    assert_eq!(st, 0.0, "no bridge within one cycle command");
+    assert!(
+        fcap < 0.0,
+        "appendix A's force below dcreate without the state"
+    );
+    // The next command validates first: the bridge forms.
+    cmd(&s, "model cycle 1");
+    let (st, g2, _) = state(&s);
+    assert_eq!(st, 1.0, "bridged after the next cycle command's validation");
+    assert_eq!(g2, g, "nothing moved");
 }

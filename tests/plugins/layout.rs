@@ -126,7 +126,8 @@ fn c_header_layout_matches_the_rust_types() {
             force_part,
             timestep_limit,
             warning,
-            creation_distance
+            creation_distance,
+            validate_contact
         ]
     ));
     rows.extend(layout!(

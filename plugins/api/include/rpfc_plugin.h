@@ -183,6 +183,12 @@ typedef struct rpfc_model {
        radii r1, r2 (0: a facet) with this CMAT row may become active; the spatial search creates
        contacts out to it. Must not decrease as r1 or r2 grow. Appended after `warning`. */
     double (*creation_distance)(void *inst, const double *slots, double r1, double r2);
+    /* Optional (NULL: none). PFC's validate(state) with each contact's geometry (gap, normal,
+       point, radii, dt; dn, ds, dtheta are 0), for every contact of the model at the start of
+       each cycle command and after a command changed its properties; may update in[k].slots.
+       Appended after `creation_distance`. */
+    int32_t (*validate_contact)(void *inst, uint32_t n, const rpfc_fd_in *in, char *msg,
+                                uint32_t msg_len);
 } rpfc_model;
 
 typedef struct rpfc_plugin {
@@ -216,7 +222,8 @@ _Static_assert(offsetof(rpfc_model, create) == 88, "rpfc_model.create");
 _Static_assert(offsetof(rpfc_model, timestep_limit) == 184, "rpfc_model.timestep_limit");
 _Static_assert(offsetof(rpfc_model, warning) == 192, "rpfc_model.warning");
 _Static_assert(offsetof(rpfc_model, creation_distance) == 200, "rpfc_model.creation_distance");
-_Static_assert(sizeof(rpfc_model) == 208, "rpfc_model size");
+_Static_assert(offsetof(rpfc_model, validate_contact) == 208, "rpfc_model.validate_contact");
+_Static_assert(sizeof(rpfc_model) == 216, "rpfc_model size");
 _Static_assert(sizeof(rpfc_plugin) == 40, "rpfc_plugin size");
 _Static_assert(offsetof(rpfc_plugin, models) == 32, "rpfc_plugin.models");
 #endif

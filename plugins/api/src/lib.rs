@@ -409,6 +409,14 @@ pub type EnergyFn = unsafe extern "C" fn(*mut c_void, *const f64, u32) -> f64;
 pub type ForcePartFn = unsafe extern "C" fn(*mut c_void, *const f64, u32, *mut f64) -> i32;
 /// `timestep_limit(inst, slots)`: the largest step this contact allows (∞ or 0: none).
 pub type TimestepLimitFn = unsafe extern "C" fn(*mut c_void, *const f64) -> f64;
+/// `validate_contact(inst, n, in, msg, len)`: PFC's `validate(state)`
+/// with each contact's geometry (gap, normal, point, radii, the timestep),
+/// called for every contact of the model at the start of each `model
+/// cycle`/`model solve` command and after a command changed its
+/// properties; it may update the rows (`in[k].slots`), e.g. to form a
+/// liquid bridge at the gap it finds. `dn`, `ds` and `dtheta` are zero.
+pub type ValidateContactFn =
+    unsafe extern "C" fn(*mut c_void, u32, *const FdIn, *mut c_char, u32) -> i32;
 /// `warning(inst, slots, dt, msg, len)`: after a step raised [`event::WARN`],
 /// writes the advice (naming the parameters and what to change) and returns
 /// non-zero; the host shows it once per model.
@@ -480,6 +488,10 @@ pub struct ModelDesc {
     /// Optional (absent: `activity_distance`). Appended after `warning`:
     /// descriptors without it (`struct_size` 200 or 192) still load.
     pub creation_distance: Option<CreationDistanceFn>,
+    /// Optional (absent: nothing is validated with the geometry). Appended
+    /// after `creation_distance`: descriptors without it (`struct_size`
+    /// 208 and less) still load.
+    pub validate_contact: Option<ValidateContactFn>,
 }
 // SAFETY: points to immutable static data; entry points follow the threading contract.
 unsafe impl Sync for ModelDesc {}
@@ -597,6 +609,10 @@ pub trait Model: Send + Sync + Sized + 'static {
     /// Set to true when [`Model::timestep_limit`] is implemented (the host
     /// then asks every contact each automatic step).
     const HAS_TIMESTEP_LIMIT: bool = false;
+    /// Set to true when [`Model::validate_contact`] is implemented (the
+    /// host then calls it for every contact at the start of each cycle
+    /// command and after property changes).
+    const HAS_VALIDATE_CONTACT: bool = false;
 
     /// The shared instance.
     fn new() -> Self;
@@ -616,6 +632,12 @@ pub trait Model: Send + Sync + Sized + 'static {
     fn force_displacement(&self, slots: &mut [f64], inp: &FdIn) -> Result<FdOut, String>;
     /// [kn, ks, kr] for the timestep `dt`.
     fn stiffness(&self, slots: &[f64], dt: f64) -> [f64; 3];
+    /// PFC's `validate(state)` with the contact's geometry (see
+    /// [`ValidateContactFn`]); only called when
+    /// [`Model::HAS_VALIDATE_CONTACT`] is true.
+    fn validate_contact(&self, _slots: &mut [f64], _inp: &FdIn) -> Result<(), String> {
+        Ok(())
+    }
     /// The host stored property `prop`: update derived slots or refuse.
     fn prop_changed(&self, _slots: &mut [f64], _prop: usize) -> Result<(), String> {
         Ok(())
@@ -837,6 +859,34 @@ pub mod shim {
         }
         OK
     }
+    /// `validate_contact`, batched.
+    pub unsafe extern "C" fn validate_contact<T: Model>(
+        p: *mut c_void,
+        n: u32,
+        inp: *const FdIn,
+        msg: *mut c_char,
+        len: u32,
+    ) -> i32 {
+        let m = inst::<T>(p);
+        let ins = std::slice::from_raw_parts(inp, n as usize);
+        for i in ins {
+            let r = catch_unwind(AssertUnwindSafe(|| {
+                m.validate_contact(row_mut::<T>(i.slots), i)
+            }));
+            match r {
+                Ok(Ok(())) => {}
+                Ok(Err(e)) => {
+                    write_msg(msg, len, &e);
+                    return ERR_VALUE;
+                }
+                Err(p) => {
+                    write_msg(msg, len, &panic_text(p));
+                    return ERR_PANIC;
+                }
+            }
+        }
+        OK
+    }
     /// `deactivate`.
     pub unsafe extern "C" fn deactivate<T: Model>(p: *mut c_void, s: *mut f64) {
         let _ = catch_unwind(AssertUnwindSafe(|| {
@@ -940,6 +990,11 @@ pub const fn model_desc<T: Model>() -> ModelDesc {
         },
         warning: Some(shim::warning::<T>),
         creation_distance: Some(shim::creation_distance::<T>),
+        validate_contact: if T::HAS_VALIDATE_CONTACT {
+            Some(shim::validate_contact::<T>)
+        } else {
+            None
+        },
     }
 }
 
@@ -995,7 +1050,8 @@ mod tests {
         assert_eq!(offset_of!(ModelDesc, timestep_limit), 184);
         assert_eq!(offset_of!(ModelDesc, warning), 192);
         assert_eq!(offset_of!(ModelDesc, creation_distance), 200);
-        assert_eq!(size_of::<ModelDesc>(), 208);
+        assert_eq!(offset_of!(ModelDesc, validate_contact), 208);
+        assert_eq!(size_of::<ModelDesc>(), 216);
         assert_eq!(size_of::<PluginDesc>(), 40);
         assert_eq!(offset_of!(PluginDesc, models), 32);
     }

@@ -378,10 +378,11 @@ f0 = -2 pi cap_sten sqrt(R1 R2) (no cos theta); cap_theta is ignored; \
 eq. 73 has -1/2; \
 (4) against a facet (curvature 0) the code gives V from the ball only, f0 = -2 pi cap_sten sqrt(R1) \
 (reff = sqrt(r1), dimensionally wrong), lambda = 0 (no force once gap > 0) and cap_dcreate = cap_phi*R1; \
-(5) the bridge state is set only when the contact is validated, and then only if gap <= cap_dcreate; here \
-a contact is validated at its first force-displacement call, after any property change and after the host \
-resets it (PFC validates at creation, on property changes and at cycle start), so a contact first seen at \
-gap > cap_dcreate never forms a bridge by approaching; without the state, gap < cap_dcreate still gives \
+(5) the bridge state is set only when the contact is validated, and then only if gap <= cap_dcreate; as \
+in PFC a contact is validated when it is created (its first force-displacement call), after any property \
+change, after the host resets it and at the start of each model cycle/solve command (the ABI's \
+validate_contact), so a contact first seen at gap > cap_dcreate forms no bridge by approaching within one \
+cycle command, and forms it when the next command starts; without the state, gap < cap_dcreate still gives \
 cap_force (f0, or f0 exp(-gap/lambda)) but without hysteresis; a bridge breaks when gap >= cap_dbreak; \
 (6) the contact is active while gap <= cap_dcreate, gap <= rgap or bridged, and the Burgers part acts on \
 the overlap rgap - gap whenever it is active (so a bridged contact at positive gap carries Burgers tension \
@@ -410,6 +411,7 @@ cap_force, cap_state.";
         Str::new(c"edashpot"),
     ];
     const FORCE_PARTS: &'static [Str] = &[Str::new(c"burger"), Str::new(c"capillary")];
+    const HAS_VALIDATE_CONTACT: bool = true;
 
     fn new() -> Self {
         BurgerFcap::default()
@@ -433,6 +435,29 @@ cap_force, cap_state.";
         } else {
             rgap
         }
+    }
+
+    /// Appendix A's `validate()` → `updateEffectiveBridgeData()`, which
+    /// PFC calls for every contact at the start of each cycle command and
+    /// after a property change: the bridge data for these radii, and in
+    /// `cap_compat 1` `if (gap <= cap_dcreate) cap_state = true`. So a
+    /// contact that approached within dcreate during one cycle command
+    /// forms its bridge when the next starts, as in PFC. `cap_compat 0`
+    /// (eq. 72) needs no validation; its data is only refreshed.
+    fn validate_contact(&self, s: &mut [f64], inp: &FdIn) -> Result<(), String> {
+        let b = Self::bridge(s, inp.r1, inp.r2);
+        s[slot::CAP_VOLUME] = b.volume;
+        s[slot::CAP_DCREATE] = b.dcreate;
+        s[slot::CAP_DBREAK] = b.dbreak;
+        s[slot::CAP_F0] = b.f0;
+        s[slot::CAP_DECAY] = b.decay;
+        s[slot::CAP_GEOM_R1] = inp.r1;
+        s[slot::CAP_GEOM_R2] = inp.r2;
+        s[slot::CAP_GEOM_OK] = 1.0;
+        if s[slot::CAP_COMPAT] != 0.0 && inp.gap <= b.dcreate {
+            s[slot::CAP_STATE] = 1.0;
+        }
+        Ok(())
     }
 
     /// One step of one contact:
@@ -467,13 +492,12 @@ cap_force, cap_state.";
             // Appendix A's validate() → updateEffectiveBridgeData():
             // `if (gap <= cap_dcreate) cap_state = true`. PFC validates a
             // contact when it is created, when a property changes and at the
-            // start of each cycle command; the plugin ABI has no per-contact
-            // validation with the gap, so here "validated" means: the first
-            // call for this row (its state slots are fresh), the first call
-            // after any property change (prop_changed) and after the host
-            // resets the contact (deactivate). A contact first seen at a gap
-            // above dcreate therefore never forms a bridge by approaching
-            // (as in PFC within one cycle command).
+            // start of each cycle command. The last two come through
+            // `validate_contact`; creation is this first call for the row
+            // (its state slots are fresh), and a reset by the host
+            // (deactivate) counts as one. Within one cycle command a contact
+            // first seen above dcreate does not form a bridge by approaching
+            // (as in PFC); the next cycle command's validation forms it.
             if compat && gap <= b.dcreate {
                 s[slot::CAP_STATE] = 1.0;
             }

@@ -200,6 +200,7 @@ static const rpfc_model cl_models[] = {{
     NULL, /* timestep_limit */
     NULL, /* warning */
     NULL, /* creation_distance: activity_distance */
+    NULL, /* validate_contact */
 }};
 
 static const rpfc_plugin cl_plugin = {

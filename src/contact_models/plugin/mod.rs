@@ -338,6 +338,30 @@ impl ContactModel for PluginModel {
             d
         }
     }
+    fn validates_contacts(&self) -> bool {
+        self.d.validate_contact.is_some()
+    }
+    fn validate_contacts(&self, ins: &[abi::FdIn]) -> Result<(), String> {
+        let Some(f) = self.d.validate_contact else {
+            return Ok(());
+        };
+        let mut msg = [0 as c_char; MSG];
+        // SAFETY: ABI call; the rows of the inputs are valid and disjoint.
+        let r = unsafe {
+            f(
+                self.owned.inst.0,
+                ins.len() as u32,
+                ins.as_ptr(),
+                msg.as_mut_ptr(),
+                MSG as u32,
+            )
+        };
+        if r == abi::OK {
+            Ok(())
+        } else {
+            Err(format!("validate_contact failed: {}", msg_text(&mut msg)))
+        }
+    }
     fn creation_distance(&self, s: &[f64], r1: f64, r2: f64) -> f64 {
         let Some(f) = self.d.creation_distance else {
             return self.activity_distance(s);
