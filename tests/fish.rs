@@ -533,3 +533,70 @@ model cycle 200
     assert_eq!(f64_of(&two, "pushes"), 500.0);
     assert_eq!(f64_of(&two, "vtop"), -0.01);
 }
+
+/// `range fish @f` selects the balls for which the function returns true;
+/// `fish list` shows the functions and the globals with their values.
+#[test]
+fn range_fish_and_fish_list() {
+    let dir = temp_dir("rangefish");
+    let src = "\
+model new
+model domain extent -1 1
+ball create id 1 radius 0.05 position -0.5 0
+ball create id 2 radius 0.05 position 0.5 0
+ball create id 3 radius 0.08 position 0 0.5
+fish define right_or_big(bp)
+  right_or_big = ball.pos.x(bp) > 0 | ball.radius(bp) > 0.07
+end
+ball group 'picked' range fish @right_or_big
+[limit = 3]
+";
+    let s = session();
+    run_file(&s, &file(&dir, "rf.p2dat", src));
+    {
+        let w = s.world();
+        let picked: Vec<u64> = (0..w.balls().len())
+            .filter(|&i| w.balls().group_name(i) == "picked")
+            .map(|i| w.balls().id[i])
+            .collect();
+        assert_eq!(picked, vec![2, 3]);
+    }
+    let out = s.command("fish list").unwrap();
+    assert!(out.contains("function right_or_big(bp)"), "{out}");
+    assert!(out.contains("global limit = 3"), "{out}");
+    // An unknown function is refused and nothing changes.
+    let e = s.command("ball group 'x' range fish @nosuch").unwrap_err();
+    assert_eq!(e.word, "@nosuch");
+    // Only balls are selected by a function.
+    let e = s
+        .command("wall delete range fish @right_or_big")
+        .unwrap_err();
+    assert!(e.expected.contains("balls"), "{e}");
+}
+
+/// An event callback with the wrong number of arguments says what the event
+/// passes, naming the function and the cycle.
+#[test]
+fn event_callbacks_with_the_wrong_arguments_say_so() {
+    let dir = temp_dir("eventargs");
+    let src = "\
+model new
+model domain extent -1 1
+contact cmat default model linear property kn 1e6
+ball create id 1 radius 0.1 position 0 0
+ball create id 2 radius 0.1 position 0.25 0
+ball attribute density 1000
+ball attribute velocity-x -1 range id 2
+fish define touched(c, extra)
+  hits = hits + 1
+end
+fish callback add @touched event contact_activated
+model cycle 20000
+";
+    let s = session();
+    let e = s.run_file(&file(&dir, "ev.p2dat", src)).unwrap_err();
+    assert_eq!(e.line, 12, "{e}");
+    assert!(e.msg.contains("@touched takes 2 argument(s)"), "{e}");
+    assert!(e.msg.contains("passes 1: the contact"), "{e}");
+    assert!(e.msg.contains("in cycle"), "{e}");
+}

@@ -685,3 +685,28 @@ model history name 'e' mechanical energy energy-kinetic",
     );
     assert!(!hl.contains("Ball("), "{hl}");
 }
+
+/// A surface property no contact model in use inherits changes nothing:
+/// `ball property` says so, and points to `ball attribute` for attribute
+/// names; a property a model inherits is set without a word.
+#[test]
+fn ball_property_nobody_reads_warns() {
+    let s = session();
+    s.command("model domain extent -1 1").unwrap();
+    s.command("contact cmat default model linear property kn 1e5")
+        .unwrap();
+    s.command("ball create radius 0.1 position 0 0").unwrap();
+    let out = s.command("ball property damp 0.7").unwrap();
+    assert!(
+        out.starts_with("warning: ball property 'damp'") && out.contains("ball attribute damp"),
+        "{out}"
+    );
+    let out = s.command("ball property fric 0.3").unwrap();
+    assert!(out.is_empty(), "fric is inherited by linear: {out}");
+    s.command("wall create vertices -1 -0.5 1 -0.5").unwrap();
+    let out = s.command("wall property 'kn_typo' 1").unwrap();
+    assert!(
+        out.contains("wall property 'kn_typo': no contact model"),
+        "{out}"
+    );
+}

@@ -100,17 +100,23 @@ fn a_mistyped_command_says_did_you_mean() {
     assert_eq!(value(respond(&s, "modle + 1")), "2");
 }
 
-/// `fish define` typed at the prompt points to command files.
+/// A FISH function typed at the prompt (the shell collects its lines up to
+/// `end`) is defined, and FISH lines run: `[x = …]`, `@f`.
 #[test]
-fn fish_define_points_to_command_files() {
+fn fish_at_the_prompt() {
     let s = session();
-    let e = error(respond(&s, "fish define servo"));
-    assert!(
-        e.starts_with("fish define:") && e.contains("program call"),
-        "{e}"
+    assert!(s.is_incomplete("fish define sq(x)\n  sq = x*x"));
+    assert!(!s.is_incomplete("fish define sq(x)\n  sq = x*x\nend"));
+    assert_eq!(
+        respond(&s, "fish define sq(x)\n  sq = x*x\nend"),
+        Reply::Nothing
     );
-    let e = error(respond(&s, "fish def servo"));
-    assert!(e.contains("program call"), "{e}");
+    assert_eq!(respond(&s, "sq(3)"), Reply::Value("9".into()));
+    assert_eq!(respond(&s, "[y = sq(4) + 1]"), Reply::Nothing);
+    assert_eq!(respond(&s, "y"), Reply::Value("17".into()));
+    // A FISH error points at the FISH.
+    let e = error(respond(&s, "fish define bad\n  x = math.nosuch(1)\nend"));
+    assert!(e.contains("math.nosuch"), "{e}");
 }
 
 /// After `property`, Tab offers the settable properties of the model named

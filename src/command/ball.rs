@@ -25,7 +25,8 @@ pub fn free(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
 
 /// `ball delete`.
 pub fn delete(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
-    let r = parse_optional_for(cur, Target::Ball)?;
+    let mut r = parse_optional_for(cur, Target::Ball)?;
+    super::range::ask_fish(host, cur, &mut r)?;
     cur.finish()?;
     let mut w = host.world();
     let kill: Vec<bool> = (0..w.balls().len())
@@ -33,13 +34,14 @@ pub fn delete(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
         .collect();
     let n = kill.iter().filter(|&&k| k).count();
     w.delete_balls(&kill);
-    Ok(format!("{n} balls deleted"))
+    Ok(format!("{n} ball{} deleted", if n == 1 { "" } else { "s" }))
 }
 
 /// `ball group`.
 pub fn group(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let (slot, g) = group_slot(cur)?;
-    let r = parse_optional_for(cur, Target::Ball)?;
+    let mut r = parse_optional_for(cur, Target::Ball)?;
+    super::range::ask_fish(host, cur, &mut r)?;
     cur.finish()?;
     let mut w = host.world();
     let sel = selected(&w, &r);
@@ -52,7 +54,8 @@ pub fn group(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> 
 /// `ball property`.
 pub fn property(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let pairs = surface_props(cur)?;
-    let r = parse_optional_for(cur, Target::Ball)?;
+    let mut r = parse_optional_for(cur, Target::Ball)?;
+    super::range::ask_fish(host, cur, &mut r)?;
     cur.finish()?;
     let mut w = host.world();
     let sel = selected(&w, &r);
@@ -60,7 +63,52 @@ pub fn property(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErro
         return Ok(super::range::nothing_selected(cur, &r, "balls"));
     }
     w.set_ball_props(&sel, &pairs);
-    Ok(String::new())
+    Ok(unread_surface_props(&w, &pairs, "ball"))
+}
+
+/// A warning for surface properties no contact model in use inherits
+/// (the CMAT's models and those of the contacts there are): such a value
+/// changes nothing, and is often meant as a ball attribute (`damp`,
+/// `density`). Empty when every name is read.
+pub fn unread_surface_props(w: &World, pairs: &[(String, f64)], what: &str) -> String {
+    let reg = w.registry();
+    let mut models: Vec<usize> = w
+        .cmat()
+        .defaults
+        .iter()
+        .flatten()
+        .chain(w.cmat().entries.iter().map(|(s, _)| s))
+        .map(|s| s.model)
+        .collect();
+    models.extend(w.contacts().list.iter().map(|c| c.model as usize));
+    models.sort_unstable();
+    models.dedup();
+    let read = |name: &str| {
+        models.iter().any(|&m| {
+            reg.get(m)
+                .get()
+                .props()
+                .iter()
+                .any(|p| p.inherit.is_some() && p.name.eq_ignore_ascii_case(name))
+        })
+    };
+    let mut out = Vec::new();
+    for (name, _) in pairs {
+        if read(name) {
+            continue;
+        }
+        let in_use: Vec<&str> = models.iter().map(|&m| reg.get(m).get().name()).collect();
+        let hint = if quantity::BALL.find(name).is_some() || name.eq_ignore_ascii_case("damp") {
+            format!("; did you mean `{what} attribute {name}`?")
+        } else {
+            String::new()
+        };
+        out.push(format!(
+            "warning: {what} property '{name}': no contact model in use inherits it (models in use: {}){hint}",
+            if in_use.is_empty() { "none yet".to_string() } else { in_use.join(", ") }
+        ));
+    }
+    out.join("\n")
 }
 
 /// `ball import`.
@@ -98,7 +146,8 @@ pub fn export(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
 
 /// `ball list`.
 pub fn list(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
-    let r = parse_optional_for(cur, Target::Ball)?;
+    let mut r = parse_optional_for(cur, Target::Ball)?;
+    super::range::ask_fish(host, cur, &mut r)?;
     cur.finish()?;
     let w = host.world();
     let mut s = format!(
@@ -526,6 +575,7 @@ pub fn attribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErr
     while let Some(k) = cur.keyword(&kws)? {
         if k == "range" {
             range = super::range::parse_for(cur, Target::Ball)?;
+            super::range::ask_fish(host, cur, &mut range)?;
             break;
         }
         let Some((q, part)) = quantity::BALL.find(k) else {
@@ -627,6 +677,8 @@ fn fix_free(host: &mut dyn Host, cur: &mut Cursor, on: bool) -> Result<String, C
             "spin" => fix::SPIN,
             _ => {
                 range = super::range::parse_for(cur, Target::Ball)?;
+                super::range::ask_fish(host, cur, &mut range)?;
+                super::range::ask_fish(host, cur, &mut range)?;
                 break;
             }
         };

@@ -142,8 +142,10 @@ pub fn list(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             lines.push(format!("history '{}' @{f}", h.name));
         }
     }
+    drop(w);
+    lines.extend(host.script_symbols());
     Ok(if lines.is_empty() {
-        "no callbacks or fish histories".to_string()
+        "no functions, globals, callbacks or fish histories".to_string()
     } else {
         lines.join("\n")
     })

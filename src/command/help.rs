@@ -64,7 +64,9 @@ pub fn help_for(words: &[String]) -> Result<String, String> {
         for (f, subs) in families() {
             s.push_str(&format!("  {f:<8} {}\n", subs.join(", ")));
         }
-        s.push_str("Lines whose first word is not a command word are rhai code (DESIGN §3).");
+        s.push_str(
+            "Lines whose first word is not a command word are rhai code (docs/DESIGN.md §3).",
+        );
         return Ok(s);
     }
     let exact: Vec<&Spec> = COMMANDS.iter().filter(|h| h.path == key).collect();

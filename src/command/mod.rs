@@ -61,6 +61,10 @@ pub trait Host {
     fn set_global(&mut self, _name: &str, _value: serde_json::Value) -> Result<(), String> {
         Err("script variables need the script engine".into())
     }
+    /// The script's functions (`f(a, b)`) and globals (`x = 1`), for `fish list`.
+    fn script_symbols(&self) -> Vec<String> {
+        Vec::new()
+    }
     /// Prints a line of output (`program echo-line`, FISH `io.out`).
     fn print(&mut self, text: &str) {
         println!("{text}");

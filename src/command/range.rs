@@ -24,6 +24,7 @@ pub const ELEMENTS: &[&str] = &[
     "polygon",
     "radius",
     "set",
+    "fish",
     "contact",
     "union",
     "not",
@@ -163,6 +164,10 @@ fn element(cur: &mut Cursor, k: &str) -> Result<RangeElem, CmdError> {
         "annulus" => annulus(cur)?,
         "circle" => circle(cur)?,
         "polygon" => polygon(cur)?,
+        "fish" => RangeElem::Fish {
+            func: cur.func("range function")?,
+            ids: Default::default(),
+        },
         "set" => match cur.expect_keyword(&["id", "name"])? {
             "id" => {
                 let id = cur.uint("set id")?;
@@ -320,6 +325,9 @@ pub fn check(cur: &Cursor, r: &Range, target: Target) -> Result<(), CmdError> {
             (t, RangeElem::Name(_)) if t != Target::Wall => {
                 Some("set name selects walls by name; use group for other objects")
             }
+            (t, RangeElem::Fish { .. }) if t != Target::Ball => Some(
+                "range fish selects balls (the function gets each ball and returns true or false)",
+            ),
             (
                 Target::NewContact,
                 RangeElem::Id(..) | RangeElem::ContactModel(_) | RangeElem::Active(_),
@@ -333,6 +341,7 @@ pub fn check(cur: &Cursor, r: &Range, target: Target) -> Result<(), CmdError> {
                 RangeElem::ContactType(_) => "contact type",
                 RangeElem::ContactModel(_) => "contact model",
                 RangeElem::Name(_) => "set name",
+                RangeElem::Fish { .. } => "fish",
                 RangeElem::Active(_) => "contact active",
                 _ => "range",
             };
@@ -374,6 +383,7 @@ pub fn words(r: &Range) -> String {
                 format!("polygon {}", pts.join(" "))
             }
             RangeElem::Name(n) => format!("set name '{n}'"),
+            RangeElem::Fish { func, .. } => format!("fish @{func}"),
             RangeElem::ContactType(k) => {
                 let names: Vec<&str> = k.iter().map(|k| k.name()).collect();
                 format!("contact type {}", names.join(" "))
@@ -420,4 +430,32 @@ pub fn parse_for(cur: &mut Cursor, target: Target) -> Result<Range, CmdError> {
     let r = parse(cur, target)?;
     check(cur, &r, target)?;
     Ok(r)
+}
+
+/// Asks the function of each `range fish @f` element about every ball
+/// (true or a non-zero number selects it), before the command locks the
+/// model to select; without such an element nothing is called.
+pub fn ask_fish(host: &mut dyn super::Host, cur: &Cursor, r: &mut Range) -> Result<(), CmdError> {
+    for (e, _) in r.elems.iter_mut() {
+        let RangeElem::Fish { func, ids } = e else {
+            continue;
+        };
+        if !host.fish_exists(func) {
+            return Err(cur.err_word(
+                format!("@{func}"),
+                "no function of that name is defined (FISH or rhai)",
+            ));
+        }
+        let all: Vec<u64> = host.world().balls().id.clone();
+        ids.clear();
+        for id in all {
+            let v = host
+                .fish_ball_number(func, id)
+                .map_err(|m| cur.err_word(format!("@{func}"), m))?;
+            if v != 0.0 {
+                ids.insert(id);
+            }
+        }
+    }
+    Ok(())
 }

@@ -438,7 +438,7 @@ pub static COMMANDS: &[Spec] = &[
         path: "fish callback",
         aliases: &[],
         usage: "fish callback add @f point [interval i] | fish callback add @f event contact_activated|slip_change ; fish callback remove @f [point|event e] ; fish callback list",
-        text: "Runs a rhai function at a cycle point (0 timestep, 10 motion, 30 search, 40 forces; servo at 9.0) or on a contact event (the function receives the contact and the event value).",
+        text: "Runs a FISH or rhai function at a cycle point (0 timestep, 10 motion, 30 search, 40 forces; servo at 9.0; PFC 5: -1) or on a contact event. An event function gets the contact, and for events with a value also the value: contact_activated (c), slip_change (c, flag: 0 when slip starts, 1 when it ends), a plugin's own events (c) or (c, value) as the plugin documents; a function with another number of arguments is refused when the event comes.",
         run: fish::callback,
     },
     Spec {
@@ -522,7 +522,7 @@ pub static COMMANDS: &[Spec] = &[
         path: "fish list",
         aliases: &[],
         usage: "fish list",
-        text: "Lists callbacks and fish histories.",
+        text: "Lists the FISH and rhai functions, the globals with their values, the callbacks and the fish histories.",
         run: fish::list,
     },
     Spec {

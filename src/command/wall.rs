@@ -22,7 +22,7 @@ pub fn property(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErro
         return Ok(super::range::nothing_selected(cur, &r, "walls"));
     }
     w.set_wall_props(&sel, &pairs);
-    Ok(String::new())
+    Ok(super::ball::unread_surface_props(&w, &pairs, "wall"))
 }
 
 /// `wall delete`.
@@ -36,7 +36,7 @@ pub fn delete(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
         .collect();
     let n = kill.iter().filter(|&&k| k).count();
     w.delete_walls(&kill);
-    Ok(format!("{n} walls deleted"))
+    Ok(format!("{n} wall{} deleted", if n == 1 { "" } else { "s" }))
 }
 
 /// `wall list`.

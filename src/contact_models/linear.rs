@@ -251,7 +251,7 @@ pub static METHODS: &[MethodDef] = &[
         name: "restitution",
         args: &["e"],
         help: "dp_nratio = -ln(e)/sqrt(pi^2 + ln^2(e)) for a normal restitution coefficient \
-               0 < e <= 1 (damped linear oscillator, verification.md 2.1). The closed form \
+               0 < e <= 1 (the closed form of a damped linear oscillator). The closed form \
                assumes the dashpot may pull at the end of the contact, so the method also \
                clears dp_mode's no-tension part (1 -> 0, 3 -> 2); dp_mode 1/3 gives a higher e.",
     },

@@ -44,6 +44,14 @@ pub enum RangeElem {
     Polygon(Vec<Vec2>),
     /// A wall of this name (`range set name 'n'`).
     Name(String),
+    /// `range fish @f`: the balls for which the function returned true,
+    /// by id (the command asks the function before it selects).
+    Fish {
+        /// The function.
+        func: String,
+        /// The ids it accepted.
+        ids: std::collections::BTreeSet<u64>,
+    },
     /// Contact of one of these kinds.
     ContactType(Vec<ContactKind>),
     /// Contact whose model has this name.
@@ -96,6 +104,7 @@ impl Range {
             RangeElem::Radius(lo, hi) => b.radius[i] >= *lo && b.radius[i] <= *hi,
             RangeElem::ContactType(_) | RangeElem::ContactModel(_) | RangeElem::Active(_) => true,
             RangeElem::Name(_) => false,
+            RangeElem::Fish { ids, .. } => ids.contains(&b.id[i]),
             RangeElem::Quantity { name, lo, hi } => {
                 in_bounds(&quantity::BALL, w, i, name, *lo, *hi)
             }
@@ -232,6 +241,7 @@ fn pos_matches(e: &RangeElem, p: Vec2, dom: Option<&super::domain::Domain>) -> b
             d >= *r1 && d <= *r2
         }
         RangeElem::Polygon(v) => in_polygon(v, p),
+        RangeElem::Fish { .. } => false,
         _ => true,
     }
 }

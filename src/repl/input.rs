@@ -2,8 +2,10 @@
 //! unfinished block): [`respond`] decides, runs it in the session and says
 //! what to print, so the behaviour is testable without a terminal.
 //!
-//! In order: a command line runs as a command and its report is printed
-//! (except `fish define`, which points to command files); a first word that looks like a mistyped command
+//! In order: a FISH function (`fish define f … end`, collected by the
+//! shell's multi-line mode) is translated and defined, and a FISH line
+//! (`[x = 1]`, `@f(2)`) runs as in a command file; a command line runs as a
+//! command and its report is printed; a first word that looks like a mistyped command
 //! (`modle cycle 10`) is reported with the closest command word; an input
 //! that is a rhai expression (`ball.num()`) is evaluated and its value
 //! printed; anything else runs as rhai, with every top-level `let` of the
@@ -38,10 +40,18 @@ pub fn respond(session: &Session, input: &str) -> Reply {
     if first.trim().is_empty() {
         return Reply::Nothing;
     }
+    if fish_define(first) {
+        return run(session, input);
+    }
+    let t = first.trim_start();
+    if !input.trim().contains('\n') && (t.starts_with('@') || t.starts_with('[')) {
+        // FISH statement lines, as a command file runs them.
+        return match session.run_source(input, "shell", true) {
+            Ok(()) => Reply::Nothing,
+            Err(e) => Reply::Error(e.msg),
+        };
+    }
     if command_start(first).is_some() {
-        if let Some(msg) = fish_define(first) {
-            return Reply::Error(msg);
-        }
         if let Some(line) = plain_command(input) {
             // Run directly, so its report ("loaded plugin ...", "plugin ...
             // is already loaded", "wrote f.png") is shown: rhai's command
@@ -95,18 +105,9 @@ fn is_expression(session: &Session, input: &str) -> bool {
         && session.engine.compile_expression(t).is_ok()
 }
 
-/// `fish define ...` in the shell: FISH definitions are read from command
-/// files, so the message says how to run one.
-fn fish_define(line: &str) -> Option<String> {
-    let mut w = line.split_whitespace().map(|s| s.to_ascii_lowercase());
-    let (a, b) = (w.next()?, w.next()?);
-    (a == "fish" && b.len() >= 3 && "define".starts_with(&b)).then(|| {
-        format!(
-            "fish {b}: FISH definitions are read from command files: put the \
-             definition in a file and run it with program call 'file' \
-             (at this prompt, write a rhai function: fn name() {{ ... }})"
-        )
-    })
+/// Whether the line opens a FISH function (`fish define`, `define`, `def`).
+fn fish_define(line: &str) -> bool {
+    crate::fish::translate::define_header(crate::fish::lex::strip_comment(line)).is_some()
 }
 
 /// A first word that is not a command word but is used like one: an

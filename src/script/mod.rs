@@ -766,12 +766,16 @@ impl Host for CmdHost<'_> {
         call_fn(self.engine, self.shared, func, vec![]).map(|_| ())
     }
     fn fish_ball_number(&mut self, func: &str, ball_id: u64) -> Result<f64, String> {
+        let func = &fish_name(self.shared, func);
         let v = call_fn(
             self.engine,
             self.shared,
             func,
             vec![Dynamic::from(api::BallRef { id: ball_id })],
         )?;
+        if let Ok(b) = v.as_bool() {
+            return Ok(if b { 1.0 } else { 0.0 });
+        }
         api::to_f64(&v)
             .ok_or_else(|| format!("@{func} returned {} ({}), not a number", v, v.type_name()))
     }
@@ -781,11 +785,35 @@ impl Host for CmdHost<'_> {
         contact_id: u64,
         value: Option<f64>,
     ) -> Result<(), String> {
+        let func = &fish_name(self.shared, func);
         let c = Dynamic::from(api::ContactRef::new(contact_id));
         let args = match value {
             Some(v) => vec![c, Dynamic::from(v as i64)],
             None => vec![c],
         };
+        let arities: Vec<usize> = self
+            .shared
+            .lib
+            .read()
+            .map(|l| {
+                l.iter_functions()
+                    .filter(|f| f.name == func.as_str())
+                    .map(|f| f.params.len())
+                    .collect()
+            })
+            .unwrap_or_default();
+        if !arities.is_empty() && !arities.contains(&args.len()) {
+            return Err(format!(
+                "@{func} takes {} argument(s), but this event passes {}: {}",
+                arities[0],
+                args.len(),
+                if args.len() == 1 {
+                    "the contact"
+                } else {
+                    "the contact and the event's value (slip_change: 0 when slip starts, 1 when it ends)"
+                }
+            ));
+        }
         call_fn(self.engine, self.shared, func, args).map(|_| ())
     }
     fn fish_number(&mut self, func: &str) -> Result<f64, String> {
@@ -836,6 +864,32 @@ impl Host for CmdHost<'_> {
             .unwrap_or_else(|p| p.into_inner());
         g.insert(name, api::json_to_dynamic(&value).into_shared());
         Ok(())
+    }
+    fn script_symbols(&self) -> Vec<String> {
+        let mut out: Vec<String> = Vec::new();
+        if let Ok(lib) = self.shared.lib.read() {
+            let mut f: Vec<String> = lib
+                .iter_functions()
+                .filter(|f| !f.name.starts_with("__"))
+                .map(|f| format!("function {}({})", f.name, f.params.join(", ")))
+                .collect();
+            f.sort();
+            f.dedup();
+            out.extend(f);
+        }
+        if let Ok(g) = self.shared.globals.read() {
+            for (k, v) in g.iter() {
+                let v = v.flatten_clone();
+                let shown = crate::fish::intrinsics::fish_string(&v);
+                let shown = if shown.chars().count() > 60 {
+                    format!("{}…", shown.chars().take(60).collect::<String>())
+                } else {
+                    shown
+                };
+                out.push(format!("global {k} = {shown}"));
+            }
+        }
+        out
     }
     fn set_table(&mut self, name: &str, points: Vec<(f64, f64)>) -> Result<(), String> {
         self.shared.fish_tables().insert(name.to_string(), points);
