@@ -600,3 +600,18 @@ model cycle 20000
     assert!(e.msg.contains("passes 1: the contact"), "{e}");
     assert!(e.msg.contains("in cycle"), "{e}");
 }
+
+/// docs/FISH.md lists every intrinsic rpfc's FISH has (and the translator
+/// refuses the others, naming them).
+#[test]
+fn every_intrinsic_is_documented() {
+    let _s = session();
+    let doc =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/FISH.md")).unwrap();
+    let missing: Vec<String> = rpfc::fish::intrinsics::catalog()
+        .into_iter()
+        .map(|n| n.trim_end_matches('=').to_string())
+        .filter(|n| !doc.contains(&format!("`{n}`")) && !doc.contains(&format!("`{n}(")))
+        .collect();
+    assert!(missing.is_empty(), "not in docs/FISH.md: {missing:?}");
+}

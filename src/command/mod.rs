@@ -126,6 +126,9 @@ impl crate::model::run::RunHooks for HostHooks<'_> {
     fn warn(&mut self, msg: &str) {
         self.0.warn(msg)
     }
+    fn write_results(&mut self) -> Result<(), String> {
+        crate::output::results::record(&mut self.0.world()).map(|_| ())
+    }
 }
 
 /// Runs cycles for command `cmd` (`model cycle`, `model solve`) through the

@@ -610,9 +610,8 @@ pub fn results(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError
             } else {
                 p
             };
-            host.world()
-                .write_results(Some(&path))
-                .map_err(|e| cur.err_word(path.clone(), e.to_string()))?;
+            crate::output::results::write(&host.world(), &path)
+                .map_err(|e| cur.err_word(path.clone(), e))?;
             Ok(format!("wrote {path}"))
         }
         "import" => {
@@ -625,9 +624,9 @@ pub fn results(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError
             } else {
                 p
             };
-            host.world()
-                .import_results(&path)
-                .map_err(|e| cur.err_word(path.clone(), e.to_string()))?;
+            let (bodies, time, step) =
+                crate::output::results::read(&path).map_err(|e| cur.err_word(path.clone(), e))?;
+            host.world().import_bodies(bodies, time, step);
             Ok(format!("imported {path}"))
         }
         "map" => {

@@ -778,6 +778,59 @@ fn balls(r: &mut Reg, sh: &Arc<Shared>) {
             }
         });
     }
+    for with_id in [false, true] {
+        let sh = sh.clone();
+        let create = move |rad: Dynamic, p: Vec2, id: Option<INT>| -> R<Dynamic> {
+            let rad = num(&rad, "ball.create")?;
+            if !(rad > 0.0 && rad.is_finite()) {
+                return Err(
+                    format!("ball.create: radius {rad}; expected a positive radius").into(),
+                );
+            }
+            let mut w = lock_world(&sh);
+            if w.is_cycling() {
+                return Err("ball.create: refused while the model is cycling (create balls between cycle commands)".into());
+            }
+            let Some(dom) = w.domain() else {
+                return Err(
+                    "ball.create: the model domain is not set (model domain extent ...)".into(),
+                );
+            };
+            if !dom.contains(p) {
+                return Err(format!(
+                    "ball.create: ({}, {}) is outside the model domain",
+                    p.x, p.y
+                )
+                .into());
+            }
+            let id = match id {
+                Some(i) if i < 1 => {
+                    return Err(format!("ball.create: id {i}; ids start at 1").into())
+                }
+                Some(i) if w.balls().index_of(i as u64).is_some() => {
+                    return Err(format!("ball.create: a ball with id {i} already exists").into())
+                }
+                Some(i) => i as u64,
+                None => w.balls().next_id(),
+            };
+            w.add_balls([crate::model::ball::NewBall {
+                id,
+                pos: p,
+                radius: rad,
+                group: None,
+            }]);
+            Ok(Dynamic::from(BallRef { id }))
+        };
+        if with_id {
+            get!(r, "ball.create", move |rad: Dynamic, p: Vec2, id: INT| {
+                create(rad, p, Some(id))
+            });
+        } else {
+            get!(r, "ball.create", move |rad: Dynamic, p: Vec2| create(
+                rad, p, None
+            ));
+        }
+    }
     {
         let sh = sh.clone();
         get!(r, "ball.near", move |p: Vec2| -> Dynamic {

@@ -17,8 +17,8 @@
 //! indexes a variable (1-based, as FISH arrays and matrices are) and calls
 //! anything else.
 //!
-//! Adding a construct: a case in [`Translator::statement`] (statements) or
-//! [`Parser`] (expressions); an intrinsic goes in [`super::intrinsics`].
+//! Adding a construct: a case in `Translator::statement` (statements) or
+//! `Parser` (expressions); an intrinsic goes in [`super::intrinsics`].
 
 use super::lex::{self, Spanned, Tok};
 use super::FishError;

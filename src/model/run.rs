@@ -98,6 +98,11 @@ pub trait RunHooks {
     fn warn(&mut self, msg: &str) {
         eprintln!("warning: {msg}");
     }
+    /// Writes the record of results that is due (`model results`): the
+    /// model touches no files, its host does.
+    fn write_results(&mut self) -> Result<(), String> {
+        Err("recording results needs a host that writes files".into())
+    }
 }
 
 /// Progress of a run, reported about every 200 ms and at its end.
@@ -687,7 +692,8 @@ impl<'a> Loop<'a> {
         if h.world().results_due() {
             // Written outside the model: a replayed cycle must not write again.
             self.rb.script_ran = true;
-            h.world().write_results(None)?;
+            h.write_results()
+                .map_err(|e| RunError::Model(Error::Io(e)))?;
         }
         let Some(l) = &self.spec.limits else {
             return Ok(false);

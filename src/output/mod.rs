@@ -6,5 +6,6 @@
 
 pub mod csv;
 pub mod plot;
+pub mod results;
 pub mod save;
 pub mod vtk;

@@ -4,12 +4,12 @@
 //! loops over them with `model results map @m` (Itasca's Hopper tutorial
 //! makes a picture of each).
 //!
-//! A results file (`.p2res`) is JSON: the model time and step, and the
-//! balls and walls as a save holds them (contacts are found again after an
-//! import). Adding a field: a field of [`ResultsFile`], read with a default.
+//! The model keeps the settings and the list of files and says when a
+//! record is due; the host writes and reads the files
+//! ([`crate::output::results`]), as the model touches no files.
 
 use crate::model::bodies::Bodies;
-use crate::model::{Error, World};
+use crate::model::World;
 use serde::{Deserialize, Serialize};
 
 /// When results are recorded.
@@ -36,19 +36,6 @@ pub struct Results {
     pub walls: bool,
     /// Files written: (model time, path).
     pub files: Vec<(f64, String)>,
-}
-
-/// What a results file holds.
-#[derive(Serialize, Deserialize)]
-pub struct ResultsFile<B> {
-    /// Format version.
-    pub rpfc_results: u32,
-    /// Model time.
-    pub time: f64,
-    /// Cycles so far.
-    pub step: u64,
-    /// Balls and walls.
-    pub bodies: B,
 }
 
 impl Results {
@@ -102,55 +89,29 @@ impl World {
             Some(Every::Cycles(n)) => self.clock.step.is_multiple_of(n.max(1)),
         }
     }
-    /// Writes a results file now (the next name in the series, or `path`);
-    /// returns its path.
-    pub fn write_results(&mut self, path: Option<&str>) -> Result<String, Error> {
+    /// The file name the next record of the series gets.
+    pub fn next_results_file(&self) -> String {
         let r = &self.records.results;
-        let path = match path {
-            Some(p) => p.to_string(),
-            None => format!("{}_{:04}.p2res", r.prefix(), r.files.len() + 1),
-        };
-        let file = ResultsFile {
-            rpfc_results: 1,
-            time: self.clock.time,
-            step: self.clock.step,
-            bodies: &self.bodies,
-        };
-        let text = serde_json::to_string(&file).map_err(|e| Error::Io(format!("{path}: {e}")))?;
-        if let Some(dir) = std::path::Path::new(&path).parent() {
-            if !dir.as_os_str().is_empty() {
-                std::fs::create_dir_all(dir)
-                    .map_err(|e| Error::Io(format!("{}: {e}", dir.display())))?;
-            }
-        }
-        std::fs::write(&path, text).map_err(|e| Error::Io(format!("{path}: {e}")))?;
+        format!("{}_{:04}.p2res", r.prefix(), r.files.len() + 1)
+    }
+    /// Notes that the record of now went to `path` (the host wrote it).
+    pub fn results_written(&mut self, path: String) {
         let time = self.clock.time;
         let r = &mut self.records.results;
-        r.files.push((time, path.clone()));
+        r.files.push((time, path));
         if let Some(Every::Time(t)) = r.every {
             while r.next <= time + 1e-9 * t {
                 r.next += t;
             }
         }
-        Ok(path)
     }
-    /// Brings back the balls, walls, time and step of a results file; the
+    /// Brings back the balls, walls, time and step of a record; the
     /// contacts are found again at the next cycle.
-    pub fn import_results(&mut self, path: &str) -> Result<(), Error> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::Io(format!("{path}: {e}")))?;
-        let f: ResultsFile<Bodies> = serde_json::from_str(&text)
-            .map_err(|e| Error::Io(format!("{path}: not an rpfc results file ({e})")))?;
-        if f.rpfc_results != 1 {
-            return Err(Error::Io(format!(
-                "{path}: results format {} is newer than this rpfc",
-                f.rpfc_results
-            )));
-        }
-        self.bodies = f.bodies;
+    pub fn import_bodies(&mut self, bodies: Bodies, time: f64, step: u64) {
+        self.bodies = bodies;
         self.contacts = Default::default();
         self.search = Default::default();
-        self.clock.time = f.time;
-        self.clock.step = f.step;
-        Ok(())
+        self.clock.time = time;
+        self.clock.step = step;
     }
 }
