@@ -710,3 +710,24 @@ fn ball_property_nobody_reads_warns() {
         "{out}"
     );
 }
+
+/// PFC 5 attribute names (`contactmoment`, `xdisplacement`, …) are the
+/// PFC 7 quantities.
+#[test]
+fn pfc5_attribute_names() {
+    let s = session();
+    s.command("model domain extent -1 1").unwrap();
+    s.command("ball create radius 0.1 position 0 0").unwrap();
+    s.command("ball attribute xdisplacement 0.25 ydisplacement -0.5 appliedforce (1,2)")
+        .unwrap();
+    let w = s.world();
+    assert_eq!(w.balls().disp[0].x, 0.25);
+    assert_eq!(w.balls().disp[0].y, -0.5);
+    assert_eq!(
+        (w.balls().force_app[0].x, w.balls().force_app[0].y),
+        (1.0, 2.0)
+    );
+    drop(w);
+    s.command("ball attribute contactmoment multiply 0")
+        .unwrap();
+}

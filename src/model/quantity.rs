@@ -396,6 +396,14 @@ pub static BALL: Table<usize> = Table {
         ("xvelocity", "velocity-x"),
         ("yvelocity", "velocity-y"),
         ("contactforce", "force-contact"),
+        // More PFC 5 names.
+        ("contactmoment", "moment-contact"),
+        ("appliedforce", "force-applied"),
+        ("appliedmoment", "moment-applied"),
+        ("xdisplacement", "displacement-x"),
+        ("ydisplacement", "displacement-y"),
+        ("xposition", "position-x"),
+        ("yposition", "position-y"),
     ],
 };
 
