@@ -209,6 +209,15 @@ fish define early(x)
   endif
   early = 2
 end
+fish define odd_sum(n)
+  odd_sum = 0
+  loop for (local i = 1, i <= n, i = i + 1)
+    if math.mod(i, 2) = 0 then
+      continue
+    endif
+    odd_sum = odd_sum + i
+  endloop
+end
 fish define sections
   local s = 0
   section
@@ -245,6 +254,7 @@ end
 [e1 = early(9)]
 [e2 = early(1)]
 [sec = sections]
+[odd = odd_sum(9)]
 [arr = arrays]
 [pw = 2^3^2]
 [neg = -2^2]
@@ -257,6 +267,10 @@ end
 [len = math.mag(v)]
 [s = string.build('%1-%2', 'run', 7)]
 [deg = math.atan2(1.0, 1.0) / math.degrad]
+[lst = list.append(list.sequence(3), 10)]
+[lsum = list.sum(lst)]
+[lfind = list.find(lst, 10)]
+[lmax = list.max(list.reverse(lst))]
 ";
     let s = session();
     run_file(&s, &file(&dir, "constructs.p2dat", src));
@@ -270,6 +284,7 @@ end
     assert_eq!(f64_of(&s, "fo"), 6.0);
     assert_eq!((f64_of(&s, "e1"), f64_of(&s, "e2")), (1.0, 2.0));
     assert_eq!(f64_of(&s, "sec"), 1.0);
+    assert_eq!(f64_of(&s, "odd"), 25.0, "loop for with continue: 1+3+5+7+9");
     assert_eq!(f64_of(&s, "arr"), 1500.0 + 45.0 + 6.0);
     assert_eq!(f64_of(&s, "pw"), 512.0, "^ is right-associative");
     assert_eq!(f64_of(&s, "neg"), -4.0, "-2^2 is -(2^2)");
@@ -280,6 +295,10 @@ end
     assert_eq!((f64_of(&s, "vx"), f64_of(&s, "len")), (7.0, 5.0));
     assert_eq!(g("s"), "run-7");
     assert!((f64_of(&s, "deg") - 45.0).abs() < 1e-12);
+    assert_eq!(
+        (f64_of(&s, "lsum"), f64_of(&s, "lfind"), f64_of(&s, "lmax")),
+        (16.0, 4.0, 10.0)
+    );
 }
 
 /// `fish history` of a function and of a variable, `history export … table`
@@ -321,7 +340,16 @@ history export 'f' vs 't' table 'force'
 [steps = mech.step]
 ";
     let s = session();
-    run_file(&s, &file(&dir, "hist.p2dat", src));
+    let png = dir.join("force.png");
+    let src = format!(
+        "{src}plot table 'force' file '{}' xlabel 'time [s]' ylabel 'Fn [N]'\n",
+        png.display()
+    );
+    run_file(&s, &file(&dir, "hist.p2dat", &src));
+    assert!(
+        std::fs::metadata(&png).unwrap().len() > 1000,
+        "a picture of the table"
+    );
     assert_eq!(f64_of(&s, "steps"), 250.0, "fish-halt stopped the solve");
     assert_eq!(f64_of(&s, "npts"), 25.0, "one sample every 10 cycles");
     let f = f64_of(&s, "f_last");
@@ -355,10 +383,10 @@ fn errors_are_at_the_users_line_and_column() {
         ),
         (
             "unsupported.p2dat",
-            "fish define h\n  loop for (i = 1, i < 3, i = i + 1)\n  endloop\nend\n",
+            "fish define h\n  local d = dfn.find(1)\nend\n",
             5,
-            3,
-            "loop for",
+            13,
+            "dfn.find",
         ),
         (
             "unclosed.p2dat",
@@ -567,11 +595,16 @@ ball group 'picked' range fish @right_or_big
     // An unknown function is refused and nothing changes.
     let e = s.command("ball group 'x' range fish @nosuch").unwrap_err();
     assert_eq!(e.word, "@nosuch");
-    // Only balls are selected by a function.
-    let e = s
-        .command("wall delete range fish @right_or_big")
-        .unwrap_err();
-    assert!(e.expected.contains("balls"), "{e}");
+    // Walls too: the function gets each wall.
+    s.run_source(
+        "wall create id 1 vertices -0.9 -0.9 0.9 -0.9\nwall create id 2 vertices -0.9 0.9 0.9 0.9\nfn high(w) { w.pos_y > 0.0 }",
+        "t",
+        false,
+    )
+    .unwrap();
+    s.command("wall delete range fish @high").unwrap();
+    let ids: Vec<u64> = s.world().walls().iter().map(|w| w.id).collect();
+    assert_eq!(ids, vec![1]);
 }
 
 /// An event callback with the wrong number of arguments says what the event

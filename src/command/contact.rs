@@ -27,7 +27,12 @@ const STRUCTURAL: &[&str] = &[
 pub fn model(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let mut w = host.world();
     let id = model_name(w.registry(), cur)?;
-    let r = parse_optional_for(cur, Target::Contact)?;
+    let mut r = parse_optional_for(cur, Target::Contact)?;
+    if r.has_fish() {
+        drop(w);
+        super::range::ask_fish_for(host, cur, &mut r, Target::Contact)?;
+        w = host.world();
+    }
     cur.finish()?;
     let slot = CmatSlot::new(w.registry(), id);
     let sel = selected(&w, &r);
@@ -40,7 +45,12 @@ pub fn model(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> 
 pub fn property(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let mut w = host.world();
     let vals = prop_values_any(&w, cur)?;
-    let r = parse_optional_for(cur, Target::Contact)?;
+    let mut r = parse_optional_for(cur, Target::Contact)?;
+    if r.has_fish() {
+        drop(w);
+        super::range::ask_fish_for(host, cur, &mut r, Target::Contact)?;
+        w = host.world();
+    }
     cur.finish()?;
     let sel = selected(&w, &r);
     w.set_contact_props(&sel, &vals).map_err(|e| match e {
@@ -82,7 +92,12 @@ pub fn method(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
             .suggest(super::error::closest(&mname, known.iter().copied())));
     }
     let args = method_args(cur)?;
-    let r = parse_optional_for(cur, Target::Contact)?;
+    let mut r = parse_optional_for(cur, Target::Contact)?;
+    if r.has_fish() {
+        drop(w);
+        super::range::ask_fish_for(host, cur, &mut r, Target::Contact)?;
+        w = host.world();
+    }
     cur.finish()?;
     let sel = selected(&w, &r);
     let resolve = |m: &dyn crate::contact_models::ContactModel| {
@@ -126,7 +141,8 @@ pub fn history(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError
 
 /// `contact list`.
 pub fn list(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
-    let r = parse_optional_for(cur, Target::Contact)?;
+    let mut r = parse_optional_for(cur, Target::Contact)?;
+    super::range::ask_fish_for(host, cur, &mut r, Target::Contact)?;
     cur.finish()?;
     let w = host.world();
     let mut s = format!(
@@ -577,7 +593,8 @@ fn cmat_add(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
 /// `contact cmat apply [range ...]`: re-assigns existing contacts, which
 /// otherwise keep the model they were created with.
 fn cmat_apply(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
-    let r = parse_optional_for(cur, Target::Contact)?;
+    let mut r = parse_optional_for(cur, Target::Contact)?;
+    super::range::ask_fish_for(host, cur, &mut r, Target::Contact)?;
     cur.finish()?;
     let mut w = host.world();
     let sel = selected(&w, &r);
@@ -721,7 +738,8 @@ pub fn group(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> 
             None => break,
         }
     }
-    let r = parse_optional_for(cur, Target::Contact)?;
+    let mut r = parse_optional_for(cur, Target::Contact)?;
+    super::range::ask_fish_for(host, cur, &mut r, Target::Contact)?;
     cur.finish()?;
     let mut w = host.world();
     let sel = selected(&w, &r);

@@ -53,6 +53,10 @@ pub trait Host {
     fn fish_global_exists(&self, _name: &str) -> bool {
         false
     }
+    /// The points of FISH table `name`, if it exists.
+    fn table(&self, _name: &str) -> Option<Vec<(f64, f64)>> {
+        None
+    }
     /// Replaces FISH table `name` with these (x, y) points.
     fn set_table(&mut self, _name: &str, _points: Vec<(f64, f64)>) -> Result<(), String> {
         Err("FISH tables need the script engine".into())
@@ -84,6 +88,17 @@ pub trait Host {
     /// Shows a warning raised while cycling (default: standard error).
     fn warn(&mut self, msg: &str) {
         eprintln!("warning: {msg}");
+    }
+    /// Calls a function with the handle of a ball, wall or contact (`kind`)
+    /// and returns a number (true is 1): `range fish @f`.
+    fn fish_object_number(&mut self, func: &str, kind: &str, id: u64) -> Result<f64, String> {
+        if kind == "ball" {
+            self.fish_ball_number(func, id)
+        } else {
+            Err(format!(
+                "@{func}: functions of a {kind} need the script engine"
+            ))
+        }
     }
     /// Calls a function with a ball handle and returns a number (`plot ... color @f`).
     fn fish_ball_number(&mut self, func: &str, _ball_id: u64) -> Result<f64, String> {

@@ -303,3 +303,43 @@ fn picture_window(cur: &mut Cursor) -> Result<(Vec2, Vec2), CmdError> {
     }
     Ok((Vec2::new(x1, y1), Vec2::new(x2, y2)))
 }
+
+/// `plot table 't' ['t2' ...] file 'f.png'`: FISH tables (`table.x`,
+/// `history export … table t`) as curves of their (x, y) points.
+pub fn table(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let mut names: Vec<String> = Vec::new();
+    let mut file = None;
+    let mut size = (800u32, 600u32);
+    let (mut title, mut xlabel, mut ylabel) = (String::new(), String::from("x"), String::from("y"));
+    while !cur.at_end() {
+        match cur.try_keyword(&["file", "title", "xlabel", "ylabel", "size"]) {
+            Some("file") => file = Some(picture_file(cur)?),
+            Some("title") => title = cur.name("title")?,
+            Some("xlabel") => xlabel = cur.name("x label")?,
+            Some("ylabel") => ylabel = cur.name("y label")?,
+            Some(_) => size = picture_size(cur)?,
+            None => names.push(cur.name("table name")?),
+        }
+    }
+    let Some(f) = file else {
+        return Err(cur.err_word("", "missing value: expected file 'name.png' or 'name.svg'"));
+    };
+    if names.is_empty() {
+        return Err(cur.err_word(
+            "",
+            "missing value: expected the names of the tables to plot",
+        ));
+    }
+    let mut curves = Vec::new();
+    for n in &names {
+        let points = host
+            .table(n)
+            .ok_or_else(|| cur.err_word(n.clone(), "no FISH table of this name"))?;
+        curves.push(Curve {
+            label: format!("table {n}"),
+            points,
+        });
+    }
+    plot_xy(&f, size, &curves, &title, &xlabel, &ylabel).map_err(|e| cur.err_word(f.clone(), e))?;
+    Ok(format!("wrote {f}"))
+}

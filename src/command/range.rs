@@ -325,8 +325,8 @@ pub fn check(cur: &Cursor, r: &Range, target: Target) -> Result<(), CmdError> {
             (t, RangeElem::Name(_)) if t != Target::Wall => {
                 Some("set name selects walls by name; use group for other objects")
             }
-            (t, RangeElem::Fish { .. }) if t != Target::Ball => Some(
-                "range fish selects balls (the function gets each ball and returns true or false)",
+            (Target::NewBall | Target::NewContact, RangeElem::Fish { .. }) => Some(
+                "range fish selects existing balls, walls or contacts (the function gets each and returns true or false)",
             ),
             (
                 Target::NewContact,
@@ -432,10 +432,21 @@ pub fn parse_for(cur: &mut Cursor, target: Target) -> Result<Range, CmdError> {
     Ok(r)
 }
 
-/// Asks the function of each `range fish @f` element about every ball
-/// (true or a non-zero number selects it), before the command locks the
-/// model to select; without such an element nothing is called.
+/// Asks the function of each `range fish @f` element about every object
+/// of the command's kind (balls, walls or contacts; true or a non-zero
+/// number selects it), before the command locks the model to select;
+/// without such an element nothing is called.
 pub fn ask_fish(host: &mut dyn super::Host, cur: &Cursor, r: &mut Range) -> Result<(), CmdError> {
+    ask_fish_for(host, cur, r, Target::Ball)
+}
+
+/// [`ask_fish`] for the objects of `target`.
+pub fn ask_fish_for(
+    host: &mut dyn super::Host,
+    cur: &Cursor,
+    r: &mut Range,
+    target: Target,
+) -> Result<(), CmdError> {
     for (e, _) in r.elems.iter_mut() {
         let RangeElem::Fish { func, ids } = e else {
             continue;
@@ -446,11 +457,18 @@ pub fn ask_fish(host: &mut dyn super::Host, cur: &Cursor, r: &mut Range) -> Resu
                 "no function of that name is defined (FISH or rhai)",
             ));
         }
-        let all: Vec<u64> = host.world().balls().id.clone();
+        let (kind, all): (&str, Vec<u64>) = {
+            let w = host.world();
+            match target {
+                Target::Wall => ("wall", w.walls().iter().map(|x| x.id).collect()),
+                Target::Contact => ("contact", w.contacts().list.iter().map(|c| c.id).collect()),
+                _ => ("ball", w.balls().id.clone()),
+            }
+        };
         ids.clear();
         for id in all {
             let v = host
-                .fish_ball_number(func, id)
+                .fish_object_number(func, kind, id)
                 .map_err(|m| cur.err_word(format!("@{func}"), m))?;
             if v != 0.0 {
                 ids.insert(id);

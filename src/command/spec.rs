@@ -603,6 +603,13 @@ pub static COMMANDS: &[Spec] = &[
         run: plot::history,
     },
     Spec {
+        path: "plot table",
+        aliases: &[],
+        usage: "plot table 't' ['t2' ...] file 'f.png'|'f.svg' [title 's'] [xlabel 's'] [ylabel 's'] [size w h]",
+        text: "Draws FISH tables (table.x/table.y, history export ... table t) as curves of their points.",
+        run: plot::table,
+    },
+    Spec {
         path: "plot bitmap",
         aliases: &[],
         usage: "plot bitmap ...",

@@ -14,7 +14,8 @@ use crate::model::World;
 /// `wall property`.
 pub fn property(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let pairs = super::ball::surface_props(cur)?;
-    let r = parse_optional_for(cur, Target::Wall)?;
+    let mut r = parse_optional_for(cur, Target::Wall)?;
+    super::range::ask_fish_for(host, cur, &mut r, Target::Wall)?;
     cur.finish()?;
     let mut w = host.world();
     let sel = selected(&w, &r);
@@ -28,7 +29,8 @@ pub fn property(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErro
 /// `wall delete`.
 pub fn delete(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     cur.try_keyword(&["walls"]);
-    let r = parse_optional_for(cur, Target::Wall)?;
+    let mut r = parse_optional_for(cur, Target::Wall)?;
+    super::range::ask_fish_for(host, cur, &mut r, Target::Wall)?;
     cur.finish()?;
     let mut w = host.world();
     let kill: Vec<bool> = (0..w.walls().len())
@@ -41,7 +43,8 @@ pub fn delete(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
 
 /// `wall list`.
 pub fn list(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
-    let r = parse_optional_for(cur, Target::Wall)?;
+    let mut r = parse_optional_for(cur, Target::Wall)?;
+    super::range::ask_fish_for(host, cur, &mut r, Target::Wall)?;
     cur.finish()?;
     let w = host.world();
     let mut s = format!(
@@ -299,6 +302,7 @@ pub fn attribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErr
     while let Some(k) = cur.keyword(&kws)? {
         if k == "range" {
             range = super::range::parse_for(cur, Target::Wall)?;
+            super::range::ask_fish_for(host, cur, &mut range, Target::Wall)?;
             break;
         }
         let Some((q, part)) = quantity::WALL.find(k) else {

@@ -466,6 +466,43 @@ fn values(r: &mut Reg, sh: &Arc<Shared>) {
     get!(r, "list.sequence", |n: INT| -> Array {
         (1..=n.max(0)).map(Dynamic::from).collect()
     });
+    get!(r, "list.append", |a: Array, v: Dynamic| -> Array {
+        let mut a = a;
+        a.push(v);
+        a
+    });
+    get!(r, "list.at", |a: Array, i: Dynamic| -> R<Dynamic> {
+        Ok(a[idx(&i, a.len(), "list.at")?].clone())
+    });
+    get!(r, "list.find", |a: Array, v: Dynamic| -> INT {
+        let key = fish_string(&v);
+        a.iter()
+            .position(|x| fish_string(x) == key)
+            .map(|k| k as INT + 1)
+            .unwrap_or(0)
+    });
+    get!(r, "list.reverse", |a: Array| -> Array {
+        let mut a = a;
+        a.reverse();
+        a
+    });
+    get!(r, "list.max", |a: Array| -> R<f64> {
+        a.iter()
+            .map(|x| num(x, "list.max"))
+            .try_fold(f64::NEG_INFINITY, |m, x| x.map(|x| m.max(x)))
+    });
+    get!(r, "list.min", |a: Array| -> R<f64> {
+        a.iter()
+            .map(|x| num(x, "list.min"))
+            .try_fold(f64::INFINITY, |m, x| x.map(|x| m.min(x)))
+    });
+    r.e.register_fn("list", |n: INT| -> R<Array> {
+        if !(0..=1 << 24).contains(&n) {
+            return Err(format!("list: size {n}; expected 0 to 16777216").into());
+        }
+        Ok(vec![Dynamic::from(0 as INT); n as usize])
+    });
+    r.names.insert("list".into());
     get!(r, "list.sum", |a: Array| -> R<f64> {
         a.iter().map(|x| num(x, "list.sum")).sum()
     });

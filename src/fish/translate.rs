@@ -486,6 +486,8 @@ impl<'t> Parser<'t> {
 enum Block {
     If,
     Loop,
+    /// `loop for (…)`: closed by two braces.
+    LoopFor,
     Section,
     Case(usize),
     Command,
@@ -944,6 +946,9 @@ impl<'n> Translator<'n> {
             }
             "endif" | "end_if" => self.close(Block::If, word, c0, line, o, "}")?,
             "loop" => self.loop_head(rest, c0, line, end, o)?,
+            "endloop" | "end_loop" if self.blocks.last() == Some(&Block::LoopFor) => {
+                self.close(Block::LoopFor, word, c0, line, o, "} }")?
+            }
             "endloop" | "end_loop" => self.close(Block::Loop, word, c0, line, o, "}")?,
             "section" => {
                 o.push("loop {", Some(c0));
@@ -1134,8 +1139,75 @@ impl<'n> Translator<'n> {
                 o.push(") {", None);
             }
             Some("for") => {
-                // loop for (init, cond, step)
-                return Err(err(c0, "FISH 'loop for (...)' is not supported yet; write 'loop n (a, b)' or 'loop while'"));
+                // loop for (init, cond, step): init once, then while cond
+                // the body and step (continue runs step too).
+                let inner = &r[1..];
+                if !matches!(inner.first().map(|s| &s.tok), Some(Tok::Op("(")))
+                    || !matches!(inner.last().map(|s| &s.tok), Some(Tok::Op(")")))
+                {
+                    return Err(err(
+                        c0,
+                        "loop for: expected (start statement, condition, step statement)",
+                    ));
+                }
+                let body = &inner[1..inner.len() - 1];
+                let mut parts: Vec<&[Spanned]> = Vec::new();
+                let (mut depth, mut from) = (0i32, 0usize);
+                for (k, t) in body.iter().enumerate() {
+                    match t.tok {
+                        Tok::Op("(") | Tok::Op("[") => depth += 1,
+                        Tok::Op(")") | Tok::Op("]") => depth -= 1,
+                        Tok::Op(",") if depth == 0 => {
+                            parts.push(&body[from..k]);
+                            from = k + 1;
+                        }
+                        _ => {}
+                    }
+                }
+                parts.push(&body[from..]);
+                if parts.len() != 3 || parts.iter().any(|p| p.is_empty()) {
+                    return Err(err(
+                        c0,
+                        "loop for: expected (start statement, condition, step statement)",
+                    ));
+                }
+                self.cases += 1;
+                let flag = format!("__lf{}", self.cases);
+                let sl = SrcLine {
+                    no: line,
+                    text: String::new(),
+                    col0: end,
+                    extra: 0,
+                };
+                o.push("{ ", Some(c0));
+                let init = parts[0];
+                if let (Some(Tok::Name(w)), Some(Tok::Name(v))) =
+                    (init.first().map(|s| &s.tok), init.get(1).map(|s| &s.tok))
+                {
+                    if w == "local" {
+                        // A local of the loop's block.
+                        if init.get(2).map(|s| &s.tok) != Some(&Tok::Op("=")) {
+                            return Err(err(init[1].col, "loop for: expected local NAME = value"));
+                        }
+                        let e = self.full_expr(&init[3..], line, end)?;
+                        self.locals.insert(v.clone());
+                        o.push(&format!("let {} = ", rhai_name(v)), None);
+                        self.emit(&e, o, line)?;
+                        o.push(";", None);
+                    } else {
+                        self.simple(init, &sl, o)?;
+                    }
+                } else {
+                    self.simple(init, &sl, o)?;
+                }
+                o.push(&format!(" let {flag} = true; loop {{ if !{flag} {{ "), None);
+                self.simple(parts[2], &sl, o)?;
+                o.push(&format!(" }} {flag} = false; if !("), None);
+                let cond = self.full_expr(parts[1], line, end)?;
+                self.emit_cond(&cond, o, line)?;
+                o.push(") { break; }", None);
+                self.blocks.push(Block::LoopFor);
+                return Ok(());
             }
             _ => {
                 if word(r).as_deref() == Some("local") {
@@ -1340,7 +1412,7 @@ fn first_word(s: &str) -> String {
 fn block_name(b: &Block) -> &'static str {
     match b {
         Block::If => "an 'if' (close it with endif)",
-        Block::Loop => "a 'loop' (close it with endloop)",
+        Block::Loop | Block::LoopFor => "a 'loop' (close it with endloop)",
         Block::Section => "a 'section' (close it with endsection)",
         Block::Case(_) => "a 'caseof' (close it with endcase)",
         Block::Command => "a 'command' (close it with endcommand)",
@@ -1459,7 +1531,8 @@ pub fn function(lines: &[SrcLine], names: &dyn Names) -> Result<Function, FishEr
                 // Loop variables are locals (FISH makes them global unless
                 // `local`; rpfc keeps them in the function, documented).
                 let mut k = 1;
-                if matches!(t.get(k).map(|s| &s.tok), Some(Tok::Name(n)) if n == "while") {
+                if matches!(t.get(k).map(|s| &s.tok), Some(Tok::Name(n)) if n == "while" || n == "for")
+                {
                     continue;
                 }
                 if matches!(t.get(k).map(|s| &s.tok), Some(Tok::Name(n)) if n == "foreach" || n == "for_each")

@@ -84,6 +84,12 @@ impl Range {
     pub fn is_all(&self) -> bool {
         self.elems.is_empty()
     }
+    /// Whether it has a `range fish @f` element (to ask before selecting).
+    pub fn has_fish(&self) -> bool {
+        self.elems
+            .iter()
+            .any(|(e, _)| matches!(e, RangeElem::Fish { .. }))
+    }
     fn combine(&self, f: impl Fn(&RangeElem) -> bool) -> bool {
         if self.elems.is_empty() {
             return true;
@@ -118,6 +124,7 @@ impl Range {
             RangeElem::Id(lo, hi) => (*lo..=*hi).contains(&wall.id),
             RangeElem::Group { name, .. } => &wall.group == name || &wall.name == name,
             RangeElem::Name(name) => &wall.name == name,
+            RangeElem::Fish { ids, .. } => ids.contains(&wall.id),
             RangeElem::Radius(..) => false,
             RangeElem::ContactType(_) | RangeElem::ContactModel(_) | RangeElem::Active(_) => true,
             RangeElem::Quantity { name, lo, hi } => {
@@ -150,6 +157,7 @@ impl Range {
                 .eq_ignore_ascii_case(name),
             RangeElem::Active(a) => ct.active == *a,
             RangeElem::Name(_) => false,
+            RangeElem::Fish { ids, .. } => ids.contains(&ct.id),
             RangeElem::Quantity { name, lo, hi } => {
                 in_bounds(&quantity::CONTACT, w, c, name, *lo, *hi)
             }

@@ -765,6 +765,25 @@ impl Host for CmdHost<'_> {
         let func = &fish_name(self.shared, func);
         call_fn(self.engine, self.shared, func, vec![]).map(|_| ())
     }
+    fn fish_object_number(&mut self, func: &str, kind: &str, id: u64) -> Result<f64, String> {
+        let func = &fish_name(self.shared, func);
+        let h = match kind {
+            "wall" => Dynamic::from(api::WallRef { id }),
+            "contact" => Dynamic::from(api::ContactRef::new(id)),
+            _ => Dynamic::from(api::BallRef { id }),
+        };
+        let v = call_fn(self.engine, self.shared, func, vec![h])?;
+        if let Ok(b) = v.as_bool() {
+            return Ok(if b { 1.0 } else { 0.0 });
+        }
+        api::to_f64(&v).ok_or_else(|| {
+            format!(
+                "@{func} returned {} ({}), not true/false or a number",
+                v,
+                v.type_name()
+            )
+        })
+    }
     fn fish_ball_number(&mut self, func: &str, ball_id: u64) -> Result<f64, String> {
         let func = &fish_name(self.shared, func);
         let v = call_fn(
@@ -890,6 +909,9 @@ impl Host for CmdHost<'_> {
             }
         }
         out
+    }
+    fn table(&self, name: &str) -> Option<Vec<(f64, f64)>> {
+        self.shared.fish_tables().get(name).cloned()
     }
     fn set_table(&mut self, name: &str, points: Vec<(f64, f64)>) -> Result<(), String> {
         self.shared.fish_tables().insert(name.to_string(), points);
