@@ -796,23 +796,13 @@ fn balls(r: &mut Reg, sh: &Arc<Shared>) {
     {
         let sh = sh.clone();
         get!(r, "ball.list", move || -> Array {
-            lock_world(&sh)
-                .balls()
-                .id
-                .iter()
-                .map(|&id| Dynamic::from(BallRef { id }))
-                .collect()
+            api::ball_list(&lock_world(&sh))
         });
     }
     {
         let sh = sh.clone();
         get!(r, "ball.find", move |id: INT| -> Dynamic {
-            let w = lock_world(&sh);
-            if id > 0 && w.balls().index_of(id as u64).is_some() {
-                Dynamic::from(BallRef { id: id as u64 })
-            } else {
-                Dynamic::UNIT
-            }
+            api::ball_find(&lock_world(&sh), id)
         });
     }
     for with_id in [false, true] {
@@ -871,19 +861,7 @@ fn balls(r: &mut Reg, sh: &Arc<Shared>) {
     {
         let sh = sh.clone();
         get!(r, "ball.near", move |p: Vec2| -> Dynamic {
-            let w = lock_world(&sh);
-            let mut best: Option<(f64, u64)> = None;
-            for i in 0..w.balls().len() {
-                let d = match w.domain() {
-                    Some(dm) => dm.delta(p, w.balls().pos[i]).length(),
-                    None => (w.balls().pos[i] - p).length(),
-                } - w.balls().radius[i];
-                if best.is_none_or(|(bd, _)| d < bd) {
-                    best = Some((d, w.balls().id[i]));
-                }
-            }
-            best.map(|(_, id)| Dynamic::from(BallRef { id }))
-                .unwrap_or(Dynamic::UNIT)
+            api::nearest_ball(&lock_world(&sh), p)
         });
     }
     {
@@ -932,29 +910,8 @@ fn balls(r: &mut Reg, sh: &Arc<Shared>) {
     get!(r, "ball.contactmap", move |b: BallRef| -> R<Array> {
         let w = lock_world(&sh);
         let i = ball_index(&w, b.id)? as u32;
-        Ok(w.contacts()
-            .list
-            .iter()
-            .enumerate()
-            .filter(|(_, c)| c.e1 == i || (c.kind == ContactKind::BallBall && c.e2 == i))
-            .map(|(k, c)| Dynamic::from(ContactRef { id: c.id, hint: k }))
-            .collect())
+        Ok(api::ball_contacts(&w, i))
     });
-}
-
-/// Box walls by the names PFC scripts use: `vesselLeft` finds `vesselLeft4`.
-fn find_wall(w: &World, name: &str) -> Option<u64> {
-    if let Some(x) = w.walls().iter().find(|x| x.name.eq_ignore_ascii_case(name)) {
-        return Some(x.id);
-    }
-    w.walls()
-        .iter()
-        .find(|x| {
-            x.name.len() > name.len()
-                && x.name[..name.len()].eq_ignore_ascii_case(name)
-                && x.name[name.len()..].chars().all(|c| c.is_ascii_digit())
-        })
-        .map(|x| x.id)
 }
 
 fn walls(r: &mut Reg, sh: &Arc<Shared>) {
@@ -966,27 +923,13 @@ fn walls(r: &mut Reg, sh: &Arc<Shared>) {
     {
         let sh = sh.clone();
         get!(r, "wall.list", move || -> Array {
-            lock_world(&sh)
-                .walls()
-                .iter()
-                .map(|w| Dynamic::from(WallRef { id: w.id }))
-                .collect()
+            api::wall_list(&lock_world(&sh))
         });
     }
     {
         let sh = sh.clone();
         get!(r, "wall.find", move |k: Dynamic| -> Dynamic {
-            let w = lock_world(&sh);
-            let id = if let Ok(id) = k.as_int() {
-                w.walls()
-                    .iter()
-                    .find(|x| id > 0 && x.id == id as u64)
-                    .map(|x| x.id)
-            } else {
-                find_wall(&w, &k.to_string())
-            };
-            id.map(|id| Dynamic::from(WallRef { id }))
-                .unwrap_or(Dynamic::UNIT)
+            api::wall_find(&lock_world(&sh), &k)
         });
     }
     // The built-in wall servo is not there yet: FISH that uses it
@@ -1029,13 +972,7 @@ fn walls(r: &mut Reg, sh: &Arc<Shared>) {
         get!(r, "wall.contactmap", move |r: WallRef| -> R<Array> {
             let w = lock_world(&sh);
             let k = wall_index(&w, r.id)? as u32;
-            Ok(w.contacts()
-                .list
-                .iter()
-                .enumerate()
-                .filter(|(_, c)| c.kind == ContactKind::BallFacet && c.e2 == k)
-                .map(|(i, c)| Dynamic::from(ContactRef { id: c.id, hint: i }))
-                .collect())
+            Ok(api::wall_contacts(&w, k))
         });
     }
     {
@@ -1074,20 +1011,7 @@ fn contacts(r: &mut Reg, sh: &Arc<Shared>) {
             as INT);
     }
     let list = |sh: &Arc<Shared>, kind: Option<&str>| -> R<Array> {
-        let k = match kind {
-            None => None,
-            Some(s) => Some(ContactKind::parse(s).ok_or_else(|| {
-                format!("contact.list: unknown contact type '{s}' (ball-ball, ball-facet)")
-            })?),
-        };
-        Ok(lock_world(sh)
-            .contacts()
-            .list
-            .iter()
-            .enumerate()
-            .filter(|(_, c)| k.is_none_or(|k| c.kind == k))
-            .map(|(i, c)| Dynamic::from(ContactRef { id: c.id, hint: i }))
-            .collect())
+        api::contact_list(&lock_world(sh), kind, "contact.list")
     };
     {
         let sh = sh.clone();
@@ -1218,13 +1142,7 @@ fn contacts(r: &mut Reg, sh: &Arc<Shared>) {
         get!(r, "contact.prop", move |mut c: ContactRef,
                                       name: &str|
               -> R<Dynamic> {
-            let w = lock_world(&sh);
-            let i = c.index(&w)?;
-            let m = w.registry().get(w.contacts().list[i].model as usize).get();
-            let pi = crate::contact_models::find_prop(m.props(), name).ok_or_else(|| {
-                format!("contact.prop: model {} has no property '{name}'", m.name())
-            })?;
-            Ok(api::prop_to_dynamic(m.get_prop(w.contacts().row(i), pi)))
+            api::contact_prop(&lock_world(&sh), &mut c, name, "contact.prop")
         });
     }
     let sh = sh.clone();
@@ -1232,11 +1150,7 @@ fn contacts(r: &mut Reg, sh: &Arc<Shared>) {
                                   name: &str,
                                   v: Dynamic|
           -> R<()> {
-        let mut w = lock_world(&sh);
-        let i = c.index(&w)?;
-        let pv = api::script_prop_value(&v)?;
-        w.set_contact_props(&[i], &[(name.to_string(), pv, None)])
-            .map_err(|e| format!("contact.prop: {e}").into())
+        api::set_contact_prop(&mut lock_world(&sh), &mut c, name, &v, "contact.prop")
     });
 }
 
@@ -1244,12 +1158,7 @@ fn measures(r: &mut Reg, sh: &Arc<Shared>) {
     {
         let sh = sh.clone();
         get!(r, "measure.find", move |id: INT| -> Dynamic {
-            let w = lock_world(&sh);
-            if w.measures().iter().any(|m| id > 0 && m.id == id as u64) {
-                Dynamic::from(MeasureRef { id: id as u64 })
-            } else {
-                Dynamic::UNIT
-            }
+            api::measure_find(&lock_world(&sh), id)
         });
     }
     get!(r, "measure.id", |m: MeasureRef| m.id as INT);
@@ -1276,14 +1185,7 @@ fn measures(r: &mut Reg, sh: &Arc<Shared>) {
         let sh = sh.clone();
         let q = q.to_string();
         get!(r, &name, move |m: MeasureRef| -> R<f64> {
-            let w = lock_world(&sh);
-            let ms = w
-                .measures()
-                .iter()
-                .find(|x| x.id == m.id)
-                .ok_or_else(|| format!("measure {} does not exist", m.id))?;
-            ms.quantity(&w, &q)
-                .ok_or_else(|| format!("measure: unknown quantity {q}").into())
+            api::measure_quantity(&lock_world(&sh), m.id, &q)
         });
     }
     for (name, strain) in [("measure.stress", false), ("measure.strain.rate", true)] {

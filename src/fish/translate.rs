@@ -305,25 +305,33 @@ impl<'t> Parser<'t> {
     fn expr(&mut self) -> Result<Ex, FishError> {
         self.or()
     }
-    fn or(&mut self) -> Result<Ex, FishError> {
-        let mut l = self.and()?;
-        while self.is_op("|") || self.is_word("or") {
+    /// One left-associative level: operands from `next`, operators `ops`
+    /// (FISH's spelling, an operator or a word, and rhai's).
+    fn level(
+        &mut self,
+        ops: &[(&str, &'static str)],
+        next: fn(&mut Self) -> Result<Ex, FishError>,
+    ) -> Result<Ex, FishError> {
+        let mut l = next(self)?;
+        loop {
+            let Some(op) = ops
+                .iter()
+                .find(|(t, _)| self.is_op(t) || self.is_word(t))
+                .map(|(_, r)| *r)
+            else {
+                return Ok(l);
+            };
             let c = self.col();
             self.i += 1;
-            let r = self.and()?;
-            l = Ex::Bin("||", Box::new(l), Box::new(r), c);
+            let r = next(self)?;
+            l = Ex::Bin(op, Box::new(l), Box::new(r), c);
         }
-        Ok(l)
+    }
+    fn or(&mut self) -> Result<Ex, FishError> {
+        self.level(&[("|", "||"), ("or", "||")], Self::and)
     }
     fn and(&mut self) -> Result<Ex, FishError> {
-        let mut l = self.cmp()?;
-        while self.is_op("&") || self.is_word("and") {
-            let c = self.col();
-            self.i += 1;
-            let r = self.cmp()?;
-            l = Ex::Bin("&&", Box::new(l), Box::new(r), c);
-        }
-        Ok(l)
+        self.level(&[("&", "&&"), ("and", "&&")], Self::cmp)
     }
     fn cmp(&mut self) -> Result<Ex, FishError> {
         let l = self.add()?;
@@ -342,32 +350,10 @@ impl<'t> Parser<'t> {
         Ok(Ex::Bin(op, Box::new(l), Box::new(r), c))
     }
     fn add(&mut self) -> Result<Ex, FishError> {
-        let mut l = self.mul()?;
-        loop {
-            let op = match self.peek() {
-                Some(Tok::Op("+")) => "+",
-                Some(Tok::Op("-")) => "-",
-                _ => return Ok(l),
-            };
-            let c = self.col();
-            self.i += 1;
-            let r = self.mul()?;
-            l = Ex::Bin(op, Box::new(l), Box::new(r), c);
-        }
+        self.level(&[("+", "+"), ("-", "-")], Self::mul)
     }
     fn mul(&mut self) -> Result<Ex, FishError> {
-        let mut l = self.unary()?;
-        loop {
-            let op = match self.peek() {
-                Some(Tok::Op("*")) => "*",
-                Some(Tok::Op("/")) => "/",
-                _ => return Ok(l),
-            };
-            let c = self.col();
-            self.i += 1;
-            let r = self.unary()?;
-            l = Ex::Bin(op, Box::new(l), Box::new(r), c);
-        }
+        self.level(&[("*", "*"), ("/", "/")], Self::unary)
     }
     fn unary(&mut self) -> Result<Ex, FishError> {
         let c = self.col();

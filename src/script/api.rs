@@ -518,45 +518,193 @@ fn register_ball_collection(e: &mut Engine, sh: &Arc<Shared>) {
     {
         let sh = sh.clone();
         e.register_fn("list", move |_: &mut BallApi| -> Array {
-            lock_world(&sh)
-                .balls()
-                .id
-                .iter()
-                .map(|&id| Dynamic::from(BallRef { id }))
-                .collect()
+            ball_list(&lock_world(&sh))
         });
     }
     let sh = sh.clone();
     e.register_fn("find", move |_: &mut BallApi, id: INT| -> Dynamic {
-        let w = lock_world(&sh);
-        if id > 0 && w.balls().index_of(id as u64).is_some() {
-            Dynamic::from(BallRef { id: id as u64 })
-        } else {
-            Dynamic::UNIT
-        }
+        ball_find(&lock_world(&sh), id)
     });
+}
+
+/// Handles of every ball.
+pub(crate) fn ball_list(w: &World) -> Array {
+    w.balls()
+        .id
+        .iter()
+        .map(|&id| Dynamic::from(BallRef { id }))
+        .collect()
+}
+
+/// The ball with this id, or `()`.
+pub(crate) fn ball_find(w: &World, id: INT) -> Dynamic {
+    if id > 0 && w.balls().index_of(id as u64).is_some() {
+        Dynamic::from(BallRef { id: id as u64 })
+    } else {
+        Dynamic::UNIT
+    }
+}
+
+/// Handles of every wall.
+pub(crate) fn wall_list(w: &World) -> Array {
+    w.walls()
+        .iter()
+        .map(|x| Dynamic::from(WallRef { id: x.id }))
+        .collect()
+}
+
+/// The wall with this id or name, or `()`. A name finds the wall of that
+/// name (any case), or else the one it is the start of followed by digits:
+/// box walls by the names PFC scripts use (`vesselLeft` for `vesselLeft4`).
+pub(crate) fn wall_find(w: &World, key: &Dynamic) -> Dynamic {
+    let id = if let Ok(id) = key.as_int() {
+        w.walls()
+            .iter()
+            .find(|x| id > 0 && x.id == id as u64)
+            .map(|x| x.id)
+    } else {
+        let name = key.to_string();
+        w.walls()
+            .iter()
+            .find(|x| x.name.eq_ignore_ascii_case(&name))
+            .or_else(|| {
+                w.walls().iter().find(|x| {
+                    x.name.len() > name.len()
+                        && x.name.is_char_boundary(name.len())
+                        && x.name[..name.len()].eq_ignore_ascii_case(&name)
+                        && x.name[name.len()..].chars().all(|c| c.is_ascii_digit())
+                })
+            })
+            .map(|x| x.id)
+    };
+    id.map(|id| Dynamic::from(WallRef { id }))
+        .unwrap_or(Dynamic::UNIT)
+}
+
+/// Handles of the contacts, of one type when `kind` is given.
+pub(crate) fn contact_list(w: &World, kind: Option<&str>, what: &str) -> R<Array> {
+    let k = match kind {
+        None => None,
+        Some(s) => {
+            let k = ContactKind::parse(s);
+            let known = [
+                "ball-ball",
+                "ball-facet",
+                "ball-pebble",
+                "pebble-pebble",
+                "pebble-facet",
+            ];
+            if k.is_none() && !known.contains(&s) {
+                return Err(format!(
+                    "{what}: unknown contact type '{s}' (ball-ball, ball-facet, ...)"
+                )
+                .into());
+            }
+            // Pebble types: no contacts of them yet (clumps are to come).
+            Some(k)
+        }
+    };
+    Ok(w.contacts()
+        .list
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| k.is_none_or(|k| Some(c.kind) == k))
+        .map(|(i, c)| Dynamic::from(ContactRef { id: c.id, hint: i }))
+        .collect())
+}
+
+/// The measurement circle with this id, or `()`.
+pub(crate) fn measure_find(w: &World, id: INT) -> Dynamic {
+    if w.measures().iter().any(|m| id > 0 && m.id == id as u64) {
+        Dynamic::from(MeasureRef { id: id as u64 })
+    } else {
+        Dynamic::UNIT
+    }
+}
+
+/// Quantity `q` (`porosity`, `stress-xx`, …) of circle `id`.
+pub(crate) fn measure_quantity(w: &World, id: u64, q: &str) -> R<f64> {
+    let ms = w
+        .measures()
+        .iter()
+        .find(|x| x.id == id)
+        .ok_or_else(|| format!("measure {id} does not exist"))?;
+    ms.quantity(w, q)
+        .ok_or_else(|| format!("unknown quantity {q}").into())
+}
+
+/// The ball whose surface is nearest `p` (across periodic boundaries), or
+/// `()` without balls (rhai's `ball.near`, FISH's `ball.near`).
+pub(crate) fn nearest_ball(w: &World, p: Vec2) -> Dynamic {
+    let mut best: Option<(f64, u64)> = None;
+    for i in 0..w.balls().len() {
+        let d = match &w.domain() {
+            Some(dm) => dm.delta(p, w.balls().pos[i]).length(),
+            None => (w.balls().pos[i] - p).length(),
+        } - w.balls().radius[i];
+        if best.is_none_or(|(bd, _)| d < bd) {
+            best = Some((d, w.balls().id[i]));
+        }
+    }
+    best.map(|(_, id)| Dynamic::from(BallRef { id }))
+        .unwrap_or(Dynamic::UNIT)
+}
+
+/// Handles of the contacts of ball `i` (storage index).
+pub(crate) fn ball_contacts(w: &World, i: u32) -> Array {
+    w.contacts()
+        .list
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| c.e1 == i || (c.kind == ContactKind::BallBall && c.e2 == i))
+        .map(|(k, c)| Dynamic::from(ContactRef { id: c.id, hint: k }))
+        .collect()
+}
+
+/// Handles of the contacts of wall `k` (storage index).
+pub(crate) fn wall_contacts(w: &World, k: u32) -> Array {
+    w.contacts()
+        .list
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| c.kind == ContactKind::BallFacet && c.e2 == k)
+        .map(|(i, c)| Dynamic::from(ContactRef { id: c.id, hint: i }))
+        .collect()
+}
+
+/// Property `name` of contact `c`'s model; `what` names the caller in
+/// messages.
+pub(crate) fn contact_prop(w: &World, c: &mut ContactRef, name: &str, what: &str) -> R<Dynamic> {
+    let i = c.index(w)?;
+    let m = w.registry().get(w.contacts().list[i].model as usize).get();
+    let pi = find_prop(m.props(), name)
+        .ok_or_else(|| format!("{what}: model {} has no property '{name}'", m.name()))?;
+    Ok(prop_to_dynamic(m.get_prop(w.contacts().row(i), pi)))
+}
+
+/// Sets property `name` of contact `c`'s model (the model checks it).
+pub(crate) fn set_contact_prop(
+    w: &mut World,
+    c: &mut ContactRef,
+    name: &str,
+    v: &Dynamic,
+    what: &str,
+) -> R<()> {
+    let i = c.index(w)?;
+    let m = w.registry().get(w.contacts().list[i].model as usize).get();
+    if find_prop(m.props(), name).is_none() {
+        return Err(format!("{what}: model {} has no property '{name}'", m.name()).into());
+    }
+    let pv = script_prop_value(v)?;
+    w.set_contact_props(&[i], &[(name.to_string(), pv, None)])
+        .map_err(|e| format!("{what}: {e}").into())
 }
 
 /// `ball.near(x, y)` and `ball.near(v)`: the ball whose surface is nearest
 /// a point (across periodic boundaries), or `()` without balls.
 fn register_ball_near(e: &mut Engine, sh: &Arc<Shared>) {
     let sh = sh.clone();
-    let near = move |x: f64, y: f64| -> Dynamic {
-        let w = lock_world(&sh);
-        let p = Vec2::new(x, y);
-        let mut best: Option<(f64, u64)> = None;
-        for i in 0..w.balls().len() {
-            let d = match &w.domain() {
-                Some(dm) => dm.delta(p, w.balls().pos[i]).length(),
-                None => (w.balls().pos[i] - p).length(),
-            } - w.balls().radius[i];
-            if best.is_none_or(|(bd, _)| d < bd) {
-                best = Some((d, w.balls().id[i]));
-            }
-        }
-        best.map(|(_, id)| Dynamic::from(BallRef { id }))
-            .unwrap_or(Dynamic::UNIT)
-    };
+    let near = move |x: f64, y: f64| -> Dynamic { nearest_ball(&lock_world(&sh), Vec2::new(x, y)) };
     let n2 = near.clone();
     e.register_fn(
         "near",
@@ -607,13 +755,7 @@ fn register_ball_handle(e: &mut Engine, sh: &Arc<Shared>) {
         e.register_fn("contacts", move |b: &mut BallRef| -> R<Array> {
             let w = lock_world(&sh);
             let i = ball_index(&w, b.id)? as u32;
-            Ok(w.contacts()
-                .list
-                .iter()
-                .enumerate()
-                .filter(|(_, c)| c.e1 == i || (c.kind == ContactKind::BallBall && c.e2 == i))
-                .map(|(k, c)| Dynamic::from(ContactRef { id: c.id, hint: k }))
-                .collect())
+            Ok(ball_contacts(&w, i))
         });
     }
     e.register_fn("to_string", |b: &mut BallRef| format!("ball {}", b.id));
@@ -632,33 +774,19 @@ fn register_walls(e: &mut Engine, sh: &Arc<Shared>) {
     {
         let sh = sh.clone();
         e.register_fn("list", move |_: &mut WallApi| -> Array {
-            lock_world(&sh)
-                .walls()
-                .iter()
-                .map(|w| Dynamic::from(WallRef { id: w.id }))
-                .collect()
+            wall_list(&lock_world(&sh))
         });
     }
     {
         let sh = sh.clone();
         e.register_fn("find", move |_: &mut WallApi, id: INT| -> Dynamic {
-            let w = lock_world(&sh);
-            if w.walls().iter().any(|x| id > 0 && x.id == id as u64) {
-                Dynamic::from(WallRef { id: id as u64 })
-            } else {
-                Dynamic::UNIT
-            }
+            wall_find(&lock_world(&sh), &Dynamic::from(id))
         });
     }
     {
         let sh = sh.clone();
         e.register_fn("find", move |_: &mut WallApi, name: &str| -> Dynamic {
-            let w = lock_world(&sh);
-            w.walls()
-                .iter()
-                .find(|x| x.name == name)
-                .map(|x| Dynamic::from(WallRef { id: x.id }))
-                .unwrap_or(Dynamic::UNIT)
+            wall_find(&lock_world(&sh), &Dynamic::from(name.to_string()))
         });
     }
     e.register_get("id", |w: &mut WallRef| w.id as INT);
@@ -676,13 +804,7 @@ fn register_walls(e: &mut Engine, sh: &Arc<Shared>) {
         e.register_fn("contacts", move |r: &mut WallRef| -> R<Array> {
             let w = lock_world(&sh);
             let k = wall_index(&w, r.id)? as u32;
-            Ok(w.contacts()
-                .list
-                .iter()
-                .enumerate()
-                .filter(|(_, c)| c.kind == ContactKind::BallFacet && c.e2 == k)
-                .map(|(i, c)| Dynamic::from(ContactRef { id: c.id, hint: i }))
-                .collect())
+            Ok(wall_contacts(&w, k))
         });
     }
     e.register_fn("to_string", |w: &mut WallRef| format!("wall {}", w.id));
@@ -723,40 +845,13 @@ fn register_contact_collection(e: &mut Engine, sh: &Arc<Shared>) {
     }
     {
         let sh = sh.clone();
-        e.register_fn("list", move |_: &mut ContactApi| -> Array {
-            lock_world(&sh)
-                .contacts()
-                .list
-                .iter()
-                .enumerate()
-                .map(|(i, c)| Dynamic::from(ContactRef { id: c.id, hint: i }))
-                .collect()
+        e.register_fn("list", move |_: &mut ContactApi| -> R<Array> {
+            contact_list(&lock_world(&sh), None, "contact.list")
         });
     }
     let sh = sh.clone();
     e.register_fn("list", move |_: &mut ContactApi, kind: &str| -> R<Array> {
-        let k = ContactKind::parse(kind);
-        let known = [
-            "ball-ball",
-            "ball-facet",
-            "ball-pebble",
-            "pebble-pebble",
-            "pebble-facet",
-        ];
-        if k.is_none() && !known.contains(&kind) {
-            return Err(format!(
-                "contact.list: unknown contact type '{kind}' (ball-ball, ball-facet, ...)"
-            )
-            .into());
-        }
-        Ok(lock_world(&sh)
-            .contacts()
-            .list
-            .iter()
-            .enumerate()
-            .filter(|(_, c)| Some(c.kind) == k)
-            .map(|(i, c)| Dynamic::from(ContactRef { id: c.id, hint: i }))
-            .collect())
+        contact_list(&lock_world(&sh), Some(kind), "contact.list")
     });
 }
 
@@ -809,13 +904,7 @@ fn register_contact_props(e: &mut Engine, sh: &Arc<Shared>) {
         e.register_fn(
             "prop",
             move |c: &mut ContactRef, name: &str| -> R<Dynamic> {
-                let w = lock_world(&sh);
-                let i = c.index(&w)?;
-                let m = w.registry().get(w.contacts().list[i].model as usize).get();
-                let pi = find_prop(m.props(), name).ok_or_else(|| {
-                    format!("c.prop: model {} has no property '{name}'", m.name())
-                })?;
-                Ok(prop_to_dynamic(m.get_prop(w.contacts().row(i), pi)))
+                contact_prop(&lock_world(&sh), c, name, "c.prop")
             },
         );
     }
@@ -823,17 +912,7 @@ fn register_contact_props(e: &mut Engine, sh: &Arc<Shared>) {
     e.register_fn(
         "set_prop",
         move |c: &mut ContactRef, name: &str, v: Dynamic| -> R<()> {
-            let mut w = lock_world(&sh);
-            let i = c.index(&w)?;
-            let m = w.registry().get(w.contacts().list[i].model as usize).get();
-            if find_prop(m.props(), name).is_none() {
-                return Err(
-                    format!("c.set_prop: model {} has no property '{name}'", m.name()).into(),
-                );
-            }
-            let pv = script_prop_value(&v)?;
-            w.set_contact_props(&[i], &[(name.to_string(), pv, None)])
-                .map_err(|e| format!("c.set_prop: {e}").into())
+            set_contact_prop(&mut lock_world(&sh), c, name, &v, "c.set_prop")
         },
     );
 }
@@ -937,12 +1016,7 @@ fn register_measures(e: &mut Engine, sh: &Arc<Shared>) {
     {
         let sh = sh.clone();
         e.register_fn("find", move |_: &mut MeasureApi, id: INT| -> Dynamic {
-            let w = lock_world(&sh);
-            if w.measures().iter().any(|m| id > 0 && m.id == id as u64) {
-                Dynamic::from(MeasureRef { id: id as u64 })
-            } else {
-                Dynamic::UNIT
-            }
+            measure_find(&lock_world(&sh), id)
         });
     }
     for q in crate::model::records::measure::QUANTITIES {
@@ -950,14 +1024,7 @@ fn register_measures(e: &mut Engine, sh: &Arc<Shared>) {
         let prop = q.replace('-', "_");
         let q = q.to_string();
         e.register_get(&prop, move |m: &mut MeasureRef| -> R<f64> {
-            let w = lock_world(&sh);
-            let ms = w
-                .measures()
-                .iter()
-                .find(|x| x.id == m.id)
-                .ok_or_else(|| format!("measure {} does not exist", m.id))?;
-            ms.quantity(&w, &q)
-                .ok_or_else(|| format!("unknown quantity {q}").into())
+            measure_quantity(&lock_world(&sh), m.id, &q)
         });
     }
     e.register_get("id", |m: &mut MeasureRef| m.id as INT);
