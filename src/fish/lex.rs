@@ -153,6 +153,23 @@ pub fn tokens(text: &str, line: usize, col0: usize) -> Result<Vec<Spanned>, Fish
     Ok(out)
 }
 
+/// The index just past the `close` that matches the `open` at `chars[at]`
+/// (nesting counted); None when it is not closed.
+pub fn matching(chars: &[char], at: usize, open: char, close: char) -> Option<usize> {
+    let mut depth = 0usize;
+    for (j, &c) in chars.iter().enumerate().skip(at) {
+        if c == open {
+            depth += 1;
+        } else if c == close {
+            depth = depth.saturating_sub(1);
+            if depth == 0 {
+                return Some(j + 1);
+            }
+        }
+    }
+    None
+}
+
 /// `text` without its `;` comment (quotes respected).
 pub fn strip_comment(text: &str) -> &str {
     let mut q: Option<char> = None;

@@ -1281,19 +1281,9 @@ impl<'n> Translator<'n> {
                 }
                 ';' => break,
                 '[' => {
-                    let mut depth = 1;
-                    let mut j = i + 1;
-                    while j < chars.len() && depth > 0 {
-                        match chars[j] {
-                            '[' => depth += 1,
-                            ']' => depth -= 1,
-                            _ => {}
-                        }
-                        j += 1;
-                    }
-                    if depth != 0 {
+                    let Some(j) = lex::matching(&chars, i, '[', ']') else {
                         return Err(err(i, "unclosed '[' in an inline FISH expression"));
-                    }
+                    };
                     let inner: String = chars[i + 1..j - 1].iter().collect();
                     let (rx, map) = self.expression(&inner, line, col0 + i + 1)?;
                     // `[a][b]` are two values.
@@ -1330,24 +1320,11 @@ impl<'n> Translator<'n> {
                     // `@f(args)` calls with arguments.
                     let mut text = name.clone();
                     if j < chars.len() && chars[j] == '(' {
-                        let mut depth = 0;
-                        let mut k = j;
-                        while k < chars.len() {
-                            match chars[k] {
-                                '(' => depth += 1,
-                                ')' => {
-                                    depth -= 1;
-                                    if depth == 0 {
-                                        break;
-                                    }
-                                }
-                                _ => {}
-                            }
-                            k += 1;
-                        }
-                        if k < chars.len() && self.names.is_function(&name) {
-                            text = chars[i + 1..=k].iter().collect();
-                            j = k + 1;
+                        if let Some(k) = lex::matching(&chars, j, '(', ')')
+                            .filter(|_| self.names.is_function(&name))
+                        {
+                            text = chars[i + 1..k].iter().collect();
+                            j = k;
                         }
                     }
                     let (rx, map) = self.expression(&text, line, col0 + i + 1)?;

@@ -141,19 +141,9 @@ pub fn command_call(text: &str, line_no: usize, col0: usize) -> Result<String, P
                 i += 1;
             }
             '[' => {
-                let mut depth = 1;
-                let mut j = i + 1;
-                while j < chars.len() && depth > 0 {
-                    match chars[j] {
-                        '[' => depth += 1,
-                        ']' => depth -= 1,
-                        _ => {}
-                    }
-                    j += 1;
-                }
-                if depth != 0 {
+                let Some(j) = crate::fish::lex::matching(&chars, i, '[', ']') else {
                     return Err(err(i, "unclosed '[' in an inline expression"));
-                }
+                };
                 let inner: String = chars[i + 1..j - 1].iter().collect();
                 if inner.trim().is_empty() {
                     return Err(err(i, "empty inline expression []"));

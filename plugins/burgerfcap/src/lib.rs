@@ -254,6 +254,20 @@ impl BurgerFcap {
     }
 
     /// The stored bridge data of a row.
+    /// Computes the bridge data for these radii and keeps it in the row.
+    fn store_bridge(s: &mut [f64], r1: f64, r2: f64) -> Bridge {
+        let b = Self::bridge(s, r1, r2);
+        s[slot::CAP_VOLUME] = b.volume;
+        s[slot::CAP_DCREATE] = b.dcreate;
+        s[slot::CAP_DBREAK] = b.dbreak;
+        s[slot::CAP_F0] = b.f0;
+        s[slot::CAP_DECAY] = b.decay;
+        s[slot::CAP_GEOM_R1] = r1;
+        s[slot::CAP_GEOM_R2] = r2;
+        s[slot::CAP_GEOM_OK] = 1.0;
+        b
+    }
+
     fn stored(s: &[f64]) -> Bridge {
         Bridge {
             volume: s[slot::CAP_VOLUME],
@@ -445,15 +459,7 @@ cap_force, cap_state.";
     /// forms its bridge when the next starts, as in PFC. `cap_compat 0`
     /// (eq. 72) needs no validation; its data is only refreshed.
     fn validate_contact(&self, s: &mut [f64], inp: &FdIn) -> Result<(), String> {
-        let b = Self::bridge(s, inp.r1, inp.r2);
-        s[slot::CAP_VOLUME] = b.volume;
-        s[slot::CAP_DCREATE] = b.dcreate;
-        s[slot::CAP_DBREAK] = b.dbreak;
-        s[slot::CAP_F0] = b.f0;
-        s[slot::CAP_DECAY] = b.decay;
-        s[slot::CAP_GEOM_R1] = inp.r1;
-        s[slot::CAP_GEOM_R2] = inp.r2;
-        s[slot::CAP_GEOM_OK] = 1.0;
+        let b = Self::store_bridge(s, inp.r1, inp.r2);
         if s[slot::CAP_COMPAT] != 0.0 && inp.gap <= b.dcreate {
             s[slot::CAP_STATE] = 1.0;
         }
@@ -480,15 +486,7 @@ cap_force, cap_state.";
             || s[slot::CAP_GEOM_R1] != inp.r1
             || s[slot::CAP_GEOM_R2] != inp.r2
         {
-            let b = Self::bridge(s, inp.r1, inp.r2);
-            s[slot::CAP_VOLUME] = b.volume;
-            s[slot::CAP_DCREATE] = b.dcreate;
-            s[slot::CAP_DBREAK] = b.dbreak;
-            s[slot::CAP_F0] = b.f0;
-            s[slot::CAP_DECAY] = b.decay;
-            s[slot::CAP_GEOM_R1] = inp.r1;
-            s[slot::CAP_GEOM_R2] = inp.r2;
-            s[slot::CAP_GEOM_OK] = 1.0;
+            let b = Self::store_bridge(s, inp.r1, inp.r2);
             // Appendix A's validate() → updateEffectiveBridgeData():
             // `if (gap <= cap_dcreate) cap_state = true`. PFC validates a
             // contact when it is created, when a property changes and at the
