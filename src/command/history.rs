@@ -211,7 +211,8 @@ fn pfc5_source(
         toks.push(Tok::Str(n));
     }
     toks.extend(cur.rest().iter().cloned());
-    let row = super::spec::find(family, "history").expect("every source has a history command");
+    let row = super::spec::find(family, "history")
+        .ok_or_else(|| CmdError::new(cur.cmd.clone(), family, "a history source"))?;
     (row.run)(host, &mut Cursor::new(format!("{family} history"), &toks))
 }
 

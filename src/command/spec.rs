@@ -656,9 +656,9 @@ fn set_fish(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let f = cur.func("callback function")?;
     cur.finish()?;
     let toks = [Tok::Word(action.to_string()), Tok::At(f), point];
-    (find("fish", "callback")
-        .expect("the table has fish callback")
-        .run)(host, &mut Cursor::new("fish callback", &toks))
+    let row = find("fish", "callback")
+        .ok_or_else(|| CmdError::new("set fish callback", "callback", "fish callback"))?;
+    (row.run)(host, &mut Cursor::new("fish callback", &toks))
 }
 
 /// Other spellings of command words (PFC 5 and older): a line whose first
