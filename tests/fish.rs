@@ -648,3 +648,27 @@ fn every_intrinsic_is_documented() {
         .collect();
     assert!(missing.is_empty(), "not in docs/FISH.md: {missing:?}");
 }
+
+/// PFC 5's `whilestepping` makes a function a callback of every cycle;
+/// `set @v = x` and `fish set @v = x` set globals.
+#[test]
+fn whilestepping_and_set() {
+    let dir = temp_dir("stepping");
+    let src = "\
+new
+domain extent -1 1
+ball create radius 0.1 position 0 0
+ball attribute density 1000
+set @count = 0
+fish set @step_size = 2
+def tick
+  whilestepping
+  count = count + step_size
+end
+cycle 15
+";
+    let s = session();
+    run_file(&s, &file(&dir, "ws.p2dat", src));
+    assert_eq!(f64_of(&s, "count"), 30.0);
+    assert_eq!(s.world().callbacks().len(), 1);
+}
