@@ -731,3 +731,29 @@ fn pfc5_attribute_names() {
     s.command("ball attribute contactmoment multiply 0")
         .unwrap();
 }
+
+/// PFC 2D lists a wall's facets as pairs of end points; pairs that join end
+/// to start make one polyline. PFC's plot-window commands are accepted.
+#[test]
+fn wall_facet_pairs_and_plot_windows() {
+    let s = session();
+    s.command("model domain extent -1 1").unwrap();
+    s.command("wall create id 100 vertices -0.5 0 -0.5 0.5 -0.5 0.5 0.5 0.5 0.5 0.5 0.5 0")
+        .unwrap();
+    {
+        let w = s.world();
+        assert_eq!(w.walls()[0].vertices.len(), 4, "three facets");
+    }
+    let e = s
+        .command("wall create vertices 0 0 0.2 0 0.3 0 0.3 0.2 0.3 0.2")
+        .unwrap_err();
+    assert!(e.expected.contains("coincide"), "{e}");
+    for line in [
+        "plot create view 'v'",
+        "plot add ball shape ball",
+        "plot clear",
+    ] {
+        let out = s.command(line).unwrap();
+        assert!(out.starts_with("note: plot"), "{line}: {out}");
+    }
+}

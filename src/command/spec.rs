@@ -610,6 +610,13 @@ pub static COMMANDS: &[Spec] = &[
         run: plot::table,
     },
     Spec {
+        path: "plot create",
+        aliases: &["add", "clear", "current", "set", "show", "item", "delete", "view", "legend"],
+        usage: "plot create|add|clear|current|set|show|item|delete|view|legend ...",
+        text: "Accepted so PFC scripts run: these build PFC's plot windows; rpfc has none, so it draws nothing and says so (draw files with plot model, plot contacts, plot history, plot table).",
+        run: plot::capture,
+    },
+    Spec {
         path: "plot bitmap",
         aliases: &[],
         usage: "plot bitmap ...",

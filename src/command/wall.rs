@@ -269,10 +269,20 @@ pub fn create(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
             "a wall needs at least two vertices: x1 y1 x2 y2 ...",
         ));
     }
+    // PFC 2D lists facets as pairs of end points; pairs that join end to
+    // start (v2 = v3, v4 = v5, …) are the polyline through them.
+    if verts.len() >= 4
+        && verts.len() % 2 == 0
+        && (1..verts.len() / 2).all(|k| verts[2 * k - 1] == verts[2 * k])
+    {
+        let mut joined = vec![verts[0]];
+        joined.extend(verts.iter().skip(1).step_by(2).copied());
+        verts = joined;
+    }
     if verts.windows(2).any(|p| p[0] == p[1]) {
         return Err(cur.err_word(
             "vertices",
-            "two consecutive vertices coincide (zero-length facet)",
+            "two consecutive vertices coincide (zero-length facet); PFC's facet pairs must join end to start",
         ));
     }
     let mut w = host.world();
