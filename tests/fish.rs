@@ -672,3 +672,34 @@ cycle 15
     assert_eq!(f64_of(&s, "count"), 30.0);
     assert_eq!(s.world().callbacks().len(), 1);
 }
+
+/// Measurement circles from FISH: PFC 5's `meas.stress(mp, i, j)` is the
+/// component of `measure.stress`, and `measure create … tolerance` runs.
+#[test]
+fn measure_intrinsics() {
+    let dir = temp_dir("meas");
+    let src = "\
+model new
+model domain extent -1 1
+contact cmat default model linear property kn 1e6
+ball create id 1 radius 0.1 position 0 0
+ball create id 2 radius 0.1 position 0.19 0
+ball attribute density 1000
+ball fix velocity spin
+measure create id 1 position 0 0 radius 0.5 tolerance 1e-3
+model cycle 1
+[mp = measure.find(1)]
+[syy = meas.stress(mp, 2, 2)]
+[sxx = meas.stress(mp, 1, 1)]
+[sxx2 = measure.stress.xx(mp)]
+[por = measure.porosity(mp)]
+";
+    let s = session();
+    run_file(&s, &file(&dir, "meas.p2dat", src));
+    let (sxx, sxx2) = (f64_of(&s, "sxx"), f64_of(&s, "sxx2"));
+    assert_eq!(sxx.to_bits(), sxx2.to_bits());
+    assert!(sxx < 0.0, "the pressed pair in x gives compression: {sxx}");
+    assert!(f64_of(&s, "syy").abs() < 1e-9 * sxx.abs());
+    let por = f64_of(&s, "por");
+    assert!(por > 0.0 && por < 1.0, "{por}");
+}

@@ -33,8 +33,22 @@ fn create_or_modify(
         "radius",
         "x",
         "y",
+        "tolerance",
+        "bins",
     ])? {
         match k {
+            // PFC's numeric tolerance of its porosity estimate: rpfc
+            // computes the areas exactly, so it changes nothing.
+            "tolerance" => {
+                cur.number("tolerance")?;
+            }
+            // PFC's size-distribution bins: not kept by rpfc's circles.
+            "bins" => {
+                cur.uint("bins")?;
+                while cur.next_is_number() {
+                    cur.number("bin bound")?;
+                }
+            }
             "id" => id = Some(cur.uint("id")?),
             "position" => pos = Some(cur.vector("position")?),
             "position-x" | "x" => px = Some(cur.number("position-x")?),

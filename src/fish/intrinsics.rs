@@ -74,6 +74,7 @@ static CATALOG: OnceLock<BTreeSet<String>> = OnceLock::new();
 
 /// Whether intrinsic `name` exists as a getter, or with `set`, a setter.
 pub fn known(name: &str, set: bool) -> bool {
+    let name = &*super::translate::canonical_intrinsic(name);
     CATALOG.get().is_some_and(|c| {
         if set {
             c.contains(&format!("{name}="))
@@ -1186,6 +1187,27 @@ fn measures(r: &mut Reg, sh: &Arc<Shared>) {
         let q = q.to_string();
         get!(r, &name, move |m: MeasureRef| -> R<f64> {
             api::measure_quantity(&lock_world(&sh), m.id, &q)
+        });
+    }
+    // `measure.stress(mp, i, j)`: one component (PFC's indices from 1).
+    for (name, strain) in [("measure.stress", false), ("measure.strain.rate", true)] {
+        let sh = sh.clone();
+        get!(r, name, move |m: MeasureRef,
+                            i: Dynamic,
+                            j: Dynamic|
+              -> R<f64> {
+            let w = lock_world(&sh);
+            let ms = w
+                .measures()
+                .iter()
+                .find(|x| x.id == m.id)
+                .ok_or_else(|| format!("measure {} does not exist", m.id))?;
+            let t = Matrix::tensor(if strain {
+                ms.strain_rate(&w)
+            } else {
+                ms.stress(&w)
+            });
+            Ok(t.v[idx(&i, 2, "measure row")? * 2 + idx(&j, 2, "measure column")?])
         });
     }
     for (name, strain) in [("measure.stress", false), ("measure.strain.rate", true)] {

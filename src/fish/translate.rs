@@ -184,13 +184,24 @@ pub fn rhai_name(name: &str) -> String {
     }
 }
 
-/// The rhai function of intrinsic `name` (`ball.pos.x` → `__fx_ball_pos_x`).
+/// The rhai function of intrinsic `name` (`ball.pos.x` → `__fx_ball_pos_x`;
+/// PFC 5's `meas.` is `measure.`).
 pub fn intrinsic_fn(name: &str, set: bool) -> String {
+    let name = canonical_intrinsic(name);
     let mut s = format!("__fx_{}", name.replace('.', "_"));
     if set {
         s.push_str("_set");
     }
     s
+}
+
+/// The spelling intrinsics are registered under (PFC 5's `meas.stress`
+/// is `measure.stress`).
+pub fn canonical_intrinsic(name: &str) -> std::borrow::Cow<'_, str> {
+    match name.strip_prefix("meas.") {
+        Some(rest) => format!("measure.{rest}").into(),
+        None => name.into(),
+    }
 }
 
 /// Output line under construction, with its column map.
