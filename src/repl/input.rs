@@ -9,7 +9,7 @@
 //! (`modle cycle 10`) is reported with the closest command word; an input
 //! that is a rhai expression (`ball.num()`) is evaluated and its value
 //! printed; anything else runs as rhai, with every top-level `let` of the
-//! input made a persistent global ([`lets_on_own_lines`]). A new kind of
+//! input made a persistent global (the preprocessor's rule). A new kind of
 //! input is a case in [`respond`] before the last one.
 
 use crate::script::preprocess::command_start;
@@ -74,7 +74,7 @@ pub fn respond(session: &Session, input: &str) -> Reply {
             Err(e) => Reply::Error(e.msg),
         };
     }
-    run(session, &lets_on_own_lines(input))
+    run(session, input)
 }
 
 fn run(session: &Session, src: &str) -> Reply {
@@ -188,34 +188,6 @@ pub fn swap_distance(a: &str, b: &str) -> usize {
     d[a.len()][b.len()]
 }
 
-/// The input with a line break put before every top-level `let` that does
-/// not start a line, so the preprocessor (which makes a `let` at the start
-/// of a top-level line a persistent global) sees each of them: after
-/// `let a = 1; let b = 2;` both `a` and `b` stay defined. Only whitespace
-/// is added, outside strings, comments, brackets and command lines, so the
-/// rhai means the same.
-pub fn lets_on_own_lines(src: &str) -> String {
-    let mut out = String::with_capacity(src.len() + 8);
-    let mut depth = 0i64;
-    let (mut in_block, mut in_bt, mut continued) = (false, false, false);
-    for (n, line) in src.split('\n').enumerate() {
-        if n > 0 {
-            out.push('\n');
-        }
-        if continued || (!in_block && !in_bt && command_start(line).is_some()) {
-            // A command line (and its `...` continuations) stays as typed.
-            let t = crate::command::token::strip_comment(line)
-                .trim_end()
-                .to_string();
-            continued = t.ends_with("...") || t.ends_with('&');
-            out.push_str(line);
-            continue;
-        }
-        scan_line(line, &mut out, &mut depth, &mut in_block, &mut in_bt);
-    }
-    out
-}
-
 /// Copies one rhai line to `out`, breaking the line before a top-level
 /// `let` that follows a `;` or `}`; tracks bracket depth and multi-line
 /// comment and back-tick string state.
@@ -305,30 +277,6 @@ fn scan_line(line: &str, out: &mut String, depth: &mut i64, in_block: &mut bool,
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn lets_after_statements_get_their_own_line() {
-        assert_eq!(
-            lets_on_own_lines("let a = 1; let b = a + 1;"),
-            "let a = 1; \nlet b = a + 1;"
-        );
-        // Inside strings, comments, blocks and command lines nothing moves.
-        for same in [
-            "let s = \"x; let y = 2\";",
-            "print(`a; let b`);",
-            "let a = 1; // let b = 2;",
-            "for i in 0..3 { let t = i; let u = t; }",
-            "ball create radius [1] position 0 0 ; let x = 1",
-            "let a = 1; /* let b = 2; */",
-            "let c = 'x'; letter = 3;",
-        ] {
-            assert_eq!(lets_on_own_lines(same), same, "{same}");
-        }
-        assert_eq!(
-            lets_on_own_lines("if true { 1 } let z = 3;"),
-            "if true { 1 } \nlet z = 3;"
-        );
-    }
 
     #[test]
     fn swaps_count_once() {

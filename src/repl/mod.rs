@@ -16,7 +16,7 @@ mod complete;
 mod input;
 
 pub use complete::candidates;
-pub use input::{lets_on_own_lines, respond, swap_distance, Reply};
+pub use input::{respond, swap_distance, Reply};
 
 use crate::script::Session;
 use rustyline::completion::{Completer, Pair};

@@ -33,11 +33,12 @@ pub struct PreError {
     pub msg: String,
 }
 
-/// Where a rewritten top-level `let` line is laid out differently from the
-/// user's line, so error columns can be mapped back: on `line` (1-based),
-/// rewritten column `new_col` and later correspond to user column
-/// `old_col` and later; earlier rewritten columns (the generated
-/// `__gdef(...)` part) map to `let_col`, where the user's `let` starts.
+/// Where a rewritten top-level `let` moved the columns of its line, so
+/// error columns can be mapped back: on `line` (1-based), rewritten
+/// columns from `new_col` on (up to the next shift of the line) are user
+/// columns from `old_col` on; rewritten columns from `gen_col` to before
+/// `new_col` (the generated `__gdef(...)` part) map to `let_col`, where the
+/// user's `let` starts.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ColShift {
     /// Line (1-based).
@@ -48,16 +49,125 @@ pub struct ColShift {
     pub old_col: usize,
     /// Column of the user's `let`.
     pub let_col: usize,
+    /// Rewritten column where the generated part starts.
+    pub gen_col: usize,
 }
 
 /// Maps a column of the preprocessed source back to the user's column.
 pub fn map_col(shifts: &[ColShift], line: usize, col: usize) -> usize {
-    match shifts.iter().find(|s| s.line == line) {
-        _ if col == 0 => 0,
-        Some(s) if col >= s.new_col => col - s.new_col + s.old_col,
-        Some(s) => s.let_col,
-        None => col,
+    if col == 0 {
+        return 0;
     }
+    let mut out = col;
+    for s in shifts.iter().filter(|s| s.line == line) {
+        if col >= s.new_col {
+            out = col - s.new_col + s.old_col;
+        } else if col >= s.gen_col {
+            return s.let_col;
+        } else {
+            break;
+        }
+    }
+    out
+}
+
+/// Rewrites every top-level `let NAME = …` / `let NAME;` statement of a
+/// line that starts outside any braces (several on one line, after `;` or
+/// `}`) to `__gdef("NAME"); NAME = …`, and says where columns moved.
+fn rewrite_lets(raw: &str, line_no: usize) -> (String, Vec<ColShift>) {
+    let c: Vec<char> = raw.chars().collect();
+    // Statement starts at depth 0 that begin with `let `.
+    let mut starts = Vec::new();
+    let (mut depth, mut stmt, mut k) = (0i64, true, 0usize);
+    let mut q: Option<char> = None;
+    while k < c.len() {
+        let ch = c[k];
+        if let Some(qc) = q {
+            if ch == '\\' {
+                k += 2;
+                continue;
+            }
+            if ch == qc {
+                q = None;
+            }
+            k += 1;
+            continue;
+        }
+        match ch {
+            '/' if c.get(k + 1) == Some(&'/') => break,
+            '/' if c.get(k + 1) == Some(&'*') => break,
+            '"' | '\'' | '`' => {
+                q = Some(ch);
+                stmt = false;
+            }
+            '{' => {
+                depth += 1;
+                stmt = depth == 0;
+            }
+            '}' => {
+                depth -= 1;
+                stmt = depth == 0;
+            }
+            ';' => stmt = depth == 0,
+            w if w.is_whitespace() => {}
+            _ => {
+                if stmt
+                    && depth == 0
+                    && c[k..].starts_with(&['l', 'e', 't'])
+                    && c.get(k + 3).is_some_and(|x| x.is_whitespace())
+                {
+                    starts.push(k);
+                }
+                stmt = false;
+            }
+        }
+        k += 1;
+    }
+    let mut out = String::with_capacity(raw.len() + 16 * starts.len());
+    let mut shifts = Vec::new();
+    let mut from = 0usize; // chars of `raw` copied so far
+    let out_len = |o: &String| o.chars().count();
+    for &p in &starts {
+        // `let`, spaces, the name, spaces, then `=` (not `==`), `;` or the end.
+        let mut e = p + 3;
+        while e < c.len() && c[e].is_whitespace() {
+            e += 1;
+        }
+        let n0 = e;
+        while e < c.len() && (c[e].is_ascii_alphanumeric() || c[e] == '_') {
+            e += 1;
+        }
+        let name: String = c[n0..e].iter().collect();
+        if name.is_empty() || name.starts_with(|x: char| x.is_ascii_digit()) {
+            continue;
+        }
+        let mut a = e;
+        while a < c.len() && c[a].is_whitespace() {
+            a += 1;
+        }
+        let (generated, tail) = if c.get(a) == Some(&'=') && c.get(a + 1) != Some(&'=') {
+            (format!("__gdef(\"{name}\"); {name} ="), a + 1)
+        } else if c.get(a) == Some(&';') {
+            (format!("__gdef(\"{name}\");"), a + 1)
+        } else if a >= c.len() {
+            (format!("__gdef(\"{name}\");"), a)
+        } else {
+            continue;
+        };
+        out.extend(&c[from..p]);
+        let gen_col = out_len(&out) + 1;
+        out.push_str(&generated);
+        shifts.push(ColShift {
+            line: line_no,
+            new_col: out_len(&out) + 1,
+            old_col: tail + 1,
+            let_col: p + 1,
+            gen_col,
+        });
+        from = tail;
+    }
+    out.extend(&c[from..]);
+    (out, shifts)
 }
 
 /// Whether `line` is a command line; returns the byte offset of its first word.
@@ -325,43 +435,12 @@ pub fn preprocess_with(src: &str, all_commands: bool, names: &dyn Names) -> Resu
             i += 1 + extra;
             continue;
         }
-        // rhai line: top-level let, brace depth.
+        // rhai line: top-level lets, brace depth.
         let mut line = raw.to_string();
         if depth == 0 && !in_block_comment && !in_backtick {
-            let t = raw.trim_start();
-            if let Some(rest) = t.strip_prefix("let ") {
-                let rest_t = rest.trim_start();
-                let end = rest_t
-                    .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
-                    .unwrap_or(rest_t.len());
-                let name = &rest_t[..end];
-                let after = rest_t[end..].trim_start();
-                if !name.is_empty() && !name.starts_with(|c: char| c.is_ascii_digit()) {
-                    let indent = &raw[..raw.len() - t.len()];
-                    // The unchanged tail of the line (after '=' or ';').
-                    let mut tail = None;
-                    if let Some(expr) = after.strip_prefix('=') {
-                        if !expr.starts_with('=') {
-                            line = format!("{indent}__gdef(\"{name}\"); {name} ={expr}");
-                            tail = Some(expr);
-                        }
-                    } else if after.starts_with(';') || after.is_empty() {
-                        let rest = after.strip_prefix(';').unwrap_or("");
-                        line = format!("{indent}__gdef(\"{name}\");{rest}");
-                        tail = Some(rest);
-                    }
-                    if let Some(tail) = tail {
-                        let cols =
-                            |s: &str, tail: &str| s[..s.len() - tail.len()].chars().count() + 1;
-                        shifts.push(ColShift {
-                            line: line_no,
-                            new_col: cols(&line, tail),
-                            old_col: cols(raw, tail),
-                            let_col: indent.chars().count() + 1,
-                        });
-                    }
-                }
-            }
+            let (l, sh) = rewrite_lets(raw, line_no);
+            line = l;
+            shifts.extend(sh);
         }
         scan_braces(raw, &mut depth, &mut in_block_comment, &mut in_backtick);
         out.push(line);
@@ -466,6 +545,34 @@ mod tests {
         assert_eq!(lines[4], "  let b = 2;");
         assert_eq!(lines[5], "  __cmd(`model cycle 1`);");
         assert_eq!(lines[7], "__gdef(\"c\");");
+    }
+    #[test]
+    fn every_top_level_let_of_a_line_is_a_global() {
+        let (s, sh) =
+            preprocess_mapped("let a = 1; let b = a + q; if a { let c = 3; }", false).unwrap();
+        assert_eq!(
+            s,
+            "__gdef(\"a\"); a = 1; __gdef(\"b\"); b = a + q; if a { let c = 3; }"
+        );
+        // `q` (user column 24) after two rewrites.
+        let q = s.find('q').unwrap() + 1;
+        assert_eq!(map_col(&sh, 1, q), 24);
+        // Inside the generated part of the second: the user's `let`.
+        let g = s.rfind("__gdef").unwrap() + 1;
+        assert_eq!(map_col(&sh, 1, g + 3), 12);
+        // Only statement starts outside strings, comments and blocks.
+        for (src, n) in [
+            ("print(\"x; let y = 1\");", 0),
+            ("let s = \"x; let y = 2\";", 1),
+            ("let a = 1; // let b = 2;", 1),
+            ("for i in 0..3 { let t = i; let u = t; }", 0),
+            ("let a = 1; /* let b = 2; */", 1),
+            ("let c = 'x'; letter = 3;", 1),
+            ("if true { 1 } let z = 3;", 1),
+        ] {
+            let s = preprocess(src, false).unwrap();
+            assert_eq!(s.matches("__gdef").count(), n, "{src} -> {s}");
+        }
     }
     #[test]
     fn errors_have_positions() {
