@@ -26,7 +26,7 @@ struct Cli {
     /// Do not print command output or reports.
     #[arg(short, long)]
     quiet: bool,
-    /// A script to run (`rpfc FILE.rhai` or `rpfc run FILE.rhai`); none opens the shell.
+    /// A script (`FILE.rhai`) or a PFC command file with FISH (`FILE.p2dat`, any other extension) to run; `rpfc run FILE` too; none opens the shell.
     #[arg(value_name = "FILE")]
     args: Vec<String>,
 }
