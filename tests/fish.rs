@@ -703,3 +703,123 @@ model cycle 1
     let por = f64_of(&s, "por");
     assert!(por > 0.0 && por < 1.0, "{por}");
 }
+
+/// Review findings, each a FISH rule: jumps out of sections and loops go
+/// where FISH sends them, functions call themselves, a loop variable keeps
+/// its value after the loop, the intrinsics without a dot are callable,
+/// integer powers may be negative, `not` binds below comparisons, FISH 7's
+/// `%` and `+=`, strings keep their `@`, and nesting or endless recursion is
+/// an error rather than a crash.
+#[test]
+fn fish_rules_from_review() {
+    let dir = temp_dir("review");
+    let src = "\
+fish define exit_loop_in_section
+  local n = 0
+  loop i (1, 10)
+    section
+      if i = 3 then
+        exit loop
+      endif
+    endsection
+    n = n + 1
+  endloop
+  exit_loop_in_section = n
+end
+fish define exit_section_in_loop
+  local n = 0
+  section
+    loop i (1, 100)
+      if i = 3 then
+        exit section
+      endif
+    endloop
+    n = 100
+  endsection
+  exit_section_in_loop = n + 2
+end
+fish define continue_in_section
+  local n = 0
+  loop i (1, 5)
+    section
+      if i = 3 then
+        continue
+      endif
+      n = n + 1
+    endsection
+  endloop
+  continue_in_section = n
+end
+fish define fact(n)
+  if n <= 1 then
+    fact = 1
+  else
+    fact = n * fact(n - 1)
+  endif
+end
+fish define find6
+  local l = list.sequence(10)
+  loop n (1, 10)
+    if l(n) = 6 then
+      exit loop
+    endif
+  endloop
+  find6 = n
+end
+fish define inc
+  inc = 1
+  inc += 2
+end
+[x1 = exit_loop_in_section]
+[x2 = exit_section_in_loop]
+[x3 = continue_in_section]
+[x4 = fact(5)]
+[x5 = find6]
+[c = comp(vector(1, 2), 2)]
+[t = type(1.5)]
+[n3 = array.size(array(3))]
+[p = 2^-1]
+[nb = not 0 = 1]
+[m7 = 7 % 2]
+[e5 = 1.e5]
+[ic = inc]
+fish set @s = 'a@b.com'
+";
+    let s = session();
+    run_file(&s, &file(&dir, "review.p2dat", src));
+    for (name, want) in [
+        ("x1", 2.0),
+        ("x2", 2.0),
+        ("x3", 4.0),
+        ("x4", 120.0),
+        ("x5", 6.0),
+        ("c", 2.0),
+        ("t", 2.0),
+        ("n3", 3.0),
+        ("p", 0.5),
+        ("m7", 1.0),
+        ("e5", 1e5),
+        ("ic", 3.0),
+    ] {
+        assert_eq!(f64_of(&s, name), want, "{name}");
+    }
+    assert_eq!(s.global("nb").unwrap().to_string(), "true");
+    assert_eq!(s.global("s").unwrap().to_string(), "a@b.com");
+    // Deep nesting and endless recursion are errors, not crashes.
+    let deep = format!("[a = {}1{}]\n", "(".repeat(5000), ")".repeat(5000));
+    let e = s.run_file(&file(&dir, "deep.p2dat", &deep)).unwrap_err();
+    assert!(e.msg.contains("nested more than"), "{e}");
+    let rec =
+        "fish define ping\n  ping = pong\nend\nfish define pong\n  pong = ping\nend\n[z = ping]\n";
+    let e = s.run_file(&file(&dir, "rec.p2dat", rec)).unwrap_err();
+    assert!(e.msg.contains("more than 64 deep"), "{e}");
+    assert!(
+        e.msg.len() < 400,
+        "one line, not one per level: {}",
+        e.msg.len()
+    );
+    // A second else is an error at its line.
+    let two = "fish define f\n  if 1 then\n  else\n  else\n  endif\nend\n";
+    let e = s.run_file(&file(&dir, "else.p2dat", two)).unwrap_err();
+    assert_eq!(e.line, 4, "{e}");
+}

@@ -167,6 +167,27 @@ pub fn fish_string(d: &Dynamic) -> String {
     if let Ok(f) = d.as_float() {
         return format!("{f}");
     }
+    if let Some(m) = d.clone().try_cast::<Matrix>() {
+        let rows: Vec<String> =
+            m.v.chunks(m.cols.max(1))
+                .map(|r| {
+                    r.iter()
+                        .map(|x| format!("{x}"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                })
+                .collect();
+        return format!("matrix({})", rows.join("; "));
+    }
+    if let Some(b) = d.clone().try_cast::<BallRef>() {
+        return format!("ball {}", b.id);
+    }
+    if let Some(w) = d.clone().try_cast::<WallRef>() {
+        return format!("wall {}", w.id);
+    }
+    if let Some(c) = d.clone().try_cast::<ContactRef>() {
+        return format!("contact {}", c.id);
+    }
     if let Some(v) = d.clone().try_cast::<Vec2>() {
         return format!("({},{})", v.x, v.y);
     }
@@ -199,6 +220,20 @@ fn map_key(k: &Dynamic) -> String {
 
 fn helpers(r: &mut Reg) {
     r.e.register_fn("__fb", |d: Dynamic| truthy(&d));
+    r.e.register_fn("__fpow", |a: INT, b: INT| -> Dynamic {
+        match u32::try_from(b).ok().and_then(|e| a.checked_pow(e)) {
+            Some(v) => Dynamic::from(v),
+            None => Dynamic::from((a as f64).powf(b as f64)),
+        }
+    });
+    r.e.register_fn("__fpow", |a: Dynamic, b: Dynamic| -> R<f64> {
+        let (x, y) = (num(&a, "^")?, num(&b, "^")?);
+        Ok(if let Ok(n) = b.as_int() {
+            x.powi(n.clamp(i32::MIN as INT, i32::MAX as INT) as i32)
+        } else {
+            x.powf(y)
+        })
+    });
     r.e.register_fn("__fs", |d: Dynamic| command_word(&d));
     r.e.register_fn("__frange", |a: INT, b: INT| a..=b);
     r.e.register_fn(
@@ -430,7 +465,9 @@ fn values(r: &mut Reg, sh: &Arc<Shared>) {
     r.e.register_fn("vector", |x: Dynamic, y: Dynamic| -> R<Vec2> {
         Ok(Vec2::new(num(&x, "vector")?, num(&y, "vector")?))
     });
-    r.names.insert("vector".into());
+    get!(r, "vector", |x: Dynamic, y: Dynamic| -> R<Vec2> {
+        Ok(Vec2::new(num(&x, "vector")?, num(&y, "vector")?))
+    });
     r.e.register_fn("matrix", |a: INT, b: INT| -> R<Matrix> {
         if a < 1 || b < 1 || a * b > 1 << 24 {
             return Err(format!("matrix: sizes {a} x {b}; expected positive and not huge").into());
@@ -503,7 +540,12 @@ fn values(r: &mut Reg, sh: &Arc<Shared>) {
         }
         Ok(vec![Dynamic::from(0 as INT); n as usize])
     });
-    r.names.insert("list".into());
+    get!(r, "list", |n: INT| -> R<Array> {
+        if !(0..=1 << 24).contains(&n) {
+            return Err(format!("list: size {n}; expected 0 to 16777216").into());
+        }
+        Ok(vec![Dynamic::from(0 as INT); n as usize])
+    });
     get!(r, "list.sum", |a: Array| -> R<f64> {
         a.iter().map(|x| num(x, "list.sum")).sum()
     });
@@ -539,9 +581,23 @@ fn values(r: &mut Reg, sh: &Arc<Shared>) {
         m.insert(map_key(&k2).into(), v2);
         m
     });
-    r.names.insert("map".into());
+    get!(r, "map", Map::new);
+    get!(r, "map", |k: Dynamic, v: Dynamic| {
+        let mut m = Map::new();
+        m.insert(map_key(&k).into(), v);
+        m
+    });
+    get!(r, "map", |k: Dynamic,
+                    v: Dynamic,
+                    k2: Dynamic,
+                    v2: Dynamic| {
+        let mut m = Map::new();
+        m.insert(map_key(&k).into(), v);
+        m.insert(map_key(&k2).into(), v2);
+        m
+    });
     r.e.register_fn("string", |d: Dynamic| fish_string(&d));
-    r.names.insert("string".into());
+    get!(r, "string", |d: Dynamic| fish_string(&d));
     get!(r, "string.len", |s: &str| s.chars().count() as INT);
     get!(r, "string.upper", |s: &str| s.to_uppercase());
     get!(r, "string.lower", |s: &str| s.to_lowercase());

@@ -17,7 +17,7 @@ pub enum Tok {
     Real(f64),
     /// A string literal (its contents).
     Str(String),
-    /// An operator or punctuation: `( ) , + - * / ^ = == # != < > <= >= & | ! -> @ [ ]`.
+    /// An operator or punctuation: `( ) , + - * / % ^ = == # != < > <= >= & | ! -> @ [ ]`.
     Op(&'static str),
 }
 
@@ -32,7 +32,7 @@ pub struct Spanned {
 
 const OPS: &[&str] = &[
     "->", "==", "!=", "<=", ">=", "<>", "(", ")", ",", "+", "-", "*", "/", "^", "=", "#", "<", ">",
-    "&", "|", "!", "@", "[", "]",
+    "&", "|", "!", "@", "[", "]", "%",
 ];
 
 /// Tokens of `text` (a logical line without its comment); `line` and
@@ -79,7 +79,12 @@ pub fn tokens(text: &str, line: usize, col0: usize) -> Result<Vec<Spanned>, Fish
             while j < c.len() && c[j].is_ascii_digit() {
                 j += 1;
             }
-            if j < c.len() && c[j] == '.' && !c.get(j + 1).is_some_and(|d| d.is_ascii_alphabetic())
+            let exp_after_dot = c.get(j + 1).is_some_and(|d| *d == 'e' || *d == 'E')
+                && c.get(j + 2)
+                    .is_some_and(|d| d.is_ascii_digit() || *d == '-' || *d == '+');
+            if j < c.len()
+                && c[j] == '.'
+                && (exp_after_dot || !c.get(j + 1).is_some_and(|d| d.is_ascii_alphabetic()))
             {
                 real = true;
                 j += 1;

@@ -178,10 +178,21 @@ const RHAI_WORDS: &[&str] = &[
 /// The rhai spelling of a FISH name.
 pub fn rhai_name(name: &str) -> String {
     if RHAI_WORDS.contains(&name) {
-        format!("{name}_")
-    } else {
-        name.to_string()
+        return format!("{name}_");
     }
+    if name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+        return name.to_string();
+    }
+    // `$` and letters rhai does not take in names (`$a`, `ä`).
+    let mut out = String::from("__n");
+    for c in name.chars() {
+        if c.is_ascii_alphanumeric() || c == '_' {
+            out.push(c);
+        } else {
+            out.push_str(&format!("_u{:x}_", c as u32));
+        }
+    }
+    out
 }
 
 /// The rhai function of intrinsic `name` (`ball.pos.x` → `__fx_ball_pos_x`;
@@ -272,7 +283,12 @@ struct Parser<'t> {
     i: usize,
     line: usize,
     end_col: usize,
+    depth: usize,
 }
+
+/// How deeply expressions may nest (brackets, signs, powers): deeper input
+/// is an error, not a stack overflow.
+const MAX_DEPTH: usize = 200;
 
 impl<'t> Parser<'t> {
     fn new(t: &'t [Spanned], line: usize, end_col: usize) -> Self {
@@ -281,6 +297,7 @@ impl<'t> Parser<'t> {
             i: 0,
             line,
             end_col,
+            depth: 0,
         }
     }
     fn peek(&self) -> Option<&'t Tok> {
@@ -316,6 +333,19 @@ impl<'t> Parser<'t> {
     fn expr(&mut self) -> Result<Ex, FishError> {
         self.or()
     }
+    /// Counts one level of nesting (undone by [`Self::leave`]).
+    fn enter(&mut self) -> Result<(), FishError> {
+        self.depth += 1;
+        if self.depth > MAX_DEPTH {
+            return Err(self.err(format!(
+                "expression nested more than {MAX_DEPTH} levels deep"
+            )));
+        }
+        Ok(())
+    }
+    fn leave(&mut self) {
+        self.depth -= 1;
+    }
     /// One left-associative level: operands from `next`, operators `ops`
     /// (FISH's spelling, an operator or a word, and rhai's).
     fn level(
@@ -342,7 +372,19 @@ impl<'t> Parser<'t> {
         self.level(&[("|", "||"), ("or", "||")], Self::and)
     }
     fn and(&mut self) -> Result<Ex, FishError> {
-        self.level(&[("&", "&&"), ("and", "&&")], Self::cmp)
+        self.level(&[("&", "&&"), ("and", "&&")], Self::not)
+    }
+    /// `not a = b` is `not (a = b)`: negation binds below comparisons.
+    fn not(&mut self) -> Result<Ex, FishError> {
+        let c = self.col();
+        if self.is_op("!") || self.is_word("not") {
+            self.i += 1;
+            self.enter()?;
+            let e = self.not();
+            self.leave();
+            return Ok(Ex::Un("!", Box::new(e?), c));
+        }
+        self.cmp()
     }
     fn cmp(&mut self) -> Result<Ex, FishError> {
         let l = self.add()?;
@@ -364,21 +406,21 @@ impl<'t> Parser<'t> {
         self.level(&[("+", "+"), ("-", "-")], Self::mul)
     }
     fn mul(&mut self) -> Result<Ex, FishError> {
-        self.level(&[("*", "*"), ("/", "/")], Self::unary)
+        self.level(&[("*", "*"), ("/", "/"), ("%", "%")], Self::unary)
     }
     fn unary(&mut self) -> Result<Ex, FishError> {
         let c = self.col();
-        if self.is_op("-") {
+        if self.is_op("-") || self.is_op("+") {
+            let neg = self.is_op("-");
             self.i += 1;
-            return Ok(Ex::Un("-", Box::new(self.unary()?), c));
-        }
-        if self.is_op("+") {
-            self.i += 1;
-            return self.unary();
-        }
-        if self.is_op("!") || self.is_word("not") {
-            self.i += 1;
-            return Ok(Ex::Un("!", Box::new(self.unary()?), c));
+            self.enter()?;
+            let e = self.unary();
+            self.leave();
+            return Ok(if neg {
+                Ex::Un("-", Box::new(e?), c)
+            } else {
+                e?
+            });
         }
         self.power()
     }
@@ -388,7 +430,10 @@ impl<'t> Parser<'t> {
             let c = self.col();
             self.i += 1;
             // Right-associative, and the exponent may carry a sign (a^-2).
-            let exp = self.unary()?;
+            self.enter()?;
+            let exp = self.unary();
+            self.leave();
+            let exp = exp?;
             return Ok(Ex::Bin("**", Box::new(base), Box::new(exp), c));
         }
         Ok(base)
@@ -410,6 +455,12 @@ impl<'t> Parser<'t> {
         Ok(e)
     }
     fn args(&mut self) -> Result<Vec<Ex>, FishError> {
+        self.enter()?;
+        let r = self.args_inner();
+        self.leave();
+        r
+    }
+    fn args_inner(&mut self) -> Result<Vec<Ex>, FishError> {
         self.expect_op("(")?;
         let mut v = Vec::new();
         if self.is_op(")") {
@@ -436,15 +487,14 @@ impl<'t> Parser<'t> {
             Tok::Int(n) => Ex::Int(*n, c),
             Tok::Real(x) => Ex::Real(*x, c),
             Tok::Str(s) => Ex::Str(s.clone(), c),
-            Tok::Op("(") => {
-                let e = self.expr()?;
-                self.expect_op(")")?;
-                e
-            }
-            // Inline FISH `[expr]` inside FISH is the value itself.
-            Tok::Op("[") => {
-                let e = self.expr()?;
-                self.expect_op("]")?;
+            Tok::Op("(") | Tok::Op("[") => {
+                // `[expr]` (inline FISH) inside FISH is the value itself.
+                let close = if matches!(t, Tok::Op("(")) { ")" } else { "]" };
+                self.enter()?;
+                let e = self.expr();
+                self.leave();
+                let e = e?;
+                self.expect_op(close)?;
                 e
             }
             Tok::Op("@") => return self.primary(),
@@ -481,11 +531,14 @@ impl<'t> Parser<'t> {
 /// Kinds of open blocks.
 #[derive(Clone, Debug, PartialEq)]
 enum Block {
-    If,
-    Loop,
+    /// `if`; true once its `else` is seen.
+    If(bool),
+    /// A loop (rhai `for`/`while`), with its jump id.
+    Loop(usize),
     /// `loop for (…)`: closed by two braces.
-    LoopFor,
-    Section,
+    LoopFor(usize),
+    /// `section`: a rhai `loop` run once.
+    Section(usize),
     Case(usize),
     Command,
 }
@@ -503,6 +556,10 @@ pub struct Translator<'n> {
     pub globals: BTreeSet<String>,
     blocks: Vec<Block>,
     cases: usize,
+    /// Jumps (`exit loop`, `continue`, `exit section`) that leave the
+    /// loops between them and their target: by the id of a loop or
+    /// section, the targets whose flag is checked after it closes.
+    jump_marks: std::collections::HashMap<usize, BTreeSet<usize>>,
     /// The values of the `case` lines of each `caseof` line (by line):
     /// (text, line, column).
     case_values: std::collections::HashMap<usize, Vec<(String, usize, usize)>>,
@@ -521,6 +578,7 @@ impl<'n> Translator<'n> {
             blocks: Vec::new(),
             cases: 0,
             case_values: Default::default(),
+            jump_marks: Default::default(),
             whilestepping: false,
         }
     }
@@ -552,7 +610,7 @@ impl<'n> Translator<'n> {
                     }
                     o.push(&intrinsic_fn(n, false), Some(*c));
                     self.emit_args(args, o, line)?;
-                } else if self.is_var(n) {
+                } else if self.is_var(n) && self.func.as_deref() != Some(n.as_str()) {
                     self.note_global(n);
                     o.push("__fidx(", Some(*c));
                     o.push(&rhai_name(n), None);
@@ -561,6 +619,10 @@ impl<'n> Translator<'n> {
                         self.emit(a, o, line)?;
                     }
                     o.push(")", None);
+                } else if !self.names.is_function(n) && self.names.is_intrinsic(n, false) {
+                    // array(n), comp(v, i), type(x), vector(x, y), …
+                    o.push(&intrinsic_fn(n, false), Some(*c));
+                    self.emit_args(args, o, line)?;
                 } else {
                     o.push(&rhai_name(n), Some(*c));
                     self.emit_args(args, o, line)?;
@@ -586,6 +648,14 @@ impl<'n> Translator<'n> {
                 } else {
                     self.emit(x, o, line)?;
                 }
+                o.push(")", None);
+            }
+            Ex::Bin("**", l, r, c) => {
+                // FISH: an integer to a negative power is a real (2^-1 = 0.5).
+                o.push("__fpow(", Some(l.col()));
+                self.emit(l, o, line)?;
+                o.push(", ", Some(*c));
+                self.emit(r, o, line)?;
                 o.push(")", None);
             }
             Ex::Bin(op, l, r, c) => {
@@ -741,6 +811,34 @@ impl<'n> Translator<'n> {
                     break;
                 }
                 _ => {}
+            }
+        }
+        // `x += e` (FISH 7): `x = x + e`.
+        let compound = t.windows(2).position(|w| {
+            matches!(
+                w[0].tok,
+                Tok::Op("+") | Tok::Op("-") | Tok::Op("*") | Tok::Op("/")
+            ) && w[1].tok == Tok::Op("=")
+                && w[1].col == w[0].col + 1
+        });
+        if let (Some(k), Some(ceq)) = (compound, eq) {
+            if ceq == k + 1 {
+                let op = t[k].clone();
+                let mut rhs: Vec<Spanned> = t[..k].to_vec();
+                rhs.push(op);
+                rhs.push(Spanned {
+                    tok: Tok::Op("("),
+                    col: t[k + 1].col,
+                });
+                rhs.extend(t[k + 2..].iter().cloned());
+                rhs.push(Spanned {
+                    tok: Tok::Op(")"),
+                    col: end,
+                });
+                let mut whole: Vec<Spanned> = t[..k].to_vec();
+                whole.push(t[k + 1].clone());
+                whole.extend(rhs);
+                return self.simple(&whole, l, o);
             }
         }
         let Some(k) = eq else {
@@ -903,11 +1001,15 @@ impl<'n> Translator<'n> {
                 o.push("if ", Some(c0));
                 self.emit_cond(&e, o, line)?;
                 o.push(" {", None);
-                self.blocks.push(Block::If);
+                self.blocks.push(Block::If(false));
             }
             "else" | "elseif" => {
-                if self.blocks.last() != Some(&Block::If) {
-                    return Err(err(c0, format!("'{word}' without an open 'if'")));
+                match self.blocks.last() {
+                    Some(Block::If(false)) => {}
+                    Some(Block::If(true)) => {
+                        return Err(err(c0, format!("'{word}' after this if's 'else'")));
+                    }
+                    _ => return Err(err(c0, format!("'{word}' without an open 'if'"))),
                 }
                 let mut toks = rest;
                 if word == "else" {
@@ -925,6 +1027,9 @@ impl<'n> Translator<'n> {
                         }
                     } else {
                         o.push("} else {", Some(c0));
+                        if let Some(b) = self.blocks.last_mut() {
+                            *b = Block::If(true);
+                        }
                         return Ok(());
                     }
                 }
@@ -941,22 +1046,33 @@ impl<'n> Translator<'n> {
                 self.emit_cond(&e, o, line)?;
                 o.push(" {", None);
             }
-            "endif" | "end_if" => self.close(Block::If, word, c0, line, o, "}")?,
+            "endif" | "end_if" => {
+                if matches!(self.blocks.last(), Some(Block::If(_))) {
+                    self.blocks.pop();
+                    o.push("}", Some(c0));
+                } else {
+                    self.close_error(word, c0, line)?;
+                }
+            }
             "loop" => self.loop_head(rest, c0, line, end, o)?,
-            "endloop" | "end_loop" if self.blocks.last() == Some(&Block::LoopFor) => {
-                self.close(Block::LoopFor, word, c0, line, o, "} }")?
-            }
-            "endloop" | "end_loop" => self.close(Block::Loop, word, c0, line, o, "}")?,
+            "endloop" | "end_loop" => match self.blocks.last() {
+                Some(Block::LoopFor(_)) => self.close_loop(c0, o, "} }"),
+                Some(Block::Loop(_)) => self.close_loop(c0, o, "}"),
+                _ => self.close_error(word, c0, line)?,
+            },
             "section" => {
-                o.push("loop {", Some(c0));
-                self.blocks.push(Block::Section);
+                let id = self.new_id();
+                o.push(&format!("loop {{ let __jmp{id} = 0;"), Some(c0));
+                self.blocks.push(Block::Section(id));
             }
-            "endsection" | "end_section" => {
-                self.close(Block::Section, word, c0, line, o, "break; }")?
-            }
-            "exitsection" | "exit_section" => o.push("break;", Some(c0)),
+            "endsection" | "end_section" => match self.blocks.last() {
+                Some(Block::Section(_)) => self.close_loop(c0, o, "break; }"),
+                _ => self.close_error(word, c0, line)?,
+            },
+            "exitsection" | "exit_section" => self.jump(true, false, c0, line, o)?,
             "exit" => match rest.first().map(|s| &s.tok) {
-                Some(Tok::Name(n)) if n == "loop" || n == "section" => o.push("break;", Some(c0)),
+                Some(Tok::Name(n)) if n == "loop" => self.jump(false, false, c0, line, o)?,
+                Some(Tok::Name(n)) if n == "section" => self.jump(true, false, c0, line, o)?,
                 None => {
                     let ret = match &self.func {
                         Some(f) => format!("return {};", rhai_name(f)),
@@ -971,7 +1087,7 @@ impl<'n> Translator<'n> {
                     ))
                 }
             },
-            "continue" => o.push("continue;", Some(c0)),
+            "continue" => self.jump(false, true, c0, line, o)?,
             "caseof" | "case_of" => {
                 let e = self.full_expr(rest, line, end)?;
                 self.cases += 1;
@@ -1070,30 +1186,108 @@ impl<'n> Translator<'n> {
         Ok(())
     }
 
-    fn close(
+    /// The error for a block word that closes nothing open.
+    fn close_error(&self, word: &str, c0: usize, line: usize) -> Result<(), FishError> {
+        let open = match self.blocks.last() {
+            Some(x) => format!("the open block is {}", block_name(x)),
+            None => "no block is open".into(),
+        };
+        Err(FishError {
+            line,
+            col: c0,
+            msg: format!("'{word}' does not close anything here ({open})"),
+        })
+    }
+
+    /// A fresh id for a loop or section (its jump flag `__jmpN`).
+    fn new_id(&mut self) -> usize {
+        self.cases += 1;
+        self.cases
+    }
+
+    /// The id of a rhai loop block (loop, loop for, section).
+    fn loop_id(b: &Block) -> Option<usize> {
+        match b {
+            Block::Loop(id) | Block::LoopFor(id) | Block::Section(id) => Some(*id),
+            _ => None,
+        }
+    }
+
+    /// Closes the loop or section on top with `text`, then passes on the
+    /// jumps that left it for an enclosing target: at the target, break or
+    /// continue it as the flag says; below it, leave the next loop too.
+    fn close_loop(&mut self, c0: usize, o: &mut Out, text: &str) {
+        let Some(id) = self.blocks.pop().as_ref().and_then(Self::loop_id) else {
+            return;
+        };
+        o.push(text, Some(c0));
+        let marks = self.jump_marks.remove(&id).unwrap_or_default();
+        let outer = self.blocks.iter().rev().find_map(Self::loop_id);
+        for t in marks {
+            if outer == Some(t) {
+                o.push(
+                    &format!(" if __jmp{t} == 1 {{ break; }} if __jmp{t} == 2 {{ continue; }}"),
+                    None,
+                );
+            } else if let Some(e) = outer {
+                o.push(&format!(" if __jmp{t} != 0 {{ break; }}"), None);
+                self.jump_marks.entry(e).or_default().insert(t);
+            }
+        }
+    }
+
+    /// `exit loop` / `continue` (`section` false) or `exit section`: a
+    /// plain break or continue when the target is the innermost rhai loop,
+    /// else the target's flag and a break, passed on outwards by
+    /// [`Self::close_loop`].
+    fn jump(
         &mut self,
-        b: Block,
-        word: &str,
+        section: bool,
+        cont: bool,
         c0: usize,
         line: usize,
         o: &mut Out,
-        text: &str,
     ) -> Result<(), FishError> {
-        if self.blocks.last() == Some(&b) {
-            self.blocks.pop();
-            o.push(text, Some(c0));
-            Ok(())
-        } else {
-            let open = match self.blocks.last() {
-                Some(x) => format!("the open block is {}", block_name(x)),
-                None => "no block is open".into(),
+        let is_target = |b: &Block| {
+            if section {
+                matches!(b, Block::Section(_))
+            } else {
+                matches!(b, Block::Loop(_) | Block::LoopFor(_))
+            }
+        };
+        let Some(target) = self
+            .blocks
+            .iter()
+            .rev()
+            .find(|b| is_target(b))
+            .and_then(Self::loop_id)
+        else {
+            let what = if section {
+                "exit section outside a section"
+            } else if cont {
+                "continue outside a loop"
+            } else {
+                "exit loop outside a loop"
             };
-            Err(FishError {
+            return Err(FishError {
                 line,
                 col: c0,
-                msg: format!("'{word}' does not close anything here ({open})"),
-            })
+                msg: what.into(),
+            });
+        };
+        let innermost = self.blocks.iter().rev().find_map(Self::loop_id);
+        if innermost == Some(target) {
+            o.push(if cont { "continue;" } else { "break;" }, Some(c0));
+            return Ok(());
         }
+        o.push(
+            &format!("__jmp{target} = {}; break;", if cont { 2 } else { 1 }),
+            Some(c0),
+        );
+        if let Some(i) = innermost {
+            self.jump_marks.entry(i).or_default().insert(target);
+        }
+        Ok(())
     }
 
     fn loop_head(
@@ -1104,6 +1298,7 @@ impl<'n> Translator<'n> {
         end: usize,
         o: &mut Out,
     ) -> Result<(), FishError> {
+        let id = self.new_id();
         let err = |col: usize, msg: &str| FishError {
             line,
             col,
@@ -1119,7 +1314,7 @@ impl<'n> Translator<'n> {
                 let e = self.full_expr(&r[1..], line, end)?;
                 o.push("while ", Some(c0));
                 self.emit_cond(&e, o, line)?;
-                o.push(" {", None);
+                o.push(&format!(" {{ let __jmp{id} = 0;"), None);
             }
             Some("foreach") | Some("for_each") => {
                 r = &r[1..];
@@ -1131,9 +1326,14 @@ impl<'n> Translator<'n> {
                 };
                 self.locals.insert(v.clone());
                 let e = self.full_expr(&r[1..], line, end)?;
-                o.push(&format!("for {} in __feach(", rhai_name(&v)), Some(c0));
+                // The variable is the function's local: it keeps its last
+                // value after the loop, as in FISH.
+                o.push(&format!("for __lv{id} in __feach("), Some(c0));
                 self.emit(&e, o, line)?;
-                o.push(") {", None);
+                o.push(
+                    &format!(") {{ {} = __lv{id}; let __jmp{id} = 0;", rhai_name(&v)),
+                    None,
+                );
             }
             Some("for") => {
                 // loop for (init, cond, step): init once, then while cond
@@ -1168,8 +1368,7 @@ impl<'n> Translator<'n> {
                         "loop for: expected (start statement, condition, step statement)",
                     ));
                 }
-                self.cases += 1;
-                let flag = format!("__lf{}", self.cases);
+                let flag = format!("__lf{id}");
                 let sl = SrcLine {
                     no: line,
                     text: String::new(),
@@ -1188,7 +1387,7 @@ impl<'n> Translator<'n> {
                         }
                         let e = self.full_expr(&init[3..], line, end)?;
                         self.locals.insert(v.clone());
-                        o.push(&format!("let {} = ", rhai_name(v)), None);
+                        o.push(&format!("{} = ", rhai_name(v)), None);
                         self.emit(&e, o, line)?;
                         o.push(";", None);
                     } else {
@@ -1202,8 +1401,8 @@ impl<'n> Translator<'n> {
                 o.push(&format!(" }} {flag} = false; if !("), None);
                 let cond = self.full_expr(parts[1], line, end)?;
                 self.emit_cond(&cond, o, line)?;
-                o.push(") { break; }", None);
-                self.blocks.push(Block::LoopFor);
+                o.push(&format!(") {{ break; }} let __jmp{id} = 0;"), None);
+                self.blocks.push(Block::LoopFor(id));
                 return Ok(());
             }
             _ => {
@@ -1222,14 +1421,17 @@ impl<'n> Translator<'n> {
                     ));
                 }
                 self.locals.insert(v.clone());
-                o.push(&format!("for {} in __frange(", rhai_name(&v)), Some(c0));
+                o.push(&format!("for __lv{id} in __frange("), Some(c0));
                 self.emit(&a[0], o, line)?;
                 o.push(", ", None);
                 self.emit(&a[1], o, line)?;
-                o.push(") {", None);
+                o.push(
+                    &format!(") {{ {} = __lv{id}; let __jmp{id} = 0;", rhai_name(&v)),
+                    None,
+                );
             }
         }
-        self.blocks.push(Block::Loop);
+        self.blocks.push(Block::Loop(id));
         Ok(())
     }
 
@@ -1385,9 +1587,9 @@ fn first_word(s: &str) -> String {
 
 fn block_name(b: &Block) -> &'static str {
     match b {
-        Block::If => "an 'if' (close it with endif)",
-        Block::Loop | Block::LoopFor => "a 'loop' (close it with endloop)",
-        Block::Section => "a 'section' (close it with endsection)",
+        Block::If(_) => "an 'if' (close it with endif)",
+        Block::Loop(_) | Block::LoopFor(_) => "a 'loop' (close it with endloop)",
+        Block::Section(_) => "a 'section' (close it with endsection)",
         Block::Case(_) => "a 'caseof' (close it with endcase)",
         Block::Command => "a 'command' (close it with endcommand)",
     }
@@ -1505,8 +1707,18 @@ pub fn function(lines: &[SrcLine], names: &dyn Names) -> Result<Function, FishEr
                 // Loop variables are locals (FISH makes them global unless
                 // `local`; rpfc keeps them in the function, documented).
                 let mut k = 1;
-                if matches!(t.get(k).map(|s| &s.tok), Some(Tok::Name(n)) if n == "while" || n == "for")
-                {
+                if matches!(t.get(k).map(|s| &s.tok), Some(Tok::Name(n)) if n == "while") {
+                    continue;
+                }
+                if matches!(t.get(k).map(|s| &s.tok), Some(Tok::Name(n)) if n == "for") {
+                    // loop for (local i = …): i is a local of the function.
+                    if let (Some(Tok::Name(l)), Some(Tok::Name(v))) =
+                        (t.get(3).map(|s| &s.tok), t.get(4).map(|s| &s.tok))
+                    {
+                        if l == "local" {
+                            tr.locals.insert(v.clone());
+                        }
+                    }
                     continue;
                 }
                 if matches!(t.get(k).map(|s| &s.tok), Some(Tok::Name(n)) if n == "foreach" || n == "for_each")
@@ -1660,8 +1872,11 @@ mod tests {
         .unwrap();
         assert_eq!(f.lines.len(), 12);
         assert_eq!(f.lines[0], "fn f(a) { let f = 0; let n = 0; let s = 0;");
-        assert_eq!(f.lines[2], "for n in __frange(1, a) {");
-        assert_eq!(f.lines[3], "s = (s + (n ** 2));");
+        assert_eq!(
+            f.lines[2],
+            "for __lv1 in __frange(1, a) { n = __lv1; let __jmp1 = 0;"
+        );
+        assert_eq!(f.lines[3], "s = (s + __fpow(n, 2));");
         assert_eq!(f.lines[6], "f = (__fx_math_sqrt(s) / wly());");
         assert_eq!(f.lines[11], "f }");
         assert!(f.globals.contains("g") && !f.globals.contains("s"));

@@ -365,6 +365,7 @@ fn register_vec(e: &mut Engine) {
         .register_fn("*", |a: Vec2, s: INT| a * s as f64)
         .register_fn("*", |s: INT, a: Vec2| a * s as f64)
         .register_fn("/", |a: Vec2, s: FLOAT| a / s)
+        .register_fn("/", |a: Vec2, s: INT| a / s as f64)
         .register_fn("==", |a: Vec2, b: Vec2| a == b)
         .register_fn("dot", |a: Vec2, b: Vec2| a.dot(b))
         .register_fn("length", |a: &mut Vec2| a.length())

@@ -158,7 +158,7 @@ pub fn run(engine: &Engine, sh: &Shared, src: &str, name: &str) -> Result<(), Sc
             Some(rest.to_string())
         } else if (w0 == "fish" && w1 == "set") || (w0 == "set" && w1.starts_with('@')) {
             let skip = if w0 == "fish" { 2 } else { 1 };
-            Some(after_words(&l.text, skip).replace('@', " "))
+            Some(strip_at_names(&after_words(&l.text, skip)))
         } else {
             None
         };
@@ -200,6 +200,28 @@ pub fn run(engine: &Engine, sh: &Shared, src: &str, name: &str) -> Result<(), Sc
         }
     }
     Ok(())
+}
+
+/// `@v = x` as `v = x`: the `@` of names dropped, quotes left alone.
+fn strip_at_names(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut q: Option<char> = None;
+    for c in text.chars() {
+        match q {
+            Some(qc) if c == qc => {
+                q = None;
+                out.push(c);
+            }
+            Some(_) => out.push(c),
+            None if c == '\'' || c == '"' => {
+                q = Some(c);
+                out.push(c);
+            }
+            None if c == '@' => out.push(' '),
+            None => out.push(c),
+        }
+    }
+    out
 }
 
 /// The text after the first `n` words.

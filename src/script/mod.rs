@@ -656,6 +656,9 @@ pub fn innermost_fish(sh: &Shared, e: &EvalAltResult) -> Option<(String, usize, 
     found
 }
 
+/// The message of calls nested too deep.
+const RECURSION: &str = "functions call each other more than 64 deep (endless recursion?)";
+
 /// Calls a rhai function by name with arguments.
 pub fn call_fn(
     engine: &Engine,
@@ -663,6 +666,25 @@ pub fn call_fn(
     name: &str,
     args: Vec<Dynamic>,
 ) -> Result<Dynamic, String> {
+    // Calls from the host (callbacks, `@f`, a FISH name read as a function)
+    // nest outside rhai's own call-depth limit: bound them here.
+    thread_local! {
+        static DEPTH: std::cell::Cell<u32> = const { std::cell::Cell::new(0) };
+    }
+    let depth = DEPTH.with(|d| {
+        d.set(d.get() + 1);
+        d.get()
+    });
+    struct Leave;
+    impl Drop for Leave {
+        fn drop(&mut self) {
+            DEPTH.with(|d| d.set(d.get().saturating_sub(1)));
+        }
+    }
+    let _leave = Leave;
+    if depth > 64 {
+        return Err(format!("@{name}: {RECURSION}"));
+    }
     let ast = lib_clone(sh);
     let mut scope = Scope::new();
     let opts = CallFnOptions::new().eval_ast(false).rewind_scope(true);
@@ -675,6 +697,11 @@ pub fn call_fn(
 /// user's file where it happened (`f` at `file:line:col`).
 fn call_error(sh: &Shared, name: &str, e: &EvalAltResult) -> String {
     let msg = clean_msg(e);
+    // Endless recursion: one line, not one per level.
+    if let Some(i) = msg.find(RECURSION) {
+        let start = msg[..i].rfind('@').unwrap_or(i);
+        return msg[start..i + RECURSION.len()].to_string();
+    }
     if let Some((src, line, col)) = innermost_fish(sh, e) {
         return format!("{msg} (at {src}:{line}:{col})");
     }
