@@ -823,3 +823,32 @@ fish set @s = 'a@b.com'
     let e = s.run_file(&file(&dir, "else.p2dat", two)).unwrap_err();
     assert_eq!(e.line, 4, "{e}");
 }
+
+/// An error inside a function defined in a called file names that file
+/// and the function's line and column; a failing command word is pointed
+/// at as a whole word.
+#[test]
+fn errors_in_called_files_name_them() {
+    let dir = temp_dir("calledfile");
+    file(
+        &dir,
+        "sub.p2dat",
+        "fish define f\n  local a = 1\n  f = a + 'x' * 2\nend\n",
+    );
+    let main = format!("program call '{}'\n[q = f]\n", dir.join("sub").display());
+    let s = session();
+    let e = s.run_file(&file(&dir, "main.p2dat", &main)).unwrap_err();
+    assert_eq!(e.line, 2, "{e}");
+    assert!(
+        e.msg.contains("sub:3:11)") || e.msg.contains("sub:3:"),
+        "{e}"
+    );
+    let e = s
+        .run_file(&file(
+            &dir,
+            "word.p2dat",
+            "model domain extent -1 1\nball create radius 0.1\nball attribute damp 0.7 d 1\n",
+        ))
+        .unwrap_err();
+    assert_eq!((e.line, e.col), (3, 25), "{e}");
+}

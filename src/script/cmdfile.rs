@@ -321,6 +321,9 @@ pub fn fish_runtime_error(
         if src == name {
             return (l, c, msg);
         }
+        // In a function of another file: say where, stay at this line.
+        let col = translate::user_col(map, e.position().position().unwrap_or(0));
+        return (line, col, format!("{msg} (at {src}:{l}:{c})"));
     }
     let col = translate::user_col(map, e.position().position().unwrap_or(0));
     (line, col, msg)
@@ -333,7 +336,15 @@ fn word_col(line: &str, word: &str) -> Option<usize> {
     }
     let l = line.to_ascii_lowercase();
     let w = word.to_ascii_lowercase();
-    l.find(&w).map(|b| l[..b].chars().count() + 1)
+    // A whole word first (`d` in `damp 0.7 d 1` is the third word), then
+    // any occurrence.
+    let edge = |c: Option<char>| c.is_none_or(|c| c.is_whitespace() || "(),'\"".contains(c));
+    let whole = l
+        .match_indices(&w)
+        .find(|(b, _)| edge(l[..*b].chars().next_back()) && edge(l[b + w.len()..].chars().next()));
+    whole
+        .or_else(|| l.match_indices(&w).next())
+        .map(|(b, _)| l[..b].chars().count() + 1)
 }
 
 /// Adds a translated function to the session: compiled with its lines at
@@ -359,10 +370,11 @@ pub fn install(
     super::create_globals(sh, &f.globals, true);
     super::forget_auto_global(sh, &translate::rhai_name(&f.name));
     if let Ok(mut st) = sh.fish.lock() {
+        let fname = translate::rhai_name(&f.name);
         for (k, m) in f.maps.iter().enumerate() {
-            st.maps
-                .insert((source.to_string(), first_line + k), m.clone());
+            st.maps.insert((fname.clone(), first_line + k), m.clone());
         }
+        st.fn_source.insert(fname, source.to_string());
         st.remember(format!("fish:{}", f.name), source, text);
     }
     if f.whilestepping {

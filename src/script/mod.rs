@@ -90,8 +90,10 @@ impl Shared {
 /// What translated FISH leaves behind in a session.
 #[derive(Default)]
 pub struct FishState {
-    /// Column maps of translated lines, by (source, line), for errors.
+    /// Column maps of translated lines, by (function, line), for errors.
     pub maps: HashMap<(String, usize), crate::fish::translate::ColMap>,
+    /// The file each FISH function was defined in.
+    pub fn_source: HashMap<String, String>,
     /// Sources that define functions, for `model save`: (key, source name,
     /// rhai text), in the order they were defined; the key is `fish:NAME`
     /// for a FISH function and `rhai:SOURCE` for a script.
@@ -336,19 +338,16 @@ pub fn clean_msg(e: &EvalAltResult) -> String {
     match e {
         EvalAltResult::ErrorRuntime(d, _) => d.to_string(),
         EvalAltResult::ErrorInFunctionCall(f, _, inner, _) if f == "__cmd" => clean_msg(inner),
-        EvalAltResult::ErrorInFunctionCall(f, src, inner, _) if !f.starts_with("__") => {
+        // rhai names the caller's source here, not the function's file, so
+        // only the function and its line are said.
+        EvalAltResult::ErrorInFunctionCall(f, _, inner, _) if !f.starts_with("__") => {
             let p = inner.position();
             let at = if p.is_none() {
                 String::new()
             } else {
                 format!(" at line {}", p.line().unwrap_or(0))
             };
-            let src = if src.is_empty() {
-                String::new()
-            } else {
-                format!(" ({src})")
-            };
-            format!("in function '{f}'{src}{at}: {}", clean_msg(inner))
+            format!("in function '{f}'{at}: {}", clean_msg(inner))
         }
         EvalAltResult::ErrorTerminated(..) => "interrupted (Ctrl-C)".into(),
         other => {
@@ -643,10 +642,10 @@ pub fn innermost_fish(sh: &Shared, e: &EvalAltResult) -> Option<(String, usize, 
     let st = sh.fish.lock().ok()?;
     let mut found = None;
     let mut cur = e;
-    while let EvalAltResult::ErrorInFunctionCall(_, src, inner, _) = cur {
+    while let EvalAltResult::ErrorInFunctionCall(f, _, inner, _) = cur {
         let p = position_of(inner);
-        if let Some(line) = p.line() {
-            if let Some(m) = st.maps.get(&(src.clone(), line)) {
+        if let (Some(line), Some(src)) = (p.line(), st.fn_source.get(f)) {
+            if let Some(m) = st.maps.get(&(f.clone(), line)) {
                 let col = crate::fish::translate::user_col(m, p.position().unwrap_or(0));
                 found = Some((src.clone(), line, col));
             }
@@ -710,17 +709,12 @@ fn call_error(sh: &Shared, name: &str, e: &EvalAltResult) -> String {
         return msg;
     };
     let st = sh.fish.lock().unwrap_or_else(|p| p.into_inner());
-    let src = st
-        .sources
-        .iter()
-        .rev()
-        .find(|(k, _, _)| k == &format!("fish:{name}"))
-        .map(|(_, s, _)| s.clone());
+    let src = st.fn_source.get(name).cloned();
     match src {
         Some(src) => {
             let col = st
                 .maps
-                .get(&(src.clone(), line))
+                .get(&(name.to_string(), line))
                 .map(|m| crate::fish::translate::user_col(m, p.position().unwrap_or(0)))
                 .unwrap_or(0);
             format!("in @{name} at {src}:{line}:{col}: {msg}")
