@@ -852,3 +852,28 @@ fn errors_in_called_files_name_them() {
         .unwrap_err();
     assert_eq!((e.line, e.col), (3, 25), "{e}");
 }
+
+/// On a line continued with `...`, errors are at the physical line and
+/// column where the user wrote the offending word.
+#[test]
+fn errors_on_continued_lines_are_at_their_own_line() {
+    let dir = temp_dir("continued");
+    let s = session();
+    let e = s
+        .run_file(&file(
+            &dir,
+            "a.p2dat",
+            "fish define f\n  local a = 1\n  local b = a + ...\n            math.foo(2)\nend\n",
+        ))
+        .unwrap_err();
+    assert_eq!((e.line, e.col), (4, 13), "{e}");
+    assert!(e.text.contains("math.foo"), "{e}");
+    let e = s
+        .run_file(&file(
+            &dir,
+            "b.p2dat",
+            "model domain extent -1 1\nball create radius 0.1 ...\n   position 0 0 ...\n   colour 3\n",
+        ))
+        .unwrap_err();
+    assert_eq!((e.line, e.col), (4, 4), "{e}");
+}

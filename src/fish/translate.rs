@@ -35,6 +35,20 @@ pub struct SrcLine {
     pub col0: usize,
     /// Physical lines joined onto this one.
     pub extra: usize,
+    /// Where the joined pieces come from: (character offset in `text`,
+    /// physical line, its column); empty for a line on its own.
+    pub segs: Vec<(usize, usize, usize)>,
+}
+
+impl SrcLine {
+    /// The physical line and column of column `col` of the joined text.
+    pub fn place(&self, col: usize) -> (usize, usize) {
+        let off = col.saturating_sub(self.col0);
+        match self.segs.iter().rev().find(|(o, _, _)| *o <= off) {
+            Some((o, line, c)) => (*line, c + (off - o)),
+            None => (self.no, col),
+        }
+    }
 }
 
 /// A map from columns of a rhai line to the user's columns: pairs (rhai
@@ -789,6 +803,7 @@ impl<'n> Translator<'n> {
                 text: text.to_string(),
                 col0,
                 extra: 0,
+                segs: Vec::new(),
             },
             &mut o,
         )?;
@@ -1374,6 +1389,7 @@ impl<'n> Translator<'n> {
                     text: String::new(),
                     col0: end,
                     extra: 0,
+                    segs: Vec::new(),
                 };
                 o.push("{ ", Some(c0));
                 let init = parts[0];
@@ -1860,6 +1876,7 @@ mod tests {
                 text: lex::strip_comment(t).to_string(),
                 col0: 1,
                 extra: 0,
+                segs: Vec::new(),
             })
             .collect()
     }

@@ -47,6 +47,7 @@ pub fn logical_lines(src: &str) -> Vec<SrcLine> {
         let col0 = body[..lead].chars().count() + 1;
         let mut text = body.trim().to_string();
         let mut extra = 0;
+        let mut segs = Vec::new();
         // `...` (PFC) or `&` (PFC 4) continues the line.
         let cont = |t: &str| {
             if t.ends_with("...") {
@@ -61,7 +62,17 @@ pub fn logical_lines(src: &str) -> Vec<SrcLine> {
             text.truncate(text.len() - cont(&text));
             extra += 1;
             text.push(' ');
-            text.push_str(lex::strip_comment(phys[i + extra]).trim());
+            if segs.is_empty() {
+                segs.push((0, i + 1, col0));
+            }
+            let next = lex::strip_comment(phys[i + extra]);
+            let lead = next.len() - next.trim_start().len();
+            segs.push((
+                text.chars().count(),
+                i + extra + 1,
+                next[..lead].chars().count() + 1,
+            ));
+            text.push_str(next.trim());
         }
         let c = cont(&text);
         text.truncate(text.len() - c);
@@ -70,6 +81,7 @@ pub fn logical_lines(src: &str) -> Vec<SrcLine> {
             text,
             col0,
             extra,
+            segs,
         });
         i += 1 + extra;
     }
@@ -89,8 +101,19 @@ pub fn run(engine: &Engine, sh: &Shared, src: &str, name: &str) -> Result<(), Sc
             .map(|s| s.to_string())
             .unwrap_or_default(),
     };
-    let fe = |e: FishError| mk(e.line, e.col, e.msg);
     let lines = logical_lines(src);
+    // A column of a joined (continued) line is put back on its own line.
+    let place = |line: usize, col: usize| {
+        lines
+            .iter()
+            .find(|l| l.no == line)
+            .map(|l| l.place(col))
+            .unwrap_or((line, col))
+    };
+    let fe = |e: FishError| {
+        let (l, c) = place(e.line, e.col);
+        mk(l, c, e.msg)
+    };
     let mut k = 0;
     while k < lines.len() {
         let l = &lines[k];
@@ -164,8 +187,12 @@ pub fn run(engine: &Engine, sh: &Shared, src: &str, name: &str) -> Result<(), Sc
         };
         if let Some(s) = stmt {
             let offset = l.text.len() - s.len();
-            run_statements(engine, sh, &s, l.no, l.col0 + offset, name)
-                .map_err(|(line, col, m)| mk(line, col, m))?;
+            run_statements(engine, sh, &s, l.no, l.col0 + offset, name).map_err(
+                |(line, col, m)| {
+                    let (line, col) = place(line, col);
+                    mk(line, col, m)
+                },
+            )?;
             continue;
         }
         if (w0 == "list" || (w0 == "fish" && w1 == "list")) && l.text.contains('@') {
@@ -173,8 +200,11 @@ pub fn run(engine: &Engine, sh: &Shared, src: &str, name: &str) -> Result<(), Sc
             let mut out = Vec::new();
             for v in after_words(&l.text, skip).split_whitespace() {
                 let n = v.trim_start_matches('@').to_lowercase();
-                let val = eval_expression(engine, sh, &n, l.no, l.col0)
-                    .map_err(|(line, col, m)| mk(line, col, m))?;
+                let val =
+                    eval_expression(engine, sh, &n, l.no, l.col0).map_err(|(line, col, m)| {
+                        let (line, col) = place(line, col);
+                        mk(line, col, m)
+                    })?;
                 out.push(format!("{n} = {}", intrinsics::fish_string(&val)));
             }
             println!("{}", out.join("\n"));
@@ -188,15 +218,22 @@ pub fn run(engine: &Engine, sh: &Shared, src: &str, name: &str) -> Result<(), Sc
             super::create_globals(sh, &tr.globals, false);
             let v = super::eval_rhai(engine, sh, &tpl, name)
                 .map_err(|e| fish_runtime_error(sh, &e, l.no, &map, name))
-                .map_err(|(line, col, m)| mk(line, col, m))?;
+                .map_err(|(line, col, m)| {
+                    let (line, col) = place(line, col);
+                    mk(line, col, m)
+                })?;
             v.into_string().unwrap_or_default()
         } else {
             l.text.clone()
         };
         if let Err(e) = super::exec_command(engine, sh, &cmd) {
-            let col =
-                word_col(phys.get(l.no - 1).copied().unwrap_or(""), &e.word).unwrap_or(l.col0);
-            return Err(mk(l.no, col, e.to_string()));
+            // The word on its own physical line (a continued line has several).
+            let (line, col) = (l.no..=l.no + l.extra)
+                .find_map(|n| {
+                    word_col(phys.get(n - 1).copied().unwrap_or(""), &e.word).map(|c| (n, c))
+                })
+                .unwrap_or((l.no, l.col0));
+            return Err(mk(line, col, e.to_string()));
         }
     }
     Ok(())
