@@ -770,6 +770,21 @@ fish define inc
   inc = 1
   inc += 2
 end
+fish define two
+  calls = calls + 1
+  two = 2
+end
+fish define pick2(i)
+  caseof i
+    pick2 = 0
+  case 1
+    pick2 = 10
+  case two
+    pick2 = 20
+  endcase
+end
+[calls = 0]
+[pk = pick2(2)]
 [x1 = exit_loop_in_section]
 [x2 = exit_section_in_loop]
 [x3 = continue_in_section]
@@ -800,6 +815,8 @@ fish set @s = 'a@b.com'
         ("m7", 1.0),
         ("e5", 1e5),
         ("ic", 3.0),
+        ("pk", 20.0),
+        ("calls", 1.0),
     ] {
         assert_eq!(f64_of(&s, name), want, "{name}");
     }

@@ -574,6 +574,8 @@ pub struct Translator<'n> {
     /// loops between them and their target: by the id of a loop or
     /// section, the targets whose flag is checked after it closes.
     jump_marks: std::collections::HashMap<usize, BTreeSet<usize>>,
+    /// How many `case` lines of each open `caseof` have been seen.
+    case_index: std::collections::HashMap<usize, usize>,
     /// The values of the `case` lines of each `caseof` line (by line):
     /// (text, line, column).
     case_values: std::collections::HashMap<usize, Vec<(String, usize, usize)>>,
@@ -593,6 +595,7 @@ impl<'n> Translator<'n> {
             cases: 0,
             case_values: Default::default(),
             jump_marks: Default::default(),
+            case_index: Default::default(),
             whilestepping: false,
         }
     }
@@ -1111,7 +1114,8 @@ impl<'n> Translator<'n> {
                 self.emit(&e, o, line)?;
                 // The lines before the first `case` run when no case
                 // matches (FISH's default), so the case values come first.
-                o.push(&format!("; if !({v} in ["), None);
+                // Each value is evaluated once, into __caseNv.
+                o.push(&format!("; let {v}v = ["), None);
                 let values = self.case_values.get(&line).cloned().unwrap_or_default();
                 for (k, (text, vline, vcol)) in values.iter().enumerate() {
                     if k > 0 {
@@ -1121,17 +1125,23 @@ impl<'n> Translator<'n> {
                     let ve = self.full_expr(&t, *vline, vcol + text.chars().count())?;
                     self.emit(&ve, o, line)?;
                 }
-                o.push("]) {", None);
+                o.push(&format!("]; if !({v} in {v}v) {{"), None);
+                self.case_index.insert(self.cases, 0);
                 self.blocks.push(Block::Case(self.cases));
             }
             "case" => {
                 let Some(Block::Case(k)) = self.blocks.last().cloned() else {
                     return Err(err(c0, "'case' without an open 'caseof'".into()));
                 };
-                let e = self.full_expr(rest, line, end)?;
-                o.push(&format!("}} else if __case{k} == "), Some(c0));
-                self.emit(&e, o, line)?;
-                o.push(" {", None);
+                // Checked for its syntax; its value was taken at `caseof`.
+                self.full_expr(rest, line, end)?;
+                let n = self.case_index.entry(k).or_insert(0);
+                let idx = *n;
+                *n += 1;
+                o.push(
+                    &format!("}} else if __case{k} == __case{k}v[{idx}] {{"),
+                    Some(c0),
+                );
             }
             "endcase" | "end_case" => match self.blocks.last() {
                 Some(Block::Case(_)) => {
