@@ -772,7 +772,7 @@ fish define inc
 end
 fish define two
   calls = calls + 1
-  two = 2
+  return 2
 end
 fish define pick2(i)
   caseof i

@@ -1170,8 +1170,16 @@ impl<'n> Translator<'n> {
                 ));
             }
             "return" if self.func.is_some() => {
-                let ret = format!("return {};", rhai_name(self.func.as_deref().unwrap_or("")));
-                o.push(&ret, Some(c0));
+                let f = rhai_name(self.func.as_deref().unwrap_or(""));
+                if rest.is_empty() {
+                    o.push(&format!("return {f};"), Some(c0));
+                } else {
+                    // `return e`: the function's value is e.
+                    let e = self.full_expr(rest, line, end)?;
+                    o.push(&format!("{f} = "), Some(c0));
+                    self.emit(&e, o, line)?;
+                    o.push(&format!("; return {f};"), None);
+                }
             }
             "array" | "matrix"
                 if rest.first().is_some_and(|s| matches!(s.tok, Tok::Name(_)))
