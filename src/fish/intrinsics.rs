@@ -932,13 +932,7 @@ fn balls(r: &mut Reg, sh: &Arc<Shared>) {
     {
         let sh = sh.clone();
         set!(r, "ball.group", move |b: BallRef, g: Dynamic| -> R<()> {
-            let g = g
-                .into_string()
-                .map_err(|t| format!("ball.group: expected a string, got {t}"))?;
-            let mut w = lock_world(&sh);
-            let i = ball_index(&w, b.id)?;
-            w.set_ball_group(i, &g, "Default");
-            Ok(())
+            api::set_ball_group(&mut lock_world(&sh), b.id, g, "ball.group")
         });
     }
     {

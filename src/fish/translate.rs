@@ -1006,15 +1006,7 @@ impl<'n> Translator<'n> {
                 }
             }
             "if" => {
-                let mut toks = rest;
-                if let Some(Spanned {
-                    tok: Tok::Name(n), ..
-                }) = toks.last()
-                {
-                    if n == "then" {
-                        toks = &toks[..toks.len() - 1];
-                    }
-                }
+                let toks = without_then(rest);
                 let e = self.full_expr(toks, line, end)?;
                 o.push("if ", Some(c0));
                 self.emit_cond(&e, o, line)?;
@@ -1051,14 +1043,7 @@ impl<'n> Translator<'n> {
                         return Ok(());
                     }
                 }
-                if let Some(Spanned {
-                    tok: Tok::Name(n), ..
-                }) = toks.last()
-                {
-                    if n == "then" {
-                        toks = &toks[..toks.len() - 1];
-                    }
-                }
+                toks = without_then(toks);
                 let e = self.full_expr(toks, line, end)?;
                 o.push("} else if ", Some(c0));
                 self.emit_cond(&e, o, line)?;
@@ -1610,6 +1595,16 @@ pub fn keeps_function_names(words: &[String], i: usize) -> bool {
         || (w(0) == "list" && i == 1)
         || (prev == "fish" && w(i.saturating_sub(2)) == "range")
         || (w(0) == "model" && w(1).starts_with("res") && prev == "map")
+}
+
+/// A condition's tokens without a trailing `then`.
+fn without_then(t: &[Spanned]) -> &[Spanned] {
+    match t.last() {
+        Some(Spanned {
+            tok: Tok::Name(n), ..
+        }) if n == "then" => &t[..t.len() - 1],
+        _ => t,
+    }
 }
 
 fn first_word(s: &str) -> String {

@@ -528,6 +528,17 @@ fn register_ball_collection(e: &mut Engine, sh: &Arc<Shared>) {
     });
 }
 
+/// Puts ball `id` in group `v` (a string) in the default slot; `what`
+/// names the caller in messages.
+pub(crate) fn set_ball_group(w: &mut World, id: u64, v: Dynamic, what: &str) -> R<()> {
+    let g = v
+        .into_string()
+        .map_err(|t| format!("{what}: expected a string, got {t}"))?;
+    let i = ball_index(w, id)?;
+    w.set_ball_group(i, &g, "Default");
+    Ok(())
+}
+
 /// Handles of every ball.
 pub(crate) fn ball_list(w: &World) -> Array {
     w.balls()
@@ -742,13 +753,7 @@ fn register_ball_handle(e: &mut Engine, sh: &Arc<Shared>) {
     {
         let sh = sh.clone();
         e.register_set("group", move |b: &mut BallRef, v: Dynamic| -> R<()> {
-            let g = v
-                .into_string()
-                .map_err(|t| format!("b.group: expected a string, got {t}"))?;
-            let mut w = lock_world(&sh);
-            let i = ball_index(&w, b.id)?;
-            w.set_ball_group(i, &g, "Default");
-            Ok(())
+            set_ball_group(&mut lock_world(&sh), b.id, v, "b.group")
         });
     }
     {
