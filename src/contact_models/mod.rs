@@ -36,6 +36,7 @@
 
 pub mod burgers;
 pub mod hertz;
+pub mod hooke;
 pub mod linear;
 pub mod null;
 pub mod plugin;
@@ -83,6 +84,9 @@ pub struct FdInput {
     pub dtheta: f64,
     /// Timestep.
     pub dt: f64,
+    /// Unit normal from end 1 to end 2, global axes (for laws whose state
+    /// turns with the contact, such as `hooke`'s shear history).
+    pub normal: crate::math::Vec2,
     /// Curvature radii of the ends.
     pub geom: EndGeometry,
     /// Effective inertial mass m₁m₂/(m₁+m₂) (m₁ for a ball–facet contact).

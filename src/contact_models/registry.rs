@@ -15,7 +15,7 @@
 
 use super::plugin::PluginModel;
 use super::{
-    burgers, hertz, linear, null, rrlinear, BatchLaw, ContactModel, FdInput, FdOutput, Stiffness,
+    burgers, hertz, hooke, linear, null, rrlinear, BatchLaw, ContactModel, FdInput, FdOutput, Stiffness,
 };
 use std::sync::Arc;
 
@@ -117,6 +117,8 @@ builtin_models! {
     Hertz(hertz::Hertz) { "hertz" => hertz::Hertz }
     /// `rrlinear`: the linear model with rolling resistance.
     RrLinear(rrlinear::RrLinear) { "rrlinear" => rrlinear::RrLinear }
+    /// `hooke`: LAMMPS's gran/hooke/history (the peer benchmark's law).
+    Hooke(hooke::Hooke) { "hooke" => hooke::Hooke }
 }
 
 impl Model {

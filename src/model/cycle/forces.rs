@@ -430,6 +430,7 @@ impl ForceCtx<'_> {
                 ds: d.dot(s),
                 dtheta,
                 dt: self.dt,
+                normal: g.normal,
                 geom: crate::contact_models::EndGeometry {
                     r1: w.bodies.balls.radius[c.e1 as usize],
                     r2,
