@@ -66,7 +66,11 @@ fn restitution(r: f64, wall: bool, dt: f64) -> f64 {
             n = (2e-3 / dt).round()
         ),
     );
-    assert_eq!(eval_f64(&s, "contact.num_active()"), 0.0, "still in contact");
+    assert_eq!(
+        eval_f64(&s, "contact.num_active()"),
+        0.0,
+        "still in contact"
+    );
     eval_f64(&s, vn) / v
 }
 
@@ -88,9 +92,14 @@ fn normal_restitution_matches_the_closed_form_and_results_md() {
         let m_eff = if wall { m(r) } else { m(r) / 2.0 };
         let want = restitution_closed_form(m_eff);
         let got = restitution(r, wall, 5e-8);
-        println!("r = {r:e}, wall {wall}: e = {got:.5} (closed form {want:.5}, RESULTS.md {published})");
+        println!(
+            "r = {r:e}, wall {wall}: e = {got:.5} (closed form {want:.5}, RESULTS.md {published})"
+        );
         assert_close(&format!("e (r = {r}, wall {wall})"), got, want, 0.01);
-        assert!((want - published).abs() < 0.005, "closed form {want} vs {published}");
+        assert!(
+            (want - published).abs() < 0.005,
+            "closed form {want} vs {published}"
+        );
     }
 }
 
@@ -128,7 +137,11 @@ fn oblique_impact_matches_lammps() {
              model mechanical timestep fix 5e-6\nmodel cycle 600"
         ),
     );
-    assert_eq!(eval_f64(&s, "contact.num_active()"), 0.0, "still in contact");
+    assert_eq!(
+        eval_f64(&s, "contact.num_active()"),
+        0.0,
+        "still in contact"
+    );
     for (k, want) in LAMMPS_OBLIQUE.iter().enumerate() {
         let got = [
             eval_f64(&s, &format!("ball.list()[{k}].vel.x")),
@@ -158,7 +171,10 @@ const LAMMPS_BED: [(&str, f64); 6] = [
 /// energy at full-step velocities agree with LAMMPS's within 1 % (how each
 /// is computed: the comments of `benches/peer/bed2d.rhai`).
 #[test]
-#[cfg_attr(debug_assertions, ignore = "3000 cycles of 10 000 discs: run in release")]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "3000 cycles of 10 000 discs: run in release"
+)]
 fn bed_scene_matches_lammps() {
     let root = env!("CARGO_MANIFEST_DIR");
     let mut params = std::collections::BTreeMap::new();

@@ -15,7 +15,8 @@
 
 use super::plugin::PluginModel;
 use super::{
-    burgers, hertz, hooke, linear, null, rrlinear, BatchLaw, ContactModel, FdInput, FdOutput, Stiffness,
+    burgers, hertz, hooke, linear, null, rrlinear, BatchLaw, ContactModel, FdInput, FdOutput,
+    Stiffness,
 };
 use std::sync::Arc;
 

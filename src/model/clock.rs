@@ -43,8 +43,13 @@ pub struct Clock {
     pub time: f64,
     /// Cycles taken.
     pub step: u64,
-    /// Ratios of the last cycle.
+    /// Ratios of the last cycle, when `ratios_current` (read them with
+    /// [`World::ratios`]).
     pub ratios: Ratios,
+    /// `ratios` belong to the forces of the last cycle (the force stage
+    /// computed them for a solve limit); else they are computed when asked.
+    #[serde(skip)]
+    pub ratios_current: bool,
     /// Energy partitions.
     pub energy: Energies,
 }

@@ -67,13 +67,19 @@ impl Domain {
     #[inline]
     pub fn delta(&self, a: Vec2, b: Vec2) -> Vec2 {
         let mut d = b - a;
+        // Bodies are wrapped into the domain, so |d| < l and rounding (a
+        // library call) is rarely needed; the result is the same.
         if self.cond[0] == Condition::Periodic {
             let l = self.hi.x - self.lo.x;
-            d.x -= l * (d.x / l).round();
+            if d.x.abs() >= 0.5 * l {
+                d.x -= l * (d.x / l).round();
+            }
         }
         if self.cond[1] == Condition::Periodic {
             let l = self.hi.y - self.lo.y;
-            d.y -= l * (d.y / l).round();
+            if d.y.abs() >= 0.5 * l {
+                d.y -= l * (d.y / l).round();
+            }
         }
         d
     }

@@ -93,6 +93,9 @@ pub struct RunState {
     pub(crate) can_fail: bool,
     /// Event callbacks want the contacts' events.
     pub(crate) want_events: bool,
+    /// A solve limit reads the mechanical ratios every cycle, so the force
+    /// stage computes them (else they are computed when asked).
+    pub(crate) want_ratios: bool,
     /// Warnings raised while cycling (e.g. a viscous chain that rings at
     /// this timestep), oldest first.
     pub(crate) warnings: Vec<String>,
@@ -109,6 +112,7 @@ impl Default for RunState {
             cycling: false,
             can_fail: true,
             want_events: false,
+            want_ratios: false,
             warnings: Vec::new(),
             warned_models: Vec::new(),
             warnings_shown: 0,
@@ -319,9 +323,17 @@ impl World {
     pub fn step(&self) -> u64 {
         self.clock.step
     }
-    /// Ratios of the last cycle.
-    pub fn ratios(&self) -> &Ratios {
-        &self.clock.ratios
+    /// Mechanical ratios of the forces of the last cycle: kept by the
+    /// force stage while a solve limit needs them, else computed now from
+    /// the contact forces (the cycle does not compute what nothing reads).
+    pub fn ratios(&self) -> Ratios {
+        if self.clock.ratios_current {
+            self.clock.ratios
+        } else {
+            let mut f_abs = Vec::new();
+            self.contact_force_magnitudes(&mut f_abs);
+            self.ratios_from(&f_abs)
+        }
     }
     /// Energy partitions (updated while `model energy` is on).
     pub fn energy(&self) -> &Energies {

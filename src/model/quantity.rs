@@ -512,21 +512,21 @@ pub static CONTACT: Table<usize> = Table {
 pub static MECH: Table<()> = Table {
     rows: &[
         q("time-total", "s", "age", |w, _| s(w.clock.time)),
-        q("ratio", "-", "ratio", |w, _| s(w.clock.ratios.average)),
+        q("ratio", "-", "ratio", |w, _| s(w.ratios().average)),
         q("ratio-average", "-", "ratio_average", |w, _| {
-            s(w.clock.ratios.average)
+            s(w.ratios().average)
         }),
         q("ratio-maximum", "-", "ratio_maximum", |w, _| {
-            s(w.clock.ratios.maximum)
+            s(w.ratios().maximum)
         }),
         q("ratio-local", "-", "ratio_local", |w, _| {
-            s(w.clock.ratios.local)
+            s(w.ratios().local)
         }),
         q("unbalanced-average", "N", "", |w, _| {
-            s(w.clock.ratios.unbal_average)
+            s(w.ratios().unbal_average)
         }),
         q("unbalanced-maximum", "N", "", |w, _| {
-            s(w.clock.ratios.unbal_maximum)
+            s(w.ratios().unbal_maximum)
         }),
         q("cycles-total", "-", "", |w, _| s(w.clock.step as f64)),
         q("timestep", "s", "timestep", |w, _| s(w.clock.dt)),

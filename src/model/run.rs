@@ -201,7 +201,7 @@ impl Limits {
         started: Instant,
         halt: Option<bool>,
     ) -> bool {
-        let r = &w.clock.ratios;
+        let r = &w.ratios();
         let time = w.clock.time;
         let tests = [
             self.ratio_avg.map(|l| r.average <= l),
@@ -551,6 +551,13 @@ pub fn run<H: RunHooks>(h: &mut H, spec: &RunSpec) -> Result<u64, RunError> {
             .collect();
         w.run.want_events = !events.is_empty();
         w.run.can_fail = spec.strength;
+        w.run.want_ratios = spec.limits.as_ref().is_some_and(|l| {
+            l.ratio_avg.is_some()
+                || l.ratio_max.is_some()
+                || l.ratio_local.is_some()
+                || l.unbal_avg.is_some()
+                || l.unbal_max.is_some()
+        });
         w.drop_checkpoint();
         w.run.cycling = true;
         (buckets(&w), events, w.clock.time)
@@ -563,9 +570,10 @@ pub fn run<H: RunHooks>(h: &mut H, spec: &RunSpec) -> Result<u64, RunError> {
         w.drop_checkpoint();
         w.run.cycling = false;
         w.run.can_fail = true;
+        w.run.want_ratios = false;
     }
     let done = result?;
-    let ratio = h.world().clock.ratios.average;
+    let ratio = h.world().ratios().average;
     h.progress(&Progress {
         done,
         total: spec.cycles,
@@ -716,7 +724,7 @@ impl<'a> Loop<'a> {
             return;
         }
         self.last_report = Instant::now();
-        let ratio = h.world().clock.ratios.average;
+        let ratio = h.world().ratios().average;
         h.progress(&Progress {
             done: self.done,
             total: self.spec.cycles,

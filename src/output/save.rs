@@ -438,6 +438,7 @@ mod v1 {
                     time: self.time,
                     step: self.step,
                     ratios: self.ratios,
+                    ratios_current: false,
                     energy: self.energy,
                 },
                 models: super::SavedModels {

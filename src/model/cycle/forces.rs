@@ -21,10 +21,25 @@ pub const CHUNK: usize = 512;
 const BATCH: usize = 64;
 
 impl World {
+    /// Σ|contact force| per ball, into `f_abs` (for the ratios when the
+    /// force stage did not sum them).
+    pub(crate) fn contact_force_magnitudes(&self, f_abs: &mut Vec<f64>) {
+        f_abs.clear();
+        f_abs.resize(self.bodies.balls.len(), 0.0);
+        for c in self.contacts.list.iter().filter(|c| c.active) {
+            let fl = c.force.length();
+            f_abs[c.e1 as usize] += fl;
+            if c.kind == ContactKind::BallBall {
+                f_abs[c.e2 as usize] += fl;
+            }
+        }
+    }
+
     /// Mechanical ratios (reference §8.5) from the forces of the force stage
-    /// just completed: per ball not fully fixed, |F_unbalanced| against
-    /// Σ|contact forces| + |m g| + |applied force|.
-    fn compute_ratios(&mut self) {
+    /// just completed and Σ|contact forces| per ball `f_abs`: per ball not
+    /// fully fixed, |F_unbalanced| against Σ|contact forces| + |m g| +
+    /// |applied force|.
+    pub(crate) fn ratios_from(&self, f_abs: &[f64]) -> crate::model::Ratios {
         let g = self.setup.gravity;
         let b = &self.bodies.balls;
         let (mut sum_u, mut sum_a, mut max_u, mut local) = (0.0, 0.0, 0.0f64, 0.0f64);
@@ -35,7 +50,7 @@ impl World {
             }
             let m = b.mass(i);
             let fu = (b.force_contact[i] + g * m + b.force_app[i]).length();
-            let fa = self.scratch.sums.f_abs[i] + (g * m).length() + b.force_app[i].length();
+            let fa = f_abs[i] + (g * m).length() + b.force_app[i].length();
             sum_u += fu;
             sum_a += fa;
             max_u = max_u.max(fu);
@@ -44,7 +59,7 @@ impl World {
             }
             counted += 1;
         }
-        self.clock.ratios = if counted > 0 && sum_a > 0.0 {
+        if counted > 0 && sum_a > 0.0 {
             let ma = sum_a / counted as f64;
             crate::model::Ratios {
                 average: sum_u / counted as f64 / ma,
@@ -55,7 +70,7 @@ impl World {
             }
         } else {
             crate::model::Ratios::default()
-        };
+        }
     }
     /// Stages 40 and 42: the force–displacement law of every contact, then
     /// force, moment and stiffness sums per body in contact order.
@@ -109,26 +124,29 @@ impl World {
                 message: msg,
             });
         }
-        self.sum_forces();
-        self.compute_ratios();
-        // Blow-up guard: a non-finite force stops the cycle.
-        for (i, c) in self.contacts.list.iter().enumerate() {
-            if !c.force.is_finite() {
-                let m = self.models.registry.get(c.model as usize).get();
-                // A row made invalid mid-cycle (e.g. a callback installed a
-                // model without properties) says why.
-                if let Err(e) = m.check(self.contacts.row(i)) {
-                    return Err(Error::Contact {
-                        id: c.id,
-                        who: m.name().to_string(),
-                        message: e,
-                    });
-                }
-                return Err(Error::NonFiniteForce {
+        // Blow-up guard: a non-finite force stops the cycle (found by the
+        // sums, which read every force anyway).
+        let bad = self.sum_forces();
+        self.clock.ratios_current = self.run.want_ratios;
+        if self.run.want_ratios {
+            self.clock.ratios = self.ratios_from(&self.scratch.sums.f_abs);
+        }
+        if let Some(i) = bad {
+            let c = &self.contacts.list[i];
+            let m = self.models.registry.get(c.model as usize).get();
+            // A row made invalid mid-cycle (e.g. a callback installed a
+            // model without properties) says why.
+            if let Err(e) = m.check(self.contacts.row(i)) {
+                return Err(Error::Contact {
                     id: c.id,
-                    model: m.name(),
+                    who: m.name().to_string(),
+                    message: e,
                 });
             }
+            return Err(Error::NonFiniteForce {
+                id: c.id,
+                model: m.name(),
+            });
         }
         Ok(())
     }
@@ -174,13 +192,19 @@ impl World {
         }
     }
 
-    fn sum_forces(&mut self) {
+    /// The sums per body in contact order; returns the first contact whose
+    /// force is not finite.
+    fn sum_forces(&mut self) -> Option<usize> {
         let n = self.bodies.balls.len();
         let b = &mut self.bodies.balls;
         b.force_contact.iter_mut().for_each(|f| *f = Vec2::ZERO);
         b.moment_contact.iter_mut().for_each(|m| *m = 0.0);
-        self.scratch.sums.f_abs.clear();
-        self.scratch.sums.f_abs.resize(n, 0.0);
+        let want_abs = self.run.want_ratios;
+        if want_abs {
+            self.scratch.sums.f_abs.clear();
+            self.scratch.sums.f_abs.resize(n, 0.0);
+        }
+        let mut bad = None;
         for w in &mut self.bodies.walls {
             w.force_contact = Vec2::ZERO;
             w.moment_contact = 0.0;
@@ -222,13 +246,18 @@ impl World {
                 continue;
             }
             let f = c.force;
+            if bad.is_none() && !(f.is_finite() && c.moment.is_finite()) {
+                bad = Some(i);
+            }
             let e1 = c.e1 as usize;
             let b = &mut self.bodies.balls;
             let x1 = b.pos[e1];
             b.force_contact[e1] -= f;
             b.moment_contact[e1] += (c.point - x1).cross(-f) - c.moment;
-            let fl = f.length();
-            self.scratch.sums.f_abs[e1] += fl;
+            let fl = if want_abs { f.length() } else { 0.0 };
+            if want_abs {
+                self.scratch.sums.f_abs[e1] += fl;
+            }
             match c.kind {
                 ContactKind::BallBall => {
                     let e2 = c.e2 as usize;
@@ -236,7 +265,9 @@ impl World {
                     let x2 = c.point + c.normal * (b.radius[e2] + 0.5 * c.gap);
                     b.force_contact[e2] += f;
                     b.moment_contact[e2] += (c.point - x2).cross(f) + c.moment;
-                    self.scratch.sums.f_abs[e2] += fl;
+                    if want_abs {
+                        self.scratch.sums.f_abs[e2] += fl;
+                    }
                 }
                 ContactKind::BallFacet => {
                     let w = &mut self.bodies.walls[c.e2 as usize];
@@ -254,6 +285,7 @@ impl World {
                 self.run.warnings.push(format!("contact {}: {msg}", c.id));
             }
         }
+        bad
     }
 }
 
