@@ -180,5 +180,6 @@ impl World {
         }
         self.contacts.list = list;
         self.contacts.data = data;
+        self.contacts.indexed = false;
     }
 }

@@ -126,6 +126,10 @@ pub struct Contacts {
     pub stride: usize,
     /// Next contact id.
     pub next_id: u64,
+    /// The force stage's index of contacts by body (`Scratch::by_body`)
+    /// was built for this list; cleared by whatever replaces the list.
+    #[serde(skip)]
+    pub(crate) indexed: bool,
 }
 
 impl Clone for Contacts {
@@ -141,11 +145,13 @@ impl Clone for Contacts {
             data,
             stride,
             next_id,
+            indexed,
         } = self;
         list.clone_from(&o.list);
         data.clone_from(&o.data);
         *stride = o.stride;
         *next_id = o.next_id;
+        *indexed = false;
     }
 }
 

@@ -161,6 +161,25 @@ pub struct Scratch {
     pub events: Vec<(u64, u32, u16)>,
     /// Spatial search buffers.
     pub detector: detect::Detector,
+    /// Contacts by ball, for the per-ball sums (built when the list changes).
+    pub by_body: ByBody,
+}
+
+/// The contacts of each ball in contact order: ball b's are
+/// `idx[start[b]..start[b + 1]]`, each `contact index << 1 | end` (end 1:
+/// 0, end 2: 1). Summing a ball's contributions in this order is the
+/// order of a serial pass over the contacts, so per-ball sums in parallel
+/// give the same bits as one thread.
+#[derive(Clone, Debug, Default)]
+pub struct ByBody {
+    /// Start of each ball's entries (one more than the balls).
+    pub start: Vec<u32>,
+    /// Entries.
+    pub idx: Vec<u32>,
+    /// Index of the first ball–facet contact (they follow the ball–ball ones).
+    pub first_facet: usize,
+    /// Fill positions while building.
+    pub next: Vec<u32>,
 }
 
 /// The whole mechanical model.

@@ -90,28 +90,43 @@ impl World {
             track: self.setup.energy_on,
             batched: self.models.registry.any_batched(),
         };
-        let run = |k: usize, l: &mut [crate::model::contact::Contact], d: &mut [f64]| {
-            ctx.chunk(k * CHUNK, l, d, stride).err()
+        type Outcome = (Option<(usize, String)>, u32);
+        let run = |k: usize, l: &mut [crate::model::contact::Contact], d: &mut [f64]| -> Outcome {
+            match ctx.chunk(k * CHUNK, l, d, stride) {
+                Ok(ev) => (None, ev),
+                Err(e) => (Some(e), 0),
+            }
         };
         // A failure (plugin error) is reported for the lowest contact index,
         // whatever the thread count: the serial path uses the same chunks.
-        let lowest = |a: Option<(usize, String)>, b: Option<(usize, String)>| match (a, b) {
-            (Some(a), Some(b)) => Some(if a.0 <= b.0 { a } else { b }),
-            (a, b) => a.or(b),
+        let lowest = |a: Outcome, b: Outcome| {
+            let err = match (a.0, b.0) {
+                (Some(a), Some(b)) => Some(if a.0 <= b.0 { a } else { b }),
+                (a, b) => a.or(b),
+            };
+            (err, a.1 | b.1)
         };
         let parallel = n >= PAR_THRESHOLD && rayon::current_num_threads() > 1;
         let rows = &mut data[..n * stride];
-        let failed = if parallel {
+        let (failed, events) = if parallel {
             list.par_chunks_mut(CHUNK)
                 .zip(rows.par_chunks_mut(CHUNK * stride))
                 .enumerate()
                 .map(|(k, (l, d))| run(k, l, d))
-                .reduce(|| None, lowest)
+                .reduce(|| (None, 0), lowest)
         } else {
-            list.chunks_mut(CHUNK)
+            let mut acc: Outcome = (None, 0);
+            for (k, (l, d)) in list
+                .chunks_mut(CHUNK)
                 .zip(rows.chunks_mut(CHUNK * stride))
                 .enumerate()
-                .find_map(|(k, (l, d))| run(k, l, d))
+            {
+                acc = lowest(acc, run(k, l, d));
+                if acc.0.is_some() {
+                    break;
+                }
+            }
+            acc
         };
         self.contacts.list = list;
         self.contacts.data = data;
@@ -126,7 +141,7 @@ impl World {
         }
         // Blow-up guard: a non-finite force stops the cycle (found by the
         // sums, which read every force anyway).
-        let bad = self.sum_forces();
+        let bad = self.sum_forces(parallel, events);
         self.clock.ratios_current = self.run.want_ratios;
         if self.run.want_ratios {
             self.clock.ratios = self.ratios_from(&self.scratch.sums.f_abs);
@@ -192,31 +207,146 @@ impl World {
         }
     }
 
-    /// The sums per body in contact order; returns the first contact whose
-    /// force is not finite.
-    fn sum_forces(&mut self) -> Option<usize> {
+    /// Builds [`crate::model::ByBody`] for the current contact list.
+    fn index_by_body(&mut self) {
         let n = self.bodies.balls.len();
-        let b = &mut self.bodies.balls;
-        b.force_contact.iter_mut().for_each(|f| *f = Vec2::ZERO);
-        b.moment_contact.iter_mut().for_each(|m| *m = 0.0);
-        let want_abs = self.run.want_ratios;
-        if want_abs {
-            self.scratch.sums.f_abs.clear();
-            self.scratch.sums.f_abs.resize(n, 0.0);
+        let list = &self.contacts.list;
+        let bb = &mut self.scratch.by_body;
+        bb.start.clear();
+        bb.start.resize(n + 1, 0);
+        for c in list {
+            bb.start[c.e1 as usize + 1] += 1;
+            if c.kind == ContactKind::BallBall {
+                bb.start[c.e2 as usize + 1] += 1;
+            }
         }
-        let mut bad = None;
+        for b in 0..n {
+            bb.start[b + 1] += bb.start[b];
+        }
+        bb.idx.clear();
+        bb.idx.resize(bb.start[n] as usize, 0);
+        // Filled in contact order, so each ball's entries are ascending.
+        let next = &mut bb.next;
+        next.clear();
+        next.extend_from_slice(&bb.start[..n]);
+        for (i, c) in list.iter().enumerate() {
+            let e1 = c.e1 as usize;
+            bb.idx[next[e1] as usize] = (i as u32) << 1;
+            next[e1] += 1;
+            if c.kind == ContactKind::BallBall {
+                let e2 = c.e2 as usize;
+                bb.idx[next[e2] as usize] = (i as u32) << 1 | 1;
+                next[e2] += 1;
+            }
+        }
+        bb.first_facet = list.partition_point(|c| c.kind == ContactKind::BallBall);
+        self.contacts.indexed = true;
+    }
+
+    /// The sums per body (in parallel over balls when `parallel`, the same
+    /// bits either way: [`crate::model::ByBody`]), then, when something
+    /// reads them, events, stiffness sums and model advice in contact
+    /// order; `events` is the union of the contacts' event bits. Returns
+    /// the first contact whose force or moment is not finite.
+    fn sum_forces(&mut self, parallel: bool, events: u32) -> Option<usize> {
+        if !self.contacts.indexed || self.scratch.by_body.start.len() != self.bodies.balls.len() + 1
+        {
+            self.index_by_body();
+        }
+        let list = &self.contacts.list;
+        let bb = &self.scratch.by_body;
+        let b = &mut self.bodies.balls;
+        let (pos, radius) = (&b.pos, &b.radius);
+        let one = |i: usize| -> (Vec2, f64) {
+            let (mut f, mut m) = (Vec2::ZERO, 0.0);
+            for &e in &bb.idx[bb.start[i] as usize..bb.start[i + 1] as usize] {
+                let c = &list[(e >> 1) as usize];
+                if !c.active {
+                    continue;
+                }
+                if e & 1 == 0 {
+                    f -= c.force;
+                    m += (c.point - pos[i]).cross(-c.force) - c.moment;
+                } else {
+                    // Image-corrected centre of end 2.
+                    let x2 = c.point + c.normal * (radius[i] + 0.5 * c.gap);
+                    f += c.force;
+                    m += (c.point - x2).cross(c.force) + c.moment;
+                }
+            }
+            (f, m)
+        };
+        const BODY_CHUNK: usize = 1024;
+        let finite = if parallel {
+            b.force_contact
+                .par_chunks_mut(BODY_CHUNK)
+                .zip(b.moment_contact.par_chunks_mut(BODY_CHUNK))
+                .enumerate()
+                .map(|(k, (fs, ms))| {
+                    let mut ok = true;
+                    for (j, (f, m)) in fs.iter_mut().zip(ms.iter_mut()).enumerate() {
+                        (*f, *m) = one(k * BODY_CHUNK + j);
+                        ok &= f.is_finite() && m.is_finite();
+                    }
+                    ok
+                })
+                .reduce(|| true, |a, b| a && b)
+        } else {
+            let mut ok = true;
+            for (i, (f, m)) in b
+                .force_contact
+                .iter_mut()
+                .zip(b.moment_contact.iter_mut())
+                .enumerate()
+            {
+                (*f, *m) = one(i);
+                ok &= f.is_finite() && m.is_finite();
+            }
+            ok
+        };
         for w in &mut self.bodies.walls {
             w.force_contact = Vec2::ZERO;
             w.moment_contact = 0.0;
         }
+        let mut walls_ok = true;
+        for c in &list[bb.first_facet..] {
+            if c.active {
+                let w = &mut self.bodies.walls[c.e2 as usize];
+                let ctr = w.rotation_center();
+                w.force_contact += c.force;
+                w.moment_contact += (c.point - ctr).cross(c.force) + c.moment;
+                walls_ok &= c.force.is_finite() && c.moment.is_finite();
+            }
+        }
+        if self.run.want_ratios {
+            let mut f_abs = std::mem::take(&mut self.scratch.sums.f_abs);
+            self.contact_force_magnitudes(&mut f_abs);
+            self.scratch.sums.f_abs = f_abs;
+        }
         let auto = !matches!(self.setup.timestep.mode, TimestepMode::Fix(_));
+        self.scratch.events.clear();
+        if auto || events & event::WARN != 0 || (self.run.want_events && events != 0) {
+            self.contact_events_and_stiffness(auto);
+        }
+        if finite && walls_ok {
+            return None;
+        }
+        self.contacts
+            .list
+            .iter()
+            .position(|c| c.active && !(c.force.is_finite() && c.moment.is_finite()))
+    }
+
+    /// Events for callbacks, stiffness sums for the automatic timestep and
+    /// a model's advice, in contact order.
+    fn contact_events_and_stiffness(&mut self, auto: bool) {
+        let n = self.bodies.balls.len();
         if auto {
             self.scratch.sums.k_tran.clear();
             self.scratch.sums.k_tran.resize(n, 0.0);
             self.scratch.sums.k_rot.clear();
             self.scratch.sums.k_rot.resize(n, 0.0);
         }
-        self.scratch.events.clear();
         let dt = self.clock.dt;
         let mut advice: Option<usize> = None;
         for i in 0..self.contacts.list.len() {
@@ -241,41 +371,6 @@ impl World {
                     .stiffness(self.contacts.row(i), dt);
                 self.add_stiffness(i, k);
             }
-            let c = &self.contacts.list[i];
-            if !c.active {
-                continue;
-            }
-            let f = c.force;
-            if bad.is_none() && !(f.is_finite() && c.moment.is_finite()) {
-                bad = Some(i);
-            }
-            let e1 = c.e1 as usize;
-            let b = &mut self.bodies.balls;
-            let x1 = b.pos[e1];
-            b.force_contact[e1] -= f;
-            b.moment_contact[e1] += (c.point - x1).cross(-f) - c.moment;
-            let fl = if want_abs { f.length() } else { 0.0 };
-            if want_abs {
-                self.scratch.sums.f_abs[e1] += fl;
-            }
-            match c.kind {
-                ContactKind::BallBall => {
-                    let e2 = c.e2 as usize;
-                    // Image-corrected centre of end 2.
-                    let x2 = c.point + c.normal * (b.radius[e2] + 0.5 * c.gap);
-                    b.force_contact[e2] += f;
-                    b.moment_contact[e2] += (c.point - x2).cross(f) + c.moment;
-                    if want_abs {
-                        self.scratch.sums.f_abs[e2] += fl;
-                    }
-                }
-                ContactKind::BallFacet => {
-                    let w = &mut self.bodies.walls[c.e2 as usize];
-                    let ctr = w.rotation_center();
-                    w.force_contact += f;
-                    w.moment_contact += (c.point - ctr).cross(f) + c.moment;
-                }
-            }
         }
         if let Some(i) = advice {
             let c = &self.contacts.list[i];
@@ -285,7 +380,6 @@ impl World {
                 self.run.warnings.push(format!("contact {}: {msg}", c.id));
             }
         }
-        bad
     }
 }
 
@@ -311,12 +405,14 @@ impl ForceCtx<'_> {
         list: &mut [crate::model::contact::Contact],
         data: &mut [f64],
         stride: usize,
-    ) -> Result<(), (usize, String)> {
+    ) -> Result<u32, (usize, String)> {
+        let mut events = 0;
         if !self.batched {
             for (k, c) in list.iter_mut().enumerate() {
                 self.contact(c, &mut data[k * stride..(k + 1) * stride]);
+                events |= c.events;
             }
-            return Ok(());
+            return Ok(events);
         }
         let mut ins = [BatchIn::default(); BATCH];
         let mut outs = [BatchOut::default(); BATCH];
@@ -327,6 +423,7 @@ impl ForceCtx<'_> {
             let model = list[k].model;
             let Some(law) = self.w.models.registry.get(model as usize).batch_law() else {
                 self.contact(&mut list[k], &mut data[k * stride..(k + 1) * stride]);
+                events |= list[k].events;
                 continue;
             };
             if let Some((bm, bl)) = batch {
@@ -345,7 +442,7 @@ impl ForceCtx<'_> {
             Self::flush(bl, &ins[..nb], &mut outs[..nb], &idx[..nb], list)
                 .map_err(|(j, m)| (base + j, m))?;
         }
-        Ok(())
+        Ok(list.iter().fold(events, |e, c| e | c.events))
     }
 
     /// One call of a batched law; applies the outputs to the contacts.

@@ -353,6 +353,7 @@ impl World {
         }
         std::mem::swap(&mut self.contacts.list, &mut det.new_list);
         std::mem::swap(&mut self.contacts.data, &mut det.new_data);
+        self.contacts.indexed = false;
         // Keep the old buffers' capacity for the next search.
         det.new_list = old;
         det.new_list.clear();
