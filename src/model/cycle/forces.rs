@@ -44,13 +44,13 @@ impl World {
         let b = &self.bodies.balls;
         let (mut sum_u, mut sum_a, mut max_u, mut local) = (0.0, 0.0, 0.0f64, 0.0f64);
         let mut counted = 0usize;
-        for i in 0..b.len() {
+        for (i, &fc) in f_abs.iter().enumerate().take(b.len()) {
             if b.fixed[i] == fix::VX | fix::VY | fix::SPIN {
                 continue;
             }
             let m = b.mass(i);
             let fu = (b.force_contact[i] + g * m + b.force_app[i]).length();
-            let fa = f_abs[i] + (g * m).length() + b.force_app[i].length();
+            let fa = fc + (g * m).length() + b.force_app[i].length();
             sum_u += fu;
             sum_a += fa;
             max_u = max_u.max(fu);
