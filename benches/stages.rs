@@ -18,7 +18,10 @@ fn bed(cmat: &str) -> Session {
         quiet: true,
         ..Default::default()
     });
-    let bed = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/data/settled-base-n10000.xyr");
+    let bed = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/benches/data/settled-base-n10000.xyr"
+    );
     let src = format!(
         "model new\n\
          model domain extent 0 0.21 -0.01 0.26 condition periodic stop\n\

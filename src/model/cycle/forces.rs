@@ -292,17 +292,33 @@ impl World {
                 })
                 .reduce(|| true, |a, b| a && b)
         } else {
-            let mut ok = true;
-            for (i, (f, m)) in b
-                .force_contact
-                .iter_mut()
-                .zip(b.moment_contact.iter_mut())
-                .enumerate()
-            {
-                (*f, *m) = one(i);
-                ok &= f.is_finite() && m.is_finite();
+            // One thread: a streaming pass in contact order adds to each
+            // ball in the same order as its by-ball entries (ascending
+            // contact index), so the bits are those of the parallel path.
+            b.force_contact.iter_mut().for_each(|f| *f = Vec2::ZERO);
+            b.moment_contact.iter_mut().for_each(|m| *m = 0.0);
+            for c in &list[..bb.first_facet] {
+                if !c.active {
+                    continue;
+                }
+                let (e1, e2) = (c.e1 as usize, c.e2 as usize);
+                b.force_contact[e1] -= c.force;
+                b.moment_contact[e1] += (c.point - b.pos[e1]).cross(-c.force) - c.moment;
+                let x2 = c.point + c.normal * (b.radius[e2] + 0.5 * c.gap);
+                b.force_contact[e2] += c.force;
+                b.moment_contact[e2] += (c.point - x2).cross(c.force) + c.moment;
             }
-            ok
+            for c in &list[bb.first_facet..] {
+                if c.active {
+                    let e1 = c.e1 as usize;
+                    b.force_contact[e1] -= c.force;
+                    b.moment_contact[e1] += (c.point - b.pos[e1]).cross(-c.force) - c.moment;
+                }
+            }
+            b.force_contact
+                .iter()
+                .zip(&b.moment_contact)
+                .all(|(f, m)| f.is_finite() && m.is_finite())
         };
         for w in &mut self.bodies.walls {
             w.force_contact = Vec2::ZERO;
