@@ -110,7 +110,7 @@ impl ContactModel for Hooke {
     fn is_active(&self, _s: &[f64], gap: f64) -> bool {
         gap < 0.0
     }
-    #[inline]
+    #[inline(always)]
     fn force_displacement(&self, s: &mut [f64], inp: &FdInput, out: &mut FdOutput) {
         let (kn, ks, fric) = (s[slot::KN], s[slot::KS], s[slot::FRIC]);
         let n = inp.normal;

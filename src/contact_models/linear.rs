@@ -501,7 +501,7 @@ impl ContactModel for Linear {
     fn is_active(&self, s: &[f64], gap: f64) -> bool {
         gap <= s[slot::RGAP]
     }
-    #[inline]
+    #[inline(always)]
     fn force_displacement(&self, s: &mut [f64], inp: &FdInput, out: &mut FdOutput) {
         let kn = s[slot::KN];
         let ks = s[slot::KS];

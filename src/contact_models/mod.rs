@@ -48,7 +48,7 @@ pub use props::{
     check_table, find_prop, get_prop_generic, inherit_combine, set_prop_generic, EndProps,
     InheritRule, PropDef, PropKind, PropValue,
 };
-pub use registry::{Builtin, Model, Registry, BUILTINS};
+pub use registry::{Builtin, Model, ModelVisitor, Registry, BUILTINS};
 
 /// A method a model offers (`contact method deformability emod 1e9 kratio 1`).
 #[derive(Clone, Copy, Debug)]

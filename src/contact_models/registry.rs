@@ -30,6 +30,14 @@ pub struct Builtin {
     pub make: fn() -> Model,
 }
 
+/// Work done with a built-in model known by its type ([`Model::visit`]).
+pub trait ModelVisitor {
+    /// What the work returns.
+    type Out;
+    /// Does the work with model `m`.
+    fn visit<M: ContactModel>(self, m: &M) -> Self::Out;
+}
+
 macro_rules! builtin_models {
     ($(
         $(#[$doc:meta])*
@@ -48,6 +56,17 @@ macro_rules! builtin_models {
         }
 
         impl Model {
+            /// Calls `v` with the built-in model as its own type, so a loop
+            /// over many contacts of one model is compiled for that model
+            /// (the law inlined, its inputs in registers); None for plugins
+            /// and other run-time models.
+            #[inline(always)]
+            pub fn visit<V: ModelVisitor>(&self, v: V) -> Option<V::Out> {
+                match self {
+                    $( Model::$variant(m) => Some(v.visit(m)), )*
+                    Model::Plugin(_) | Model::Dyn(_) => None,
+                }
+            }
             /// The model as a trait object (for the cold paths).
             #[inline]
             pub fn get(&self) -> &dyn ContactModel {

@@ -4,7 +4,9 @@
 //! results do not depend on the thread count, and the mechanical ratios.
 //! A new per-contact input of the laws goes in `ForceCtx::kinematics`.
 
-use crate::contact_models::{event, BatchIn, BatchLaw, BatchOut, FdInput, FdOutput, Registry};
+use crate::contact_models::{
+    event, BatchIn, BatchLaw, BatchOut, ContactModel, FdInput, FdOutput, Registry,
+};
 use crate::math::Vec2;
 use crate::model::ball::fix;
 use crate::model::contact::ContactKind;
@@ -88,7 +90,6 @@ impl World {
             dt: self.clock.dt,
             can_fail: self.run.can_fail,
             track: self.setup.energy_on,
-            batched: self.models.registry.any_batched(),
         };
         type Outcome = (Option<(usize, String)>, u32);
         let run = |k: usize, l: &mut [crate::model::contact::Contact], d: &mut [f64]| -> Outcome {
@@ -399,6 +400,41 @@ impl World {
     }
 }
 
+/// Contacts of one built-in model, run with its law statically dispatched.
+struct StaticRun<'a, 'b> {
+    ctx: &'a ForceCtx<'b>,
+    list: &'a mut [crate::model::contact::Contact],
+    data: &'a mut [f64],
+    stride: usize,
+}
+
+impl crate::contact_models::ModelVisitor for StaticRun<'_, '_> {
+    /// (union of the event bits, contacts done): the run ends at the first
+    /// contact of another model.
+    type Out = (u32, usize);
+    #[inline(always)]
+    fn visit<M: ContactModel>(self, m: &M) -> (u32, usize) {
+        let Some(id) = self.list.first().map(|c| c.model) else {
+            return (0, 0);
+        };
+        let mut ev = 0;
+        let mut done = 0;
+        for (c, row) in self
+            .list
+            .iter_mut()
+            .zip(self.data.chunks_exact_mut(self.stride))
+        {
+            if c.model != id {
+                break;
+            }
+            self.ctx.contact_with(m, c, row);
+            ev |= c.events;
+            done += 1;
+        }
+        (ev, done)
+    }
+}
+
 /// Read-only context of the force stage.
 #[derive(Clone, Copy)]
 struct ForceCtx<'a> {
@@ -406,9 +442,6 @@ struct ForceCtx<'a> {
     dt: f64,
     can_fail: bool,
     track: bool,
-    /// Some model in use has a batched law (a plugin is loaded); else every
-    /// contact goes straight to its law.
-    batched: bool,
 }
 
 impl ForceCtx<'_> {
@@ -423,42 +456,54 @@ impl ForceCtx<'_> {
         stride: usize,
     ) -> Result<u32, (usize, String)> {
         let mut events = 0;
-        if !self.batched {
-            for (k, c) in list.iter_mut().enumerate() {
-                self.contact(c, &mut data[k * stride..(k + 1) * stride]);
-                events |= c.events;
-            }
-            return Ok(events);
-        }
-        let mut ins = [BatchIn::default(); BATCH];
-        let mut outs = [BatchOut::default(); BATCH];
-        let mut idx = [0usize; BATCH];
-        let mut nb = 0;
-        let mut batch: Option<(u16, &dyn BatchLaw)> = None;
-        for k in 0..list.len() {
-            let model = list[k].model;
-            let Some(law) = self.w.models.registry.get(model as usize).batch_law() else {
-                self.contact(&mut list[k], &mut data[k * stride..(k + 1) * stride]);
-                events |= list[k].events;
-                continue;
+        // Runs of contacts of one model (a scene's contacts mostly share
+        // one): batched laws (plugins) in batches, built-ins with the law
+        // compiled for their type, other models through the trait object.
+        let mut k = 0;
+        while k < list.len() {
+            let id = list[k].model;
+            let model = self.w.models.registry.get(id as usize);
+            let run = StaticRun {
+                ctx: self,
+                list: &mut list[k..],
+                data: &mut data[k * stride..],
+                stride,
             };
-            if let Some((bm, bl)) = batch {
-                if nb == BATCH || bm != model {
-                    Self::flush(bl, &ins[..nb], &mut outs[..nb], &idx[..nb], list)
-                        .map_err(|(j, m)| (base + j, m))?;
-                    nb = 0;
+            if model.batch_law().is_none() {
+                if let Some((ev, done)) = model.visit(run) {
+                    events |= ev;
+                    k += done;
+                    continue;
                 }
             }
-            batch = Some((model, law));
-            ins[nb] = self.batch_input(&mut list[k], &mut data[k * stride..(k + 1) * stride]);
-            idx[nb] = k;
-            nb += 1;
+            let end = k + list[k..].iter().take_while(|c| c.model == id).count();
+            if let Some(law) = model.batch_law() {
+                let mut ins = [BatchIn::default(); BATCH];
+                let mut outs = [BatchOut::default(); BATCH];
+                let mut idx = [0usize; BATCH];
+                for start in (k..end).step_by(BATCH) {
+                    let stop = (start + BATCH).min(end);
+                    for j in start..stop {
+                        let row = &mut data[j * stride..(j + 1) * stride];
+                        ins[j - start] = self.batch_input(&mut list[j], row);
+                        idx[j - start] = j;
+                    }
+                    let nb = stop - start;
+                    Self::flush(law, &ins[..nb], &mut outs[..nb], &idx[..nb], list)
+                        .map_err(|(j, m)| (base + j, m))?;
+                    events |= list[start..stop].iter().fold(0, |e, c| e | c.events);
+                }
+            } else {
+                let m = model.get();
+                for j in k..end {
+                    let row = &mut data[j * stride..(j + 1) * stride];
+                    self.contact_with(m, &mut list[j], row);
+                    events |= list[j].events;
+                }
+            }
+            k = end;
         }
-        if let (Some((_, bl)), true) = (batch, nb > 0) {
-            Self::flush(bl, &ins[..nb], &mut outs[..nb], &idx[..nb], list)
-                .map_err(|(j, m)| (base + j, m))?;
-        }
-        Ok(list.iter().fold(events, |e, c| e | c.events))
+        Ok(events)
     }
 
     /// One call of a batched law; applies the outputs to the contacts.
@@ -522,7 +567,7 @@ impl ForceCtx<'_> {
 
     /// Geometry, relative displacement over the step, relative rotation,
     /// effective mass and radius of end 2 (0 for a facet).
-    #[inline]
+    #[inline(always)]
     fn kinematics(
         &self,
         c: &crate::model::contact::Contact,
@@ -554,14 +599,19 @@ impl ForceCtx<'_> {
         (g, d, (w2 - b.spin[e1]) * self.dt, m_eff, r2)
     }
 
-    // Always inlined into the loops of `chunk` (a call per contact costs
-    // about 2 % of the bench bed).
+    /// The law of one contact: geometry, activity, the model's law, the
+    /// record's force (always inlined: `M` is a built-in model's type in
+    /// the loop of [`StaticRun`], `dyn ContactModel` for other models).
     #[inline(always)]
-    fn contact(&self, c: &mut crate::model::contact::Contact, row: &mut [f64]) {
+    fn contact_with<M: ContactModel + ?Sized>(
+        &self,
+        model: &M,
+        c: &mut crate::model::contact::Contact,
+        row: &mut [f64],
+    ) {
         let w = self.w;
         let (g, d, dtheta, m_eff, r2) = self.kinematics(c);
         let s = g.normal.perp();
-        let model = w.models.registry.get(c.model as usize);
         c.gap = g.gap;
         c.normal = g.normal;
         c.point = g.point;
@@ -594,7 +644,7 @@ impl ForceCtx<'_> {
             c.events = out.events | if c.active { 0 } else { event::ACTIVATED };
         } else {
             if c.active {
-                model.get().deactivate(row);
+                model.deactivate(row);
             }
             c.fn_ = 0.0;
             c.fs = 0.0;

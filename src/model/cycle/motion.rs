@@ -19,49 +19,77 @@ fn sgn(v: f64) -> f64 {
     }
 }
 
+/// Balls per parallel work item of the law of motion.
+const MOTION_CHUNK: usize = 2048;
+
+/// Balls below this count move serially (same results).
+const MOTION_PAR_THRESHOLD: usize = 8192;
+
 impl World {
     /// Stage 10 and 20: law of motion for balls, wall motion, domain
-    /// conditions, time advance.
+    /// conditions, time advance. The balls move in parallel chunks unless
+    /// energies are tracked (their sums keep the serial order); each ball's
+    /// arithmetic is the same either way.
     pub fn stage_motion(&mut self) {
         let dt = self.clock.dt;
         let g = self.setup.gravity;
         let track = self.setup.energy_on;
         let n = self.bodies.balls.len();
-        let mut body_work = 0.0;
-        let mut damp_work = 0.0;
+        // Periodic, stop and reflect act on each ball alone, so they are
+        // applied as it moves; destroy deletes balls: a pass of its own.
+        let dom = self.setup.domain;
+        let fused = dom.filter(|d| !d.cond.contains(&Condition::Destroy));
         let b = &mut self.bodies.balls;
-        for i in 0..n {
-            let m = b.mass(i);
-            let mi = m * b.mass_scale[i];
-            let ii = b.moi(i) * b.moi_scale[i];
-            let fbody = g * m + b.force_app[i];
-            let f = b.force_contact[i] + fbody;
-            let mom = b.moment_contact[i] + b.moment_app[i];
-            b.force_unbal[i] = f;
-            let fx = b.fixed[i];
-            let alpha = b.damp[i];
-            let v = b.vel[i];
-            let fd = Vec2::new(-alpha * f.x.abs() * sgn(v.x), -alpha * f.y.abs() * sgn(v.y));
-            let md = -alpha * mom.abs() * sgn(b.spin[i]);
-            if fx & fix::VX == 0 {
-                b.vel[i].x += (f.x + fd.x) / mi * dt;
-            }
-            if fx & fix::VY == 0 {
-                b.vel[i].y += (f.y + fd.y) / mi * dt;
-            }
-            if fx & fix::SPIN == 0 {
-                b.spin[i] += (mom + md) / ii * dt;
-            }
-            let dx = b.vel[i] * dt;
-            let dth = b.spin[i] * dt;
-            b.pos[i] += dx;
-            b.disp[i] += dx;
-            b.rotation[i] += dth;
-            if track {
-                body_work += fbody.dot(dx) + b.moment_app[i] * dth;
-                damp_work -= fd.dot(dx) + md * dth;
-            }
-        }
+        let ro = MotionIn {
+            density: &b.density,
+            radius: &b.radius,
+            mass_scale: &b.mass_scale,
+            moi_scale: &b.moi_scale,
+            force_app: &b.force_app,
+            moment_app: &b.moment_app,
+            force_contact: &b.force_contact,
+            moment_contact: &b.moment_contact,
+            fixed: &b.fixed,
+            damp: &b.damp,
+            g,
+            dt,
+            track,
+            dom: fused,
+        };
+        let (body_work, damp_work) =
+            if !track && n >= MOTION_PAR_THRESHOLD && rayon::current_num_threads() > 1 {
+                use rayon::prelude::*;
+                b.vel
+                    .par_chunks_mut(MOTION_CHUNK)
+                    .zip(b.spin.par_chunks_mut(MOTION_CHUNK))
+                    .zip(b.pos.par_chunks_mut(MOTION_CHUNK))
+                    .zip(b.disp.par_chunks_mut(MOTION_CHUNK))
+                    .zip(b.rotation.par_chunks_mut(MOTION_CHUNK))
+                    .zip(b.force_unbal.par_chunks_mut(MOTION_CHUNK))
+                    .enumerate()
+                    .for_each(|(k, (((((vel, spin), pos), disp), rot), fu))| {
+                        let mut out = MotionOut {
+                            vel,
+                            spin,
+                            pos,
+                            disp,
+                            rotation: rot,
+                            force_unbal: fu,
+                        };
+                        ro.run(k * MOTION_CHUNK, &mut out);
+                    });
+                (0.0, 0.0)
+            } else {
+                let mut out = MotionOut {
+                    vel: &mut b.vel,
+                    spin: &mut b.spin,
+                    pos: &mut b.pos,
+                    disp: &mut b.disp,
+                    rotation: &mut b.rotation,
+                    force_unbal: &mut b.force_unbal,
+                };
+                ro.run(0, &mut out)
+            };
         if track {
             self.clock.energy.body_work += body_work;
             self.clock.energy.local_damping += damp_work;
@@ -76,7 +104,9 @@ impl World {
         if track {
             self.clock.energy.boundary_work += bw;
         }
-        self.apply_domain_conditions();
+        if fused.is_none() {
+            self.apply_domain_conditions();
+        }
         self.clock.time += dt;
         self.clock.step += 1;
     }
@@ -150,5 +180,126 @@ impl World {
             }
             self.delete_balls(&kill);
         }
+    }
+}
+
+/// What the law of motion reads.
+struct MotionIn<'a> {
+    density: &'a [f64],
+    radius: &'a [f64],
+    mass_scale: &'a [f64],
+    moi_scale: &'a [f64],
+    force_app: &'a [Vec2],
+    moment_app: &'a [f64],
+    force_contact: &'a [Vec2],
+    moment_contact: &'a [f64],
+    fixed: &'a [u8],
+    damp: &'a [f64],
+    g: Vec2,
+    dt: f64,
+    track: bool,
+    /// Domain conditions applied per ball (none of them destroys).
+    dom: Option<crate::model::domain::Domain>,
+}
+
+/// What the law of motion writes, for the balls from some first index.
+struct MotionOut<'a> {
+    vel: &'a mut [Vec2],
+    spin: &'a mut [f64],
+    pos: &'a mut [Vec2],
+    disp: &'a mut [Vec2],
+    rotation: &'a mut [f64],
+    force_unbal: &'a mut [Vec2],
+}
+
+impl MotionIn<'_> {
+    /// Moves the balls of `out` (ball `first` is its element 0); returns
+    /// the work of gravity and applied loads and the work of local damping.
+    #[inline]
+    fn run(&self, first: usize, out: &mut MotionOut) -> (f64, f64) {
+        let (dt, g) = (self.dt, self.g);
+        let (mut body_work, mut damp_work) = (0.0, 0.0);
+        for j in 0..out.vel.len() {
+            let i = first + j;
+            let r = self.radius[i];
+            let m = self.density[i] * std::f64::consts::PI * r * r;
+            let mi = m * self.mass_scale[i];
+            let ii = 0.5 * m * r * r * self.moi_scale[i];
+            let fbody = g * m + self.force_app[i];
+            let f = self.force_contact[i] + fbody;
+            let mom = self.moment_contact[i] + self.moment_app[i];
+            out.force_unbal[j] = f;
+            let fx = self.fixed[i];
+            let alpha = self.damp[i];
+            let v = out.vel[j];
+            let fd = Vec2::new(-alpha * f.x.abs() * sgn(v.x), -alpha * f.y.abs() * sgn(v.y));
+            let md = -alpha * mom.abs() * sgn(out.spin[j]);
+            if fx & fix::VX == 0 {
+                out.vel[j].x += (f.x + fd.x) / mi * dt;
+            }
+            if fx & fix::VY == 0 {
+                out.vel[j].y += (f.y + fd.y) / mi * dt;
+            }
+            if fx & fix::SPIN == 0 {
+                out.spin[j] += (mom + md) / ii * dt;
+            }
+            let dx = out.vel[j] * dt;
+            let dth = out.spin[j] * dt;
+            out.pos[j] += dx;
+            out.disp[j] += dx;
+            out.rotation[j] += dth;
+            if self.track {
+                body_work += fbody.dot(dx) + self.moment_app[i] * dth;
+                damp_work -= fd.dot(dx) + md * dth;
+            }
+            if let Some(dom) = &self.dom {
+                condition_ball(dom, &mut out.pos[j], &mut out.vel[j], &mut out.spin[j]);
+            }
+        }
+        (body_work, damp_work)
+    }
+}
+
+/// Periodic, stop and reflect conditions for one ball.
+#[inline]
+fn condition_ball(
+    dom: &crate::model::domain::Domain,
+    pos: &mut Vec2,
+    vel: &mut Vec2,
+    spin: &mut f64,
+) {
+    let p = *pos;
+    for k in 0..2 {
+        let (x, lo, hi) = if k == 0 {
+            (p.x, dom.lo.x, dom.hi.x)
+        } else {
+            (p.y, dom.lo.y, dom.hi.y)
+        };
+        match dom.cond[k] {
+            Condition::Periodic | Condition::Destroy => {}
+            Condition::Stop => {
+                if x < lo || x > hi {
+                    *vel = Vec2::ZERO;
+                    *spin = 0.0;
+                }
+            }
+            Condition::Reflect => {
+                let (v, c) = if k == 0 {
+                    (&mut vel.x, &mut pos.x)
+                } else {
+                    (&mut vel.y, &mut pos.y)
+                };
+                if x < lo {
+                    *v = v.abs();
+                    *c = 2.0 * lo - x;
+                } else if x > hi {
+                    *v = -v.abs();
+                    *c = 2.0 * hi - x;
+                }
+            }
+        }
+    }
+    if dom.any_periodic() {
+        dom.wrap(pos);
     }
 }
