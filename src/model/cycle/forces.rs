@@ -572,9 +572,24 @@ impl ForceCtx<'_> {
         &self,
         c: &crate::model::contact::Contact,
     ) -> (crate::model::detect::Geometry, Vec2, f64, f64, f64) {
+        let g = self
+            .w
+            .pair_geometry(c.kind, c.e1 as usize, c.e2 as usize, c.facet as usize);
+        let (d, dth, m_eff, r2) = self.relative_motion(c, &g);
+        (g, d, dth, m_eff, r2)
+    }
+
+    /// Relative displacement over the step and relative rotation of a
+    /// contact of geometry `g`, its effective mass and the radius of end 2
+    /// (0 for a facet): only active contacts need them.
+    #[inline(always)]
+    fn relative_motion(
+        &self,
+        c: &crate::model::contact::Contact,
+        g: &crate::model::detect::Geometry,
+    ) -> (Vec2, f64, f64, f64) {
         let w = self.w;
         let (e1, e2) = (c.e1 as usize, c.e2 as usize);
-        let g = w.pair_geometry(c.kind, e1, e2, c.facet as usize);
         let b = &w.bodies.balls;
         let x1 = b.pos[e1];
         let v1 = b.vel[e1] + Vec2::spin_cross(b.spin[e1], g.point - x1);
@@ -596,7 +611,7 @@ impl ForceCtx<'_> {
             }
         };
         let d = (v2 - v1) * self.dt;
-        (g, d, (w2 - b.spin[e1]) * self.dt, m_eff, r2)
+        (d, (w2 - b.spin[e1]) * self.dt, m_eff, r2)
     }
 
     /// The law of one contact: geometry, activity, the model's law, the
@@ -610,7 +625,7 @@ impl ForceCtx<'_> {
         row: &mut [f64],
     ) {
         let w = self.w;
-        let (g, d, dtheta, m_eff, r2) = self.kinematics(c);
+        let g = w.pair_geometry(c.kind, c.e1 as usize, c.e2 as usize, c.facet as usize);
         let s = g.normal.perp();
         c.gap = g.gap;
         c.normal = g.normal;
@@ -619,6 +634,7 @@ impl ForceCtx<'_> {
         c.events = 0;
         let active = model.is_active(row, g.gap);
         if active {
+            let (d, dtheta, m_eff, r2) = self.relative_motion(c, &g);
             let inp = FdInput {
                 gap: g.gap,
                 dn: d.dot(g.normal),
