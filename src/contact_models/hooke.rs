@@ -116,7 +116,9 @@ impl ContactModel for Hooke {
         let n = inp.normal;
         let t = n.perp();
         let overlap = -inp.gap;
-        let (vn, vs) = (inp.dn / inp.dt, inp.ds / inp.dt);
+        // One reciprocal (hoisted out of the contact loop once inlined).
+        let inv_dt = 1.0 / inp.dt;
+        let (vn, vs) = (inp.dn * inv_dt, inp.ds * inv_dt);
         let (dn_n, dn_s) = (s[slot::GN] * inp.m_eff, s[slot::GS] * inp.m_eff);
         let mut xx = s[slot::XI_X] + inp.ds * t.x;
         let mut xy = s[slot::XI_Y] + inp.ds * t.y;

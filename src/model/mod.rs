@@ -129,6 +129,10 @@ pub struct Sums {
     pub k_rot: Vec<f64>,
     /// Σ |contact force| per ball.
     pub f_abs: Vec<f64>,
+    /// Contact force sums being built by the one-thread force stage.
+    pub force: Vec<crate::math::Vec2>,
+    /// Contact moment sums being built.
+    pub moment: Vec<f64>,
 }
 
 impl Clone for Sums {
@@ -138,10 +142,13 @@ impl Clone for Sums {
         s
     }
     fn clone_from(&mut self, o: &Self) {
+        // `force` and `moment` are work buffers of one force stage: not copied.
         let Sums {
             k_tran,
             k_rot,
             f_abs,
+            force: _,
+            moment: _,
         } = self;
         k_tran.clone_from(&o.k_tran);
         k_rot.clone_from(&o.k_rot);

@@ -81,6 +81,10 @@ impl World {
         // Borrow split: contacts are mutated, everything else is read.
         let mut list = std::mem::take(&mut self.contacts.list);
         let mut data = std::mem::take(&mut self.contacts.data);
+        // The one-thread path sums into these (swapped with the balls'
+        // columns after the loop).
+        let mut sums_f = std::mem::take(&mut self.scratch.sums.force);
+        let mut sums_m = std::mem::take(&mut self.scratch.sums.moment);
         let n = list.len();
         if data.len() < n * stride {
             data.resize(n * stride, 0.0);
@@ -109,6 +113,7 @@ impl World {
         };
         let parallel = n >= PAR_THRESHOLD && rayon::current_num_threads() > 1;
         let rows = &mut data[..n * stride];
+
         let (failed, events) = if parallel {
             list.par_chunks_mut(CHUNK)
                 .zip(rows.par_chunks_mut(CHUNK * stride))
@@ -116,6 +121,15 @@ impl World {
                 .map(|(k, (l, d))| run(k, l, d))
                 .reduce(|| (None, 0), lowest)
         } else {
+            // One thread: each chunk's sums are added while its contacts
+            // are still in cache, in contact order (the order of the
+            // parallel path's by-ball sums: the same bits).
+            let b = &ctx.w.bodies.balls;
+            let (fc, mc) = (&mut sums_f, &mut sums_m);
+            fc.clear();
+            fc.resize(b.len(), Vec2::ZERO);
+            mc.clear();
+            mc.resize(b.len(), 0.0);
             let mut acc: Outcome = (None, 0);
             for (k, (l, d)) in list
                 .chunks_mut(CHUNK)
@@ -126,9 +140,16 @@ impl World {
                 if acc.0.is_some() {
                     break;
                 }
+                add_ball_sums(l, &b.pos, &b.radius, fc, mc);
             }
             acc
         };
+        if !parallel {
+            std::mem::swap(&mut self.bodies.balls.force_contact, &mut sums_f);
+            std::mem::swap(&mut self.bodies.balls.moment_contact, &mut sums_m);
+        }
+        self.scratch.sums.force = sums_f;
+        self.scratch.sums.moment = sums_m;
         self.contacts.list = list;
         self.contacts.data = data;
         if let Some((i, msg)) = failed {
@@ -250,12 +271,15 @@ impl World {
     /// order; `events` is the union of the contacts' event bits. Returns
     /// the first contact whose force or moment is not finite.
     fn sum_forces(&mut self, parallel: bool, events: u32) -> Option<usize> {
-        if !self.contacts.indexed || self.scratch.by_body.start.len() != self.bodies.balls.len() + 1
+        if parallel
+            && (!self.contacts.indexed
+                || self.scratch.by_body.start.len() != self.bodies.balls.len() + 1)
         {
             self.index_by_body();
         }
         let list = &self.contacts.list;
         let bb = &self.scratch.by_body;
+        let first_facet = list.partition_point(|c| c.kind == ContactKind::BallBall);
         let b = &mut self.bodies.balls;
         let (pos, radius) = (&b.pos, &b.radius);
         let one = |i: usize| -> (Vec2, f64) {
@@ -293,29 +317,7 @@ impl World {
                 })
                 .reduce(|| true, |a, b| a && b)
         } else {
-            // One thread: a streaming pass in contact order adds to each
-            // ball in the same order as its by-ball entries (ascending
-            // contact index), so the bits are those of the parallel path.
-            b.force_contact.iter_mut().for_each(|f| *f = Vec2::ZERO);
-            b.moment_contact.iter_mut().for_each(|m| *m = 0.0);
-            for c in &list[..bb.first_facet] {
-                if !c.active {
-                    continue;
-                }
-                let (e1, e2) = (c.e1 as usize, c.e2 as usize);
-                b.force_contact[e1] -= c.force;
-                b.moment_contact[e1] += (c.point - b.pos[e1]).cross(-c.force) - c.moment;
-                let x2 = c.point + c.normal * (b.radius[e2] + 0.5 * c.gap);
-                b.force_contact[e2] += c.force;
-                b.moment_contact[e2] += (c.point - x2).cross(c.force) + c.moment;
-            }
-            for c in &list[bb.first_facet..] {
-                if c.active {
-                    let e1 = c.e1 as usize;
-                    b.force_contact[e1] -= c.force;
-                    b.moment_contact[e1] += (c.point - b.pos[e1]).cross(-c.force) - c.moment;
-                }
-            }
+            // One thread: summed during the force loop (`add_ball_sums`).
             b.force_contact
                 .iter()
                 .zip(&b.moment_contact)
@@ -326,7 +328,7 @@ impl World {
             w.moment_contact = 0.0;
         }
         let mut walls_ok = true;
-        for c in &list[bb.first_facet..] {
+        for c in &list[first_facet..] {
             if c.active {
                 let w = &mut self.bodies.walls[c.e2 as usize];
                 let ctr = w.rotation_center();
@@ -432,6 +434,30 @@ impl crate::contact_models::ModelVisitor for StaticRun<'_, '_> {
             done += 1;
         }
         (ev, done)
+    }
+}
+
+/// Adds the contacts `list`'s forces and moments to the sums of their balls
+/// (`fc`, `mc`), in contact order.
+#[inline]
+fn add_ball_sums(
+    list: &[crate::model::contact::Contact],
+    pos: &[Vec2],
+    radius: &[f64],
+    fc: &mut [Vec2],
+    mc: &mut [f64],
+) {
+    for c in list.iter().filter(|c| c.active) {
+        let e1 = c.e1 as usize;
+        fc[e1] -= c.force;
+        mc[e1] += (c.point - pos[e1]).cross(-c.force) - c.moment;
+        if c.kind == ContactKind::BallBall {
+            let e2 = c.e2 as usize;
+            // Image-corrected centre of end 2.
+            let x2 = c.point + c.normal * (radius[e2] + 0.5 * c.gap);
+            fc[e2] += c.force;
+            mc[e2] += (c.point - x2).cross(c.force) + c.moment;
+        }
     }
 }
 

@@ -219,41 +219,77 @@ impl MotionIn<'_> {
     fn run(&self, first: usize, out: &mut MotionOut) -> (f64, f64) {
         let (dt, g) = (self.dt, self.g);
         let (mut body_work, mut damp_work) = (0.0, 0.0);
-        for j in 0..out.vel.len() {
-            let i = first + j;
-            let r = self.radius[i];
-            let m = self.density[i] * std::f64::consts::PI * r * r;
-            let mi = m * self.mass_scale[i];
-            let ii = 0.5 * m * r * r * self.moi_scale[i];
-            let fbody = g * m + self.force_app[i];
-            let f = self.force_contact[i] + fbody;
-            let mom = self.moment_contact[i] + self.moment_app[i];
-            out.force_unbal[j] = f;
-            let fx = self.fixed[i];
-            let alpha = self.damp[i];
-            let v = out.vel[j];
-            let fd = Vec2::new(-alpha * f.x.abs() * sgn(v.x), -alpha * f.y.abs() * sgn(v.y));
-            let md = -alpha * mom.abs() * sgn(out.spin[j]);
-            if fx & fix::VX == 0 {
-                out.vel[j].x += (f.x + fd.x) / mi * dt;
+        let n = out.vel.len();
+        // The same length for every column: no bounds checks in the loop.
+        let span = first..first + n;
+        let (radius, density) = (&self.radius[span.clone()], &self.density[span.clone()]);
+        let (mass_scale, moi_scale) = (
+            &self.mass_scale[span.clone()],
+            &self.moi_scale[span.clone()],
+        );
+        let (force_app, moment_app) = (
+            &self.force_app[span.clone()],
+            &self.moment_app[span.clone()],
+        );
+        let (force_contact, moment_contact) = (
+            &self.force_contact[span.clone()],
+            &self.moment_contact[span.clone()],
+        );
+        let (fixed, damp) = (&self.fixed[span.clone()], &self.damp[span]);
+        let vel = &mut out.vel[..n];
+        let spin = &mut out.spin[..n];
+        let pos = &mut out.pos[..n];
+        let disp = &mut out.disp[..n];
+        let rotation = &mut out.rotation[..n];
+        let force_unbal = &mut out.force_unbal[..n];
+        for j in 0..n {
+            let r = radius[j];
+            let m = density[j] * std::f64::consts::PI * r * r;
+            let mi = m * mass_scale[j];
+            let ii = 0.5 * m * r * r * moi_scale[j];
+            let fbody = g * m + force_app[j];
+            let f = force_contact[j] + fbody;
+            let mom = moment_contact[j] + moment_app[j];
+            force_unbal[j] = f;
+            let fx = fixed[j];
+            let alpha = damp[j];
+            // Without local damping its terms are signed zeros that leave
+            // every sum as it is: skipped (the same bits).
+            let (fd, md) = if alpha == 0.0 {
+                (Vec2::ZERO, 0.0)
+            } else {
+                let v = vel[j];
+                (
+                    Vec2::new(-alpha * f.x.abs() * sgn(v.x), -alpha * f.y.abs() * sgn(v.y)),
+                    -alpha * mom.abs() * sgn(spin[j]),
+                )
+            };
+            if fx == 0 && alpha == 0.0 {
+                vel[j].x += f.x / mi * dt;
+                vel[j].y += f.y / mi * dt;
+                spin[j] += mom / ii * dt;
+            } else {
+                if fx & fix::VX == 0 {
+                    vel[j].x += (f.x + fd.x) / mi * dt;
+                }
+                if fx & fix::VY == 0 {
+                    vel[j].y += (f.y + fd.y) / mi * dt;
+                }
+                if fx & fix::SPIN == 0 {
+                    spin[j] += (mom + md) / ii * dt;
+                }
             }
-            if fx & fix::VY == 0 {
-                out.vel[j].y += (f.y + fd.y) / mi * dt;
-            }
-            if fx & fix::SPIN == 0 {
-                out.spin[j] += (mom + md) / ii * dt;
-            }
-            let dx = out.vel[j] * dt;
-            let dth = out.spin[j] * dt;
-            out.pos[j] += dx;
-            out.disp[j] += dx;
-            out.rotation[j] += dth;
+            let dx = vel[j] * dt;
+            let dth = spin[j] * dt;
+            pos[j] += dx;
+            disp[j] += dx;
+            rotation[j] += dth;
             if self.track {
-                body_work += fbody.dot(dx) + self.moment_app[i] * dth;
+                body_work += fbody.dot(dx) + moment_app[j] * dth;
                 damp_work -= fd.dot(dx) + md * dth;
             }
             if let Some(dom) = &self.dom {
-                condition_ball(dom, &mut out.pos[j], &mut out.vel[j], &mut out.spin[j]);
+                condition_ball(dom, &mut pos[j], &mut vel[j], &mut spin[j]);
             }
         }
         (body_work, damp_work)
