@@ -419,6 +419,8 @@ impl crate::contact_models::ModelVisitor for StaticRun<'_, '_> {
         let Some(id) = self.list.first().map(|c| c.model) else {
             return (0, 0);
         };
+        let ctx = self.ctx;
+        let v = BallView::new(ctx.w);
         let mut ev = 0;
         let mut done = 0;
         for (c, row) in self
@@ -429,11 +431,121 @@ impl crate::contact_models::ModelVisitor for StaticRun<'_, '_> {
             if c.model != id {
                 break;
             }
-            self.ctx.contact_with(m, c, row);
+            if c.kind == ContactKind::BallBall {
+                let (e1, e2) = (c.e1 as usize, c.e2 as usize);
+                let g = v.geometry(e1, e2);
+                let r1 = v.radius[e1];
+                ctx.apply_law(m, c, row, &g, r1, |_, g| {
+                    v.relative_motion(e1, e2, g, ctx.dt)
+                });
+            } else {
+                ctx.contact_with(m, c, row);
+            }
             ev |= c.events;
             done += 1;
         }
         (ev, done)
+    }
+}
+
+/// The balls' columns and the periodic lengths the ball–ball law reads,
+/// taken out of the world once per run of contacts (so the loop holds them
+/// in registers). Its arithmetic is that of `World::pair_geometry` and
+/// `ForceCtx::relative_motion`, operation for operation: the same bits.
+struct BallView<'a> {
+    pos: &'a [Vec2],
+    vel: &'a [Vec2],
+    spin: &'a [f64],
+    radius: &'a [f64],
+    density: &'a [f64],
+    mass_scale: &'a [f64],
+    /// Period along x and y (0: not periodic).
+    period: [f64; 2],
+}
+
+impl<'a> BallView<'a> {
+    fn new(w: &'a World) -> Self {
+        let b = &w.bodies.balls;
+        let mut period = [0.0; 2];
+        if let Some(d) = &w.setup.domain {
+            for (k, p) in period.iter_mut().enumerate() {
+                if d.cond[k] == crate::model::domain::Condition::Periodic {
+                    *p = if k == 0 {
+                        d.hi.x - d.lo.x
+                    } else {
+                        d.hi.y - d.lo.y
+                    };
+                }
+            }
+        }
+        BallView {
+            pos: &b.pos,
+            vel: &b.vel,
+            spin: &b.spin,
+            radius: &b.radius,
+            density: &b.density,
+            mass_scale: &b.mass_scale,
+            period,
+        }
+    }
+
+    /// `World::pair_geometry` of two balls.
+    #[inline(always)]
+    fn geometry(&self, e1: usize, e2: usize) -> crate::model::detect::Geometry {
+        let p1 = self.pos[e1];
+        let r1 = self.radius[e1];
+        let mut d = self.pos[e2] - p1;
+        let [lx, ly] = self.period;
+        if lx > 0.0 && d.x.abs() >= 0.5 * lx {
+            d.x -= lx * (d.x / lx).round();
+        }
+        if ly > 0.0 && d.y.abs() >= 0.5 * ly {
+            d.y -= ly * (d.y / ly).round();
+        }
+        let dist = d.length();
+        let normal = if dist > 0.0 {
+            d / dist
+        } else {
+            Vec2::new(1.0, 0.0)
+        };
+        let gap = dist - r1 - self.radius[e2];
+        crate::model::detect::Geometry {
+            gap,
+            normal,
+            point: p1 + normal * (r1 + 0.5 * gap),
+            facet: 0,
+            branch: d,
+        }
+    }
+
+    #[inline(always)]
+    fn mass(&self, i: usize) -> f64 {
+        let r = self.radius[i];
+        self.density[i] * std::f64::consts::PI * r * r * self.mass_scale[i]
+    }
+
+    /// `ForceCtx::relative_motion` of two balls.
+    #[inline(always)]
+    fn relative_motion(
+        &self,
+        e1: usize,
+        e2: usize,
+        g: &crate::model::detect::Geometry,
+        dt: f64,
+    ) -> (Vec2, f64, f64, f64) {
+        let x1 = self.pos[e1];
+        let v1 = self.vel[e1] + Vec2::spin_cross(self.spin[e1], g.point - x1);
+        let m1 = self.mass(e1);
+        let x2 = x1 + g.branch;
+        let m2 = self.mass(e2);
+        let v2 = self.vel[e2] + Vec2::spin_cross(self.spin[e2], g.point - x2);
+        let d = (v2 - v1) * dt;
+        (
+            d,
+            (self.spin[e2] - self.spin[e1]) * dt,
+            m1 * m2 / (m1 + m2),
+            self.radius[e2],
+        )
     }
 }
 
@@ -650,8 +762,30 @@ impl ForceCtx<'_> {
         c: &mut crate::model::contact::Contact,
         row: &mut [f64],
     ) {
-        let w = self.w;
-        let g = w.pair_geometry(c.kind, c.e1 as usize, c.e2 as usize, c.facet as usize);
+        let g = self
+            .w
+            .pair_geometry(c.kind, c.e1 as usize, c.e2 as usize, c.facet as usize);
+        let r1 = self.w.bodies.balls.radius[c.e1 as usize];
+        self.apply_law(model, c, row, &g, r1, |c, g| self.relative_motion(c, g));
+    }
+
+    /// Stores the geometry `g` in the contact, runs the law when the model
+    /// finds it active (`motion` gives the relative displacement and
+    /// rotation, the effective mass and the radius of end 2) and stores the
+    /// force.
+    #[inline(always)]
+    fn apply_law<M: ContactModel + ?Sized>(
+        &self,
+        model: &M,
+        c: &mut crate::model::contact::Contact,
+        row: &mut [f64],
+        g: &crate::model::detect::Geometry,
+        r1: f64,
+        motion: impl FnOnce(
+            &crate::model::contact::Contact,
+            &crate::model::detect::Geometry,
+        ) -> (Vec2, f64, f64, f64),
+    ) {
         let s = g.normal.perp();
         c.gap = g.gap;
         c.normal = g.normal;
@@ -660,7 +794,7 @@ impl ForceCtx<'_> {
         c.events = 0;
         let active = model.is_active(row, g.gap);
         if active {
-            let (d, dtheta, m_eff, r2) = self.relative_motion(c, &g);
+            let (d, dtheta, m_eff, r2) = motion(c, g);
             let inp = FdInput {
                 gap: g.gap,
                 dn: d.dot(g.normal),
@@ -668,10 +802,7 @@ impl ForceCtx<'_> {
                 dtheta,
                 dt: self.dt,
                 normal: g.normal,
-                geom: crate::contact_models::EndGeometry {
-                    r1: w.bodies.balls.radius[c.e1 as usize],
-                    r2,
-                },
+                geom: crate::contact_models::EndGeometry { r1, r2 },
                 m_eff,
                 activated: !c.active,
                 can_fail: self.can_fail,
