@@ -170,6 +170,8 @@ pub struct Scratch {
     pub detector: detect::Detector,
     /// Contacts by ball, for the per-ball sums (built when the list changes).
     pub by_body: ByBody,
+    /// Each contact's part of its ends' sums (parallel force stage).
+    pub contrib: Vec<cycle::forces::Contrib>,
 }
 
 /// The contacts of each ball in contact order: ball b's are

@@ -85,6 +85,7 @@ impl World {
         // columns after the loop).
         let mut sums_f = std::mem::take(&mut self.scratch.sums.force);
         let mut sums_m = std::mem::take(&mut self.scratch.sums.moment);
+        let mut contrib = std::mem::take(&mut self.scratch.contrib);
         let n = list.len();
         if data.len() < n * stride {
             data.resize(n * stride, 0.0);
@@ -115,10 +116,21 @@ impl World {
         let rows = &mut data[..n * stride];
 
         let (failed, events) = if parallel {
+            // Each chunk also writes its contacts' contributions to the
+            // ends' sums while they are in cache; the per-ball sums then
+            // read these compact records.
+            let b = &ctx.w.bodies.balls;
+            contrib.clear();
+            contrib.resize(n, Contrib::default());
             list.par_chunks_mut(CHUNK)
                 .zip(rows.par_chunks_mut(CHUNK * stride))
+                .zip(contrib.par_chunks_mut(CHUNK))
                 .enumerate()
-                .map(|(k, (l, d))| run(k, l, d))
+                .map(|(k, ((l, d), out))| {
+                    let r = run(k, l, d);
+                    contributions(l, &b.pos, &b.radius, out);
+                    r
+                })
                 .reduce(|| (None, 0), lowest)
         } else {
             // One thread: each chunk's sums are added while its contacts
@@ -150,6 +162,7 @@ impl World {
         }
         self.scratch.sums.force = sums_f;
         self.scratch.sums.moment = sums_m;
+        self.scratch.contrib = contrib;
         self.contacts.list = list;
         self.contacts.data = data;
         if let Some((i, msg)) = failed {
@@ -281,22 +294,20 @@ impl World {
         let bb = &self.scratch.by_body;
         let first_facet = list.partition_point(|c| c.kind == ContactKind::BallBall);
         let b = &mut self.bodies.balls;
-        let (pos, radius) = (&b.pos, &b.radius);
+        let contrib = &self.scratch.contrib;
         let one = |i: usize| -> (Vec2, f64) {
             let (mut f, mut m) = (Vec2::ZERO, 0.0);
             for &e in &bb.idx[bb.start[i] as usize..bb.start[i + 1] as usize] {
-                let c = &list[(e >> 1) as usize];
+                let c = &contrib[(e >> 1) as usize];
                 if !c.active {
                     continue;
                 }
                 if e & 1 == 0 {
                     f -= c.force;
-                    m += (c.point - pos[i]).cross(-c.force) - c.moment;
+                    m += c.m1;
                 } else {
-                    // Image-corrected centre of end 2.
-                    let x2 = c.point + c.normal * (radius[i] + 0.5 * c.gap);
                     f += c.force;
-                    m += (c.point - x2).cross(c.force) + c.moment;
+                    m += c.m2;
                 }
             }
             (f, m)
@@ -546,6 +557,44 @@ impl<'a> BallView<'a> {
             m1 * m2 / (m1 + m2),
             self.radius[e2],
         )
+    }
+}
+
+/// A contact's part of its ends' sums (the parallel force stage's per-ball
+/// sums read these instead of the contact records).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Contrib {
+    /// Force on end 2 (end 1 receives the opposite).
+    force: Vec2,
+    /// Moment on end 1.
+    m1: f64,
+    /// Moment on end 2 (ball–ball).
+    m2: f64,
+    /// The contact is active (else it adds nothing).
+    active: bool,
+}
+
+/// The contributions of the contacts `list` to their balls' sums, into
+/// `out` (the arithmetic of [`add_ball_sums`]).
+#[inline]
+fn contributions(
+    list: &[crate::model::contact::Contact],
+    pos: &[Vec2],
+    radius: &[f64],
+    out: &mut [Contrib],
+) {
+    for (c, o) in list.iter().zip(out.iter_mut()) {
+        o.active = c.active;
+        if !c.active {
+            continue;
+        }
+        o.force = c.force;
+        o.m1 = (c.point - pos[c.e1 as usize]).cross(-c.force) - c.moment;
+        if c.kind == ContactKind::BallBall {
+            // Image-corrected centre of end 2.
+            let x2 = c.point + c.normal * (radius[c.e2 as usize] + 0.5 * c.gap);
+            o.m2 = (c.point - x2).cross(c.force) + c.moment;
+        }
     }
 }
 
