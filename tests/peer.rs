@@ -203,3 +203,40 @@ fn bed_scene_matches_lammps() {
         assert_close(name, got, want, 0.01);
     }
 }
+
+/// The peer bed (10 000 discs: above the thresholds for the parallel force
+/// loop, per-ball sums and law of motion) gives bit-identical results on
+/// 1, 2 and 3 threads, with and without local damping and with energies
+/// tracked (which keeps the law of motion serial).
+#[test]
+fn peer_bed_is_bit_identical_for_any_thread_count() {
+    let bed = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/data/settled-base-n10000.xyr");
+    for extra in ["", "ball attribute damp 0.7", "model energy on"] {
+        let go = |n: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .unwrap();
+            pool.install(|| {
+                let s = session();
+                run(
+                    &s,
+                    &format!(
+                        "model new\nmodel domain extent 0 0.21 -0.01 0.26 condition periodic stop\n\
+                         {CMAT}\nwall create vertices -0.01 0 0.22 0\n\
+                         wall create vertices 0.22 0.25 -0.01 0.25\n\
+                         ball import file '{bed}'\nball attribute density {RHO}\n{extra}\n\
+                         model gravity 0 -9.81\nmodel mechanical timestep fix 5e-6\nmodel cycle 60"
+                    ),
+                );
+                let w = s.world();
+                (w.state_hash(), w.contacts().list.len(), w.balls().len())
+            })
+        };
+        let one = go(1);
+        assert!(one.1 > 4096 && one.2 > 8192, "{one:?}: not parallel");
+        for n in [2, 3] {
+            assert_eq!(go(n), one, "{n} threads differ ({extra:?})");
+        }
+    }
+}
