@@ -210,7 +210,10 @@ fn bed_scene_matches_lammps() {
 /// tracked (which keeps the law of motion serial).
 #[test]
 fn peer_bed_is_bit_identical_for_any_thread_count() {
-    let bed = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/data/settled-base-n10000.xyr");
+    let bed = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/benches/data/settled-base-n10000.xyr"
+    );
     for extra in ["", "ball attribute damp 0.7", "model energy on"] {
         let go = |n: usize| {
             let pool = rayon::ThreadPoolBuilder::new()

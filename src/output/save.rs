@@ -456,6 +456,7 @@ mod v1 {
                     wall_refs: self.search_ref_walls,
                     margin: self.search_margin,
                     stale: self.dirty,
+                    moved_far: None,
                 },
             }
         }

@@ -120,7 +120,7 @@ impl World {
             // ends' sums while they are in cache; the per-ball sums then
             // read these compact records.
             let b = &ctx.w.bodies.balls;
-            contrib.clear();
+            // Every entry is written below: only the length is set.
             contrib.resize(n, Contrib::default());
             list.par_chunks_mut(CHUNK)
                 .zip(rows.par_chunks_mut(CHUNK * stride))

@@ -40,7 +40,15 @@ impl World {
         let dom = self.setup.domain;
         let fused = dom.filter(|d| !d.cond.contains(&Condition::Destroy));
         let b = &mut self.bodies.balls;
+        // The search's test of how far each ball moved, done as it moves.
+        let search = &self.search;
+        let half = 0.5 * search.margin;
+        let refs = (search.refs.len() == n).then_some(&search.refs[..]);
+        let refs_known = refs.is_some();
         let ro = MotionIn {
+            refs,
+            lim: half * half,
+            domain: dom,
             density: &b.density,
             radius: &b.radius,
             mass_scale: &b.mass_scale,
@@ -56,10 +64,11 @@ impl World {
             track,
             dom: fused,
         };
-        let (body_work, damp_work) =
+        let (body_work, damp_work, far) =
             if !track && n >= MOTION_PAR_THRESHOLD && rayon::current_num_threads() > 1 {
                 use rayon::prelude::*;
-                b.vel
+                let far = b
+                    .vel
                     .par_chunks_mut(MOTION_CHUNK)
                     .zip(b.spin.par_chunks_mut(MOTION_CHUNK))
                     .zip(b.pos.par_chunks_mut(MOTION_CHUNK))
@@ -67,7 +76,7 @@ impl World {
                     .zip(b.rotation.par_chunks_mut(MOTION_CHUNK))
                     .zip(b.force_unbal.par_chunks_mut(MOTION_CHUNK))
                     .enumerate()
-                    .for_each(|(k, (((((vel, spin), pos), disp), rot), fu))| {
+                    .map(|(k, (((((vel, spin), pos), disp), rot), fu))| {
                         let mut out = MotionOut {
                             vel,
                             spin,
@@ -76,9 +85,10 @@ impl World {
                             rotation: rot,
                             force_unbal: fu,
                         };
-                        ro.run(k * MOTION_CHUNK, &mut out);
-                    });
-                (0.0, 0.0)
+                        ro.run(k * MOTION_CHUNK, &mut out).2
+                    })
+                    .reduce(|| false, |a, b| a || b);
+                (0.0, 0.0, far)
             } else {
                 let mut out = MotionOut {
                     vel: &mut b.vel,
@@ -90,6 +100,7 @@ impl World {
                 };
                 ro.run(0, &mut out)
             };
+        self.search.moved_far = refs_known.then_some(far);
         if track {
             self.clock.energy.body_work += body_work;
             self.clock.energy.local_damping += damp_work;
@@ -200,6 +211,12 @@ struct MotionIn<'a> {
     track: bool,
     /// Domain conditions applied per ball (none of them destroys).
     dom: Option<crate::model::domain::Domain>,
+    /// Ball positions at the last search (when they are the balls'), to
+    /// tell whether one moved farther than √`lim` (measured as the search
+    /// does, in `domain`).
+    refs: Option<&'a [Vec2]>,
+    lim: f64,
+    domain: Option<crate::model::domain::Domain>,
 }
 
 /// What the law of motion writes, for the balls from some first index.
@@ -214,9 +231,10 @@ struct MotionOut<'a> {
 
 impl MotionIn<'_> {
     /// Moves the balls of `out` (ball `first` is its element 0); returns
-    /// the work of gravity and applied loads and the work of local damping.
+    /// the work of gravity and applied loads, the work of local damping, and
+    /// whether a ball moved far from its reference position.
     #[inline]
-    fn run(&self, first: usize, out: &mut MotionOut) -> (f64, f64) {
+    fn run(&self, first: usize, out: &mut MotionOut) -> (f64, f64, bool) {
         let (dt, g) = (self.dt, self.g);
         let (mut body_work, mut damp_work) = (0.0, 0.0);
         let n = out.vel.len();
@@ -242,6 +260,8 @@ impl MotionIn<'_> {
         let disp = &mut out.disp[..n];
         let rotation = &mut out.rotation[..n];
         let force_unbal = &mut out.force_unbal[..n];
+        let refs = self.refs.map(|r| &r[first..first + n]);
+        let mut far = false;
         for j in 0..n {
             let r = radius[j];
             let m = density[j] * std::f64::consts::PI * r * r;
@@ -291,8 +311,15 @@ impl MotionIn<'_> {
             if let Some(dom) = &self.dom {
                 condition_ball(dom, &mut pos[j], &mut vel[j], &mut spin[j]);
             }
+            if let Some(refs) = refs {
+                let d = match &self.domain {
+                    Some(dm) => dm.delta(refs[j], pos[j]),
+                    None => pos[j] - refs[j],
+                };
+                far |= d.length_sq() > self.lim;
+            }
         }
-        (body_work, damp_work)
+        (body_work, damp_work, far)
     }
 }
 

@@ -37,6 +37,11 @@ pub struct Search {
     pub margin: f64,
     /// The contacts must be searched again (bodies or the CMAT changed).
     pub stale: bool,
+    /// Whether a ball moved more than half the margin from its reference
+    /// position, as the law of motion of this cycle found while moving the
+    /// balls (None: not known; any other move of a ball sets `stale`).
+    #[serde(skip)]
+    pub(crate) moved_far: Option<bool>,
 }
 
 impl Default for Search {
@@ -46,6 +51,7 @@ impl Default for Search {
             wall_refs: Vec::new(),
             margin: 0.0,
             stale: true,
+            moved_far: None,
         }
     }
 }
@@ -62,11 +68,13 @@ impl Clone for Search {
             wall_refs,
             margin,
             stale,
+            moved_far,
         } = self;
         refs.clone_from(&o.refs);
         wall_refs.clone_from(&o.wall_refs);
         *margin = o.margin;
         *stale = o.stale;
+        *moved_far = None;
     }
 }
 
@@ -231,7 +239,13 @@ impl World {
         let half = 0.5 * s.margin;
         let lim = half * half;
         let dom = self.setup.domain;
-        for (p, r) in self.bodies.balls.pos.iter().zip(&s.refs) {
+        let balls = match s.moved_far {
+            Some(true) => return true,
+            // The law of motion compared every ball already.
+            Some(false) => &[][..],
+            None => &self.bodies.balls.pos[..],
+        };
+        for (p, r) in balls.iter().zip(&s.refs) {
             let d = match &dom {
                 Some(d) => d.delta(*r, *p),
                 None => *p - *r,
@@ -292,6 +306,7 @@ impl World {
         s.margin = margin;
         s.refs.clear();
         s.refs.extend_from_slice(&self.bodies.balls.pos);
+        s.moved_far = None;
         s.wall_refs.clear();
         for w in &self.bodies.walls {
             s.wall_refs.extend_from_slice(&w.vertices);
