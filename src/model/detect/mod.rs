@@ -101,8 +101,11 @@ impl Search {
 pub struct Detector {
     grid: grid::Grid,
     pairs: Vec<pairs::Pair>,
+    /// Contacts created by a search (and their rows), merged into the list.
     new_list: Vec<Contact>,
     new_data: Vec<f64>,
+    /// Which contacts of the list a search keeps.
+    keep: Vec<bool>,
     row: Vec<f64>,
 }
 
@@ -315,6 +318,11 @@ impl World {
         res
     }
 
+    /// Makes the contact list the pairs of `det` (sorted): keeps the
+    /// contacts still near, deletes the others and creates the new ones, in
+    /// key order. The merge is done in place (the kept contacts move down,
+    /// then the new ones are merged in from the back), so a search never
+    /// holds two copies of the contacts.
     fn merge(&mut self, det: &mut Detector) -> Result<(), super::Error> {
         let stride = self
             .contacts
@@ -324,21 +332,21 @@ impl World {
         self.contacts.ensure_stride(stride);
         det.new_list.clear();
         det.new_data.clear();
-        let old = std::mem::take(&mut self.contacts.list);
-        let old_data = std::mem::take(&mut self.contacts.data);
+        let n_old = self.contacts.list.len();
+        det.keep.clear();
+        det.keep.resize(n_old, false);
         let mut oi = 0;
         let mut result = Ok(());
         let mut row = std::mem::take(&mut det.row);
         row.clear();
         row.resize(stride, 0.0);
         for &(kind, e1, e2, facet) in &det.pairs {
-            while oi < old.len() && old[oi].key() < (kind, e1, e2, facet) {
+            let old = &self.contacts.list;
+            while oi < n_old && old[oi].key() < (kind, e1, e2, facet) {
                 oi += 1; // no longer near: deleted
             }
-            if oi < old.len() && old[oi].key() == (kind, e1, e2, facet) {
-                det.new_list.push(old[oi]);
-                det.new_data
-                    .extend_from_slice(&old_data[oi * stride..(oi + 1) * stride]);
+            if oi < n_old && old[oi].key() == (kind, e1, e2, facet) {
+                det.keep[oi] = true;
                 oi += 1;
                 continue;
             }
@@ -366,13 +374,54 @@ impl World {
             det.new_list.push(c);
             det.new_data.extend_from_slice(&row);
         }
-        std::mem::swap(&mut self.contacts.list, &mut det.new_list);
-        std::mem::swap(&mut self.contacts.data, &mut det.new_data);
+        let list = &mut self.contacts.list;
+        let data = &mut self.contacts.data;
+        if n_old == 0 {
+            std::mem::swap(list, &mut det.new_list);
+            std::mem::swap(data, &mut det.new_data);
+        } else {
+            // The kept contacts, in order, at the front.
+            let mut w = 0;
+            for r in 0..n_old {
+                if det.keep[r] {
+                    list[w] = list[r];
+                    data.copy_within(r * stride..(r + 1) * stride, w * stride);
+                    w += 1;
+                }
+            }
+            // Merge the new ones in from the back (both runs sorted by key).
+            let added = det.new_list.len();
+            list.truncate(w);
+            data.truncate(w * stride);
+            // Exactly what is needed: no spare half from doubling.
+            list.reserve_exact(added);
+            data.reserve_exact(added * stride);
+            list.resize(w + added, Contact::new(0, ContactKind::BallBall, 0, 0));
+            data.resize((w + added) * stride, 0.0);
+            let (mut a, mut b) = (w, added);
+            while b > 0 {
+                let dst = a + b - 1;
+                if a > 0 && list[a - 1].key() > det.new_list[b - 1].key() {
+                    list[dst] = list[a - 1];
+                    data.copy_within((a - 1) * stride..a * stride, dst * stride);
+                    a -= 1;
+                } else {
+                    list[dst] = det.new_list[b - 1];
+                    data[dst * stride..(dst + 1) * stride]
+                        .copy_from_slice(&det.new_data[(b - 1) * stride..b * stride]);
+                    b -= 1;
+                }
+            }
+        }
         self.contacts.indexed = false;
-        // Keep the old buffers' capacity for the next search.
-        det.new_list = old;
+        // Keep the work buffers' capacity for the next search unless a
+        // large creation left them big (memory is per contact otherwise).
+        if det.new_list.capacity() > 1024 && det.new_list.capacity() > self.contacts.list.len() / 4
+        {
+            det.new_list = Vec::new();
+            det.new_data = Vec::new();
+        }
         det.new_list.clear();
-        det.new_data = old_data;
         det.new_data.clear();
         det.row = row;
         result
