@@ -112,6 +112,12 @@ impl ContactModel for Hooke {
     }
     #[inline(always)]
     fn force_displacement(&self, s: &mut [f64], inp: &FdInput, out: &mut FdOutput) {
+        // The host's rows hold at least `slots()` values; one length check
+        // here instead of one per slot.
+        let Some(s) = s.first_chunk_mut::<{ slot::COUNT }>() else {
+            *out = FdOutput::default();
+            return;
+        };
         let (kn, ks, fric) = (s[slot::KN], s[slot::KS], s[slot::FRIC]);
         let n = inp.normal;
         let t = n.perp();
@@ -128,7 +134,6 @@ impl ContactModel for Hooke {
         xy -= along_n * n.y;
         let fnv = kn * overlap - dn_n * vn;
         let xs = xx * t.x + xy * t.y;
-        let e_old = 0.5 * ks * (s[slot::XI_X].powi(2) + s[slot::XI_Y].powi(2));
         let mut fs = -(ks * xs + dn_s * vs);
         let cap = fric * fnv.abs();
         let mut sliding = false;
@@ -149,6 +154,7 @@ impl ContactModel for Hooke {
         if inp.track_energy {
             s[slot::EDASH] += dn_n * vn * inp.dn;
             if sliding {
+                let e_old = 0.5 * ks * (s[slot::XI_X].powi(2) + s[slot::XI_Y].powi(2));
                 let e_new = 0.5 * ks * (xx * xx + xy * xy);
                 s[slot::ESLIP] += -fs * inp.ds - (e_new - e_old);
             } else {
