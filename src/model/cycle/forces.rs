@@ -299,9 +299,6 @@ impl World {
             let (mut f, mut m) = (Vec2::ZERO, 0.0);
             for &e in &bb.idx[bb.start[i] as usize..bb.start[i + 1] as usize] {
                 let c = &contrib[(e >> 1) as usize];
-                if !c.active {
-                    continue;
-                }
                 if e & 1 == 0 {
                     f -= c.force;
                     m += c.m1;
@@ -561,7 +558,10 @@ impl<'a> BallView<'a> {
 }
 
 /// A contact's part of its ends' sums (the parallel force stage's per-ball
-/// sums read these instead of the contact records).
+/// sums read these instead of the contact records). An inactive contact's
+/// is zero: adding +0.0 to a sum that started at +0.0 leaves its bits as
+/// they are (such a sum is never −0.0), so the sums need not test activity
+/// and still equal the one-thread sums, which skip inactive contacts.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Contrib {
     /// Force on end 2 (end 1 receives the opposite).
@@ -570,8 +570,6 @@ pub struct Contrib {
     m1: f64,
     /// Moment on end 2 (ball–ball).
     m2: f64,
-    /// The contact is active (else it adds nothing).
-    active: bool,
 }
 
 /// The contributions of the contacts `list` to their balls' sums, into
@@ -584,8 +582,8 @@ fn contributions(
     out: &mut [Contrib],
 ) {
     for (c, o) in list.iter().zip(out.iter_mut()) {
-        o.active = c.active;
         if !c.active {
+            *o = Contrib::default();
             continue;
         }
         o.force = c.force;
