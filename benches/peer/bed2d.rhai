@@ -1,5 +1,5 @@
 // The peer benchmark scene (docs/peer-benchmark.md), exactly as LAMMPS runs
-// it in ../shared/bench: a settled bed of discs read from `file` (x y r per
+// it (benches/peer/lammps/bed2d.in): a settled bed of discs read from `file` (x y r per
 // line; `bedtool.py tile` writes tiled beds), periodic in x over
 // 0.21 m × `tiles`, flat walls at y = 0 and y = 0.25 m, LAMMPS's
 // gran/hooke/history law (`hooke`), gravity, fixed timestep 5e-6 s, no
