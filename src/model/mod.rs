@@ -174,19 +174,24 @@ pub struct Scratch {
     pub contrib: Vec<cycle::forces::Contrib>,
 }
 
-/// The contacts of each ball in contact order: ball b's are
-/// `idx[start[b]..start[b + 1]]`, each `contact index << 1 | end` (end 1:
-/// 0, end 2: 1). Summing a ball's contributions in this order is the
-/// order of a serial pass over the contacts, so per-ball sums in parallel
-/// give the same bits as one thread.
+/// The contacts of each ball, in contact order, for the parallel per-ball
+/// sums: ball b is end 2 of the contacts `idx[start[b]..start[b + 1]]`
+/// (ball–ball contacts of lower balls) and end 1 of the ball–ball contacts
+/// `own[b]..own[b + 1]` and of the ball–facet contacts
+/// `own_facet[b]..own_facet[b + 1]` (the list is sorted by kind and end 1,
+/// so these are ranges). Summing in that order is the order of a serial
+/// pass over the contacts, so the sums have the same bits for any thread
+/// count.
 #[derive(Clone, Debug, Default)]
 pub struct ByBody {
-    /// Start of each ball's entries (one more than the balls).
+    /// Start of each ball's end-2 entries (one more than the balls).
     pub start: Vec<u32>,
-    /// Entries.
+    /// End-2 entries: contact indices.
     pub idx: Vec<u32>,
-    /// Index of the first ball–facet contact (they follow the ball–ball ones).
-    pub first_facet: usize,
+    /// Start of each ball's ball–ball contacts as end 1.
+    pub own: Vec<u32>,
+    /// Start of each ball's ball–facet contacts.
+    pub own_facet: Vec<u32>,
     /// Fill positions while building.
     pub next: Vec<u32>,
 }

@@ -247,16 +247,23 @@ impl World {
         let n = self.bodies.balls.len();
         let list = &self.contacts.list;
         let bb = &mut self.scratch.by_body;
-        bb.start.clear();
-        bb.start.resize(n + 1, 0);
-        for c in list {
-            bb.start[c.e1 as usize + 1] += 1;
-            if c.kind == ContactKind::BallBall {
-                bb.start[c.e2 as usize + 1] += 1;
-            }
+        let first_facet = list.partition_point(|c| c.kind == ContactKind::BallBall);
+        for v in [&mut bb.start, &mut bb.own, &mut bb.own_facet] {
+            v.clear();
+            v.resize(n + 1, 0);
         }
+        for c in &list[..first_facet] {
+            bb.own[c.e1 as usize + 1] += 1;
+            bb.start[c.e2 as usize + 1] += 1;
+        }
+        for c in &list[first_facet..] {
+            bb.own_facet[c.e1 as usize + 1] += 1;
+        }
+        bb.own_facet[0] = first_facet as u32;
         for b in 0..n {
             bb.start[b + 1] += bb.start[b];
+            bb.own[b + 1] += bb.own[b];
+            bb.own_facet[b + 1] += bb.own_facet[b];
         }
         bb.idx.clear();
         bb.idx.resize(bb.start[n] as usize, 0);
@@ -264,17 +271,11 @@ impl World {
         let next = &mut bb.next;
         next.clear();
         next.extend_from_slice(&bb.start[..n]);
-        for (i, c) in list.iter().enumerate() {
-            let e1 = c.e1 as usize;
-            bb.idx[next[e1] as usize] = (i as u32) << 1;
-            next[e1] += 1;
-            if c.kind == ContactKind::BallBall {
-                let e2 = c.e2 as usize;
-                bb.idx[next[e2] as usize] = (i as u32) << 1 | 1;
-                next[e2] += 1;
-            }
+        for (i, c) in list[..first_facet].iter().enumerate() {
+            let e2 = c.e2 as usize;
+            bb.idx[next[e2] as usize] = i as u32;
+            next[e2] += 1;
         }
-        bb.first_facet = list.partition_point(|c| c.kind == ContactKind::BallBall);
         self.contacts.indexed = true;
     }
 
@@ -297,15 +298,18 @@ impl World {
         let contrib = &self.scratch.contrib;
         let one = |i: usize| -> (Vec2, f64) {
             let (mut f, mut m) = (Vec2::ZERO, 0.0);
-            for &e in &bb.idx[bb.start[i] as usize..bb.start[i + 1] as usize] {
-                let c = &contrib[(e >> 1) as usize];
-                if e & 1 == 0 {
-                    f -= c.force;
-                    m += c.m1;
-                } else {
-                    f += c.force;
-                    m += c.m2;
-                }
+            // Ascending contact index: where the ball is end 2 (contacts of
+            // lower balls), its own ball-ball contacts, its facet contacts.
+            for &k in &bb.idx[bb.start[i] as usize..bb.start[i + 1] as usize] {
+                let c = &contrib[k as usize];
+                f += c.force;
+                m += c.m2;
+            }
+            let own = &contrib[bb.own[i] as usize..bb.own[i + 1] as usize];
+            let facets = &contrib[bb.own_facet[i] as usize..bb.own_facet[i + 1] as usize];
+            for c in own.iter().chain(facets) {
+                f -= c.force;
+                m += c.m1;
             }
             (f, m)
         };
