@@ -172,6 +172,8 @@ pub struct Scratch {
     pub by_body: ByBody,
     /// Each contact's part of its ends' sums (parallel force stage).
     pub contrib: Vec<cycle::forces::Contrib>,
+    /// Each ball's inertial mass during the force stage.
+    pub inertial_mass: Vec<f64>,
 }
 
 /// The contacts of each ball, in contact order, for the parallel per-ball

@@ -13,6 +13,9 @@ use crate::model::contact::ContactKind;
 use crate::model::{Error, TimestepMode, World};
 use rayon::prelude::*;
 
+/// Balls below this count get their inertial masses serially.
+const MASS_PAR_THRESHOLD: usize = 8192;
+
 /// Contacts below this count are processed serially (same results, less overhead).
 const PAR_THRESHOLD: usize = 4096;
 
@@ -86,12 +89,30 @@ impl World {
         let mut sums_f = std::mem::take(&mut self.scratch.sums.force);
         let mut sums_m = std::mem::take(&mut self.scratch.sums.moment);
         let mut contrib = std::mem::take(&mut self.scratch.contrib);
+        // Each ball's inertial mass, once per stage rather than at each of
+        // its contacts (the same product, so the same bits).
+        let mut mass = std::mem::take(&mut self.scratch.inertial_mass);
+        {
+            let b = &self.bodies.balls;
+            let nb = b.len();
+            mass.resize(nb, 0.0);
+            let fill = |i: usize, m: &mut f64| {
+                let r = b.radius[i];
+                *m = b.density[i] * std::f64::consts::PI * r * r * b.mass_scale[i];
+            };
+            if nb >= MASS_PAR_THRESHOLD && rayon::current_num_threads() > 1 {
+                mass.par_iter_mut().enumerate().for_each(|(i, m)| fill(i, m));
+            } else {
+                mass.iter_mut().enumerate().for_each(|(i, m)| fill(i, m));
+            }
+        }
         let n = list.len();
         if data.len() < n * stride {
             data.resize(n * stride, 0.0);
         }
         let ctx = ForceCtx {
             w: &*self,
+            mass: &mass,
             dt: self.clock.dt,
             can_fail: self.run.can_fail,
             track: self.setup.energy_on,
@@ -163,6 +184,7 @@ impl World {
         self.scratch.sums.force = sums_f;
         self.scratch.sums.moment = sums_m;
         self.scratch.contrib = contrib;
+        self.scratch.inertial_mass = mass;
         self.contacts.list = list;
         self.contacts.data = data;
         if let Some((i, msg)) = failed {
@@ -432,7 +454,7 @@ impl crate::contact_models::ModelVisitor for StaticRun<'_, '_> {
             return (0, 0);
         };
         let ctx = self.ctx;
-        let v = BallView::new(ctx.w);
+        let v = BallView::new(ctx.w, ctx.mass);
         let mut ev = 0;
         let mut done = 0;
         for (c, row) in self
@@ -469,14 +491,14 @@ struct BallView<'a> {
     vel: &'a [Vec2],
     spin: &'a [f64],
     radius: &'a [f64],
-    density: &'a [f64],
-    mass_scale: &'a [f64],
+    /// Inertial masses.
+    mass: &'a [f64],
     /// Period along x and y (0: not periodic).
     period: [f64; 2],
 }
 
 impl<'a> BallView<'a> {
-    fn new(w: &'a World) -> Self {
+    fn new(w: &'a World, mass: &'a [f64]) -> Self {
         let b = &w.bodies.balls;
         let mut period = [0.0; 2];
         if let Some(d) = &w.setup.domain {
@@ -495,8 +517,7 @@ impl<'a> BallView<'a> {
             vel: &b.vel,
             spin: &b.spin,
             radius: &b.radius,
-            density: &b.density,
-            mass_scale: &b.mass_scale,
+            mass,
             period,
         }
     }
@@ -530,11 +551,6 @@ impl<'a> BallView<'a> {
         }
     }
 
-    #[inline(always)]
-    fn mass(&self, i: usize) -> f64 {
-        let r = self.radius[i];
-        self.density[i] * std::f64::consts::PI * r * r * self.mass_scale[i]
-    }
 
     /// `ForceCtx::relative_motion` of two balls.
     #[inline(always)]
@@ -547,9 +563,9 @@ impl<'a> BallView<'a> {
     ) -> (Vec2, f64, f64, f64) {
         let x1 = self.pos[e1];
         let v1 = self.vel[e1] + Vec2::spin_cross(self.spin[e1], g.point - x1);
-        let m1 = self.mass(e1);
+        let m1 = self.mass[e1];
         let x2 = x1 + g.branch;
-        let m2 = self.mass(e2);
+        let m2 = self.mass[e2];
         let v2 = self.vel[e2] + Vec2::spin_cross(self.spin[e2], g.point - x2);
         let d = (v2 - v1) * dt;
         (
@@ -628,6 +644,8 @@ fn add_ball_sums(
 #[derive(Clone, Copy)]
 struct ForceCtx<'a> {
     w: &'a World,
+    /// Inertial mass of each ball (mass × mass scale).
+    mass: &'a [f64],
     dt: f64,
     can_fail: bool,
     track: bool,
