@@ -101,7 +101,9 @@ impl World {
                 *m = b.density[i] * std::f64::consts::PI * r * r * b.mass_scale[i];
             };
             if nb >= MASS_PAR_THRESHOLD && rayon::current_num_threads() > 1 {
-                mass.par_iter_mut().enumerate().for_each(|(i, m)| fill(i, m));
+                mass.par_iter_mut()
+                    .enumerate()
+                    .for_each(|(i, m)| fill(i, m));
             } else {
                 mass.iter_mut().enumerate().for_each(|(i, m)| fill(i, m));
             }
@@ -550,7 +552,6 @@ impl<'a> BallView<'a> {
             branch: d,
         }
     }
-
 
     /// `ForceCtx::relative_motion` of two balls.
     #[inline(always)]

@@ -127,51 +127,18 @@ impl World {
         let b = &mut self.bodies.balls;
         self.scratch.doomed.clear();
         for i in 0..b.len() {
-            let p = b.pos[i];
-            let r = b.radius[i];
+            let (p, r) = (b.pos[i], b.radius[i]);
             for k in 0..2 {
                 let (x, lo, hi) = if k == 0 {
                     (p.x, dom.lo.x, dom.hi.x)
                 } else {
                     (p.y, dom.lo.y, dom.hi.y)
                 };
-                match dom.cond[k] {
-                    Condition::Periodic => {}
-                    Condition::Stop => {
-                        if x < lo || x > hi {
-                            b.vel[i] = Vec2::ZERO;
-                            b.spin[i] = 0.0;
-                        }
-                    }
-                    Condition::Reflect => {
-                        let v = if k == 0 {
-                            &mut b.vel[i].x
-                        } else {
-                            &mut b.vel[i].y
-                        };
-                        let c = if k == 0 {
-                            &mut b.pos[i].x
-                        } else {
-                            &mut b.pos[i].y
-                        };
-                        if x < lo {
-                            *v = v.abs();
-                            *c = 2.0 * lo - x;
-                        } else if x > hi {
-                            *v = -v.abs();
-                            *c = 2.0 * hi - x;
-                        }
-                    }
-                    Condition::Destroy => {
-                        if x - r < lo || x + r > hi {
-                            self.scratch.doomed.push(i);
-                        }
-                    }
+                if dom.cond[k] == Condition::Destroy && (x - r < lo || x + r > hi) {
+                    self.scratch.doomed.push(i);
                 }
             }
-            if dom.any_periodic() {
-                dom.wrap(&mut b.pos[i]);
-            }
+            condition_ball(&dom, &mut b.pos[i], &mut b.vel[i], &mut b.spin[i]);
         }
         if !self.scratch.doomed.is_empty() {
             // A checkpoint taken before this cycle notes which bodies it
