@@ -13,9 +13,6 @@ use crate::model::contact::ContactKind;
 use crate::model::{Error, TimestepMode, World};
 use rayon::prelude::*;
 
-/// Balls below this count get their inertial masses serially.
-const MASS_PAR_THRESHOLD: usize = 8192;
-
 /// Contacts below this count are processed serially (same results, less overhead).
 const PAR_THRESHOLD: usize = 4096;
 
@@ -100,13 +97,8 @@ impl World {
                 let r = b.radius[i];
                 *m = b.density[i] * std::f64::consts::PI * r * r * b.mass_scale[i];
             };
-            if nb >= MASS_PAR_THRESHOLD && rayon::current_num_threads() > 1 {
-                mass.par_iter_mut()
-                    .enumerate()
-                    .for_each(|(i, m)| fill(i, m));
-            } else {
-                mass.iter_mut().enumerate().for_each(|(i, m)| fill(i, m));
-            }
+            // Serial: a few operations per ball cost less than a fork-join.
+            mass.iter_mut().enumerate().for_each(|(i, m)| fill(i, m));
         }
         let n = list.len();
         if data.len() < n * stride {
