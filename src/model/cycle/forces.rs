@@ -1,8 +1,12 @@
 //! Stages 40 and 42: the force–displacement law of every contact (in
-//! parallel chunks; models with a batched law, plugins, in batches), then
-//! the force, moment and stiffness sums per body in contact order, so
-//! results do not depend on the thread count, and the mechanical ratios.
-//! A new per-contact input of the laws goes in `ForceCtx::kinematics`.
+//! parallel chunks; built-in models statically dispatched over runs of
+//! contacts of one model, plugins in batches), then the force and moment
+//! sums per body in contact order, so results do not depend on the thread
+//! count (docs/ARCHITECTURE.md, "How the hot stages are built"); events,
+//! stiffness sums and mechanical ratios only when something reads them.
+//! A new per-contact input of the laws goes in `ForceCtx::apply_law` (and
+//! in `BallView` for the ball–ball fast path, with the same arithmetic as
+//! `ForceCtx::relative_motion`, so both give the same bits).
 
 use crate::contact_models::{
     event, BatchIn, BatchLaw, BatchOut, ContactModel, FdInput, FdOutput, Registry,

@@ -1,7 +1,9 @@
 //! Stage 10: the law of motion of the balls (centred differences with
-//! local damping, fixed components skipped), wall motion, energy
-//! bookkeeping, the domain conditions, and the clock. A new boundary
-//! condition is a case in `apply_domain_conditions`.
+//! local damping, fixed components skipped; in parallel chunks unless
+//! energies are tracked), wall motion, energy bookkeeping, the domain
+//! conditions, the search's "moved far" test, and the clock. A new
+//! boundary condition acting on one ball is a case in `condition_ball`;
+//! one that deletes balls goes in `apply_domain_conditions`.
 
 use crate::math::Vec2;
 use crate::model::ball::fix;
