@@ -497,7 +497,7 @@ impl ContactModel for Hertz {
     fn is_active(&self, s: &[f64], gap: f64) -> bool {
         gap <= s[slot::RGAP]
     }
-    #[inline]
+    #[inline(always)]
     fn force_displacement(&self, s: &mut [f64], inp: &FdInput, out: &mut FdOutput) {
         let alpha = s[slot::ALPHA];
         let rh = effective_radius(&inp.geom);

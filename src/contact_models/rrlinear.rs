@@ -189,7 +189,7 @@ impl ContactModel for RrLinear {
     fn is_active(&self, s: &[f64], gap: f64) -> bool {
         Linear.is_active(s, gap)
     }
-    #[inline]
+    #[inline(always)]
     fn force_displacement(&self, s: &mut [f64], inp: &FdInput, out: &mut FdOutput) {
         Linear.force_displacement(&mut s[..linear::slot::COUNT], inp, out);
         let mu_r = s[slot::RR_FRIC];
