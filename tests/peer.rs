@@ -243,3 +243,51 @@ fn peer_bed_is_bit_identical_for_any_thread_count() {
         }
     }
 }
+
+/// The same for a bed that loses its top discs to a destroy condition in
+/// its first cycle (the contact list and the by-ball index change) and is
+/// then solved to a ratio limit (the ratios computed in every cycle).
+#[test]
+fn deletions_and_ratio_limits_are_bit_identical_for_any_thread_count() {
+    let bed = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/benches/data/settled-base-n10000.xyr"
+    );
+    let go = |n: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let s = session();
+            run(
+                &s,
+                &format!(
+                    "model new\nmodel domain extent 0 0.21 -0.01 0.26 condition periodic destroy\n\
+                     {CMAT}\nwall create vertices -0.01 0 0.22 0\n\
+                     ball import file '{bed}'\nball attribute density {RHO}\n\
+                     ball attribute velocity-y 700 range position-y 0.1 0.2\n\
+                     model gravity 0 -9.81\nmodel mechanical timestep fix 5e-6\nmodel cycle 60\n\
+                     model solve ratio-average 1e-12 cycles 40"
+                ),
+            );
+            let w = s.world();
+            (
+                w.state_hash(),
+                w.contacts().list.len(),
+                w.balls().len(),
+                w.ratios().average.to_bits(),
+                w.step(),
+            )
+        })
+    };
+    let one = go(1);
+    assert!(
+        one.2 < 10_000 && one.2 > 8192,
+        "{one:?}: no discs lost, or too few left"
+    );
+    assert_eq!(one.4, 100, "{one:?}");
+    for n in [2, 3] {
+        assert_eq!(go(n), one, "{n} threads differ");
+    }
+}
