@@ -18,9 +18,15 @@
 
 use std::f64::consts::PI;
 mod common;
-use common::{assert_close, eval_f64, run, session};
+use common::{assert_close, eval_f64, pool, run, session};
 
 const RHO: f64 = 2650.0;
+
+/// The peer scene's 10 000-disc base bed.
+const BASE_BED: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/benches/data/settled-base-n10000.xyr"
+);
 const KN: f64 = 1e6;
 const GN: f64 = 1e4;
 
@@ -179,10 +185,7 @@ fn bed_scene_matches_lammps() {
     let root = env!("CARGO_MANIFEST_DIR");
     let mut params = std::collections::BTreeMap::new();
     params.insert("check".to_string(), "1".to_string());
-    params.insert(
-        "file".to_string(),
-        format!("{root}/benches/data/settled-base-n10000.xyr"),
-    );
+    params.insert("file".to_string(), BASE_BED.to_string());
     let s = rpfc::script::Session::new(rpfc::script::Options {
         quiet: true,
         params,
@@ -210,17 +213,10 @@ fn bed_scene_matches_lammps() {
 /// tracked (which keeps the law of motion serial).
 #[test]
 fn peer_bed_is_bit_identical_for_any_thread_count() {
-    let bed = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/benches/data/settled-base-n10000.xyr"
-    );
+    let bed = BASE_BED;
     for extra in ["", "ball attribute damp 0.7", "model energy on"] {
         let go = |n: usize| {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(n)
-                .build()
-                .unwrap();
-            pool.install(|| {
+            pool(n).install(|| {
                 let s = session();
                 run(
                     &s,
@@ -249,16 +245,9 @@ fn peer_bed_is_bit_identical_for_any_thread_count() {
 /// then solved to a ratio limit (the ratios computed in every cycle).
 #[test]
 fn deletions_and_ratio_limits_are_bit_identical_for_any_thread_count() {
-    let bed = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/benches/data/settled-base-n10000.xyr"
-    );
+    let bed = BASE_BED;
     let go = |n: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .unwrap();
-        pool.install(|| {
+        pool(n).install(|| {
             let s = session();
             run(
                 &s,

@@ -273,10 +273,6 @@ impl Registry {
     pub fn any_may_fail(&self) -> bool {
         self.models.iter().any(Model::may_fail)
     }
-    /// Whether any registered model has a batched law ([`Model::batch_law`]).
-    pub fn any_batched(&self) -> bool {
-        self.models.iter().any(|m| m.batch_law().is_some())
-    }
     /// Whether any registered model reports a timestep limit.
     pub fn any_limits_timestep(&self) -> bool {
         self.models.iter().any(Model::limits_timestep)
