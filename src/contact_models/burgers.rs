@@ -429,20 +429,22 @@ impl ContactModel for Burgers {
     }
     #[inline]
     fn force_displacement(&self, s: &mut [f64], inp: &FdInput, out: &mut FdOutput) {
-        let r = law::step(
-            &self.lay.law,
-            &self.cache,
-            s,
-            &law::StepIn {
-                gap: inp.gap,
-                dn: inp.dn,
-                ds: inp.ds,
-                dt: inp.dt,
-                activated: inp.activated,
-                can_fail: inp.can_fail,
-                track_energy: inp.track_energy,
-            },
-        );
+        let step_in = law::StepIn {
+            gap: inp.gap,
+            dn: inp.dn,
+            ds: inp.ds,
+            dt: inp.dt,
+            activated: inp.activated,
+            can_fail: inp.can_fail,
+            track_energy: inp.track_energy,
+        };
+        // `burger`'s layout as a constant: its offsets fold into the law and
+        // one length check replaces the per-slot bounds checks.
+        let r = if std::ptr::eq(self.lay, &BURGER) {
+            law::step(&law::BURGER, &self.cache, &mut s[..bs::COUNT], &step_in)
+        } else {
+            law::step(&self.lay.law, &self.cache, s, &step_in)
+        };
         // The law's slip bits are the host's (both follow PFC's slip_change).
         out.events |= r.events;
         if r.rings {

@@ -92,7 +92,14 @@ pub struct Layout {
     pub eslip: usize,
     /// Dashpot energy.
     pub edash: usize,
+    /// Step coefficients of one-Kelvin chains ([`COEF_SLOTS`] slots,
+    /// derived): the timestep they were computed for (0: none), then six
+    /// per direction (see [`step`]).
+    pub coef: usize,
 }
+
+/// Slots of [`Layout::coef`].
+pub const COEF_SLOTS: usize = 13;
 
 /// Slot numbers of PFC's `burger` row (a plugin extending the model appends
 /// its slots after [`burger_slot::COUNT`]).
@@ -118,7 +125,8 @@ pub mod burger_slot {
     pub const PMAX: usize = 18;
     pub const ESLIP: usize = 20;
     pub const EDASH: usize = 21;
-    pub const COUNT: usize = 22;
+    pub const COEF: usize = 22;
+    pub const COUNT: usize = COEF + crate::burger::COEF_SLOTS;
 }
 
 /// Slot numbers of the `gburgers` row (lists of up to 16 Kelvin elements).
@@ -145,7 +153,8 @@ pub mod gburgers_slot {
     pub const PMAX: usize = UKS + N;
     pub const ESLIP: usize = PMAX + 2;
     pub const EDASH: usize = ESLIP + 1;
-    pub const COUNT: usize = EDASH + 1;
+    pub const COEF: usize = EDASH + 1;
+    pub const COUNT: usize = COEF + crate::burger::COEF_SLOTS;
 }
 
 /// Number of properties of PFC's `burger` model.
@@ -243,6 +252,7 @@ pub const BURGER: Layout = {
         pmax: b::PMAX,
         eslip: b::ESLIP,
         edash: b::EDASH,
+        coef: b::COEF,
     }
 };
 
@@ -278,6 +288,7 @@ pub const GBURGERS: Layout = {
         pmax: g::PMAX,
         eslip: g::ESLIP,
         edash: g::EDASH,
+        coef: g::COEF,
     }
 };
 
@@ -332,6 +343,8 @@ pub fn refresh(lay: &Layout, s: &mut [f64]) {
     for d in 0..2 {
         s[lay.pmax + d] = p_max(lay, s, d);
     }
+    // The step coefficients are recomputed at the next step.
+    s[lay.coef] = 0.0;
 }
 
 /// The first direction (0 normal, 1 shear) whose chain is rigid.
@@ -375,9 +388,9 @@ pub fn reset(lay: &Layout, s: &mut [f64]) {
     }
 }
 
-/// One direction's step: (trial force, force after the tension cut-off,
-/// C of eq. 66); updates the Kelvin state.
-#[inline]
+/// One direction's step on the general path (lists of Kelvin elements):
+/// (trial force, force after the tension cut-off); updates the Kelvin state.
+#[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn step_dir(
     lay: &Layout,
@@ -388,33 +401,76 @@ fn step_dir(
     du: f64,
     h: f64,
     clip: bool,
-) -> (f64, f64, f64) {
+) -> (f64, f64) {
     let dl = lay.dir[d];
     let mut uk = [0.0; MAX_KELVIN];
     let n;
-    let (trial, f, c) = {
+    let (trial, f) = {
         let p = dl.params(s);
         n = p.kk.len();
         uk[..n].copy_from_slice(&s[dl.uk..dl.uk + n]);
         if s[lay.scheme] == 0.0 {
-            let (trial, c) = chain::cd_force(&p, &uk[..n], f_old, du, h);
-            let f = if clip && trial < 0.0 { 0.0 } else { trial };
-            chain::cd_kelvin(&p, &mut uk[..n], f_old, f, h);
-            (trial, f, c)
+            let (trial, f, _) = chain::cd_step(&p, &mut uk[..n], f_old, du, h, clip);
+            (trial, f)
         } else {
             let trial = match cache.get(&p) {
                 Some(sp) => sp.step(f_old, &mut uk[..n], du, h),
                 None => Spectral::new(&p).step(f_old, &mut uk[..n], du, h),
             };
-            let f = if clip && trial < 0.0 { 0.0 } else { trial };
-            (trial, f, chain::cd_compliance(&p, h))
+            (trial, if clip && trial < 0.0 { 0.0 } else { trial })
         }
     };
     s[dl.uk..dl.uk + n].copy_from_slice(&uk[..n]);
-    (trial, f, c)
+    (trial, f)
+}
+
+/// Whether both chains have exactly one Kelvin element (`burger`, or
+/// `gburgers` with one): the path of the cached step coefficients.
+#[inline(always)]
+fn one_kelvin(lay: &Layout, s: &[f64]) -> bool {
+    lay.dir[0].counts(s) == (1, 1) && lay.dir[1].counts(s) == (1, 1)
+}
+
+/// Computes the step coefficients of both one-Kelvin chains for `h`
+/// ([`chain::cd_coefficients1`] or [`Spectral::coefficients1`]).
+#[cold]
+fn fill_coefficients(lay: &Layout, cache: &SpectralCache, s: &mut [f64], h: f64) {
+    for d in 0..2 {
+        let p = lay.dir[d].params(s);
+        let co = if s[lay.scheme] == 0.0 {
+            chain::cd_coefficients1(p.km, p.cm, p.kk[0], p.ck[0], h)
+        } else {
+            match cache.get(&p) {
+                Some(sp) => sp.coefficients1(h),
+                None => Spectral::new(&p).coefficients1(h),
+            }
+        };
+        let at = lay.coef + 1 + 6 * d;
+        s[at..at + 6].copy_from_slice(&co);
+    }
+    s[lay.coef] = h;
+}
+
+/// One direction's step by its coefficients: (trial force, force after the
+/// tension cut-off); updates the Kelvin displacement. Scheme 0's Kelvin
+/// update takes the force after the cut-off, scheme 1's the increment.
+#[inline(always)]
+fn step_one(lay: &Layout, s: &mut [f64], d: usize, f_old: f64, du: f64, clip: bool) -> (f64, f64) {
+    let at = lay.coef + 1 + 6 * d;
+    let ui = lay.dir[d].uk;
+    let co: [f64; 6] = s[at..at + 6].try_into().unwrap_or([0.0; 6]);
+    let u = s[ui];
+    let trial = co[0] * f_old + co[1] * u + co[2] * du;
+    let f = if clip && trial < 0.0 { 0.0 } else { trial };
+    let w = if s[lay.scheme] == 0.0 { f } else { du };
+    s[ui] = co[3] * f_old + co[4] * u + co[5] * w;
+    (trial, f)
 }
 
 /// The law for one active contact (see the module documentation).
+/// Always inlined, so that a caller passing a constant [`Layout`] gets
+/// its offsets folded in.
+#[inline(always)]
 pub fn step(lay: &Layout, cache: &SpectralCache, s: &mut [f64], inp: &StepIn) -> StepOut {
     let h = inp.dt;
     let (fn_old, fs_old) = (s[lay.force], s[lay.force + 1]);
@@ -445,8 +501,20 @@ pub fn step(lay: &Layout, cache: &SpectralCache, s: &mut [f64], inp: &StepIn) ->
         0.0
     };
     let clip = s[lay.mode] != 0.0;
-    let (tn, fnew, cn) = step_dir(lay, cache, s, 0, fn_old, du_n, h, clip);
-    let (ts, _, cs) = step_dir(lay, cache, s, 1, fs_old, du_s, h, false);
+    let ((tn, fnew), (ts, _)) = if one_kelvin(lay, s) {
+        if s[lay.coef] != h {
+            fill_coefficients(lay, cache, s, h);
+        }
+        (
+            step_one(lay, s, 0, fn_old, du_n, clip),
+            step_one(lay, s, 1, fs_old, du_s, false),
+        )
+    } else {
+        (
+            step_dir(lay, cache, s, 0, fn_old, du_n, h, clip),
+            step_dir(lay, cache, s, 1, fs_old, du_s, h, false),
+        )
+    };
     let mut fs = ts;
     let was_slip = s[lay.slip] != 0.0;
     let mut slip = false;
@@ -469,6 +537,8 @@ pub fn step(lay: &Layout, cache: &SpectralCache, s: &mut [f64], inp: &StepIn) ->
     s[lay.force + 1] = fs;
     s[lay.slip] = slip as u8 as f64;
     if inp.track_energy {
+        let cn = chain::cd_compliance(&lay.dir[0].params(s), h);
+        let cs = chain::cd_compliance(&lay.dir[1].params(s), h);
         let w = 0.5 * (fn_old + fnew) * du_n + 0.5 * (fs_old + fs) * du_s;
         let de = strain(lay, s) - e0;
         let mut lost = 0.0;

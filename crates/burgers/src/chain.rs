@@ -195,6 +195,104 @@ pub fn cd_kelvin(p: &ChainParams, uk: &mut [f64], f_old: f64, f_new: f64, h: f64
     }
 }
 
+/// The central-difference step of a chain of one Maxwell and one Kelvin
+/// element (PFC's Burgers model) for timestep `h`, as six coefficients:
+/// trial force f' = c₀f + c₁u + c₂Δu and Kelvin displacement
+/// u' = c₃f + c₄u + c₅f'_c, where f'_c is the force after the tension
+/// cut-off (thesis eqs. 57–67: c₀ = −D/C, c₁ = (1 − B/A)/C, c₂ = 1/C,
+/// c₃ = c₅ = Δt/(2C_kA), c₄ = B/A; with Δt/(2C_kA) = Δt/P, B/A = (2C_k −
+/// K_kΔt)/P, P = 2C_k + K_kΔt). They depend on the parameters and h only,
+/// so a contact computes them once per timestep (test
+/// `cd_coefficients_match_the_thesis_update`).
+pub fn cd_coefficients1(km: f64, cm: f64, k: f64, c: f64, h: f64) -> [f64; 6] {
+    let (jmm, dm) = maxwell_terms(km, cm, h);
+    let (kel, jm, a, g) = if c > 0.0 {
+        let g = 1.0 / (2.0 * c + k * h);
+        (h * g, jmm, 2.0 * k * h * g, g)
+    } else if k > 0.0 {
+        (0.0, 1.0 / k + jmm, 0.0, 0.0)
+    } else {
+        (0.0, jmm, 0.0, 0.0)
+    };
+    let ic = 1.0 / (kel + jm + dm);
+    let d = kel - jm + dm;
+    if c > 0.0 {
+        [-d * ic, a * ic, ic, h * g, (2.0 * c - k * h) * g, h * g]
+    } else {
+        // A plain spring (or nothing) in place of the Kelvin element: no state.
+        [-d * ic, 0.0, ic, 0.0, 0.0, 0.0]
+    }
+}
+
+/// The Maxwell member's 1/K_m and Δt/(2C_m) (0 for a rigid member), from
+/// one division when both act.
+#[inline(always)]
+fn maxwell_terms(km: f64, cm: f64, h: f64) -> (f64, f64) {
+    match (km > 0.0, cm > 0.0) {
+        (true, true) => {
+            let t = 1.0 / (2.0 * km * cm);
+            (2.0 * cm * t, h * km * t)
+        }
+        (true, false) => (1.0 / km, 0.0),
+        (false, true) => (0.0, 0.5 * h / cm),
+        (false, false) => (0.0, 0.0),
+    }
+}
+
+/// One central-difference step of a chain: [`cd_force`], the tension
+/// cut-off when `clip` (a negative trial force becomes 0) and
+/// [`cd_kelvin`] with the force after the cut-off, in one pass. Returns
+/// (trial force, force after the cut-off, C of eq. 66).
+///
+/// The algebra is rearranged so that each Kelvin element costs one
+/// division: with P = 2C_i + K_iΔt, Δt/(2C_iA_i) = Δt/P, 1 − B_i/A_i =
+/// 2K_iΔt/P and u_i' = ((2C_i − K_iΔt)u_i + Δt(f' + f))/P. The result
+/// equals [`cd_force`] + [`cd_kelvin`] to rounding (test
+/// `cd_step_matches_the_thesis_update`).
+#[inline]
+pub fn cd_step(
+    p: &ChainParams,
+    uk: &mut [f64],
+    f_old: f64,
+    du: f64,
+    h: f64,
+    clip: bool,
+) -> (f64, f64, f64) {
+    let n = p.kk.len().min(p.ck.len()).min(uk.len()).min(MAX_KELVIN);
+    // 1/P per element with a dashpot (0 for a plain spring).
+    let mut inv_p = [0.0; MAX_KELVIN];
+    let mut kel = 0.0;
+    let mut jm = 0.0;
+    let mut rhs = du;
+    for i in 0..n {
+        let (k, c) = (p.kk[i], p.ck[i]);
+        if c > 0.0 {
+            let g = 1.0 / (2.0 * c + k * h);
+            inv_p[i] = g;
+            kel += h * g;
+            rhs += 2.0 * k * h * g * uk[i];
+        } else if k > 0.0 {
+            jm += 1.0 / k;
+        }
+    }
+    let (jmm, dm) = maxwell_terms(p.km, p.cm, h);
+    jm += jmm;
+    let c = kel + jm + dm;
+    let d = kel - jm + dm;
+    let trial = (rhs - d * f_old) / c;
+    let f = if clip && trial < 0.0 { 0.0 } else { trial };
+    let fsum = f + f_old;
+    for i in 0..n {
+        let (k, ck) = (p.kk[i], p.ck[i]);
+        uk[i] = if ck > 0.0 {
+            ((2.0 * ck - k * h) * uk[i] + h * fsum) * inv_p[i]
+        } else {
+            0.0
+        };
+    }
+    (trial, f, c)
+}
+
 /// The spectral data of one parameter set for the exact scheme, with a
 /// shared cache of the exponentials for the last timestep.
 #[derive(Debug)]
@@ -371,6 +469,25 @@ impl Spectral {
             self.cache[1 + m + j].store(ph[j].to_bits(), Ordering::Relaxed);
         }
         self.cache[0].store(h.to_bits(), Ordering::Release);
+    }
+
+    /// The exact step of a chain with at most one Kelvin element for
+    /// timestep `h` as six coefficients: f' = c₀f + c₁u + c₂Δu and
+    /// u' = c₃f + c₄u + c₅Δu (the step is linear in (f, u, Δu), so its
+    /// columns are the steps of the unit inputs).
+    pub fn coefficients1(&self, h: f64) -> [f64; 6] {
+        debug_assert!(self.kk.len() <= 1);
+        let n = self.kk.len().min(1);
+        let mut out = [0.0; 6];
+        for (j, (f, u, du)) in [(1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)]
+            .into_iter()
+            .enumerate()
+        {
+            let mut uk = [u];
+            out[j] = self.step(f, &mut uk[..n], du, h);
+            out[3 + j] = if n == 1 { uk[0] } else { 0.0 };
+        }
+        out
     }
 
     /// Exact step with constant rate Δu/h: updates the Kelvin displacements
@@ -597,6 +714,151 @@ mod tests {
             fr = fnr;
             assert_eq!(f, fr);
             assert_eq!(uk[0], ur);
+        }
+    }
+
+    #[test]
+    fn cd_step_matches_the_thesis_update() {
+        // cd_step against cd_force + cd_kelvin (the thesis's eqs. 57-67 as
+        // printed) over chains with every kind of member: a Burgers chain,
+        // a plain Kelvin spring and dashpot, a rigid Maxwell spring or
+        // dashpot, and three Kelvin elements; with and without the cut-off.
+        let kk3 = [1e6, 0.0, 3e5];
+        let ck3 = [5e2, 7e2, 0.0];
+        let cases: [(f64, f64, &[f64], &[f64]); 5] = [
+            (2e6, 3e3, &[1e6], &[5e2]),
+            (2e6, 0.0, &[1e6], &[5e2]),
+            (0.0, 3e3, &[1e6], &[5e2]),
+            (2e6, 3e3, &kk3, &ck3),
+            (0.0, 0.0, &kk3, &ck3),
+        ];
+        for (km, cm, kk, ck) in cases {
+            let p = ChainParams { km, cm, kk, ck };
+            for clip in [false, true] {
+                let h = 1e-4;
+                let (mut f, mut uk) = (0.0, [0.0; 3]);
+                let (mut fr, mut ur) = (0.0, [0.0; 3]);
+                let n = kk.len();
+                for step in 0..60 {
+                    let du = 1e-6 * ((step as f64) * 0.3).sin();
+                    let (trial, fc, c) = cd_step(&p, &mut uk[..n], f, du, h, clip);
+                    let (tr, cr) = cd_force(&p, &ur[..n], fr, du, h);
+                    let fcr = if clip && tr < 0.0 { 0.0 } else { tr };
+                    cd_kelvin(&p, &mut ur[..n], fr, fcr, h);
+                    let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= 1e-12 * scale;
+                    assert!(close(c, cr, cr), "C {c} vs {cr}");
+                    assert!(close(trial, tr, tr.abs()), "step {step}: {trial} vs {tr}");
+                    assert!(close(fc, fcr, fcr.abs()), "step {step}: {fc} vs {fcr}");
+                    for i in 0..n {
+                        assert!(
+                            close(uk[i], ur[i], ur[i].abs()),
+                            "u{i}: {} vs {}",
+                            uk[i],
+                            ur[i]
+                        );
+                    }
+                    (f, fr) = (fc, fcr);
+                }
+                // The loading reached forces of order 1e-3 (a non-trivial check).
+                assert!(fr.abs() > 1e-6 || clip, "{fr}");
+            }
+        }
+    }
+
+    #[test]
+    fn cd_coefficients_match_the_thesis_update() {
+        // The coefficient form of a one-Kelvin chain against cd_force +
+        // cd_kelvin: a Burgers chain, rigid Maxwell members, a plain Kelvin
+        // spring and a plain Kelvin dashpot; with and without the cut-off.
+        let cases = [
+            (2e6, 3e3, 1e6, 5e2),
+            (2e6, 0.0, 1e6, 5e2),
+            (0.0, 3e3, 1e6, 5e2),
+            (2e6, 3e3, 1e6, 0.0),
+            (2e6, 3e3, 0.0, 5e2),
+        ];
+        for (km, cm, k, c) in cases {
+            let p = ChainParams {
+                km,
+                cm,
+                kk: &[k],
+                ck: &[c],
+            };
+            let h = 1e-4;
+            let co = cd_coefficients1(km, cm, k, c, h);
+            for clip in [false, true] {
+                let (mut f, mut u) = (0.0, 0.0);
+                let (mut fr, mut ur) = (0.0, [0.0]);
+                // Two roundings of one recurrence: they part by a few ulps of
+                // the largest value per step (tolerance 1e-13 of it per step).
+                let (mut fmax, mut umax) = (0.0f64, 0.0f64);
+                for step in 0..60 {
+                    let du = 1e-6 * ((step as f64) * 0.3).sin();
+                    let trial = co[0] * f + co[1] * u + co[2] * du;
+                    let fc = if clip && trial < 0.0 { 0.0 } else { trial };
+                    u = co[3] * f + co[4] * u + co[5] * fc;
+                    let (tr, _) = cd_force(&p, &ur, fr, du, h);
+                    let fcr = if clip && tr < 0.0 { 0.0 } else { tr };
+                    cd_kelvin(&p, &mut ur, fr, fcr, h);
+                    (fmax, umax) = (fmax.max(tr.abs()), umax.max(ur[0].abs()));
+                    let tol = 1e-13 * (step + 1) as f64;
+                    assert!(
+                        (trial - tr).abs() <= tol * fmax,
+                        "step {step}: {trial} vs {tr}"
+                    );
+                    assert!(
+                        (u - ur[0]).abs() <= tol * umax,
+                        "step {step}: u {u} vs {}",
+                        ur[0]
+                    );
+                    (f, fr) = (fc, fcr);
+                }
+                assert!(fmax > 1e-4, "{fmax}");
+            }
+        }
+    }
+
+    #[test]
+    fn spectral_coefficients_match_the_exact_step() {
+        // Burgers, Maxwell with a fast Kelvin element, and a Kelvin chain
+        // without a spring (the algebraic case).
+        let cases = [
+            (1e6, 1e4, 5e5, 2e3),
+            (1e6, 1e4, 1e30, 1e-30),
+            (0.0, 1e4, 5e5, 2e3),
+        ];
+        for (km, cm, k, c) in cases {
+            let p = ChainParams {
+                km,
+                cm,
+                kk: &[k],
+                ck: &[c],
+            };
+            let sp = Spectral::new(&p);
+            let h = 1e-4;
+            let co = sp.coefficients1(h);
+            let (mut f, mut u) = (0.0, 0.0);
+            let (mut fr, mut ur) = (0.0, [0.0]);
+            let (mut fmax, mut umax) = (0.0f64, 0.0f64);
+            for step in 0..60 {
+                let du = 1e-6 * ((step as f64) * 0.3).sin();
+                let fnew = co[0] * f + co[1] * u + co[2] * du;
+                u = co[3] * f + co[4] * u + co[5] * du;
+                f = fnew;
+                fr = sp.step(fr, &mut ur, du, h);
+                (fmax, umax) = (fmax.max(fr.abs()), umax.max(ur[0].abs()));
+                let tol = 1e-13 * (step + 1) as f64;
+                assert!(
+                    (f - fr).abs() <= tol * fmax,
+                    "{km} {k} step {step}: {f} vs {fr}"
+                );
+                assert!(
+                    (u - ur[0]).abs() <= tol * umax,
+                    "step {step}: u {u} vs {}",
+                    ur[0]
+                );
+            }
+            assert!(fmax > 1e-3, "{fmax}");
         }
     }
 
