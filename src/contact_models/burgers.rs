@@ -38,6 +38,14 @@
 //!
 //! The two models share all code; `gburgers` with one Kelvin element gives
 //! bit-identical results to `burger` for both schemes.
+//!
+//! Speed: for chains of one Kelvin element the step is linear in (force,
+//! Kelvin displacement, increment), so its six coefficients per direction
+//! are derived slots of the row ([`rpfc_burgers::burger::Layout::coef`]),
+//! computed at the first step with a new timestep or after any property
+//! change (`set_prop` clears them); each step is then six multiply-adds
+//! per direction (`burger` costs about 1.25× `linear` per contact-step on
+//! the peer bed). Longer lists take the general path each step.
 
 use super::{
     event, ContactModel, FdInput, FdOutput, InheritRule, PropDef, PropKind, PropValue, Stiffness,
@@ -581,6 +589,69 @@ mod tests {
                     assert_eq!(b.energy(&sb, e).to_bits(), g.energy(&sg, e).to_bits());
                 }
             }
+        }
+    }
+
+    #[test]
+    fn cached_step_coefficients_follow_property_and_timestep_changes() {
+        // Row `a` keeps its coefficients from step to step; row `b` has them
+        // dropped before every step (recomputed each time, as without a
+        // cache). A property change at step 40 and a timestep change at step
+        // 80 must leave the two bit-identical, in both schemes.
+        for scheme in [0, 1] {
+            let m = Burgers::burger();
+            let mut a = row(&m);
+            for (n, v) in [
+                ("bur_knk", 5e5),
+                ("bur_cnk", 2e3),
+                ("bur_knm", 1e6),
+                ("bur_cnm", 1e4),
+                ("bur_ksk", 2e5),
+                ("bur_csk", 1e3),
+                ("bur_ksm", 4e5),
+                ("bur_csm", 1e4),
+                ("fric", 0.5),
+            ] {
+                set(&m, &mut a, n, PropValue::Real(v));
+            }
+            set(&m, &mut a, "bur_scheme", PropValue::Int(scheme));
+            let mut b = a.clone();
+            let (mut gap, mut dt) = (0.0, 1e-4);
+            let mut moved = 0.0f64;
+            for k in 0..120 {
+                if k == 40 {
+                    for s in [&mut a, &mut b] {
+                        set(&m, s, "bur_knm", PropValue::Real(3e6));
+                    }
+                }
+                if k == 80 {
+                    dt = 3e-5;
+                }
+                b[bs::COEF] = 0.0;
+                let dn = -1e-7 * (1.0 + (k as f64 * 0.1).sin());
+                gap += dn;
+                let inp = FdInput {
+                    gap,
+                    dn,
+                    ds: 3e-8 * (k as f64 * 0.07).cos(),
+                    dt,
+                    activated: k == 0,
+                    can_fail: true,
+                    ..Default::default()
+                };
+                let (mut oa, mut ob) = (FdOutput::default(), FdOutput::default());
+                m.force_displacement(&mut a, &inp, &mut oa);
+                m.force_displacement(&mut b, &inp, &mut ob);
+                assert_eq!(
+                    oa.fn_.to_bits(),
+                    ob.fn_.to_bits(),
+                    "scheme {scheme} step {k}"
+                );
+                assert_eq!(oa.fs.to_bits(), ob.fs.to_bits(), "scheme {scheme} step {k}");
+                assert_eq!(a[bs::COEF], dt, "coefficients are for this step's dt");
+                moved = moved.max(oa.fn_.abs());
+            }
+            assert!(moved > 0.1, "the contact was loaded: {moved}");
         }
     }
 
