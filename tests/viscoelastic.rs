@@ -84,7 +84,7 @@ fn snap(s: &Session) -> Snap {
     let b = &w.balls();
     let (e1, e2) = (c.e1 as usize, c.e2 as usize);
     let vc = |i: usize| {
-        let r = c.point - b.pos[i];
+        let r = w.contact_point(c) - b.pos[i];
         (b.vel[i].x - b.spin[i] * r.y, b.vel[i].y + b.spin[i] * r.x)
     };
     let (v1, v2) = (vc(e1), vc(e2));

@@ -329,7 +329,7 @@ impl World {
             let ct = &self.contacts.list[c];
             let (kind, e1, e2) = (ct.kind, ct.e1 as usize, ct.e2 as usize);
             let mut row = vec![0.0; stride];
-            let (model, inh) = match self.cmat_slot_for(kind, e1, e2, ct.point) {
+            let (model, inh) = match self.cmat_slot_for(kind, e1, e2, self.contact_point(ct)) {
                 Some(slot) => (slot.model, self.install(slot, kind, e1, e2, &mut row)?),
                 None => (Registry::NULL, 0),
             };

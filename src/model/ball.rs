@@ -193,6 +193,21 @@ impl Balls {
     pub fn moi(&self, i: usize) -> f64 {
         0.5 * self.mass(i) * self.radius[i] * self.radius[i]
     }
+    /// Makes room for `n` more balls in every column, exactly (so a bed
+    /// imported or generated at once leaves no spare capacity from doubling).
+    pub fn reserve_exact(&mut self, n: usize) {
+        macro_rules! reserve {
+            ($s:ident, $n:ident [$($c:ident),*]) => {{
+                let Balls { $($c,)* props, index } = $s;
+                $( $c.reserve_exact($n); )*
+                for col in props.values_mut() {
+                    col.reserve_exact($n);
+                }
+                index.reserve($n);
+            }};
+        }
+        with_columns!(reserve!(self, n));
+    }
     /// Appends a ball with PFC's defaults (density 0 until set, damping 0,
     /// no inertia scaling).
     pub fn push(&mut self, b: NewBall) {

@@ -41,10 +41,26 @@ impl Clone for Bodies {
 impl World {
     /// Adds balls; contacts are searched again.
     pub fn add_balls(&mut self, balls: impl IntoIterator<Item = NewBall>) {
+        let balls = balls.into_iter();
+        // A batch at least as large as the model is reserved exactly (a bed
+        // imported or generated at once); smaller ones grow by doubling, so
+        // balls created one by one stay amortised O(1).
+        let n = balls.size_hint().0;
+        if n >= self.bodies.balls.len().max(1) {
+            self.bodies.balls.reserve_exact(n);
+        }
         for b in balls {
             self.bodies.balls.push(b);
         }
         self.search.invalidate();
+    }
+
+    /// The point of a contact ([`Contact::point_from`]) at the current
+    /// position of its end 1.
+    pub fn contact_point(&self, c: &crate::model::contact::Contact) -> Vec2 {
+        let e1 = c.e1 as usize;
+        let b = &self.bodies.balls;
+        c.point_from(b.pos[e1], b.radius[e1])
     }
 
     /// Adds a wall; contacts are searched again.

@@ -46,7 +46,9 @@ impl ContactKind {
     }
 }
 
-/// One contact.
+/// One contact (88 bytes: what the force stage reads and writes each
+/// step; the contact point and the global force are derived from it, see
+/// [`Contact::point_from`] and [`Contact::force`]).
 #[derive(Clone, Copy, Debug, Serialize, Deserialize)]
 pub struct Contact {
     /// Stable id.
@@ -69,10 +71,6 @@ pub struct Contact {
     pub gap: f64,
     /// Unit normal from end 1 to end 2.
     pub normal: Vec2,
-    /// Contact point.
-    pub point: Vec2,
-    /// Force on end 2 in global axes.
-    pub force: Vec2,
     /// Normal force, positive in compression.
     pub fn_: f64,
     /// Shear force along the shear direction (normal turned +90°).
@@ -99,13 +97,39 @@ impl Contact {
             facet: 0,
             gap: f64::INFINITY,
             normal: Vec2::new(1.0, 0.0),
-            point: Vec2::ZERO,
-            force: Vec2::ZERO,
             fn_: 0.0,
             fs: 0.0,
             moment: 0.0,
             events: 0,
         }
+    }
+    /// Force on end 2 in global axes: Fₙ along the normal and Fₛ along
+    /// the shear direction (the normal turned +90°); zero while inactive.
+    #[inline]
+    pub fn force(&self) -> Vec2 {
+        if self.active {
+            self.normal * self.fn_ + self.normal.perp() * self.fs
+        } else {
+            Vec2::ZERO
+        }
+    }
+    /// Contact point for end 1 at `p1` with radius `r1`: the middle of the
+    /// gap (or overlap) along the normal, as the geometry of the contact
+    /// search puts it (end 1 itself while the gap is not finite).
+    #[inline]
+    pub fn point_from(&self, p1: Vec2, r1: f64) -> Vec2 {
+        if self.gap.is_finite() {
+            p1 + self.normal * (r1 + 0.5 * self.gap)
+        } else {
+            p1
+        }
+    }
+    /// Distance from the centre of end 1 to the contact point, and from
+    /// the centre of end 2 (ball–ball), along the normal: the lever arms of
+    /// the shear force.
+    #[inline]
+    pub fn arms(&self, r1: f64, r2: f64) -> (f64, f64) {
+        (r1 + 0.5 * self.gap, r2 + 0.5 * self.gap)
     }
     /// Sort key: a ball touches each facet of a wall through a contact of
     /// its own (facet 0 for ball–ball).
@@ -194,5 +218,30 @@ impl Contacts {
     /// Index of the contact with this id.
     pub fn index_of_id(&self, id: u64) -> Option<usize> {
         self.list.iter().position(|c| c.id == id)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_record_stays_small_and_derives_point_and_force() {
+        // The force stage streams these records: 88 bytes (point and
+        // global force are derived, not stored).
+        assert!(std::mem::size_of::<Contact>() <= 88);
+        let mut c = Contact::new(1, ContactKind::BallBall, 0, 1);
+        c.normal = Vec2::new(0.6, 0.8);
+        c.gap = -0.002;
+        c.fn_ = 10.0;
+        c.fs = -2.0;
+        assert_eq!(c.force(), Vec2::ZERO, "inactive: no force");
+        c.active = true;
+        let f = c.force();
+        assert!((f.x - (6.0 + 1.6)).abs() < 1e-12 && (f.y - (8.0 - 1.2)).abs() < 1e-12);
+        // The point is in the middle of the overlap along the normal.
+        let p = c.point_from(Vec2::new(1.0, 2.0), 0.5);
+        assert!((p - Vec2::new(1.0 + 0.6 * 0.499, 2.0 + 0.8 * 0.499)).length() < 1e-12);
+        assert_eq!(c.arms(0.5, 0.3), (0.499, 0.299));
     }
 }

@@ -482,8 +482,9 @@ impl World {
             if facet != 0 {
                 facet.hash(&mut h);
             }
-            c.force.x.to_bits().hash(&mut h);
-            c.force.y.to_bits().hash(&mut h);
+            let f = c.force();
+            f.x.to_bits().hash(&mut h);
+            f.y.to_bits().hash(&mut h);
             for v in self.contacts.row(i) {
                 v.to_bits().hash(&mut h);
             }

@@ -485,7 +485,7 @@ pub static CONTACT: Table<usize> = Table {
             s(w.contacts.list[i].fs)
         }),
         vq("force", ["force-x", "force-y"], "N", "force", |w, i| {
-            v(w.contacts.list[i].force)
+            v(w.contacts.list[i].force())
         }),
         q("gap", "m", "gap", |w, i| s(w.contacts.list[i].gap)),
         vq(
@@ -493,7 +493,7 @@ pub static CONTACT: Table<usize> = Table {
             ["position-x", "position-y"],
             "m",
             "pos",
-            |w, i| v(w.contacts.list[i].point),
+            |w, i| v(w.contact_point(&w.contacts.list[i])),
         ),
         vq("normal", ["normal-x", "normal-y"], "-", "normal", |w, i| {
             v(w.contacts.list[i].normal)

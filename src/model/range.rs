@@ -161,7 +161,7 @@ impl Range {
             RangeElem::Quantity { name, lo, hi } => {
                 in_bounds(&quantity::CONTACT, w, c, name, *lo, *hi)
             }
-            other => pos_matches(other, ct.point, w.setup.domain.as_ref()),
+            other => pos_matches(other, w.contact_point(ct), w.setup.domain.as_ref()),
         })
     }
     /// Whether a candidate disc at `p` with radius `rad` matches (position and

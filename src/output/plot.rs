@@ -564,7 +564,7 @@ fn max_force(w: &World) -> f64 {
         .list
         .iter()
         .filter(|c| c.active)
-        .map(|c| c.force.length())
+        .map(|c| c.force().length())
         .fold(0.0, f64::max)
 }
 
@@ -589,7 +589,7 @@ fn draw_force_network<DB: DrawingBackend>(
     wmax: f64,
 ) -> Result<(), String> {
     for c in w.contacts().list.iter().filter(|c| c.active) {
-        let f = c.force.length();
+        let f = c.force().length();
         if f <= 0.0 {
             continue;
         }
@@ -657,7 +657,7 @@ fn contact_segment(w: &World, c: &Contact) -> (Vec2, Vec2) {
             p1 + c.normal
                 * (w.balls().radius[c.e1 as usize] + w.balls().radius[c.e2 as usize] + c.gap)
         }
-        ContactKind::BallFacet => c.point,
+        ContactKind::BallFacet => w.contact_point(c),
     };
     (p1, p2)
 }

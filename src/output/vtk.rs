@@ -115,11 +115,11 @@ pub fn write_contacts(w: &World) -> String {
                 p1 + c.normal
                     * (w.balls().radius[c.e1 as usize] + w.balls().radius[c.e2 as usize] + c.gap)
             }
-            ContactKind::BallFacet => c.point,
+            ContactKind::BallFacet => w.contact_point(c),
         };
         pts.push(p1);
         pts.push(p2);
-        force.push(c.force);
+        force.push(c.force());
         fnorm.push(c.fn_);
     }
     let nl = force.len();

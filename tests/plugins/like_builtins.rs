@@ -73,8 +73,8 @@ fn rust_and_c_examples_match_builtin_linear() {
                     assert_eq!(c.active, c0.active, "{tag}: active");
                     assert_eq!(c.fn_.to_bits(), c0.fn_.to_bits(), "{tag}: Fn");
                     assert_eq!(c.fs.to_bits(), c0.fs.to_bits(), "{tag}: Fs");
-                    assert_eq!(c.force.x.to_bits(), c0.force.x.to_bits(), "{tag}");
-                    assert_eq!(c.force.y.to_bits(), c0.force.y.to_bits(), "{tag}");
+                    assert_eq!(c.force().x.to_bits(), c0.force().x.to_bits(), "{tag}");
+                    assert_eq!(c.force().y.to_bits(), c0.force().y.to_bits(), "{tag}");
                 }
             }
             if let Some(c) = w0.contacts().list.first() {

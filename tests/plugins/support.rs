@@ -250,8 +250,8 @@ fn contact_bits(w: &World) -> Vec<(u64, bool, [u64; 5], Vec<u64>)> {
                     c.gap.to_bits(),
                     c.fn_.to_bits(),
                     c.fs.to_bits(),
-                    c.force.x.to_bits(),
-                    c.force.y.to_bits(),
+                    c.force().x.to_bits(),
+                    c.force().y.to_bits(),
                 ],
                 w.contacts().row(i).iter().map(|v| v.to_bits()).collect(),
             )

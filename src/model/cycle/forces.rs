@@ -33,7 +33,7 @@ impl World {
         f_abs.clear();
         f_abs.resize(self.bodies.balls.len(), 0.0);
         for c in self.contacts.list.iter().filter(|c| c.active) {
-            let fl = c.force.length();
+            let fl = c.force().length();
             f_abs[c.e1 as usize] += fl;
             if c.kind == ContactKind::BallBall {
                 f_abs[c.e2 as usize] += fl;
@@ -147,7 +147,7 @@ impl World {
                 .enumerate()
                 .map(|(k, ((l, d), out))| {
                     let r = run(k, l, d);
-                    contributions(l, &b.pos, &b.radius, out);
+                    contributions(l, &b.radius, out);
                     r
                 })
                 .reduce(|| (None, 0), lowest)
@@ -171,7 +171,7 @@ impl World {
                 if acc.0.is_some() {
                     break;
                 }
-                add_ball_sums(l, &b.pos, &b.radius, fc, mc);
+                add_ball_sums(l, &b.radius, fc, mc);
             }
             acc
         };
@@ -360,13 +360,16 @@ impl World {
             w.moment_contact = 0.0;
         }
         let mut walls_ok = true;
+        let (pos, radius) = (&b.pos, &b.radius);
         for c in &list[first_facet..] {
             if c.active {
                 let w = &mut self.bodies.walls[c.e2 as usize];
                 let ctr = w.rotation_center();
-                w.force_contact += c.force;
-                w.moment_contact += (c.point - ctr).cross(c.force) + c.moment;
-                walls_ok &= c.force.is_finite() && c.moment.is_finite();
+                let (f, e1) = (c.force(), c.e1 as usize);
+                let point = c.point_from(pos[e1], radius[e1]);
+                w.force_contact += f;
+                w.moment_contact += (point - ctr).cross(f) + c.moment;
+                walls_ok &= f.is_finite() && c.moment.is_finite();
             }
         }
         if self.run.want_ratios {
@@ -385,7 +388,7 @@ impl World {
         self.contacts
             .list
             .iter()
-            .position(|c| c.active && !(c.force.is_finite() && c.moment.is_finite()))
+            .position(|c| c.active && !(c.force().is_finite() && c.moment.is_finite()))
     }
 
     /// Events for callbacks, stiffness sums for the automatic timestep and
@@ -557,20 +560,63 @@ impl<'a> BallView<'a> {
         e2: usize,
         g: &crate::model::detect::Geometry,
         dt: f64,
-    ) -> (Vec2, f64, f64, f64) {
-        let x1 = self.pos[e1];
-        let v1 = self.vel[e1] + Vec2::spin_cross(self.spin[e1], g.point - x1);
-        let m1 = self.mass[e1];
-        let x2 = x1 + g.branch;
-        let m2 = self.mass[e2];
-        let v2 = self.vel[e2] + Vec2::spin_cross(self.spin[e2], g.point - x2);
-        let d = (v2 - v1) * dt;
-        (
-            d,
-            (self.spin[e2] - self.spin[e1]) * dt,
+    ) -> Motion {
+        let (m1, m2) = (self.mass[e1], self.mass[e2]);
+        let r2 = self.radius[e2];
+        Motion::of_pair(
+            g.normal,
+            self.vel[e2] - self.vel[e1],
+            (self.spin[e1], self.spin[e2]),
+            (self.radius[e1] + 0.5 * g.gap, r2 + 0.5 * g.gap),
             m1 * m2 / (m1 + m2),
-            self.radius[e2],
+            r2,
+            dt,
         )
+    }
+}
+
+/// The relative motion of a contact over a step: what the law needs
+/// besides the geometry.
+#[derive(Clone, Copy, Debug)]
+struct Motion {
+    /// Normal displacement of end 2's contact point relative to end 1's
+    /// (positive = opening).
+    dn: f64,
+    /// Shear displacement (along the normal turned +90°).
+    ds: f64,
+    /// Relative rotation (end 2 minus end 1).
+    dtheta: f64,
+    /// Effective inertial mass.
+    m_eff: f64,
+    /// Radius of end 2 (0 for a facet).
+    r2: f64,
+}
+
+impl Motion {
+    /// From the velocity of end 2 relative to end 1 at their centres `dv`
+    /// (a wall's velocity at the contact point for a facet), the spins
+    /// (ω₁, ω₂) and the arms (a₁, a₂) from the centres to the contact point
+    /// along the normal n: the contact points move at v + ω × (±a n), so
+    /// Δuₙ = (dv·n)Δt and Δuₛ = (dv·t − ω₁a₁ − ω₂a₂)Δt with t = n turned
+    /// +90° (a facet's spin acts through its velocity, a₂ = 0).
+    #[inline(always)]
+    fn of_pair(
+        n: Vec2,
+        dv: Vec2,
+        (w1, w2): (f64, f64),
+        (a1, a2): (f64, f64),
+        m_eff: f64,
+        r2: f64,
+        dt: f64,
+    ) -> Motion {
+        let t = n.perp();
+        Motion {
+            dn: dv.dot(n) * dt,
+            ds: (dv.dot(t) - (w1 * a1 + w2 * a2)) * dt,
+            dtheta: (w2 - w1) * dt,
+            m_eff,
+            r2,
+        }
     }
 }
 
@@ -592,24 +638,32 @@ pub struct Contrib {
 /// The contributions of the contacts `list` to their balls' sums, into
 /// `out` (the arithmetic of [`add_ball_sums`]).
 #[inline]
-fn contributions(
-    list: &[crate::model::contact::Contact],
-    pos: &[Vec2],
-    radius: &[f64],
-    out: &mut [Contrib],
-) {
+fn contributions(list: &[crate::model::contact::Contact], radius: &[f64], out: &mut [Contrib]) {
     for (c, o) in list.iter().zip(out.iter_mut()) {
         if !c.active {
             *o = Contrib::default();
             continue;
         }
-        o.force = c.force;
-        o.m1 = (c.point - pos[c.e1 as usize]).cross(-c.force) - c.moment;
-        if c.kind == ContactKind::BallBall {
-            // Image-corrected centre of end 2.
-            let x2 = c.point + c.normal * (radius[c.e2 as usize] + 0.5 * c.gap);
-            o.m2 = (c.point - x2).cross(c.force) + c.moment;
-        }
+        o.force = c.force();
+        let (m1, m2) = end_moments(c, radius);
+        o.m1 = m1;
+        o.m2 = m2;
+    }
+}
+
+/// The moments of an active contact on end 1 and end 2 (end 2: ball–ball
+/// only). The contact point lies on the normal at the arms a₁ = r₁ + g/2
+/// and a₂ = r₂ + g/2 from the centres, so (x_c − x₁) × (−F) = −a₁Fₛ and
+/// (x_c − x₂) × F = −a₂Fₛ: only the shear force turns the balls (the
+/// normal force points through both centres), plus the model's moment.
+#[inline(always)]
+fn end_moments(c: &crate::model::contact::Contact, radius: &[f64]) -> (f64, f64) {
+    let r1 = radius[c.e1 as usize];
+    if c.kind == ContactKind::BallBall {
+        let (a1, a2) = c.arms(r1, radius[c.e2 as usize]);
+        (-a1 * c.fs - c.moment, -a2 * c.fs + c.moment)
+    } else {
+        (-(r1 + 0.5 * c.gap) * c.fs - c.moment, 0.0)
     }
 }
 
@@ -618,21 +672,20 @@ fn contributions(
 #[inline]
 fn add_ball_sums(
     list: &[crate::model::contact::Contact],
-    pos: &[Vec2],
     radius: &[f64],
     fc: &mut [Vec2],
     mc: &mut [f64],
 ) {
     for c in list.iter().filter(|c| c.active) {
         let e1 = c.e1 as usize;
-        fc[e1] -= c.force;
-        mc[e1] += (c.point - pos[e1]).cross(-c.force) - c.moment;
+        let f = c.force();
+        let (m1, m2) = end_moments(c, radius);
+        fc[e1] -= f;
+        mc[e1] += m1;
         if c.kind == ContactKind::BallBall {
             let e2 = c.e2 as usize;
-            // Image-corrected centre of end 2.
-            let x2 = c.point + c.normal * (radius[e2] + 0.5 * c.gap);
-            fc[e2] += c.force;
-            mc[e2] += (c.point - x2).cross(c.force) + c.moment;
+            fc[e2] += f;
+            mc[e2] += m2;
         }
     }
 }
@@ -726,7 +779,6 @@ impl ForceCtx<'_> {
             c.fn_ = if active { o.fn_ } else { 0.0 };
             c.fs = if active { o.fs } else { 0.0 };
             c.moment = if active { o.moment } else { 0.0 };
-            c.force = c.normal * c.fn_ + c.normal.perp() * c.fs;
             // Events raised on the step a contact parts (a bridge's rupture,
             // slip ending) still reach callbacks.
             c.events = (o.events & !event::ACTIVATED)
@@ -742,19 +794,17 @@ impl ForceCtx<'_> {
 
     /// Geometry of a contact and its batch input.
     fn batch_input(&self, c: &mut crate::model::contact::Contact, row: &mut [f64]) -> BatchIn {
-        let (g, d, dth, m_eff, r2) = self.kinematics(c);
-        let s = g.normal.perp();
+        let (g, dn, ds, dth, m_eff, r2) = self.kinematics(c);
         c.gap = g.gap;
         c.normal = g.normal;
-        c.point = g.point;
         c.facet = g.facet;
         c.events = 0;
         BatchIn {
             slots: row.as_mut_ptr(),
             contact_id: c.id,
             gap: g.gap,
-            dn: d.dot(g.normal),
-            ds: d.dot(s),
+            dn,
+            ds,
             dtheta: dth,
             dt: self.dt,
             r1: self.w.bodies.balls.radius[c.e1 as usize],
@@ -769,53 +819,60 @@ impl ForceCtx<'_> {
         }
     }
 
-    /// Geometry, relative displacement over the step, relative rotation,
-    /// effective mass and radius of end 2 (0 for a facet).
+    /// Geometry, relative displacement over the step (normal and shear),
+    /// relative rotation, effective mass and radius of end 2 (0 for a facet).
     #[inline(always)]
     fn kinematics(
         &self,
         c: &crate::model::contact::Contact,
-    ) -> (crate::model::detect::Geometry, Vec2, f64, f64, f64) {
+    ) -> (crate::model::detect::Geometry, f64, f64, f64, f64, f64) {
         let g = self
             .w
             .pair_geometry(c.kind, c.e1 as usize, c.e2 as usize, c.facet as usize);
-        let (d, dth, m_eff, r2) = self.relative_motion(c, &g);
-        (g, d, dth, m_eff, r2)
+        let m = self.relative_motion(c, &g);
+        (g, m.dn, m.ds, m.dtheta, m.m_eff, m.r2)
     }
 
-    /// Relative displacement over the step and relative rotation of a
-    /// contact of geometry `g`, its effective mass and the radius of end 2
-    /// (0 for a facet): only active contacts need them.
+    /// Relative motion over the step of a contact of geometry `g` (only
+    /// active contacts need it): see [`Motion`].
     #[inline(always)]
     fn relative_motion(
         &self,
         c: &crate::model::contact::Contact,
         g: &crate::model::detect::Geometry,
-    ) -> (Vec2, f64, f64, f64) {
+    ) -> Motion {
         let w = self.w;
         let (e1, e2) = (c.e1 as usize, c.e2 as usize);
         let b = &w.bodies.balls;
-        let x1 = b.pos[e1];
-        let v1 = b.vel[e1] + Vec2::spin_cross(b.spin[e1], g.point - x1);
         let m1 = b.mass(e1) * b.mass_scale[e1];
-        let (v2, w2, m_eff, r2) = match c.kind {
+        let a1 = b.radius[e1] + 0.5 * g.gap;
+        match c.kind {
             ContactKind::BallBall => {
-                let x2 = x1 + g.branch;
                 let m2 = b.mass(e2) * b.mass_scale[e2];
-                (
-                    b.vel[e2] + Vec2::spin_cross(b.spin[e2], g.point - x2),
-                    b.spin[e2],
+                let r2 = b.radius[e2];
+                Motion::of_pair(
+                    g.normal,
+                    b.vel[e2] - b.vel[e1],
+                    (b.spin[e1], b.spin[e2]),
+                    (a1, r2 + 0.5 * g.gap),
                     m1 * m2 / (m1 + m2),
-                    b.radius[e2],
+                    r2,
+                    self.dt,
                 )
             }
             ContactKind::BallFacet => {
                 let wall = &w.bodies.walls[e2];
-                (wall.velocity_at(g.point), wall.spin, m1, 0.0)
+                Motion::of_pair(
+                    g.normal,
+                    wall.velocity_at(g.point) - b.vel[e1],
+                    (b.spin[e1], wall.spin),
+                    (a1, 0.0),
+                    m1,
+                    0.0,
+                    self.dt,
+                )
             }
-        };
-        let d = (v2 - v1) * self.dt;
-        (d, (w2 - b.spin[e1]) * self.dt, m_eff, r2)
+        }
     }
 
     /// The law of one contact: geometry, activity, the model's law, the
@@ -847,29 +904,24 @@ impl ForceCtx<'_> {
         row: &mut [f64],
         g: &crate::model::detect::Geometry,
         r1: f64,
-        motion: impl FnOnce(
-            &crate::model::contact::Contact,
-            &crate::model::detect::Geometry,
-        ) -> (Vec2, f64, f64, f64),
+        motion: impl FnOnce(&crate::model::contact::Contact, &crate::model::detect::Geometry) -> Motion,
     ) {
-        let s = g.normal.perp();
         c.gap = g.gap;
         c.normal = g.normal;
-        c.point = g.point;
         c.facet = g.facet;
         c.events = 0;
         let active = model.is_active(row, g.gap);
         if active {
-            let (d, dtheta, m_eff, r2) = motion(c, g);
+            let mo = motion(c, g);
             let inp = FdInput {
                 gap: g.gap,
-                dn: d.dot(g.normal),
-                ds: d.dot(s),
-                dtheta,
+                dn: mo.dn,
+                ds: mo.ds,
+                dtheta: mo.dtheta,
                 dt: self.dt,
                 normal: g.normal,
-                geom: crate::contact_models::EndGeometry { r1, r2 },
-                m_eff,
+                geom: crate::contact_models::EndGeometry { r1, r2: mo.r2 },
+                m_eff: mo.m_eff,
                 activated: !c.active,
                 can_fail: self.can_fail,
                 track_energy: self.track,
@@ -879,7 +931,6 @@ impl ForceCtx<'_> {
             c.fn_ = out.fn_;
             c.fs = out.fs;
             c.moment = out.moment;
-            c.force = g.normal * out.fn_ + s * out.fs;
             c.events = out.events | if c.active { 0 } else { event::ACTIVATED };
         } else {
             if c.active {
@@ -888,7 +939,6 @@ impl ForceCtx<'_> {
             c.fn_ = 0.0;
             c.fs = 0.0;
             c.moment = 0.0;
-            c.force = Vec2::ZERO;
         }
         c.active = active;
     }

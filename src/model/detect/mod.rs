@@ -340,6 +340,12 @@ impl World {
         let mut row = std::mem::take(&mut det.row);
         row.clear();
         row.resize(stride, 0.0);
+        if n_old == 0 {
+            // Every pair becomes a contact, and these buffers become the
+            // list: exactly their size, no spare half from doubling.
+            det.new_list.reserve_exact(det.pairs.len());
+            det.new_data.reserve_exact(det.pairs.len() * stride);
+        }
         for &(kind, e1, e2, facet) in &det.pairs {
             let old = &self.contacts.list;
             while oi < n_old && old[oi].key() < (kind, e1, e2, facet) {
@@ -355,7 +361,6 @@ impl World {
             let g = self.pair_geometry(kind, e1 as usize, e2 as usize, facet as usize);
             c.gap = g.gap;
             c.normal = g.normal;
-            c.point = g.point;
             c.facet = g.facet;
             row.iter_mut().for_each(|v| *v = 0.0);
             if let Some(slot) = self.cmat_slot_for(kind, e1 as usize, e2 as usize, g.point) {

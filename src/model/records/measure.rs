@@ -81,7 +81,7 @@ impl Measure {
             if c.kind != ContactKind::BallBall || !c.active || c.gap >= 0.0 {
                 continue;
             }
-            if self.rel(w, c.point).length() <= self.radius {
+            if self.rel(w, w.contact_point(c)).length() <= self.radius {
                 let (r1, r2) = (b.radius[c.e1 as usize], b.radius[c.e2 as usize]);
                 mat -= lens_area(r1, r2, r1 + r2 + c.gap);
             }
@@ -118,16 +118,16 @@ impl Measure {
         let area = PI * self.radius * self.radius;
         let (mut xx, mut yy, mut xy, mut yx) = (0.0, 0.0, 0.0, 0.0);
         for c in &w.contacts().list {
-            if !c.active || self.rel(w, c.point).length() > self.radius {
+            if !c.active || self.rel(w, w.contact_point(c)).length() > self.radius {
                 continue;
             }
             let l = match c.kind {
                 ContactKind::BallBall => {
                     c.normal * (b.radius[c.e1 as usize] + b.radius[c.e2 as usize] + c.gap)
                 }
-                ContactKind::BallFacet => c.point - b.pos[c.e1 as usize],
+                ContactKind::BallFacet => c.normal * (b.radius[c.e1 as usize] + 0.5 * c.gap),
             };
-            let f = c.force;
+            let f = c.force();
             xx += f.x * l.x;
             yy += f.y * l.y;
             xy += f.x * l.y;
