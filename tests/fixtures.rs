@@ -1,13 +1,14 @@
-//! Fixtures recorded at commit f4e07bd, before the architecture redesign
-//! (issue 11): the quickstart scene and the peer benchmark bed, each after
-//! 200 cycles (`tests/fixtures/scenes`). The same runs must give
-//! byte-identical `ball export`, `history export` and `contact list`, and
-//! the saves written then must still restore, to the same exports and to
-//! the same continuation as a run that never stopped.
+//! Fixtures of the quickstart scene and the peer benchmark bed, each after
+//! 200 cycles (`tests/fixtures/scenes`), recorded at the commits of [`CURRENT`].
+//! The same runs must give byte-identical `ball export`, `history export`
+//! and `contact list`, and the saves written then must restore, to the
+//! same exports and to the same continuation as a run that never stopped.
+//! The saves of earlier fixture sets ([`EARLIER`]) must still restore to
+//! the exports recorded with them.
 //!
-//! `RPFC_WRITE_FIXTURES=1 cargo test --release --test fixtures` rewrites
-//! the files of `tests/fixtures/f4e07bd` (only ever from the commit they
-//! are named after; see `tests/fixtures/README.md`). Files over 100 kB are
+//! `RPFC_WRITE_FIXTURES=1 cargo test --release --test fixtures` writes the
+//! files of the folders of [`CURRENT`] (only ever from the commit they are
+//! named after; see `tests/fixtures/README.md`). Files over 100 kB are
 //! stored gzipped (`NAME.gz`).
 
 mod common;
@@ -23,8 +24,25 @@ const GZIP_OVER: usize = 100_000;
 
 const BED_FILE: &str = "benches/data/settled-base-n10000.xyr";
 
-fn fixture_dir(scene: &str) -> PathBuf {
-    Path::new("tests/fixtures/f4e07bd").join(scene)
+/// Per scene, the commit whose results its fixtures are (the folder of
+/// `tests/fixtures` they are in): the lever-arm moments and the 88-byte
+/// contact record of a344f4d changed the last bits of the bed's results
+/// and left the quickstart's as they were (tests/fixtures/README.md).
+const CURRENT: &[(&str, &str)] = &[("quickstart", "f4e07bd"), ("bed", "a344f4d")];
+
+/// Earlier fixture sets (scene, commit), kept as restore tests of their saves.
+const EARLIER: &[(&str, &str)] = &[("bed", "f4e07bd")];
+
+fn current(scene: &str) -> &'static str {
+    CURRENT
+        .iter()
+        .find(|(s, _)| *s == scene)
+        .map(|(_, c)| *c)
+        .unwrap_or_else(|| panic!("no fixture set for {scene}"))
+}
+
+fn fixture_dir(commit: &str, scene: &str) -> PathBuf {
+    Path::new("tests/fixtures").join(commit).join(scene)
 }
 
 /// A quiet session running a fixture scene, with its output folder in `out`.
@@ -122,7 +140,7 @@ fn check_scene(scene: &str) {
     let out = temp_dir(scene);
     let s = run_scene(scene, &out);
     let files = export(&s, &out);
-    let fix = fixture_dir(scene);
+    let fix = fixture_dir(current(scene), scene);
     let save = out.join("save.p2sav");
     if writing() {
         std::fs::create_dir_all(&fix).unwrap();
@@ -136,15 +154,8 @@ fn check_scene(scene: &str) {
         assert_same_file(f, &fix);
     }
 
-    // The f4e07bd save restores to the same exports...
-    std::fs::write(&save, fixture(&fix, "save.p2sav")).unwrap();
-    let r = session();
-    command(&r, &format!("model restore '{}'", save.display()));
-    let rdir = out.join("restored");
-    std::fs::create_dir_all(&rdir).unwrap();
-    for f in export(&r, &rdir) {
-        assert_same_file(&f, &fix);
-    }
+    // The recorded save restores to the same exports...
+    let r = restore_fixture(&fix, &out);
     // ...and continues exactly as the run that never stopped.
     command(&s, "model cycle 30");
     command(&r, "model cycle 30");
@@ -155,12 +166,39 @@ fn check_scene(scene: &str) {
     );
 }
 
+/// Restores the save of fixture set `fix` and requires the exports
+/// recorded with it.
+fn restore_fixture(fix: &Path, out: &Path) -> Session {
+    let save = out.join("fixture.p2sav");
+    std::fs::write(&save, fixture(fix, "save.p2sav")).unwrap();
+    let r = session();
+    command(&r, &format!("model restore '{}'", save.display()));
+    let rdir = out.join("restored");
+    std::fs::create_dir_all(&rdir).unwrap();
+    for f in export(&r, &rdir) {
+        assert_same_file(&f, fix);
+    }
+    r
+}
+
 #[test]
-fn quickstart_scene_matches_the_f4e07bd_fixtures() {
+fn quickstart_scene_matches_the_fixtures() {
     check_scene("quickstart");
 }
 
 #[test]
-fn bench_bed_matches_the_f4e07bd_fixtures() {
+fn bench_bed_matches_the_fixtures() {
     check_scene("bed");
+}
+
+#[test]
+fn saves_of_earlier_fixture_sets_restore_to_their_exports() {
+    for (scene, commit) in EARLIER {
+        let out = temp_dir(&format!("{commit}-{scene}"));
+        let r = restore_fixture(&fixture_dir(commit, scene), &out);
+        // It cycles on from there.
+        let before = r.world().state_hash();
+        command(&r, "model cycle 5");
+        assert_ne!(before, r.world().state_hash(), "{commit} {scene}");
+    }
 }
