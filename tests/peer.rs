@@ -229,14 +229,68 @@ fn peer_bed_is_bit_identical_for_any_thread_count() {
                     ),
                 );
                 let w = s.world();
-                (w.state_hash(), w.contacts().list.len(), w.balls().len())
+                let hash = (w.state_hash(), w.contacts().list.len(), w.balls().len());
+                (hash, w.sums_owned())
             })
         };
-        let one = go(1);
+        let (one, path) = go(1);
         assert!(one.1 > 4096 && one.2 > 8192, "{one:?}: not parallel");
+        assert_eq!(path, None, "one thread: serial sums");
         for n in [2, 3] {
-            assert_eq!(go(n), one, "{n} threads differ ({extra:?})");
+            let (many, path) = go(n);
+            assert_eq!(many, one, "{n} threads differ ({extra:?})");
+            // The bed is stored in space order: each task sums its own balls.
+            assert_eq!(path, Some(true), "{n} threads");
         }
+    }
+}
+
+/// The peer bed with its discs stored in a shuffled order: nearly every
+/// disc is reached from several parts of the contact list, so the parallel
+/// sums go through the by-ball index; the results are still bit-identical
+/// on 1, 2 and 3 threads.
+#[test]
+fn shuffled_bed_is_bit_identical_for_any_thread_count() {
+    let text = std::fs::read_to_string(BASE_BED).unwrap();
+    let mut lines: Vec<&str> = text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+        .collect();
+    // Fisher-Yates with a fixed linear congruential sequence.
+    let mut x: u64 = 12345;
+    for i in (1..lines.len()).rev() {
+        x = x
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        lines.swap(i, (x >> 33) as usize % (i + 1));
+    }
+    let dir = common::temp_dir("shuffled-bed");
+    let bed = dir.join("shuffled.xyr");
+    std::fs::write(&bed, lines.join("\n") + "\n").unwrap();
+    let go = |n: usize| {
+        pool(n).install(|| {
+            let s = session();
+            run(
+                &s,
+                &format!(
+                    "model new\nmodel domain extent 0 0.21 -0.01 0.26 condition periodic stop\n\
+                     {CMAT}\nwall create vertices -0.01 0 0.22 0\n\
+                     ball import file '{}'\nball attribute density {RHO}\n\
+                     model gravity 0 -9.81\nmodel mechanical timestep fix 5e-6\nmodel cycle 40",
+                    bed.display()
+                ),
+            );
+            let w = s.world();
+            let hash = (w.state_hash(), w.contacts().list.len(), w.balls().len());
+            (hash, w.sums_owned())
+        })
+    };
+    let (one, _) = go(1);
+    assert!(one.1 > 4096 && one.2 == 10_000, "{one:?}");
+    for n in [2, 3] {
+        let (many, path) = go(n);
+        assert_eq!(many, one, "{n} threads differ");
+        assert_eq!(path, Some(false), "{n} threads: by-ball index expected");
     }
 }
 

@@ -168,12 +168,45 @@ pub struct Scratch {
     pub events: Vec<(u64, u32, u16)>,
     /// Spatial search buffers.
     pub detector: detect::Detector,
-    /// Contacts by ball, for the per-ball sums (built when the list changes).
+    /// Which thread's part of the contacts sums each ball (built when the
+    /// list changes).
+    pub owners: Owners,
+    /// Contacts by ball, for the per-ball sums when [`Owners`] does not
+    /// apply (built when the list changes).
     pub by_body: ByBody,
     /// Each contact's part of its ends' sums (parallel force stage).
     pub contrib: Vec<cycle::forces::Contrib>,
     /// Each ball's inertial mass during the force stage.
     pub inertial_mass: Vec<f64>,
+}
+
+/// Owners of the per-ball sums for the parallel force stage. The contact
+/// list is cut into segments of `seg_len` contacts, each run by one task;
+/// a ball all of whose contacts lie in one segment is that segment's, and
+/// its task adds their forces and moments while it runs them, in contact
+/// order. The other balls (`SHARED`: near a cut, or reached by a contact
+/// from far down the list) are summed afterwards, serially, from the
+/// contacts in `shared`, in contact order. Either way each sum adds the
+/// same terms in the same order as one pass over the list: the same bits
+/// for any thread count.
+#[derive(Clone, Debug, Default)]
+pub struct Owners {
+    /// Segment length the index was built for (0: not built).
+    pub seg_len: usize,
+    /// Per ball: its segment, [`Owners::SHARED`] or [`Owners::NONE`].
+    pub owner: Vec<u32>,
+    /// Contacts with a shared end, ascending.
+    pub shared: Vec<u32>,
+    /// Few enough balls are shared for the owned sums to pay (else the
+    /// force stage sums through [`ByBody`]).
+    pub usable: bool,
+}
+
+impl Owners {
+    /// A ball touched by contacts of several segments.
+    pub const SHARED: u32 = u32::MAX;
+    /// A ball without contacts.
+    pub const NONE: u32 = u32::MAX - 1;
 }
 
 /// The contacts of each ball, in contact order, for the parallel per-ball

@@ -14,7 +14,7 @@ use crate::contact_models::{
 use crate::math::Vec2;
 use crate::model::ball::fix;
 use crate::model::contact::ContactKind;
-use crate::model::{Error, TimestepMode, World};
+use crate::model::{Error, Owners, TimestepMode, World};
 use rayon::prelude::*;
 
 /// Contacts below this count are processed serially (same results, less overhead).
@@ -82,6 +82,13 @@ impl World {
     /// force, moment and stiffness sums per body in contact order.
     pub fn stage_forces(&mut self) -> Result<(), Error> {
         let stride = self.contacts.stride.max(1);
+        let n = self.contacts.list.len();
+        let threads = rayon::current_num_threads();
+        let parallel = n >= PAR_THRESHOLD && threads > 1;
+        let seg_len = segment_len(n, threads);
+        // Owned sums (each task sums the balls only its contacts touch)
+        // where few balls are shared, else the by-ball gather.
+        let owned = parallel && self.ensure_sum_index(seg_len);
         // Borrow split: contacts are mutated, everything else is read.
         let mut list = std::mem::take(&mut self.contacts.list);
         let mut data = std::mem::take(&mut self.contacts.data);
@@ -104,7 +111,6 @@ impl World {
             // Serial: a few operations per ball cost less than a fork-join.
             mass.iter_mut().enumerate().for_each(|(i, m)| fill(i, m));
         }
-        let n = list.len();
         if data.len() < n * stride {
             data.resize(n * stride, 0.0);
         }
@@ -131,10 +137,53 @@ impl World {
             };
             (err, a.1 | b.1)
         };
-        let parallel = n >= PAR_THRESHOLD && rayon::current_num_threads() > 1;
         let rows = &mut data[..n * stride];
+        let nb = ctx.w.bodies.balls.len();
+        if !parallel || owned {
+            // The loops add into these (swapped with the balls' columns after).
+            sums_f.clear();
+            sums_f.resize(nb, Vec2::ZERO);
+            sums_m.clear();
+            sums_m.resize(nb, 0.0);
+        }
 
-        let (failed, events) = if parallel {
+        let (failed, events) = if owned {
+            // One task per segment of the contacts: the law chunk by chunk,
+            // each chunk's forces added to the balls the segment owns while
+            // the chunk is in cache; the shared balls afterwards.
+            let radius = &ctx.w.bodies.balls.radius;
+            let owner = &ctx.w.scratch.owners.owner;
+            let sums = OwnedSums::new(&mut sums_f, &mut sums_m);
+            let out = list
+                .par_chunks_mut(seg_len)
+                .zip(rows.par_chunks_mut(seg_len * stride))
+                .enumerate()
+                .map(|(seg, (l, d))| {
+                    let first = seg * seg_len / CHUNK;
+                    let mut acc: Outcome = (None, 0);
+                    for (j, (lc, dc)) in l
+                        .chunks_mut(CHUNK)
+                        .zip(d.chunks_mut(CHUNK * stride))
+                        .enumerate()
+                    {
+                        acc = lowest(acc, run(first + j, lc, dc));
+                        if acc.0.is_some() {
+                            break;
+                        }
+                        add_owned_sums(lc, radius, owner, seg as u32, &sums);
+                    }
+                    acc
+                })
+                .reduce(|| (None, 0), lowest);
+            add_shared_sums(
+                &list,
+                &ctx.w.scratch.owners,
+                radius,
+                &mut sums_f,
+                &mut sums_m,
+            );
+            out
+        } else if parallel {
             // Each chunk also writes its contacts' contributions to the
             // ends' sums while they are in cache; the per-ball sums then
             // read these compact records.
@@ -157,10 +206,6 @@ impl World {
             // parallel path's by-ball sums: the same bits).
             let b = &ctx.w.bodies.balls;
             let (fc, mc) = (&mut sums_f, &mut sums_m);
-            fc.clear();
-            fc.resize(b.len(), Vec2::ZERO);
-            mc.clear();
-            mc.resize(b.len(), 0.0);
             let mut acc: Outcome = (None, 0);
             for (k, (l, d)) in list
                 .chunks_mut(CHUNK)
@@ -175,7 +220,7 @@ impl World {
             }
             acc
         };
-        if !parallel {
+        if !parallel || owned {
             std::mem::swap(&mut self.bodies.balls.force_contact, &mut sums_f);
             std::mem::swap(&mut self.bodies.balls.moment_contact, &mut sums_m);
         }
@@ -196,7 +241,7 @@ impl World {
         }
         // Blow-up guard: a non-finite force stops the cycle (found by the
         // sums, which read every force anyway).
-        let bad = self.sum_forces(parallel, events);
+        let bad = self.sum_forces(parallel && !owned, parallel, events);
         self.clock.ratios_current = self.run.want_ratios;
         if self.run.want_ratios {
             self.clock.ratios = self.ratios_from(&self.scratch.sums.f_abs);
@@ -219,6 +264,15 @@ impl World {
             });
         }
         Ok(())
+    }
+
+    /// How the last parallel force stage summed forces per ball:
+    /// `Some(true)` each task its own balls ([`crate::model::Owners`]),
+    /// `Some(false)` through the by-ball index (balls stored far from
+    /// space order), `None` when no parallel stage ran on this contact list.
+    pub fn sums_owned(&self) -> Option<bool> {
+        let o = &self.scratch.owners;
+        (self.contacts.indexed && o.seg_len > 0).then_some(o.usable)
     }
 
     /// Stiffness sums only (before the first cycle).
@@ -262,6 +316,58 @@ impl World {
         }
     }
 
+    /// Builds the index of the parallel per-ball sums for segments of
+    /// `seg_len` contacts, if the list or the segments changed: the owners
+    /// ([`crate::model::Owners`]), and the by-ball index where too many
+    /// balls are shared. Returns whether the owned sums apply.
+    fn ensure_sum_index(&mut self, seg_len: usize) -> bool {
+        let nb = self.bodies.balls.len();
+        let o = &self.scratch.owners;
+        if self.contacts.indexed && o.seg_len == seg_len && o.owner.len() == nb {
+            return o.usable;
+        }
+        let list = &self.contacts.list;
+        let o = &mut self.scratch.owners;
+        o.owner.clear();
+        o.owner.resize(nb, Owners::NONE);
+        for (i, c) in list.iter().enumerate() {
+            let seg = (i / seg_len) as u32;
+            let ends = [
+                Some(c.e1),
+                (c.kind == ContactKind::BallBall).then_some(c.e2),
+            ];
+            for b in ends.into_iter().flatten() {
+                let w = &mut o.owner[b as usize];
+                if *w == Owners::NONE {
+                    *w = seg;
+                } else if *w != seg {
+                    *w = Owners::SHARED;
+                }
+            }
+        }
+        o.shared.clear();
+        for (i, c) in list.iter().enumerate() {
+            let bb = c.kind == ContactKind::BallBall;
+            if o.owner[c.e1 as usize] == Owners::SHARED
+                || (bb && o.owner[c.e2 as usize] == Owners::SHARED)
+            {
+                o.shared.push(i as u32);
+            }
+        }
+        o.seg_len = seg_len;
+        // The shared balls are summed serially (a few operations per
+        // contact, against the law's hundreds): worth it while their
+        // contacts are not too many (the balls are stored roughly in space
+        // order; a cut of the bench bed shares about 600 contacts).
+        o.usable = o.shared.len() <= list.len() / 4;
+        let usable = o.usable;
+        if !usable {
+            self.index_by_body();
+        }
+        self.contacts.indexed = true;
+        usable
+    }
+
     /// Builds [`crate::model::ByBody`] for the current contact list.
     fn index_by_body(&mut self) {
         let n = self.bodies.balls.len();
@@ -299,18 +405,14 @@ impl World {
         self.contacts.indexed = true;
     }
 
-    /// The sums per body (in parallel over balls when `parallel`, the same
-    /// bits either way: [`crate::model::ByBody`]), then, when something
-    /// reads them, events, stiffness sums and model advice in contact
-    /// order; `events` is the union of the contacts' event bits. Returns
-    /// the first contact whose force or moment is not finite.
-    fn sum_forces(&mut self, parallel: bool, events: u32) -> Option<usize> {
-        if parallel
-            && (!self.contacts.indexed
-                || self.scratch.by_body.start.len() != self.bodies.balls.len() + 1)
-        {
-            self.index_by_body();
-        }
+    /// The sums per body by the by-ball index when `gather` (in parallel
+    /// over balls, the same bits as a serial pass:
+    /// [`crate::model::ByBody`]; otherwise the force loop summed them and
+    /// only their finiteness is checked, in parallel when `parallel`), then,
+    /// when something reads them, events, stiffness sums and model advice
+    /// in contact order; `events` is the union of the contacts' event bits.
+    /// Returns the first contact whose force or moment is not finite.
+    fn sum_forces(&mut self, gather: bool, parallel: bool, events: u32) -> Option<usize> {
         let list = &self.contacts.list;
         let bb = &self.scratch.by_body;
         let first_facet = list.partition_point(|c| c.kind == ContactKind::BallBall);
@@ -334,7 +436,7 @@ impl World {
             (f, m)
         };
         const BODY_CHUNK: usize = 1024;
-        let finite = if parallel {
+        let finite = if gather {
             b.force_contact
                 .par_chunks_mut(BODY_CHUNK)
                 .zip(b.moment_contact.par_chunks_mut(BODY_CHUNK))
@@ -348,6 +450,16 @@ impl World {
                     ok
                 })
                 .reduce(|| true, |a, b| a && b)
+        } else if parallel {
+            // Summed during the force loop (`add_owned_sums`).
+            b.force_contact
+                .par_chunks(4 * BODY_CHUNK)
+                .zip(b.moment_contact.par_chunks(4 * BODY_CHUNK))
+                .all(|(fs, ms)| {
+                    fs.iter()
+                        .zip(ms)
+                        .all(|(f, m)| f.is_finite() && m.is_finite())
+                })
         } else {
             // One thread: summed during the force loop (`add_ball_sums`).
             b.force_contact
@@ -686,6 +798,105 @@ fn add_ball_sums(
             let e2 = c.e2 as usize;
             fc[e2] += f;
             mc[e2] += m2;
+        }
+    }
+}
+
+/// Length of the segments of the owned parallel sums: one per thread
+/// (each cut shares the balls around it), whole chunks.
+fn segment_len(n: usize, threads: usize) -> usize {
+    let per = n.div_ceil(threads.max(1));
+    per.div_ceil(CHUNK).max(1) * CHUNK
+}
+
+/// The per-ball sums, written by the tasks of the owned parallel sums: each
+/// ball by the one task that owns it ([`crate::model::Owners`]).
+struct OwnedSums {
+    force: *mut Vec2,
+    moment: *mut f64,
+    len: usize,
+}
+
+// SAFETY: the tasks write disjoint balls (each ball has one owner, and the
+// shared ones are written after the tasks), so no two threads touch one
+// element.
+unsafe impl Sync for OwnedSums {}
+
+impl OwnedSums {
+    fn new(force: &mut [Vec2], moment: &mut [f64]) -> Self {
+        assert_eq!(force.len(), moment.len());
+        OwnedSums {
+            force: force.as_mut_ptr(),
+            moment: moment.as_mut_ptr(),
+            len: force.len(),
+        }
+    }
+    /// Adds to ball `b`'s sums; only its owner's task may call this.
+    #[inline(always)]
+    fn add(&self, b: usize, f: Vec2, m: f64) {
+        assert!(b < self.len);
+        // SAFETY: in bounds (checked), and only the owner of `b` writes it
+        // (see the type's documentation).
+        unsafe {
+            *self.force.add(b) += f;
+            *self.moment.add(b) += m;
+        }
+    }
+}
+
+/// [`add_ball_sums`] for the balls that segment `seg` owns.
+#[inline]
+fn add_owned_sums(
+    list: &[crate::model::contact::Contact],
+    radius: &[f64],
+    owner: &[u32],
+    seg: u32,
+    sums: &OwnedSums,
+) {
+    for c in list.iter().filter(|c| c.active) {
+        let e1 = c.e1 as usize;
+        let f = c.force();
+        let (m1, m2) = end_moments(c, radius);
+        if owner[e1] == seg {
+            sums.add(e1, -f, m1);
+        }
+        if c.kind == ContactKind::BallBall {
+            let e2 = c.e2 as usize;
+            if owner[e2] == seg {
+                sums.add(e2, f, m2);
+            }
+        }
+    }
+}
+
+/// [`add_ball_sums`] for the shared balls, from the contacts that reach
+/// them, in contact order.
+fn add_shared_sums(
+    list: &[crate::model::contact::Contact],
+    owners: &Owners,
+    radius: &[f64],
+    fc: &mut [Vec2],
+    mc: &mut [f64],
+) {
+    let shared = |b: usize| owners.owner[b] == Owners::SHARED;
+    for &k in &owners.shared {
+        let c = &list[k as usize];
+        if !c.active {
+            continue;
+        }
+        let f = c.force();
+        let (m1, m2) = end_moments(c, radius);
+        let e1 = c.e1 as usize;
+        if shared(e1) {
+            fc[e1] -= f;
+            mc[e1] += m1;
+        }
+        if c.kind == ContactKind::BallBall {
+            let e2 = c.e2 as usize;
+            if shared(e2) {
+                fc[e2] += f;
+                mc[e2] += m2;
+            }
         }
     }
 }
