@@ -453,6 +453,48 @@ model solve ratio-average 1e-10"
     }
 }
 
+/// The unbalanced force of a ball (`force_unbal`, derived from the last
+/// force stage): gravity plus the applied force for a free ball (exactly
+/// m·g + F_app), and about zero for the two discs of test 4 at rest (the
+/// contacts carry their weight).
+#[test]
+fn unbalanced_force_is_gravity_applied_and_contact_forces() {
+    let s = session();
+    run(
+        &s,
+        "model new
+model domain extent -1 1 -1 1
+ball create id 1 radius 0.1 position 0 0.5
+ball attribute density 1000 force-app 3.0 -2.0
+model gravity 0 -9.81
+model mechanical timestep fix 1e-4
+model cycle 3",
+    );
+    let m = 1000.0 * std::f64::consts::PI * 0.01;
+    assert_eq!(eval_f64(&s, "ball.find(1).force_unbal_x"), 3.0);
+    let fy = eval_f64(&s, "ball.find(1).force_unbal_y");
+    assert!(rel(fy, -9.81 * m - 2.0) < 1e-15, "{fy}");
+    run(
+        &s,
+        &format!(
+            "model new
+model domain extent -0.01 0.01
+model gravity 0 -{G}
+contact cmat default model linear property kn {KN:e} ks {KN:e} fric 0.5
+wall create id 1 vertices -0.005 0 0.005 0
+ball create id 1 radius {R:e} position (0,0.55e-3)
+ball create id 2 radius {R:e} position (0,1.65e-3)
+ball attribute density {RHO} damp 0.7
+model solve ratio-average 1e-10"
+        ),
+    );
+    let mg = disc_mass(R) * G;
+    for id in [1, 2] {
+        let fy = eval_f64(&s, &format!("ball.find({id}).force_unbal_y"));
+        assert!(fy.abs() < 1e-6 * mg, "ball {id}: {fy:e} of mg {mg:e}");
+    }
+}
+
 // ---------------------------------------------------------------------------
 // 5: disc on an incline
 // ---------------------------------------------------------------------------

@@ -12,6 +12,7 @@
 use crate::math::Vec2;
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, HashMap};
+use thin_vec::ThinVec;
 
 /// Bit flags for fixed velocity components.
 pub mod fix {
@@ -58,15 +59,54 @@ pub struct Balls {
     pub mass_scale: Vec<f64>,
     /// Inertia factor (1 unless timestep scaling is on).
     pub moi_scale: Vec<f64>,
-    /// Unbalanced force of the last law-of-motion step (for ratios, `force_unbal`).
-    pub force_unbal: Vec<Vec2>,
-    /// Groups: (slot, name) pairs.
-    pub groups: Vec<Vec<GroupEntry>>,
+    /// Groups: (slot, name) pairs (a thin vector: one pointer per ball,
+    /// no allocation for a ball in no group).
+    pub groups: Vec<ThinVec<GroupEntry>>,
     /// Surface properties by name (NaN = not set on that ball).
     #[serde(with = "crate::serde_util::nan_map")]
     pub props: BTreeMap<String, Vec<f64>>,
     #[serde(skip)]
-    index: HashMap<u64, usize>,
+    index: IdIndex,
+}
+
+/// Id → storage index. Ids are nearly always ascending in storage order
+/// (assigned one above the largest, and deletions keep the order): then a
+/// binary search of the id column finds them and no map is kept (it would
+/// cost about 30 bytes per ball); a map is built only once a ball is
+/// stored out of id order.
+#[derive(Clone, Debug, Default)]
+struct IdIndex {
+    /// The map, while `unordered`.
+    map: HashMap<u64, usize>,
+    /// The ids are not ascending in storage order.
+    unordered: bool,
+}
+
+impl IdIndex {
+    fn get(&self, ids: &[u64], id: u64) -> Option<usize> {
+        if self.unordered {
+            self.map.get(&id).copied()
+        } else {
+            ids.binary_search(&id).ok()
+        }
+    }
+    /// Ball `i` (the last, `ids[i]`) was appended.
+    fn appended(&mut self, ids: &[u64], i: usize) {
+        let id = ids[i];
+        if self.unordered {
+            self.map.insert(id, i);
+        } else if i > 0 && ids[i - 1] >= id {
+            self.rebuild(ids);
+        }
+    }
+    fn rebuild(&mut self, ids: &[u64]) {
+        self.unordered = !ids.windows(2).all(|w| w[0] < w[1]);
+        self.map = if self.unordered {
+            ids.iter().enumerate().map(|(i, &id)| (id, i)).collect()
+        } else {
+            HashMap::new()
+        };
+    }
 }
 
 /// One group membership of a ball: the group `name` in `slot` (saved as
@@ -125,7 +165,7 @@ macro_rules! with_columns {
     ($m:ident!($($arg:tt)*)) => {
         $m!($($arg)* [id, pos, vel, spin, radius, density, damp, force_contact,
             moment_contact, force_app, moment_app, disp, rotation, fixed,
-            mass_scale, moi_scale, force_unbal, groups])
+            mass_scale, moi_scale, groups])
     };
 }
 
@@ -173,11 +213,11 @@ impl Balls {
     }
     /// Storage index of the ball with this id.
     pub fn index_of(&self, id: u64) -> Option<usize> {
-        self.index.get(&id).copied()
+        self.index.get(&self.id, id)
     }
-    /// Rebuilds the id → index map (after deserialising).
+    /// Rebuilds the id → index lookup (after deserialising or reordering).
     pub fn rebuild_index(&mut self) {
-        self.index = self.id.iter().enumerate().map(|(i, &id)| (id, i)).collect();
+        self.index.rebuild(&self.id);
     }
     /// Next free id (one more than the largest).
     pub fn next_id(&self) -> u64 {
@@ -187,6 +227,14 @@ impl Balls {
     #[inline]
     pub fn mass(&self, i: usize) -> f64 {
         self.density[i] * std::f64::consts::PI * self.radius[i] * self.radius[i]
+    }
+    /// Unbalanced force on ball `i` under gravity `g`: the contact forces
+    /// of the last force stage plus gravity and the applied force (what the
+    /// law of motion accelerates the ball by, before local damping; derived,
+    /// not stored).
+    #[inline]
+    pub fn force_unbalanced(&self, i: usize, g: Vec2) -> Vec2 {
+        self.force_contact[i] + (g * self.mass(i) + self.force_app[i])
     }
     /// Moment of inertia ½mr².
     #[inline]
@@ -203,7 +251,9 @@ impl Balls {
                 for col in props.values_mut() {
                     col.reserve_exact($n);
                 }
-                index.reserve($n);
+                if index.unordered {
+                    index.map.reserve($n);
+                }
             }};
         }
         with_columns!(reserve!(self, n));
@@ -222,8 +272,8 @@ impl Balls {
         }
         let i = self.id.len();
         with_columns!(push_default!(self));
-        self.index.insert(b.id, i);
         self.id[i] = b.id;
+        self.index.appended(&self.id, i);
         self.pos[i] = b.pos;
         self.radius[i] = b.radius;
         self.mass_scale[i] = 1.0;
@@ -314,5 +364,46 @@ impl Balls {
             .or(g.first())
             .map(|e| e.name.as_str())
             .unwrap_or("")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn add(b: &mut Balls, id: u64) {
+        b.push(NewBall {
+            id,
+            pos: Vec2::new(id as f64, 0.0),
+            radius: 1.0,
+            group: None,
+        });
+    }
+
+    #[test]
+    fn ids_are_found_in_and_out_of_storage_order() {
+        let mut b = Balls::default();
+        for id in [1, 2, 5, 9] {
+            add(&mut b, id);
+        }
+        // Ascending: found by binary search, no map kept.
+        assert!(!b.index.unordered && b.index.map.is_empty());
+        assert_eq!(
+            [1, 2, 5, 9, 3].map(|id| b.index_of(id)),
+            [Some(0), Some(1), Some(2), Some(3), None]
+        );
+        // Stored out of order: the map takes over.
+        add(&mut b, 4);
+        assert!(b.index.unordered);
+        assert_eq!(b.index_of(4), Some(4));
+        assert_eq!(b.index_of(9), Some(3));
+        // Deleting the out-of-order ball makes the ids ascending again.
+        let map = b.retain(&[true, false, true, true, false]);
+        assert_eq!(map, vec![Some(0), None, Some(1), Some(2), None]);
+        assert!(!b.index.unordered && b.index.map.is_empty());
+        assert_eq!(
+            [1, 2, 5, 9].map(|id| b.index_of(id)),
+            [Some(0), None, Some(1), Some(2)]
+        );
     }
 }

@@ -121,7 +121,7 @@ impl Default for RunState {
 }
 
 /// Per-body sums of the force stage that the next timestep stage reads.
-#[derive(Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub struct Sums {
     /// Σ translational stiffness per ball.
     pub k_tran: Vec<f64>,
@@ -129,31 +129,6 @@ pub struct Sums {
     pub k_rot: Vec<f64>,
     /// Σ |contact force| per ball.
     pub f_abs: Vec<f64>,
-    /// Contact force sums being built by the one-thread force stage.
-    pub force: Vec<crate::math::Vec2>,
-    /// Contact moment sums being built.
-    pub moment: Vec<f64>,
-}
-
-impl Clone for Sums {
-    fn clone(&self) -> Self {
-        let mut s = Sums::default();
-        s.clone_from(self);
-        s
-    }
-    fn clone_from(&mut self, o: &Self) {
-        // `force` and `moment` are work buffers of one force stage: not copied.
-        let Sums {
-            k_tran,
-            k_rot,
-            f_abs,
-            force: _,
-            moment: _,
-        } = self;
-        k_tran.clone_from(&o.k_tran);
-        k_rot.clone_from(&o.k_rot);
-        f_abs.clone_from(&o.f_abs);
-    }
 }
 
 /// Buffers reused by the cycle, rebuilt by each force stage before use

@@ -348,7 +348,7 @@ pub static BALL: Table<usize> = Table {
             ["force-unbalanced-x", "force-unbalanced-y"],
             "N",
             "force_unbal",
-            |w, i| v(w.bodies.balls.force_unbal[i]),
+            |w, i| v(w.bodies.balls.force_unbalanced(i, w.setup.gravity)),
         ),
         Quantity {
             set: Some(|w, i, x| {

@@ -92,10 +92,18 @@ impl World {
         // Borrow split: contacts are mutated, everything else is read.
         let mut list = std::mem::take(&mut self.contacts.list);
         let mut data = std::mem::take(&mut self.contacts.data);
-        // The one-thread path sums into these (swapped with the balls'
-        // columns after the loop).
-        let mut sums_f = std::mem::take(&mut self.scratch.sums.force);
-        let mut sums_m = std::mem::take(&mut self.scratch.sums.moment);
+        // The one-thread and the owned paths sum into the balls' columns,
+        // taken out while the loop reads the world (no law reads them).
+        let summing = !parallel || owned;
+        let (mut sums_f, mut sums_m) = if summing {
+            let b = &mut self.bodies.balls;
+            (
+                std::mem::take(&mut b.force_contact),
+                std::mem::take(&mut b.moment_contact),
+            )
+        } else {
+            (Vec::new(), Vec::new())
+        };
         let mut contrib = std::mem::take(&mut self.scratch.contrib);
         // Each ball's inertial mass, once per stage rather than at each of
         // its contacts (the same product, so the same bits).
@@ -139,8 +147,7 @@ impl World {
         };
         let rows = &mut data[..n * stride];
         let nb = ctx.w.bodies.balls.len();
-        if !parallel || owned {
-            // The loops add into these (swapped with the balls' columns after).
+        if summing {
             sums_f.clear();
             sums_f.resize(nb, Vec2::ZERO);
             sums_m.clear();
@@ -220,12 +227,10 @@ impl World {
             }
             acc
         };
-        if !parallel || owned {
-            std::mem::swap(&mut self.bodies.balls.force_contact, &mut sums_f);
-            std::mem::swap(&mut self.bodies.balls.moment_contact, &mut sums_m);
+        if summing {
+            self.bodies.balls.force_contact = sums_f;
+            self.bodies.balls.moment_contact = sums_m;
         }
-        self.scratch.sums.force = sums_f;
-        self.scratch.sums.moment = sums_m;
         self.scratch.contrib = contrib;
         self.scratch.inertial_mass = mass;
         self.contacts.list = list;

@@ -76,16 +76,14 @@ impl World {
                     .zip(b.pos.par_chunks_mut(MOTION_CHUNK))
                     .zip(b.disp.par_chunks_mut(MOTION_CHUNK))
                     .zip(b.rotation.par_chunks_mut(MOTION_CHUNK))
-                    .zip(b.force_unbal.par_chunks_mut(MOTION_CHUNK))
                     .enumerate()
-                    .map(|(k, (((((vel, spin), pos), disp), rot), fu))| {
+                    .map(|(k, ((((vel, spin), pos), disp), rot))| {
                         let mut out = MotionOut {
                             vel,
                             spin,
                             pos,
                             disp,
                             rotation: rot,
-                            force_unbal: fu,
                         };
                         ro.run(k * MOTION_CHUNK, &mut out).2
                     })
@@ -98,7 +96,6 @@ impl World {
                     pos: &mut b.pos,
                     disp: &mut b.disp,
                     rotation: &mut b.rotation,
-                    force_unbal: &mut b.force_unbal,
                 };
                 ro.run(0, &mut out)
             };
@@ -195,7 +192,6 @@ struct MotionOut<'a> {
     pos: &'a mut [Vec2],
     disp: &'a mut [Vec2],
     rotation: &'a mut [f64],
-    force_unbal: &'a mut [Vec2],
 }
 
 impl MotionIn<'_> {
@@ -228,7 +224,6 @@ impl MotionIn<'_> {
         let pos = &mut out.pos[..n];
         let disp = &mut out.disp[..n];
         let rotation = &mut out.rotation[..n];
-        let force_unbal = &mut out.force_unbal[..n];
         let refs = self.refs.map(|r| &r[first..first + n]);
         let mut far = false;
         for j in 0..n {
@@ -239,7 +234,6 @@ impl MotionIn<'_> {
             let fbody = g * m + force_app[j];
             let f = force_contact[j] + fbody;
             let mom = moment_contact[j] + moment_app[j];
-            force_unbal[j] = f;
             let fx = fixed[j];
             let alpha = damp[j];
             // Without local damping its terms are signed zeros that leave

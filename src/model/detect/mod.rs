@@ -304,6 +304,11 @@ impl World {
         det.pairs.sort_unstable();
         det.pairs.dedup();
         let res = self.merge(&mut det);
+        // The pairs are rebuilt by the next search; a large list is given
+        // back rather than kept between searches (16 bytes per pair).
+        if det.pairs.capacity() > 4096 {
+            det.pairs = Vec::new();
+        }
         self.scratch.detector = det;
         let s = &mut self.search;
         s.margin = margin;
