@@ -90,7 +90,9 @@ impl World {
         if self.needs_search() {
             self.run_search()?;
         }
-        self.sum_stiffness();
+        if !matches!(self.setup.timestep.mode, crate::model::TimestepMode::Fix(_)) {
+            self.sum_stiffness();
+        }
         Ok(())
     }
 

@@ -12,7 +12,9 @@ impl World {
     /// Stage 0: the timestep.
     pub fn stage_timestep(&mut self) -> Result<(), Error> {
         let n = self.bodies.balls.len();
-        if self.scratch.sums.k_tran.len() != n {
+        // A fixed timestep reads no stiffness (16 bytes per ball not kept).
+        let fixed = matches!(self.setup.timestep.mode, TimestepMode::Fix(_));
+        if !fixed && self.scratch.sums.k_tran.len() != n {
             self.sum_stiffness();
         }
         match self.setup.timestep.mode {
