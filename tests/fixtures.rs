@@ -202,3 +202,61 @@ fn saves_of_earlier_fixture_sets_restore_to_their_exports() {
         assert_ne!(before, r.world().state_hash(), "{commit} {scene}");
     }
 }
+
+/// A version-2 save (written by commit f06ddaa from
+/// `scenes/burger.rhai`) with `burger` contacts, from before the burger
+/// rows grew by their cached step coefficients: it restores (the rows
+/// widened, the coefficients recomputed) and its next 100 cycles give what
+/// that rpfc printed (`continue.txt`) to rounding: the coefficients are the
+/// thesis's algebra rounded differently, so the forces agree to about
+/// 1e-12 of their size, not bit for bit.
+#[test]
+fn version_2_burger_save_restores_and_continues() {
+    let dir = Path::new("tests/fixtures/v2-burger");
+    let want = std::fs::read_to_string(dir.join("continue.txt")).unwrap();
+    let field = |text: &str, key: &str| -> f64 {
+        let mut it = text.split_whitespace();
+        while let Some(w) = it.next() {
+            if w == key {
+                return it.next().unwrap().parse().unwrap();
+            }
+        }
+        panic!("{key} missing in {text}")
+    };
+    let s = session();
+    command(
+        &s,
+        &format!("model restore '{}'", dir.join("save.p2sav").display()),
+    );
+    command(&s, "model cycle 100");
+    let got = {
+        // The sums the scene printed, in its order (contact and ball order).
+        let w = s.world();
+        let f: f64 = w
+            .contacts()
+            .list
+            .iter()
+            .map(|c| c.fn_)
+            .fold(0.0, |a, x| a + x);
+        let b = w.balls();
+        let (mut y, mut sw, mut wa) = (0.0, 0.0, 0.0);
+        for i in 0..b.len() {
+            y += b.pos[i].y;
+            sw += b.spin[i];
+            wa += b.spin[i].abs();
+        }
+        let n = w.contacts().len();
+        format!("contacts {n} fn_sum {f} y_sum {y} spin_sum {sw} spin_abs {wa}")
+    };
+    assert_eq!(field(&got, "contacts"), field(&want, "contacts"), "{got}");
+    let rel = |k: &str| (field(&got, k) - field(&want, k)).abs() / field(&want, k).abs();
+    assert!(
+        field(&want, "fn_sum") > 1.0,
+        "the discs press on each other: {want}"
+    );
+    assert!(rel("fn_sum") < 1e-9, "{got}\nvs {want}");
+    assert!(rel("y_sum") < 1e-12, "{got}\nvs {want}");
+    assert!(rel("spin_abs") < 1e-8, "{got}\nvs {want}");
+    let dw = (field(&got, "spin_sum") - field(&want, "spin_sum")).abs();
+    assert!(dw < 1e-8 * field(&want, "spin_abs"), "{got}\nvs {want}");
+}

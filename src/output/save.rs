@@ -5,9 +5,13 @@
 //! their slot rows, clock, model names and plugins, records, search state)
 //! and the rhai globals that hold plain values (DESIGN §7).
 //!
-//! The format is versioned. Version 2 (written now) stores the world by its
-//! parts; version 1 (rpfc up to commit f4e07bd) stored one flat object and
-//! is still read (module `v1`). A new field of a saved part is saved
+//! The format is versioned. Version 3 (written now) stores the world by its
+//! parts; version 2 (up to commit 6bce23e) is the same but for the rows of
+//! `burger` and `gburgers`, which have since grown by derived slots at
+//! their end (the cached step coefficients): its rows are widened with
+//! zeros when read ([`widen_grown_rows`]), which the law recomputes.
+//! Version 1 (rpfc up to commit f4e07bd) stored one flat object and is
+//! still read (module `v1`). A new field of a saved part is saved
 //! automatically (serde); give it `#[serde(default)]` so older files still
 //! restore. A change of meaning or layout is a new [`VERSION`] with a
 //! reader for the old one here, and a fixture save of the old version in
@@ -23,7 +27,7 @@ use serde::{Deserialize, Serialize};
 /// File format tag.
 pub const FORMAT: &str = "rpfc-save";
 /// Format version written.
-pub const VERSION: u32 = 2;
+pub const VERSION: u32 = 3;
 /// Oldest format version read.
 pub const OLDEST: u32 = 1;
 
@@ -204,13 +208,16 @@ pub fn restore(
             let f: File<v1::World> = serde_json::from_str(&text).map_err(bad)?;
             (f.world.into_parts(), f.globals)
         }
-        2 => {
+        2 | 3 => {
             let f: File<Parts> = serde_json::from_str(&text).map_err(bad)?;
             (f.world, f.globals)
         }
         v => return Err(SaveError::Version(v)),
     };
     attach(&mut parts, reg)?;
+    if head.version < 3 {
+        widen_grown_rows(&mut parts, reg);
+    }
     check(&parts, reg)?;
     let models = Models {
         registry: reg.clone(),
@@ -221,6 +228,44 @@ pub fn restore(
         p.setup, p.bodies, p.contacts, p.clock, models, p.records, p.search,
     );
     Ok((w, globals))
+}
+
+/// The built-in models whose rows grew after save version 2, by slots
+/// appended at the end that hold derived values (a zero there means "not
+/// computed yet"): `burger` and `gburgers` (their step coefficients).
+const GROWN_SINCE_V2: &[&str] = &["burger", "gburgers"];
+
+/// Widens the rows of version-2 saves to the rows of [`GROWN_SINCE_V2`]
+/// now (zeros at the end); other rows are left for [`check`] to judge.
+fn widen_grown_rows(p: &mut Parts, reg: &Registry) {
+    let grown = |id: usize| id < reg.len() && GROWN_SINCE_V2.contains(&reg.get(id).get().name());
+    let widest = p
+        .contacts
+        .list
+        .iter()
+        .map(|c| c.model as usize)
+        .filter(|&id| grown(id))
+        .map(|id| reg.get(id).get().slots())
+        .max()
+        .unwrap_or(0);
+    let c = &p.contacts;
+    if widest > c.stride && c.data.len() == c.list.len() * c.stride {
+        p.contacts.ensure_stride(widest);
+    }
+    let cmat = &mut p.setup.cmat;
+    for s in cmat
+        .defaults
+        .iter_mut()
+        .flatten()
+        .chain(cmat.entries.iter_mut().map(|(s, _)| s))
+    {
+        if grown(s.model) {
+            let n = reg.get(s.model).get().slots();
+            if s.row.len() < n {
+                s.row.resize(n, 0.0);
+            }
+        }
+    }
 }
 
 /// Consistency checks, so a damaged file cannot cause out-of-bounds access later.
