@@ -207,32 +207,35 @@ fn bed_scene_matches_lammps() {
     }
 }
 
+/// Runs `extra` lines on the bed of `file` (the peer scene without its top
+/// wall) on `n` threads: the state hash, contact and ball counts, and how
+/// the parallel sums went ([`rpfc::model::World::sums_owned`]).
+fn bed_on_threads(n: usize, file: &str, extra: &str) -> ((u64, usize, usize), Option<bool>) {
+    pool(n).install(|| {
+        let s = session();
+        run(
+            &s,
+            &format!(
+                "model new\nmodel domain extent 0 0.21 -0.01 0.26 condition periodic stop\n\
+                 {CMAT}\nwall create vertices -0.01 0 0.22 0\n\
+                 ball import file '{file}'\nball attribute density {RHO}\n\
+                 model gravity 0 -9.81\nmodel mechanical timestep fix 5e-6\n{extra}"
+            ),
+        );
+        let w = s.world();
+        let hash = (w.state_hash(), w.contacts().list.len(), w.balls().len());
+        (hash, w.sums_owned())
+    })
+}
+
 /// The peer bed (10 000 discs: above the thresholds for the parallel force
 /// loop, per-ball sums and law of motion) gives bit-identical results on
 /// 1, 2 and 3 threads, with and without local damping and with energies
 /// tracked (which keeps the law of motion serial).
 #[test]
 fn peer_bed_is_bit_identical_for_any_thread_count() {
-    let bed = BASE_BED;
     for extra in ["", "ball attribute damp 0.7", "model energy on"] {
-        let go = |n: usize| {
-            pool(n).install(|| {
-                let s = session();
-                run(
-                    &s,
-                    &format!(
-                        "model new\nmodel domain extent 0 0.21 -0.01 0.26 condition periodic stop\n\
-                         {CMAT}\nwall create vertices -0.01 0 0.22 0\n\
-                         wall create vertices 0.22 0.25 -0.01 0.25\n\
-                         ball import file '{bed}'\nball attribute density {RHO}\n{extra}\n\
-                         model gravity 0 -9.81\nmodel mechanical timestep fix 5e-6\nmodel cycle 60"
-                    ),
-                );
-                let w = s.world();
-                let hash = (w.state_hash(), w.contacts().list.len(), w.balls().len());
-                (hash, w.sums_owned())
-            })
-        };
+        let go = |n: usize| bed_on_threads(n, BASE_BED, &format!("{extra}\nmodel cycle 60"));
         let (one, path) = go(1);
         assert!(one.1 > 4096 && one.2 > 8192, "{one:?}: not parallel");
         assert_eq!(path, None, "one thread: serial sums");
@@ -267,24 +270,8 @@ fn shuffled_bed_is_bit_identical_for_any_thread_count() {
     let dir = common::temp_dir("shuffled-bed");
     let bed = dir.join("shuffled.xyr");
     std::fs::write(&bed, lines.join("\n") + "\n").unwrap();
-    let go = |n: usize| {
-        pool(n).install(|| {
-            let s = session();
-            run(
-                &s,
-                &format!(
-                    "model new\nmodel domain extent 0 0.21 -0.01 0.26 condition periodic stop\n\
-                     {CMAT}\nwall create vertices -0.01 0 0.22 0\n\
-                     ball import file '{}'\nball attribute density {RHO}\n\
-                     model gravity 0 -9.81\nmodel mechanical timestep fix 5e-6\nmodel cycle 40",
-                    bed.display()
-                ),
-            );
-            let w = s.world();
-            let hash = (w.state_hash(), w.contacts().list.len(), w.balls().len());
-            (hash, w.sums_owned())
-        })
-    };
+    let bed = bed.display().to_string();
+    let go = |n: usize| bed_on_threads(n, &bed, "model cycle 40");
     let (one, _) = go(1);
     assert!(one.1 > 4096 && one.2 == 10_000, "{one:?}");
     for n in [2, 3] {

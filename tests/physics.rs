@@ -436,6 +436,11 @@ model solve ratio-average 1e-10"
         ),
     );
     let mg = disc_mass(R) * G;
+    // At rest the contacts carry the weight: no unbalanced force.
+    for id in [1, 2] {
+        let fy = eval_f64(&s, &format!("ball.find({id}).force_unbal_y"));
+        assert!(fy.abs() < 1e-6 * mg, "ball {id}: {fy:e} of mg {mg:e}");
+    }
     let w = s.world();
     let active: Vec<_> = w.contacts().list.iter().filter(|c| c.active).collect();
     assert_eq!(active.len(), 2, "expected a wall and a disc contact");
@@ -454,11 +459,10 @@ model solve ratio-average 1e-10"
 }
 
 /// The unbalanced force of a ball (`force_unbal`, derived from the last
-/// force stage): gravity plus the applied force for a free ball (exactly
-/// m·g + F_app), and about zero for the two discs of test 4 at rest (the
-/// contacts carry their weight).
+/// force stage): gravity plus the applied force for a free ball, exactly
+/// m·g + F_app (test 4 checks it is about zero for discs at rest).
 #[test]
-fn unbalanced_force_is_gravity_applied_and_contact_forces() {
+fn unbalanced_force_of_a_free_ball_is_gravity_and_applied_force() {
     let s = session();
     run(
         &s,
@@ -474,25 +478,6 @@ model cycle 3",
     assert_eq!(eval_f64(&s, "ball.find(1).force_unbal_x"), 3.0);
     let fy = eval_f64(&s, "ball.find(1).force_unbal_y");
     assert!(rel(fy, -9.81 * m - 2.0) < 1e-15, "{fy}");
-    run(
-        &s,
-        &format!(
-            "model new
-model domain extent -0.01 0.01
-model gravity 0 -{G}
-contact cmat default model linear property kn {KN:e} ks {KN:e} fric 0.5
-wall create id 1 vertices -0.005 0 0.005 0
-ball create id 1 radius {R:e} position (0,0.55e-3)
-ball create id 2 radius {R:e} position (0,1.65e-3)
-ball attribute density {RHO} damp 0.7
-model solve ratio-average 1e-10"
-        ),
-    );
-    let mg = disc_mass(R) * G;
-    for id in [1, 2] {
-        let fy = eval_f64(&s, &format!("ball.find({id}).force_unbal_y"));
-        assert!(fy.abs() < 1e-6 * mg, "ball {id}: {fy:e} of mg {mg:e}");
-    }
 }
 
 // ---------------------------------------------------------------------------

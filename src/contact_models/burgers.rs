@@ -523,6 +523,28 @@ mod tests {
         m.set_prop(s, i, &v).unwrap();
     }
 
+    /// Step `k` of a closing, shearing loading (moves `gap` on).
+    fn loading(k: usize, gap: &mut f64, dt: f64, track_energy: bool) -> FdInput {
+        let dn = -1e-7 * (1.0 + (k as f64 * 0.1).sin());
+        *gap += dn;
+        FdInput {
+            gap: *gap,
+            dn,
+            ds: 3e-8 * (k as f64 * 0.07).cos(),
+            dt,
+            m_eff: 1.0,
+            activated: k == 0,
+            can_fail: true,
+            track_energy,
+            ..Default::default()
+        }
+    }
+
+    fn same_force(a: &FdOutput, b: &FdOutput, what: &str) {
+        assert_eq!(a.fn_.to_bits(), b.fn_.to_bits(), "{what}");
+        assert_eq!(a.fs.to_bits(), b.fs.to_bits(), "{what}");
+    }
+
     #[test]
     fn gburgers_with_one_kelvin_is_burger_bit_for_bit() {
         for scheme in [0, 1] {
@@ -563,28 +585,11 @@ mod tests {
             assert!(b.check(&sb).is_ok() && g.check(&sg).is_ok());
             let mut gap = 0.0;
             for k in 0..200 {
-                let dn = -1e-7 * (1.0 + (k as f64 * 0.1).sin());
-                gap += dn;
-                let inp = FdInput {
-                    gap,
-                    dn,
-                    ds: 3e-8 * (k as f64 * 0.07).cos(),
-                    dt: 1e-4,
-                    m_eff: 1.0,
-                    activated: k == 0,
-                    can_fail: true,
-                    track_energy: true,
-                    ..Default::default()
-                };
+                let inp = loading(k, &mut gap, 1e-4, true);
                 let (mut ob, mut og) = (FdOutput::default(), FdOutput::default());
                 b.force_displacement(&mut sb, &inp, &mut ob);
                 g.force_displacement(&mut sg, &inp, &mut og);
-                assert_eq!(
-                    ob.fn_.to_bits(),
-                    og.fn_.to_bits(),
-                    "scheme {scheme} step {k}"
-                );
-                assert_eq!(ob.fs.to_bits(), og.fs.to_bits(), "scheme {scheme} step {k}");
+                same_force(&ob, &og, &format!("scheme {scheme} step {k}"));
                 for e in 0..3 {
                     assert_eq!(b.energy(&sb, e).to_bits(), g.energy(&sg, e).to_bits());
                 }
@@ -628,26 +633,11 @@ mod tests {
                     dt = 3e-5;
                 }
                 b[bs::COEF] = 0.0;
-                let dn = -1e-7 * (1.0 + (k as f64 * 0.1).sin());
-                gap += dn;
-                let inp = FdInput {
-                    gap,
-                    dn,
-                    ds: 3e-8 * (k as f64 * 0.07).cos(),
-                    dt,
-                    activated: k == 0,
-                    can_fail: true,
-                    ..Default::default()
-                };
+                let inp = loading(k, &mut gap, dt, false);
                 let (mut oa, mut ob) = (FdOutput::default(), FdOutput::default());
                 m.force_displacement(&mut a, &inp, &mut oa);
                 m.force_displacement(&mut b, &inp, &mut ob);
-                assert_eq!(
-                    oa.fn_.to_bits(),
-                    ob.fn_.to_bits(),
-                    "scheme {scheme} step {k}"
-                );
-                assert_eq!(oa.fs.to_bits(), ob.fs.to_bits(), "scheme {scheme} step {k}");
+                same_force(&oa, &ob, &format!("scheme {scheme} step {k}"));
                 assert_eq!(a[bs::COEF], dt, "coefficients are for this step's dt");
                 moved = moved.max(oa.fn_.abs());
             }

@@ -765,6 +765,31 @@ mod tests {
         }
     }
 
+    /// Two roundings of one recurrence part by a few ulps of the largest
+    /// value per step: force and Kelvin displacement within 1e-13 of their
+    /// largest reference value so far, times the steps done.
+    #[derive(Default)]
+    struct Drift {
+        fmax: f64,
+        umax: f64,
+    }
+
+    impl Drift {
+        fn check(&mut self, step: usize, (f, u): (f64, f64), (fr, ur): (f64, f64)) {
+            self.fmax = self.fmax.max(fr.abs());
+            self.umax = self.umax.max(ur.abs());
+            let tol = 1e-13 * (step + 1) as f64;
+            assert!(
+                (f - fr).abs() <= tol * self.fmax,
+                "step {step}: {f} vs {fr}"
+            );
+            assert!(
+                (u - ur).abs() <= tol * self.umax,
+                "step {step}: u {u} vs {ur}"
+            );
+        }
+    }
+
     #[test]
     fn cd_coefficients_match_the_thesis_update() {
         // The coefficient form of a one-Kelvin chain against cd_force +
@@ -789,9 +814,7 @@ mod tests {
             for clip in [false, true] {
                 let (mut f, mut u) = (0.0, 0.0);
                 let (mut fr, mut ur) = (0.0, [0.0]);
-                // Two roundings of one recurrence: they part by a few ulps of
-                // the largest value per step (tolerance 1e-13 of it per step).
-                let (mut fmax, mut umax) = (0.0f64, 0.0f64);
+                let mut drift = Drift::default();
                 for step in 0..60 {
                     let du = 1e-6 * ((step as f64) * 0.3).sin();
                     let trial = co[0] * f + co[1] * u + co[2] * du;
@@ -800,20 +823,10 @@ mod tests {
                     let (tr, _) = cd_force(&p, &ur, fr, du, h);
                     let fcr = if clip && tr < 0.0 { 0.0 } else { tr };
                     cd_kelvin(&p, &mut ur, fr, fcr, h);
-                    (fmax, umax) = (fmax.max(tr.abs()), umax.max(ur[0].abs()));
-                    let tol = 1e-13 * (step + 1) as f64;
-                    assert!(
-                        (trial - tr).abs() <= tol * fmax,
-                        "step {step}: {trial} vs {tr}"
-                    );
-                    assert!(
-                        (u - ur[0]).abs() <= tol * umax,
-                        "step {step}: u {u} vs {}",
-                        ur[0]
-                    );
+                    drift.check(step, (trial, u), (tr, ur[0]));
                     (f, fr) = (fc, fcr);
                 }
-                assert!(fmax > 1e-4, "{fmax}");
+                assert!(drift.fmax > 1e-4, "{}", drift.fmax);
             }
         }
     }
@@ -839,26 +852,16 @@ mod tests {
             let co = sp.coefficients1(h);
             let (mut f, mut u) = (0.0, 0.0);
             let (mut fr, mut ur) = (0.0, [0.0]);
-            let (mut fmax, mut umax) = (0.0f64, 0.0f64);
+            let mut drift = Drift::default();
             for step in 0..60 {
                 let du = 1e-6 * ((step as f64) * 0.3).sin();
                 let fnew = co[0] * f + co[1] * u + co[2] * du;
                 u = co[3] * f + co[4] * u + co[5] * du;
                 f = fnew;
                 fr = sp.step(fr, &mut ur, du, h);
-                (fmax, umax) = (fmax.max(fr.abs()), umax.max(ur[0].abs()));
-                let tol = 1e-13 * (step + 1) as f64;
-                assert!(
-                    (f - fr).abs() <= tol * fmax,
-                    "{km} {k} step {step}: {f} vs {fr}"
-                );
-                assert!(
-                    (u - ur[0]).abs() <= tol * umax,
-                    "step {step}: u {u} vs {}",
-                    ur[0]
-                );
+                drift.check(step, (f, u), (fr, ur[0]));
             }
-            assert!(fmax > 1e-3, "{fmax}");
+            assert!(drift.fmax > 1e-3, "{km} {k}: {}", drift.fmax);
         }
     }
 
