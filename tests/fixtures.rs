@@ -223,11 +223,10 @@ fn version_2_burger_save_restores_and_continues() {
         }
         panic!("{key} missing in {text}")
     };
+    let save = temp_dir("v2-burger").join("save.p2sav");
+    std::fs::write(&save, fixture(dir, "save.p2sav")).unwrap();
     let s = session();
-    command(
-        &s,
-        &format!("model restore '{}'", dir.join("save.p2sav").display()),
-    );
+    command(&s, &format!("model restore '{}'", save.display()));
     command(&s, "model cycle 100");
     let got = {
         // The sums the scene printed, in its order (contact and ball order).
