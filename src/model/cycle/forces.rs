@@ -112,12 +112,44 @@ impl World {
             let b = &self.bodies.balls;
             let nb = b.len();
             mass.resize(nb, 0.0);
+            // The summing paths add into zeroed columns.
+            if summing {
+                sums_f.resize(nb, Vec2::ZERO);
+                sums_m.resize(nb, 0.0);
+            }
             let fill = |i: usize, m: &mut f64| {
                 let r = b.radius[i];
                 *m = b.density[i] * std::f64::consts::PI * r * r * b.mass_scale[i];
             };
-            // Serial: a few operations per ball cost less than a fork-join.
-            mass.iter_mut().enumerate().for_each(|(i, m)| fill(i, m));
+            const FILL_CHUNK: usize = 4096;
+            if parallel && summing {
+                // One pass over the balls on all threads: the masses, and
+                // the sums zeroed.
+                mass.par_chunks_mut(FILL_CHUNK)
+                    .zip(sums_f.par_chunks_mut(FILL_CHUNK))
+                    .zip(sums_m.par_chunks_mut(FILL_CHUNK))
+                    .enumerate()
+                    .for_each(|(k, ((ms, fs), mm))| {
+                        for (j, m) in ms.iter_mut().enumerate() {
+                            fill(k * FILL_CHUNK + j, m);
+                        }
+                        fs.fill(Vec2::ZERO);
+                        mm.fill(0.0);
+                    });
+            } else if parallel {
+                mass.par_chunks_mut(FILL_CHUNK)
+                    .enumerate()
+                    .for_each(|(k, ms)| {
+                        for (j, m) in ms.iter_mut().enumerate() {
+                            fill(k * FILL_CHUNK + j, m);
+                        }
+                    });
+            } else {
+                // Serial: a few operations per ball cost less than a fork-join.
+                mass.iter_mut().enumerate().for_each(|(i, m)| fill(i, m));
+                sums_f.fill(Vec2::ZERO);
+                sums_m.fill(0.0);
+            }
         }
         if data.len() < n * stride {
             data.resize(n * stride, 0.0);
@@ -146,13 +178,6 @@ impl World {
             (err, a.1 | b.1)
         };
         let rows = &mut data[..n * stride];
-        let nb = ctx.w.bodies.balls.len();
-        if summing {
-            sums_f.clear();
-            sums_f.resize(nb, Vec2::ZERO);
-            sums_m.clear();
-            sums_m.resize(nb, 0.0);
-        }
 
         let (failed, events) = if owned {
             // One task per segment of the contacts: the law chunk by chunk,
