@@ -55,7 +55,7 @@ impl World {
         self.search.invalidate();
     }
 
-    /// The point of a contact ([`Contact::point_from`]) at the current
+    /// The point of a contact ([`crate::model::contact::Contact::point_from`]) at the current
     /// position of its end 1.
     pub fn contact_point(&self, c: &crate::model::contact::Contact) -> Vec2 {
         let e1 = c.e1 as usize;

@@ -9,7 +9,7 @@
 //! parts; version 2 (up to commit 6bce23e) is the same but for the rows of
 //! `burger` and `gburgers`, which have since grown by derived slots at
 //! their end (the cached step coefficients): its rows are widened with
-//! zeros when read ([`widen_grown_rows`]), which the law recomputes.
+//! zeros when read (`widen_grown_rows`), which the law recomputes.
 //! Version 1 (rpfc up to commit f4e07bd) stored one flat object and is
 //! still read (module `v1`). A new field of a saved part is saved
 //! automatically (serde); give it `#[serde(default)]` so older files still
