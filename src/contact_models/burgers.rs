@@ -599,13 +599,16 @@ mod tests {
 
     #[test]
     fn cached_step_coefficients_follow_property_and_timestep_changes() {
-        // Row `a` keeps its coefficients from step to step; row `b` has them
-        // dropped before every step (recomputed each time, as without a
-        // cache). A property change at step 40 and a timestep change at step
-        // 80 must leave the two bit-identical, in both schemes.
+        // `burger` (one Kelvin element: cached coefficients) against
+        // `gburgers` with the same chains plus a removed second element
+        // (all zero: the direct path every step), through a property
+        // change at step 40 and timestep changes at steps 80 and 81: the
+        // forces agree to rounding (stale coefficients would be off by
+        // tens of per cent after step 40), in both schemes.
         for scheme in [0, 1] {
-            let m = Burgers::burger();
-            let mut a = row(&m);
+            let b = Burgers::burger();
+            let g = Burgers::gburgers();
+            let (mut sb, mut sg) = (row(&b), row(&g));
             for (n, v) in [
                 ("bur_knk", 5e5),
                 ("bur_cnk", 2e3),
@@ -617,31 +620,58 @@ mod tests {
                 ("bur_csm", 1e4),
                 ("fric", 0.5),
             ] {
-                set(&m, &mut a, n, PropValue::Real(v));
+                set(&b, &mut sb, n, PropValue::Real(v));
             }
-            set(&m, &mut a, "bur_scheme", PropValue::Int(scheme));
-            let mut b = a.clone();
+            set(&b, &mut sb, "bur_scheme", PropValue::Int(scheme));
+            for (n, v) in [
+                ("gb_knm", 1e6),
+                ("gb_cnm", 1e4),
+                ("gb_ksm", 4e5),
+                ("gb_csm", 1e4),
+                ("gb_fric", 0.5),
+            ] {
+                set(&g, &mut sg, n, PropValue::Real(v));
+            }
+            for (n, v) in [
+                ("gb_knk", [5e5, 0.0]),
+                ("gb_cnk", [2e3, 0.0]),
+                ("gb_ksk", [2e5, 0.0]),
+                ("gb_csk", [1e3, 0.0]),
+            ] {
+                set(&g, &mut sg, n, PropValue::List(v.to_vec()));
+            }
+            set(&g, &mut sg, "gb_scheme", PropValue::Int(scheme));
             let (mut gap, mut dt) = (0.0, 1e-4);
-            let mut moved = 0.0f64;
+            let mut fmax = 0.0f64;
             for k in 0..120 {
                 if k == 40 {
-                    for s in [&mut a, &mut b] {
-                        set(&m, s, "bur_knm", PropValue::Real(3e6));
-                    }
+                    set(&b, &mut sb, "bur_knm", PropValue::Real(3e6));
+                    set(&g, &mut sg, "gb_knm", PropValue::Real(3e6));
                 }
-                if k == 80 {
-                    dt = 3e-5;
-                }
-                b[bs::COEF] = 0.0;
+                dt = match k {
+                    80 => 3e-5,
+                    81 => 2e-5,
+                    _ => dt,
+                };
                 let inp = loading(k, &mut gap, dt, false);
-                let (mut oa, mut ob) = (FdOutput::default(), FdOutput::default());
-                m.force_displacement(&mut a, &inp, &mut oa);
-                m.force_displacement(&mut b, &inp, &mut ob);
-                same_force(&oa, &ob, &format!("scheme {scheme} step {k}"));
-                assert_eq!(a[bs::COEF], dt, "coefficients are for this step's dt");
-                moved = moved.max(oa.fn_.abs());
+                let (mut ob, mut og) = (FdOutput::default(), FdOutput::default());
+                b.force_displacement(&mut sb, &inp, &mut ob);
+                g.force_displacement(&mut sg, &inp, &mut og);
+                fmax = fmax.max(og.fn_.abs()).max(og.fs.abs());
+                let tol = 1e-12 * fmax;
+                assert!(
+                    (ob.fn_ - og.fn_).abs() <= tol && (ob.fs - og.fs).abs() <= tol,
+                    "scheme {scheme} step {k}: ({}, {}) vs ({}, {})",
+                    ob.fn_,
+                    ob.fs,
+                    og.fn_,
+                    og.fs
+                );
+                // Cached from the second step at one timestep on.
+                let cached = !matches!(k, 0 | 40 | 80 | 81);
+                assert_eq!(sb[bs::COEF] == dt, cached, "step {k}");
             }
-            assert!(moved > 0.1, "the contact was loaded: {moved}");
+            assert!(fmax > 0.1, "the contact was loaded: {fmax}");
         }
     }
 

@@ -93,8 +93,8 @@ pub struct Layout {
     /// Dashpot energy.
     pub edash: usize,
     /// Step coefficients of one-Kelvin chains ([`COEF_SLOTS`] slots,
-    /// derived): the timestep they were computed for (0: none), then six
-    /// per direction (see [`step`]).
+    /// derived): the timestep they were computed for (0: none; −h: h met
+    /// once, not computed yet), then six per direction (see [`step`]).
     pub coef: usize,
 }
 
@@ -388,8 +388,9 @@ pub fn reset(lay: &Layout, s: &mut [f64]) {
     }
 }
 
-/// One direction's step on the general path (lists of Kelvin elements):
-/// (trial force, force after the tension cut-off); updates the Kelvin state.
+/// One direction's step on the direct path (lists of Kelvin elements, or a
+/// timestep met for the first time): (trial force, force after the
+/// tension cut-off); updates the Kelvin state.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn step_dir(
@@ -429,6 +430,26 @@ fn step_dir(
 #[inline(always)]
 fn one_kelvin(lay: &Layout, s: &[f64]) -> bool {
     lay.dir[0].counts(s) == (1, 1) && lay.dir[1].counts(s) == (1, 1)
+}
+
+/// Whether this step goes by the cached coefficients: yes when they are
+/// for `h`; when `h` was also the last step's timestep they are computed
+/// now; a timestep met for the first time is stepped directly (an automatic
+/// timestep changes every cycle, and computing the coefficients costs more
+/// than one direct step, three exact steps for scheme 1). The slot holds h
+/// once computed, −h for "met once", 0 after a property change.
+#[inline(always)]
+fn use_coefficients(lay: &Layout, cache: &SpectralCache, s: &mut [f64], h: f64) -> bool {
+    let k = s[lay.coef];
+    if k == h {
+        return true;
+    }
+    if k == -h {
+        fill_coefficients(lay, cache, s, h);
+        return true;
+    }
+    s[lay.coef] = -h;
+    false
 }
 
 /// Computes the step coefficients of both one-Kelvin chains for `h`
@@ -501,10 +522,7 @@ pub fn step(lay: &Layout, cache: &SpectralCache, s: &mut [f64], inp: &StepIn) ->
         0.0
     };
     let clip = s[lay.mode] != 0.0;
-    let ((tn, fnew), (ts, _)) = if one_kelvin(lay, s) {
-        if s[lay.coef] != h {
-            fill_coefficients(lay, cache, s, h);
-        }
+    let ((tn, fnew), (ts, _)) = if one_kelvin(lay, s) && use_coefficients(lay, cache, s, h) {
         (
             step_one(lay, s, 0, fn_old, du_n, clip),
             step_one(lay, s, 1, fs_old, du_s, false),
