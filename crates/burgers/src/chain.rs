@@ -790,6 +790,10 @@ mod tests {
         }
     }
 
+    fn one_kelvin<'a>(km: f64, cm: f64, kk: &'a [f64], ck: &'a [f64]) -> ChainParams<'a> {
+        ChainParams { km, cm, kk, ck }
+    }
+
     #[test]
     fn cd_coefficients_match_the_thesis_update() {
         // The coefficient form of a one-Kelvin chain against cd_force +
@@ -803,12 +807,8 @@ mod tests {
             (2e6, 3e3, 0.0, 5e2),
         ];
         for (km, cm, k, c) in cases {
-            let p = ChainParams {
-                km,
-                cm,
-                kk: &[k],
-                ck: &[c],
-            };
+            let (kk, ck) = ([k], [c]);
+            let p = one_kelvin(km, cm, &kk, &ck);
             let h = 1e-4;
             let co = cd_coefficients1(km, cm, k, c, h);
             for clip in [false, true] {
@@ -841,12 +841,8 @@ mod tests {
             (0.0, 1e4, 5e5, 2e3),
         ];
         for (km, cm, k, c) in cases {
-            let p = ChainParams {
-                km,
-                cm,
-                kk: &[k],
-                ck: &[c],
-            };
+            let (kk, ck) = ([k], [c]);
+            let p = one_kelvin(km, cm, &kk, &ck);
             let sp = Spectral::new(&p);
             let h = 1e-4;
             let co = sp.coefficients1(h);
