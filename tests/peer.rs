@@ -208,24 +208,36 @@ fn bed_scene_matches_lammps() {
 }
 
 /// Runs `extra` lines on the bed of `file` (the peer scene without its top
-/// wall) on `n` threads: the state hash, contact and ball counts, and how
-/// the parallel sums went ([`rpfc::model::World::sums_owned`]).
-fn bed_on_threads(n: usize, file: &str, extra: &str) -> ((u64, usize, usize), Option<bool>) {
+/// wall; `condition` the domain's in y) on `n` threads and reads the world
+/// with `read`.
+fn bed_on_threads<T: Send>(
+    n: usize,
+    file: &str,
+    condition: &str,
+    extra: &str,
+    read: impl Fn(&rpfc::model::World) -> T + Send + Sync,
+) -> T {
     pool(n).install(|| {
         let s = session();
         run(
             &s,
             &format!(
-                "model new\nmodel domain extent 0 0.21 -0.01 0.26 condition periodic stop\n\
+                "model new\nmodel domain extent 0 0.21 -0.01 0.26 condition periodic {condition}\n\
                  {CMAT}\nwall create vertices -0.01 0 0.22 0\n\
                  ball import file '{file}'\nball attribute density {RHO}\n\
                  model gravity 0 -9.81\nmodel mechanical timestep fix 5e-6\n{extra}"
             ),
         );
         let w = s.world();
-        let hash = (w.state_hash(), w.contacts().list.len(), w.balls().len());
-        (hash, w.sums_owned())
+        read(&w)
     })
+}
+
+/// The state hash, contact and ball counts, and how the parallel sums went
+/// ([`rpfc::model::World::sums_owned`]).
+fn state_and_path(w: &rpfc::model::World) -> ((u64, usize, usize), Option<bool>) {
+    let hash = (w.state_hash(), w.contacts().list.len(), w.balls().len());
+    (hash, w.sums_owned())
 }
 
 /// The peer bed (10 000 discs: above the thresholds for the parallel force
@@ -235,7 +247,8 @@ fn bed_on_threads(n: usize, file: &str, extra: &str) -> ((u64, usize, usize), Op
 #[test]
 fn peer_bed_is_bit_identical_for_any_thread_count() {
     for extra in ["", "ball attribute damp 0.7", "model energy on"] {
-        let go = |n: usize| bed_on_threads(n, BASE_BED, &format!("{extra}\nmodel cycle 60"));
+        let cycle = format!("{extra}\nmodel cycle 60");
+        let go = |n: usize| bed_on_threads(n, BASE_BED, "stop", &cycle, state_and_path);
         let (one, path) = go(1);
         assert!(one.1 > 4096 && one.2 > 8192, "{one:?}: not parallel");
         assert_eq!(path, None, "one thread: serial sums");
@@ -271,7 +284,7 @@ fn shuffled_bed_is_bit_identical_for_any_thread_count() {
     let bed = dir.join("shuffled.xyr");
     std::fs::write(&bed, lines.join("\n") + "\n").unwrap();
     let bed = bed.display().to_string();
-    let go = |n: usize| bed_on_threads(n, &bed, "model cycle 40");
+    let go = |n: usize| bed_on_threads(n, &bed, "stop", "model cycle 40", state_and_path);
     let (one, _) = go(1);
     assert!(one.1 > 4096 && one.2 == 10_000, "{one:?}");
     for n in [2, 3] {
@@ -286,30 +299,23 @@ fn shuffled_bed_is_bit_identical_for_any_thread_count() {
 /// then solved to a ratio limit (the ratios computed in every cycle).
 #[test]
 fn deletions_and_ratio_limits_are_bit_identical_for_any_thread_count() {
-    let bed = BASE_BED;
     let go = |n: usize| {
-        pool(n).install(|| {
-            let s = session();
-            run(
-                &s,
-                &format!(
-                    "model new\nmodel domain extent 0 0.21 -0.01 0.26 condition periodic destroy\n\
-                     {CMAT}\nwall create vertices -0.01 0 0.22 0\n\
-                     ball import file '{bed}'\nball attribute density {RHO}\n\
-                     ball attribute velocity-y 700 range position-y 0.1 0.2\n\
-                     model gravity 0 -9.81\nmodel mechanical timestep fix 5e-6\nmodel cycle 60\n\
-                     model solve ratio-average 1e-12 cycles 40"
-                ),
-            );
-            let w = s.world();
-            (
-                w.state_hash(),
-                w.contacts().list.len(),
-                w.balls().len(),
-                w.ratios().average.to_bits(),
-                w.step(),
-            )
-        })
+        bed_on_threads(
+            n,
+            BASE_BED,
+            "destroy",
+            "ball attribute velocity-y 700 range position-y 0.1 0.2\nmodel cycle 60\n\
+             model solve ratio-average 1e-12 cycles 40",
+            |w| {
+                (
+                    w.state_hash(),
+                    w.contacts().list.len(),
+                    w.balls().len(),
+                    w.ratios().average.to_bits(),
+                    w.step(),
+                )
+            },
+        )
     };
     let one = go(1);
     assert!(

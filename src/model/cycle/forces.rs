@@ -1117,7 +1117,7 @@ impl ForceCtx<'_> {
     }
 
     /// The law of one contact: geometry, activity, the model's law, the
-    /// record's force (always inlined: `M` is a built-in model's type in
+    /// record's normal and shear force (always inlined: `M` is a built-in model's type in
     /// the loop of [`StaticRun`], `dyn ContactModel` for other models).
     #[inline(always)]
     fn contact_with<M: ContactModel + ?Sized>(
@@ -1136,7 +1136,8 @@ impl ForceCtx<'_> {
     /// Stores the geometry `g` in the contact, runs the law when the model
     /// finds it active (`motion` gives the relative displacement and
     /// rotation, the effective mass and the radius of end 2) and stores the
-    /// force.
+    /// normal and shear force and the moment (the global force is derived,
+    /// [`crate::model::contact::Contact::force`]).
     #[inline(always)]
     fn apply_law<M: ContactModel + ?Sized>(
         &self,
