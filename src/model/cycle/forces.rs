@@ -485,17 +485,10 @@ impl World {
             b.force_contact
                 .par_chunks(4 * BODY_CHUNK)
                 .zip(b.moment_contact.par_chunks(4 * BODY_CHUNK))
-                .all(|(fs, ms)| {
-                    fs.iter()
-                        .zip(ms)
-                        .all(|(f, m)| f.is_finite() && m.is_finite())
-                })
+                .all(|(fs, ms)| all_finite(fs, ms))
         } else {
             // One thread: summed during the force loop (`add_ball_sums`).
-            b.force_contact
-                .iter()
-                .zip(&b.moment_contact)
-                .all(|(f, m)| f.is_finite() && m.is_finite())
+            all_finite(&b.force_contact, &b.moment_contact)
         };
         for w in &mut self.bodies.walls {
             w.force_contact = Vec2::ZERO;
@@ -608,12 +601,13 @@ impl crate::contact_models::ModelVisitor for StaticRun<'_, '_> {
             if c.model != id {
                 break;
             }
-            if c.kind == ContactKind::BallBall {
-                let (e1, e2) = (c.e1 as usize, c.e2 as usize);
-                let g = v.geometry(e1, e2);
-                let r1 = v.radius[e1];
+            let (e1, e2) = (c.e1 as usize, c.e2 as usize);
+            if c.kind == ContactKind::BallBall && e1 < v.n && e2 < v.n {
+                // SAFETY: both ends are below `v.n`, checked just above.
+                let (g, r1) = unsafe { (v.geometry(e1, e2), *v.radius.get_unchecked(e1)) };
                 ctx.apply_law(m, c, row, &g, r1, |_, g| {
-                    v.relative_motion(e1, e2, g, ctx.dt)
+                    // SAFETY: as above.
+                    unsafe { v.relative_motion(e1, e2, g, ctx.dt) }
                 });
             } else {
                 ctx.contact_with(m, c, row);
@@ -629,7 +623,11 @@ impl crate::contact_models::ModelVisitor for StaticRun<'_, '_> {
 /// taken out of the world once per run of contacts (so the loop holds them
 /// in registers). Its arithmetic is that of `World::pair_geometry` and
 /// `ForceCtx::relative_motion`, operation for operation: the same bits.
+/// Every column has `n` elements, so one test of a contact's two ends
+/// replaces a bounds check at each of their dozen reads.
 struct BallView<'a> {
+    /// Length of every column.
+    n: usize,
     pos: &'a [Vec2],
     vel: &'a [Vec2],
     spin: &'a [f64],
@@ -655,22 +653,41 @@ impl<'a> BallView<'a> {
                 }
             }
         }
+        let n = b
+            .pos
+            .len()
+            .min(b.vel.len())
+            .min(b.spin.len())
+            .min(b.radius.len())
+            .min(mass.len());
         BallView {
-            pos: &b.pos,
-            vel: &b.vel,
-            spin: &b.spin,
-            radius: &b.radius,
-            mass,
+            n,
+            pos: &b.pos[..n],
+            vel: &b.vel[..n],
+            spin: &b.spin[..n],
+            radius: &b.radius[..n],
+            mass: &mass[..n],
             period,
         }
     }
 
     /// `World::pair_geometry` of two balls.
+    ///
+    /// # Safety
+    /// `e1` and `e2` are below `self.n`.
     #[inline(always)]
-    fn geometry(&self, e1: usize, e2: usize) -> crate::model::detect::Geometry {
-        let p1 = self.pos[e1];
-        let r1 = self.radius[e1];
-        let mut d = self.pos[e2] - p1;
+    unsafe fn geometry(&self, e1: usize, e2: usize) -> crate::model::detect::Geometry {
+        debug_assert!(e1 < self.n && e2 < self.n);
+        // SAFETY: the caller's bound, and every column has `n` elements.
+        let (p1, p2, r1, r2) = unsafe {
+            (
+                *self.pos.get_unchecked(e1),
+                *self.pos.get_unchecked(e2),
+                *self.radius.get_unchecked(e1),
+                *self.radius.get_unchecked(e2),
+            )
+        };
+        let mut d = p2 - p1;
         let [lx, ly] = self.period;
         if lx > 0.0 && d.x.abs() >= 0.5 * lx {
             d.x -= lx * (d.x / lx).round();
@@ -684,7 +701,7 @@ impl<'a> BallView<'a> {
         } else {
             Vec2::new(1.0, 0.0)
         };
-        let gap = dist - r1 - self.radius[e2];
+        let gap = dist - r1 - r2;
         crate::model::detect::Geometry {
             gap,
             normal,
@@ -695,21 +712,36 @@ impl<'a> BallView<'a> {
     }
 
     /// `ForceCtx::relative_motion` of two balls.
+    ///
+    /// # Safety
+    /// `e1` and `e2` are below `self.n`.
     #[inline(always)]
-    fn relative_motion(
+    unsafe fn relative_motion(
         &self,
         e1: usize,
         e2: usize,
         g: &crate::model::detect::Geometry,
         dt: f64,
     ) -> Motion {
-        let (m1, m2) = (self.mass[e1], self.mass[e2]);
-        let r2 = self.radius[e2];
+        debug_assert!(e1 < self.n && e2 < self.n);
+        // SAFETY: the caller's bound, and every column has `n` elements.
+        let (m1, m2, r1, r2, v1, v2, w1, w2) = unsafe {
+            (
+                *self.mass.get_unchecked(e1),
+                *self.mass.get_unchecked(e2),
+                *self.radius.get_unchecked(e1),
+                *self.radius.get_unchecked(e2),
+                *self.vel.get_unchecked(e1),
+                *self.vel.get_unchecked(e2),
+                *self.spin.get_unchecked(e1),
+                *self.spin.get_unchecked(e2),
+            )
+        };
         Motion::of_pair(
             g.normal,
-            self.vel[e2] - self.vel[e1],
-            (self.spin[e1], self.spin[e2]),
-            (self.radius[e1] + 0.5 * g.gap, r2 + 0.5 * g.gap),
+            v2 - v1,
+            (w1, w2),
+            (r1 + 0.5 * g.gap, r2 + 0.5 * g.gap),
             m1 * m2 / (m1 + m2),
             r2,
             dt,
@@ -818,6 +850,9 @@ fn add_ball_sums(
     fc: &mut [Vec2],
     mc: &mut [f64],
 ) {
+    // One length for the three columns: one bounds check per end.
+    let n = radius.len().min(fc.len()).min(mc.len());
+    let (radius, fc, mc) = (&radius[..n], &mut fc[..n], &mut mc[..n]);
     for c in list.iter().filter(|c| c.active) {
         let e1 = c.e1 as usize;
         let f = c.force();
@@ -830,6 +865,28 @@ fn add_ball_sums(
             mc[e2] += m2;
         }
     }
+}
+
+/// Whether every force and moment is finite. Branch-free so that it
+/// vectorises: 0·x is ±0 for a finite x and NaN otherwise, and NaN stays
+/// in a sum; four sums keep the additions independent.
+fn all_finite(fs: &[Vec2], ms: &[f64]) -> bool {
+    let mut acc = [0.0f64; 4];
+    let (fc, fr) = (fs.chunks_exact(2), fs.chunks_exact(2).remainder());
+    for f in fc {
+        acc[0] += f[0].x * 0.0;
+        acc[1] += f[0].y * 0.0;
+        acc[2] += f[1].x * 0.0;
+        acc[3] += f[1].y * 0.0;
+    }
+    let (mc, mr) = (ms.chunks_exact(4), ms.chunks_exact(4).remainder());
+    for m in mc {
+        for k in 0..4 {
+            acc[k] += m[k] * 0.0;
+        }
+    }
+    let tail = fr.iter().all(|f| f.is_finite()) && mr.iter().all(|m| m.is_finite());
+    tail && acc.iter().all(|a| *a == 0.0)
 }
 
 /// Length of the segments of the owned parallel sums: one per thread
@@ -883,6 +940,9 @@ fn add_owned_sums(
     seg: u32,
     sums: &OwnedSums,
 ) {
+    // One length for both columns: one bounds check per end.
+    let n = radius.len().min(owner.len());
+    let (radius, owner) = (&radius[..n], &owner[..n]);
     for c in list.iter().filter(|c| c.active) {
         let e1 = c.e1 as usize;
         let f = c.force();
@@ -1183,5 +1243,33 @@ impl ForceCtx<'_> {
             c.moment = 0.0;
         }
         c.active = active;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn all_finite_finds_one_non_finite_value_anywhere() {
+        // Lengths that leave remainders after the pairs and the fours.
+        for n in [0usize, 1, 2, 3, 5, 8, 9] {
+            let fs: Vec<Vec2> = (0..n)
+                .map(|i| Vec2::new(i as f64, -0.5 * i as f64))
+                .collect();
+            let ms: Vec<f64> = (0..n).map(|i| 1e300 * i as f64).collect();
+            assert!(all_finite(&fs, &ms), "n = {n}");
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                for k in 0..n {
+                    let (mut f, mut m) = (fs.clone(), ms.clone());
+                    f[k].y = bad;
+                    assert!(!all_finite(&f, &ms), "n = {n}, force {k} = {bad}");
+                    m[k] = bad;
+                    assert!(!all_finite(&fs, &m), "n = {n}, moment {k} = {bad}");
+                    f[k] = Vec2::new(bad, 0.0);
+                    assert!(!all_finite(&f, &ms), "n = {n}, force {k}.x = {bad}");
+                }
+            }
+        }
     }
 }

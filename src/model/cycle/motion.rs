@@ -200,6 +200,24 @@ impl MotionIn<'_> {
     /// whether a ball moved far from its reference position.
     #[inline]
     fn run(&self, first: usize, out: &mut MotionOut) -> (f64, f64, bool) {
+        let span = first..first + out.vel.len();
+        // Most scenes move every ball freely, undamped and untracked: a loop
+        // without those branches and their live values (the same
+        // arithmetic for each ball, so the same bits).
+        let plain = !self.track
+            && self.fixed[span.clone()].iter().all(|&f| f == 0)
+            && self.damp[span].iter().all(|&a| a == 0.0);
+        if plain {
+            self.run_span::<true>(first, out)
+        } else {
+            self.run_span::<false>(first, out)
+        }
+    }
+
+    /// [`MotionIn::run`]; `PLAIN`: no ball of the span is fixed or damped
+    /// and energies are not tracked.
+    #[inline(always)]
+    fn run_span<const PLAIN: bool>(&self, first: usize, out: &mut MotionOut) -> (f64, f64, bool) {
         let (dt, g) = (self.dt, self.g);
         let (mut body_work, mut damp_work) = (0.0, 0.0);
         let n = out.vel.len();
@@ -234,8 +252,7 @@ impl MotionIn<'_> {
             let fbody = g * m + force_app[j];
             let f = force_contact[j] + fbody;
             let mom = moment_contact[j] + moment_app[j];
-            let fx = fixed[j];
-            let alpha = damp[j];
+            let (fx, alpha) = if PLAIN { (0, 0.0) } else { (fixed[j], damp[j]) };
             // Without local damping its terms are signed zeros that leave
             // every sum as it is: skipped (the same bits).
             let (fd, md) = if alpha == 0.0 {
@@ -267,12 +284,18 @@ impl MotionIn<'_> {
             pos[j] += dx;
             disp[j] += dx;
             rotation[j] += dth;
-            if self.track {
+            if !PLAIN && self.track {
                 body_work += fbody.dot(dx) + moment_app[j] * dth;
                 damp_work -= fd.dot(dx) + md * dth;
             }
             if let Some(dom) = &self.dom {
-                condition_ball(dom, &mut pos[j], &mut vel[j], &mut spin[j]);
+                // Inside the domain (periodic bounds half open) no condition
+                // acts: one test instead of the call for nearly every ball.
+                let p = pos[j];
+                let inside = p.x >= dom.lo.x && p.x < dom.hi.x && p.y >= dom.lo.y && p.y < dom.hi.y;
+                if !inside {
+                    condition_ball(dom, &mut pos[j], &mut vel[j], &mut spin[j]);
+                }
             }
             if let Some(refs) = refs {
                 let d = match &self.domain {
