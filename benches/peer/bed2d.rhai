@@ -38,7 +38,14 @@ model gravity 0 -9.81
 let dt = 5e-6;
 model mechanical timestep fix 1e-30
 model cycle 1
-for b in ball.list() {
+// One handle at a time (the import numbers the discs 1..n): a list of
+// every disc's handle would be the run's largest temporary (about 40 bytes
+// per disc in rhai), and the bench measures the engine's memory.
+for id in 1..=ball.num() {
+    let b = ball.find(id);
+    if type_of(b) == "()" {
+        throw `no disc with id ${id}: the import should number the discs 1..${ball.num()}`;
+    }
     b.vel = (b.force_contact / b.mass + vec(0.0, -9.81)) * (-0.5 * dt);
 }
 model mechanical timestep fix @dt

@@ -19,6 +19,9 @@
 pub mod grid;
 pub mod pairs;
 
+/// Balls above which a first search counts its pairs before listing them.
+const BIG_SEARCH: usize = 4096;
+
 use super::contact::{Contact, ContactKind};
 use super::World;
 use crate::math::Vec2;
@@ -291,16 +294,26 @@ impl World {
         det.pairs.clear();
         let (pos, rad) = (&self.bodies.balls.pos, &self.bodies.balls.radius);
         det.grid.build(&dom, pos, 2.0 * rmax + prox);
-        pairs::ball_pairs(&det.grid, &dom, pos, rad, prox, &mut det.pairs);
-        pairs::wall_pairs(
-            &det.grid,
-            &self.bodies.walls,
-            pos,
-            rad,
-            rmax,
-            prox,
-            &mut det.pairs,
-        );
+        let walls = &self.bodies.walls;
+        // The list is reserved once, near its size, rather than grown by
+        // doubling (up to twice the 16 bytes per pair, at the run's peak):
+        // from the contacts there are, or, at a large first search, by a
+        // counting pass.
+        let known = self.contacts.list.len();
+        let expect = if known > 0 {
+            known + known / 16 + 64
+        } else if n > BIG_SEARCH {
+            let mut count = 0usize;
+            pairs::ball_pairs(&det.grid, &dom, pos, rad, prox, |_| count += 1);
+            pairs::wall_pairs(&det.grid, walls, pos, rad, rmax, prox, |_| count += 1);
+            count
+        } else {
+            0
+        };
+        det.pairs.reserve_exact(expect);
+        let out = &mut det.pairs;
+        pairs::ball_pairs(&det.grid, &dom, pos, rad, prox, |p| out.push(p));
+        pairs::wall_pairs(&det.grid, walls, pos, rad, rmax, prox, |p| out.push(p));
         det.pairs.sort_unstable();
         det.pairs.dedup();
         let res = self.merge(&mut det);

@@ -15,14 +15,14 @@ use crate::model::wall::Wall;
 /// A candidate pair: kind and the storage indices of the two ends.
 pub type Pair = (ContactKind, u32, u32, u32);
 
-/// Ball pairs (a < b) within `prox` of touching.
+/// Ball pairs (a < b) within `prox` of touching, each given to `out`.
 pub fn ball_pairs(
     grid: &Grid,
     dom: &Domain,
     pos: &[Vec2],
     rad: &[f64],
     prox: f64,
-    out: &mut Vec<Pair>,
+    mut out: impl FnMut(Pair),
 ) {
     let (nx, ny) = (grid.nx, grid.ny);
     let per = [dom.periodic(0), dom.periodic(1)];
@@ -58,7 +58,7 @@ pub fn ball_pairs(
                     let d = dom.delta(pos[a], pos[bb]);
                     let reach = rad[a] + rad[bb] + prox;
                     if d.length_sq() <= reach * reach {
-                        out.push((ContactKind::BallBall, a as u32, bb as u32, 0));
+                        out((ContactKind::BallBall, a as u32, bb as u32, 0));
                     }
                 }
             }
@@ -66,7 +66,8 @@ pub fn ball_pairs(
     }
 }
 
-/// Ball–wall pairs within `prox` of touching; `rmax` is the largest radius.
+/// Ball–wall pairs within `prox` of touching, each given to `out`; `rmax`
+/// is the largest radius.
 pub fn wall_pairs(
     grid: &Grid,
     walls: &[Wall],
@@ -74,7 +75,7 @@ pub fn wall_pairs(
     rad: &[f64],
     rmax: f64,
     prox: f64,
-    out: &mut Vec<Pair>,
+    mut out: impl FnMut(Pair),
 ) {
     for (k, w) in walls.iter().enumerate() {
         if w.facets() == 0 {
@@ -95,7 +96,7 @@ pub fn wall_pairs(
                             w.vertices[f + 1],
                         );
                         if (cp - pos[bb]).length() - rad[bb] <= prox {
-                            out.push((ContactKind::BallFacet, bb as u32, k as u32, f as u32));
+                            out((ContactKind::BallFacet, bb as u32, k as u32, f as u32));
                         }
                     }
                 }
