@@ -485,13 +485,18 @@ model cycle 1",
     {
         let w = s.world();
         assert!(!w.contacts().list[0].active, "still open");
-        let ms = w.balls().mass_scale[0];
+        let ms = w.balls().mass_scale(0);
+        assert!(w.balls().scales().is_some(), "scaling keeps the factors");
         assert_close("inertial mass", m * ms, (KN + ks) / 0.64, 1e-12);
         assert_close("momentum kept", m * ms * w.balls().vel[0].x, m * v0, 1e-12);
     }
     run(&s, "model mechanical timestep automatic");
     let w = s.world();
-    assert_eq!(w.balls().mass_scale[0], 1.0);
+    assert_eq!(w.balls().mass_scale(0), 1.0);
+    assert!(
+        w.balls().scales().is_none(),
+        "leaving scaling gives the columns back"
+    );
     assert_close("velocity restored", w.balls().vel[0].x, v0, 1e-12);
 }
 

@@ -55,10 +55,14 @@ pub struct Balls {
     pub rotation: Vec<f64>,
     /// Fixed components ([`fix`]).
     pub fixed: Vec<u8>,
-    /// Inertial mass factor (1 unless timestep scaling is on).
-    pub mass_scale: Vec<f64>,
-    /// Inertia factor (1 unless timestep scaling is on).
-    pub moi_scale: Vec<f64>,
+    /// Inertial mass factor per ball while timestep scaling is on; empty
+    /// (every factor 1) otherwise, as in most scenes: 8 bytes per ball
+    /// saved ([`Balls::mass_scale`], [`Balls::set_scales`]).
+    #[serde(default)]
+    pub(crate) mass_scale: Vec<f64>,
+    /// Inertia factor per ball, with `mass_scale` (empty: every factor 1).
+    #[serde(default)]
+    pub(crate) moi_scale: Vec<f64>,
     /// Groups: (slot, name) pairs (a thin vector: one pointer per ball,
     /// no allocation for a ball in no group).
     pub groups: Vec<ThinVec<GroupEntry>>,
@@ -165,7 +169,7 @@ macro_rules! with_columns {
     ($m:ident!($($arg:tt)*)) => {
         $m!($($arg)* [id, pos, vel, spin, radius, density, damp, force_contact,
             moment_contact, force_app, moment_app, disp, rotation, fixed,
-            mass_scale, moi_scale, groups])
+            groups])
     };
 }
 
@@ -178,8 +182,10 @@ impl Clone for Balls {
     fn clone_from(&mut self, o: &Self) {
         macro_rules! copy {
             ($s:ident, $o:ident [$($c:ident),*]) => {{
-                let Balls { $($c,)* props, index } = $s;
+                let Balls { $($c,)* mass_scale, moi_scale, props, index } = $s;
                 $( $c.clone_from(&$o.$c); )*
+                mass_scale.clone_from(&$o.mass_scale);
+                moi_scale.clone_from(&$o.moi_scale);
                 clone_map_from(props, &$o.props);
                 index.clone_from(&$o.index);
             }};
@@ -241,13 +247,51 @@ impl Balls {
     pub fn moi(&self, i: usize) -> f64 {
         0.5 * self.mass(i) * self.radius[i] * self.radius[i]
     }
+    /// Inertial mass factor of ball `i` (1 unless timestep scaling set it).
+    #[inline]
+    pub fn mass_scale(&self, i: usize) -> f64 {
+        self.mass_scale.get(i).copied().unwrap_or(1.0)
+    }
+    /// Inertia factor of ball `i` (1 unless timestep scaling set it).
+    #[inline]
+    pub fn moi_scale(&self, i: usize) -> f64 {
+        self.moi_scale.get(i).copied().unwrap_or(1.0)
+    }
+    /// The factors of every ball, `None` while all are 1 (no columns kept).
+    #[inline]
+    pub fn scales(&self) -> Option<(&[f64], &[f64])> {
+        (!self.mass_scale.is_empty()).then_some((&self.mass_scale[..], &self.moi_scale[..]))
+    }
+    /// Sets the inertial mass and inertia factors of ball `i` (the columns
+    /// are made, every other factor 1, the first time one differs from 1).
+    pub fn set_scales(&mut self, i: usize, mass: f64, moi: f64) {
+        if self.mass_scale.is_empty() {
+            if mass == 1.0 && moi == 1.0 {
+                return;
+            }
+            let n = self.len();
+            self.mass_scale = vec![1.0; n];
+            self.moi_scale = vec![1.0; n];
+        }
+        self.mass_scale[i] = mass;
+        self.moi_scale[i] = moi;
+    }
+    /// Every factor back to 1 (the columns given back).
+    pub fn clear_scales(&mut self) {
+        self.mass_scale = Vec::new();
+        self.moi_scale = Vec::new();
+    }
     /// Makes room for `n` more balls in every column, exactly (so a bed
     /// imported or generated at once leaves no spare capacity from doubling).
     pub fn reserve_exact(&mut self, n: usize) {
         macro_rules! reserve {
             ($s:ident, $n:ident [$($c:ident),*]) => {{
-                let Balls { $($c,)* props, index } = $s;
+                let Balls { $($c,)* mass_scale, moi_scale, props, index } = $s;
                 $( $c.reserve_exact($n); )*
+                if !mass_scale.is_empty() {
+                    mass_scale.reserve_exact($n);
+                    moi_scale.reserve_exact($n);
+                }
                 for col in props.values_mut() {
                     col.reserve_exact($n);
                 }
@@ -263,8 +307,12 @@ impl Balls {
     pub fn push(&mut self, b: NewBall) {
         macro_rules! push_default {
             ($s:ident [$($c:ident),*]) => {{
-                let Balls { $($c,)* props, index: _ } = $s;
+                let Balls { $($c,)* mass_scale, moi_scale, props, index: _ } = $s;
                 $( $c.push(Default::default()); )*
+                if !mass_scale.is_empty() {
+                    mass_scale.push(1.0);
+                    moi_scale.push(1.0);
+                }
                 for col in props.values_mut() {
                     col.push(f64::NAN);
                 }
@@ -276,8 +324,6 @@ impl Balls {
         self.index.appended(&self.id, i);
         self.pos[i] = b.pos;
         self.radius[i] = b.radius;
-        self.mass_scale[i] = 1.0;
-        self.moi_scale[i] = 1.0;
         self.groups[i] = b.group.into_iter().map(GroupEntry::from).collect();
     }
     /// Keeps the balls for which `keep[i]` is true, preserving order; returns
@@ -299,8 +345,12 @@ impl Balls {
         }
         macro_rules! keep_rows {
             ($s:ident, $keep:ident [$($c:ident),*]) => {{
-                let Balls { $($c,)* props, index: _ } = $s;
+                let Balls { $($c,)* mass_scale, moi_scale, props, index: _ } = $s;
                 $( filt($c, $keep); )*
+                if !mass_scale.is_empty() {
+                    filt(mass_scale, $keep);
+                    filt(moi_scale, $keep);
+                }
                 for col in props.values_mut() {
                     filt(col, $keep);
                 }
@@ -315,9 +365,13 @@ impl Balls {
     pub fn columns_agree(&self) -> bool {
         macro_rules! lengths {
             ($s:ident [$($c:ident),*]) => {{
-                let Balls { $($c,)* props, index: _ } = $s;
+                let Balls { $($c,)* mass_scale, moi_scale, props, index: _ } = $s;
                 let n = $s.id.len();
-                [$( $c.len() ),*].iter().all(|&c| c == n) && props.values().all(|c| c.len() == n)
+                let scales = mass_scale.len() == moi_scale.len()
+                    && (mass_scale.is_empty() || mass_scale.len() == n);
+                [$( $c.len() ),*].iter().all(|&c| c == n)
+                    && scales
+                    && props.values().all(|c| c.len() == n)
             }};
         }
         with_columns!(lengths!(self))
@@ -378,6 +432,45 @@ mod tests {
             radius: 1.0,
             group: None,
         });
+    }
+
+    #[test]
+    fn scale_columns_exist_only_while_a_factor_differs_from_one() {
+        let mut b = Balls::default();
+        for id in 1..=3 {
+            add(&mut b, id);
+        }
+        b.set_scales(0, 1.0, 1.0);
+        assert!(b.scales().is_none(), "factors of 1 keep no columns");
+        b.set_scales(1, 2.0, 3.0);
+        assert_eq!(
+            b.scales(),
+            Some((&[1.0, 2.0, 1.0][..], &[1.0, 3.0, 1.0][..]))
+        );
+        add(&mut b, 4);
+        assert_eq!((b.mass_scale(3), b.moi_scale(3)), (1.0, 1.0));
+        assert!(b.columns_agree());
+        b.retain(&[false, true, true, true]);
+        assert_eq!((b.mass_scale(0), b.moi_scale(0)), (2.0, 3.0));
+        assert!(b.columns_agree());
+        // A save keeps the factors; one written with full columns of 1 (as
+        // before the columns were optional) reads the same.
+        let back: Balls = serde_json::from_str(&serde_json::to_string(&b).unwrap()).unwrap();
+        assert_eq!(back.scales(), b.scales());
+        b.clear_scales();
+        assert!(b.scales().is_none() && b.columns_agree());
+        assert_eq!(b.mass_scale(2), 1.0);
+        let mut one_columns = serde_json::to_value(&b).unwrap();
+        one_columns["mass_scale"] = serde_json::json!([1.0, 1.0, 1.0]);
+        one_columns["moi_scale"] = serde_json::json!([1.0, 1.0, 1.0]);
+        let old: Balls = serde_json::from_value(one_columns).unwrap();
+        assert!(old.columns_agree() && old.mass_scale(1) == 1.0);
+        // Columns of another length are refused by the save's check.
+        let mut bad = serde_json::to_value(&b).unwrap();
+        bad["mass_scale"] = serde_json::json!([1.0]);
+        bad["moi_scale"] = serde_json::json!([1.0]);
+        let bad: Balls = serde_json::from_value(bad).unwrap();
+        assert!(!bad.columns_agree());
     }
 
     #[test]

@@ -60,8 +60,8 @@ impl World {
         let b = &self.bodies.balls;
         (0..b.len())
             .map(|i| {
-                let m = b.mass(i) * b.mass_scale[i];
-                let mi = b.moi(i) * b.moi_scale[i];
+                let m = b.mass(i) * b.mass_scale(i);
+                let mi = b.moi(i) * b.moi_scale(i);
                 0.5 * m * b.vel[i].length_sq() + 0.5 * mi * b.spin[i] * b.spin[i]
             })
             .sum()

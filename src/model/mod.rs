@@ -275,6 +275,13 @@ impl World {
             scratch: Scratch::default(),
         };
         w.bodies.balls.rebuild_index();
+        // Saves before the factors' columns were optional hold columns of 1.
+        let b = &mut w.bodies.balls;
+        if b.scales()
+            .is_some_and(|(m, i)| m.iter().chain(i).all(|&f| f == 1.0))
+        {
+            b.clear_scales();
+        }
         w
     }
 

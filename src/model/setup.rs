@@ -146,11 +146,10 @@ impl World {
         if leaving_scale {
             let b = &mut self.bodies.balls;
             for i in 0..b.len() {
-                b.vel[i] = b.vel[i] * b.mass_scale[i];
-                b.spin[i] *= b.moi_scale[i];
-                b.mass_scale[i] = 1.0;
-                b.moi_scale[i] = 1.0;
+                b.vel[i] = b.vel[i] * b.mass_scale(i);
+                b.spin[i] *= b.moi_scale(i);
             }
+            b.clear_scales();
         }
         self.setup.timestep = ts;
     }

@@ -117,9 +117,21 @@ impl World {
                 sums_f.resize(nb, Vec2::ZERO);
                 sums_m.resize(nb, 0.0);
             }
-            let fill = |i: usize, m: &mut f64| {
-                let r = b.radius[i];
-                *m = b.density[i] * std::f64::consts::PI * r * r * b.mass_scale[i];
+            // The masses of the balls from `first` on: ρπr², times the
+            // factor only where timestep scaling keeps one (the product's
+            // order as in `Balls::mass(i) * Balls::mass_scale(i)`).
+            let scale = b.scales().map(|s| s.0);
+            let fill = |first: usize, ms: &mut [f64]| {
+                let span = first..first + ms.len();
+                let (d, r) = (&b.density[span.clone()], &b.radius[span.clone()]);
+                for ((m, &d), &r) in ms.iter_mut().zip(d).zip(r) {
+                    *m = d * std::f64::consts::PI * r * r;
+                }
+                if let Some(sc) = scale {
+                    for (m, &f) in ms.iter_mut().zip(&sc[span]) {
+                        *m *= f;
+                    }
+                }
             };
             const FILL_CHUNK: usize = 4096;
             if parallel && summing {
@@ -130,23 +142,17 @@ impl World {
                     .zip(sums_m.par_chunks_mut(FILL_CHUNK))
                     .enumerate()
                     .for_each(|(k, ((ms, fs), mm))| {
-                        for (j, m) in ms.iter_mut().enumerate() {
-                            fill(k * FILL_CHUNK + j, m);
-                        }
+                        fill(k * FILL_CHUNK, ms);
                         fs.fill(Vec2::ZERO);
                         mm.fill(0.0);
                     });
             } else if parallel {
                 mass.par_chunks_mut(FILL_CHUNK)
                     .enumerate()
-                    .for_each(|(k, ms)| {
-                        for (j, m) in ms.iter_mut().enumerate() {
-                            fill(k * FILL_CHUNK + j, m);
-                        }
-                    });
+                    .for_each(|(k, ms)| fill(k * FILL_CHUNK, ms));
             } else {
                 // Serial: a few operations per ball cost less than a fork-join.
-                mass.iter_mut().enumerate().for_each(|(i, m)| fill(i, m));
+                fill(0, &mut mass);
                 sums_f.fill(Vec2::ZERO);
                 sums_m.fill(0.0);
             }
@@ -1145,11 +1151,11 @@ impl ForceCtx<'_> {
         let w = self.w;
         let (e1, e2) = (c.e1 as usize, c.e2 as usize);
         let b = &w.bodies.balls;
-        let m1 = b.mass(e1) * b.mass_scale[e1];
+        let m1 = b.mass(e1) * b.mass_scale(e1);
         let a1 = b.radius[e1] + 0.5 * g.gap;
         match c.kind {
             ContactKind::BallBall => {
-                let m2 = b.mass(e2) * b.mass_scale[e2];
+                let m2 = b.mass(e2) * b.mass_scale(e2);
                 let r2 = b.radius[e2];
                 Motion::of_pair(
                     g.normal,

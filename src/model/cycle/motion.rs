@@ -53,8 +53,8 @@ impl World {
             domain: dom,
             density: &b.density,
             radius: &b.radius,
-            mass_scale: &b.mass_scale,
-            moi_scale: &b.moi_scale,
+            // `Balls::scales`, borrowing only these two columns.
+            scales: (!b.mass_scale.is_empty()).then_some((&b.mass_scale[..], &b.moi_scale[..])),
             force_app: &b.force_app,
             moment_app: &b.moment_app,
             force_contact: &b.force_contact,
@@ -164,8 +164,8 @@ impl World {
 struct MotionIn<'a> {
     density: &'a [f64],
     radius: &'a [f64],
-    mass_scale: &'a [f64],
-    moi_scale: &'a [f64],
+    /// Inertial mass and inertia factors (`None`: all 1).
+    scales: Option<(&'a [f64], &'a [f64])>,
     force_app: &'a [Vec2],
     moment_app: &'a [f64],
     force_contact: &'a [Vec2],
@@ -224,10 +224,9 @@ impl MotionIn<'_> {
         // The same length for every column: no bounds checks in the loop.
         let span = first..first + n;
         let (radius, density) = (&self.radius[span.clone()], &self.density[span.clone()]);
-        let (mass_scale, moi_scale) = (
-            &self.mass_scale[span.clone()],
-            &self.moi_scale[span.clone()],
-        );
+        let scales = self
+            .scales
+            .map(|(m, i)| (&m[span.clone()], &i[span.clone()]));
         let (force_app, moment_app) = (
             &self.force_app[span.clone()],
             &self.moment_app[span.clone()],
@@ -247,8 +246,10 @@ impl MotionIn<'_> {
         for j in 0..n {
             let r = radius[j];
             let m = density[j] * std::f64::consts::PI * r * r;
-            let mi = m * mass_scale[j];
-            let ii = 0.5 * m * r * r * moi_scale[j];
+            // A factor of 1 leaves the product's bits as they are.
+            let (ms, is) = scales.map_or((1.0, 1.0), |(a, b)| (a[j], b[j]));
+            let mi = m * ms;
+            let ii = 0.5 * m * r * r * is;
             let fbody = g * m + force_app[j];
             let f = force_contact[j] + fbody;
             let mom = moment_contact[j] + moment_app[j];

@@ -53,22 +53,24 @@ impl World {
                     } else if cm > 0 {
                         sm / cm as f64
                     } else {
-                        b.mass_scale[i]
+                        b.mass_scale(i)
                     };
                     let is = if kr > 0.0 && moi > 0.0 {
                         kr * k / moi
                     } else if ci > 0 {
                         si / ci as f64
                     } else {
-                        b.moi_scale[i]
+                        b.moi_scale(i)
                     };
-                    if ms != b.mass_scale[i] {
-                        b.vel[i] = b.vel[i] * (b.mass_scale[i] / ms);
-                        b.mass_scale[i] = ms;
+                    let (ms0, is0) = (b.mass_scale(i), b.moi_scale(i));
+                    if ms != ms0 {
+                        b.vel[i] = b.vel[i] * (ms0 / ms);
                     }
-                    if is != b.moi_scale[i] {
-                        b.spin[i] *= b.moi_scale[i] / is;
-                        b.moi_scale[i] = is;
+                    if is != is0 {
+                        b.spin[i] *= is0 / is;
+                    }
+                    if ms != ms0 || is != is0 {
+                        b.set_scales(i, ms, is);
                     }
                 }
                 self.clock.dt = f;
@@ -123,11 +125,11 @@ impl World {
             }
             let kt = self.scratch.sums.k_tran[i];
             if kt > 0.0 {
-                crit = crit.min((b.mass(i) * b.mass_scale[i] / kt).sqrt());
+                crit = crit.min((b.mass(i) * b.mass_scale(i) / kt).sqrt());
             }
             let kr = self.scratch.sums.k_rot[i];
             if kr > 0.0 {
-                crit = crit.min((b.moi(i) * b.moi_scale[i] / kr).sqrt());
+                crit = crit.min((b.moi(i) * b.moi_scale(i) / kr).sqrt());
             }
         }
         crit
@@ -140,7 +142,7 @@ impl World {
         let n = b.len();
         let mut kin = f64::INFINITY;
         for i in 0..n {
-            let m = b.mass(i) * b.mass_scale[i];
+            let m = b.mass(i) * b.mass_scale(i);
             let s = KINEMATIC_FRACTION * b.radius[i];
             let v = b.vel[i].length();
             let f = b.force_contact[i] + b.force_app[i] + self.setup.gravity * b.mass(i);
