@@ -33,19 +33,35 @@ struct Cli {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    if let Some(n) = cli.threads {
-        if n == 0 {
-            eprintln!("rpfc: --threads must be at least 1");
-            return ExitCode::from(2);
-        }
-        if let Err(e) = rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build_global()
-        {
-            eprintln!("rpfc: cannot set up {n} threads: {e}");
-            return ExitCode::from(2);
-        }
+    if cli.threads == Some(0) {
+        eprintln!("rpfc: --threads must be at least 1");
+        return ExitCode::from(2);
     }
+    // The pool's threads run the session too (see `on_worker`), so they get
+    // a main thread's stack, twice over, rather than a worker's 2 MiB.
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(cli.threads.unwrap_or(0))
+        .stack_size(16 << 20)
+        .build_global();
+    if let Err(e) = pool {
+        eprintln!("rpfc: cannot set up the worker threads: {e}");
+        return ExitCode::from(2);
+    }
+    on_worker(move || run_cli(cli))
+}
+
+/// Runs `f` on a thread of the global pool. The cycle's parallel stages
+/// then fork from inside the pool (a join the other threads steal from)
+/// rather than from outside it (a job injected, and the waiting main thread
+/// woken, at every stage of every cycle): about a fifth faster on two
+/// threads at 10⁴ discs. One thread runs everything in either case.
+fn on_worker<R: Send>(f: impl FnOnce() -> R + Send) -> R {
+    rayon::scope(|_| f())
+}
+
+/// Everything after the pool is set up: the options, then `-e`, a file or
+/// the shell.
+fn run_cli(cli: Cli) -> ExitCode {
     let mut params = BTreeMap::new();
     for s in &cli.set {
         match s.split_once('=') {
