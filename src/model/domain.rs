@@ -63,6 +63,24 @@ impl Domain {
     pub fn any_periodic(&self) -> bool {
         self.periodic(0) || self.periodic(1)
     }
+    /// The periods along x and y (0 where a direction is not periodic) and
+    /// the half periods [`Domain::delta`] compares |d| with (NaN where it
+    /// is not periodic, so that no |d| reaches them): for loops that take
+    /// the nearest image of many pairs with the tests hoisted.
+    pub fn periods(&self) -> ([f64; 2], [f64; 2]) {
+        let (mut l, mut h) = ([0.0; 2], [f64::NAN; 2]);
+        for k in 0..2 {
+            if self.cond[k] == Condition::Periodic {
+                l[k] = if k == 0 {
+                    self.hi.x - self.lo.x
+                } else {
+                    self.hi.y - self.lo.y
+                };
+                h[k] = 0.5 * l[k];
+            }
+        }
+        (l, h)
+    }
     /// Shortest vector from `a` to `b` (nearest periodic image).
     #[inline]
     pub fn delta(&self, a: Vec2, b: Vec2) -> Vec2 {
@@ -129,5 +147,37 @@ mod tests {
         let mut p = Vec2::new(-0.25, 3.0);
         d.wrap(&mut p);
         assert!((p.x - 9.75).abs() < 1e-12);
+    }
+
+    #[test]
+    fn hoisted_periods_give_delta_exactly() {
+        let d = Domain {
+            lo: Vec2::new(-1.0, 2.0),
+            hi: Vec2::new(9.0, 5.0),
+            cond: [Condition::Periodic, Condition::Stop],
+        };
+        let ([lx, ly], [hx, hy]) = d.periods();
+        assert_eq!((lx, ly, hx), (10.0, 0.0, 5.0));
+        assert!(hy.is_nan());
+        for (a, b) in [
+            ((8.5, 2.5), (-0.5, 4.5)),
+            ((0.0, 3.0), (5.0, 3.0)),
+            ((-0.9, 2.1), (4.2, 4.9)),
+            ((3.0, 2.0), (3.0, 5.0)),
+        ] {
+            let (a, b) = (Vec2::new(a.0, a.1), Vec2::new(b.0, b.1));
+            let mut v = b - a;
+            if v.x.abs() >= hx {
+                v.x -= lx * (v.x / lx).round();
+            }
+            if v.y.abs() >= hy {
+                v.y -= ly * (v.y / ly).round();
+            }
+            let w = d.delta(a, b);
+            assert_eq!(
+                (v.x.to_bits(), v.y.to_bits()),
+                (w.x.to_bits(), w.y.to_bits())
+            );
+        }
     }
 }

@@ -242,6 +242,9 @@ impl MotionIn<'_> {
         let disp = &mut out.disp[..n];
         let rotation = &mut out.rotation[..n];
         let refs = self.refs.map(|r| &r[first..first + n]);
+        let ([lx, ly], [hx, hy]) = self
+            .domain
+            .map_or(([0.0; 2], [f64::NAN; 2]), |d| d.periods());
         let mut far = false;
         for j in 0..n {
             let r = radius[j];
@@ -299,10 +302,15 @@ impl MotionIn<'_> {
                 }
             }
             if let Some(refs) = refs {
-                let d = match &self.domain {
-                    Some(dm) => dm.delta(refs[j], pos[j]),
-                    None => pos[j] - refs[j],
-                };
+                // `Domain::delta` with its tests hoisted: NaN halves where
+                // a direction is not periodic (no |d| reaches them).
+                let mut d = pos[j] - refs[j];
+                if d.x.abs() >= hx {
+                    d.x -= lx * (d.x / lx).round();
+                }
+                if d.y.abs() >= hy {
+                    d.y -= ly * (d.y / ly).round();
+                }
                 far |= d.length_sq() > self.lim;
             }
         }
