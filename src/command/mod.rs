@@ -81,6 +81,11 @@ pub trait Host {
     fn interrupted(&mut self, clear: bool) -> bool;
     /// Progress of a long run: `total` cycles (None: unknown), `done` so far.
     fn progress(&mut self, done: u64, total: Option<u64>, ratio: f64, finished: bool);
+    /// Whether [`Host::progress`] shows anything (when it does not, the
+    /// run skips the pass over every contact that its ratio costs).
+    fn shows_progress(&self) -> bool {
+        true
+    }
     /// rhai globals holding plain values, for `model save`.
     fn globals_to_json(&self) -> serde_json::Value;
     /// Restores rhai globals from a save.
@@ -137,6 +142,9 @@ impl crate::model::run::RunHooks for HostHooks<'_> {
     }
     fn progress(&mut self, p: &crate::model::run::Progress) {
         self.0.progress(p.done, p.total, p.ratio, p.finished)
+    }
+    fn shows_progress(&self) -> bool {
+        self.0.shows_progress()
     }
     fn warn(&mut self, msg: &str) {
         self.0.warn(msg)

@@ -94,6 +94,11 @@ pub trait RunHooks {
     }
     /// Progress of the run.
     fn progress(&mut self, _p: &Progress) {}
+    /// Whether [`RunHooks::progress`] shows anything: its ratio costs a
+    /// pass over every contact and ball, taken only when it does.
+    fn shows_progress(&self) -> bool {
+        false
+    }
     /// A warning raised while cycling.
     fn warn(&mut self, msg: &str) {
         eprintln!("warning: {msg}");
@@ -201,7 +206,23 @@ impl Limits {
         started: Instant,
         halt: Option<bool>,
     ) -> bool {
-        let r = &w.ratios();
+        // The ratios cost a pass over every contact and ball unless the
+        // force stage kept them (it does when a ratio limit is set): only
+        // a limit that reads them asks for them.
+        let wants = [
+            self.ratio_avg,
+            self.ratio_max,
+            self.ratio_local,
+            self.unbal_avg,
+            self.unbal_max,
+        ]
+        .iter()
+        .any(Option::is_some);
+        let r = if wants {
+            w.ratios()
+        } else {
+            Default::default()
+        };
         let time = w.clock.time;
         let tests = [
             self.ratio_avg.map(|l| r.average <= l),
@@ -573,13 +594,15 @@ pub fn run<H: RunHooks>(h: &mut H, spec: &RunSpec) -> Result<u64, RunError> {
         w.run.want_ratios = false;
     }
     let done = result?;
-    let ratio = h.world().ratios().average;
-    h.progress(&Progress {
-        done,
-        total: spec.cycles,
-        ratio,
-        finished: true,
-    });
+    if h.shows_progress() {
+        let ratio = h.world().ratios().average;
+        h.progress(&Progress {
+            done,
+            total: spec.cycles,
+            ratio,
+            finished: true,
+        });
+    }
     Ok(done)
 }
 
@@ -720,7 +743,7 @@ impl<'a> Loop<'a> {
 
     /// Reports progress: about every 200 ms, and when `finished`.
     fn report<H: RunHooks>(&mut self, h: &mut H, finished: bool) {
-        if !finished && self.last_report.elapsed().as_millis() < 200 {
+        if !h.shows_progress() || (!finished && self.last_report.elapsed().as_millis() < 200) {
             return;
         }
         self.last_report = Instant::now();

@@ -951,6 +951,9 @@ impl Host for CmdHost<'_> {
             INTERRUPT.load(Ordering::Relaxed)
         }
     }
+    fn shows_progress(&self) -> bool {
+        self.shared.progress.load(Ordering::Relaxed)
+    }
     fn progress(&mut self, done: u64, total: Option<u64>, ratio: f64, finished: bool) {
         if !self.shared.progress.load(Ordering::Relaxed) {
             return;
