@@ -58,8 +58,8 @@ fn abbreviations_mean_the_stem() {
     assert_eq!((b.pos[i].x, b.pos[i].y), (0.2, 0.3), "pos = position");
     assert_eq!((b.pos[j].x, b.pos[j].y), (0.5, 0.0), "position-x exact");
     assert_eq!((b.vel[i].x, b.vel[i].y), (1.0, 2.0), "vel = velocity");
-    assert_eq!((b.force_app[i].x, b.force_app[i].y), (3.0, 4.0));
-    assert_eq!(b.force_app[j].y, 7.0, "force-app-y = force-applied-y");
+    assert_eq!((b.force_app(i).x, b.force_app(i).y), (3.0, 4.0));
+    assert_eq!(b.force_app(j).y, 7.0, "force-app-y = force-applied-y");
     assert_eq!(b.vel[j].x, -5.0, "vel-x = velocity-x");
     assert_eq!(
         (b.disp[j].x, b.disp[j].y),
@@ -724,7 +724,7 @@ fn pfc5_attribute_names() {
     assert_eq!(w.balls().disp[0].x, 0.25);
     assert_eq!(w.balls().disp[0].y, -0.5);
     assert_eq!(
-        (w.balls().force_app[0].x, w.balls().force_app[0].y),
+        (w.balls().force_app(0).x, w.balls().force_app(0).y),
         (1.0, 2.0)
     );
     drop(w);

@@ -329,9 +329,9 @@ fn synced_energy(s: &Session) -> (f64, bool) {
     let mut e = 0.0;
     for i in 0..b.len() {
         let m = b.mass(i);
-        let f = b.force_contact[i] + w.gravity() * m + b.force_app[i];
+        let f = b.force_contact[i] + w.gravity() * m + b.force_app(i);
         let v = b.vel[i] + f * (0.5 * w.dt() / m);
-        let om = b.spin[i] + (b.moment_contact[i] + b.moment_app[i]) * (0.5 * w.dt() / b.moi(i));
+        let om = b.spin[i] + (b.moment_contact[i] + b.moment_app(i)) * (0.5 * w.dt() / b.moi(i));
         e += 0.5 * m * v.length_sq() + 0.5 * b.moi(i) * om * om;
     }
     e += w.contact_energy("estrain");

@@ -45,10 +45,14 @@ pub struct Balls {
     pub force_contact: Vec<Vec2>,
     /// Sum of contact moments.
     pub moment_contact: Vec<f64>,
-    /// Applied forces.
-    pub force_app: Vec<Vec2>,
-    /// Applied moments.
-    pub moment_app: Vec<f64>,
+    /// Applied forces, per ball once one is set; empty (every applied
+    /// force and moment zero) before, as in most scenes: 24 bytes per ball
+    /// saved ([`Balls::force_app`], [`Balls::set_force_app`]).
+    #[serde(default)]
+    pub(crate) force_app: Vec<Vec2>,
+    /// Applied moments, with `force_app` (empty: all zero).
+    #[serde(default)]
+    pub(crate) moment_app: Vec<f64>,
     /// Accumulated displacement.
     pub disp: Vec<Vec2>,
     /// Accumulated rotation (rad).
@@ -168,8 +172,7 @@ pub(crate) fn clone_map_from<V: Clone>(dst: &mut BTreeMap<String, V>, src: &BTre
 macro_rules! with_columns {
     ($m:ident!($($arg:tt)*)) => {
         $m!($($arg)* [id, pos, vel, spin, radius, density, damp, force_contact,
-            moment_contact, force_app, moment_app, disp, rotation, fixed,
-            groups])
+            moment_contact, disp, rotation, fixed, groups])
     };
 }
 
@@ -182,8 +185,10 @@ impl Clone for Balls {
     fn clone_from(&mut self, o: &Self) {
         macro_rules! copy {
             ($s:ident, $o:ident [$($c:ident),*]) => {{
-                let Balls { $($c,)* mass_scale, moi_scale, props, index } = $s;
+                let Balls { $($c,)* force_app, moment_app, mass_scale, moi_scale, props, index } = $s;
                 $( $c.clone_from(&$o.$c); )*
+                force_app.clone_from(&$o.force_app);
+                moment_app.clone_from(&$o.moment_app);
                 mass_scale.clone_from(&$o.mass_scale);
                 moi_scale.clone_from(&$o.moi_scale);
                 clone_map_from(props, &$o.props);
@@ -240,12 +245,52 @@ impl Balls {
     /// not stored).
     #[inline]
     pub fn force_unbalanced(&self, i: usize, g: Vec2) -> Vec2 {
-        self.force_contact[i] + (g * self.mass(i) + self.force_app[i])
+        self.force_contact[i] + (g * self.mass(i) + self.force_app(i))
     }
     /// Moment of inertia ½mr².
     #[inline]
     pub fn moi(&self, i: usize) -> f64 {
         0.5 * self.mass(i) * self.radius[i] * self.radius[i]
+    }
+    /// Applied force on ball `i` (zero unless set).
+    #[inline]
+    pub fn force_app(&self, i: usize) -> Vec2 {
+        self.force_app.get(i).copied().unwrap_or(Vec2::ZERO)
+    }
+    /// Applied moment on ball `i` (zero unless set).
+    #[inline]
+    pub fn moment_app(&self, i: usize) -> f64 {
+        self.moment_app.get(i).copied().unwrap_or(0.0)
+    }
+    /// The applied forces and moments of every ball, `None` while none was
+    /// set (no columns kept).
+    #[inline]
+    pub fn applied(&self) -> Option<(&[Vec2], &[f64])> {
+        (!self.force_app.is_empty()).then_some((&self.force_app[..], &self.moment_app[..]))
+    }
+    /// Makes the applied-load columns (all zero) if there are none.
+    fn applied_columns(&mut self) {
+        if self.force_app.is_empty() {
+            let n = self.len();
+            self.force_app = vec![Vec2::ZERO; n];
+            self.moment_app = vec![0.0; n];
+        }
+    }
+    /// Sets the applied force on ball `i` (the columns are made, every
+    /// other load zero, the first time one is set).
+    pub fn set_force_app(&mut self, i: usize, f: Vec2) {
+        self.applied_columns();
+        self.force_app[i] = f;
+    }
+    /// Every applied load back to zero (the columns given back).
+    pub fn clear_applied(&mut self) {
+        self.force_app = Vec::new();
+        self.moment_app = Vec::new();
+    }
+    /// Sets the applied moment on ball `i` (as [`Balls::set_force_app`]).
+    pub fn set_moment_app(&mut self, i: usize, m: f64) {
+        self.applied_columns();
+        self.moment_app[i] = m;
     }
     /// Inertial mass factor of ball `i` (1 unless timestep scaling set it).
     #[inline]
@@ -286,8 +331,12 @@ impl Balls {
     pub fn reserve_exact(&mut self, n: usize) {
         macro_rules! reserve {
             ($s:ident, $n:ident [$($c:ident),*]) => {{
-                let Balls { $($c,)* mass_scale, moi_scale, props, index } = $s;
+                let Balls { $($c,)* force_app, moment_app, mass_scale, moi_scale, props, index } = $s;
                 $( $c.reserve_exact($n); )*
+                if !force_app.is_empty() {
+                    force_app.reserve_exact($n);
+                    moment_app.reserve_exact($n);
+                }
                 if !mass_scale.is_empty() {
                     mass_scale.reserve_exact($n);
                     moi_scale.reserve_exact($n);
@@ -307,8 +356,12 @@ impl Balls {
     pub fn push(&mut self, b: NewBall) {
         macro_rules! push_default {
             ($s:ident [$($c:ident),*]) => {{
-                let Balls { $($c,)* mass_scale, moi_scale, props, index: _ } = $s;
+                let Balls { $($c,)* force_app, moment_app, mass_scale, moi_scale, props, index: _ } = $s;
                 $( $c.push(Default::default()); )*
+                if !force_app.is_empty() {
+                    force_app.push(Vec2::ZERO);
+                    moment_app.push(0.0);
+                }
                 if !mass_scale.is_empty() {
                     mass_scale.push(1.0);
                     moi_scale.push(1.0);
@@ -345,8 +398,12 @@ impl Balls {
         }
         macro_rules! keep_rows {
             ($s:ident, $keep:ident [$($c:ident),*]) => {{
-                let Balls { $($c,)* mass_scale, moi_scale, props, index: _ } = $s;
+                let Balls { $($c,)* force_app, moment_app, mass_scale, moi_scale, props, index: _ } = $s;
                 $( filt($c, $keep); )*
+                if !force_app.is_empty() {
+                    filt(force_app, $keep);
+                    filt(moment_app, $keep);
+                }
                 if !mass_scale.is_empty() {
                     filt(mass_scale, $keep);
                     filt(moi_scale, $keep);
@@ -365,12 +422,15 @@ impl Balls {
     pub fn columns_agree(&self) -> bool {
         macro_rules! lengths {
             ($s:ident [$($c:ident),*]) => {{
-                let Balls { $($c,)* mass_scale, moi_scale, props, index: _ } = $s;
+                let Balls { $($c,)* force_app, moment_app, mass_scale, moi_scale, props, index: _ } = $s;
                 let n = $s.id.len();
                 let scales = mass_scale.len() == moi_scale.len()
                     && (mass_scale.is_empty() || mass_scale.len() == n);
+                let applied = force_app.len() == moment_app.len()
+                    && (force_app.is_empty() || force_app.len() == n);
                 [$( $c.len() ),*].iter().all(|&c| c == n)
                     && scales
+                    && applied
                     && props.values().all(|c| c.len() == n)
             }};
         }
@@ -471,6 +531,38 @@ mod tests {
         bad["moi_scale"] = serde_json::json!([1.0]);
         let bad: Balls = serde_json::from_value(bad).unwrap();
         assert!(!bad.columns_agree());
+    }
+
+    #[test]
+    fn applied_load_columns_exist_only_once_a_load_is_set() {
+        let mut b = Balls::default();
+        for id in 1..=3 {
+            add(&mut b, id);
+        }
+        assert!(b.applied().is_none());
+        assert_eq!((b.force_app(1), b.moment_app(1)), (Vec2::ZERO, 0.0));
+        b.set_moment_app(2, 5.0);
+        assert_eq!(
+            b.applied(),
+            Some((&[Vec2::ZERO; 3][..], &[0.0, 0.0, 5.0][..]))
+        );
+        b.set_force_app(0, Vec2::new(1.0, -2.0));
+        add(&mut b, 4);
+        assert!(b.columns_agree());
+        assert_eq!((b.force_app(3), b.moment_app(3)), (Vec2::ZERO, 0.0));
+        b.retain(&[true, false, true, true]);
+        assert_eq!(b.force_app(0), Vec2::new(1.0, -2.0));
+        assert_eq!(b.moment_app(1), 5.0);
+        // The unbalanced force reads the applied force either way.
+        let g = Vec2::new(0.0, -9.81);
+        assert_eq!(
+            b.force_unbalanced(0, g),
+            b.force_contact[0] + (g * b.mass(0) + Vec2::new(1.0, -2.0))
+        );
+        let back: Balls = serde_json::from_str(&serde_json::to_string(&b).unwrap()).unwrap();
+        assert_eq!(back.applied(), b.applied());
+        b.clear_applied();
+        assert!(b.applied().is_none() && b.columns_agree());
     }
 
     #[test]

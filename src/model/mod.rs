@@ -275,12 +275,19 @@ impl World {
             scratch: Scratch::default(),
         };
         w.bodies.balls.rebuild_index();
-        // Saves before the factors' columns were optional hold columns of 1.
+        // Saves before these columns were optional hold factors of 1 and
+        // loads of +0 for every ball: none kept, the same values.
         let b = &mut w.bodies.balls;
         if b.scales()
             .is_some_and(|(m, i)| m.iter().chain(i).all(|&f| f == 1.0))
         {
             b.clear_scales();
+        }
+        if b.applied().is_some_and(|(f, m)| {
+            f.iter().all(|v| v.x.to_bits() == 0 && v.y.to_bits() == 0)
+                && m.iter().all(|v| v.to_bits() == 0)
+        }) {
+            b.clear_applied();
         }
         w
     }

@@ -324,13 +324,13 @@ pub static BALL: Table<usize> = Table {
             )
         },
         Quantity {
-            set: Some(|w, i, x| w.bodies.balls.force_app[i] = vec(x)),
+            set: Some(|w, i, x| w.bodies.balls.set_force_app(i, vec(x))),
             ..vq(
                 "force-applied",
                 ["force-applied-x", "force-applied-y"],
                 "N",
                 "force_app",
-                |w, i| v(w.bodies.balls.force_app[i]),
+                |w, i| v(w.bodies.balls.force_app(i)),
             )
         },
         Quantity {
@@ -378,9 +378,9 @@ pub static BALL: Table<usize> = Table {
             s(w.bodies.balls.rotation[i])
         }),
         Quantity {
-            set: Some(|w, i, x| w.bodies.balls.moment_app[i] = num(x)),
+            set: Some(|w, i, x| w.bodies.balls.set_moment_app(i, num(x))),
             ..q("moment-applied", "N m", "", |w, i| {
-                s(w.bodies.balls.moment_app[i])
+                s(w.bodies.balls.moment_app(i))
             })
         },
         Quantity {

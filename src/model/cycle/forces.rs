@@ -55,8 +55,8 @@ impl World {
                 continue;
             }
             let m = b.mass(i);
-            let fu = (b.force_contact[i] + g * m + b.force_app[i]).length();
-            let fa = fc + (g * m).length() + b.force_app[i].length();
+            let fu = (b.force_contact[i] + g * m + b.force_app(i)).length();
+            let fa = fc + (g * m).length() + b.force_app(i).length();
             sum_u += fu;
             sum_a += fa;
             max_u = max_u.max(fu);

@@ -55,8 +55,8 @@ impl World {
             radius: &b.radius,
             // `Balls::scales`, borrowing only these two columns.
             scales: (!b.mass_scale.is_empty()).then_some((&b.mass_scale[..], &b.moi_scale[..])),
-            force_app: &b.force_app,
-            moment_app: &b.moment_app,
+            // `Balls::applied`, borrowing only these two columns.
+            applied: (!b.force_app.is_empty()).then_some((&b.force_app[..], &b.moment_app[..])),
             force_contact: &b.force_contact,
             moment_contact: &b.moment_contact,
             fixed: &b.fixed,
@@ -166,8 +166,8 @@ struct MotionIn<'a> {
     radius: &'a [f64],
     /// Inertial mass and inertia factors (`None`: all 1).
     scales: Option<(&'a [f64], &'a [f64])>,
-    force_app: &'a [Vec2],
-    moment_app: &'a [f64],
+    /// Applied forces and moments (`None`: all zero).
+    applied: Option<(&'a [Vec2], &'a [f64])>,
     force_contact: &'a [Vec2],
     moment_contact: &'a [f64],
     fixed: &'a [u8],
@@ -227,10 +227,9 @@ impl MotionIn<'_> {
         let scales = self
             .scales
             .map(|(m, i)| (&m[span.clone()], &i[span.clone()]));
-        let (force_app, moment_app) = (
-            &self.force_app[span.clone()],
-            &self.moment_app[span.clone()],
-        );
+        let applied = self
+            .applied
+            .map(|(f, m)| (&f[span.clone()], &m[span.clone()]));
         let (force_contact, moment_contact) = (
             &self.force_contact[span.clone()],
             &self.moment_contact[span.clone()],
@@ -253,9 +252,12 @@ impl MotionIn<'_> {
             let (ms, is) = scales.map_or((1.0, 1.0), |(a, b)| (a[j], b[j]));
             let mi = m * ms;
             let ii = 0.5 * m * r * r * is;
-            let fbody = g * m + force_app[j];
+            // Absent loads are added as zeros, as stored ones were (the
+            // same bits, signed zeros included).
+            let (fa, ma) = applied.map_or((Vec2::ZERO, 0.0), |(f, m)| (f[j], m[j]));
+            let fbody = g * m + fa;
             let f = force_contact[j] + fbody;
-            let mom = moment_contact[j] + moment_app[j];
+            let mom = moment_contact[j] + ma;
             let (fx, alpha) = if PLAIN { (0, 0.0) } else { (fixed[j], damp[j]) };
             // Without local damping its terms are signed zeros that leave
             // every sum as it is: skipped (the same bits).
@@ -289,7 +291,7 @@ impl MotionIn<'_> {
             disp[j] += dx;
             rotation[j] += dth;
             if !PLAIN && self.track {
-                body_work += fbody.dot(dx) + moment_app[j] * dth;
+                body_work += fbody.dot(dx) + ma * dth;
                 damp_work -= fd.dot(dx) + md * dth;
             }
             if let Some(dom) = &self.dom {

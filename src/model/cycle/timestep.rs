@@ -145,7 +145,7 @@ impl World {
             let m = b.mass(i) * b.mass_scale(i);
             let s = KINEMATIC_FRACTION * b.radius[i];
             let v = b.vel[i].length();
-            let f = b.force_contact[i] + b.force_app[i] + self.setup.gravity * b.mass(i);
+            let f = b.force_contact[i] + b.force_app(i) + self.setup.gravity * b.mass(i);
             let a = if b.fixed[i] == fix::VX | fix::VY | fix::SPIN {
                 0.0
             } else {
