@@ -315,6 +315,12 @@ pub struct Burgers {
 const DIR_NAMES: [&str; 2] = ["normal", "shear"];
 
 impl Burgers {
+    /// The law with this model's layout read at run time (`gburgers`),
+    /// kept out of the force loop.
+    #[inline(never)]
+    fn step_by_layout(&self, s: &mut [f64], inp: &law::StepIn) -> law::StepOut {
+        law::step(&self.lay.law, &self.cache, s, inp)
+    }
     /// PFC's `burger` model.
     pub fn burger() -> Burgers {
         Burgers {
@@ -435,7 +441,7 @@ impl ContactModel for Burgers {
     fn is_active(&self, s: &[f64], gap: f64) -> bool {
         gap <= s[self.lay.law.rgap]
     }
-    #[inline]
+    #[inline(always)]
     fn force_displacement(&self, s: &mut [f64], inp: &FdInput, out: &mut FdOutput) {
         let step_in = law::StepIn {
             gap: inp.gap,
@@ -446,12 +452,13 @@ impl ContactModel for Burgers {
             can_fail: inp.can_fail,
             track_energy: inp.track_energy,
         };
-        // `burger`'s layout as a constant: its offsets fold into the law and
-        // one length check replaces the per-slot bounds checks.
+        // `burger`'s layout as a constant: its offsets fold into the law, one
+        // length check replaces the per-slot bounds checks, and its step is
+        // inlined into the force loop; other layouts step out of line.
         let r = if std::ptr::eq(self.lay, &BURGER) {
             law::step(&law::BURGER, &self.cache, &mut s[..bs::COUNT], &step_in)
         } else {
-            law::step(&self.lay.law, &self.cache, s, &step_in)
+            self.step_by_layout(s, &step_in)
         };
         // The law's slip bits are the host's (both follow PFC's slip_change).
         out.events |= r.events;

@@ -522,7 +522,11 @@ pub fn step(lay: &Layout, cache: &SpectralCache, s: &mut [f64], inp: &StepIn) ->
         0.0
     };
     let clip = s[lay.mode] != 0.0;
-    let ((tn, fnew), (ts, _)) = if one_kelvin(lay, s) && use_coefficients(lay, cache, s, h) {
+    // Coefficients kept for this h were computed for one-Kelvin chains (a
+    // property change clears them): the chains' shape is read only when
+    // they are not.
+    let cached = s[lay.coef] == h || (one_kelvin(lay, s) && use_coefficients(lay, cache, s, h));
+    let ((tn, fnew), (ts, _)) = if cached {
         (
             step_one(lay, s, 0, fn_old, du_n, clip),
             step_one(lay, s, 1, fs_old, du_s, false),

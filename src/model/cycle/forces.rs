@@ -1045,11 +1045,12 @@ impl ForceCtx<'_> {
                 let mut ins = [BatchIn::default(); BATCH];
                 let mut outs = [BatchOut::default(); BATCH];
                 let mut idx = [0usize; BATCH];
+                let v = BallView::new(self.w, self.mass);
                 for start in (k..end).step_by(BATCH) {
                     let stop = (start + BATCH).min(end);
                     for j in start..stop {
                         let row = &mut data[j * stride..(j + 1) * stride];
-                        ins[j - start] = self.batch_input(&mut list[j], row);
+                        ins[j - start] = self.batch_input(&v, &mut list[j], row);
                         idx[j - start] = j;
                     }
                     let nb = stop - start;
@@ -1099,9 +1100,26 @@ impl ForceCtx<'_> {
         Ok(())
     }
 
-    /// Geometry of a contact and its batch input.
-    fn batch_input(&self, c: &mut crate::model::contact::Contact, row: &mut [f64]) -> BatchIn {
-        let (g, dn, ds, dth, m_eff, r2) = self.kinematics(c);
+    /// Geometry of a contact and its batch input (ball–ball contacts
+    /// through `v`, as the built-in models' loop reads them).
+    #[inline(always)]
+    fn batch_input(
+        &self,
+        v: &BallView,
+        c: &mut crate::model::contact::Contact,
+        row: &mut [f64],
+    ) -> BatchIn {
+        let (e1, e2) = (c.e1 as usize, c.e2 as usize);
+        let (g, dn, ds, dth, m_eff, r2) = if c.kind == ContactKind::BallBall && e1 < v.n && e2 < v.n
+        {
+            // SAFETY: both ends are below `v.n`, checked just above.
+            let g = unsafe { v.geometry(e1, e2) };
+            // SAFETY: as above.
+            let m = unsafe { v.relative_motion(e1, e2, &g, self.dt) };
+            (g, m.dn, m.ds, m.dtheta, m.m_eff, m.r2)
+        } else {
+            self.kinematics(c)
+        };
         c.gap = g.gap;
         c.normal = g.normal;
         c.facet = g.facet;
