@@ -199,6 +199,13 @@ impl Clone for Balls {
     }
 }
 
+/// Two optional columns kept together (the applied loads, the inertia
+/// factors): `None` while they are empty. A free function so that a caller
+/// can borrow these two fields while it changes others.
+pub(crate) fn optional_pair<'a, A, B>(a: &'a [A], b: &'a [B]) -> Option<(&'a [A], &'a [B])> {
+    (!a.is_empty()).then_some((a, b))
+}
+
 /// What is needed to add one ball.
 #[derive(Clone, Debug)]
 pub struct NewBall {
@@ -266,7 +273,7 @@ impl Balls {
     /// set (no columns kept).
     #[inline]
     pub fn applied(&self) -> Option<(&[Vec2], &[f64])> {
-        (!self.force_app.is_empty()).then_some((&self.force_app[..], &self.moment_app[..]))
+        optional_pair(&self.force_app, &self.moment_app)
     }
     /// Makes the applied-load columns (all zero) if there are none.
     fn applied_columns(&mut self) {
@@ -305,7 +312,7 @@ impl Balls {
     /// The factors of every ball, `None` while all are 1 (no columns kept).
     #[inline]
     pub fn scales(&self) -> Option<(&[f64], &[f64])> {
-        (!self.mass_scale.is_empty()).then_some((&self.mass_scale[..], &self.moi_scale[..]))
+        optional_pair(&self.mass_scale, &self.moi_scale)
     }
     /// Sets the inertial mass and inertia factors of ball `i` (the columns
     /// are made, every other factor 1, the first time one differs from 1).

@@ -67,6 +67,7 @@ impl Domain {
     /// the half periods [`Domain::delta`] compares |d| with (NaN where it
     /// is not periodic, so that no |d| reaches them): for loops that take
     /// the nearest image of many pairs with the tests hoisted.
+    #[inline]
     pub fn periods(&self) -> ([f64; 2], [f64; 2]) {
         let (mut l, mut h) = ([0.0; 2], [f64::NAN; 2]);
         for k in 0..2 {

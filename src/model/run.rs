@@ -195,6 +195,20 @@ impl Limits {
             && self.fish_halt.is_none()
     }
 
+    /// Whether a limit is on a mechanical ratio (the force stage then keeps
+    /// the ratios of every cycle).
+    pub fn reads_ratios(&self) -> bool {
+        [
+            self.ratio_avg,
+            self.ratio_max,
+            self.ratio_local,
+            self.unbal_avg,
+            self.unbal_max,
+        ]
+        .iter()
+        .any(Option::is_some)
+    }
+
     /// Whether the limits are met after `done` cycles of a run that started
     /// at time `start_time` and wall clock `started`; `halt` is fish-halt's
     /// answer.
@@ -207,18 +221,9 @@ impl Limits {
         halt: Option<bool>,
     ) -> bool {
         // The ratios cost a pass over every contact and ball unless the
-        // force stage kept them (it does when a ratio limit is set): only
-        // a limit that reads them asks for them.
-        let wants = [
-            self.ratio_avg,
-            self.ratio_max,
-            self.ratio_local,
-            self.unbal_avg,
-            self.unbal_max,
-        ]
-        .iter()
-        .any(Option::is_some);
-        let r = if wants {
+        // force stage kept them (it does for these limits): only a limit
+        // that reads them asks for them.
+        let r = if self.reads_ratios() {
             w.ratios()
         } else {
             Default::default()
@@ -572,13 +577,7 @@ pub fn run<H: RunHooks>(h: &mut H, spec: &RunSpec) -> Result<u64, RunError> {
             .collect();
         w.run.want_events = !events.is_empty();
         w.run.can_fail = spec.strength;
-        w.run.want_ratios = spec.limits.as_ref().is_some_and(|l| {
-            l.ratio_avg.is_some()
-                || l.ratio_max.is_some()
-                || l.ratio_local.is_some()
-                || l.unbal_avg.is_some()
-                || l.unbal_max.is_some()
-        });
+        w.run.want_ratios = spec.limits.as_ref().is_some_and(Limits::reads_ratios);
         w.drop_checkpoint();
         w.run.cycling = true;
         (buckets(&w), events, w.clock.time)

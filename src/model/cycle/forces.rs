@@ -607,9 +607,8 @@ impl crate::contact_models::ModelVisitor for StaticRun<'_, '_> {
             if c.model != id {
                 break;
             }
-            let (e1, e2) = (c.e1 as usize, c.e2 as usize);
-            if c.kind == ContactKind::BallBall && e1 < v.n && e2 < v.n {
-                // SAFETY: both ends are below `v.n`, checked just above.
+            if let Some((e1, e2)) = v.ends(c) {
+                // SAFETY: `ends` gives ends below `v.n`.
                 let (g, r1) = unsafe { (v.geometry(e1, e2), *v.radius.get_unchecked(e1)) };
                 ctx.apply_law(m, c, row, &g, r1, |_, g| {
                     // SAFETY: as above.
@@ -647,6 +646,9 @@ struct BallView<'a> {
 impl<'a> BallView<'a> {
     fn new(w: &'a World, mass: &'a [f64]) -> Self {
         let b = &w.bodies.balls;
+        // `Domain::periods().0`, written out: calling it here made the
+        // compiler lay out the contact loop worse (+9 % instructions on the
+        // peer bed, callgrind), for the same values.
         let mut period = [0.0; 2];
         if let Some(d) = &w.setup.domain {
             for (k, p) in period.iter_mut().enumerate() {
@@ -675,6 +677,14 @@ impl<'a> BallView<'a> {
             mass: &mass[..n],
             period,
         }
+    }
+
+    /// The two balls of a ball–ball contact whose ends both lie in the
+    /// view, for [`BallView::geometry`] and [`BallView::relative_motion`].
+    #[inline(always)]
+    fn ends(&self, c: &crate::model::contact::Contact) -> Option<(usize, usize)> {
+        let (e1, e2) = (c.e1 as usize, c.e2 as usize);
+        (c.kind == ContactKind::BallBall && e1 < self.n && e2 < self.n).then_some((e1, e2))
     }
 
     /// `World::pair_geometry` of two balls.
@@ -1109,10 +1119,8 @@ impl ForceCtx<'_> {
         c: &mut crate::model::contact::Contact,
         row: &mut [f64],
     ) -> BatchIn {
-        let (e1, e2) = (c.e1 as usize, c.e2 as usize);
-        let (g, dn, ds, dth, m_eff, r2) = if c.kind == ContactKind::BallBall && e1 < v.n && e2 < v.n
-        {
-            // SAFETY: both ends are below `v.n`, checked just above.
+        let (g, dn, ds, dth, m_eff, r2) = if let Some((e1, e2)) = v.ends(c) {
+            // SAFETY: `ends` gives ends below `v.n`.
             let g = unsafe { v.geometry(e1, e2) };
             // SAFETY: as above.
             let m = unsafe { v.relative_motion(e1, e2, &g, self.dt) };

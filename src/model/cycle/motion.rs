@@ -6,7 +6,7 @@
 //! one that deletes balls goes in `apply_domain_conditions`.
 
 use crate::math::Vec2;
-use crate::model::ball::fix;
+use crate::model::ball::{fix, optional_pair};
 use crate::model::domain::Condition;
 use crate::model::World;
 
@@ -53,10 +53,9 @@ impl World {
             domain: dom,
             density: &b.density,
             radius: &b.radius,
-            // `Balls::scales`, borrowing only these two columns.
-            scales: (!b.mass_scale.is_empty()).then_some((&b.mass_scale[..], &b.moi_scale[..])),
-            // `Balls::applied`, borrowing only these two columns.
-            applied: (!b.force_app.is_empty()).then_some((&b.force_app[..], &b.moment_app[..])),
+            // `Balls::scales` and `Balls::applied`, borrowing only their columns.
+            scales: optional_pair(&b.mass_scale, &b.moi_scale),
+            applied: optional_pair(&b.force_app, &b.moment_app),
             force_contact: &b.force_contact,
             moment_contact: &b.moment_contact,
             fixed: &b.fixed,
