@@ -1,5 +1,6 @@
 //! Stage 10: the law of motion of the balls (centred differences with
-//! local damping, fixed components skipped; in parallel chunks unless
+//! local damping, fixed components skipped; freely moving balls in
+//! vectorised passes; in parallel chunks unless
 //! energies are tracked), wall motion, energy bookkeeping, the domain
 //! conditions, the search's "moved far" test, and the clock. A new
 //! boundary condition acting on one ball is a case in `condition_ball`;
@@ -26,6 +27,9 @@ const MOTION_CHUNK: usize = 2048;
 
 /// Balls below this count move serially (same results).
 const MOTION_PAR_THRESHOLD: usize = 8192;
+
+/// Balls per block of [`MotionIn::run_free`]'s passes.
+const FREE_BLOCK: usize = 512;
 
 impl World {
     /// Stage 10 and 20: law of motion for balls, wall motion, domain
@@ -203,14 +207,113 @@ impl MotionIn<'_> {
         // Most scenes move every ball freely, undamped and untracked: a loop
         // without those branches and their live values (the same
         // arithmetic for each ball, so the same bits).
+        // Folds without early exits, which the compiler vectorises.
         let plain = !self.track
-            && self.fixed[span.clone()].iter().all(|&f| f == 0)
-            && self.damp[span].iter().all(|&a| a == 0.0);
-        if plain {
+            && self.fixed[span.clone()].iter().fold(0, |a, &f| a | f) == 0
+            && !self.damp[span].iter().fold(false, |a, &d| a | (d != 0.0));
+        if plain && self.scales.is_none() && self.applied.is_none() {
+            let mut far = false;
+            // Blocks that stay in L1 between the passes.
+            for b in (0..out.vel.len()).step_by(FREE_BLOCK) {
+                let e = (b + FREE_BLOCK).min(out.vel.len());
+                let mut o = MotionOut {
+                    vel: &mut out.vel[b..e],
+                    spin: &mut out.spin[b..e],
+                    pos: &mut out.pos[b..e],
+                    disp: &mut out.disp[b..e],
+                    rotation: &mut out.rotation[b..e],
+                };
+                far |= self.run_free(first + b, &mut o);
+            }
+            (0.0, 0.0, far)
+        } else if plain {
             self.run_span::<true>(first, out)
         } else {
             self.run_span::<false>(first, out)
         }
+    }
+
+    /// [`MotionIn::run`] for balls that move freely (none fixed, damped,
+    /// scaled or loaded, energies untracked), the common case, in passes
+    /// without branches that the compiler vectorises: the arithmetic of
+    /// [`MotionIn::run_span`] operation for operation (absent loads still
+    /// added as zeros, factors of 1 left out as they leave the bits), then
+    /// the domain test, the conditions for the rare balls outside, and the
+    /// search's moved-far test. Returns whether a ball moved far.
+    #[inline(never)]
+    fn run_free(&self, first: usize, out: &mut MotionOut) -> bool {
+        let (dt, g) = (self.dt, self.g);
+        let n = out.vel.len();
+        let span = first..first + n;
+        let (radius, density) = (&self.radius[span.clone()], &self.density[span.clone()]);
+        let (fc, mc) = (
+            &self.force_contact[span.clone()],
+            &self.moment_contact[span],
+        );
+        let vel = &mut out.vel[..n];
+        let spin = &mut out.spin[..n];
+        let pos = &mut out.pos[..n];
+        let disp = &mut out.disp[..n];
+        let rotation = &mut out.rotation[..n];
+        for j in 0..n {
+            let r = radius[j];
+            let m = density[j] * std::f64::consts::PI * r * r;
+            let ii = 0.5 * m * r * r;
+            let f = fc[j] + (g * m + Vec2::ZERO);
+            let mom = mc[j] + 0.0;
+            vel[j].x += f.x / m * dt;
+            vel[j].y += f.y / m * dt;
+            spin[j] += mom / ii * dt;
+            let dx = vel[j] * dt;
+            pos[j] += dx;
+            disp[j] += dx;
+            rotation[j] += spin[j] * dt;
+        }
+        if let Some(dom) = &self.dom {
+            let (lo, hi) = (dom.lo, dom.hi);
+            let mut outside = false;
+            for p in pos.iter() {
+                outside |= !((p.x >= lo.x) & (p.x < hi.x) & (p.y >= lo.y) & (p.y < hi.y));
+            }
+            if outside {
+                for j in 0..n {
+                    let p = pos[j];
+                    if !(p.x >= lo.x && p.x < hi.x && p.y >= lo.y && p.y < hi.y) {
+                        condition_ball(dom, &mut pos[j], &mut vel[j], &mut spin[j]);
+                    }
+                }
+            }
+        }
+        let mut far = false;
+        if let Some(refs) = self.refs.map(|r| &r[first..first + n]) {
+            let ([lx, ly], [hx, hy]) = self
+                .domain
+                .map_or(([0.0; 2], [f64::NAN; 2]), |d| d.periods());
+            // First without the nearest image, which only a ball that
+            // crossed a periodic boundary since the search needs (then
+            // the block again with it).
+            let mut crossed = false;
+            for (p, r) in pos.iter().zip(refs.iter()) {
+                let d = *p - *r;
+                crossed |= (d.x.abs() >= hx) | (d.y.abs() >= hy);
+                far |= d.length_sq() > self.lim;
+            }
+            if !crossed {
+                return far;
+            }
+            far = false;
+            for (p, r) in pos.iter().zip(refs) {
+                let mut d = *p - *r;
+                if d.x.abs() >= hx {
+                    d.x -= lx * (d.x / lx).round();
+                }
+                if d.y.abs() >= hy {
+                    d.y -= ly * (d.y / ly).round();
+                }
+                far |= d.length_sq() > self.lim;
+            }
+        }
+        far
     }
 
     /// [`MotionIn::run`]; `PLAIN`: no ball of the span is fixed or damped
@@ -360,5 +463,128 @@ fn condition_ball(
     }
     if dom.any_periodic() {
         dom.wrap(pos);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::domain::Domain;
+
+    /// Per-ball columns of the test scene.
+    #[derive(Default)]
+    struct Cols {
+        density: Vec<f64>,
+        radius: Vec<f64>,
+        fc: Vec<Vec2>,
+        mc: Vec<f64>,
+        pos: Vec<Vec2>,
+        refs: Vec<Vec2>,
+    }
+
+    /// Balls straddling every case the free path treats apart: inside,
+    /// leaving the domain (periodic in x, reflect in y), and moved across
+    /// the period since the reference positions were taken.
+    fn scene(n: usize) -> Cols {
+        let mut s = 0x9e37_79b9_7f4a_7c15u64;
+        let mut u = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut c = Cols::default();
+        for i in 0..n {
+            c.density.push(1000.0 + 2000.0 * u());
+            c.radius.push(0.01 + 0.02 * u());
+            c.fc.push(Vec2::new(50.0 * (u() - 0.5), 50.0 * (u() - 0.5)));
+            c.mc.push(u() - 0.5);
+            // Some balls at the edges, so that a step takes them out.
+            let x = if i % 7 == 0 { 0.9999 } else { u() };
+            let y = if i % 11 == 0 { 1e-5 } else { u() };
+            c.pos.push(Vec2::new(x, y));
+            // References across the period for a few balls.
+            let rx = if i % 13 == 0 {
+                x + 0.98
+            } else {
+                x + 1e-3 * (u() - 0.5)
+            };
+            c.refs.push(Vec2::new(rx, y));
+        }
+        c
+    }
+
+    #[test]
+    fn free_balls_move_as_the_general_loop_moves_them_bit_for_bit() {
+        let n = 1500;
+        let Cols {
+            density,
+            radius,
+            fc,
+            mc,
+            pos: pos0,
+            refs,
+        } = scene(n);
+        let dom = Domain {
+            lo: Vec2::new(0.0, 0.0),
+            hi: Vec2::new(1.0, 1.0),
+            cond: [Condition::Periodic, Condition::Reflect],
+        };
+        let (fixed, damp) = (vec![0u8; n], vec![0.0; n]);
+        let run = |free: bool, lim: f64| {
+            let ro = MotionIn {
+                refs: Some(&refs),
+                lim,
+                domain: Some(dom),
+                density: &density,
+                radius: &radius,
+                scales: None,
+                applied: None,
+                force_contact: &fc,
+                moment_contact: &mc,
+                fixed: &fixed,
+                damp: &damp,
+                g: Vec2::new(0.0, -9.81),
+                dt: 1e-3,
+                track: false,
+                dom: Some(dom),
+            };
+            let (mut vel, mut spin, mut pos) =
+                (vec![Vec2::new(0.3, -0.2); n], vec![1.0; n], pos0.clone());
+            let (mut disp, mut rot) = (vec![Vec2::ZERO; n], vec![0.0; n]);
+            let mut out = MotionOut {
+                vel: &mut vel,
+                spin: &mut spin,
+                pos: &mut pos,
+                disp: &mut disp,
+                rotation: &mut rot,
+            };
+            let far = if free {
+                ro.run(0, &mut out).2
+            } else {
+                ro.run_span::<true>(0, &mut out).2
+            };
+            let bits = |v: &[Vec2]| {
+                v.iter()
+                    .flat_map(|p| [p.x.to_bits(), p.y.to_bits()])
+                    .collect::<Vec<_>>()
+            };
+            let sbits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            (
+                far,
+                bits(&vel),
+                sbits(&spin),
+                bits(&pos),
+                bits(&disp),
+                sbits(&rot),
+            )
+        };
+        // A limit no ball reaches (only a wrong nearest image would) and
+        // one a few reach.
+        for lim in [0.25, 1e-8] {
+            let (a, b) = (run(true, lim), run(false, lim));
+            assert_eq!(a, b, "limit {lim}");
+        }
+        assert!(!run(true, 0.25).0 && run(true, 1e-8).0);
     }
 }
