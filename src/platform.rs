@@ -1,7 +1,7 @@
 //! Everything that differs between Linux, macOS and Windows, in one place:
 //! plugin file names, how paths written in scripts and commands map to
 //! files, the terminal check for the progress bar, the Ctrl-C hookup and
-//! the user's home folder.
+//! the user's home folder, and which instruction set the hot loops use.
 //!
 //! The rest of the crate calls these functions and never tests the
 //! platform itself (no `cfg(windows)`, `cfg(unix)` or `std::env::consts`
@@ -131,6 +131,24 @@ pub fn stderr_is_terminal() -> bool {
 /// a handler is already installed (only one per process).
 pub fn on_ctrl_c(flag: &'static AtomicBool) -> Result<(), String> {
     ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed)).map_err(|e| e.to_string())
+}
+
+/// Whether the hot loops (the contact loop, the law of motion) run their
+/// AVX2 build: on x86-64 when the processor has AVX2 and the environment
+/// variable `RPFC_SIMD` is not `off` (read once per process); never on
+/// other processors. Both builds do the same operations (no fused
+/// multiply–add), so results have the same bits either way; the variable
+/// lets a test or a user check that.
+pub fn avx2() -> bool {
+    static ON: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *ON.get_or_init(|| {
+        let allowed = std::env::var("RPFC_SIMD").map_or(true, |v| v != "off");
+        #[cfg(target_arch = "x86_64")]
+        let has = std::is_x86_feature_detected!("avx2");
+        #[cfg(not(target_arch = "x86_64"))]
+        let has = false;
+        allowed && has
+    })
 }
 
 /// The user's home folder: `HOME` on Unix and macOS; on Windows
