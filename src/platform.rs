@@ -151,6 +151,31 @@ pub fn avx2() -> bool {
     })
 }
 
+/// Defines a function that runs `$body` (a function of the same
+/// arguments, best `#[inline(always)]`) compiled with AVX2 where [`avx2`]
+/// says so and as is elsewhere: the twin builds of a hot loop.
+///
+/// `avx2_twin!(fn name => body(a: A, b: B) -> R);`
+macro_rules! avx2_twin {
+    ($(#[$m:meta])* $vis:vis fn $name:ident => $body:ident ($($a:ident : $t:ty),* $(,)?) $(-> $r:ty)?) => {
+        $(#[$m])*
+        #[inline(never)]
+        $vis fn $name($($a: $t),*) $(-> $r)? {
+            #[cfg(target_arch = "x86_64")]
+            if $crate::platform::avx2() {
+                #[target_feature(enable = "avx2")]
+                unsafe fn twin($($a: $t),*) $(-> $r)? {
+                    $body($($a),*)
+                }
+                // SAFETY: `avx2()` is true only where the processor has AVX2.
+                return unsafe { twin($($a),*) };
+            }
+            $body($($a),*)
+        }
+    };
+}
+pub(crate) use avx2_twin;
+
 /// The user's home folder: `HOME` on Unix and macOS; on Windows
 /// `USERPROFILE` (`HOME` is usually unset there), then `HOME` (set by
 /// MSYS and Cygwin shells). For the shell's history file, which

@@ -857,38 +857,38 @@ fn end_moments(c: &crate::model::contact::Contact, radius: &[f64]) -> (f64, f64)
     }
 }
 
-/// Adds the contacts `list`'s forces and moments to the sums of their balls
-/// (`fc`, `mc`), in contact order; with AVX2 where
-/// [`crate::platform::avx2`] says so (the same bits).
-#[inline(never)]
-fn add_ball_sums(
-    list: &[crate::model::contact::Contact],
-    radius: &[f64],
-    fc: &mut [Vec2],
-    mc: &mut [f64],
-) {
-    #[cfg(target_arch = "x86_64")]
-    if crate::platform::avx2() {
-        // SAFETY: `avx2()` is true only where the processor has AVX2.
-        return unsafe { add_ball_sums_avx2(list, radius, fc, mc) };
-    }
-    add_ball_sums_body(list, radius, fc, mc)
+crate::platform::avx2_twin!(
+    /// [`ForceCtx::chunk`], in its twin builds.
+    fn chunk_twins => chunk_of(
+        ctx: &ForceCtx,
+        base: usize,
+        list: &mut [crate::model::contact::Contact],
+        data: &mut [f64],
+        stride: usize,
+    ) -> Result<u32, (usize, String)>
+);
+
+#[inline(always)]
+fn chunk_of(
+    ctx: &ForceCtx,
+    base: usize,
+    list: &mut [crate::model::contact::Contact],
+    data: &mut [f64],
+    stride: usize,
+) -> Result<u32, (usize, String)> {
+    ctx.chunk_body(base, list, data, stride)
 }
 
-/// [`add_ball_sums`] with AVX2.
-///
-/// # Safety
-/// The processor supports AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn add_ball_sums_avx2(
-    list: &[crate::model::contact::Contact],
-    radius: &[f64],
-    fc: &mut [Vec2],
-    mc: &mut [f64],
-) {
-    add_ball_sums_body(list, radius, fc, mc)
-}
+crate::platform::avx2_twin!(
+    /// Adds the contacts `list`'s forces and moments to the sums of their
+    /// balls (`fc`, `mc`), in contact order (twin builds, the same bits).
+    fn add_ball_sums => add_ball_sums_body(
+        list: &[crate::model::contact::Contact],
+        radius: &[f64],
+        fc: &mut [Vec2],
+        mc: &mut [f64],
+    )
+);
 
 /// [`add_ball_sums`]' work.
 #[inline(always)]
@@ -979,9 +979,20 @@ impl OwnedSums {
     }
 }
 
-/// [`add_ball_sums`] for the balls that segment `seg` owns.
-#[inline]
-fn add_owned_sums(
+crate::platform::avx2_twin!(
+    /// [`add_ball_sums`] for the balls that segment `seg` owns.
+    fn add_owned_sums => add_owned_sums_body(
+        list: &[crate::model::contact::Contact],
+        radius: &[f64],
+        owner: &[u32],
+        seg: u32,
+        sums: &OwnedSums,
+    )
+);
+
+/// [`add_owned_sums`]' work.
+#[inline(always)]
+fn add_owned_sums_body(
     list: &[crate::model::contact::Contact],
     radius: &[f64],
     owner: &[u32],
@@ -1053,10 +1064,11 @@ struct ForceCtx<'a> {
 impl ForceCtx<'_> {
     /// The contacts `list` (rows in `data`), `base` the index of the first:
     /// models with a batched law (plugins) in batches of consecutive
-    /// contacts of one model, the others one by one. Compiled twice: for
-    /// x86-64 as is and with AVX2, chosen at run time; the same
-    /// operations either way (no fused multiply–add), so the same bits.
-    #[inline(never)]
+    /// contacts of one model, the others one by one. Built twice, as is
+    /// and with AVX2, chosen at run time (`crate::platform::avx2_twin`);
+    /// the same operations either way (no fused multiply–add), so the same
+    /// bits.
+    #[inline(always)]
     fn chunk(
         &self,
         base: usize,
@@ -1064,28 +1076,7 @@ impl ForceCtx<'_> {
         data: &mut [f64],
         stride: usize,
     ) -> Result<u32, (usize, String)> {
-        #[cfg(target_arch = "x86_64")]
-        if crate::platform::avx2() {
-            // SAFETY: `avx2()` is true only where the processor has AVX2.
-            return unsafe { self.chunk_avx2(base, list, data, stride) };
-        }
-        self.chunk_body(base, list, data, stride)
-    }
-
-    /// [`ForceCtx::chunk`] with AVX2.
-    ///
-    /// # Safety
-    /// The processor supports AVX2.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    unsafe fn chunk_avx2(
-        &self,
-        base: usize,
-        list: &mut [crate::model::contact::Contact],
-        data: &mut [f64],
-        stride: usize,
-    ) -> Result<u32, (usize, String)> {
-        self.chunk_body(base, list, data, stride)
+        chunk_twins(self, base, list, data, stride)
     }
 
     /// [`ForceCtx::chunk`]'s work.

@@ -240,26 +240,11 @@ impl MotionIn<'_> {
     /// added as zeros, factors of 1 left out as they leave the bits), then
     /// the domain test, the conditions for the rare balls outside, and the
     /// search's moved-far test. Returns whether a ball moved far.
-    /// Compiled for x86-64 as is and with AVX2, chosen at run time
-    /// ([`crate::platform::avx2`]; the same bits).
-    #[inline(never)]
+    /// Built twice, as is and with AVX2, chosen at run time
+    /// (`crate::platform::avx2_twin`; the same bits).
+    #[inline(always)]
     fn run_free(&self, first: usize, out: &mut MotionOut) -> bool {
-        #[cfg(target_arch = "x86_64")]
-        if crate::platform::avx2() {
-            // SAFETY: `avx2()` is true only where the processor has AVX2.
-            return unsafe { self.run_free_avx2(first, out) };
-        }
-        self.run_free_body(first, out)
-    }
-
-    /// [`MotionIn::run_free`] with AVX2.
-    ///
-    /// # Safety
-    /// The processor supports AVX2.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    unsafe fn run_free_avx2(&self, first: usize, out: &mut MotionOut) -> bool {
-        self.run_free_body(first, out)
+        run_free_twins(self, first, out)
     }
 
     /// [`MotionIn::run_free`]'s work.
@@ -443,6 +428,16 @@ impl MotionIn<'_> {
         }
         (body_work, damp_work, far)
     }
+}
+
+crate::platform::avx2_twin!(
+    /// [`MotionIn::run_free`], in its twin builds.
+    fn run_free_twins => run_free_of(m: &MotionIn, first: usize, out: &mut MotionOut) -> bool
+);
+
+#[inline(always)]
+fn run_free_of(m: &MotionIn, first: usize, out: &mut MotionOut) -> bool {
+    m.run_free_body(first, out)
 }
 
 /// Periodic, stop and reflect conditions for one ball.
