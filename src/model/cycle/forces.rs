@@ -23,6 +23,11 @@ const PAR_THRESHOLD: usize = 4096;
 /// Contacts per parallel work item.
 pub const CHUNK: usize = 512;
 
+/// Contacts per group of the built-in loop's two passes (geometry, then
+/// the law): a whole chunk, which measured best (peer bed, one thread:
+/// 10 000 discs the same from 32 up, 40 000 discs +11 % from 32 to 512).
+const GROUP: usize = CHUNK;
+
 /// Plugin contacts per batched call.
 const BATCH: usize = 64;
 
@@ -578,7 +583,9 @@ impl World {
     }
 }
 
-/// Contacts of one built-in model, run with its law statically dispatched.
+/// Contacts of one built-in model, run with its law statically dispatched,
+/// in two passes per group of [`GROUP`] contacts: the ball–ball
+/// geometry, then the law.
 struct StaticRun<'a, 'b> {
     ctx: &'a ForceCtx<'b>,
     list: &'a mut [crate::model::contact::Contact],
@@ -597,28 +604,58 @@ impl crate::contact_models::ModelVisitor for StaticRun<'_, '_> {
         };
         let ctx = self.ctx;
         let v = BallView::new(ctx.w, ctx.mass);
+        let (list, data, stride) = (self.list, self.data, self.stride);
+        let count = list.len().min(data.len() / stride.max(1));
         let mut ev = 0;
         let mut done = 0;
-        for (c, row) in self
-            .list
-            .iter_mut()
-            .zip(self.data.chunks_exact_mut(self.stride))
-        {
-            if c.model != id {
+        // Two passes per group of contacts: first the geometry of the
+        // ball–ball ones (independent contacts, so their square roots and
+        // divisions overlap), then the law. One pass would chain each
+        // contact's law onto its own geometry.
+        while done < count {
+            let end = (done + GROUP).min(count);
+            let mut stop = end;
+            for (k, c) in list[done..end].iter_mut().enumerate() {
+                if c.model != id {
+                    stop = done + k;
+                    break;
+                }
+                if let Some((e1, e2)) = v.ends(c) {
+                    // SAFETY: `ends` gives ends below `v.n`.
+                    let g = unsafe { v.geometry(e1, e2) };
+                    c.gap = g.gap;
+                    c.normal = g.normal;
+                }
+            }
+            for (c, row) in list[done..stop]
+                .iter_mut()
+                .zip(data[done * stride..stop * stride].chunks_exact_mut(stride))
+            {
+                if let Some((e1, e2)) = v.ends(c) {
+                    // The geometry of the first pass (its other fields
+                    // are not read by the law).
+                    let g = crate::model::detect::Geometry {
+                        gap: c.gap,
+                        normal: c.normal,
+                        point: Vec2::ZERO,
+                        facet: 0,
+                        branch: Vec2::ZERO,
+                    };
+                    // SAFETY: `ends` gives ends below `v.n`.
+                    let r1 = unsafe { *v.radius.get_unchecked(e1) };
+                    ctx.apply_law(m, c, row, &g, r1, |_, g| {
+                        // SAFETY: as above.
+                        unsafe { v.relative_motion(e1, e2, g, ctx.dt) }
+                    });
+                } else {
+                    ctx.contact_with(m, c, row);
+                }
+                ev |= c.events;
+            }
+            done = stop;
+            if stop < end {
                 break;
             }
-            if let Some((e1, e2)) = v.ends(c) {
-                // SAFETY: `ends` gives ends below `v.n`.
-                let (g, r1) = unsafe { (v.geometry(e1, e2), *v.radius.get_unchecked(e1)) };
-                ctx.apply_law(m, c, row, &g, r1, |_, g| {
-                    // SAFETY: as above.
-                    unsafe { v.relative_motion(e1, e2, g, ctx.dt) }
-                });
-            } else {
-                ctx.contact_with(m, c, row);
-            }
-            ev |= c.events;
-            done += 1;
         }
         (ev, done)
     }
