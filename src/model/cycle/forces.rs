@@ -174,7 +174,7 @@ impl World {
         };
         type Outcome = (Option<(usize, String)>, u32);
         let run = |k: usize, l: &mut [crate::model::contact::Contact], d: &mut [f64]| -> Outcome {
-            match ctx.chunk(k * CHUNK, l, d, stride) {
+            match chunk_twins(&ctx, k * CHUNK, l, d, stride) {
                 Ok(ev) => (None, ev),
                 Err(e) => (Some(e), 0),
             }
@@ -895,7 +895,9 @@ fn end_moments(c: &crate::model::contact::Contact, radius: &[f64]) -> (f64, f64)
 }
 
 crate::platform::avx2_twin!(
-    /// [`ForceCtx::chunk`], in its twin builds.
+    /// [`ForceCtx::chunk_body`], built twice, as is and with AVX2, chosen
+    /// at run time; the same operations either way (no fused
+    /// multiply–add), so the same bits.
     fn chunk_twins => chunk_of(
         ctx: &ForceCtx,
         base: usize,
@@ -905,6 +907,7 @@ crate::platform::avx2_twin!(
     ) -> Result<u32, (usize, String)>
 );
 
+/// [`chunk_twins`]' body.
 #[inline(always)]
 fn chunk_of(
     ctx: &ForceCtx,
@@ -1101,22 +1104,8 @@ struct ForceCtx<'a> {
 impl ForceCtx<'_> {
     /// The contacts `list` (rows in `data`), `base` the index of the first:
     /// models with a batched law (plugins) in batches of consecutive
-    /// contacts of one model, the others one by one. Built twice, as is
-    /// and with AVX2, chosen at run time (`crate::platform::avx2_twin`);
-    /// the same operations either way (no fused multiply–add), so the same
-    /// bits.
-    #[inline(always)]
-    fn chunk(
-        &self,
-        base: usize,
-        list: &mut [crate::model::contact::Contact],
-        data: &mut [f64],
-        stride: usize,
-    ) -> Result<u32, (usize, String)> {
-        chunk_twins(self, base, list, data, stride)
-    }
-
-    /// [`ForceCtx::chunk`]'s work.
+    /// contacts of one model, the others one by one ([`chunk_twins`]
+    /// runs it in its two builds).
     #[inline(always)]
     fn chunk_body(
         &self,

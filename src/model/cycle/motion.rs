@@ -435,6 +435,7 @@ crate::platform::avx2_twin!(
     fn run_free_twins => run_free_of(m: &MotionIn, first: usize, out: &mut MotionOut) -> bool
 );
 
+/// [`run_free_twins`]' body.
 #[inline(always)]
 fn run_free_of(m: &MotionIn, first: usize, out: &mut MotionOut) -> bool {
     m.run_free_body(first, out)
