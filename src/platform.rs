@@ -176,6 +176,22 @@ macro_rules! avx2_twin {
 }
 pub(crate) use avx2_twin;
 
+/// Asks the processor to bring the cache line holding `p` into the caches
+/// ahead of its use (a hint: it never faults, so `p` may point anywhere,
+/// even past the end of an allocation). A no-op off x86-64. The hot loops
+/// use it for their streams, whose next line the hardware's own
+/// prefetcher does not fetch across a page boundary.
+#[inline(always)]
+pub fn prefetch<T>(p: *const T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: a prefetch reads nothing architecturally and cannot fault.
+    unsafe {
+        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(p as *const i8);
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = p;
+}
+
 /// The user's home folder: `HOME` on Unix and macOS; on Windows
 /// `USERPROFILE` (`HOME` is usually unset there), then `HOME` (set by
 /// MSYS and Cygwin shells). For the shell's history file, which

@@ -28,6 +28,18 @@ pub const CHUNK: usize = 512;
 /// 10 000 discs the same from 32 up, 40 000 discs +11 % from 32 to 512).
 const GROUP: usize = CHUNK;
 
+/// How many contacts ahead the geometry pass prefetches records, and the
+/// law pass rows: software prefetches, since the hardware's stop at every
+/// 4 KiB page of these streams (peer bed at 1.6·10⁵ discs, out of the
+/// last-level cache, one thread: +24 % for the records and rows, +18 %
+/// more with the ball columns; at 10⁴ discs, in cache, neutral within
+/// noise for 9 % more instructions; docs/peer-benchmark.md).
+const AHEAD_GEOMETRY: usize = 64;
+/// Contacts ahead the law pass prefetches rows.
+const AHEAD_LAW: usize = 32;
+/// How many balls past end 1 the passes prefetch the ball columns.
+const AHEAD_BALLS: usize = 480;
+
 /// Plugin contacts per batched call.
 const BATCH: usize = 64;
 
@@ -615,22 +627,34 @@ impl crate::contact_models::ModelVisitor for StaticRun<'_, '_> {
         while done < count {
             let end = (done + GROUP).min(count);
             let mut stop = end;
+            let (lp, dp) = (list.as_ptr(), data.as_ptr());
             for (k, c) in list[done..end].iter_mut().enumerate() {
+                // Both lines of a record some contacts ahead (the
+                // hardware's prefetcher stops at each 4 KiB page; these
+                // streams cross one every 46 records).
+                let ahead = lp.wrapping_add(done + k + AHEAD_GEOMETRY);
+                crate::platform::prefetch(ahead);
+                crate::platform::prefetch((ahead as *const u8).wrapping_add(87));
                 if c.model != id {
                     stop = done + k;
                     break;
                 }
                 if let Some((e1, e2)) = v.ends(c) {
+                    v.prefetch(e1, true);
                     // SAFETY: `ends` gives ends below `v.n`.
                     let g = unsafe { v.geometry(e1, e2) };
                     c.gap = g.gap;
                     c.normal = g.normal;
                 }
             }
-            for (c, row) in list[done..stop]
+            for (k, (c, row)) in list[done..stop]
                 .iter_mut()
                 .zip(data[done * stride..stop * stride].chunks_exact_mut(stride))
+                .enumerate()
             {
+                let ahead = dp.wrapping_add((done + k + AHEAD_LAW) * stride);
+                crate::platform::prefetch(ahead);
+                crate::platform::prefetch(ahead.wrapping_add(stride - 1));
                 if let Some((e1, e2)) = v.ends(c) {
                     // The geometry of the first pass (its other fields
                     // are not read by the law).
@@ -641,6 +665,7 @@ impl crate::contact_models::ModelVisitor for StaticRun<'_, '_> {
                         facet: 0,
                         branch: Vec2::ZERO,
                     };
+                    v.prefetch(e1, false);
                     // SAFETY: `ends` gives ends below `v.n`.
                     let r1 = unsafe { *v.radius.get_unchecked(e1) };
                     ctx.apply_law(m, c, row, &g, r1, |_, g| {
@@ -713,6 +738,23 @@ impl<'a> BallView<'a> {
             radius: &b.radius[..n],
             mass: &mass[..n],
             period,
+        }
+    }
+
+    /// Prefetches the columns the geometry (`geometry`) or the relative
+    /// motion reads [`AHEAD_BALLS`] balls past `e1`: ahead of end 2's
+    /// stream, which leads end 1's by up to three rows of a bed stored
+    /// row by row.
+    #[inline(always)]
+    fn prefetch(&self, e1: usize, geometry: bool) {
+        let b = e1 + AHEAD_BALLS;
+        if geometry {
+            crate::platform::prefetch(self.pos.as_ptr().wrapping_add(b));
+            crate::platform::prefetch(self.radius.as_ptr().wrapping_add(b));
+        } else {
+            crate::platform::prefetch(self.vel.as_ptr().wrapping_add(b));
+            crate::platform::prefetch(self.spin.as_ptr().wrapping_add(b));
+            crate::platform::prefetch(self.mass.as_ptr().wrapping_add(b));
         }
     }
 
@@ -1144,7 +1186,17 @@ impl ForceCtx<'_> {
                 for start in (k..end).step_by(BATCH) {
                     let stop = (start + BATCH).min(end);
                     for j in start..stop {
+                        // As in the built-in loop: the record ahead, this
+                        // contact's row (the law reads it after the
+                        // batch is gathered), the balls ahead.
+                        crate::platform::prefetch(list.as_ptr().wrapping_add(j + AHEAD_GEOMETRY));
                         let row = &mut data[j * stride..(j + 1) * stride];
+                        crate::platform::prefetch(row.as_ptr());
+                        crate::platform::prefetch(row.as_ptr().wrapping_add(stride - 1));
+                        if let Some((e1, _)) = v.ends(&list[j]) {
+                            v.prefetch(e1, true);
+                            v.prefetch(e1, false);
+                        }
                         ins[j - start] = self.batch_input(&v, &mut list[j], row);
                         idx[j - start] = j;
                     }
