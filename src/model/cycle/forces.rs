@@ -985,6 +985,10 @@ fn add_ball_sums_body(
     let (radius, fc, mc) = (&radius[..n], &mut fc[..n], &mut mc[..n]);
     for c in list.iter().filter(|c| c.active) {
         let e1 = c.e1 as usize;
+        // The sums ahead of end 2's stream (zeroed at the start of the
+        // stage, long out of the cache in a large scene).
+        crate::platform::prefetch(fc.as_ptr().wrapping_add(e1 + AHEAD_BALLS));
+        crate::platform::prefetch(mc.as_ptr().wrapping_add(e1 + AHEAD_BALLS));
         let f = c.force();
         let (m1, m2) = end_moments(c, radius);
         fc[e1] -= f;
@@ -1086,6 +1090,10 @@ fn add_owned_sums_body(
     let (radius, owner) = (&radius[..n], &owner[..n]);
     for c in list.iter().filter(|c| c.active) {
         let e1 = c.e1 as usize;
+        // As in `add_ball_sums`: the sums and owners ahead of end 2.
+        crate::platform::prefetch(sums.force.wrapping_add(e1 + AHEAD_BALLS));
+        crate::platform::prefetch(sums.moment.wrapping_add(e1 + AHEAD_BALLS));
+        crate::platform::prefetch(owner.as_ptr().wrapping_add(e1 + AHEAD_BALLS));
         let f = c.force();
         let (m1, m2) = end_moments(c, radius);
         if owner[e1] == seg {
