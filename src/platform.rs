@@ -1,7 +1,8 @@
 //! Everything that differs between Linux, macOS and Windows, in one place:
 //! plugin file names, how paths written in scripts and commands map to
 //! files, the terminal check for the progress bar, the Ctrl-C hookup and
-//! the user's home folder, and which instruction set the hot loops use.
+//! the user's home folder, which instruction set the hot loops use, and
+//! their cache prefetch hints.
 //!
 //! The rest of the crate calls these functions and never tests the
 //! platform itself (no `cfg(windows)`, `cfg(unix)` or `std::env::consts`

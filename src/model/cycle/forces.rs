@@ -29,8 +29,8 @@ pub const CHUNK: usize = 512;
 const GROUP: usize = CHUNK;
 
 /// How many contacts ahead the geometry pass prefetches records, and the
-/// law pass rows: software prefetches, since the hardware's stop at every
-/// 4 KiB page of these streams (peer bed at 1.6·10⁵ discs, out of the
+/// law pass rows: software prefetches, since the hardware's prefetcher
+/// stops at every 4 KiB page of these streams (peer bed at 1.6·10⁵ discs, out of the
 /// last-level cache, one thread: +24 % for the records and rows, +18 %
 /// more with the ball columns; at 10⁴ discs, in cache, neutral within
 /// noise for 9 % more instructions; docs/peer-benchmark.md).
@@ -634,7 +634,8 @@ impl crate::contact_models::ModelVisitor for StaticRun<'_, '_> {
                 // streams cross one every 46 records).
                 let ahead = lp.wrapping_add(done + k + AHEAD_GEOMETRY);
                 crate::platform::prefetch(ahead);
-                crate::platform::prefetch((ahead as *const u8).wrapping_add(87));
+                let last = std::mem::size_of::<crate::model::contact::Contact>() - 1;
+                crate::platform::prefetch((ahead as *const u8).wrapping_add(last));
                 if c.model != id {
                     stop = done + k;
                     break;
