@@ -193,6 +193,17 @@ pub fn prefetch<T>(p: *const T) {
     let _ = p;
 }
 
+/// [`prefetch`] of the lines holding the first and the last byte of the
+/// `len` elements from `p` (a contact record or a slot row: the lines
+/// between, if any, the hardware's prefetcher fetches once the page is
+/// reached).
+#[inline(always)]
+pub fn prefetch_span<T>(p: *const T, len: usize) {
+    let bytes = len * std::mem::size_of::<T>();
+    prefetch(p);
+    prefetch((p as *const u8).wrapping_add(bytes.saturating_sub(1)));
+}
+
 /// The user's home folder: `HOME` on Unix and macOS; on Windows
 /// `USERPROFILE` (`HOME` is usually unset there), then `HOME` (set by
 /// MSYS and Cygwin shells). For the shell's history file, which

@@ -632,10 +632,7 @@ impl crate::contact_models::ModelVisitor for StaticRun<'_, '_> {
                 // Both lines of a record some contacts ahead (the
                 // hardware's prefetcher stops at each 4 KiB page; these
                 // streams cross one every 46 records).
-                let ahead = lp.wrapping_add(done + k + AHEAD_GEOMETRY);
-                crate::platform::prefetch(ahead);
-                let last = std::mem::size_of::<crate::model::contact::Contact>() - 1;
-                crate::platform::prefetch((ahead as *const u8).wrapping_add(last));
+                crate::platform::prefetch_span(lp.wrapping_add(done + k + AHEAD_GEOMETRY), 1);
                 if c.model != id {
                     stop = done + k;
                     break;
@@ -653,9 +650,10 @@ impl crate::contact_models::ModelVisitor for StaticRun<'_, '_> {
                 .zip(data[done * stride..stop * stride].chunks_exact_mut(stride))
                 .enumerate()
             {
-                let ahead = dp.wrapping_add((done + k + AHEAD_LAW) * stride);
-                crate::platform::prefetch(ahead);
-                crate::platform::prefetch(ahead.wrapping_add(stride - 1));
+                crate::platform::prefetch_span(
+                    dp.wrapping_add((done + k + AHEAD_LAW) * stride),
+                    stride,
+                );
                 if let Some((e1, e2)) = v.ends(c) {
                     // The geometry of the first pass (its other fields
                     // are not read by the law).
@@ -1198,10 +1196,12 @@ impl ForceCtx<'_> {
                         // As in the built-in loop: the record ahead, this
                         // contact's row (the law reads it after the
                         // batch is gathered), the balls ahead.
-                        crate::platform::prefetch(list.as_ptr().wrapping_add(j + AHEAD_GEOMETRY));
+                        crate::platform::prefetch_span(
+                            list.as_ptr().wrapping_add(j + AHEAD_GEOMETRY),
+                            1,
+                        );
                         let row = &mut data[j * stride..(j + 1) * stride];
-                        crate::platform::prefetch(row.as_ptr());
-                        crate::platform::prefetch(row.as_ptr().wrapping_add(stride - 1));
+                        crate::platform::prefetch_span(row.as_ptr(), stride);
                         if let Some((e1, _)) = v.ends(&list[j]) {
                             v.prefetch(e1, true);
                             v.prefetch(e1, false);
