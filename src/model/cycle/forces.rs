@@ -185,8 +185,8 @@ impl World {
             track: self.setup.energy_on,
         };
         type Outcome = (Option<(usize, String)>, u32);
-        let run = |k: usize, l: &mut [crate::model::contact::Contact], d: &mut [f64]| -> Outcome {
-            match chunk_twins(&ctx, k * CHUNK, l, d, stride) {
+        let outcome = |r: Result<u32, (usize, String)>| -> Outcome {
+            match r {
                 Ok(ev) => (None, ev),
                 Err(e) => (Some(e), 0),
             }
@@ -204,8 +204,8 @@ impl World {
 
         let (failed, events) = if owned {
             // One task per segment of the contacts: the law chunk by chunk,
-            // each chunk's forces added to the balls the segment owns while
-            // the chunk is in cache; the shared balls afterwards.
+            // each contact's force added to the balls the segment owns as
+            // the law gives it; the shared balls afterwards.
             let radius = &ctx.w.bodies.balls.radius;
             let owner = &ctx.w.scratch.owners.owner;
             let sums = OwnedSums::new(&mut sums_f, &mut sums_m);
@@ -215,17 +215,26 @@ impl World {
                 .enumerate()
                 .map(|(seg, (l, d))| {
                     let first = seg * seg_len / CHUNK;
+                    let sink = SegmentSums {
+                        all: AllSums {
+                            sums: &sums,
+                            radius,
+                        },
+                        owner,
+                        seg: seg as u32,
+                    };
                     let mut acc: Outcome = (None, 0);
                     for (j, (lc, dc)) in l
                         .chunks_mut(CHUNK)
                         .zip(d.chunks_mut(CHUNK * stride))
                         .enumerate()
                     {
-                        acc = lowest(acc, run(first + j, lc, dc));
+                        let r =
+                            chunk_segment_twins(&ctx, (first + j) * CHUNK, lc, dc, stride, sink);
+                        acc = lowest(acc, outcome(r));
                         if acc.0.is_some() {
                             break;
                         }
-                        add_owned_sums(lc, radius, owner, seg as u32, &sums);
                     }
                     acc
                 })
@@ -250,28 +259,31 @@ impl World {
                 .zip(contrib.par_chunks_mut(CHUNK))
                 .enumerate()
                 .map(|(k, ((l, d), out))| {
-                    let r = run(k, l, d);
+                    let r = outcome(chunk_twins(&ctx, k * CHUNK, l, d, stride, NoSums));
                     contributions(l, &b.radius, out);
                     r
                 })
                 .reduce(|| (None, 0), lowest)
         } else {
-            // One thread: each chunk's sums are added while its contacts
-            // are still in cache, in contact order (the order of the
+            // One thread: each contact's force is added to its balls' sums
+            // as the law gives it, in contact order (the order of the
             // parallel path's by-ball sums: the same bits).
-            let b = &ctx.w.bodies.balls;
-            let (fc, mc) = (&mut sums_f, &mut sums_m);
+            let sums = OwnedSums::new(&mut sums_f, &mut sums_m);
+            let sink = AllSums {
+                sums: &sums,
+                radius: &ctx.w.bodies.balls.radius,
+            };
             let mut acc: Outcome = (None, 0);
             for (k, (l, d)) in list
                 .chunks_mut(CHUNK)
                 .zip(rows.chunks_mut(CHUNK * stride))
                 .enumerate()
             {
-                acc = lowest(acc, run(k, l, d));
+                let r = chunk_all_twins(&ctx, k * CHUNK, l, d, stride, sink);
+                acc = lowest(acc, outcome(r));
                 if acc.0.is_some() {
                     break;
                 }
-                add_ball_sums(l, &b.radius, fc, mc);
             }
             acc
         };
@@ -504,13 +516,13 @@ impl World {
                 })
                 .reduce(|| true, |a, b| a && b)
         } else if parallel {
-            // Summed during the force loop (`add_owned_sums`).
+            // Summed during the force loop (`Sink`).
             b.force_contact
                 .par_chunks(4 * BODY_CHUNK)
                 .zip(b.moment_contact.par_chunks(4 * BODY_CHUNK))
                 .all(|(fs, ms)| all_finite(fs, ms))
         } else {
-            // One thread: summed during the force loop (`add_ball_sums`).
+            // One thread: summed during the force loop (`Sink`).
             all_finite(&b.force_contact, &b.moment_contact)
         };
         for w in &mut self.bodies.walls {
@@ -598,14 +610,17 @@ impl World {
 /// Contacts of one built-in model, run with its law statically dispatched,
 /// in two passes per group of [`GROUP`] contacts: the ball–ball
 /// geometry, then the law.
-struct StaticRun<'a, 'b> {
+struct StaticRun<'a, 'b, S: SumSink> {
     ctx: &'a ForceCtx<'b>,
     list: &'a mut [crate::model::contact::Contact],
     data: &'a mut [f64],
     stride: usize,
+    /// Where each contact's force goes once its law has run, if anywhere.
+    sink: S,
+    _ctx: std::marker::PhantomData<&'b ()>,
 }
 
-impl crate::contact_models::ModelVisitor for StaticRun<'_, '_> {
+impl<S: SumSink> crate::contact_models::ModelVisitor for StaticRun<'_, '_, S> {
     /// (union of the event bits, contacts done): the run ends at the first
     /// contact of another model.
     type Out = (u32, usize);
@@ -616,7 +631,7 @@ impl crate::contact_models::ModelVisitor for StaticRun<'_, '_> {
         };
         let ctx = self.ctx;
         let v = BallView::new(ctx.w, ctx.mass);
-        let (list, data, stride) = (self.list, self.data, self.stride);
+        let (list, data, stride, sink) = (self.list, self.data, self.stride, self.sink);
         let count = list.len().min(data.len() / stride.max(1));
         let mut ev = 0;
         let mut done = 0;
@@ -666,13 +681,19 @@ impl crate::contact_models::ModelVisitor for StaticRun<'_, '_> {
                     };
                     v.prefetch(e1, false);
                     // SAFETY: `ends` gives ends below `v.n`.
-                    let r1 = unsafe { *v.radius.get_unchecked(e1) };
+                    let (r1, r2) =
+                        unsafe { (*v.radius.get_unchecked(e1), *v.radius.get_unchecked(e2)) };
                     ctx.apply_law(m, c, row, &g, r1, |_, g| {
                         // SAFETY: as above.
                         unsafe { v.relative_motion(e1, e2, g, ctx.dt) }
                     });
+                    sink.prefetch(e1);
+                    if c.active {
+                        sink.add_pair(c, (e1, e2), (r1, r2));
+                    }
                 } else {
                     ctx.contact_with(m, c, row);
+                    sink.add(c);
                 }
                 ev |= c.events;
             }
@@ -904,7 +925,7 @@ pub struct Contrib {
 }
 
 /// The contributions of the contacts `list` to their balls' sums, into
-/// `out` (the arithmetic of [`add_ball_sums`]).
+/// `out` (the arithmetic of [`Sink::add`]).
 #[inline]
 fn contributions(list: &[crate::model::contact::Contact], radius: &[f64], out: &mut [Contrib]) {
     for (c, o) in list.iter().zip(out.iter_mut()) {
@@ -938,66 +959,52 @@ fn end_moments(c: &crate::model::contact::Contact, radius: &[f64]) -> (f64, f64)
 crate::platform::avx2_twin!(
     /// [`ForceCtx::chunk_body`], built twice, as is and with AVX2, chosen
     /// at run time; the same operations either way (no fused
-    /// multiply–add), so the same bits.
+    /// multiply–add), so the same bits. The forces are summed later.
     fn chunk_twins => chunk_of(
         ctx: &ForceCtx,
         base: usize,
         list: &mut [crate::model::contact::Contact],
         data: &mut [f64],
         stride: usize,
+        sink: NoSums,
     ) -> Result<u32, (usize, String)>
 );
 
-/// [`chunk_twins`]' body.
+crate::platform::avx2_twin!(
+    /// [`chunk_twins`] adding every contact's force to its balls' sums.
+    fn chunk_all_twins => chunk_of(
+        ctx: &ForceCtx,
+        base: usize,
+        list: &mut [crate::model::contact::Contact],
+        data: &mut [f64],
+        stride: usize,
+        sink: AllSums,
+    ) -> Result<u32, (usize, String)>
+);
+
+crate::platform::avx2_twin!(
+    /// [`chunk_twins`] adding the forces to the sums of one segment's balls.
+    fn chunk_segment_twins => chunk_of(
+        ctx: &ForceCtx,
+        base: usize,
+        list: &mut [crate::model::contact::Contact],
+        data: &mut [f64],
+        stride: usize,
+        sink: SegmentSums,
+    ) -> Result<u32, (usize, String)>
+);
+
+/// The twins' body.
 #[inline(always)]
-fn chunk_of(
+fn chunk_of<S: SumSink>(
     ctx: &ForceCtx,
     base: usize,
     list: &mut [crate::model::contact::Contact],
     data: &mut [f64],
     stride: usize,
+    sink: S,
 ) -> Result<u32, (usize, String)> {
-    ctx.chunk_body(base, list, data, stride)
-}
-
-crate::platform::avx2_twin!(
-    /// Adds the contacts `list`'s forces and moments to the sums of their
-    /// balls (`fc`, `mc`), in contact order (twin builds, the same bits).
-    fn add_ball_sums => add_ball_sums_body(
-        list: &[crate::model::contact::Contact],
-        radius: &[f64],
-        fc: &mut [Vec2],
-        mc: &mut [f64],
-    )
-);
-
-/// [`add_ball_sums`]' work.
-#[inline(always)]
-fn add_ball_sums_body(
-    list: &[crate::model::contact::Contact],
-    radius: &[f64],
-    fc: &mut [Vec2],
-    mc: &mut [f64],
-) {
-    // One length for the three columns: one bounds check per end.
-    let n = radius.len().min(fc.len()).min(mc.len());
-    let (radius, fc, mc) = (&radius[..n], &mut fc[..n], &mut mc[..n]);
-    for c in list.iter().filter(|c| c.active) {
-        let e1 = c.e1 as usize;
-        // The sums ahead of end 2's stream (zeroed at the start of the
-        // stage, long out of the cache in a large scene).
-        crate::platform::prefetch(fc.as_ptr().wrapping_add(e1 + AHEAD_BALLS));
-        crate::platform::prefetch(mc.as_ptr().wrapping_add(e1 + AHEAD_BALLS));
-        let f = c.force();
-        let (m1, m2) = end_moments(c, radius);
-        fc[e1] -= f;
-        mc[e1] += m1;
-        if c.kind == ContactKind::BallBall {
-            let e2 = c.e2 as usize;
-            fc[e2] += f;
-            mc[e2] += m2;
-        }
-    }
+    ctx.chunk_body(base, list, data, stride, sink)
 }
 
 /// Whether every force and moment is finite. Branch-free so that it
@@ -1064,50 +1071,129 @@ impl OwnedSums {
     }
 }
 
-crate::platform::avx2_twin!(
-    /// [`add_ball_sums`] for the balls that segment `seg` owns.
-    fn add_owned_sums => add_owned_sums_body(
-        list: &[crate::model::contact::Contact],
-        radius: &[f64],
-        owner: &[u32],
-        seg: u32,
-        sums: &OwnedSums,
-    )
-);
+/// Where the force loop adds each contact's force and moments to its
+/// balls' sums as the law gives them, in contact order (done in the law's
+/// pass, the record, the radii and the force are still in registers):
+/// [`NoSums`] (the by-ball gather sums later), [`AllSums`] (one thread)
+/// or [`SegmentSums`] (the owned parallel sums). Each is a type of its
+/// own, so the loop is compiled for it.
+trait SumSink: Copy {
+    /// The sums added to (`None`: none).
+    fn target(&self) -> Option<AllSums<'_>>;
+    /// Whether ball `b`'s sums are this sink's to add to.
+    fn takes(&self, b: usize) -> bool;
+    /// Prefetches the sums the loop will add to, ahead of end 2's stream
+    /// as [`BallView::prefetch`] does.
+    fn prefetch(&self, e1: usize);
 
-/// [`add_owned_sums`]' work.
-#[inline(always)]
-fn add_owned_sums_body(
-    list: &[crate::model::contact::Contact],
-    radius: &[f64],
-    owner: &[u32],
-    seg: u32,
-    sums: &OwnedSums,
-) {
-    // One length for both columns: one bounds check per end.
-    let n = radius.len().min(owner.len());
-    let (radius, owner) = (&radius[..n], &owner[..n]);
-    for c in list.iter().filter(|c| c.active) {
-        let e1 = c.e1 as usize;
-        // As in `add_ball_sums`: the sums and owners ahead of end 2.
-        crate::platform::prefetch(sums.force.wrapping_add(e1 + AHEAD_BALLS));
-        crate::platform::prefetch(sums.moment.wrapping_add(e1 + AHEAD_BALLS));
-        crate::platform::prefetch(owner.as_ptr().wrapping_add(e1 + AHEAD_BALLS));
+    /// Adds an active ball–ball contact between balls `e1` and `e2` of
+    /// radii `r1` and `r2` (the arithmetic of [`end_moments`]).
+    #[inline(always)]
+    fn add_pair(
+        &self,
+        c: &crate::model::contact::Contact,
+        (e1, e2): (usize, usize),
+        (r1, r2): (f64, f64),
+    ) {
+        let Some(all) = self.target() else { return };
         let f = c.force();
-        let (m1, m2) = end_moments(c, radius);
-        if owner[e1] == seg {
-            sums.add(e1, -f, m1);
+        let (a1, a2) = c.arms(r1, r2);
+        if self.takes(e1) {
+            all.sums.add(e1, -f, -a1 * c.fs - c.moment);
+        }
+        if self.takes(e2) {
+            all.sums.add(e2, f, -a2 * c.fs + c.moment);
+        }
+    }
+
+    /// Adds any contact (nothing if it is inactive).
+    #[inline(always)]
+    fn add(&self, c: &crate::model::contact::Contact) {
+        let Some(all) = self.target() else { return };
+        if !c.active {
+            return;
+        }
+        let f = c.force();
+        let (m1, m2) = end_moments(c, all.radius);
+        let e1 = c.e1 as usize;
+        if self.takes(e1) {
+            all.sums.add(e1, -f, m1);
         }
         if c.kind == ContactKind::BallBall {
             let e2 = c.e2 as usize;
-            if owner[e2] == seg {
-                sums.add(e2, f, m2);
+            if self.takes(e2) {
+                all.sums.add(e2, f, m2);
             }
         }
     }
 }
 
-/// [`add_ball_sums`] for the shared balls, from the contacts that reach
+/// No sums in the loop.
+#[derive(Clone, Copy)]
+struct NoSums;
+
+impl SumSink for NoSums {
+    #[inline(always)]
+    fn target(&self) -> Option<AllSums<'_>> {
+        None
+    }
+    #[inline(always)]
+    fn takes(&self, _: usize) -> bool {
+        false
+    }
+    #[inline(always)]
+    fn prefetch(&self, _: usize) {}
+}
+
+/// Every ball's sums (one thread).
+#[derive(Clone, Copy)]
+struct AllSums<'a> {
+    sums: &'a OwnedSums,
+    radius: &'a [f64],
+}
+
+impl SumSink for AllSums<'_> {
+    #[inline(always)]
+    fn target(&self) -> Option<AllSums<'_>> {
+        Some(*self)
+    }
+    #[inline(always)]
+    fn takes(&self, _: usize) -> bool {
+        true
+    }
+    #[inline(always)]
+    fn prefetch(&self, e1: usize) {
+        let b = e1 + AHEAD_BALLS;
+        crate::platform::prefetch(self.sums.force.wrapping_add(b));
+        crate::platform::prefetch(self.sums.moment.wrapping_add(b));
+    }
+}
+
+/// The sums of the balls segment `seg` owns ([`crate::model::Owners`]).
+#[derive(Clone, Copy)]
+struct SegmentSums<'a> {
+    all: AllSums<'a>,
+    owner: &'a [u32],
+    seg: u32,
+}
+
+impl SumSink for SegmentSums<'_> {
+    #[inline(always)]
+    fn target(&self) -> Option<AllSums<'_>> {
+        Some(self.all)
+    }
+    #[inline(always)]
+    fn takes(&self, b: usize) -> bool {
+        self.owner.get(b) == Some(&self.seg)
+    }
+    #[inline(always)]
+    fn prefetch(&self, e1: usize) {
+        self.all.prefetch(e1);
+        crate::platform::prefetch(self.owner.as_ptr().wrapping_add(e1 + AHEAD_BALLS));
+    }
+}
+
+/// The sums of the shared balls, from the contacts that reach
 /// them, in contact order.
 fn add_shared_sums(
     list: &[crate::model::contact::Contact],
@@ -1156,12 +1242,13 @@ impl ForceCtx<'_> {
     /// contacts of one model, the others one by one ([`chunk_twins`]
     /// runs it in its two builds).
     #[inline(always)]
-    fn chunk_body(
+    fn chunk_body<S: SumSink>(
         &self,
         base: usize,
         list: &mut [crate::model::contact::Contact],
         data: &mut [f64],
         stride: usize,
+        sink: S,
     ) -> Result<u32, (usize, String)> {
         let mut events = 0;
         // Runs of contacts of one model (a scene's contacts mostly share
@@ -1176,6 +1263,8 @@ impl ForceCtx<'_> {
                 list: &mut list[k..],
                 data: &mut data[k * stride..],
                 stride,
+                sink,
+                _ctx: std::marker::PhantomData,
             };
             if model.batch_law().is_none() {
                 if let Some((ev, done)) = model.visit(run) {
@@ -1213,6 +1302,7 @@ impl ForceCtx<'_> {
                     Self::flush(law, &ins[..nb], &mut outs[..nb], &idx[..nb], list)
                         .map_err(|(j, m)| (base + j, m))?;
                     events |= list[start..stop].iter().fold(0, |e, c| e | c.events);
+                    list[start..stop].iter().for_each(|c| sink.add(c));
                 }
             } else {
                 let m = model.get();
@@ -1220,6 +1310,7 @@ impl ForceCtx<'_> {
                     let row = &mut data[j * stride..(j + 1) * stride];
                     self.contact_with(m, &mut list[j], row);
                     events |= list[j].events;
+                    sink.add(&list[j]);
                 }
             }
             k = end;
