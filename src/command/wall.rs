@@ -348,3 +348,90 @@ pub fn attribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErr
     w.invalidate_search();
     Ok(String::new())
 }
+
+/// `wall servo activate on|off | force (fx,fy) | force-x f | force-y f |
+/// gain-factor α | gain-update i | velocity-max v ... [range ...]`
+/// (reference §3; `gain` is `gain-factor`).
+pub fn servo(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    /// One setting, checked before any wall changes.
+    enum Set {
+        Active(bool),
+        Force(Vec2),
+        Component(usize, f64),
+        GainFactor(f64),
+        GainUpdate(u32),
+        Vmax(f64),
+    }
+    let kws = [
+        "activate",
+        "force",
+        "force-x",
+        "force-y",
+        "gain-factor",
+        "gain",
+        "gain-update",
+        "velocity-max",
+        "range",
+    ];
+    let mut sets = Vec::new();
+    let mut range = Range::default();
+    while let Some(k) = cur.keyword(&kws)? {
+        let s = match k {
+            "activate" => Set::Active(cur.boolean("activate")?),
+            "force" => {
+                let f = cur.vector("force")?;
+                if !(f.x.is_finite() && f.y.is_finite()) {
+                    return Err(cur.err("a finite target force"));
+                }
+                Set::Force(f)
+            }
+            "force-x" | "force-y" => Set::Component((k == "force-y") as usize, cur.number(k)?),
+            "gain-factor" | "gain" => {
+                let a = cur.nonneg("gain-factor", true)?;
+                Set::GainFactor(a)
+            }
+            "gain-update" => {
+                let i = cur.uint("gain-update")?;
+                if i == 0 || i > u32::MAX as u64 {
+                    return Err(cur.err_word(
+                        i.to_string(),
+                        "expected a number of cycles of at least 1 for gain-update",
+                    ));
+                }
+                Set::GainUpdate(i as u32)
+            }
+            "velocity-max" => Set::Vmax(cur.nonneg("velocity-max", true)?),
+            _ => {
+                range = super::range::parse_for(cur, Target::Wall)?;
+                super::range::ask_fish_for(host, cur, &mut range, Target::Wall)?;
+                break;
+            }
+        };
+        sets.push(s);
+    }
+    cur.finish()?;
+    if sets.is_empty() {
+        return Err(cur.err(
+            "a servo setting (activate, force, force-x, force-y, gain-factor, gain-update, velocity-max)",
+        ));
+    }
+    let mut w = host.world();
+    let sel = selected(&w, &range);
+    if sel.is_empty() {
+        return Ok(super::range::nothing_selected(cur, &range, "walls"));
+    }
+    for &k in &sel {
+        let s = w.wall_servo_mut(k);
+        for set in &sets {
+            match *set {
+                Set::Active(a) => s.activate(a),
+                Set::Force(f) => s.set_force(f),
+                Set::Component(c, x) => s.set_component(c, x),
+                Set::GainFactor(a) => s.gain_factor = a,
+                Set::GainUpdate(i) => s.gain_update = i,
+                Set::Vmax(v) => s.vmax = Some(v),
+            }
+        }
+    }
+    Ok(String::new())
+}

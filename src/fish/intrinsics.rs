@@ -983,23 +983,27 @@ fn walls(r: &mut Reg, sh: &Arc<Shared>) {
             api::wall_find(&lock_world(&sh), &k)
         });
     }
-    // The built-in wall servo is not there yet: FISH that uses it
-    // translates, and says so when it runs.
-    for n in [
-        "wall.servo.force",
-        "wall.servo.force.x",
-        "wall.servo.force.y",
-        "wall.servo.gain",
-        "wall.servo.vmax",
-        "wall.servo.active",
-    ] {
-        let what = n.to_string();
-        get!(r, n, move |_: WallRef| -> R<Dynamic> {
-            Err(format!("{what}: rpfc has no built-in wall servo yet; write the servo in FISH (wall.vel.x(wp) = ...)").into())
+    // The servo's switch (its target, gain factor and speed limit are
+    // rows of the wall table: `wall.servo.force.x`, `wall.servo.gain`,
+    // `wall.servo.vmax`).
+    {
+        let sh = sh.clone();
+        get!(r, "wall.servo.active", move |r: WallRef| -> R<bool> {
+            let w = lock_world(&sh);
+            let k = wall_index(&w, r.id)?;
+            Ok(w.walls()[k].servo.active)
         });
-        let what = n.to_string();
-        set!(r, n, move |_: WallRef, _: Dynamic| -> R<()> {
-            Err(format!("{what}: rpfc has no built-in wall servo yet; write the servo in FISH (wall.vel.x(wp) = ...)").into())
+    }
+    {
+        let sh = sh.clone();
+        set!(r, "wall.servo.active", move |r: WallRef,
+                                           v: Dynamic|
+              -> R<()> {
+            let on = truthy(&v).map_err(|e| format!("wall.servo.active: {e}"))?;
+            let mut w = lock_world(&sh);
+            let k = wall_index(&w, r.id)?;
+            w.wall_servo_mut(k).activate(on);
+            Ok(())
         });
     }
     {

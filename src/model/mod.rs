@@ -54,6 +54,7 @@ pub mod range;
 pub mod records;
 pub mod run;
 pub mod scene;
+pub mod servo;
 pub mod setup;
 pub mod wall;
 

@@ -467,6 +467,32 @@ pub static WALL: Table<usize> = Table {
         q("moment-contact", "N m", "", |w, k| {
             s(w.bodies.walls[k].moment_contact)
         }),
+        // The built-in servo (`wall servo`; FISH `wall.servo.force.x`).
+        Quantity {
+            set: Some(|w, k, x| w.bodies.walls[k].servo.set_force(vec(x))),
+            ..vq(
+                "servo-force",
+                ["servo-force-x", "servo-force-y"],
+                "N",
+                "servo_force",
+                |w, k| v(w.bodies.walls[k].servo.force),
+            )
+        },
+        Quantity {
+            set: Some(|w, k, x| w.bodies.walls[k].servo.gain_factor = num(x)),
+            bound: Bound::Positive,
+            ..q("servo-gain-factor", "", "servo_gain", |w, k| {
+                s(w.bodies.walls[k].servo.gain_factor)
+            })
+        },
+        Quantity {
+            set: Some(|w, k, x| w.bodies.walls[k].servo.vmax = Some(num(x))),
+            bound: Bound::Positive,
+            // Infinite while no limit is set.
+            ..q("servo-velocity-max", "m/s", "servo_vmax", |w, k| {
+                s(w.bodies.walls[k].servo.vmax.unwrap_or(f64::INFINITY))
+            })
+        },
     ],
     aliases: &[
         ("xvelocity", "velocity-x"),

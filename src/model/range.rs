@@ -42,7 +42,7 @@ pub enum RangeElem {
     Radius(f64, f64),
     /// Position inside the polygon with these vertices (even-odd rule).
     Polygon(Vec<Vec2>),
-    /// A wall of this name (`range set name 'n'`).
+    /// A wall of this name (`range set name 'n'`; [`crate::model::wall::Wall::answers_to`]).
     Name(String),
     /// `range fish @f`: the balls for which the function returned true,
     /// by id (the command asks the function before it selects).
@@ -123,7 +123,7 @@ impl Range {
         self.combine(|e| match e {
             RangeElem::Id(lo, hi) => (*lo..=*hi).contains(&wall.id),
             RangeElem::Group { name, .. } => &wall.group == name || &wall.name == name,
-            RangeElem::Name(name) => &wall.name == name,
+            RangeElem::Name(name) => wall.answers_to(name),
             RangeElem::Fish { ids, .. } => ids.contains(&wall.id),
             RangeElem::Radius(..) => false,
             RangeElem::ContactType(_) | RangeElem::ContactModel(_) | RangeElem::Active(_) => true,

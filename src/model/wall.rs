@@ -12,6 +12,7 @@
 //! `clone_from` reuses memory so a rollback checkpoint does not allocate.
 
 use super::ball::clone_map_from;
+use super::servo::Servo;
 use crate::math::{closest_on_segment, Vec2};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -43,6 +44,9 @@ pub struct Wall {
     pub rotation: f64,
     /// Surface properties for inheritance.
     pub props: BTreeMap<String, f64>,
+    /// The built-in servo (inactive unless `wall servo activate on`).
+    #[serde(default)]
+    pub servo: Servo,
 }
 
 impl Clone for Wall {
@@ -65,6 +69,7 @@ impl Clone for Wall {
             disp,
             rotation,
             props,
+            servo,
         } = self;
         *id = o.id;
         name.clone_from(&o.name);
@@ -78,6 +83,7 @@ impl Clone for Wall {
         *disp = o.disp;
         *rotation = o.rotation;
         clone_map_from(props, &o.props);
+        servo.clone_from(&o.servo);
     }
 }
 
@@ -97,7 +103,23 @@ impl Wall {
             disp: Vec2::ZERO,
             rotation: 0.0,
             props: BTreeMap::new(),
+            servo: Servo::default(),
         }
+    }
+    /// Whether `name` names this wall: its name in any case, or its name
+    /// without the trailing id digits PFC scripts leave off for box walls
+    /// (`vesselLeft` for `vesselLeft4`). [`Wall::is_named`] is the first test.
+    pub fn answers_to(&self, name: &str) -> bool {
+        let n = &self.name;
+        self.is_named(name)
+            || (n.len() > name.len()
+                && n.is_char_boundary(name.len())
+                && n[..name.len()].eq_ignore_ascii_case(name)
+                && n[name.len()..].chars().all(|c| c.is_ascii_digit()))
+    }
+    /// Whether `name` is this wall's name, in any case.
+    pub fn is_named(&self, name: &str) -> bool {
+        self.name.eq_ignore_ascii_case(name)
     }
     /// Centroid of the vertices (the wall's position).
     pub fn centroid(&self) -> Vec2 {

@@ -107,6 +107,8 @@ impl World {
             self.clock.energy.body_work += body_work;
             self.clock.energy.local_damping += damp_work;
         }
+        // The servos set their walls' velocities from the last forces.
+        self.apply_servos();
         let mut bw = 0.0;
         for w in &mut self.bodies.walls {
             if track {
