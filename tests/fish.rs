@@ -894,3 +894,26 @@ fn errors_on_continued_lines_are_at_their_own_line() {
         .unwrap_err();
     assert_eq!((e.line, e.col), (4, 4), "{e}");
 }
+
+/// A FISH function's value stays from one call to the next, an assignment
+/// to its name outside it (`[stop_me = 0]`, as PFC scripts reset a halt
+/// function before a solve) sets where the next call starts, and a
+/// function defined again starts at 0.
+#[test]
+fn function_values_persist_between_calls() {
+    let dir = temp_dir("fvalue");
+    let s = session();
+    run_file(
+        &s,
+        &file(
+            &dir,
+            "f.p2dat",
+            "fish define cnt\n  cnt = cnt + 1\nend\n[a = cnt]\n[b = cnt]\n[cnt = 10]\n[c = cnt]\n\
+             fish define halt\n  if 1 > 2 then\n    halt = 1\n  endif\nend\n[halt = 7]\n[h = halt]\n\
+             fish define cnt\n  cnt = cnt + 1\nend\n[d = cnt]\n",
+        ),
+    );
+    for (n, want) in [("a", 1.0), ("b", 2.0), ("c", 11.0), ("h", 7.0), ("d", 1.0)] {
+        assert_eq!(f64_of(&s, n), want, "{n}");
+    }
+}

@@ -236,3 +236,96 @@ fn granular_example_fish_translates() {
     eprintln!("granular example: {n} FISH functions translate");
     assert!(n >= 10);
 }
+
+/// The side walls' confining stress σ_xx and the top and bottom's σ_yy
+/// (PFC's sign: compression negative), from the wall forces and the
+/// box's size, as the example's `wsxx` and `wsyy` compute them.
+fn box_stress(s: &Session) -> (f64, f64) {
+    let w = s.world();
+    let find = |n: &str| {
+        w.walls()
+            .iter()
+            .find(|x| x.answers_to(n))
+            .unwrap_or_else(|| panic!("no wall {n}"))
+    };
+    let (l, r, b, t) = (
+        find("vesselLeft"),
+        find("vesselRight"),
+        find("vesselBottom"),
+        find("vesselTop"),
+    );
+    let (wlx, wly) = (
+        r.centroid().x - l.centroid().x,
+        t.centroid().y - b.centroid().y,
+    );
+    (
+        0.5 * (l.force_contact.x - r.force_contact.x) / wly,
+        0.5 * (b.force_contact.y - t.force_contact.y) / wlx,
+    )
+}
+
+/// Itasca's 2D granular example, `Doall.p2dat` unchanged: a loose and a
+/// dense specimen made, compacted by the built-in wall servo to an
+/// isotropic 0.5 MPa (`CompactSpecimen`: four servos whose targets a FISH
+/// callback at 9.0 updates every cycle), a biaxial test on each with the
+/// side servos holding the confinement, a load–unload test, a simple and
+/// a pure shear test. The files call each other by relative names, so
+/// they run from a copy of the folder in the test's own folder.
+#[test]
+fn granular_biaxial_example_runs_unchanged() {
+    let Some(d) = examples() else { return };
+    let src = d.join("examples/granular");
+    let dir = temp_dir("granular");
+    for e in std::fs::read_dir(&src).unwrap().flatten() {
+        if e.path().is_file() {
+            std::fs::copy(e.path(), dir.join(e.file_name())).unwrap();
+        }
+    }
+    {
+        let _g = CWD.lock().unwrap_or_else(|p| p.into_inner());
+        let back = std::env::current_dir().unwrap();
+        std::env::set_current_dir(&dir).unwrap();
+        let s = Session::new(Options {
+            quiet: true,
+            ..Default::default()
+        });
+        let t = std::time::Instant::now();
+        let r = s.run_file("Doall.p2dat");
+        std::env::set_current_dir(&back).unwrap();
+        eprintln!(
+            "granular Doall: {:?} in {:.1?}",
+            r.as_ref().map(|_| "ran to the end"),
+            t.elapsed()
+        );
+        if let Err(e) = r {
+            panic!("{e}");
+        }
+    }
+    for f in ["loose", "dense"] {
+        let s = Session::new(Options {
+            quiet: true,
+            ..Default::default()
+        });
+        let iso = dir.join(format!("biaxial-iso{f}.p2sav"));
+        s.command(&format!("model restore '{}'", iso.display()))
+            .unwrap();
+        let (sxx, syy) = box_stress(&s);
+        eprintln!("{f}: isotropic sxx {sxx:.6e} syy {syy:.6e}");
+        // The file's own stop test: both within 0.5 % of -5e5.
+        for v in [sxx, syy] {
+            assert!((v / -5e5 - 1.0).abs() <= 5e-3, "{f}: {sxx} {syy}");
+        }
+        let fin = dir.join(format!("biaxial-final{f}.p2sav"));
+        s.command(&format!("model restore '{}'", fin.display()))
+            .unwrap();
+        let (sxx, syy) = box_stress(&s);
+        eprintln!("{f}: after the biaxial test sxx {sxx:.6e} syy {syy:.6e}");
+        // The side servos still hold the confinement at 7.5 % axial
+        // strain; the axial stress is above it (a deviator).
+        assert!((sxx / -5e5 - 1.0).abs() <= 0.01, "{f}: sxx {sxx}");
+        assert!(syy < sxx, "{f}: syy {syy} against sxx {sxx}");
+    }
+    for f in ["biaxial-unload", "simpleshear-final", "pureshear-final"] {
+        assert!(dir.join(format!("{f}.p2sav")).is_file(), "{f}");
+    }
+}

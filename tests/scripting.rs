@@ -749,7 +749,7 @@ fn table_write_is_relative_to_out_dir() {
 }
 
 #[test]
-fn restored_globals_include_plain_values_only() {
+fn restored_globals_include_values_and_handles() {
     let dir = temp_dir("globals");
     let file = dir.join("g.p2sav");
     let s = session();
@@ -757,7 +757,11 @@ fn restored_globals_include_plain_values_only() {
         &s,
         &format!(
             "let i = 3;\nlet f = 0.1;\nlet t = \"text\";\nlet a = [1, 2.5, \"x\", [true]];\n\
-             let m = #{{ k: 1, s: \"v\" }};\nlet u;\nlet v = vec(1.0, 2.0);\n\
+             let m = #{{ k: 1, s: \"v\", n: #{{ c: 2 }} }};\nlet u;\nlet v = vec(1.0, 2.0);\n\
+             model domain extent -1 1\n\
+             wall create vertices -0.5 0 0.5 0 id 4\n\
+             ball create radius 0.1 position (0.2,0.3) id 9\n\
+             let wp = wall.find(4);\nlet bp = ball.find(9);\nlet hs = [wp, bp];\n\
              model save '{}'",
             file.display()
         ),
@@ -774,6 +778,11 @@ fn restored_globals_include_plain_values_only() {
     );
     assert_eq!(t.eval("m.k").unwrap().as_int().unwrap(), 1);
     assert!(t.global("u").unwrap().is_unit());
+    assert_eq!(t.eval("m.n.c").unwrap().as_int().unwrap(), 2);
+    // Wall and ball handles (FISH pointers) come back by id.
+    assert_eq!(t.eval("wp.id").unwrap().as_int().unwrap(), 4);
+    assert_eq!(t.eval("bp.pos.y").unwrap().as_float().unwrap(), 0.3);
+    assert_eq!(t.eval("hs[1].id").unwrap().as_int().unwrap(), 9);
     // Globals are visible to functions after a restore, too.
     run(&t, "fn fi() { i * 2 }\nlet j = fi();");
     assert_eq!(int(&t, "j"), 6);

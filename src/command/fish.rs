@@ -101,7 +101,31 @@ pub fn callback(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErro
                 w.remove_callback(i);
                 Ok(String::new())
             }
-            None => Err(cur.err_word(format!("@{f}"), "no such callback is registered")),
+            None => {
+                // Registered at other points only: PFC scripts remove a
+                // callback at a point other than the one they added it at
+                // (its granular example: added at 9.0, removed at 1.0);
+                // say so and keep it, rather than stop the file.
+                let at: Vec<String> = w
+                    .callbacks()
+                    .iter()
+                    .filter(|c| c.func == f)
+                    .map(|c| match (c.point, &c.event) {
+                        (Some(p), _) => format!("{p:?}"),
+                        (None, Some(e)) => format!("event {e}"),
+                        (None, None) => "?".into(),
+                    })
+                    .collect();
+                if at.is_empty() {
+                    Err(cur.err_word(format!("@{f}"), "no such callback is registered"))
+                } else {
+                    Ok(format!(
+                        "{}: @{f} is not registered there (it is at {}); nothing removed",
+                        cur.cmd,
+                        at.join(", ")
+                    ))
+                }
+            }
         }
     }
 }

@@ -868,6 +868,15 @@ impl<'n> Translator<'n> {
         let rhs = self.full_expr(&t[k + 1..], line, end)?;
         let lhs = self.full_expr(&t[..k], line, t[k].col)?;
         match lhs {
+            // Another function's value (`[stop_me = 0]` before a solve):
+            // where that function's next call starts.
+            Ex::Name(n, c)
+                if !n.contains('.') && !self.is_local(&n) && self.names.is_function(&n) =>
+            {
+                o.push(&format!("__fv_set(\"{}\", ", rhai_name(&n)), Some(c));
+                self.emit(&rhs, o, line)?;
+                o.push(");", None);
+            }
             Ex::Name(n, c) if !n.contains('.') => {
                 if !self.is_local(&n) {
                     self.globals.insert(n.clone());
@@ -1157,13 +1166,13 @@ impl<'n> Translator<'n> {
             "return" if self.func.is_some() => {
                 let f = rhai_name(self.func.as_deref().unwrap_or(""));
                 if rest.is_empty() {
-                    o.push(&format!("return {f};"), Some(c0));
+                    o.push(&format!("return __fv_set(\"{f}\", {f});"), Some(c0));
                 } else {
                     // `return e`: the function's value is e.
                     let e = self.full_expr(rest, line, end)?;
                     o.push(&format!("{f} = "), Some(c0));
                     self.emit(&e, o, line)?;
-                    o.push(&format!("; return {f};"), None);
+                    o.push(&format!("; return __fv_set(\"{f}\", {f});"), None);
                 }
             }
             "array" | "matrix"
@@ -1805,11 +1814,20 @@ pub fn function(lines: &[SrcLine], names: &dyn Names) -> Result<Function, FishEr
             _ => {}
         }
     }
+    // The function's value starts where its last call (or an assignment
+    // from outside, `[f = 0]`) left it, as in FISH; other locals at 0.
     let hoisted: Vec<String> = tr
         .locals
         .iter()
         .filter(|n| !params.contains(n))
-        .map(|n| format!("let {} = 0;", rhai_name(n)))
+        .map(|n| {
+            let r = rhai_name(n);
+            if *n == name {
+                format!("let {r} = __fv_get(\"{r}\");")
+            } else {
+                format!("let {r} = 0;")
+            }
+        })
         .collect();
     let mut out_lines = Vec::new();
     let mut maps = Vec::new();
@@ -1849,7 +1867,8 @@ pub fn function(lines: &[SrcLine], names: &dyn Names) -> Result<Function, FishEr
         });
     }
     let mut o = Out::default();
-    o.push(&format!("{} }}", rhai_name(&name)), Some(endl.col0));
+    let r = rhai_name(&name);
+    o.push(&format!("__fv_set(\"{r}\", {r}) }}"), Some(endl.col0));
     out_lines.push(o.s);
     maps.push(o.map);
     let mut globals = tr.globals;
@@ -1901,14 +1920,17 @@ mod tests {
         )
         .unwrap();
         assert_eq!(f.lines.len(), 12);
-        assert_eq!(f.lines[0], "fn f(a) { let f = 0; let n = 0; let s = 0;");
+        assert_eq!(
+            f.lines[0],
+            "fn f(a) { let f = __fv_get(\"f\"); let n = 0; let s = 0;"
+        );
         assert_eq!(
             f.lines[2],
             "for __lv1 in __frange(1, a) { n = __lv1; let __jmp1 = 0;"
         );
         assert_eq!(f.lines[3], "s = (s + __fpow(n, 2));");
         assert_eq!(f.lines[6], "f = (__fx_math_sqrt(s) / wly());");
-        assert_eq!(f.lines[11], "f }");
+        assert_eq!(f.lines[11], "__fv_set(\"f\", f) }");
         assert!(f.globals.contains("g") && !f.globals.contains("s"));
     }
     #[test]

@@ -125,7 +125,8 @@ pub(crate) fn vecv(d: &Dynamic, what: &str) -> R<Vec2> {
     Err(format!("{what}: expected vec(x, y), got {}", d.type_name()).into())
 }
 
-/// Plain rhai values to JSON (for saving globals); None for other types.
+/// Plain rhai values and body, contact and circle handles to JSON (for
+/// saving globals); None for other types.
 pub fn dynamic_to_json(d: &Dynamic) -> Option<serde_json::Value> {
     use serde_json::Value as J;
     if d.is_unit() {
@@ -147,6 +148,24 @@ pub fn dynamic_to_json(d: &Dynamic) -> Option<serde_json::Value> {
         let mut o = serde_json::Map::new();
         o.insert("$vec".into(), J::Array(vec![J::from(v.x), J::from(v.y)]));
         return Some(J::Object(o));
+    }
+    // Handles by id (ids survive a save and restore).
+    let handle = |tag: &str, id: u64| {
+        let mut o = serde_json::Map::new();
+        o.insert(tag.into(), J::from(id));
+        Some(J::Object(o))
+    };
+    if let Some(h) = d.clone().try_cast::<BallRef>() {
+        return handle("$ball", h.id);
+    }
+    if let Some(h) = d.clone().try_cast::<WallRef>() {
+        return handle("$wall", h.id);
+    }
+    if let Some(h) = d.clone().try_cast::<ContactRef>() {
+        return handle("$contact", h.id);
+    }
+    if let Some(h) = d.clone().try_cast::<MeasureRef>() {
+        return handle("$measure", h.id);
     }
     if let Some(a) = d.clone().try_cast::<Array>() {
         return a
@@ -186,6 +205,25 @@ pub fn json_to_dynamic(j: &serde_json::Value) -> Dynamic {
                     Dynamic::from(Vec2::new(a[0].unwrap_or(0.0), a[1].unwrap_or(0.0)))
                 }
                 _ => Dynamic::UNIT,
+            }
+        }
+        J::Object(o) if o.len() == 1 && o.values().all(|v| v.as_u64().is_some()) => {
+            let (tag, v) = o
+                .iter()
+                .next()
+                .map(|(k, v)| (k.as_str(), v))
+                .unwrap_or(("", j));
+            let id = v.as_u64().unwrap_or(0);
+            match tag {
+                "$ball" => Dynamic::from(BallRef { id }),
+                "$wall" => Dynamic::from(WallRef { id }),
+                "$contact" => Dynamic::from(ContactRef::new(id)),
+                "$measure" => Dynamic::from(MeasureRef { id }),
+                _ => {
+                    let mut m = Map::new();
+                    m.insert(tag.into(), json_to_dynamic(v));
+                    Dynamic::from(m)
+                }
             }
         }
         J::Object(o) => {
@@ -317,6 +355,27 @@ fn register_globals(e: &mut Engine, sh: &Arc<Shared>) {
             if let Ok(mut g) = sh.globals.write() {
                 g.insert(name.to_string(), Dynamic::UNIT.into_shared());
             }
+        });
+    }
+    // A FISH function's value between calls (`__fv_get`, `__fv_set`, which
+    // the FISH translation writes), held as the global `__fv_<name>`.
+    {
+        let sh = sh.clone();
+        e.register_fn("__fv_get", move |name: &str| -> Dynamic {
+            sh.globals
+                .read()
+                .ok()
+                .and_then(|g| g.get(&format!("__fv_{name}")).map(|v| v.flatten_clone()))
+                .unwrap_or(Dynamic::from(0 as INT))
+        });
+    }
+    {
+        let sh = sh.clone();
+        e.register_fn("__fv_set", move |name: &str, v: Dynamic| -> Dynamic {
+            if let Ok(mut g) = sh.globals.write() {
+                g.insert(format!("__fv_{name}"), v.clone());
+            }
+            v
         });
     }
     let sh = sh.clone();
@@ -578,15 +637,8 @@ pub(crate) fn wall_find(w: &World, key: &Dynamic) -> Dynamic {
         let name = key.to_string();
         w.walls()
             .iter()
-            .find(|x| x.name.eq_ignore_ascii_case(&name))
-            .or_else(|| {
-                w.walls().iter().find(|x| {
-                    x.name.len() > name.len()
-                        && x.name.is_char_boundary(name.len())
-                        && x.name[..name.len()].eq_ignore_ascii_case(&name)
-                        && x.name[name.len()..].chars().all(|c| c.is_ascii_digit())
-                })
-            })
+            .find(|x| x.is_named(&name))
+            .or_else(|| w.walls().iter().find(|x| x.answers_to(&name)))
             .map(|x| x.id)
     };
     id.map(|id| Dynamic::from(WallRef { id }))

@@ -406,6 +406,12 @@ pub fn install(
     super::add_functions(sh, &ast);
     super::create_globals(sh, &f.globals, true);
     super::forget_auto_global(sh, &translate::rhai_name(&f.name));
+    // A function (re)defined starts with the value 0, not the last value
+    // of an earlier function of that name (a restore puts the saved value
+    // back after installing the functions).
+    if let Ok(mut g) = sh.globals.write() {
+        g.remove(&format!("__fv_{}", translate::rhai_name(&f.name)));
+    }
     if let Ok(mut st) = sh.fish.lock() {
         let fname = translate::rhai_name(&f.name);
         for (k, m) in f.maps.iter().enumerate() {
