@@ -318,3 +318,70 @@ fn servo_save_restore_continues_bit_identically() {
     }
     assert_eq!(a.world().state_hash(), b.world().state_hash());
 }
+
+/// A loose cloud of discs (9 % solid) is closed by four servo walls at
+/// `velocity-max`, without a soft-contact stage, and brought to an
+/// isotropic 100 kPa: every disc stays inside, overlaps stay below 2 % of
+/// the smallest radius, and both stresses reach the target within 0.1 %.
+#[test]
+fn servo_closes_a_loose_sample() {
+    let s = session();
+    run(
+        &s,
+        r#"
+        model domain extent -0.2 0.2
+        contact cmat default model linear method deformability emod 1e8 kratio 2.5 property fric 0.3
+        wall generate name 'vessel' box -0.05 0.05
+        model random 11
+        ball generate number 300 radius 0.0008 0.0012 box -0.045 0.045
+        ball attribute density 2500 damp 0.7
+        fn width() { wall.find("vesselRight").pos.x - wall.find("vesselLeft").pos.x }
+        fn height() { wall.find("vesselTop").pos.y - wall.find("vesselBottom").pos.y }
+        wall servo activate on force-x -1 velocity-max 1.0 range set name 'vesselRight'
+        wall servo activate on force-x 1 velocity-max 1.0 range set name 'vesselLeft'
+        wall servo activate on force-y -1 velocity-max 1.0 range set name 'vesselTop'
+        wall servo activate on force-y 1 velocity-max 1.0 range set name 'vesselBottom'
+        fn servo_walls() {
+            let s = 1e5;
+            let h = height();
+            let w = width();
+            let r = wall.find("vesselRight");
+            r.servo_force = vec(-s * h, 0.0);
+            let l = wall.find("vesselLeft");
+            l.servo_force = vec(s * h, 0.0);
+            let t = wall.find("vesselTop");
+            t.servo_force = vec(0.0, -s * w);
+            let b = wall.find("vesselBottom");
+            b.servo_force = vec(0.0, s * w);
+        }
+        fish callback add @servo_walls 9.0
+        model cycle 80000
+        let right = wall.find("vesselRight");
+        let left = wall.find("vesselLeft");
+        let top = wall.find("vesselTop");
+        let bottom = wall.find("vesselBottom");
+        let sxx = (right.force_contact.x - left.force_contact.x) / (2.0 * height());
+        let syy = (top.force_contact.y - bottom.force_contact.y) / (2.0 * width());
+        let maxov = 0.0;
+        for c in contact.list() { if -c.gap > maxov { maxov = -c.gap; } }
+        let inside = 0;
+        for b in ball.list() {
+            if b.pos.x > left.pos.x && b.pos.x < right.pos.x && b.pos.y > bottom.pos.y && b.pos.y < top.pos.y { inside += 1; }
+        }
+        let side = width();
+        "#,
+    );
+    assert_eq!(eval_f64(&s, "inside"), 300.0);
+    assert!(
+        eval_f64(&s, "side") < 0.04,
+        "closed: {}",
+        eval_f64(&s, "side")
+    );
+    assert!(
+        eval_f64(&s, "maxov") < 0.02 * 0.0008,
+        "overlap {}",
+        eval_f64(&s, "maxov")
+    );
+    assert_close("sigma_xx", eval_f64(&s, "sxx"), 1e5, 1e-3);
+    assert_close("sigma_yy", eval_f64(&s, "syy"), 1e5, 1e-3);
+}
