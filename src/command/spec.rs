@@ -388,7 +388,7 @@ pub static COMMANDS: &[Spec] = &[
     Spec {
         path: "measure history",
         aliases: &[],
-        usage: "measure history [name 's'] porosity|coordination|stress-xx|stress-yy|stress-xy|stress-yx|strainrate-xx|strainrate-yy|strainrate-xy|strainrate-yx|radius|position-x|position-y id i",
+        usage: "measure history [name 's'] porosity|coordination|stress-xx|stress-yy|stress-xy|stress-yx|strainrate-xx|strainrate-yy|strainrate-xy|strainrate-yx|fabric-xx|fabric-yy|fabric-xy|anisotropy|anisotropy-direction|radius|position-x|position-y id i",
         text: "Records a circle quantity.",
         run: measure::history,
     },

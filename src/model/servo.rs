@@ -31,7 +31,7 @@
 //!
 //! To add a servo mode (a moment target, a stress target that knows the
 //! loaded length), add its field to [`Servo`] with `#[serde(default)]`
-//! and its case to [`World::apply_servos`].
+//! and its case to `World::apply_servos`.
 
 use super::contact::ContactKind;
 use super::World;

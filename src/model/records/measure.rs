@@ -13,7 +13,15 @@
 //!   the ball centre to the contact point (a wall has no centre), which is
 //!   the per-particle form of the same sum. Negative in compression;
 //! - strain rate: symmetric part of the velocity gradient fitted by least
-//!   squares to the velocities of the balls whose centre is inside.
+//!   squares to the velocities of the balls whose centre is inside;
+//! - contact fabric φ = (1/N) Σ n ⊗ n over the N active ball–ball contacts
+//!   whose point is inside (Satake 1982; Rothenburg & Bathurst 1989), its
+//!   anisotropy a = 2(φ₁ − φ₂)/(φ₁ + φ₂) from the principal values
+//!   φ₁ ≥ φ₂ (0 for an isotropic fabric, 2 when every normal is parallel;
+//!   the first term of the normals' Fourier density E(θ) = (1 + a cos
+//!   2(θ − θₐ))/2π), and its direction θₐ, the principal direction of φ₁ in
+//!   degrees in [0, 180). Facet contacts are left out: a wall's normals
+//!   would show the box, not the packing.
 //!
 //! Add a quantity by adding a case to [`Measure::quantity`] and its name to
 //! [`QUANTITIES`].
@@ -36,6 +44,11 @@ pub const QUANTITIES: &[&str] = &[
     "strainrate-yy",
     "strainrate-xy",
     "strainrate-yx",
+    "fabric-xx",
+    "fabric-yy",
+    "fabric-xy",
+    "anisotropy",
+    "anisotropy-direction",
     "radius",
     "position-x",
     "position-y",
@@ -89,6 +102,43 @@ impl Measure {
             }
         }
         1.0 - mat / area
+    }
+    /// Contact fabric φ = (1/N) Σ n ⊗ n of the active ball–ball contacts
+    /// whose point is inside (zero without such contacts).
+    pub fn fabric(&self, w: &World) -> Tensor2 {
+        let (mut t, mut n) = (Tensor2::default(), 0usize);
+        for c in &w.contacts().list {
+            if c.kind != ContactKind::BallBall || !c.active {
+                continue;
+            }
+            if self.rel(w, w.contact_point(c)).length() > self.radius {
+                continue;
+            }
+            let v = c.normal;
+            t.xx += v.x * v.x;
+            t.yy += v.y * v.y;
+            t.xy += v.x * v.y;
+            n += 1;
+        }
+        if n > 0 {
+            let k = n as f64;
+            t.xx /= k;
+            t.yy /= k;
+            t.xy /= k;
+        }
+        t
+    }
+    /// Anisotropy a = 2(φ₁ − φ₂)/(φ₁ + φ₂) of the fabric and its direction
+    /// θₐ in degrees, in [0, 180).
+    pub fn anisotropy(&self, w: &World) -> (f64, f64) {
+        let f = self.fabric(w);
+        let tr = f.xx + f.yy;
+        if tr <= 0.0 {
+            return (0.0, 0.0);
+        }
+        let d = (0.25 * (f.xx - f.yy).powi(2) + f.xy * f.xy).sqrt();
+        let theta = (0.5 * (2.0 * f.xy).atan2(f.xx - f.yy)).to_degrees();
+        (4.0 * d / tr, theta.rem_euclid(180.0))
     }
     /// Coordination number of the balls with centre inside.
     pub fn coordination(&self, w: &World) -> f64 {
@@ -170,6 +220,11 @@ impl Measure {
             "strainrate-xx" => self.strain_rate(w).xx,
             "strainrate-yy" => self.strain_rate(w).yy,
             "strainrate-xy" | "strainrate-yx" => self.strain_rate(w).xy,
+            "fabric-xx" => self.fabric(w).xx,
+            "fabric-yy" => self.fabric(w).yy,
+            "fabric-xy" => self.fabric(w).xy,
+            "anisotropy" => self.anisotropy(w).0,
+            "anisotropy-direction" => self.anisotropy(w).1,
             "radius" => self.radius,
             "position-x" => self.pos.x,
             "position-y" => self.pos.y,
