@@ -42,9 +42,15 @@ fn run_in(tag: &str, files: &[&Path]) -> Session {
 /// [`run_in`], also returning the working folder.
 fn run_in_dir(tag: &str, files: &[&Path]) -> (Session, PathBuf) {
     let dir = temp_dir(tag);
+    (run_files_in(&dir, files), dir)
+}
+
+/// Runs `files` one after another in one session with `dir` as the
+/// working folder.
+fn run_files_in(dir: &Path, files: &[&Path]) -> Session {
     let _g = CWD.lock().unwrap_or_else(|p| p.into_inner());
     let back = std::env::current_dir().unwrap();
-    std::env::set_current_dir(&dir).unwrap();
+    std::env::set_current_dir(dir).unwrap();
     let s = Session::new(Options {
         quiet: true,
         ..Default::default()
@@ -64,7 +70,7 @@ fn run_in_dir(tag: &str, files: &[&Path]) -> (Session, PathBuf) {
         }
     }
     std::env::set_current_dir(&back).unwrap();
-    (s, dir)
+    s
 }
 
 /// The walls' total vertical force against the balls' weight (|g| given).
@@ -281,26 +287,7 @@ fn granular_biaxial_example_runs_unchanged() {
             std::fs::copy(e.path(), dir.join(e.file_name())).unwrap();
         }
     }
-    {
-        let _g = CWD.lock().unwrap_or_else(|p| p.into_inner());
-        let back = std::env::current_dir().unwrap();
-        std::env::set_current_dir(&dir).unwrap();
-        let s = Session::new(Options {
-            quiet: true,
-            ..Default::default()
-        });
-        let t = std::time::Instant::now();
-        let r = s.run_file("Doall.p2dat");
-        std::env::set_current_dir(&back).unwrap();
-        eprintln!(
-            "granular Doall: {:?} in {:.1?}",
-            r.as_ref().map(|_| "ran to the end"),
-            t.elapsed()
-        );
-        if let Err(e) = r {
-            panic!("{e}");
-        }
-    }
+    run_files_in(&dir, &[Path::new("Doall.p2dat")]);
     for f in ["loose", "dense"] {
         let s = Session::new(Options {
             quiet: true,

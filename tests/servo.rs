@@ -199,6 +199,37 @@ fn servo_bad_input() {
     );
 }
 
+/// The four walls of `wall generate name 'vessel' box …` on servos (PFC's
+/// convention: each pushes inwards) at `velocity-max vmax`, their targets
+/// an isotropic 100 kPa times the current box size, set every cycle by a
+/// rhai callback at 9.0; `width()` and `height()` give the box's size.
+fn four_servos(vmax: f64) -> String {
+    format!(
+        r#"
+        fn width() {{ wall.find("vesselRight").pos.x - wall.find("vesselLeft").pos.x }}
+        fn height() {{ wall.find("vesselTop").pos.y - wall.find("vesselBottom").pos.y }}
+        wall servo activate on force-x -1 velocity-max {vmax:?} range set name 'vesselRight'
+        wall servo activate on force-x 1 velocity-max {vmax:?} range set name 'vesselLeft'
+        wall servo activate on force-y -1 velocity-max {vmax:?} range set name 'vesselTop'
+        wall servo activate on force-y 1 velocity-max {vmax:?} range set name 'vesselBottom'
+        fn servo_walls() {{
+            let s = 1e5;
+            let h = height();
+            let w = width();
+            let r = wall.find("vesselRight");
+            r.servo_force = vec(-s * h, 0.0);
+            let l = wall.find("vesselLeft");
+            l.servo_force = vec(s * h, 0.0);
+            let t = wall.find("vesselTop");
+            t.servo_force = vec(0.0, -s * w);
+            let b = wall.find("vesselBottom");
+            b.servo_force = vec(0.0, s * w);
+        }}
+        fish callback add @servo_walls 9.0
+"#
+    )
+}
+
 /// A biaxial sample (PFC's convention: the side walls' servos hold a
 /// confining stress σ from the current height, updated every cycle by a
 /// rhai callback at 9.0) compressed axially by the top and bottom walls
@@ -211,7 +242,9 @@ fn servo_holds_a_confining_stress_on_a_deforming_sample() {
     let s = session();
     run(
         &s,
-        r#"
+        &format!(
+            "{}{}{}",
+            r#"
         model domain extent -0.1 0.1
         contact cmat default model linear method deformability emod 1e8 kratio 2.5 property fric 0.3
         wall generate name 'vessel' box -0.02 0.02
@@ -224,27 +257,9 @@ fn servo_holds_a_confining_stress_on_a_deforming_sample() {
         let left = wall.find("vesselLeft");
         let top = wall.find("vesselTop");
         let bottom = wall.find("vesselBottom");
-        fn width() { wall.find("vesselRight").pos.x - wall.find("vesselLeft").pos.x }
-        fn height() { wall.find("vesselTop").pos.y - wall.find("vesselBottom").pos.y }
-        wall servo activate on force-x -1 velocity-max 0.5 range set name 'vesselRight'
-        wall servo activate on force-x 1 velocity-max 0.5 range set name 'vesselLeft'
-        wall servo activate on force-y -1 velocity-max 0.5 range set name 'vesselTop'
-        wall servo activate on force-y 1 velocity-max 0.5 range set name 'vesselBottom'
-        fn servo_walls() {
-            let s = 1e5;
-            let h = height();
-            let w = width();
-            let r = wall.find("vesselRight");
-            r.servo_force = vec(-s * h, 0.0);
-            let l = wall.find("vesselLeft");
-            l.servo_force = vec(s * h, 0.0);
-            let t = wall.find("vesselTop");
-            t.servo_force = vec(0.0, -s * w);
-            let b = wall.find("vesselBottom");
-            b.servo_force = vec(0.0, s * w);
-        }
-        fish callback add @servo_walls 9.0
-        model cycle 6000
+"#,
+            four_servos(0.5),
+            r#"        model cycle 6000
         wall servo activate off range set name 'vesselTop'
         wall servo activate off range set name 'vesselBottom'
         let rate = 0.5;
@@ -270,7 +285,8 @@ fn servo_holds_a_confining_stress_on_a_deforming_sample() {
         let strain = 1.0 - height() / h0;
         let dmean = 0.002;
         let inertial = rate * dmean * (2500.0 / sigma).sqrt();
-        "#,
+        "#
+        ),
     );
     let mean = eval_f64(&s, "mean");
     let sd = eval_f64(&s, "sd");
@@ -328,34 +344,18 @@ fn servo_closes_a_loose_sample() {
     let s = session();
     run(
         &s,
-        r#"
+        &format!(
+            "{}{}{}",
+            r#"
         model domain extent -0.2 0.2
         contact cmat default model linear method deformability emod 1e8 kratio 2.5 property fric 0.3
         wall generate name 'vessel' box -0.05 0.05
         model random 11
         ball generate number 300 radius 0.0008 0.0012 box -0.045 0.045
         ball attribute density 2500 damp 0.7
-        fn width() { wall.find("vesselRight").pos.x - wall.find("vesselLeft").pos.x }
-        fn height() { wall.find("vesselTop").pos.y - wall.find("vesselBottom").pos.y }
-        wall servo activate on force-x -1 velocity-max 1.0 range set name 'vesselRight'
-        wall servo activate on force-x 1 velocity-max 1.0 range set name 'vesselLeft'
-        wall servo activate on force-y -1 velocity-max 1.0 range set name 'vesselTop'
-        wall servo activate on force-y 1 velocity-max 1.0 range set name 'vesselBottom'
-        fn servo_walls() {
-            let s = 1e5;
-            let h = height();
-            let w = width();
-            let r = wall.find("vesselRight");
-            r.servo_force = vec(-s * h, 0.0);
-            let l = wall.find("vesselLeft");
-            l.servo_force = vec(s * h, 0.0);
-            let t = wall.find("vesselTop");
-            t.servo_force = vec(0.0, -s * w);
-            let b = wall.find("vesselBottom");
-            b.servo_force = vec(0.0, s * w);
-        }
-        fish callback add @servo_walls 9.0
-        model cycle 80000
+"#,
+            four_servos(1.0),
+            r#"        model cycle 80000
         let right = wall.find("vesselRight");
         let left = wall.find("vesselLeft");
         let top = wall.find("vesselTop");
@@ -369,7 +369,8 @@ fn servo_closes_a_loose_sample() {
             if b.pos.x > left.pos.x && b.pos.x < right.pos.x && b.pos.y > bottom.pos.y && b.pos.y < top.pos.y { inside += 1; }
         }
         let side = width();
-        "#,
+        "#
+        ),
     );
     assert_eq!(eval_f64(&s, "inside"), 300.0);
     assert!(
