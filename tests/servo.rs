@@ -26,6 +26,30 @@ fn one_contact(gain: &str) -> rpfc::script::Session {
     s
 }
 
+/// The wall of [`one_contact`] settled: the contact force at the target
+/// 1000 N (1e-9), the wall where the overlap is F/kₙ = 1e-3 below the
+/// disc's top at 0.1, and the gain factor `alpha`.
+fn assert_settled(s: &rpfc::script::Session, alpha: f64) {
+    assert_close(
+        "contact force",
+        eval_f64(s, "wall.find(1).force_contact.y"),
+        1000.0,
+        1e-9,
+    );
+    assert_close(
+        "wall height",
+        eval_f64(s, "wall.find(1).pos.y"),
+        0.099,
+        1e-9,
+    );
+    assert_close(
+        "gain factor",
+        eval_f64(s, "wall.find(1).servo_gain"),
+        alpha,
+        0.0,
+    );
+}
+
 /// On one contact of stiffness k the servo moves the wall by
 /// α(Fᵗ − Fᶜ)/k per cycle, so the force error shrinks by the factor 1 − α
 /// every cycle (from the second, once the first has seen the contact's
@@ -48,25 +72,7 @@ fn servo_removes_the_fraction_alpha_of_the_error_each_cycle() {
             );
         }
         cmd(&s, "model cycle 200");
-        assert_close(
-            "contact force",
-            eval_f64(&s, "wall.find(1).force_contact.y"),
-            1000.0,
-            1e-9,
-        );
-        // Overlap F/kₙ = 1e-3 below the disc's top at 0.1.
-        assert_close(
-            "wall height",
-            eval_f64(&s, "wall.find(1).pos.y"),
-            0.099,
-            1e-9,
-        );
-        assert_close(
-            "gain factor",
-            eval_f64(&s, "wall.find(1).servo_gain"),
-            alpha,
-            0.0,
-        );
+        assert_settled(&s, alpha);
     }
 }
 
@@ -185,18 +191,7 @@ fn servo_bad_input() {
     assert!(out.contains("matched no walls"), "{out}");
     // Nothing changed: the servo still pulls the force to its target.
     cmd(&s, "model cycle 100");
-    assert_close(
-        "contact force",
-        eval_f64(&s, "wall.find(1).force_contact.y"),
-        1000.0,
-        1e-9,
-    );
-    assert_close(
-        "gain factor",
-        eval_f64(&s, "wall.find(1).servo_gain"),
-        0.8,
-        0.0,
-    );
+    assert_settled(&s, 0.8);
 }
 
 /// The four walls of `wall generate name 'vessel' box …` on servos (PFC's
