@@ -48,8 +48,9 @@ pub struct Servo {
     pub active: bool,
     /// Target force the wall exerts on the bodies (N, unit thickness).
     pub force: Vec2,
-    /// The controlled direction when the target is zero (the last one
-    /// given by `force-x`, `force-y` or a non-zero `force`).
+    /// The controlled direction n̂: the target's unit vector, kept by
+    /// [`Servo::set_force`] and [`Servo::set_component`] (with a zero
+    /// target, the last one given, or the axis of `force-x 0`/`force-y 0`).
     pub axis: Vec2,
     /// Gain factor α (0 < α ≤ 1 for a stable servo).
     pub gain_factor: f64,
@@ -129,14 +130,9 @@ impl Servo {
             };
         }
     }
-    /// The controlled direction n̂.
+    /// The controlled direction n̂ (the target's, kept by the setters).
     pub fn direction(&self) -> Vec2 {
-        let l = self.force.length();
-        if l > 0.0 && l.is_finite() {
-            self.force / l
-        } else {
-            self.axis
-        }
+        self.axis
     }
     /// The speed along n̂ for the contact force `fc` on the wall.
     pub fn speed(&self, fc: Vec2) -> f64 {
