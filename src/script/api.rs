@@ -184,6 +184,24 @@ pub fn dynamic_to_json(d: &Dynamic) -> Option<serde_json::Value> {
     None
 }
 
+/// A handle saved by [`dynamic_to_json`] (`{"$wall": id}`), if `o` is one.
+fn handle_from_json(o: &serde_json::Map<String, serde_json::Value>) -> Option<Dynamic> {
+    let (tag, v) = o.iter().next().filter(|_| o.len() == 1)?;
+    let id = v.as_u64()?;
+    Some(match tag.as_str() {
+        "$ball" => Dynamic::from(BallRef { id }),
+        "$wall" => Dynamic::from(WallRef { id }),
+        "$contact" => Dynamic::from(ContactRef::new(id)),
+        "$measure" => Dynamic::from(MeasureRef { id }),
+        _ => return None,
+    })
+}
+
+/// The global that holds FISH function `name`'s value between calls.
+pub(crate) fn fn_value_key(name: &str) -> String {
+    format!("__fv_{name}")
+}
+
 /// JSON back to rhai values.
 pub fn json_to_dynamic(j: &serde_json::Value) -> Dynamic {
     use serde_json::Value as J;
@@ -207,26 +225,10 @@ pub fn json_to_dynamic(j: &serde_json::Value) -> Dynamic {
                 _ => Dynamic::UNIT,
             }
         }
-        J::Object(o) if o.len() == 1 && o.values().all(|v| v.as_u64().is_some()) => {
-            let (tag, v) = o
-                .iter()
-                .next()
-                .map(|(k, v)| (k.as_str(), v))
-                .unwrap_or(("", j));
-            let id = v.as_u64().unwrap_or(0);
-            match tag {
-                "$ball" => Dynamic::from(BallRef { id }),
-                "$wall" => Dynamic::from(WallRef { id }),
-                "$contact" => Dynamic::from(ContactRef::new(id)),
-                "$measure" => Dynamic::from(MeasureRef { id }),
-                _ => {
-                    let mut m = Map::new();
-                    m.insert(tag.into(), json_to_dynamic(v));
-                    Dynamic::from(m)
-                }
-            }
-        }
         J::Object(o) => {
+            if let Some(h) = handle_from_json(o) {
+                return h;
+            }
             let mut m = Map::new();
             for (k, v) in o {
                 m.insert(k.as_str().into(), json_to_dynamic(v));
@@ -365,7 +367,7 @@ fn register_globals(e: &mut Engine, sh: &Arc<Shared>) {
             sh.globals
                 .read()
                 .ok()
-                .and_then(|g| g.get(&format!("__fv_{name}")).map(|v| v.flatten_clone()))
+                .and_then(|g| g.get(&fn_value_key(name)).map(|v| v.flatten_clone()))
                 .unwrap_or(Dynamic::from(0 as INT))
         });
     }
@@ -373,7 +375,7 @@ fn register_globals(e: &mut Engine, sh: &Arc<Shared>) {
         let sh = sh.clone();
         e.register_fn("__fv_set", move |name: &str, v: Dynamic| -> Dynamic {
             if let Ok(mut g) = sh.globals.write() {
-                g.insert(format!("__fv_{name}"), v.clone());
+                g.insert(fn_value_key(name), v.clone());
             }
             v
         });

@@ -410,7 +410,7 @@ pub fn install(
     // of an earlier function of that name (a restore puts the saved value
     // back after installing the functions).
     if let Ok(mut g) = sh.globals.write() {
-        g.remove(&format!("__fv_{}", translate::rhai_name(&f.name)));
+        g.remove(&super::api::fn_value_key(&translate::rhai_name(&f.name)));
     }
     if let Ok(mut st) = sh.fish.lock() {
         let fname = translate::rhai_name(&f.name);
