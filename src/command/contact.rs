@@ -60,16 +60,15 @@ pub fn property(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErro
     Ok(format!("{} contacts changed", sel.len()))
 }
 
-/// `contact method`.
+/// `contact method m1 args… [m2 args…] [range …]`: the methods run in
+/// order on each contact whose model has them (PFC's files run
+/// `deformability` over ball–ball and ball–facet contacts alike, and `bond`
+/// where only some contacts can bond); a method that no contact in the range
+/// has is an error, and nothing changes.
 pub fn method(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let mut w = host.world();
-    let mname = match cur.peek() {
-        Some(Tok::Word(m)) => m.clone(),
-        _ => return Err(cur.err("a method name (e.g. deformability)")),
-    };
-    cur.pos += 1;
-    // The name is checked against every model's methods even when the range
-    // holds no contact, so a misspelt method never passes silently.
+    // The names are checked against every model's methods even when the
+    // range holds no contact, so a misspelt method never passes silently.
     let mut known: Vec<&'static str> = Vec::new();
     for n in w.registry().names() {
         if let Some(id) = w.registry().find(n) {
@@ -80,18 +79,27 @@ pub fn method(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
             }
         }
     }
-    if super::cursor::match_keyword(&cur.cmd, &mname, &known).is_err() {
-        return Err(cur
-            .err_word(
-                mname.clone(),
-                format!(
-                    "no contact model has a method of this name; methods: {}",
-                    known.join(", ")
-                ),
-            )
-            .suggest(super::error::closest(&mname, known.iter().copied())));
+    let mut calls: Vec<(String, MethodArgs)> = Vec::new();
+    loop {
+        let mname = match cur.peek() {
+            Some(Tok::Word(m)) if calls.is_empty() || is_method_name(m, &known) => m.clone(),
+            _ if calls.is_empty() => return Err(cur.err("a method name (e.g. deformability)")),
+            _ => break,
+        };
+        if super::cursor::match_keyword(&cur.cmd, &mname, &known).is_err() {
+            return Err(cur
+                .err_word(
+                    mname.clone(),
+                    format!(
+                        "no contact model has a method of this name; methods: {}",
+                        known.join(", ")
+                    ),
+                )
+                .suggest(super::error::closest(&mname, known.iter().copied())));
+        }
+        cur.pos += 1;
+        calls.push((mname, method_args(cur, &known)?));
     }
-    let args = method_args(cur)?;
     let mut r = parse_optional_for(cur, Target::Contact)?;
     if r.has_fish() {
         drop(w);
@@ -100,23 +108,55 @@ pub fn method(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
     }
     cur.finish()?;
     let sel = selected(&w, &r);
-    let resolve = |m: &dyn crate::contact_models::ContactModel| {
+    // Each method: the index in a model's table, None when it has none.
+    let index_in = |m: &dyn crate::contact_models::ContactModel, mname: &str| {
         let names: Vec<&'static str> = m.methods().iter().map(|x| x.name).collect();
-        let mi = super::cursor::match_keyword(&cur.cmd, &mname, &names).map_err(|_| {
-            cur.err_word(
+        super::cursor::match_keyword("", mname, &names)
+            .ok()
+            .and_then(|full| names.iter().position(|n| *n == full))
+    };
+    for (mname, _) in &calls {
+        let models: Vec<usize> = sel
+            .iter()
+            .map(|&c| w.contacts().list[c].model as usize)
+            .collect();
+        if !models.is_empty()
+            && !models
+                .iter()
+                .any(|&id| index_in(w.registry().get(id).get(), mname).is_some())
+        {
+            let mut names: Vec<&str> = models
+                .iter()
+                .map(|&id| w.registry().get(id).get().name())
+                .collect();
+            names.sort_unstable();
+            names.dedup();
+            return Err(cur.err_word(
                 mname.clone(),
                 format!(
-                    "model {} has no method {mname} (methods: {})",
-                    m.name(),
+                    "no contact in the range has a model with this method (their models: {})",
                     names.join(", ")
                 ),
-            )
-        })?;
-        let mi = names.iter().position(|n| *n == mi).unwrap_or(0);
-        Ok((mi, resolve_args(cur, m.methods()[mi].args, &args)?))
+            ));
+        }
+    }
+    let resolve = |k: usize, m: &dyn crate::contact_models::ContactModel| {
+        let (mname, args) = &calls[k];
+        match index_in(m, mname) {
+            None => Ok(None),
+            Some(mi) => Ok(Some((mi, resolve_args(cur, m.methods()[mi].args, args)?))),
+        }
     };
-    w.run_contact_method(&sel, resolve, |e| cur.err_word(mname.clone(), e))?;
-    Ok(format!("{} contacts changed", sel.len()))
+    let changed = w.run_contact_methods(&sel, calls.len(), resolve, |k, e| {
+        cur.err_word(calls[k].0.clone(), e)
+    })?;
+    Ok(format!("{changed} contacts changed"))
+}
+
+/// Whether `word` names a method of some model (it starts the next call of
+/// a `contact method` line).
+fn is_method_name(word: &str, known: &[&'static str]) -> bool {
+    super::cursor::match_keyword("", word, known).is_ok()
 }
 
 /// `contact history`.
@@ -352,21 +392,31 @@ fn prop_values_any(
     Ok(out)
 }
 
-/// `kw v kw v ...` method arguments (keywords resolved later against the method).
-fn method_args(cur: &mut Cursor) -> Result<Vec<(String, f64)>, CmdError> {
+/// A method's arguments as given: (keyword, values).
+type MethodArgs = Vec<(String, Vec<f64>)>;
+
+/// `kw v [v …] kw v …` method arguments, up to the next method name of
+/// `methods`, a structural word or the end (keywords resolved later against
+/// the method; values after the first fill the arguments after it, as in
+/// `bond gap g1 g2`).
+fn method_args(cur: &mut Cursor, methods: &[&'static str]) -> Result<MethodArgs, CmdError> {
     let mut out = Vec::new();
     while let Some(w) = cur.peek_word() {
         if ["range", "method", "property", "inheritance", "proximity"]
             .iter()
             .any(|s| s.eq_ignore_ascii_case(w))
+            || is_method_name(w, methods)
         {
             break;
         }
         let k = w.to_string();
         cur.pos += 1;
         cur.canon_push(k.clone());
-        let v = cur.number(&k)?;
-        out.push((k, v));
+        let mut vals = vec![cur.number(&k)?];
+        while cur.next_is_number() {
+            vals.push(cur.number(&k)?);
+        }
+        out.push((k, vals));
     }
     Ok(out)
 }
@@ -374,13 +424,25 @@ fn method_args(cur: &mut Cursor) -> Result<Vec<(String, f64)>, CmdError> {
 fn resolve_args(
     cur: &Cursor,
     names: &[&'static str],
-    args: &[(String, f64)],
+    args: &MethodArgs,
 ) -> Result<Vec<Option<f64>>, CmdError> {
     let mut vals = vec![None; names.len()];
-    for (k, v) in args {
+    for (k, vs) in args {
         let full = super::cursor::match_keyword(&cur.cmd, k, names)?;
         let i = names.iter().position(|n| *n == full).unwrap_or(0);
-        vals[i] = Some(*v);
+        if i + vs.len() > names.len() {
+            return Err(cur.err_word(
+                k.clone(),
+                format!(
+                    "{full} takes {} value(s) here, got {}",
+                    names.len() - i,
+                    vs.len()
+                ),
+            ));
+        }
+        for (j, v) in vs.iter().enumerate() {
+            vals[i + j] = Some(*v);
+        }
     }
     Ok(vals)
 }
@@ -438,38 +500,48 @@ fn parse_slot(
                 }
             }
             "method" => {
-                let mname = match cur.peek() {
-                    Some(Tok::Word(w)) => w.clone(),
-                    _ => return Err(cur.err("a method name")),
-                };
                 let names: Vec<&'static str> = m.methods().iter().map(|x| x.name).collect();
-                let full =
-                    super::cursor::match_keyword(&cur.cmd, &mname, &names).map_err(|_| {
-                        cur.err_word(
-                            mname.clone(),
-                            format!(
-                                "model {} has no method of this name (methods: {})",
-                                m.name(),
-                                names.join(", ")
-                            ),
-                        )
-                    })?;
-                cur.pos += 1;
-                let mi = names.iter().position(|n| *n == full).unwrap_or(0);
-                let args = method_args(cur)?;
-                let vals = resolve_args(cur, m.methods()[mi].args, &args)?;
-                // Check the arguments on a trial geometry so errors appear now.
-                let mut trial = slot.row.clone();
-                m.method(
-                    &mut trial,
-                    mi,
-                    &vals,
-                    &crate::contact_models::EndGeometry { r1: 1.0, r2: 1.0 },
-                )
-                .map_err(|e| cur.err_word(mname.clone(), e))?;
-                // Given again (on a kept slot), a method replaces its earlier call.
-                slot.methods.retain(|(i, _)| *i != mi);
-                slot.methods.push((mi, vals));
+                let mut first = true;
+                while let Some(mname) = cur.peek_word().map(str::to_string) {
+                    if !first && !is_method_name(&mname, &names) {
+                        break;
+                    }
+                    first = false;
+                    let full =
+                        super::cursor::match_keyword(&cur.cmd, &mname, &names).map_err(|_| {
+                            cur.err_word(
+                                mname.clone(),
+                                format!(
+                                    "model {} has no method of this name (methods: {})",
+                                    m.name(),
+                                    names.join(", ")
+                                ),
+                            )
+                        })?;
+                    cur.pos += 1;
+                    let mi = names.iter().position(|n| *n == full).unwrap_or(0);
+                    let args = method_args(cur, &names)?;
+                    let vals = resolve_args(cur, m.methods()[mi].args, &args)?;
+                    // Check the arguments on a trial geometry so errors appear now.
+                    let mut trial = slot.row.clone();
+                    m.method(
+                        &mut trial,
+                        mi,
+                        &vals,
+                        &crate::contact_models::EndGeometry {
+                            r1: 1.0,
+                            r2: 1.0,
+                            gap: 0.0,
+                        },
+                    )
+                    .map_err(|e| cur.err_word(mname.clone(), e))?;
+                    // Given again (on a kept slot), a method replaces its earlier call.
+                    slot.methods.retain(|(i, _)| *i != mi);
+                    slot.methods.push((mi, vals));
+                }
+                if first {
+                    return Err(cur.err("a method name"));
+                }
             }
             "inheritance" => {
                 let n = cur.name("property name")?;
@@ -497,11 +569,20 @@ fn parse_slot(
 
 /// `contact cmat default|add|apply|list|remove|proximity`.
 pub fn cmat(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
-    let s = cur.expect_keyword(&["default", "add", "apply", "list", "remove", "proximity"])?;
+    let s = cur.expect_keyword(&[
+        "default",
+        "add",
+        "modify",
+        "apply",
+        "list",
+        "remove",
+        "proximity",
+    ])?;
     cur.sub(s);
     match s {
         "default" => cmat_default(host, cur),
         "add" => cmat_add(host, cur),
+        "modify" => cmat_modify(host, cur),
         "apply" => cmat_apply(host, cur),
         "list" => cmat_list(host, cur),
         "remove" => cmat_remove(host, cur),
@@ -590,6 +671,40 @@ fn cmat_add(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     Ok(String::new())
 }
 
+/// `contact cmat modify i [model m] [property …] [method …] [inheritance …]
+/// [proximity d] [range …]`: changes entry `i` (1-based); without `model`
+/// it keeps its model and the settings change it, without `range` its
+/// range. Like every CMAT change it acts on contacts made from now on.
+fn cmat_modify(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let t = cur.peek().map(|t| t.text()).unwrap_or_default();
+    let i = cur.uint("entry index")? as usize;
+    let (reg, base, n) = {
+        let w = host.world();
+        let e = &w.cmat().entries;
+        (
+            w.registry().clone(),
+            i.checked_sub(1)
+                .and_then(|k| e.get(k))
+                .map(|(s, _)| s.clone()),
+            e.len(),
+        )
+    };
+    let Some(base) = base else {
+        return Err(cur.err_word(
+            t,
+            format!("no CMAT entry {i}: the CMAT has {n} entries (see contact cmat list)"),
+        ));
+    };
+    let slot = parse_slot(&reg, cur, Some(base), "entry")?;
+    let r = match cur.try_keyword(&["range"]) {
+        Some(_) => Some(super::range::parse_for(cur, Target::NewContact)?),
+        None => None,
+    };
+    cur.finish()?;
+    host.world().modify_cmat_entry(i - 1, slot, r);
+    Ok(String::new())
+}
+
 /// `contact cmat apply [range ...]`: re-assigns existing contacts, which
 /// otherwise keep the model they were created with.
 fn cmat_apply(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
@@ -638,8 +753,16 @@ fn cmat_list(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> 
 fn cmat_slot_line(w: &World, label: &str, slot: &CmatSlot, kind: ContactKind) -> String {
     let m = w.registry().get(slot.model).get();
     let geom = match kind {
-        ContactKind::BallBall => crate::contact_models::EndGeometry { r1: 1.0, r2: 1.0 },
-        ContactKind::BallFacet => crate::contact_models::EndGeometry { r1: 1.0, r2: 0.0 },
+        ContactKind::BallBall => crate::contact_models::EndGeometry {
+            r1: 1.0,
+            r2: 1.0,
+            gap: 0.0,
+        },
+        ContactKind::BallFacet => crate::contact_models::EndGeometry {
+            r1: 1.0,
+            r2: 0.0,
+            gap: 0.0,
+        },
     };
     let mut given = slot.row.clone();
     let mut by: Vec<Option<&str>> = vec![None; m.props().len()];

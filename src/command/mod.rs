@@ -40,9 +40,8 @@ pub trait Host {
     fn world(&self) -> MutexGuard<'_, World>;
     /// Runs a point callback.
     fn call_point(&mut self, func: &str) -> Result<(), String>;
-    /// Runs an event callback with the contact id and the event value.
-    fn call_event(&mut self, func: &str, contact_id: u64, value: Option<f64>)
-        -> Result<(), String>;
+    /// Runs an event callback with the contact id and the event's values.
+    fn call_event(&mut self, func: &str, contact_id: u64, values: &[f64]) -> Result<(), String>;
     /// Calls a function and returns its value as a number (fish history).
     fn fish_number(&mut self, func: &str) -> Result<f64, String>;
     /// Calls a function and returns whether it asks to stop (fish-halt).
@@ -128,8 +127,8 @@ impl crate::model::run::RunHooks for HostHooks<'_> {
     fn call_point(&mut self, func: &str) -> Result<(), String> {
         self.0.call_point(func)
     }
-    fn call_event(&mut self, func: &str, id: u64, value: Option<f64>) -> Result<(), String> {
-        self.0.call_event(func, id, value)
+    fn call_event(&mut self, func: &str, id: u64, values: &[f64]) -> Result<(), String> {
+        self.0.call_event(func, id, values)
     }
     fn fish_number(&mut self, func: &str) -> Result<f64, String> {
         self.0.fish_number(func)

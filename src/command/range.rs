@@ -117,6 +117,10 @@ fn quantity_element(cur: &mut Cursor, target: Target) -> Result<Option<RangeElem
     cur.pos += 1;
     cur.canon_push(name);
     let a = cur.number(&format!("lower {name}"))?;
+    if name == "gap" && !cur.next_is_number() {
+        // PFC's `gap g`: gaps up to g, as `contact method bond gap g`.
+        return Ok(Some(gap_upto(a)));
+    }
     let b = cur.number(&format!("upper {name}"))?;
     Ok(Some(RangeElem::Quantity {
         name: name.to_string(),
@@ -256,11 +260,33 @@ fn polygon(cur: &mut Cursor) -> Result<RangeElem, CmdError> {
     Ok(RangeElem::Polygon(v))
 }
 
-/// `contact type t.. | model m | active | inactive | activity`.
+/// Contacts whose gap is at most `g` (PFC's one-value `gap g`).
+fn gap_upto(g: f64) -> RangeElem {
+    RangeElem::Quantity {
+        name: "gap".into(),
+        lo: f64::MIN,
+        hi: g,
+    }
+}
+
+/// `contact type t.. | model m | gap g1 [g2] | active | inactive | activity`.
 fn contact(cur: &mut Cursor) -> Result<RangeElem, CmdError> {
-    let sub = cur.expect_keyword(&["type", "model", "activity", "active", "inactive"])?;
+    let sub = cur.expect_keyword(&["type", "model", "gap", "activity", "active", "inactive"])?;
     Ok(match sub {
         "type" => RangeElem::ContactType(contact_types(cur)?),
+        "gap" => {
+            let a = cur.number("gap")?;
+            if cur.next_is_number() {
+                let b = cur.number("upper gap")?;
+                RangeElem::Quantity {
+                    name: "gap".into(),
+                    lo: a.min(b),
+                    hi: a.max(b),
+                }
+            } else {
+                gap_upto(a)
+            }
+        }
         "model" => RangeElem::ContactModel(cur.name("contact model")?),
         "inactive" => RangeElem::Active(false),
         _ => RangeElem::Active(true),

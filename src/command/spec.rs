@@ -311,7 +311,7 @@ pub static COMMANDS: &[Spec] = &[
     Spec {
         path: "contact cmat",
         aliases: &[],
-        usage: "contact cmat default [type 'ball-ball'|'ball-facet'] [model NAME] [property p v ...] [method m arg v ...] [inheritance p on|off ...] [proximity d] ; contact cmat add [i] model NAME ... range ... ; contact cmat apply [range ...] ; contact cmat list ; contact cmat remove i|all",
+        usage: "contact cmat default [type 'ball-ball'|'ball-facet'] [model NAME] [property p v ...] [method m arg v ...] [inheritance p on|off ...] [proximity d] ; contact cmat add [i] model NAME ... range ... ; contact cmat modify i [model NAME] [property ...] [method ...] [range ...] ; contact cmat apply [range ...] ; contact cmat list ; contact cmat remove i|all",
         text: "The contact model assignment table: the first entry whose range holds a new contact wins, else the default of its type, else null. Setting a property explicitly switches its inheritance off. default without model keeps the default's model and changes its settings; type may come anywhere on the line. Property names may be quoted ('bur_knk'). PFC 5: cmat.",
         run: contact::cmat,
     },
@@ -332,8 +332,8 @@ pub static COMMANDS: &[Spec] = &[
     Spec {
         path: "contact method",
         aliases: &[],
-        usage: "contact method NAME arg v ... [range ...]",
-        text: "Runs a model method on existing contacts, e.g. deformability emod E kratio k.",
+        usage: "contact method NAME arg v ... [NAME2 arg v ...] [range ...]",
+        text: "Runs model methods, in order, on the existing contacts whose model has them, e.g. deformability emod E kratio k, bond gap g1 [g2] (linearpbond, linearcbond: bonds contacts whose gap is at most g1, or in [g1, g2]; default 0), unbond, pb_deformability emod E kratio k, cb_strength tensile s shear s. A method no contact in the range has is an error.",
         run: contact::method,
     },
     Spec {

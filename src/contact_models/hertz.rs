@@ -644,7 +644,11 @@ mod tests {
     #[test]
     fn normal_force_two_discs() {
         // R1 = 1 mm, R2 = 3 mm: R_h = 2·3/4 mm = 1.5 mm.
-        let g = EndGeometry { r1: 1e-3, r2: 3e-3 };
+        let g = EndGeometry {
+            r1: 1e-3,
+            r2: 3e-3,
+            gap: 0.0,
+        };
         assert!(rel(effective_radius(&g), 1.5e-3) < 1e-15);
         let hn = 2.0 / 3.0 * (G / (1.0 - NU)) * (2.0 * 1.5e-3f64).sqrt();
         // = (2/3)·4e9·0.0547723 = 1.460593e8
@@ -659,7 +663,16 @@ mod tests {
         assert_eq!(out.moment, 0.0);
         // Equal discs: the classical law (4/3)E*√R* with E* = G/(1−ν), R* = R/2.
         let r = 1e-3;
-        let (hn_eq, _) = coefficients(G, NU, 1.5, effective_radius(&EndGeometry { r1: r, r2: r }));
+        let (hn_eq, _) = coefficients(
+            G,
+            NU,
+            1.5,
+            effective_radius(&EndGeometry {
+                r1: r,
+                r2: r,
+                gap: 0.0,
+            }),
+        );
         let k = 4.0 / 3.0 * (G / (1.0 - NU)) * (r / 2.0f64).sqrt();
         assert!(rel(hn_eq, k) < 1e-14);
     }
@@ -667,7 +680,11 @@ mod tests {
     #[test]
     fn normal_force_disc_on_facet() {
         let r = 2e-3;
-        let g = EndGeometry { r1: r, r2: 0.0 };
+        let g = EndGeometry {
+            r1: r,
+            r2: 0.0,
+            gap: 0.0,
+        };
         assert_eq!(effective_radius(&g), 2.0 * r);
         let (hn, _) = coefficients(G, NU, 1.5, effective_radius(&g));
         // (4/3)(G/(1−ν))√R = (4/3)·4e9·0.0447214 = 2.385139e8.
@@ -687,7 +704,11 @@ mod tests {
 
     #[test]
     fn tangent_stiffness_and_timestep() {
-        let g = EndGeometry { r1: 1e-3, r2: 1e-3 };
+        let g = EndGeometry {
+            r1: 1e-3,
+            r2: 1e-3,
+            gap: 0.0,
+        };
         let rh = effective_radius(&g);
         let (hn, hs) = coefficients(G, NU, 1.5, rh);
         let d: f64 = 4e-6;
@@ -730,7 +751,11 @@ mod tests {
 
     #[test]
     fn shear_limit_and_slip_events() {
-        let g = EndGeometry { r1: 1e-3, r2: 0.0 };
+        let g = EndGeometry {
+            r1: 1e-3,
+            r2: 0.0,
+            gap: 0.0,
+        };
         let mut s = row();
         s[slot::FRIC] = 0.5;
         let d: f64 = 1e-6;
@@ -778,7 +803,11 @@ mod tests {
 
     #[test]
     fn hz_mode_scales_shear_when_unloading() {
-        let g = EndGeometry { r1: 1e-3, r2: 0.0 };
+        let g = EndGeometry {
+            r1: 1e-3,
+            r2: 0.0,
+            gap: 0.0,
+        };
         let (hn, hs) = coefficients(G, NU, 1.5, effective_radius(&g));
         let ks_at = |d: f64| hs * (hn * d.powf(1.5)).powf(1.0 / 3.0);
         for mode in [0.0, 1.0] {
@@ -809,7 +838,11 @@ mod tests {
 
     #[test]
     fn dashpot_on_tangent_stiffness_and_dp_alpha() {
-        let g = EndGeometry { r1: 1e-3, r2: 0.0 };
+        let g = EndGeometry {
+            r1: 1e-3,
+            r2: 0.0,
+            gap: 0.0,
+        };
         let (hn, _) = coefficients(G, NU, 1.5, effective_radius(&g));
         let d: f64 = 1e-6;
         let kn = 1.5 * hn * d.sqrt();
@@ -839,7 +872,11 @@ mod tests {
 
     #[test]
     fn energies() {
-        let g = EndGeometry { r1: 1e-3, r2: 0.0 };
+        let g = EndGeometry {
+            r1: 1e-3,
+            r2: 0.0,
+            gap: 0.0,
+        };
         let (hn, hs) = coefficients(G, NU, 1.5, effective_radius(&g));
         let d: f64 = 1e-6;
         let mut s = row();
@@ -941,7 +978,11 @@ mod tests {
         let m = Hertz;
         let mut s = vec![0.0; slot::COUNT];
         m.init(&mut s);
-        let g = EndGeometry { r1: 1.0, r2: 1.0 };
+        let g = EndGeometry {
+            r1: 1.0,
+            r2: 1.0,
+            gap: 0.0,
+        };
         let e = m.method(&mut s, 0, &[Some(1e-100)], &g).unwrap_err();
         assert!(e.contains("Thornton"), "{e}");
         assert_eq!(s[slot::DP_N], 0.0);

@@ -239,6 +239,27 @@ pub const PROP_TABLE: [PropDef; N_PROPS] = [
 ];
 static PROPS: &[PropDef] = &PROP_TABLE;
 
+/// The property table of a model whose row starts with linear's
+/// (`rrlinear`, the bonded models): [`PROP_TABLE`] (same indices, so
+/// linear's methods and masks carry over) followed by `extra`; `N` must be
+/// [`N_PROPS`] + `M` (checked at compile time).
+pub const fn with_linear_prefix<const M: usize, const N: usize>(
+    extra: &[PropDef; M],
+) -> [PropDef; N] {
+    assert!(N == N_PROPS + M, "table length must be N_PROPS + extra");
+    let mut t = [PROP_TABLE[0]; N];
+    let mut i = 0;
+    while i < N {
+        t[i] = if i < N_PROPS {
+            PROP_TABLE[i]
+        } else {
+            extra[i - N_PROPS]
+        };
+        i += 1;
+    }
+    t
+}
+
 /// The methods of `linear` (shared by [`super::rrlinear`]): index 0
 /// `deformability`, index 1 `restitution`.
 pub static METHODS: &[MethodDef] = &[
@@ -673,7 +694,11 @@ mod tests {
     fn deformability_2d() {
         let m = Linear;
         let mut s = vec![0.0; slot::COUNT];
-        let g = EndGeometry { r1: 1.0, r2: 2.0 };
+        let g = EndGeometry {
+            r1: 1.0,
+            r2: 2.0,
+            gap: 0.0,
+        };
         m.method(&mut s, 0, &[Some(3e9), Some(2.0)], &g).unwrap();
         // A = 2·1, L = 3: kn = 2e9.
         assert!((s[slot::KN] - 2e9).abs() < 1.0);
@@ -685,7 +710,11 @@ mod tests {
         let m = Linear;
         let mut s = vec![0.0; slot::COUNT];
         m.init(&mut s);
-        let g = EndGeometry { r1: 1.0, r2: 1.0 };
+        let g = EndGeometry {
+            r1: 1.0,
+            r2: 1.0,
+            gap: 0.0,
+        };
         let e = m
             .method(&mut s, 0, &[Some(1e300), Some(1e-300)], &g)
             .unwrap_err();

@@ -34,11 +34,14 @@
 //! Plugin models enter through [`plugin`]; the kernels the `burger` models
 //! share with the `burgerfcap` plugin are the crate `rpfc-burgers`.
 
+pub mod bond;
 pub mod burgers;
+pub mod cbond;
 pub mod hertz;
 pub mod hooke;
 pub mod linear;
 pub mod null;
+pub mod pbond;
 pub mod plugin;
 pub mod props;
 pub mod registry;
@@ -68,6 +71,9 @@ pub struct EndGeometry {
     pub r1: f64,
     /// Radius of curvature of end 2 (0 = flat).
     pub r2: f64,
+    /// The contact's gap (positive when apart) where a contact is at hand:
+    /// `bond gap g` selects by it; 0 in a CMAT listing.
+    pub gap: f64,
 }
 
 /// What the host hands to the force–displacement law each step
@@ -179,6 +185,12 @@ pub trait ContactModel: Send + Sync {
     fn custom_events(&self) -> &'static [&'static str] {
         &[]
     }
+    /// The values custom event `k` passes after the contact, read from the
+    /// row the step that raised it left (`bond_break`: mode, strength,
+    /// energy, forces at failure).
+    fn event_values(&self, _s: &[f64], _k: usize) -> Vec<f64> {
+        Vec::new()
+    }
     /// Names of the parallel parts the contact force is the sum of (e.g.
     /// a Burgers force and a capillary force), for [`ContactModel::force_part`].
     fn force_parts(&self) -> &'static [&'static str] {
@@ -277,6 +289,12 @@ pub trait ContactModel: Send + Sync {
     /// looks this far, with the largest radius.
     fn creation_distance(&self, s: &[f64], _r1: f64, _r2: f64) -> f64 {
         self.activity_distance(s)
+    }
+    /// Whether the contact must outlive the spatial search even when its
+    /// ends are beyond the proximity distance (a bond holds them together);
+    /// the search deletes it otherwise.
+    fn persists(&self, _s: &[f64]) -> bool {
+        false
     }
     /// Whether the contact is active at this gap.
     fn is_active(&self, s: &[f64], gap: f64) -> bool {

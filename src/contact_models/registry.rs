@@ -15,8 +15,8 @@
 
 use super::plugin::PluginModel;
 use super::{
-    burgers, hertz, hooke, linear, null, rrlinear, BatchLaw, ContactModel, FdInput, FdOutput,
-    Stiffness,
+    burgers, cbond, hertz, hooke, linear, null, pbond, rrlinear, BatchLaw, ContactModel, FdInput,
+    FdOutput, Stiffness,
 };
 use std::sync::Arc;
 
@@ -139,6 +139,10 @@ builtin_models! {
     RrLinear(rrlinear::RrLinear) { "rrlinear" => rrlinear::RrLinear }
     /// `hooke`: LAMMPS's gran/hooke/history (the peer benchmark's law).
     Hooke(hooke::Hooke) { "hooke" => hooke::Hooke }
+    /// `linearcbond`: the linear model with a contact bond.
+    LinearCBond(cbond::LinearCBond) { "linearcbond" => cbond::LinearCBond }
+    /// `linearpbond`: the linear model with a parallel bond.
+    LinearPBond(pbond::LinearPBond) { "linearpbond" => pbond::LinearPBond }
 }
 
 impl Model {

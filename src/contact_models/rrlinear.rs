@@ -109,23 +109,9 @@ const RR_PROPS: [PropDef; 4] = [
 
 const N_PROPS: usize = linear::N_PROPS + RR_PROPS.len();
 
-const fn table() -> [PropDef; N_PROPS] {
-    let mut t = [RR_PROPS[0]; N_PROPS];
-    let mut i = 0;
-    while i < linear::N_PROPS {
-        t[i] = linear::PROP_TABLE[i];
-        i += 1;
-    }
-    while i < N_PROPS {
-        t[i] = RR_PROPS[i - linear::N_PROPS];
-        i += 1;
-    }
-    t
-}
-
 /// The rrlinear property table: `linear`'s rows (same indices) then the
 /// rolling-resistance ones.
-pub const PROP_TABLE: [PropDef; N_PROPS] = table();
+pub const PROP_TABLE: [PropDef; N_PROPS] = linear::with_linear_prefix(&RR_PROPS);
 static PROPS: &[PropDef] = &PROP_TABLE;
 
 /// PFC's rrlinear model. See the module documentation for the law.
@@ -278,7 +264,11 @@ mod tests {
             ds: 3e-7,
             dtheta,
             dt: 1e-6,
-            geom: EndGeometry { r1: 1e-3, r2: 3e-3 },
+            geom: EndGeometry {
+                r1: 1e-3,
+                r2: 3e-3,
+                gap: 0.0,
+            },
             m_eff: 2e-3,
             can_fail: true,
             track_energy: true,
@@ -332,7 +322,11 @@ mod tests {
         assert_eq!(s[slot::RR_SLIP], 0.0);
         // Ball on a facet: R̄ = R_ball.
         let inp = FdInput {
-            geom: EndGeometry { r1: 1e-3, r2: 0.0 },
+            geom: EndGeometry {
+                r1: 1e-3,
+                r2: 0.0,
+                gap: 0.0,
+            },
             ..input(-d, 0.0)
         };
         RrLinear.force_displacement(&mut s, &inp, &mut out);
@@ -382,7 +376,11 @@ mod tests {
     #[test]
     fn methods_are_linears() {
         let (mut r, mut l) = rows();
-        let g = EndGeometry { r1: 1.0, r2: 2.0 };
+        let g = EndGeometry {
+            r1: 1.0,
+            r2: 2.0,
+            gap: 0.0,
+        };
         let a = RrLinear
             .method(&mut r, 0, &[Some(3e9), Some(2.0)], &g)
             .unwrap();

@@ -269,6 +269,11 @@ fn helpers(r: &mut Reg) {
                 .cloned()
                 .ok_or_else(|| format!("map: no key {}", map_key(&i)).into());
         }
+        if d.is::<crate::script::api::ContactRef>() {
+            // A contact event's one argument read as PFC's entries array.
+            idx(&i, 1, "event entries")?;
+            return Ok(d);
+        }
         if let Some(v) = d.clone().try_cast::<Vec2>() {
             return Ok(Dynamic::from(if idx(&i, 2, "vector")? == 0 {
                 v.x

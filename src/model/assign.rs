@@ -38,8 +38,9 @@ impl EndProps for Ends<'_> {
 /// Why an edit of contact properties was refused.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum PropEditError {
-    /// A contact's model has no property of that name.
-    #[error("contact {contact} has model {model}, which has no property {name}")]
+    /// No contact's model has a property of that name (the first contact
+    /// and its model are named).
+    #[error("contact {contact} has model {model}, which has no property {name} (nor has any other contact in the range)")]
     NoProperty {
         /// The contact id.
         contact: u64,
@@ -114,6 +115,7 @@ impl World {
         kind: ContactKind,
         e1: usize,
         e2: usize,
+        gap: f64,
         row: &mut [f64],
     ) -> Result<u64, String> {
         let n = slot.row.len();
@@ -121,7 +123,7 @@ impl World {
         row[..n].copy_from_slice(&slot.row);
         self.inherit_row(slot.model, slot.inherit, kind, e1, e2, row)?;
         let mut inherit = slot.inherit;
-        let geom = self.end_geometry(kind, e1, e2);
+        let geom = self.end_geometry(kind, e1, e2, gap);
         let m = self.models.registry.get(slot.model).get();
         for (mi, args) in &slot.methods {
             inherit &= !m.method(row, *mi, args, &geom)?;
@@ -167,7 +169,8 @@ impl World {
     }
 
     /// Sets properties of the contacts `sel` (`contact property`,
-    /// `c.set_prop`): each `(name, value, inheritance)` on every contact.
+    /// `c.set_prop`): each `(name, value, inheritance)` on every contact
+    /// whose model has the property.
     /// An explicit value switches the property's inheritance off unless the
     /// flag is `Some(true)`. All rows are checked first; on a refusal
     /// nothing changes.
@@ -177,17 +180,30 @@ impl World {
         vals: &[(String, PropValue, Option<bool>)],
     ) -> Result<(), PropEditError> {
         let reg = &self.models.registry;
+        // A property goes to the contacts whose model has it (PFC's files
+        // set bond strengths over ranges that also hold unbonded models);
+        // one that no contact has is an error.
+        let model_of = |c: usize| reg.get(self.contacts.list[c].model as usize).get();
+        for (name, _, _) in vals {
+            if let Some(&c) = sel.first() {
+                if !sel
+                    .iter()
+                    .any(|&c| find_prop(model_of(c).props(), name).is_some())
+                {
+                    return Err(PropEditError::NoProperty {
+                        contact: self.contacts.list[c].id,
+                        model: model_of(c).name(),
+                        name: name.clone(),
+                    });
+                }
+            }
+        }
         for &c in sel {
-            let ct = &self.contacts.list[c];
-            let m = reg.get(ct.model as usize).get();
+            let m = model_of(c);
             let mut row = self.contacts.row(c).to_vec();
             for (name, v, _) in vals {
                 let Some(pi) = find_prop(m.props(), name) else {
-                    return Err(PropEditError::NoProperty {
-                        contact: ct.id,
-                        model: m.name(),
-                        name: name.clone(),
-                    });
+                    continue;
                 };
                 m.set_prop(&mut row, pi, v)
                     .map_err(|message| PropEditError::Refused {
@@ -311,7 +327,8 @@ impl World {
         for &c in sel {
             let ct = &self.contacts.list[c];
             let mut row = vec![0.0; stride];
-            let inh = self.install(slot, ct.kind, ct.e1 as usize, ct.e2 as usize, &mut row)?;
+            let gap = self.current_gap(ct);
+            let inh = self.install(slot, ct.kind, ct.e1 as usize, ct.e2 as usize, gap, &mut row)?;
             rows.push((c, row, slot.model, inh));
         }
         self.write_installed(rows);
@@ -330,7 +347,10 @@ impl World {
             let (kind, e1, e2) = (ct.kind, ct.e1 as usize, ct.e2 as usize);
             let mut row = vec![0.0; stride];
             let (model, inh) = match self.cmat_slot_for(kind, e1, e2, self.contact_point(ct)) {
-                Some(slot) => (slot.model, self.install(slot, kind, e1, e2, &mut row)?),
+                Some(slot) => {
+                    let gap = self.current_gap(ct);
+                    (slot.model, self.install(slot, kind, e1, e2, gap, &mut row)?)
+                }
                 None => (Registry::NULL, 0),
             };
             rows.push((c, row, model, inh));
@@ -351,33 +371,54 @@ impl World {
         }
     }
 
-    /// Runs a model method on the contacts `sel` (`contact method`).
-    /// `resolve` names the method and its arguments for a contact's model
-    /// (method index, argument values), in contact order; the first error,
-    /// of `resolve` or of the method, is returned and nothing changes.
-    pub fn run_contact_method<E>(
+    /// Runs model methods on the contacts `sel` (`contact method m1 … m2
+    /// …`): for each contact, in contact order, methods `0..n` in turn;
+    /// `resolve(k, model)` names method k for a contact's model (method
+    /// index, argument values) or None when the model has no such method
+    /// (the contact is skipped for it). The first error, of `resolve` or of
+    /// a method (`method_error(k, message)`), is returned and nothing
+    /// changes. Returns how many contacts a method ran on.
+    pub fn run_contact_methods<E>(
         &mut self,
         sel: &[usize],
-        mut resolve: impl FnMut(&dyn ContactModel) -> Result<(usize, Vec<Option<f64>>), E>,
-        method_error: impl Fn(String) -> E,
-    ) -> Result<(), E> {
+        n: usize,
+        mut resolve: impl FnMut(
+            usize,
+            &dyn ContactModel,
+        ) -> Result<Option<(usize, Vec<Option<f64>>)>, E>,
+        method_error: impl Fn(usize, String) -> E,
+    ) -> Result<usize, E> {
         let mut rows = Vec::with_capacity(sel.len());
         for &c in sel {
             let ct = &self.contacts.list[c];
             let m = self.models.registry.get(ct.model as usize).get();
-            let (mi, vals) = resolve(m)?;
+            let geom = self.end_geometry(
+                ct.kind,
+                ct.e1 as usize,
+                ct.e2 as usize,
+                self.current_gap(ct),
+            );
             let mut row = self.contacts.row(c).to_vec();
-            let geom = self.end_geometry(ct.kind, ct.e1 as usize, ct.e2 as usize);
-            let set = m
-                .method(&mut row, mi, &vals, &geom)
-                .map_err(&method_error)?;
-            rows.push((c, row, set));
+            let (mut set, mut ran) = (0u64, false);
+            for k in 0..n {
+                let Some((mi, vals)) = resolve(k, m)? else {
+                    continue;
+                };
+                set |= m
+                    .method(&mut row, mi, &vals, &geom)
+                    .map_err(|e| method_error(k, e))?;
+                ran = true;
+            }
+            if ran {
+                rows.push((c, row, set));
+            }
         }
+        let changed = rows.len();
         for (c, row, set) in rows {
             let n = row.len();
             self.contacts.row_mut(c)[..n].copy_from_slice(&row);
             self.contacts.list[c].inherit &= !set;
         }
-        Ok(())
+        Ok(changed)
     }
 }

@@ -63,6 +63,13 @@ impl World {
         c.point_from(b.pos[e1], b.radius[e1])
     }
 
+    /// The gap of contact `c` at the current positions (its record holds
+    /// the gap of the last force stage).
+    pub fn current_gap(&self, c: &crate::model::contact::Contact) -> f64 {
+        self.pair_geometry(c.kind, c.e1 as usize, c.e2 as usize, c.facet as usize)
+            .gap
+    }
+
     /// Adds a wall; contacts are searched again.
     pub fn add_wall(&mut self, w: Wall) {
         self.bodies.walls.push(w);

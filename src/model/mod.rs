@@ -459,14 +459,19 @@ impl World {
     // ----- geometry of contacts -----
 
     /// Geometry of the ends of a contact (curvature radii; 0 for a facet).
-    pub fn end_geometry(&self, kind: ContactKind, e1: usize, e2: usize) -> EndGeometry {
+    pub fn end_geometry(&self, kind: ContactKind, e1: usize, e2: usize, gap: f64) -> EndGeometry {
         let r = &self.bodies.balls.radius;
         match kind {
             ContactKind::BallBall => EndGeometry {
                 r1: r[e1],
                 r2: r[e2],
+                gap,
             },
-            ContactKind::BallFacet => EndGeometry { r1: r[e1], r2: 0.0 },
+            ContactKind::BallFacet => EndGeometry {
+                r1: r[e1],
+                r2: 0.0,
+                gap,
+            },
         }
     }
 

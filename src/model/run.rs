@@ -80,10 +80,10 @@ pub trait RunHooks {
     fn world(&mut self) -> Self::World<'_>;
     /// Runs the callback `func` registered at a cycle point.
     fn call_point(&mut self, func: &str) -> Result<(), String>;
-    /// Runs the event callback `func` for contact `contact_id` (with the
-    /// event's value, for `slip_change`).
-    fn call_event(&mut self, func: &str, contact_id: u64, value: Option<f64>)
-        -> Result<(), String>;
+    /// Runs the event callback `func` for contact `contact_id` with the
+    /// event's values (`slip_change`: its flag; `bond_break`: mode,
+    /// strength, energy, forces at failure).
+    fn call_event(&mut self, func: &str, contact_id: u64, values: &[f64]) -> Result<(), String>;
     /// The number function `func` returns (fish history).
     fn fish_number(&mut self, func: &str) -> Result<f64, String>;
     /// Whether function `func` asks to stop (fish-halt).
@@ -138,7 +138,7 @@ impl RunHooks for Bare<'_> {
     fn call_point(&mut self, func: &str) -> Result<(), String> {
         Err(format!("@{func}: callbacks need the script engine"))
     }
-    fn call_event(&mut self, func: &str, _: u64, _: Option<f64>) -> Result<(), String> {
+    fn call_event(&mut self, func: &str, _: u64, _: &[f64]) -> Result<(), String> {
         Err(format!("@{func}: callbacks need the script engine"))
     }
     fn fish_number(&mut self, func: &str) -> Result<f64, String> {
@@ -395,33 +395,42 @@ fn dispatch_events<H: RunHooks>(
     evs: &[(u64, u32, u16)],
 ) -> Result<bool, RunError> {
     let mut ran = false;
+    // The calls an event makes, each with its values (slip_change may
+    // both start and end in one step).
+    let mut values: Vec<Vec<f64>> = Vec::new();
     for &(cid, bits, model) in evs {
-        let custom: &[&str] = if bits >> 8 != 0 {
-            h.world()
-                .models
-                .registry
-                .get(model as usize)
-                .get()
-                .custom_events()
-        } else {
-            &[]
-        };
         for (f, ev) in events {
-            let values: &[Option<f64>] = match ev.as_str() {
-                "contact_activated" if bits & event::ACTIVATED != 0 => &[None],
-                "slip_change" => match (bits & event::SLIP_START != 0, bits & event::SLIP_END != 0)
-                {
-                    (true, true) => &[Some(0.0), Some(1.0)],
-                    (true, false) => &[Some(0.0)],
-                    (false, true) => &[Some(1.0)],
-                    (false, false) => &[],
-                },
-                name => match custom.iter().position(|c| c.eq_ignore_ascii_case(name)) {
-                    Some(k) if bits & (event::CUSTOM0 << k) != 0 => &[None],
-                    _ => &[],
-                },
-            };
-            for &val in values {
+            values.clear();
+            match ev.as_str() {
+                "contact_activated" if bits & event::ACTIVATED != 0 => values.push(vec![]),
+                "slip_change" => {
+                    if bits & event::SLIP_START != 0 {
+                        values.push(vec![0.0]);
+                    }
+                    if bits & event::SLIP_END != 0 {
+                        values.push(vec![1.0]);
+                    }
+                }
+                name => {
+                    let w = h.world();
+                    let m = w.models.registry.get(model as usize).get();
+                    let k = m
+                        .custom_events()
+                        .iter()
+                        .position(|c| c.eq_ignore_ascii_case(name));
+                    if let Some(k) = k.filter(|&k| bits & (event::CUSTOM0 << k) != 0) {
+                        // The values are read from the row the step left
+                        // (the contact exists until the next search).
+                        let v = w
+                            .contacts
+                            .index_of_id(cid)
+                            .map(|i| m.event_values(w.contacts.row(i), k))
+                            .unwrap_or_default();
+                        values.push(v);
+                    }
+                }
+            }
+            for val in &values {
                 ran = true;
                 h.call_event(f, cid, val)
                     .map_err(script(f, "event callback", h.world().step()))?;

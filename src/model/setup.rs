@@ -174,6 +174,17 @@ impl World {
         self.setup.cmat.entries.insert(at, (slot, range));
         self.search.invalidate();
     }
+    /// Replaces the slot of CMAT entry `i` (0-based, existing) and, when
+    /// given, its range.
+    pub fn modify_cmat_entry(&mut self, i: usize, slot: CmatSlot, range: Option<Range>) {
+        if let Some(e) = self.setup.cmat.entries.get_mut(i) {
+            e.0 = slot;
+            if let Some(r) = range {
+                e.1 = r;
+            }
+            self.search.invalidate();
+        }
+    }
     /// Removes CMAT entry `i` (0-based); false when there is none.
     pub fn remove_cmat_entry(&mut self, i: usize) -> bool {
         if i >= self.setup.cmat.entries.len() {

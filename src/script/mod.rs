@@ -819,18 +819,18 @@ impl Host for CmdHost<'_> {
         api::to_f64(&v)
             .ok_or_else(|| format!("@{func} returned {} ({}), not a number", v, v.type_name()))
     }
-    fn call_event(
-        &mut self,
-        func: &str,
-        contact_id: u64,
-        value: Option<f64>,
-    ) -> Result<(), String> {
+    fn call_event(&mut self, func: &str, contact_id: u64, values: &[f64]) -> Result<(), String> {
         let func = &fish_name(self.shared, func);
-        let c = Dynamic::from(api::ContactRef::new(contact_id));
-        let args = match value {
-            Some(v) => vec![c, Dynamic::from(v as i64)],
-            None => vec![c],
-        };
+        // The contact, then the event's values: the first (slip_change's
+        // flag, bond_break's mode) as an integer, the others as numbers.
+        let mut full = vec![Dynamic::from(api::ContactRef::new(contact_id))];
+        for (k, &v) in values.iter().enumerate() {
+            full.push(if k == 0 {
+                Dynamic::from(v as i64)
+            } else {
+                Dynamic::from(v)
+            });
+        }
         let arities: Vec<usize> = self
             .shared
             .lib
@@ -842,18 +842,28 @@ impl Host for CmdHost<'_> {
                     .collect()
             })
             .unwrap_or_default();
-        if !arities.is_empty() && !arities.contains(&args.len()) {
+        let n = full.len();
+        let args = if arities.is_empty() || arities.contains(&n) {
+            full
+        } else if arities.contains(&1) {
+            // PFC passes one array, `entries(1)` the contact.
+            vec![Dynamic::from_array(full)]
+        } else if let Some(&k) = arities.iter().filter(|&&k| k >= 1 && k < n).max() {
+            full.truncate(k);
+            full
+        } else {
             return Err(format!(
-                "@{func} takes {} argument(s), but this event passes {}: {}",
+                "@{func} takes {} argument(s), but this event passes {n}: {}",
                 arities[0],
-                args.len(),
-                if args.len() == 1 {
+                if n == 1 {
                     "the contact"
                 } else {
-                    "the contact and the event's value (slip_change: 0 when slip starts, 1 when it ends)"
+                    "the contact and the event's values (slip_change: 0 when slip starts, \
+                     1 when it ends; bond_break: mode 1 tension or 2 shear, strength, \
+                     energy, normal and shear force at failure)"
                 }
             ));
-        }
+        };
         call_fn(self.engine, self.shared, func, args).map(|_| ())
     }
     fn fish_number(&mut self, func: &str) -> Result<f64, String> {

@@ -1491,7 +1491,11 @@ impl ForceCtx<'_> {
                 dtheta: mo.dtheta,
                 dt: self.dt,
                 normal: g.normal,
-                geom: crate::contact_models::EndGeometry { r1, r2: mo.r2 },
+                geom: crate::contact_models::EndGeometry {
+                    r1,
+                    r2: mo.r2,
+                    gap: g.gap,
+                },
                 m_eff: mo.m_eff,
                 activated: !c.active,
                 can_fail: self.can_fail,

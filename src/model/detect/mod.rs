@@ -24,6 +24,7 @@ const BIG_SEARCH: usize = 4096;
 
 use super::contact::{Contact, ContactKind};
 use super::World;
+use crate::contact_models::Registry;
 use crate::math::Vec2;
 use serde::{Deserialize, Serialize};
 
@@ -336,6 +337,19 @@ impl World {
         res
     }
 
+    /// Whether contact `i`, no longer near, is kept because its model holds
+    /// it (a bond); the search deletes it otherwise.
+    fn held(&self, i: usize) -> bool {
+        let c = &self.contacts.list[i];
+        c.model as usize != Registry::NULL
+            && self
+                .models
+                .registry
+                .get(c.model as usize)
+                .get()
+                .persists(self.contacts.row(i))
+    }
+
     /// Makes the contact list the pairs of `det` (sorted): keeps the
     /// contacts still near, deletes the others and creates the new ones, in
     /// key order. The merge is done in place (the kept contacts move down,
@@ -367,7 +381,8 @@ impl World {
         for &(kind, e1, e2, facet) in &det.pairs {
             let old = &self.contacts.list;
             while oi < n_old && old[oi].key() < (kind, e1, e2, facet) {
-                oi += 1; // no longer near: deleted
+                det.keep[oi] = self.held(oi);
+                oi += 1;
             }
             if oi < n_old && old[oi].key() == (kind, e1, e2, facet) {
                 det.keep[oi] = true;
@@ -382,7 +397,7 @@ impl World {
             c.facet = g.facet;
             row.iter_mut().for_each(|v| *v = 0.0);
             if let Some(slot) = self.cmat_slot_for(kind, e1 as usize, e2 as usize, g.point) {
-                match self.install(slot, kind, e1 as usize, e2 as usize, &mut row) {
+                match self.install(slot, kind, e1 as usize, e2 as usize, g.gap, &mut row) {
                     Ok(inh) => {
                         c.model = slot.model as u16;
                         c.inherit = inh;
@@ -396,6 +411,9 @@ impl World {
             }
             det.new_list.push(c);
             det.new_data.extend_from_slice(&row);
+        }
+        for r in oi..n_old {
+            det.keep[r] = self.held(r);
         }
         let list = &mut self.contacts.list;
         let data = &mut self.contacts.data;
