@@ -112,6 +112,82 @@ fn using_the_cmat_without_bonds() {
     }
 }
 
+/// Contacts of model `linearpbond` in the session's model, and how many
+/// of them are bonded (`pb_state` 3).
+fn pbond_counts(s: &Session) -> (usize, usize) {
+    let w = s.world();
+    let reg = w.registry();
+    let mut n = (0, 0);
+    for (i, c) in w.contacts().list.iter().enumerate() {
+        let m = reg.get(c.model as usize).get();
+        if m.name() == "linearpbond" {
+            n.0 += 1;
+            let k = rpfc::contact_models::find_prop(m.props(), "pb_state").unwrap();
+            if m.get_prop(w.contacts().row(i), k).as_f64() == Some(3.0) {
+                n.1 += 1;
+            }
+        }
+    }
+    n
+}
+
+/// A fresh session holding the model that a tutorial saved as
+/// `dir/name.p2sav`.
+fn restored(dir: &std::path::Path, name: &str) -> Session {
+    let s = Session::new(Options {
+        quiet: true,
+        ..Default::default()
+    });
+    let p = dir.join(format!("{name}.p2sav"));
+    s.command(&format!("model restore '{}'", p.display()))
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+    s
+}
+
+/// The bonded files of the CMAT tutorial: cmat5 bonds the glass balls of
+/// cmat3's specimen three ways (the CMAT entry modified and applied to all
+/// contacts or to the glass ones, or the model installed directly on the
+/// touching glass–glass contacts), cmat6 bonds a settled specimen with a
+/// growing bonding gap and, with a CMAT proximity, across gaps.
+#[test]
+fn using_the_cmat_with_bonds() {
+    let Some(d) = examples() else { return };
+    let f = |k: u32| d.join(format!("tutorials/using_cmat/cmat{k}.p2dat"));
+    let (s, dir) = run_in_dir("cmat5", &[&f(1), &f(2), &f(3), &f(5)]);
+    drop(s);
+    let mut counts = Vec::new();
+    for name in ["cmat5a", "cmat5b", "cmat5c", "cmat5d", "cmat5e"] {
+        let c = pbond_counts(&restored(&dir, name));
+        eprintln!("{name}: {} linearpbond contacts, {} bonded", c.0, c.1);
+        counts.push(c);
+    }
+    // Bonds form where the glass balls touch, and the strong bonds
+    // (1e8 Pa) all survive the solve under gravity.
+    assert!(counts[0].1 > 20, "{counts:?}");
+    assert_eq!(counts[1].1, counts[0].1, "a bond broke in cmat5b");
+    assert_eq!(counts[3].1, counts[2].1, "a bond broke in cmat5d");
+    // cmat5e installs the model only on touching contacts: all bond.
+    assert_eq!(counts[4].0, counts[4].1, "{counts:?}");
+    let (_, dir6) = run_in_dir("cmat6", &[&f(6)]);
+    let mut bonded = Vec::new();
+    for name in ["cmat6a", "cmat6b", "cmat6c", "cmat6d"] {
+        let c = pbond_counts(&restored(&dir6, name));
+        eprintln!("{name}: {} linearpbond contacts, {} bonded", c.0, c.1);
+        bonded.push(c);
+    }
+    // A larger bonding gap bonds more of the same contacts; the CMAT
+    // proximity of cmat6d makes contacts across larger gaps to bond.
+    assert!(
+        bonded[0].1 < bonded[1].1 && bonded[1].1 <= bonded[2].1,
+        "{bonded:?}"
+    );
+    assert!(bonded[2].1 <= bonded[2].0);
+    assert!(
+        bonded[3].0 > bonded[2].0 && bonded[3].1 > bonded[2].1,
+        "{bonded:?}"
+    );
+}
+
 #[test]
 fn hopper() {
     let Some(d) = examples() else { return };
