@@ -261,6 +261,18 @@ pub fn command_call(text: &str, line_no: usize, col0: usize) -> Result<String, P
                 out.push_str("${");
                 out.push_str(&inner);
                 out.push('}');
+                // Words are counted as `words` splits them: blanks inside
+                // the brackets separate words too.
+                for &ch in &chars[i + 1..j] {
+                    if ch.is_whitespace() {
+                        if !prev_ws {
+                            word_idx += 1;
+                        }
+                        prev_ws = true;
+                    } else {
+                        prev_ws = false;
+                    }
+                }
                 i = j;
             }
             '@' => {
@@ -528,6 +540,13 @@ mod tests {
         assert_eq!(s, "__cmd(`fish callback add @servo 9.0`);");
         let s = preprocess("model solve fish-halt @stop ratio 1e-3", false).unwrap();
         assert!(s.contains("fish-halt @stop"), "{s}");
+        // Blanks inside an inline expression do not shift the word count.
+        let s = preprocess(
+            "plot model file [out.dir() + \"/a.png\"] color @mark",
+            false,
+        )
+        .unwrap();
+        assert!(s.ends_with("color @mark`);"), "{s}");
     }
     #[test]
     fn lines_are_preserved() {
