@@ -266,6 +266,142 @@ fn contact_bond_pulls_until_its_tensile_strength() {
     assert_eq!(eval_f64(&s, "contact.list()[0].prop(\"lin_force\").x"), 0.0);
 }
 
+/// Crack tracking in FISH as rpfc's users write it: each `bond_break`
+/// makes a fracture across the bond in a set per mode, with the time and
+/// the two balls kept on it; fragments computed after the breaks.
+#[test]
+fn fish_crack_tracking_records_fractures_and_fragments() {
+    let l = 2.0 * R * (N - 1) as f64;
+    // Root bond tensile strength reached at F = 10 N (see above); 12 N
+    // breaks the root and then the beam, loose, may break further.
+    let ten = 10.0 * (l - R) * R / (2.0 * R.powi(3) / 3.0);
+    let s = cantilever(ten, 1e12);
+    let dir = temp_dir("bond-cracks");
+    let f = dir.join("cracks.fis");
+    std::fs::write(
+        &f,
+        r#"fish define on_break(e)
+  local c = e(1)
+  local set_name = 'shear'
+  if e(2) = 1 then
+    set_name = 'tension'
+  endif
+  local d = dfn.find(set_name)
+  if d = null then
+    d = dfn.create(set_name)
+  endif
+  local n = contact.normal(c)
+  local t = vector(-comp.y(n), comp.x(n)) * 0.01
+  local a = array.create(4)
+  a(1) = 'vertices'
+  a(2) = 2
+  a(3) = contact.pos(c) + t
+  a(4) = contact.pos(c) - t
+  local fr = fracture.create(d, a)
+  fracture.prop(fr, 'age') = mech.time.total
+  fracture.extra(fr, 1) = contact.end1(c)
+  fracture.extra(fr, 2) = contact.end2(c)
+  cracks = cracks + 1
+end
+fish define first_crack
+  local fl = fracture.list
+  local fr = fl(1)
+  first_len = fracture.len(fr)
+  first_dip = fracture.dip(fr)
+  first_x = comp.x(fracture.pos(fr))
+  first_ids = ball.id(fracture.extra(fr, 1)) + ball.id(fracture.extra(fr, 2))
+  first_unset = fracture.extra(fr, 3)
+  first_age = fracture.prop(fr, 'age')
+  fracture.pos(fr) = vector(1.0, 2.0)
+  moved_y = comp.y(fracture.vertex1(fr)) + comp.y(fracture.vertex2(fr))
+end
+fish set cracks = 0
+fish callback add @on_break event bond_break
+"#,
+    )
+    .unwrap();
+    cmd(&s, &format!("program call '{}'", f.display()));
+    cmd(&s, "ball attribute force-applied (0,-12) range id 21");
+    cmd(&s, "model cycle 20000");
+    let cracks = eval_f64(&s, "cracks");
+    assert!(cracks >= 1.0, "no bond broke");
+    cmd(&s, "fragment register ball-ball");
+    cmd(&s, "fragment compute");
+    // The chain is a path of bonds: every break adds one fragment.
+    assert_eq!(eval_f64(&s, "__fx_fragment_num()"), cracks + 1.0);
+    assert_eq!(
+        eval_f64(&s, "__fx_fracture_num()"),
+        cracks,
+        "one fracture per break"
+    );
+    run(&s, "first_crack();");
+    // The root bond broke first, in tension: a vertical fracture of
+    // length 0.02 at the contact point x = R, across balls 1 and 2.
+    assert_close("fracture length", eval_f64(&s, "first_len"), 0.02, 1e-9);
+    assert!((eval_f64(&s, "first_dip") - 90.0).abs() < 5.0);
+    assert_close("fracture x", eval_f64(&s, "first_x"), R, 0.05);
+    assert_eq!(eval_f64(&s, "first_ids"), 3.0);
+    assert_eq!(eval_f64(&s, "first_unset"), 0.0);
+    assert!(eval_f64(&s, "first_age") > 0.0);
+    assert_close("moved fracture", eval_f64(&s, "moved_y"), 4.0, 1e-12);
+    let list = cmd(&s, "fracture list");
+    assert!(list.contains("tension"), "{list}");
+    // The records (pointers in extras included) are saved with the model.
+    let f = dir.join("cracked.p2sav");
+    cmd(&s, &format!("model save '{}'", f.display()));
+    cmd(&s, "fracture delete");
+    assert_eq!(eval_f64(&s, "__fx_fracture_num()"), 0.0);
+    cmd(&s, &format!("model restore '{}'", f.display()));
+    assert_eq!(eval_f64(&s, "__fx_fracture_num()"), cracks);
+    assert_eq!(
+        eval_f64(
+            &s,
+            "__fx_ball_id(__fx_fracture_extra(__fx_fracture_list()[0], 2))"
+        ),
+        2.0
+    );
+    assert_eq!(eval_f64(&s, "__fx_fragment_num()"), cracks + 1.0);
+    // Bad input: a fracture that is not a segment, a missing set.
+    for bad in [
+        "fish define bad1\n  local a = array.create(3)\n  a(1) = 'vertices'\n  a(2) = 2\n  a(3) = vector(0,0)\n  local f = fracture.create(dfn.find('tension'), a)\nend\n@bad1\n",
+        "fish define bad2\n  local a = array.create(4)\n  a(1) = 'vertices'\n  a(2) = 2\n  a(3) = vector(0,0)\n  a(4) = vector(1,0)\n  local f = fracture.create('nope', a)\nend\n@bad2\n",
+    ] {
+        let p = dir.join("bad.fis");
+        std::fs::write(&p, bad).unwrap();
+        let e = cmd_err(&s, &format!("program call '{}'", p.display()));
+        assert!(e.contains("fracture.create"), "{e}");
+    }
+    assert_eq!(eval_f64(&s, "__fx_fracture_num()"), cracks);
+    let e = cmd_err(&s, "fragment register ball-pebble");
+    assert!(e.contains("ball-pebble"), "{e}");
+}
+
+/// `model restore` brings back the FISH globals of the save: one the save
+/// does not hold is gone (PFC), a rhai top-level variable stays.
+#[test]
+fn restore_drops_fish_globals_the_save_does_not_hold() {
+    let s = session();
+    let dir = temp_dir("fish-globals");
+    let save = dir.join("g.p2sav");
+    run(
+        &s,
+        "model domain extent -1 1
+let kept = 7;
+",
+    );
+    let fis = dir.join("g.fis");
+    std::fs::write(&fis, "fish set before = 1\n").unwrap();
+    cmd(&s, &format!("program call '{}'", fis.display()));
+    cmd(&s, &format!("model save '{}'", save.display()));
+    std::fs::write(&fis, "fish set before = 2\nfish set after = 3\n").unwrap();
+    cmd(&s, &format!("program call '{}'", fis.display()));
+    assert_eq!(eval_f64(&s, "after"), 3.0);
+    cmd(&s, &format!("model restore '{}'", save.display()));
+    assert_eq!(eval_f64(&s, "before"), 1.0);
+    assert_eq!(eval_f64(&s, "kept"), 7.0);
+    assert!(s.global("after").is_none(), "a FISH global not in the save");
+}
+
 #[test]
 fn bonded_model_restores_and_runs_on_bit_for_bit() {
     let s = cantilever(1e12, 1e12);

@@ -471,7 +471,6 @@ fn odd_input_never_panics() {
         "program echo maybe",
         "fish callback add",
         "fish callback add @",
-        "fish callback remove @nothing",
         "fish history",
         "history export file ''",
         "history delete 'nope'",

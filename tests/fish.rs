@@ -383,10 +383,10 @@ fn errors_are_at_the_users_line_and_column() {
         ),
         (
             "unsupported.p2dat",
-            "fish define h\n  local d = dfn.find(1)\nend\n",
+            "fish define h\n  local d = rblock.find(1)\nend\n",
             5,
             13,
-            "dfn.find",
+            "rblock.find",
         ),
         (
             "unclosed.p2dat",

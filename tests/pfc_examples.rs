@@ -45,6 +45,18 @@ fn run_in_dir(tag: &str, files: &[&Path]) -> (Session, PathBuf) {
     (run_files_in(&dir, files), dir)
 }
 
+/// A copy of example folder `src` in a new test folder: its files call
+/// each other by relative names, so they run from there.
+fn copy_of(src: &Path, tag: &str) -> PathBuf {
+    let dir = temp_dir(tag);
+    for e in std::fs::read_dir(src).unwrap().flatten() {
+        if e.path().is_file() {
+            std::fs::copy(e.path(), dir.join(e.file_name())).unwrap();
+        }
+    }
+    dir
+}
+
 /// Runs `files` one after another in one session with `dir` as the
 /// working folder.
 fn run_files_in(dir: &Path, files: &[&Path]) -> Session {
@@ -186,6 +198,52 @@ fn using_the_cmat_with_bonds() {
         bonded[3].0 > bonded[2].0 && bonded[3].1 > bonded[2].1,
         "{bonded:?}"
     );
+}
+
+/// The rock-test example: an unbonded sample (make_sample), parallel bonds
+/// (parallel_bonded) and the UCS test with crack tracking from `bond_break`
+/// events (ucs with ss_wall.fis and fracture.p2fis), run unchanged.
+#[test]
+fn rock_testing_ucs_with_crack_tracking() {
+    let Some(d) = examples() else { return };
+    let dir = copy_of(&d.join("examples/rocktest"), "rocktest");
+    let s = run_files_in(
+        &dir,
+        &[
+            Path::new("make_sample.p2dat"),
+            Path::new("parallel_bonded.p2dat"),
+            Path::new("ucs.p2dat"),
+        ],
+    );
+    let g = |n: &str| {
+        let v = s.global(n).unwrap_or_else(|| panic!("global {n}"));
+        v.as_float()
+            .ok()
+            .or_else(|| v.as_int().ok().map(|i| i as f64))
+            .unwrap_or_else(|| panic!("{n}: {}", v.type_name()))
+    };
+    let (peak, cracks) = (g("peak_stress"), g("crack_num"));
+    let w = s.world();
+    let dfns = w.dfns();
+    eprintln!(
+        "ucs: peak {peak:.4e} Pa, {cracks} cracks, {} fractures in {:?}, {} fragments",
+        dfns.fractures.len(),
+        dfns.sets.iter().map(|d| &d.name).collect::<Vec<_>>(),
+        dfns.fragment_count
+    );
+    // The bonds (pb_coh 50 MPa, pb_ten 10 MPa) carry a peak of the order
+    // of their strengths; the test stops past the peak, at 70 % of it.
+    assert!(peak > 5e6 && peak < 2e8, "{peak}");
+    // Every break made one fracture, split into the two sets by mode.
+    assert!(cracks > 10.0, "{cracks}");
+    assert_eq!(dfns.fractures.len() as f64, cracks);
+    let names: Vec<&str> = dfns.sets.iter().map(|d| d.name.as_str()).collect();
+    assert!(names.iter().all(|n| n.starts_with("crack_")), "{names:?}");
+    // Every 50 cracks the fragments were recomputed: the failed specimen
+    // is in pieces.
+    assert!(dfns.fragment_count > 1, "{}", dfns.fragment_count);
+    let frags: std::collections::BTreeSet<u64> = dfns.fragment_of.values().copied().collect();
+    assert_eq!(frags.len() as u64, dfns.fragment_count);
 }
 
 #[test]
@@ -356,13 +414,7 @@ fn box_stress(s: &Session) -> (f64, f64) {
 #[test]
 fn granular_biaxial_example_runs_unchanged() {
     let Some(d) = examples() else { return };
-    let src = d.join("examples/granular");
-    let dir = temp_dir("granular");
-    for e in std::fs::read_dir(&src).unwrap().flatten() {
-        if e.path().is_file() {
-            std::fs::copy(e.path(), dir.join(e.file_name())).unwrap();
-        }
-    }
+    let dir = copy_of(&d.join("examples/granular"), "granular");
     run_files_in(&dir, &[Path::new("Doall.p2dat")]);
     for f in ["loose", "dense"] {
         let s = Session::new(Options {

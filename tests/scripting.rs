@@ -433,7 +433,11 @@ model cycle 10
     s.command("fish callback remove @f").unwrap();
     s.command("model cycle 5").unwrap();
     assert_eq!(int(&s, "calls"), 10);
-    assert!(s.command("fish callback remove @f").is_err());
+    // Removing it again removes nothing and says so (PFC accepts it).
+    let again = s.command("fish callback remove @f").unwrap();
+    assert!(again.contains("not registered"), "{again}");
+    s.command("model cycle 1").unwrap();
+    assert_eq!(int(&s, "calls"), 10);
     // A callback can act on the model as a servo does: it runs before the
     // law of motion, so the ball moves with the velocity it sets.
     run(

@@ -117,7 +117,12 @@ pub fn callback(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErro
                     })
                     .collect();
                 if at.is_empty() {
-                    Err(cur.err_word(format!("@{f}"), "no such callback is registered"))
+                    // PFC accepts it: crack tracking (fracture.p2fis)
+                    // removes its callback before adding it, in a new model.
+                    Ok(format!(
+                        "{}: @{f} is not registered; nothing removed",
+                        cur.cmd
+                    ))
                 } else {
                     Ok(format!(
                         "{}: @{f} is not registered there (it is at {}); nothing removed",

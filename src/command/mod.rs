@@ -17,6 +17,7 @@ pub mod contact;
 pub mod cursor;
 pub mod error;
 pub mod fish;
+pub mod fracture;
 pub mod help;
 pub mod history;
 pub mod measure;

@@ -15,7 +15,7 @@
 //! `fish set` → `fish callback add`; `history id n ...`).
 
 use super::token::Tok;
-use super::{ball, contact, fish, history, measure, model, plot, program, wall};
+use super::{ball, contact, fish, fracture, history, measure, model, plot, program, wall};
 use super::{CmdError, Cursor, Host};
 
 /// What runs a command: the host, and the cursor after the command's path.
@@ -391,6 +391,41 @@ pub static COMMANDS: &[Spec] = &[
         usage: "measure history [name 's'] porosity|coordination|stress-xx|stress-yy|stress-xy|stress-yx|strainrate-xx|strainrate-yy|strainrate-xy|strainrate-yx|fabric-xx|fabric-yy|fabric-xy|anisotropy|anisotropy-direction|radius|position-x|position-y id i",
         text: "Records a circle quantity.",
         run: measure::history,
+    },
+    Spec {
+        path: "fracture delete",
+        aliases: &[],
+        usage: "fracture delete",
+        text: "Deletes every fracture (crack tracking: FISH fracture.create); the sets stay, empty.",
+        run: fracture::delete,
+    },
+    Spec {
+        path: "fracture list",
+        aliases: &[],
+        usage: "fracture list",
+        text: "Lists the fracture sets and how many fractures each holds.",
+        run: fracture::list,
+    },
+    Spec {
+        path: "fragment clear",
+        aliases: &[],
+        usage: "fragment clear",
+        text: "Forgets the fragments and the registered contact types.",
+        run: fracture::clear,
+    },
+    Spec {
+        path: "fragment register",
+        aliases: &[],
+        usage: "fragment register ball-ball|ball-facet …",
+        text: "Contact types whose bonds (linearpbond, linearcbond) join balls into fragments.",
+        run: fracture::register,
+    },
+    Spec {
+        path: "fragment compute",
+        aliases: &[],
+        usage: "fragment compute",
+        text: "Groups the balls into fragments by their intact bonds (FISH fragment.num, ball.fragment).",
+        run: fracture::compute,
     },
     Spec {
         path: "history interval",

@@ -11,7 +11,6 @@
 //! Adding an intrinsic: one `get!`/`set!` line in the section of its
 //! namespace; [`catalog`] then knows it, so the translator accepts it.
 
-use super::translate::intrinsic_fn;
 use crate::math::Vec2;
 use crate::model::contact::ContactKind;
 use crate::model::quantity;
@@ -101,16 +100,18 @@ macro_rules! get {
     ($r:expr, $name:expr, $f:expr) => {{
         let n: &str = $name;
         $r.names.insert(n.to_string());
-        $r.e.register_fn(intrinsic_fn(n, false), $f);
+        $r.e.register_fn($crate::fish::translate::intrinsic_fn(n, false), $f);
     }};
 }
 macro_rules! set {
     ($r:expr, $name:expr, $f:expr) => {{
         let n: &str = $name;
         $r.names.insert(format!("{n}="));
-        $r.e.register_fn(intrinsic_fn(n, true), $f);
+        $r.e.register_fn($crate::fish::translate::intrinsic_fn(n, true), $f);
     }};
 }
+
+mod fracture;
 
 /// Registers the intrinsics and the translation's helpers.
 pub fn register(e: &mut Engine, sh: &Arc<Shared>) {
@@ -130,6 +131,7 @@ pub fn register(e: &mut Engine, sh: &Arc<Shared>) {
     walls(&mut r, sh);
     contacts(&mut r, sh);
     measures(&mut r, sh);
+    fracture::register(&mut r, sh);
     let names = std::mem::take(&mut r.names);
     let _ = CATALOG.set(names);
 }
@@ -187,6 +189,12 @@ pub fn fish_string(d: &Dynamic) -> String {
     }
     if let Some(c) = d.clone().try_cast::<ContactRef>() {
         return format!("contact {}", c.id);
+    }
+    if let Some(f) = d.clone().try_cast::<api::FractureRef>() {
+        return format!("fracture {}", f.id);
+    }
+    if let Some(f) = d.clone().try_cast::<api::DfnRef>() {
+        return format!("dfn {}", f.id);
     }
     if let Some(v) = d.clone().try_cast::<Vec2>() {
         return format!("({},{})", v.x, v.y);
@@ -759,6 +767,26 @@ fn model(r: &mut Reg, sh: &Arc<Shared>) {
         get!(r, n, move || f(&lock_world(&sh)));
     }
     get!(r, "global.dim", || 2 as INT);
+    // The domain's corners: `domain.min()`, `domain.max.x()`.
+    for (n, hi) in [("domain.min", false), ("domain.max", true)] {
+        for (suffix, c) in [("", None), (".x", Some(0)), (".y", Some(1))] {
+            let sh = sh.clone();
+            let name = format!("{n}{suffix}");
+            let what = name.clone();
+            get!(r, &name, move || -> R<Dynamic> {
+                let w = lock_world(&sh);
+                let d = w.domain().ok_or_else(|| {
+                    format!("{what}: the model domain is not set (model domain extent ...)")
+                })?;
+                let p = if hi { d.hi } else { d.lo };
+                Ok(match c {
+                    None => Dynamic::from(p),
+                    Some(0) => Dynamic::from(p.x),
+                    Some(_) => Dynamic::from(p.y),
+                })
+            });
+        }
+    }
     {
         let sh = sh.clone();
         get!(r, "mech.solve", move |what: &str| -> R<f64> {
@@ -802,6 +830,16 @@ fn table_rows<T: Handle>(
         if q.is_vector() {
             parts.push((format!("{base}.x"), quantity::Part::X));
             parts.push((format!("{base}.y"), quantity::Part::Y));
+            // `wall.pos(wp, 2)`: one component by its index (PFC scripts
+            // written for 2D and 3D pass `global.dim`).
+            let sh = sh.clone();
+            let what = base.clone();
+            get!(r, &base, move |mut h: T, k: Dynamic| -> R<f64> {
+                let w = lock_world(&sh);
+                let i = h.index(&w)?;
+                let p = [quantity::Part::X, quantity::Part::Y][idx(&k, 2, &what)?];
+                Ok((q.get)(&w, i).part(p))
+            });
         }
         for (name, part) in parts {
             {

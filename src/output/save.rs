@@ -495,6 +495,7 @@ mod v1 {
                     histories: self.histories,
                     results: Default::default(),
                     contact_groups: Default::default(),
+                    dfns: Default::default(),
                 },
                 search: Search {
                     refs: self.search_ref,

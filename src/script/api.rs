@@ -70,6 +70,18 @@ pub struct MeasureRef {
     /// Circle id.
     pub id: u64,
 }
+/// A fracture-set handle (`dfn.find`).
+#[derive(Clone, Copy, Debug)]
+pub struct DfnRef {
+    /// Set id.
+    pub id: u64,
+}
+/// A fracture handle (`fracture.create`).
+#[derive(Clone, Copy, Debug)]
+pub struct FractureRef {
+    /// Fracture id.
+    pub id: u64,
+}
 /// A contact handle (id plus a storage hint).
 #[derive(Clone, Copy, Debug)]
 pub struct ContactRef {
@@ -167,6 +179,12 @@ pub fn dynamic_to_json(d: &Dynamic) -> Option<serde_json::Value> {
     if let Some(h) = d.clone().try_cast::<MeasureRef>() {
         return handle("$measure", h.id);
     }
+    if let Some(h) = d.clone().try_cast::<DfnRef>() {
+        return handle("$dfn", h.id);
+    }
+    if let Some(h) = d.clone().try_cast::<FractureRef>() {
+        return handle("$fracture", h.id);
+    }
     if let Some(a) = d.clone().try_cast::<Array>() {
         return a
             .iter()
@@ -193,6 +211,8 @@ fn handle_from_json(o: &serde_json::Map<String, serde_json::Value>) -> Option<Dy
         "$wall" => Dynamic::from(WallRef { id }),
         "$contact" => Dynamic::from(ContactRef::new(id)),
         "$measure" => Dynamic::from(MeasureRef { id }),
+        "$dfn" => Dynamic::from(DfnRef { id }),
+        "$fracture" => Dynamic::from(FractureRef { id }),
         _ => return None,
     })
 }

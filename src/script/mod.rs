@@ -101,6 +101,10 @@ pub struct FishState {
     /// Globals created with 0 on first use (a later function of the same
     /// name replaces them).
     pub auto: BTreeSet<String>,
+    /// Globals that FISH code declares or uses (rhai names): `model
+    /// restore` drops those the save does not hold, as PFC restores the
+    /// FISH state saved; rhai's own top-level variables stay.
+    pub fish_globals: BTreeSet<String>,
 }
 
 /// A script error with its place.
@@ -554,6 +558,7 @@ pub fn create_globals(sh: &Shared, names: &BTreeSet<String>, auto: bool) {
     let mut st = sh.fish.lock().unwrap_or_else(|p| p.into_inner());
     for n in names {
         let n = crate::fish::translate::rhai_name(n);
+        st.fish_globals.insert(n.clone());
         if fn_exists_in(&sh.lib, &n) && !g.contains_key(&n) {
             continue;
         }
@@ -1027,11 +1032,19 @@ impl Host for CmdHost<'_> {
         if let Some(script) = m.get(SCRIPT_KEY) {
             self.restore_script(script)?;
         }
+        let fish = self
+            .shared
+            .fish
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .fish_globals
+            .clone();
         let mut g = self
             .shared
             .globals
             .write()
             .unwrap_or_else(|p| p.into_inner());
+        g.retain(|k, _| !fish.contains(k) || m.contains_key(k));
         for (k, j) in m {
             if k != SCRIPT_KEY {
                 g.insert(k.clone(), api::json_to_dynamic(j).into_shared());

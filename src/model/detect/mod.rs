@@ -339,7 +339,7 @@ impl World {
 
     /// Whether contact `i`, no longer near, is kept because its model holds
     /// it (a bond); the search deletes it otherwise.
-    fn held(&self, i: usize) -> bool {
+    pub(crate) fn held(&self, i: usize) -> bool {
         let c = &self.contacts.list[i];
         c.model as usize != Registry::NULL
             && self

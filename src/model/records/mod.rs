@@ -1,10 +1,12 @@
 //! What is recorded about the model: measurement circles ([`measure`]),
-//! histories ([`history`]) and results files ([`results`]), saved with it.
+//! histories ([`history`]), results files ([`results`]) and fracture sets
+//! ([`dfn`]), saved with it.
 //!
 //! A new kind of record is a field of [`Records`] and a module here; the
 //! run loop samples what must be sampled while cycling
 //! ([`crate::model::run`]).
 
+pub mod dfn;
 pub mod history;
 pub mod measure;
 pub mod results;
@@ -27,6 +29,9 @@ pub struct Records {
     /// that no longer exist are ignored.
     #[serde(default)]
     pub contact_groups: std::collections::BTreeMap<u64, String>,
+    /// Fracture sets and fragments (crack tracking).
+    #[serde(default)]
+    pub dfns: dfn::Dfns,
 }
 
 impl crate::model::World {
