@@ -1,0 +1,56 @@
+//! The sample-preparation and test scripts of `scripts/samples/`, run as a
+//! user runs them (with `--set` parameters), their reports checked.
+
+mod common;
+use common::{assert_close, temp_dir};
+use std::collections::BTreeMap;
+
+/// Runs `scripts/samples/NAME.rhai` with `params`; returns its reports.
+fn run_sample(name: &str, params: &[(&str, &str)]) -> BTreeMap<String, f64> {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let params = params
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect();
+    let s = rpfc::script::Session::new(rpfc::script::Options {
+        quiet: true,
+        params,
+        out_dir: Some(temp_dir(name)),
+        ..Default::default()
+    });
+    s.run_file(&format!("{root}/scripts/samples/{name}.rhai"))
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+    s.reports()
+        .into_iter()
+        .filter_map(|(k, v)| v.parse().ok().map(|x| (k, x)))
+        .collect()
+}
+
+/// A parallel-bonded specimen in unconfined compression: the peak strength
+/// rises with the bond strengths (doubled: at least 1.5×), the modulus,
+/// set by the stiffnesses, does not; the specimen fails by cracks that the
+/// rhai callback counted.
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "two UCS tests of 500 bonded discs: run in release"
+)]
+fn rock_ucs_strength_follows_the_bond_strengths() {
+    let base = run_sample("rock_ucs", &[("width", "0.015")]);
+    let strong = run_sample(
+        "rock_ucs",
+        &[("width", "0.015"), ("ten", "2e7"), ("coh", "1e8")],
+    );
+    eprintln!("pb_ten 1e7, pb_coh 5e7: {base:?}\ndoubled: {strong:?}");
+    let (p1, p2) = (base["peak_strength"], strong["peak_strength"]);
+    assert!(p2 >= 1.5 * p1, "peak {p1} Pa, doubled strengths {p2} Pa");
+    // The modulus of the assembly, of order of the bond modulus (1 GPa).
+    let (e1, e2) = (base["young_modulus"], strong["young_modulus"]);
+    assert!(e1 > 5e8 && e1 < 5e9, "{e1}");
+    assert_close("modulus with doubled strengths", e2, e1, 0.1);
+    for r in [&base, &strong] {
+        assert!(r["cracks"] > 10.0, "{r:?}");
+        assert_eq!(r["cracks"], r["cracks_tension"] + r["cracks_shear"]);
+        assert!(r["cracks"] < r["bonds"]);
+    }
+}
