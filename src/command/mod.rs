@@ -13,6 +13,7 @@
 //! [`spec::COMMANDS`] (see [`spec`]).
 
 pub mod ball;
+pub mod clump;
 pub mod contact;
 pub mod cursor;
 pub mod error;
@@ -251,11 +252,6 @@ pub fn execute(host: &mut dyn Host, line: &str) -> Result<String, CmdError> {
             }
             help::help_for(&words).map_err(|e| CmdError::new("help", words.join(" "), e))
         }
-        "clump" => Err(CmdError::new(
-            fam,
-            fam,
-            "not available in this version of rpfc (clumps are a coming issue)",
-        )),
         _ => {
             let s = sub(&mut cur, spec::subcommands(fam))?;
             match spec::find(fam, s) {

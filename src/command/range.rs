@@ -90,7 +90,7 @@ fn table(target: Target) -> Option<(&'static str, &'static quantity::Table<usize
         Target::Ball => Some(("ball", &quantity::BALL)),
         Target::Wall => Some(("wall", &quantity::WALL)),
         Target::Contact => Some(("contact", &quantity::CONTACT)),
-        Target::NewBall | Target::NewContact => None,
+        Target::NewBall | Target::NewContact | Target::Clump => None,
     }
 }
 
@@ -335,6 +335,8 @@ pub enum Target {
     Contact,
     /// Contacts about to be created (CMAT entries).
     NewContact,
+    /// Clumps (by id, group and centroid position).
+    Clump,
 }
 
 /// Refuses range elements that do not apply to `target`.
@@ -342,9 +344,13 @@ pub fn check(cur: &Cursor, r: &Range, target: Target) -> Result<(), CmdError> {
     for (e, _) in &r.elems {
         let bad = match (target, e) {
             (
-                Target::Ball | Target::NewBall | Target::Wall,
+                Target::Ball | Target::NewBall | Target::Wall | Target::Clump,
                 RangeElem::ContactType(_) | RangeElem::ContactModel(_) | RangeElem::Active(_),
             ) => Some("contact elements apply to contacts only"),
+            (Target::Clump, RangeElem::Radius(..)) => Some("radius applies to balls only"),
+            (Target::Clump, RangeElem::Fish { .. }) => {
+                Some("range fish selects balls, walls or contacts (not clumps yet)")
+            }
             (Target::Wall | Target::Contact | Target::NewContact, RangeElem::Radius(..)) => {
                 Some("radius applies to balls only")
             }

@@ -15,7 +15,7 @@
 //! `fish set` → `fish callback add`; `history id n ...`).
 
 use super::token::Tok;
-use super::{ball, contact, fish, fracture, history, measure, model, plot, program, wall};
+use super::{ball, clump, contact, fish, fracture, history, measure, model, plot, program, wall};
 use super::{CmdError, Cursor, Host};
 
 /// What runs a command: the host, and the cursor after the command's path.
@@ -393,6 +393,69 @@ pub static COMMANDS: &[Spec] = &[
         run: measure::history,
     },
     Spec {
+        path: "clump template",
+        aliases: &[],
+        usage: "clump template create name 'n' pebbles n r (x,y) … | clump template list",
+        text: "A clump template: pebbles (radius, centre) in the template's frame; mass, centroid and inertia of their union (overlaps counted once).",
+        run: clump::template,
+    },
+    Spec {
+        path: "clump create",
+        aliases: &[],
+        usage: "clump create [id i] pebbles n r (x,y) … [position (x,y)] [angle a (deg)] [density d] [group 'g']",
+        text: "A clump of these pebbles, where given or with its centroid at position, turned by angle. Pebbles of one clump never touch each other.",
+        run: clump::create,
+    },
+    Spec {
+        path: "clump replicate",
+        aliases: &[],
+        usage: "clump replicate name 't' [id i] [position (x,y) (0,0)] [angle a (deg)] [diameter d] [density d] [group 'g']",
+        text: "A clump of template t, centroid at position, turned by angle, scaled to an equivalent-area diameter d.",
+        run: clump::replicate,
+    },
+    Spec {
+        path: "clump attribute",
+        aliases: &[],
+        usage: "clump attribute density d | damp a | velocity (x,y) | velocity-x f | velocity-y f | spin w | force-applied (x,y) | moment-applied m … [range]",
+        text: "Sets clump values (the pebbles follow).",
+        run: clump::attribute,
+    },
+    Spec {
+        path: "clump fix",
+        aliases: &[],
+        usage: "clump fix velocity|velocity-x|velocity-y|spin … [range]",
+        text: "Fixes velocity components or the spin of clumps.",
+        run: clump::fix,
+    },
+    Spec {
+        path: "clump free",
+        aliases: &[],
+        usage: "clump free velocity|velocity-x|velocity-y|spin … [range]",
+        text: "Frees what clump fix fixed.",
+        run: clump::free,
+    },
+    Spec {
+        path: "clump group",
+        aliases: &[],
+        usage: "clump group 'g' [slot 's'] [range]",
+        text: "Puts clumps in a group.",
+        run: clump::group,
+    },
+    Spec {
+        path: "clump delete",
+        aliases: &[],
+        usage: "clump delete [range]",
+        text: "Deletes clumps with their pebbles.",
+        run: clump::delete,
+    },
+    Spec {
+        path: "clump list",
+        aliases: &[],
+        usage: "clump list [range]",
+        text: "Lists clumps: centroid, pebbles, mass, moment of inertia, rotation from the template.",
+        run: clump::list,
+    },
+    Spec {
         path: "fracture delete",
         aliases: &[],
         usage: "fracture delete",
@@ -759,8 +822,7 @@ pub static SPELLINGS: &[(&str, &str)] = &[
     ("cma", "contact cmat"),
 ];
 
-/// The family words, in the order `help` lists them, and `clump` (listed
-/// so that it gets a clear message until clumps exist).
+/// The family words, in the order `help` lists them.
 pub fn families() -> &'static [&'static str] {
     static F: std::sync::OnceLock<Vec<&'static str>> = std::sync::OnceLock::new();
     F.get_or_init(|| {
@@ -771,7 +833,6 @@ pub fn families() -> &'static [&'static str] {
                 v.push(f);
             }
         }
-        v.push("clump");
         v
     })
 }

@@ -132,6 +132,7 @@ pub fn register(e: &mut Engine, sh: &Arc<Shared>) {
     contacts(&mut r, sh);
     measures(&mut r, sh);
     fracture::register(&mut r, sh);
+    crate::script::clump_api::register_fish(r.e, sh, &mut r.names);
     let names = std::mem::take(&mut r.names);
     let _ = CATALOG.set(names);
 }
@@ -189,6 +190,9 @@ pub fn fish_string(d: &Dynamic) -> String {
     }
     if let Some(c) = d.clone().try_cast::<ContactRef>() {
         return format!("contact {}", c.id);
+    }
+    if let Some(c) = d.clone().try_cast::<crate::script::clump_api::ClumpRef>() {
+        return format!("clump {}", c.id);
     }
     if let Some(f) = d.clone().try_cast::<api::FractureRef>() {
         return format!("fracture {}", f.id);
@@ -891,7 +895,7 @@ fn balls(r: &mut Reg, sh: &Arc<Shared>) {
     get!(r, "ball.id", |b: BallRef| b.id as INT);
     {
         let sh = sh.clone();
-        get!(r, "ball.num", move || lock_world(&sh).balls().len() as INT);
+        get!(r, "ball.num", move || lock_world(&sh).ball_num() as INT);
     }
     {
         let sh = sh.clone();

@@ -22,6 +22,9 @@ pub mod fix {
     pub const VY: u8 = 2;
     /// spin fixed.
     pub const SPIN: u8 = 4;
+    /// A clump's pebble: moved with its clump, not by the balls' law of
+    /// motion (set with the three above).
+    pub const PEBBLE: u8 = 8;
 }
 
 /// All balls of a model.
@@ -239,7 +242,13 @@ impl Balls {
     }
     /// Next free id (one more than the largest).
     pub fn next_id(&self) -> u64 {
-        self.id.iter().copied().max().unwrap_or(0) + 1
+        self.id
+            .iter()
+            .copied()
+            .filter(|&id| id < crate::model::clump::PEBBLE_ID_BASE)
+            .max()
+            .unwrap_or(0)
+            + 1
     }
     /// Mass ρπr² (unit thickness).
     #[inline]

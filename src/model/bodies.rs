@@ -23,6 +23,9 @@ pub struct Bodies {
     pub balls: Balls,
     /// Walls.
     pub walls: Vec<Wall>,
+    /// Clumps (their pebbles are balls).
+    #[serde(default)]
+    pub clumps: super::clump::Clumps,
 }
 
 impl Clone for Bodies {
@@ -32,9 +35,14 @@ impl Clone for Bodies {
         b
     }
     fn clone_from(&mut self, o: &Self) {
-        let Bodies { balls, walls } = self;
+        let Bodies {
+            balls,
+            walls,
+            clumps,
+        } = self;
         balls.clone_from(&o.balls);
         walls.clone_from(&o.walls);
+        clumps.clone_from(&o.clumps);
     }
 }
 
@@ -148,6 +156,8 @@ impl World {
         }
         let keep: Vec<bool> = kill.iter().map(|k| !k).collect();
         let map = self.bodies.balls.retain(&keep);
+        let n = self.bodies.balls.len();
+        self.bodies.clumps.remap_balls(&map, n);
         self.search.retain_balls(&keep);
         self.remap_contacts(&map, None);
         self.search.invalidate();

@@ -19,6 +19,14 @@ pub enum Error {
         /// Its density.
         density: f64,
     },
+    /// A clump cannot move without a positive density.
+    #[error("clump id {id} has density {density}; set a positive density (clump attribute density ...) before cycling")]
+    ClumpDensity {
+        /// Clump id.
+        id: u64,
+        /// Its density.
+        density: f64,
+    },
     /// A contact's model refused its row or failed on it (a check,
     /// inheritance, a plugin's law); `who` names the model (and plugin).
     #[error("contact {id} ({who}): {message}")]

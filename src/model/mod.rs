@@ -42,6 +42,7 @@ pub mod ball;
 pub mod bodies;
 pub mod checkpoint;
 pub mod clock;
+pub mod clump;
 pub mod cmat;
 pub mod contact;
 pub mod cycle;
@@ -276,6 +277,8 @@ impl World {
             scratch: Scratch::default(),
         };
         w.bodies.balls.rebuild_index();
+        let n = w.bodies.balls.len();
+        w.bodies.clumps.rebuild_owner(n);
         // Saves before these columns were optional hold factors of 1 and
         // loads of +0 for every ball: none kept, the same values.
         let b = &mut w.bodies.balls;

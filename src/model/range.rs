@@ -101,8 +101,12 @@ impl Range {
             it.all(|b| b)
         }
     }
-    /// Whether ball `i` matches.
+    /// Whether ball `i` matches (a clump's pebble never does: ball
+    /// commands pass over pebbles).
     pub fn matches_ball(&self, w: &World, i: usize) -> bool {
+        if w.is_pebble(i) {
+            return false;
+        }
         let b = &w.bodies.balls;
         self.combine(|e| match e {
             RangeElem::Id(lo, hi) => (*lo..=*hi).contains(&b.id[i]),
@@ -115,6 +119,21 @@ impl Range {
                 in_bounds(&quantity::BALL, w, i, name, *lo, *hi)
             }
             other => pos_matches(other, b.pos[i], w.setup.domain.as_ref()),
+        })
+    }
+    /// Whether clump `k` matches (positions are its centroid's).
+    pub fn matches_clump(&self, w: &World, k: usize) -> bool {
+        let c = &w.bodies.clumps;
+        self.combine(|e| match e {
+            RangeElem::Id(lo, hi) => (*lo..=*hi).contains(&c.id[k]),
+            RangeElem::Group { name, slot, .. } => match slot {
+                Some(s) => c.groups[k].get(s).is_some_and(|g| g == name),
+                None => c.groups[k].values().any(|g| g == name),
+            },
+            RangeElem::ContactType(_) | RangeElem::ContactModel(_) | RangeElem::Active(_) => true,
+            RangeElem::Name(_) | RangeElem::Radius(..) | RangeElem::Quantity { .. } => false,
+            RangeElem::Fish { .. } => false,
+            other => pos_matches(other, c.pos[k], w.setup.domain.as_ref()),
         })
     }
     /// Whether wall `k` matches.

@@ -150,6 +150,7 @@ impl World {
                 b.spin[i] *= b.moi_scale(i);
             }
             b.clear_scales();
+            self.unscale_clumps();
         }
         self.setup.timestep = ts;
     }

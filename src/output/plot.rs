@@ -215,8 +215,14 @@ fn draw<DB: DrawingBackend>(
     let fmax = if o.contacts { max_force(w) } else { 0.0 };
     let legend = fmax > 0.0;
     let layout = Layout::new(root.dim_in_pixel(), bar || legend);
+    // Pebbles are drawn as discs where the range's geometry takes them.
     let sel: Vec<usize> = (0..w.balls().len())
-        .filter(|&i| o.range.matches_ball(w, i))
+        .filter(|&i| {
+            o.range.matches_ball(w, i)
+                || (w.is_pebble(i)
+                    && o.range
+                        .matches_point(w.balls().pos[i], w.balls().radius[i], w.domain()))
+        })
         .collect();
     let (lo, hi) = match o.window {
         Some(win) => win,

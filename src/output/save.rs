@@ -476,6 +476,7 @@ mod v1 {
                 bodies: Bodies {
                     balls: self.balls,
                     walls: self.walls,
+                    clumps: Default::default(),
                 },
                 contacts: self.contacts,
                 clock: Clock {

@@ -22,6 +22,7 @@ pub(crate) type R<T> = Result<T, Box<EvalAltResult>>;
 /// Global object names the resolver provides.
 pub const BUILTIN_OBJECTS: &[&str] = &[
     "mech", "ball", "wall", "contact", "measure", "history", "out", "table", "plot", "rheo",
+    "clump",
 ];
 
 /// `mech`: model-level values.
@@ -179,6 +180,9 @@ pub fn dynamic_to_json(d: &Dynamic) -> Option<serde_json::Value> {
     if let Some(h) = d.clone().try_cast::<MeasureRef>() {
         return handle("$measure", h.id);
     }
+    if let Some(h) = d.clone().try_cast::<super::clump_api::ClumpRef>() {
+        return handle("$clump", h.id);
+    }
     if let Some(h) = d.clone().try_cast::<DfnRef>() {
         return handle("$dfn", h.id);
     }
@@ -212,6 +216,7 @@ fn handle_from_json(o: &serde_json::Map<String, serde_json::Value>) -> Option<Dy
         "$contact" => Dynamic::from(ContactRef::new(id)),
         "$measure" => Dynamic::from(MeasureRef { id }),
         "$dfn" => Dynamic::from(DfnRef { id }),
+        "$clump" => Dynamic::from(super::clump_api::ClumpRef { id }),
         "$fracture" => Dynamic::from(FractureRef { id }),
         _ => return None,
     })
@@ -292,6 +297,7 @@ pub fn build_engine(sh: Arc<Shared>) -> Engine {
     register_balls(&mut e, &sh);
     register_walls(&mut e, &sh);
     register_contacts(&mut e, &sh);
+    super::clump_api::register(&mut e, &sh);
     register_misc(&mut e, &sh);
     super::rheo_api::register(&mut e);
     crate::fish::intrinsics::register(&mut e, &sh);
@@ -364,6 +370,7 @@ fn builtin_object(name: &str) -> Option<Dynamic> {
         "table" => Some(Dynamic::from(TableApi)),
         "plot" => Some(Dynamic::from(PlotApi)),
         "rheo" => Some(Dynamic::from(super::rheo_api::RheoApi)),
+        "clump" => Some(Dynamic::from(super::clump_api::ClumpApi)),
         _ => None,
     }
 }
@@ -594,7 +601,7 @@ fn register_ball_collection(e: &mut Engine, sh: &Arc<Shared>) {
     {
         let sh = sh.clone();
         e.register_fn("num", move |_: &mut BallApi| {
-            lock_world(&sh).balls().len() as INT
+            lock_world(&sh).ball_num() as INT
         });
     }
     {
@@ -625,13 +632,19 @@ pub(crate) fn ball_list(w: &World) -> Array {
     w.balls()
         .id
         .iter()
-        .map(|&id| Dynamic::from(BallRef { id }))
+        .enumerate()
+        .filter(|&(i, _)| !w.is_pebble(i))
+        .map(|(_, &id)| Dynamic::from(BallRef { id }))
         .collect()
 }
 
 /// The ball with this id, or `()`.
 pub(crate) fn ball_find(w: &World, id: INT) -> Dynamic {
-    if id > 0 && w.balls().index_of(id as u64).is_some() {
+    if id > 0
+        && w.balls()
+            .index_of(id as u64)
+            .is_some_and(|i| !w.is_pebble(i))
+    {
         Dynamic::from(BallRef { id: id as u64 })
     } else {
         Dynamic::UNIT

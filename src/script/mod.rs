@@ -13,6 +13,7 @@
 //! registering its type there and naming it in [`api::BUILTIN_OBJECTS`].
 
 pub mod api;
+pub mod clump_api;
 pub mod cmdfile;
 pub mod preprocess;
 pub mod rheo_api;

@@ -68,12 +68,35 @@ impl World {
         let (mut sum_u, mut sum_a, mut max_u, mut local) = (0.0, 0.0, 0.0f64, 0.0f64);
         let mut counted = 0usize;
         for (i, &fc) in f_abs.iter().enumerate().take(b.len()) {
-            if b.fixed[i] == fix::VX | fix::VY | fix::SPIN {
+            // Fully fixed balls do not count; pebbles count as their clump.
+            if b.fixed[i] & (fix::VX | fix::VY | fix::SPIN) == fix::VX | fix::VY | fix::SPIN {
                 continue;
             }
             let m = b.mass(i);
             let fu = (b.force_contact[i] + g * m + b.force_app(i)).length();
             let fa = fc + (g * m).length() + b.force_app(i).length();
+            sum_u += fu;
+            sum_a += fa;
+            max_u = max_u.max(fu);
+            if fa > 0.0 {
+                local = local.max(fu / fa);
+            }
+            counted += 1;
+        }
+        let cl = &self.bodies.clumps;
+        for k in 0..cl.len() {
+            if cl.fixed[k] == fix::VX | fix::VY | fix::SPIN {
+                continue;
+            }
+            let m = cl.mass(k);
+            let (mut f, mut fc) = (Vec2::ZERO, 0.0);
+            for p in cl.pebbles(k) {
+                let i = cl.pebble[p] as usize;
+                f += b.force_contact[i];
+                fc += f_abs.get(i).copied().unwrap_or(0.0);
+            }
+            let fu = (f + g * m + cl.force_app[k]).length();
+            let fa = fc + (g * m).length() + cl.force_app[k].length();
             sum_u += fu;
             sum_a += fa;
             max_u = max_u.max(fu);
@@ -172,6 +195,15 @@ impl World {
                 fill(0, &mut mass);
                 sums_f.fill(Vec2::ZERO);
                 sums_m.fill(0.0);
+            }
+            // A pebble moves with its clump: its contacts see the clump's
+            // inertial mass (critical damping, the hooke law's m_eff).
+            let cl = &self.bodies.clumps;
+            for k in 0..cl.len() {
+                let m = cl.mass(k) * cl.scales(k).0;
+                for p in cl.pebbles(k) {
+                    mass[cl.pebble[p] as usize] = m;
+                }
             }
         }
         if data.len() < n * stride {

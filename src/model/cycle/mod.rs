@@ -41,6 +41,15 @@ impl World {
         {
             return Err(Error::NoDomain);
         }
+        let cl = &self.bodies.clumps;
+        for k in 0..cl.len() {
+            if cl.density[k].is_nan() || cl.density[k] <= 0.0 {
+                return Err(Error::ClumpDensity {
+                    id: cl.id[k],
+                    density: cl.density[k],
+                });
+            }
+        }
         for i in 0..self.bodies.balls.len() {
             if self.bodies.balls.density[i].is_nan() || self.bodies.balls.density[i] <= 0.0 {
                 return Err(Error::Density {

@@ -102,6 +102,8 @@ impl World {
                 };
                 ro.run(0, &mut out)
             };
+        // Clumps move after the balls and set their pebbles.
+        let far = self.move_clumps(dt, g) | far;
         self.search.moved_far = refs_known.then_some(far);
         if track {
             self.clock.energy.body_work += body_work;
@@ -131,6 +133,10 @@ impl World {
         let b = &mut self.bodies.balls;
         self.scratch.doomed.clear();
         for i in 0..b.len() {
+            // Pebbles go with their clumps (below), never one by one.
+            if b.fixed[i] & crate::model::ball::fix::PEBBLE != 0 {
+                continue;
+            }
             let (p, r) = (b.pos[i], b.radius[i]);
             for k in 0..2 {
                 let (x, lo, hi) = if k == 0 {
@@ -144,6 +150,7 @@ impl World {
             }
             condition_ball(&dom, &mut b.pos[i], &mut b.vel[i], &mut b.spin[i]);
         }
+        self.doom_clumps();
         if !self.scratch.doomed.is_empty() {
             // A checkpoint taken before this cycle notes which bodies it
             // had (rare: an allocation); one kept over several cycles

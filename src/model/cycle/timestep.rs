@@ -73,6 +73,13 @@ impl World {
                         b.set_scales(i, ms, is);
                     }
                 }
+                let (kt, kr) = (
+                    std::mem::take(&mut self.scratch.sums.k_tran),
+                    std::mem::take(&mut self.scratch.sums.k_rot),
+                );
+                self.scale_clumps(&kt, &kr, k);
+                self.scratch.sums.k_tran = kt;
+                self.scratch.sums.k_rot = kr;
                 self.clock.dt = f;
             }
             TimestepMode::Automatic => {

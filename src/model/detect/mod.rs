@@ -313,7 +313,18 @@ impl World {
         };
         det.pairs.reserve_exact(expect);
         let out = &mut det.pairs;
-        pairs::ball_pairs(&det.grid, &dom, pos, rad, prox, |p| out.push(p));
+        let clumps = &self.bodies.clumps;
+        if clumps.is_empty() {
+            pairs::ball_pairs(&det.grid, &dom, pos, rad, prox, |p| out.push(p));
+        } else {
+            // No contacts between the pebbles of one clump.
+            pairs::ball_pairs(&det.grid, &dom, pos, rad, prox, |p| {
+                let (a, b) = (clumps.owner_of(p.1 as usize), clumps.owner_of(p.2 as usize));
+                if a.is_none() || a != b {
+                    out.push(p)
+                }
+            });
+        }
         pairs::wall_pairs(&det.grid, walls, pos, rad, rmax, prox, |p| out.push(p));
         det.pairs.sort_unstable();
         det.pairs.dedup();

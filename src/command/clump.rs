@@ -1,0 +1,410 @@
+//! `clump ...` commands: templates, creating clumps from pebbles or from a
+//! template, and the per-clump edits (attributes, fixity, groups,
+//! deletion, listing). The bodies are [`crate::model::clump`].
+//!
+//! A new sub-command is a `pub fn` here and a row in [`super::spec::COMMANDS`].
+
+use super::range::{self, Target};
+use super::{CmdError, Cursor, Host};
+use crate::math::Vec2;
+use crate::model::ball::fix;
+use crate::model::clump::shape::Template;
+use crate::model::clump::NewClump;
+use crate::model::range::Range;
+use crate::model::World;
+
+/// `pebbles n r (x,y) …` (or `r x y`): n pebbles.
+fn pebbles(cur: &mut Cursor) -> Result<Vec<(f64, Vec2)>, CmdError> {
+    let n = cur.uint("pebble count")? as usize;
+    if n == 0 {
+        return Err(cur.err_word("0", "at least one pebble"));
+    }
+    let mut v = Vec::with_capacity(n);
+    for k in 0..n {
+        let r = cur.nonneg(&format!("radius of pebble {}", k + 1), true)?;
+        let p = cur.vector(&format!("position of pebble {}", k + 1))?;
+        v.push((r, p));
+    }
+    Ok(v)
+}
+
+/// Storage indices of the clumps a range selects.
+pub fn selected(w: &World, r: &Range) -> Vec<usize> {
+    (0..w.clumps().len())
+        .filter(|&k| r.matches_clump(w, k))
+        .collect()
+}
+
+/// `clump template create name 'n' pebbles n r (x,y) …`, `clump template
+/// delete name 'n'`, `clump template list`.
+pub fn template(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    match cur.expect_keyword(&["create", "list"])? {
+        "list" => {
+            cur.finish()?;
+            let w = host.world();
+            let mut s = format!(
+                "{:<20} {:>7} {:>12} {:>12} {:>12}\n",
+                "template", "pebbles", "area", "polar", "axis [deg]"
+            );
+            for t in &w.clumps().templates {
+                s.push_str(&format!(
+                    "{:<20} {:>7} {:>12.5e} {:>12.5e} {:>12.3}\n",
+                    t.name,
+                    t.pebbles.len(),
+                    t.props.area,
+                    t.props.polar,
+                    t.principal_angle().to_degrees()
+                ));
+            }
+            Ok(s.trim_end().to_string())
+        }
+        _ => {
+            let (mut name, mut peb) = (None, None);
+            while let Some(k) = cur.keyword(&["name", "pebbles"])? {
+                match k {
+                    "name" => name = Some(cur.name("template name")?),
+                    _ => peb = Some(pebbles(cur)?),
+                }
+            }
+            cur.finish()?;
+            let name = name.ok_or_else(|| cur.err("name 'n'"))?;
+            let peb = peb.ok_or_else(|| cur.err("pebbles n r (x,y) …"))?;
+            let t = Template::new(&name, peb).map_err(|e| cur.err_word(name.clone(), e))?;
+            let msg = format!(
+                "template '{name}': {} pebbles, area {:.6e}",
+                t.pebbles.len(),
+                t.props.area
+            );
+            host.world()
+                .add_clump_template(t)
+                .map_err(|e| cur.err_word(name, e))?;
+            Ok(msg)
+        }
+    }
+}
+
+/// The options of `clump create` and `clump replicate`.
+struct Placement {
+    id: Option<u64>,
+    pos: Option<Vec2>,
+    angle: f64,
+    density: f64,
+    group: Option<String>,
+    diameter: Option<f64>,
+}
+
+fn placement(cur: &mut Cursor, kw: &str) -> Result<Placement, CmdError> {
+    let mut p = Placement {
+        id: None,
+        pos: None,
+        angle: 0.0,
+        density: 0.0,
+        group: None,
+        diameter: None,
+    };
+    match kw {
+        "id" => p.id = Some(cur.uint("id")?),
+        "position" => p.pos = Some(cur.vector("position")?),
+        "position-x" => p.pos = Some(Vec2::new(cur.number("x")?, p.pos.unwrap_or_default().y)),
+        "position-y" => p.pos = Some(Vec2::new(p.pos.unwrap_or_default().x, cur.number("y")?)),
+        "angle" => p.angle = cur.number("angle in degrees")?.to_radians(),
+        "density" => p.density = cur.nonneg("density", false)?,
+        "group" => p.group = Some(cur.name("group")?),
+        "diameter" => p.diameter = Some(cur.nonneg("diameter", true)?),
+        _ => {}
+    }
+    Ok(p)
+}
+
+fn merge(a: &mut Placement, b: Placement) {
+    a.id = b.id.or(a.id);
+    a.pos = b.pos.or(a.pos);
+    if b.angle != 0.0 {
+        a.angle = b.angle;
+    }
+    if b.density != 0.0 {
+        a.density = b.density;
+    }
+    a.group = b.group.or(a.group.take());
+    a.diameter = b.diameter.or(a.diameter);
+}
+
+/// `clump create [id i] pebbles n r (x,y) … [position (x,y)] [angle a]
+/// [density d] [group 'g']`: the pebbles where given (or their centroid
+/// moved to `position`, turned by `angle` degrees).
+pub fn create(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let mut opts = placement(cur, "")?;
+    let mut peb = None;
+    while let Some(k) = cur.keyword(&[
+        "id",
+        "pebbles",
+        "position",
+        "position-x",
+        "position-y",
+        "angle",
+        "density",
+        "group",
+    ])? {
+        if k == "pebbles" {
+            peb = Some(pebbles(cur)?);
+        } else {
+            let o = placement(cur, k)?;
+            merge(&mut opts, o);
+        }
+    }
+    cur.finish()?;
+    let peb = peb.ok_or_else(|| cur.err("pebbles n r (x,y) …"))?;
+    make(host, cur, opts, peb, String::new())
+}
+
+/// `clump replicate name 't' [id i] [position (x,y)] [angle a]
+/// [diameter d] [density d] [group 'g']`: a clump of template `t`, its
+/// centroid at `position` (default the origin), turned by `angle` degrees,
+/// scaled to an equivalent-area diameter `d`.
+pub fn replicate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let mut opts = placement(cur, "")?;
+    let mut name = None;
+    while let Some(k) = cur.keyword(&[
+        "name",
+        "id",
+        "position",
+        "position-x",
+        "position-y",
+        "angle",
+        "diameter",
+        "density",
+        "group",
+    ])? {
+        if k == "name" {
+            name = Some(cur.name("template name")?);
+        } else {
+            let o = placement(cur, k)?;
+            merge(&mut opts, o);
+        }
+    }
+    cur.finish()?;
+    let name = name.ok_or_else(|| cur.err("name 't' (a clump template)"))?;
+    let t = {
+        let w = host.world();
+        w.clumps().template(&name).cloned()
+    };
+    let t = t.ok_or_else(|| cur.err_word(name.clone(), "no clump template of that name"))?;
+    let mut peb = t.pebbles.clone();
+    if let Some(d) = opts.diameter {
+        // Equivalent-area diameter 2√(A/π) scaled to d.
+        let s = d / (2.0 * (t.props.area / std::f64::consts::PI).sqrt());
+        for (r, p) in peb.iter_mut() {
+            *r *= s;
+            *p = *p * s;
+        }
+    }
+    opts.pos = Some(opts.pos.unwrap_or_default());
+    make(host, cur, opts, peb, t.name)
+}
+
+fn make(
+    host: &mut dyn Host,
+    cur: &Cursor,
+    o: Placement,
+    pebbles: Vec<(f64, Vec2)>,
+    template: String,
+) -> Result<String, CmdError> {
+    let n = pebbles.len();
+    let id = host
+        .world()
+        .create_clump(NewClump {
+            id: o.id,
+            pebbles,
+            pos: o.pos,
+            angle: o.angle,
+            density: o.density,
+            template,
+            group: o.group,
+        })
+        .map_err(|e| cur.err_word(cur.cmd.clone(), e))?;
+    Ok(format!("clump {id} created ({n} pebbles)"))
+}
+
+/// Reads an optional range for clumps.
+fn clump_range(host: &mut dyn Host, cur: &mut Cursor) -> Result<Range, CmdError> {
+    let mut r = range::parse_optional_for(cur, Target::Clump)?;
+    range::ask_fish_for(host, cur, &mut r, Target::Clump)?;
+    Ok(r)
+}
+
+/// `clump delete [range]`.
+pub fn delete(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let r = clump_range(host, cur)?;
+    cur.finish()?;
+    let mut w = host.world();
+    let kill: Vec<bool> = (0..w.clumps().len())
+        .map(|k| r.matches_clump(&w, k))
+        .collect();
+    let n = kill.iter().filter(|&&k| k).count();
+    w.delete_clumps(&kill);
+    Ok(format!(
+        "{n} clump{} deleted",
+        if n == 1 { "" } else { "s" }
+    ))
+}
+
+/// `clump list [range]`.
+pub fn list(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let r = clump_range(host, cur)?;
+    cur.finish()?;
+    let w = host.world();
+    let c = w.clumps();
+    let mut s = format!(
+        "{:>5} {:>12} {:>12} {:>8} {:>11} {:>11} {:>9} {:<12}\n",
+        "id", "x", "y", "pebbles", "mass", "moi", "angle", "template"
+    );
+    for k in selected(&w, &r) {
+        s.push_str(&format!(
+            "{:>5} {:>12.5e} {:>12.5e} {:>8} {:>11.4e} {:>11.4e} {:>9.3} {:<12}\n",
+            c.id[k],
+            c.pos[k].x,
+            c.pos[k].y,
+            c.pebbles(k).len(),
+            c.mass(k),
+            c.moi(k),
+            c.angle[k].to_degrees(),
+            c.template[k]
+        ));
+    }
+    Ok(s.trim_end().to_string())
+}
+
+/// `clump fix` / `clump free` `velocity|velocity-x|velocity-y|spin [range]`.
+fn fix_free(host: &mut dyn Host, cur: &mut Cursor, on: bool) -> Result<String, CmdError> {
+    let mut bits = 0u8;
+    let mut r = Range::default();
+    while let Some(k) = cur.keyword(&["velocity", "velocity-x", "velocity-y", "spin", "range"])? {
+        bits |= match k {
+            "velocity" => fix::VX | fix::VY,
+            "velocity-x" => fix::VX,
+            "velocity-y" => fix::VY,
+            "spin" => fix::SPIN,
+            _ => {
+                r = range::parse_for(cur, Target::Clump)?;
+                break;
+            }
+        };
+    }
+    cur.finish()?;
+    if bits == 0 {
+        return Err(cur.err("velocity, velocity-x, velocity-y or spin"));
+    }
+    let mut w = host.world();
+    let sel = selected(&w, &r);
+    if sel.is_empty() {
+        return Ok(range::nothing_selected(cur, &r, "clumps"));
+    }
+    let c = w.clumps_mut();
+    for k in sel {
+        if on {
+            c.fixed[k] |= bits;
+        } else {
+            c.fixed[k] &= !bits;
+        }
+    }
+    Ok(String::new())
+}
+
+/// `clump fix`.
+pub fn fix(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    fix_free(host, cur, true)
+}
+
+/// `clump free`.
+pub fn free(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    fix_free(host, cur, false)
+}
+
+/// `clump group 'g' [slot 's'] [range]`.
+pub fn group(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let (slot, g) = super::ball::group_slot(cur)?;
+    let r = clump_range(host, cur)?;
+    cur.finish()?;
+    let mut w = host.world();
+    let sel = selected(&w, &r);
+    let c = w.clumps_mut();
+    for &k in &sel {
+        c.groups[k].insert(slot.clone(), g.clone());
+    }
+    Ok(format!("{} clumps in group '{g}'", sel.len()))
+}
+
+/// One `clump attribute` setting.
+enum Attr {
+    Density(f64),
+    Damp(f64),
+    Vel(Option<f64>, Option<f64>),
+    Spin(f64),
+    ForceApp(Vec2),
+    MomentApp(f64),
+}
+
+/// `clump attribute density d | damp a | velocity v | velocity-x f |
+/// velocity-y f | spin w | force-applied v | moment-applied m … [range]`.
+pub fn attribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let mut set = Vec::new();
+    let mut r = Range::default();
+    while let Some(k) = cur.keyword(&[
+        "density",
+        "damp",
+        "velocity",
+        "velocity-x",
+        "velocity-y",
+        "spin",
+        "force-applied",
+        "moment-applied",
+        "range",
+    ])? {
+        set.push(match k {
+            "density" => Attr::Density(cur.nonneg("density", true)?),
+            "damp" => Attr::Damp(cur.nonneg("damp", false)?),
+            "velocity" => {
+                let v = cur.vector("velocity")?;
+                Attr::Vel(Some(v.x), Some(v.y))
+            }
+            "velocity-x" => Attr::Vel(Some(cur.number("velocity-x")?), None),
+            "velocity-y" => Attr::Vel(None, Some(cur.number("velocity-y")?)),
+            "spin" => Attr::Spin(cur.number("spin")?),
+            "force-applied" => Attr::ForceApp(cur.vector("force-applied")?),
+            "moment-applied" => Attr::MomentApp(cur.number("moment-applied")?),
+            _ => {
+                r = range::parse_for(cur, Target::Clump)?;
+                break;
+            }
+        });
+    }
+    cur.finish()?;
+    if set.is_empty() {
+        return Err(
+            cur.err("an attribute: density, damp, velocity, spin, force-applied, moment-applied")
+        );
+    }
+    let mut w = host.world();
+    let sel = selected(&w, &r);
+    if sel.is_empty() {
+        return Ok(range::nothing_selected(cur, &r, "clumps"));
+    }
+    for &k in &sel {
+        for a in &set {
+            let c = w.clumps_mut();
+            match *a {
+                Attr::Density(d) => c.density[k] = d,
+                Attr::Damp(d) => c.damp[k] = d,
+                Attr::Vel(x, y) => {
+                    c.vel[k].x = x.unwrap_or(c.vel[k].x);
+                    c.vel[k].y = y.unwrap_or(c.vel[k].y);
+                }
+                Attr::Spin(s) => c.spin[k] = s,
+                Attr::ForceApp(f) => c.force_app[k] = f,
+                Attr::MomentApp(m) => c.moment_app[k] = m,
+            }
+        }
+        w.sync_clump(k);
+    }
+    Ok(String::new())
+}

@@ -1,0 +1,348 @@
+//! Clumps (reference §4): mass and inertia of the union of the pebbles
+//! against closed forms, free flight keeping momentum and angular momentum,
+//! no contacts inside a clump, a clump on a slope sliding or rolling as its
+//! shape says, ball commands passing over pebbles, save/restore, and bad
+//! input.
+
+mod common;
+use common::{assert_close, cmd, cmd_err, eval_f64, run, session, temp_dir};
+use std::f64::consts::PI;
+
+fn f(s: &rpfc::script::Session, e: &str) -> f64 {
+    eval_f64(s, e)
+}
+
+#[test]
+fn mass_and_inertia_of_overlapping_pebbles_and_a_ring() {
+    let s = session();
+    // Two unit pebbles 1 apart: area 2π − lens, lens = 2acos(d/2) − (d/2)√(4 − d²).
+    run(
+        &s,
+        "model domain extent -10 10\n\
+         clump create id 1 pebbles 2 1 (0,0) 1 (1,0) density 2\n",
+    );
+    let d: f64 = 1.0;
+    let lens = 2.0 * (d / 2.0).acos() - 0.5 * d * (4.0 - d * d).sqrt();
+    let area = 2.0 * PI - lens;
+    assert_close("mass", f(&s, "clump.find(1).mass"), 2.0 * area, 1e-12);
+    assert_close("centroid x", f(&s, "clump.find(1).pos_x"), 0.5, 1e-12);
+    // The polar moment about the centroid against a fine midpoint grid of
+    // the union (h = 1e-3: error of order h² over the boundary, < 1e-5).
+    let h = 1e-3;
+    let mut j = 0.0;
+    let n = (2.0 / h) as i64;
+    for ix in -n..=(n + (1.0 / h) as i64) {
+        for iy in -n..=n {
+            let (x, y) = (ix as f64 * h + 0.5 * h, iy as f64 * h + 0.5 * h);
+            if x * x + y * y <= 1.0 || (x - 1.0) * (x - 1.0) + y * y <= 1.0 {
+                j += ((x - 0.5) * (x - 0.5) + y * y) * h * h;
+            }
+        }
+    }
+    assert_close("moi", f(&s, "clump.find(1).moi"), 2.0 * j, 1e-4);
+    // Eight pebbles of radius 0.5 on a circle of radius 3 (apart): the sum
+    // of discs, each with its parallel-axis term.
+    let mut src = String::from("clump create id 2 density 1 pebbles 8");
+    for k in 0..8 {
+        let t = k as f64 * PI / 4.0;
+        src += &format!(" 0.5 ({},{})", 3.0 * t.cos(), 3.0 * t.sin());
+    }
+    run(&s, &src);
+    let a1 = PI * 0.25;
+    assert_close("ring mass", f(&s, "clump.find(2).mass"), 8.0 * a1, 1e-12);
+    assert_close(
+        "ring moi",
+        f(&s, "clump.find(2).moi"),
+        8.0 * (a1 * 0.25 / 2.0 + a1 * 9.0),
+        1e-12,
+    );
+}
+
+#[test]
+fn a_clump_in_free_flight_keeps_momentum_and_angular_momentum() {
+    let s = session();
+    run(
+        &s,
+        "model domain extent -100 100\n\
+         clump create id 1 pebbles 3 0.1 (0,0) 0.08 (0.12,0.02) 0.05 (0.05,0.1) density 2500\n\
+         clump attribute velocity (1.5,-0.5) spin 3.0\n\
+         model mechanical timestep fix 1e-3\n",
+    );
+    let l = |s: &rpfc::script::Session| {
+        run(
+            s,
+            "let c = clump.find(1);\nlet lz = c.mass * (c.pos_x * c.vel_y - c.pos_y * c.vel_x) + c.moi * c.spin;\n",
+        );
+        f(s, "lz")
+    };
+    let (l0, x0) = (l(&s), f(&s, "clump.find(1).pos_x"));
+    cmd(&s, "model cycle 2000");
+    assert_eq!(f(&s, "clump.find(1).vel_x"), 1.5);
+    assert_eq!(f(&s, "clump.find(1).spin"), 3.0);
+    // Exact but for the rounding of 2000 position increments.
+    assert_close("angular momentum", l(&s), l0, 1e-10);
+    assert_close("x after 2 s", f(&s, "clump.find(1).pos_x") - x0, 3.0, 1e-12);
+    // The pebbles keep their places in the clump: distance from the
+    // centroid unchanged, turned by 6 rad.
+    assert_close(
+        "orientation",
+        f(&s, "clump.find(1).orientation"),
+        6f64.to_degrees(),
+        1e-12,
+    );
+    let r = |s: &rpfc::script::Session| {
+        run(
+            s,
+            "let c = clump.find(1);\nlet p = c.pebbles[0];\nlet rp = ((p.pos_x - c.pos_x) ** 2 + (p.pos_y - c.pos_y) ** 2).sqrt();\n",
+        );
+        f(s, "rp")
+    };
+    let r1 = r(&s);
+    cmd(&s, "model cycle 123");
+    assert_close("pebble distance from the centroid", r(&s), r1, 1e-12);
+}
+
+#[test]
+fn pebbles_of_one_clump_never_touch_but_clumps_do() {
+    let s = session();
+    run(
+        &s,
+        "model domain extent -1 1\n\
+         contact cmat default model linear property kn 1e6 ks 1e6 fric 0.5\n\
+         clump create id 1 pebbles 3 0.05 (0,0) 0.05 (0.06,0) 0.05 (0.03,0.05) density 1000\n\
+         model cycle 10\n",
+    );
+    assert_eq!(f(&s, "contact.num()"), 0.0);
+    // A second clump overlapping the first: contacts between them only.
+    run(
+        &s,
+        "clump create id 2 pebbles 2 0.05 (0.15,0) 0.05 (0.2,0) density 1000\n\
+         model cycle 1\n",
+    );
+    let n = f(&s, "contact.num()");
+    assert!(n >= 1.0, "{n}");
+    assert_eq!(
+        f(
+            &s,
+            "contact.list().filter(|c| c.id1 > 1000000000 && c.id2 > 1000000000).len()"
+        ),
+        n,
+        "the contacts are pebble–pebble"
+    );
+    // The two clumps push apart with equal and opposite forces.
+    assert_close(
+        "action and reaction",
+        f(&s, "clump.find(1).force_contact.x"),
+        -f(&s, "clump.find(2).force_contact.x"),
+        1e-12,
+    );
+    // Ball commands pass over pebbles.
+    assert_eq!(f(&s, "ball.num()"), 0.0);
+    assert_eq!(f(&s, "ball.list().len()"), 0.0);
+    let out = cmd(&s, "ball delete");
+    assert!(out.starts_with("0 balls"), "{out}");
+    assert_eq!(f(&s, "clump.num()"), 2.0);
+    cmd(&s, "clump delete range id 2");
+    assert_eq!(f(&s, "clump.num()"), 1.0);
+    cmd(&s, "model cycle 1");
+    assert_eq!(f(&s, "contact.num()"), 0.0);
+}
+
+/// Gravity at 30° to a flat wall (the wall is the slope). A one-pebble
+/// clump rolls without slipping (μ = 0.3 ≥ tanθ/3) at a = (2/3)g sinθ; a
+/// dimer lying on the slope slides at a = g(sinθ − μ cosθ).
+#[test]
+fn a_clump_on_a_slope_rolls_or_slides_as_its_shape_says() {
+    let th = 30f64.to_radians();
+    let (g, mu) = (9.81, 0.3);
+    let run_on_slope = |pebbles: &str| {
+        let s = session();
+        run(
+            &s,
+            &format!(
+                "model domain extent -5 50 -1 1\n\
+                 contact cmat default model linear property kn 1e7 ks 1e7 fric {mu} dp_nratio 0.7\n\
+                 wall create vertices -5 0 50 0\n\
+                 clump create id 1 density 1000 pebbles {pebbles}\n\
+                 model gravity {} {}\n\
+                 model mechanical timestep fix 2e-5\n\
+                 model cycle 10000\n",
+                g * th.sin(),
+                -g * th.cos()
+            ),
+        );
+        let (x0, v0) = (f(&s, "clump.find(1).pos_x"), f(&s, "clump.find(1).vel_x"));
+        cmd(&s, "model cycle 25000");
+        let t = 0.5;
+        let (x1, v1) = (f(&s, "clump.find(1).pos_x"), f(&s, "clump.find(1).vel_x"));
+        let a = (v1 - v0) / t;
+        eprintln!("{pebbles}: a = {a} m/s² (x {x0} → {x1})");
+        (a, f(&s, "clump.find(1).spin"))
+    };
+    // Placed near the static overlap, damped: no hop at the start.
+    let (a_roll, w) = run_on_slope("1 0.1 (0,0.09997)");
+    assert_close("rolling", a_roll, 2.0 / 3.0 * g * th.sin(), 0.01);
+    assert!(w < 0.0, "rolls clockwise down the slope: spin {w}");
+    let (a_slide, _) = run_on_slope("2 0.1 (0,0.09997) 0.1 (0.15,0.09997)");
+    assert_close("sliding", a_slide, g * (th.sin() - mu * th.cos()), 1e-6);
+}
+
+/// Density scaling (`timestep scale`, as sample preparation uses) settles
+/// a pile of clumps; back at real masses the clumps keep their momentum. A
+/// destroy condition takes whole clumps.
+#[test]
+fn clumps_settle_under_density_scaling_and_leave_whole() {
+    let s = session();
+    let mut src = String::from(
+        "model domain extent -1 1 -1 2 condition stop destroy\n\
+         contact cmat default model linear property kn 1e6 ks 1e6 fric 0.5 dp_nratio 0.5\n\
+         wall create vertices -0.5 0 -0.5 -0.5 0.5 -0.5 0.5 0\n\
+         clump template create name 'd' pebbles 2 0.04 (-0.03,0) 0.04 (0.03,0)\n",
+    );
+    for k in 0..12 {
+        src += &format!(
+            "clump replicate name 'd' position ({},{}) angle {} density 2000\n",
+            -0.3 + 0.2 * (k % 4) as f64,
+            -0.4 + 0.12 * (k / 4) as f64,
+            17 * k
+        );
+    }
+    src += "clump attribute damp 0.7\nmodel gravity 0 -9.81\n\
+            model mechanical timestep scale\nmodel cycle 3000\n\
+            model mechanical timestep auto\nmodel solve ratio-average 1e-4\n";
+    run(&s, &src);
+    assert_eq!(f(&s, "clump.num()"), 12.0);
+    // At rest on the floor: the wall carries the clumps' weight.
+    let weight = f(&s, "clump.list().reduce(|a, c| a + c.mass * 9.81, 0.0)");
+    let fy = f(&s, "wall.list().reduce(|a, w| a + w.force_contact_y, 0.0)");
+    assert_close("wall force vs weight", -fy, weight, 0.01);
+    assert!(f(&s, "clump.list().reduce(|a, c| a.max(c.pos_y), -1.0)") < 0.0);
+    // A clump thrown out of the top of the domain goes, pebbles and all.
+    cmd(&s, "model mechanical timestep fix 1e-3");
+    cmd(&s, "clump attribute velocity (0,2000) range id 1");
+    cmd(&s, "model cycle 3");
+    assert_eq!(f(&s, "clump.num()"), 11.0);
+    assert_eq!(f(&s, "clump.find(1) == ()"), 1.0);
+    assert_eq!(
+        s.world().balls().len(),
+        22,
+        "the deleted clump's two pebbles went with it"
+    );
+}
+
+#[test]
+fn clumps_restore_and_run_on_bit_for_bit() {
+    let s = session();
+    run(
+        &s,
+        "model domain extent -1 1\n\
+         contact cmat default model linear property kn 1e6 ks 1e6 fric 0.5 dp_nratio 0.2\n\
+         wall create vertices -1 -0.5 1 -0.5\n\
+         clump template create name 'dimer' pebbles 2 0.05 (-0.04,0) 0.05 (0.04,0)\n\
+         clump replicate name 'dimer' position (0,0) angle 30 density 2000\n\
+         clump replicate name 'dimer' position (0.2,0.1) angle 80 density 2000\n\
+         ball create id 1 radius 0.04 position (-0.3,0)\n\
+         ball attribute density 2000\n\
+         model gravity 0 -9.81\n\
+         model cycle 300\n",
+    );
+    let dir = temp_dir("clump-save");
+    let p = dir.join("c.p2sav");
+    cmd(&s, &format!("model save '{}'", p.display()));
+    cmd(&s, "model cycle 300");
+    let a = s.world().state_hash();
+    let x = f(&s, "clump.find(2).pos_x");
+    cmd(&s, &format!("model restore '{}'", p.display()));
+    assert_eq!(f(&s, "clump.num()"), 2.0);
+    assert_eq!(f(&s, "ball.num()"), 1.0);
+    cmd(&s, "model cycle 300");
+    assert_eq!(s.world().state_hash(), a);
+    assert_eq!(f(&s, "clump.find(2).pos_x"), x);
+    // A ball created after the clumps gets the next ball id, not a pebble's.
+    cmd(&s, "ball create radius 0.02 position (0.5,0.5)");
+    assert_eq!(
+        f(
+            &s,
+            "ball.list().map(|b| b.id).reduce(|a, b| if a > b { a } else { b })"
+        ),
+        2.0
+    );
+}
+
+#[test]
+fn bad_clump_input_is_refused_and_changes_nothing() {
+    let s = session();
+    run(
+        &s,
+        "model domain extent -1 1\n\
+         clump template create name 't' pebbles 1 0.1 (0,0)\n\
+         clump replicate name 't' density 1000\n",
+    );
+    for (line, word) in [
+        ("clump template create name 'e' pebbles 0", "0"),
+        (
+            "clump template create name 'n' pebbles 1 -0.1 (0,0)",
+            "radius",
+        ),
+        (
+            "clump template create name 't' pebbles 1 0.1 (0,0)",
+            "exists",
+        ),
+        ("clump template create pebbles 1 0.1 (0,0)", "name"),
+        ("clump replicate name 'nope'", "nope"),
+        ("clump create pebbles 1 0.1 (0.5,0.5) id 1", "in use"),
+        ("clump attribute density -1", "density"),
+        ("clump fix", "velocity"),
+        ("clump list range radius 0 1", "radius"),
+    ] {
+        let e = cmd_err(&s, line);
+        assert!(e.contains(word), "{line}: {e}");
+        assert_eq!(f(&s, "clump.num()"), 1.0, "{line}");
+    }
+    // Density 0 is refused when cycling, naming the clump.
+    cmd(&s, "clump replicate name 't' id 7 position (0.5,0)");
+    let e = cmd_err(&s, "model cycle 1");
+    assert!(e.contains("clump id 7"), "{e}");
+    // Not in a periodic domain (yet).
+    let p = session();
+    run(&p, "model domain extent -1 1 condition periodic stop\n");
+    let e = cmd_err(&p, "clump create pebbles 1 0.1 (0,0) density 1");
+    assert!(e.contains("periodic"), "{e}");
+}
+
+/// The FISH intrinsics read and set what the rhai handles do.
+#[test]
+fn fish_reads_and_sets_clumps() {
+    let s = session();
+    let dir = temp_dir("clump-fish");
+    let p = dir.join("c.p2dat");
+    std::fs::write(
+        &p,
+        r#"model new
+model domain extent -1 1
+clump template create name 'grain' pebbles 2 0.1 (0,0) 0.1 (0.1,0)
+clump replicate name 'grain' id 3 position (0.2,0.3) angle 45 density 1500
+fish define probe
+  local cp = clump.find(3)
+  global m = clump.mass(cp)
+  global x = clump.pos.x(cp)
+  global th = clump.orientation(cp)
+  global n = clump.num
+  global np = clump.pebble.num(cp)
+  clump.vel.x(cp) = 2.0
+  loop foreach local c clump.list
+    global last = clump.id(c)
+  endloop
+end
+@probe
+"#,
+    )
+    .unwrap();
+    s.run_file(&p.display().to_string()).unwrap();
+    assert_close("mass", f(&s, "m"), f(&s, "clump.find(3).mass"), 0.0);
+    assert_close("x", f(&s, "x"), 0.2, 1e-15);
+    assert_close("orientation", f(&s, "th"), 45.0, 1e-12);
+    assert_eq!((f(&s, "n"), f(&s, "np"), f(&s, "last")), (1.0, 2.0, 3.0));
+    // The pebbles took the clump's velocity.
+    assert_eq!(f(&s, "clump.find(3).pebbles[1].vel_x"), 2.0);
+}
