@@ -346,3 +346,153 @@ end
     // The pebbles took the clump's velocity.
     assert_eq!(f(&s, "clump.find(3).pebbles[1].vel_x"), 2.0);
 }
+
+/// Templates from outlines: a random grain bubble-packed with the default
+/// distance and ratio has at least 10 pebbles and fills most of its
+/// outline; a polygon from a file; outlines that cross themselves refused.
+#[test]
+fn templates_from_outlines() {
+    let s = session();
+    run(&s, "model domain extent -1 1\n");
+    for (k, (el, rough)) in [(1.2, 0.05), (1.5, 0.1), (2.0, 0.2), (3.0, 0.15)]
+        .into_iter()
+        .enumerate()
+    {
+        let out = cmd(
+            &s,
+            &format!(
+                "clump template create name 'g{k}' random seed {k} elongation {el} roughness {rough} size 1"
+            ),
+        );
+        let n: f64 = out
+            .split_whitespace()
+            .nth(2)
+            .and_then(|w| w.parse().ok())
+            .unwrap_or_else(|| panic!("{out}"));
+        assert!(n >= 10.0, "g{k} (elongation {el}): {out}");
+        cmd(
+            &s,
+            &format!("clump replicate name 'g{k}' id {} density 1", k + 1),
+        );
+        // Equivalent-area diameter 1: the outline's area is π/4.
+        let a = f(&s, &format!("clump.find({}).area", k + 1));
+        assert!(
+            a > 0.9 * PI / 4.0 && a <= PI / 4.0 * 1.0001,
+            "g{k}: area {a}"
+        );
+    }
+    // A smooth circle is one pebble.
+    let out = cmd(
+        &s,
+        "clump template create name 'disc' random elongation 1 roughness 0",
+    );
+    assert!(out.contains(": 1 pebbles"), "{out}");
+    let dir = temp_dir("outline");
+    let file = dir.join("rect.txt");
+    std::fs::write(&file, "# a 2 x 1 rectangle\n0 0\n2 0\n2,1\n0 1\n").unwrap();
+    cmd(
+        &s,
+        &format!(
+            "clump template create name 'rect' polygon-file '{}' distance 120 ratio 0.5",
+            file.display()
+        ),
+    );
+    cmd(&s, "clump replicate name 'rect' id 9 density 1");
+    // The largest pebble is the inscribed circle of radius 0.5.
+    assert!(
+        f(
+            &s,
+            "clump.find(9).pebbles.reduce(|a, p| a.max(p.radius), 0.0)"
+        ) > 0.49
+    );
+    let before = f(&s, "clump.num()");
+    for (line, word) in [
+        (
+            "clump template create name 'bow' polygon 0 0 1 1 1 0 0 1",
+            "intersects",
+        ),
+        (
+            "clump template create name 'two' polygon 0 0 1 1",
+            "3 vertices",
+        ),
+        (
+            "clump template create name 'r' random elongation 0.5",
+            "elongation",
+        ),
+        (
+            "clump template create name 'd' polygon 0 0 1 0 0 1 distance 200",
+            "distance",
+        ),
+        (
+            "clump template create name 'f' polygon-file '/nonexistent/x.txt'",
+            "cannot read",
+        ),
+    ] {
+        let e = cmd_err(&s, line);
+        assert!(e.contains(word), "{line}: {e}");
+    }
+    assert_eq!(f(&s, "clump.num()"), before);
+}
+
+/// `clump generate` places non-overlapping clumps inside the box at the
+/// orientation asked, as many as fit (with a warning); `clump distribute`
+/// reaches its porosity by the clumps' areas.
+#[test]
+fn clump_samples_fit_their_box() {
+    let s = session();
+    run(
+        &s,
+        "model domain extent -1 1\n\
+         model random 10001\n\
+         clump template create name 'a' random seed 1 elongation 2 roughness 0.1 size 1\n\
+         clump template create name 'b' random seed 2 elongation 1.3 roughness 0.1 size 1\n\
+         clump generate number 40 diameter 0.08 0.12 templates 2 'a' 3 'b' 1 box -0.5 0.5 -0.5 0.5 angle 30 density 2650\n",
+    );
+    assert_eq!(f(&s, "clump.num()"), 40.0);
+    assert!(
+        f(
+            &s,
+            "clump.list().all(|c| (c.orientation - 30.0).abs() < 1e-9)"
+        ) == 1.0
+    );
+    assert!(f(&s, "clump.list().filter(|c| c.template == \"a\").len()") > 20.0);
+    // No pebble of one clump overlaps a pebble of another; all in the box.
+    run(
+        &s,
+        "let worst = 1.0;\n\
+         let cl = clump.list();\n\
+         let inside = true;\n\
+         for i in 0..cl.len() {\n\
+           for p in cl[i].pebbles {\n\
+             if p.pos_x - p.radius < -0.5 - 1e-12 || p.pos_x + p.radius > 0.5 + 1e-12 { inside = false; }\n\
+             if p.pos_y - p.radius < -0.5 - 1e-12 || p.pos_y + p.radius > 0.5 + 1e-12 { inside = false; }\n\
+             for j in (i + 1)..cl.len() {\n\
+               for q in cl[j].pebbles {\n\
+                 let d = ((p.pos_x - q.pos_x) ** 2 + (p.pos_y - q.pos_y) ** 2).sqrt() - p.radius - q.radius;\n\
+                 if d < worst { worst = d; }\n\
+               }\n\
+             }\n\
+           }\n\
+         }\n",
+    );
+    assert!(f(&s, "worst") >= 0.0, "overlap {}", f(&s, "worst"));
+    assert_eq!(f(&s, "inside"), 1.0);
+    // Far more than fit: what fits stays.
+    let out = cmd(
+        &s,
+        "clump generate number 5000 diameter 0.08 template 'b' box -1 1 0.55 0.95 density 2650 tries 3000",
+    );
+    assert!(out.contains("of 5000 clumps"), "{out}");
+    let n = f(&s, "clump.num()");
+    assert!(n > 45.0 && n < 5040.0, "{n}");
+    // Distribute: the areas reach 1 − porosity of the box.
+    let t = session();
+    run(
+        &t,
+        "model domain extent -1 1\n\
+         clump template create name 'b' random seed 2 elongation 1.3 roughness 0.1 size 1\n\
+         clump distribute porosity 0.25 diameter 0.05 0.07 template 'b' box -0.5 0.5 -0.5 0.5 density 2650\n",
+    );
+    let area = f(&t, "clump.list().reduce(|a, c| a + c.area, 0.0)");
+    assert!((0.75..0.75 + 0.004).contains(&area), "{area}");
+}

@@ -59,16 +59,61 @@ pub fn template(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErro
             Ok(s.trim_end().to_string())
         }
         _ => {
-            let (mut name, mut peb) = (None, None);
-            while let Some(k) = cur.keyword(&["name", "pebbles"])? {
+            let (mut name, mut peb, mut outline) = (None, None, None);
+            let (mut phi, mut ratio) = (150.0, 0.25);
+            while let Some(k) = cur.keyword(&[
+                "name",
+                "pebbles",
+                "polygon",
+                "polygon-file",
+                "random",
+                "bubblepack",
+                "distance",
+                "ratio",
+            ])? {
                 match k {
                     "name" => name = Some(cur.name("template name")?),
-                    _ => peb = Some(pebbles(cur)?),
+                    "pebbles" => peb = Some(pebbles(cur)?),
+                    "polygon" => {
+                        let mut v = Vec::new();
+                        while cur.next_is_value() {
+                            v.push(cur.vector("polygon vertex")?);
+                        }
+                        outline = Some((v, "polygon".to_string()));
+                    }
+                    "polygon-file" => {
+                        let f = cur.file_name("vertex file")?;
+                        let v = read_vertices(&f).map_err(|e| cur.err_word(f.clone(), e))?;
+                        outline = Some((v, f));
+                    }
+                    "random" => outline = Some((random_outline(cur)?, "random".to_string())),
+                    "distance" => phi = cur.number("distance (degrees)")?,
+                    "ratio" => ratio = cur.number("ratio")?,
+                    _ => {}
                 }
             }
             cur.finish()?;
             let name = name.ok_or_else(|| cur.err("name 'n'"))?;
-            let peb = peb.ok_or_else(|| cur.err("pebbles n r (x,y) …"))?;
+            let peb = match (peb, outline) {
+                (Some(p), None) => p,
+                (None, Some((v, what))) => {
+                    let v = crate::model::clump::pack::check_outline(v)
+                        .map_err(|e| cur.err_word(what.clone(), e))?;
+                    crate::model::clump::pack::bubble_pack(&v, phi, ratio)
+                        .map_err(|e| cur.err_word(what, e))?
+                }
+                (Some(_), Some(_)) => {
+                    return Err(cur.err_word(
+                        name,
+                        "give pebbles or an outline (polygon, polygon-file, random), not both",
+                    ))
+                }
+                (None, None) => {
+                    return Err(
+                        cur.err("pebbles n r (x,y) …, polygon x y …, polygon-file 'f' or random …")
+                    )
+                }
+            };
             let t = Template::new(&name, peb).map_err(|e| cur.err_word(name.clone(), e))?;
             let msg = format!(
                 "template '{name}': {} pebbles, area {:.6e}",
@@ -81,6 +126,50 @@ pub fn template(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErro
             Ok(msg)
         }
     }
+}
+
+/// Outline vertices from a file: `x y` (or `x,y`) per line; blank lines
+/// and lines starting with `#` or `;` are skipped.
+fn read_vertices(path: &str) -> Result<Vec<Vec2>, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read the file: {e}"))?;
+    let mut v = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        let l = line.trim();
+        if l.is_empty() || l.starts_with('#') || l.starts_with(';') {
+            continue;
+        }
+        let nums: Vec<f64> = l
+            .split(|c: char| c.is_whitespace() || c == ',')
+            .filter(|w| !w.is_empty())
+            .map(|w| w.parse::<f64>())
+            .collect::<Result<_, _>>()
+            .map_err(|_| format!("line {}: expected two numbers x y, got '{l}'", n + 1))?;
+        if nums.len() != 2 {
+            return Err(format!(
+                "line {}: expected two numbers x y, got '{l}'",
+                n + 1
+            ));
+        }
+        v.push(Vec2::new(nums[0], nums[1]));
+    }
+    Ok(v)
+}
+
+/// `random [seed s (1)] [elongation e (1.5)] [roughness r (0.1)] [size d
+/// (1)] [vertices n (64)]`: a seeded grain outline.
+fn random_outline(cur: &mut Cursor) -> Result<Vec<Vec2>, CmdError> {
+    let (mut seed, mut el, mut rough, mut size, mut n) = (1u64, 1.5, 0.1, 1.0, 64usize);
+    while let Some(k) = cur.try_keyword(&["seed", "elongation", "roughness", "size", "vertices"]) {
+        match k {
+            "seed" => seed = cur.uint("seed")?,
+            "elongation" => el = cur.number("elongation")?,
+            "roughness" => rough = cur.number("roughness")?,
+            "size" => size = cur.number("size")?,
+            _ => n = cur.uint("vertices")? as usize,
+        }
+    }
+    crate::model::clump::pack::random_outline(seed, el, rough, size, n)
+        .map_err(|e| cur.err_word("random", e))
 }
 
 /// The options of `clump create` and `clump replicate`.
@@ -407,4 +496,106 @@ pub fn attribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErr
         w.sync_clump(k);
     }
     Ok(String::new())
+}
+
+/// `clump generate` (`number n`) and `clump distribute` (`porosity p`):
+/// `[diameter [size] lo hi] templates k 't1' w1 … | template 't' [box x1
+/// x2 y1 y2] [azimuth a1 a2 | angle a] [density d] [group 'g'] [tries n]`.
+fn sample(host: &mut dyn Host, cur: &mut Cursor, generate: bool) -> Result<String, CmdError> {
+    use crate::model::clump::generate::{ClumpSample, Orientation};
+    let mut g = ClumpSample {
+        number: None,
+        porosity: None,
+        diameter: None,
+        templates: Vec::new(),
+        bounds: None,
+        orientation: Orientation::Azimuth(0.0, std::f64::consts::TAU),
+        density: 0.0,
+        group: None,
+        tries: 20000,
+    };
+    let first = if generate { "number" } else { "porosity" };
+    while let Some(k) = cur.keyword(&[
+        first,
+        "diameter",
+        "templates",
+        "template",
+        "box",
+        "azimuth",
+        "angle",
+        "density",
+        "group",
+        "tries",
+    ])? {
+        match k {
+            "number" => g.number = Some(cur.uint("number")?),
+            "porosity" => g.porosity = Some(cur.number("porosity")?),
+            "diameter" => {
+                cur.try_keyword(&["size"]);
+                let a = cur.nonneg("smallest diameter", true)?;
+                let b = if cur.next_is_number() {
+                    cur.nonneg("largest diameter", true)?
+                } else {
+                    a
+                };
+                g.diameter = Some((a.min(b), a.max(b)));
+            }
+            "templates" => {
+                let n = cur.uint("template count")?;
+                for _ in 0..n {
+                    let t = cur.name("template name")?;
+                    let w = cur.nonneg("template weight", true)?;
+                    g.templates.push((t, w));
+                }
+            }
+            "template" => g.templates.push((cur.name("template name")?, 1.0)),
+            "box" => g.bounds = Some(super::ball::read_box(cur)?),
+            "azimuth" => {
+                let (a, b) = (
+                    cur.number("lowest azimuth")?,
+                    cur.number("highest azimuth")?,
+                );
+                g.orientation = Orientation::Azimuth(a.min(b).to_radians(), a.max(b).to_radians());
+            }
+            "angle" => g.orientation = Orientation::Fixed(cur.number("angle")?.to_radians()),
+            "density" => g.density = cur.nonneg("density", false)?,
+            "group" => g.group = Some(cur.name("group")?),
+            _ => g.tries = cur.uint("tries")?,
+        }
+    }
+    cur.finish()?;
+    if generate && g.number.is_none() {
+        return Err(cur.err("number n (how many clumps)"));
+    }
+    if !generate && g.porosity.is_none() {
+        return Err(cur.err("porosity p"));
+    }
+    let made = host.world().sample_clumps(&g).map_err(|e| {
+        let word = ["box", "template", "diameter", "porosity", "periodic"]
+            .into_iter()
+            .find(|w| e.contains(w))
+            .unwrap_or(first);
+        cur.err_word(word, e)
+    })?;
+    match g.number {
+        Some(n) if (made as u64) < n => {
+            // As ball generate: the clumps that fit stay, with a warning.
+            host.warn(&format!(
+                "{}: placed {made} of {n} clumps (no room after {} tries; increase 'tries', enlarge the box or make the clumps smaller)",
+                cur.cmd, g.tries
+            ));
+            Ok(format!("{made} of {n} clumps generated"))
+        }
+        _ => Ok(format!("{made} clumps created")),
+    }
+}
+
+/// `clump generate`.
+pub fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    sample(host, cur, true)
+}
+
+/// `clump distribute`.
+pub fn distribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    sample(host, cur, false)
 }

@@ -395,8 +395,8 @@ pub static COMMANDS: &[Spec] = &[
     Spec {
         path: "clump template",
         aliases: &[],
-        usage: "clump template create name 'n' pebbles n r (x,y) … | clump template list",
-        text: "A clump template: pebbles (radius, centre) in the template's frame; mass, centroid and inertia of their union (overlaps counted once).",
+        usage: "clump template create name 'n' pebbles n r (x,y) … | polygon x y … | polygon-file 'f' | random [seed s (1)] [elongation e (1.5)] [roughness r (0.1)] [size d (1)] [vertices n (64)] [bubblepack] [distance φ (150)] [ratio ρ (0.25)] | clump template list",
+        text: "A clump template: pebbles (radius, centre) in the template's frame, or an outline (a polygon, a file of x y lines, or a seeded random grain) bubble-packed: the largest inscribed pebbles first, overlapping where the circles meet at ≥ 180° − φ, down to ρ times the largest. Mass, centroid and inertia are those of the pebbles' union (overlaps counted once).",
         run: clump::template,
     },
     Spec {
@@ -412,6 +412,20 @@ pub static COMMANDS: &[Spec] = &[
         usage: "clump replicate name 't' [id i] [position (x,y) (0,0)] [angle a (deg)] [diameter d] [density d] [group 'g']",
         text: "A clump of template t, centroid at position, turned by angle, scaled to an equivalent-area diameter d.",
         run: clump::replicate,
+    },
+    Spec {
+        path: "clump generate",
+        aliases: &[],
+        usage: "clump generate number n [diameter [size] lo hi] templates k 't1' w1 … | template 't' [box x1 x2 y1 y2] [azimuth a1 a2 (0 360) | angle a] [density d] [group 'g'] [tries n (20000)]",
+        text: "Non-overlapping clumps at random in the box (templates by weight, equivalent-area diameters uniform in lo..hi, rotation uniform in the azimuth range or fixed); places what fits and warns.",
+        run: clump::generate,
+    },
+    Spec {
+        path: "clump distribute",
+        aliases: &[],
+        usage: "clump distribute porosity p [diameter [size] lo hi] templates k 't1' w1 … | template 't' [box x1 x2 y1 y2] [azimuth a1 a2 | angle a] [density d] [group 'g']",
+        text: "Overlapping clumps to a porosity of the box (by the clumps' areas, overlaps within a clump counted once), to be resolved by cycling.",
+        run: clump::distribute,
     },
     Spec {
         path: "clump attribute",

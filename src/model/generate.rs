@@ -64,7 +64,7 @@ impl Radii {
 }
 
 /// A grid of placed discs for overlap tests while generating.
-struct PlaceGrid {
+pub(crate) struct PlaceGrid {
     lo: Vec2,
     cell: f64,
     nx: usize,
@@ -73,7 +73,7 @@ struct PlaceGrid {
 }
 
 impl PlaceGrid {
-    fn new(dom: &Domain, rmax: f64) -> PlaceGrid {
+    pub(crate) fn new(dom: &Domain, rmax: f64) -> PlaceGrid {
         let cell = (2.0 * rmax).max(dom.size().x.min(dom.size().y) / 4096.0);
         let nx = ((dom.size().x / cell).ceil() as usize).clamp(1, 4096);
         let ny = ((dom.size().y / cell).ceil() as usize).clamp(1, 4096);
@@ -94,7 +94,7 @@ impl PlaceGrid {
             ((p.y - self.lo.y) / self.cell).floor() as i64,
         )
     }
-    fn insert(&mut self, p: Vec2, r: f64) {
+    pub(crate) fn insert(&mut self, p: Vec2, r: f64) {
         let (i, j) = self.idx(p);
         let (i, j) = (
             i.clamp(0, self.nx as i64 - 1) as usize,
@@ -102,7 +102,7 @@ impl PlaceGrid {
         );
         self.cells[j * self.nx + i].push((p, r));
     }
-    fn overlaps(&self, dom: &Domain, p: Vec2, r: f64, rmax: f64) -> bool {
+    pub(crate) fn overlaps(&self, dom: &Domain, p: Vec2, r: f64, rmax: f64) -> bool {
         let reach = ((r + rmax) / self.cell).ceil() as i64;
         let (ci, cj) = self.idx(p);
         let mut seen: Vec<usize> = Vec::new();
@@ -255,7 +255,7 @@ impl GenerateError {
 
 impl World {
     /// The domain and the box a request works in.
-    fn request_box(
+    pub(crate) fn request_box(
         &self,
         bounds: Option<(Vec2, Vec2)>,
     ) -> Result<(Domain, Vec2, Vec2), GenerateError> {

@@ -21,6 +21,8 @@
 //! [`World::create_clump`], kept in `Clumps::retain`); a command is a
 //! function in `command/clump.rs`.
 
+pub mod generate;
+pub mod pack;
 pub mod shape;
 
 use super::ball::{fix, NewBall};
@@ -370,8 +372,14 @@ impl World {
                 .map(|g| BTreeMap::from([("Default".to_string(), g)]))
                 .unwrap_or_default(),
         );
+        // The new pebbles' owner entries (the others stay).
         let n = self.bodies.balls.len();
-        self.bodies.clumps.rebuild_owner(n);
+        let cl = &mut self.bodies.clumps;
+        let k = cl.len() as u32 - 1;
+        cl.owner.resize(n, NONE);
+        for o in &mut cl.owner[first..] {
+            *o = k;
+        }
         self.search.invalidate();
         Ok(id)
     }
