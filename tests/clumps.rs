@@ -496,3 +496,49 @@ fn clump_samples_fit_their_box() {
     let area = f(&t, "clump.list().reduce(|a, c| a + c.area, 0.0)");
     assert!((0.75..0.75 + 0.004).contains(&area), "{area}");
 }
+
+/// The fabric of the grains' long axes: histogram, doubled-angle mean (0°
+/// and 180° the same direction) and the rose of orientations.
+#[test]
+fn orientation_fabric_of_clumps() {
+    let s = session();
+    run(
+        &s,
+        "model domain extent -1 1\n\
+         clump template create name 'a' random seed 1 elongation 2 roughness 0.1 size 0.1\n\
+         clump replicate name 'a' position (-0.5,0) angle 175 density 1\n\
+         clump replicate name 'a' position (0,0) angle 5 density 1\n\
+         clump replicate name 'a' position (0.5,0) angle 0 density 1\n",
+    );
+    // 175°, 5° and 0° average to 0° (a plain mean would give 60°).
+    run(&s, "let fab = clump.axis_mean();\n");
+    let m = f(&s, "fab.mean");
+    assert!(m.min(180.0 - m) < 1e-9, "{m}");
+    // R = (1 + 2 cos 10°)/3.
+    assert_close(
+        "strength",
+        f(&s, "fab.strength"),
+        (1.0 + 2.0 * 10f64.to_radians().cos()) / 3.0,
+        1e-12,
+    );
+    assert_eq!(f(&s, "clump.axis_histogram(18)[0]"), 2.0);
+    assert_eq!(f(&s, "clump.axis_histogram(18)[17]"), 1.0);
+    assert_close(
+        "axis of the first",
+        f(&s, "clump.find(1).axis"),
+        175.0,
+        1e-9,
+    );
+    let dir = temp_dir("rose");
+    let p = dir.join("axes.png");
+    let out = cmd(
+        &s,
+        &format!(
+            "plot rose file '{}' quantity orientation bins 4",
+            p.display()
+        ),
+    );
+    // Bins centred on 0°, 90°, 180°, 270°: each axis counts at θ and θ + 180°.
+    assert!(out.ends_with("bins: 3 0 3 0"), "{out}");
+    assert!(std::fs::metadata(&p).unwrap().len() > 1000);
+}

@@ -54,3 +54,30 @@ fn rock_ucs_strength_follows_the_bond_strengths() {
         assert!(r["cracks"] < r["bonds"]);
     }
 }
+
+/// Clump samples generated at a preferred grain orientation keep it
+/// through isotropic compression under servo walls: the mean long axis
+/// after compression is within 3° of the target (the thesis reached
+/// 0.14°, 27.9°, 58.9°, 90.6°), with a strong preferred direction.
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "compression of 100-clump samples: run in release"
+)]
+fn anisotropic_samples_keep_their_orientation() {
+    for theta in [0.0, 60.0] {
+        let t = format!("{theta}");
+        let r = run_sample("anisotropic", &[("theta", &t), ("n", "100")]);
+        let err = r[&format!("axis_error_{theta:.1}")];
+        let strength = r[&format!("axis_strength_{theta:.1}")];
+        eprintln!("θ = {theta}: error {err}°, strength {strength}");
+        assert!(err.abs() < 3.0, "θ = {theta}: mean axis off by {err}°");
+        assert!(strength > 0.5, "θ = {theta}: R = {strength}");
+        // The servos compressed the sample: both stresses of the order of
+        // the 100 kPa target.
+        for k in ["sxx", "syy"] {
+            let s = r[&format!("{k}_{theta:.1}")];
+            assert!(s > 5e4 && s < 2e5, "{k} = {s}");
+        }
+    }
+}

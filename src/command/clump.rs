@@ -99,8 +99,20 @@ pub fn template(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErro
                 (None, Some((v, what))) => {
                     let v = crate::model::clump::pack::check_outline(v)
                         .map_err(|e| cur.err_word(what.clone(), e))?;
-                    crate::model::clump::pack::bubble_pack(&v, phi, ratio)
-                        .map_err(|e| cur.err_word(what, e))?
+                    let mut peb = crate::model::clump::pack::bubble_pack(&v, phi, ratio)
+                        .map_err(|e| cur.err_word(what.clone(), e))?;
+                    if what == "random" {
+                        // A random grain's frame is arbitrary: its long
+                        // axis is put along x, so a rotation θ from the
+                        // template is a grain at θ.
+                        let t = Template::new(&name, peb.clone())
+                            .map_err(|e| cur.err_word(name.clone(), e))?;
+                        let (a, c) = (t.principal_angle(), t.props.centroid);
+                        for (_, p) in peb.iter_mut() {
+                            *p = (*p - c).rotated(-a);
+                        }
+                    }
+                    peb
                 }
                 (Some(_), Some(_)) => {
                     return Err(cur.err_word(

@@ -119,8 +119,9 @@ pub fn rose(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
             "file" => file = Some(picture_file(cur)?),
             "size" => size = picture_size(cur)?,
             "quantity" => {
-                q = match cur.expect_keyword(&["normal", "force"])? {
+                q = match cur.expect_keyword(&["normal", "force", "orientation"])? {
                     "force" => RoseQuantity::Force,
+                    "orientation" => RoseQuantity::Orientation,
                     _ => RoseQuantity::Normal,
                 }
             }
@@ -133,7 +134,12 @@ pub fn rose(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
                 bins = n as usize;
             }
             _ => {
-                range = parse_for(cur, Target::Contact)?;
+                let t = if q == RoseQuantity::Orientation {
+                    Target::Clump
+                } else {
+                    Target::Contact
+                };
+                range = parse_for(cur, t)?;
                 break;
             }
         }

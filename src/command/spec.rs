@@ -703,8 +703,8 @@ pub static COMMANDS: &[Spec] = &[
     Spec {
         path: "plot rose",
         aliases: &[],
-        usage: "plot rose file 'f.png'|'f.svg' [quantity normal|force (normal)] [bins n (36)] [size w h (600 600)] [range ...]",
-        text: "Polar histogram of the directions of active contact normals, each contact counted in both directions; bin k is centred on k*360/n degrees. quantity force shows the mean normal force per direction. The command prints the bin values.",
+        usage: "plot rose file 'f.png'|'f.svg' [quantity normal|force|orientation (normal)] [bins n (36)] [size w h (600 600)] [range ...]",
+        text: "Polar histogram of the directions of active contact normals, each contact counted in both directions; bin k is centred on k*360/n degrees. quantity force shows the mean normal force per direction; quantity orientation the long axes of the clumps (a clump range). The command prints the bin values.",
         run: plot::rose,
     },
     Spec {

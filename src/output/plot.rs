@@ -675,6 +675,8 @@ pub enum RoseQuantity {
     Normal,
     /// Mean normal force of the contacts in the bin.
     Force,
+    /// Long axes of the clumps (each in both of its directions).
+    Orientation,
 }
 
 /// Rose-diagram bins of the active contacts in `range` (contacts matching it):
@@ -685,6 +687,20 @@ pub fn rose_bins(w: &World, n: usize, q: RoseQuantity, range: &Range) -> Vec<f64
     let mut count = vec![0.0; n];
     let mut force = vec![0.0; n];
     let d = std::f64::consts::TAU / n as f64;
+    if q == RoseQuantity::Orientation {
+        let cl = w.clumps();
+        for k in 0..cl.len() {
+            if !range.matches_clump(w, k) {
+                continue;
+            }
+            let th = cl.axis(k);
+            for t in [th, th + std::f64::consts::PI] {
+                let b = ((t / d + 0.5).floor() as i64).rem_euclid(n as i64) as usize;
+                count[b] += 1.0;
+            }
+        }
+        return count;
+    }
     for (ci, c) in w.contacts().list.iter().enumerate() {
         if !c.active || !range.matches_contact(w, ci) {
             continue;
@@ -697,7 +713,7 @@ pub fn rose_bins(w: &World, n: usize, q: RoseQuantity, range: &Range) -> Vec<f64
         }
     }
     match q {
-        RoseQuantity::Normal => count,
+        RoseQuantity::Normal | RoseQuantity::Orientation => count,
         RoseQuantity::Force => count
             .iter()
             .zip(&force)
@@ -716,7 +732,11 @@ pub fn plot_rose(
     range: &Range,
 ) -> Result<Vec<f64>, String> {
     format_of(file)?;
-    if w.contacts().list.iter().all(|c| !c.active) {
+    if q == RoseQuantity::Orientation {
+        if w.clumps().is_empty() {
+            return Err("nothing to plot: the model has no clumps".into());
+        }
+    } else if w.contacts().list.iter().all(|c| !c.active) {
         return Err("nothing to plot: the model has no active contacts".into());
     }
     check_folder(file)?;
@@ -778,6 +798,7 @@ fn draw_rose<DB: DrawingBackend>(
     let title = match q {
         RoseQuantity::Normal => format!("contact normals per direction (max {vmax})"),
         RoseQuantity::Force => format!("mean normal force per direction [N] (max {vmax:.3e})"),
+        RoseQuantity::Orientation => format!("clump long axes per direction (max {vmax})"),
     };
     root.draw(&Text::new(
         title,

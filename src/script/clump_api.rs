@@ -52,6 +52,10 @@ pub const VALUES: &[(&str, Get)] = &[
     ("orientation", |w, k| {
         Dynamic::from(w.clumps().angle[k].to_degrees())
     }),
+    // Long axis from +x, degrees in [0, 180).
+    ("axis", |w, k| {
+        Dynamic::from(w.clumps().axis(k).to_degrees())
+    }),
     ("force_contact", |w, k| {
         Dynamic::from(w.clumps().force_contact[k])
     }),
@@ -143,6 +147,40 @@ pub fn register(e: &mut Engine, sh: &Arc<Shared>) {
         });
     }
     e.register_get("id", |c: &mut ClumpRef| c.id as INT);
+    {
+        // Fabric of the grains' long axes: #{mean (deg), strength, count}.
+        let sh = sh.clone();
+        e.register_fn("axis_mean", move |_: &mut ClumpApi| -> rhai::Map {
+            let w = lock_world(&sh);
+            let ks: Vec<usize> = (0..w.clumps().len()).collect();
+            let (m, r) = w.clumps().mean_axis(&ks).unwrap_or((f64::NAN, 0.0));
+            let mut out = rhai::Map::new();
+            out.insert("mean".into(), Dynamic::from(m.to_degrees()));
+            out.insert("strength".into(), Dynamic::from(r));
+            out.insert("count".into(), Dynamic::from(ks.len() as INT));
+            out
+        });
+    }
+    {
+        let sh = sh.clone();
+        e.register_fn(
+            "axis_histogram",
+            move |_: &mut ClumpApi, bins: INT| -> R<Array> {
+                if !(1..=3600).contains(&bins) {
+                    return Err(
+                        format!("clump.axis_histogram: bins must be 1..3600, got {bins}").into(),
+                    );
+                }
+                let w = lock_world(&sh);
+                let ks: Vec<usize> = (0..w.clumps().len()).collect();
+                Ok(w.clumps()
+                    .axis_histogram(&ks, bins as usize)
+                    .into_iter()
+                    .map(|c| Dynamic::from(c as INT))
+                    .collect())
+            },
+        );
+    }
     for &(name, get) in VALUES {
         let sh2 = sh.clone();
         e.register_get(name, move |c: &mut ClumpRef| -> R<Dynamic> {

@@ -182,10 +182,13 @@ impl World {
                 template: name,
                 group: g.group.clone(),
             })?;
-            // The rotation from the template is the angle drawn.
+            // The rotation from the template is the angle drawn; the long
+            // axis is the template's, turned by it.
             let k = self.bodies.clumps.len() - 1;
             debug_assert_eq!(self.bodies.clumps.id[k], id);
             self.bodies.clumps.angle[k] = th;
+            self.bodies.clumps.axis0[k] =
+                (self.bodies.clumps.axis0[k] - th).rem_euclid(std::f64::consts::PI);
             // Offsets back in the template frame so the pose turns them.
             let cl = &mut self.bodies.clumps;
             for p in cl.pebbles(k) {

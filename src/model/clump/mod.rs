@@ -69,6 +69,10 @@ pub struct Clumps {
     pub force_contact: Vec<Vec2>,
     /// Contact moment sums about the centroid, of the last cycle.
     pub moment_contact: Vec<f64>,
+    /// Principal (long) axis of the clump's shape in its creation frame,
+    /// rad in [0, π).
+    #[serde(default)]
+    pub axis0: Vec<f64>,
     /// Template name ("" for a clump made of given pebbles).
     pub template: Vec<String>,
     /// Groups: slot → name.
@@ -138,6 +142,36 @@ impl Clumps {
             (Some(&m), Some(&i)) => (m, i),
             _ => (1.0, 1.0),
         }
+    }
+    /// Orientation of clump `k`'s long axis, rad in [0, π) (0° and 180°
+    /// are the same direction).
+    pub fn axis(&self, k: usize) -> f64 {
+        (self.axis0.get(k).copied().unwrap_or(0.0) + self.angle[k]).rem_euclid(std::f64::consts::PI)
+    }
+    /// Mean orientation of the long axes of `ks` (the doubled-angle
+    /// circular mean, rad in [0, π)) and its strength R ∈ [0, 1] (1: all
+    /// parallel, 0: no preferred direction); None without clumps.
+    pub fn mean_axis(&self, ks: &[usize]) -> Option<(f64, f64)> {
+        if ks.is_empty() {
+            return None;
+        }
+        let (mut c, mut s) = (0.0, 0.0);
+        for &k in ks {
+            let t = 2.0 * self.axis(k);
+            c += t.cos();
+            s += t.sin();
+        }
+        let mean = (0.5 * s.atan2(c)).rem_euclid(std::f64::consts::PI);
+        Some((mean, (c * c + s * s).sqrt() / ks.len() as f64))
+    }
+    /// Counts of the long axes of `ks` in `bins` equal bins over [0°, 180°).
+    pub fn axis_histogram(&self, ks: &[usize], bins: usize) -> Vec<u64> {
+        let mut h = vec![0u64; bins.max(1)];
+        for &k in ks {
+            let b = (self.axis(k) / std::f64::consts::PI * h.len() as f64) as usize;
+            h[b.min(bins.max(1) - 1)] += 1;
+        }
+        h
     }
     /// Mass.
     pub fn mass(&self, k: usize) -> f64 {
@@ -225,6 +259,7 @@ impl Clumps {
         filt(moment_contact, keep);
         filt(template, keep);
         filt(groups, keep);
+        filt(&mut self.axis0, keep);
         if !self.mass_scale.is_empty() {
             filt(&mut self.mass_scale, keep);
             filt(&mut self.moi_scale, keep);
@@ -363,6 +398,7 @@ impl World {
         cl.force_contact.push(Vec2::ZERO);
         cl.moment_contact.push(0.0);
         cl.template.push(c.template);
+        cl.axis0.push(t.principal_angle());
         if !cl.mass_scale.is_empty() {
             cl.mass_scale.push(1.0);
             cl.moi_scale.push(1.0);

@@ -119,6 +119,20 @@ impl World {
                 b.spin[i] = 0.0;
             }
         }
+        // Clumps too, their pebbles with them.
+        for k in 0..self.bodies.clumps.len() {
+            let c = &mut self.bodies.clumps;
+            if c.fixed[k] & fix::VX == 0 {
+                c.vel[k].x = 0.0;
+            }
+            if c.fixed[k] & fix::VY == 0 {
+                c.vel[k].y = 0.0;
+            }
+            if c.fixed[k] & fix::SPIN == 0 {
+                c.spin[k] = 0.0;
+            }
+            self.sync_clump(k);
+        }
     }
 
     /// One full cycle without callbacks: every stage in order.
