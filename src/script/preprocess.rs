@@ -222,16 +222,20 @@ pub fn command_call(text: &str, line_no: usize, col0: usize) -> Result<String, P
     let mut quote: Option<char> = None;
     let mut word_idx = 0usize;
     let mut prev_ws = true;
+    // Words are counted as `words` splits them.
+    let count = |c: char, prev_ws: &mut bool, word_idx: &mut usize| {
+        if c.is_whitespace() {
+            if !*prev_ws {
+                *word_idx += 1;
+            }
+            *prev_ws = true;
+        } else {
+            *prev_ws = false;
+        }
+    };
     while i < chars.len() {
         let c = chars[i];
-        if c.is_whitespace() {
-            if !prev_ws {
-                word_idx += 1;
-            }
-            prev_ws = true;
-        } else {
-            prev_ws = false;
-        }
+        count(c, &mut prev_ws, &mut word_idx);
         if let Some(q) = quote {
             if c == q {
                 quote = None;
@@ -261,17 +265,9 @@ pub fn command_call(text: &str, line_no: usize, col0: usize) -> Result<String, P
                 out.push_str("${");
                 out.push_str(&inner);
                 out.push('}');
-                // Words are counted as `words` splits them: blanks inside
-                // the brackets separate words too.
+                // Blanks inside the brackets separate words too.
                 for &ch in &chars[i + 1..j] {
-                    if ch.is_whitespace() {
-                        if !prev_ws {
-                            word_idx += 1;
-                        }
-                        prev_ws = true;
-                    } else {
-                        prev_ws = false;
-                    }
+                    count(ch, &mut prev_ws, &mut word_idx);
                 }
                 i = j;
             }

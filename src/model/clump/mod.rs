@@ -473,15 +473,7 @@ impl World {
         if n == 0 {
             return false;
         }
-        fn sgn(v: f64) -> f64 {
-            if v > 0.0 {
-                1.0
-            } else if v < 0.0 {
-                -1.0
-            } else {
-                0.0
-            }
-        }
+        use crate::model::cycle::motion::sgn;
         for k in 0..n {
             let cl = &self.bodies.clumps;
             let b = &self.bodies.balls;

@@ -81,16 +81,11 @@ fn covered(discs: &[(f64, Vec2)], i: usize) -> Option<Vec<(f64, f64)>> {
     Some(merged)
 }
 
-/// Mass properties of the union of `discs` (radius, centre), per unit
-/// density. An empty list has zero area and its centroid at the origin.
-pub fn union_props(discs: &[(f64, Vec2)]) -> MassProps {
+/// Calls `f(x, y, dx/dt, dy/dt, weight)` at the quadrature points of the
+/// union's boundary (the free arcs of each disc), coordinates about `o`:
+/// Σ f·weight approximates ∮ f dt.
+fn on_boundary(discs: &[(f64, Vec2)], o: Vec2, mut f: impl FnMut(f64, f64, f64, f64, f64)) {
     use std::f64::consts::TAU;
-    // Coordinates about the mean centre keep the moments well conditioned.
-    let n = discs.len().max(1) as f64;
-    let o = discs
-        .iter()
-        .fold(Vec2::ZERO, |s, (_, c)| s + *c * (1.0 / n));
-    let (mut a, mut sx, mut sy, mut j0) = (0.0, 0.0, 0.0, 0.0);
     for i in 0..discs.len() {
         let Some(cov) = covered(discs, i) else {
             continue;
@@ -116,17 +111,28 @@ pub fn union_props(discs: &[(f64, Vec2)]) -> MassProps {
                 for (x, w) in GL {
                     let th = mid + 0.5 * h * x;
                     let (s, co) = th.sin_cos();
-                    let (px, py) = (c.x + r * co, c.y + r * s);
-                    let (dx, dy) = (-r * s, r * co);
-                    let wt = 0.5 * h * w;
-                    a += wt * px * dy;
-                    sx += wt * 0.5 * px * px * dy;
-                    sy -= wt * 0.5 * py * py * dx;
-                    j0 += wt * (px * px * px * dy - py * py * py * dx) / 3.0;
+                    f(c.x + r * co, c.y + r * s, -r * s, r * co, 0.5 * h * w);
                 }
             }
         }
     }
+}
+
+/// Mass properties of the union of `discs` (radius, centre), per unit
+/// density. An empty list has zero area and its centroid at the origin.
+pub fn union_props(discs: &[(f64, Vec2)]) -> MassProps {
+    // Coordinates about the mean centre keep the moments well conditioned.
+    let n = discs.len().max(1) as f64;
+    let o = discs
+        .iter()
+        .fold(Vec2::ZERO, |s, (_, c)| s + *c * (1.0 / n));
+    let (mut a, mut sx, mut sy, mut j0) = (0.0, 0.0, 0.0, 0.0);
+    on_boundary(discs, o, |px, py, dx, dy, wt| {
+        a += wt * px * dy;
+        sx += wt * 0.5 * px * px * dy;
+        sy -= wt * 0.5 * py * py * dx;
+        j0 += wt * (px * px * px * dy - py * py * py * dx) / 3.0;
+    });
     if a <= 0.0 {
         return MassProps {
             area: 0.0,
@@ -191,42 +197,12 @@ impl Template {
 /// discs about `c`, by Green's theorem on the free arcs as [`union_props`]:
 /// ∫x² dA = ∮x³/3 dy, ∫y² dA = −∮y³/3 dx, ∫xy dA = ∮x²y/2 dy.
 pub fn second_moments(discs: &[(f64, Vec2)], c: Vec2) -> (f64, f64, f64) {
-    use std::f64::consts::TAU;
     let (mut xx, mut yy, mut xy) = (0.0, 0.0, 0.0);
-    for i in 0..discs.len() {
-        let Some(cov) = covered(discs, i) else {
-            continue;
-        };
-        let (r, ce) = (discs[i].0, discs[i].1 - c);
-        let mut arcs = Vec::new();
-        let mut t = 0.0;
-        for (lo, hi) in cov {
-            if lo > t {
-                arcs.push((t, lo));
-            }
-            t = t.max(hi);
-        }
-        if t < TAU {
-            arcs.push((t, TAU));
-        }
-        for (t0, t1) in arcs {
-            let pieces = ((t1 - t0) / (std::f64::consts::PI / 8.0)).ceil().max(1.0) as usize;
-            let h = (t1 - t0) / pieces as f64;
-            for p in 0..pieces {
-                let mid = t0 + (p as f64 + 0.5) * h;
-                for (x, w) in GL {
-                    let th = mid + 0.5 * h * x;
-                    let (s, co) = th.sin_cos();
-                    let (px, py) = (ce.x + r * co, ce.y + r * s);
-                    let (dx, dy) = (-r * s, r * co);
-                    let wt = 0.5 * h * w;
-                    xx += wt * px * px * px * dy / 3.0;
-                    yy -= wt * py * py * py * dx / 3.0;
-                    xy += wt * 0.5 * px * px * py * dy;
-                }
-            }
-        }
-    }
+    on_boundary(discs, c, |px, py, dx, dy, wt| {
+        xx += wt * px * px * px * dy / 3.0;
+        yy -= wt * py * py * py * dx / 3.0;
+        xy += wt * 0.5 * px * px * py * dy;
+    });
     (xx, yy, xy)
 }
 

@@ -67,14 +67,10 @@ impl World {
         let b = &self.bodies.balls;
         let (mut sum_u, mut sum_a, mut max_u, mut local) = (0.0, 0.0, 0.0f64, 0.0f64);
         let mut counted = 0usize;
-        for (i, &fc) in f_abs.iter().enumerate().take(b.len()) {
-            // Fully fixed balls do not count; pebbles count as their clump.
-            if b.fixed[i] & (fix::VX | fix::VY | fix::SPIN) == fix::VX | fix::VY | fix::SPIN {
-                continue;
-            }
-            let m = b.mass(i);
-            let fu = (b.force_contact[i] + g * m + b.force_app(i)).length();
-            let fa = fc + (g * m).length() + b.force_app(i).length();
+        // One body: its unbalanced force, mass, applied force and Σ|contact forces|.
+        let mut body = |f: Vec2, m: f64, app: Vec2, fc: f64| {
+            let fu = (f + g * m + app).length();
+            let fa = fc + (g * m).length() + app.length();
             sum_u += fu;
             sum_a += fa;
             max_u = max_u.max(fu);
@@ -82,28 +78,26 @@ impl World {
                 local = local.max(fu / fa);
             }
             counted += 1;
+        };
+        for (i, &fc) in f_abs.iter().enumerate().take(b.len()) {
+            // Fully fixed balls do not count; pebbles count as their clump.
+            if b.fixed[i] & (fix::VX | fix::VY | fix::SPIN) == fix::VX | fix::VY | fix::SPIN {
+                continue;
+            }
+            body(b.force_contact[i], b.mass(i), b.force_app(i), fc);
         }
         let cl = &self.bodies.clumps;
         for k in 0..cl.len() {
             if cl.fixed[k] == fix::VX | fix::VY | fix::SPIN {
                 continue;
             }
-            let m = cl.mass(k);
             let (mut f, mut fc) = (Vec2::ZERO, 0.0);
             for p in cl.pebbles(k) {
                 let i = cl.pebble[p] as usize;
                 f += b.force_contact[i];
                 fc += f_abs.get(i).copied().unwrap_or(0.0);
             }
-            let fu = (f + g * m + cl.force_app[k]).length();
-            let fa = fc + (g * m).length() + cl.force_app[k].length();
-            sum_u += fu;
-            sum_a += fa;
-            max_u = max_u.max(fu);
-            if fa > 0.0 {
-                local = local.max(fu / fa);
-            }
-            counted += 1;
+            body(f, cl.mass(k), cl.force_app[k], fc);
         }
         if counted > 0 && sum_a > 0.0 {
             let ma = sum_a / counted as f64;

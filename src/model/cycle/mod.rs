@@ -107,30 +107,25 @@ impl World {
 
     /// Zeroes all velocities and spins that are not fixed (`model calm`).
     pub fn calm(&mut self) {
+        fn calm_body(fixed: u8, vel: &mut crate::math::Vec2, spin: &mut f64) {
+            if fixed & fix::VX == 0 {
+                vel.x = 0.0;
+            }
+            if fixed & fix::VY == 0 {
+                vel.y = 0.0;
+            }
+            if fixed & fix::SPIN == 0 {
+                *spin = 0.0;
+            }
+        }
         let b = &mut self.bodies.balls;
         for i in 0..b.len() {
-            if b.fixed[i] & fix::VX == 0 {
-                b.vel[i].x = 0.0;
-            }
-            if b.fixed[i] & fix::VY == 0 {
-                b.vel[i].y = 0.0;
-            }
-            if b.fixed[i] & fix::SPIN == 0 {
-                b.spin[i] = 0.0;
-            }
+            calm_body(b.fixed[i], &mut b.vel[i], &mut b.spin[i]);
         }
         // Clumps too, their pebbles with them.
         for k in 0..self.bodies.clumps.len() {
             let c = &mut self.bodies.clumps;
-            if c.fixed[k] & fix::VX == 0 {
-                c.vel[k].x = 0.0;
-            }
-            if c.fixed[k] & fix::VY == 0 {
-                c.vel[k].y = 0.0;
-            }
-            if c.fixed[k] & fix::SPIN == 0 {
-                c.spin[k] = 0.0;
-            }
+            calm_body(c.fixed[k], &mut c.vel[k], &mut c.spin[k]);
             self.sync_clump(k);
         }
     }

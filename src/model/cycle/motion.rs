@@ -11,8 +11,9 @@ use crate::model::ball::{fix, optional_pair};
 use crate::model::domain::Condition;
 use crate::model::World;
 
+/// The sign of `v` (0 for 0), as local damping uses it.
 #[inline]
-fn sgn(v: f64) -> f64 {
+pub(crate) fn sgn(v: f64) -> f64 {
     if v > 0.0 {
         1.0
     } else if v < 0.0 {
