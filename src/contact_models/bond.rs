@@ -40,6 +40,39 @@ pub const UNBOND: MethodDef = MethodDef {
     help: "remove the bond (state 0, bond force zero) if the gap is in the interval of bond",
 };
 
+/// Runs `bond` (`bond` true) or `unbond` on a contact of gap `gap`: the
+/// state slot `state_slot` becomes bonded or never-bonded when the gap is
+/// in the interval of `args`; returns whether it was in it.
+pub fn bond_or_unbond(
+    s: &mut [f64],
+    state_slot: usize,
+    bond: bool,
+    args: &[Option<f64>],
+    gap: f64,
+) -> Result<bool, String> {
+    let iv = gap_interval(args)?;
+    let hit = in_interval(gap, iv);
+    if hit {
+        s[state_slot] = if bond { state::BONDED } else { state::NONE };
+    }
+    Ok(hit)
+}
+
+/// `linear`'s methods (`deformability`, `restitution`) on the linear
+/// prefix of a bonded model's row, errors naming `model`.
+pub fn linear_method(
+    model: &str,
+    s: &mut [f64],
+    idx: usize,
+    args: &[Option<f64>],
+    geom: &super::EndGeometry,
+) -> Result<u64, String> {
+    use super::ContactModel;
+    super::linear::Linear
+        .method(&mut s[..super::linear::slot::COUNT], idx, args, geom)
+        .map_err(|e| e.replace("linear has", &format!("{model} has")))
+}
+
 /// The gap interval of `bond`/`unbond` (reference §5.3): (−∞, g1] with one
 /// value, [g1, g2] with two, (−∞, 0] with none.
 pub fn gap_interval(args: &[Option<f64>]) -> Result<(f64, f64), String> {

@@ -184,14 +184,9 @@ impl ContactModel for LinearCBond {
         geom: &EndGeometry,
     ) -> Result<u64, String> {
         match idx {
-            0 | 1 => Linear
-                .method(&mut s[..linear::slot::COUNT], idx, args, geom)
-                .map_err(|e| e.replace("linear has", "linearcbond has")),
+            0 | 1 => bond::linear_method("linearcbond", s, idx, args, geom),
             2 | 3 => {
-                let iv = bond::gap_interval(args)?;
-                if bond::in_interval(geom.gap, iv) {
-                    s[slot::STATE] = if idx == 2 { state::BONDED } else { state::NONE };
-                }
+                bond::bond_or_unbond(s, slot::STATE, idx == 2, args, geom.gap)?;
                 update_stresses(s, geom);
                 Ok(0)
             }

@@ -345,13 +345,9 @@ impl ContactModel for LinearPBond {
         geom: &EndGeometry,
     ) -> Result<u64, String> {
         match idx {
-            0 | 1 => Linear
-                .method(&mut s[..linear::slot::COUNT], idx, args, geom)
-                .map_err(|e| e.replace("linear has", "linearpbond has")),
+            0 | 1 => bond::linear_method("linearpbond", s, idx, args, geom),
             2 | 3 => {
-                let iv = bond::gap_interval(args)?;
-                if bond::in_interval(geom.gap, iv) {
-                    s[slot::STATE] = if idx == 2 { state::BONDED } else { state::NONE };
+                if bond::bond_or_unbond(s, slot::STATE, idx == 2, args, geom.gap)? {
                     s[slot::FN] = 0.0;
                     s[slot::FS] = 0.0;
                     s[slot::MOMENT] = 0.0;
