@@ -542,3 +542,73 @@ fn orientation_fabric_of_clumps() {
     assert!(out.ends_with("bins: 3 0 3 0"), "{out}");
     assert!(std::fs::metadata(&p).unwrap().len() > 1000);
 }
+
+/// The thesis's three-phase assignment (Fig. 4.19) on a sample of quartz
+/// clumps and bitumen balls, by CMAT entries that test both ends of each
+/// contact: quartz–quartz linear (the default), bitumen–bitumen burger,
+/// bitumen–quartz burger with other properties; contact types name pebble
+/// ends apart from balls.
+#[test]
+fn cmat_assigns_models_by_phase_on_a_clump_and_ball_sample() {
+    let s = session();
+    run(
+        &s,
+        "model domain extent -1 1\n\
+         model random 10001\n\
+         contact cmat default model linear property kn 1e6 ks 1e6 fric 0.5\n\
+         contact cmat add model burger property bur_knm 1e5 bur_cnm 1e3 bur_knk 5e4 bur_cnk 1e2 bur_ksm 1e5 bur_csm 1e3 bur_ksk 5e4 bur_csk 1e2 fric 0.3 range group 'bitumen' matches 1\n\
+         contact cmat add 1 model burger property bur_knm 2e5 bur_cnm 2e3 bur_knk 6e4 bur_cnk 2e2 bur_ksm 2e5 bur_csm 2e3 bur_ksk 6e4 bur_csk 2e2 fric 0.1 range group 'bitumen' matches 2\n\
+         wall generate box -0.3 0.3\n\
+         clump template create name 'q' random seed 5 elongation 1.8 roughness 0.1 size 1\n\
+         clump generate number 40 diameter 0.05 0.07 template 'q' box -0.3 0.3 density 2650 group 'quartz'\n\
+         ball generate number 150 radius 0.008 0.012 box -0.3 0.3 group 'bitumen'\n\
+         ball attribute density 1000 damp 0.7\n\
+         clump attribute damp 0.7\n\
+         model gravity 0 -9.81\n\
+         model cycle 3000\n",
+    );
+    let count = |t: &str| f(&s, &format!("contact.list(\"{t}\").len()"));
+    let (pp, bb, bp) = (
+        count("pebble-pebble"),
+        count("ball-ball"),
+        count("ball-pebble"),
+    );
+    eprintln!("contacts: pebble-pebble {pp}, ball-ball {bb}, ball-pebble {bp}");
+    assert!(pp > 0.0 && bb > 0.0 && bp > 0.0, "{pp} {bb} {bp}");
+    let all = |t: &str, test: &str| f(&s, &format!("contact.list(\"{t}\").all(|c| {test})"));
+    assert_eq!(
+        all(
+            "pebble-pebble",
+            "c.model == \"linear\" && c.prop(\"kn\") == 1e6"
+        ),
+        1.0
+    );
+    assert_eq!(
+        all(
+            "ball-ball",
+            "c.model == \"burger\" && c.prop(\"bur_knm\") == 2e5 && c.prop(\"fric\") == 0.1"
+        ),
+        1.0
+    );
+    assert_eq!(
+        all(
+            "ball-pebble",
+            "c.model == \"burger\" && c.prop(\"bur_knm\") == 1e5 && c.prop(\"fric\") == 0.3"
+        ),
+        1.0
+    );
+    // Pebble–wall contacts are pebble-facet, under the default.
+    assert_eq!(all("pebble-facet", "c.model == \"linear\""), 1.0);
+    // A range by contact type reaches pebble contacts alone.
+    cmd(
+        &s,
+        "contact property fric 0.7 range contact type 'pebble-pebble'",
+    );
+    assert_eq!(all("pebble-pebble", "c.prop(\"fric\") == 0.7"), 1.0);
+    assert_eq!(all("ball-pebble", "c.prop(\"fric\") == 0.3"), 1.0);
+    let e = cmd_err(
+        &s,
+        "contact property fric 0.7 range contact type 'pebble-rock'",
+    );
+    assert!(e.contains("pebble-pebble"), "{e}");
+}

@@ -8,7 +8,6 @@
 
 use super::cursor::Cursor;
 use super::error::CmdError;
-use crate::model::contact::ContactKind;
 use crate::model::quantity;
 use crate::model::range::{Range, RangeElem};
 
@@ -295,7 +294,7 @@ fn contact(cur: &mut Cursor) -> Result<RangeElem, CmdError> {
 
 /// One or more contact types after `contact type`; the list ends at the
 /// first word that is not one, which is left for the next element.
-fn contact_types(cur: &mut Cursor) -> Result<Vec<ContactKind>, CmdError> {
+fn contact_types(cur: &mut Cursor) -> Result<Vec<crate::model::contact::EndsType>, CmdError> {
     let mut kinds = Vec::new();
     loop {
         let before = cur.pos;
@@ -307,10 +306,13 @@ fn contact_types(cur: &mut Cursor) -> Result<Vec<ContactKind>, CmdError> {
                 break;
             }
         };
-        match ContactKind::parse(&n) {
+        match crate::model::contact::EndsType::parse(&n) {
             Some(k) => kinds.push(k),
             None if kinds.is_empty() => {
-                return Err(cur.err_word(n, "a contact type: 'ball-ball' or 'ball-facet'"))
+                return Err(cur.err_word(
+                    n,
+                    "a contact type: 'ball-ball', 'ball-pebble', 'pebble-pebble', 'ball-facet' or 'pebble-facet'",
+                ))
             }
             None => {
                 cur.pos = before;

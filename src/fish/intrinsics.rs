@@ -1219,7 +1219,12 @@ fn contacts(r: &mut Reg, sh: &Arc<Shared>) {
             )
         }),
         ("contact.type", |w, i| {
-            Dynamic::from(w.contacts().list[i].kind.name().to_string())
+            let c = &w.contacts().list[i];
+            Dynamic::from(
+                w.ends_type(c.kind, c.e1 as usize, c.e2 as usize)
+                    .name()
+                    .to_string(),
+            )
         }),
         ("contact.active", |w, i| {
             Dynamic::from(w.contacts().list[i].active)

@@ -46,6 +46,66 @@ impl ContactKind {
     }
 }
 
+/// What the ends of a contact are, as PFC names the contact types in
+/// ranges (`range contact type 'pebble-pebble'`): a [`ContactKind`] with
+/// clump pebbles told apart from balls. (Saved in CMAT ranges: the
+/// variants `BallBall`, `BallFacet` read those of older saves.)
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum EndsType {
+    /// Two balls.
+    BallBall,
+    /// A ball and a clump's pebble.
+    BallPebble,
+    /// Pebbles of two clumps.
+    PebblePebble,
+    /// A ball and a wall facet.
+    BallFacet,
+    /// A pebble and a wall facet.
+    PebbleFacet,
+}
+
+impl EndsType {
+    /// Every type.
+    pub const ALL: [EndsType; 5] = [
+        EndsType::BallBall,
+        EndsType::BallPebble,
+        EndsType::PebblePebble,
+        EndsType::BallFacet,
+        EndsType::PebbleFacet,
+    ];
+    /// PFC's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            EndsType::BallBall => "ball-ball",
+            EndsType::BallPebble => "ball-pebble",
+            EndsType::PebblePebble => "pebble-pebble",
+            EndsType::BallFacet => "ball-facet",
+            EndsType::PebbleFacet => "pebble-facet",
+        }
+    }
+    /// Parses a PFC name (`ball-wall` and `pebble-wall` for the facet types).
+    pub fn parse(s: &str) -> Option<EndsType> {
+        let s = s.to_ascii_lowercase();
+        let s = match s.as_str() {
+            "ball-wall" => "ball-facet",
+            "pebble-wall" => "pebble-facet",
+            "pebble-ball" => "ball-pebble",
+            other => other,
+        };
+        EndsType::ALL.into_iter().find(|t| t.name() == s)
+    }
+    /// The type of a contact of `kind` whose ends are pebbles or not.
+    pub fn of(kind: ContactKind, pebble1: bool, pebble2: bool) -> EndsType {
+        match (kind, pebble1, pebble2) {
+            (ContactKind::BallBall, false, false) => EndsType::BallBall,
+            (ContactKind::BallBall, true, true) => EndsType::PebblePebble,
+            (ContactKind::BallBall, _, _) => EndsType::BallPebble,
+            (ContactKind::BallFacet, false, _) => EndsType::BallFacet,
+            (ContactKind::BallFacet, true, _) => EndsType::PebbleFacet,
+        }
+    }
+}
+
 /// One contact (88 bytes: what the force stage reads and writes each
 /// step; the contact point and the global force are derived from it, see
 /// [`Contact::point_from`] and [`Contact::force`]).

@@ -53,7 +53,7 @@ pub enum RangeElem {
         ids: std::collections::BTreeSet<u64>,
     },
     /// Contact of one of these kinds.
-    ContactType(Vec<ContactKind>),
+    ContactType(Vec<super::contact::EndsType>),
     /// Contact whose model has this name.
     ContactModel(String),
     /// Active (true) or inactive (false) contact.
@@ -166,7 +166,9 @@ impl Range {
                 *both,
             ),
             RangeElem::Radius(..) => false,
-            RangeElem::ContactType(kinds) => kinds.contains(&ct.kind),
+            RangeElem::ContactType(types) => {
+                types.contains(&w.ends_type(ct.kind, ct.e1 as usize, ct.e2 as usize))
+            }
             RangeElem::ContactModel(name) => w
                 .models
                 .registry
@@ -207,7 +209,7 @@ impl Range {
             RangeElem::Group { name, slot, both } => {
                 ends_in_group(w, kind, (e1, e2), name, slot.as_deref(), *both)
             }
-            RangeElem::ContactType(kinds) => kinds.contains(&kind),
+            RangeElem::ContactType(types) => types.contains(&w.ends_type(kind, e1, e2)),
             RangeElem::Id(..)
             | RangeElem::Radius(..)
             | RangeElem::ContactModel(_)
@@ -230,9 +232,9 @@ fn ends_in_group(
     slot: Option<&str>,
     both: bool,
 ) -> bool {
-    let g1 = w.bodies.balls.in_group(ends.0, name, slot);
+    let g1 = w.body_in_group(ends.0, name, slot);
     let g2 = match kind {
-        ContactKind::BallBall => w.bodies.balls.in_group(ends.1, name, slot),
+        ContactKind::BallBall => w.body_in_group(ends.1, name, slot),
         ContactKind::BallFacet => {
             let wall = &w.bodies.walls[ends.1];
             wall.group == name || wall.name == name

@@ -682,32 +682,20 @@ pub(crate) fn wall_find(w: &World, key: &Dynamic) -> Dynamic {
 
 /// Handles of the contacts, of one type when `kind` is given.
 pub(crate) fn contact_list(w: &World, kind: Option<&str>, what: &str) -> R<Array> {
-    let k = match kind {
+    use crate::model::contact::EndsType;
+    let t = match kind {
         None => None,
-        Some(s) => {
-            let k = ContactKind::parse(s);
-            let known = [
-                "ball-ball",
-                "ball-facet",
-                "ball-pebble",
-                "pebble-pebble",
-                "pebble-facet",
-            ];
-            if k.is_none() && !known.contains(&s) {
-                return Err(format!(
-                    "{what}: unknown contact type '{s}' (ball-ball, ball-facet, ...)"
-                )
-                .into());
-            }
-            // Pebble types: no contacts of them yet (clumps are to come).
-            Some(k)
-        }
+        Some(s) => Some(EndsType::parse(s).ok_or_else(|| {
+            format!(
+                "{what}: unknown contact type '{s}' (ball-ball, ball-pebble, pebble-pebble, ball-facet, pebble-facet)"
+            )
+        })?),
     };
     Ok(w.contacts()
         .list
         .iter()
         .enumerate()
-        .filter(|(_, c)| k.is_none_or(|k| Some(c.kind) == k))
+        .filter(|(_, c)| t.is_none_or(|t| w.ends_type(c.kind, c.e1 as usize, c.e2 as usize) == t))
         .map(|(i, c)| Dynamic::from(ContactRef { id: c.id, hint: i }))
         .collect())
 }
@@ -964,7 +952,12 @@ fn register_contact_getters(e: &mut Engine, sh: &Arc<Shared>) {
             } as INT)
         }),
         ("kind", |w, i| {
-            Dynamic::from(w.contacts().list[i].kind.name().to_string())
+            let c = &w.contacts().list[i];
+            Dynamic::from(
+                w.ends_type(c.kind, c.e1 as usize, c.e2 as usize)
+                    .name()
+                    .to_string(),
+            )
         }),
         ("model", |w, i| {
             Dynamic::from(

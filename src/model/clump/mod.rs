@@ -306,6 +306,31 @@ impl World {
     pub fn ball_num(&self) -> usize {
         self.bodies.balls.len() - self.bodies.clumps.pebble.len()
     }
+    /// The contact type of a contact of `kind` between storage indices
+    /// `e1` (a ball or pebble) and `e2`.
+    pub fn ends_type(
+        &self,
+        kind: super::contact::ContactKind,
+        e1: usize,
+        e2: usize,
+    ) -> super::contact::EndsType {
+        let p2 = kind == super::contact::ContactKind::BallBall && self.is_pebble(e2);
+        super::contact::EndsType::of(kind, self.is_pebble(e1), p2)
+    }
+    /// Whether ball or pebble `i` is in group `name` (a pebble by its
+    /// clump's groups).
+    pub fn body_in_group(&self, i: usize, name: &str, slot: Option<&str>) -> bool {
+        match self.bodies.clumps.owner_of(i) {
+            Some(k) if self.is_pebble(i) => {
+                let g = &self.bodies.clumps.groups[k];
+                match slot {
+                    Some(s) => g.get(s).is_some_and(|x| x == name),
+                    None => g.values().any(|x| x == name),
+                }
+            }
+            _ => self.bodies.balls.in_group(i, name, slot),
+        }
+    }
     /// Whether ball `i` is a clump's pebble.
     #[inline]
     pub fn is_pebble(&self, i: usize) -> bool {
