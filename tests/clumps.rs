@@ -612,3 +612,27 @@ fn cmat_assigns_models_by_phase_on_a_clump_and_ball_sample() {
     );
     assert!(e.contains("pebble-pebble"), "{e}");
 }
+
+/// A measurement circle counts a clump's area once: its pebbles' overlaps
+/// do not add material.
+#[test]
+fn measured_porosity_counts_clump_areas_once() {
+    let s = session();
+    run(
+        &s,
+        "model domain extent -2 2\n\
+         clump create id 1 pebbles 3 0.1 (0,0) 0.1 (0.1,0) 0.1 (0.05,0.08) density 1000\n\
+         measure create id 1 position (0,0) radius 1\n",
+    );
+    let a = f(&s, "clump.find(1).area");
+    let por = f(&s, "measure.find(1).porosity");
+    assert_close("porosity", por, 1.0 - a / PI, 1e-12);
+    // Three separate discs: the plain sum.
+    run(&s, "clump create id 2 pebbles 2 0.05 (1.5,1.5) 0.05 (1.7,1.5) density 1000\nmeasure create id 2 position (1.6,1.5) radius 0.4\n");
+    assert_close(
+        "porosity of apart pebbles",
+        f(&s, "measure.find(2).porosity"),
+        1.0 - 2.0 * PI * 0.0025 / (PI * 0.16),
+        1e-12,
+    );
+}

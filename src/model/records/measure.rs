@@ -83,7 +83,9 @@ impl Measure {
             None => p - self.pos,
         }
     }
-    /// Porosity of the circle.
+    /// Porosity of the circle: 1 − the area of the bodies' discs inside it
+    /// (less the overlaps of touching discs, and of the pebbles within a
+    /// clump) over the circle's area.
     pub fn porosity(&self, w: &World) -> f64 {
         let b = w.balls();
         let area = PI * self.radius * self.radius;
@@ -91,6 +93,22 @@ impl Measure {
         for i in 0..b.len() {
             let d = self.rel(w, b.pos[i]).length();
             mat += lens_area(self.radius, b.radius[i], d);
+        }
+        // A clump's pebbles overlap one another: their share inside the
+        // circle is scaled by the clump's area over the sum of its pebbles'
+        // (exact for a clump wholly inside or outside the circle).
+        let cl = w.clumps();
+        for k in 0..cl.len() {
+            let (mut inside, mut discs) = (0.0, 0.0);
+            for p in cl.pebbles(k) {
+                let i = cl.pebble[p] as usize;
+                let d = self.rel(w, b.pos[i]).length();
+                inside += lens_area(self.radius, b.radius[i], d);
+                discs += PI * b.radius[i] * b.radius[i];
+            }
+            if discs > 0.0 {
+                mat += inside * (cl.props[k].area / discs - 1.0);
+            }
         }
         for c in &w.contacts().list {
             if c.kind != ContactKind::BallBall || !c.active || c.gap >= 0.0 {
