@@ -61,11 +61,13 @@ pub fn template(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErro
         _ => {
             let (mut name, mut peb, mut outline) = (None, None, None);
             let (mut phi, mut ratio) = (150.0, 0.25);
+            let mut outlines = 0;
             while let Some(k) = cur.keyword(&[
                 "name",
                 "pebbles",
                 "polygon",
                 "polygon-file",
+                "geometry",
                 "random",
                 "bubblepack",
                 "distance",
@@ -79,65 +81,144 @@ pub fn template(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErro
                         while cur.next_is_value() {
                             v.push(cur.vector("polygon vertex")?);
                         }
-                        outline = Some((v, "polygon".to_string()));
+                        outline = Some(Outline::One(v, "polygon".to_string()));
                     }
                     "polygon-file" => {
                         let f = cur.file_name("vertex file")?;
                         let v = read_vertices(&f).map_err(|e| cur.err_word(f.clone(), e))?;
-                        outline = Some((v, f));
+                        outline = Some(Outline::One(v, f));
                     }
-                    "random" => outline = Some((random_outline(cur)?, "random".to_string())),
+                    "geometry" => outline = Some(Outline::Set(cur.name("geometry set name")?)),
+                    "random" => {
+                        outline = Some(Outline::One(random_outline(cur)?, "random".to_string()))
+                    }
                     "distance" => phi = cur.number("distance (degrees)")?,
                     "ratio" => ratio = cur.number("ratio")?,
                     _ => {}
                 }
+                if matches!(
+                    k,
+                    "pebbles" | "polygon" | "polygon-file" | "geometry" | "random"
+                ) {
+                    outlines += 1;
+                }
             }
             cur.finish()?;
             let name = name.ok_or_else(|| cur.err("name 'n'"))?;
-            let peb = match (peb, outline) {
-                (Some(p), None) => p,
-                (None, Some((v, what))) => {
-                    let v = crate::model::clump::pack::check_outline(v)
-                        .map_err(|e| cur.err_word(what.clone(), e))?;
-                    let mut peb = crate::model::clump::pack::bubble_pack(&v, phi, ratio)
-                        .map_err(|e| cur.err_word(what.clone(), e))?;
-                    if what == "random" {
-                        // A random grain's frame is arbitrary: its long
-                        // axis is put along x, so a rotation θ from the
-                        // template is a grain at θ.
-                        let t = Template::new(&name, peb.clone())
-                            .map_err(|e| cur.err_word(name.clone(), e))?;
-                        let (a, c) = (t.principal_angle(), t.props.centroid);
-                        for (_, p) in peb.iter_mut() {
-                            *p = (*p - c).rotated(-a);
-                        }
-                    }
-                    peb
+            if outlines > 1 {
+                return Err(cur.err_word(
+                    name,
+                    "give one of pebbles or an outline (polygon, polygon-file, geometry, random)",
+                ));
+            }
+            let made: Vec<(String, Vec<(f64, Vec2)>)> = match (peb, outline) {
+                (Some(p), None) => vec![(name.clone(), p)],
+                (None, Some(Outline::One(v, what))) => {
+                    vec![(name.clone(), packed(cur, &name, v, &what, phi, ratio)?)]
                 }
-                (Some(_), Some(_)) => {
-                    return Err(cur.err_word(
-                        name,
-                        "give pebbles or an outline (polygon, polygon-file, random), not both",
+                (None, Some(Outline::Set(set))) => {
+                    let outlines: Vec<Vec<Vec2>> = {
+                        let w = host.world();
+                        let Some(g) = w.geometry().get(&set) else {
+                            return Err(cur.err_word(
+                                set,
+                                super::geometry::unknown_set(&w.geometry().names()),
+                            ));
+                        };
+                        g.closed().map(|p| p.points.clone()).collect()
+                    };
+                    if outlines.is_empty() {
+                        return Err(cur.err_word(
+                            set,
+                            "the geometry set has no closed polyline to bubble-pack",
+                        ));
+                    }
+                    let n = outlines.len();
+                    let mut v = Vec::with_capacity(n);
+                    for (k, o) in outlines.into_iter().enumerate() {
+                        let tname = if n == 1 {
+                            name.clone()
+                        } else {
+                            format!("{name}_{}", k + 1)
+                        };
+                        let what = format!("{set} (outline {})", k + 1);
+                        v.push((tname, packed(cur, &name, o, &what, phi, ratio)?));
+                    }
+                    v
+                }
+                _ => {
+                    return Err(cur.err(
+                        "pebbles n r (x,y) …, polygon x y …, polygon-file 'f', geometry 's' or random …",
                     ))
                 }
-                (None, None) => {
-                    return Err(
-                        cur.err("pebbles n r (x,y) …, polygon x y …, polygon-file 'f' or random …")
-                    )
-                }
             };
-            let t = Template::new(&name, peb).map_err(|e| cur.err_word(name.clone(), e))?;
-            let msg = format!(
-                "template '{name}': {} pebbles, area {:.6e}",
-                t.pebbles.len(),
-                t.props.area
-            );
-            host.world()
-                .add_clump_template(t)
-                .map_err(|e| cur.err_word(name, e))?;
-            Ok(msg)
+            let mut templates = Vec::with_capacity(made.len());
+            for (tname, peb) in made {
+                let t = Template::new(&tname, peb).map_err(|e| cur.err_word(tname.clone(), e))?;
+                templates.push(t);
+            }
+            let mut w = host.world();
+            if let Some(t) = templates
+                .iter()
+                .find(|t| w.clumps().template(&t.name).is_some())
+            {
+                return Err(cur.err_word(
+                    t.name.clone(),
+                    format!("a clump template named '{}' exists", t.name),
+                ));
+            }
+            let msg: Vec<String> = templates
+                .iter()
+                .map(|t| {
+                    format!(
+                        "template '{}': {} pebbles, area {:.6e}",
+                        t.name,
+                        t.pebbles.len(),
+                        t.props.area
+                    )
+                })
+                .collect();
+            for t in templates {
+                let tname = t.name.clone();
+                w.add_clump_template(t)
+                    .map_err(|e| cur.err_word(tname, e))?;
+            }
+            Ok(msg.join("\n"))
         }
     }
+}
+
+/// Where a template's outline comes from.
+enum Outline {
+    /// One outline and what it came from (for errors).
+    One(Vec<Vec2>, String),
+    /// The closed polylines of a geometry set.
+    Set(String),
+}
+
+/// The pebbles of a bubble-packed outline (`what` names it in errors); a
+/// random grain's long axis is put along x.
+fn packed(
+    cur: &Cursor,
+    name: &str,
+    v: Vec<Vec2>,
+    what: &str,
+    phi: f64,
+    ratio: f64,
+) -> Result<Vec<(f64, Vec2)>, CmdError> {
+    let v = crate::model::clump::pack::check_outline(v).map_err(|e| cur.err_word(what, e))?;
+    let mut peb = crate::model::clump::pack::bubble_pack(&v, phi, ratio)
+        .map_err(|e| cur.err_word(what, e))?;
+    if what == "random" {
+        // A random grain's frame is arbitrary: its long axis is put along
+        // x, so a rotation θ from the template is a grain at θ.
+        let t = Template::new(name, peb.clone()).map_err(|e| cur.err_word(name, e))?;
+        let (a, c) = (t.principal_angle(), t.props.centroid);
+        for (_, p) in peb.iter_mut() {
+            *p = (*p - c).rotated(-a);
+        }
+    }
+    Ok(peb)
 }
 
 /// Outline vertices from a file: `x y` (or `x,y`) per line; blank lines

@@ -73,6 +73,9 @@ pub struct Cursor<'a> {
     /// Position of the next token.
     pub pos: usize,
     canon: Vec<String>,
+    /// Names of the model's geometry sets, for `range geometry` to check
+    /// (`None`: not known here, not checked).
+    pub geometry_sets: Option<Vec<String>>,
 }
 
 impl<'a> Cursor<'a> {
@@ -83,6 +86,7 @@ impl<'a> Cursor<'a> {
             toks,
             pos: 0,
             canon: Vec::new(),
+            geometry_sets: None,
         }
     }
     /// The canonical spelling of what was read so far.

@@ -19,6 +19,7 @@ pub mod cursor;
 pub mod error;
 pub mod fish;
 pub mod fracture;
+pub mod geometry;
 pub mod help;
 pub mod history;
 pub mod measure;
@@ -214,6 +215,13 @@ pub fn execute(host: &mut dyn Host, line: &str) -> Result<String, CmdError> {
     }
     respell(&mut toks);
     let mut cur = Cursor::new("", &toks);
+    // A range may name a geometry set: the parser checks the name.
+    if toks
+        .iter()
+        .any(|t| matches!(t, Tok::Word(w) if w.to_ascii_lowercase().starts_with("geom")))
+    {
+        cur.geometry_sets = Some(host.world().geometry().names());
+    }
     let fam = match cur.peek() {
         Some(Tok::Word(w)) => cursor::match_keyword("command", w, spec::families())?,
         Some(t) => {

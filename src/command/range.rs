@@ -21,6 +21,8 @@ pub const ELEMENTS: &[&str] = &[
     "annulus",
     "circle",
     "polygon",
+    "geometry",
+    "geometry-space",
     "radius",
     "set",
     "fish",
@@ -44,7 +46,7 @@ fn parse_optional(cur: &mut Cursor, target: Target) -> Result<Range, CmdError> {
 fn parse(cur: &mut Cursor, target: Target) -> Result<Range, CmdError> {
     let mut r = Range::default();
     if cur.at_end() {
-        return Err(cur.err("range elements (id, group, position-x, position-y, position, annulus, circle, polygon, radius, set, contact, or a quantity)"));
+        return Err(cur.err("range elements (id, group, position-x, position-y, position, annulus, circle, polygon, geometry, radius, set, contact, or a quantity)"));
     }
     while !cur.at_end() {
         let k = match cur.keyword(ELEMENTS) {
@@ -165,6 +167,7 @@ fn element(cur: &mut Cursor, k: &str) -> Result<RangeElem, CmdError> {
             RangeElem::Position(a, b)
         }
         "annulus" => annulus(cur)?,
+        "geometry" | "geometry-space" => geometry(cur)?,
         "circle" => circle(cur)?,
         "polygon" => polygon(cur)?,
         "fish" => RangeElem::Fish {
@@ -189,6 +192,41 @@ fn element(cur: &mut Cursor, k: &str) -> Result<RangeElem, CmdError> {
         }
         _ => contact(cur)?,
     })
+}
+
+/// `geometry 's' [count odd|even|n] [odd|even] [gap g]`: inside the set's
+/// closed outlines by default (`count odd`); `gap g` alone: within g of its
+/// edges; both: either.
+fn geometry(cur: &mut Cursor) -> Result<RangeElem, CmdError> {
+    let set = cur.name("geometry set name")?;
+    if let Some(names) = &cur.geometry_sets {
+        if !names.iter().any(|n| n.eq_ignore_ascii_case(&set)) {
+            return Err(cur.err_word(set, super::geometry::unknown_set(names)));
+        }
+    }
+    use crate::model::geometry::Count;
+    let (mut count, mut gap) = (None, None);
+    while let Some(k) = cur.try_keyword(&["count", "odd", "even", "gap"]) {
+        match k {
+            "odd" => count = Some(Count::Odd),
+            "even" => count = Some(Count::Even),
+            "gap" => gap = Some(cur.nonneg("gap", false)?),
+            _ => {
+                count = Some(if cur.next_is_number() {
+                    Count::Exactly(cur.uint("crossing count")? as u32)
+                } else {
+                    match cur.expect_keyword(&["odd", "even"])? {
+                        "odd" => Count::Odd,
+                        _ => Count::Even,
+                    }
+                })
+            }
+        }
+    }
+    if gap.is_none() && count.is_none() {
+        count = Some(Count::Odd);
+    }
+    Ok(RangeElem::Geometry { set, count, gap })
 }
 
 /// `group 'name' [slot s] [matches 1|2]`: `matches 2` asks both ends of a
@@ -417,6 +455,16 @@ pub fn words(r: &Range) -> String {
                 format!("polygon {}", pts.join(" "))
             }
             RangeElem::Name(n) => format!("set name '{n}'"),
+            RangeElem::Geometry { set, count, gap } => {
+                let mut t = format!("geometry '{set}'");
+                if let Some(c) = count {
+                    t += &format!(" {}", c.words());
+                }
+                if let Some(g) = gap {
+                    t += &format!(" gap {g}");
+                }
+                t
+            }
             RangeElem::Fish { func, .. } => format!("fish @{func}"),
             RangeElem::ContactType(k) => {
                 let names: Vec<&str> = k.iter().map(|k| k.name()).collect();

@@ -15,7 +15,9 @@
 //! `fish set` → `fish callback add`; `history id n ...`).
 
 use super::token::Tok;
-use super::{ball, clump, contact, fish, fracture, history, measure, model, plot, program, wall};
+use super::{
+    ball, clump, contact, fish, fracture, geometry, history, measure, model, plot, program, wall,
+};
 use super::{CmdError, Cursor, Host};
 
 /// What runs a command: the host, and the cursor after the command's path.
@@ -288,6 +290,13 @@ pub static COMMANDS: &[Spec] = &[
         run: wall::servo,
     },
     Spec {
+        path: "wall import",
+        aliases: &[],
+        usage: "wall import geometry 's' | from-geometry 's' | filename 'f.dxf' [id i] [name 'n'] [group 'g']",
+        text: "Walls from the polylines of a geometry set or a DXF file, one wall per polyline (a closed one joins its ends); several walls are named n_1, n_2, … (name default: the set's). PFC 5 spelling: wall import geometry s.",
+        run: wall::import,
+    },
+    Spec {
         path: "wall delete",
         aliases: &[],
         usage: "wall delete [range ...]",
@@ -393,10 +402,45 @@ pub static COMMANDS: &[Spec] = &[
         run: measure::history,
     },
     Spec {
+        path: "geometry import",
+        aliases: &[],
+        usage: "geometry import 'f.dxf' [set 's'] [format dxf]",
+        text: "Reads the LWPOLYLINE and POLYLINE entities of a DXF file (arcs split into chords of at most 5°, other entities skipped and counted) into geometry set s (default: the file's stem; a set of that name is replaced).",
+        run: geometry::import,
+    },
+    Spec {
+        path: "geometry polygon",
+        aliases: &[],
+        usage: "geometry polygon create by-positions (x,y) (x,y) (x,y) … [set 's' (default)]",
+        text: "Adds a closed outline to a geometry set, creating the set.",
+        run: geometry::polygon,
+    },
+    Spec {
+        path: "geometry edge",
+        aliases: &[],
+        usage: "geometry edge create by-positions (x,y) (x,y) … [set 's' (default)]",
+        text: "Adds an open polyline to a geometry set, creating the set.",
+        run: geometry::edge,
+    },
+    Spec {
+        path: "geometry list",
+        aliases: &[],
+        usage: "geometry list",
+        text: "Lists the geometry sets: polylines, closed ones, vertices, total length, source.",
+        run: geometry::list,
+    },
+    Spec {
+        path: "geometry delete",
+        aliases: &[],
+        usage: "geometry delete [set 's']",
+        text: "Deletes one geometry set, or all. Walls and templates made from a set keep their shape.",
+        run: geometry::delete,
+    },
+    Spec {
         path: "clump template",
         aliases: &[],
-        usage: "clump template create name 'n' pebbles n r (x,y) … | polygon x y … | polygon-file 'f' | random [seed s (1)] [elongation e (1.5)] [roughness r (0.1)] [size d (1)] [vertices n (64)] [bubblepack] [distance φ (150)] [ratio ρ (0.25)] | clump template list",
-        text: "A clump template: pebbles (radius, centre) in the template's frame, or an outline (a polygon, a file of x y lines, or a seeded random grain) bubble-packed: the largest inscribed pebbles first, overlapping where the circles meet at ≥ 180° − φ, down to ρ times the largest. Mass, centroid and inertia are those of the pebbles' union (overlaps counted once).",
+        usage: "clump template create name 'n' pebbles n r (x,y) … | polygon x y … | polygon-file 'f' | geometry 's' | random [seed s (1)] [elongation e (1.5)] [roughness r (0.1)] [size d (1)] [vertices n (64)] [bubblepack] [distance φ (150)] [ratio ρ (0.25)] | clump template list",
+        text: "A clump template: pebbles (radius, centre) in the template's frame, or an outline (a polygon, a file of x y lines, the closed polylines of a geometry set — one template per outline, named n_1, n_2, … when there are several — or a seeded random grain) bubble-packed: the largest inscribed pebbles first, overlapping where the circles meet at ≥ 180° − φ, down to ρ times the largest. Mass, centroid and inertia are those of the pebbles' union (overlaps counted once).",
         run: clump::template,
     },
     Spec {

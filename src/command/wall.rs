@@ -435,3 +435,75 @@ pub fn servo(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> 
     }
     Ok(String::new())
 }
+
+/// `wall import geometry 's' | from-geometry 's' | filename 'f.dxf' [id i]
+/// [name 'n'] [group 'g']`: one wall per polyline, in the set's order.
+pub fn import(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let (mut set, mut file, mut id, mut name) = (None, None, None, None);
+    let mut group = String::new();
+    while let Some(k) = cur.keyword(&[
+        "geometry",
+        "from-geometry",
+        "filename",
+        "id",
+        "name",
+        "group",
+    ])? {
+        match k {
+            "geometry" | "from-geometry" => set = Some(cur.name("geometry set name")?),
+            "filename" => file = Some(cur.file_name("DXF file")?),
+            "id" => id = Some(cur.uint("id")?),
+            "name" => name = Some(cur.name("name")?),
+            _ => group = cur.name("group")?,
+        }
+    }
+    cur.finish()?;
+    let mut w = host.world();
+    let (lines, base) = match (set, file) {
+        (Some(s), None) => match w.geometry().get(&s) {
+            Some(g) => (g.polylines.clone(), g.name.clone()),
+            None => {
+                return Err(cur.err_word(s, super::geometry::unknown_set(&w.geometry().names())))
+            }
+        },
+        (None, Some(f)) => {
+            let (p, _) = super::geometry::read_dxf(&f).map_err(|e| cur.err_word(f.clone(), e))?;
+            let stem = std::path::Path::new(&f)
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            (p, stem)
+        }
+        _ => return Err(cur.err("one of geometry 's' or filename 'f.dxf'")),
+    };
+    if w.domain().is_none() {
+        return Err(cur.err_word(
+            "",
+            "the model domain is not set: use 'model domain extent ...' before creating walls",
+        ));
+    }
+    let first = id.unwrap_or_else(|| next_id(&w)).max(1);
+    let n = lines.len() as u64;
+    if let Some(taken) = (first..first + n).find(|i| w.walls().iter().any(|wl| wl.id == *i)) {
+        return Err(cur.err_word(taken.to_string(), "a wall with this id already exists"));
+    }
+    let base = name.unwrap_or(base);
+    for (k, p) in lines.into_iter().enumerate() {
+        let mut verts = p.points.clone();
+        if p.closed {
+            verts.push(verts[0]);
+        }
+        let wname = if n == 1 {
+            base.clone()
+        } else {
+            format!("{base}_{}", k + 1)
+        };
+        let mut wl = Wall::new(first + k as u64, wname, verts);
+        wl.group = group.clone();
+        w.add_wall(wl);
+    }
+    Ok(match n {
+        1 => format!("wall {first} imported"),
+        _ => format!("walls {first}-{} imported", first + n - 1),
+    })
+}

@@ -183,7 +183,13 @@ const COVER_GRID: usize = 256;
 
 /// The fraction of the box [lo, hi] whose points `r` admits, counted on a
 /// regular grid of cell centres (deterministic, no random numbers).
-fn covered_fraction(r: &Range, lo: Vec2, hi: Vec2, dom: &Domain) -> f64 {
+fn covered_fraction(
+    r: &Range,
+    lo: Vec2,
+    hi: Vec2,
+    dom: &Domain,
+    geo: &super::geometry::Geometries,
+) -> f64 {
     let n = COVER_GRID;
     let mut inside = 0usize;
     for j in 0..n {
@@ -192,7 +198,7 @@ fn covered_fraction(r: &Range, lo: Vec2, hi: Vec2, dom: &Domain) -> f64 {
                 lo.x + (i as f64 + 0.5) / n as f64 * (hi.x - lo.x),
                 lo.y + (j as f64 + 0.5) / n as f64 * (hi.y - lo.y),
             );
-            if r.matches_point(p, 0.0, Some(dom)) {
+            if r.matches_point(p, 0.0, Some(dom), geo) {
                 inside += 1;
             }
         }
@@ -320,7 +326,11 @@ impl World {
             if grid.overlaps(&dom, p, r, rmax) {
                 continue;
             }
-            if !g.range.is_all() && !g.range.matches_point(p, r, Some(&dom)) {
+            if !g.range.is_all()
+                && !g
+                    .range
+                    .matches_point(p, r, Some(&dom), &self.setup.geometry)
+            {
                 continue;
             }
             grid.insert(p, r);
@@ -342,7 +352,7 @@ impl World {
         let cover = if d.range.is_all() {
             1.0
         } else {
-            covered_fraction(&d.range, lo, hi, &dom)
+            covered_fraction(&d.range, lo, hi, &dom, &self.setup.geometry)
         };
         if cover == 0.0 {
             return Err(GenerateError::EmptyRange);
@@ -378,7 +388,11 @@ impl World {
                     (lo.y, hi.y)
                 };
                 let p = Vec2::new(rng.random_range(xl..=xh), rng.random_range(yl..=yh));
-                if !d.range.is_all() && !d.range.matches_point(p, rad, Some(&dom)) {
+                if !d.range.is_all()
+                    && !d
+                        .range
+                        .matches_point(p, rad, Some(&dom), &self.setup.geometry)
+                {
                     continue;
                 }
                 placed.push((p, rad, g.clone().or(d.group.clone())));

@@ -50,6 +50,7 @@ pub mod detect;
 pub mod domain;
 pub mod error;
 pub mod generate;
+pub mod geometry;
 pub mod quantity;
 pub mod range;
 pub mod records;

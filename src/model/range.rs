@@ -11,6 +11,7 @@
 //! attribute` (see [`super::quantity`]); a quantity needs no code here.
 
 use super::contact::ContactKind;
+use super::geometry::Geometries;
 use super::quantity::{self, Table};
 use super::World;
 use crate::math::Vec2;
@@ -56,6 +57,17 @@ pub enum RangeElem {
     ContactType(Vec<super::contact::EndsType>),
     /// Contact whose model has this name.
     ContactModel(String),
+    /// Position related to geometry set `set` by a crossing count (`count
+    /// odd`: inside a closed outline) or within `gap` of its edges; with
+    /// both, either suffices.
+    Geometry {
+        /// Set name.
+        set: String,
+        /// Crossing rule (none: only the gap).
+        count: Option<super::geometry::Count>,
+        /// Distance to the edges (none: only the count).
+        gap: Option<f64>,
+    },
     /// Active (true) or inactive (false) contact.
     Active(bool),
     /// A number from the object's quantity table (the keyword of a scalar,
@@ -118,7 +130,7 @@ impl Range {
             RangeElem::Quantity { name, lo, hi } => {
                 in_bounds(&quantity::BALL, w, i, name, *lo, *hi)
             }
-            other => pos_matches(other, b.pos[i], w.setup.domain.as_ref()),
+            other => pos_matches(other, b.pos[i], w.setup.domain.as_ref(), &w.setup.geometry),
         })
     }
     /// Whether clump `k` matches (positions are its centroid's).
@@ -133,7 +145,7 @@ impl Range {
             RangeElem::ContactType(_) | RangeElem::ContactModel(_) | RangeElem::Active(_) => true,
             RangeElem::Name(_) | RangeElem::Radius(..) | RangeElem::Quantity { .. } => false,
             RangeElem::Fish { .. } => false,
-            other => pos_matches(other, c.pos[k], w.setup.domain.as_ref()),
+            other => pos_matches(other, c.pos[k], w.setup.domain.as_ref(), &w.setup.geometry),
         })
     }
     /// Whether wall `k` matches.
@@ -149,7 +161,12 @@ impl Range {
             RangeElem::Quantity { name, lo, hi } => {
                 in_bounds(&quantity::WALL, w, k, name, *lo, *hi)
             }
-            other => pos_matches(other, wall.centroid(), w.setup.domain.as_ref()),
+            other => pos_matches(
+                other,
+                wall.centroid(),
+                w.setup.domain.as_ref(),
+                &w.setup.geometry,
+            ),
         })
     }
     /// Whether contact `c` matches.
@@ -182,18 +199,29 @@ impl Range {
             RangeElem::Quantity { name, lo, hi } => {
                 in_bounds(&quantity::CONTACT, w, c, name, *lo, *hi)
             }
-            other => pos_matches(other, w.contact_point(ct), w.setup.domain.as_ref()),
+            other => pos_matches(
+                other,
+                w.contact_point(ct),
+                w.setup.domain.as_ref(),
+                &w.setup.geometry,
+            ),
         })
     }
     /// Whether a candidate disc at `p` with radius `rad` matches (position and
     /// radius elements only; others match), e.g. while generating balls.
     /// The command layer refuses quantity elements here: there is no ball
     /// to read them from yet.
-    pub fn matches_point(&self, p: Vec2, rad: f64, dom: Option<&super::domain::Domain>) -> bool {
+    pub fn matches_point(
+        &self,
+        p: Vec2,
+        rad: f64,
+        dom: Option<&super::domain::Domain>,
+        geo: &Geometries,
+    ) -> bool {
         self.combine(|e| match e {
             RangeElem::Radius(lo, hi) => rad >= *lo && rad <= *hi,
             RangeElem::Name(_) => false,
-            other => pos_matches(other, p, dom),
+            other => pos_matches(other, p, dom, geo),
         })
     }
     /// Whether a contact about to be created (kind, ends, point) matches (CMAT).
@@ -216,7 +244,7 @@ impl Range {
             | RangeElem::Active(_)
             | RangeElem::Quantity { .. } => true,
             RangeElem::Name(_) => false,
-            other => pos_matches(other, point, w.setup.domain.as_ref()),
+            other => pos_matches(other, point, w.setup.domain.as_ref(), &w.setup.geometry),
         })
     }
 }
@@ -254,8 +282,14 @@ fn in_bounds(t: &Table<usize>, w: &World, i: usize, name: &str, lo: f64, hi: f64
 }
 
 /// Position elements; an annulus measures distance through the nearest
-/// periodic image when a domain is given.
-fn pos_matches(e: &RangeElem, p: Vec2, dom: Option<&super::domain::Domain>) -> bool {
+/// periodic image when a domain is given; a geometry element whose set is
+/// gone matches nothing.
+fn pos_matches(
+    e: &RangeElem,
+    p: Vec2,
+    dom: Option<&super::domain::Domain>,
+    geo: &Geometries,
+) -> bool {
     match e {
         RangeElem::PositionX(lo, hi) => p.x >= *lo && p.x <= *hi,
         RangeElem::PositionY(lo, hi) => p.y >= *lo && p.y <= *hi,
@@ -270,6 +304,10 @@ fn pos_matches(e: &RangeElem, p: Vec2, dom: Option<&super::domain::Domain>) -> b
             d >= *r1 && d <= *r2
         }
         RangeElem::Polygon(v) => in_polygon(v, p),
+        RangeElem::Geometry { set, count, gap } => geo.get(set).is_some_and(|g| {
+            count.is_some_and(|c| c.holds(g.crossings(p)))
+                || gap.is_some_and(|d| g.distance(p) <= d)
+        }),
         RangeElem::Fish { .. } => false,
         _ => true,
     }

@@ -90,6 +90,9 @@ pub struct Setup {
     pub rng: Xoshiro256PlusPlus,
     /// Callback registrations.
     pub callbacks: Vec<Callback>,
+    /// Geometry sets (`geometry import`).
+    #[serde(default)]
+    pub geometry: super::geometry::Geometries,
 }
 
 impl Default for Setup {
@@ -104,6 +107,7 @@ impl Default for Setup {
             energy_on: false,
             rng: Xoshiro256PlusPlus::seed_from_u64(DEFAULT_SEED),
             callbacks: Vec::new(),
+            geometry: Default::default(),
         }
     }
 }

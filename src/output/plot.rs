@@ -220,8 +220,12 @@ fn draw<DB: DrawingBackend>(
         .filter(|&i| {
             o.range.matches_ball(w, i)
                 || (w.is_pebble(i)
-                    && o.range
-                        .matches_point(w.balls().pos[i], w.balls().radius[i], w.domain()))
+                    && o.range.matches_point(
+                        w.balls().pos[i],
+                        w.balls().radius[i],
+                        w.domain(),
+                        w.geometry(),
+                    ))
         })
         .collect();
     let (lo, hi) = match o.window {
@@ -514,7 +518,8 @@ fn periodic_shifts(dom: Option<&Domain>, p: Vec2, r: f64) -> Vec<Vec2> {
         .collect()
 }
 
-/// Draws every wall as a black polyline through its vertices, each
+/// Draws every wall as a black polyline through its vertices, and the
+/// geometry sets' polylines as thin blue ones, each
 /// segment clipped to the plot area (a raster backend would pile a segment
 /// far outside onto the picture's edge).
 fn draw_walls<DB: DrawingBackend>(
@@ -523,15 +528,24 @@ fn draw_walls<DB: DrawingBackend>(
     view: &View,
     area: (f64, f64),
 ) -> Result<(), String> {
-    for wl in w.walls() {
-        for s in wl.vertices.windows(2) {
-            let Some((a, b)) = clip_segment(view.pxf(s[0]), view.pxf(s[1]), area) else {
-                continue;
-            };
-            let r = |p: (f64, f64)| (p.0.round() as i32, p.1.round() as i32);
-            root.draw(&PathElement::new(vec![r(a), r(b)], BLACK.stroke_width(2)))
-                .map_err(err)?;
-        }
+    let walls = w
+        .walls()
+        .iter()
+        .flat_map(|wl| wl.vertices.windows(2).map(|s| (s[0], s[1])));
+    // Geometry sets (imported outlines) are thin blue lines under nothing.
+    let geometry = w.geometry().sets.iter().flat_map(|g| g.edges());
+    let wall_style = BLACK.stroke_width(2);
+    let geometry_style = RGBColor(60, 100, 200).stroke_width(1);
+    let styled = walls
+        .map(|s| (s, wall_style))
+        .chain(geometry.map(|s| (s, geometry_style)));
+    for ((p, q), style) in styled {
+        let Some((a, b)) = clip_segment(view.pxf(p), view.pxf(q), area) else {
+            continue;
+        };
+        let r = |p: (f64, f64)| (p.0.round() as i32, p.1.round() as i32);
+        root.draw(&PathElement::new(vec![r(a), r(b)], style))
+            .map_err(err)?;
     }
     Ok(())
 }

@@ -472,6 +472,7 @@ mod v1 {
                     energy_on: self.energy_on,
                     rng: self.rng,
                     callbacks: self.callbacks,
+                    geometry: Default::default(),
                 },
                 bodies: Bodies {
                     balls: self.balls,
