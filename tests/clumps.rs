@@ -636,3 +636,30 @@ fn measured_porosity_counts_clump_areas_once() {
         1e-12,
     );
 }
+
+/// The automatic timestep sees a clump as one body: √(m/Σk) with the
+/// clump's mass against the stiffness of all its pebbles' contacts (and
+/// √(I/Σk_rot) about its centroid), not each pebble's own mass. A clump of
+/// two pebbles (r 0.3, centres 1 apart) with one pebble on a wall of kₙ =
+/// 1e6: Δt = 0.8·√(m/kₙ); a pebble's own mass would give √2 less (and its
+/// dashpots, which damp with the clump's mass, a c/Δt √2 larger).
+#[test]
+fn a_clump_limits_the_timestep_by_its_own_mass() {
+    let s = session();
+    run(
+        &s,
+        "model domain extent -5 5\n\
+         contact cmat default model linear property kn 1e6 ks 0\n\
+         wall create vertices -3 -0.299999 3 -0.299999 id 1\n\
+         clump create id 1 pebbles 2 0.3 (-0.5,0) 0.3 (0.5,0.3) density 1000\n\
+         model cycle 1\n",
+    );
+    assert_eq!(f(&s, "contact.num()"), 1.0, "one pebble touches the wall");
+    let m = f(&s, "clump.find(1).mass");
+    assert_close("clump mass", m, 2.0 * 1000.0 * PI * 0.09, 1e-12);
+    // Rotation: k d² with d² = 0.5² + 0.15² from the centroid (0, 0.15)
+    // to the touching pebble, against I = m(r²/2 + 0.5² + 0.15²): a
+    // larger limit than the translational one.
+    let dt = f(&s, "mech.timestep");
+    assert_close("timestep", dt, 0.8 * (m / 1e6).sqrt(), 1e-9);
+}

@@ -58,16 +58,18 @@ fn rock_ucs_strength_follows_the_bond_strengths() {
 /// Clump samples generated at a preferred grain orientation keep it
 /// through isotropic compression under servo walls: the mean long axis
 /// after compression is within 3° of the target (the thesis reached
-/// 0.14°, 27.9°, 58.9°, 90.6°), with a strong preferred direction.
+/// 0.14°, 27.9°, 58.9°, 90.6°), with a strong preferred direction. 300
+/// clumps, as the script's default: with 100 the mean axis itself is only
+/// known to about ±3°.
 #[test]
 #[cfg_attr(
     debug_assertions,
-    ignore = "compression of 100-clump samples: run in release"
+    ignore = "compression of 300-clump samples: run in release"
 )]
 fn anisotropic_samples_keep_their_orientation() {
     for theta in [0.0, 60.0] {
         let t = format!("{theta}");
-        let r = run_sample("anisotropic", &[("theta", &t), ("n", "100")]);
+        let r = run_sample("anisotropic", &[("theta", &t), ("n", "300")]);
         let err = r[&format!("axis_error_{theta:.1}")];
         let strength = r[&format!("axis_strength_{theta:.1}")];
         eprintln!("θ = {theta}: error {err}°, strength {strength}");

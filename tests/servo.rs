@@ -381,3 +381,61 @@ fn servo_closes_a_loose_sample() {
     assert_close("sigma_xx", eval_f64(&s, "sxx"), 1e5, 1e-3);
     assert_close("sigma_yy", eval_f64(&s, "syy"), 1e5, 1e-3);
 }
+
+/// Contacts with dashpots (`dp_nratio` 0.3, as PFC scripts often set):
+/// the servo sets the wall's speed and a dashpot answers a change of speed
+/// within the step, so the servo's stiffness counts cₙ/Δt besides kₙ
+/// (`src/model/servo.rs`). Without that term this sample rang from cycle
+/// to cycle, σ_xx jumping by 2.4 times the target per cycle on average
+/// (standard deviation 120 % of it); with it the stress holds within 2 %
+/// of the target, its standard deviation over 1000 cycles below 0.5 % and
+/// its mean change per cycle below 0.05 %.
+#[test]
+fn servo_on_contacts_with_dashpots_does_not_ring() {
+    let s = session();
+    run(
+        &s,
+        &format!(
+            "{}{}{}",
+            r#"
+        model domain extent -0.1 0.1
+        contact cmat default model linear method deformability emod 1e8 kratio 2.5 property fric 0.3 dp_nratio 0.3 dp_sratio 0.3
+        wall generate name 'vessel' box -0.02 0.02
+        model random 7
+        ball distribute porosity 0.2 radius 0.0006 0.0012 box -0.02 0.02
+        ball attribute density 2500 damp 0.7
+        model cycle 500 calm 10
+"#,
+            four_servos(0.5),
+            r#"        model cycle 6000
+        let right = wall.find("vesselRight");
+        let sxx = [];
+        for i in 0..1000 {
+            model cycle 1
+            sxx.push(right.force_contact.x / height());
+        }
+        let mean = 0.0;
+        for x in sxx { mean += x; }
+        mean /= sxx.len();
+        let ss = 0.0;
+        for x in sxx { ss += (x - mean) * (x - mean); }
+        let sd = (ss / sxx.len()).sqrt();
+        let jump = 0.0;
+        for i in 1..sxx.len() { jump += (sxx[i] - sxx[i - 1]).abs(); }
+        jump /= sxx.len() - 1;
+        "#
+        ),
+    );
+    let (mean, sd, jump) = (
+        eval_f64(&s, "mean"),
+        eval_f64(&s, "sd"),
+        eval_f64(&s, "jump"),
+    );
+    assert_close("mean sigma_xx", mean, 1e5, 0.02);
+    assert!(sd / 1e5 < 0.005, "sigma_xx sd/target = {}", sd / 1e5);
+    assert!(
+        jump / 1e5 < 5e-4,
+        "mean change per cycle / target = {}",
+        jump / 1e5
+    );
+}

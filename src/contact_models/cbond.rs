@@ -294,6 +294,9 @@ impl ContactModel for LinearCBond {
     fn deactivate(&self, s: &mut [f64]) {
         Linear.deactivate(&mut s[..linear::slot::COUNT]);
     }
+    fn damping(&self, s: &[f64], m_eff: f64) -> (f64, f64) {
+        Linear.damping(s, m_eff)
+    }
     fn stiffness(&self, s: &[f64], dt: f64) -> Stiffness {
         Linear.stiffness(s, dt)
     }

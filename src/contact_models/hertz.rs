@@ -564,6 +564,28 @@ impl ContactModel for Hertz {
         // The timestep sees this contact's stiffness before its first step.
         s[slot::RH] = effective_radius(geom);
     }
+    fn damping(&self, s: &[f64], m_eff: f64) -> (f64, f64) {
+        let rh = s[slot::RH];
+        if rh <= 0.0 {
+            return (0.0, 0.0);
+        }
+        let alpha = s[slot::ALPHA];
+        let (hn, hs) = coefficients(s[slot::SHEAR], s[slot::POISS], alpha, rh);
+        let delta = (s[slot::DELTA] + s[slot::CLOSING]).max(STIFFNESS_FLOOR * rh);
+        let (_, kn, ks) = tangent(hn, hs, alpha, delta);
+        let dp_alpha = s[slot::DP_ALPHA];
+        let fac = if dp_alpha > 0.0 {
+            delta.powf(dp_alpha)
+        } else {
+            1.0
+        };
+        Dashpots {
+            bn: s[slot::DP_N],
+            bs: s[slot::DP_S],
+            mode: s[slot::DP_MODE],
+        }
+        .coefficients(kn, ks, fac, m_eff)
+    }
     fn stiffness(&self, s: &[f64], _dt: f64) -> Stiffness {
         let rh = s[slot::RH];
         if rh <= 0.0 {

@@ -173,6 +173,9 @@ impl ContactModel for Hooke {
         s[slot::XI_Y] = 0.0;
         s[slot::OVERLAP] = 0.0;
     }
+    fn damping(&self, s: &[f64], m_eff: f64) -> (f64, f64) {
+        (s[slot::GN] * m_eff, s[slot::GS] * m_eff)
+    }
     fn stiffness(&self, s: &[f64], _dt: f64) -> Stiffness {
         Stiffness {
             kn: s[slot::KN],

@@ -358,6 +358,19 @@ pub struct Dashpots {
 }
 
 impl Dashpots {
+    /// The coefficients (cₙ, cₛ) = fac·2β√(m kₙ), fac·2β√(m kₛ) of
+    /// [`Dashpots::forces`] for an effective mass `m`.
+    #[inline]
+    pub fn coefficients(&self, kn: f64, ks: f64, fac: f64, m: f64) -> (f64, f64) {
+        let c = |b: f64, k: f64| {
+            if b != 0.0 && k > 0.0 && m > 0.0 {
+                2.0 * b * (m * k).sqrt() * fac
+            } else {
+                0.0
+            }
+        };
+        (c(self.bn, kn), c(self.bs, ks))
+    }
     /// Dashpot forces (normal, compression positive; shear on end 2):
     /// F^d = fac·(−cₙΔδₙ/Δt, −cₛΔδₛ/Δt) with cₙ = 2βₙ√(m_c kₙ),
     /// cₛ = 2βₛ√(m_c kₛ) (kₙ, kₛ: the stiffnesses the model damps with, e.g.
@@ -575,6 +588,14 @@ impl ContactModel for Linear {
             ks: s[slot::KS] * dashpot_stiffness_factor(s[slot::DP_S]),
             kr: 0.0,
         }
+    }
+    fn damping(&self, s: &[f64], m_eff: f64) -> (f64, f64) {
+        Dashpots {
+            bn: s[slot::DP_N],
+            bs: s[slot::DP_S],
+            mode: s[slot::DP_MODE],
+        }
+        .coefficients(s[slot::KN], s[slot::KS], 1.0, m_eff)
     }
     fn energy(&self, s: &[f64], idx: usize) -> f64 {
         match idx {

@@ -307,6 +307,16 @@ pub trait ContactModel: Send + Sync {
     /// Effective stiffness for the timestep `dt` about to be used (rate
     /// dependent for viscous models; `dt` is never zero).
     fn stiffness(&self, s: &[f64], dt: f64) -> Stiffness;
+    /// Viscous coefficients (normal, shear; N·s/m) of the contact's
+    /// dashpots for an effective mass `m_eff`: the force a unit relative
+    /// velocity adds at once, within the step. The wall servo adds them,
+    /// over Δt, to the stiffness it divides its gain by: a servo that sets
+    /// a wall's speed meets a dashpot's answer to that speed in the same
+    /// step, and `c/Δt` can exceed `k` many times at the steps small bodies
+    /// ask for. Default: no dashpot.
+    fn damping(&self, _s: &[f64], _m_eff: f64) -> (f64, f64) {
+        (0.0, 0.0)
+    }
     /// The advice behind an [`event::WARN`] bit: a message naming the
     /// parameter set and what to change (called on the cold path, once per
     /// model and run).

@@ -461,6 +461,9 @@ impl ContactModel for LinearPBond {
         Linear.deactivate(&mut s[..linear::slot::COUNT]);
         s[slot::LIN_ON] = 0.0;
     }
+    fn damping(&self, s: &[f64], m_eff: f64) -> (f64, f64) {
+        Linear.damping(s, m_eff)
+    }
     fn stiffness(&self, s: &[f64], dt: f64) -> Stiffness {
         let k = Linear.stiffness(s, dt);
         if s[slot::STATE] != state::BONDED {

@@ -105,6 +105,15 @@ macro_rules! builtin_models {
                     Model::Dyn(m) => m.stiffness(s, dt),
                 }
             }
+            /// Dashpot coefficients, dispatched statically for built-ins.
+            #[inline]
+            pub fn damping(&self, s: &[f64], m_eff: f64) -> (f64, f64) {
+                match self {
+                    $( Model::$variant(m) => m.damping(s, m_eff), )*
+                    Model::Plugin(m) => m.damping(s, m_eff),
+                    Model::Dyn(m) => m.damping(s, m_eff),
+                }
+            }
             /// Whether the model is built in (not loaded at run time).
             #[inline]
             pub fn is_builtin(&self) -> bool {

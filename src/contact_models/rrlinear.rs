@@ -217,6 +217,9 @@ impl ContactModel for RrLinear {
             ..Linear.stiffness(s, dt)
         }
     }
+    fn damping(&self, s: &[f64], m_eff: f64) -> (f64, f64) {
+        Linear.damping(s, m_eff)
+    }
     fn energy(&self, s: &[f64], idx: usize) -> f64 {
         match idx {
             0..=2 => Linear.energy(s, idx),

@@ -18,6 +18,13 @@
 //! force a displacement u n̂ of the wall adds is K u along n̂, so a step of
 //! v Δt removes the fraction α of the force error; PFC sums kₙ, which is
 //! the same for contacts along n̂), recomputed every `gain-update` cycles.
+//! A contact's dashpots add cₙ/Δt and cₛ/Δt to its kₙ and kₛ there
+//! ([`crate::contact_models::ContactModel::damping`]): the servo sets a
+//! speed, and a dashpot answers a change of speed within the same step
+//! with c·Δv, which at the steps small bodies need is often several times
+//! kₙΔtΔv. Without it a servo on contacts with `dp_nratio` 0.3 rang from
+//! cycle to cycle at a standard deviation of 120 % of its target
+//! (tests/servo.rs); PFC's Σkₙ is what remains without dashpots.
 //! The contacts counted are all the wall's contacts, touching or within
 //! the search margin, as the automatic timestep counts them: a contact
 //! about to touch already slows the wall, and the first cycle after the
@@ -192,18 +199,24 @@ impl World {
                 if !self.bodies.walls.get(wk).is_some_and(|w| w.servo.due) {
                     continue;
                 }
-                let k = self
-                    .models
-                    .registry
-                    .get(c.model as usize)
-                    .stiffness(self.contacts.row(i), dt);
+                let model = self.models.registry.get(c.model as usize);
+                let row = self.contacts.row(i);
+                let k = model.stiffness(row, dt);
+                // The ball's inertial mass of the last force stage (its
+                // clump's for a pebble), which its dashpots damp with.
+                let e1 = c.e1 as usize;
+                let m = match self.scratch.inertial_mass.get(e1) {
+                    Some(&m) if self.scratch.inertial_mass.len() == self.bodies.balls.len() => m,
+                    _ => self.bodies.balls.mass(e1) * self.bodies.balls.mass_scale(e1),
+                };
+                let (dn, ds) = model.damping(row, m);
                 // The normal now (a contact the search just made has none
                 // yet).
-                let g = self.pair_geometry(c.kind, c.e1 as usize, wk, c.facet as usize);
+                let g = self.pair_geometry(c.kind, e1, wk, c.facet as usize);
                 let s = &mut self.bodies.walls[wk].servo;
                 let n = s.direction();
                 let (cn, ct) = (g.normal.dot(n), g.normal.perp().dot(n));
-                s.stiffness += k.kn * cn * cn + k.ks * ct * ct;
+                s.stiffness += (k.kn + dn / dt) * cn * cn + (k.ks + ds / dt) * ct * ct;
             }
         }
         for w in &mut self.bodies.walls {

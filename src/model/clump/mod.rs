@@ -557,6 +557,21 @@ impl World {
     /// pebbles' stiffness sums (`k2` = (Δt/safety)², so √(m/k) = Δt/safety),
     /// the momentum kept when a factor changes; a clump without contacts
     /// takes the mean factors of those with them.
+    /// Clump `k`'s translational and rotational stiffness from its
+    /// pebbles' sums: Σ k_t, and Σ (k_r + k_t d²) with d the pebble centre's
+    /// distance from the centroid (a contact force on a pebble turns the
+    /// clump about its centroid).
+    pub(crate) fn clump_stiffness(&self, k: usize, k_tran: &[f64], k_rot: &[f64]) -> (f64, f64) {
+        let (cl, b) = (&self.bodies.clumps, &self.bodies.balls);
+        let (mut kt, mut kr) = (0.0, 0.0);
+        for p in cl.pebbles(k) {
+            let i = cl.pebble[p] as usize;
+            let t = k_tran.get(i).copied().unwrap_or(0.0);
+            kt += t;
+            kr += k_rot.get(i).copied().unwrap_or(0.0) + t * (b.pos[i] - cl.pos[k]).length_sq();
+        }
+        (kt, kr)
+    }
     pub(crate) fn scale_clumps(&mut self, k_tran: &[f64], k_rot: &[f64], k2: f64) {
         let n = self.bodies.clumps.len();
         if n == 0 {
@@ -564,14 +579,8 @@ impl World {
         }
         // The factors clump k's contacts ask for (None: no stiffness).
         let factors = |w: &World, k: usize| {
-            let (cl, b) = (&w.bodies.clumps, &w.bodies.balls);
-            let (mut kt, mut kr) = (0.0, 0.0);
-            for p in cl.pebbles(k) {
-                let i = cl.pebble[p] as usize;
-                let t = k_tran.get(i).copied().unwrap_or(0.0);
-                kt += t;
-                kr += k_rot.get(i).copied().unwrap_or(0.0) + t * (b.pos[i] - cl.pos[k]).length_sq();
-            }
+            let cl = &w.bodies.clumps;
+            let (kt, kr) = w.clump_stiffness(k, k_tran, k_rot);
             let (m, moi) = (cl.mass(k), cl.moi(k));
             (
                 (kt > 0.0 && m > 0.0).then(|| kt * k2 / m),

@@ -123,11 +123,31 @@ impl World {
 
     /// The smallest √(m/Σk) and √(I/Σk_rot) over bodies not fully fixed
     /// (fixed bodies do not constrain the stiffness limit, reference §8.1).
+    /// A clump is one body: its mass and inertia against its pebbles'
+    /// stiffness sums ([`World::clump_stiffness`]); a pebble's own mass
+    /// would ask for a step several times too small, and the step would
+    /// turn contact dashpots (c = 2β√(m kₙ), with the clump's mass) into a
+    /// stiffness c/Δt that outruns the wall servo's gain.
     fn stiffness_limit(&self) -> f64 {
         let b = &self.bodies.balls;
         let mut crit = f64::INFINITY;
+        let (kt_all, kr_all) = (&self.scratch.sums.k_tran, &self.scratch.sums.k_rot);
+        let cl = &self.bodies.clumps;
+        for k in 0..cl.len() {
+            if cl.fixed[k] == fix::VX | fix::VY | fix::SPIN {
+                continue;
+            }
+            let (kt, kr) = self.clump_stiffness(k, kt_all, kr_all);
+            let (ms, is) = cl.scales(k);
+            if kt > 0.0 {
+                crit = crit.min((cl.mass(k) * ms / kt).sqrt());
+            }
+            if kr > 0.0 {
+                crit = crit.min((cl.moi(k) * is / kr).sqrt());
+            }
+        }
         for i in 0..b.len() {
-            if b.fixed[i] == fix::VX | fix::VY | fix::SPIN {
+            if b.fixed[i] == fix::VX | fix::VY | fix::SPIN || b.fixed[i] & fix::PEBBLE != 0 {
                 continue;
             }
             let kt = self.scratch.sums.k_tran[i];
@@ -148,7 +168,36 @@ impl World {
         let b = &self.bodies.balls;
         let n = b.len();
         let mut kin = f64::INFINITY;
+        let cl = &self.bodies.clumps;
+        for k in 0..cl.len() {
+            // A clump moves as one body: its pebbles' points move at its
+            // speed plus its spin times their reach.
+            let (ms, is) = cl.scales(k);
+            let (m, moi) = (cl.mass(k) * ms, cl.moi(k) * is);
+            let (mut rmin, mut reach) = (f64::INFINITY, 0.0f64);
+            for p in cl.pebbles(k) {
+                let i = cl.pebble[p] as usize;
+                rmin = rmin.min(b.radius[i]);
+                reach = reach.max((b.pos[i] - cl.pos[k]).length() + b.radius[i]);
+            }
+            let moving = cl.fixed[k] != fix::VX | fix::VY | fix::SPIN;
+            let f = cl.force_contact[k] + cl.force_app[k] + self.setup.gravity * cl.mass(k);
+            let mo = cl.moment_contact[k] + cl.moment_app[k];
+            let a = if moving && m > 0.0 && moi > 0.0 {
+                f.length() / m + mo.abs() / moi * reach
+            } else {
+                0.0
+            };
+            let v = cl.vel[k].length() + cl.spin[k].abs() * reach;
+            let s = KINEMATIC_FRACTION * rmin;
+            if (v > 0.0 || a > 0.0) && s.is_finite() {
+                kin = kin.min(2.0 * s / (v + (v * v + 2.0 * a * s).sqrt()));
+            }
+        }
         for i in 0..n {
+            if b.fixed[i] & fix::PEBBLE != 0 {
+                continue;
+            }
             let m = b.mass(i) * b.mass_scale(i);
             let s = KINEMATIC_FRACTION * b.radius[i];
             let v = b.vel[i].length();
