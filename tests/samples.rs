@@ -83,3 +83,37 @@ fn anisotropic_samples_keep_their_orientation() {
         }
     }
 }
+
+/// The three-phase oil-sand sample (smoke size): the bitumen content by
+/// weight is the one asked for (to the rounding of one ball), every
+/// contact has the model and parameters of its pair of phases (quartz–
+/// quartz linear, bitumen–bitumen and bitumen–quartz Burgers with Table
+/// 4.3's values), all three pairs occur, and the vessel was closed to
+/// near the target porosity.
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "a sample of clumps and Burgers balls: run in release"
+)]
+fn oilsand_sample_has_its_bitumen_content_and_phase_models() {
+    for (w, temp) in [("0.085", "10"), ("0.135", "-30")] {
+        let r = run_sample(
+            "oilsand",
+            &[("size", "smoke"), ("bitumen", w), ("temperature", temp)],
+        );
+        eprintln!("w = {w}, {temp} °C: {r:?}");
+        let w: f64 = w.parse().unwrap();
+        // One ball of 0.15 mm in about 200 is the rounding.
+        assert_close("bitumen content", r["bitumen_content"], w, 0.01);
+        assert_eq!(r["misassigned_contacts"], 0.0);
+        for k in [
+            "contacts_bitumen_quartz",
+            "contacts_bitumen_bitumen",
+            "contacts_quartz_quartz",
+        ] {
+            assert!(r[k] > 10.0, "{k}: {r:?}");
+        }
+        let p = r["porosity"];
+        assert!(p > 0.15 && p < 0.3, "porosity {p}");
+    }
+}

@@ -141,6 +141,18 @@ pub fn register(e: &mut Engine, sh: &Arc<Shared>) {
         });
     }
     {
+        // The templates' names, in creation order.
+        let sh = sh.clone();
+        e.register_fn("templates", move |_: &mut ClumpApi| -> rhai::Array {
+            lock_world(&sh)
+                .clumps()
+                .templates
+                .iter()
+                .map(|t| Dynamic::from(t.name.clone()))
+                .collect()
+        });
+    }
+    {
         let sh = sh.clone();
         e.register_fn("find", move |_: &mut ClumpApi, id: Dynamic| {
             find(&lock_world(&sh), &id)

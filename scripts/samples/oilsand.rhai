@@ -1,0 +1,241 @@
+// oilsand.rhai: a three-phase oil-sand sample as the thesis builds it
+// (§4.1.1, §4.3.2, §4.5.1, Fig. 4.19): quartz grains as clumps with grain
+// outlines, bitumen as balls filling part of the voids, a contact model per
+// pair of phases through CMAT slots (quartz–quartz linear, bitumen–bitumen
+// and bitumen–quartz Burgers with Table 4.3's parameters at the chosen
+// temperature), distributed in a vessel at a porosity, then brought to
+// isotropic equilibrium by four servo-controlled walls.
+//
+//   rpfc scripts/samples/oilsand.rhai [--set bitumen=0.135] [--set temperature=-30]
+//        [--set porosity=0.2] [--set grains=outlines.dxf] [--set size=smoke] [--out out/oilsand]
+//
+// Where the thesis is silent this script chose:
+// - bitumen content w is by weight of the solids, m_b / (m_q + m_b), and
+//   porosity is the void fraction of the vessel, 1 − (A_q + A_b)/A (the
+//   bitumen is not void); both phases are distributed overlapping, as PFC's
+//   `distribute` does, at the areas these give, then relaxed with the
+//   vessel fixed (the thesis: "distributed ... with a specified porosity,
+//   the assembly is allowed to rearrange");
+// - bitumen density 1010 kg/m³, quartz 2567 kg/m³ (Table 4.2), bitumen
+//   balls of one radius (rb, 0.15 mm), quartz equivalent diameters
+//   0.6–2.36 mm (Table 4.2);
+// - quartz: linear contacts, E = 5 GPa (Table 4.2: 3–6e9), kratio 1.5,
+//   friction tan 30° and dashpots βn = βs = 0.3; walls frictionless
+//   (Table 4.2); bitumen: `burger` with Table 4.3's Kelvin and Maxwell
+//   parameters (GPa and GPa·s taken as N/m and N·s/m per unit thickness),
+//   friction 0.5;
+// - grains: closed polylines of a DXF file when `grains` names one (one
+//   template per outline), else three seeded random outlines (elongation
+//   1.5–2, roughness 0.1–0.15), bubble-packed with ≥ 10 pebbles;
+// - preparation in density-scaled time (`timestep scale`, Δt = 1e-6 s), so
+//   the bitumen's creep during preparation stays below a micrometre.
+//
+// Reports the porosity, the bitumen content by weight, the stresses, the
+// coordination number and the contacts of each model, and writes a picture
+// of the phases and run.json.
+
+let size = param("size", "default");
+let smoke = size == "smoke";
+let w_b = param("bitumen", 0.085);          // bitumen content by weight
+let phi = param("porosity", 0.2);           // void fraction of the vessel
+let temp = param("temperature", 10);        // °C: -30, 0, 10 or 30 (Table 4.3)
+let n_q = param("n", if smoke { 40 } else { 150 });   // quartz grains
+let stress = param("stress", 1.0e5);        // isotropic target, Pa
+let rb = param("rb", 1.5e-4);               // bitumen ball radius, m
+let dmin = param("dmin", 6.0e-4);
+let dmax = param("dmax", 2.36e-3);
+let grains = param("grains", "");
+let seed = param("seed", 10001);
+let max_rounds = param("rounds", if smoke { 20 } else { 60 });
+let PI = 3.141592653589793;
+let rho_q = 2567.0;
+let rho_b = 1010.0;
+if w_b < 0.0 || w_b >= 1.0 { throw `bitumen must be in [0, 1), got ${w_b}`; }
+if phi <= 0.0 || phi >= 1.0 { throw `porosity must be in (0, 1), got ${phi}`; }
+
+// Table 4.3, columns -30, 0, 10, 30 °C (GPa, GPa·s).
+let col = switch temp { -30 => 0, 0 => 1, 10 => 2, 30 => 3,
+    _ => throw `temperature must be -30, 0, 10 or 30 (Table 4.3), got ${temp}` };
+let bb = #{ knk: [25.06, 21.06, 20.01, 18.01], cnk: [15.8, 13.8, 12.2, 10.2],
+            ksk: [11.02, 10.02, 9.32, 7.32], csk: [7.9, 5.9, 5.2, 4.4],
+            knm: [13.79, 11.79, 10.29, 9.32], cnm: [22.6, 18.6, 16.2, 14.32],
+            ksm: [10.8, 9.8, 8.6, 7.3], csm: [16.1, 14.1, 13.05, 11.01] };
+let bq = #{ knk: [14.53, 12.59, 11.13, 10.10], cnk: [8.9, 7.5, 6.7, 4.4],
+            ksk: [6.51, 6.02, 5.61, 5.01], csk: [4.95, 3.25, 3.05, 3.05],
+            knm: [7.3, 6.1, 6.1, 5.1], cnm: [12.8, 10.4, 9.6, 8.6],
+            ksm: [5.65, 4.13, 3.45, 3.02], csm: [8.5, 7.3, 6.5, 5.5] };
+fn burger_props(t, col) {
+    let s = "";
+    for k in ["knk", "cnk", "ksk", "csk", "knm", "cnm", "ksm", "csm"] {
+        s += ` bur_${k} ${t[k][col] * 1e9}`;
+    }
+    s
+}
+
+// Areas: the grains' mean equivalent area sets the quartz area, the
+// weight fraction the bitumen's; the vessel starts loose (45 % solids) and
+// the servo walls close it.
+let d2 = (dmin * dmin + dmin * dmax + dmax * dmax) / 3.0;   // <d²>, d uniform
+let a_q = n_q * PI / 4.0 * d2;
+let a_b = a_q * (w_b / (1.0 - w_b)) * rho_q / rho_b;
+let half = ((a_q + a_b) / 0.45).sqrt() / 2.0;
+let fric_q = (PI / 6.0).tan();
+
+command("model new");
+command(`model domain extent ${-2.0 * half} ${2.0 * half}`);
+command(`model random ${seed}`);
+command("model mechanical timestep scale 1e-6");
+
+// CMAT (Fig. 4.19): slot 1 bitumen–bitumen, slot 2 bitumen with anything
+// else, the default quartz–quartz and quartz–wall. Frictionless while the
+// sample is compacted to its porosity.
+command(`contact cmat default model linear method deformability emod 5e9 kratio 1.5 property fric 0 dp_nratio 0.3 dp_sratio 0.3`);
+command(`contact cmat add 1 model burger property${burger_props(bb, col)} bur_fric 0 range group 'bitumen' matches 2`);
+command(`contact cmat add 2 model burger property${burger_props(bq, col)} bur_fric 0 range group 'bitumen'`);
+command(`wall generate name 'vessel' box ${-half} ${half} ${-half} ${half}`);
+
+// Quartz grain templates.
+let templates = [];
+if grains != "" {
+    command(`geometry import '${grains}' set 'grains'`);
+    command("clump template create name 'q' geometry 'grains' distance 150 ratio 0.25");
+    templates = clump.templates();
+} else {
+    command("clump template create name 'q1' random seed 11 elongation 2.0 roughness 0.12 size 1");
+    command("clump template create name 'q2' random seed 12 elongation 1.6 roughness 0.15 size 1");
+    command("clump template create name 'q3' random seed 13 elongation 1.8 roughness 0.1 size 1");
+    templates = ["q1", "q2", "q3"];
+}
+let tw = `templates ${templates.len()}`;
+for t in templates { tw += ` '${t}' 1`; }
+
+// The grains, then the bitumen balls in the space left, none overlapping.
+command(`clump generate number ${n_q} diameter ${dmin} ${dmax} ${tw} box ${-half} ${half} ${-half} ${half} azimuth 0 180 density ${rho_q} group 'quartz' tries 2000000`);
+// As many bitumen balls as the weight fraction asks of the grains placed.
+let m_grains = 0.0;
+for c in clump.list() { m_grains += c.mass; }
+let n_b = (m_grains * w_b / (1.0 - w_b) / (rho_b * PI * rb * rb)).round().to_int();
+command(`ball generate number ${n_b} radius ${rb} ${rb} box ${-half} ${half} ${-half} ${half} group 'bitumen' tries 2000000`);
+// Little damping while the vessel closes, so bodies pushed by the walls
+// travel on into the voids instead of piling up against them.
+command(`ball attribute density ${rho_b} damp 0.1 range group 'bitumen'`);
+command("clump attribute damp 0.1");
+print(`oilsand: ${clump.num()} quartz grains, ${ball.num()} bitumen balls, vessel ${2.0 * half * 1e3} mm, w = ${w_b}, target porosity ${phi}, ${temp} °C`);
+
+// Isotropic equilibrium under servo walls: each target is σ times the
+// current length of its side (PFC's convention: a target pushes inwards).
+fn side_x() { wall.find("vesselRight").pos_x - wall.find("vesselLeft").pos_x }
+fn side_y() { wall.find("vesselTop").pos_y - wall.find("vesselBottom").pos_y }
+fn servo_walls() {
+    let w = side_x();
+    let h = side_y();
+    let r = wall.find("vesselRight"); r.servo_force = vec(-stress * h, 0.0);
+    let l = wall.find("vesselLeft"); l.servo_force = vec(stress * h, 0.0);
+    let t = wall.find("vesselTop"); t.servo_force = vec(0.0, -stress * w);
+    let b = wall.find("vesselBottom"); b.servo_force = vec(0.0, stress * w);
+}
+// The void fraction of the vessel: 1 − (A_q + A_b)/A.
+let solid = 0.0;
+for c in clump.list() { solid += c.area; }
+for b in ball.list() { solid += PI * b.radius * b.radius; }
+fn porosity_now(solid) { 1.0 - solid / (side_x() * side_y()) }
+fn stress_errors() {
+    let sxx = (wall.find("vesselRight").force_contact_x - wall.find("vesselLeft").force_contact_x) / (2.0 * side_y());
+    let syy = (wall.find("vesselTop").force_contact_y - wall.find("vesselBottom").force_contact_y) / (2.0 * side_x());
+    [sxx / stress - 1.0, syy / stress - 1.0]
+}
+// Compaction without friction: the walls close at a speed of 1e-3 of the
+// smallest radius per cycle until the porosity is reached or the stress
+// passes twice the target (a loose sample under a force servo would creep
+// shut at the servo's err/k per cycle).
+let v = 1e-3 * rb / 1e-6;   // the scaled step
+command(`wall attribute velocity-x ${-v} range set name 'vesselRight'`);
+command(`wall attribute velocity-x ${v} range set name 'vesselLeft'`);
+command(`wall attribute velocity-y ${-v} range set name 'vesselTop'`);
+command(`wall attribute velocity-y ${v} range set name 'vesselBottom'`);
+let prep = 0;
+loop {
+    command("model cycle 500");
+    prep += 1;
+    let e = stress_errors();
+    if porosity_now(solid) <= phi || e[0] > 4.0 || e[1] > 4.0 || prep >= 100 * max_rounds { break; }
+}
+command("wall attribute velocity 0 0");
+command("ball attribute damp 0.7");
+command("clump attribute damp 0.7");
+print(`oilsand: closed without friction to porosity ${porosity_now(solid)} in ${prep * 500} cycles`);
+let reached = porosity_now(solid);
+if reached > phi + 0.01 {
+    print(`oilsand: warning: the frictionless sample stopped at porosity ${reached} at ${5.0 * stress} Pa; the target ${phi} needs a higher stress or other grains`);
+}
+// The friction of the phases from now on; existing contacts too.
+command(`contact cmat default model linear method deformability emod 5e9 kratio 1.5 property fric ${fric_q} dp_nratio 0.3 dp_sratio 0.3`);
+command("contact cmat modify 1 property bur_fric 0.5");
+command("contact cmat modify 2 property bur_fric 0.5");
+command(`contact property fric ${fric_q} range contact model linear`);
+command("contact property bur_fric 0.5 range contact model burger");
+// Isotropic equilibrium at the target stress by the servos, with friction:
+// the grains keep the packing they were closed to, give or take the
+// elastic strain of σ.
+command("wall servo activate on force-x -1 velocity-max 0.5 range set name 'vesselRight'");
+command("wall servo activate on force-x 1 velocity-max 0.5 range set name 'vesselLeft'");
+command("wall servo activate on force-y -1 velocity-max 0.5 range set name 'vesselTop'");
+command("wall servo activate on force-y 1 velocity-max 0.5 range set name 'vesselBottom'");
+command("fish callback add @servo_walls 9.0");
+let rounds = 0;
+let ex = 1.0; let ey = 1.0;
+loop {
+    command("model cycle 2000");
+    rounds += 1;
+    let e = stress_errors();
+    ex = e[0];
+    ey = e[1];
+    print(`  round ${rounds}: σxx/σ − 1 = ${ex}, σyy/σ − 1 = ${ey}, ratio ${mech.ratio_average}, porosity ${porosity_now(solid)}`);
+    if (ex.abs() < 0.01 && ey.abs() < 0.01 && mech.ratio_average < 1e-3) || rounds >= max_rounds { break; }
+}
+
+// What the sample is.
+let w = side_x();
+let h = side_y();
+let m_q = 0.0;
+let a_qs = 0.0;
+for c in clump.list() { m_q += c.mass; a_qs += c.area; }
+let m_b = 0.0;
+let a_bs = 0.0;
+for b in ball.list() { m_b += b.mass; a_bs += PI * b.radius * b.radius; }
+let porosity = 1.0 - (a_qs + a_bs) / (w * h);
+let by_model = #{};
+for c in contact.list() {
+    if c.active {
+        let m = c.model;
+        by_model[m] = if m in by_model { by_model[m] + 1 } else { 1 };
+    }
+}
+// Every contact with the model and properties of its pair of phases
+// (bitumen balls are the only balls; quartz are pebbles).
+let knm_bb = bb.knm[col] * 1e9;
+let knm_bq = bq.knm[col] * 1e9;
+let wrong = contact.list("pebble-pebble").filter(|c| c.model != "linear").len()
+    + contact.list("pebble-facet").filter(|c| c.model != "linear").len()
+    + contact.list("ball-ball").filter(|c| c.model != "burger" || c.prop("bur_knm") != knm_bb).len()
+    + contact.list("ball-pebble").filter(|c| c.model != "burger" || c.prop("bur_knm") != knm_bq).len()
+    + contact.list("ball-facet").filter(|c| c.model != "burger" || c.prop("bur_knm") != knm_bq).len();
+let bodies = clump.num() + ball.num();
+let n_active = 0;
+for v in by_model.values() { n_active += v; }
+let coordination = 2.0 * n_active / bodies;
+print(`oilsand: porosity ${porosity} (target ${phi}), bitumen ${m_b / (m_b + m_q)} by weight (target ${w_b}), σxx/σ−1 = ${ex}, σyy/σ−1 = ${ey} after ${rounds} rounds; coordination ${coordination}; contacts by model ${by_model}`);
+report("porosity", porosity);
+report("bitumen_content", m_b / (m_b + m_q));
+report("stress_error_x", ex);
+report("stress_error_y", ey);
+report("coordination", coordination);
+report("misassigned_contacts", wrong);
+report("contacts_bitumen_quartz", contact.list("ball-pebble").len());
+report("contacts_bitumen_bitumen", contact.list("ball-ball").len());
+report("contacts_quartz_quartz", contact.list("pebble-pebble").len());
+report("grains", clump.num());
+report("bitumen_balls", ball.num());
+for m in by_model.keys() { report(`contacts_${m}`, by_model[m]); }
+command(`plot model file '${out.dir()}/oilsand.png' size 600 600 color group`);
+command(`model save '${out.dir()}/oilsand.p2sav'`);
