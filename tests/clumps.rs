@@ -663,3 +663,174 @@ fn a_clump_limits_the_timestep_by_its_own_mass() {
     let dt = f(&s, "mech.timestep");
     assert_close("timestep", dt, 0.8 * (m / 1e6).sqrt(), 1e-9);
 }
+
+/// The pebble contact types have CMAT defaults of their own (`contact cmat
+/// default type 'pebble-pebble' …`); a type without one takes its kind's
+/// (ball-ball for ball-pebble, ball-facet for pebble-facet); a default for
+/// every type gives them their kind's again; the table is saved.
+#[test]
+fn pebble_contact_types_have_cmat_defaults_of_their_own() {
+    let s = session();
+    run(
+        &s,
+        "model domain extent -1 1\n\
+         model random 10001\n\
+         contact cmat default model linear property kn 1e6 ks 1e6 fric 0.5\n\
+         contact cmat default type 'ball-facet' model linear property kn 4e6 ks 4e6\n\
+         contact cmat default type 'pebble-pebble' model linear property kn 2e6 ks 2e6 fric 0.2\n\
+         contact cmat default type 'pebble-facet' model hertz property hz_shear 1e8 hz_poiss 0.3 fric 0.1\n\
+         wall generate box -0.3 0.3\n\
+         clump template create name 'q' random seed 5 elongation 1.8 roughness 0.1 size 1\n\
+         clump generate number 40 diameter 0.05 0.07 template 'q' box -0.3 0.3 density 2650\n\
+         ball generate number 150 radius 0.008 0.012 box -0.3 0.3\n\
+         ball attribute density 1000 damp 0.7\n\
+         clump attribute damp 0.7\n\
+         model gravity 0 -9.81\n\
+         model cycle 3000\n",
+    );
+    let all = |t: &str, test: &str| f(&s, &format!("contact.list(\"{t}\").all(|c| {test})"));
+    let count = |t: &str| f(&s, &format!("contact.list(\"{t}\").len()"));
+    for t in [
+        "pebble-pebble",
+        "ball-pebble",
+        "pebble-facet",
+        "ball-facet",
+        "ball-ball",
+    ] {
+        assert!(count(t) > 0.0, "no {t} contacts");
+    }
+    assert_eq!(
+        all(
+            "pebble-pebble",
+            "c.model == \"linear\" && c.prop(\"kn\") == 2e6"
+        ),
+        1.0
+    );
+    assert_eq!(
+        all(
+            "ball-pebble",
+            "c.model == \"linear\" && c.prop(\"kn\") == 1e6"
+        ),
+        1.0
+    );
+    assert_eq!(all("pebble-facet", "c.model == \"hertz\""), 1.0);
+    assert_eq!(
+        all(
+            "ball-facet",
+            "c.model == \"linear\" && c.prop(\"kn\") == 4e6"
+        ),
+        1.0
+    );
+    let list = cmd(&s, "contact cmat list");
+    assert!(list.contains("default ball-pebble: as ball-ball"), "{list}");
+    assert!(
+        list.contains("default pebble-facet") && list.contains("hertz"),
+        "{list}"
+    );
+    // Saved and restored with the model.
+    let dir = temp_dir("pebble-cmat");
+    let p = dir.join("c.p2sav");
+    cmd(&s, &format!("model save '{}'", p.display()));
+    cmd(&s, "model new");
+    cmd(&s, &format!("model restore '{}'", p.display()));
+    assert_eq!(cmd(&s, "contact cmat list"), list);
+    // A default for every type: the pebble types take their kind's again.
+    cmd(
+        &s,
+        "contact cmat default model linear property kn 5e5 ks 5e5",
+    );
+    let list = cmd(&s, "contact cmat list");
+    assert!(
+        list.contains("default pebble-pebble: as ball-ball"),
+        "{list}"
+    );
+    assert!(
+        list.contains("default pebble-facet: as ball-facet"),
+        "{list}"
+    );
+    cmd(&s, "contact cmat apply");
+    assert_eq!(all("pebble-pebble", "c.prop(\"kn\") == 5e5"), 1.0);
+    // A type that is none of PFC's.
+    let e = cmd_err(
+        &s,
+        "contact cmat default type 'pebble-ball-ball' model linear",
+    );
+    assert!(e.contains("'pebble-facet'"), "{e}");
+}
+
+/// The orientation fabric tensor of the grains' long axes, (1/N) Σ a⊗a,
+/// against its closed form for axes at 175°, 5° and 0° (xx = (2 + cos 10°)/3,
+/// xy = 0, yy = 2 sin² 5°/3; anisotropy 2R), the same values from rhai,
+/// FISH and a model history, and the mean coordination number (a clump is
+/// one body; wall contacts are left out).
+#[test]
+fn orientation_fabric_tensor_and_coordination_everywhere() {
+    let s = session();
+    let dir = temp_dir("fabric");
+    let p = dir.join("f.p2dat");
+    std::fs::write(
+        &p,
+        r#"model new
+model domain extent -1 1
+contact cmat default model linear property kn 1e5
+clump template create name 'a' random seed 1 elongation 2 roughness 0.1 size 0.1
+clump replicate name 'a' position (-0.5,0) angle 175 density 1
+clump replicate name 'a' position (0,0) angle 5 density 1
+clump replicate name 'a' position (0.5,0) angle 0 density 1
+model history name 'ax' mechanical clump-axis-mean
+model history name 'an' mechanical clump-anisotropy
+model history name 'co' mechanical coordination
+model cycle 1
+fish define probe
+  global fxx = clump.fabric.xx
+  global fxy = clump.fabric.xy
+  global fyy = clump.fabric.yy
+  global an = clump.anisotropy
+  global am = clump.axis.mean
+  global co = mech.coordination
+end
+@probe
+"#,
+    )
+    .unwrap();
+    s.run_file(&p.display().to_string()).unwrap();
+    let c10 = 10f64.to_radians().cos();
+    let r = (1.0 + 2.0 * c10) / 3.0;
+    run(&s, "let fab = clump.fabric();\n");
+    assert_close("xx", f(&s, "fab.xx"), (2.0 + c10) / 3.0, 1e-12);
+    assert!(f(&s, "fab.xy").abs() < 1e-15);
+    assert_close(
+        "yy",
+        f(&s, "fab.yy"),
+        2.0 * 5f64.to_radians().sin().powi(2) / 3.0,
+        1e-12,
+    );
+    assert_close("anisotropy", f(&s, "fab.anisotropy"), 2.0 * r, 1e-12);
+    assert_close("fish xx", f(&s, "fxx"), (2.0 + c10) / 3.0, 1e-12);
+    assert_close("fish anisotropy", f(&s, "an"), 2.0 * r, 1e-12);
+    let am = f(&s, "am");
+    assert!(am.min(180.0 - am) < 1e-9, "{am}");
+    let hist = cmd(&s, "history list");
+    assert!(hist.contains("clump-axis-mean"), "{hist}");
+    // Apart, nothing touches: coordination 0. Two clumps pushed together
+    // (and a free ball on one): N bodies 4, each contact counted twice.
+    assert_eq!(f(&s, "co"), 0.0);
+    run(
+        &s,
+        "clump create id 10 pebbles 2 0.05 (0,0.5) 0.05 (0.09,0.5) density 1\n\
+         clump create id 11 pebbles 1 0.05 (0.18,0.5) density 1\n\
+         ball create radius 0.05 position (-0.09,0.5)\n\
+         ball attribute density 1\n\
+         model cycle 1\n",
+    );
+    let n_bodies = f(&s, "clump.num()") + f(&s, "ball.num()");
+    assert_eq!(n_bodies, 6.0);
+    let contacts = f(&s, "contact.list().filter(|c| c.active).len()");
+    assert_eq!(contacts, 2.0);
+    assert_close(
+        "coordination",
+        f(&s, "mech.coordination"),
+        2.0 * 2.0 / 6.0,
+        1e-15,
+    );
+}

@@ -88,8 +88,8 @@ fn anisotropic_samples_keep_their_orientation() {
 /// weight is the one asked for (to the rounding of one ball), every
 /// contact has the model and parameters of its pair of phases (quartz–
 /// quartz linear, bitumen–bitumen and bitumen–quartz Burgers with Table
-/// 4.3's values), all three pairs occur, and the vessel was closed to
-/// near the target porosity.
+/// 4.3's values), all three pairs occur, the vessel was closed to the
+/// target porosity and the servos hold it near the target stress.
 #[test]
 #[cfg_attr(
     debug_assertions,
@@ -113,7 +113,14 @@ fn oilsand_sample_has_its_bitumen_content_and_phase_models() {
         ] {
             assert!(r[k] > 10.0, "{k}: {r:?}");
         }
+        // Closed to the target porosity 0.2 (in steps of 500 cycles), then
+        // held at 100 kPa: the packing keeps it within 0.02.
         let p = r["porosity"];
-        assert!(p > 0.15 && p < 0.3, "porosity {p}");
+        assert!((p - 0.2).abs() < 0.02, "porosity {p}");
+        // The servos bring both stresses to the target (the smoke size
+        // stops after 120 000 cycles, within a few per cent).
+        for k in ["stress_error_x", "stress_error_y"] {
+            assert!(r[k].abs() < 0.05, "{k} = {}", r[k]);
+        }
     }
 }

@@ -27,8 +27,11 @@
 // - grains: closed polylines of a DXF file when `grains` names one (one
 //   template per outline), else three seeded random outlines (elongation
 //   1.5–2, roughness 0.1–0.15), bubble-packed with ≥ 10 pebbles;
-// - preparation in density-scaled time (`timestep scale`, Δt = 1e-6 s), so
-//   the bitumen's creep during preparation stays below a micrometre.
+// - preparation in density-scaled time (`timestep scale`, Δt = 1e-4 s):
+//   the servo stage then spans tens of seconds, well beyond the Kelvin
+//   retardation times C_k/K_k of Table 4.3 (0.5–0.8 s), so the bitumen's
+//   delayed elasticity has settled, while its Maxwell creep F·t/C_m stays
+//   below a tenth of a micrometre.
 //
 // Reports the porosity, the bitumen content by weight, the stresses, the
 // coordination number and the contacts of each model, and writes a picture
@@ -46,7 +49,7 @@ let dmin = param("dmin", 6.0e-4);
 let dmax = param("dmax", 2.36e-3);
 let grains = param("grains", "");
 let seed = param("seed", 10001);
-let max_rounds = param("rounds", if smoke { 20 } else { 60 });
+let max_rounds = param("rounds", if smoke { 60 } else { 100 });
 let PI = 3.141592653589793;
 let rho_q = 2567.0;
 let rho_b = 1010.0;
@@ -80,18 +83,24 @@ let a_q = n_q * PI / 4.0 * d2;
 let a_b = a_q * (w_b / (1.0 - w_b)) * rho_q / rho_b;
 let half = ((a_q + a_b) / 0.45).sqrt() / 2.0;
 let fric_q = (PI / 6.0).tan();
+let fric_prep = param("fric_prep", 0.2);   // friction while the vessel closes
 
 command("model new");
 command(`model domain extent ${-2.0 * half} ${2.0 * half}`);
 command(`model random ${seed}`);
-command("model mechanical timestep scale 1e-6");
+let dt_prep = param("dt", 1e-4);
+command(`model mechanical timestep scale ${dt_prep}`);
 
 // CMAT (Fig. 4.19): slot 1 bitumen–bitumen, slot 2 bitumen with anything
-// else, the default quartz–quartz and quartz–wall. Frictionless while the
-// sample is compacted to its porosity.
-command(`contact cmat default model linear method deformability emod 5e9 kratio 1.5 property fric 0 dp_nratio 0.3 dp_sratio 0.3`);
-command(`contact cmat add 1 model burger property${burger_props(bb, col)} bur_fric 0 range group 'bitumen' matches 2`);
-command(`contact cmat add 2 model burger property${burger_props(bq, col)} bur_fric 0 range group 'bitumen'`);
+// else, slot 3 quartz–wall (frictionless walls, Table 4.2), the default
+// quartz–quartz. At the friction fric_prep while the sample is compacted
+// to its porosity: with none the packing compacts further once friction
+// is back (0.20 closed, 0.17 at equilibrium), with the full friction it
+// jams and springs back (0.19, then 0.21); 0.2 keeps it within 0.01.
+command(`contact cmat default model linear method deformability emod 5e9 kratio 1.5 property fric ${fric_prep} dp_nratio 0.3 dp_sratio 0.3`);
+command(`contact cmat add 1 model burger property${burger_props(bb, col)} bur_fric ${fric_prep} range group 'bitumen' matches 2`);
+command(`contact cmat add 2 model burger property${burger_props(bq, col)} bur_fric ${fric_prep} range group 'bitumen'`);
+command("contact cmat add 3 model linear method deformability emod 5e9 kratio 1.5 property fric 0 dp_nratio 0.3 dp_sratio 0.3 range contact type 'pebble-facet'");
 command(`wall generate name 'vessel' box ${-half} ${half} ${-half} ${half}`);
 
 // Quartz grain templates.
@@ -144,43 +153,46 @@ fn stress_errors() {
     let syy = (wall.find("vesselTop").force_contact_y - wall.find("vesselBottom").force_contact_y) / (2.0 * side_x());
     [sxx / stress - 1.0, syy / stress - 1.0]
 }
-// Compaction without friction: the walls close at a speed of 1e-3 of the
-// smallest radius per cycle until the porosity is reached or the stress
-// passes twice the target (a loose sample under a force servo would creep
-// shut at the servo's err/k per cycle).
-let v = 1e-3 * rb / 1e-6;   // the scaled step
-command(`wall attribute velocity-x ${-v} range set name 'vesselRight'`);
-command(`wall attribute velocity-x ${v} range set name 'vesselLeft'`);
-command(`wall attribute velocity-y ${-v} range set name 'vesselTop'`);
-command(`wall attribute velocity-y ${v} range set name 'vesselBottom'`);
+// Compaction at a low friction (fric_prep, 0.2): the walls close at a speed of 1e-3 of the
+// bitumen radius per cycle until the porosity is reached, pausing while
+// the stress is above five times the target (a loose sample under a force
+// servo would creep shut at the servo's err/k per cycle).
+let v = 1e-3 * rb / dt_prep;
+fn close_walls(v) {
+    command(`wall attribute velocity-x ${-v} range set name 'vesselRight'`);
+    command(`wall attribute velocity-x ${v} range set name 'vesselLeft'`);
+    command(`wall attribute velocity-y ${-v} range set name 'vesselTop'`);
+    command(`wall attribute velocity-y ${v} range set name 'vesselBottom'`);
+}
 let prep = 0;
 loop {
+    let e = stress_errors();
+    close_walls(if e[0] > 4.0 || e[1] > 4.0 { 0.0 } else { v });
     command("model cycle 500");
     prep += 1;
-    let e = stress_errors();
-    if porosity_now(solid) <= phi || e[0] > 4.0 || e[1] > 4.0 || prep >= 100 * max_rounds { break; }
+    if porosity_now(solid) <= phi || prep >= 10 * max_rounds { break; }
 }
 command("wall attribute velocity 0 0");
 command("ball attribute damp 0.7");
 command("clump attribute damp 0.7");
-print(`oilsand: closed without friction to porosity ${porosity_now(solid)} in ${prep * 500} cycles`);
+print(`oilsand: closed at friction ${fric_prep} to porosity ${porosity_now(solid)} in ${prep * 500} cycles`);
 let reached = porosity_now(solid);
 if reached > phi + 0.01 {
-    print(`oilsand: warning: the frictionless sample stopped at porosity ${reached} at ${5.0 * stress} Pa; the target ${phi} needs a higher stress or other grains`);
+    print(`oilsand: warning: the vessel stopped closing at porosity ${reached} after ${prep * 500} cycles; the target ${phi} needs more cycles (rounds), less friction while closing (fric_prep) or other grains`);
 }
 // The friction of the phases from now on; existing contacts too.
 command(`contact cmat default model linear method deformability emod 5e9 kratio 1.5 property fric ${fric_q} dp_nratio 0.3 dp_sratio 0.3`);
 command("contact cmat modify 1 property bur_fric 0.5");
 command("contact cmat modify 2 property bur_fric 0.5");
-command(`contact property fric ${fric_q} range contact model linear`);
-command("contact property bur_fric 0.5 range contact model burger");
+command(`contact property fric ${fric_q} range contact model linear contact type 'pebble-pebble'`);
+command("contact property bur_fric 0.5 range contact model burger contact type 'ball-ball' 'ball-pebble'");
 // Isotropic equilibrium at the target stress by the servos, with friction:
 // the grains keep the packing they were closed to, give or take the
 // elastic strain of σ.
-command("wall servo activate on force-x -1 velocity-max 0.5 range set name 'vesselRight'");
-command("wall servo activate on force-x 1 velocity-max 0.5 range set name 'vesselLeft'");
-command("wall servo activate on force-y -1 velocity-max 0.5 range set name 'vesselTop'");
-command("wall servo activate on force-y 1 velocity-max 0.5 range set name 'vesselBottom'");
+command(`wall servo activate on force-x -1 velocity-max ${v} range set name 'vesselRight'`);
+command(`wall servo activate on force-x 1 velocity-max ${v} range set name 'vesselLeft'`);
+command(`wall servo activate on force-y -1 velocity-max ${v} range set name 'vesselTop'`);
+command(`wall servo activate on force-y 1 velocity-max ${v} range set name 'vesselBottom'`);
 command("fish callback add @servo_walls 9.0");
 let rounds = 0;
 let ex = 1.0; let ey = 1.0;

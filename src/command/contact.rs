@@ -9,7 +9,7 @@ use super::{CmdError, Cursor, Host};
 use crate::contact_models::{find_prop, PropKind, PropValue, Registry};
 use crate::model::assign::PropEditError;
 use crate::model::cmat::CmatSlot;
-use crate::model::contact::ContactKind;
+use crate::model::contact::{ContactKind, EndsType};
 use crate::model::range::Range;
 use crate::model::World;
 
@@ -600,11 +600,11 @@ fn skip_type(cur: &mut Cursor) {
     }
 }
 
-/// Finds `type 'ball-ball'|'ball-facet'` anywhere after the cursor (PFC
-/// accepts it before or after the model and its properties); `None` when
-/// there is none. A slot's words after it are never `type`, so the scan
-/// cannot mistake a value for it.
-fn scan_type(cur: &Cursor) -> Result<Option<ContactKind>, CmdError> {
+/// Finds `type 'ball-ball'|'ball-facet'|'ball-pebble'|'pebble-pebble'|'pebble-facet'`
+/// anywhere after the cursor (PFC accepts it before or after the model and
+/// its properties); `None` when there is none. A slot's words after it are
+/// never `type`, so the scan cannot mistake a value for it.
+fn scan_type(cur: &Cursor) -> Result<Option<EndsType>, CmdError> {
     let mut probe = Cursor::new(cur.cmd.clone(), cur.rest());
     let mut found = None;
     while let Some(t) = probe.peek() {
@@ -614,10 +614,14 @@ fn scan_type(cur: &Cursor) -> Result<Option<ContactKind>, CmdError> {
             continue;
         }
         let t = probe.name("contact type")?;
-        let k = ContactKind::parse(&t)
-            .ok_or_else(|| cur.err_word(t, "a contact type: 'ball-ball' or 'ball-facet'"))?;
+        let k = EndsType::parse(&t).ok_or_else(|| {
+            cur.err_word(
+                t,
+                "a contact type: 'ball-ball', 'ball-facet', 'ball-pebble', 'pebble-pebble' or 'pebble-facet'",
+            )
+        })?;
         if found.is_some_and(|f| f != k) {
-            return Err(cur.err_word("type", "give one contact type (or none for both)"));
+            return Err(cur.err_word("type", "give one contact type (or none for all)"));
         }
         found = Some(k);
     }
@@ -627,26 +631,41 @@ fn scan_type(cur: &Cursor) -> Result<Option<ContactKind>, CmdError> {
 /// `contact cmat default [type t] [model NAME] ...`: the slot used for new
 /// contacts no entry matches, for one contact type or all. Without
 /// `model`, each type's default keeps its model and the settings change it.
+/// A pebble type without a default of its own takes its kind's (ball-ball
+/// or ball-facet); a default for all types gives the pebble types their
+/// kind's again.
 fn cmat_default(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
-    let kinds = match scan_type(cur)? {
-        Some(k) => vec![k],
-        None => ContactKind::ALL.to_vec(),
+    let one = scan_type(cur)?;
+    let kinds: Vec<EndsType> = match one {
+        Some(t) => vec![t],
+        None => vec![EndsType::BallBall, EndsType::BallFacet],
     };
-    let (reg, defaults) = {
+    let (reg, cmat) = {
         let w = host.world();
-        (w.registry().clone(), w.cmat().defaults.clone())
+        (w.registry().clone(), w.cmat().clone())
     };
     let start = cur.pos;
     let mut slots = Vec::new();
-    for &k in &kinds {
+    for &t in &kinds {
         cur.pos = start;
-        let base = defaults[k.index()].clone();
-        slots.push((k, parse_slot(&reg, cur, base, k.name())?));
+        let base = cmat.default_for(t).cloned();
+        slots.push((t, parse_slot(&reg, cur, base, t.name())?));
         cur.finish()?;
     }
     let mut w = host.world();
-    for (k, slot) in slots {
-        w.set_cmat_default(&[k], slot);
+    for (t, slot) in slots {
+        w.set_cmat_default_type(t, Some(slot));
+    }
+    if one.is_none() {
+        for t in [
+            EndsType::BallPebble,
+            EndsType::PebblePebble,
+            EndsType::PebbleFacet,
+        ] {
+            if w.cmat().own_default(t).is_some() {
+                w.set_cmat_default_type(t, None);
+            }
+        }
     }
     Ok(String::new())
 }
@@ -717,22 +736,36 @@ fn cmat_apply(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
     Ok(format!("{} contacts re-assigned", sel.len()))
 }
 
-/// `contact cmat list`: the defaults per contact type, then the entries in
+/// `contact cmat list`: the defaults per contact type (the pebble types'
+/// where set or where there are clumps), then the entries in
 /// the order they are tried, each with its model, properties, methods,
 /// proximity and range.
 fn cmat_list(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     cur.finish()?;
     let w = host.world();
     let mut s = String::new();
-    for k in ContactKind::ALL {
-        match &w.cmat().defaults[k.index()] {
-            Some(slot) => s.push_str(&cmat_slot_line(
+    // The kinds' defaults first, then the pebble types'.
+    for t in [
+        EndsType::BallBall,
+        EndsType::BallFacet,
+        EndsType::BallPebble,
+        EndsType::PebblePebble,
+        EndsType::PebbleFacet,
+    ] {
+        match (w.cmat().own_default(t), t.kind()) {
+            (Some(slot), k) => s.push_str(&cmat_slot_line(
                 &w,
-                &format!("default {}", k.name()),
+                &format!("default {}", t.name()),
                 slot,
                 k,
             )),
-            None => s.push_str(&format!("default {}: null\n", k.name())),
+            // Said only where there are clumps to have pebble contacts.
+            (None, k) if t != EndsType::BallBall && t != EndsType::BallFacet => {
+                if !w.clumps().is_empty() {
+                    s.push_str(&format!("default {}: as {}\n", t.name(), k.name()))
+                }
+            }
+            (None, _) => s.push_str(&format!("default {}: null\n", t.name())),
         }
     }
     for (i, (slot, r)) in w.cmat().entries.iter().enumerate() {

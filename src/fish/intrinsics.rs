@@ -771,6 +771,21 @@ fn model(r: &mut Reg, sh: &Arc<Shared>) {
         get!(r, n, move || f(&lock_world(&sh)));
     }
     get!(r, "global.dim", || 2 as INT);
+    // rpfc's fabric measures of the whole sample (no PFC intrinsic).
+    type F = fn(&World) -> f64;
+    let fabric: [(&str, F); 7] = [
+        ("mech.coordination", |w| w.coordination_number()),
+        ("clump.axis.mean", |w| w.clump_axis_stats().0),
+        ("clump.axis.strength", |w| w.clump_axis_stats().1),
+        ("clump.fabric.xx", |w| w.clump_axis_stats().2[0]),
+        ("clump.fabric.xy", |w| w.clump_axis_stats().2[1]),
+        ("clump.fabric.yy", |w| w.clump_axis_stats().2[2]),
+        ("clump.anisotropy", |w| 2.0 * w.clump_axis_stats().1),
+    ];
+    for (n, f) in fabric {
+        let sh = sh.clone();
+        get!(r, n, move || Dynamic::from(f(&lock_world(&sh))));
+    }
     // The domain's corners: `domain.min()`, `domain.max.x()`.
     for (n, hi) in [("domain.min", false), ("domain.max", true)] {
         for (suffix, c) in [("", None), (".x", Some(0)), (".y", Some(1))] {

@@ -75,7 +75,10 @@ impl World {
                 return Some(slot);
             }
         }
-        cmat.defaults[kind.index()].as_ref()
+        if cmat.pebble_defaults.iter().all(|d| d.is_none()) {
+            return cmat.defaults[kind.index()].as_ref();
+        }
+        cmat.default_for(self.ends_type(kind, e1, e2))
     }
 
     /// Runs property inheritance for one slot row (reference §5.5): the

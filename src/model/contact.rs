@@ -94,6 +94,15 @@ impl EndsType {
         };
         EndsType::ALL.into_iter().find(|t| t.name() == s)
     }
+    /// The kind of contact of this type (ball-ball or ball-facet).
+    pub fn kind(self) -> ContactKind {
+        match self {
+            EndsType::BallBall | EndsType::BallPebble | EndsType::PebblePebble => {
+                ContactKind::BallBall
+            }
+            EndsType::BallFacet | EndsType::PebbleFacet => ContactKind::BallFacet,
+        }
+    }
     /// The type of a contact of `kind` whose ends are pebbles or not.
     pub fn of(kind: ContactKind, pebble1: bool, pebble2: bool) -> EndsType {
         match (kind, pebble1, pebble2) {

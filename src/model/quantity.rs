@@ -556,6 +556,27 @@ pub static MECH: Table<()> = Table {
         }),
         q("cycles-total", "-", "", |w, _| s(w.clock.step as f64)),
         q("timestep", "s", "timestep", |w, _| s(w.clock.dt)),
+        q("coordination", "-", "coordination", |w, _| {
+            s(w.coordination_number())
+        }),
+        q("clump-axis-mean", "deg", "clump_axis_mean", |w, _| {
+            s(w.clump_axis_stats().0)
+        }),
+        q("clump-axis-strength", "-", "clump_axis_strength", |w, _| {
+            s(w.clump_axis_stats().1)
+        }),
+        q("clump-fabric-xx", "-", "clump_fabric_xx", |w, _| {
+            s(w.clump_axis_stats().2[0])
+        }),
+        q("clump-fabric-xy", "-", "clump_fabric_xy", |w, _| {
+            s(w.clump_axis_stats().2[1])
+        }),
+        q("clump-fabric-yy", "-", "clump_fabric_yy", |w, _| {
+            s(w.clump_axis_stats().2[2])
+        }),
+        q("clump-anisotropy", "-", "clump_anisotropy", |w, _| {
+            s(2.0 * w.clump_axis_stats().1)
+        }),
     ],
     aliases: &[("age", "time-total"), ("aratio", "ratio-average")],
 };

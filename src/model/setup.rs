@@ -163,6 +163,16 @@ impl World {
         self.clock.time = t;
     }
 
+    /// Sets the CMAT default slot of contact type `t` (`None`: a pebble type
+    /// takes its kind's again); contacts are searched again.
+    pub fn set_cmat_default_type(&mut self, t: super::contact::EndsType, slot: Option<CmatSlot>) {
+        if let Some(s) = &slot {
+            let width = self.models.registry.get(s.model).get().slots();
+            self.contacts.ensure_stride(width);
+        }
+        self.setup.cmat.set_default(t, slot);
+        self.search.invalidate();
+    }
     /// Sets the CMAT default slot of each of `kinds`; contacts are searched
     /// again (existing ones keep their models until `contact cmat apply`).
     pub fn set_cmat_default(&mut self, kinds: &[ContactKind], slot: CmatSlot) {
@@ -205,7 +215,7 @@ impl World {
     /// Sets the extra proximity of every CMAT slot; contacts are searched again.
     pub fn set_cmat_proximity(&mut self, d: f64) {
         let cmat = &mut self.setup.cmat;
-        for s in cmat.defaults.iter_mut().flatten() {
+        for s in cmat.defaults_mut() {
             s.proximity = d;
         }
         for (s, _) in &mut cmat.entries {

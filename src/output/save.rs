@@ -400,7 +400,7 @@ fn attach(w: &mut Parts, reg: &Registry) -> Result<(), SaveError> {
     for c in &mut w.contacts.list {
         c.model = map[c.model as usize] as u16;
     }
-    for s in w.setup.cmat.defaults.iter_mut().flatten() {
+    for s in w.setup.cmat.defaults_mut() {
         s.model = map[s.model];
     }
     for (s, _) in &mut w.setup.cmat.entries {

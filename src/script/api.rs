@@ -484,6 +484,7 @@ fn register_mech(e: &mut Engine, sh: &Arc<Shared>) {
     get(e, "ratio_local", |w| w.ratios().local, sh);
     get(e, "ratio", |w| w.ratios().average, sh);
     get(e, "energy_kinetic", |w| w.kinetic_energy(), sh);
+    get(e, "coordination", |w| w.coordination_number(), sh);
     {
         let sh = sh.clone();
         e.register_get("step", move |_: &mut Mech| lock_world(&sh).step() as INT);

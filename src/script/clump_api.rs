@@ -174,6 +174,25 @@ pub fn register(e: &mut Engine, sh: &Arc<Shared>) {
         });
     }
     {
+        // The orientation fabric tensor of the long axes: #{xx, xy, yy,
+        // anisotropy (2R), direction (deg)}.
+        let sh = sh.clone();
+        e.register_fn("fabric", move |_: &mut ClumpApi| -> rhai::Map {
+            let (mean, r, f) = lock_world(&sh).clump_axis_stats();
+            let mut out = rhai::Map::new();
+            for (k, v) in [
+                ("xx", f[0]),
+                ("xy", f[1]),
+                ("yy", f[2]),
+                ("anisotropy", 2.0 * r),
+                ("direction", mean),
+            ] {
+                out.insert(k.into(), Dynamic::from(v));
+            }
+            out
+        });
+    }
+    {
         let sh = sh.clone();
         e.register_fn(
             "axis_histogram",

@@ -164,6 +164,24 @@ impl Clumps {
         let mean = (0.5 * s.atan2(c)).rem_euclid(std::f64::consts::PI);
         Some((mean, (c * c + s * s).sqrt() / ks.len() as f64))
     }
+    /// The orientation fabric tensor of the long axes of `ks`, (1/N) Σ a⊗a
+    /// with a the unit long axis: `[xx, xy, yy]` (trace 1; zero without
+    /// clumps). Its principal values are (1 ± R)/2 with R the strength of
+    /// [`Clumps::mean_axis`], so the anisotropy 2(λ₁ − λ₂)/(λ₁ + λ₂) is 2R
+    /// and its major direction the mean axis.
+    pub fn axis_fabric(&self, ks: &[usize]) -> [f64; 3] {
+        if ks.is_empty() {
+            return [0.0; 3];
+        }
+        let mut f = [0.0; 3];
+        for &k in ks {
+            let (s, c) = self.axis(k).sin_cos();
+            f[0] += c * c;
+            f[1] += c * s;
+            f[2] += s * s;
+        }
+        f.map(|x| x / ks.len() as f64)
+    }
     /// Counts of the long axes of `ks` in `bins` equal bins over [0°, 180°).
     pub fn axis_histogram(&self, ks: &[usize], bins: usize) -> Vec<u64> {
         let mut h = vec![0u64; bins.max(1)];
@@ -316,6 +334,32 @@ impl World {
     ) -> super::contact::EndsType {
         let p2 = kind == super::contact::ContactKind::BallBall && self.is_pebble(e2);
         super::contact::EndsType::of(kind, self.is_pebble(e1), p2)
+    }
+    /// The mean coordination number of the bodies (free balls and clumps,
+    /// each clump one body): twice the active contacts between bodies over
+    /// the bodies (contacts with walls left out; a clump touching another
+    /// with two pebbles has two contacts, as PFC counts them).
+    pub fn coordination_number(&self) -> f64 {
+        let nb = self.bodies.balls.len();
+        let pebbles = self.bodies.clumps.pebble.len();
+        let bodies = nb - pebbles.min(nb) + self.bodies.clumps.len();
+        if bodies == 0 {
+            return 0.0;
+        }
+        let n = self
+            .contacts
+            .list
+            .iter()
+            .filter(|c| c.active && c.kind == super::contact::ContactKind::BallBall)
+            .count();
+        2.0 * n as f64 / bodies as f64
+    }
+    /// The long-axis statistics of all clumps: (mean axis in degrees,
+    /// strength R, fabric `[xx, xy, yy]`).
+    pub fn clump_axis_stats(&self) -> (f64, f64, [f64; 3]) {
+        let all: Vec<usize> = (0..self.bodies.clumps.len()).collect();
+        let (mean, r) = self.bodies.clumps.mean_axis(&all).unwrap_or((0.0, 0.0));
+        (mean.to_degrees(), r, self.bodies.clumps.axis_fabric(&all))
     }
     /// Whether ball or pebble `i` is in group `name` (a pebble by its
     /// clump's groups).
