@@ -303,11 +303,6 @@ fn bad_clump_input_is_refused_and_changes_nothing() {
     cmd(&s, "clump replicate name 't' id 7 position (0.5,0)");
     let e = cmd_err(&s, "model cycle 1");
     assert!(e.contains("clump id 7"), "{e}");
-    // Not in a periodic domain (yet).
-    let p = session();
-    run(&p, "model domain extent -1 1 condition periodic stop\n");
-    let e = cmd_err(&p, "clump create pebbles 1 0.1 (0,0) density 1");
-    assert!(e.contains("periodic"), "{e}");
 }
 
 /// The FISH intrinsics read and set what the rhai handles do.
@@ -832,5 +827,115 @@ end
         f(&s, "mech.coordination"),
         2.0 * 2.0 / 6.0,
         1e-15,
+    );
+}
+
+/// Clumps in a periodic domain: a spinning clump flies across the periodic
+/// boundary with its velocity and spin unchanged, its centroid and pebbles
+/// wrapped into the domain and its shape intact (pebble-to-pebble vectors
+/// the short way round); it hits a ball waiting on the far side of the
+/// boundary; `clump generate` fills a periodic box across its bounds
+/// without overlaps through the boundary.
+#[test]
+fn clumps_cross_periodic_boundaries_whole() {
+    let s = session();
+    run(
+        &s,
+        "model domain extent -1 1 condition periodic stop\n\
+         contact cmat default model linear property kn 1e4 ks 1e4\n\
+         clump create id 1 pebbles 2 0.1 (0.7,0) 0.1 (0.85,0) density 1000\n\
+         clump attribute velocity (1,0) spin 0.5\n\
+         model mechanical timestep fix 1e-4\n",
+    );
+    let shape = |s: &rpfc::script::Session| {
+        run(
+            s,
+            "let p = clump.find(1).pebbles;\n\
+             let dx = p[1].pos_x - p[0].pos_x; if dx > 1.0 { dx -= 2.0; } if dx < -1.0 { dx += 2.0; }\n\
+             let dy = p[1].pos_y - p[0].pos_y;\n\
+             let d = (dx * dx + dy * dy).sqrt();\n\
+             let inside = p.all(|b| b.pos_x >= -1.0 && b.pos_x < 1.0);\n",
+        );
+        (f(s, "d"), f(s, "inside"))
+    };
+    let x0 = f(&s, "clump.find(1).pos_x");
+    cmd(&s, "model cycle 5000"); // 0.5 s: the centroid moves 0.5, across x = 1
+    let x = f(&s, "clump.find(1).pos_x");
+    assert_close("wrapped centroid", x, x0 + 0.5 - 2.0, 1e-9);
+    assert_eq!(f(&s, "clump.find(1).vel_x"), 1.0);
+    assert_eq!(f(&s, "clump.find(1).spin"), 0.5);
+    let (d, inside) = shape(&s);
+    assert_close("pebble distance", d, 0.15, 1e-9);
+    assert_eq!(inside, 1.0, "pebbles wrapped into the domain");
+    // A ball ahead of it on the far side: the clump reaches it through the
+    // boundary and pushes it.
+    run(
+        &s,
+        "model new\n\
+         model domain extent -1 1 condition periodic stop\n\
+         contact cmat default model linear property kn 1e4 ks 1e4\n\
+         clump create id 1 pebbles 2 0.1 (0.7,0) 0.1 (0.85,0) density 1000\n\
+         clump attribute velocity (1,0)\n\
+         ball create radius 0.1 position (-0.85,0)\n\
+         ball attribute density 1000\n\
+         model mechanical timestep fix 1e-4\n\
+         model cycle 3000\n",
+    );
+    assert!(
+        f(&s, "ball.list()[0].vel_x") > 0.1,
+        "the ball was hit through the boundary"
+    );
+    assert!(f(&s, "clump.find(1).vel_x") < 0.9);
+    // Generation across the bounds of a periodic box.
+    run(
+        &s,
+        "model new\n\
+         model domain extent 0 1 condition periodic periodic\n\
+         model random 3\n\
+         clump template create name 'q' random seed 5 elongation 1.8 roughness 0.1 size 1\n\
+         clump generate number 60 diameter 0.08 0.12 template 'q' box 0 1 density 1000\n\
+         let peb = [];\n\
+         for c in clump.list() { for b in c.pebbles { peb.push([c.id, b.pos_x, b.pos_y, b.radius]); } }\n\
+         let worst = 1.0;\n\
+         let across = 0;\n\
+         for i in 0..peb.len() { for j in (i + 1)..peb.len() {\n\
+           if peb[i][0] != peb[j][0] {\n\
+             let dx = (peb[i][1] - peb[j][1]).abs(); if dx > 0.5 { dx = 1.0 - dx; }\n\
+             let dy = (peb[i][2] - peb[j][2]).abs(); if dy > 0.5 { dy = 1.0 - dy; }\n\
+             let g = (dx * dx + dy * dy).sqrt() - peb[i][3] - peb[j][3];\n\
+             if g < worst { worst = g; }\n\
+           }\n\
+         } }\n\
+         for c in clump.list() { let cx = c.pos_x; let cy = c.pos_y; if c.pebbles.some(|b| (b.pos_x - cx).abs() > 0.5 || (b.pos_y - cy).abs() > 0.5) { across += 1; } }\n",
+    );
+    assert_eq!(f(&s, "clump.num()"), 60.0);
+    assert!(
+        f(&s, "worst") >= -1e-12,
+        "overlap through the boundary: {}",
+        f(&s, "worst")
+    );
+    assert!(f(&s, "across") > 0.0, "some clumps straddle a boundary");
+    // Balls too: the placement grid tiles a periodic domain exactly, so
+    // the cells across a boundary are neighbours (a grid one cell too
+    // long let discs overlap through it).
+    run(
+        &s,
+        "model new\n\
+         model domain extent 0 1 condition periodic periodic\n\
+         model random 3\n\
+         ball generate number 400 radius 0.02 0.0447 box 0 1\n\
+         let bl = ball.list();\n\
+         let worst = 1.0;\n\
+         for i in 0..bl.len() { for j in (i + 1)..bl.len() {\n\
+           let dx = (bl[i].pos_x - bl[j].pos_x).abs(); if dx > 0.5 { dx = 1.0 - dx; }\n\
+           let dy = (bl[i].pos_y - bl[j].pos_y).abs(); if dy > 0.5 { dy = 1.0 - dy; }\n\
+           let g = (dx * dx + dy * dy).sqrt() - bl[i].radius - bl[j].radius;\n\
+           if g < worst { worst = g; }\n\
+         } }\n",
+    );
+    assert!(
+        f(&s, "worst") >= -1e-12,
+        "balls overlap through the boundary: {}",
+        f(&s, "worst")
     );
 }

@@ -63,10 +63,13 @@ impl Radii {
     }
 }
 
-/// A grid of placed discs for overlap tests while generating.
+/// A grid of placed discs for overlap tests while generating. Its cells
+/// tile the domain exactly (a whole number of cells per side, each at
+/// least 2·rmax), so a periodic direction wraps cell indices onto the
+/// right neighbours.
 pub(crate) struct PlaceGrid {
     lo: Vec2,
-    cell: f64,
+    cell: Vec2,
     nx: usize,
     ny: usize,
     cells: Vec<Vec<(Vec2, f64)>>,
@@ -74,15 +77,13 @@ pub(crate) struct PlaceGrid {
 
 impl PlaceGrid {
     pub(crate) fn new(dom: &Domain, rmax: f64) -> PlaceGrid {
-        let cell = (2.0 * rmax).max(dom.size().x.min(dom.size().y) / 4096.0);
-        let nx = ((dom.size().x / cell).ceil() as usize).clamp(1, 4096);
-        let ny = ((dom.size().y / cell).ceil() as usize).clamp(1, 4096);
-        let cell = (dom.size().x / nx as f64)
-            .max(dom.size().y / ny as f64)
-            .max(cell);
+        let size = dom.size();
+        let want = (2.0 * rmax).max(size.x.min(size.y) / 4096.0);
+        let nx = ((size.x / want).floor() as usize).clamp(1, 4096);
+        let ny = ((size.y / want).floor() as usize).clamp(1, 4096);
         PlaceGrid {
             lo: dom.lo,
-            cell,
+            cell: Vec2::new(size.x / nx as f64, size.y / ny as f64),
             nx,
             ny,
             cells: vec![Vec::new(); nx * ny],
@@ -90,8 +91,8 @@ impl PlaceGrid {
     }
     fn idx(&self, p: Vec2) -> (i64, i64) {
         (
-            ((p.x - self.lo.x) / self.cell).floor() as i64,
-            ((p.y - self.lo.y) / self.cell).floor() as i64,
+            ((p.x - self.lo.x) / self.cell.x).floor() as i64,
+            ((p.y - self.lo.y) / self.cell.y).floor() as i64,
         )
     }
     pub(crate) fn insert(&mut self, p: Vec2, r: f64) {
@@ -103,11 +104,12 @@ impl PlaceGrid {
         self.cells[j * self.nx + i].push((p, r));
     }
     pub(crate) fn overlaps(&self, dom: &Domain, p: Vec2, r: f64, rmax: f64) -> bool {
-        let reach = ((r + rmax) / self.cell).ceil() as i64;
+        let reach_x = ((r + rmax) / self.cell.x).ceil() as i64;
+        let reach_y = ((r + rmax) / self.cell.y).ceil() as i64;
         let (ci, cj) = self.idx(p);
         let mut seen: Vec<usize> = Vec::new();
-        for dj in -reach..=reach {
-            for di in -reach..=reach {
+        for dj in -reach_y..=reach_y {
+            for di in -reach_x..=reach_x {
                 let (mut i, mut j) = (ci + di, cj + dj);
                 if dom.periodic(0) {
                     i = i.rem_euclid(self.nx as i64);

@@ -56,9 +56,12 @@ impl World {
     /// changes when it is refused.
     pub fn sample_clumps(&mut self, g: &ClumpSample) -> Result<usize, String> {
         let (dom, lo, hi) = self.request_box(g.bounds).map_err(|e| e.to_string())?;
-        if dom.periodic(0) || dom.periodic(1) {
-            return Err("clumps in a periodic domain are not supported yet".into());
-        }
+        // A periodic direction the box spans lets clumps cross its bounds
+        // (they are wrapped); elsewhere they stay inside the box.
+        let wraps = [
+            dom.periodic(0) && lo.x <= dom.lo.x && hi.x >= dom.hi.x,
+            dom.periodic(1) && lo.y <= dom.lo.y && hi.y >= dom.hi.y,
+        ];
         if g.templates.is_empty() {
             return Err("no templates: give templates n 't1' w1 … or template 't'".into());
         }
@@ -152,19 +155,22 @@ impl World {
                 tries += 1;
                 let (name, peb, _, th) = draw(&mut rng);
                 let x = Vec2::new(rng.random_range(lo.x..=hi.x), rng.random_range(lo.y..=hi.y));
+                let wrapped = |p: Vec2| {
+                    let mut q = x + p;
+                    dom.wrap(&mut q);
+                    q
+                };
                 let fits = peb.iter().all(|(r, p)| {
                     let q = x + *p;
-                    q.x - r >= lo.x
-                        && q.x + r <= hi.x
-                        && q.y - r >= lo.y
-                        && q.y + r <= hi.y
-                        && !grid.overlaps(&dom, q, *r, rmax)
+                    (wraps[0] || (q.x - r >= lo.x && q.x + r <= hi.x))
+                        && (wraps[1] || (q.y - r >= lo.y && q.y + r <= hi.y))
+                        && !grid.overlaps(&dom, wrapped(*p), *r, rmax)
                 });
                 if !fits {
                     continue;
                 }
                 for (r, p) in &peb {
-                    grid.insert(x + *p, *r);
+                    grid.insert(wrapped(*p), *r);
                 }
                 made.push((name, peb, x, th));
             }

@@ -390,15 +390,9 @@ impl World {
     }
     /// Creates a clump and its pebbles; returns its id. Refused (nothing
     /// changed) without pebbles, with a bad radius, density or position,
-    /// an id in use, or in a periodic domain.
+    /// or an id in use. In a periodic domain the centroid and each pebble
+    /// are wrapped into it (a clump may straddle the boundary).
     pub fn create_clump(&mut self, c: NewClump) -> Result<u64, String> {
-        if self
-            .setup
-            .domain
-            .is_some_and(|d| d.periodic(0) || d.periodic(1))
-        {
-            return Err("clumps in a periodic domain are not supported yet".into());
-        }
         // Density 0 (not set yet) is refused when cycling, as for balls.
         if !(c.density.is_finite() && c.density >= 0.0) {
             return Err(format!("density must be positive, got {}", c.density));
@@ -453,6 +447,13 @@ impl World {
         }
         cl.start.push(cl.pebble.len() as u32);
         cl.id.push(id);
+        let mut x = x;
+        if let Some(dom) = self.setup.domain.filter(|d| d.any_periodic()) {
+            dom.wrap(&mut x);
+            for i in first..b.len() {
+                dom.wrap(&mut b.pos[i]);
+            }
+        }
         cl.pos.push(x);
         cl.vel.push(Vec2::ZERO);
         cl.spin.push(0.0);
@@ -522,12 +523,20 @@ impl World {
         let b = &mut self.bodies.balls;
         let (x, v, w, a) = (cl.pos[k], cl.vel[k], cl.spin[k], cl.angle[k]);
         let (s, c) = a.sin_cos();
+        let periodic = self.setup.domain.filter(|d| d.any_periodic());
         for p in cl.pebbles(k) {
             let o = cl.offset[p];
             let r = Vec2::new(c * o.x - s * o.y, s * o.x + c * o.y);
             let i = cl.pebble[p] as usize;
-            let new = x + r;
-            b.disp[i] += new - b.pos[i];
+            let mut new = x + r;
+            match periodic {
+                // The step across the boundary is the short one.
+                Some(dom) => {
+                    b.disp[i] += dom.delta(b.pos[i], new);
+                    dom.wrap(&mut new);
+                }
+                None => b.disp[i] += new - b.pos[i],
+            }
             b.pos[i] = new;
             b.vel[i] = v + Vec2::spin_cross(w, r);
             b.spin[i] = w;
@@ -553,7 +562,7 @@ impl World {
                 let i = cl.pebble[p] as usize;
                 let fc = b.force_contact[i];
                 f += fc;
-                mz += b.moment_contact[i] + (b.pos[i] - x).cross(fc);
+                mz += b.moment_contact[i] + self.clump_arm(x, b.pos[i]).cross(fc);
             }
             let (fsum, msum) = (f, mz);
             let f = f + cl.force_app[k] + g * m;
@@ -612,7 +621,8 @@ impl World {
             let i = cl.pebble[p] as usize;
             let t = k_tran.get(i).copied().unwrap_or(0.0);
             kt += t;
-            kr += k_rot.get(i).copied().unwrap_or(0.0) + t * (b.pos[i] - cl.pos[k]).length_sq();
+            kr += k_rot.get(i).copied().unwrap_or(0.0)
+                + t * self.clump_arm(cl.pos[k], b.pos[i]).length_sq();
         }
         (kt, kr)
     }
@@ -692,7 +702,11 @@ impl World {
         let b = &mut self.bodies.balls;
         for p in cl.pebbles(k) {
             let i = cl.pebble[p] as usize;
-            b.vel[i] = cl.vel[k] + Vec2::spin_cross(cl.spin[k], b.pos[i] - cl.pos[k]);
+            let arm = match self.setup.domain {
+                Some(dom) => dom.delta(cl.pos[k], b.pos[i]),
+                None => b.pos[i] - cl.pos[k],
+            };
+            b.vel[i] = cl.vel[k] + Vec2::spin_cross(cl.spin[k], arm);
             b.spin[i] = cl.spin[k];
         }
     }
@@ -713,6 +727,7 @@ impl World {
                     cl.vel[k] = Vec2::ZERO;
                     cl.spin[k] = 0.0;
                 }
+                Condition::Periodic => {}
                 Condition::Reflect if x < lo || x > hi => {
                     let (v, c) = if d == 0 {
                         (&mut cl.vel[k].x, &mut cl.pos[k].x)
@@ -729,6 +744,18 @@ impl World {
                 }
                 _ => {}
             }
+        }
+        if dom.any_periodic() {
+            dom.wrap(&mut cl.pos[k]);
+        }
+    }
+    /// The vector from a clump's centroid `x` to a pebble's centre `p`:
+    /// the short way round a periodic domain.
+    #[inline]
+    pub(crate) fn clump_arm(&self, x: Vec2, p: Vec2) -> Vec2 {
+        match self.setup.domain {
+            Some(dom) if dom.any_periodic() => dom.delta(x, p),
+            _ => p - x,
         }
     }
     /// Adds to the balls to delete the pebbles of every clump whose

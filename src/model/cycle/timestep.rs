@@ -178,7 +178,7 @@ impl World {
             for p in cl.pebbles(k) {
                 let i = cl.pebble[p] as usize;
                 rmin = rmin.min(b.radius[i]);
-                reach = reach.max((b.pos[i] - cl.pos[k]).length() + b.radius[i]);
+                reach = reach.max(self.clump_arm(cl.pos[k], b.pos[i]).length() + b.radius[i]);
             }
             let moving = cl.fixed[k] != fix::VX | fix::VY | fix::SPIN;
             let f = cl.force_contact[k] + cl.force_app[k] + self.setup.gravity * cl.mass(k);
