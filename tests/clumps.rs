@@ -939,3 +939,56 @@ fn clumps_cross_periodic_boundaries_whole() {
         f(&s, "worst")
     );
 }
+
+/// `clump history` records a clump's quantities (a clump in free flight:
+/// x = x₀ + v t at every sample, the orientation growing at the spin), and
+/// clump ranges select by a quantity (`range mass 0 1`) and by a function
+/// (`range fish @f`, given each clump), as ball ranges do.
+#[test]
+fn clump_histories_and_ranges_by_quantity_and_function() {
+    let s = session();
+    run(
+        &s,
+        "model domain extent -100 100\n\
+         clump create id 1 pebbles 2 0.1 (0,0) 0.1 (0.15,0) density 1000\n\
+         clump create id 2 pebbles 2 0.3 (5,0) 0.3 (5.4,0) density 1000\n\
+         clump attribute velocity (2,0) spin 1 range id 1\n\
+         model mechanical timestep fix 1e-3\n\
+         history interval 10\n\
+         clump history name 'x' position-x id 1\n\
+         clump history name 'th' orientation id 1\n\
+         model cycle 100\n",
+    );
+    let x0 = 0.075;
+    let n = f(&s, "history.get(\"x\").len()") as usize;
+    assert!(n >= 10, "{n} samples");
+    for k in 0..n {
+        let t = f(&s, &format!("history.times(\"x\")[{k}]"));
+        let x = f(&s, &format!("history.values(\"x\")[{k}]"));
+        assert_close(&format!("x at {t}"), x, x0 + 2.0 * t, 1e-9);
+        let th = f(&s, &format!("history.values(\"th\")[{k}]"));
+        assert_close(&format!("orientation at {t}"), th, t.to_degrees(), 1e-9);
+    }
+    assert!(cmd(&s, "history list").contains("clump 1 position-x"));
+    let e = cmd_err(&s, "clump history velocity-x id 99");
+    assert!(e.contains("no clump with this id"), "{e}");
+    // The small clump's mass is 1000·(2π·0.01 − lens) < 100; the large one's
+    // is about 500.
+    cmd(&s, "clump group 'light' range mass 0 100");
+    let group = |id: u64| {
+        s.eval(&format!("clump.find({id}).group"))
+            .unwrap()
+            .to_string()
+    };
+    assert_eq!((group(1), group(2)), ("light".to_string(), String::new()));
+    // A function of the clump handle: the clumps to the right of x = 1.
+    run(&s, "fn far(c) { c.pos_x > 1.0 }\n");
+    cmd(&s, "clump group 'far' range fish @far");
+    assert_eq!(
+        (group(1), group(2)),
+        ("light".to_string(), "far".to_string())
+    );
+    // Not a clump quantity: the error lists the clump's.
+    let e = cmd_err(&s, "clump group 'x' range radius 0 1");
+    assert!(e.contains("radius"), "{e}");
+}

@@ -692,3 +692,24 @@ pub fn generate(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErro
 pub fn distribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     sample(host, cur, false)
 }
+
+/// `clump history [name 'n'] QUANTITY id i`: a history of one clump's
+/// quantity ([`crate::model::quantity::CLUMP`]).
+pub fn history(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    use crate::model::quantity;
+    use crate::model::records::history::HistSource;
+    let name = super::history::opt_name(cur)?;
+    let k = cur.expect_keyword(&quantity::CLUMP.number_keywords_and_aliases())?;
+    let q = quantity::CLUMP.number_name(k).unwrap_or(k);
+    cur.expect_keyword(&["id"])?;
+    let id = cur.uint("clump id")?;
+    cur.finish()?;
+    let mut w = host.world();
+    if !w.clumps().id.contains(&id) {
+        return Err(cur.err_word(id.to_string(), "no clump with this id"));
+    }
+    let n = w
+        .add_history(name, HistSource::Clump(id, q.to_string()))
+        .map_err(|e| cur.err_word("name", e.to_string()))?;
+    Ok(format!("history '{n}'"))
+}

@@ -146,6 +146,7 @@ pub fn source_words(s: &HistSource) -> String {
         },
         HistSource::Ball(id, q) => format!("ball {id} {q}"),
         HistSource::Wall(id, q) => format!("wall {id} {q}"),
+        HistSource::Clump(id, q) => format!("clump {id} {q}"),
         HistSource::Measure(id, q) => format!("measure {id} {q}"),
         HistSource::Contact(id, q) => format!("contact {id} {q}"),
         HistSource::Fish(f) => format!("fish @{f}"),

@@ -91,7 +91,8 @@ fn table(target: Target) -> Option<(&'static str, &'static quantity::Table<usize
         Target::Ball => Some(("ball", &quantity::BALL)),
         Target::Wall => Some(("wall", &quantity::WALL)),
         Target::Contact => Some(("contact", &quantity::CONTACT)),
-        Target::NewBall | Target::NewContact | Target::Clump => None,
+        Target::Clump => Some(("clump", &quantity::CLUMP)),
+        Target::NewBall | Target::NewContact => None,
     }
 }
 
@@ -388,9 +389,6 @@ pub fn check(cur: &Cursor, r: &Range, target: Target) -> Result<(), CmdError> {
                 RangeElem::ContactType(_) | RangeElem::ContactModel(_) | RangeElem::Active(_),
             ) => Some("contact elements apply to contacts only"),
             (Target::Clump, RangeElem::Radius(..)) => Some("radius applies to balls only"),
-            (Target::Clump, RangeElem::Fish { .. }) => {
-                Some("range fish selects balls, walls or contacts (not clumps yet)")
-            }
             (Target::Wall | Target::Contact | Target::NewContact, RangeElem::Radius(..)) => {
                 Some("radius applies to balls only")
             }
@@ -544,6 +542,7 @@ pub fn ask_fish_for(
             match target {
                 Target::Wall => ("wall", w.walls().iter().map(|x| x.id).collect()),
                 Target::Contact => ("contact", w.contacts().list.iter().map(|c| c.id).collect()),
+                Target::Clump => ("clump", w.clumps().id.clone()),
                 _ => ("ball", w.balls().id.clone()),
             }
         };

@@ -514,6 +514,13 @@ pub static COMMANDS: &[Spec] = &[
         run: clump::list,
     },
     Spec {
+        path: "clump history",
+        aliases: &[],
+        usage: "clump history [name 'n'] position-x|position-y|velocity-x|velocity-y|spin|displacement-x|displacement-y|mass|moi|area|density|damp|orientation|axis|force-contact-x|force-contact-y|moment-contact id i",
+        text: "Records a quantity of one clump every history interval (orientation: rotation from the template in degrees; axis: the long axis in [0, 180) degrees).",
+        run: clump::history,
+    },
+    Spec {
         path: "fracture delete",
         aliases: &[],
         usage: "fracture delete",

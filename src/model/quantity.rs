@@ -534,6 +534,62 @@ pub static CONTACT: Table<usize> = Table {
     aliases: &[],
 };
 
+/// Quantities of clumps (by storage index), for `clump history` and clump
+/// ranges; the rhai clump handle has getters of its own
+/// (`crate::script::clump_api`) under the same script names.
+pub static CLUMP: Table<usize> = Table {
+    rows: &[
+        vq(
+            "position",
+            ["position-x", "position-y"],
+            "m",
+            "pos",
+            |w, k| v(w.bodies.clumps.pos[k]),
+        ),
+        vq(
+            "velocity",
+            ["velocity-x", "velocity-y"],
+            "m/s",
+            "vel",
+            |w, k| v(w.bodies.clumps.vel[k]),
+        ),
+        q("spin", "rad/s", "spin", |w, k| s(w.bodies.clumps.spin[k])),
+        vq(
+            "displacement",
+            ["displacement-x", "displacement-y"],
+            "m",
+            "disp",
+            |w, k| v(w.bodies.clumps.disp[k]),
+        ),
+        q("mass", "kg", "mass", |w, k| s(w.bodies.clumps.mass(k))),
+        q("moi", "kg m^2", "moi", |w, k| s(w.bodies.clumps.moi(k))),
+        q("area", "m^2", "area", |w, k| {
+            s(w.bodies.clumps.props[k].area)
+        }),
+        q("density", "kg/m^3", "density", |w, k| {
+            s(w.bodies.clumps.density[k])
+        }),
+        q("damp", "-", "damp", |w, k| s(w.bodies.clumps.damp[k])),
+        q("orientation", "deg", "orientation", |w, k| {
+            s(w.bodies.clumps.angle[k].to_degrees())
+        }),
+        q("axis", "deg", "axis", |w, k| {
+            s(w.bodies.clumps.axis(k).to_degrees())
+        }),
+        vq(
+            "force-contact",
+            ["force-contact-x", "force-contact-y"],
+            "N",
+            "force_contact",
+            |w, k| v(w.bodies.clumps.force_contact[k]),
+        ),
+        q("moment-contact", "N m", "moment_contact", |w, k| {
+            s(w.bodies.clumps.moment_contact[k])
+        }),
+    ],
+    aliases: &[],
+};
+
 /// Quantities of the model as a whole.
 pub static MECH: Table<()> = Table {
     rows: &[
@@ -605,6 +661,7 @@ mod tests {
             ("wall", WALL.keywords(false)),
             ("contact", CONTACT.keywords(false)),
             ("mech", MECH.keywords(false)),
+            ("clump", CLUMP.keywords(false)),
         ] {
             let mut k = kws.clone();
             k.sort_unstable();

@@ -143,8 +143,11 @@ impl Range {
                 None => c.groups[k].values().any(|g| g == name),
             },
             RangeElem::ContactType(_) | RangeElem::ContactModel(_) | RangeElem::Active(_) => true,
-            RangeElem::Name(_) | RangeElem::Radius(..) | RangeElem::Quantity { .. } => false,
-            RangeElem::Fish { .. } => false,
+            RangeElem::Name(_) | RangeElem::Radius(..) => false,
+            RangeElem::Quantity { name, lo, hi } => {
+                in_bounds(&quantity::CLUMP, w, k, name, *lo, *hi)
+            }
+            RangeElem::Fish { ids, .. } => ids.contains(&c.id[k]),
             other => pos_matches(other, c.pos[k], w.setup.domain.as_ref(), &w.setup.geometry),
         })
     }

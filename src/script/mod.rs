@@ -797,6 +797,7 @@ impl Host for CmdHost<'_> {
         let h = match kind {
             "wall" => Dynamic::from(api::WallRef { id }),
             "contact" => Dynamic::from(api::ContactRef::new(id)),
+            "clump" => Dynamic::from(clump_api::ClumpRef { id }),
             _ => Dynamic::from(api::BallRef { id }),
         };
         let v = call_fn(self.engine, self.shared, func, vec![h])?;

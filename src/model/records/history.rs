@@ -8,7 +8,7 @@
 //! circles' own). Add a source by adding a variant and a case to
 //! [`World::history_value`].
 
-use crate::model::quantity::{BALL, CONTACT, MECH, WALL};
+use crate::model::quantity::{BALL, CLUMP, CONTACT, MECH, WALL};
 use crate::model::{HistoryError, World};
 
 fn unknown(kind: &'static str, name: &str) -> HistoryError {
@@ -28,6 +28,8 @@ pub enum HistSource {
     Ball(u64, String),
     /// A wall quantity by wall id.
     Wall(u64, String),
+    /// A clump quantity by clump id.
+    Clump(u64, String),
     /// A measurement-circle quantity by circle id.
     Measure(u64, String),
     /// A contact quantity by contact id (0 once the contact no longer exists).
@@ -131,6 +133,16 @@ impl World {
                     id: *id,
                 })?;
                 let (row, p) = WALL.find(q).ok_or_else(|| unknown("wall", q))?;
+                Ok((row.get)(self, k).part(p))
+            }
+            HistSource::Clump(id, q) => {
+                let k = self.bodies.clumps.id.iter().position(|x| x == id).ok_or(
+                    HistoryError::NoObject {
+                        kind: "clump",
+                        id: *id,
+                    },
+                )?;
+                let (row, p) = CLUMP.find(q).ok_or_else(|| unknown("clump", q))?;
                 Ok((row.get)(self, k).part(p))
             }
             HistSource::Measure(id, q) => {
