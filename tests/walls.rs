@@ -2,7 +2,7 @@
 //! rotation centre) and the contact force they report (DESIGN §5).
 
 mod common;
-use common::session;
+use common::{cmd, eval_f64, run, session, temp_dir};
 
 /// A wall translates by v·t and spins about its centroid (or `rotation-center`)
 /// by ω·t: the exact rigid motion, since each step applies a rotation by ω·Δt
@@ -191,4 +191,51 @@ fn a_one_wall_box_holds_its_pile() {
             "{p:?} outside the box"
         );
     }
+}
+
+/// Walls have groups in slots (`wall group 'rough' slot 2`) that ranges and
+/// CMAT entries test: the contacts of the wall in the group get the
+/// entry's model properties, the other wall's the default's; the slot
+/// must match where one is named; saved with the model.
+#[test]
+fn wall_groups_in_slots_select_cmat_entries() {
+    let s = session();
+    run(
+        &s,
+        "model domain extent -2 2\n\
+         contact cmat default model linear property kn 1e6 ks 1e6 fric 0.1\n\
+         wall create vertices -1 0 0 0 id 1\n\
+         wall create vertices 0 0 1 0 id 2\n\
+         wall group 'rough' slot 2 range id 1\n\
+         wall group 'plain' range id 2\n\
+         contact cmat add model linear property kn 1e6 ks 1e6 fric 0.9 range group 'rough' slot 2\n\
+         ball create radius 0.1 position (-0.5,0.099)\n\
+         ball create radius 0.1 position (0.5,0.099)\n\
+         ball attribute density 1000\n\
+         model cycle 1\n",
+    );
+    let fric = |wall: u64| {
+        eval_f64(
+            &s,
+            &format!("contact.list().filter(|c| c.id2 == {wall})[0].prop(\"fric\")"),
+        )
+    };
+    assert_eq!((fric(1), fric(2)), (0.9, 0.1));
+    // Walls a range selects: the rows of `wall list` after its header.
+    let n = |r: &str| {
+        cmd(&s, &format!("wall list range {r}"))
+            .lines()
+            .skip(1)
+            .count()
+    };
+    assert_eq!(n("group 'rough'"), 1);
+    assert_eq!(n("group 'rough' slot 2"), 1);
+    assert_eq!(n("group 'rough' slot Default"), 0);
+    assert_eq!(n("group 'plain' slot Default"), 1);
+    let dir = temp_dir("wall-slots");
+    let p = dir.join("w.p2sav");
+    cmd(&s, &format!("model save '{}'", p.display()));
+    cmd(&s, "model new");
+    cmd(&s, &format!("model restore '{}'", p.display()));
+    assert_eq!(n("group 'rough' slot 2"), 1);
 }

@@ -297,6 +297,13 @@ pub static COMMANDS: &[Spec] = &[
         run: wall::import,
     },
     Spec {
+        path: "wall group",
+        aliases: &[],
+        usage: "wall group 'g' [slot s (Default)] [range …]",
+        text: "Puts walls in a group, in the default slot or another; ranges (range group 'g' [slot s]) and CMAT entries test it at both ends of a contact.",
+        run: wall::group,
+    },
+    Spec {
         path: "wall delete",
         aliases: &[],
         usage: "wall delete [range ...]",

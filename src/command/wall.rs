@@ -507,3 +507,18 @@ pub fn import(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
         _ => format!("walls {first}-{} imported", first + n - 1),
     })
 }
+
+/// `wall group 'g' [slot s] [range …]`: walls in a group, in the default
+/// slot or another, for ranges and CMAT entries (`range group 'g' slot s`).
+pub fn group(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    let (slot, g) = super::ball::group_slot(cur)?;
+    let mut r = parse_optional_for(cur, Target::Wall)?;
+    super::range::ask_fish_for(host, cur, &mut r, Target::Wall)?;
+    cur.finish()?;
+    let mut w = host.world();
+    let sel = selected(&w, &r);
+    for &k in &sel {
+        w.set_wall_group(k, &g, &slot);
+    }
+    Ok(format!("{} walls in group '{g}'", sel.len()))
+}

@@ -125,6 +125,16 @@ impl World {
     pub fn set_ball_group(&mut self, i: usize, name: &str, slot: &str) {
         self.bodies.balls.set_group(i, name, slot);
     }
+    /// Puts wall `k` in group `name` in slot `slot` (`Default`: its
+    /// plain group). CMAT entries see it at the next contacts made.
+    pub fn set_wall_group(&mut self, k: usize, name: &str, slot: &str) {
+        let w = &mut self.bodies.walls[k];
+        if slot.eq_ignore_ascii_case("default") {
+            w.group = name.to_string();
+        } else {
+            w.slots.insert(slot.to_string(), name.to_string());
+        }
+    }
 
     /// Sets surface properties (`ball property`) of the balls `sel`; the
     /// contacts see the new values at once (PFC's endPropertyUpdated). A

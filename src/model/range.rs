@@ -156,7 +156,7 @@ impl Range {
         let wall = &w.bodies.walls[k];
         self.combine(|e| match e {
             RangeElem::Id(lo, hi) => (*lo..=*hi).contains(&wall.id),
-            RangeElem::Group { name, .. } => &wall.group == name || &wall.name == name,
+            RangeElem::Group { name, slot, .. } => wall.in_group(name, slot.as_deref()),
             RangeElem::Name(name) => wall.answers_to(name),
             RangeElem::Fish { ids, .. } => ids.contains(&wall.id),
             RangeElem::Radius(..) => false,
@@ -266,10 +266,7 @@ fn ends_in_group(
     let g1 = w.body_in_group(ends.0, name, slot);
     let g2 = match kind {
         ContactKind::BallBall => w.body_in_group(ends.1, name, slot),
-        ContactKind::BallFacet => {
-            let wall = &w.bodies.walls[ends.1];
-            wall.group == name || wall.name == name
-        }
+        ContactKind::BallFacet => w.bodies.walls[ends.1].in_group(name, slot),
     };
     if both {
         g1 && g2

@@ -24,8 +24,11 @@ pub struct Wall {
     pub id: u64,
     /// Name (`boxWallBottom1`, ...).
     pub name: String,
-    /// Group name ("" for none).
+    /// Group name in the default slot ("" for none).
     pub group: String,
+    /// Groups in other slots: slot → name (`wall group 'g' slot 2`).
+    #[serde(default)]
+    pub slots: BTreeMap<String, String>,
     /// Vertices; facet k joins vertex k and k+1.
     pub vertices: Vec<Vec2>,
     /// Translational velocity.
@@ -60,6 +63,7 @@ impl Clone for Wall {
             id,
             name,
             group,
+            slots,
             vertices,
             vel,
             spin,
@@ -74,6 +78,7 @@ impl Clone for Wall {
         *id = o.id;
         name.clone_from(&o.name);
         group.clone_from(&o.group);
+        clone_map_from(slots, &o.slots);
         vertices.clone_from(&o.vertices);
         *vel = o.vel;
         *spin = o.spin;
@@ -94,6 +99,7 @@ impl Wall {
             id,
             name,
             group: String::new(),
+            slots: BTreeMap::new(),
             vertices,
             vel: Vec2::ZERO,
             spin: 0.0,
@@ -104,6 +110,18 @@ impl Wall {
             rotation: 0.0,
             props: BTreeMap::new(),
             servo: Servo::default(),
+        }
+    }
+    /// Whether the wall is in group `name`: in slot `slot` (`Default` is
+    /// the plain group), or in any slot, its name counting as a group as
+    /// PFC scripts use it.
+    pub fn in_group(&self, name: &str, slot: Option<&str>) -> bool {
+        match slot {
+            Some(s) if s.eq_ignore_ascii_case("default") => self.group == name,
+            Some(s) => self.slots.get(s).is_some_and(|g| g == name),
+            None => {
+                self.group == name || self.name == name || self.slots.values().any(|g| g == name)
+            }
         }
     }
     /// Whether `name` names this wall: its name in any case, or its name
