@@ -538,6 +538,29 @@ fn orientation_fabric_of_clumps() {
     assert!(std::fs::metadata(&p).unwrap().len() > 1000);
 }
 
+/// 40 quartz clumps (group 'quartz') and 150 bitumen balls (group
+/// 'bitumen') settled for 3000 cycles in a box, under the CMAT lines `cmat`.
+fn phase_sample(cmat: &str) -> rpfc::script::Session {
+    let s = session();
+    run(
+        &s,
+        &format!(
+            "model domain extent -1 1\n\
+             model random 10001\n\
+             {cmat}\
+             wall generate box -0.3 0.3\n\
+             clump template create name 'q' random seed 5 elongation 1.8 roughness 0.1 size 1\n\
+             clump generate number 40 diameter 0.05 0.07 template 'q' box -0.3 0.3 density 2650 group 'quartz'\n\
+             ball generate number 150 radius 0.008 0.012 box -0.3 0.3 group 'bitumen'\n\
+             ball attribute density 1000 damp 0.7\n\
+             clump attribute damp 0.7\n\
+             model gravity 0 -9.81\n\
+             model cycle 3000\n"
+        ),
+    );
+    s
+}
+
 /// The thesis's three-phase assignment (Fig. 4.19) on a sample of quartz
 /// clumps and bitumen balls, by CMAT entries that test both ends of each
 /// contact: quartz–quartz linear (the default), bitumen–bitumen burger,
@@ -545,22 +568,10 @@ fn orientation_fabric_of_clumps() {
 /// ends apart from balls.
 #[test]
 fn cmat_assigns_models_by_phase_on_a_clump_and_ball_sample() {
-    let s = session();
-    run(
-        &s,
-        "model domain extent -1 1\n\
-         model random 10001\n\
-         contact cmat default model linear property kn 1e6 ks 1e6 fric 0.5\n\
+    let s = phase_sample(
+        "contact cmat default model linear property kn 1e6 ks 1e6 fric 0.5\n\
          contact cmat add model burger property bur_knm 1e5 bur_cnm 1e3 bur_knk 5e4 bur_cnk 1e2 bur_ksm 1e5 bur_csm 1e3 bur_ksk 5e4 bur_csk 1e2 fric 0.3 range group 'bitumen' matches 1\n\
-         contact cmat add 1 model burger property bur_knm 2e5 bur_cnm 2e3 bur_knk 6e4 bur_cnk 2e2 bur_ksm 2e5 bur_csm 2e3 bur_ksk 6e4 bur_csk 2e2 fric 0.1 range group 'bitumen' matches 2\n\
-         wall generate box -0.3 0.3\n\
-         clump template create name 'q' random seed 5 elongation 1.8 roughness 0.1 size 1\n\
-         clump generate number 40 diameter 0.05 0.07 template 'q' box -0.3 0.3 density 2650 group 'quartz'\n\
-         ball generate number 150 radius 0.008 0.012 box -0.3 0.3 group 'bitumen'\n\
-         ball attribute density 1000 damp 0.7\n\
-         clump attribute damp 0.7\n\
-         model gravity 0 -9.81\n\
-         model cycle 3000\n",
+         contact cmat add 1 model burger property bur_knm 2e5 bur_cnm 2e3 bur_knk 6e4 bur_cnk 2e2 bur_ksm 2e5 bur_csm 2e3 bur_ksk 6e4 bur_csk 2e2 fric 0.1 range group 'bitumen' matches 2\n",
     );
     let count = |t: &str| f(&s, &format!("contact.list(\"{t}\").len()"));
     let (pp, bb, bp) = (
@@ -665,23 +676,11 @@ fn a_clump_limits_the_timestep_by_its_own_mass() {
 /// every type gives them their kind's again; the table is saved.
 #[test]
 fn pebble_contact_types_have_cmat_defaults_of_their_own() {
-    let s = session();
-    run(
-        &s,
-        "model domain extent -1 1\n\
-         model random 10001\n\
-         contact cmat default model linear property kn 1e6 ks 1e6 fric 0.5\n\
+    let s = phase_sample(
+        "contact cmat default model linear property kn 1e6 ks 1e6 fric 0.5\n\
          contact cmat default type 'ball-facet' model linear property kn 4e6 ks 4e6\n\
          contact cmat default type 'pebble-pebble' model linear property kn 2e6 ks 2e6 fric 0.2\n\
-         contact cmat default type 'pebble-facet' model hertz property hz_shear 1e8 hz_poiss 0.3 fric 0.1\n\
-         wall generate box -0.3 0.3\n\
-         clump template create name 'q' random seed 5 elongation 1.8 roughness 0.1 size 1\n\
-         clump generate number 40 diameter 0.05 0.07 template 'q' box -0.3 0.3 density 2650\n\
-         ball generate number 150 radius 0.008 0.012 box -0.3 0.3\n\
-         ball attribute density 1000 damp 0.7\n\
-         clump attribute damp 0.7\n\
-         model gravity 0 -9.81\n\
-         model cycle 3000\n",
+         contact cmat default type 'pebble-facet' model hertz property hz_shear 1e8 hz_poiss 0.3 fric 0.1\n",
     );
     let all = |t: &str, test: &str| f(&s, &format!("contact.list(\"{t}\").all(|c| {test})"));
     let count = |t: &str| f(&s, &format!("contact.list(\"{t}\").len()"));
@@ -991,4 +990,33 @@ fn clump_histories_and_ranges_by_quantity_and_function() {
     // Not a clump quantity: the error lists the clump's.
     let e = cmd_err(&s, "clump group 'x' range radius 0 1");
     assert!(e.contains("radius"), "{e}");
+}
+
+/// `model export vtk` writes the pebbles with the balls, each with the id
+/// of its clump (0 for a free ball).
+#[test]
+fn vtk_export_names_each_pebbles_clump() {
+    let s = session();
+    let dir = temp_dir("clump-vtk");
+    run(
+        &s,
+        &format!(
+            "model domain extent -1 1\n\
+             clump create id 4 pebbles 2 0.1 (0,0) 0.1 (0.15,0) density 1\n\
+             ball create id 1 radius 0.1 position (0.6,0)\n\
+             model export vtk '{}'\n",
+            dir.display()
+        ),
+    );
+    let text = std::fs::read_to_string(dir.join("balls_00000000.vtp")).unwrap();
+    let start = text.find("Name=\"clump\"").expect("a clump array");
+    let body = &text[start..];
+    let open = body.find('>').unwrap() + 1;
+    let close = body.find("</DataArray>").unwrap();
+    let mut ids: Vec<f64> = body[open..close]
+        .split_whitespace()
+        .map(|v| v.parse().unwrap())
+        .collect();
+    ids.sort_by(f64::total_cmp);
+    assert_eq!(ids, vec![0.0, 4.0, 4.0]);
 }

@@ -225,6 +225,20 @@ fn four_servos(vmax: f64) -> String {
     )
 }
 
+/// rhai: the mean, the standard deviation and the mean change from one
+/// cycle to the next (`mean`, `sd`, `jump`) of the window `sxx`.
+const WINDOW_STATS: &str = "
+        let mean = 0.0;
+        for x in sxx { mean += x; }
+        mean /= sxx.len();
+        let ss = 0.0;
+        for x in sxx { ss += (x - mean) * (x - mean); }
+        let sd = (ss / sxx.len()).sqrt();
+        let jump = 0.0;
+        for i in 1..sxx.len() { jump += (sxx[i] - sxx[i - 1]).abs(); }
+        jump /= sxx.len() - 1;
+";
+
 /// A biaxial sample (PFC's convention: the side walls' servos hold a
 /// confining stress σ from the current height, updated every cycle by a
 /// rhai callback at 9.0) compressed axially by the top and bottom walls
@@ -238,7 +252,7 @@ fn servo_holds_a_confining_stress_on_a_deforming_sample() {
     run(
         &s,
         &format!(
-            "{}{}{}",
+            "{}{}{}{}{}",
             r#"
         model domain extent -0.1 0.1
         contact cmat default model linear method deformability emod 1e8 kratio 2.5 property fric 0.3
@@ -268,15 +282,9 @@ fn servo_holds_a_confining_stress_on_a_deforming_sample() {
             let h = height();
             sxx.push((right.force_contact.x - left.force_contact.x) / (2.0 * h));
         }
-        let mean = 0.0;
-        for x in sxx { mean += x; }
-        mean /= sxx.len();
-        let ss = 0.0;
-        for x in sxx { ss += (x - mean) * (x - mean); }
-        let sd = (ss / sxx.len()).sqrt();
-        let jump = 0.0;
-        for i in 1..sxx.len() { jump += (sxx[i] - sxx[i - 1]).abs(); }
-        jump /= sxx.len() - 1;
+"#,
+            WINDOW_STATS,
+            r#"
         let strain = 1.0 - height() / h0;
         let dmean = 0.002;
         let inertial = rate * dmean * (2500.0 / sigma).sqrt();
@@ -396,7 +404,7 @@ fn servo_on_contacts_with_dashpots_does_not_ring() {
     run(
         &s,
         &format!(
-            "{}{}{}",
+            "{}{}{}{}",
             r#"
         model domain extent -0.1 0.1
         contact cmat default model linear method deformability emod 1e8 kratio 2.5 property fric 0.3 dp_nratio 0.3 dp_sratio 0.3
@@ -414,16 +422,8 @@ fn servo_on_contacts_with_dashpots_does_not_ring() {
             model cycle 1
             sxx.push(right.force_contact.x / height());
         }
-        let mean = 0.0;
-        for x in sxx { mean += x; }
-        mean /= sxx.len();
-        let ss = 0.0;
-        for x in sxx { ss += (x - mean) * (x - mean); }
-        let sd = (ss / sxx.len()).sqrt();
-        let jump = 0.0;
-        for i in 1..sxx.len() { jump += (sxx[i] - sxx[i - 1]).abs(); }
-        jump /= sxx.len() - 1;
-        "#
+"#,
+            WINDOW_STATS,
         ),
     );
     let (mean, sd, jump) = (

@@ -57,7 +57,7 @@ fn cells(out: &mut String, tag: &str, conn: &[usize], offsets: &[usize]) {
     let _ = writeln!(out, "      </{tag}>");
 }
 
-/// The balls as a point set with their fields.
+/// The balls (and the clumps' pebbles) as a point set with their fields.
 pub fn write_balls(w: &World) -> String {
     let b = &w.balls();
     let n = b.len();
@@ -80,6 +80,15 @@ pub fn write_balls(w: &World) -> String {
         "displacement",
         3,
         b.disp.iter().flat_map(|v| [v.x, v.y, 0.0]),
+    );
+    // The clump a point is a pebble of (its id; 0 for a free ball), to
+    // colour or threshold the clumps by in ParaView.
+    let cl = w.clumps();
+    data_array(
+        &mut s,
+        "clump",
+        1,
+        (0..n).map(|i| cl.owner_of(i).map_or(0.0, |k| cl.id[k] as f64)),
     );
     data_array(&mut s, "spin", 1, b.spin.iter().copied());
     data_array(&mut s, "rotation", 1, b.rotation.iter().copied());
