@@ -26,7 +26,7 @@ pub fn read_dxf(path: &str) -> Result<(Vec<Polyline>, String), String> {
 }
 
 /// The stem of a file name (`grains` for `data/grains.dxf`).
-fn stem(path: &str) -> String {
+pub fn stem(path: &str) -> String {
     std::path::Path::new(path)
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())

@@ -468,11 +468,7 @@ pub fn import(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
         },
         (None, Some(f)) => {
             let (p, _) = super::geometry::read_dxf(&f).map_err(|e| cur.err_word(f.clone(), e))?;
-            let stem = std::path::Path::new(&f)
-                .file_stem()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_default();
-            (p, stem)
+            (p, super::geometry::stem(&f))
         }
         _ => return Err(cur.err("one of geometry 's' or filename 'f.dxf'")),
     };
