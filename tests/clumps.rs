@@ -1020,3 +1020,37 @@ fn vtk_export_names_each_pebbles_clump() {
     ids.sort_by(f64::total_cmp);
     assert_eq!(ids, vec![0.0, 4.0, 4.0]);
 }
+
+#[test]
+fn clumps_are_found_by_id_in_any_creation_order() {
+    // Ids given out of order (7, 3, 5) and one deleted: each id still
+    // finds its own clump, before and after a save and restore.
+    let s = session();
+    run(
+        &s,
+        "model domain extent -10 10\n\
+         clump create id 7 pebbles 1 0.5 (7,0)\n\
+         clump create id 3 pebbles 1 0.5 (3,0)\n\
+         clump create id 5 pebbles 1 0.5 (5,0)\n\
+         clump create id 1 pebbles 1 0.5 (1,0)\n\
+         clump delete range id 1\n",
+    );
+    let check = |s: &rpfc::script::Session| {
+        for id in [3, 5, 7] {
+            assert_close(
+                "x of its id",
+                f(s, &format!("clump.find({id}).pos_x")),
+                id as f64,
+                1e-12,
+            );
+        }
+        assert_eq!(f(s, "if clump.find(1) == () { 1.0 } else { 0.0 }"), 1.0);
+        assert_eq!(f(s, "clump.num()"), 3.0);
+    };
+    check(&s);
+    let p = temp_dir("clump-ids").join("ids.p2sav");
+    cmd(&s, &format!("model save '{}'", p.display()));
+    let s2 = session();
+    cmd(&s2, &format!("model restore '{}'", p.display()));
+    check(&s2);
+}

@@ -113,14 +113,14 @@ fn oilsand_sample_has_its_bitumen_content_and_phase_models() {
         ] {
             assert!(r[k] > 10.0, "{k}: {r:?}");
         }
-        // Closed to the target porosity 0.2 (in steps of 500 cycles), then
-        // held at 100 kPa: the packing keeps it within 0.02.
+        // Closed to the target porosity 0.18 (Table 4.2), then held at
+        // 100 kPa: the packing settles by less than 0.015.
         let p = r["porosity"];
-        assert!((p - 0.2).abs() < 0.02, "porosity {p}");
-        // The servos bring both stresses to the target (the smoke size
-        // stops after 120 000 cycles, within a few per cent).
+        assert!((p - 0.18).abs() < 0.015, "porosity {p}");
+        // Isotropic equilibrium: both stresses, averaged over the last
+        // 2 000 cycles, within 1 % of the target.
         for k in ["stress_error_x", "stress_error_y"] {
-            assert!(r[k].abs() < 0.05, "{k} = {}", r[k]);
+            assert!(r[k].abs() < 0.01, "{k} = {}", r[k]);
         }
     }
 }

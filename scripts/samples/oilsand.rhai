@@ -7,7 +7,7 @@
 // isotropic equilibrium by four servo-controlled walls.
 //
 //   rpfc scripts/samples/oilsand.rhai [--set bitumen=0.135] [--set temperature=-30]
-//        [--set porosity=0.2] [--set grains=outlines.dxf] [--set size=smoke] [--out out/oilsand]
+//        [--set porosity=0.18] [--set grains=outlines.dxf] [--set size=smoke] [--out out/oilsand]
 //
 // Where the thesis is silent this script chose:
 // - bitumen content w is by weight of the solids, m_b / (m_q + m_b), and
@@ -40,7 +40,7 @@
 let size = param("size", "default");
 let smoke = size == "smoke";
 let w_b = param("bitumen", 0.085);          // bitumen content by weight
-let phi = param("porosity", 0.2);           // void fraction of the vessel
+let phi = param("porosity", 0.18);          // void fraction of the vessel (Table 4.2)
 let temp = param("temperature", 10);        // °C: -30, 0, 10 or 30 (Table 4.3)
 let n_q = param("n", if smoke { 40 } else { 150 });   // quartz grains
 let stress = param("stress", 1.0e5);        // isotropic target, Pa
@@ -93,10 +93,11 @@ command(`model mechanical timestep scale ${dt_prep}`);
 
 // CMAT (Fig. 4.19): slot 1 bitumen–bitumen, slot 2 bitumen with anything
 // else, slot 3 quartz–wall (frictionless walls, Table 4.2), the default
-// quartz–quartz. At the friction fric_prep while the sample is compacted
-// to its porosity: with none the packing compacts further once friction
-// is back (0.20 closed, 0.17 at equilibrium), with the full friction it
-// jams and springs back (0.19, then 0.21); 0.2 keeps it within 0.01.
+// quartz–quartz. At the friction fric_prep while the sample is closed to
+// its porosity, 0.18: in equilibrium the default sample settles to 0.161
+// with none, 0.170 with 0.2, 0.173 with the full tan 30°, but with full
+// friction the smoke sample jams while closing and springs back to 0.19;
+// 0.2 keeps both within 0.01.
 command(`contact cmat default model linear method deformability emod 5e9 kratio 1.5 property fric ${fric_prep} dp_nratio 0.3 dp_sratio 0.3`);
 command(`contact cmat add 1 model burger property${burger_props(bb, col)} bur_fric ${fric_prep} range group 'bitumen' matches 2`);
 command(`contact cmat add 2 model burger property${burger_props(bq, col)} bur_fric ${fric_prep} range group 'bitumen'`);
@@ -132,16 +133,43 @@ command("clump attribute damp 0.1");
 print(`oilsand: ${clump.num()} quartz grains, ${ball.num()} bitumen balls, vessel ${2.0 * half * 1e3} mm, w = ${w_b}, target porosity ${phi}, ${temp} °C`);
 
 // Isotropic equilibrium under servo walls: each target is σ times the
-// current length of its side (PFC's convention: a target pushes inwards).
+// current length of its side (PFC's convention: a target pushes inwards),
+// times (1 + bias). A servo is proportional, so while the sample creeps
+// (the bitumen's dashpots let grains rearrange slowly) its stress lags by
+// the creep speed over the gain, 1–2 %; the bias integrates the measured
+// error over about 5 000 cycles and removes that lag.
+let bias_x = 0.0;
+let bias_y = 0.0;
+let integrate = false;
+let sum_ex = 0.0;    // the errors summed over the cycles of a round
+let sum_ey = 0.0;
+let n_sum = 0;
 fn side_x() { wall.find("vesselRight").pos_x - wall.find("vesselLeft").pos_x }
 fn side_y() { wall.find("vesselTop").pos_y - wall.find("vesselBottom").pos_y }
 fn servo_walls() {
-    let w = side_x();
-    let h = side_y();
-    let r = wall.find("vesselRight"); r.servo_force = vec(-stress * h, 0.0);
-    let l = wall.find("vesselLeft"); l.servo_force = vec(stress * h, 0.0);
-    let t = wall.find("vesselTop"); t.servo_force = vec(0.0, -stress * w);
-    let b = wall.find("vesselBottom"); b.servo_force = vec(0.0, stress * w);
+    let r = wall.find("vesselRight");
+    let l = wall.find("vesselLeft");
+    let t = wall.find("vesselTop");
+    let b = wall.find("vesselBottom");
+    let w = r.pos_x - l.pos_x;
+    let h = t.pos_y - b.pos_y;
+    let ex = (r.force_contact_x - l.force_contact_x) / (2.0 * h * stress) - 1.0;
+    let ey = (t.force_contact_y - b.force_contact_y) / (2.0 * w * stress) - 1.0;
+    sum_ex += ex;
+    sum_ey += ey;
+    n_sum += 1;
+    if integrate {
+        bias_x -= 2e-4 * ex;
+        bias_y -= 2e-4 * ey;
+        bias_x = bias_x.max(-0.2).min(0.2);
+        bias_y = bias_y.max(-0.2).min(0.2);
+    }
+    let fx = stress * h * (1.0 + bias_x);
+    let fy = stress * w * (1.0 + bias_y);
+    r.servo_force = vec(-fx, 0.0);
+    l.servo_force = vec(fx, 0.0);
+    t.servo_force = vec(0.0, -fy);
+    b.servo_force = vec(0.0, fy);
 }
 // The void fraction of the vessel: 1 − (A_q + A_b)/A.
 let solid = 0.0;
@@ -164,18 +192,33 @@ fn close_walls(v) {
     command(`wall attribute velocity-y ${-v} range set name 'vesselTop'`);
     command(`wall attribute velocity-y ${v} range set name 'vesselBottom'`);
 }
+// The cycles left to the target area solid/(1 − φ) at this speed, so the
+// last block stops on the porosity rather than up to 500 cycles past it.
+fn cycles_to_target(solid, phi, v, dt) {
+    let w = side_x();
+    let h = side_y();
+    let a = solid / (1.0 - phi);
+    // (w − s)(h − s) = a, s = 2 v dt n: the smaller root.
+    let b = w + h;
+    let s = (b - (b * b - 4.0 * (w * h - a)).sqrt()) / 2.0;
+    (s / (2.0 * v * dt)).ceiling().to_int()
+}
 let prep = 0;
+let closing = 0;
 loop {
     let e = stress_errors();
-    close_walls(if e[0] > 4.0 || e[1] > 4.0 { 0.0 } else { v });
-    command("model cycle 500");
+    let paused = e[0] > 4.0 || e[1] > 4.0;
+    close_walls(if paused { 0.0 } else { v });
+    let n = if paused { 500 } else { cycles_to_target(solid, phi, v, dt_prep).max(1).min(500) };
+    command(`model cycle ${n}`);
+    closing += n;
     prep += 1;
     if porosity_now(solid) <= phi || prep >= 10 * max_rounds { break; }
 }
 command("wall attribute velocity 0 0");
 command("ball attribute damp 0.7");
 command("clump attribute damp 0.7");
-print(`oilsand: closed at friction ${fric_prep} to porosity ${porosity_now(solid)} in ${prep * 500} cycles`);
+print(`oilsand: closed at friction ${fric_prep} to porosity ${porosity_now(solid)} in ${closing} cycles`);
 let reached = porosity_now(solid);
 if reached > phi + 0.01 {
     print(`oilsand: warning: the vessel stopped closing at porosity ${reached} after ${prep * 500} cycles; the target ${phi} needs more cycles (rounds), less friction while closing (fric_prep) or other grains`);
@@ -194,15 +237,19 @@ command(`wall servo activate on force-x 1 velocity-max ${v} range set name 'vess
 command(`wall servo activate on force-y -1 velocity-max ${v} range set name 'vesselTop'`);
 command(`wall servo activate on force-y 1 velocity-max ${v} range set name 'vesselBottom'`);
 command("fish callback add @servo_walls 9.0");
+// Rounds of 2 000 cycles until the stresses averaged over the round are
+// within 1 % of the target and the mean force ratio is below 1e-3; the
+// bias integrates once both are within 5 %.
 let rounds = 0;
 let ex = 1.0; let ey = 1.0;
 loop {
+    sum_ex = 0.0; sum_ey = 0.0; n_sum = 0;
     command("model cycle 2000");
     rounds += 1;
-    let e = stress_errors();
-    ex = e[0];
-    ey = e[1];
-    print(`  round ${rounds}: σxx/σ − 1 = ${ex}, σyy/σ − 1 = ${ey}, ratio ${mech.ratio_average}, porosity ${porosity_now(solid)}`);
+    ex = sum_ex / n_sum;
+    ey = sum_ey / n_sum;
+    print(`  round ${rounds}: mean σxx/σ − 1 = ${ex}, σyy/σ − 1 = ${ey}, ratio ${mech.ratio_average}, porosity ${porosity_now(solid)}`);
+    if ex.abs() < 0.05 && ey.abs() < 0.05 { integrate = true; }
     if (ex.abs() < 0.01 && ey.abs() < 0.01 && mech.ratio_average < 1e-3) || rounds >= max_rounds { break; }
 }
 

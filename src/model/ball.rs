@@ -80,13 +80,13 @@ pub struct Balls {
     index: IdIndex,
 }
 
-/// Id → storage index. Ids are nearly always ascending in storage order
+/// Id → storage index (of balls, and of clumps). Ids are nearly always ascending in storage order
 /// (assigned one above the largest, and deletions keep the order): then a
 /// binary search of the id column finds them and no map is kept (it would
 /// cost about 30 bytes per ball); a map is built only once a ball is
 /// stored out of id order.
 #[derive(Clone, Debug, Default)]
-struct IdIndex {
+pub(crate) struct IdIndex {
     /// The map, while `unordered`.
     map: HashMap<u64, usize>,
     /// The ids are not ascending in storage order.
@@ -94,15 +94,16 @@ struct IdIndex {
 }
 
 impl IdIndex {
-    fn get(&self, ids: &[u64], id: u64) -> Option<usize> {
+    /// The storage index of `id` in `ids`.
+    pub(crate) fn get(&self, ids: &[u64], id: u64) -> Option<usize> {
         if self.unordered {
             self.map.get(&id).copied()
         } else {
             ids.binary_search(&id).ok()
         }
     }
-    /// Ball `i` (the last, `ids[i]`) was appended.
-    fn appended(&mut self, ids: &[u64], i: usize) {
+    /// Entry `i` (the last, `ids[i]`) was appended.
+    pub(crate) fn appended(&mut self, ids: &[u64], i: usize) {
         let id = ids[i];
         if self.unordered {
             self.map.insert(id, i);
@@ -110,7 +111,8 @@ impl IdIndex {
             self.rebuild(ids);
         }
     }
-    fn rebuild(&mut self, ids: &[u64]) {
+    /// Rebuilds the lookup from the id column.
+    pub(crate) fn rebuild(&mut self, ids: &[u64]) {
         self.unordered = !ids.windows(2).all(|w| w[0] < w[1]);
         self.map = if self.unordered {
             ids.iter().enumerate().map(|(i, &id)| (id, i)).collect()

@@ -97,6 +97,9 @@ pub struct Clumps {
     /// last rebuild are free).
     #[serde(skip)]
     pub(crate) owner: Vec<u32>,
+    /// Id → storage index.
+    #[serde(skip)]
+    index: crate::model::ball::IdIndex,
 }
 
 /// What [`World::create_clump`] makes.
@@ -129,7 +132,7 @@ impl Clumps {
     }
     /// Storage index of the clump with this id.
     pub fn index_of(&self, id: u64) -> Option<usize> {
-        self.id.iter().position(|&x| x == id)
+        self.index.get(&self.id, id)
     }
     /// Pebble range of clump `k` in `pebble`/`offset`.
     pub fn pebbles(&self, k: usize) -> std::ops::Range<usize> {
@@ -215,6 +218,7 @@ impl Clumps {
     }
     /// Rebuilds the ball → clump map for `n` balls.
     pub fn rebuild_owner(&mut self, n: usize) {
+        self.index.rebuild(&self.id);
         self.owner.clear();
         self.owner.resize(n, NONE);
         for k in 0..self.len() {
@@ -282,6 +286,7 @@ impl Clumps {
             filt(&mut self.mass_scale, keep);
             filt(&mut self.moi_scale, keep);
         }
+        self.index.rebuild(&self.id);
     }
     /// Renumbers pebbles after balls were deleted (`map`: old index → new,
     /// `n` balls left); a clump that lost every pebble goes. (A clump that
@@ -447,6 +452,7 @@ impl World {
         }
         cl.start.push(cl.pebble.len() as u32);
         cl.id.push(id);
+        cl.index.appended(&cl.id, cl.id.len() - 1);
         let mut x = x;
         if let Some(dom) = self.setup.domain.filter(|d| d.any_periodic()) {
             dom.wrap(&mut x);
