@@ -127,7 +127,8 @@ fn c_header_layout_matches_the_rust_types() {
             timestep_limit,
             warning,
             creation_distance,
-            validate_contact
+            validate_contact,
+            method_gap
         ]
     ));
     rows.extend(layout!(

@@ -6,7 +6,7 @@
 //! callbacks.
 
 use crate::common::{assert_has, cmd, cmd_err, eval_f64, rel, run, session};
-use crate::support::{ball_bits, canon, faulty_scene, libs, load_line, model_of};
+use crate::support::{ball_bits, bb_contact, canon, faulty_scene, libs, load_line, model_of, prop};
 use rpfc::math::Vec2;
 use rpfc::script::Session;
 
@@ -301,4 +301,53 @@ model cycle 250",
     let plugin = count("rlinear", &load_line(&libs().rlinear));
     assert!(builtin >= 1.0, "the collision should slide");
     assert_eq!(plugin, builtin);
+}
+
+/// `contact method bond gap g` on a plugin model passes each contact's own
+/// gap (`method_gap`, appended to the ABI's model descriptor): of two
+/// contacts 1e-4 and 5e-4 apart, `bond gap 2e-4` bonds only the nearer,
+/// which records its gap; without the gap both would see 0 and bond.
+#[test]
+fn plugin_methods_receive_the_contact_gap() {
+    let s = session();
+    run(
+        &s,
+        &format!(
+            "{}
+model new
+model domain extent -1 1
+contact cmat default model faulty_glue property kn 1e6 proximity 1e-3
+ball create id 1 radius 0.01 position (0,0)
+ball create id 2 radius 0.01 position (0.0201,0)
+ball create id 3 radius 0.01 position (-0.0205,0)
+ball attribute density 1000
+ball fix velocity spin
+model cycle 1
+contact method bond gap 2e-4",
+            load_line(&libs().faulty)
+        ),
+    );
+    let w = s.world();
+    let near = bb_contact(&w, 1, 2).expect("contact 1-2");
+    let far = bb_contact(&w, 1, 3).expect("contact 1-3");
+    assert_eq!(prop(&w, near, "fg_state"), 1.0);
+    assert!(
+        (prop(&w, near, "fg_gap") - 1e-4).abs() < 1e-12,
+        "{}",
+        prop(&w, near, "fg_gap")
+    );
+    assert_eq!(prop(&w, far, "fg_state"), 0.0);
+    drop(w);
+    // Bonded, the near pair pulled apart carries tension: −kn·gap.
+    run(
+        &s,
+        "ball attribute position-x 0.0203 range id 2\nmodel cycle 1",
+    );
+    let w = s.world();
+    let c = bb_contact(&w, 1, 2).expect("bonded contact kept");
+    assert!(
+        (w.contacts().list[c].fn_ + 1e6 * 3e-4).abs() < 1e-6,
+        "fn {}",
+        w.contacts().list[c].fn_
+    );
 }

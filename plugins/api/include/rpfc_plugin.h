@@ -189,6 +189,12 @@ typedef struct rpfc_model {
        Appended after `creation_distance`. */
     int32_t (*validate_contact)(void *inst, uint32_t n, const rpfc_fd_in *in, char *msg,
                                 uint32_t msg_len);
+    /* Optional (NULL: `method`, which has no gap). The methods with the contact's gap (positive
+       when apart; 0 on a CMAT row), for methods that act by gap such as `bond gap g`; called
+       instead of `method` when set. Appended after `validate_contact`. */
+    int32_t (*method_gap)(void *inst, double *slots, uint32_t idx, const double *args,
+                          const uint8_t *given, double r1, double r2, double gap,
+                          uint64_t *props_set, char *msg, uint32_t msg_len);
 } rpfc_model;
 
 typedef struct rpfc_plugin {
@@ -223,7 +229,8 @@ _Static_assert(offsetof(rpfc_model, timestep_limit) == 184, "rpfc_model.timestep
 _Static_assert(offsetof(rpfc_model, warning) == 192, "rpfc_model.warning");
 _Static_assert(offsetof(rpfc_model, creation_distance) == 200, "rpfc_model.creation_distance");
 _Static_assert(offsetof(rpfc_model, validate_contact) == 208, "rpfc_model.validate_contact");
-_Static_assert(sizeof(rpfc_model) == 216, "rpfc_model size");
+_Static_assert(offsetof(rpfc_model, method_gap) == 216, "rpfc_model.method_gap");
+_Static_assert(sizeof(rpfc_model) == 224, "rpfc_model size");
 _Static_assert(sizeof(rpfc_plugin) == 40, "rpfc_plugin size");
 _Static_assert(offsetof(rpfc_plugin, models) == 32, "rpfc_plugin.models");
 #endif

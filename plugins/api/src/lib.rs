@@ -389,6 +389,22 @@ pub type MethodFn = unsafe extern "C" fn(
     *mut c_char,
     u32,
 ) -> i32;
+/// `method_gap(inst, slots, idx, args, given, r1, r2, gap, props_set, msg,
+/// len)`: [`MethodFn`] with the contact's gap (positive when apart; 0 on a
+/// CMAT row), so a method can act by gap as `bond gap g` does.
+pub type MethodGapFn = unsafe extern "C" fn(
+    *mut c_void,
+    *mut f64,
+    u32,
+    *const f64,
+    *const u8,
+    f64,
+    f64,
+    f64,
+    *mut u64,
+    *mut c_char,
+    u32,
+) -> i32;
 /// `activity_distance(inst, slots)`: the contact may be active while gap ≤ this
 /// (the host keeps contacts within it).
 pub type ActivityFn = unsafe extern "C" fn(*mut c_void, *const f64) -> f64;
@@ -492,6 +508,11 @@ pub struct ModelDesc {
     /// after `creation_distance`: descriptors without it (`struct_size`
     /// 208 and less) still load.
     pub validate_contact: Option<ValidateContactFn>,
+    /// Optional (absent: `method`, which has no gap): the methods with the
+    /// contact's gap; the host calls it instead of `method` when present.
+    /// Appended after `validate_contact`: descriptors without it
+    /// (`struct_size` 216 and less) still load.
+    pub method_gap: Option<MethodGapFn>,
 }
 // SAFETY: points to immutable static data; entry points follow the threading contract.
 unsafe impl Sync for ModelDesc {}
@@ -662,6 +683,20 @@ pub trait Model: Send + Sync + Sized + 'static {
     ) -> Result<u64, String> {
         Err(format!("no method #{idx}"))
     }
+    /// Method `idx` with the contact's gap too (positive when apart; 0 on
+    /// a CMAT row), for methods that act by gap such as `bond gap g`. The
+    /// default ignores the gap and calls [`Model::method`].
+    fn method_with_gap(
+        &self,
+        slots: &mut [f64],
+        idx: usize,
+        args: &[Option<f64>],
+        r1: f64,
+        r2: f64,
+        _gap: f64,
+    ) -> Result<u64, String> {
+        self.method(slots, idx, args, r1, r2)
+    }
     /// Reset state when the host makes the contact inactive.
     fn deactivate(&self, _slots: &mut [f64]) {}
     /// Energy `idx` of [`Model::ENERGIES`].
@@ -786,13 +821,51 @@ pub mod shim {
         msg: *mut c_char,
         len: u32,
     ) -> i32 {
-        let n = T::METHODS.get(idx as usize).map(|m| m.n_args).unwrap_or(0) as usize;
-        let a: Vec<Option<f64>> = (0..n)
-            .map(|i| (*given.add(i) != 0).then(|| *args.add(i)))
-            .collect();
+        let a = method_args::<T>(idx, args, given);
         let r = catch_unwind(AssertUnwindSafe(|| {
             inst::<T>(p).method(row_mut::<T>(s), idx as usize, &a, r1, r2)
         }));
+        method_result(r, set, msg, len)
+    }
+    /// `method_gap`.
+    #[allow(clippy::too_many_arguments)]
+    pub unsafe extern "C" fn method_gap<T: Model>(
+        p: *mut c_void,
+        s: *mut f64,
+        idx: u32,
+        args: *const f64,
+        given: *const u8,
+        r1: f64,
+        r2: f64,
+        gap: f64,
+        set: *mut u64,
+        msg: *mut c_char,
+        len: u32,
+    ) -> i32 {
+        let a = method_args::<T>(idx, args, given);
+        let r = catch_unwind(AssertUnwindSafe(|| {
+            inst::<T>(p).method_with_gap(row_mut::<T>(s), idx as usize, &a, r1, r2, gap)
+        }));
+        method_result(r, set, msg, len)
+    }
+    /// A method's arguments (None: not given).
+    unsafe fn method_args<T: Model>(
+        idx: u32,
+        args: *const f64,
+        given: *const u8,
+    ) -> Vec<Option<f64>> {
+        let n = T::METHODS.get(idx as usize).map(|m| m.n_args).unwrap_or(0) as usize;
+        (0..n)
+            .map(|i| (*given.add(i) != 0).then(|| *args.add(i)))
+            .collect()
+    }
+    /// A method's outcome as the ABI's return code, mask and message.
+    unsafe fn method_result(
+        r: std::thread::Result<Result<u64, String>>,
+        set: *mut u64,
+        msg: *mut c_char,
+        len: u32,
+    ) -> i32 {
         match r {
             Ok(Ok(mask)) => {
                 *set = mask;
@@ -995,6 +1068,7 @@ pub const fn model_desc<T: Model>() -> ModelDesc {
         } else {
             None
         },
+        method_gap: Some(shim::method_gap::<T>),
     }
 }
 
@@ -1051,7 +1125,8 @@ mod tests {
         assert_eq!(offset_of!(ModelDesc, warning), 192);
         assert_eq!(offset_of!(ModelDesc, creation_distance), 200);
         assert_eq!(offset_of!(ModelDesc, validate_contact), 208);
-        assert_eq!(size_of::<ModelDesc>(), 216);
+        assert_eq!(offset_of!(ModelDesc, method_gap), 216);
+        assert_eq!(size_of::<ModelDesc>(), 224);
         assert_eq!(size_of::<PluginDesc>(), 40);
         assert_eq!(offset_of!(PluginDesc, models), 32);
     }

@@ -201,6 +201,7 @@ static const rpfc_model cl_models[] = {{
     NULL, /* warning */
     NULL, /* creation_distance: activity_distance */
     NULL, /* validate_contact */
+    NULL, /* method_gap: method */
 }};
 
 static const rpfc_plugin cl_plugin = {

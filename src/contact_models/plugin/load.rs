@@ -540,7 +540,7 @@ unsafe fn parse_model(m: &abi::ModelDesc) -> Result<Parsed, String> {
         }
         props.push(def);
     }
-    if m.n_methods > 0 && (m.methods.is_null() || m.method.is_none()) {
+    if m.n_methods > 0 && (m.methods.is_null() || (m.method.is_none() && m.method_gap.is_none())) {
         return Err(format!(
             "model {name}: methods announced without a table or a method entry point"
         ));

@@ -302,25 +302,43 @@ impl ContactModel for PluginModel {
         args: &[Option<f64>],
         geom: &EndGeometry,
     ) -> Result<u64, String> {
-        let f = self.d.method.ok_or("this model has no methods")?;
         let vals: Vec<f64> = args.iter().map(|a| a.unwrap_or(0.0)).collect();
         let given: Vec<u8> = args.iter().map(|a| a.is_some() as u8).collect();
         let mut set = 0u64;
         let mut msg = [0 as c_char; MSG];
-        // SAFETY: ABI call; argument arrays match the method's argument count.
+        let inst = self.owned.inst.0;
+        let (a, g, m) = (vals.as_ptr(), given.as_ptr(), msg.as_mut_ptr());
+        // SAFETY: ABI calls; argument arrays match the method's argument
+        // count. The gap's entry point where the plugin has one.
         let r = unsafe {
-            f(
-                self.owned.inst.0,
-                s.as_mut_ptr(),
-                idx as u32,
-                vals.as_ptr(),
-                given.as_ptr(),
-                geom.r1,
-                geom.r2,
-                &mut set,
-                msg.as_mut_ptr(),
-                MSG as u32,
-            )
+            match (self.d.method_gap, self.d.method) {
+                (Some(f), _) => f(
+                    inst,
+                    s.as_mut_ptr(),
+                    idx as u32,
+                    a,
+                    g,
+                    geom.r1,
+                    geom.r2,
+                    geom.gap,
+                    &mut set,
+                    m,
+                    MSG as u32,
+                ),
+                (None, Some(f)) => f(
+                    inst,
+                    s.as_mut_ptr(),
+                    idx as u32,
+                    a,
+                    g,
+                    geom.r1,
+                    geom.r2,
+                    &mut set,
+                    m,
+                    MSG as u32,
+                ),
+                (None, None) => return Err("this model has no methods".into()),
+            }
         };
         if r == abi::OK {
             Ok(set)

@@ -1,9 +1,10 @@
 //! `faulty`: deliberately misbehaving contact models for rpfc's plugin tests.
 //! Not an example to copy.
 //!
-//! Three faulty models and one that raises a custom event
-//! (`faulty_event`, see its doc). The faulty ones are each a normal linear spring (Fₙ = kn·overlap, no shear,
-//! active while gap ≤ 0) until a contact's overlap exceeds the property
+//! Three faulty models, one that raises a custom event
+//! (`faulty_event`, see its doc) and one that bonds by gap (`faulty_glue`).
+//! The faulty ones are each a normal linear spring (Fₙ = kn·overlap, no
+//! shear, active while gap ≤ 0) until a contact's overlap exceeds the property
 //! `trigger` (default 0, so any overlap triggers); then
 //! * `faulty_panic` panics inside `force_displacement` (the shim must catch
 //!   it and return `ERR_PANIC` with the panic message);
@@ -240,6 +241,81 @@ impl Model for FaultyEvent {
     }
 }
 
+/// Not faulty: a normal spring with a `bond gap g` method that bonds the
+/// contact when its gap is ≤ g (default 0), recording the gap it was given
+/// (`fg_gap`), to test that methods receive the contact's gap
+/// ([`Model::method_with_gap`]). A bonded contact also carries tension.
+pub struct FaultyGlue;
+
+/// Slots of `faulty_glue`: its bond state (1 bonded) and the gap at bonding.
+const GLUED: usize = 2;
+const GLUE_GAP: usize = 3;
+const GLUE_ARGS: &[rpfc_plugin::Str] = &[rpfc_plugin::Str::new(c"gap")];
+
+impl Model for FaultyGlue {
+    const NAME: &'static CStr = c"faulty_glue";
+    const HELP: &'static CStr =
+        c"test model: linear normal spring; bond gap g bonds contacts with gap <= g, which then carry tension";
+    const SLOTS: u32 = 4;
+    const PROPS: &'static [PropDesc] = &[
+        PropDesc::real(c"kn", KN as u32)
+            .min(0.0)
+            .help(c"normal stiffness"),
+        PropDesc::real(c"fg_state", GLUED as u32)
+            .read_only()
+            .help(c"1 when bonded"),
+        PropDesc::real(c"fg_gap", GLUE_GAP as u32)
+            .read_only()
+            .help(c"the gap the bond method was given"),
+    ];
+    const METHODS: &'static [rpfc_plugin::MethodDesc] = &[rpfc_plugin::MethodDesc {
+        name: rpfc_plugin::Str::new(c"bond"),
+        help: rpfc_plugin::Str::new(c"bond the contact if its gap is <= gap (default 0)"),
+        n_args: 1,
+        reserved: 0,
+        args: GLUE_ARGS.as_ptr(),
+    }];
+    fn new() -> Self {
+        FaultyGlue
+    }
+    fn activity_distance(&self, s: &[f64]) -> f64 {
+        // Bonded: active out to a gap of 1 (the host still drops a contact
+        // whose ends leave the search margin; plugins cannot persist).
+        if s[GLUED] != 0.0 {
+            1.0
+        } else {
+            0.0
+        }
+    }
+    fn force_displacement(&self, s: &mut [f64], inp: &FdIn) -> Result<FdOut, String> {
+        if inp.gap > 0.0 && s[GLUED] == 0.0 {
+            return Ok(FdOut::inactive());
+        }
+        Ok(FdOut::active(-s[KN] * inp.gap, 0.0))
+    }
+    fn stiffness(&self, s: &[f64], _dt: f64) -> [f64; 3] {
+        [s[KN], 0.0, 0.0]
+    }
+    fn method_with_gap(
+        &self,
+        s: &mut [f64],
+        idx: usize,
+        args: &[Option<f64>],
+        _r1: f64,
+        _r2: f64,
+        gap: f64,
+    ) -> Result<u64, String> {
+        if idx != 0 {
+            return Err(format!("no method #{idx}"));
+        }
+        if gap <= args[0].unwrap_or(0.0) {
+            s[GLUED] = 1.0;
+            s[GLUE_GAP] = gap;
+        }
+        Ok(0)
+    }
+}
+
 export_models!(
     "faulty",
     FaultyPanic,
@@ -247,7 +323,8 @@ export_models!(
     FaultyError,
     FaultyEvent,
     FaultySticky,
-    FaultyStiffness
+    FaultyStiffness,
+    FaultyGlue
 );
 
 #[cfg(test)]
