@@ -104,6 +104,7 @@ fn run_cli(cli: Cli) -> ExitCode {
     });
     // Without a handler Ctrl-C would end rpfc; a failure leaves it at that.
     let _ = platform::on_ctrl_c(&INTERRUPT);
+    let opts_out = out_dir.clone();
     let opts = Options {
         params,
         out_dir,
@@ -122,13 +123,28 @@ fn run_cli(cli: Cli) -> ExitCode {
         }
     }
     match file {
-        Some(f) => match session.run_file(&f) {
-            Ok(()) => ExitCode::SUCCESS,
-            Err(e) => {
+        Some(f) => {
+            let t0 = std::time::Instant::now();
+            let r = session.run_file(&f);
+            let err = r.as_ref().err().map(|e| e.to_string());
+            if let Some(e) = &err {
                 eprintln!("{e}");
-                ExitCode::from(1)
             }
-        },
+            // run.json where the run has an output folder: given with
+            // --out, or made by the script.
+            let dir = opts_out.as_deref();
+            if cli.out.is_some() || dir.is_some_and(|d| d.is_dir()) {
+                let wall = t0.elapsed().as_secs_f64();
+                if let Err(e) = session.write_run_record(Some(&f), wall, err.as_deref()) {
+                    eprintln!("rpfc: cannot write run.json: {e}");
+                }
+            }
+            if err.is_some() {
+                ExitCode::from(1)
+            } else {
+                ExitCode::SUCCESS
+            }
+        }
         None => rpfc::repl::run(&session),
     }
 }

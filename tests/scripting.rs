@@ -792,3 +792,62 @@ fn restored_globals_include_values_and_handles() {
     assert_eq!(int(&t, "j"), 6);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `run.json` (issue: experiments, item 1): a script run with `--out`
+/// records the version and commit, every parameter it read (given or
+/// default, typed), the seed of `model random`, its reports, the wall time
+/// and the machine; a failing run records its error and exits 1.
+#[test]
+fn a_run_writes_its_record() {
+    use std::process::Command;
+    let dir = common::temp_dir("run-record");
+    let script = dir.join("r.rhai");
+    std::fs::write(
+        &script,
+        "let n = param(\"n\", 3);\nlet mu = param(\"mu\", 0.5);\nlet tag = param(\"tag\", \"a\");\n\
+         command(\"model new\");\ncommand(`model random ${param(\"seed\", 7)}`);\n\
+         report(\"twice\", 2 * n);\nif tag == \"fail\" { throw \"asked to fail\"; }\n",
+    )
+    .unwrap();
+    let run = |out: &str, sets: &[&str]| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_rpfc"));
+        c.arg(&script)
+            .arg("--quiet")
+            .arg("--out")
+            .arg(dir.join(out));
+        for s in sets {
+            c.arg("--set").arg(s);
+        }
+        let st = c.status().unwrap();
+        let text = std::fs::read_to_string(dir.join(out).join("run.json")).unwrap();
+        (
+            st.code(),
+            serde_json::from_str::<serde_json::Value>(&text).unwrap(),
+        )
+    };
+    let (code, r) = run("ok", &["n=5", "seed=11", "unused=x"]);
+    assert_eq!(code, Some(0));
+    assert_eq!(r["status"], "ok");
+    assert_eq!(r["params"]["n"], 5);
+    assert_eq!(r["params"]["mu"], 0.5);
+    assert_eq!(r["params"]["tag"], "a");
+    assert_eq!(r["params_unread"]["unused"], "x");
+    assert_eq!(r["seed"], 11);
+    assert_eq!(r["reports"]["twice"], 10);
+    assert_eq!(r["rpfc_version"], env!("CARGO_PKG_VERSION"));
+    assert!(r["commit"].as_str().is_some_and(|c| !c.is_empty()));
+    assert!(r["wall_time_s"]
+        .as_f64()
+        .is_some_and(|t| t >= 0.0 && t < 60.0));
+    assert!(r["machine"]["cores"].as_u64().is_some_and(|n| n >= 1));
+    let (code, r) = run("fail", &["tag=fail"]);
+    assert_eq!(code, Some(1));
+    assert_eq!(r["status"], "error");
+    assert!(
+        r["error"]
+            .as_str()
+            .is_some_and(|e| e.contains("asked to fail")),
+        "{r}"
+    );
+    assert_eq!(r["seed"], 7);
+}

@@ -88,6 +88,9 @@ pub struct Setup {
     pub energy_on: bool,
     /// Random generator (`model random`, `ball generate`).
     pub rng: Xoshiro256PlusPlus,
+    /// The seed of the last `model random` (None: the default seed).
+    #[serde(default)]
+    pub seed: Option<u64>,
     /// Callback registrations.
     pub callbacks: Vec<Callback>,
     /// Geometry sets (`geometry import`).
@@ -106,6 +109,7 @@ impl Default for Setup {
             large_strain: true,
             energy_on: false,
             rng: Xoshiro256PlusPlus::seed_from_u64(DEFAULT_SEED),
+            seed: None,
             callbacks: Vec::new(),
             geometry: Default::default(),
         }
@@ -129,6 +133,7 @@ impl World {
     /// Seeds the random generator.
     pub fn seed_random(&mut self, seed: u64) {
         self.setup.rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        self.setup.seed = Some(seed);
     }
     /// Replaces the random generator (a generator drew from a copy).
     pub fn set_rng(&mut self, rng: Xoshiro256PlusPlus) {

@@ -471,6 +471,7 @@ mod v1 {
                     large_strain: self.large_strain,
                     energy_on: self.energy_on,
                     rng: self.rng,
+                    seed: None,
                     callbacks: self.callbacks,
                     geometry: Default::default(),
                 },

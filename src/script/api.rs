@@ -1181,10 +1181,14 @@ fn register_report_param(e: &mut Engine, sh: &Arc<Shared>) {
     }
     let sh = sh.clone();
     e.register_fn("param", move |name: &str, default: Dynamic| -> R<Dynamic> {
-        match sh.params.get(name) {
-            Some(v) => param_value(name, v, default),
-            None => Ok(default),
+        let v = match sh.params.get(name) {
+            Some(v) => param_value(name, v, default)?,
+            None => default,
+        };
+        if let Ok(mut r) = sh.params_read.lock() {
+            r.insert(name.to_string(), super::record::json_value(&v));
         }
+        Ok(v)
     });
 }
 

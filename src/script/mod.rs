@@ -16,6 +16,7 @@ pub mod api;
 pub mod clump_api;
 pub mod cmdfile;
 pub mod preprocess;
+pub mod record;
 pub mod rheo_api;
 
 use crate::command::{self, CmdError, Host};
@@ -52,6 +53,9 @@ pub struct Shared {
     pub progress: AtomicBool,
     /// Results recorded with `report(name, value)`.
     pub reports: Mutex<Vec<(String, String)>>,
+    /// Every parameter `param(name, default)` returned, by name (for
+    /// `run.json`).
+    pub params_read: Mutex<BTreeMap<String, serde_json::Value>>,
     /// What translated FISH leaves behind (see [`FishState`]).
     pub fish: Mutex<FishState>,
     /// FISH tables.
@@ -205,6 +209,7 @@ impl Session {
             quiet: AtomicBool::new(opts.quiet),
             progress: AtomicBool::new(opts.progress),
             reports: Mutex::new(Vec::new()),
+            params_read: Mutex::new(BTreeMap::new()),
             fish: Mutex::new(FishState::default()),
             tables: Mutex::new(Default::default()),
             bar: Mutex::new(None),
@@ -313,6 +318,18 @@ impl Session {
                 msg: clean_msg(&e),
                 text: String::new(),
             })
+    }
+
+    /// Writes `run.json` into the output folder (see [`record`]) for a
+    /// run of `script` that took `wall_s` seconds and ended with `error`
+    /// (None: success). Returns the file written.
+    pub fn write_run_record(
+        &self,
+        script: Option<&str>,
+        wall_s: f64,
+        error: Option<&str>,
+    ) -> std::io::Result<PathBuf> {
+        record::write(&self.shared, script, wall_s, error)
     }
 
     /// Results recorded with `report(name, value)`.
