@@ -838,7 +838,7 @@ fn a_run_writes_its_record() {
     assert!(r["commit"].as_str().is_some_and(|c| !c.is_empty()));
     assert!(r["wall_time_s"]
         .as_f64()
-        .is_some_and(|t| t >= 0.0 && t < 60.0));
+        .is_some_and(|t| (0.0..60.0).contains(&t)));
     assert!(r["machine"]["cores"].as_u64().is_some_and(|n| n >= 1));
     let (code, r) = run("fail", &["tag=fail"]);
     assert_eq!(code, Some(1));
