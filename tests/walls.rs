@@ -239,3 +239,45 @@ fn wall_groups_in_slots_select_cmat_entries() {
     cmd(&s, &format!("model restore '{}'", p.display()));
     assert_eq!(n("group 'rough' slot 2"), 1);
 }
+
+/// With energies tracked, a cycle command warns once when local damping
+/// dissipates more than a tenth of the work moving walls do (issue:
+/// experiments, pitfalls): a wall pushing into damped balls (damp 0.7)
+/// warns, with the share; the same scene with damp 0 does not.
+#[test]
+fn local_damping_taking_the_wall_work_warns_once() {
+    let warned = |damp: f64| {
+        let s = session();
+        run(
+            &s,
+            &format!(
+                "model domain extent -1 1\n\
+                 wall generate box -0.5 0.5 -0.5 0.5\n\
+                 ball generate number 150 radius 0.02 0.03 box -0.45 0.45 -0.45 0.45\n\
+                 ball attribute density 2000 damp {damp}\n\
+                 contact cmat default model linear property kn 1e6 ks 1e6 fric 0.5\n\
+                 model cycle 2000\n\
+                 model energy mechanical on\n\
+                 wall attribute velocity-y -0.05 range id 3\n\
+                 model cycle 1000\n\
+                 model cycle 1000\n"
+            ),
+        );
+        let share = eval_f64(&s, "mech.energy(\"local-damping\") / mech.energy(\"boundary\")");
+        let w = s.world();
+        let found: Vec<String> = w
+            .warnings()
+            .iter()
+            .filter(|m| m.contains("local damping dissipated"))
+            .cloned()
+            .collect();
+        (found, share)
+    };
+    let (found, share) = warned(0.7);
+    assert!(share > 0.1, "damping share {share}");
+    assert_eq!(found.len(), 1, "{found:?}");
+    assert!(found[0].contains("damp 0") && found[0].contains('%'), "{}", found[0]);
+    let (found, share) = warned(0.0);
+    assert_eq!(share, 0.0);
+    assert!(found.is_empty(), "{found:?}");
+}

@@ -106,6 +106,8 @@ pub struct RunState {
     pub(crate) warned_models: Vec<u16>,
     /// How many of `warnings` have been shown.
     pub(crate) warnings_shown: usize,
+    /// Local damping has been warned about (once per model).
+    pub(crate) damping_warned: bool,
 }
 
 impl Default for RunState {
@@ -118,6 +120,7 @@ impl Default for RunState {
             want_ratios: false,
             warnings: Vec::new(),
             warned_models: Vec::new(),
+            damping_warned: false,
             warnings_shown: 0,
         }
     }

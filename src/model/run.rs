@@ -591,6 +591,7 @@ pub fn run<H: RunHooks>(h: &mut H, spec: &RunSpec) -> Result<u64, RunError> {
         w.run.cycling = true;
         (buckets(&w), events, w.clock.time)
     };
+    let damping_before = damping_share_start(&h.world());
     h.interrupted();
     let result = cycles(h, spec, &cbs, &events, start_time);
     {
@@ -602,6 +603,16 @@ pub fn run<H: RunHooks>(h: &mut H, spec: &RunSpec) -> Result<u64, RunError> {
         w.run.want_ratios = false;
     }
     let done = result?;
+    let warnings = {
+        let mut w = h.world();
+        if let Some(msg) = damping_share_warning(&mut w, damping_before) {
+            w.run.warnings.push(msg);
+        }
+        w.take_new_warnings()
+    };
+    for m in &warnings {
+        h.warn(m);
+    }
     if h.shows_progress() {
         let ratio = h.world().ratios().average;
         h.progress(&Progress {
@@ -612,6 +623,47 @@ pub fn run<H: RunHooks>(h: &mut H, spec: &RunSpec) -> Result<u64, RunError> {
         });
     }
     Ok(done)
+}
+
+/// Local damping's share of the boundary work worth a warning: it takes
+/// the work the walls put in before it reaches the contacts, so the
+/// stresses the walls see are not the sample's.
+const DAMPING_SHARE_LIMIT: f64 = 0.1;
+
+/// Whether a wall moves (a servo or a velocity or spin).
+fn walls_move(w: &World) -> bool {
+    w.bodies
+        .walls
+        .iter()
+        .any(|x| x.servo.active || x.vel != crate::math::Vec2::ZERO || x.spin != 0.0)
+}
+
+/// At the start of a cycle command: (boundary work, local damping, walls
+/// move) when energies are tracked and no warning was given yet.
+fn damping_share_start(w: &World) -> Option<(f64, f64, bool)> {
+    (w.setup.energy_on && !w.run.damping_warned).then(|| {
+        let e = w.clock.energy;
+        (e.boundary_work, e.local_damping, walls_move(w))
+    })
+}
+
+/// At the end: the warning (once per model) when local damping took more
+/// than a tenth of the work the moving walls did during the command.
+fn damping_share_warning(w: &mut World, start: Option<(f64, f64, bool)>) -> Option<String> {
+    let (wb0, ld0, moved) = start?;
+    if !(moved || walls_move(w)) {
+        return None;
+    }
+    let e = w.clock.energy;
+    let (wb, ld) = (e.boundary_work - wb0, e.local_damping - ld0);
+    if !(wb.abs() > 0.0 && ld > DAMPING_SHARE_LIMIT * wb.abs()) {
+        return None;
+    }
+    w.run.damping_warned = true;
+    Some(format!(
+        "model cycle: local damping dissipated {ld:.4e} J, {:.0} % of the {wb:.4e} J the moving walls did; it takes work before the contacts see it, so wall stresses and energies are not the sample's: set ball attribute damp 0 (and clump attribute damp 0) for shear or cyclic loading and damp with dashpots (dp_nratio, dp_sratio) instead",
+        100.0 * ld / wb.abs()
+    ))
 }
 
 /// The state of a run between its set-up and its clean-up.
