@@ -851,3 +851,30 @@ fn a_run_writes_its_record() {
     );
     assert_eq!(r["seed"], 7);
 }
+
+/// `out.write(file, text)` writes a text file inside the output folder
+/// (sub-folders made) and refuses paths that leave it.
+#[test]
+fn out_write_stays_inside_the_output_folder() {
+    let dir = temp_dir("out-write");
+    let s = Session::new(Options {
+        quiet: true,
+        out_dir: Some(dir.clone()),
+        ..Default::default()
+    });
+    run(&s, "out.write(\"sub/summary.txt\", \"peak 0.5\\n\");");
+    assert_eq!(
+        std::fs::read_to_string(dir.join("sub/summary.txt")).unwrap(),
+        "peak 0.5\n"
+    );
+    for bad in ["../x.txt", "/tmp/x.txt", ""] {
+        let e = s
+            .run_source(&format!("out.write({bad:?}, \"x\");"), "t", false)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("out.write") && e.contains("inside out.dir()"),
+            "{e}"
+        );
+    }
+}

@@ -263,7 +263,10 @@ fn local_damping_taking_the_wall_work_warns_once() {
                  model cycle 1000\n"
             ),
         );
-        let share = eval_f64(&s, "mech.energy(\"local-damping\") / mech.energy(\"boundary\")");
+        let share = eval_f64(
+            &s,
+            "mech.energy(\"local-damping\") / mech.energy(\"boundary\")",
+        );
         let w = s.world();
         let found: Vec<String> = w
             .warnings()
@@ -276,7 +279,11 @@ fn local_damping_taking_the_wall_work_warns_once() {
     let (found, share) = warned(0.7);
     assert!(share > 0.1, "damping share {share}");
     assert_eq!(found.len(), 1, "{found:?}");
-    assert!(found[0].contains("damp 0") && found[0].contains('%'), "{}", found[0]);
+    assert!(
+        found[0].contains("damp 0") && found[0].contains('%'),
+        "{}",
+        found[0]
+    );
     let (found, share) = warned(0.0);
     assert_eq!(share, 0.0);
     assert!(found.is_empty(), "{found:?}");

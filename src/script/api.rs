@@ -1229,6 +1229,18 @@ fn register_output(e: &mut Engine, sh: &Arc<Shared>) {
             Ok(sh.out_dir.display().to_string())
         });
     }
+    {
+        let sh = sh.clone();
+        e.register_fn(
+            "write",
+            move |_: &mut OutApi, file: &str, text: &str| -> R<String> {
+                let path = out_path(&sh.out_dir, file, "out.write")?;
+                std::fs::write(&path, text)
+                    .map_err(|e| format!("out.write: cannot write {}: {e}", path.display()))?;
+                Ok(path.display().to_string())
+            },
+        );
+    }
     e.register_type_with_name::<PlotApi>("PlotApi");
     e.register_fn(
         "xy",
@@ -1254,19 +1266,7 @@ fn write_table_script(
     header: Array,
     rows: Array,
 ) -> R<String> {
-    let rel = std::path::Path::new(file);
-    if rel.is_absolute()
-        || rel
-            .components()
-            .any(|c| matches!(c, std::path::Component::ParentDir))
-    {
-        return Err(
-            format!("table.write: '{file}' must be a relative path inside out.dir()").into(),
-        );
-    }
-    std::fs::create_dir_all(out_dir)
-        .map_err(|e| format!("table.write: cannot create {}: {e}", out_dir.display()))?;
-    let path = out_dir.join(rel);
+    let path = out_path(out_dir, file, "table.write")?;
     let header: Vec<String> = header.iter().map(|h| h.to_string()).collect();
     let mut out = Vec::with_capacity(rows.len());
     for r in rows {
@@ -1278,6 +1278,25 @@ fn write_table_script(
     crate::output::csv::write_table(&path, &header, &out)
         .map_err(|e| format!("table.write: {e}"))?;
     Ok(path.display().to_string())
+}
+
+/// `file` inside the output folder (created): a relative path that cannot
+/// climb out of it; errors name `func`.
+fn out_path(out_dir: &std::path::Path, file: &str, func: &str) -> R<std::path::PathBuf> {
+    let rel = std::path::Path::new(file);
+    if file.is_empty()
+        || rel.is_absolute()
+        || rel
+            .components()
+            .any(|c| matches!(c, std::path::Component::ParentDir))
+    {
+        return Err(format!("{func}: '{file}' must be a relative path inside out.dir()").into());
+    }
+    let path = out_dir.join(rel);
+    let dir = path.parent().unwrap_or(out_dir);
+    std::fs::create_dir_all(dir)
+        .map_err(|e| format!("{func}: cannot create {}: {e}", dir.display()))?;
+    Ok(path)
 }
 
 fn num_array(a: &Array, what: &str) -> R<Vec<f64>> {
