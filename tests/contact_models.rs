@@ -897,6 +897,14 @@ model solve time 3e-4",
     assert_close("KE + edashpot = KE0", ke + ed, ke0, 5e-3);
     let e = (-PI * beta / (1.0f64 - beta * beta).sqrt()).exp();
     assert_close("dissipated fraction 1 − e²", ed / ke0, 1.0 - e * e, 5e-3);
+    // Once the discs are far apart the search deletes the contact; what it
+    // dissipated stays in the total (a balance of boundary work needs it).
+    run(&s, "model solve time 3e-2");
+    {
+        let w = s.world();
+        assert!(w.contacts().list.is_empty(), "contact deleted");
+    }
+    assert_eq!(eval_f64(&s, "mech.energy(\"edashpot\")"), ed);
 }
 
 /// Body work and local damping energy (ref §6.0 energy partitions): a free

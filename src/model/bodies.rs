@@ -200,6 +200,23 @@ impl World {
     /// the maps old index → new index (walls unchanged when `None`).
     fn remap_contacts(&mut self, balls: &[Option<usize>], walls: Option<&[Option<usize>]>) {
         let stride = self.contacts.stride;
+        if self.setup.energy_on {
+            // What the dropped contacts dissipated stays in the totals.
+            for i in 0..self.contacts.list.len() {
+                let c = &self.contacts.list[i];
+                let gone = |m: Option<&[Option<usize>]>, e: u32| {
+                    m.is_some_and(|m| m.get(e as usize).copied().flatten().is_none())
+                };
+                let dropped = gone(Some(balls), c.e1)
+                    || match c.kind {
+                        ContactKind::BallBall => gone(Some(balls), c.e2),
+                        ContactKind::BallFacet => gone(walls, c.e2),
+                    };
+                if dropped {
+                    self.retire_contact_energy(i);
+                }
+            }
+        }
         let old_list = std::mem::take(&mut self.contacts.list);
         let old_data = std::mem::take(&mut self.contacts.data);
         let mut list = Vec::with_capacity(old_list.len());

@@ -17,7 +17,18 @@ pub struct Energies {
     pub boundary_work: f64,
     /// Energy dissipated by local damping (positive).
     pub local_damping: f64,
+    /// What deleted contacts had dissipated, [`RETIRED`] by name: a
+    /// contact's running totals leave with it when the search deletes it,
+    /// and a balance of the boundary work needs them.
+    #[serde(default)]
+    pub retired: [f64; 2],
 }
+
+/// The cumulative contact energies kept when a contact is deleted (those of
+/// the built-in models and `burgerfcap`; a plugin's other running totals
+/// leave with their contacts). `estrain` is stored energy, so it is not
+/// kept: a deleted contact has released it.
+pub const RETIRED: [&str; 2] = ["eslip", "edashpot"];
 
 /// Mechanical ratios of the last cycle (reference §8.5).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -55,6 +66,21 @@ pub struct Clock {
 }
 
 impl World {
+    /// Adds contact `i`'s cumulative energies to the retired totals (it is
+    /// being deleted); only while energies are tracked.
+    pub(crate) fn retire_contact_energy(&mut self, i: usize) {
+        if !self.setup.energy_on {
+            return;
+        }
+        let c = &self.contacts.list[i];
+        let m = self.models.registry.get(c.model as usize).get();
+        for (k, name) in m.energies().iter().enumerate() {
+            if let Some(j) = RETIRED.iter().position(|n| n == name) {
+                self.clock.energy.retired[j] += m.energy(self.contacts.row(i), k);
+            }
+        }
+    }
+
     /// Total kinetic energy (translational and rotational, inertial masses).
     pub fn kinetic_energy(&self) -> f64 {
         let b = &self.bodies.balls;
@@ -67,9 +93,14 @@ impl World {
             .sum()
     }
 
-    /// Sum over contacts of model energy `name` (e.g. `estrain`).
+    /// Sum over contacts of model energy `name` (e.g. `estrain`), with what
+    /// deleted contacts had dissipated for the cumulative ones
+    /// ([`RETIRED`]).
     pub fn contact_energy(&self, name: &str) -> f64 {
-        let mut e = 0.0;
+        let mut e = RETIRED
+            .iter()
+            .position(|n| n.eq_ignore_ascii_case(name))
+            .map_or(0.0, |k| self.clock.energy.retired[k]);
         for (i, c) in self.contacts.list.iter().enumerate() {
             let m = self.models.registry.get(c.model as usize).get();
             if let Some(k) = m

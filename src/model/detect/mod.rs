@@ -426,6 +426,13 @@ impl World {
         for r in oi..n_old {
             det.keep[r] = self.held(r);
         }
+        if self.setup.energy_on {
+            for r in 0..n_old {
+                if !det.keep[r] {
+                    self.retire_contact_energy(r);
+                }
+            }
+        }
         let list = &mut self.contacts.list;
         let data = &mut self.contacts.data;
         if n_old == 0 {
