@@ -2,28 +2,12 @@
 //! user runs them (with `--set` parameters), their reports checked.
 
 mod common;
-use common::{assert_close, temp_dir};
+use common::assert_close;
 use std::collections::BTreeMap;
 
 /// Runs `scripts/samples/NAME.rhai` with `params`; returns its reports.
 fn run_sample(name: &str, params: &[(&str, &str)]) -> BTreeMap<String, f64> {
-    let root = env!("CARGO_MANIFEST_DIR");
-    let params = params
-        .iter()
-        .map(|(k, v)| (k.to_string(), v.to_string()))
-        .collect();
-    let s = rpfc::script::Session::new(rpfc::script::Options {
-        quiet: true,
-        params,
-        out_dir: Some(temp_dir(name)),
-        ..Default::default()
-    });
-    s.run_file(&format!("{root}/scripts/samples/{name}.rhai"))
-        .unwrap_or_else(|e| panic!("{name}: {e}"));
-    s.reports()
-        .into_iter()
-        .filter_map(|(k, v)| v.parse().ok().map(|x| (k, x)))
-        .collect()
+    common::run_script(&format!("scripts/samples/{name}.rhai"), name, params)
 }
 
 /// A parallel-bonded specimen in unconfined compression: the peak strength

@@ -878,3 +878,32 @@ fn out_write_stays_inside_the_output_folder() {
         );
     }
 }
+
+/// `param_default(name, value)` gives a script called with `program call`
+/// another default; a `--set` value still wins.
+#[test]
+fn param_default_reaches_a_called_script() {
+    let dir = temp_dir("param-default");
+    let inner = dir.join("inner.rhai");
+    std::fs::write(
+        &inner,
+        "let seen_t = param(\"t\", 10);\nlet seen_k = param(\"k\", 1);\n",
+    )
+    .unwrap();
+    let mut params = BTreeMap::new();
+    params.insert("k".to_string(), "7".to_string());
+    let s = Session::new(Options {
+        quiet: true,
+        params,
+        ..Default::default()
+    });
+    run(
+        &s,
+        &format!(
+            "param_default(\"t\", -30);\nparam_default(\"k\", 2);\ncommand(\"program call '{}'\");",
+            inner.display()
+        ),
+    );
+    assert_eq!(common::eval_f64(&s, "seen_t"), -30.0);
+    assert_eq!(common::eval_f64(&s, "seen_k"), 7.0);
+}

@@ -115,6 +115,7 @@ for compat in [0, 1] {
     let yc = [];
     let err = 0.0;
     let gap_prev = g0;
+    let f_prev = 0.0;
     let f10 = 0.0;
     let cap_share = 0.0;
     for leg in legs {
@@ -136,9 +137,13 @@ for compat in [0, 1] {
                 st = if c.prop("cap_state") { 1 } else { 0 };
             }
             err = err.max((fm - closed).abs() / b.f0.abs());
-            // The force at a gap of 10 nm on the way out.
-            if leg[0] > 0.0 && gap_prev < 1e-8 && gap >= 1e-8 { f10 = fm; }
+            // The force at a gap of 10 nm on the way out, interpolated
+            // between the steps either side.
+            if leg[0] > 0.0 && gap_prev < 1e-8 && gap >= 1e-8 {
+                f10 = f_prev + (fm - f_prev) * (1e-8 - gap_prev) / (gap - gap_prev);
+            }
             gap_prev = gap;
+            f_prev = fm;
             // At the deepest point: the capillary force against the Burgers force.
             if leg[0] < 0.0 && k == leg[1] - 1 && fb != 0.0 { cap_share = (fm / fb).abs(); }
             rows.push([compat, gap, fm, closed, fb, fnt, st]);

@@ -40,7 +40,9 @@
 let size = param("size", "default");
 let smoke = size == "smoke";
 let w_b = param("bitumen", 0.085);          // bitumen content by weight
-let phi = param("porosity", 0.18);          // void fraction of the vessel (Table 4.2)
+// Void fraction of the vessel: Table 4.2's 0.18 with bitumen; grains alone
+// jam looser (0.23 for the random grains), so 0.22 without.
+let phi = param("porosity", if w_b > 0.0 { 0.18 } else { 0.22 });
 let temp = param("temperature", 10);        // °C: -30, 0, 10 or 30 (Table 4.3)
 let n_q = param("n", if smoke { 40 } else { 150 });   // quartz grains
 let stress = param("stress", 1.0e5);        // isotropic target, Pa

@@ -390,6 +390,11 @@ pub static BALL: Table<usize> = Table {
             })
         },
         q("mass", "kg", "mass", |w, i| s(w.bodies.balls.mass(i))),
+        // The mass the law of motion uses (density-scaled by `timestep
+        // scale`; the mass otherwise), for inertial numbers.
+        q("mass-inertial", "kg", "mass_inertial", |w, i| {
+            s(w.bodies.balls.mass(i) * w.bodies.balls.mass_scale(i))
+        }),
         q("id", "", "", |w, i| s(w.bodies.balls.id[i] as f64)),
     ],
     aliases: &[
@@ -562,6 +567,9 @@ pub static CLUMP: Table<usize> = Table {
             |w, k| v(w.bodies.clumps.disp[k]),
         ),
         q("mass", "kg", "mass", |w, k| s(w.bodies.clumps.mass(k))),
+        q("mass-inertial", "kg", "mass_inertial", |w, k| {
+            s(w.bodies.clumps.mass(k) * w.bodies.clumps.scales(k).0)
+        }),
         q("moi", "kg m^2", "moi", |w, k| s(w.bodies.clumps.moi(k))),
         q("area", "m^2", "area", |w, k| {
             s(w.bodies.clumps.props[k].area)

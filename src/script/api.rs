@@ -1164,8 +1164,10 @@ fn history<'w>(
         .ok_or_else(|| format!("{what}: no history '{name}'").into())
 }
 
-/// `report(name, value)`, which prints and records a result, and
-/// `param(name, default)`, which reads a value given on the command line.
+/// `report(name, value)`, which prints and records a result,
+/// `param(name, default)`, which reads a value given on the command line,
+/// and `param_default(name, value)`, which gives the scripts a script
+/// calls (`program call`) another default.
 fn register_report_param(e: &mut Engine, sh: &Arc<Shared>) {
     {
         let sh = sh.clone();
@@ -1180,7 +1182,22 @@ fn register_report_param(e: &mut Engine, sh: &Arc<Shared>) {
         });
     }
     let sh = sh.clone();
+    {
+        let sh = sh.clone();
+        e.register_fn("param_default", move |name: &str, v: Dynamic| {
+            if let Ok(mut d) = sh.param_defaults.lock() {
+                d.insert(name.to_string(), v);
+            }
+        });
+    }
     e.register_fn("param", move |name: &str, default: Dynamic| -> R<Dynamic> {
+        // A default set by a calling script replaces the script's own.
+        let default = sh
+            .param_defaults
+            .lock()
+            .ok()
+            .and_then(|d| d.get(name).cloned())
+            .unwrap_or(default);
         let v = match sh.params.get(name) {
             Some(v) => param_value(name, v, default)?,
             None => default,

@@ -44,6 +44,9 @@ pub const VALUES: &[(&str, Get)] = &[
     ("spin", |w, k| Dynamic::from(w.clumps().spin[k])),
     ("disp", |w, k| Dynamic::from(w.clumps().disp[k])),
     ("mass", |w, k| Dynamic::from(w.clumps().mass(k))),
+    ("mass_inertial", |w, k| {
+        Dynamic::from(w.clumps().mass(k) * w.clumps().scales(k).0)
+    }),
     ("moi", |w, k| Dynamic::from(w.clumps().moi(k))),
     ("area", |w, k| Dynamic::from(w.clumps().props[k].area)),
     ("density", |w, k| Dynamic::from(w.clumps().density[k])),

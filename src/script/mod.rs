@@ -56,6 +56,9 @@ pub struct Shared {
     /// Every parameter `param(name, default)` returned, by name (for
     /// `run.json`).
     pub params_read: Mutex<BTreeMap<String, serde_json::Value>>,
+    /// Defaults set with `param_default(name, value)` for the scripts a
+    /// script calls (a `--set` value still wins).
+    pub param_defaults: Mutex<BTreeMap<String, Dynamic>>,
     /// What translated FISH leaves behind (see [`FishState`]).
     pub fish: Mutex<FishState>,
     /// FISH tables.
@@ -210,6 +213,7 @@ impl Session {
             progress: AtomicBool::new(opts.progress),
             reports: Mutex::new(Vec::new()),
             params_read: Mutex::new(BTreeMap::new()),
+            param_defaults: Mutex::new(BTreeMap::new()),
             fish: Mutex::new(FishState::default()),
             tables: Mutex::new(Default::default()),
             bar: Mutex::new(None),

@@ -115,3 +115,30 @@ pub fn rpfc(args: &[&str], dir: &std::path::Path) -> (i32, String, String) {
         String::from_utf8_lossy(&out.stderr).into_owned(),
     )
 }
+
+/// Runs the script `rel` (relative to the package root) as a user runs it,
+/// with `--set` values `params` and an output folder of its own (`tag`);
+/// returns its numeric reports.
+pub fn run_script(
+    rel: &str,
+    tag: &str,
+    params: &[(&str, &str)],
+) -> std::collections::BTreeMap<String, f64> {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let params = params
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect();
+    let s = Session::new(Options {
+        quiet: true,
+        params,
+        out_dir: Some(temp_dir(tag)),
+        ..Default::default()
+    });
+    s.run_file(&format!("{root}/{rel}"))
+        .unwrap_or_else(|e| panic!("{rel}: {e}"));
+    s.reports()
+        .into_iter()
+        .filter_map(|(k, v)| v.parse().ok().map(|x| (k, x)))
+        .collect()
+}

@@ -755,3 +755,37 @@ fn appendix_a_bridges_form_when_a_cycle_command_validates() {
     assert_eq!(st, 1.0, "bridged after the next cycle command's validation");
     assert_eq!(g2, g, "nothing moved");
 }
+
+/// `scripts/experiments/capillary_two_balls.rhai` (thesis Fig. 4.28) at
+/// `size=smoke`: both capillary laws follow their closed forms, written
+/// out in the script from the equations, along the whole load–unload path
+/// (to 1e-12 of f₀); f₀ = −2πγR for two equal balls; the published law
+/// breaks at (1 + θ/2)V^(1/3) with V the two fluid layers as spheres; and
+/// the capillary force is negligible next to the Burgers force at the
+/// deepest point (the thesis's conclusion).
+#[test]
+fn capillary_two_balls_script_follows_the_closed_forms() {
+    let plugin = libs().burgerfcap.display().to_string();
+    let r = crate::common::run_script(
+        "scripts/experiments/capillary_two_balls.rhai",
+        "capillary-two-balls",
+        &[("size", "smoke"), ("plugin", &plugin)],
+    );
+    let (radius, gamma, phi): (f64, f64, f64) = (5e-4, 0.072, 0.05);
+    let f0 = -2.0 * std::f64::consts::PI * gamma * radius;
+    let v = 2.0 * 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3) * ((1.0 + phi).powi(3) - 1.0);
+    for m in 0..2 {
+        assert!(r[&format!("max_deviation_compat{m}")] < 1e-12, "{r:?}");
+        crate::common::assert_close("f0", r[&format!("f0_compat{m}")], f0, 1e-12);
+        assert!(r[&format!("cap_share_compat{m}")] < 1e-6, "{r:?}");
+        // At 10 nm (interpolated between steps of about 2 µm) the force is
+        // within 1 % of f0: λ ≫ 10 nm.
+        crate::common::assert_close(
+            "force at 10 nm",
+            r[&format!("force_10nm_compat{m}")],
+            f0,
+            1e-2,
+        );
+    }
+    crate::common::assert_close("dbreak", r["dbreak_compat0"], v.cbrt(), 1e-12);
+}
