@@ -5,7 +5,7 @@
 //! be traced to what made it, and `rpfc sweep collect` can tabulate a
 //! folder of runs.
 //!
-//! To record something more, add a field to the object [`write`] builds;
+//! To record something more, add a field to the object [`write()`] builds;
 //! readers take fields by name and ignore ones they do not know.
 
 use super::Shared;
