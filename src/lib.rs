@@ -5,7 +5,8 @@
 //! cycle and the loop over cycles, what is measured and recorded about it;
 //! [`contact_models`] the contact laws (built-in and plugins); [`command`]
 //! the PFC command language; [`script`] the rhai engine that runs `.rhai`
-//! scripts and command lines; [`repl`] the interactive shell; [`output`]
+//! scripts and command lines; [`repl`] the interactive shell; [`sweep`]
+//! parameter sweeps run as separate processes (`rpfc sweep`); [`output`]
 //! files (save/restore, CSV, pictures, VTK); [`rheology`] viscoelastic
 //! closed forms; [`lsq`], [`math`] and [`serde_util`] small leaves.
 //! `docs/ARCHITECTURE.md` says what each layer may touch and how to add a
@@ -25,3 +26,4 @@ pub mod repl;
 pub mod rheology;
 pub mod script;
 pub mod serde_util;
+pub mod sweep;

@@ -9,7 +9,13 @@ use std::process::ExitCode;
 
 /// rpfc: a 2D discrete element program that speaks PFC2D's command language.
 #[derive(Parser, Debug)]
-#[command(name = "rpfc", version, about, long_about = None)]
+#[command(
+    name = "rpfc",
+    version,
+    about,
+    long_about = None,
+    after_help = "Parameter sweeps: rpfc sweep FILE --grid NAME=V1,V2,... (see rpfc sweep --help)."
+)]
 struct Cli {
     /// Commands to run, separated by ';' (e.g. "model new; ball list").
     #[arg(short = 'e', long = "execute", value_name = "COMMANDS")]
@@ -32,6 +38,12 @@ struct Cli {
 }
 
 fn main() -> ExitCode {
+    // `rpfc sweep ...` has options of its own: it runs rpfc as child
+    // processes and needs neither the thread pool nor a session.
+    let mut argv = std::env::args_os().skip(1).peekable();
+    if argv.peek().is_some_and(|a| a == "sweep") {
+        return rpfc::sweep::main(argv.skip(1));
+    }
     let cli = Cli::parse();
     if cli.threads == Some(0) {
         eprintln!("rpfc: --threads must be at least 1");
@@ -81,6 +93,15 @@ fn run_cli(cli: Cli) -> ExitCode {
             eprintln!("rpfc: 'run' needs a script file: rpfc run FILE.rhai");
             return ExitCode::from(2);
         }
+    }
+    // `rpfc --quiet sweep FILE`: the sweep's parser only takes over when
+    // `sweep` comes first (a command file named `sweep` still runs).
+    if args.first().map(|s| s.as_str()) == Some("sweep") && !std::path::Path::new("sweep").exists()
+    {
+        eprintln!(
+            "rpfc: 'sweep' goes first, before any option: rpfc sweep FILE --grid NAME=V1,V2,..."
+        );
+        return ExitCode::from(2);
     }
     if args.len() > 1 {
         eprintln!("rpfc: one script at a time (got {})", args.join(" "));
