@@ -134,15 +134,10 @@ pub fn run(design: &Design, opts: &Options) -> Result<u8, SweepError> {
                 }),
                 Err(e) => {
                     let r = &design.runs[index];
-                    record(
-                        &exe,
-                        design,
-                        r,
-                        &threads,
-                        &Ended::Error(e.clone()),
-                        0.0,
-                        false,
-                    )?;
+                    let ended = Ended::Error(e.clone());
+                    if let Err(w) = record(&exe, design, r, &threads, &ended, 0.0, false) {
+                        bar.suspend(|| tell(&format!("rpfc sweep: {w}")));
+                    }
                     failed_now += 1;
                     bar.suspend(|| tell(&format!("rpfc sweep: failed: {}: {e}", r.name)));
                     bar.inc(1);
@@ -167,7 +162,13 @@ pub fn run(design: &Design, opts: &Options) -> Result<u8, SweepError> {
             let r = running.swap_remove(k);
             let run = &design.runs[r.index];
             let wall = r.started.elapsed().as_secs_f64();
-            let status = record(&exe, design, run, &threads, &ended, wall, presses > 0)?;
+            // A record that cannot be written leaves the run unfinished
+            // (run again on resume); the other runs go on.
+            let status = record(&exe, design, run, &threads, &ended, wall, presses > 0)
+                .unwrap_or_else(|w| {
+                    bar.suspend(|| tell(&format!("rpfc sweep: {w}")));
+                    "failed"
+                });
             if status == "failed" {
                 failed_now += 1;
                 let dir = run.dir(&design.out);
