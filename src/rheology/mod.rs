@@ -121,7 +121,9 @@
 //!
 //! # Layout
 //!
-//! The submodules are private; everything public is re-exported here.
+//! The submodules are private and everything public of them is re-exported
+//! here, except [`estimate`], the estimators for a user's own records (sine
+//! fits, dynamic modulus, shear-band thickness), which is public as a module.
 //!
 //! * `chain.rs`: [`Chain`], its validation and normalization;
 //! * `frequency.rs`: complex compliance and modulus, steady sine response;
@@ -129,10 +131,12 @@
 //! * `creep.rs`: [`CreepSpectrum`], creep compliance;
 //! * `roots.rs`: the bracketed root finder both spectra use;
 //! * `table.rs`: [`TABLE_4_1`] and [`table_4_1`];
+//! * `estimate.rs`: [`estimate`], estimators for measured or simulated records;
 //! * `tests.rs`: test helpers and the random-chain Laplace-transform check.
 
 mod chain;
 mod creep;
+pub mod estimate;
 mod frequency;
 mod relax;
 mod roots;
