@@ -24,9 +24,26 @@
 //! rheo.table_4_1(col)             -> params of thesis Table 4.1, col 0..5 = −30, 0, 10, 30, 60, 90 °C
 //! ```
 //!
+//! Estimators on a user's own records ([`crate::rheology::estimate`]; the
+//! data are arrays of numbers, INT or FLOAT, never a single number):
+//!
+//! ```text
+//! rheo.sine_fit(t, x, f_hz [, #{drift: true}])
+//!     -> #{amplitude, phase, offset, drift, amplitude_err, phase_err,
+//!          offset_err, drift_err, rms, n}   x = offset + drift·t + A sin(ωt + φ), φ in degrees
+//! rheo.dynamic_modulus(t, stress, strain, f_hz [, #{drift: true, stress_drift: false}])
+//!     -> #{e_star, e_star_err, delta, delta_err, storage, loss, delta_energy,
+//!          e_star_peak, delta_peak_lag, e_star_peak_cycles: [..],
+//!          delta_peak_lag_cycles: [..], cycles, stress: #{sine fit}, strain: #{sine fit}}
+//! rheo.shear_band(y, u)
+//!     -> #{thickness, thickness_10_90, centre, du, u0, w, thickness_err, centre_err,
+//!          du_err, rms, iterations}   u = u0 + (du/2)(1 + tanh((y − centre)/w))
+//! ```
+//!
 //! Every error is a rhai runtime error whose message starts `rheo.<fn>:` and
 //! names the bad key or value; no input panics.
 
+use crate::rheology::estimate::{self, DynamicOptions, SineFit};
 use crate::rheology::{table_4_1, Chain, TABLE_4_1};
 use rhai::{Array, Dynamic, Engine, EvalAltResult, Map, FLOAT, INT};
 use std::fmt::Display;
@@ -195,6 +212,153 @@ fn table_params(col: INT) -> R<Dynamic> {
     Ok(Dynamic::from_map(m))
 }
 
+/// A data array (INT or FLOAT elements) for an estimator.
+fn data(func: &str, what: &str, v: &Dynamic) -> R<Vec<f64>> {
+    if !v.is_array() {
+        return fail(
+            func,
+            format!("{what} must be an array of numbers, got {}", v.type_name()),
+        );
+    }
+    num_list(func, what, v)
+}
+
+/// The boolean options of an estimator's map: `(key, default)` pairs in,
+/// values out in the same order; unknown keys and non-booleans are errors.
+fn flags<const N: usize>(func: &str, opts: &Dynamic, keys: [(&str, bool); N]) -> R<[bool; N]> {
+    if !opts.is_map() {
+        return fail(
+            func,
+            format!(
+                "options must be a map such as #{{drift: true}}, got {}",
+                opts.type_name()
+            ),
+        );
+    }
+    let mut out = keys.map(|k| k.1);
+    for (k, v) in opts.clone().cast::<Map>() {
+        let Some(i) = keys.iter().position(|key| key.0 == k.as_str()) else {
+            let allowed: Vec<&str> = keys.iter().map(|k| k.0).collect();
+            return fail(
+                func,
+                format!("unknown option '{k}' (allowed: {})", allowed.join(", ")),
+            );
+        };
+        out[i] = v.as_bool().or_else(|_| {
+            fail(
+                func,
+                format!(
+                    "option {k} must be true or false, got {} ({v})",
+                    v.type_name()
+                ),
+            )
+        })?;
+    }
+    Ok(out)
+}
+
+fn sine_map(f: &SineFit) -> Map {
+    let mut m = map_of(&[
+        ("amplitude", f.amplitude),
+        ("phase", f.phase),
+        ("offset", f.offset),
+        ("drift", f.drift),
+        ("amplitude_err", f.amplitude_err),
+        ("phase_err", f.phase_err),
+        ("offset_err", f.offset_err),
+        ("drift_err", f.drift_err),
+        ("rms", f.rms),
+    ])
+    .cast::<Map>();
+    m.insert("n".into(), Dynamic::from_int(f.n as INT));
+    m
+}
+
+fn floats(v: &[f64]) -> Dynamic {
+    Dynamic::from_array(v.iter().map(|&x| Dynamic::from_float(x)).collect())
+}
+
+fn sine_fit(t: Dynamic, x: Dynamic, f_hz: Dynamic, opts: Option<Dynamic>) -> R<Map> {
+    const F: &str = "sine_fit";
+    let [drift] = match opts {
+        Some(o) => flags(F, &o, [("drift", false)])?,
+        None => [false],
+    };
+    let (t, x, f) = (data(F, "t", &t)?, data(F, "x", &x)?, num(F, "f_hz", &f_hz)?);
+    let fit = estimate::sine_fit(&t, &x, f, drift).or_else(|e| fail(F, e.msg))?;
+    Ok(sine_map(&fit))
+}
+
+fn dynamic_modulus(
+    t: Dynamic,
+    stress: Dynamic,
+    strain: Dynamic,
+    f_hz: Dynamic,
+    opts: Option<Dynamic>,
+) -> R<Map> {
+    const F: &str = "dynamic_modulus";
+    let d = DynamicOptions::default();
+    let [strain_drift, stress_drift] = match opts {
+        Some(o) => flags(
+            F,
+            &o,
+            [("drift", d.strain_drift), ("stress_drift", d.stress_drift)],
+        )?,
+        None => [d.strain_drift, d.stress_drift],
+    };
+    let t = data(F, "t", &t)?;
+    let stress = data(F, "stress", &stress)?;
+    let strain = data(F, "strain", &strain)?;
+    let f = num(F, "f_hz", &f_hz)?;
+    let opts = DynamicOptions {
+        strain_drift,
+        stress_drift,
+    };
+    let r = estimate::dynamic_modulus(&t, &stress, &strain, f, opts).or_else(|e| fail(F, e.msg))?;
+    let mut m = map_of(&[
+        ("e_star", r.e_star),
+        ("e_star_err", r.e_star_err),
+        ("delta", r.delta),
+        ("delta_err", r.delta_err),
+        ("storage", r.storage),
+        ("loss", r.loss),
+        ("delta_energy", r.delta_energy),
+        ("e_star_peak", r.e_star_peak),
+        ("delta_peak_lag", r.delta_peak_lag),
+    ])
+    .cast::<Map>();
+    m.insert("e_star_peak_cycles".into(), floats(&r.e_star_peak_cycles));
+    m.insert(
+        "delta_peak_lag_cycles".into(),
+        floats(&r.delta_peak_lag_cycles),
+    );
+    m.insert("cycles".into(), Dynamic::from_int(r.cycles as INT));
+    m.insert("stress".into(), Dynamic::from_map(sine_map(&r.stress)));
+    m.insert("strain".into(), Dynamic::from_map(sine_map(&r.strain)));
+    Ok(m)
+}
+
+fn shear_band(y: Dynamic, u: Dynamic) -> R<Map> {
+    const F: &str = "shear_band";
+    let (y, u) = (data(F, "y", &y)?, data(F, "u", &u)?);
+    let b = estimate::shear_band(&y, &u).or_else(|e| fail(F, e.msg))?;
+    let mut m = map_of(&[
+        ("thickness", b.thickness),
+        ("thickness_10_90", b.thickness_10_90),
+        ("thickness_err", b.thickness_err),
+        ("centre_err", b.centre_err),
+        ("du_err", b.du_err),
+        ("centre", b.centre),
+        ("du", b.du),
+        ("u0", b.u0),
+        ("w", b.w),
+        ("rms", b.rms),
+    ])
+    .cast::<Map>();
+    m.insert("iterations".into(), Dynamic::from_int(b.iterations as INT));
+    Ok(m)
+}
+
 /// Registers the `RheoApi` type and its methods (see the module documentation).
 /// The caller provides the `rheo` object itself (a `RheoApi` value).
 pub fn register(e: &mut Engine) {
@@ -296,6 +460,31 @@ pub fn register(e: &mut Engine) {
             .collect())
     });
     e.register_fn("table_4_1", |_: &mut RheoApi, col: INT| table_params(col));
+    e.register_fn(
+        "sine_fit",
+        |_: &mut RheoApi, t: Dynamic, x: Dynamic, f: Dynamic| sine_fit(t, x, f, None),
+    );
+    e.register_fn(
+        "sine_fit",
+        |_: &mut RheoApi, t: Dynamic, x: Dynamic, f: Dynamic, o: Dynamic| {
+            sine_fit(t, x, f, Some(o))
+        },
+    );
+    e.register_fn(
+        "dynamic_modulus",
+        |_: &mut RheoApi, t: Dynamic, s: Dynamic, e: Dynamic, f: Dynamic| {
+            dynamic_modulus(t, s, e, f, None)
+        },
+    );
+    e.register_fn(
+        "dynamic_modulus",
+        |_: &mut RheoApi, t: Dynamic, s: Dynamic, e: Dynamic, f: Dynamic, o: Dynamic| {
+            dynamic_modulus(t, s, e, f, Some(o))
+        },
+    );
+    e.register_fn("shear_band", |_: &mut RheoApi, y: Dynamic, u: Dynamic| {
+        shear_band(y, u)
+    });
 }
 
 #[cfg(test)]
