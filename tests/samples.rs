@@ -1,5 +1,6 @@
-//! The sample-preparation and test scripts of `scripts/samples/`, run as a
-//! user runs them (with `--set` parameters), their reports checked.
+//! The sample-preparation and test scripts of `scripts/samples/` and the
+//! experiments of `scripts/experiments/` built on them, run as a user runs
+//! them (with `--set` parameters), their reports checked.
 
 mod common;
 use common::assert_close;
@@ -106,5 +107,50 @@ fn oilsand_sample_has_its_bitumen_content_and_phase_models() {
         for k in ["stress_error_x", "stress_error_y"] {
             assert!(r[k].abs() < 0.01, "{k} = {}", r[k]);
         }
+    }
+}
+
+/// The direct shear test (`scripts/experiments/dst.rhai`) at `size=smoke`
+/// on the bitumen-free sample (40 grains): the peak stress ratio grows with
+/// the interparticle friction (μ = 0.2 against 0.5, by more than 0.2); the
+/// denser-acting μ = 0.5 sample first contracts, then dilates; the work the
+/// walls did is accounted for by the contacts' stored and dissipated energy
+/// within 5 % (local damping is off while shearing); the shear band is
+/// narrower than the box.
+#[cfg_attr(
+    debug_assertions,
+    ignore = "two direct shear tests of 40 clumps: run in release"
+)]
+#[test]
+fn direct_shear_peak_grows_with_friction_and_its_work_balances() {
+    let run = |mu: &str| {
+        common::run_script(
+            "scripts/experiments/dst.rhai",
+            &format!("dst-{mu}"),
+            &[("size", "smoke"), ("bitumen", "0"), ("fric", mu)],
+        )
+    };
+    let lo = run("0.2");
+    let hi = run("0.5");
+    eprintln!("μ 0.2: {lo:?}\nμ 0.5: {hi:?}");
+    assert!(
+        hi["peak_stress_ratio"] > lo["peak_stress_ratio"] + 0.2,
+        "peak τ/σ {} (μ 0.5) against {} (μ 0.2)",
+        hi["peak_stress_ratio"],
+        lo["peak_stress_ratio"]
+    );
+    assert!(hi["min_v_over_H"] < 0.0, "no contraction: {hi:?}");
+    assert!(hi["final_v_over_H"] > 0.0, "no dilation: {hi:?}");
+    for r in [&lo, &hi] {
+        assert!(
+            r["work_balance"].abs() < 0.05,
+            "balance {}",
+            r["work_balance"]
+        );
+        assert_eq!(r["local_damping_share"], 0.0);
+        assert!(
+            r["band_thickness"] > 0.0 && r["band_thickness"] < r["box_height"],
+            "{r:?}"
+        );
     }
 }
