@@ -154,3 +154,40 @@ fn direct_shear_peak_grows_with_friction_and_its_work_balances() {
         );
     }
 }
+
+/// The cyclic biaxial test (`scripts/experiments/cbt.rhai`) at
+/// `size=smoke` (40 grains, 194 bitumen balls, three cycles at 5 Hz): the
+/// strain lags the stress, 0° < δ < 90° by the sinusoid fit and by the
+/// dissipated energy, and the dynamic modulus falls as the temperature
+/// rises from −30 to 30 °C (Table 4.3's Burgers parameters soften).
+#[cfg_attr(
+    debug_assertions,
+    ignore = "two cyclic tests on the three-phase sample: run in release"
+)]
+#[test]
+fn cyclic_biaxial_strain_lags_and_softens_with_temperature() {
+    let run = |t: &str| {
+        common::run_script(
+            "scripts/experiments/cbt.rhai",
+            &format!("cbt{t}"),
+            &[("size", "smoke"), ("temperature", t)],
+        )
+    };
+    let cold = run("-30");
+    let warm = run("30");
+    eprintln!("-30 °C: {cold:?}\n30 °C: {warm:?}");
+    for r in [&cold, &warm] {
+        for k in ["delta", "delta_energy"] {
+            assert!(r[k] > 0.0 && r[k] < 90.0, "{k} = {}", r[k]);
+        }
+        // The fit's own error is small next to δ.
+        assert!(r["delta_err"] < 0.5 * r["delta"], "{r:?}");
+        assert!(r["inertial_number"] < 1e-3, "{r:?}");
+    }
+    assert!(
+        warm["e_star"] + 3.0 * (warm["e_star_err"] + cold["e_star_err"]) < cold["e_star"],
+        "E* {} at 30 °C against {} at -30 °C",
+        warm["e_star"],
+        cold["e_star"]
+    );
+}

@@ -5,14 +5,16 @@
 // orientation of the grains' long axes after compression (doubled-angle
 // circular mean, so 0° and 180° are the same) and draws a rose of them.
 //
-//   rpfc scripts/samples/anisotropic.rhai [--set theta=30] [--set n=300] [--out out/aniso]
+//   rpfc scripts/samples/anisotropic.rhai [--set theta=30] [--set n=300] [--set size=smoke] [--out out/aniso]
 //
 // theta < 0 (the default) runs θ = 0°, 30°, 60°, 90° one after another.
 
 let theta_set = param("theta", -1.0);
-let n = param("n", 300);
+let size = param("size", "default");   // smoke: 80 clumps, a quick look
+let smoke = size == "smoke";
+let n = param("n", if smoke { 80 } else { 300 });
 let stress = param("stress", 1.0e5);      // isotropic target, Pa
-let max_rounds = param("rounds", 40);      // of 5000 cycles each
+let max_rounds = param("rounds", if smoke { 15 } else { 40 });   // of 5000 cycles each
 let thetas = if theta_set < 0.0 { [0.0, 30.0, 60.0, 90.0] } else { [theta_set] };
 let results = [];
 

@@ -1,7 +1,7 @@
 // rock_ucs.rhai: a parallel-bonded rock specimen and its unconfined
 // compression test, with crack tracking from bond_break events in rhai.
 //
-//   rpfc scripts/samples/rock_ucs.rhai [--set ten=1e7 --set coh=5e7 --set width=0.02]
+//   rpfc scripts/samples/rock_ucs.rhai [--set ten=1e7 --set coh=5e7 --set width=0.02] [--set size=smoke]
 //
 // 1. An unbonded sample: discs distributed to porosity 0.1 between four
 //    walls, brought to equilibrium, the side walls removed.
@@ -17,7 +17,8 @@
 
 let ten = param("ten", 1.0e7);
 let coh = param("coh", 5.0e7);
-let width = param("width", 0.02);
+let size = param("size", "default");   // smoke: a specimen half as wide
+let width = param("width", if size == "smoke" { 0.01 } else { 0.02 });
 let rate = param("rate", 2.0);
 let height = 2.0 * width;
 let hw = width / 2.0;
