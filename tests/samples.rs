@@ -191,3 +191,36 @@ fn cyclic_biaxial_strain_lags_and_softens_with_temperature() {
         cold["e_star"]
     );
 }
+
+/// The anisotropy study (`scripts/experiments/anisotropy.rhai`) at
+/// `size=smoke` (θ = 0° and 90°, 80 clumps each): each load–unload cycle to
+/// 0.5 % axial strain shows hysteresis — the loop encloses at least a tenth
+/// of the work of the loading branch's triangle (½·q_peak·0.5 %), and
+/// axial strain is left when the deviator is back to zero.
+#[cfg_attr(
+    debug_assertions,
+    ignore = "load-unload cycles of two clump samples: run in release"
+)]
+#[test]
+fn anisotropy_loops_show_hysteresis() {
+    let r = common::run_script(
+        "scripts/experiments/anisotropy.rhai",
+        "anisotropy",
+        &[("size", "smoke")],
+    );
+    eprintln!("{r:?}");
+    for t in ["0.0", "90.0"] {
+        let q = r[&format!("peak_q_{t}")];
+        assert!(q > 0.0, "θ {t}: peak q {q}");
+        let area = r[&format!("loop_area_{t}")];
+        assert!(
+            area > 0.1 * 0.5 * q * 0.005,
+            "θ {t}: loop area {area}, peak q {q}"
+        );
+        let plastic = r[&format!("plastic_strain_{t}")];
+        assert!(
+            plastic > 0.0 && plastic < 0.005,
+            "θ {t}: strain left {plastic}"
+        );
+    }
+}
