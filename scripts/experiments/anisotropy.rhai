@@ -11,6 +11,9 @@
 //   rpfc scripts/experiments/anisotropy.rhai [--set size=smoke] [--set theta=30]
 //        [--set confine=1.5e5] [--out out/anisotropy]
 //
+// Run it from the repository's folder: scripts/samples/anisotropic.rhai is
+// found relative to it.
+//
 // Where the thesis is silent this script chose:
 // - the samples are anisotropic.rhai's (linear contacts, emod 1e8, friction
 //   0.5, dashpots 0.3), consolidated at the confining stress;

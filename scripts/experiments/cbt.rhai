@@ -9,6 +9,9 @@
 //   rpfc scripts/experiments/cbt.rhai [--set size=smoke] [--set bitumen=0.135]
 //        [--set temperature=30] [--set freq=10] [--set sides=servo] [--out out/cbt]
 //
+// Run it from the repository's folder: the sample script is found relative
+// to it (`--set sample=path/to/oilsand.rhai` from elsewhere).
+//
 // Where the thesis is silent this script chose:
 // - the sample is oilsand.rhai's at `bitumen` (0.085; Table 5.1 also has
 //   0.135) and `temperature` (−30, 0, 10, 30 °C, Table 4.3), consolidated

@@ -9,6 +9,9 @@
 //   rpfc scripts/experiments/dst.rhai [--set size=smoke] [--set normal_stress=2e5]
 //        [--set temperature=30] [--set bitumen=0] [--set fric=0.5] [--out out/dst]
 //
+// Run it from the repository's folder: the sample script is found relative
+// to it (`--set sample=path/to/oilsand.rhai` from elsewhere).
+//
 // Where the thesis is silent this script chose:
 // - the sample is oilsand.rhai's (8.5 % bitumen by weight; `--set
 //   bitumen=0` gives the bitumen-free sample of §4.5.3.3 at porosity 0.22),
