@@ -439,3 +439,39 @@ fn servo_on_contacts_with_dashpots_does_not_ring() {
         jump / 1e5
     );
 }
+
+/// A wide platen touching one disc of eleven, the other ten 10 mm below it,
+/// inside the search margin (0.2 r = 20 mm): only the touching contact
+/// counts in the servo's stiffness, so it still removes the fraction α =
+/// 0.8 of the error each cycle and reaches its target in 20 cycles to
+/// 1e-9. Counting the ten untouched contacts too (as it did) would make
+/// K eleven times too large and leave (1 − 0.8/11)^20 = 22 % of the error:
+/// on a soft bed under a crawler shoe that held the platen short of its
+/// target for tens of seconds.
+#[test]
+fn servo_counts_only_contacts_it_touches_or_is_about_to() {
+    let s = session();
+    let mut src = String::from(
+        "model domain extent -2 2\n\
+         contact cmat default model linear property kn 1e6\n",
+    );
+    for i in 0..11 {
+        let x = -1.25 + 0.25 * i as f64;
+        let y = if i == 5 { 0.0 } else { -0.01 };
+        src += &format!("ball create radius 0.1 position ({x},{y})\n");
+    }
+    src += "ball attribute density 1000\n\
+            ball fix velocity spin\n\
+            wall create vertices -1.4 0.0999 1.4 0.0999 id 1\n\
+            model mechanical timestep fix 1e-4\n\
+            wall servo activate on force-y -1000 range id 1\n\
+            model cycle 20\n";
+    run(&s, &src);
+    assert_eq!(eval_f64(&s, "contact.list().len()"), 11.0);
+    assert_close(
+        "contact force",
+        eval_f64(&s, "wall.find(1).force_contact.y"),
+        1000.0,
+        1e-9,
+    );
+}

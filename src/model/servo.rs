@@ -25,12 +25,16 @@
 //! kₙΔtΔv. Without it a servo on contacts with `dp_nratio` 0.3 rang from
 //! cycle to cycle at a standard deviation of 120 % of its target
 //! (tests/servo.rs); PFC's Σkₙ is what remains without dashpots.
-//! The contacts counted are all the wall's contacts, touching or within
-//! the search margin, as the automatic timestep counts them: a contact
-//! about to touch already slows the wall, and the first cycle after the
-//! search has a gain before any contact is active.
-//! With no contact (K = 0) the wall moves at v_max towards the bodies, or
-//! stays where it is if no v_max is set (a warning says so).
+//! The contacts counted are those touching and those whose gap the wall
+//! closes within two steps at its present speed (|v·n̂| Δt each), so a
+//! contact about to touch already slows the wall. Contacts further inside
+//! the search margin do not count: on a soft bed under a short platen
+//! (a crawler shoe) they outnumbered the touching ones ten to one and
+//! held the wall to a tenth of its speed, short of its target for tens
+//! of seconds. Where none counts the wall moves at v_max towards the
+//! bodies; without a v_max it counts every contact in the margin
+//! instead (it approaches slowly), and with none at all it stays where it
+//! is (a warning says so).
 //!
 //! The servo runs in stage 10 just before the walls move, after the
 //! callbacks at 9.0 that may change its target (a stress times the
@@ -77,9 +81,12 @@ pub struct Servo {
     /// Whether the gain is computed this cycle.
     #[serde(skip)]
     due: bool,
-    /// K summed this cycle.
+    /// K summed this cycle over the contacts that count.
     #[serde(skip)]
     stiffness: f64,
+    /// K summed this cycle over the other contacts in the search margin.
+    #[serde(skip)]
+    stiffness_margin: f64,
 }
 
 impl Default for Servo {
@@ -96,6 +103,7 @@ impl Default for Servo {
             warned: false,
             due: false,
             stiffness: 0.0,
+            stiffness_margin: 0.0,
         }
     }
 }
@@ -186,6 +194,7 @@ impl World {
             s.due = s.active && s.since_update >= s.gain_update.max(1);
             if s.due {
                 s.stiffness = 0.0;
+                s.stiffness_margin = 0.0;
                 any_due = true;
             }
         }
@@ -213,10 +222,16 @@ impl World {
                 // The normal now (a contact the search just made has none
                 // yet).
                 let g = self.pair_geometry(c.kind, e1, wk, c.facet as usize);
-                let s = &mut self.bodies.walls[wk].servo;
+                let wall = &mut self.bodies.walls[wk];
+                let s = &mut wall.servo;
                 let n = s.direction();
                 let (cn, ct) = (g.normal.dot(n), g.normal.perp().dot(n));
-                s.stiffness += (k.kn + dn / dt) * cn * cn + (k.ks + ds / dt) * ct * ct;
+                let kc = (k.kn + dn / dt) * cn * cn + (k.ks + ds / dt) * ct * ct;
+                if g.gap <= 2.0 * wall.vel.dot(n).abs() * dt {
+                    s.stiffness += kc;
+                } else {
+                    s.stiffness_margin += kc;
+                }
             }
         }
         for w in &mut self.bodies.walls {
@@ -225,8 +240,12 @@ impl World {
                 continue;
             }
             if s.due {
-                s.gain =
-                    (s.stiffness > 0.0 && dt > 0.0).then(|| s.gain_factor / (s.stiffness * dt));
+                let k = if s.stiffness == 0.0 && s.vmax.is_none() {
+                    s.stiffness_margin
+                } else {
+                    s.stiffness
+                };
+                s.gain = (k > 0.0 && dt > 0.0).then(|| s.gain_factor / (k * dt));
                 s.since_update = 0;
             }
             s.since_update = s.since_update.saturating_add(1);
