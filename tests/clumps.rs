@@ -102,6 +102,40 @@ fn a_clump_in_free_flight_keeps_momentum_and_angular_momentum() {
     assert_close("pebble distance from the centroid", r(&s), r1, 1e-12);
 }
 
+/// `clump attribute displacement` resets what the clump and its pebbles
+/// have moved (pictures and contours read the pebbles'), and the
+/// displacement then accumulates again from zero.
+#[test]
+fn clump_displacement_can_be_reset() {
+    let s = session();
+    run(
+        &s,
+        "model domain extent -100 100\n\
+         clump create id 1 pebbles 2 0.1 (0,0) 0.08 (0.12,0.02) density 2500\n\
+         clump attribute velocity (1.5,-0.5)\n\
+         model mechanical timestep fix 1e-3\n\
+         model cycle 1000\n",
+    );
+    assert_close("x moved", f(&s, "clump.find(1).disp.x"), 1.5, 1e-12);
+    assert_close(
+        "pebble x moved",
+        f(&s, "clump.find(1).pebbles[1].disp.x"),
+        1.5,
+        1e-12,
+    );
+    cmd(&s, "clump attribute displacement (0,0) range id 1");
+    assert_eq!(f(&s, "clump.find(1).disp.x"), 0.0);
+    assert_eq!(f(&s, "clump.find(1).pebbles[0].disp.y"), 0.0);
+    cmd(&s, "model cycle 500");
+    assert_close("y moved since", f(&s, "clump.find(1).disp.y"), -0.25, 1e-12);
+    assert_close(
+        "pebble y moved since",
+        f(&s, "clump.find(1).pebbles[1].disp.y"),
+        -0.25,
+        1e-12,
+    );
+}
+
 #[test]
 fn pebbles_of_one_clump_never_touch_but_clumps_do() {
     let s = session();

@@ -524,10 +524,12 @@ enum Attr {
     Spin(f64),
     ForceApp(Vec2),
     MomentApp(f64),
+    Disp(Vec2),
 }
 
 /// `clump attribute density d | damp a | velocity v | velocity-x f |
-/// velocity-y f | spin w | force-applied v | moment-applied m … [range]`.
+/// velocity-y f | spin w | force-applied v | moment-applied m |
+/// displacement v … [range]`.
 pub fn attribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     let mut set = Vec::new();
     let mut r = Range::default();
@@ -540,6 +542,7 @@ pub fn attribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErr
         "spin",
         "force-applied",
         "moment-applied",
+        "displacement",
         "range",
     ])? {
         set.push(match k {
@@ -554,6 +557,7 @@ pub fn attribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErr
             "spin" => Attr::Spin(cur.number("spin")?),
             "force-applied" => Attr::ForceApp(cur.vector("force-applied")?),
             "moment-applied" => Attr::MomentApp(cur.number("moment-applied")?),
+            "displacement" => Attr::Disp(cur.vector("displacement")?),
             _ => {
                 r = range::parse_for(cur, Target::Clump)?;
                 break;
@@ -563,7 +567,9 @@ pub fn attribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErr
     cur.finish()?;
     if set.is_empty() {
         return Err(
-            cur.err("an attribute: density, damp, velocity, spin, force-applied, moment-applied")
+            cur.err(
+                "an attribute: density, damp, velocity, spin, force-applied, moment-applied, displacement",
+            )
         );
     }
     let mut w = host.world();
@@ -584,6 +590,12 @@ pub fn attribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErr
                 Attr::Spin(s) => c.spin[k] = s,
                 Attr::ForceApp(f) => c.force_app[k] = f,
                 Attr::MomentApp(m) => c.moment_app[k] = m,
+                Attr::Disp(_) => {}
+            }
+        }
+        for a in &set {
+            if let Attr::Disp(d) = *a {
+                w.set_clump_displacement(k, d);
             }
         }
         w.sync_clump(k);

@@ -481,7 +481,7 @@ pub static COMMANDS: &[Spec] = &[
     Spec {
         path: "clump attribute",
         aliases: &[],
-        usage: "clump attribute density d | damp a | velocity (x,y) | velocity-x f | velocity-y f | spin w | force-applied (x,y) | moment-applied m … [range]",
+        usage: "clump attribute density d | damp a | velocity (x,y) | velocity-x f | velocity-y f | spin w | force-applied (x,y) | moment-applied m | displacement (x,y) … [range]",
         text: "Sets clump values (the pebbles follow).",
         run: clump::attribute,
     },

@@ -325,6 +325,15 @@ impl World {
     pub fn clumps_mut(&mut self) -> &mut Clumps {
         &mut self.bodies.clumps
     }
+    /// Sets clump `k`'s accumulated displacement and its pebbles' (pictures
+    /// and contours read the pebbles').
+    pub fn set_clump_displacement(&mut self, k: usize, d: Vec2) {
+        let b = &mut self.bodies;
+        b.clumps.disp[k] = d;
+        for p in b.clumps.pebbles(k) {
+            b.balls.disp[b.clumps.pebble[p] as usize] = d;
+        }
+    }
     /// Number of balls that are not pebbles (what `ball.num` counts).
     pub fn ball_num(&self) -> usize {
         self.bodies.balls.len() - self.bodies.clumps.pebble.len()
