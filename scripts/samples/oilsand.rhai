@@ -7,7 +7,8 @@
 // isotropic equilibrium by four servo-controlled walls.
 //
 //   rpfc scripts/samples/oilsand.rhai [--set bitumen=0.135] [--set temperature=-30]
-//        [--set porosity=0.18] [--set grains=outlines.dxf] [--set size=smoke] [--out out/oilsand]
+//        [--set porosity=0.18] [--set grains=outlines.dxf] [--set size=smoke]
+//        [--set scale=50] [--set aspect=3] [--out out/oilsand]
 //
 // Where the thesis is silent this script chose:
 // - bitumen content w is by weight of the solids, m_b / (m_q + m_b), and
@@ -27,6 +28,9 @@
 // - grains: closed polylines of a DXF file when `grains` names one (one
 //   template per outline), else three seeded random outlines (elongation
 //   1.5–2, roughness 0.1–0.15), bubble-packed with ≥ 10 pebbles;
+// - `scale` multiplies every size (grains and bitumen balls; 1 by default,
+//   50 for the thesis's upscaled crawler bed, §4.3.3), `aspect` is the
+//   vessel's width over its height (1: square);
 // - preparation in density-scaled time (`timestep scale`, Δt = 1e-4 s):
 //   the servo stage then spans tens of seconds, well beyond the Kelvin
 //   retardation times C_k/K_k of Table 4.3 (0.5–0.8 s), so the bitumen's
@@ -46,9 +50,11 @@ let phi = param("porosity", if w_b > 0.0 { 0.18 } else { 0.22 });
 let temp = param("temperature", 10);        // °C: -30, 0, 10 or 30 (Table 4.3)
 let n_q = param("n", if smoke { 40 } else { 150 });   // quartz grains
 let stress = param("stress", 1.0e5);        // isotropic target, Pa
-let rb = param("rb", 1.5e-4);               // bitumen ball radius, m
-let dmin = param("dmin", 6.0e-4);
-let dmax = param("dmax", 2.36e-3);
+let scale = param("scale", 1.0);            // particle upscaling (§4.3.3: 50)
+let aspect = param("aspect", 1.0);          // vessel width / height
+let rb = param("rb", 1.5e-4) * scale;       // bitumen ball radius, m
+let dmin = param("dmin", 6.0e-4) * scale;
+let dmax = param("dmax", 2.36e-3) * scale;
 let grains = param("grains", "");
 let seed = param("seed", 10001);
 let max_rounds = param("rounds", if smoke { 60 } else { 100 });
@@ -57,6 +63,7 @@ let rho_q = 2567.0;
 let rho_b = 1010.0;
 if w_b < 0.0 || w_b >= 1.0 { throw `bitumen must be in [0, 1), got ${w_b}`; }
 if phi <= 0.0 || phi >= 1.0 { throw `porosity must be in (0, 1), got ${phi}`; }
+if scale <= 0.0 || aspect <= 0.0 { throw `scale and aspect must be positive, got ${scale} and ${aspect}`; }
 
 // Table 4.3, columns -30, 0, 10, 30 °C (GPa, GPa·s).
 let col = switch temp { -30 => 0, 0 => 1, 10 => 2, 30 => 3,
@@ -83,12 +90,13 @@ fn burger_props(t, col) {
 let d2 = (dmin * dmin + dmin * dmax + dmax * dmax) / 3.0;   // <d²>, d uniform
 let a_q = n_q * PI / 4.0 * d2;
 let a_b = a_q * (w_b / (1.0 - w_b)) * rho_q / rho_b;
-let half = ((a_q + a_b) / 0.45).sqrt() / 2.0;
+let half_y = ((a_q + a_b) / 0.45 / aspect).sqrt() / 2.0;
+let half_x = aspect * half_y;
 let fric_q = (PI / 6.0).tan();
 let fric_prep = param("fric_prep", 0.2);   // friction while the vessel closes
 
 command("model new");
-command(`model domain extent ${-2.0 * half} ${2.0 * half}`);
+command(`model domain extent ${-2.0 * half_x} ${2.0 * half_x} ${-2.0 * half_x} ${2.0 * half_x}`);
 command(`model random ${seed}`);
 let dt_prep = param("dt", 1e-4);
 command(`model mechanical timestep scale ${dt_prep}`);
@@ -104,7 +112,7 @@ command(`contact cmat default model linear method deformability emod 5e9 kratio 
 command(`contact cmat add 1 model burger property${burger_props(bb, col)} bur_fric ${fric_prep} range group 'bitumen' matches 2`);
 command(`contact cmat add 2 model burger property${burger_props(bq, col)} bur_fric ${fric_prep} range group 'bitumen'`);
 command("contact cmat add 3 model linear method deformability emod 5e9 kratio 1.5 property fric 0 dp_nratio 0.3 dp_sratio 0.3 range contact type 'pebble-facet'");
-command(`wall generate name 'vessel' box ${-half} ${half} ${-half} ${half}`);
+command(`wall generate name 'vessel' box ${-half_x} ${half_x} ${-half_y} ${half_y}`);
 
 // Quartz grain templates.
 let templates = [];
@@ -122,17 +130,17 @@ let tw = `templates ${templates.len()}`;
 for t in templates { tw += ` '${t}' 1`; }
 
 // The grains, then the bitumen balls in the space left, none overlapping.
-command(`clump generate number ${n_q} diameter ${dmin} ${dmax} ${tw} box ${-half} ${half} ${-half} ${half} azimuth 0 180 density ${rho_q} group 'quartz' tries 2000000`);
+command(`clump generate number ${n_q} diameter ${dmin} ${dmax} ${tw} box ${-half_x} ${half_x} ${-half_y} ${half_y} azimuth 0 180 density ${rho_q} group 'quartz' tries 2000000`);
 // As many bitumen balls as the weight fraction asks of the grains placed.
 let m_grains = 0.0;
 for c in clump.list() { m_grains += c.mass; }
 let n_b = (m_grains * w_b / (1.0 - w_b) / (rho_b * PI * rb * rb)).round().to_int();
-command(`ball generate number ${n_b} radius ${rb} ${rb} box ${-half} ${half} ${-half} ${half} group 'bitumen' tries 2000000`);
+command(`ball generate number ${n_b} radius ${rb} ${rb} box ${-half_x} ${half_x} ${-half_y} ${half_y} group 'bitumen' tries 2000000`);
 // Little damping while the vessel closes, so bodies pushed by the walls
 // travel on into the voids instead of piling up against them.
 command(`ball attribute density ${rho_b} damp 0.1 range group 'bitumen'`);
 command("clump attribute damp 0.1");
-print(`oilsand: ${clump.num()} quartz grains, ${ball.num()} bitumen balls, vessel ${2.0 * half * 1e3} mm, w = ${w_b}, target porosity ${phi}, ${temp} °C`);
+print(`oilsand: ${clump.num()} quartz grains, ${ball.num()} bitumen balls, vessel ${2.0 * half_x * 1e3} × ${2.0 * half_y * 1e3} mm, w = ${w_b}, target porosity ${phi}, ${temp} °C`);
 
 // Isotropic equilibrium under servo walls: each target is σ times the
 // current length of its side (PFC's convention: a target pushes inwards),
@@ -183,30 +191,39 @@ fn stress_errors() {
     let syy = (wall.find("vesselTop").force_contact_y - wall.find("vesselBottom").force_contact_y) / (2.0 * side_x());
     [sxx / stress - 1.0, syy / stress - 1.0]
 }
-// Compaction at a low friction (fric_prep, 0.2): the walls close at a speed of 1e-3 of the
-// bitumen radius per cycle until the porosity is reached, pausing while
+// Compaction at a low friction (fric_prep, 0.2): the walls close at a speed of
+// `close_speed` (1e-3) of the bitumen radius per cycle until the porosity is reached, pausing while
 // the stress is above five times the target (a loose sample under a force
-// servo would creep shut at the servo's err/k per cycle).
-let v = 1e-3 * rb / dt_prep;
+// servo would creep shut at the servo's err/k per cycle). In a vessel
+// wider than high each pair of walls moves at a speed in proportion to its
+// distance, v·2w/(w + h) and v·2h/(w + h), so the strain is the same both
+// ways (at equal speeds the sides of a wide vessel packed their ends and
+// left its middle loose).
+let v = param("close_speed", 1e-3) * rb / dt_prep;
 fn close_walls(v) {
-    command(`wall attribute velocity-x ${-v} range set name 'vesselRight'`);
-    command(`wall attribute velocity-x ${v} range set name 'vesselLeft'`);
-    command(`wall attribute velocity-y ${-v} range set name 'vesselTop'`);
-    command(`wall attribute velocity-y ${v} range set name 'vesselBottom'`);
+    let w = side_x();
+    let h = side_y();
+    let vx = v * (2.0 * w / (w + h));
+    let vy = v * (2.0 * h / (w + h));
+    command(`wall attribute velocity-x ${-vx} range set name 'vesselRight'`);
+    command(`wall attribute velocity-x ${vx} range set name 'vesselLeft'`);
+    command(`wall attribute velocity-y ${-vy} range set name 'vesselTop'`);
+    command(`wall attribute velocity-y ${vy} range set name 'vesselBottom'`);
 }
-// The cycles left to the target area solid/(1 − φ) at this speed, so the
+// The cycles left to the target area solid/(1 − φ) at these speeds, so the
 // last block stops on the porosity rather than up to 500 cycles past it.
 fn cycles_to_target(solid, phi, v, dt) {
     let w = side_x();
     let h = side_y();
     let a = solid / (1.0 - phi);
-    // (w − s)(h − s) = a, s = 2 v dt n: the smaller root.
-    let b = w + h;
-    let s = (b - (b * b - 4.0 * (w * h - a)).sqrt()) / 2.0;
-    (s / (2.0 * v * dt)).ceiling().to_int()
+    // w(1 − e)·h(1 − e) = a; each side closes by e at 2·v·2/(w + h) per cycle.
+    let e = 1.0 - (a / (w * h)).sqrt();
+    (e * (w + h) / (4.0 * v * dt)).ceiling().to_int()
 }
 let prep = 0;
 let closing = 0;
+// At most twice the blocks the closing needs at full speed, plus pauses.
+let max_blocks = 2 * cycles_to_target(solid, phi, v, dt_prep) / 500 + 10 * max_rounds;
 loop {
     let e = stress_errors();
     let paused = e[0] > 4.0 || e[1] > 4.0;
@@ -215,7 +232,7 @@ loop {
     command(`model cycle ${n}`);
     closing += n;
     prep += 1;
-    if porosity_now(solid) <= phi || prep >= 10 * max_rounds { break; }
+    if porosity_now(solid) <= phi || prep >= max_blocks { break; }
 }
 command("wall attribute velocity 0 0");
 command("ball attribute damp 0.7");
@@ -223,7 +240,7 @@ command("clump attribute damp 0.7");
 print(`oilsand: closed at friction ${fric_prep} to porosity ${porosity_now(solid)} in ${closing} cycles`);
 let reached = porosity_now(solid);
 if reached > phi + 0.01 {
-    print(`oilsand: warning: the vessel stopped closing at porosity ${reached} after ${prep * 500} cycles; the target ${phi} needs more cycles (rounds), less friction while closing (fric_prep) or other grains`);
+    print(`oilsand: warning: the vessel stopped closing at porosity ${reached} after ${closing} cycles; the target ${phi} needs more cycles (rounds), less friction while closing (fric_prep) or other grains`);
 }
 // The friction of the phases from now on; existing contacts too.
 command(`contact cmat default model linear method deformability emod 5e9 kratio 1.5 property fric ${fric_q} dp_nratio 0.3 dp_sratio 0.3`);
