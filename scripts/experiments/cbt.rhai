@@ -7,7 +7,8 @@
 // hysteresis loop and the boundary work.
 //
 //   rpfc scripts/experiments/cbt.rhai [--set size=smoke] [--set bitumen=0.135]
-//        [--set temperature=30] [--set freq=10] [--set sides=servo] [--out out/cbt]
+//        [--set temperature=30] [--set freq=10] [--set sides=servo]
+//        [--set params=contacts.json] [--out out/cbt]
 //
 // Run it from the repository's folder: the sample script is found relative
 // to it (`--set sample=path/to/oilsand.rhai` from elsewhere).
@@ -15,7 +16,10 @@
 // Where the thesis is silent this script chose:
 // - the sample is oilsand.rhai's at `bitumen` (0.085; Table 5.1 also has
 //   0.135) and `temperature` (−30, 0, 10, 30 °C, Table 4.3), consolidated
-//   at the confining stress `confine` (100 kPa);
+//   at the confining stress `confine` (100 kPa); `--set params=FILE` gives
+//   the bitumen contacts' models and properties from a parameter file
+//   instead (JSON, the format in oilsand.rhai, as the rheology toolkit
+//   writes it; the temperature is then only a label);
 // - the side walls are fixed during the cyclic load, as the thesis states
 //   (§4.3.2: "the boundary walls were adjusted ... to achieve a target
 //   confining stress" before loading); `--set sides=servo` keeps them at
@@ -150,7 +154,9 @@ for i in 0..ts.len() {
 }
 plot.xy([ts, ts], [sn, en], #{ file: `${dir}/cbt_signals.png`, title: "CBT: stress and strain, normalised", xlabel: "t [s]", ylabel: "(x - mean) / amplitude", label: ["stress", "strain (drift removed)"] });
 
+let contacts_from = if param("params", "") == "" { "Table 4.3" } else { param("params", "") };
 let summary = `Cyclic biaxial test (thesis §4.3.2, §5.1.2)
+contact parameters: ${contacts_from}
 sample: ${sample}, ${clump.num()} grains, ${ball.num()} bitumen balls; ${w0 * 1e3} × ${h0 * 1e3} mm; sides ${sides}
 ${temperature} °C, ${freq} Hz, haversine ${confine / 1e3} + ${amp / 1e3} kPa, ${n_cycles} cycles; inertial number ${inertial}
 E* = ${dm.e_star} ± ${dm.e_star_err} Pa, δ = ${dm.delta} ± ${dm.delta_err}° (sinusoid fit over cycles 2–${n_cycles})

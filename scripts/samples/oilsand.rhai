@@ -8,7 +8,7 @@
 //
 //   rpfc scripts/samples/oilsand.rhai [--set bitumen=0.135] [--set temperature=-30]
 //        [--set porosity=0.18] [--set grains=outlines.dxf] [--set size=smoke]
-//        [--set scale=50] [--set aspect=3] [--out out/oilsand]
+//        [--set scale=50] [--set aspect=3] [--set params=contacts.json] [--out out/oilsand]
 //
 // Where the thesis is silent this script chose:
 // - bitumen content w is by weight of the solids, m_b / (m_q + m_b), and
@@ -24,10 +24,16 @@
 //   friction tan 30° and dashpots βn = βs = 0.3; walls frictionless
 //   (Table 4.2); bitumen: `burger` with Table 4.3's Kelvin and Maxwell
 //   parameters (GPa and GPa·s taken as N/m and N·s/m per unit thickness),
-//   friction 0.5;
+//   friction 0.5; or, with `--set params=FILE`, the models and properties
+//   of a parameter file (the format is at `slot_from_file` below);
 // - grains: closed polylines of a DXF file when `grains` names one (one
 //   template per outline), else three seeded random outlines (elongation
 //   1.5–2, roughness 0.1–0.15), bubble-packed with ≥ 10 pebbles;
+// - `bitumen_model=layer` models the bitumen as a thin layer at each grain
+//   contact, as the thesis's DST and crawler samples did (§5): no balls,
+//   Burgers quartz–quartz contacts with the bitumen–quartz parameters (or
+//   the file's), porosity 0.22 as for grains alone; `fric` sets the
+//   quartz–quartz friction (tan 30°);
 // - `scale` multiplies every size (grains and bitumen balls; 1 by default,
 //   50 for the thesis's upscaled crawler bed, §4.3.3), `aspect` is the
 //   vessel's width over its height (1: square);
@@ -43,7 +49,14 @@
 
 let size = param("size", "default");
 let smoke = size == "smoke";
-let w_b = param("bitumen", 0.085);          // bitumen content by weight
+// The bitumen: balls between the grains (`balls`), or a thin layer at each
+// grain contact (`layer`, the thesis's idealised sample of the DST and the
+// crawler test, §5): no balls, the grains' contacts Burgers with the
+// bitumen–quartz parameters.
+let bitumen_model = param("bitumen_model", "balls");
+if bitumen_model != "balls" && bitumen_model != "layer" { throw `bitumen_model must be balls or layer, got '${bitumen_model}'`; }
+let layer = bitumen_model == "layer";
+let w_b = if layer { 0.0 } else { param("bitumen", 0.085) };   // bitumen content by weight
 // Void fraction of the vessel: Table 4.2's 0.18 with bitumen; grains alone
 // jam looser (0.23 for the random grains), so 0.22 without.
 let phi = param("porosity", if w_b > 0.0 { 0.18 } else { 0.22 });
@@ -65,9 +78,11 @@ if w_b < 0.0 || w_b >= 1.0 { throw `bitumen must be in [0, 1), got ${w_b}`; }
 if phi <= 0.0 || phi >= 1.0 { throw `porosity must be in (0, 1), got ${phi}`; }
 if scale <= 0.0 || aspect <= 0.0 { throw `scale and aspect must be positive, got ${scale} and ${aspect}`; }
 
-// Table 4.3, columns -30, 0, 10, 30 °C (GPa, GPa·s).
-let col = switch temp { -30 => 0, 0 => 1, 10 => 2, 30 => 3,
-    _ => throw `temperature must be -30, 0, 10 or 30 (Table 4.3), got ${temp}` };
+// Table 4.3, columns -30, 0, 10, 30 °C (GPa, GPa·s); any temperature
+// with a parameter file.
+let params_file = param("params", "");
+let col = if params_file != "" { 0 } else { switch temp { -30 => 0, 0 => 1, 10 => 2, 30 => 3,
+    _ => throw `temperature must be -30, 0, 10 or 30 (Table 4.3), got ${temp}` } };
 let bb = #{ knk: [25.06, 21.06, 20.01, 18.01], cnk: [15.8, 13.8, 12.2, 10.2],
             ksk: [11.02, 10.02, 9.32, 7.32], csk: [7.9, 5.9, 5.2, 4.4],
             knm: [13.79, 11.79, 10.29, 9.32], cnm: [22.6, 18.6, 16.2, 14.32],
@@ -83,6 +98,35 @@ fn burger_props(t, col) {
     }
     s
 }
+// The two bitumen slots (bitumen–bitumen, bitumen–quartz): model, its
+// properties as command words, and the stiffness the check at the end
+// compares. A parameter file (`--set params=FILE`, JSON, as the rheology
+// toolkit writes it) gives, for "bitumen-bitumen" and "bitumen-quartz",
+// #{ "model": "burger" | "gburgers", "properties": #{ name: number or
+// [numbers] } } (SI units per unit thickness; friction is this script's).
+fn slot_from_file(p, pair, file) {
+    if !(pair in p) { throw `params: ${file} has no "${pair}" entry (it needs "bitumen-bitumen" and "bitumen-quartz")`; }
+    let e = p[pair];
+    if type_of(e) != "map" || !("model" in e) || !("properties" in e) { throw `params: ${file}: "${pair}" needs "model" and "properties"`; }
+    let model = e.model;
+    if model != "burger" && model != "gburgers" { throw `params: ${file}: "${pair}" model must be burger or gburgers, got '${model}'`; }
+    let key = if model == "burger" { "bur_knm" } else { "gb_knm" };
+    if !(key in e.properties) { throw `params: ${file}: "${pair}" properties need ${key}`; }
+    let words = "";
+    for k in e.properties.keys() {
+        let v = e.properties[k];
+        words += ` ${k}`;
+        if type_of(v) == "array" { for x in v { words += ` ${x}`; } } else { words += ` ${v}`; }
+    }
+    #{ model: model, words: words, key: key, knm: e.properties[key] }
+}
+let slots = if params_file == "" {
+    #{ bb: #{ model: "burger", words: burger_props(bb, col), key: "bur_knm", knm: bb.knm[col] * 1e9 },
+       bq: #{ model: "burger", words: burger_props(bq, col), key: "bur_knm", knm: bq.knm[col] * 1e9 } }
+} else {
+    let p = parse_json(read_file(params_file));
+    #{ bb: slot_from_file(p, "bitumen-bitumen", params_file), bq: slot_from_file(p, "bitumen-quartz", params_file) }
+};
 
 // Areas: the grains' mean equivalent area sets the quartz area, the
 // weight fraction the bitumen's; the vessel starts loose (45 % solids) and
@@ -92,7 +136,7 @@ let a_q = n_q * PI / 4.0 * d2;
 let a_b = a_q * (w_b / (1.0 - w_b)) * rho_q / rho_b;
 let half_y = ((a_q + a_b) / 0.45 / aspect).sqrt() / 2.0;
 let half_x = aspect * half_y;
-let fric_q = (PI / 6.0).tan();
+let fric_q = param("fric", (PI / 6.0).tan());   // quartz–quartz, tan 30°
 let fric_prep = param("fric_prep", 0.2);   // friction while the vessel closes
 
 command("model new");
@@ -108,9 +152,15 @@ command(`model mechanical timestep scale ${dt_prep}`);
 // with none, 0.170 with 0.2, 0.173 with the full tan 30°, but with full
 // friction the smoke sample jams while closing and springs back to 0.19;
 // 0.2 keeps both within 0.01.
-command(`contact cmat default model linear method deformability emod 5e9 kratio 1.5 property fric ${fric_prep} dp_nratio 0.3 dp_sratio 0.3`);
-command(`contact cmat add 1 model burger property${burger_props(bb, col)} bur_fric ${fric_prep} range group 'bitumen' matches 2`);
-command(`contact cmat add 2 model burger property${burger_props(bq, col)} bur_fric ${fric_prep} range group 'bitumen'`);
+// The quartz–quartz slot at friction f.
+fn quartz_slot(f) {
+    if layer { `model ${slots.bq.model} property${slots.bq.words} fric ${f}` }
+    else { `model linear method deformability emod 5e9 kratio 1.5 property fric ${f} dp_nratio 0.3 dp_sratio 0.3` }
+}
+let q_model = if layer { slots.bq.model } else { "linear" };
+command(`contact cmat default ${quartz_slot(fric_prep)}`);
+command(`contact cmat add 1 model ${slots.bb.model} property${slots.bb.words} fric ${fric_prep} range group 'bitumen' matches 2`);
+command(`contact cmat add 2 model ${slots.bq.model} property${slots.bq.words} fric ${fric_prep} range group 'bitumen'`);
 command("contact cmat add 3 model linear method deformability emod 5e9 kratio 1.5 property fric 0 dp_nratio 0.3 dp_sratio 0.3 range contact type 'pebble-facet'");
 command(`wall generate name 'vessel' box ${-half_x} ${half_x} ${-half_y} ${half_y}`);
 
@@ -243,11 +293,13 @@ if reached > phi + 0.01 {
     print(`oilsand: warning: the vessel stopped closing at porosity ${reached} after ${closing} cycles; the target ${phi} needs more cycles (rounds), less friction while closing (fric_prep) or other grains`);
 }
 // The friction of the phases from now on; existing contacts too.
-command(`contact cmat default model linear method deformability emod 5e9 kratio 1.5 property fric ${fric_q} dp_nratio 0.3 dp_sratio 0.3`);
-command("contact cmat modify 1 property bur_fric 0.5");
-command("contact cmat modify 2 property bur_fric 0.5");
-command(`contact property fric ${fric_q} range contact model linear contact type 'pebble-pebble'`);
-command("contact property bur_fric 0.5 range contact model burger contact type 'ball-ball' 'ball-pebble'");
+command(`contact cmat default ${quartz_slot(fric_q)}`);
+command("contact cmat modify 1 property fric 0.5");
+command("contact cmat modify 2 property fric 0.5");
+command(`contact property fric ${fric_q} range contact model ${q_model} contact type 'pebble-pebble'`);
+for m in [slots.bb.model, slots.bq.model] {
+    command(`contact property fric 0.5 range contact model ${m} contact type 'ball-ball' 'ball-pebble'`);
+}
 // Isotropic equilibrium at the target stress by the servos, with friction:
 // the grains keep the packing they were closed to, give or take the
 // elastic strain of σ.
@@ -291,13 +343,12 @@ for c in contact.list() {
 }
 // Every contact with the model and properties of its pair of phases
 // (bitumen balls are the only balls; quartz are pebbles).
-let knm_bb = bb.knm[col] * 1e9;
-let knm_bq = bq.knm[col] * 1e9;
-let wrong = contact.list("pebble-pebble").filter(|c| c.model != "linear").len()
+let b1 = slots.bb; let b2 = slots.bq;
+let wrong = contact.list("pebble-pebble").filter(|c| c.model != q_model || (layer && c.prop(b2.key) != b2.knm)).len()
     + contact.list("pebble-facet").filter(|c| c.model != "linear").len()
-    + contact.list("ball-ball").filter(|c| c.model != "burger" || c.prop("bur_knm") != knm_bb).len()
-    + contact.list("ball-pebble").filter(|c| c.model != "burger" || c.prop("bur_knm") != knm_bq).len()
-    + contact.list("ball-facet").filter(|c| c.model != "burger" || c.prop("bur_knm") != knm_bq).len();
+    + contact.list("ball-ball").filter(|c| c.model != b1.model || c.prop(b1.key) != b1.knm).len()
+    + contact.list("ball-pebble").filter(|c| c.model != b2.model || c.prop(b2.key) != b2.knm).len()
+    + contact.list("ball-facet").filter(|c| c.model != b2.model || c.prop(b2.key) != b2.knm).len();
 let bodies = clump.num() + ball.num();
 let n_active = 0;
 for v in by_model.values() { n_active += v; }

@@ -1093,6 +1093,7 @@ fn register_misc(e: &mut Engine, sh: &Arc<Shared>) {
     register_histories(e, sh);
     register_report_param(e, sh);
     register_output(e, sh);
+    register_input(e);
 }
 
 /// `measure.find(id)` and the measured quantities of a circle handle (the
@@ -1273,6 +1274,16 @@ fn register_output(e: &mut Engine, sh: &Arc<Shared>) {
             write_table_script(&sh.out_dir, file, header, rows)
         },
     );
+}
+
+/// `read_file(path)`: a text file's contents (a parameter file, a record to
+/// parse with rhai's `parse_json` or split into lines), relative to the
+/// working folder.
+fn register_input(e: &mut Engine) {
+    e.register_fn("read_file", |path: &str| -> R<String> {
+        std::fs::read_to_string(path)
+            .map_err(|e| format!("read_file: cannot read '{path}': {e}").into())
+    });
 }
 
 /// `table.write(file, header, rows)`: a CSV file inside the output folder
