@@ -850,6 +850,12 @@ model cycle 20",
         (e100 - total).abs() <= mu * fnn * v * dt,
         "eslip {e100:e} vs {total:e}"
     );
+    // The contact leaves with its ball; what it dissipated stays in the
+    // total (the strain energy it stored does not).
+    run(&s, "ball delete range id 1");
+    assert_eq!(eval_f64(&s, "contact.list().len()"), 0.0);
+    assert_eq!(eval_f64(&s, "mech.energy(\"eslip\")"), e100);
+    assert_eq!(eval_f64(&s, "mech.energy(\"estrain\")"), 0.0);
 }
 
 /// Dashpot energy (ref §6.1 steps 5, 7): a head-on collision of two equal

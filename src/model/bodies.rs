@@ -200,31 +200,14 @@ impl World {
     /// the maps old index → new index (walls unchanged when `None`).
     fn remap_contacts(&mut self, balls: &[Option<usize>], walls: Option<&[Option<usize>]>) {
         let stride = self.contacts.stride;
-        if self.setup.energy_on {
-            // What the dropped contacts dissipated stays in the totals.
-            for i in 0..self.contacts.list.len() {
-                let c = &self.contacts.list[i];
-                let gone = |m: Option<&[Option<usize>]>, e: u32| {
-                    m.is_some_and(|m| m.get(e as usize).copied().flatten().is_none())
-                };
-                let dropped = gone(Some(balls), c.e1)
-                    || match c.kind {
-                        ContactKind::BallBall => gone(Some(balls), c.e2),
-                        ContactKind::BallFacet => gone(walls, c.e2),
-                    };
-                if dropped {
-                    self.retire_contact_energy(i);
-                }
-            }
-        }
+        let energy_on = self.setup.energy_on;
         let old_list = std::mem::take(&mut self.contacts.list);
         let old_data = std::mem::take(&mut self.contacts.data);
         let mut list = Vec::with_capacity(old_list.len());
         let mut data = Vec::with_capacity(old_data.len());
         for (i, mut c) in old_list.into_iter().enumerate() {
-            let Some(e1) = balls.get(c.e1 as usize).copied().flatten() else {
-                continue;
-            };
+            let row = &old_data[i * stride..(i + 1) * stride];
+            let e1 = balls.get(c.e1 as usize).copied().flatten();
             let e2 = match c.kind {
                 ContactKind::BallBall => balls.get(c.e2 as usize).copied().flatten(),
                 ContactKind::BallFacet => match walls {
@@ -232,11 +215,17 @@ impl World {
                     None => Some(c.e2 as usize),
                 },
             };
-            let Some(e2) = e2 else { continue };
+            let (Some(e1), Some(e2)) = (e1, e2) else {
+                // What the dropped contact dissipated stays in the totals.
+                if energy_on {
+                    self.retire_energy_of(c.model, i, Some(row));
+                }
+                continue;
+            };
             c.e1 = e1 as u32;
             c.e2 = e2 as u32;
             list.push(c);
-            data.extend_from_slice(&old_data[i * stride..(i + 1) * stride]);
+            data.extend_from_slice(row);
         }
         self.contacts.list = list;
         self.contacts.data = data;

@@ -72,11 +72,19 @@ impl World {
         if !self.setup.energy_on {
             return;
         }
-        let c = &self.contacts.list[i];
-        let m = self.models.registry.get(c.model as usize).get();
+        let model = self.contacts.list[i].model;
+        self.retire_energy_of(model, i, None);
+    }
+
+    /// Adds to the retired totals what a contact of `model` had
+    /// dissipated: contact `i`'s row, or `row` when given (a contact
+    /// already taken out of the list).
+    pub(crate) fn retire_energy_of(&mut self, model: u16, i: usize, row: Option<&[f64]>) {
+        let m = self.models.registry.get(model as usize).get();
+        let row = row.unwrap_or_else(|| self.contacts.row(i));
         for (k, name) in m.energies().iter().enumerate() {
             if let Some(j) = RETIRED.iter().position(|n| n == name) {
-                self.clock.energy.retired[j] += m.energy(self.contacts.row(i), k);
+                self.clock.energy.retired[j] += m.energy(row, k);
             }
         }
     }
