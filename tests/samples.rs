@@ -110,6 +110,81 @@ fn oilsand_sample_has_its_bitumen_content_and_phase_models() {
     }
 }
 
+/// `bitumen_model=layer`: the bitumen as a thin layer at each grain contact
+/// (the thesis's idealised DST and crawler sample, §5): no balls, every
+/// grain contact a `burger` with Table 4.3's bitumen–quartz parameters,
+/// closed to the grains-alone porosity 0.22.
+#[cfg_attr(debug_assertions, ignore = "a clump sample: run in release")]
+#[test]
+fn oilsand_layer_sample_has_burgers_grain_contacts() {
+    let r = run_sample("oilsand", &[("size", "smoke"), ("bitumen_model", "layer")]);
+    eprintln!("{r:?}");
+    assert_eq!(r["bitumen_balls"], 0.0);
+    assert_eq!(r["misassigned_contacts"], 0.0);
+    assert!(r["contacts_burger"] > 10.0, "{r:?}");
+    assert!(
+        (r["porosity"] - 0.22).abs() < 0.02,
+        "porosity {}",
+        r["porosity"]
+    );
+}
+
+/// `--set params=FILE`: the bitumen slots' models and properties from a
+/// parameter file (JSON, the format of `oilsand.rhai`'s `slot_from_file`,
+/// which the rheology toolkit writes and `cbt.rhai` passes on). Here the
+/// bitumen–quartz slot is a one-element `gburgers` and bitumen–bitumen a
+/// `burger` at twice Table 4.3's 10 °C stiffness: every contact of each
+/// pair gets its file's model and stiffness. A file without one of the
+/// pairs is refused, naming the file and the pair.
+#[cfg_attr(debug_assertions, ignore = "a clump sample: run in release")]
+#[test]
+fn oilsand_sample_takes_its_contact_parameters_from_a_file() {
+    let dir = common::temp_dir("oilsand-params");
+    let file = dir.join("contacts.json");
+    std::fs::write(
+        &file,
+        r#"{"bitumen-bitumen": {"model": "burger", "properties": {
+              "bur_knk": 40.02e9, "bur_cnk": 24.4e9, "bur_ksk": 18.64e9, "bur_csk": 10.4e9,
+              "bur_knm": 20.58e9, "bur_cnm": 32.4e9, "bur_ksm": 17.2e9, "bur_csm": 26.1e9}},
+            "bitumen-quartz": {"model": "gburgers", "properties": {
+              "gb_knm": 6.1e9, "gb_cnm": 9.6e9, "gb_ksm": 3.45e9, "gb_csm": 6.5e9,
+              "gb_knk": [11.13e9], "gb_cnk": [6.7e9], "gb_ksk": [5.61e9], "gb_csk": [3.05e9]}}}"#,
+    )
+    .unwrap();
+    let path = file.display().to_string();
+    let r = run_sample("oilsand", &[("size", "smoke"), ("params", &path)]);
+    eprintln!("{r:?}");
+    assert_eq!(r["misassigned_contacts"], 0.0);
+    assert!(r["contacts_gburgers"] > 10.0, "{r:?}");
+    assert!(r["contacts_burger"] > 10.0, "{r:?}");
+    assert!(r["contacts_bitumen_bitumen"] > 10.0, "{r:?}");
+    std::fs::write(
+        &file,
+        r#"{"bitumen-bitumen": {"model": "burger", "properties": {"bur_knm": 1e9}}}"#,
+    )
+    .unwrap();
+    let s = rpfc::script::Session::new(rpfc::script::Options {
+        quiet: true,
+        params: [("size", "smoke"), ("params", path.as_str())]
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect(),
+        out_dir: Some(common::temp_dir("oilsand-params-bad")),
+        ..Default::default()
+    });
+    let e = s
+        .run_file(&format!(
+            "{}/scripts/samples/oilsand.rhai",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("contacts.json") && e.contains("bitumen-quartz"),
+        "{e}"
+    );
+}
+
 /// The direct shear test (`scripts/experiments/dst.rhai`) at `size=smoke`
 /// on the bitumen-free sample (40 grains): the peak stress ratio grows with
 /// the interparticle friction (μ = 0.2 against 0.5, by more than 0.2); the
@@ -221,6 +296,48 @@ fn anisotropy_loops_show_hysteresis() {
         assert!(
             plastic > 0.0 && plastic < 0.005,
             "θ {t}: strain left {plastic}"
+        );
+    }
+}
+
+/// The crawler-shoe test (`scripts/experiments/crawler.rhai`) at
+/// `size=smoke` (one 46.6 s loading cycle of eq. 79 on an 80-grain bed
+/// scaled ×50, the bitumen a layer at each grain contact): the shoes follow
+/// the record's pressure (tracking error
+/// under 20 %, the front's peak force above the rear's as the record's is,
+/// 504 against 249 kPa), and once unloaded to the seating pressure and
+/// rebounded the bed keeps a permanent rut under both pairs of shoes, no
+/// deeper than their largest settlement.
+#[cfg_attr(
+    debug_assertions,
+    ignore = "a 46.6 s duty cycle on a clump bed: run in release"
+)]
+#[test]
+fn crawler_bed_ends_with_a_permanent_rut() {
+    let r = common::run_script(
+        "scripts/experiments/crawler.rhai",
+        "crawler",
+        &[("size", "smoke")],
+    );
+    eprintln!("{r:?}");
+    assert!(
+        r["tracking_error"] < 0.2,
+        "tracking {}",
+        r["tracking_error"]
+    );
+    assert!(
+        r["force_max_front"] > 1.3 * r["force_max_rear"],
+        "peak forces front {} rear {}",
+        r["force_max_front"],
+        r["force_max_rear"]
+    );
+    for s in ["front", "rear"] {
+        let rut = r[&format!("rut_{s}")];
+        let most = r[&format!("settlement_max_{s}")];
+        assert!(rut > 5e-4, "{s}: rut {rut} m");
+        assert!(
+            rut <= most + 1e-9,
+            "{s}: rut {rut} m, largest settlement {most} m"
         );
     }
 }

@@ -12,7 +12,8 @@
 //        [--set confine=1.5e5] [--out out/anisotropy]
 //
 // Run it from the repository's folder: scripts/samples/anisotropic.rhai is
-// found relative to it.
+// found relative to it (`--set sample=path/to/anisotropic.rhai` from
+// elsewhere).
 //
 // Where the thesis is silent this script chose:
 // - the samples are anisotropic.rhai's (linear contacts, emod 1e8, friction
@@ -42,6 +43,7 @@ let confine = param("confine", 1.5e5);
 let amplitude = param("amplitude", 0.005);
 let inertial = param("inertial", 5.0e-4);
 let records = param("records", if smoke { 40 } else { 100 });
+let sample = param("sample", "scripts/samples/anisotropic.rhai");
 let thetas = if theta_set >= 0.0 { [theta_set] } else if smoke { [0.0, 90.0] } else { [0.0, 30.0, 60.0, 90.0] };
 if amplitude <= 0.0 || amplitude > 0.05 { throw `amplitude must be in (0, 0.05], got ${amplitude}`; }
 let PI = 3.141592653589793;
@@ -63,7 +65,7 @@ param_default("stress", confine);
 for theta in thetas {
     param_default("theta", theta);
     print(`anisotropy: θ = ${theta}°: building the sample`);
-    command("program call 'scripts/samples/anisotropic.rhai'");
+    command(`program call '${sample}'`);
     command("wall servo activate off");
     let w0 = box_w(); let h0 = box_h();
     let a0 = w0 * h0;

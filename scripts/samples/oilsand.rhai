@@ -32,7 +32,7 @@
 // - `bitumen_model=layer` models the bitumen as a thin layer at each grain
 //   contact, as the thesis's DST and crawler samples did (§5): no balls,
 //   Burgers quartz–quartz contacts with the bitumen–quartz parameters (or
-//   the file's), porosity 0.22 as for grains alone; `fric` sets the
+//   the file's), porosity 0.22 as for grains alone; `fric_quartz` sets the
 //   quartz–quartz friction (tan 30°);
 // - `scale` multiplies every size (grains and bitumen balls; 1 by default,
 //   50 for the thesis's upscaled crawler bed, §4.3.3), `aspect` is the
@@ -136,7 +136,7 @@ let a_q = n_q * PI / 4.0 * d2;
 let a_b = a_q * (w_b / (1.0 - w_b)) * rho_q / rho_b;
 let half_y = ((a_q + a_b) / 0.45 / aspect).sqrt() / 2.0;
 let half_x = aspect * half_y;
-let fric_q = param("fric", (PI / 6.0).tan());   // quartz–quartz, tan 30°
+let fric_q = param("fric_quartz", (PI / 6.0).tan());   // quartz–quartz, tan 30°
 let fric_prep = param("fric_prep", 0.2);   // friction while the vessel closes
 
 command("model new");
