@@ -181,6 +181,8 @@ fn servo_bad_input() {
         ("wall servo force-x", "force-x"),
         ("wall servo speed 3", "speed"),
         ("wall servo activate maybe", "on or off"),
+        ("wall servo integral 1", "[0, 1)"),
+        ("wall servo integral -0.1", "integral"),
     ] {
         let e = cmd_err(&s, &format!("{line} range id 1"));
         assert!(e.contains(want), "{line}: {e}");
@@ -474,4 +476,38 @@ fn servo_counts_only_contacts_it_touches_or_is_about_to() {
         1000.0,
         1e-9,
     );
+}
+
+/// `wall servo integral r` on a creeping contact: a platen on a fixed disc
+/// through a Maxwell contact (`burger` with a near-rigid Kelvin element,
+/// kₘ = 1e6 N/m, cₘ = 1e4 N·s/m) at a 1000 N target. The contact creeps at
+/// F/cₘ = 0.1 m/s, which a proportional servo can only follow short of its
+/// target by v/G = v K Δt/α: about 12.5 N with K ≈ kₘ (between 0.5 % and
+/// 3 % of the target here). The integral term (r = 0.01) removes the lag:
+/// after 3000 cycles the force is at the target to 1e-6.
+#[test]
+fn servo_integral_term_removes_the_lag_on_a_creeping_contact() {
+    let setup = |integral: &str| {
+        let s = session();
+        run(
+            &s,
+            &format!(
+                "model domain extent -1 1\n\
+                 contact cmat default model burger property bur_knm 1e6 bur_cnm 1e4 bur_knk 1e12 bur_cnk 1 \
+                 bur_ksm 1e6 bur_csm 1e4 bur_ksk 1e12 bur_csk 1 fric 10\n\
+                 ball create radius 0.1 position (0,0)\n\
+                 ball attribute density 1000\n\
+                 ball fix velocity spin\n\
+                 wall create vertices -0.5 0.0999 0.5 0.0999 id 1\n\
+                 model mechanical timestep fix 1e-4\n\
+                 wall servo activate on force-y -1000 {integral} range id 1\n\
+                 model cycle 3000\n"
+            ),
+        );
+        eval_f64(&s, "wall.find(1).force_contact.y")
+    };
+    let lag = 1.0 - setup("") / 1000.0;
+    assert!(lag > 0.005 && lag < 0.03, "proportional lag {lag}");
+    let f = setup("integral 0.01");
+    assert_close("force with the integral term", f, 1000.0, 1e-6);
 }

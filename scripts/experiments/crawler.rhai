@@ -61,8 +61,8 @@
 //   gravity acts on the real mass;
 // - local damping 0 while the shoes load the bed (it would take work the
 //   shoes do); the Burgers and linear dashpots damp instead;
-// - the built-in servo drives each shoe, its target raised by an integral
-//   bias (the bed creeps, and a proportional servo lags a creeping bed);
+// - the built-in servo drives each shoe, with its integral term (the bed
+//   creeps, and a proportional servo lags a creeping bed);
 //   the mean relative pressure error while the record runs is reported;
 // - sizes: the default bed has 300 grains in a vessel 7 times as wide as
 //   high (3.5 × 0.51 m once settled); `size=smoke` 80 grains (1.7 ×
@@ -180,9 +180,14 @@ let rho_in = m_in / area;
 // v·√(k m), 250 kPa at 5 mm/s), then 5 mm/s, several times the shoes' own
 // speed while the record runs.
 let v_seat = param("approach", 1.0e-3);
+// The servo is proportional, so while the bed creeps under a shoe its
+// force lags the target by the creep speed over the gain (about 20 % on
+// the smoke bed); its integral term (`integral`, 3e-3 of the force error
+// gathered per cycle, about 300 cycles) removes the lag.
+let k_i = param("integral", 3.0e-3);
 let v_lim = param("speed_max", 5.0e-3);
 for s in ["rear", "front"] {
-    command(`wall servo activate on force-y ${-seat * l} velocity-max ${v_seat} range set name '${s}'`);
+    command(`wall servo activate on force-y ${-seat * l} velocity-max ${v_seat} integral ${k_i} range set name '${s}'`);
 }
 print(`crawler: bed ${(xr - xl)} m wide, ${(y_top - yb)} m deep after ${settle * 1000} cycles under gravity (mean force ratio ${settle_ratio}); ${clump.num()} grains (d ${d} m), ${ball.num()} bitumen balls; shoes ${l} m`);
 
@@ -206,21 +211,10 @@ fn targets(t) {
         [seat, seat]
     }
 }
-// The servo is proportional, so while the bed creeps under a shoe its
-// force lags the target by the creep speed over the gain (about 20 % on the
-// smoke bed); each shoe's target is raised by a bias that integrates the
-// relative error over about 300 cycles (within ±50 %).
-let bias_f = 0.0; let bias_r = 0.0;
-let k_i = param("integral", 3.0e-3);
 fn drive() {
     let p = targets(mech.time - t0);
-    let f = wall.find("front");
-    let r = wall.find("rear");
-    // Only while touching: a shoe approaching the bed has nothing to lag.
-    if f.force_contact_y > 0.0 { bias_f = (bias_f - k_i * (f.force_contact_y / (p[0] * l) - 1.0)).max(-0.5).min(0.5); }
-    if r.force_contact_y > 0.0 { bias_r = (bias_r - k_i * (r.force_contact_y / (p[1] * l) - 1.0)).max(-0.5).min(0.5); }
-    f.servo_force = vec(0.0, -p[0] * l * (1.0 + bias_f));
-    r.servo_force = vec(0.0, -p[1] * l * (1.0 + bias_r));
+    let f = wall.find("front"); f.servo_force = vec(0.0, -p[0] * l);
+    let r = wall.find("rear"); r.servo_force = vec(0.0, -p[1] * l);
 }
 // Seating: down to the bed, then held at `seat` for `seat_time` seconds
 // (the bed creeps under the shoes, so their pressure never settles

@@ -193,14 +193,12 @@ command("clump attribute damp 0.1");
 print(`oilsand: ${clump.num()} quartz grains, ${ball.num()} bitumen balls, vessel ${2.0 * half_x * 1e3} × ${2.0 * half_y * 1e3} mm, w = ${w_b}, target porosity ${phi}, ${temp} °C`);
 
 // Isotropic equilibrium under servo walls: each target is σ times the
-// current length of its side (PFC's convention: a target pushes inwards),
-// times (1 + bias). A servo is proportional, so while the sample creeps
-// (the bitumen's dashpots let grains rearrange slowly) its stress lags by
-// the creep speed over the gain, 1–2 %; the bias integrates the measured
-// error over about 5 000 cycles and removes that lag.
-let bias_x = 0.0;
-let bias_y = 0.0;
-let integrate = false;
+// current length of its side (PFC's convention: a target pushes inwards).
+// A servo is proportional, so while the sample creeps (the bitumen's
+// dashpots let grains rearrange slowly) its stress lags by the creep speed
+// over the gain, 1–2 %; the servo's integral term (2e-4 of the error per
+// cycle, about 5 000 cycles) removes that lag once the stresses are
+// within 5 %.
 let sum_ex = 0.0;    // the errors summed over the cycles of a round
 let sum_ey = 0.0;
 let n_sum = 0;
@@ -218,14 +216,8 @@ fn servo_walls() {
     sum_ex += ex;
     sum_ey += ey;
     n_sum += 1;
-    if integrate {
-        bias_x -= 2e-4 * ex;
-        bias_y -= 2e-4 * ey;
-        bias_x = bias_x.max(-0.2).min(0.2);
-        bias_y = bias_y.max(-0.2).min(0.2);
-    }
-    let fx = stress * h * (1.0 + bias_x);
-    let fy = stress * w * (1.0 + bias_y);
+    let fx = stress * h;
+    let fy = stress * w;
     r.servo_force = vec(-fx, 0.0);
     l.servo_force = vec(fx, 0.0);
     t.servo_force = vec(0.0, -fy);
@@ -310,8 +302,9 @@ command(`wall servo activate on force-y 1 velocity-max ${v} range set name 'vess
 command("fish callback add @servo_walls 9.0");
 // Rounds of 2 000 cycles until the stresses averaged over the round are
 // within 1 % of the target and the mean force ratio is below 1e-3; the
-// bias integrates once both are within 5 %.
+// integral term is on once both are within 5 %.
 let rounds = 0;
+let integrating = false;
 let ex = 1.0; let ey = 1.0;
 loop {
     sum_ex = 0.0; sum_ey = 0.0; n_sum = 0;
@@ -320,7 +313,10 @@ loop {
     ex = sum_ex / n_sum;
     ey = sum_ey / n_sum;
     print(`  round ${rounds}: mean σxx/σ − 1 = ${ex}, σyy/σ − 1 = ${ey}, ratio ${mech.ratio_average}, porosity ${porosity_now(solid)}`);
-    if ex.abs() < 0.05 && ey.abs() < 0.05 { integrate = true; }
+    if ex.abs() < 0.05 && ey.abs() < 0.05 && !integrating {
+        command("wall servo integral 2e-4");
+        integrating = true;
+    }
     if (ex.abs() < 0.01 && ey.abs() < 0.01 && mech.ratio_average < 1e-3) || rounds >= max_rounds { break; }
 }
 

@@ -285,8 +285,8 @@ pub static COMMANDS: &[Spec] = &[
     Spec {
         path: "wall servo",
         aliases: &[],
-        usage: "wall servo [activate on|off] [force (fx,fy)] [force-x f] [force-y f] [gain-factor a (0.8)] [gain-update i (1)] [velocity-max v] [range ...]",
-        text: "The built-in servo: while active, the wall's velocity along the target force is set every cycle to G (target + contact force on the wall) along that direction, G = gain-factor / (stiffness of the wall's contacts along it x timestep), recomputed every gain-update cycles, capped by velocity-max; the velocity across the target is left as it is. The target is the force the wall exerts on the bodies (PFC's convention: force-x negative on a right wall compresses). With no contact the wall moves at velocity-max towards the bodies. A FISH function at cycle point 9.0 may change the target every cycle (wall.servo.force.x(wp) = ...). gain is accepted for gain-factor.",
+        usage: "wall servo [activate on|off] [force (fx,fy)] [force-x f] [force-y f] [gain-factor a (0.8)] [gain-update i (1)] [velocity-max v] [integral r (0)] [range ...]",
+        text: "The built-in servo: while active, the wall's velocity along the target force is set every cycle to G (target + contact force on the wall) along that direction, G = gain-factor / (stiffness of the wall's contacts along it x timestep), recomputed every gain-update cycles, capped by velocity-max; the velocity across the target is left as it is. The target is the force the wall exerts on the bodies (PFC's convention: force-x negative on a right wall compresses). With no contact the wall moves at velocity-max towards the bodies. A FISH function at cycle point 9.0 may change the target every cycle (wall.servo.force.x(wp) = ...). gain is accepted for gain-factor. integral r (rpfc, not PFC) adds a PI term: a bias gathering r times the force error each cycle (within half the target) while the wall touches, so a creeping sample does not leave the wall short of its target.",
         run: wall::servo,
     },
     Spec {

@@ -350,7 +350,7 @@ pub fn attribute(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdErr
 }
 
 /// `wall servo activate on|off | force (fx,fy) | force-x f | force-y f |
-/// gain-factor α | gain-update i | velocity-max v ... [range ...]`
+/// gain-factor α | gain-update i | velocity-max v | integral r ... [range ...]`
 /// (reference §3; `gain` is `gain-factor`).
 pub fn servo(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     /// One setting, checked before any wall changes.
@@ -361,6 +361,7 @@ pub fn servo(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> 
         GainFactor(f64),
         GainUpdate(u32),
         Vmax(f64),
+        Integral(f64),
     }
     let kws = [
         "activate",
@@ -371,6 +372,7 @@ pub fn servo(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> 
         "gain",
         "gain-update",
         "velocity-max",
+        "integral",
         "range",
     ];
     let mut sets = Vec::new();
@@ -401,6 +403,16 @@ pub fn servo(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> 
                 Set::GainUpdate(i as u32)
             }
             "velocity-max" => Set::Vmax(cur.nonneg("velocity-max", true)?),
+            "integral" => {
+                let r = cur.nonneg("integral", false)?;
+                if r >= 1.0 {
+                    return Err(cur.err_word(
+                        r.to_string(),
+                        "expected an integral rate in [0, 1) (the fraction of the error gathered per cycle)",
+                    ));
+                }
+                Set::Integral(r)
+            }
             _ => {
                 range = super::range::parse_for(cur, Target::Wall)?;
                 super::range::ask_fish_for(host, cur, &mut range, Target::Wall)?;
@@ -412,7 +424,7 @@ pub fn servo(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> 
     cur.finish()?;
     if sets.is_empty() {
         return Err(cur.err(
-            "a servo setting (activate, force, force-x, force-y, gain-factor, gain-update, velocity-max)",
+            "a servo setting (activate, force, force-x, force-y, gain-factor, gain-update, velocity-max, integral)",
         ));
     }
     let mut w = host.world();
@@ -430,6 +442,7 @@ pub fn servo(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> 
                 Set::GainFactor(a) => s.gain_factor = a,
                 Set::GainUpdate(i) => s.gain_update = i,
                 Set::Vmax(v) => s.vmax = Some(v),
+                Set::Integral(r) => s.integral = r,
             }
         }
     }

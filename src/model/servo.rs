@@ -36,6 +36,14 @@
 //! instead (it approaches slowly), and with none at all it stays where it
 //! is (a warning says so).
 //!
+//! An optional integral term (`wall servo integral r`, PI control) adds
+//! to the error a bias I, which gathers r times the error each cycle,
+//! within half the target: v·n̂ = G (Fᵗ·n̂ + I + Fᶜ·n̂). A proportional
+//! servo lags a creeping sample by the creep speed over G (a bitumen
+//! sample closing, a crawler shoe on a creeping bed: 1–20 % of the target);
+//! the bias removes the lag in about 1/r cycles. It starts at zero when
+//! the servo is switched on.
+//!
 //! The servo runs in stage 10 just before the walls move, after the
 //! callbacks at 9.0 that may change its target (a stress times the
 //! current sample size, a haversine platen load).
@@ -69,6 +77,13 @@ pub struct Servo {
     pub gain_update: u32,
     /// Largest speed along the target's direction (m/s), if limited.
     pub vmax: Option<f64>,
+    /// Integral rate r: the fraction of the error the bias gathers per
+    /// cycle (0: proportional only).
+    #[serde(default)]
+    pub integral: f64,
+    /// The integral term's bias I (N along n̂).
+    #[serde(default)]
+    pub bias: f64,
     /// Current gain G = α/(K Δt) (m/s per N); `None` while K = 0.
     pub gain: Option<f64>,
     /// Cycles since the gain was last computed (it is computed on the
@@ -98,6 +113,8 @@ impl Default for Servo {
             gain_factor: GAIN_FACTOR,
             gain_update: 1,
             vmax: None,
+            integral: 0.0,
+            bias: 0.0,
             gain: None,
             since_update: u32::MAX,
             warned: false,
@@ -115,6 +132,7 @@ impl Servo {
         if on && !self.active {
             self.since_update = u32::MAX;
             self.warned = false;
+            self.bias = 0.0;
         }
         self.active = on;
     }
@@ -149,10 +167,20 @@ impl Servo {
     pub fn direction(&self) -> Vec2 {
         self.axis
     }
-    /// The speed along n̂ for the contact force `fc` on the wall.
-    pub fn speed(&self, fc: Vec2) -> f64 {
+    /// The speed along n̂ for the contact force `fc` on the wall, after the
+    /// integral term has gathered this cycle's error.
+    pub fn speed(&mut self, fc: Vec2) -> f64 {
         let n = self.direction();
-        let err = self.force.dot(n) + fc.dot(n);
+        let target = self.force.dot(n);
+        let mut err = target + fc.dot(n);
+        if self.integral > 0.0 {
+            // Only while touching: a wall on its way has nothing to lag.
+            if self.gain.is_some() && err.is_finite() {
+                let lim = 0.5 * target.abs();
+                self.bias = (self.bias + self.integral * err).clamp(-lim, lim);
+            }
+            err += self.bias;
+        }
         let v = match (self.gain, self.vmax) {
             (Some(g), None) => g * err,
             (Some(g), Some(m)) => (g * err).clamp(-m, m),
