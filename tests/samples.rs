@@ -163,15 +163,10 @@ fn oilsand_sample_takes_its_contact_parameters_from_a_file() {
         r#"{"bitumen-bitumen": {"model": "burger", "properties": {"bur_knm": 1e9}}}"#,
     )
     .unwrap();
-    let s = rpfc::script::Session::new(rpfc::script::Options {
-        quiet: true,
-        params: [("size", "smoke"), ("params", path.as_str())]
-            .iter()
-            .map(|(k, v)| (k.to_string(), v.to_string()))
-            .collect(),
-        out_dir: Some(common::temp_dir("oilsand-params-bad")),
-        ..Default::default()
-    });
+    let s = common::script_session(
+        "oilsand-params-bad",
+        &[("size", "smoke"), ("params", path.as_str())],
+    );
     let e = s
         .run_file(&format!(
             "{}/scripts/samples/oilsand.rhai",

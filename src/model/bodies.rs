@@ -218,7 +218,8 @@ impl World {
             let (Some(e1), Some(e2)) = (e1, e2) else {
                 // What the dropped contact dissipated stays in the totals.
                 if energy_on {
-                    self.retire_energy_of(c.model, i, Some(row));
+                    let e = self.retired_energy(c.model, row);
+                    self.add_retired(e);
                 }
                 continue;
             };

@@ -72,20 +72,27 @@ impl World {
         if !self.setup.energy_on {
             return;
         }
-        let model = self.contacts.list[i].model;
-        self.retire_energy_of(model, i, None);
+        let e = self.retired_energy(self.contacts.list[i].model, self.contacts.row(i));
+        self.add_retired(e);
     }
 
-    /// Adds to the retired totals what a contact of `model` had
-    /// dissipated: contact `i`'s row, or `row` when given (a contact
-    /// already taken out of the list).
-    pub(crate) fn retire_energy_of(&mut self, model: u16, i: usize, row: Option<&[f64]>) {
+    /// What a contact of `model` with state `row` had dissipated, by
+    /// [`RETIRED`] name.
+    pub(crate) fn retired_energy(&self, model: u16, row: &[f64]) -> [f64; 2] {
         let m = self.models.registry.get(model as usize).get();
-        let row = row.unwrap_or_else(|| self.contacts.row(i));
+        let mut e = [0.0; 2];
         for (k, name) in m.energies().iter().enumerate() {
             if let Some(j) = RETIRED.iter().position(|n| n == name) {
-                self.clock.energy.retired[j] += m.energy(row, k);
+                e[j] += m.energy(row, k);
             }
+        }
+        e
+    }
+
+    /// Adds `e` (from [`World::retired_energy`]) to the retired totals.
+    pub(crate) fn add_retired(&mut self, e: [f64; 2]) {
+        for (t, x) in self.clock.energy.retired.iter_mut().zip(e) {
+            *t += x;
         }
     }
 

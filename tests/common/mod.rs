@@ -116,6 +116,21 @@ pub fn rpfc(args: &[&str], dir: &std::path::Path) -> (i32, String, String) {
     )
 }
 
+/// A quiet session with `--set` values `params` and an output folder of
+/// its own (`tag`), as `rpfc FILE --set …` starts one.
+pub fn script_session(tag: &str, params: &[(&str, &str)]) -> Session {
+    let params = params
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect();
+    Session::new(Options {
+        quiet: true,
+        params,
+        out_dir: Some(temp_dir(tag)),
+        ..Default::default()
+    })
+}
+
 /// Runs the script `rel` (relative to the package root) as a user runs it,
 /// with `--set` values `params` and an output folder of its own (`tag`);
 /// returns its numeric reports.
@@ -125,16 +140,7 @@ pub fn run_script(
     params: &[(&str, &str)],
 ) -> std::collections::BTreeMap<String, f64> {
     let root = env!("CARGO_MANIFEST_DIR");
-    let params = params
-        .iter()
-        .map(|(k, v)| (k.to_string(), v.to_string()))
-        .collect();
-    let s = Session::new(Options {
-        quiet: true,
-        params,
-        out_dir: Some(temp_dir(tag)),
-        ..Default::default()
-    });
+    let s = script_session(tag, params);
     s.run_file(&format!("{root}/{rel}"))
         .unwrap_or_else(|e| panic!("{rel}: {e}"));
     s.reports()
