@@ -132,6 +132,15 @@ fn profile_leaves_the_results_bit_identical() {
     };
     let (on, off) = (scene(true), scene(false));
     assert!(on.world().profile().on() && !off.world().profile().on());
+    // The rows in rhai: the cycle first, with its 1000 calls.
+    assert_eq!(eval_f64(&on, "mech.profile()[0].calls"), 1000.0);
+    assert_eq!(
+        eval_f64(
+            &on,
+            "if mech.profile()[0].name == \"cycle\" { 1.0 } else { 0.0 }"
+        ),
+        1.0
+    );
     assert!(bits(&on) == bits(&off), "profiled run differs");
 }
 
@@ -549,4 +558,416 @@ fn advise_passes_on_a_contact_model_that_rings_at_this_step() {
     eprintln!("{out}");
     assert_has(&out, &["[contact-model]", "rings", "bur_scheme 1"]);
     assert!(!scene(1).contains("[contact-model]"));
+}
+
+// ---- the force and energy budget
+
+/// A box of walls (±0.3 m) with `n` discs of radii `r` generated in it
+/// (seed `seed`, density 2500, local damping `damp`) under gravity, and
+/// the default contact model `cmat`: the scenes of the budget's tests.
+fn disc_box(seed: u32, n: u32, r: (f64, f64), damp: f64, cmat: &str) -> String {
+    format!(
+        "model domain extent -1 1\n\
+         model random {seed}\n\
+         wall generate box -0.3 0.3 -0.3 0.3\n\
+         ball generate number {n} radius {} {} box -0.3 0.3 -0.3 0.3\n\
+         ball attribute density 2500 damp {damp}\n\
+         model gravity 0 -9.81\n\
+         contact cmat default model {cmat}\n",
+        r.0, r.1
+    )
+}
+/// A settled box of 400 discs with a different contact model in each
+/// region: linear, rrlinear, burger, hertz, bonded linearpbond and
+/// linearcbond, hooke on the walls; the budget is on for the last
+/// `cycles` cycles, with the walls' lid pushed down by a servo so bonds
+/// and dashpots work.
+fn mixed_sample(budget: bool, cycles: u32) -> rpfc::script::Session {
+    let s = session();
+    let base = disc_box(
+        11,
+        400,
+        (0.008, 0.012),
+        0.0,
+        "linear property kn 1e6 ks 1e6 fric 0.5 dp_nratio 0.3 dp_sratio 0.2",
+    );
+    run(
+        &s,
+        &(base
+            + "contact cmat add 1 model hooke property kn 1e6 ks 3e5 gamma_n 10 gamma_s 5 fric 0.3 range contact type 'ball-facet'\n\
+         contact cmat add 2 model rrlinear property kn 1e6 ks 1e6 fric 0.5 rr_fric 0.2 dp_nratio 0.2 range position-x -0.3 -0.18\n\
+         contact cmat add 3 model burger property bur_knk 1e6 bur_cnk 1e3 bur_knm 1e6 bur_cnm 1e4 bur_ksk 5e5 bur_csk 1e3 bur_ksm 5e5 bur_csm 1e4 bur_fric 0.4 range position-x -0.18 -0.06\n\
+         contact cmat add 4 model hertz property hz_shear 1e7 hz_poiss 0.3 fric 0.4 dp_nratio 0.2 range position-x -0.06 0.06\n\
+         contact cmat add 5 model linearpbond property kn 1e6 ks 1e6 fric 0.5 dp_nratio 0.1 method pb_deformability emod 1e7 kratio 1 range position-x 0.06 0.18 position-y -0.3 -0.18\n\
+         contact cmat add 6 model linearcbond property kn 1e6 ks 1e6 fric 0.5 dp_nratio 0.1 range position-x 0.18 0.3\n\
+         model cycle 2500\n\
+         contact method bond gap 2e-3 range contact model linearpbond\n\
+         contact method bond gap 2e-3 range contact model linearcbond\n\
+         contact property pb_ten 1e5 pb_coh 1e5 range contact model linearpbond\n\
+         contact property cb_tenf 30 cb_shearf 30 range contact model linearcbond\n\
+         wall servo activate on force-y -300 velocity-max 0.05 range id 3\n"),
+    );
+    if budget {
+        cmd(&s, "model budget on");
+    }
+    cmd(&s, &format!("model cycle {cycles}"));
+    s
+}
+
+/// Every active contact's parts add up, as vectors (normal, shear and
+/// moment), to its force to rounding, for every model of the mixed
+/// sample; the budget saw each model and reports that closure (its largest
+/// relative residual) as rounding too; bonds, rolling and the capillary
+/// parts are where their models put them.
+#[test]
+fn budget_parts_add_up_to_each_contact_force_on_a_mixed_sample() {
+    let s = mixed_sample(true, 300);
+    let w = s.world();
+    let mut seen = std::collections::BTreeMap::<&str, usize>::new();
+    for (i, c) in w.contacts().list.iter().enumerate() {
+        if !c.active {
+            continue;
+        }
+        let m = w.registry().get(c.model as usize).get();
+        let parts = m.force_parts();
+        assert!(!parts.is_empty(), "model {} names no parts", m.name());
+        let pin = rpfc::model::budget::part_input(c);
+        let mut sum = [0.0f64; 3];
+        let mut mag = 0.0f64;
+        for (k, name) in parts.iter().enumerate() {
+            let p = m
+                .force_part(w.contacts().row(i), &pin, k)
+                .unwrap_or_else(|| panic!("{} part {name}", m.name()));
+            for (s, x) in sum.iter_mut().zip(p) {
+                *s += x;
+            }
+            mag += p[0].hypot(p[1]) + p[2].abs();
+        }
+        let res = (sum[0] - c.fn_).hypot(sum[1] - c.fs) + (sum[2] - c.moment).abs();
+        assert!(
+            res <= 4.0 * f64::EPSILON * mag.max(c.fn_.hypot(c.fs)),
+            "{} contact {}: parts {sum:?} against ({}, {}, {})",
+            m.name(),
+            c.id,
+            c.fn_,
+            c.fs,
+            c.moment
+        );
+        *seen.entry(m.name()).or_default() += 1;
+    }
+    let names: Vec<&str> = seen.keys().copied().collect();
+    assert_eq!(
+        names,
+        [
+            "burger",
+            "hertz",
+            "hooke",
+            "linear",
+            "linearcbond",
+            "linearpbond",
+            "rrlinear"
+        ],
+        "every model carries some contacts"
+    );
+    let r = w.budget_report();
+    assert_eq!(r.cycles, 300);
+    for m in &r.models {
+        assert!(m.contact_steps > 0, "{}", m.name);
+        assert!(m.closure < 1e-13, "{}: closure {:e}", m.name, m.closure);
+    }
+    let part = |model: &str, part: &str| {
+        let m = r.models.iter().find(|m| m.name == model).unwrap();
+        m.parts.iter().find(|p| p.0 == part).unwrap().1
+    };
+    assert!(part("linearpbond", "bond").moment_max > 0.0, "bond moments");
+    assert!(part("linearcbond", "bond").force_max > 0.0, "contact bonds");
+    assert!(part("rrlinear", "rolling").moment_max > 0.0);
+    assert_eq!(part("rrlinear", "rolling").force_max, 0.0, "a moment only");
+    assert!(part("hooke", "dashpot").force_max > 0.0);
+}
+
+/// Energy balance on a closed scene: 400 discs fall from rest in a fixed
+/// box under gravity and settle, with dashpots and friction and without
+/// local damping, at two fixed timesteps (1e-4 s, about 12 steps per
+/// collision, and a quarter of it). Gravity's work equals the kinetic
+/// energy left plus the work the contact parts absorbed within 1 % (the
+/// budget's balance) at both. What the laws booked (stored plus dissipated)
+/// differs from the parts' work by O(Δt), because they book a dashpot's
+/// step with its new force only: the difference shrinks at least twice as
+/// the step shrinks four times.
+#[test]
+fn budget_energy_balances_on_a_closed_scene() {
+    let gap = |dt: f64, cycles: u32| {
+        let s = session();
+        run(
+            &s,
+            &format!(
+                "{}model mechanical timestep fix {dt:e}\n\
+                 model budget on\n\
+                 model cycle {cycles}\n",
+                disc_box(
+                    5,
+                    400,
+                    (0.008, 0.012),
+                    0.0,
+                    "linear property kn 1e6 ks 1e6 fric 0.5 dp_nratio 0.3 dp_sratio 0.2"
+                )
+            ),
+        );
+        let w = s.world();
+        let r = w.budget_report();
+        let t = |n: &str| r.scene_term(n).unwrap_or_else(|| panic!("{n}"));
+        let body = t("body work");
+        assert!(body > 100.0, "gravity did work: {body}");
+        assert_eq!(t("wall work"), 0.0, "fixed walls");
+        assert_eq!(t("local damping"), 0.0);
+        let ke = t("kinetic energy change");
+        let absorbed = t("contact work");
+        assert!(ke.abs() < 0.05 * body, "settled: kinetic {ke} of {body}");
+        assert!(
+            t("balance error").abs() < 0.01,
+            "balance {}",
+            t("balance error")
+        );
+        assert_close("work in = kinetic + absorbed", ke + absorbed, body, 1e-2);
+        let laws = t("contact energy stored (laws)") + t("contact energy dissipated (laws)");
+        drop(w);
+        // The rhai view of the same window.
+        assert_eq!(eval_f64(&s, "budget.get().scene.body_work"), body);
+        assert!(eval_f64(&s, "budget.get().models.linear.parts.dashpot.work") > 0.0);
+        rel(laws, absorbed)
+    };
+    let coarse = gap(1e-4, 6000);
+    let fine = gap(2.5e-5, 24000);
+    assert!(
+        fine < 0.5 * coarse,
+        "laws against parts: {coarse:.3e} at 1e-4 s, {fine:.3e} at 2.5e-5 s"
+    );
+}
+
+/// A Burgers contact creeping under a constant force F: a disc pressed
+/// onto a wall by an applied force, heavily damped so the contact force
+/// stays at F after the first milliseconds. The budget's split by member
+/// follows the closed forms of a Burgers chain under constant force
+/// (thesis §3.1): the Maxwell dashpot dissipates F²t/C_m, the Kelvin
+/// element takes F·u_k of which ½K_k u_k² is stored, u_k = (F/K_k)(1 −
+/// e^(−K_k t/C_k)), and the Maxwell spring stores F²/(2K_m); within 2 %
+/// (the start-up transient).
+#[test]
+fn budget_splits_a_burgers_creep_by_member() {
+    let (f, km, cm, kk, ck, t): (f64, f64, f64, f64, f64, f64) = (10.0, 1e6, 1e5, 1e5, 1e4, 1.0);
+    let r = 0.01;
+    let s = session();
+    run(
+        &s,
+        &format!(
+            "model domain extent -1 1\n\
+             model mechanical timestep fix 1e-5\n\
+             contact cmat default model burger property bur_knk {kk:e} bur_cnk {ck:e} bur_knm {km:e} bur_cnm {cm:e} bur_ksk {kk:e} bur_csk {ck:e} bur_ksm {km:e} bur_csm {cm:e} bur_fric 1\n\
+             wall create id 1 vertices -1 0 1 0\n\
+             ball create id 1 radius {r} position (0,{r})\n\
+             ball attribute density 2500 damp 0.7\n\
+             ball attribute force-applied (0,-{f})\n\
+             ball fix spin velocity-x\n\
+             model budget on\n\
+             model solve time {t}\n"
+        ),
+    );
+    let w = s.world();
+    let rep = w.budget_report();
+    let m = rep.models.iter().find(|m| m.name == "burger").unwrap();
+    let ser = m.series.expect("burger has members in series");
+    let edash = m.energies.iter().find(|e| e.0 == "edashpot").unwrap().1;
+    let uk = f / kk * (1.0 - (-kk * t / ck).exp());
+    assert_close(
+        "Maxwell dashpot F²t/C_m",
+        edash - ser.kelvin_dashpots,
+        f * f * t / cm,
+        2e-2,
+    );
+    assert_close(
+        "Kelvin springs ½K u_k²",
+        ser.kelvin_change,
+        0.5 * kk * uk * uk,
+        2e-2,
+    );
+    assert_close(
+        "Kelvin dashpots F u_k − ½K u_k²",
+        ser.kelvin_dashpots,
+        f * uk - 0.5 * kk * uk * uk,
+        2e-2,
+    );
+    assert_close(
+        "Maxwell spring F²/(2K_m)",
+        ser.spring_change,
+        f * f / (2.0 * km),
+        2e-2,
+    );
+}
+
+/// A scene with only linear contacts: the scene's capillary and bond
+/// shares are zero and its parts are linear's two; `budget.share` says 0
+/// for a part no model has.
+#[test]
+fn a_linear_only_scene_has_no_capillary_or_bond_share() {
+    let s = session();
+    run(
+        &s,
+        &(disc_box(
+            2,
+            200,
+            (0.01, 0.015),
+            0.0,
+            "linear property kn 1e6 ks 1e6 fric 0.5 dp_nratio 0.2",
+        ) + "model budget on\nmodel cycle 1500\n"),
+    );
+    assert_eq!(eval_f64(&s, "budget.share(\"capillary\")"), 0.0);
+    assert_eq!(eval_f64(&s, "budget.share(\"bond\")"), 0.0);
+    let elastic = eval_f64(&s, "budget.share(\"elastic\")");
+    assert!(
+        elastic > 0.5 && elastic <= 1.0 + 1e-12,
+        "elastic share {elastic}"
+    );
+    assert_eq!(
+        eval_f64(&s, "budget.get().shares.keys().len()"),
+        2.0,
+        "elastic and dashpot only"
+    );
+}
+
+/// Switching the budget on (with the profile) changes no bit of the run:
+/// positions, velocities, spins and contact forces (the contacts' energy
+/// slots differ: the budget tracks energies).
+#[test]
+fn budget_leaves_the_results_bit_identical() {
+    let hash = |s: &rpfc::script::Session| {
+        let w = s.world();
+        let b = w.balls();
+        let mut v: Vec<u64> = b
+            .pos
+            .iter()
+            .chain(&b.vel)
+            .flat_map(|p| [p.x.to_bits(), p.y.to_bits()])
+            .chain(b.spin.iter().map(|x| x.to_bits()))
+            .collect();
+        v.extend(
+            w.contacts()
+                .list
+                .iter()
+                .flat_map(|c| [c.id, c.fn_.to_bits(), c.fs.to_bits(), c.moment.to_bits()]),
+        );
+        v
+    };
+    let on = mixed_sample(true, 200);
+    cmd(&on, "model profile on");
+    cmd(&on, "model cycle 100");
+    let off = mixed_sample(false, 300);
+    assert!(on.world().budget().on() && !off.world().budget().on());
+    assert!(hash(&on) == hash(&off), "a run with the budget on differs");
+    assert!(on
+        .world()
+        .profile_rows()
+        .iter()
+        .any(|r| r.name == "force and energy budget" && r.calls == 100));
+}
+
+/// `list` prints the window, `list range` a snapshot of the selected
+/// contacts, `export` the CSV; before any cycle, and for a wrong word, the
+/// command and `budget.get()` say what they expected; `on` starts a new
+/// window.
+#[test]
+fn budget_commands_list_export_and_refuse_bad_input() {
+    let s = session();
+    run(
+        &s,
+        &disc_box(
+            1,
+            100,
+            (0.01, 0.015),
+            0.0,
+            "linear property kn 1e6 ks 1e6 fric 0.5",
+        ),
+    );
+    assert_has(
+        &cmd_err(&s, "model budget list"),
+        &["model budget", "no cycles", "model budget on"],
+    );
+    assert_has(
+        &cmd_err(&s, "model budget maybe"),
+        &["model budget", "maybe", "on"],
+    );
+    let e = s.eval("budget.get()").unwrap_err().to_string();
+    assert_has(&e, &["budget.get", "no cycles"]);
+    cmd(&s, "model budget on");
+    cmd(&s, "model cycle 500");
+    let t = cmd(&s, "model budget list");
+    assert_has(
+        &t,
+        &[
+            "over 500 cycles",
+            "model linear",
+            "elastic",
+            "dashpot",
+            "balance error",
+        ],
+    );
+    let snap = cmd(&s, "model budget list range contact type 'ball-facet'");
+    assert_has(&snap, &["snapshot", "model linear"]);
+    assert!(!snap.contains("balance"), "{snap}");
+    let dir = temp_dir("budget_export");
+    let f = dir.join("b.csv");
+    cmd(&s, &format!("model budget export '{}'", f.display()));
+    let csv = std::fs::read_to_string(&f).unwrap();
+    assert!(csv.starts_with("model,part,quantity,value\n"), "{csv}");
+    assert!(csv.contains("linear,elastic,share,"), "{csv}");
+    cmd(&s, "model budget on");
+    cmd(&s, "model cycle 10");
+    assert_eq!(eval_f64(&s, "budget.get().cycles"), 10.0, "a new window");
+}
+
+/// Advice from the budget: dashpots with dp_nratio 1e-5 carry next to
+/// none of linear's force; `model advise` names the part, its share (the
+/// budget's, to the printed digits) and that no registered model lacks
+/// only it; without the budget it says nothing of parts.
+#[test]
+fn advice_names_a_force_part_that_carries_next_to_nothing() {
+    let s = session();
+    run(
+        &s,
+        &(disc_box(
+            4,
+            200,
+            (0.01, 0.015),
+            0.7,
+            "linear property kn 1e6 ks 1e6 fric 0.5 dp_nratio 1e-5",
+        ) + "model cycle 1000\n"),
+    );
+    assert!(!cmd(&s, "model advise").contains("dashpot part"));
+    cmd(&s, "model budget on");
+    cmd(&s, "model cycle 500");
+    let share = {
+        let w = s.world();
+        let r = w.budget_report();
+        let m = &r.models[0];
+        m.parts[1].1.force_sum / m.force_sum
+    };
+    assert!(share > 0.0 && share < 1e-3, "dashpot share {share:e}");
+    let a = cmd(&s, "model advise");
+    assert_has(
+        &a,
+        &[
+            "[force-part]",
+            "the dashpot part carries",
+            &format!("{share:.2e}"),
+            "model linear",
+            "a model without the dashpot part",
+        ],
+    );
+    // The same suggestions in rhai.
+    let n = eval_f64(&s, "mech.advice().len()") as usize;
+    assert_eq!(n, a.lines().count());
+    assert_eq!(
+        eval_f64(&s, "mech.advice().filter(|x| x.topic == \"force-part\" && x.text.contains(\"dashpot\")).len()"),
+        1.0
+    );
 }

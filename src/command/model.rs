@@ -203,12 +203,62 @@ pub fn profile(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError
     }
 }
 
+/// `model budget on|off|list [range …]|export 'file'`: the force and
+/// energy budget ([`crate::model::budget`]).
+pub fn budget(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
+    use super::range::{ask_fish_for, parse_optional_for, Target};
+    let what = cur.expect_keyword(&["on", "off", "list", "export"])?;
+    let file = if what == "export" {
+        Some(cur.file_name("file name")?)
+    } else {
+        None
+    };
+    let mut range = if what == "list" {
+        Some(parse_optional_for(cur, Target::Contact)?)
+    } else {
+        None
+    };
+    if let Some(r) = range.as_mut().filter(|r| r.has_fish()) {
+        ask_fish_for(host, cur, r, Target::Contact)?;
+    }
+    cur.finish()?;
+    if what == "on" || what == "off" {
+        refuse_while_cycling(host, cur)?;
+        host.world().set_budget(what == "on");
+        return Ok(String::new());
+    }
+    let w = host.world();
+    if let Some(r) = range.filter(|r| !r.is_all()) {
+        let sel: Vec<usize> = (0..w.contacts().len())
+            .filter(|&i| r.matches_contact(&w, i))
+            .collect();
+        if sel.is_empty() {
+            return Ok(super::range::nothing_selected(cur, &r, "contacts"));
+        }
+        return Ok(crate::model::budget::table(&w.budget_snapshot(&sel)));
+    }
+    if w.budget().cycles() == 0 {
+        return Err(cur.err_word(
+            what,
+            "no cycles in the budget yet: model budget on, then model cycle N (or list range ... for the contacts now)",
+        ));
+    }
+    let report = w.budget_report();
+    let Some(file) = file else {
+        return Ok(crate::model::budget::table(&report));
+    };
+    let path = crate::platform::output_file(&crate::platform::default_extension(&file, "csv"));
+    std::fs::write(&path, crate::model::budget::csv(&report))
+        .map_err(|e| cur.err_word(path.clone(), e.to_string()))?;
+    Ok(format!("wrote {path}"))
+}
+
 /// `model advise`: suggestions with numbers ([`crate::model::advise`]).
 pub fn advise(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError> {
     cur.finish()?;
     let advice = host.world().advice();
     if advice.is_empty() {
-        return Ok("model advise: nothing to suggest: the step is not held down by a few bodies, collisions last 10 steps or more, and neither local damping (with energies on) nor a callback (with the profile on) takes a large share".to_string());
+        return Ok("model advise: nothing to suggest: the step is not held down by a few bodies, collisions last 10 steps or more, neither local damping (with energies on) nor a callback (with the profile on) takes a large share, and no force part (with the budget on) carries next to nothing".to_string());
     }
     let mut s = String::new();
     for (k, a) in advice.iter().enumerate() {

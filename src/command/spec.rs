@@ -164,10 +164,17 @@ pub static COMMANDS: &[Spec] = &[
         run: model::profile,
     },
     Spec {
+        path: "model budget",
+        aliases: &[],
+        usage: "model budget on|off|list [range ...]|export 'file.csv'",
+        text: "The force and energy budget (rpfc, not PFC): while on (a new window from each on), after every force stage each contact's force is split into its model's named parts (linear, hertz: elastic and dashpot; rrlinear: also rolling (a moment); linearpbond, linearcbond: also bond; hooke: spring and dashpot; burger, gburgers: burger; a plugin: the parts it declares, else total), and per model and part it sums the mean and largest force and moment, the share of the scene's contact force (sum of |part| over sum of |contact force|, over contacts and steps) and the work each part absorbs (trapezoidal, positive when taken from the bodies); for Burgers chains the energy stored in the springs in series and in the Kelvin springs and dissipated in the Kelvin dashpots and the Maxwell dashpot; each model's energy changes; and the scene's terms (body work, wall work, the kinetic energy density scaling's mass changes add, kinetic energy, local damping) with the energy balance's error (work in against kinetic energy, the parts' work and local damping). Energies are tracked while it is on, as with model energy on. list prints the window; list range ... prints the selected contacts' force split now (a snapshot, no work); export writes the window as CSV (model,part,quantity,value). off keeps the window (not saved). Results are the same bits on or off. In rhai: budget.get() (a map), budget.share(part).",
+        run: model::budget,
+    },
+    Spec {
         path: "model advise",
         aliases: &[],
         usage: "model advise",
-        text: "Suggestions (rpfc, not PFC) for modelling only what the scene needs, each with what to change and what it saves, every number computed from this model: a few bodies holding the automatic timestep down (how many, their size and mass share, the speed-up without them), a fixed step far from the critical one, collisions resolved in under 10 steps (the restitution a two-disc collision gets at this step, replayed by the scheme, and the step that brings it within 1 %), what each contact model in use says of its parameters at this step (a viscous chain that rings), local damping taking more than a tenth of the moving walls' work (with model energy on), a callback taking more than a tenth of the cycle (with model profile on). It changes nothing.",
+        text: "Suggestions (rpfc, not PFC) for modelling only what the scene needs, each with what to change and what it saves, every number computed from this model: a few bodies holding the automatic timestep down (how many, their size and mass share, the speed-up without them), a fixed step far from the critical one, collisions resolved in under 10 steps (the restitution a two-disc collision gets at this step, replayed by the scheme, and the step that brings it within 1 %), what each contact model in use says of its parameters at this step (a viscous chain that rings), local damping taking more than a tenth of the moving walls' work (with model energy on or the budget), a callback taking more than a tenth of the cycle (with model profile on), a force part carrying less than a thousandth of its model's force (with model budget on: the part, its share, the registered model without it, the law's cost from the profile). It changes nothing.",
         run: model::advise,
     },
     Spec {

@@ -506,6 +506,22 @@ impl ContactModel for Burgers {
         }
         None
     }
+    fn force_parts(&self) -> &'static [&'static str] {
+        &["burger"]
+    }
+    fn force_part(&self, s: &[f64], _c: &super::PartInput, idx: usize) -> Option<[f64; 3]> {
+        let f = self.lay.law.force;
+        (idx == 0).then(|| [s[f], s[f + 1], 0.0])
+    }
+    fn series(&self, s: &[f64]) -> Option<super::Series> {
+        let (force, spring_energy, kelvin_energy, kelvin_stretch) = law::series(&self.lay.law, s);
+        Some(super::Series {
+            force,
+            spring_energy,
+            kelvin_energy,
+            kelvin_stretch,
+        })
+    }
     fn energy(&self, s: &[f64], idx: usize) -> f64 {
         match idx {
             0 => law::strain(&self.lay.law, s),

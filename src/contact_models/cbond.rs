@@ -300,6 +300,22 @@ impl ContactModel for LinearCBond {
     fn stiffness(&self, s: &[f64], dt: f64) -> Stiffness {
         Linear.stiffness(s, dt)
     }
+    fn force_parts(&self) -> &'static [&'static str] {
+        &["elastic", "dashpot", "bond"]
+    }
+    /// The linear spring's force is the bond's while the bond holds (it
+    /// may pull), the contact's elastic force after.
+    fn force_part(&self, s: &[f64], _c: &super::PartInput, idx: usize) -> Option<[f64; 3]> {
+        let bonded = s[slot::STATE] == state::BONDED;
+        let l = |k: usize| s[k];
+        let spring = [l(linear::slot::FN), l(linear::slot::FS), 0.0];
+        match idx {
+            0 => Some(if bonded { [0.0; 3] } else { spring }),
+            1 => Some([l(linear::slot::DFN), l(linear::slot::DFS), 0.0]),
+            2 => Some(if bonded { spring } else { [0.0; 3] }),
+            _ => None,
+        }
+    }
     fn energy(&self, s: &[f64], idx: usize) -> f64 {
         Linear.energy(s, idx)
     }

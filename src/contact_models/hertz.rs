@@ -601,6 +601,12 @@ impl ContactModel for Hertz {
             kr: 0.0,
         }
     }
+    fn force_parts(&self) -> &'static [&'static str] {
+        &["elastic", "dashpot"]
+    }
+    fn force_part(&self, s: &[f64], _c: &super::PartInput, idx: usize) -> Option<[f64; 3]> {
+        super::linear::elastic_or_dashpot(s, [slot::FN, slot::FS, slot::DFN, slot::DFS], idx)
+    }
     fn energy(&self, s: &[f64], idx: usize) -> f64 {
         match idx {
             0 => {

@@ -183,6 +183,25 @@ impl ContactModel for Hooke {
             kr: 0.0,
         }
     }
+    fn force_parts(&self) -> &'static [&'static str] {
+        &["spring", "dashpot"]
+    }
+    /// The spring part is kₙδ and −kₛξ·t with the shear history as the law
+    /// left it (rescaled on sliding, so that spring plus dashpot is the
+    /// capped force); the dashpot part is the rest of the force.
+    fn force_part(&self, s: &[f64], c: &super::PartInput, idx: usize) -> Option<[f64; 3]> {
+        let t = c.normal.perp();
+        let spring = [
+            s[slot::KN] * s[slot::OVERLAP],
+            -s[slot::KS] * (s[slot::XI_X] * t.x + s[slot::XI_Y] * t.y),
+            0.0,
+        ];
+        match idx {
+            0 => Some(spring),
+            1 => Some([c.fn_ - spring[0], c.fs - spring[1], 0.0]),
+            _ => None,
+        }
+    }
     fn energy(&self, s: &[f64], idx: usize) -> f64 {
         match idx {
             0 => {

@@ -455,6 +455,20 @@ pub fn deformability_geometry(geom: &EndGeometry, user_area: f64) -> (f64, f64) 
     (2.0 * rmin, l)
 }
 
+/// Part `idx` of a law whose force is an elastic part (slots `fn`, `fs`)
+/// plus a dashpot part (`dfn`, `dfs`): linear's and hertz's.
+pub(crate) fn elastic_or_dashpot(
+    s: &[f64],
+    [fn_, fs, dfn, dfs]: [usize; 4],
+    idx: usize,
+) -> Option<[f64; 3]> {
+    match idx {
+        0 => Some([s[fn_], s[fs], 0.0]),
+        1 => Some([s[dfn], s[dfs], 0.0]),
+        _ => None,
+    }
+}
+
 impl ContactModel for Linear {
     fn name(&self) -> &'static str {
         "linear"
@@ -596,6 +610,12 @@ impl ContactModel for Linear {
             mode: s[slot::DP_MODE],
         }
         .coefficients(s[slot::KN], s[slot::KS], 1.0, m_eff)
+    }
+    fn force_parts(&self) -> &'static [&'static str] {
+        &["elastic", "dashpot"]
+    }
+    fn force_part(&self, s: &[f64], _c: &super::PartInput, idx: usize) -> Option<[f64; 3]> {
+        elastic_or_dashpot(s, [slot::FN, slot::FS, slot::DFN, slot::DFS], idx)
     }
     fn energy(&self, s: &[f64], idx: usize) -> f64 {
         match idx {

@@ -123,6 +123,39 @@ pub struct FdOutput {
     pub events: u32,
 }
 
+/// What [`ContactModel::force_part`] may read besides the row: the
+/// contact's force as the law left it and its normal.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PartInput {
+    /// Normal force, positive in compression.
+    pub fn_: f64,
+    /// Shear force.
+    pub fs: f64,
+    /// Extra moment on end 2.
+    pub moment: f64,
+    /// Unit normal from end 1 to end 2.
+    pub normal: crate::math::Vec2,
+}
+
+/// The state of a viscoelastic chain in each direction (normal, shear):
+/// a Maxwell member (spring and dashpot) in series with Kelvin elements,
+/// all carrying the chain force. Dissipation per member follows from two
+/// states: the Kelvin dashpots' is ½(f₀+f₁)(U₁−U₀) − (E₁−E₀) over the
+/// Kelvin displacements U = Σuᵢ and energies E = Σ½Kᵢuᵢ², and the Maxwell
+/// dashpot's is the rest of the model's `edashpot`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Series {
+    /// Chain force per direction (positive in compression for the normal).
+    pub force: [f64; 2],
+    /// Energy stored in the springs that act in series with the force
+    /// (Maxwell spring and plain springs), f²J/2, both directions.
+    pub spring_energy: f64,
+    /// Energy stored in the Kelvin springs, Σ½Kᵢuᵢ², both directions.
+    pub kelvin_energy: f64,
+    /// Sum of the Kelvin displacements per direction, Σuᵢ.
+    pub kelvin_stretch: [f64; 2],
+}
+
 /// Effective stiffnesses a model reports for the automatic timestep (§8.1).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Stiffness {
@@ -191,14 +224,24 @@ pub trait ContactModel: Send + Sync {
     fn event_values(&self, _s: &[f64], _k: usize) -> Vec<f64> {
         Vec::new()
     }
-    /// Names of the parallel parts the contact force is the sum of (e.g.
-    /// a Burgers force and a capillary force), for [`ContactModel::force_part`].
+    /// Names of the parallel parts the contact force is the sum of (linear:
+    /// elastic and dashpot; burgerfcap: a Burgers force and a capillary
+    /// force), for [`ContactModel::force_part`] and the force budget
+    /// ([`crate::model::budget`]). Empty: the budget reports the total.
     fn force_parts(&self) -> &'static [&'static str] {
         &[]
     }
-    /// Part `idx` of [`ContactModel::force_parts`] of a row: (normal, shear);
+    /// Part `idx` of [`ContactModel::force_parts`] of an active contact's
+    /// row after its law ran, as [normal, shear, moment] in the contact's
+    /// frame; the parts add up, as vectors, to the contact's force `c`.
     /// None when the model has no such part or could not give it.
-    fn force_part(&self, _s: &[f64], _idx: usize) -> Option<(f64, f64)> {
+    fn force_part(&self, _s: &[f64], _c: &PartInput, _idx: usize) -> Option<[f64; 3]> {
+        None
+    }
+    /// The state of the elements in series that each carry the whole
+    /// force (Burgers: the Maxwell and Kelvin members), for the energy
+    /// budget; None for a model without such elements.
+    fn series(&self, _s: &[f64]) -> Option<Series> {
         None
     }
     /// Whether the model limits the timestep by itself

@@ -476,6 +476,23 @@ impl ContactModel for LinearPBond {
             kr: s[slot::KN] * i,
         }
     }
+    fn force_parts(&self) -> &'static [&'static str] {
+        &["elastic", "dashpot", "bond"]
+    }
+    /// The linear parts while the surfaces touch, the bond's force and
+    /// moment while it holds.
+    fn force_part(&self, s: &[f64], c: &super::PartInput, idx: usize) -> Option<[f64; 3]> {
+        let touching = s[slot::LIN_ON] != 0.0;
+        match idx {
+            0 | 1 if touching => Linear.force_part(s, c, idx),
+            0 | 1 => Some([0.0; 3]),
+            2 if s[slot::STATE] == state::BONDED => {
+                Some([s[slot::FN], s[slot::FS], s[slot::MOMENT]])
+            }
+            2 => Some([0.0; 3]),
+            _ => None,
+        }
+    }
     fn energy(&self, s: &[f64], idx: usize) -> f64 {
         match idx {
             0..=2 => Linear.energy(s, idx),

@@ -220,6 +220,16 @@ impl ContactModel for RrLinear {
     fn damping(&self, s: &[f64], m_eff: f64) -> (f64, f64) {
         Linear.damping(s, m_eff)
     }
+    fn force_parts(&self) -> &'static [&'static str] {
+        &["elastic", "dashpot", "rolling"]
+    }
+    fn force_part(&self, s: &[f64], c: &super::PartInput, idx: usize) -> Option<[f64; 3]> {
+        match idx {
+            0 | 1 => Linear.force_part(s, c, idx),
+            2 => Some([0.0, 0.0, s[slot::RR_MOMENT]]),
+            _ => None,
+        }
+    }
     fn energy(&self, s: &[f64], idx: usize) -> f64 {
         match idx {
             0..=2 => Linear.energy(s, idx),

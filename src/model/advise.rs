@@ -9,8 +9,9 @@
 //! scheme itself), each contact model's own check of its parameters at
 //! the step (`ContactModel::warning`: a viscous chain that rings), the
 //! energy partition while energies are tracked (local damping against the
-//! work of moving walls) and the cost profile while it has cycles
-//! (callbacks that take a large share of the cycle).
+//! work of moving walls), the cost profile while it has cycles (callbacks
+//! that take a large share of the cycle) and the force budget while it has
+//! cycles (force parts that carry next to none of their model's force).
 //!
 //! To add a suggestion: a function `fn x(&self) -> Option<Advice>` on
 //! [`World`] below, called from [`World::advice`]; its text names what to
@@ -44,6 +45,11 @@ struct Limit {
 
 /// Collisions shorter than this many steps get the restitution check.
 pub const FEW_STEPS: f64 = 10.0;
+
+/// A force part below this share of its model's contact force is worth a
+/// suggestion (the thesis's capillary force was 1.5e-6 of the normal
+/// force).
+const NEGLIGIBLE_PART: f64 = 1e-3;
 
 /// Local damping's share of the moving walls' work worth a suggestion.
 const DAMPING_SHARE: f64 = 0.1;
@@ -105,6 +111,7 @@ impl World {
         .collect();
         out.extend(self.advise_models());
         out.extend(self.advise_callbacks());
+        out.extend(self.advise_parts());
         out.sort_by(|a, b| {
             b.speedup
                 .unwrap_or(1.0)
@@ -351,7 +358,7 @@ impl World {
 
     /// Local damping taking the work of moving walls.
     fn advise_local_damping(&self) -> Option<Advice> {
-        if !self.setup.energy_on {
+        if !self.tracks_energy() {
             return None;
         }
         let e = &self.clock.energy;
@@ -393,6 +400,74 @@ impl World {
                 }
             })
             .collect()
+    }
+}
+
+impl World {
+    /// Force parts that carry almost none of their model's force in the
+    /// budget's window, with the model that lacks them where one is
+    /// registered, and the law's cost where the profile measured it.
+    fn advise_parts(&self) -> Vec<Advice> {
+        if self.budget().cycles() == 0 {
+            return Vec::new();
+        }
+        let r = self.budget_report();
+        let rows = self.profile_rows();
+        let reg = &self.models.registry;
+        let mut out = Vec::new();
+        for m in &r.models {
+            if m.parts.len() < 2 || m.force_sum <= 0.0 {
+                continue;
+            }
+            let mean = m.force_sum / m.contact_steps.max(1) as f64;
+            for (name, p) in &m.parts {
+                let share = p.force_sum / m.force_sum;
+                // A moment part (rolling) carries no force by design.
+                if !(p.force_sum > 0.0 && share < NEGLIGIBLE_PART) || p.moment_sum > 0.0 {
+                    continue;
+                }
+                let others: Vec<&str> = m
+                    .parts
+                    .iter()
+                    .map(|q| q.0.as_str())
+                    .filter(|q| q != name)
+                    .collect();
+                let alt = reg.names().into_iter().find(|n| {
+                    *n != m.name
+                        && reg
+                            .find(n)
+                            .is_some_and(|id| reg.get(id).get().force_parts() == others.as_slice())
+                });
+                let instead = match alt {
+                    Some(a) => format!("model {a}, which has the other parts only, gives the same forces to that fraction"),
+                    None => format!("a model without the {name} part gives the same forces to that fraction"),
+                };
+                let cost = rows
+                    .iter()
+                    .find(|row| row.name == format!("{} (thread-seconds)", m.name))
+                    .map(|row| {
+                        format!(
+                            "; {}'s law takes {:.1} % of the cycle ({:.3} µs per contact)",
+                            m.name,
+                            100.0 * row.share,
+                            1e6 * row.secs / row.items.max(1) as f64
+                        )
+                    })
+                    .unwrap_or_default();
+                out.push(Advice {
+                    topic: "force-part",
+                    text: format!(
+                        "the {name} part carries {share:.2e} of model {}'s contact force over {} cycles (mean {:.3e} N, largest {:.3e} N, against a mean contact force of {mean:.3e} N): {instead}{cost}",
+                        m.name,
+                        r.cycles,
+                        p.force_sum / m.contact_steps.max(1) as f64,
+                        p.force_max
+                    ),
+                    speedup: None,
+                });
+            }
+        }
+        out
     }
 }
 

@@ -200,7 +200,7 @@ impl World {
     /// the maps old index → new index (walls unchanged when `None`).
     fn remap_contacts(&mut self, balls: &[Option<usize>], walls: Option<&[Option<usize>]>) {
         let stride = self.contacts.stride;
-        let energy_on = self.setup.energy_on;
+        let energy_on = self.tracks_energy();
         let old_list = std::mem::take(&mut self.contacts.list);
         let old_data = std::mem::take(&mut self.contacts.data);
         let mut list = Vec::with_capacity(old_list.len());

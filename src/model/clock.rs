@@ -17,6 +17,11 @@ pub struct Energies {
     pub boundary_work: f64,
     /// Energy dissipated by local damping (positive).
     pub local_damping: f64,
+    /// Kinetic energy that density scaling's changes of the inertial
+    /// masses added (it keeps momentum, so a mass m₀ → m turns KE into
+    /// KE·m₀/m); 0 at a fixed or automatic timestep.
+    #[serde(default)]
+    pub mass_scaling: f64,
     /// What deleted contacts had dissipated, [`RETIRED`] by name: a
     /// contact's running totals leave with it when the search deletes it,
     /// and a balance of the boundary work needs them.
@@ -69,7 +74,7 @@ impl World {
     /// Adds contact `i`'s cumulative energies to the retired totals (it is
     /// being deleted); only while energies are tracked.
     pub(crate) fn retire_contact_energy(&mut self, i: usize) {
-        if !self.setup.energy_on {
+        if !self.tracks_energy() {
             return;
         }
         let e = self.retired_energy(self.contacts.list[i].model, self.contacts.row(i));
@@ -96,16 +101,28 @@ impl World {
         }
     }
 
-    /// Total kinetic energy (translational and rotational, inertial masses).
+    /// Total kinetic energy (translational and rotational, inertial
+    /// masses) of the bodies: balls, and clumps as the rigid bodies they
+    /// are (their pebbles are not bodies of their own).
     pub fn kinetic_energy(&self) -> f64 {
         let b = &self.bodies.balls;
-        (0..b.len())
+        let balls: f64 = (0..b.len())
+            .filter(|&i| !self.is_pebble(i))
             .map(|i| {
                 let m = b.mass(i) * b.mass_scale(i);
                 let mi = b.moi(i) * b.moi_scale(i);
                 0.5 * m * b.vel[i].length_sq() + 0.5 * mi * b.spin[i] * b.spin[i]
             })
-            .sum()
+            .sum();
+        let cl = &self.bodies.clumps;
+        let clumps: f64 = (0..cl.len())
+            .map(|k| {
+                let (ms, is) = cl.scales(k);
+                0.5 * cl.mass(k) * ms * cl.vel[k].length_sq()
+                    + 0.5 * cl.moi(k) * is * cl.spin[k] * cl.spin[k]
+            })
+            .sum();
+        balls + clumps
     }
 
     /// Sum over contacts of model energy `name` (e.g. `estrain`), with what
@@ -130,7 +147,8 @@ impl World {
     }
 
     /// Energy by PFC partition name (`kinetic`, `body`, `boundary`,
-    /// `local-damping`, or a contact energy such as `estrain`).
+    /// `local-damping`, or a contact energy such as `estrain`), or
+    /// rpfc's `mass-scaling`.
     pub fn energy_by_name(&self, name: &str) -> Option<f64> {
         Some(match name.to_ascii_lowercase().as_str() {
             "kinetic" | "ekinetic" => self.kinetic_energy(),
@@ -139,6 +157,7 @@ impl World {
             "local-damping" | "localdamping" | "elocaldamping" | "edamp" => {
                 self.clock.energy.local_damping
             }
+            "mass-scaling" => self.clock.energy.mass_scaling,
             other => {
                 let known = self
                     .models

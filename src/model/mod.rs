@@ -43,6 +43,7 @@ pub mod advise;
 pub mod assign;
 pub mod ball;
 pub mod bodies;
+pub mod budget;
 pub mod checkpoint;
 pub mod clock;
 pub mod clump;
@@ -114,6 +115,8 @@ pub struct RunState {
     pub(crate) damping_warned: bool,
     /// The cost profile (`model profile`), not saved.
     pub(crate) profile: profile::Profile,
+    /// The force and energy budget (`model budget`), not saved.
+    pub(crate) budget: budget::Budget,
 }
 
 impl Default for RunState {
@@ -129,6 +132,7 @@ impl Default for RunState {
             damping_warned: false,
             warnings_shown: 0,
             profile: profile::Profile::default(),
+            budget: budget::Budget::default(),
         }
     }
 }

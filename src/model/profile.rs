@@ -42,6 +42,8 @@ pub enum Part {
     /// The per-body sums, the blow-up guard and the mechanical ratios
     /// (inside forces).
     Sums,
+    /// The force and energy budget (inside forces, while it is on).
+    Budget,
     /// Event callbacks.
     Events,
     /// History samples (FISH histories included).
@@ -54,7 +56,7 @@ pub enum Part {
 
 impl Part {
     /// Every fixed part, in table order.
-    pub const ALL: [Part; 12] = [
+    pub const ALL: [Part; 13] = [
         Part::Cycle,
         Part::Timestep,
         Part::Motion,
@@ -63,6 +65,7 @@ impl Part {
         Part::Forces,
         Part::Laws,
         Part::Sums,
+        Part::Budget,
         Part::Events,
         Part::Histories,
         Part::Results,
@@ -79,6 +82,7 @@ impl Part {
             Part::Forces => ("forces", Some(Part::Cycle), "contact"),
             Part::Laws => ("contact laws", Some(Part::Forces), "contact"),
             Part::Sums => ("sums per body, ratios", Some(Part::Forces), "body"),
+            Part::Budget => ("force and energy budget", Some(Part::Forces), "contact"),
             Part::Events => ("event callbacks", Some(Part::Cycle), "event"),
             Part::Histories => ("histories", Some(Part::Cycle), "sample"),
             Part::Results => ("results files", Some(Part::Cycle), "write"),
@@ -295,7 +299,11 @@ impl Profile {
                     });
                 }
                 rows.push(fixed_row(Part::Sums, 2));
-                let rest = (t.secs - laws.secs - sums.secs).max(0.0);
+                let budget = self.fixed[Part::Budget as usize];
+                if budget.calls > 0 {
+                    rows.push(fixed_row(Part::Budget, 2));
+                }
+                let rest = (t.secs - laws.secs - sums.secs - budget.secs).max(0.0);
                 rows.push(Row {
                     name: "set-up (inertial masses, sums zeroed)".to_string(),
                     depth: 2,

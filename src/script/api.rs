@@ -22,12 +22,15 @@ pub(crate) type R<T> = Result<T, Box<EvalAltResult>>;
 /// Global object names the resolver provides.
 pub const BUILTIN_OBJECTS: &[&str] = &[
     "mech", "ball", "wall", "contact", "measure", "history", "out", "table", "plot", "rheo",
-    "clump",
+    "clump", "budget",
 ];
 
 /// `mech`: model-level values.
 #[derive(Clone, Copy)]
 pub struct Mech;
+/// `budget`: the force and energy budget (`model budget`).
+#[derive(Clone, Copy)]
+pub struct BudgetApi;
 /// `ball`: the ball collection.
 #[derive(Clone, Copy)]
 pub struct BallApi;
@@ -294,6 +297,7 @@ pub fn build_engine(sh: Arc<Shared>) -> Engine {
     register_command(&mut e, &sh);
     register_vec(&mut e);
     register_mech(&mut e, &sh);
+    register_budget(&mut e, &sh);
     register_balls(&mut e, &sh);
     register_walls(&mut e, &sh);
     register_contacts(&mut e, &sh);
@@ -371,6 +375,7 @@ fn builtin_object(name: &str) -> Option<Dynamic> {
         "plot" => Some(Dynamic::from(PlotApi)),
         "rheo" => Some(Dynamic::from(super::rheo_api::RheoApi)),
         "clump" => Some(Dynamic::from(super::clump_api::ClumpApi)),
+        "budget" => Some(Dynamic::from(BudgetApi)),
         _ => None,
     }
 }
@@ -470,6 +475,107 @@ pub fn is_listing(line: &str) -> bool {
     l.split_whitespace().any(|w| w == "list" || w == "help") || l.trim_start().starts_with("help")
 }
 
+/// `budget.get()`: the window of `model budget` as a map (`cycles`,
+/// `time`, `shares` by part name, `scene` terms, `models` by name with
+/// their parts, energies and members in series); `budget.share(part)`:
+/// the scene's share of parts of that name (0 when no model has one).
+fn register_budget(e: &mut Engine, sh: &Arc<Shared>) {
+    e.register_type_with_name::<BudgetApi>("Budget");
+    {
+        let sh = sh.clone();
+        e.register_fn("get", move |_: &mut BudgetApi| -> R<Map> {
+            let w = lock_world(&sh);
+            if w.budget().cycles() == 0 {
+                return Err(
+                    "budget.get: no cycles in the budget yet: model budget on, then model cycle N"
+                        .into(),
+                );
+            }
+            Ok(budget_map(&w.budget_report()))
+        });
+    }
+    let sh = sh.clone();
+    e.register_fn("share", move |_: &mut BudgetApi, part: &str| -> R<f64> {
+        let w = lock_world(&sh);
+        if w.budget().cycles() == 0 {
+            return Err(
+                "budget.share: no cycles in the budget yet: model budget on, then model cycle N"
+                    .into(),
+            );
+        }
+        Ok(w.budget_report().share(part))
+    });
+}
+
+/// The map of [`register_budget`].
+fn budget_map(r: &crate::model::budget::Report) -> Map {
+    let f = |x: f64| Dynamic::from(x as FLOAT);
+    let mut m = Map::new();
+    m.insert("cycles".into(), Dynamic::from(r.cycles as INT));
+    m.insert("time".into(), f(r.time));
+    let mut shares = Map::new();
+    for n in r.part_names() {
+        shares.insert(n.as_str().into(), f(r.share(&n)));
+    }
+    m.insert("shares".into(), shares.into());
+    let mut scene = Map::new();
+    for (n, v) in &r.scene {
+        let key: String = n
+            .chars()
+            .filter(|c| !matches!(c, '(' | ')'))
+            .map(|c| if c == ' ' { '_' } else { c })
+            .collect();
+        scene.insert(key.into(), f(*v));
+    }
+    m.insert("scene".into(), scene.into());
+    let mut models = Map::new();
+    for ms in &r.models {
+        let steps = ms.contact_steps.max(1) as f64;
+        let of = |a: f64, b: f64| if b > 0.0 { a / b } else { 0.0 };
+        let mut mm = Map::new();
+        mm.insert(
+            "contact_steps".into(),
+            Dynamic::from(ms.contact_steps as INT),
+        );
+        mm.insert("share".into(), f(of(ms.force_sum, r.force_sum)));
+        mm.insert("closure".into(), f(ms.closure));
+        let mut parts = Map::new();
+        for (n, p) in &ms.parts {
+            let mut pm = Map::new();
+            pm.insert("mean_force".into(), f(p.force_sum / steps));
+            pm.insert("max_force".into(), f(p.force_max));
+            pm.insert("mean_moment".into(), f(p.moment_sum / steps));
+            pm.insert("max_moment".into(), f(p.moment_max));
+            pm.insert("share_model".into(), f(of(p.force_sum, ms.force_sum)));
+            pm.insert("share".into(), f(of(p.force_sum, r.force_sum)));
+            pm.insert("work".into(), f(p.work));
+            parts.insert(n.as_str().into(), pm.into());
+        }
+        mm.insert("parts".into(), parts.into());
+        let mut en = Map::new();
+        for (n, v) in &ms.energies {
+            en.insert(n.as_str().into(), f(*v));
+        }
+        mm.insert("energies".into(), en.into());
+        if let Some(s) = &ms.series {
+            let ed = ms
+                .energies
+                .iter()
+                .find(|(n, _)| n == "edashpot")
+                .map_or(0.0, |e| e.1);
+            let mut sm = Map::new();
+            sm.insert("springs_stored".into(), f(s.spring_change));
+            sm.insert("kelvin_springs_stored".into(), f(s.kelvin_change));
+            sm.insert("kelvin_dashpots".into(), f(s.kelvin_dashpots));
+            sm.insert("maxwell_dashpot".into(), f(ed - s.kelvin_dashpots));
+            mm.insert("series".into(), sm.into());
+        }
+        models.insert(ms.name.as_str().into(), mm.into());
+    }
+    m.insert("models".into(), models.into());
+    m
+}
+
 fn register_mech(e: &mut Engine, sh: &Arc<Shared>) {
     e.register_type_with_name::<Mech>("Mech");
     let get = |e: &mut Engine, name: &str, f: fn(&World) -> f64, sh: &Arc<Shared>| {
@@ -495,6 +601,44 @@ fn register_mech(e: &mut Engine, sh: &Arc<Shared>) {
             lock_world(&sh)
                 .energy_by_name(name)
                 .ok_or_else(|| format!("mech.energy: unknown energy '{name}'").into())
+        });
+    }
+    {
+        // `mech.advice()`: `model advise`'s suggestions as maps of topic
+        // and text.
+        let sh = sh.clone();
+        e.register_fn("advice", move |_: &mut Mech| -> Array {
+            lock_world(&sh)
+                .advice()
+                .into_iter()
+                .map(|a| {
+                    let mut m = Map::new();
+                    m.insert("topic".into(), a.topic.into());
+                    m.insert("text".into(), a.text.into());
+                    Dynamic::from(m)
+                })
+                .collect()
+        });
+    }
+    {
+        // `mech.profile()`: the cost profile's rows (`model profile`) as
+        // maps of name, depth, calls, seconds, items and share.
+        let sh = sh.clone();
+        e.register_fn("profile", move |_: &mut Mech| -> Array {
+            lock_world(&sh)
+                .profile_rows()
+                .into_iter()
+                .map(|r| {
+                    let mut m = Map::new();
+                    m.insert("name".into(), r.name.into());
+                    m.insert("depth".into(), Dynamic::from(r.depth as INT));
+                    m.insert("calls".into(), Dynamic::from(r.calls as INT));
+                    m.insert("seconds".into(), Dynamic::from(r.secs as FLOAT));
+                    m.insert("items".into(), Dynamic::from(r.items as INT));
+                    m.insert("share".into(), Dynamic::from(r.share as FLOAT));
+                    Dynamic::from(m)
+                })
+                .collect()
         });
     }
     {
@@ -1062,8 +1206,12 @@ fn contact_force_part(w: &World, i: usize, name: &str) -> R<Vec2> {
                 p.force_parts().join(", ")
             )
         })?;
-    let (fn_, fs) = p
-        .force_part(w.contacts().row(i), k)
+    let c = &w.contacts().list[i];
+    if !c.active {
+        return Ok(Vec2::ZERO);
+    }
+    let [fn_, fs, _] = p
+        .force_part(w.contacts().row(i), &crate::model::budget::part_input(c), k)
         .ok_or("c.force_part: the plugin failed")?;
     Ok(Vec2::new(fn_, fs))
 }

@@ -28,7 +28,9 @@ fn part(w: &World, i: usize, name: &str) -> f64 {
         .iter()
         .position(|f| *f == name)
         .unwrap_or_else(|| panic!("no force part {name}"));
-    p.force_part(w.contacts().row(i), k).expect("force_part").0
+    let c = rpfc::model::budget::part_input(&w.contacts().list[i]);
+    p.force_part(w.contacts().row(i), &c, k)
+        .expect("force_part")[0]
 }
 
 /// Surface tension of the bridge scenes (water, N/m) and layer factor φ.
@@ -788,4 +790,87 @@ fn capillary_two_balls_script_follows_the_closed_forms() {
         );
     }
     crate::common::assert_close("dbreak", r["dbreak_compat0"], v.cbrt(), 1e-12);
+}
+
+// ---------------------------------------------------------------------------
+// The force budget of a packing with liquid bridges
+// ---------------------------------------------------------------------------
+
+/// A packed box of 3000 grains with burgerfcap contacts (bridges of water
+/// between quartz grains, Burgers bitumen contacts), as the thesis's
+/// oil-sand decision (§4.4.1): the budget splits every contact's force
+/// into the plugin's declared parts, which add up to the force; the
+/// capillary part carries a small share; `model advise` names it with
+/// that share and points to the built-in `burger`, which has the Burgers
+/// part only.
+#[test]
+fn budget_and_advice_find_the_capillary_share_of_a_packing() {
+    let s = session();
+    run(
+        &s,
+        &crate::support::packing_box(
+            &load_line(&libs().burgerfcap),
+            &format!(
+                "contact cmat default model burgerfcap property {BUR} cap_phi 0.05 cap_sten 0.072"
+            ),
+        ),
+    );
+    cmd(&s, "model cycle 300");
+    cmd(&s, "model budget on");
+    cmd(&s, "model cycle 200");
+    let w = s.world();
+    let r = w.budget_report();
+    let m = r
+        .models
+        .iter()
+        .find(|m| m.name == "burgerfcap")
+        .expect("burgerfcap in the budget");
+    let names: Vec<&str> = m.parts.iter().map(|p| p.0.as_str()).collect();
+    assert_eq!(names, ["burger", "capillary"]);
+    assert!(m.closure < 1e-13, "closure {:e}", m.closure);
+    let cap = m.parts[1].1;
+    assert!(cap.force_max > 0.0, "bridges pull");
+    let share = cap.force_sum / m.force_sum;
+    assert!(share > 0.0 && share < 1e-3, "capillary share {share:e}");
+    assert_eq!(r.share("capillary"), cap.force_sum / r.force_sum);
+    drop(w);
+    let a = cmd(&s, "model advise");
+    assert!(
+        a.contains("the capillary part carries")
+            && a.contains(&format!("{share:.2e}"))
+            && a.contains("model burgerfcap")
+            && a.contains("model burger, which has the other parts only"),
+        "{a}"
+    );
+}
+
+/// scripts/verify/capillary_budget.rhai on the smoke sample: the budget's
+/// capillary share of the bitumen–quartz contacts is far below a
+/// thousandth and of the order of πγ/σ (within a factor of 30: the
+/// contact forces of a packing spread about their mean σ·d); the runs
+/// whose surface tension is a millionth and a billionth of γ carry
+/// nothing to speak of; both energy balances close within 1 %; the
+/// bridge costs more than the law without it.
+#[test]
+fn capillary_budget_script_makes_the_thesis_decision() {
+    let plugin = libs().burgerfcap.display().to_string();
+    let r = crate::common::run_script(
+        "scripts/verify/capillary_budget.rhai",
+        "capillary-budget",
+        &[("size", "smoke"), ("plugin", &plugin)],
+    );
+    let share = r["capillary_share"];
+    let estimate = r["capillary_estimate"];
+    assert!(share > 0.0 && share < 1e-3, "{r:?}");
+    assert!(share > estimate / 30.0 && share < estimate * 30.0, "{r:?}");
+    assert!(r["capillary_max_force"] > 0.0);
+    for k in ["balance_burger", "balance_burgerfcap"] {
+        assert!(r[k].abs() < 1e-2, "{k}: {r:?}");
+    }
+    assert!(r["cost_ratio_wall"] > 1.0, "{r:?}");
+    assert!(
+        r["peak_ratio_burger"] > 1.0 && r["peak_ratio_burgerfcap"] > 1.0,
+        "{r:?}"
+    );
+    assert!(r["peak_scatter"] >= 0.0);
 }

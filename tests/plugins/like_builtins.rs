@@ -351,3 +351,34 @@ contact method bond gap 2e-4",
         w.contacts().list[c].fn_
     );
 }
+
+/// A plugin that declares no force parts (the C example) counts in the
+/// force budget as one part, `total`, which is its whole force: the
+/// two-disc collision's budget has it, with the largest force the
+/// collision reached and no other part.
+#[test]
+fn a_plugin_without_force_parts_reports_its_total_in_the_budget() {
+    let s = collision(&load_line(&libs().clinear), "clinear", "fix 1e-4");
+    cmd(&s, "model budget on");
+    let mut fn_max = 0.0f64;
+    for _ in 0..250 {
+        cmd(&s, "model cycle 1");
+        let w = s.world();
+        for c in w.contacts().list.iter().filter(|c| c.active) {
+            fn_max = fn_max.max(c.fn_.hypot(c.fs));
+        }
+    }
+    let w = s.world();
+    let r = w.budget_report();
+    let m = r
+        .models
+        .iter()
+        .find(|m| m.name == "clinear")
+        .expect("clinear in the budget");
+    assert_eq!(m.parts.len(), 1);
+    assert_eq!(m.parts[0].0, "total");
+    assert!(fn_max > 0.0);
+    assert_eq!(m.parts[0].1.force_max, fn_max);
+    assert_eq!(m.closure, 0.0);
+    assert_eq!(r.share("total"), 1.0);
+}

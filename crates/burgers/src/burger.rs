@@ -363,6 +363,27 @@ pub fn strain(lay: &Layout, s: &[f64]) -> f64 {
         .sum()
 }
 
+/// The chains' state for an energy split by member: (force per direction,
+/// energy of the springs in series f²J/2, energy of the Kelvin springs
+/// Σ½Kᵢuᵢ², Kelvin displacement Σuᵢ per direction); only Kelvin elements
+/// with K > 0 and C > 0 keep a state, as in [`strain`].
+pub fn series(lay: &Layout, s: &[f64]) -> ([f64; 2], f64, f64, [f64; 2]) {
+    let (mut spring, mut kelvin, mut stretch) = (0.0, 0.0, [0.0; 2]);
+    for (d, st) in stretch.iter_mut().enumerate() {
+        let dl = &lay.dir[d];
+        let p = dl.params(s);
+        let f = s[lay.force + d];
+        spring += 0.5 * f * f * p.spring_compliance();
+        for (i, &u) in s[dl.uk..dl.uk + p.kk.len()].iter().enumerate() {
+            if p.is_kelvin(i) {
+                kelvin += 0.5 * p.kk[i] * u * u;
+                *st += u;
+            }
+        }
+    }
+    ([s[lay.force], s[lay.force + 1]], spring, kelvin, stretch)
+}
+
 /// Timestep stiffness (1/C of thesis eq. 66 per direction; 0 when rigid).
 pub fn stiffness(lay: &Layout, s: &[f64], dt: f64) -> [f64; 2] {
     let k = |d: usize| {

@@ -268,6 +268,12 @@ impl BurgerFcap {
         b
     }
 
+    /// Whether bridges can form (as `creation_distance` decides): without
+    /// surface tension or fluid the model is `burger`, contacts and all.
+    fn bridges(s: &[f64]) -> bool {
+        s[slot::CAP_STEN] > 0.0 && s[slot::CAP_PHI] > 0.0
+    }
+
     fn stored(s: &[f64]) -> Bridge {
         Bridge {
             volume: s[slot::CAP_VOLUME],
@@ -381,7 +387,10 @@ The contact is active while gap <= rgap or a bridge exists; the Burgers part act
 (the surfaces touch) and its state is reset when they part, so a bridged, separated contact carries cap_force \
 only. Ball-facet: a facet has no curvature and no fluid layer, so it is taken as the mirror image of the ball \
 (R2 = R1 in eqs. 70 and 73: f0 = -kappa R1, lambda = 0.9 V^(1/2) R1^(-1/2)), V is the ball's own layer \
-and cap_dcreate = cap_phi*R1. Timestep stiffness: burger's (1/C of eq. 66). \
+and cap_dcreate = cap_phi*R1. Timestep stiffness: burger's (1/C of eq. 66) while the surfaces touch \
+(and before a contact's first step), none while they are apart (a bridge's |f|/lambda is negligible, and \
+the chain's there would make the step and density-scaled masses see springs that are not there). \
+With cap_sten 0 or cap_phi 0 no bridge forms and contacts live as burger's (activity distance rgap). \
 cap_compat 1: appendix A's code as printed for PFC2D. Differences from cap_compat 0: \
 (1) V = sum of pi R^2 (cap_phi^2 + 2 cap_phi), the TWOD branch: an area, so cap_dbreak = V^(1/3) has \
 dimension length^(2/3) and lambda length^(1/2) and both change with the unit system (the 2D branch is \
@@ -433,7 +442,7 @@ cap_force, cap_state.";
 
     fn activity_distance(&self, s: &[f64]) -> f64 {
         let rgap = s[bs::RGAP];
-        if s[slot::CAP_GEOM_OK] != 0.0 {
+        if s[slot::CAP_GEOM_OK] != 0.0 && Self::bridges(s) {
             rgap.max(s[slot::CAP_DCREATE]).max(s[slot::CAP_DBREAK])
         } else {
             rgap
@@ -444,7 +453,7 @@ cap_force, cap_state.";
     /// create contacts that far out (a facet: `r2` = 0, the mirror image).
     fn creation_distance(&self, s: &[f64], r1: f64, r2: f64) -> f64 {
         let rgap = s[bs::RGAP];
-        if s[slot::CAP_STEN] > 0.0 && s[slot::CAP_PHI] > 0.0 {
+        if Self::bridges(s) {
             rgap.max(Self::bridge(s, r1, r2).dcreate)
         } else {
             rgap
@@ -610,6 +619,17 @@ cap_force, cap_state.";
         if s[slot::CAP_COMPAT] != 0.0 {
             // Appendix A: getEffectiveTranslationalStiffness() = (knk, ksk).
             [s[bs::KNK], s[bs::KSK], 0.0]
+        } else if Self::bridges(s) && s[slot::CAP_GEOM_OK] != 0.0 && s[slot::BUR_ON] == 0.0 {
+            // Apart after a step of the law: at most a bridge acts. The
+            // Burgers chain's stiffness would make the timestep, and
+            // density-scaled masses, see springs that are not there in
+            // every contact out to the rupture distance (about a grain's
+            // size); the bridge's own, |f|/λ, is many orders below any
+            // chain's, and counted it would give a ball held by bridges
+            // alone a density-scaled mass of nearly nothing. So none: such
+            // a ball is scaled as one without contacts. A contact that
+            // touches again adds its chain from its first step on.
+            [0.0, 0.0, 0.0]
         } else {
             let [kn, ks] = law::stiffness(&law::BURGER, s, dt);
             [kn, ks, 0.0]
@@ -850,15 +870,19 @@ mod tests {
             }
             assert!(c.state() && o.active == 1, "gap {g:e}");
             if g > 0.0 {
-                // Separated: the capillary force only.
+                // Separated: the capillary force only, and no chain
+                // stiffness for the timestep.
                 let want = e.f0 * (-g / e.lambda).exp();
                 assert!(rel(o.fn_, want) <= 1e-12, "gap {g:e}: {} vs {want}", o.fn_);
                 assert_eq!(c.bur(), 0.0);
+                assert_eq!(m.stiffness(&c.s, DT), [0.0; 3], "gap {g:e}");
             } else {
                 // Touching: Burgers part (compressive) + f0.
                 assert!(rel(c.cap(), e.f0) <= 1e-12);
                 assert!(c.bur() > 0.0);
                 assert_eq!(o.fn_, c.bur() + c.cap());
+                let [kn, ks] = law::stiffness(&law::BURGER, &c.s, DT);
+                assert_eq!(m.stiffness(&c.s, DT), [kn, ks, 0.0], "gap {g:e}");
             }
         }
         assert_bridge(&c.s, &e, 1e-12);
@@ -1262,6 +1286,12 @@ mod tests {
                             );
                             assert_eq!(c.s[bs::ESLIP].to_bits(), reference.s[bs::ESLIP].to_bits());
                             assert_eq!(c.s[bs::EDASH].to_bits(), reference.s[bs::EDASH].to_bits());
+                            // Contacts live and count as burger's do.
+                            if compat == 0.0 {
+                                assert_eq!(m.activity_distance(&c.s), rgap, "{tag}");
+                                let [kn, ks] = law::stiffness(&law::BURGER, &c.s, DT);
+                                assert_eq!(m.stiffness(&c.s, DT), [kn, ks, 0.0], "{tag}");
+                            }
                             compared += 1;
                             touching_steps += want.3 as usize;
                         }

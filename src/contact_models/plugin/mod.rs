@@ -203,12 +203,17 @@ impl ContactModel for PluginModel {
     fn force_parts(&self) -> &'static [&'static str] {
         self.force_parts
     }
-    fn force_part(&self, s: &[f64], idx: usize) -> Option<(f64, f64)> {
+    fn force_part(
+        &self,
+        s: &[f64],
+        _c: &crate::contact_models::PartInput,
+        idx: usize,
+    ) -> Option<[f64; 3]> {
         let f = self.d.force_part?;
         let mut v = [0.0; 2];
         // SAFETY: ABI call with a row of n_slots values.
         let r = unsafe { f(self.owned.inst.0, s.as_ptr(), idx as u32, v.as_mut_ptr()) };
-        (r == abi::OK).then_some((v[0], v[1]))
+        (r == abi::OK).then_some([v[0], v[1], 0.0])
     }
     fn limits_timestep(&self) -> bool {
         self.d.timestep_limit.is_some()

@@ -656,6 +656,8 @@ impl World {
                 (kr > 0.0 && moi > 0.0).then(|| kr * k2 / moi),
             )
         };
+        let track = self.tracks_energy();
+        let mut added = 0.0;
         let (mut sm, mut si, mut cm, mut ci) = (0.0, 0.0, 0usize, 0usize);
         for k in 0..n {
             let (ms, is) = factors(self, k);
@@ -686,6 +688,12 @@ impl World {
                 cl.moi_scale[k]
             });
             if ms != cl.mass_scale[k] || is != cl.moi_scale[k] {
+                if track {
+                    let (ms0, is0) = (cl.mass_scale[k], cl.moi_scale[k]);
+                    let ke_t = 0.5 * cl.mass(k) * ms0 * cl.vel[k].length_sq();
+                    let ke_r = 0.5 * cl.moi(k) * is0 * cl.spin[k] * cl.spin[k];
+                    added += ke_t * (ms0 / ms - 1.0) + ke_r * (is0 / is - 1.0);
+                }
                 cl.vel[k] = cl.vel[k] * (cl.mass_scale[k] / ms);
                 cl.spin[k] *= cl.moi_scale[k] / is;
                 cl.mass_scale[k] = ms;
@@ -693,6 +701,7 @@ impl World {
                 self.place_pebbles_velocities(k);
             }
         }
+        self.clock.energy.mass_scaling += added;
     }
     /// Real masses again (leaving density scaling), momentum kept.
     pub(crate) fn unscale_clumps(&mut self) {

@@ -209,7 +209,7 @@ impl World {
             mass: &mass,
             dt: self.clock.dt,
             can_fail: self.run.can_fail,
-            track: self.setup.energy_on,
+            track: self.tracks_energy(),
             timers: self.run.profile.model_timers(),
         };
         type Outcome = (Option<(usize, String)>, u32);
@@ -946,6 +946,59 @@ impl Motion {
     }
 }
 
+/// The relative motion over a step of contact `c` with geometry `g`
+/// (see [`Motion`]).
+#[inline(always)]
+fn motion_of(
+    w: &World,
+    c: &crate::model::contact::Contact,
+    g: &crate::model::detect::Geometry,
+    dt: f64,
+) -> Motion {
+    let (e1, e2) = (c.e1 as usize, c.e2 as usize);
+    let b = &w.bodies.balls;
+    let m1 = b.mass(e1) * b.mass_scale(e1);
+    let a1 = b.radius[e1] + 0.5 * g.gap;
+    match c.kind {
+        ContactKind::BallBall => {
+            let m2 = b.mass(e2) * b.mass_scale(e2);
+            let r2 = b.radius[e2];
+            Motion::of_pair(
+                g.normal,
+                b.vel[e2] - b.vel[e1],
+                (b.spin[e1], b.spin[e2]),
+                (a1, r2 + 0.5 * g.gap),
+                m1 * m2 / (m1 + m2),
+                r2,
+                dt,
+            )
+        }
+        ContactKind::BallFacet => {
+            let wall = &w.bodies.walls[e2];
+            Motion::of_pair(
+                g.normal,
+                wall.velocity_at(g.point) - b.vel[e1],
+                (b.spin[e1], wall.spin),
+                (a1, 0.0),
+                m1,
+                0.0,
+                dt,
+            )
+        }
+    }
+}
+
+impl World {
+    /// The relative normal and shear displacement and rotation of active
+    /// contact `c` over the last step, as its law received them (the
+    /// force budget's work).
+    pub(crate) fn contact_increments(&self, c: &crate::model::contact::Contact) -> (f64, f64, f64) {
+        let g = self.pair_geometry(c.kind, c.e1 as usize, c.e2 as usize, c.facet as usize);
+        let m = motion_of(self, c, &g, self.clock.dt);
+        (m.dn, m.ds, m.dtheta)
+    }
+}
+
 /// A contact's part of its ends' sums (the parallel force stage's per-ball
 /// sums read these instead of the contact records). An inactive contact's
 /// is zero: adding +0.0 to a sum that started at +0.0 leaves its bits as
@@ -1461,38 +1514,7 @@ impl ForceCtx<'_> {
         c: &crate::model::contact::Contact,
         g: &crate::model::detect::Geometry,
     ) -> Motion {
-        let w = self.w;
-        let (e1, e2) = (c.e1 as usize, c.e2 as usize);
-        let b = &w.bodies.balls;
-        let m1 = b.mass(e1) * b.mass_scale(e1);
-        let a1 = b.radius[e1] + 0.5 * g.gap;
-        match c.kind {
-            ContactKind::BallBall => {
-                let m2 = b.mass(e2) * b.mass_scale(e2);
-                let r2 = b.radius[e2];
-                Motion::of_pair(
-                    g.normal,
-                    b.vel[e2] - b.vel[e1],
-                    (b.spin[e1], b.spin[e2]),
-                    (a1, r2 + 0.5 * g.gap),
-                    m1 * m2 / (m1 + m2),
-                    r2,
-                    self.dt,
-                )
-            }
-            ContactKind::BallFacet => {
-                let wall = &w.bodies.walls[e2];
-                Motion::of_pair(
-                    g.normal,
-                    wall.velocity_at(g.point) - b.vel[e1],
-                    (b.spin[e1], wall.spin),
-                    (a1, 0.0),
-                    m1,
-                    0.0,
-                    self.dt,
-                )
-            }
-        }
+        motion_of(self.w, c, g, self.dt)
     }
 
     /// The law of one contact: geometry, activity, the model's law, the

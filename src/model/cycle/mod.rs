@@ -147,7 +147,18 @@ impl World {
                 Ok(())
             }
             Stage::Search => self.stage_search(),
-            Stage::Forces => self.stage_forces(),
+            Stage::Forces => {
+                self.stage_forces()?;
+                if self.run.budget.on() {
+                    let t = self.run.profile.start();
+                    self.sample_budget();
+                    let n = self.contacts.list.len() as u64;
+                    self.run
+                        .profile
+                        .stop(crate::model::profile::Part::Budget, t, n);
+                }
+                Ok(())
+            }
         }
     }
     /// Stage 30: spatial search when a body moved far enough.

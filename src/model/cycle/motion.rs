@@ -40,7 +40,7 @@ impl World {
     pub fn stage_motion(&mut self) {
         let dt = self.clock.dt;
         let g = self.setup.gravity;
-        let track = self.setup.energy_on;
+        let track = self.tracks_energy();
         let n = self.bodies.balls.len();
         // Periodic, stop and reflect act on each ball alone, so they are
         // applied as it moves; destroy deletes balls: a pass of its own.

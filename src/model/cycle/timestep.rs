@@ -47,6 +47,7 @@ impl World {
             TimestepMode::Fix(dt) => self.clock.dt = dt * factor,
             TimestepMode::Scale(f) => {
                 let f = f * factor;
+                let track = self.tracks_energy();
                 let b = &mut self.bodies.balls;
                 let k = (f / self.setup.timestep.safety).powi(2);
                 let mass = |b: &crate::model::ball::Balls, i: usize| {
@@ -57,6 +58,7 @@ impl World {
                 // it falls or flies at the pace of the rest (at the real
                 // mass and a step of 1 it would leave the model in a few
                 // cycles under gravity, as the Hopper tutorial's balls did).
+                let mut added = 0.0;
                 let (mut sm, mut si, mut cm, mut ci) = (0.0, 0.0, 0usize, 0usize);
                 for i in 0..n {
                     let m = mass(b, i);
@@ -90,6 +92,11 @@ impl World {
                         b.moi_scale(i)
                     };
                     let (ms0, is0) = (b.mass_scale(i), b.moi_scale(i));
+                    if track && (ms != ms0 || is != is0) && b.fixed[i] & fix::PEBBLE == 0 {
+                        let ke_t = 0.5 * m * ms0 * b.vel[i].length_sq();
+                        let ke_r = 0.5 * moi * is0 * b.spin[i] * b.spin[i];
+                        added += ke_t * (ms0 / ms - 1.0) + ke_r * (is0 / is - 1.0);
+                    }
                     if ms != ms0 {
                         b.vel[i] = b.vel[i] * (ms0 / ms);
                     }
@@ -104,6 +111,7 @@ impl World {
                     std::mem::take(&mut self.scratch.sums.k_tran),
                     std::mem::take(&mut self.scratch.sums.k_rot),
                 );
+                self.clock.energy.mass_scaling += added;
                 self.scale_clumps(&kt, &kr, k);
                 self.scratch.sums.k_tran = kt;
                 self.scratch.sums.k_rot = kr;

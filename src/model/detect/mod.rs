@@ -201,7 +201,12 @@ impl World {
     }
 
     /// Largest creation distance of any CMAT slot (for ends of radius
-    /// `rmax`, plus its proximity) or activity distance of an existing contact.
+    /// `rmax`, plus its proximity) or activity distance of an existing
+    /// contact whose model does not reach farther than it creates: the
+    /// reach of the pair search. A contact that may stay active beyond its
+    /// creation distance (a liquid bridge stretched towards its rupture
+    /// distance) is kept by [`World::kept`] with its own reach instead, so
+    /// one bridge does not widen the search for every pair.
     fn activity_reach(&self, rmax: f64) -> f64 {
         let mut a: f64 = 0.0;
         let cmat = &self.setup.cmat;
@@ -222,18 +227,50 @@ impl World {
             }
             a = a.max(s.proximity);
         }
-        for (i, c) in self.contacts.list.iter().enumerate() {
-            let d = self
-                .models
-                .registry
-                .get(c.model as usize)
-                .get()
-                .activity_distance(self.contacts.row(i));
-            if d.is_finite() {
+        for i in 0..self.contacts.list.len() {
+            let (d, beyond) = self.contact_reach(i);
+            if d.is_finite() && !beyond {
                 a = a.max(d);
             }
         }
         a
+    }
+
+    /// Contact `i`'s activity distance, and whether it exceeds how far
+    /// its model creates contacts (for ends of its radii).
+    fn contact_reach(&self, i: usize) -> (f64, bool) {
+        let c = &self.contacts.list[i];
+        let m = self.models.registry.get(c.model as usize).get();
+        let row = self.contacts.row(i);
+        let d = m.activity_distance(row);
+        if !d.is_finite() {
+            return (d, false);
+        }
+        let b = &self.bodies.balls.radius;
+        let r1 = b[c.e1 as usize];
+        let r2 = match c.kind {
+            ContactKind::BallBall => b[c.e2 as usize],
+            ContactKind::BallFacet => 0.0,
+        };
+        (d, d > m.creation_distance(row, r1, r2))
+    }
+
+    /// Whether contact `i`, which the pair search did not find, stays: its
+    /// model holds it (a bond), or it reaches beyond its creation distance
+    /// and its gap is still within its activity distance plus the search
+    /// margin (no body moves more than half the margin before the next
+    /// search, so it cannot become active unseen once deleted).
+    fn kept(&self, i: usize, margin: f64) -> bool {
+        if self.held(i) {
+            return true;
+        }
+        let (d, beyond) = self.contact_reach(i);
+        if !beyond {
+            return false;
+        }
+        let c = &self.contacts.list[i];
+        let g = self.pair_geometry(c.kind, c.e1 as usize, c.e2 as usize, c.facet as usize);
+        g.gap <= d + margin
     }
 
     /// Whether a body moved far enough since the last search to need a new one.
@@ -328,7 +365,7 @@ impl World {
         pairs::wall_pairs(&det.grid, walls, pos, rad, rmax, prox, |p| out.push(p));
         det.pairs.sort_unstable();
         det.pairs.dedup();
-        let res = self.merge(&mut det);
+        let res = self.merge(&mut det, margin);
         // The pairs are rebuilt by the next search; a large list is given
         // back rather than kept between searches (16 bytes per pair).
         if det.pairs.capacity() > 4096 {
@@ -366,7 +403,7 @@ impl World {
     /// key order. The merge is done in place (the kept contacts move down,
     /// then the new ones are merged in from the back), so a search never
     /// holds two copies of the contacts.
-    fn merge(&mut self, det: &mut Detector) -> Result<(), super::Error> {
+    fn merge(&mut self, det: &mut Detector, margin: f64) -> Result<(), super::Error> {
         let stride = self
             .contacts
             .stride
@@ -392,7 +429,7 @@ impl World {
         for &(kind, e1, e2, facet) in &det.pairs {
             let old = &self.contacts.list;
             while oi < n_old && old[oi].key() < (kind, e1, e2, facet) {
-                det.keep[oi] = self.held(oi);
+                det.keep[oi] = self.kept(oi, margin);
                 oi += 1;
             }
             if oi < n_old && old[oi].key() == (kind, e1, e2, facet) {
@@ -424,9 +461,9 @@ impl World {
             det.new_data.extend_from_slice(&row);
         }
         for r in oi..n_old {
-            det.keep[r] = self.held(r);
+            det.keep[r] = self.kept(r, margin);
         }
-        if self.setup.energy_on {
+        if self.tracks_energy() {
             for r in 0..n_old {
                 if !det.keep[r] {
                     self.retire_contact_energy(r);
