@@ -626,3 +626,91 @@ fn estimators_from_rhai() {
         "{m}"
     );
 }
+
+// ------------------------------------------ d. time–temperature superposition
+
+/// A rheologist's route in rhai: isotherms written to a CSV by the script
+/// itself from Table 4.1's 0 °C bitumen as the master curve at 10 under a
+/// WLF law (C₁ 19, C₂ 92; 15 frequencies over 0.1–100 rad/s at −10…40),
+/// read back with `rheo.read_csv`, superposed at 10 and at 25 with
+/// `rheo.superpose`: the shifts within 0.01 decade of the law, C₁ and C₂
+/// within 2 %, the master curve's reduced frequencies rising, and
+/// `rheo.wlf_shift` giving the law's shifts; `rheo.compliance`'s |J*|
+/// and δ agree with `rheo.modulus`'s.
+/// Bad input names the function and what is wrong.
+#[test]
+fn superposition_in_rhai_recovers_a_wlf_law() {
+    let s = common::script_session("tts", &[]);
+    run(
+        &s,
+        r#"let truth = #{ c1: 19.0, c2: 92.0, t_ref: 10.0 };
+let chain = rheo.table_4_1(1);
+let rows = [];
+for t in [-10.0, 0.0, 10.0, 20.0, 30.0, 40.0] {
+    let at = 10.0 ** rheo.wlf_shift(truth, t);
+    for k in 0..15 {
+        let w = 10.0 ** (-1.0 + 3.0 * k / 14.0);
+        let g = rheo.modulus(chain, w * at);
+        rows.push([t, w, g.g1, g.g2]);
+    }
+}
+table.write("isotherms.csv", ["temperature", "omega", "G1", "G2"], rows);
+let data = rheo.read_csv(out.dir() + "/isotherms.csv");
+let s = rheo.superpose(data, 10.0);
+let worst = 0.0;
+for x in s.shifts {
+    let e = (x.log_at - rheo.wlf_shift(truth, x.temperature)).abs();
+    if e > worst { worst = e; }
+}
+let c1 = s.wlf.c1; let c2 = s.wlf.c2; let rms = s.wlf.rms;
+let n_master = s.master.len();
+let rising = 1.0;
+for k in 1..n_master { if s.master[k].omega < s.master[k - 1].omega { rising = 0.0; } }
+let s25 = rheo.superpose(data, 25.0);
+let c1_25 = s25.wlf.c1;
+let dj = rheo.compliance(chain, 3.0);
+let dg = rheo.modulus(chain, 3.0);
+let same_delta = (dj.delta - dg.delta).abs();
+let inverse = (dj.jabs * dg.gabs - 1.0).abs();"#,
+    );
+    assert!(
+        eval_f64(&s, "worst") < 1e-2,
+        "worst shift error {}",
+        eval_f64(&s, "worst")
+    );
+    assert!((eval_f64(&s, "c1") / 19.0 - 1.0).abs() < 2e-2);
+    assert!((eval_f64(&s, "c2") / 92.0 - 1.0).abs() < 2e-2);
+    assert!(eval_f64(&s, "rms") < 1e-2);
+    assert_eq!(eval_f64(&s, "n_master"), 90.0);
+    assert_eq!(eval_f64(&s, "rising"), 1.0);
+    // WLF carried to 25: C₁' = C₁C₂/(C₂ + 15).
+    let want = 19.0 * 92.0 / (92.0 + 15.0);
+    assert!((eval_f64(&s, "c1_25") / want - 1.0).abs() < 2e-2);
+    // δ from J* and from G* agree, and |J*||G*| = 1 (no ginf).
+    assert!(eval_f64(&s, "same_delta") < 1e-12);
+    assert!(eval_f64(&s, "inverse") < 1e-14);
+    for (expr, words) in [
+        ("rheo.superpose(42, 10.0)", &["rheo.superpose", "array"][..]),
+        (
+            "rheo.superpose([#{temperature: 1.0}], 10.0)",
+            &["rheo.superpose", "points[0]", "omega"][..],
+        ),
+        (
+            "rheo.read_csv(\"/no/such/file.csv\")",
+            &["rheo.read_csv", "cannot read"][..],
+        ),
+        (
+            "rheo.wlf_shift(#{c1: 19.0, c2: 92.0}, 10.0)",
+            &["rheo.wlf_shift", "t_ref"][..],
+        ),
+        (
+            "rheo.wlf_shift(#{c1: 19.0, c2: 92.0, t_ref: 10.0}, -90.0)",
+            &["rheo.wlf_shift", "pole"][..],
+        ),
+    ] {
+        let e = s.eval(expr).unwrap_err().to_string();
+        for w in words {
+            assert!(e.contains(w), "{expr}: {e}");
+        }
+    }
+}

@@ -123,7 +123,9 @@
 //!
 //! The submodules are private and everything public of them is re-exported
 //! here, except [`estimate`], the estimators for a user's own records (sine
-//! fits, dynamic modulus, shear-band thickness), which is public as a module.
+//! fits, dynamic modulus, shear-band thickness), and [`tts`], the
+//! time–temperature superposition of rheometer data, which are public as
+//! modules.
 //!
 //! * `chain.rs`: [`Chain`], its validation and normalization;
 //! * `frequency.rs`: complex compliance and modulus, steady sine response;
@@ -132,6 +134,8 @@
 //! * `roots.rs`: the bracketed root finder both spectra use;
 //! * `table.rs`: [`TABLE_4_1`] and [`table_4_1`];
 //! * `estimate.rs`: [`estimate`], estimators for measured or simulated records;
+//! * `tts.rs`: [`tts`], time–temperature superposition: isotherms, shifts,
+//!   the WLF fit and the master curve;
 //! * `tests.rs`: test helpers and the random-chain Laplace-transform check.
 
 mod chain;
@@ -143,6 +147,7 @@ mod roots;
 mod table;
 #[cfg(test)]
 mod tests;
+pub mod tts;
 
 pub use chain::{Chain, MERGE_RTOL, PARAM_RANGE};
 pub use creep::CreepSpectrum;

@@ -6,14 +6,15 @@
 //! optional, 0 means the element is absent (see [`crate::rheology`]), numbers
 //! may be integers or floats, `kk`/`ck` may be a single number, and when only
 //! one of `kk`, `ck` is given the other is taken as zeros of the same length.
-//! The chain must not be rigid (all absent).
+//! The chain must not be rigid (all absent). The same functions give the
+//! tensile D* and E* of a chain with tensile parameters.
 //!
 //! Methods (`xs` is an array of numbers; a single number instead gives a
 //! single result instead of an array):
 //!
 //! ```text
 //! rheo.modulus(params, omegas)    -> [#{omega, g1, g2, gabs, delta}]  (delta in degrees)
-//! rheo.compliance(params, omegas) -> [#{omega, j1, j2}]               (J* = j1 − i j2, chain alone)
+//! rheo.compliance(params, omegas) -> [#{omega, j1, j2, jabs, delta}]  (J* = j1 − i j2, chain alone)
 //! rheo.creep(params, times)       -> [J(t)]
 //! rheo.relax(params, times)       -> [G(t)]   (regular part; see relax_impulse)
 //! rheo.ramp(params, v, times)     -> [F(t)]   (constant displacement rate v from rest)
@@ -40,11 +41,23 @@
 //!          du_err, rms, iterations}   u = u0 + (du/2)(1 + tanh((y − centre)/w))
 //! ```
 //!
+//! Time–temperature superposition of rheometer data
+//! ([`crate::rheology::tts`]; temperatures in the data's own unit):
+//!
+//! ```text
+//! rheo.read_csv(file)             -> [#{temperature, omega, g1, g2}]  (columns T, ω, G', G'')
+//! rheo.superpose(points, t_ref)   -> #{shifts: [#{temperature, log_at, spread}],
+//!                                      wlf: #{c1, c2, t_ref, rms} (() with two isotherms),
+//!                                      master: [#{temperature, omega, g1, g2, gabs, delta}]}
+//!                                    (master omega is the reduced a_T·ω)
+//! rheo.wlf_shift(wlf, temps)      -> [log10 a_T] of a #{c1, c2, t_ref}
+//! ```
+//!
 //! Every error is a rhai runtime error whose message starts `rheo.<fn>:` and
 //! names the bad key or value; no input panics.
 
 use crate::rheology::estimate::{self, DynamicOptions, SineFit};
-use crate::rheology::{table_4_1, Chain, TABLE_4_1};
+use crate::rheology::{table_4_1, tts, Chain, TABLE_4_1};
 use rhai::{Array, Dynamic, Engine, EvalAltResult, Map, FLOAT, INT};
 use std::fmt::Display;
 
@@ -178,6 +191,53 @@ fn out<F: FnMut(f64) -> Dynamic>((xs, single): (Vec<f64>, bool), mut f: F) -> Dy
     } else {
         Dynamic::from_array(xs.into_iter().map(f).collect())
     }
+}
+
+/// A point of rheometer data as a map (ω reduced in a master curve).
+fn point_map(p: &tts::Point) -> Dynamic {
+    map_of(&[
+        ("temperature", p.temperature),
+        ("omega", p.omega),
+        ("g1", p.g1),
+        ("g2", p.g2),
+        ("gabs", p.gabs()),
+        ("delta", p.g2.atan2(p.g1).to_degrees()),
+    ])
+}
+
+/// Points from an array of maps with temperature, omega, g1 and g2.
+fn points_of(func: &str, v: &Dynamic) -> R<Vec<tts::Point>> {
+    let Some(arr) = v.read_lock::<Array>().map(|a| a.clone()) else {
+        return fail(
+            func,
+            format!("points must be an array of #{{temperature, omega, g1, g2}} maps (as rheo.read_csv gives), got {}", v.type_name()),
+        );
+    };
+    let mut out = Vec::with_capacity(arr.len());
+    for (k, p) in arr.iter().enumerate() {
+        let Some(m) = p.read_lock::<Map>().map(|m| m.clone()) else {
+            return fail(
+                func,
+                format!("points[{k}] must be a map, got {}", p.type_name()),
+            );
+        };
+        let get = |key: &str| -> R<f64> {
+            match m.get(key) {
+                Some(x) => scalar(func, &format!("points[{k}].{key}"), x),
+                None => fail(
+                    func,
+                    format!("points[{k}] has no {key} (keys temperature, omega, g1, g2)"),
+                ),
+            }
+        };
+        out.push(tts::Point {
+            temperature: get("temperature")?,
+            omega: get("omega")?,
+            g1: get("g1")?,
+            g2: get("g2")?,
+        });
+    }
+    Ok(out)
 }
 
 fn map_of(pairs: &[(&str, f64)]) -> Dynamic {
@@ -392,7 +452,13 @@ pub fn register(e: &mut Engine) {
             let ws = args(F, "omegas", &omegas, true)?;
             Ok(out(ws, |w| {
                 let (j1, j2) = c.compliance(w);
-                map_of(&[("omega", w), ("j1", j1), ("j2", j2)])
+                map_of(&[
+                    ("omega", w),
+                    ("j1", j1),
+                    ("j2", j2),
+                    ("jabs", j1.hypot(j2)),
+                    ("delta", j2.atan2(j1).to_degrees()),
+                ])
             }))
         },
     );
@@ -460,6 +526,78 @@ pub fn register(e: &mut Engine) {
             .collect())
     });
     e.register_fn("table_4_1", |_: &mut RheoApi, col: INT| table_params(col));
+    e.register_fn("read_csv", |_: &mut RheoApi, path: &str| -> R<Array> {
+        let text = std::fs::read_to_string(path)
+            .or_else(|e| fail("read_csv", format!("cannot read '{path}': {e}")))?;
+        let pts = tts::read_csv(&text).or_else(|e| fail("read_csv", format!("{path}: {e}")))?;
+        Ok(pts.iter().map(point_map).collect())
+    });
+    e.register_fn(
+        "superpose",
+        |_: &mut RheoApi, points: Dynamic, t_ref: Dynamic| -> R<Map> {
+            const F: &str = "superpose";
+            let t_ref = scalar(F, "t_ref", &t_ref)?;
+            let pts = points_of(F, &points)?;
+            let isos = tts::isotherms(&pts).or_else(|e| fail(F, e))?;
+            let s = tts::superpose(&isos, t_ref).or_else(|e| fail(F, e))?;
+            let mut m = Map::new();
+            let shifts: Array = s
+                .shifts
+                .iter()
+                .map(|&(t, la, sd)| map_of(&[("temperature", t), ("log_at", la), ("spread", sd)]))
+                .collect();
+            m.insert("shifts".into(), shifts.into());
+            m.insert(
+                "wlf".into(),
+                match s.wlf {
+                    Some((w, rms)) => {
+                        map_of(&[("c1", w.c1), ("c2", w.c2), ("t_ref", w.t_ref), ("rms", rms)])
+                    }
+                    None => Dynamic::UNIT,
+                },
+            );
+            let master: Array = s.master.iter().map(point_map).collect();
+            m.insert("master".into(), master.into());
+            Ok(m)
+        },
+    );
+    e.register_fn(
+        "wlf_shift",
+        |_: &mut RheoApi, wlf: Dynamic, temps: Dynamic| -> R<Dynamic> {
+            const F: &str = "wlf_shift";
+            let Some(m) = wlf.read_lock::<Map>().map(|m| m.clone()) else {
+                return fail(
+                    F,
+                    format!(
+                        "wlf must be a map #{{c1, c2, t_ref}}, got {}",
+                        wlf.type_name()
+                    ),
+                );
+            };
+            let get = |k: &str| -> R<f64> {
+                match m.get(k) {
+                    Some(v) => scalar(F, k, v),
+                    None => fail(F, format!("wlf needs {k} (keys c1, c2, t_ref)")),
+                }
+            };
+            let w = tts::Wlf {
+                c1: get("c1")?,
+                c2: get("c2")?,
+                t_ref: get("t_ref")?,
+            };
+            let ts = args(F, "temps", &temps, false)?;
+            if let Some(t) = ts.0.iter().find(|&&t| w.c2 + t - w.t_ref <= 0.0) {
+                return fail(
+                    F,
+                    format!(
+                        "temperature {t} is at or below t_ref − c2 = {}: WLF has a pole there",
+                        w.t_ref - w.c2
+                    ),
+                );
+            }
+            Ok(out(ts, |t| Dynamic::from_float(w.log_at(t))))
+        },
+    );
     e.register_fn(
         "sine_fit",
         |_: &mut RheoApi, t: Dynamic, x: Dynamic, f: Dynamic| sine_fit(t, x, f, None),
