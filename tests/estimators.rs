@@ -636,7 +636,8 @@ fn estimators_from_rhai() {
 /// `rheo.superpose`: the shifts within 0.01 decade of the law, C₁ and C₂
 /// within 2 %, the master curve's reduced frequencies rising, and
 /// `rheo.wlf_shift` giving the law's shifts; `rheo.compliance`'s |J*|
-/// and δ agree with `rheo.modulus`'s.
+/// and δ agree with `rheo.modulus`'s; `rheo.fit` fits the master curve
+/// with five Kelvin elements.
 /// Bad input names the function and what is wrong.
 #[test]
 fn superposition_in_rhai_recovers_a_wlf_law() {
@@ -671,7 +672,15 @@ let c1_25 = s25.wlf.c1;
 let dj = rheo.compliance(chain, 3.0);
 let dg = rheo.modulus(chain, 3.0);
 let same_delta = (dj.delta - dg.delta).abs();
-let inverse = (dj.jabs * dg.gabs - 1.0).abs();"#,
+let inverse = (dj.jabs * dg.gabs - 1.0).abs();
+let f = rheo.fit(s.master, 5);
+let ssm = f.objective;
+let worst_fit = 0.0;
+for p in f.fitted {
+    let e = (p.g1_fit / p.g1 - 1.0).abs().max((p.g2_fit / p.g2 - 1.0).abs());
+    if e > worst_fit { worst_fit = e; }
+}
+let n_kelvin = f.params.kk.len();"#,
     );
     assert!(
         eval_f64(&s, "worst") < 1e-2,
@@ -686,6 +695,17 @@ let inverse = (dj.jabs * dg.gabs - 1.0).abs();"#,
     // WLF carried to 25: C₁' = C₁C₂/(C₂ + 15).
     let want = 19.0 * 92.0 / (92.0 + 15.0);
     assert!((eval_f64(&s, "c1_25") / want - 1.0).abs() < 2e-2);
+    // The master curve fitted with five Kelvin elements (eq. 46): the
+    // thesis's criterion (SSM ≤ 4) met by far; the residual is the shifts'
+    // interpolation error, which scatters the master curve by up to 0.01
+    // decade.
+    assert_eq!(eval_f64(&s, "n_kelvin"), 5.0);
+    assert!(eval_f64(&s, "ssm") < 0.05, "SSM {}", eval_f64(&s, "ssm"));
+    assert!(
+        eval_f64(&s, "worst_fit") < 0.05,
+        "worst {}",
+        eval_f64(&s, "worst_fit")
+    );
     // δ from J* and from G* agree, and |J*||G*| = 1 (no ginf).
     assert!(eval_f64(&s, "same_delta") < 1e-12);
     assert!(eval_f64(&s, "inverse") < 1e-14);
@@ -706,6 +726,15 @@ let inverse = (dj.jabs * dg.gabs - 1.0).abs();"#,
         (
             "rheo.wlf_shift(#{c1: 19.0, c2: 92.0, t_ref: 10.0}, -90.0)",
             &["rheo.wlf_shift", "pole"][..],
+        ),
+        ("rheo.fit(s.master, 0)", &["rheo.fit", "1 to 16"][..]),
+        (
+            "rheo.fit(s.master, 2, #{tries: 3})",
+            &["rheo.fit", "tries", "starts"][..],
+        ),
+        (
+            "rheo.fit([#{omega: 1.0, g1: 1.0}], 1)",
+            &["rheo.fit", "data[0]", "g2"][..],
         ),
     ] {
         let e = s.eval(expr).unwrap_err().to_string();

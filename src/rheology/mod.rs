@@ -136,11 +136,14 @@
 //! * `estimate.rs`: [`estimate`], estimators for measured or simulated records;
 //! * `tts.rs`: [`tts`], time–temperature superposition: isotherms, shifts,
 //!   the WLF fit and the master curve;
+//! * `fit.rs`: [`fit`], a generalized Burgers model fitted to G′, G″ by the
+//!   objective of thesis eq. 46;
 //! * `tests.rs`: test helpers and the random-chain Laplace-transform check.
 
 mod chain;
 mod creep;
 pub mod estimate;
+pub mod fit;
 mod frequency;
 mod relax;
 mod roots;

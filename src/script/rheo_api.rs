@@ -51,6 +51,10 @@
 //!                                      master: [#{temperature, omega, g1, g2, gabs, delta}]}
 //!                                    (master omega is the reduced a_T·ω)
 //! rheo.wlf_shift(wlf, temps)      -> [log10 a_T] of a #{c1, c2, t_ref}
+//! rheo.fit(data, n [, #{ginf: false, starts: 4, iterations: 4000}])
+//!     -> #{params: #{km, cm, kk: [..], ck: [..], ginf}, objective, evaluations,
+//!          fitted: [#{omega, g1, g2, g1_fit, g2_fit}]}
+//!        data: [#{omega, g1, g2}] (a master curve will do); objective: thesis eq. 46
 //! ```
 //!
 //! Every error is a rhai runtime error whose message starts `rheo.<fn>:` and
@@ -191,6 +195,110 @@ fn out<F: FnMut(f64) -> Dynamic>((xs, single): (Vec<f64>, bool), mut f: F) -> Dy
     } else {
         Dynamic::from_array(xs.into_iter().map(f).collect())
     }
+}
+
+/// `rheo.fit`: data as maps with omega, g1, g2; options ginf, starts,
+/// iterations.
+fn fit_fn(data: Dynamic, n: INT, o: Option<Dynamic>) -> R<Map> {
+    const F: &str = "fit";
+    let Some(arr) = data.read_lock::<Array>().map(|a| a.clone()) else {
+        return fail(
+            F,
+            format!(
+                "data must be an array of #{{omega, g1, g2}} maps, got {}",
+                data.type_name()
+            ),
+        );
+    };
+    let mut pts = Vec::with_capacity(arr.len());
+    for (k, p) in arr.iter().enumerate() {
+        let Some(m) = p.read_lock::<Map>().map(|m| m.clone()) else {
+            return fail(F, format!("data[{k}] must be a map, got {}", p.type_name()));
+        };
+        let get = |key: &str| -> R<f64> {
+            match m.get(key) {
+                Some(x) => scalar(F, &format!("data[{k}].{key}"), x),
+                None => fail(F, format!("data[{k}] has no {key} (keys omega, g1, g2)")),
+            }
+        };
+        pts.push((get("omega")?, get("g1")?, get("g2")?));
+    }
+    let mut opt = crate::rheology::fit::FitOptions {
+        n: n.clamp(0, 1000) as usize,
+        ..Default::default()
+    };
+    if let Some(o) = o {
+        let Some(m) = o.read_lock::<Map>().map(|m| m.clone()) else {
+            return fail(
+                F,
+                format!(
+                    "options must be a map #{{ginf, starts, iterations}}, got {}",
+                    o.type_name()
+                ),
+            );
+        };
+        for (k, v) in &m {
+            match k.as_str() {
+                "ginf" => {
+                    opt.ginf = v
+                        .as_bool()
+                        .or_else(|_| fail(F, format!("ginf must be true or false, got {v}")))?
+                }
+                "starts" | "iterations" => {
+                    let x = v
+                        .as_int()
+                        .or_else(|_| fail(F, format!("{k} must be an integer, got {v}")))?;
+                    if x < 1 {
+                        return fail(F, format!("{k} must be at least 1, got {x}"));
+                    }
+                    if k == "starts" {
+                        opt.starts = x as usize;
+                    } else {
+                        opt.iterations = x as u64;
+                    }
+                }
+                other => {
+                    return fail(
+                        F,
+                        format!("unknown option '{other}' (options: ginf, starts, iterations)"),
+                    )
+                }
+            }
+        }
+    }
+    let f = crate::rheology::fit::fit(&pts, opt).or_else(|e| fail(F, e))?;
+    let c = &f.chain;
+    let mut params = Map::new();
+    params.insert("km".into(), Dynamic::from_float(c.km));
+    params.insert("cm".into(), Dynamic::from_float(c.cm));
+    let list = |v: &[f64]| -> Dynamic {
+        Dynamic::from_array(v.iter().map(|&x| Dynamic::from_float(x)).collect())
+    };
+    params.insert("kk".into(), list(&c.kk));
+    params.insert("ck".into(), list(&c.ck));
+    params.insert("ginf".into(), Dynamic::from_float(c.ginf));
+    let fitted: Array = pts
+        .iter()
+        .map(|&(w, g1, g2)| {
+            let (m1, m2) = c.modulus(w);
+            map_of(&[
+                ("omega", w),
+                ("g1", g1),
+                ("g2", g2),
+                ("g1_fit", m1),
+                ("g2_fit", m2),
+            ])
+        })
+        .collect();
+    let mut m = Map::new();
+    m.insert("params".into(), params.into());
+    m.insert("objective".into(), Dynamic::from_float(f.objective));
+    m.insert(
+        "evaluations".into(),
+        Dynamic::from_int(f.evaluations as INT),
+    );
+    m.insert("fitted".into(), fitted.into());
+    Ok(m)
 }
 
 /// A point of rheometer data as a map (ω reduced in a master curve).
@@ -560,6 +668,13 @@ pub fn register(e: &mut Engine) {
             m.insert("master".into(), master.into());
             Ok(m)
         },
+    );
+    e.register_fn("fit", |_: &mut RheoApi, data: Dynamic, n: INT| -> R<Map> {
+        fit_fn(data, n, None)
+    });
+    e.register_fn(
+        "fit",
+        |_: &mut RheoApi, data: Dynamic, n: INT, o: Dynamic| -> R<Map> { fit_fn(data, n, Some(o)) },
     );
     e.register_fn(
         "wlf_shift",
