@@ -743,3 +743,20 @@ let n_kelvin = f.params.kk.len();"#,
         }
     }
 }
+
+/// scripts/rheology.rhai as a user runs it: noisy isotherms (1 %) from
+/// Table 4.1 under a known WLF law give C₁ and C₂ back within 3 %, the
+/// five-Kelvin fit of the master curve reaches the noise's own level of
+/// the objective (within 5×) and the one-Kelvin fit is at least 100×
+/// worse, and the script names Table 4.1's implausible columns.
+#[test]
+fn rheology_script_goes_from_isotherms_to_a_fitted_model() {
+    let r = common::run_script("scripts/rheology.rhai", "rheology", &[]);
+    assert!(
+        r["c1_error"].abs() < 3e-2 && r["c2_error"].abs() < 3e-2,
+        "{r:?}"
+    );
+    assert!(r["objective_n5"] < 5.0 * r["noise_floor"], "{r:?}");
+    assert!(r["objective_ratio"] > 100.0, "{r:?}");
+    assert!(r["implausible_columns"] >= 3.0, "{r:?}");
+}

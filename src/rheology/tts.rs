@@ -12,9 +12,13 @@
 //! each, so at equal |G*| two isotherms differ by their relative shift in
 //! log ω. Each point of one isotherm whose |G*| lies within the other's
 //! range gives that difference, the other's log ω being interpolated
-//! linearly in (log |G*|, log ω); the pair's shift is the mean, and the
-//! spread of the differences says how well the two overlap. The shifts add
-//! up along the temperatures, and the reference fixes the constant.
+//! linearly in (log |G*|, log ω) on its rising envelope (a point below the
+//! largest |G*| before it, noise on a flat stretch, is left out of the
+//! inversion); the pair's shift is the mean, and the spread of the
+//! differences says how well the two overlap. The shifts add up along the
+//! temperatures, and the reference fixes the constant. (Matching log |G*|
+//! at equal ω instead, vertically, is ill-conditioned where |G*| is flat:
+//! it missed Table 4.1's shifts by 0.17 decade.)
 //!
 //! To match on another quantity (the phase angle, for materials whose
 //! |G*| is not monotone), add it beside [`pair_shift`]'s key.
@@ -100,8 +104,8 @@ pub fn read_csv(text: &str) -> Result<Vec<Point>, String> {
 }
 
 /// Groups points into isotherms by temperature (rising), each by rising
-/// frequency. Each isotherm needs two points or more, ω > 0 and |G*| > 0,
-/// and |G*| rising with ω (what the overlap reads).
+/// frequency. Each isotherm needs two points or more, at distinct ω, with
+/// ω > 0 and |G*| > 0.
 pub fn isotherms(points: &[Point]) -> Result<Vec<Isotherm>, String> {
     let mut temps: Vec<f64> = points.iter().map(|p| p.temperature).collect();
     temps.sort_by(f64::total_cmp);
@@ -129,13 +133,10 @@ pub fn isotherms(points: &[Point]) -> Result<Vec<Isotherm>, String> {
                 ));
             }
         }
-        if let Some(w) = pts.windows(2).find(|w| w[1].gabs() <= w[0].gabs()) {
+        if let Some(w) = pts.windows(2).find(|w| w[1].omega == w[0].omega) {
             return Err(format!(
-                "the isotherm at {t}: |G*| must rise with ω for the overlap, but it goes from {:e} at ω {:e} to {:e} at ω {:e}",
-                w[0].gabs(),
-                w[0].omega,
-                w[1].gabs(),
-                w[1].omega
+                "the isotherm at {t} has two points at ω {:e}",
+                w[0].omega
             ));
         }
         out.push(Isotherm {
@@ -152,11 +153,21 @@ pub fn isotherms(points: &[Point]) -> Result<Vec<Isotherm>, String> {
     Ok(out)
 }
 
-/// log ω of isotherm `iso` at log |G*| = `y`, linear between its points
-/// (None outside its range).
+/// log ω of isotherm `iso` at log |G*| = `y`, linear between the points
+/// of its rising envelope (None outside its range).
 fn log_omega_at(iso: &Isotherm, y: f64) -> Option<f64> {
-    let key = |p: &Point| (p.gabs().log10(), p.omega.log10());
-    let pts: Vec<(f64, f64)> = iso.points.iter().map(key).collect();
+    // The rising envelope: a point below the largest |G*| so far (noise on
+    // a flat stretch) is left out of the inversion.
+    let mut pts: Vec<(f64, f64)> = Vec::with_capacity(iso.points.len());
+    for p in &iso.points {
+        let k = (p.gabs().log10(), p.omega.log10());
+        if pts.last().is_none_or(|l| k.0 > l.0) {
+            pts.push(k);
+        }
+    }
+    if pts.len() < 2 {
+        return None;
+    }
     if y < pts[0].0 || y > pts[pts.len() - 1].0 {
         return None;
     }
@@ -485,8 +496,8 @@ mod tests {
         };
         let e = isotherms(&[p(0.0, 1.0, 1.0), p(0.0, 2.0, 2.0), p(10.0, 1.0, 1.0)]).unwrap_err();
         assert!(e.contains("at 10") && e.contains("1 point"), "{e}");
-        let e = isotherms(&[p(0.0, 1.0, 2.0), p(0.0, 2.0, 1.0)]).unwrap_err();
-        assert!(e.contains("must rise"), "{e}");
+        let e = isotherms(&[p(0.0, 1.0, 2.0), p(0.0, 1.0, 1.0)]).unwrap_err();
+        assert!(e.contains("two points at"), "{e}");
         let isos = isotherms(&[
             p(0.0, 1.0, 100.0),
             p(0.0, 2.0, 200.0),

@@ -844,7 +844,8 @@ fn budget_and_advice_find_the_capillary_share_of_a_packing() {
     );
 }
 
-/// scripts/verify/capillary_budget.rhai on the smoke sample: the budget's
+/// scripts/verify/capillary_budget.rhai on the smoke sample (shears of
+/// 2000 cycles after holds of 1000, to keep the suite short): the budget's
 /// capillary share of the bitumen–quartz contacts is far below a
 /// thousandth and of the order of πγ/σ (within a factor of 30: the
 /// contact forces of a packing spread about their mean σ·d); the runs
@@ -857,7 +858,12 @@ fn capillary_budget_script_makes_the_thesis_decision() {
     let r = crate::common::run_script(
         "scripts/verify/capillary_budget.rhai",
         "capillary-budget",
-        &[("size", "smoke"), ("plugin", &plugin)],
+        &[
+            ("size", "smoke"),
+            ("plugin", &plugin),
+            ("cycles", "2000"),
+            ("hold", "1000"),
+        ],
     );
     let share = r["capillary_share"];
     let estimate = r["capillary_estimate"];
