@@ -194,11 +194,7 @@ pub fn profile(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError
                     rayon::current_num_threads(),
                 ));
             };
-            let path =
-                crate::platform::output_file(&crate::platform::default_extension(&file, "csv"));
-            std::fs::write(&path, crate::model::profile::csv(&rows))
-                .map_err(|e| cur.err_word(path.clone(), e.to_string()))?;
-            Ok(format!("wrote {path}"))
+            write_csv(cur, &file, &crate::model::profile::csv(&rows))
         }
     }
 }
@@ -247,9 +243,14 @@ pub fn budget(host: &mut dyn Host, cur: &mut Cursor) -> Result<String, CmdError>
     let Some(file) = file else {
         return Ok(crate::model::budget::table(&report));
     };
-    let path = crate::platform::output_file(&crate::platform::default_extension(&file, "csv"));
-    std::fs::write(&path, crate::model::budget::csv(&report))
-        .map_err(|e| cur.err_word(path.clone(), e.to_string()))?;
+    write_csv(cur, &file, &crate::model::budget::csv(&report))
+}
+
+/// Writes an export's CSV `text` to `file` (`.csv` when it has no
+/// extension) in the output folder.
+fn write_csv(cur: &Cursor, file: &str, text: &str) -> Result<String, CmdError> {
+    let path = crate::platform::output_file(&crate::platform::default_extension(file, "csv"));
+    std::fs::write(&path, text).map_err(|e| cur.err_word(path.clone(), e.to_string()))?;
     Ok(format!("wrote {path}"))
 }
 

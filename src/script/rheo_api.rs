@@ -201,28 +201,10 @@ fn out<F: FnMut(f64) -> Dynamic>((xs, single): (Vec<f64>, bool), mut f: F) -> Dy
 /// iterations.
 fn fit_fn(data: Dynamic, n: INT, o: Option<Dynamic>) -> R<Map> {
     const F: &str = "fit";
-    let Some(arr) = data.read_lock::<Array>().map(|a| a.clone()) else {
-        return fail(
-            F,
-            format!(
-                "data must be an array of #{{omega, g1, g2}} maps, got {}",
-                data.type_name()
-            ),
-        );
-    };
-    let mut pts = Vec::with_capacity(arr.len());
-    for (k, p) in arr.iter().enumerate() {
-        let Some(m) = p.read_lock::<Map>().map(|m| m.clone()) else {
-            return fail(F, format!("data[{k}] must be a map, got {}", p.type_name()));
-        };
-        let get = |key: &str| -> R<f64> {
-            match m.get(key) {
-                Some(x) => scalar(F, &format!("data[{k}].{key}"), x),
-                None => fail(F, format!("data[{k}] has no {key} (keys omega, g1, g2)")),
-            }
-        };
-        pts.push((get("omega")?, get("g1")?, get("g2")?));
-    }
+    let pts: Vec<(f64, f64, f64)> = map_rows(F, "data", &data, &["omega", "g1", "g2"])?
+        .into_iter()
+        .map(|r| (r[0], r[1], r[2]))
+        .collect();
     let mut opt = crate::rheology::fit::FitOptions {
         n: n.clamp(0, 1000) as usize,
         ..Default::default()
@@ -313,12 +295,17 @@ fn point_map(p: &tts::Point) -> Dynamic {
     ])
 }
 
-/// Points from an array of maps with temperature, omega, g1 and g2.
-fn points_of(func: &str, v: &Dynamic) -> R<Vec<tts::Point>> {
+/// The numbers `keys` of each map of the array `v` (`what`, for
+/// messages): one row per map, in the order of `keys`.
+fn map_rows(func: &str, what: &str, v: &Dynamic, keys: &[&str]) -> R<Vec<Vec<f64>>> {
+    let list = keys.join(", ");
     let Some(arr) = v.read_lock::<Array>().map(|a| a.clone()) else {
         return fail(
             func,
-            format!("points must be an array of #{{temperature, omega, g1, g2}} maps (as rheo.read_csv gives), got {}", v.type_name()),
+            format!(
+                "{what} must be an array of #{{{list}}} maps, got {}",
+                v.type_name()
+            ),
         );
     };
     let mut out = Vec::with_capacity(arr.len());
@@ -326,26 +313,35 @@ fn points_of(func: &str, v: &Dynamic) -> R<Vec<tts::Point>> {
         let Some(m) = p.read_lock::<Map>().map(|m| m.clone()) else {
             return fail(
                 func,
-                format!("points[{k}] must be a map, got {}", p.type_name()),
+                format!("{what}[{k}] must be a map, got {}", p.type_name()),
             );
         };
-        let get = |key: &str| -> R<f64> {
-            match m.get(key) {
-                Some(x) => scalar(func, &format!("points[{k}].{key}"), x),
-                None => fail(
-                    func,
-                    format!("points[{k}] has no {key} (keys temperature, omega, g1, g2)"),
-                ),
-            }
-        };
-        out.push(tts::Point {
-            temperature: get("temperature")?,
-            omega: get("omega")?,
-            g1: get("g1")?,
-            g2: get("g2")?,
-        });
+        let mut row = Vec::with_capacity(keys.len());
+        for key in keys {
+            row.push(match m.get(*key) {
+                Some(x) => scalar(func, &format!("{what}[{k}].{key}"), x)?,
+                None => return fail(func, format!("{what}[{k}] has no {key} (keys {list})")),
+            });
+        }
+        out.push(row);
     }
     Ok(out)
+}
+
+/// Points from an array of maps with temperature, omega, g1 and g2 (as
+/// `rheo.read_csv` gives).
+fn points_of(func: &str, v: &Dynamic) -> R<Vec<tts::Point>> {
+    Ok(
+        map_rows(func, "points", v, &["temperature", "omega", "g1", "g2"])?
+            .into_iter()
+            .map(|r| tts::Point {
+                temperature: r[0],
+                omega: r[1],
+                g1: r[2],
+                g2: r[3],
+            })
+            .collect(),
+    )
 }
 
 fn map_of(pairs: &[(&str, f64)]) -> Dynamic {
